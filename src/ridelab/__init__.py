@@ -1,0 +1,40 @@
+"""ridelab — ride dynamics of road vehicles with nonlinear suspensions.
+
+The public API (DESIGN §7) is re-exported here. Heavy modules are imported lazily on first
+attribute access so that ``import ridelab`` and ``ridelab --help`` stay fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+__version__ = "0.1.0"
+
+# public name -> module that defines it (imported on first use)
+_LAZY = {
+    "VehicleModel": "ridelab.model",
+    "preset": "ridelab.model.presets",
+    "presets": "ridelab.model.presets",
+    "modes": "ridelab.spectral.linear",
+    "frequency_response": "ridelab.spectral.linear",
+    "random_response": "ridelab.spectral",
+    "equivalent_linearization": "ridelab.spectral",
+    "simulate": "ridelab.simulate",
+    "monte_carlo": "ridelab.simulate",
+}
+_SUBPACKAGES = {"model", "road", "spectral", "simulate", "comfort", "errors", "nonlinear", "sweep"}
+
+__all__ = sorted([*_LAZY, *_SUBPACKAGES, "__version__"])
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f"ridelab.{name}")
+    raise AttributeError(f"module 'ridelab' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return __all__

@@ -1,0 +1,1 @@
+"""ridelab.cli — see DESIGN.md §1."""

@@ -1,0 +1,1 @@
+"""ridelab.comfort — see DESIGN.md §1."""

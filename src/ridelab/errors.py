@@ -1,0 +1,97 @@
+"""Exception hierarchy of ridelab.
+
+Every error names the offending thing, its value and the rule it broke, and subclasses the
+matching builtin so that ``except ValueError`` keeps working for callers who do not know ridelab.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "RidelabError",
+    "ParameterError",
+    "ParameterTypeError",
+    "UnknownParameterError",
+    "UnknownPresetError",
+    "UnknownOutputError",
+    "ModelError",
+    "EquilibriumError",
+    "RoadError",
+    "IntegrationError",
+    "DivergenceError",
+    "ConvergenceError",
+    "parameter_error",
+]
+
+
+class RidelabError(Exception):
+    """Base class of every error raised by ridelab."""
+
+
+class ParameterError(RidelabError, ValueError):
+    """A parameter has a value outside its allowed range."""
+
+
+class ParameterTypeError(RidelabError, TypeError):
+    """A parameter has the wrong type."""
+
+
+class UnknownParameterError(RidelabError, KeyError):
+    """A parameter path does not exist in the model."""
+
+    def __str__(self) -> str:  # KeyError quotes its argument; keep the message readable
+        return str(self.args[0]) if self.args else ""
+
+
+class UnknownPresetError(RidelabError, KeyError):
+    """A preset name is not known."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
+class UnknownOutputError(RidelabError, KeyError):
+    """An output name is not defined for the model."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
+class ModelError(RidelabError, ValueError):
+    """The model is inconsistent (unknown body in a port, duplicate names, ...)."""
+
+
+class EquilibriumError(RidelabError, RuntimeError):
+    """The static equilibrium could not be found or is not stable."""
+
+
+class RoadError(RidelabError, ValueError):
+    """A road description or profile is invalid."""
+
+
+class IntegrationError(RidelabError, RuntimeError):
+    """Time integration failed."""
+
+
+class DivergenceError(IntegrationError):
+    """The state became non-finite or exploded during a time integration."""
+
+
+class ConvergenceError(RidelabError, RuntimeError):
+    """An iteration (equivalent linearization, continuation, root finding) did not converge."""
+
+
+def parameter_error(path: str, value: Any, rule: str) -> ParameterError:
+    """Build a :class:`ParameterError` with the standard message.
+
+    Parameters
+    ----------
+    path : str
+        Parameter path, e.g. ``"front_suspension.k"``.
+    value : Any
+        The offending value.
+    rule : str
+        What was expected, e.g. ``"must be > 0 (N/m)"``.
+    """
+    return ParameterError(f"{path} = {value!r}: {rule}")

@@ -1,0 +1,1 @@
+"""ridelab.io — see DESIGN.md §1."""

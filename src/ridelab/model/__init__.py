@@ -1,0 +1,1 @@
+"""ridelab.model — see DESIGN.md §1."""

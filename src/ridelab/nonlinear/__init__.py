@@ -1,0 +1,1 @@
+"""ridelab.nonlinear — see DESIGN.md §1."""

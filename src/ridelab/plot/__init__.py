@@ -1,0 +1,1 @@
+"""ridelab.plot — see DESIGN.md §1."""

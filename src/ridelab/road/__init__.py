@@ -1,0 +1,1 @@
+"""ridelab.road — see DESIGN.md §1."""

@@ -1,0 +1,1 @@
+"""ridelab.simulate — see DESIGN.md §1."""

@@ -1,0 +1,1 @@
+"""ridelab.spectral — see DESIGN.md §1."""

@@ -1,0 +1,1 @@
+"""ridelab.sweep — see DESIGN.md §1."""
