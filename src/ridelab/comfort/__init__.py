@@ -1,1 +1,61 @@
-"""ridelab.comfort — see DESIGN.md §1."""
+"""ridelab.comfort — ISO 2631-1 frequency weightings and comfort / road-holding metrics.
+
+See DESIGN.md §4 (comfort) and the reference §0.3–0.4, §4.4.
+
+- :mod:`ridelab.comfort.weighting`: the weightings Wk, Wd, Wc, We, Wf, Wj from their analog
+  definitions (response on a frequency grid, analog zpk/ba, digital SOS, filtering), and the
+  simplified asymptotic weightings of seed 000 eq. (29).
+- :mod:`ridelab.comfort.metrics`: a_w from a PSD or a time history, VDV, MTVV, crest factor,
+  comfort category (Annex C), RMS, peak-to-peak, dynamic load ratio, seed 003's ride-comfort and
+  drive-safety indices, Gaussian lift-off probability.
+"""
+
+from ridelab.comfort.metrics import (
+    COMFORT_BANDS,
+    STANDARD_GRAVITY,
+    comfort_categories,
+    comfort_category,
+    crest_factor,
+    drive_safety_index,
+    dynamic_load_ratio,
+    liftoff_probability,
+    mtvv,
+    peak_to_peak,
+    ride_comfort_index,
+    rms,
+    vdv,
+    weighted_rms,
+    weighted_rms_from_psd,
+)
+from ridelab.comfort.weighting import (
+    WEIGHTING_NAMES,
+    Weighting,
+    apply_weighting,
+    asymptotic_wd,
+    asymptotic_wk,
+    weighting,
+)
+
+__all__ = [
+    "COMFORT_BANDS",
+    "STANDARD_GRAVITY",
+    "WEIGHTING_NAMES",
+    "Weighting",
+    "apply_weighting",
+    "asymptotic_wd",
+    "asymptotic_wk",
+    "comfort_categories",
+    "comfort_category",
+    "crest_factor",
+    "drive_safety_index",
+    "dynamic_load_ratio",
+    "liftoff_probability",
+    "mtvv",
+    "peak_to_peak",
+    "ride_comfort_index",
+    "rms",
+    "vdv",
+    "weighted_rms",
+    "weighted_rms_from_psd",
+    "weighting",
+]
