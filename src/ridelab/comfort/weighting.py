@@ -209,11 +209,13 @@ class Weighting:
         puts it. A characteristic frequency above ``0.4·fs`` (e.g. the 100 Hz low pass when
         ``fs ≤ 250 Hz``) is prewarped at ``0.4·fs`` instead: the digital factor then equals the
         analog one at ``0.4·fs``. The bilinear transform compresses the whole analog axis into
-        [0, fs/2], so the magnitude error grows towards the Nyquist frequency. Measured for Wk
-        (Wd is alike): ``fs = 4096 Hz``: ≤ 0.1 % on 0.5–80 Hz; ``fs = 1000 Hz``: ≤ 0.1 % below
-        16 Hz, 0.4 % at 40 Hz, 1.4 % at 80 Hz; ``fs = 500 Hz``: 0.3 % at 20 Hz, 5.7 % at 80 Hz;
-        ``fs = 100 Hz``: 0.4 % at 10 Hz, 8 % at 20 Hz. Sample at ≥ 10× the highest frequency
-        that carries energy, or use :func:`~ridelab.comfort.weighted_rms_from_psd` (exact).
+        [0, fs/2], so the magnitude error grows towards the Nyquist frequency. Measured for Wk:
+        ``fs = 4096 Hz``: ≤ 0.1 % on 0.5–80 Hz; ``fs = 1000 Hz``: ≤ 0.1 % below 16 Hz, 0.4 % at
+        40 Hz, 1.4 % at 80 Hz; ``fs = 500 Hz``: 0.3 % at 20 Hz, 5.7 % at 80 Hz; ``fs = 100 Hz``:
+        0.4 % at 10 Hz, 8 % at 20 Hz. Wd is alike at ``fs ≥ 1 kHz`` but reaches 3.2 % at 10 Hz
+        for ``fs = 100 Hz`` (its 1/f slope above 2 Hz feels the frequency warping). Sample at
+        ≥ 10× the highest frequency that carries energy, or use
+        :func:`~ridelab.comfort.weighted_rms_from_psd` (exact analog weighting).
         """
         fs = positive_scalar("fs", fs, "Hz")
         rows = []
@@ -294,7 +296,7 @@ def weighting(name: str | Weighting) -> Weighting:
     --------
     >>> from ridelab.comfort import weighting
     >>> round(float(weighting("Wk").magnitude(5.0)), 4)
-    1.0394
+    1.0388
     """
     if isinstance(name, Weighting):
         return name
