@@ -73,7 +73,7 @@ def test_analog_zpk_and_ba_equal_definition(name):
     assert np.max(np.abs(h - ref) / np.abs(ref)) <= 1e-9
     b, a = w.analog_ba()
     _, h = signal.freqs(b, a, worN=2 * np.pi * F_GRID)
-    assert np.max(np.abs(h - ref) / np.abs(ref)) <= 1e-7  # polynomial form: mild cancellation
+    assert np.max(np.abs(h - ref) / np.abs(ref)) <= 1e-9
 
 
 def test_upward_step_gains():

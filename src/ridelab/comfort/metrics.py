@@ -15,6 +15,7 @@ import numpy as np
 from scipy import special
 
 from ridelab.comfort._validate import (
+    _short,
     frequency_grid,
     positive_scalar,
     real_array,
@@ -409,7 +410,7 @@ def comfort_categories(a_w: float) -> tuple[str, ...]:
 def _positive_array(name: str, value: Any, unit: str) -> np.ndarray:
     arr = real_array(name, value)
     if np.any(arr <= 0.0):
-        raise parameter_error(name, value, f"must be > 0 ({unit})")
+        raise parameter_error(name, _short(value), f"must be > 0 ({unit})")
     return arr
 
 
@@ -503,7 +504,7 @@ def liftoff_probability(sigma_dtl: Any, static_load: Any) -> np.ndarray | float:
     """
     s = real_array("sigma_dtl", sigma_dtl)
     if np.any(s < 0.0):
-        raise parameter_error("sigma_dtl", sigma_dtl, "must be >= 0 (N)")
+        raise parameter_error("sigma_dtl", _short(sigma_dtl), "must be >= 0 (N)")
     f_st = _positive_array("static_load", static_load, "N")
     with np.errstate(divide="ignore"):
         z = np.where(s > 0.0, -f_st / np.where(s > 0.0, s, 1.0), -np.inf)
