@@ -2,7 +2,7 @@
 
 See DESIGN.md §4 (comfort) and the reference §0.3–0.4, §4.4.
 
-- :mod:`ridelab.comfort.weighting`: the weightings Wk, Wd, Wc, We, Wf, Wj from their analog
+- :mod:`ridelab.comfort.weightings`: the weightings Wk, Wd, Wc, We, Wf, Wj from their analog
   definitions (response on a frequency grid, analog zpk/ba, digital SOS, filtering), and the
   simplified asymptotic weightings of seed 000 eq. (29).
 - :mod:`ridelab.comfort.metrics`: a_w from a PSD or a time history, VDV, MTVV, crest factor,
@@ -27,7 +27,7 @@ from ridelab.comfort.metrics import (
     weighted_rms,
     weighted_rms_from_psd,
 )
-from ridelab.comfort.weighting import (
+from ridelab.comfort.weightings import (
     WEIGHTING_NAMES,
     Weighting,
     apply_weighting,

@@ -21,7 +21,7 @@ from ridelab.comfort._validate import (
     real_array,
     signal_array,
 )
-from ridelab.comfort.weighting import Weighting, asymptotic_wd, asymptotic_wk, weighting
+from ridelab.comfort.weightings import Weighting, asymptotic_wd, asymptotic_wk, weighting
 from ridelab.errors import ParameterTypeError, parameter_error
 
 __all__ = [
