@@ -1,0 +1,125 @@
+"""Bodies: the owners of degrees of freedom.
+
+Coordinates are vertical displacements (m, positive up) and rotations (rad) measured from the
+reference configuration in which every element has zero deflection; gravity acts downwards.
+The pitch angle θ is positive when the front goes down: a point at longitudinal position x
+(m, positive forward of the CG) moves as ``z − x·θ`` (DESIGN §2: front ``z − a·θ``, rear
+``z + b·θ``).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ridelab.errors import ModelError
+from ridelab.model.params import param, validate_fields
+
+__all__ = ["Body", "PointMass", "RigidBeam"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Body(ABC):
+    """Abstract body. Subclasses declare their DOFs, inertias and named locations."""
+
+    name: str
+    dof_kinds: ClassVar[tuple[str, ...]]
+
+    def __post_init__(self) -> None:
+        validate_fields(self)
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        """Names of the DOFs, ``"NAME.z"`` (m) and ``"NAME.theta"`` (rad)."""
+        return tuple(f"{self.name}.{k}" for k in self.dof_kinds)
+
+    @abstractmethod
+    def inertias(self) -> tuple[float, ...]:
+        """Mass (kg) or moment of inertia (kg·m²) of each DOF, at the reference state."""
+
+    @abstractmethod
+    def location(self, name: str) -> dict[str, float]:
+        """Coefficients of the DOFs giving the vertical displacement of a named point."""
+
+    def weight(self, g: float) -> tuple[float, ...]:
+        """Gravity generalized force on each DOF (N or N·m); only bounce DOFs carry weight."""
+        return tuple(-self.inertias()[0] * g if k == "z" else 0.0 for k in self.dof_kinds)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PointMass(Body):
+    """A mass moving vertically (one DOF ``z``).
+
+    The mass may be a polynomial in the body's own displacement ``r`` from static equilibrium
+    (seed 004's nonlinear sprung/unsprung mass): ``m(r) = mass + mass_r1·r + mass_r2·r²``.
+    Linear analyses use ``m(0) = mass``.
+
+    Parameters
+    ----------
+    mass : float
+        Mass at the static equilibrium, kg (> 0).
+    mass_r1, mass_r2 : float
+        Polynomial coefficients of the mass, kg/m and kg/m² (0 for a constant mass).
+    """
+
+    mass: float = param(unit="kg", rule="positive", doc="mass")
+    mass_r1: float = param(0.0, unit="kg/m", doc="mass polynomial, linear coefficient")
+    mass_r2: float = param(0.0, unit="kg/m^2", doc="mass polynomial, quadratic coefficient")
+    dof_kinds: ClassVar[tuple[str, ...]] = ("z",)
+
+    def inertias(self) -> tuple[float, ...]:
+        return (self.mass,)
+
+    def location(self, name: str) -> dict[str, float]:
+        if name != "cg":
+            raise ModelError(f"point mass {self.name!r} has only the location 'cg', not {name!r}")
+        return {f"{self.name}.z": 1.0}
+
+    @property
+    def has_variable_mass(self) -> bool:
+        """True when the mass depends on the displacement."""
+        return self.mass_r1 != 0.0 or self.mass_r2 != 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class RigidBeam(Body):
+    """A rigid body in bounce ``z`` (m) and pitch ``theta`` (rad) — the half-car body.
+
+    Named locations: ``cg``, ``front`` (a ahead of the CG), ``rear`` (b behind it) and,
+    when ``seat_x`` is given, ``seat`` (at ``seat_x`` ahead of the CG; negative behind).
+
+    Parameters
+    ----------
+    mass : float
+        Body mass, kg.
+    inertia : float
+        Pitch moment of inertia about the CG, kg·m².
+    a, b : float
+        CG to front and rear axle, m.
+    seat_x : float or None
+        Longitudinal position of the seat attachment, m, positive forward of the CG.
+    """
+
+    mass: float = param(unit="kg", rule="positive", doc="body mass")
+    inertia: float = param(unit="kg*m^2", rule="positive", doc="pitch inertia about the CG")
+    a: float = param(unit="m", rule="positive", doc="CG to front axle")
+    b: float = param(unit="m", rule="positive", doc="CG to rear axle")
+    seat_x: float | None = param(None, unit="m", doc="seat position, positive forward of CG")
+    dof_kinds: ClassVar[tuple[str, ...]] = ("z", "theta")
+
+    def inertias(self) -> tuple[float, ...]:
+        return (self.mass, self.inertia)
+
+    def location(self, name: str) -> dict[str, float]:
+        x = {"cg": 0.0, "front": self.a, "rear": -self.b}.get(name)
+        if name == "seat" and self.seat_x is not None:
+            x = self.seat_x
+        if x is None:
+            known = "cg, front, rear" + (", seat" if self.seat_x is not None else "")
+            raise ModelError(f"body {self.name!r} has no location {name!r} (known: {known})")
+        return {f"{self.name}.z": 1.0, f"{self.name}.theta": -x}
+
+    def x_of(self, name: str) -> float:
+        """Longitudinal position of a named location, m, positive forward of the CG."""
+        return -self.location(name)[f"{self.name}.theta"]

@@ -1,0 +1,163 @@
+"""Builders of the standard vehicle layouts with the standard element and output names.
+
+Presets and users build quarter cars and half cars with these, so that every model of a layout
+has the same names (DESIGN §7): quarter car ``body``, ``suspension``, ``tyre``, ``wheel``;
+half car ``body``, ``front_suspension``, ``rear_suspension``, ``front_tyre``, ``rear_tyre``,
+``front_wheel``, ``rear_wheel``; outputs as in DESIGN §5.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from ridelab.model.bodies import Body, PointMass, RigidBeam
+from ridelab.model.elements.base import Element
+from ridelab.model.ports import Port, at, dof, road
+from ridelab.model.vehicle import Output, RoadInput, VehicleModel
+
+__all__ = ["quarter_car", "half_car", "quarter_car_outputs", "half_car_outputs"]
+
+ElementFactory = Callable[[str, Port, Port], Element | Sequence[Element]]
+
+
+def _as_list(x) -> list[Element]:
+    return list(x) if isinstance(x, list | tuple) else [x]
+
+
+def quarter_car_outputs(tyre: str = "tyre") -> tuple[Output, ...]:
+    """Standard quarter-car outputs: ``body_acc``, ``sws``, ``dtl``, ``tyre_force``, …"""
+    return (
+        Output("body_acc", "acceleration", at("body"), unit="m/s^2",
+               description="sprung-mass vertical acceleration"),
+        Output("wheel_acc", "acceleration", at("wheel"), unit="m/s^2",
+               description="unsprung-mass vertical acceleration"),
+        Output("body_disp", "displacement", at("body"), unit="m",
+               description="sprung-mass displacement from static equilibrium"),
+        Output("wheel_disp", "displacement", at("wheel"), unit="m",
+               description="unsprung-mass displacement from static equilibrium"),
+        Output("sws", "displacement", at("body") - at("wheel"), unit="m",
+               description="suspension working space: body minus wheel (positive = extension)"),
+        Output("dtl", "dynamic_tyre_load", element=tyre, unit="N",
+               description="dynamic tyre load: contact force minus its static value"),
+        Output("tyre_force", "contact_force", element=tyre, unit="N",
+               description="absolute tyre contact force (>= 0 with lift-off)"),
+    )
+
+
+def half_car_outputs(seat: str | None = None) -> tuple[Output, ...]:
+    """Standard half-car outputs; ``seat`` names the driver body if there is one."""
+    outs = [
+        Output("body_acc_front", "acceleration", at("body", "front"), unit="m/s^2",
+               description="body vertical acceleration above the front axle"),
+        Output("body_acc_rear", "acceleration", at("body", "rear"), unit="m/s^2",
+               description="body vertical acceleration above the rear axle"),
+        Output("body_acc_cg", "acceleration", at("body", "cg"), unit="m/s^2",
+               description="body vertical acceleration at the centre of gravity"),
+        Output("pitch_acc", "acceleration", dof("body.theta"), unit="rad/s^2",
+               description="body pitch acceleration (positive = nose down)"),
+        Output("body_disp_cg", "displacement", at("body", "cg"), unit="m",
+               description="body bounce at the CG, from static equilibrium"),
+        Output("pitch", "displacement", dof("body.theta"), unit="rad",
+               description="body pitch angle from static equilibrium (positive = nose down)"),
+        Output("sws_front", "displacement", at("body", "front") - at("front_wheel"), unit="m",
+               description="front suspension working space: body minus wheel"),
+        Output("sws_rear", "displacement", at("body", "rear") - at("rear_wheel"), unit="m",
+               description="rear suspension working space: body minus wheel"),
+        Output("dtl_front", "dynamic_tyre_load", element="front_tyre", unit="N",
+               description="front dynamic tyre load (contact force minus static)"),
+        Output("dtl_rear", "dynamic_tyre_load", element="rear_tyre", unit="N",
+               description="rear dynamic tyre load (contact force minus static)"),
+        Output("tyre_force_front", "contact_force", element="front_tyre", unit="N",
+               description="front tyre contact force"),
+        Output("tyre_force_rear", "contact_force", element="rear_tyre", unit="N",
+               description="rear tyre contact force"),
+    ]
+    if seat is not None:
+        outs.insert(3, Output("body_acc_seat", "acceleration", at(seat), unit="m/s^2",
+                              description="driver (seat mass) vertical acceleration"))
+    return tuple(outs)
+
+
+def quarter_car(
+    name: str,
+    *,
+    body_mass: float,
+    wheel_mass: float,
+    suspension: ElementFactory,
+    tyre: ElementFactory,
+    body: Body | None = None,
+    wheel: Body | None = None,
+    description: str = "",
+    gravity: float = 9.81,
+    metadata: dict | None = None,
+) -> VehicleModel:
+    """A 2-DOF quarter car: ``body`` on ``suspension`` on ``wheel`` on ``tyre`` on ``road``.
+
+    ``suspension(name, top, bottom)`` and ``tyre(name, top, bottom)`` return the element(s)
+    (the first one of the suspension is named ``suspension``).
+    """
+    bodies = (
+        body or PointMass(name="body", mass=body_mass),
+        wheel or PointMass(name="wheel", mass=wheel_mass),
+    )
+    elements = [
+        *_as_list(suspension("suspension", at("body"), at("wheel"))),
+        *_as_list(tyre("tyre", at("wheel"), road("road"))),
+    ]
+    return VehicleModel(
+        name=name,
+        bodies=bodies,
+        elements=tuple(elements),
+        road_inputs=(RoadInput("road"),),
+        outputs=quarter_car_outputs(),
+        gravity=gravity,
+        description=description,
+        metadata=metadata or {},
+    )
+
+
+def half_car(
+    name: str,
+    *,
+    body: RigidBeam,
+    front_wheel_mass: float,
+    rear_wheel_mass: float,
+    suspension: Callable[[str, str, Port, Port], Element | Sequence[Element]],
+    tyre: Callable[[str, str, Port, Port], Element | Sequence[Element]],
+    extra_bodies: Sequence[Body] = (),
+    extra_elements: Sequence[Element] = (),
+    seat: str | None = None,
+    description: str = "",
+    gravity: float = 9.81,
+    metadata: dict | None = None,
+) -> VehicleModel:
+    """A pitch-plane half car: ``body`` (bounce, pitch) on front and rear suspensions, wheels
+    and tyres; the rear wheel follows the front track delayed by the wheelbase.
+
+    ``suspension(axle, name, top, bottom)`` with axle ``"front"``/``"rear"`` returns the
+    element(s); the same for ``tyre``.
+    """
+    bodies = (
+        body,
+        *extra_bodies,
+        PointMass(name="front_wheel", mass=front_wheel_mass),
+        PointMass(name="rear_wheel", mass=rear_wheel_mass),
+    )
+    elements: list[Element] = []
+    for axle in ("front", "rear"):
+        elements += _as_list(
+            suspension(axle, f"{axle}_suspension", at("body", axle), at(f"{axle}_wheel"))
+        )
+    for axle in ("front", "rear"):
+        elements += _as_list(tyre(axle, f"{axle}_tyre", at(f"{axle}_wheel"), road(axle)))
+    elements += list(extra_elements)
+    return VehicleModel(
+        name=name,
+        bodies=bodies,
+        elements=tuple(elements),
+        road_inputs=(RoadInput("front", "body", "front"), RoadInput("rear", "body", "rear")),
+        outputs=half_car_outputs(seat),
+        gravity=gravity,
+        description=description,
+        metadata=metadata or {},
+    )

@@ -1,0 +1,34 @@
+"""Element types. Each implements the contract of :mod:`ridelab.model.elements.base`."""
+
+from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.boucwen import BoucWenSpring
+from ridelab.model.elements.linear import LinearSpringDamper
+from ridelab.model.elements.mr import SpencerMRDamper
+from ridelab.model.elements.polynomial import CubicSpringDamper, PolynomialDamper, PolynomialSpring
+from ridelab.model.elements.tyre import Tyre
+
+__all__ = [
+    "Element",
+    "GaussianStats",
+    "Linearization",
+    "MemorylessElement",
+    "LinearSpringDamper",
+    "PolynomialSpring",
+    "PolynomialDamper",
+    "CubicSpringDamper",
+    "Tyre",
+    "BoucWenSpring",
+    "SpencerMRDamper",
+    "ELEMENT_TYPES",
+]
+
+#: every concrete element type (the contract test runs each of them)
+ELEMENT_TYPES = (
+    LinearSpringDamper,
+    PolynomialSpring,
+    PolynomialDamper,
+    CubicSpringDamper,
+    Tyre,
+    BoucWenSpring,
+    SpencerMRDamper,
+)

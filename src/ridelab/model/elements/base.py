@@ -1,0 +1,242 @@
+"""The element contract (DESIGN §2).
+
+An element joins two ports, ``top`` and ``bottom``, and sees the relative displacement
+``δ = x_top − x_bottom`` (m) and velocity ``δ̇`` (m/s). Its force ``f(δ, δ̇, z)`` (N) is
+*tension-positive*: it pulls the two ports together when positive, and enters the equations of
+motion as ``−g f`` on the top side (virtual work). Elements with internal states ``z`` also give
+``ż = φ(δ, δ̇, z)``.
+
+Every element type implements the same five operations, which one shared contract test checks:
+
+``force(d, v, z, speed)``
+    time-domain force law, vectorized over arrays (the reference implementation that the compiled
+    kernels are checked against);
+``state_rate(d, v, z)``
+    internal-state derivative, shape ``(..., n_states)``;
+``tangent(d, v, z, speed)``
+    the linear coefficients about a state (for modes and FRFs), a :class:`Linearization`;
+``equivalent_linear(stats, speed)``
+    Gaussian equivalent-linear coefficients given means and covariances of ``(δ, δ̇, z…)``;
+``describing_function(amplitude, omega, mean, speed)``
+    first-harmonic complex gain for ``δ = mean + amplitude·cos(ωt)`` (harmonic-balance seeds).
+
+Nonlinear elements are also rows of the flat element table (``type_code``, ``parameter_row``)
+that compiled kernels loop over.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.errors import ParameterError
+from ridelab.model.params import validate_fields
+from ridelab.model.ports import Port
+
+__all__ = ["Element", "Linearization", "GaussianStats", "MemorylessElement", "gauss_hermite_2d"]
+
+
+@dataclass(frozen=True)
+class Linearization:
+    """Linear coefficients of an element about a state (or in the Gaussian-equivalent sense).
+
+    ``f ≈ f0 + k·δ' + c·δ̇' + kz·z'`` and ``ż ≈ rate_d·δ' + rate_v·δ̇' + rate_z·z'`` where primes are
+    deviations from the linearization point.
+
+    Attributes
+    ----------
+    k : float
+        Stiffness, N/m.
+    c : float
+        Damping, N·s/m.
+    f0 : float
+        Force at the linearization point (or mean force), N.
+    kz : ndarray, shape (n_states,)
+        Force per unit internal state, N per state unit.
+    rate_d, rate_v : ndarray, shape (n_states,)
+        Internal-state rate per unit displacement (1/s per m) and per unit velocity (per m).
+    rate_z : ndarray, shape (n_states, n_states)
+        Internal-state rate per unit internal state, 1/s.
+    """
+
+    k: float
+    c: float
+    f0: float = 0.0
+    kz: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rate_d: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rate_v: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rate_z: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+
+    @property
+    def n_states(self) -> int:
+        return len(self.kz)
+
+    def as_vector(self) -> np.ndarray:
+        """All coefficients in one vector (for convergence checks of iterations)."""
+        return np.concatenate(
+            [[self.k, self.c], self.kz, self.rate_d, self.rate_v, self.rate_z.ravel()]
+        )
+
+
+@dataclass(frozen=True)
+class GaussianStats:
+    """Gaussian statistics of an element's kinematic variables ``(δ, δ̇, z_1, …)``.
+
+    Attributes
+    ----------
+    mean : ndarray, shape (2 + n_states,)
+        Means, in m, m/s and the state units.
+    cov : ndarray, shape (2 + n_states, 2 + n_states)
+        Covariance matrix.
+    """
+
+    mean: np.ndarray
+    cov: np.ndarray
+
+    @property
+    def std(self) -> np.ndarray:
+        return np.sqrt(np.clip(np.diag(self.cov), 0.0, None))
+
+
+def gauss_hermite_2d(mean: np.ndarray, cov: np.ndarray, order: int = 24):
+    """Nodes and weights for E[g(x)] with x ~ N(mean, cov) in two dimensions.
+
+    Returns
+    -------
+    x1, x2, w : ndarray
+        Flattened node coordinates and weights summing to 1.
+    """
+    t, wt = np.polynomial.hermite_e.hermegauss(order)
+    wt = wt / wt.sum()
+    cov = np.asarray(cov, float) + 1e-300 * np.eye(2)
+    # eigen-factor tolerates a singular covariance (e.g. a zero-velocity state)
+    lam, vec = np.linalg.eigh(cov)
+    L = vec * np.sqrt(np.clip(lam, 0.0, None))
+    u1, u2 = np.meshgrid(t, t, indexing="ij")
+    pts = np.stack([u1.ravel(), u2.ravel()])
+    x = np.asarray(mean, float)[:, None] + L @ pts
+    w = np.outer(wt, wt).ravel()
+    return x[0], x[1], w
+
+
+@dataclass(frozen=True, kw_only=True)
+class Element(ABC):
+    """Abstract element joining ``top`` and ``bottom``; subclasses add parameter fields."""
+
+    name: str
+    top: Port
+    bottom: Port
+    n_states: ClassVar[int] = 0
+    type_code: ClassVar[int]
+    #: True when the element cannot generate energy (dissipation test of the contract)
+    passive: ClassVar[bool] = True
+    #: True when the element is linear in (δ, δ̇) with constant coefficients
+    is_linear: ClassVar[bool] = False
+    #: names of the internal states, with units, e.g. ("z [m]",)
+    state_names: ClassVar[tuple[str, ...]] = ()
+
+    def __post_init__(self) -> None:
+        validate_fields(self)
+        self._check()
+
+    def _check(self) -> None:
+        """Cross-parameter rules (override)."""
+
+    @property
+    def port(self) -> Port:
+        """The relative-displacement port ``top − bottom``."""
+        return self.top - self.bottom
+
+    # --- time domain -----------------------------------------------------------------------
+    @abstractmethod
+    def force(self, d, v, z=None, *, speed: float = 0.0) -> np.ndarray:
+        """Tension-positive force, N, for deflection ``d`` (m) and rate ``v`` (m/s)."""
+
+    def state_rate(self, d, v, z) -> np.ndarray:
+        """Internal-state derivative, shape ``(..., n_states)``; empty for stateless elements."""
+        return np.zeros(np.shape(d) + (0,))
+
+    def rest_states(self, d: float) -> np.ndarray:
+        """Internal states of the element at rest with deflection ``d`` (zeros by default)."""
+        return np.zeros(self.n_states)
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        """Force at rest with deflection ``d`` (used by the static-equilibrium solver), N."""
+        return float(self.force(np.float64(d), np.float64(0.0), self.rest_states(d), speed=speed))
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        """d(static_force)/d(deflection) at ``d``, N/m (central difference by default)."""
+        h = 1e-7 * max(1.0, abs(d))
+        return (self.static_force(d + h, speed=speed) - self.static_force(d - h, speed=speed)) / (
+            2 * h
+        )
+
+    # --- linear and equivalent-linear ------------------------------------------------------
+    @abstractmethod
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        """Linear coefficients about the state ``(d, v, z)``."""
+
+    @abstractmethod
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        """Gaussian equivalent-linear coefficients (statistical linearization)."""
+
+    def describing_function(
+        self, amplitude: float, omega: float, mean: float = 0.0, *, speed: float = 0.0
+    ) -> complex:
+        """First-harmonic gain ``N`` of the force for ``δ = mean + amplitude·cos(ωt)``.
+
+        The force's fundamental is ``Re(N·amplitude·e^{iωt})``, so ``Re N`` is the equivalent
+        stiffness (N/m) and ``Im N / ω`` the equivalent damping (N·s/m).
+        """
+        if amplitude <= 0:
+            raise ParameterError(f"amplitude = {amplitude!r}: must be > 0 (m)")
+        phi, f = self._periodic_force(amplitude, omega, mean, speed)
+        first = 2.0 * np.mean(f * np.exp(-1j * phi))
+        return complex(first / amplitude)
+
+    def _periodic_force(self, amplitude, omega, mean, speed, n: int = 256):
+        phi = 2 * np.pi * np.arange(n) / n
+        d = mean + amplitude * np.cos(phi)
+        v = -amplitude * omega * np.sin(phi)
+        return phi, self.force(d, v, None, speed=speed)
+
+    # --- flat table ------------------------------------------------------------------------
+    @abstractmethod
+    def parameter_row(self, *, speed: float = 0.0) -> np.ndarray:
+        """Parameters in the order the compiled kernel for ``type_code`` reads them."""
+
+
+class MemorylessElement(Element):
+    """Element whose force depends only on ``(δ, δ̇)``: tangent by derivatives, equivalent
+    linearization by Gauss–Hermite quadrature (Stein's lemma form, robust for kinks)."""
+
+    @abstractmethod
+    def derivatives(self, d, v, *, speed: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """``(∂f/∂δ, ∂f/∂δ̇)`` at arrays of states."""
+
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        k, c = self.derivatives(np.float64(d), np.float64(v), speed=speed)
+        f0 = self.force(np.float64(d), np.float64(v), speed=speed)
+        return Linearization(k=float(k), c=float(c), f0=float(f0))
+
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        mean = np.asarray(stats.mean, float)[:2]
+        cov = np.asarray(stats.cov, float)[:2, :2]
+        d, v, w = gauss_hermite_2d(mean, cov)
+        f = self.force(d, v, speed=speed)
+        f0 = float(w @ f)
+        if self.is_linear:
+            kk, cc = self.derivatives(np.float64(0.0), np.float64(0.0), speed=speed)
+            return Linearization(k=float(kk), c=float(cc), f0=f0)
+        # E[∇f] = Σ⁻¹ E[(x − μ) f] (Stein's lemma) where Σ is regular; tangent average otherwise
+        std = np.sqrt(np.clip(np.diag(cov), 0, None))
+        dk, dc = self.derivatives(d, v, speed=speed)
+        grad = np.array([w @ dk, w @ dc])
+        ok = std > 1e-300
+        if ok.all() and np.linalg.cond(cov) < 1e10:
+            xm = np.stack([d - mean[0], v - mean[1]])
+            grad = np.linalg.solve(cov, xm @ (w * (f - f0)))
+        return Linearization(k=float(grad[0]), c=float(grad[1]), f0=f0)

@@ -1,0 +1,234 @@
+"""Bouc–Wen hysteretic spring with a parallel viscous damper (seeds 000 and 003)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.errors import parameter_error
+from ridelab.model.elements.base import (
+    Element,
+    GaussianStats,
+    Linearization,
+    gauss_hermite_2d,
+)
+from ridelab.model.params import param
+
+__all__ = ["BoucWenSpring"]
+
+_SQRT_2_PI = np.sqrt(2.0 / np.pi)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BoucWenSpring(Element):
+    """Bouc–Wen hysteretic spring in parallel with a viscous damper.
+
+    Displacement-unit form (seed 000, ``D`` is None), internal state ``u`` in m::
+
+        f = f_s + α·k·(δ − δ_s) + (1 − α)·k·u + c·δ̇
+        u̇ = A·δ̇ − β·|δ̇|·|u|^(n−1)·u − γ·δ̇·|u|^n
+
+    Dimensionless form with yield displacement ``D`` (seed 003, eqs 8–11 and 13–14):
+    ``f = … + (1 − α)·k·D·z`` and ``ż = D⁻¹·δ̇·[A − |z|^n·(β·sgn(δ̇·z) + γ)]``. It is the
+    displacement form with ``u = D·z`` and ``β/Dⁿ, γ/Dⁿ`` in place of ``β, γ``; the internal
+    state is always ``u = D·z`` (m), so both forms share one kernel.
+
+    The hysteresis acts on deviations from static equilibrium (``u = 0`` at rest), as the seeds
+    write their equations: the static load ``f_s = k·(α + (1 − α)·A)·δ_s`` is carried by the
+    elastic (small-amplitude) stiffness, and ``δ_s`` (``d_static``) is set by the model's
+    static-equilibrium solver — 0 for a model without gravity. ``α`` is the "nonlinear level":
+    α = 1 is a linear spring; α < 0 (seed 003's negative linear stiffness) is allowed.
+
+    Parameters
+    ----------
+    k : float
+        Initial (elastic) stiffness, N/m (>= 0).
+    c : float
+        Parallel viscous damping, N·s/m (>= 0).
+    alpha : float
+        Ratio of post-yield to elastic stiffness, - (<= 1).
+    A : float
+        Bouc–Wen A, - (> 0).
+    beta, gamma : float
+        Loop-shape parameters, 1/mⁿ in the displacement form, - in the dimensionless form.
+    n : float
+        Smoothness exponent, - (>= 1).
+    D : float or None
+        Yield displacement, m, selecting the dimensionless form; None for the displacement form.
+    d_static : float
+        Static deflection, m, set by the equilibrium solver.
+    """
+
+    k: float = param(unit="N/m", rule="nonnegative", doc="elastic stiffness")
+    c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="parallel viscous damping")
+    alpha: float = param(1.0, unit="-", rule="at_most_one", doc="nonlinear level (1 = linear)")
+    A: float = param(1.0, unit="-", rule="positive", doc="Bouc-Wen A")
+    beta: float = param(unit="1/m^n or -", doc="Bouc-Wen beta")
+    gamma: float = param(unit="1/m^n or -", doc="Bouc-Wen gamma")
+    n: float = param(1.0, unit="-", rule="at_least_one", doc="Bouc-Wen smoothness exponent")
+    D: float | None = param(None, unit="m", rule="positive", doc="yield displacement")
+    d_static: float = param(0.0, unit="m", doc="static deflection (set by the solver)")
+    n_states: ClassVar[int] = 1
+    type_code: ClassVar[int] = 5
+    state_names: ClassVar[tuple[str, ...]] = ("u [m]",)
+
+    def _check(self) -> None:
+        if self.beta + self.gamma <= 0 and self.alpha < 1:
+            raise parameter_error(
+                f"{self.name}.beta+gamma",
+                self.beta + self.gamma,
+                "must be > 0 for a bounded hysteresis loop (|u| ≤ (A/(β+γ))^(1/n))",
+            )
+
+    # displacement-form shape parameters
+    @property
+    def beta_u(self) -> float:
+        """β of the displacement-unit form, 1/mⁿ."""
+        return self.beta if self.D is None else self.beta / self.D**self.n
+
+    @property
+    def gamma_u(self) -> float:
+        """γ of the displacement-unit form, 1/mⁿ."""
+        return self.gamma if self.D is None else self.gamma / self.D**self.n
+
+    @property
+    def elastic_stiffness(self) -> float:
+        """Small-amplitude stiffness ``k·(α + (1 − α)·A)``, N/m."""
+        return self.k * (self.alpha + (1 - self.alpha) * self.A)
+
+    def force(self, d, v, z=None, *, speed: float = 0.0):
+        d = np.asarray(d, float)
+        u = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
+        return (
+            self.elastic_stiffness * self.d_static
+            + self.alpha * self.k * (d - self.d_static)
+            + (1 - self.alpha) * self.k * u
+            + self.c * np.asarray(v, float)
+        )
+
+    def _rate(self, v, u):
+        au = np.abs(u)
+        return (
+            self.A * v
+            - self.beta_u * np.abs(v) * au ** (self.n - 1) * u
+            - self.gamma_u * v * au**self.n
+        )
+
+    def state_rate(self, d, v, z):
+        v = np.asarray(v, float)
+        return self._rate(v, np.asarray(z, float)[..., 0])[..., None]
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return self.elastic_stiffness * d
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return self.elastic_stiffness
+
+    def _rate_derivatives(self, v, u):
+        n, au = self.n, np.abs(u)
+        dv = self.A - self.beta_u * np.sign(v) * au ** (n - 1) * u - self.gamma_u * au**n
+        du = -n * au ** (n - 1) * (self.beta_u * np.abs(v) + self.gamma_u * v * np.sign(u))
+        return dv, du
+
+    def _linearization(self, rate_v, rate_z, f0=0.0) -> Linearization:
+        return Linearization(
+            k=self.alpha * self.k,
+            c=self.c,
+            f0=f0,
+            kz=np.array([(1 - self.alpha) * self.k]),
+            rate_d=np.zeros(1),
+            rate_v=np.array([rate_v]),
+            rate_z=np.array([[rate_z]]),
+        )
+
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        u = 0.0 if z is None else float(np.asarray(z, float).ravel()[0])
+        dv, du = self._rate_derivatives(np.float64(v), np.float64(u))
+        f0 = float(self.force(np.float64(d), np.float64(v), np.array([u])))
+        return self._linearization(float(dv), float(du), f0)
+
+    def wen_coefficients(self, sigma_v: float, sigma_u: float, e_vu: float) -> tuple[float, float]:
+        """Wen's closed-form equivalent coefficients for n = 1 and zero means.
+
+        ``u̇ ≈ −c_e·δ̇ − k_e·u`` with ``c_e = √(2/π)(β·E[δ̇u]/σ_δ̇ + γ·σ_u) − A`` and
+        ``k_e = √(2/π)(β·σ_δ̇ + γ·E[δ̇u]/σ_u)`` (Wen 1980), β, γ of the displacement form.
+
+        Returns
+        -------
+        c_e, k_e : float
+            -, 1/s.
+        """
+        b, g = self.beta_u, self.gamma_u
+        if sigma_v <= 0 or sigma_u <= 0:
+            return -self.A, 0.0
+        ce = _SQRT_2_PI * (b * e_vu / sigma_v + g * sigma_u) - self.A
+        ke = _SQRT_2_PI * (b * sigma_v + g * e_vu / sigma_u)
+        return float(ce), float(ke)
+
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        mean = np.asarray(stats.mean, float)
+        cov = np.asarray(stats.cov, float)
+        mv, mu = mean[1], mean[2]
+        cvu = cov[np.ix_([1, 2], [1, 2])]
+        sv, su = np.sqrt(max(cvu[0, 0], 0.0)), np.sqrt(max(cvu[1, 1], 0.0))
+        f0 = float(
+            self.elastic_stiffness * self.d_static
+            + self.alpha * self.k * (mean[0] - self.d_static)
+            + (1 - self.alpha) * self.k * mu
+            + self.c * mv
+        )
+        if self.n == 1.0 and abs(mv) <= 1e-12 * max(sv, 1e-300) and abs(mu) <= 1e-12 * max(su, 1):
+            ce, ke = self.wen_coefficients(sv, su, cvu[0, 1])
+            return self._linearization(-ce, -ke, f0)
+        if sv <= 0 or su <= 0 or np.linalg.cond(cvu) > 1e10:
+            dv, du = self._rate_derivatives(np.float64(mv), np.float64(mu))
+            return self._linearization(float(dv), float(du), f0)
+        v, u, w = gauss_hermite_2d(np.array([mv, mu]), cvu, order=40)
+        phi = self._rate(v, u)
+        grad = np.linalg.solve(cvu, np.stack([v - mv, u - mu]) @ (w * (phi - w @ phi)))
+        return self._linearization(float(grad[0]), float(grad[1]), f0)
+
+    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0) -> complex:
+        if amplitude <= 0:
+            raise parameter_error("amplitude", amplitude, "must be > 0 (m)")
+        # steady hysteresis loop: integrate u over phase (RK4, 512 steps a cycle, 6 cycles)
+        n, cycles = 512, 6
+        h = 2 * np.pi / n
+        u = 0.0
+
+        def rate(ph, u):
+            return self._rate(-amplitude * omega * np.sin(ph), u) / omega
+
+        us = np.empty(n)
+        for cyc in range(cycles):
+            for i in range(n):
+                ph = i * h
+                if cyc == cycles - 1:
+                    us[i] = u
+                k1 = rate(ph, u)
+                k2 = rate(ph + h / 2, u + h / 2 * k1)
+                k3 = rate(ph + h / 2, u + h / 2 * k2)
+                k4 = rate(ph + h, u + h * k3)
+                u += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        phi = h * np.arange(n)
+        d = mean + amplitude * np.cos(phi)
+        v = -amplitude * omega * np.sin(phi)
+        f = self.force(d, v, us[:, None])
+        return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
+
+    def parameter_row(self, *, speed: float = 0.0):
+        return np.array(
+            [
+                self.k,
+                self.c,
+                self.alpha,
+                self.A,
+                self.beta_u,
+                self.gamma_u,
+                self.n,
+                self.d_static,
+                self.elastic_stiffness * self.d_static,
+            ]
+        )

@@ -1,0 +1,43 @@
+"""Linear spring–damper (a spring, a damper, or both in parallel)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.model.elements.base import MemorylessElement
+from ridelab.model.params import param
+
+__all__ = ["LinearSpringDamper"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class LinearSpringDamper(MemorylessElement):
+    """Linear spring and viscous damper in parallel: ``f = k·δ + c·δ̇``.
+
+    Parameters
+    ----------
+    k : float
+        Stiffness, N/m (>= 0).
+    c : float
+        Viscous damping, N·s/m (>= 0).
+    """
+
+    k: float = param(0.0, unit="N/m", rule="nonnegative", doc="stiffness")
+    c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
+    type_code: ClassVar[int] = 1
+    is_linear: ClassVar[bool] = True
+
+    def force(self, d, v, z=None, *, speed: float = 0.0):
+        return self.k * np.asarray(d, float) + self.c * np.asarray(v, float)
+
+    def derivatives(self, d, v, *, speed: float = 0.0):
+        return np.full(np.shape(d), self.k), np.full(np.shape(v), self.c)
+
+    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0):
+        return complex(self.k, omega * self.c)
+
+    def parameter_row(self, *, speed: float = 0.0):
+        return np.array([self.k, self.c])

@@ -1,0 +1,204 @@
+"""Magnetorheological damper: Spencer's phenomenological (modified Bouc–Wen) model."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.model.elements.base import Element, GaussianStats, Linearization
+from ridelab.model.params import param
+
+__all__ = ["SpencerMRDamper"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpencerMRDamper(Element):
+    """MR damper, phenomenological model of Spencer, Dyke, Sain & Carlson (1997).
+
+    With ``x = δ`` and internal states ``z`` (m) and ``y`` (m, the internal displacement)::
+
+        f = c1·ẏ + k1·(x − x0)                         (tension positive; x0 the accumulator offset)
+        ż = −γ·|ẋ − ẏ|·z·|z|^(n−1) − β·(ẋ − ẏ)·|z|^n + A·(ẋ − ẏ)
+        ẏ = (α·z + c0·ẋ + k0·(x − y)) / (c0 + c1)
+
+    with the command voltage ``u`` (V) entering ``α = αa + αb·u``, ``c1 = c1a + c1b·u``,
+    ``c0 = c0a + c0b·u``. The force is written about the static deflection (``x0`` contributes a
+    constant preload ``−k1·x0`` that the equilibrium solver sees). Defaults are the SI values of
+    Spencer et al. (1997, J. Eng. Mech. 123(3)), identified on a small 1.5 kN damper: scale
+    ``scale`` multiplies every force coefficient for a vehicle-size damper.
+
+    Parameters
+    ----------
+    c0a, c0b : float
+        Viscous coefficients, N·s/m and N·s/(m·V).
+    k0 : float
+        Stiffness of the Bouc–Wen branch, N/m.
+    c1a, c1b : float
+        Low-velocity roll-off damping, N·s/m and N·s/(m·V).
+    k1 : float
+        Accumulator stiffness, N/m.
+    x0 : float
+        Accumulator initial displacement, m.
+    alpha_a, alpha_b : float
+        Bouc–Wen force coefficient, N/m and N/(m·V).
+    beta, gamma : float
+        Loop shape, 1/mⁿ.
+    A : float
+        Bouc–Wen A, -.
+    n : float
+        Exponent, -.
+    voltage : float
+        Command voltage, V (constant; semi-active laws change it in time).
+    scale : float
+        Force scale factor applied to c0, c1, k0, k1, α, -.
+    """
+
+    c0a: float = param(2100.0, unit="N*s/m", rule="nonnegative")
+    c0b: float = param(350.0, unit="N*s/(m*V)", rule="nonnegative")
+    k0: float = param(4690.0, unit="N/m", rule="nonnegative")
+    c1a: float = param(28300.0, unit="N*s/m", rule="positive")
+    c1b: float = param(295.0, unit="N*s/(m*V)", rule="nonnegative")
+    k1: float = param(500.0, unit="N/m", rule="nonnegative")
+    x0: float = param(0.0, unit="m")
+    alpha_a: float = param(14000.0, unit="N/m", rule="nonnegative")
+    alpha_b: float = param(69500.0, unit="N/(m*V)", rule="nonnegative")
+    beta: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    gamma: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    A: float = param(301.0, unit="-", rule="positive")
+    n: float = param(2.0, unit="-", rule="at_least_one")
+    voltage: float = param(0.0, unit="V", rule="nonnegative")
+    scale: float = param(1.0, unit="-", rule="positive")
+    n_states: ClassVar[int] = 2
+    type_code: ClassVar[int] = 7
+    state_names: ClassVar[tuple[str, ...]] = ("z [m]", "y [m]")
+
+    def coefficients(self, voltage: float | None = None):
+        """``(α, c0, c1, k0, k1)`` at a command voltage (V), SI units, scaled."""
+        u = self.voltage if voltage is None else voltage
+        s = self.scale
+        return (
+            s * (self.alpha_a + self.alpha_b * u),
+            s * (self.c0a + self.c0b * u),
+            s * (self.c1a + self.c1b * u),
+            s * self.k0,
+            s * self.k1,
+        )
+
+    def _ydot(self, d, v, zz, y):
+        al, c0, c1, k0, _ = self.coefficients()
+        return (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
+
+    def force(self, d, v, z=None, *, speed: float = 0.0):
+        d = np.asarray(d, float)
+        v = np.asarray(v, float)
+        if z is None:
+            z = np.stack([np.zeros(d.shape), d], axis=-1)
+        z = np.asarray(z, float)
+        _, _, c1, _, k1 = self.coefficients()
+        return c1 * self._ydot(d, v, z[..., 0], z[..., 1]) + k1 * (d - self.x0)
+
+    def state_rate(self, d, v, z):
+        d = np.asarray(d, float)
+        v = np.asarray(v, float)
+        z = np.asarray(z, float)
+        zz, y = z[..., 0], z[..., 1]
+        yd = self._ydot(d, v, zz, y)
+        r = v - yd
+        az = np.abs(zz)
+        zd = (
+            -self.gamma * np.abs(r) * zz * az ** (self.n - 1)
+            - self.beta * r * az**self.n
+            + self.A * r
+        )
+        return np.stack([zd, yd], axis=-1)
+
+    def rest_states(self, d: float) -> np.ndarray:
+        return np.array([0.0, d])
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return float(self.scale * self.k1 * (d - self.x0))
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return float(self.scale * self.k1)
+
+    def _numeric(self, d, v, z):
+        """Jacobians of force and state rate with respect to (d, v, z, y), central differences."""
+        x = np.array([d, v, *np.asarray(z, float)])
+        jf, jz = np.zeros(4), np.zeros((2, 4))
+        for i in range(4):
+            h = 1e-7 * max(1.0, abs(x[i]))
+            xp, xm = x.copy(), x.copy()
+            xp[i] += h
+            xm[i] -= h
+            jf[i] = (self.force(xp[0], xp[1], xp[2:]) - self.force(xm[0], xm[1], xm[2:])) / (2 * h)
+            jz[:, i] = (
+                self.state_rate(xp[0], xp[1], xp[2:]) - self.state_rate(xm[0], xm[1], xm[2:])
+            ) / (2 * h)
+        return jf, jz
+
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        z = self.rest_states(d) if z is None else np.asarray(z, float)
+        jf, jz = self._numeric(d, v, z)
+        return Linearization(
+            k=jf[0],
+            c=jf[1],
+            f0=float(self.force(d, v, z)),
+            kz=jf[2:],
+            rate_d=jz[:, 0],
+            rate_v=jz[:, 1],
+            rate_z=jz[:, 2:],
+        )
+
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        """Gaussian equivalent coefficients by Stein's lemma on a 4-D Gauss–Hermite rule
+        (order 7, 2401 nodes) over ``(δ, δ̇, z, y)``; the tangent when the covariance is
+        singular."""
+        mean = np.asarray(stats.mean, float)
+        cov = np.asarray(stats.cov, float)
+        if np.linalg.cond(cov) > 1e10:
+            return self.tangent(mean[0], mean[1], mean[2:])
+        t, w1 = np.polynomial.hermite_e.hermegauss(7)
+        w1 = w1 / w1.sum()
+        grids = np.meshgrid(*([t] * 4), indexing="ij")
+        u = np.stack([g.ravel() for g in grids])
+        w = np.prod(np.meshgrid(*([w1] * 4), indexing="ij"), axis=0).ravel()
+        L = np.linalg.cholesky(cov)
+        x = mean[:, None] + L @ u
+        f = self.force(x[0], x[1], x[2:].T)
+        r = self.state_rate(x[0], x[1], x[2:].T)
+        dev = x - mean[:, None]
+        gf = np.linalg.solve(cov, dev @ (w * (f - w @ f)))
+        gz = np.linalg.solve(cov, dev @ (w[:, None] * (r - w @ r))).T
+        return Linearization(
+            k=gf[0],
+            c=gf[1],
+            f0=float(w @ f),
+            kz=gf[2:],
+            rate_d=gz[:, 0],
+            rate_v=gz[:, 1],
+            rate_z=gz[:, 2:],
+        )
+
+    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0) -> complex:
+        from scipy.integrate import solve_ivp
+
+        def rhs(t, s):
+            d = mean + amplitude * np.cos(omega * t)
+            v = -amplitude * omega * np.sin(omega * t)
+            return self.state_rate(d, v, s)
+
+        period = 2 * np.pi / omega
+        t_eval = np.linspace(5 * period, 6 * period, 257)[:-1]
+        sol = solve_ivp(rhs, (0, 6 * period), self.rest_states(mean), t_eval=t_eval,
+                        method="LSODA", rtol=1e-8, atol=1e-12)
+        phi = omega * t_eval
+        d = mean + amplitude * np.cos(phi)
+        v = -amplitude * omega * np.sin(phi)
+        f = self.force(d, v, sol.y.T)
+        return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
+
+    def parameter_row(self, *, speed: float = 0.0):
+        al, c0, c1, k0, k1 = self.coefficients()
+        return np.array([al, c0, c1, k0, k1, self.x0, self.beta, self.gamma, self.A, self.n])

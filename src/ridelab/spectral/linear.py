@@ -1,0 +1,162 @@
+"""Linear analyses about the static equilibrium: modes and frequency responses."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Literal
+
+import numpy as np
+
+from ridelab.errors import ParameterError, parameter_error
+from ridelab.model.assembly import LinearSystem, linearize
+from ridelab.model.vehicle import VehicleModel
+from ridelab.results import FrequencyResponse, ModesResult, check_frequencies
+
+__all__ = ["modes", "frequency_response", "frf_matrices"]
+
+
+def _check_speed(speed) -> float:
+    if isinstance(speed, bool) or not isinstance(speed, int | float | np.floating):
+        raise ParameterError(f"speed = {speed!r}: expected a number in m/s")
+    if not np.isfinite(speed) or speed < 0:
+        raise parameter_error("speed", speed, "must be finite and >= 0 (m/s)")
+    return float(speed)
+
+
+def _unit_max(v: np.ndarray) -> np.ndarray:
+    idx = np.argmax(np.abs(v), axis=0)
+    return v / v[idx, np.arange(v.shape[1])]
+
+
+def modes(
+    model: VehicleModel,
+    *,
+    speed: float = 0.0,
+    about: Literal["equilibrium", "origin"] = "equilibrium",
+) -> ModesResult:
+    """Natural frequencies, damping ratios and mode shapes.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model.
+    speed : float
+        Vehicle speed, m/s (speed-dependent tyres).
+    about : {"equilibrium", "origin"}
+        ``"equilibrium"`` (default): tangent about the static equilibrium under gravity, so
+        polynomial springs contribute ``k1 + 2 k2 δs + 3 k3 δs²``; ``"origin"``: the linear part
+        about zero deflection without gravity (how papers quote natural frequencies).
+
+    Returns
+    -------
+    ModesResult
+        Undamped frequencies (Hz) from ``(K, M)``, damped frequencies and damping ratios from
+        the eigenvalues of the first-order system, shapes labelled by DOF.
+
+    Examples
+    --------
+    >>> import ridelab as rl
+    >>> m = rl.modes(rl.preset("bifurcation-quarter-car"), about="origin")
+    >>> [round(x, 4) for x in m.frequencies_hz]
+    [4.0132, 25.2471]
+    """
+    from scipy.linalg import eig, eigh
+
+    speed = _check_speed(speed)
+    sys = linearize(model, speed=speed, about=about)
+    w2, phi = eigh(sys.K, sys.M)
+    if np.any(w2 < -1e-9 * np.max(np.abs(w2))):
+        raise ParameterError(
+            f"model {model.name!r}: the stiffness matrix about the {about} is not positive "
+            f"semi-definite (eigenvalue {w2.min():.4g}); the reference state is unstable"
+        )
+    freqs = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+    A, _ = sys.state_space()
+    lam, vec = eig(A)
+    n = sys.n_dof
+    osc = lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)
+    real = np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0)
+    lo, vo = lam[osc], vec[:n, osc]
+    order = np.argsort(np.abs(lo))
+    lo, vo = lo[order], vo[:, order]
+    return ModesResult(
+        frequencies_hz=freqs,
+        shapes=_unit_max(phi),
+        natural_frequencies_hz=np.abs(lo) / (2 * np.pi),
+        damped_frequencies_hz=lo.imag / (2 * np.pi),
+        damping_ratios=-lo.real / np.abs(lo),
+        damped_shapes=_unit_max(vo) if vo.size else vo,
+        real_eigenvalues=np.sort(lam[real].real),
+        dof_names=sys.dof_names,
+        about=about,
+        speed=speed,
+        model_name=model.name,
+    )
+
+
+def frf_matrices(sys: LinearSystem, f: np.ndarray, outputs: Sequence[str]) -> np.ndarray:
+    """FRFs ``H[f, output, input]`` of a linear system, solved batched over frequency.
+
+    ``H(ω) = Cy (iωI − A)⁻¹ B U(ω) + Dy U(ω)`` with ``U = [I; iω I]`` (road displacement and
+    its rate).
+    """
+    A, B = sys.state_space()
+    Cy, Dy = sys.output_matrices(outputs)
+    nr = sys.n_inputs
+    w = 2 * np.pi * np.asarray(f, float)
+    U = np.concatenate(
+        [np.broadcast_to(np.eye(nr), (len(w), nr, nr)), 1j * w[:, None, None] * np.eye(nr)],
+        axis=1,
+    )
+    ns = A.shape[0]
+    lhs = 1j * w[:, None, None] * np.eye(ns) - A
+    X = np.linalg.solve(lhs, B @ U)
+    return Cy @ X + Dy @ U
+
+
+def frequency_response(
+    model: VehicleModel,
+    f,
+    outputs: Sequence[str] | None = None,
+    *,
+    speed: float = 0.0,
+    about: Literal["equilibrium", "origin"] = "equilibrium",
+) -> FrequencyResponse:
+    """Complex FRFs from each road input to named outputs, batched over frequency.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model, linearized about its static equilibrium (or the origin).
+    f : array_like
+        Frequencies, Hz, strictly increasing, >= 0.
+    outputs : sequence of str, optional
+        Output names (DESIGN §5); default all outputs of the model except absolute contact
+        forces.
+    speed : float
+        Vehicle speed, m/s (speed-dependent tyres; the FRFs carry no wheelbase delay).
+    about : {"equilibrium", "origin"}
+        Linearization point, as in :func:`modes`.
+
+    Returns
+    -------
+    FrequencyResponse
+        ``H[f, output, input]`` in output units per metre of road elevation.
+    """
+    f = check_frequencies(f)
+    speed = _check_speed(speed)
+    if outputs is None:
+        outputs = [o.name for o in model.outputs if o.kind != "contact_force"]
+    outputs = list(outputs)
+    for o in outputs:
+        model.output(o)  # raises UnknownOutputError with the available names
+    sys = linearize(model, speed=speed, about=about)
+    H = frf_matrices(sys, f, outputs)
+    return FrequencyResponse(
+        f=f,
+        H=H,
+        outputs=tuple(outputs),
+        inputs=tuple(r.name for r in model.road_inputs),
+        units={o: model.output(o).unit for o in outputs},
+        model_name=model.name,
+    )
