@@ -198,11 +198,16 @@ def estimate_class(
             raise road_error("source", "<PSD table>", "needs at least 2 points with n > 0")
         lo_avail, hi_avail = float(n[0]), float(n[-1])
 
+        loglog = bool(np.all(gd > 0))
+        ln, lg = np.log(n), np.log(np.where(gd > 0, gd, 1.0))
+
         def band_power(a, b):
+            # log-log interpolation of the table (linear if it holds zeros), fine trapezoid
             out = []
             for ai, bi in zip(np.atleast_1d(a), np.atleast_1d(b), strict=True):
-                grid = np.linspace(ai, bi, 257)
-                out.append(np.trapezoid(np.interp(grid, n, gd), grid))
+                grid = np.geomspace(ai, bi, 513)
+                val = np.exp(np.interp(np.log(grid), ln, lg)) if loglog else np.interp(grid, n, gd)
+                out.append(np.trapezoid(val, grid))
             return np.array(out)
 
     lo = max(DEFAULT_N_MIN if n_min is None else n_min, lo_avail)

@@ -234,7 +234,9 @@ def synthesize_tracks(
     Both tracks have the PSD of ``road``. Harmonic k of the right track is
     ``ρ_k·(left harmonic) + sqrt(1 − ρ_k²)·(independent harmonic)`` with ``ρ_k = sqrt(γ²(n_k))``,
     so the cross-PSD is ``sqrt(γ²)·Gd`` (real, in phase) and the magnitude-squared coherence is
-    ``γ²(n)`` — the quantity ``scipy.signal.coherence`` estimates.
+    ``γ²(n)`` — the quantity ``scipy.signal.coherence`` estimates. The left track's variance
+    over one period is exactly ``∫ Gd dn``; the right track's equals it in expectation only
+    (the cross terms ``2ρ√(1−ρ²) cos(θ_k − φ_k)`` average to zero over the random phases).
 
     Parameters
     ----------
