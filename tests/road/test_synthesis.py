@@ -28,7 +28,9 @@ def welch_band_powers(profile, edges):
     # one period (z[:-1]); Hann window, 50 % overlap, density scaling; band power = Σ G Δn
     n, g = welch(profile.z[:-1], fs=1.0 / DX, nperseg=int(SEGMENT / DX))
     dn = n[1] - n[0]
-    return np.array([np.sum(g[(n >= a) & (n < b)]) * dn for a, b in zip(edges[:-1], edges[1:])])
+    return np.array(
+        [np.sum(g[(n >= a) & (n < b)]) * dn for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    )
 
 
 @pytest.mark.parametrize(
@@ -129,7 +131,7 @@ def test_two_tracks_coherence(gamma2):
         else (gamma2(n) if callable(gamma2) else np.full_like(n, gamma2))
     )
     edges = octave_edges(road)
-    for a, b in zip(edges[:-1], edges[1:]):
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
         m = (n >= a) & (n < b)
         expected = np.mean(g[m] + (1 - g[m]) ** 2 / n_d)
         sig = np.mean(np.sqrt(2 * g[m]) * (1 - g[m]) / math.sqrt(n_d) + 1 / n_d)

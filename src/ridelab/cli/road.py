@@ -1,0 +1,135 @@
+"""``ridelab road``: generate road profiles and estimate the PSD / ISO class of a profile."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+app = typer.Typer(
+    help="Road profiles: synthesize an ISO 8608 road, or estimate the PSD and class of one.",
+    no_args_is_help=True,
+)
+
+
+def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), constrained_layout=True)
+    ax1.plot(profile.x, 1e3 * profile.z, lw=0.6)
+    ax1.set_xlabel("distance x [m]")
+    ax1.set_ylabel("elevation z [mm]")
+    ax1.set_title(title)
+    keep = n > 0
+    ax2.loglog(n[keep], gd[keep], lw=0.8, label="Welch estimate")
+    if target is not None:
+        nt = np.geomspace(target.n_min, target.n_max, 200)
+        ax2.loglog(nt, target.psd(nt), "k--", lw=1.2, label=f"target {target!r}"[:70])
+    ax2.set_xlabel("spatial frequency n [cycles/m]")
+    ax2.set_ylabel("PSD Gd(n) [m³ = m²/(cycle/m)]")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
+
+
+def _fail(exc: Exception) -> None:
+    typer.echo(f"error: {exc}", err=True)
+    raise typer.Exit(code=2)
+
+
+@app.command()
+def generate(
+    road_class: Annotated[str, typer.Option("--class", help="ISO 8608 class A-H.")] = "C",
+    length: Annotated[float, typer.Option(help="Profile length, m.")] = 1000.0,
+    dx: Annotated[float, typer.Option(help="Sample spacing, m.")] = 0.05,
+    seed: Annotated[int, typer.Option(help="Random seed (numpy SeedSequence).")] = 1,
+    bound: Annotated[str, typer.Option(help="Class value: mean, lower or upper.")] = "mean",
+    method: Annotated[str, typer.Option(help="Synthesis: ifft or harmonic.")] = "ifft",
+    output: Annotated[Path, typer.Option("-o", "--output", help="CSV to write.")] = Path(
+        "road.csv"
+    ),
+    png: Annotated[Path | None, typer.Option(help="Figure (default: OUTPUT with .png).")] = None,
+) -> None:
+    """Synthesize an ISO 8608 profile: CSV (distance_m, elevation_m) plus a PNG of the
+    profile and its Welch PSD against the target."""
+    import ridelab.road as road_mod
+    from ridelab.errors import RidelabError
+
+    try:
+        road = road_mod.iso8608(road_class, bound=bound)
+        prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)
+        output.parent.mkdir(parents=True, exist_ok=True)
+        prof.to_csv(output)
+        n, gd = road_mod.welch_psd(prof)
+    except (RidelabError, ValueError, TypeError) as exc:
+        _fail(exc)
+    png = png or output.with_suffix(".png")
+    _figure(prof, n, gd, road, title=f"ISO 8608 class {road.road_class}, seed {seed}", png=png)
+    typer.echo(
+        f"wrote {output} ({prof.x.size} samples, {prof.length:g} m, rms {1e3 * np.std(prof.z):.3f}"
+        f" mm; target rms {1e3 * road.rms():.3f} mm) and {png}"
+    )
+
+
+@app.command()
+def psd(
+    profile_csv: Annotated[Path, typer.Argument(help="CSV of distance (m), elevation (m).")],
+    segment_length: Annotated[float | None, typer.Option(help="Welch segment length, m.")] = None,
+    png: Annotated[
+        Path | None, typer.Option(help="Figure (default: PROFILE with _psd.png).")
+    ] = None,
+    csv_out: Annotated[
+        Path | None, typer.Option("--csv", help="Write the PSD table (n, Gd) here.")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Estimate the PSD (scipy.signal.welch) and the ISO 8608 class of a measured profile."""
+    import ridelab.road as road_mod
+    from ridelab.errors import RidelabError
+
+    try:
+        prof = road_mod.read_profile_csv(profile_csv)
+        n, gd = road_mod.welch_psd(prof, segment_length=segment_length)
+        est = road_mod.estimate_class((n, gd))
+    except (RidelabError, ValueError, TypeError) as exc:
+        _fail(exc)
+    fitted = road_mod.iso8608(gd_n0=est.gd_n0, n_min=est.n_min, n_max=est.n_max)
+    png = png or profile_csv.with_name(profile_csv.stem + "_psd.png")
+    _figure(prof, n, gd, fitted, title=f"{profile_csv.name}: ISO class {est.road_class}", png=png)
+    if csv_out is not None:
+        np.savetxt(
+            csv_out,
+            np.column_stack([n, gd]),
+            delimiter=",",
+            header="n_cycles_per_m,gd_m3",
+            comments="",
+            fmt="%.10g",
+        )
+    summary = {
+        "profile": str(profile_csv),
+        "samples": int(prof.x.size),
+        "length_m": prof.length,
+        "rms_m": float(np.std(prof.z)),
+        "iso8608_class": est.road_class,
+        "gd_n0_m3": est.gd_n0,
+        "n0_cycles_per_m": est.n0,
+        "w": est.w,
+        "fit_band_cycles_per_m": [est.n_min, est.n_max],
+        "figure": str(png),
+    }
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+    else:
+        typer.echo(
+            f"ISO 8608 class {est.road_class}: Gd(0.1) = {est.gd_n0:.4g} m^3 (w = 2, fitted over "
+            f"{est.n_min:g}-{est.n_max:g} cycles/m); rms {1e3 * summary['rms_m']:.3f} mm; "
+            f"figure {png}"
+        )
