@@ -8,12 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.errors import parameter_error
-from ridelab.model.elements.base import (
-    Element,
-    GaussianStats,
-    Linearization,
-    gauss_hermite_2d,
-)
+from ridelab.model.elements.base import Element, GaussianStats, Linearization
 from ridelab.model.params import param
 
 __all__ = ["BoucWenSpring"]
@@ -185,10 +180,40 @@ class BoucWenSpring(Element):
         if sv <= 0 or su <= 0 or np.linalg.cond(cvu) > 1e10:
             dv, du = self._rate_derivatives(np.float64(mv), np.float64(mu))
             return self._linearization(float(dv), float(du), f0)
-        v, u, w = gauss_hermite_2d(np.array([mv, mu]), cvu, order=40)
-        phi = self._rate(v, u)
-        grad = np.linalg.solve(cvu, np.stack([v - mv, u - mu]) @ (w * (phi - w @ phi)))
-        return self._linearization(float(grad[0]), float(grad[1]), f0)
+        dv, du = self._gaussian_rate_derivatives(mv, mu, cvu)
+        return self._linearization(dv, du, f0)
+
+    def _gaussian_rate_derivatives(self, mv, mu, cvu) -> tuple[float, float]:
+        """``E[∂φ/∂δ̇]`` and ``E[∂φ/∂u]`` for Gaussian ``(δ̇, u)``: the velocity expectation in
+        closed form given u (``E[sgn δ̇ | u] = erf(m/(s√2))``, …), then adaptive quadrature over u
+        with a breakpoint at the kink u = 0 (Gauss–Hermite converges only as 1/N on the
+        kinks)."""
+        from scipy.integrate import quad
+        from scipy.special import erf
+
+        sv, su = np.sqrt(cvu[0, 0]), np.sqrt(cvu[1, 1])
+        rho = float(np.clip(cvu[0, 1] / (sv * su), -1.0, 1.0))
+        s = sv * np.sqrt(max(1.0 - rho * rho, 0.0))
+        b, g, n, A = self.beta_u, self.gamma_u, self.n, self.A
+
+        def cond(u):
+            m = mv + rho * sv * (u - mu) / su
+            if s > 0:
+                sg = erf(m / (s * np.sqrt(2.0)))
+                av = m * sg + s * np.sqrt(2.0 / np.pi) * np.exp(-0.5 * (m / s) ** 2)
+            else:
+                sg, av = np.sign(m), abs(m)
+            au = abs(u)
+            pdf = np.exp(-0.5 * ((u - mu) / su) ** 2) / (su * np.sqrt(2 * np.pi))
+            dv = A - b * sg * au ** (n - 1) * u - g * au**n
+            du = -n * au ** (n - 1) * (b * av + g * m * np.sign(u))
+            return dv * pdf, du * pdf
+
+        lo, hi = mu - 12 * su, mu + 12 * su
+        pts = [0.0] if lo < 0 < hi else None
+        ev = quad(lambda u: cond(u)[0], lo, hi, points=pts, epsabs=1e-13, epsrel=1e-10, limit=200)
+        eu = quad(lambda u: cond(u)[1], lo, hi, points=pts, epsabs=1e-13, epsrel=1e-10, limit=200)
+        return float(ev[0]), float(eu[0])
 
     def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0) -> complex:
         if amplitude <= 0:

@@ -1,0 +1,184 @@
+"""Every element type passes one shared contract (STYLE 10)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ridelab.model import ELEMENT_TYPES, GaussianStats, at, road
+from ridelab.model.elements import (
+    BoucWenSpring,
+    CubicSpringDamper,
+    LinearSpringDamper,
+    PolynomialDamper,
+    PolynomialSpring,
+    SpencerMRDamper,
+    Tyre,
+)
+
+TOP, BOT = at("body"), road("road")
+
+#: a representative instance of every element type, without preload (zero force at rest)
+SAMPLES = {
+    LinearSpringDamper: LinearSpringDamper(name="e", top=TOP, bottom=BOT, k=2e4, c=1500.0),
+    PolynomialSpring: PolynomialSpring(name="e", top=TOP, bottom=BOT, k1=2e4, k2=-7e4, k3=3e6),
+    PolynomialDamper: PolynomialDamper(
+        name="e", top=TOP, bottom=BOT, c1=1400.0, c2=-500.0, c3=20.0, c1_bump=1800.0
+    ),
+    CubicSpringDamper: CubicSpringDamper(name="e", top=TOP, bottom=BOT, k3=5e6, c=30.0),
+    Tyre: Tyre(name="e", top=TOP, bottom=BOT, k=2e5, k_cubic=1e5, c=100.0, lift_off=False),
+    BoucWenSpring: BoucWenSpring(
+        name="e", top=TOP, bottom=BOT, k=2e4, c=1500.0, alpha=0.5, beta=50.0, gamma=50.0
+    ),
+    SpencerMRDamper: SpencerMRDamper(name="e", top=TOP, bottom=BOT, voltage=1.0),
+}
+
+
+def test_every_element_type_has_a_sample_and_a_unique_type_code():
+    assert set(SAMPLES) == set(ELEMENT_TYPES)
+    codes = [t.type_code for t in ELEMENT_TYPES]
+    assert len(set(codes)) == len(codes)
+
+
+@pytest.fixture(params=list(SAMPLES.values()), ids=lambda e: type(e).__name__)
+def element(request):
+    return request.param
+
+
+def test_zero_force_and_rate_at_rest(element):
+    z0 = element.rest_states(0.0)
+    assert float(element.force(0.0, 0.0, z0)) == pytest.approx(0.0, abs=1e-12)
+    assert np.allclose(element.state_rate(0.0, 0.0, z0), 0.0)
+    assert element.static_force(0.0) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_vectorized_shapes_and_dtypes(element):
+    d = np.linspace(-0.02, 0.02, 5)
+    v = np.linspace(0.3, -0.3, 5)
+    z = np.zeros((5, element.n_states)) + np.array([element.rest_states(x) for x in d])
+    f = element.force(d, v, z)
+    assert f.shape == (5,) and f.dtype == np.float64
+    assert element.state_rate(d, v, z).shape == (5, element.n_states)
+    row = element.parameter_row()
+    assert row.ndim == 1 and np.all(np.isfinite(row))
+
+
+def test_tangent_equals_finite_differences(element):
+    d, v = 0.013, -0.21
+    z = element.rest_states(d) + 0.002 * np.arange(1, element.n_states + 1)
+    lin = element.tangent(d, v, z)
+    h = 1e-6
+    fd_k = (element.force(d + h, v, z) - element.force(d - h, v, z)) / (2 * h)
+    fd_c = (element.force(d, v + h, z) - element.force(d, v - h, z)) / (2 * h)
+    assert lin.k == pytest.approx(float(fd_k), rel=1e-5, abs=1e-6)
+    assert lin.c == pytest.approx(float(fd_c), rel=1e-5, abs=1e-6)
+    assert lin.f0 == pytest.approx(float(element.force(d, v, z)), rel=1e-12, abs=1e-9)
+    for j in range(element.n_states):
+        dz = np.zeros(element.n_states)
+        dz[j] = h
+        fd = (element.force(d, v, z + dz) - element.force(d, v, z - dz)) / (2 * h)
+        assert lin.kz[j] == pytest.approx(float(fd), rel=1e-5, abs=1e-6)
+        rv = (element.state_rate(d, v + h, z) - element.state_rate(d, v - h, z)) / (2 * h)
+        assert np.allclose(lin.rate_v, rv, rtol=1e-4, atol=1e-6)
+
+
+def test_equivalent_linear_at_tiny_amplitude_equals_tangent(element):
+    d0, v0 = 0.01, 0.05
+    z0 = element.rest_states(d0)
+    n = 2 + element.n_states
+    mean = np.concatenate([[d0, v0], z0])
+    cov = np.diag(np.concatenate([[1e-6, 1e-6], np.full(element.n_states, 1e-6)])) ** 2
+    el = element.equivalent_linear(GaussianStats(mean=mean, cov=cov[:n, :n]))
+    tan = element.tangent(d0, v0, z0)
+    assert el.k == pytest.approx(tan.k, rel=1e-3, abs=1e-6)
+    assert el.c == pytest.approx(tan.c, rel=1e-3, abs=1e-6)
+    assert el.f0 == pytest.approx(tan.f0, rel=1e-6, abs=1e-6)
+
+
+def test_passive_elements_dissipate(element):
+    if not element.passive:
+        pytest.skip("not a passive element")
+    for amp, omega in [(0.005, 2 * np.pi * 1.0), (0.03, 2 * np.pi * 8.0)]:
+        # energy dissipated per cycle is π·a²·Im N >= 0
+        assert element.describing_function(amp, omega).imag >= -1e-9
+
+
+def test_describing_function_of_linear_part_is_k_plus_i_omega_c():
+    e = SAMPLES[LinearSpringDamper]
+    w = 2 * np.pi * 3.0
+    assert e.describing_function(0.01, w) == pytest.approx(complex(2e4, w * 1500.0))
+
+
+def test_describing_function_of_cubic_spring_is_three_quarters_k3_a2():
+    # first harmonic of k3·(a cos)^3 is (3/4)·k3·a³  (closed form)
+    e = CubicSpringDamper(name="e", top=TOP, bottom=BOT, k3=5e6, c=0.0)
+    a = 0.02
+    assert e.describing_function(a, 10.0).real == pytest.approx(0.75 * 5e6 * a**2, rel=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    k1=st.floats(0, 1e5),
+    k2=st.floats(-1e6, 1e6),
+    k3=st.floats(-1e7, 1e7),
+    d=st.floats(-0.05, 0.05),
+)
+def test_polynomial_spring_tangent_property(k1, k2, k3, d):
+    e = PolynomialSpring(name="e", top=TOP, bottom=BOT, k1=k1, k2=k2, k3=k3)
+    assert e.tangent(d).k == pytest.approx(k1 + 2 * k2 * d + 3 * k3 * d * d, rel=1e-12, abs=1e-9)
+
+
+def test_bouc_wen_gauss_hermite_matches_wen_closed_form():
+    e = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=0.5, beta=60.0, gamma=20.0)
+    sv, su, rho = 0.15, 0.006, 0.4
+    cvu = np.array([[sv**2, rho * sv * su], [rho * sv * su, su**2]])
+    cov = np.zeros((3, 3))
+    cov[1:, 1:] = cvu
+    cov[0, 0] = 1e-4
+    closed = e.equivalent_linear(GaussianStats(mean=np.zeros(3), cov=cov))
+    ce, ke = e.wen_coefficients(sv, su, rho * sv * su)
+    assert closed.rate_v[0] == pytest.approx(-ce) and closed.rate_z[0, 0] == pytest.approx(-ke)
+    # the generic quadrature path (forced by a negligible non-zero mean) agrees with Wen
+    quad = e.equivalent_linear(GaussianStats(mean=np.array([0, 1e-9 * sv, 0.0]), cov=cov))
+    assert quad.rate_v[0] == pytest.approx(-ce, rel=1e-6)
+    assert quad.rate_z[0, 0] == pytest.approx(-ke, rel=1e-6)
+
+
+def test_bouc_wen_dimensionless_form_equals_scaled_displacement_form():
+    D = 0.1
+    a = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=-0.3, beta=0.5, gamma=0.5, D=D)
+    b = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=-0.3, beta=0.5 / D,
+                      gamma=0.5 / D)
+    v, u = np.array([0.3, -0.2]), np.array([[0.01], [-0.02]])
+    assert np.allclose(a.state_rate(0, v, u), b.state_rate(0, v, u))
+    # seed 003 eq 14 written in z = u/D
+    z = u[:, 0] / D
+    zdot = (v / D) * (1.0 - np.abs(z) * (0.5 * np.sign(v * z) + 0.5))
+    assert np.allclose(a.state_rate(0, v, u)[:, 0], D * zdot)
+
+
+def test_bouc_wen_loop_is_bounded_and_dissipative():
+    e = SAMPLES[BoucWenSpring]
+    N = e.describing_function(0.05, 2 * np.pi)
+    # loop area: hysteretic part dissipates on top of the viscous damper
+    assert N.imag > 2 * np.pi * e.c
+    assert 0 < N.real < e.k
+
+
+def test_tyre_lift_off_only_pushes():
+    t = Tyre(name="t", top=TOP, bottom=BOT, k=2e5, c=100.0, lift_off=True)
+    assert t.force(0.01, -1.0) == 0.0  # wheel above the road: no force
+    assert t.force(-0.01, 30.0) == 0.0  # compressed but separating fast: cannot pull
+    assert t.force(-0.01, 0.0) == pytest.approx(-2000.0)
+    assert t.tangent(0.01).k == 0.0
+
+
+def test_tyre_speed_polynomials():
+    t = Tyre(name="t", top=TOP, bottom=BOT, k=199987.71, k_v1=-5501.6, k_v2=520.3612,
+             k_v3=-19.12)
+    v = 20.0
+    assert t.stiffness_at(v) == pytest.approx(199987.71 - 5501.6 * v + 520.3612 * v**2
+                                              - 19.12 * v**3)
+    assert t.parameter_row(speed=v)[0] == pytest.approx(t.stiffness_at(v))
