@@ -30,7 +30,9 @@ def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> P
     ax2.loglog(n[keep], gd[keep], lw=0.8, label="Welch estimate")
     if target is not None:
         nt = np.geomspace(target.n_min, target.n_max, 200)
-        ax2.loglog(nt, target.psd(nt), "k--", lw=1.2, label=f"target {target!r}"[:70])
+        label = f"target: Gd(0.1) = {target.gd_n0:.3g} m³, w = {target.w:g}"
+        ax2.loglog(nt, target.psd(nt), "k--", lw=1.2, label=label)
+        ax2.set_ylim(bottom=1e-3 * float(target.psd(target.n_max)))
     ax2.set_xlabel("spatial frequency n [cycles/m]")
     ax2.set_ylabel("PSD Gd(n) [m³ = m²/(cycle/m)]")
     ax2.grid(True, which="both", alpha=0.3)

@@ -28,8 +28,8 @@ def wheel_delays(wheel_offsets, speed: float) -> np.ndarray:
 
     Examples
     --------
-    >>> wheel_delays([0.0, 2.8], 20.0).tolist()
-    [0.0, 0.14]
+    >>> wheel_delays([0.0, 3.0], 20.0).tolist()
+    [0.0, 0.15]
     """
     v = positive("speed", speed, "m/s")
     x = np.atleast_1d(as_float_array("wheel_offsets", wheel_offsets, ndim=None))

@@ -154,7 +154,9 @@ def estimate_class(
     ``Gd(n0)`` is fitted with the waviness fixed at ``w``: the geometric mean, over the octave
     bands of ``[n_min, n_max]``, of the ratio of the source's band power ``∫ Gd dn`` to that of
     ``(n/n0)^−w`` (ISO 8608 fits the PSD in octave bands). The class is the one whose bounds
-    (ISO 8608 Table 1) contain the fitted value.
+    (ISO 8608 Table 1) contain the fitted value; a value on a bound belongs to the class above.
+    Band powers of a table ``(n, gd)`` (or of a profile's Welch PSD) are integrated on the
+    table interpolated log-log (linearly if it holds zeros).
 
     Parameters
     ----------

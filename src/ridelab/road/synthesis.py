@@ -182,7 +182,7 @@ def synthesize(
     --------
     >>> import ridelab as rl
     >>> prof = rl.road.synthesize(rl.road.iso8608("C"), length=500.0, dx=0.05, seed=1)
-    >>> prof.x.size, prof.x[-1]
+    >>> prof.x.size, float(prof.x[-1])
     (10001, 500.0)
     """
     if method not in ("ifft", "harmonic"):
