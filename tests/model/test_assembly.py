@@ -1,0 +1,192 @@
+"""Assembled matrices against hand-written textbook equations; equilibrium; bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+from ridelab.errors import (
+    EquilibriumError,
+    ModelError,
+    ParameterError,
+    ParameterTypeError,
+    UnknownParameterError,
+    UnknownPresetError,
+)
+from ridelab.model import (
+    LinearSpringDamper,
+    PointMass,
+    RoadInput,
+    Tyre,
+    VehicleModel,
+    at,
+    element_table,
+    linearize,
+    road,
+    static_equilibrium,
+    wheel_offsets,
+)
+
+G = 9.81
+
+
+def quarter(ms=250.0, mu=40.0, ks=2e4, cs=1500.0, kt=2e5, ct=50.0):
+    return VehicleModel(
+        name="qc",
+        bodies=(PointMass(name="body", mass=ms), PointMass(name="wheel", mass=mu)),
+        elements=(
+            LinearSpringDamper(name="suspension", top=at("body"), bottom=at("wheel"), k=ks, c=cs),
+            Tyre(name="tyre", top=at("wheel"), bottom=road("road"), k=kt, c=ct),
+        ),
+        road_inputs=(RoadInput("road"),),
+    )
+
+
+def test_quarter_car_matrices_equal_textbook():
+    ms, mu, ks, cs, kt, ct = 250.0, 40.0, 2e4, 1500.0, 2e5, 50.0
+    sys = linearize(quarter(ms, mu, ks, cs, kt, ct))
+    # ms xs'' + cs(xs' - xu') + ks(xs - xu) = 0
+    # mu xu'' - cs(xs' - xu') - ks(xs - xu) + kt(xu - r) + ct(xu' - r') = 0
+    np.testing.assert_array_equal(sys.M, np.diag([ms, mu]))
+    np.testing.assert_allclose(sys.K, [[ks, -ks], [-ks, ks + kt]], rtol=1e-15)
+    np.testing.assert_allclose(sys.C, [[cs, -cs], [-cs, cs + ct]], rtol=1e-15)
+    np.testing.assert_allclose(sys.Kr, [[0.0], [-kt]], rtol=1e-15)
+    np.testing.assert_allclose(sys.Cr, [[0.0], [-ct]], rtol=1e-15)
+
+
+def test_half_car_matrices_equal_textbook():
+    car = rl.preset("seed000-calibrated-half-car")  # alpha = 1: linear Bouc-Wen springs
+    ms, I = car.get("body.mass"), car.get("body.inertia")
+    a, b = car.get("body.a"), car.get("body.b")
+    kf, kr = car.get("front_suspension.k"), car.get("rear_suspension.k")
+    cf, cr = car.get("front_suspension.c"), car.get("rear_suspension.c")
+    ktf, ktr = car.get("front_tyre.k"), car.get("rear_tyre.k")
+    muf, mur = car.get("front_wheel.mass"), car.get("rear_wheel.mass")
+    sys = linearize(car)
+    assert sys.dof_names == ("body.z", "body.theta", "front_wheel.z", "rear_wheel.z")
+    # front body point z - a θ, rear z + b θ (DESIGN §2)
+    K = np.array(
+        [
+            [kf + kr, -a * kf + b * kr, -kf, -kr],
+            [-a * kf + b * kr, a * a * kf + b * b * kr, a * kf, -b * kr],
+            [-kf, a * kf, kf + ktf, 0.0],
+            [-kr, -b * kr, 0.0, kr + ktr],
+        ]
+    )
+    C = np.array(
+        [
+            [cf + cr, -a * cf + b * cr, -cf, -cr],
+            [-a * cf + b * cr, a * a * cf + b * b * cr, a * cf, -b * cr],
+            [-cf, a * cf, cf, 0.0],
+            [-cr, -b * cr, 0.0, cr],
+        ]
+    )
+    np.testing.assert_allclose(sys.M, np.diag([ms, I, muf, mur]), rtol=1e-15)
+    np.testing.assert_allclose(sys.K, K, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(sys.C, C, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(sys.Kr, [[0, 0], [0, 0], [-ktf, 0], [0, -ktr]], rtol=1e-15)
+    np.testing.assert_allclose(wheel_offsets(car), [0.0, a + b])
+
+
+def test_bouc_wen_state_appears_with_equivalent_coefficients():
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    sys = linearize(car)
+    assert sys.state_names == ()  # at rest the Bouc-Wen state is z = A·δ, eliminated exactly
+    k = car.get("front_suspension.k")
+    assert sys.element_coefficients["front_suspension"].k == pytest.approx(k)  # α k + (1-α) k A
+
+
+def test_static_equilibrium_and_tyre_loads():
+    ms, mu, ks, kt = 250.0, 40.0, 2e4, 2e5
+    eq = static_equilibrium(quarter(ms, mu, ks, 0.0, kt, 0.0))
+    assert eq.tyre_loads["tyre"] == pytest.approx((ms + mu) * G, rel=1e-12)
+    assert eq.deflections["suspension"] == pytest.approx(-ms * G / ks, rel=1e-10)
+    assert eq.q[1] == pytest.approx(-(ms + mu) * G / kt, rel=1e-10)
+
+
+def test_half_car_static_loads_follow_lever_rule():
+    car = rl.preset("seed000-calibrated-half-car")
+    eq = static_equilibrium(car)
+    a, b, ms = car.get("body.a"), car.get("body.b"), car.get("body.mass")
+    front = ms * G * b / (a + b) + car.get("front_wheel.mass") * G
+    assert eq.tyre_loads["front_tyre"] == pytest.approx(front, rel=1e-10)
+
+
+def test_polynomial_spring_equilibrium_by_root_finding():
+    # seed 004 nl spring: k0 + k1 x + k2 x^2 + k3 x^3 = -ms g  (tension-positive)
+    car = rl.preset("elantra-quarter-car-nl-spring")
+    eq = static_equilibrium(car)
+    x = eq.deflections["suspension"]
+    f = -2316.4 + 12394 * x - 73696 * x**2 + 3170400 * x**3
+    assert f == pytest.approx(-214.65 * G, rel=1e-9)
+
+
+def test_element_table_layout():
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.5)
+    tab = element_table(car, speed=20.0)
+    assert tab.type_code.tolist() == [5, 5, 4, 4]
+    assert tab.state_offset.tolist() == [0, 1, 2, 2] and tab.n_states.tolist() == [1, 1, 0, 0]
+    assert tab.G.shape == (4, 4) and tab.H.shape == (4, 2)
+    # static element forces balance gravity: G^T f = F_gravity
+    np.testing.assert_allclose(tab.G.T @ tab.static_force, tab.gravity_force, atol=1e-6)
+
+
+def test_replace_with_parameter_paths_is_immutable_and_validated():
+    car = rl.preset("ford-granada-half-car")
+    car7 = car.replace({"front_suspension.alpha": 0.7})
+    assert car7.get("front_suspension.alpha") == 0.7
+    assert car.get("front_suspension.alpha") == 1.0
+    moved = car.replace({"body.a": 1.3})
+    assert wheel_offsets(moved)[1] == pytest.approx(1.3 + 1.803)  # wheelbase follows geometry
+
+
+@pytest.mark.parametrize(
+    ("changes", "error", "words"),
+    [
+        ({"body.mass": -5.0}, ParameterError, ["body.mass", "-5.0", "> 0", "kg"]),
+        ({"front_tyre.k": 0.0}, ParameterError, ["front_tyre.k", "> 0"]),
+        ({"front_suspension.alpha": 1.5}, ParameterError, ["front_suspension.alpha", "<= 1"]),
+        ({"body.mass": "heavy"}, ParameterTypeError, ["body.mass", "'heavy'", "str"]),
+        ({"front_tyre.lift_off": 1}, ParameterTypeError, ["front_tyre.lift_off", "True or False"]),
+        ({"front_suspension.stiffness": 1.0}, UnknownParameterError, ["stiffness", "k, "]),
+        ({"roof.mass": 1.0}, UnknownParameterError, ["roof", "known"]),
+        ({"mass": 1.0}, UnknownParameterError, ["'mass'", "element_or_body.parameter"]),
+        ({"body.mass": float("nan")}, ParameterError, ["finite"]),
+    ],
+)
+def test_bad_parameters_raise_clear_errors(changes, error, words):
+    with pytest.raises(error) as info:
+        rl.preset("ford-granada-half-car").replace(changes)
+    for w in words:
+        assert w in str(info.value)
+
+
+def test_unknown_preset():
+    with pytest.raises(UnknownPresetError, match="available presets: .*ford-granada-half-car"):
+        rl.preset("ford-mustang")
+
+
+def test_bad_model_references():
+    with pytest.raises(ModelError, match="only the location 'cg', not 'front'"):
+        VehicleModel(
+            name="bad",
+            bodies=(PointMass(name="body", mass=1.0),),
+            elements=(LinearSpringDamper(name="s", top=at("body", "front"), bottom=road("r"),
+                                         k=1.0),),
+            road_inputs=(RoadInput("r"),),
+        )
+
+
+def test_unstable_equilibrium_is_an_error():
+    # a body on a softening spring that cannot carry its weight
+    from ridelab.model import PolynomialSpring
+
+    model = VehicleModel(
+        name="soft",
+        bodies=(PointMass(name="body", mass=100.0),),
+        elements=(PolynomialSpring(name="s", top=at("body"), bottom=road("r"), k1=1e3, k3=-1e5),),
+        road_inputs=(RoadInput("r"),),
+    )
+    with pytest.raises(EquilibriumError):
+        static_equilibrium(model)
