@@ -172,8 +172,9 @@ def test_bad_model_references():
         VehicleModel(
             name="bad",
             bodies=(PointMass(name="body", mass=1.0),),
-            elements=(LinearSpringDamper(name="s", top=at("body", "front"), bottom=road("r"),
-                                         k=1.0),),
+            elements=(
+                LinearSpringDamper(name="s", top=at("body", "front"), bottom=road("r"), k=1.0),
+            ),
             road_inputs=(RoadInput("r"),),
         )
 

@@ -149,8 +149,7 @@ def test_bouc_wen_gauss_hermite_matches_wen_closed_form():
 def test_bouc_wen_dimensionless_form_equals_scaled_displacement_form():
     D = 0.1
     a = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=-0.3, beta=0.5, gamma=0.5, D=D)
-    b = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=-0.3, beta=0.5 / D,
-                      gamma=0.5 / D)
+    b = BoucWenSpring(name="e", top=TOP, bottom=BOT, k=1.0, alpha=-0.3, beta=0.5 / D, gamma=0.5 / D)
     v, u = np.array([0.3, -0.2]), np.array([[0.01], [-0.02]])
     assert np.allclose(a.state_rate(0, v, u), b.state_rate(0, v, u))
     # seed 003 eq 14 written in z = u/D
@@ -176,9 +175,9 @@ def test_tyre_lift_off_only_pushes():
 
 
 def test_tyre_speed_polynomials():
-    t = Tyre(name="t", top=TOP, bottom=BOT, k=199987.71, k_v1=-5501.6, k_v2=520.3612,
-             k_v3=-19.12)
+    t = Tyre(name="t", top=TOP, bottom=BOT, k=199987.71, k_v1=-5501.6, k_v2=520.3612, k_v3=-19.12)
     v = 20.0
-    assert t.stiffness_at(v) == pytest.approx(199987.71 - 5501.6 * v + 520.3612 * v**2
-                                              - 19.12 * v**3)
+    assert t.stiffness_at(v) == pytest.approx(
+        199987.71 - 5501.6 * v + 520.3612 * v**2 - 19.12 * v**3
+    )
     assert t.parameter_row(speed=v)[0] == pytest.approx(t.stiffness_at(v))

@@ -71,10 +71,12 @@ def modes_cmd(
         typer.echo(json.dumps(m.summary(), indent=2))
         return
     typer.echo(f"{model.name}: modes about the {m.about} (speed {m.speed:g} m/s)")
-    typer.echo("undamped natural frequencies [Hz]: " + ", ".join(f"{x:.4f}" for x in
-                                                                   m.frequencies_hz))
-    for fn, fd, z in zip(m.natural_frequencies_hz, m.damped_frequencies_hz, m.damping_ratios,
-                         strict=True):
+    typer.echo(
+        "undamped natural frequencies [Hz]: " + ", ".join(f"{x:.4f}" for x in m.frequencies_hz)
+    )
+    for fn, fd, z in zip(
+        m.natural_frequencies_hz, m.damped_frequencies_hz, m.damping_ratios, strict=True
+    ):
         typer.echo(f"  damped mode: natural {fn:8.4f} Hz, damped {fd:8.4f} Hz, zeta {z:7.4f}")
     typer.echo(m.to_dataframe().to_string(float_format=lambda x: f"{x: .4f}"))
 

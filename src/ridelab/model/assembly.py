@@ -137,7 +137,9 @@ def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibriu
 
     def jac(q, eps=0.0):
         d = G @ q
-        k = np.array([e.static_stiffness(di - eps, speed=speed) for e, di in zip(els, d, strict=True)])
+        k = np.array(
+            [e.static_stiffness(di - eps, speed=speed) for e, di in zip(els, d, strict=True)]
+        )
         return G.T @ (k[:, None] * G)
 
     if not np.any(W):
@@ -451,11 +453,8 @@ def element_table(model: VehicleModel, *, speed: float = 0.0) -> ElementTable:
     ns = np.array([e.n_states for e in m.elements], dtype=np.int64)
     poly = []
     for b in m.bodies:
-        for kind in b.dof_kinds:
-            if isinstance(b, PointMass):
-                poly.append((b.mass_r1, b.mass_r2))
-            else:
-                poly.append((0.0, 0.0))
+        coeffs = (b.mass_r1, b.mass_r2) if isinstance(b, PointMass) else (0.0, 0.0)
+        poly.extend([coeffs] * len(b.dof_kinds))
     return ElementTable(
         type_code=np.array([e.type_code for e in m.elements], dtype=np.int64),
         params=params,

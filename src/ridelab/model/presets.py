@@ -77,8 +77,9 @@ def preset_doc(name: str) -> str:
 
 
 # --- seed 000 --------------------------------------------------------------------------------
-def _bouc_wen_half_car(name, *, ms, inertia, muf, mur, kf, kr, cf, cr, ktf, ktr, ctf, ctr, a, b,
-                       alpha, doc, meta):
+def _bouc_wen_half_car(
+    name, *, ms, inertia, muf, mur, kf, kr, cf, cr, ktf, ktr, ctf, ctr, a, b, alpha, doc, meta
+):
     bw = BOUC_WEN_DEFAULTS
     ks = {"front": (kf, cf), "rear": (kr, cr)}
     kt = {"front": (ktf, ctf), "rear": (ktr, ctr)}
@@ -120,11 +121,27 @@ def ford_granada_half_car(alpha: float = 1.0) -> VehicleModel:
     (a + b)/v).
     """
     return _bouc_wen_half_car(
-        "ford-granada-half-car", ms=730.0, inertia=1230.0, muf=40.0, mur=35.5, kf=19960.0,
-        kr=17500.0, cf=1290.0, cr=1690.0, ktf=175500.0, ktr=175500.0, ctf=14.6, ctr=14.6,
-        a=1.011, b=1.803, alpha=alpha, doc=ford_granada_half_car.__doc__,
-        meta={"seed": "000", "inferred": ["body mass and inertia halved", "Bouc-Wen A, beta, "
-              "gamma, n"]},
+        "ford-granada-half-car",
+        ms=730.0,
+        inertia=1230.0,
+        muf=40.0,
+        mur=35.5,
+        kf=19960.0,
+        kr=17500.0,
+        cf=1290.0,
+        cr=1690.0,
+        ktf=175500.0,
+        ktr=175500.0,
+        ctf=14.6,
+        ctr=14.6,
+        a=1.011,
+        b=1.803,
+        alpha=alpha,
+        doc=ford_granada_half_car.__doc__,
+        meta={
+            "seed": "000",
+            "inferred": ["body mass and inertia halved", "Bouc-Wen A, beta, gamma, n"],
+        },
     )
 
 
@@ -145,11 +162,29 @@ def seed000_calibrated_half_car(alpha: float = 1.0) -> VehicleModel:
     and :data:`BOUC_WEN_DEFAULTS`. Names as in ``ford-granada-half-car``.
     """
     return _bouc_wen_half_car(
-        "seed000-calibrated-half-car", ms=694.3, inertia=1243.0, muf=40.21, mur=40.4,
-        kf=16550.0, kr=21130.0, cf=1533.0, cr=1507.0, ktf=190100.0, ktr=198400.0, ctf=0.0,
-        ctr=0.0, a=1.256, b=1.517, alpha=alpha, doc=seed000_calibrated_half_car.__doc__,
-        meta={"seed": "000", "road_gd_n0": 5.07e-4, "calibrated": True,
-              "inferred": ["all values fitted to seed 000 tables (reference set F)"]},
+        "seed000-calibrated-half-car",
+        ms=694.3,
+        inertia=1243.0,
+        muf=40.21,
+        mur=40.4,
+        kf=16550.0,
+        kr=21130.0,
+        cf=1533.0,
+        cr=1507.0,
+        ktf=190100.0,
+        ktr=198400.0,
+        ctf=0.0,
+        ctr=0.0,
+        a=1.256,
+        b=1.517,
+        alpha=alpha,
+        doc=seed000_calibrated_half_car.__doc__,
+        meta={
+            "seed": "000",
+            "road_gd_n0": 5.07e-4,
+            "calibrated": True,
+            "inferred": ["all values fitted to seed 000 tables (reference set F)"],
+        },
     )
 
 
@@ -174,23 +209,40 @@ def bounce_pitch_half_car() -> VehicleModel:
     elements = (
         PolynomialSpring(name="front_spring", top=at("body", "front"), bottom=r, k1=12394.0),
         PolynomialDamper(name="front_damper", top=at("body", "front"), bottom=r, c1=1385.4),
-        LinearSpringDamper(name="rear_suspension", top=at("body", "rear"), bottom=r,
-                           k=12394.0, c=1385.4),
+        LinearSpringDamper(
+            name="rear_suspension", top=at("body", "rear"), bottom=r, k=12394.0, c=1385.4
+        ),
     )
     from ridelab.model.vehicle import Output
 
-    outs = tuple(o for o in half_car_outputs() if o.name in
-                 ("body_acc_front", "body_acc_rear", "body_acc_cg", "pitch_acc",
-                  "body_disp_cg", "pitch"))
+    outs = tuple(
+        o
+        for o in half_car_outputs()
+        if o.name
+        in ("body_acc_front", "body_acc_rear", "body_acc_cg", "pitch_acc", "body_disp_cg", "pitch")
+    )
     outs += (
-        Output("sws_front", "displacement", at("body", "front") - r, unit="m",
-               description="front suspension deflection: body point minus road"),
-        Output("sws_rear", "displacement", at("body", "rear") - r, unit="m",
-               description="rear suspension deflection: body point minus road"),
+        Output(
+            "sws_front",
+            "displacement",
+            at("body", "front") - r,
+            unit="m",
+            description="front suspension deflection: body point minus road",
+        ),
+        Output(
+            "sws_rear",
+            "displacement",
+            at("body", "rear") - r,
+            unit="m",
+            description="rear suspension deflection: body point minus road",
+        ),
     )
     return VehicleModel(
-        name="bounce-pitch-half-car", bodies=(body,), elements=elements,
-        road_inputs=(RoadInput("road"),), outputs=outs,
+        name="bounce-pitch-half-car",
+        bodies=(body,),
+        elements=elements,
+        road_inputs=(RoadInput("road"),),
+        outputs=outs,
         description=bounce_pitch_half_car.__doc__,
         metadata={"seed": "001", "inferred": ["all numeric values"]},
     )
@@ -223,8 +275,15 @@ def bifurcation_quarter_car(tyre_damping: float = 100.0) -> VehicleModel:
             PolynomialSpring(name=n, top=top, bottom=bot, k1=200000.0, k3=-300000.0),
             PolynomialDamper(name="suspension_damper", top=top, bottom=bot, c1=-250.0, c3=25.0),
         ),
-        tyre=lambda n, top, bot: Tyre(name=n, top=top, bottom=bot, k=800000.0,
-                                      k_cubic=160000.0, c=tyre_damping, lift_off=False),
+        tyre=lambda n, top, bot: Tyre(
+            name=n,
+            top=top,
+            bottom=bot,
+            k=800000.0,
+            k_cubic=160000.0,
+            c=tyre_damping,
+            lift_off=False,
+        ),
         description=bifurcation_quarter_car.__doc__,
         metadata={"seed": "002", "inferred": ["tyre damping 100 N*s/m (captions) vs 400"]},
     )
@@ -236,19 +295,42 @@ def _seed003_vehicle(name, *, printed_stiffness: bool, hnes: bool, doc: str) -> 
     L1, L2, L3 = 1.011, 1.803, 0.779
     body = RigidBeam(name="body", mass=708.0, inertia=2700.0, a=L1, b=L2, seat_x=-L3)
     extra_bodies = [PointMass(name="driver", mass=65.0)]
-    extra = [LinearSpringDamper(name="seat", top=at("driver"), bottom=at("body", "seat"),
-                                k=23071.0, c=1500.0)]
+    extra = [
+        LinearSpringDamper(
+            name="seat", top=at("driver"), bottom=at("body", "seat"), k=23071.0, c=1500.0
+        )
+    ]
     if hnes:
         for axle in ("front", "rear"):
             mass = f"{axle}_hnes_mass"
             extra_bodies.append(PointMass(name=mass, mass=1.0))
             extra += [
-                BoucWenSpring(name=f"{axle}_hnes", top=at("body", axle), bottom=at(mass),
-                              k=1.0, alpha=-0.3, A=1.0, beta=0.5, gamma=0.5, n=1.0, D=0.1),
-                CubicSpringDamper(name=f"{axle}_hnes_coupling", top=at("body", axle),
-                                  bottom=at(mass), k3=1.0, c=0.01),
-                LinearSpringDamper(name=f"{axle}_hnes_link", top=at(mass),
-                                   bottom=at(f"{axle}_wheel"), k=1.0, c=0.001),
+                BoucWenSpring(
+                    name=f"{axle}_hnes",
+                    top=at("body", axle),
+                    bottom=at(mass),
+                    k=1.0,
+                    alpha=-0.3,
+                    A=1.0,
+                    beta=0.5,
+                    gamma=0.5,
+                    n=1.0,
+                    D=0.1,
+                ),
+                CubicSpringDamper(
+                    name=f"{axle}_hnes_coupling",
+                    top=at("body", axle),
+                    bottom=at(mass),
+                    k3=1.0,
+                    c=0.01,
+                ),
+                LinearSpringDamper(
+                    name=f"{axle}_hnes_link",
+                    top=at(mass),
+                    bottom=at(f"{axle}_wheel"),
+                    k=1.0,
+                    c=0.001,
+                ),
             ]
 
     def suspension(axle, n, top, bot):
@@ -298,8 +380,12 @@ def hnes_half_vehicle(printed_stiffness: bool = False) -> VehicleModel:
     ``rear_hnes_mass.z``, ``front_wheel.z``, ``rear_wheel.z`` and the two Bouc–Wen states:
     9 states of the paper's U vector. Outputs include ``body_acc_seat`` (driver).
     """
-    return _seed003_vehicle("hnes-half-vehicle", printed_stiffness=printed_stiffness, hnes=True,
-                            doc=hnes_half_vehicle.__doc__)
+    return _seed003_vehicle(
+        "hnes-half-vehicle",
+        printed_stiffness=printed_stiffness,
+        hnes=True,
+        doc=hnes_half_vehicle.__doc__,
+    )
 
 
 @_register("mr-half-vehicle")
@@ -313,21 +399,39 @@ def mr_half_vehicle(printed_stiffness: bool = False) -> VehicleModel:
     spring (``front_suspension``, c = 0) [inferred]. Everything else as
     ``hnes-half-vehicle`` (including ``printed_stiffness``).
     """
-    return _seed003_vehicle("mr-half-vehicle", printed_stiffness=printed_stiffness, hnes=False,
-                            doc=mr_half_vehicle.__doc__)
+    return _seed003_vehicle(
+        "mr-half-vehicle",
+        printed_stiffness=printed_stiffness,
+        hnes=False,
+        doc=mr_half_vehicle.__doc__,
+    )
 
 
 # --- seed 004 --------------------------------------------------------------------------------
 _ELANTRA_VARIANTS = {
     "nl-sprung-mass": {"body.mass": 220.2, "body.mass_r1": -13.71, "body.mass_r2": 10.11},
     "nl-unsprung-mass": {"wheel.mass": 22.09, "wheel.mass_r1": -1.523, "wheel.mass_r2": 1.123},
-    "nl-spring": {"suspension.k0": -2316.4, "suspension.k1": 12394.0,
-                  "suspension.k2": -73696.0, "suspension.k3": 3170400.0},
-    "nl-tyre-spring": {"tyre.k": 199987.71, "tyre.k_v1": -5501.6, "tyre.k_v2": 520.3612,
-                       "tyre.k_v3": -19.12, "tyre.lift_off": True},
+    "nl-spring": {
+        "suspension.k0": -2316.4,
+        "suspension.k1": 12394.0,
+        "suspension.k2": -73696.0,
+        "suspension.k3": 3170400.0,
+    },
+    "nl-tyre-spring": {
+        "tyre.k": 199987.71,
+        "tyre.k_v1": -5501.6,
+        "tyre.k_v2": 520.3612,
+        "tyre.k_v3": -19.12,
+        "tyre.lift_off": True,
+    },
     "nl-damper": {"suspension_damper.c1": 1385.4, "suspension_damper.c2": -524.28},
-    "nl-tyre-damper": {"tyre.c": 15863.0, "tyre.c_v1": -30.11, "tyre.c_v2": 0.896,
-                       "tyre.c_v3": 0.011, "tyre.lift_off": True},
+    "nl-tyre-damper": {
+        "tyre.c": 15863.0,
+        "tyre.c_v1": -30.11,
+        "tyre.c_v2": 0.896,
+        "tyre.c_v3": 0.011,
+        "tyre.lift_off": True,
+    },
 }
 
 
@@ -367,8 +471,9 @@ def elantra_quarter_car(variant: str | None = None) -> VehicleModel:
             PolynomialSpring(name=n, top=top, bottom=bot, k1=12394.0),
             PolynomialDamper(name="suspension_damper", top=top, bottom=bot, c1=1385.4),
         ),
-        tyre=lambda n, top, bot: Tyre(name=n, top=top, bottom=bot, k=123940.0, c=138.54,
-                                      lift_off=False),
+        tyre=lambda n, top, bot: Tyre(
+            name=n, top=top, bottom=bot, k=123940.0, c=138.54, lift_off=False
+        ),
         description=elantra_quarter_car.__doc__,
         metadata={"seed": "004"},
     )

@@ -261,5 +261,6 @@ class VehicleModel:
     def __repr__(self) -> str:
         return (
             f"VehicleModel({self.name!r}, dofs={list(self.dof_names)}, "
-            f"elements={[e.name for e in self.elements]}, inputs={[r.name for r in self.road_inputs]})"
+            f"elements={[e.name for e in self.elements]}, "
+            f"inputs={[r.name for r in self.road_inputs]})"
         )

@@ -142,7 +142,7 @@ class Element(ABC):
         validate_fields(self)
         self._check()
 
-    def _check(self) -> None:
+    def _check(self) -> None:  # noqa: B027 - optional hook, most elements have no such rule
         """Cross-parameter rules (override)."""
 
     @property

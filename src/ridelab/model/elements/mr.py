@@ -191,8 +191,15 @@ class SpencerMRDamper(Element):
 
         period = 2 * np.pi / omega
         t_eval = np.linspace(5 * period, 6 * period, 257)[:-1]
-        sol = solve_ivp(rhs, (0, 6 * period), self.rest_states(mean), t_eval=t_eval,
-                        method="LSODA", rtol=1e-8, atol=1e-12)
+        sol = solve_ivp(
+            rhs,
+            (0, 6 * period),
+            self.rest_states(mean),
+            t_eval=t_eval,
+            method="LSODA",
+            rtol=1e-8,
+            atol=1e-12,
+        )
         phi = omega * t_eval
         d = mean + amplitude * np.cos(phi)
         v = -amplitude * omega * np.sin(phi)
