@@ -107,7 +107,7 @@ def test_every_preset_builds_documents_itself_and_has_stable_modes():
     from ridelab.model.presets import preset_doc
 
     names = rl.presets()
-    assert len(names) == 13
+    assert len(names) == 14
     for name in names:
         car = rl.preset(name)
         assert car.name == name

@@ -9,7 +9,7 @@ from ridelab.model.assembly import (
     static_equilibrium,
     wheel_offsets,
 )
-from ridelab.model.bodies import Body, PointMass, RigidBeam
+from ridelab.model.bodies import Body, PointMass, RigidBeam, RigidPlate
 from ridelab.model.elements import (
     ELEMENT_TYPES,
     BoucWenSpring,
@@ -29,6 +29,7 @@ __all__ = [
     "Body",
     "PointMass",
     "RigidBeam",
+    "RigidPlate",
     "Port",
     "at",
     "dof",

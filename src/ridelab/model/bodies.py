@@ -4,7 +4,8 @@ Coordinates are vertical displacements (m, positive up) and rotations (rad) meas
 reference configuration in which every element has zero deflection; gravity acts downwards.
 The pitch angle θ is positive when the front goes down: a point at longitudinal position x
 (m, positive forward of the CG) moves as ``z − x·θ`` (DESIGN §2: front ``z − a·θ``, rear
-``z + b·θ``).
+``z + b·θ``). The roll angle φ of a plate is positive when the left side goes up: a point at
+lateral position y (m, positive to the left) moves as ``z − x·θ + y·φ``.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import ClassVar
 from ridelab.errors import ModelError
 from ridelab.model.params import param, validate_fields
 
-__all__ = ["Body", "PointMass", "RigidBeam"]
+__all__ = ["Body", "PointMass", "RigidBeam", "RigidPlate"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -123,3 +124,69 @@ class RigidBeam(Body):
     def x_of(self, name: str) -> float:
         """Longitudinal position of a named location, m, positive forward of the CG."""
         return -self.location(name)[f"{self.name}.theta"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class RigidPlate(Body):
+    """A rigid body in bounce ``z`` (m), pitch ``theta`` and roll ``phi`` (rad) — the full-car
+    body.
+
+    Named locations: ``cg``, ``front_left``, ``front_right``, ``rear_left``, ``rear_right``
+    (the suspension points, at ``a`` ahead / ``b`` behind the CG and half the track to each
+    side), ``front``/``rear`` (axle centres) and ``seat`` when ``seat_x`` is given.
+
+    Parameters
+    ----------
+    mass : float
+        Body mass, kg.
+    inertia : float
+        Pitch moment of inertia about the CG, kg·m².
+    roll_inertia : float
+        Roll moment of inertia about the CG, kg·m².
+    a, b : float
+        CG to front and rear axle, m.
+    track_front, track_rear : float
+        Track widths, m.
+    seat_x, seat_y : float or None
+        Seat position, m (forward of the CG, to the left of the centre line).
+    """
+
+    mass: float = param(unit="kg", rule="positive", doc="body mass")
+    inertia: float = param(unit="kg*m^2", rule="positive", doc="pitch inertia about the CG")
+    roll_inertia: float = param(unit="kg*m^2", rule="positive", doc="roll inertia about the CG")
+    a: float = param(unit="m", rule="positive", doc="CG to front axle")
+    b: float = param(unit="m", rule="positive", doc="CG to rear axle")
+    track_front: float = param(unit="m", rule="positive", doc="front track width")
+    track_rear: float = param(unit="m", rule="positive", doc="rear track width")
+    seat_x: float | None = param(None, unit="m", doc="seat position, positive forward of CG")
+    seat_y: float | None = param(None, unit="m", doc="seat position, positive to the left")
+    dof_kinds: ClassVar[tuple[str, ...]] = ("z", "theta", "phi")
+
+    def inertias(self) -> tuple[float, ...]:
+        return (self.mass, self.inertia, self.roll_inertia)
+
+    def _xy(self, name: str) -> tuple[float, float] | None:
+        tf, tr = self.track_front / 2, self.track_rear / 2
+        table = {
+            "cg": (0.0, 0.0),
+            "front": (self.a, 0.0),
+            "rear": (-self.b, 0.0),
+            "front_left": (self.a, tf),
+            "front_right": (self.a, -tf),
+            "rear_left": (-self.b, tr),
+            "rear_right": (-self.b, -tr),
+        }
+        if name == "seat" and self.seat_x is not None:
+            return (self.seat_x, self.seat_y or 0.0)
+        return table.get(name)
+
+    def location(self, name: str) -> dict[str, float]:
+        xy = self._xy(name)
+        if xy is None:
+            raise ModelError(
+                f"body {self.name!r} has no location {name!r} (known: cg, front, rear, "
+                "front_left, front_right, rear_left, rear_right"
+                + (", seat)" if self.seat_x is not None else ")")
+            )
+        x, y = xy
+        return {f"{self.name}.z": 1.0, f"{self.name}.theta": -x, f"{self.name}.phi": y}

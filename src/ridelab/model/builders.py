@@ -10,12 +10,28 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from ridelab.model.bodies import Body, PointMass, RigidBeam
+from ridelab.model.bodies import Body, PointMass, RigidBeam, RigidPlate
 from ridelab.model.elements.base import Element
 from ridelab.model.ports import Port, at, dof, road
 from ridelab.model.vehicle import Output, RoadInput, VehicleModel
 
-__all__ = ["quarter_car", "half_car", "quarter_car_outputs", "half_car_outputs"]
+__all__ = [
+    "quarter_car",
+    "half_car",
+    "full_car",
+    "quarter_car_outputs",
+    "half_car_outputs",
+    "full_car_outputs",
+    "CORNERS",
+]
+
+#: full-car corners: (suffix, body location, axle)
+CORNERS = (
+    ("fl", "front_left", "front"),
+    ("fr", "front_right", "front"),
+    ("rl", "rear_left", "rear"),
+    ("rr", "rear_right", "rear"),
+)
 
 ElementFactory = Callable[[str, Port, Port], Element | Sequence[Element]]
 
@@ -260,6 +276,103 @@ def half_car(
         elements=tuple(elements),
         road_inputs=(RoadInput("front", "body", "front"), RoadInput("rear", "body", "rear")),
         outputs=half_car_outputs(seat),
+        gravity=gravity,
+        description=description,
+        metadata=metadata or {},
+    )
+
+
+def full_car_outputs() -> tuple[Output, ...]:
+    """Standard full-car outputs: per corner ``body_acc_fl`` …, ``sws_fl`` …, ``dtl_fl`` …;
+    ``body_acc_cg``, ``pitch_acc``, ``roll_acc``."""
+    outs = [
+        Output(
+            "body_acc_cg",
+            "acceleration",
+            at("body", "cg"),
+            unit="m/s^2",
+            description="body vertical acceleration at the centre of gravity",
+        ),
+        Output(
+            "pitch_acc",
+            "acceleration",
+            dof("body.theta"),
+            unit="rad/s^2",
+            description="body pitch acceleration (positive = nose down)",
+        ),
+        Output(
+            "roll_acc",
+            "acceleration",
+            dof("body.phi"),
+            unit="rad/s^2",
+            description="body roll acceleration (positive = left side up)",
+        ),
+    ]
+    for sfx, loc, _ in CORNERS:
+        outs += [
+            Output(
+                f"body_acc_{sfx}",
+                "acceleration",
+                at("body", loc),
+                unit="m/s^2",
+                description=f"body vertical acceleration at the {loc.replace('_', ' ')} corner",
+            ),
+            Output(
+                f"sws_{sfx}",
+                "displacement",
+                at("body", loc) - at(f"wheel_{sfx}"),
+                unit="m",
+                description=f"{loc.replace('_', ' ')} suspension working space",
+            ),
+            Output(
+                f"dtl_{sfx}",
+                "dynamic_tyre_load",
+                element=f"tyre_{sfx}",
+                unit="N",
+                description=f"{loc.replace('_', ' ')} dynamic tyre load",
+            ),
+        ]
+    return tuple(outs)
+
+
+def full_car(
+    name: str,
+    *,
+    body: RigidPlate,
+    wheel_mass: Callable[[str], float],
+    suspension: Callable[[str, str, Port, Port], Element | Sequence[Element]],
+    tyre: Callable[[str, str, Port, Port], Element | Sequence[Element]],
+    description: str = "",
+    gravity: float = 9.81,
+    metadata: dict | None = None,
+) -> VehicleModel:
+    """A 7-DOF full car: ``body`` (bounce, pitch, roll) on four suspensions ``suspension_fl`` …,
+    wheels ``wheel_fl`` …, tyres ``tyre_fl`` …; road inputs ``fl``, ``fr`` (tracks 0 = left and
+    1 = right), ``rl``, ``rr`` (delayed by the wheelbase).
+
+    ``wheel_mass(axle)``, ``suspension(axle, name, top, bottom)`` and
+    ``tyre(axle, name, top, bottom)`` give the per-axle values (axle ``"front"``/``"rear"``).
+    """
+    wheels = tuple(
+        PointMass(name=f"wheel_{sfx}", mass=wheel_mass(axle)) for sfx, _, axle in CORNERS
+    )
+    elements: list[Element] = []
+    for sfx, loc, axle in CORNERS:
+        elements += _as_list(
+            suspension(axle, f"suspension_{sfx}", at("body", loc), at(f"wheel_{sfx}"))
+        )
+    for sfx, _, axle in CORNERS:
+        elements += _as_list(tyre(axle, f"tyre_{sfx}", at(f"wheel_{sfx}"), road(sfx)))
+    inputs = tuple(
+        RoadInput(sfx, "body", loc, track=0 if loc.endswith("left") else 1)
+        for sfx, loc, _ in CORNERS
+    )
+    return VehicleModel(
+        name=name,
+        bodies=(body, *wheels),
+        elements=tuple(elements),
+        road_inputs=inputs,
+        outputs=full_car_outputs(),
         gravity=gravity,
         description=description,
         metadata=metadata or {},

@@ -10,8 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ridelab.errors import UnknownPresetError
-from ridelab.model.bodies import PointMass, RigidBeam
-from ridelab.model.builders import half_car, half_car_outputs, quarter_car
+from ridelab.model.bodies import PointMass, RigidBeam, RigidPlate
+from ridelab.model.builders import full_car, half_car, half_car_outputs, quarter_car
 from ridelab.model.elements import (
     BoucWenSpring,
     CubicSpringDamper,
@@ -185,6 +185,41 @@ def seed000_calibrated_half_car(alpha: float = 1.0) -> VehicleModel:
             "calibrated": True,
             "inferred": ["all values fitted to seed 000 tables (reference set F)"],
         },
+    )
+
+
+@_register("granada-full-car")
+def granada_full_car() -> VehicleModel:
+    """A 7-DOF full car with the Granada-type data of reference §1.2 (candidate G), linear.
+
+    Body 1460 kg, pitch inertia 2460 kg·m², roll inertia 460 kg·m², a = 1.011 m,
+    b = 1.803 m, track 1.51 m front and rear (``body``: mass, inertia, roll_inertia, a, b,
+    track_front, track_rear); unsprung 40 kg front, 35.5 kg rear (``wheel_fl`` …); suspension
+    19960 / 17500 N/m and 1290 / 1690 N·s/m (``suspension_fl`` …, linear spring–dampers);
+    tyres 175500 N/m and 14.6 N·s/m with lift-off (``tyre_fl`` …). Road inputs ``fl``, ``fr``,
+    ``rl``, ``rr``: left/right tracks 0/1, rear delayed by (a + b)/v. The source table does not
+    name the car; it is the full-car counterpart of ``ford-granada-half-car``.
+    """
+    ks = {"front": (19960.0, 1290.0), "rear": (17500.0, 1690.0)}
+    return full_car(
+        "granada-full-car",
+        body=RigidPlate(
+            name="body",
+            mass=1460.0,
+            inertia=2460.0,
+            roll_inertia=460.0,
+            a=1.011,
+            b=1.803,
+            track_front=1.51,
+            track_rear=1.51,
+        ),
+        wheel_mass=lambda axle: 40.0 if axle == "front" else 35.5,
+        suspension=lambda axle, n, top, bot: LinearSpringDamper(
+            name=n, top=top, bottom=bot, k=ks[axle][0], c=ks[axle][1]
+        ),
+        tyre=lambda axle, n, top, bot: Tyre(name=n, top=top, bottom=bot, k=175500.0, c=14.6),
+        description=granada_full_car.__doc__,
+        metadata={"seed": None, "source": "reference 1.2 candidate G"},
     )
 
 

@@ -1,0 +1,187 @@
+"""Semi-active and active force laws: skyhook/groundhook damper and PID actuator.
+
+These elements need a measurement besides their own deflection: the *sensor port* (a port whose
+motion the controller reads, by default the element's ``top`` port). Their time-domain laws take
+the sensor signals as keywords, ``force(d, v, z, speed=, y=, ydot=)``, with ``y`` the sensor
+port's displacement from static equilibrium (m) and ``ydot`` its absolute velocity (m/s); the
+compiled kernels of :mod:`ridelab.simulate` resolve the sensor port into DOF and road
+coefficients and feed them. Everything else follows the element contract of
+:mod:`ridelab.model.elements.base`.
+
+Linear and equivalent-linear analyses (modes, FRFs, PEM) see these elements through the
+two-port contract only, i.e. with the sensor signals at zero: the semi-active damper as its
+passive damping ``clip(c_ground, c_min, c_max)`` and the PID actuator as no force. Use
+:func:`ridelab.simulate` for their closed-loop behaviour.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.errors import parameter_error
+from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
+from ridelab.model.params import param
+from ridelab.model.ports import Port
+
+__all__ = ["SemiActiveDamper", "PIDActuator", "CONTROL_ELEMENT_TYPES"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SemiActiveDamper(MemorylessElement):
+    """Semi-active damper with skyhook, groundhook or hybrid control (seed 004's semi-active
+    case; css = 35441 N·s/m there).
+
+    The controller asks for the tension-positive force
+    ``f* = c_sky·ẏ_top − c_ground·ẏ_bottom`` — the ideal skyhook force ``−c_sky·ẏ_top`` on the
+    body (``top``) and groundhook force ``−c_ground·ẏ_bottom`` on the wheel (``bottom``), with
+    ``ẏ`` absolute velocities (m/s) and ``ẏ_bottom = ẏ_top − δ̇``. A damper can only dissipate,
+    so it realizes ``f = c·δ̇`` with
+
+    - continuous law (default): ``c = clip(f*/δ̇, c_min, c_max)``;
+    - on–off law (``on_off=True``): ``c = c_max`` when ``f*·δ̇ > 0``, else ``c_min``.
+
+    The sensor is the ``top`` port (its absolute velocity ``ydot``) unless ``sensor`` is given.
+
+    Parameters
+    ----------
+    c_min, c_max : float
+        Damping range, N·s/m (0 <= c_min <= c_max).
+    c_sky : float
+        Skyhook gain, N·s/m (>= 0).
+    c_ground : float
+        Groundhook gain, N·s/m (>= 0).
+    on_off : bool
+        On–off instead of continuous modulation.
+    sensor : Port or None
+        Port whose absolute velocity is ``ẏ_top``; None = ``top``.
+    """
+
+    c_min: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="minimum damping")
+    c_max: float = param(unit="N*s/m", rule="nonnegative", doc="maximum damping")
+    c_sky: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="skyhook gain")
+    c_ground: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="groundhook gain")
+    on_off: bool = False
+    sensor: Port | None = None
+    type_code: ClassVar[int] = 8
+
+    def _check(self) -> None:
+        if self.c_min > self.c_max:
+            raise parameter_error(
+                f"{self.name}.c_min", self.c_min, f"must be <= c_max = {self.c_max!r} (N*s/m)"
+            )
+
+    @property
+    def sensor_port(self) -> Port:
+        """The port the controller measures (``top`` by default)."""
+        return self.top if self.sensor is None else self.sensor
+
+    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+        v = np.asarray(v, float)
+        vs = np.broadcast_to(np.asarray(ydot, float), v.shape)
+        fdes = self.c_sky * vs - self.c_ground * (vs - v)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.on_off:
+                c = np.where(fdes * v > 0, self.c_max, self.c_min)
+            else:
+                c = np.clip(
+                    np.where(v != 0, fdes / np.where(v != 0, v, 1.0), 0.0), self.c_min, self.c_max
+                )
+        return np.where(v != 0, c * v, 0.0) + 0.0 * np.asarray(d, float)
+
+    def derivatives(self, d, v, *, speed: float = 0.0):
+        c0 = min(max(self.c_ground, self.c_min), self.c_max)
+        if self.on_off:
+            c0 = self.c_max if self.c_ground > 0 else self.c_min
+        return np.zeros(np.shape(d)), np.full(np.shape(v), c0)
+
+    def parameter_row(self, *, speed: float = 0.0):
+        return np.array([self.c_min, self.c_max, self.c_sky, self.c_ground, float(self.on_off)])
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDActuator(Element):
+    """Active actuator with a PID law on a measured displacement, saturated at ``f_max``.
+
+    ``f = sat(kp·y + ki·∫y dt + kd·ẏ)`` (tension positive: a positive force pulls ``top``
+    towards ``bottom``), with ``y`` the sensor port's displacement from static equilibrium (m)
+    and ``ẏ`` its velocity (m/s). The internal state is ``∫y dt`` (m·s), 0 at rest. With the
+    sensor on the body above the actuator (the default, ``top``) positive gains push the body
+    back to its equilibrium (``kd`` alone is an active skyhook). The actuator carries no static
+    load.
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain, N/m.
+    ki : float
+        Integral gain, N/(m·s).
+    kd : float
+        Derivative gain, N·s/m.
+    f_max : float or None
+        Force limit, N (> 0); None = unlimited.
+    sensor : Port or None
+        Measured port; None = ``top``.
+    """
+
+    kp: float = param(0.0, unit="N/m", doc="proportional gain")
+    ki: float = param(0.0, unit="N/(m*s)", doc="integral gain")
+    kd: float = param(0.0, unit="N*s/m", doc="derivative gain")
+    f_max: float | None = param(None, unit="N", rule="positive", doc="force limit")
+    sensor: Port | None = None
+    n_states: ClassVar[int] = 1
+    type_code: ClassVar[int] = 9
+    passive: ClassVar[bool] = False
+    state_names: ClassVar[tuple[str, ...]] = ("integral [m*s]",)
+
+    @property
+    def sensor_port(self) -> Port:
+        """The port the controller measures (``top`` by default)."""
+        return self.top if self.sensor is None else self.sensor
+
+    def _limit(self) -> float:
+        return np.inf if self.f_max is None else self.f_max
+
+    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+        d = np.asarray(d, float)
+        integ = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
+        f = self.kp * np.asarray(y, float) + self.ki * integ + self.kd * np.asarray(ydot, float)
+        lim = self._limit()
+        return np.broadcast_to(np.clip(f, -lim, lim), np.broadcast_shapes(d.shape, np.shape(f)))
+
+    def state_rate(self, d, v, z, *, y=0.0):
+        shape = np.broadcast_shapes(np.shape(d), np.shape(y))
+        return np.broadcast_to(np.asarray(y, float), shape)[..., None].copy()
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        """Two-port tangent: the force does not depend on the element's own deflection, and
+        the integrator is driven by the sensor only (zero in the two-port view)."""
+        f0 = float(self.force(np.float64(d), np.float64(v), z))
+        return Linearization(
+            k=0.0,
+            c=0.0,
+            f0=f0,
+            kz=np.array([self.ki]),
+            rate_d=np.zeros(1),
+            rate_v=np.zeros(1),
+            rate_z=np.zeros((1, 1)),
+        )
+
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        mean = np.asarray(stats.mean, float)
+        return self.tangent(mean[0], mean[1], mean[2:])
+
+    def parameter_row(self, *, speed: float = 0.0):
+        return np.array([self.kp, self.ki, self.kd, self._limit()])
+
+
+#: the control element types (codes 8+), for contract tests
+CONTROL_ELEMENT_TYPES = (SemiActiveDamper, PIDActuator)
