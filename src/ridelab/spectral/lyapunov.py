@@ -20,11 +20,11 @@ import numpy as np
 
 from ridelab.errors import ParameterError, parameter_error
 from ridelab.model.assembly import LinearSystem
-from ridelab.road.filters import pade_delay, shaping_filter
+from ridelab.road.filters import StateSpace, pade_delay, shaping_filter
 from ridelab.road.spectral import ISO8608Road, SpectralRoad
 from ridelab.spectral.roads import FilteredISORoad
 
-__all__ = ["AugmentedSystem", "augmented_system", "default_pade_order"]
+__all__ = ["AugmentedSystem", "augmented_system", "default_pade_sections", "pade_cascade"]
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,9 @@ class AugmentedSystem:
     n_vehicle : int
         Number of vehicle states.
     pade_order : int
-        Order of the delay approximants (0 when there is no delay).
+        Order of each Padé section of the delays (0 when there is no delay).
+    pade_sections : int
+        Sections in the longest delay's cascade.
     description : str
         What the road filter approximates.
     """
@@ -56,7 +58,29 @@ class AugmentedSystem:
     Uw: np.ndarray
     n_vehicle: int
     pade_order: int
+    pade_sections: int
     description: str
+    filter_response: object = None
+    wheel_delays: tuple = ()
+    track_of_wheel: tuple = ()
+
+    def input_pseudo_excitations(self, f: np.ndarray) -> np.ndarray:
+        """Pseudo-excitations of the wheel inputs of the *approximated* road, (n_f, n_r, n_tr).
+
+        ``p_jk(f) = sqrt(2 W_kk)·H_filter(f)·H_delay,j(f)`` for wheel j on track k, where
+        ``H_delay,j`` is the wheel's Padé cascade (one section's response to the power N).
+        """
+        f = np.asarray(f, float)
+        hf = self.filter_response(f)
+        ntr = self.W.shape[0]
+        P = np.zeros((f.size, len(self.track_of_wheel), ntr), complex)
+        for j, (k, delay) in enumerate(zip(self.track_of_wheel, self.wheel_delays, strict=True)):
+            h = np.sqrt(2.0 * self.W[k, k]) * hf
+            if delay is not None:
+                section, n = delay
+                h = h * section.frequency_response(f) ** n
+            P[:, j, k] = h
+        return P
 
     def output_matrices(self, Cy: np.ndarray, Dy: np.ndarray, names) -> np.ndarray:
         """``C_a`` with ``y = C_a x_a`` for vehicle outputs ``y = Cy x + Dy u``.
@@ -88,21 +112,54 @@ class AugmentedSystem:
         return 0.5 * (P + P.T)
 
 
-def default_pade_order(tau_max: float, A: np.ndarray, f_max: float | None = None) -> int:
-    """Padé order covering the vehicle's dynamics: phase accurate up to ``ω τ ≈ order``.
+#: order of each Padé section of a delay cascade
+DEFAULT_SECTION_ORDER = 4
 
-    ``order = ceil(1.5·ω_c·τ) + 4`` (4…40) with ``ω_c`` = 2π·``f_max`` or, without it, 1.5×
-    the largest modulus of the vehicle's oscillatory eigenvalues.
+
+def default_pade_sections(tau: float, A: np.ndarray, *, order: int = DEFAULT_SECTION_ORDER) -> int:
+    """Sections of a delay cascade: each ``[order/order]`` section covers ``ω τ/N ≤ order/2``.
+
+    ``ω_c`` is twice the largest modulus of the vehicle's oscillatory eigenvalues (the band
+    that carries the response), so ``N = ceil(2 ω_c τ / order)`` (1…200).
     """
-    if tau_max <= 0:
+    if tau <= 0:
         return 0
-    if f_max is None:
-        lam = np.linalg.eigvals(A)
-        osc = lam[np.abs(lam.imag) > 1e-9]
-        wc = 1.5 * float(np.abs(osc).max()) if osc.size else float(np.abs(lam).max(initial=1.0))
-    else:
-        wc = 2 * math.pi * f_max
-    return int(min(40, max(4, math.ceil(1.5 * wc * tau_max) + 4)))
+    lam = np.linalg.eigvals(A)
+    osc = lam[np.abs(lam.imag) > 1e-9]
+    wc = 2.0 * float(np.abs(osc).max()) if osc.size else float(np.abs(lam).max(initial=1.0))
+    return int(min(200, max(1, math.ceil(2.0 * wc * tau / order))))
+
+
+def pade_cascade(tau: float, order: int, sections: int) -> StateSpace:
+    """``exp(−sτ) ≈ [P(sτ/N)]^N``: a cascade of ``N`` Padé ``[order/order]`` sections.
+
+    Each section is :func:`ridelab.road.pade_delay` of ``τ/N``; the cascade stays well
+    conditioned where one high-order approximant would not, and its phase error is ``N`` times
+    that of one section at ``ωτ/N``.
+    """
+    p = pade_delay(tau / sections, int(order))
+    m = p.A.shape[0]
+    n = m * sections
+    A = np.zeros((n, n))
+    B = np.zeros((n, 1))
+    for k in range(sections):
+        i = k * m
+        A[i : i + m, i : i + m] = p.A
+        if k == 0:
+            B[i : i + m] = p.B
+        else:  # input of section k = output of section k − 1 = C x_{k−1} + D u_{k−1}
+            j = (k - 1) * m
+            A[i : i + m, j : j + m] = p.B @ p.C
+            # the D-terms of the earlier sections feed through
+            for q in range(k - 1):
+                jj = q * m
+                A[i : i + m, jj : jj + m] += p.B @ (p.D[0, 0] ** (k - 1 - q) * p.C)
+            B[i : i + m] = p.B * p.D[0, 0] ** k
+    C = np.zeros((1, n))
+    for k in range(sections):
+        C[0, k * m : (k + 1) * m] = p.D[0, 0] ** (sections - 1 - k) * p.C[0]
+    D = np.array([[p.D[0, 0] ** sections]])
+    return StateSpace(A, B, C, D)
 
 
 def _track_filter(road: SpectralRoad, speed: float, n_cut: float | None):
@@ -129,6 +186,7 @@ def augmented_system(
     tracks: np.ndarray,
     coherence=None,
     pade_order: int | None = None,
+    pade_sections: int | None = None,
     n_cut: float | None = None,
 ) -> AugmentedSystem:
     """Append the road's shaping filter (one per track) and the delays' Padé cascades.
@@ -149,7 +207,9 @@ def augmented_system(
     coherence : None
         Tracks must be independent (None); a coherence raises.
     pade_order : int, optional
-        Order of the Padé approximants; default :func:`default_pade_order`.
+        Order of each Padé section (default 4).
+    pade_sections : int, optional
+        Number of sections in each delay's cascade; default :func:`default_pade_sections`.
     n_cut : float, optional
         Roll-off of the ISO filter, cycles/m.
     """
@@ -164,9 +224,13 @@ def augmented_system(
     taus = np.asarray(offsets, float) / speed
     track_ids = sorted(set(int(t) for t in tracks))
     if pade_order is None:
-        pade_order = default_pade_order(
-            max((taus[tracks == t] - taus[tracks == t].min()).max() for t in track_ids), A
-        )
+        pade_order = DEFAULT_SECTION_ORDER
+
+    def n_sections(tau):
+        if pade_sections is not None:
+            return int(pade_sections)
+        return default_pade_sections(tau, A, order=pade_order)
+
     blocks_A, blocks_B, rows = [], [], []  # road-state blocks and r_j = row_j · s
     pos = 0
     s_of_track = {}
@@ -178,12 +242,15 @@ def augmented_system(
     ns_filter = pos
     # delays: each wheel relative to the first wheel of its track
     delay_blocks = []
+    wheel_delay: list = [None] * nr
     for j in range(nr):
         t = int(tracks[j])
         tau = taus[j] - taus[tracks == t].min()
         if tau > 0:
-            p = pade_delay(float(tau), int(max(pade_order, 1)))
+            nsec = n_sections(float(tau))
+            p = pade_cascade(float(tau), pade_order, nsec)
             delay_blocks.append((j, t, p, pos))
+            wheel_delay[j] = (pade_delay(float(tau) / nsec, int(pade_order)), nsec)
             pos += p.A.shape[0]
     n_s = pos
     As = np.zeros((n_s, n_s))
@@ -224,5 +291,10 @@ def augmented_system(
         Uw=Uw,
         n_vehicle=nx,
         pade_order=int(pade_order) if delay_blocks else 0,
+        pade_sections=max((b[2].A.shape[0] for b in delay_blocks), default=0)
+        // max(int(pade_order), 1),
         description=flt.description,
+        filter_response=flt.state_space.frequency_response,
+        wheel_delays=tuple(wheel_delay),
+        track_of_wheel=tuple(track_ids.index(int(t)) for t in tracks),
     )

@@ -211,7 +211,8 @@ class RandomResponse:
     @property
     def rms(self) -> dict[str, float]:
         """RMS of every output (square root of :attr:`variance`), output unit."""
-        return {o: float(np.sqrt(max(v, 0.0))) for o, v in zip(self.outputs, self.variance)}
+        pairs = zip(self.outputs, self.variance, strict=True)
+        return {o: float(np.sqrt(max(v, 0.0))) for o, v in pairs}
 
     @property
     def std(self) -> dict[str, float]:
@@ -278,13 +279,9 @@ class RandomResponse:
             i = idx_all[p]
             if 0 < i < f.size - 1 and np.all(g[i - 1 : i + 2] > 0):
                 y = np.log(g[i - 1 : i + 2])
-                x = f[i - 1 : i + 2]
-                den = (x[0] - x[1]) * (x[0] - x[2]) * (x[1] - x[2])
-                a = (x[2] * (y[1] - y[0]) + x[1] * (y[0] - y[2]) + x[0] * (y[2] - y[1])) / den
-                b = (
-                    x[2] ** 2 * (y[0] - y[1]) + x[1] ** 2 * (y[2] - y[0]) + x[0] ** 2 * (y[1] - y[2])
-                ) / den
-                out.append(-b / (2 * a) if a < 0 else f[i])
+                x = f[i - 1 : i + 2] - f[i]
+                a, b, _ = np.polyfit(x, y, 2)
+                out.append(f[i] - b / (2 * a) if a < 0 else f[i])
             else:
                 out.append(f[i])
         return np.asarray(out, float)
@@ -349,8 +346,10 @@ class RandomResponse:
             "peak_frequency_hz": self.peak_frequency,
             "dtl_ratio": self.dtl_ratio,
             "liftoff_probability": self.liftoff_probability,
-            "info": {k: (v if isinstance(v, int | float | str) else repr(v))
-                     for k, v in self.info.items()},
+            "info": {
+                k: (v if isinstance(v, int | float | str) else repr(v))
+                for k, v in self.info.items()
+            },
         }
 
     def plot(self, outputs: Sequence[str] | None = None, ax=None):
@@ -393,6 +392,7 @@ def response_from_system(
     solver: str = "auto",
     coherence=None,
     pade_order: int | None = None,
+    pade_sections: int | None = None,
     n_cut: float | None = None,
     extra_rows: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[RandomResponse, np.ndarray | None]:
@@ -427,6 +427,7 @@ def response_from_system(
             tracks=np.array([r.track for r in model.road_inputs], int),
             coherence=coherence,
             pade_order=pade_order,
+            pade_sections=pade_sections,
             n_cut=n_cut,
         )
         names = list(outputs) + [f"element row {i}" for i in range(Cy.shape[0] - ny)]
@@ -435,12 +436,17 @@ def response_from_system(
         cov_all = Ca @ P @ Ca.T
         nx = aug.n_vehicle
         state_cov = P[:nx, :nx]
-        # PSDs of the approximated system: G = 2·(C H) W (C H)^H, H = (iωI − A_a)⁻¹ B_w
-        E = np.broadcast_to(aug.Bw @ np.sqrt(2.0 * aug.W), (f.size, *aug.Bw.shape))
-        Xa, _ = solve_resolvent(aug.A, np.ascontiguousarray(E).astype(complex), f, solver=solver)
-        G = spectra_from_pseudo(np.matmul(Ca[:ny], Xa))
+        # PSDs of the approximated system: the filter and Padé responses as pseudo-excitations
+        Pw = aug.input_pseudo_excitations(f)
+        w = 2 * np.pi * f
+        UP = np.concatenate([Pw, 1j * w[:, None, None] * Pw], axis=1)
+        A_v, B_v = sys.state_space()
+        Xv, _ = solve_resolvent(A_v, np.matmul(B_v, UP), f, solver=solver)
+        G = spectra_from_pseudo(np.matmul(Cy[:ny], Xv) + np.matmul(Dy[:ny], UP))
         used = "lyapunov"
-        info.update(pade_order=aug.pade_order, filter=aug.description)
+        info.update(
+            pade_order=aug.pade_order, pade_sections=aug.pade_sections, filter=aug.description
+        )
     else:  # pragma: no cover - validated by the caller
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}")
     out_cov = cov_all[:ny, :ny]
@@ -476,6 +482,7 @@ def random_response(
     solver: Literal["auto", "modal", "solve", "loop"] = "auto",
     coherence=None,
     pade_order: int | None = None,
+    pade_sections: int | None = None,
     n_cut: float | None = None,
     coefficients: dict[str, Linearization] | None = None,
     equilibrium: Equilibrium | None = None,
@@ -508,8 +515,10 @@ def random_response(
         PEM linear solver (see :mod:`ridelab.spectral.pem`).
     coherence : float or callable, optional
         Coherence of left and right tracks (full cars); None = independent.
-    pade_order : int, optional
-        Padé order of the wheelbase delays (``method="lyapunov"``); default from the dynamics.
+    pade_order, pade_sections : int, optional
+        Each wheelbase delay is a cascade of ``pade_sections`` Padé ``[pade_order/pade_order]``
+        sections (``method="lyapunov"``); defaults 4 and enough sections to cover twice the
+        highest natural frequency.
     n_cut : float, optional
         Roll-off of the ISO shaping filter, cycles/m (``method="lyapunov"``; default the road's
         ``n_min``).
@@ -573,6 +582,7 @@ def random_response(
         solver=solver,
         coherence=coherence,
         pade_order=pade_order,
+        pade_sections=pade_sections,
         n_cut=n_cut,
     )
     return res
