@@ -61,6 +61,8 @@ class ModesResult:
         (linear part about zero deflection, no gravity — how papers usually quote them).
     speed : float
         Vehicle speed, m/s.
+    static_tyre_loads : dict of str to float
+        Static contact force of each tyre at the equilibrium, N (empty about the origin).
     """
 
     frequencies_hz: np.ndarray
@@ -74,6 +76,7 @@ class ModesResult:
     about: str
     speed: float
     model_name: str = ""
+    static_tyre_loads: dict[str, float] = field(default_factory=dict)
 
     def to_dataframe(self):
         """One row per undamped mode with its frequency and shape (pandas)."""
@@ -95,6 +98,7 @@ class ModesResult:
             "damped_frequencies_hz": self.damped_frequencies_hz.tolist(),
             "damping_ratios": self.damping_ratios.tolist(),
             "real_eigenvalues_1_s": self.real_eigenvalues.tolist(),
+            "static_tyre_loads_n": dict(self.static_tyre_loads),
             "dof_names": list(self.dof_names),
             "shapes": {d: self.shapes[i].tolist() for i, d in enumerate(self.dof_names)},
         }

@@ -78,6 +78,8 @@ def modes_cmd(
         m.natural_frequencies_hz, m.damped_frequencies_hz, m.damping_ratios, strict=True
     ):
         typer.echo(f"  damped mode: natural {fn:8.4f} Hz, damped {fd:8.4f} Hz, zeta {z:7.4f}")
+    for tyre, load in m.static_tyre_loads.items():
+        typer.echo(f"  static load of {tyre}: {load:.1f} N")
     typer.echo(m.to_dataframe().to_string(float_format=lambda x: f"{x: .4f}"))
 
 

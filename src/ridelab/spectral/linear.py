@@ -91,6 +91,7 @@ def modes(
         about=about,
         speed=speed,
         model_name=model.name,
+        static_tyre_loads=dict(sys.equilibrium.tyre_loads) if sys.equilibrium else {},
     )
 
 

@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ridelab.errors import ParameterTypeError
 from ridelab.model.elements.base import MemorylessElement
 from ridelab.model.params import param
 
@@ -51,6 +52,13 @@ class Tyre(MemorylessElement):
     c_v3: float = param(0.0, unit="N*s^4/m^4", doc="damping speed coefficient 3")
     lift_off: bool = True
     type_code: ClassVar[int] = 4
+
+    def _check(self) -> None:
+        if not isinstance(self.lift_off, bool):
+            raise ParameterTypeError(
+                f"{self.name}.lift_off = {self.lift_off!r} ({type(self.lift_off).__name__}): "
+                "expected True or False"
+            )
 
     def stiffness_at(self, speed: float) -> float:
         """Radial stiffness at vehicle speed ``speed`` (m/s), N/m."""
