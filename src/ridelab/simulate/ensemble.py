@@ -1,0 +1,2 @@
+def monte_carlo(*a, **k):
+    raise NotImplementedError

@@ -1,0 +1,93 @@
+"""Time-domain metrics of a simulation, computed with :mod:`ridelab.comfort`."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ridelab.comfort import (
+    crest_factor,
+    drive_safety_index,
+    peak_to_peak,
+    ride_comfort_index,
+    rms,
+    vdv,
+    weighted_rms,
+)
+from ridelab.errors import parameter_error
+
+__all__ = ["time_metrics"]
+
+
+def time_metrics(result, *, discard: float = 0.0) -> dict:
+    """RMS, range and comfort / road-holding metrics of every output of a simulation.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A simulation.
+    discard : float
+        Initial time to leave out (start transient), s; ``0 <= discard < duration``.
+
+    Returns
+    -------
+    dict
+        ``{output: {...}}`` with, for every output, ``rms``, ``peak_to_peak``, ``min``, ``max``
+        (output unit); for vertical accelerations (m/s²) also ``weighted_rms_wk`` (ISO 2631-1
+        Wk a_w, m/s²), ``vdv_wk`` (m/s^1.75), ``crest_factor_wk`` (-) and
+        ``ride_comfort_index`` (seed 003 eq. 36, -); for dynamic tyre loads (N)
+        ``dynamic_load_ratio`` (= drive-safety index, seed 003 eq. 37, -) against the tyre's
+        static load; for contact forces ``liftoff_fraction`` (share of the time with zero
+        contact force, -). JSON-friendly floats.
+
+    Notes
+    -----
+    The ISO weighting runs causally from the first kept sample (ISO 2631-1 clause 6.1);
+    discard at least a few seconds of a random-road run so that neither the start of the run
+    nor the filter's own transient dominates.
+    """
+    t = result.t
+    if not (0.0 <= discard < t[-1]):
+        raise parameter_error("discard", discard, f"must be in [0, {t[-1]!r}) s")
+    keep = t >= t[0] + discard - 1e-12
+    fs = result.fs
+    out: dict = {}
+    for name, y in result.outputs.items():
+        y = np.asarray(y)[keep]
+        unit = result.units.get(name, "")
+        m = {
+            "unit": unit,
+            "rms": float(rms(y)),
+            "peak_to_peak": float(peak_to_peak(y)),
+            "min": float(np.min(y)),
+            "max": float(np.max(y)),
+        }
+        if unit == "m/s^2":
+            m["weighted_rms_wk"] = float(weighted_rms(y, fs, "Wk"))
+            m["vdv_wk"] = float(vdv(y, fs, "Wk"))
+            if np.any(y != 0):
+                m["crest_factor_wk"] = float(crest_factor(y, fs, "Wk"))
+            m["ride_comfort_index"] = float(ride_comfort_index(y))
+        element = _element_of(result, name)
+        if element is not None and element in result.static_loads:
+            load = result.static_loads[element]
+            if name.startswith("dtl") or unit == "N" and "dtl" in name:
+                m["dynamic_load_ratio"] = float(drive_safety_index(y, load))
+            if "force" in name or "contact" in name:
+                m["liftoff_fraction"] = float(np.mean(y <= 0.0))
+            m["static_load"] = float(load)
+        out[name] = m
+    return out
+
+
+def _element_of(result, name: str):
+    """Tyre element behind a tyre output (by the naming convention of DESIGN §5)."""
+    loads = result.static_loads
+    if not loads:
+        return None
+    for tyre in loads:
+        suffix = tyre.replace("_tyre", "").replace("tyre", "")
+        if name in (f"dtl_{suffix}", f"tyre_force_{suffix}") or (
+            suffix == "" and name in ("dtl", "tyre_force")
+        ):
+            return tyre
+    return None
