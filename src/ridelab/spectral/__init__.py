@@ -10,6 +10,7 @@
 """
 
 from ridelab.spectral.linear import frequency_response, frf_matrices, modes
+from ridelab.spectral.linearization import EquivalentLinearization, equivalent_linearization
 from ridelab.spectral.response import RandomResponse, random_response
 from ridelab.spectral.roads import FilteredISORoad, filtered_iso8608
 
@@ -19,6 +20,8 @@ __all__ = [
     "frf_matrices",
     "random_response",
     "RandomResponse",
+    "equivalent_linearization",
+    "EquivalentLinearization",
     "FilteredISORoad",
     "filtered_iso8608",
 ]

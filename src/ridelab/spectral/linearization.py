@@ -1,0 +1,406 @@
+"""Gaussian equivalent (statistical) linearization on a spectral road — seed 000's iteration.
+
+Start from the system linearized at the static equilibrium; then repeat
+
+1. PEM on the current linear system → covariances of every nonlinear element's
+   ``(δ, δ̇, z…)`` (from the state covariance through the element's port vectors
+   ``δ = g·q + h·r``);
+2. each element's Gaussian equivalent-linear coefficients from the element contract
+   (``Element.equivalent_linear``: Wen's closed form for Bouc–Wen n = 1, Gauss–Hermite / Stein
+   otherwise, with the element's mean deflection);
+3. relaxation ``p ← λ·G(p) + (1 − λ)·p`` (seed 000 eq 27) and a new linear system,
+
+until the relative change of the coefficients (seed 000 eq 26, every coefficient group
+separately: ``‖G(p)_g − p_g‖ / ‖G(p)_g‖ < tol`` for g ∈ {k, c, f0, kz, rate_d, rate_v, rate_z})
+is below ``tol``. Mean deflections of asymmetric elements are updated with the mean-force
+balance ``Σ g_e (E[f_e] − f_e,static) = 0`` (quasi-Newton with the static tangent stiffness).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from ridelab.errors import ConvergenceError, EquilibriumError, ParameterError, parameter_error
+from ridelab.model.assembly import LinearSystem, linearize, resolve_port, static_equilibrium
+from ridelab.model.elements.base import GaussianStats, Linearization
+from ridelab.model.vehicle import VehicleModel
+from ridelab.results import check_frequencies
+from ridelab.road.spectral import SpectralRoad
+from ridelab.spectral.pem import SOLVERS
+from ridelab.spectral.response import (
+    RandomResponse,
+    _check_outputs,
+    _check_speed,
+    response_from_system,
+)
+
+__all__ = ["EquivalentLinearization", "equivalent_linearization", "coefficient_change"]
+
+_GROUPS = ("k", "c", "f0", "kz", "rate_d", "rate_v", "rate_z")
+
+
+@dataclass(frozen=True)
+class EquivalentLinearization:
+    """Result of :func:`equivalent_linearization`.
+
+    Attributes
+    ----------
+    converged : bool
+        Whether the coefficient change fell below ``tol``.
+    iterations : int
+        Number of PEM solves.
+    epsilon : float
+        Final relative coefficient change (seed 000 eq 26), -.
+    tol : float
+        Requested tolerance, -.
+    history : tuple of dict
+        One entry per iteration: ``iteration``, ``epsilon``, ``relaxation`` and every
+        nonlinear element's coefficients (``<element>.k`` N/m, ``.c`` N·s/m, ``.f0`` N,
+        ``.rate_v`` -, ``.rate_z`` 1/s …), its deflection std ``<element>.sigma_d`` (m) and the
+        RMS of the outputs (``rms.<output>``).
+    response : RandomResponse
+        Random response of the equivalent linear system (the last iterate).
+    coefficients : dict of str to Linearization
+        Equivalent-linear coefficients of every element used by ``response``.
+    system : LinearSystem
+        The equivalent linear system (the "linearized model").
+    element_stats : dict of str to GaussianStats
+        Means and covariances of each nonlinear element's ``(δ, δ̇, z…)`` (δ absolute, m).
+    model : VehicleModel
+        The nonlinear model.
+    message : str
+        Human-readable status.
+    """
+
+    converged: bool
+    iterations: int
+    epsilon: float
+    tol: float
+    history: tuple[dict, ...]
+    response: RandomResponse
+    coefficients: dict[str, Linearization]
+    system: LinearSystem
+    element_stats: dict[str, GaussianStats]
+    model: VehicleModel
+    message: str = ""
+
+    @property
+    def rms(self) -> dict[str, float]:
+        """RMS of the outputs of the equivalent linear system (``response.rms``)."""
+        return self.response.rms
+
+    def to_dataframe(self):
+        """The convergence history, one row per iteration (pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(list(self.history)).set_index("iteration")
+
+    def summary(self) -> dict:
+        """JSON-friendly summary: status, iterations and the response summary."""
+        return {
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "epsilon": self.epsilon,
+            "tol": self.tol,
+            "message": self.message,
+            "coefficients": {
+                n: {g: np.asarray(getattr(lin, g)).tolist() for g in _GROUPS}
+                for n, lin in self.coefficients.items()
+                if not self.model.element(n).is_linear
+            },
+            "response": self.response.summary(),
+        }
+
+
+def coefficient_change(
+    new: dict[str, Linearization], old: dict[str, Linearization], names: Sequence[str]
+) -> float:
+    """Largest relative change of a coefficient group, ``max_g ‖new_g − old_g‖/‖new_g‖`` (-)."""
+    eps = 0.0
+    for g in _GROUPS:
+        a = np.concatenate([np.ravel(getattr(new[n], g)) for n in names] or [np.zeros(0)])
+        b = np.concatenate([np.ravel(getattr(old[n], g)) for n in names] or [np.zeros(0)])
+        if a.shape != b.shape:
+            return np.inf
+        na = np.linalg.norm(a)
+        d = np.linalg.norm(a - b)
+        if na > 0:
+            eps = max(eps, d / na)
+        elif d > 0:
+            eps = np.inf
+    return float(eps)
+
+
+def _blend(new: Linearization, old: Linearization, lam: float) -> Linearization:
+    if lam == 1.0:
+        return new
+    kw = {}
+    for g in _GROUPS:
+        a, b = getattr(new, g), getattr(old, g)
+        if np.shape(a) != np.shape(b):
+            return new
+        kw[g] = lam * np.asarray(a) + (1.0 - lam) * np.asarray(b)
+        if g in ("k", "c", "f0"):
+            kw[g] = float(kw[g])
+    return Linearization(**kw)
+
+
+def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
+    """Rows ``(C, D)`` giving ``(δ, δ̇, z…)`` deviations of an element from ``x`` and ``u``."""
+    n, nz, nr = sys.n_dof, len(sys.state_names), sys.n_inputs
+    nx = 2 * n + nz
+    ns = lin.n_states
+    C = np.zeros((2 + ns, nx))
+    D = np.zeros((2 + ns, 2 * nr))
+    C[0, :n], D[0, :nr] = g, h
+    C[1, n : 2 * n], D[1, nr:] = g, h
+    cols = [i for i, s in enumerate(sys.state_names) if s.split("[")[0] == name]
+    if ns:
+        if len(cols) == ns:
+            for j, col in enumerate(cols):
+                C[2 + j, 2 * n + col] = 1.0
+        else:  # eliminated integrator state: z = rate_v·δ exactly
+            for j in range(ns):
+                C[2 + j] = lin.rate_v[j] * C[0]
+                D[2 + j] = lin.rate_v[j] * D[0]
+    return C, D
+
+
+def equivalent_linearization(
+    model: VehicleModel,
+    road: SpectralRoad,
+    *,
+    speed: float,
+    f,
+    outputs: Sequence[str] | None = None,
+    tol: float = 1e-4,
+    relaxation: float | Literal["auto"] = "auto",
+    max_iter: int = 200,
+    solver: Literal["auto", "modal", "solve", "loop"] = "auto",
+    coherence=None,
+    update_means: bool = True,
+    raise_on_failure: bool = True,
+    callback: Callable[[dict], None] | None = None,
+) -> EquivalentLinearization:
+    """Gaussian equivalent linearization of a nonlinear vehicle on a spectral road (seed 000).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The nonlinear vehicle (Bouc–Wen, polynomial, asymmetric, cubic-tyre, lift-off …
+        elements: every element type's ``equivalent_linear`` is used).
+    road : SpectralRoad
+        Spatial PSD ``Gd(n)`` of each track, m³.
+    speed : float
+        Vehicle speed, m/s (> 0).
+    f : array_like
+        Frequency grid, Hz (1-D, increasing, >= 0); covariances are trapezoidal integrals
+        over it, so it must cover the response band.
+    outputs : sequence of str, optional
+        Outputs of the final response (default all but absolute contact forces).
+    tol : float
+        Convergence tolerance on the relative coefficient change (seed 000 eq 26), -.
+    relaxation : float in (0, 1] or "auto"
+        Under-relaxation λ of eq 27. ``"auto"``: λ = 1, halved (down to 1/16) whenever the
+        change grows from one iteration to the next (oscillation).
+    max_iter : int
+        Maximum number of iterations.
+    solver : {"auto", "modal", "solve", "loop"}
+        PEM solver.
+    coherence : float or callable, optional
+        Left/right track coherence (full cars).
+    update_means : bool
+        Update the mean deflections of asymmetric elements (mean-force balance).
+    raise_on_failure : bool
+        Raise :class:`ConvergenceError` when not converged (default); with False, return
+        the last iterate with ``converged=False`` and the reason in ``message``.
+    callback : callable, optional
+        Called with each history entry (progress reporting).
+
+    Returns
+    -------
+    EquivalentLinearization
+
+    Raises
+    ------
+    ConvergenceError
+        Not converged in ``max_iter`` iterations, or the equivalent system became unstable.
+    ParameterError, UnknownOutputError, EquilibriumError
+        Bad input, as for :func:`random_response`.
+
+    Notes
+    -----
+    Bouc–Wen (n = 1, zero means) uses Wen's coefficients
+    ``c_e = √(2/π)(β E[δ̇z]/σ_δ̇ + γ σ_z) − A``, ``k_e = √(2/π)(β σ_δ̇ + γ E[δ̇z]/σ_z)``,
+    ``ż ≈ −c_e δ̇ − k_e z`` (seed 000 eqs 4–5, 13–14). Memoryless elements use
+    ``k = E[∂f/∂δ]``, ``c = E[∂f/∂δ̇]`` and ``f0 = E[f]`` by Gauss–Hermite quadrature.
+
+    Examples
+    --------
+    >>> import numpy as np, ridelab as rl
+    >>> car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    >>> road = rl.road.iso8608(gd_n0=5.07e-4, n_min=1e-4, n_max=100.0)
+    >>> el = rl.equivalent_linearization(car, road, speed=20.0, f=np.linspace(0.05, 80, 4000))
+    >>> el.converged
+    True
+    """
+    speed = _check_speed(speed)
+    f = check_frequencies(f)
+    if not isinstance(road, SpectralRoad):
+        raise ParameterError(
+            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
+            "(rl.road.iso8608(...), ...)"
+        )
+    outputs = _check_outputs(model, outputs)
+    if not (isinstance(tol, int | float) and np.isfinite(tol) and tol > 0):
+        raise parameter_error("tol", tol, "must be a finite number > 0 (relative change)")
+    auto = relaxation == "auto"
+    if not auto and not (
+        isinstance(relaxation, int | float)
+        and not isinstance(relaxation, bool)
+        and 0 < relaxation <= 1
+    ):
+        raise parameter_error("relaxation", relaxation, "must be in (0, 1] or 'auto'")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, int) or max_iter < 1:
+        raise parameter_error("max_iter", max_iter, "must be an int >= 1")
+    if solver not in SOLVERS:
+        raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
+
+    eq = static_equilibrium(model, speed=speed)
+    settled = eq.model
+    ports = {e.name: resolve_port(settled, e.port) for e in settled.elements}
+    nonlinear = [e for e in settled.elements if not e.is_linear]
+    names = [e.name for e in nonlinear]
+    coeffs: dict[str, Linearization] = {}
+    for e in settled.elements:
+        d0 = eq.deflections[e.name]
+        coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed)
+    sys0 = linearize(model, speed=speed, equilibrium=eq)
+    K0 = sys0.K
+    mu_q = np.zeros(len(model.dof_names))
+    lam = 1.0 if auto else float(relaxation)
+    history: list[dict] = []
+    eps_prev = np.inf
+    eps = np.inf
+    converged = False
+    message = ""
+    stats: dict[str, GaussianStats] = {}
+    res = None
+    sys = sys0
+    for it in range(1, max_iter + 1):
+        try:
+            sys = linearize(model, speed=speed, coefficients=coeffs, equilibrium=eq)
+            rows, spans, pos = [], {}, 0
+            for e in nonlinear:
+                g, h = ports[e.name]
+                C, D = _element_rows(sys, e.name, coeffs[e.name], g, h)
+                rows.append((C, D))
+                spans[e.name] = slice(pos, pos + C.shape[0])
+                pos += C.shape[0]
+            extra = (
+                (np.vstack([r[0] for r in rows]), np.vstack([r[1] for r in rows])) if rows else None
+            )
+            res, cov = response_from_system(
+                sys,
+                road,
+                speed=speed,
+                f=f,
+                outputs=outputs,
+                solver=solver,
+                coherence=coherence,
+                extra_rows=extra,
+            )
+        except EquilibriumError as exc:
+            message = f"iteration {it}: the equivalent linear system is unstable ({exc})"
+            if it == 1 or raise_on_failure:
+                raise ConvergenceError(
+                    f"equivalent linearization of model {model.name!r} failed: {message}; "
+                    "try relaxation=0.3"
+                ) from exc
+            break
+        if not nonlinear:
+            converged, eps = True, 0.0
+            history.append({"iteration": it, "epsilon": 0.0, "relaxation": lam})
+            break
+        new: dict[str, Linearization] = dict(coeffs)
+        entry: dict = {"iteration": it}
+        for e in nonlinear:
+            s = spans[e.name]
+            c_e = cov[s, s]
+            mean = np.zeros(c_e.shape[0])
+            g, _ = ports[e.name]
+            mean[0] = eq.deflections[e.name] + float(g @ mu_q)
+            st = GaussianStats(mean=mean, cov=c_e)
+            stats[e.name] = st
+            new[e.name] = e.equivalent_linear(st, speed=speed)
+            entry[f"{e.name}.sigma_d"] = float(np.sqrt(max(c_e[0, 0], 0.0)))
+        eps = coefficient_change(new, coeffs, names)
+        if auto and eps > eps_prev and it > 2:
+            lam = max(lam / 2.0, 1.0 / 16.0)
+        entry["epsilon"] = eps
+        entry["relaxation"] = lam
+        for n in names:
+            lin = new[n]
+            for gname in _GROUPS:
+                val = np.ravel(getattr(lin, gname))
+                if val.size == 1:
+                    entry[f"{n}.{gname}"] = float(val[0])
+                else:
+                    for j, v in enumerate(val):
+                        entry[f"{n}.{gname}[{j}]"] = float(v)
+        for o, r in res.rms.items():
+            entry[f"rms.{o}"] = r
+        history.append(entry)
+        if callback is not None:
+            callback(entry)
+        if eps < tol:
+            converged = True
+            break
+        eps_prev = eps
+        # relaxation (eq 27) and the mean-force balance
+        coeffs = {n: _blend(new[n], coeffs[n], lam) if n in names else coeffs[n] for n in coeffs}
+        if update_means:
+            resid = np.zeros(len(model.dof_names))
+            for e in nonlinear:
+                g, _ = ports[e.name]
+                resid += g * (eq.forces[e.name] - new[e.name].f0)
+            if np.any(resid):
+                try:
+                    mu_q = mu_q + lam * np.linalg.solve(K0, resid)
+                except np.linalg.LinAlgError:  # pragma: no cover - K0 is checked by eq
+                    pass
+    if not converged and not message:
+        message = (
+            f"not converged after {len(history)} iterations: relative coefficient change "
+            f"{eps:.3g} > tol = {tol:g}"
+        )
+    if converged:
+        message = f"converged in {len(history)} iterations (change {eps:.3g} < tol = {tol:g})"
+    if not converged and raise_on_failure:
+        raise ConvergenceError(
+            f"equivalent linearization of model {model.name!r} at {speed:g} m/s: {message}; "
+            "try relaxation=0.3, a larger max_iter, or check the road level "
+            "(raise_on_failure=False returns the last iterate)"
+        )
+    assert res is not None
+    return EquivalentLinearization(
+        converged=converged,
+        iterations=len(history),
+        epsilon=float(eps),
+        tol=float(tol),
+        history=tuple(history),
+        response=res,
+        coefficients=dict(coeffs),
+        system=sys,
+        element_stats=stats,
+        model=model,
+        message=message,
+    )
+
+
+del dataclasses, field
