@@ -21,6 +21,7 @@ __all__ = [
     "IntegrationError",
     "DivergenceError",
     "ConvergenceError",
+    "ScenarioError",
     "parameter_error",
 ]
 
@@ -80,6 +81,10 @@ class DivergenceError(IntegrationError):
 
 class ConvergenceError(RidelabError, RuntimeError):
     """An iteration (equivalent linearization, continuation, root finding) did not converge."""
+
+
+class ScenarioError(RidelabError, ValueError):
+    """A scenario file is invalid; the message lists every problem with its key path."""
 
 
 def parameter_error(path: str, value: Any, rule: str) -> ParameterError:

@@ -150,6 +150,62 @@ def demo_cmd(
     typer.echo(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
 
 
+@app.command("validate")
+def validate_cmd(
+    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
+) -> None:
+    """Check a scenario file; list every problem with its key path."""
+    from ridelab.io.scenario import load_scenario
+
+    try:
+        sc = load_scenario(scenario)
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    analyses = [
+        k
+        for k in ("modes", "frf", "random", "equivalent_linearization", "simulate")
+        if getattr(sc, k) is not None
+    ]
+    typer.echo(
+        f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {analyses})"
+    )
+
+
+@app.command("run")
+def run_cmd(
+    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
+    as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+) -> None:
+    """Run a scenario: summary.json, CSV tables and PNG figures per analysis and speed.
+    An interrupted run resumes where it stopped."""
+    import sys
+
+    from ridelab.io.run import run_scenario
+    from ridelab.io.scenario import load_scenario
+
+    try:
+        sc = load_scenario(scenario)
+        if sys.stderr.isatty() and not as_json:
+            from rich.progress import Progress
+
+            with Progress(transient=True) as bar:
+                task = bar.add_task("running", total=None)
+
+                def progress(label, done, total):
+                    bar.update(task, completed=done, total=total, description=label)
+
+                summary = run_scenario(sc, out, progress=progress)
+        else:
+            summary = run_scenario(sc, out)
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+    else:
+        typer.echo(f"wrote {out / 'summary.json'}")
+
+
 def main() -> None:  # pragma: no cover - console entry point
     app()
 
