@@ -128,3 +128,12 @@ def test_hnes_printed_stiffness_is_one_option_away():
 
 def linear_states(model):
     return [e.name for e in model.elements if e.n_states]
+
+
+def test_lift_off_tyre_counts_in_the_linear_part_about_the_origin():
+    a = rl.modes(rl.preset("ford-granada-half-car"), about="origin").frequencies_hz
+    b = rl.modes(rl.preset("ford-granada-half-car").replace(
+        {"front_tyre.lift_off": False, "rear_tyre.lift_off": False}), about="origin"
+    ).frequencies_hz
+    np.testing.assert_allclose(a, b, rtol=1e-12)
+    assert a[0] > 0.5

@@ -88,7 +88,9 @@ class Tyre(MemorylessElement):
         kd = self.stiffness_at(speed) + 3 * self.k_cubic * d**2
         cd = np.full(np.shape(v), self.damping_at(speed))
         if self.lift_off:
-            on = self.in_contact(d, v, speed=speed)
+            # the contact side of the kink counts at its boundary, so that the linear part of
+            # an unloaded tyre (δ = 0, about the origin) is its stiffness, not zero
+            on = (d <= 0) & (self._bilateral(d, np.asarray(v, float), speed) <= 0)
             kd, cd = np.where(on, kd, 0.0), np.where(on, cd, 0.0)
         return kd, cd
 
