@@ -40,6 +40,25 @@ def _as_list(x) -> list[Element]:
     return list(x) if isinstance(x, list | tuple) else [x]
 
 
+#: outputs every body with pitch has: bounce acceleration at the CG and pitch acceleration
+_CG_AND_PITCH = (
+    Output(
+        "body_acc_cg",
+        "acceleration",
+        at("body", "cg"),
+        unit="m/s^2",
+        description="body vertical acceleration at the centre of gravity",
+    ),
+    Output(
+        "pitch_acc",
+        "acceleration",
+        dof("body.theta"),
+        unit="rad/s^2",
+        description="body pitch acceleration (positive = nose down)",
+    ),
+)
+
+
 def quarter_car_outputs(tyre: str = "tyre") -> tuple[Output, ...]:
     """Standard quarter-car outputs: ``body_acc``, ``sws``, ``dtl``, ``tyre_force``, …"""
     return (
@@ -112,20 +131,7 @@ def half_car_outputs(seat: str | None = None) -> tuple[Output, ...]:
             unit="m/s^2",
             description="body vertical acceleration above the rear axle",
         ),
-        Output(
-            "body_acc_cg",
-            "acceleration",
-            at("body", "cg"),
-            unit="m/s^2",
-            description="body vertical acceleration at the centre of gravity",
-        ),
-        Output(
-            "pitch_acc",
-            "acceleration",
-            dof("body.theta"),
-            unit="rad/s^2",
-            description="body pitch acceleration (positive = nose down)",
-        ),
+        *_CG_AND_PITCH,
         Output(
             "body_disp_cg",
             "displacement",
@@ -286,20 +292,7 @@ def full_car_outputs() -> tuple[Output, ...]:
     """Standard full-car outputs: per corner ``body_acc_fl`` …, ``sws_fl`` …, ``dtl_fl`` …;
     ``body_acc_cg``, ``pitch_acc``, ``roll_acc``."""
     outs = [
-        Output(
-            "body_acc_cg",
-            "acceleration",
-            at("body", "cg"),
-            unit="m/s^2",
-            description="body vertical acceleration at the centre of gravity",
-        ),
-        Output(
-            "pitch_acc",
-            "acceleration",
-            dof("body.theta"),
-            unit="rad/s^2",
-            description="body pitch acceleration (positive = nose down)",
-        ),
+        *_CG_AND_PITCH,
         Output(
             "roll_acc",
             "acceleration",
