@@ -1,0 +1,158 @@
+"""Accuracy against independent sources: convergence order, cross-method agreement, energy,
+lift-off."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+
+
+def _rms(x):
+    return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
+
+
+def test_rk4_converges_at_order_four():
+    """Smooth case: nonlinear-spring quarter car under a harmonic road; RK4 errors against a
+    tight dopri5 reference fall by 2⁴ per halving of dt."""
+    car = rl.preset("elantra-quarter-car-nl-spring")
+    road = rl.road.harmonic(0.01, frequency=3.0)
+    ref = rl.simulate(
+        car, road, speed=20.0, duration=1.0, dt=2.5e-4, method="dopri5", rtol=1e-13, atol=1e-15
+    )
+    errs = []
+    dts = (4e-3, 2e-3, 1e-3)
+    for dt in dts:
+        sim = rl.simulate(car, road, speed=20.0, duration=1.0, dt=dt)
+        step = int(round(dt / 2.5e-4))
+        errs.append(np.max(np.abs(sim.states - ref.states[::step])))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all((orders > 3.6) & (orders < 4.4)), (errs, orders)
+
+
+def test_dopri5_converges_with_tolerance():
+    car = rl.preset("elantra-quarter-car-nl-spring")
+    road = rl.road.harmonic(0.01, frequency=3.0)
+    kw = dict(speed=20.0, duration=1.0, dt=0.02, method="dopri5")  # coarse road/output grid
+    ref = rl.simulate(car, road, rtol=1e-13, atol=1e-15, **kw)
+    e1 = rl.simulate(car, road, rtol=1e-5, atol=1e-8, **kw)
+    e2 = rl.simulate(car, road, rtol=1e-9, atol=1e-12, **kw)
+    d1 = np.max(np.abs(e1.states - ref.states))
+    d2 = np.max(np.abs(e2.states - ref.states))
+    assert d2 < d1 / 20
+    assert e2.stats["steps"] > e1.stats["steps"]
+
+
+@pytest.fixture(scope="module")
+def bouc_wen_runs():
+    """Bouc–Wen half car (α = 0.7) on a class C road at 20 m/s, three integrators."""
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    prof = rl.road.synthesize(rl.road.iso8608("C"), length=200.0, dx=0.05, seed=7)
+    kw = dict(speed=20.0, duration=3.0, dt=1e-3)
+    return {
+        "rk4": rl.simulate(car, prof, **kw),
+        "dopri5": rl.simulate(car, prof, method="dopri5", **kw),
+        "scipy-RK45": rl.simulate(car, prof, method="scipy-RK45", rtol=1e-8, atol=1e-10, **kw),
+    }
+
+
+@pytest.mark.parametrize(
+    "output", ["body_acc_front", "body_acc_rear", "pitch_acc", "sws_front", "dtl_rear"]
+)
+def test_rk4_dopri5_solve_ivp_agree_on_rms(bouc_wen_runs, output):
+    ref = _rms(bouc_wen_runs["dopri5"].outputs[output][500:])
+    for m in ("rk4", "scipy-RK45"):
+        val = _rms(bouc_wen_runs[m].outputs[output][500:])
+        assert abs(val / ref - 1) < 1e-4, (m, output, val, ref)
+
+
+def test_hysteresis_is_active_in_the_agreement_case(bouc_wen_runs):
+    """The cross-check exercises the Bouc–Wen state (not a linear spring in disguise)."""
+    sim = bouc_wen_runs["rk4"]
+    col = sim.state_names.index("front_suspension.u [m]")
+    u = sim.states[:, col]
+    assert np.ptp(u) > 1e-3  # the hysteretic variable moves by millimetres
+
+
+@pytest.mark.slow
+def test_agreement_full_20_s_run():
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    prof = rl.road.synthesize(rl.road.iso8608("C"), length=500.0, dx=0.05, seed=1)
+    kw = dict(speed=20.0, duration=20.0, dt=1e-3)
+    a = rl.simulate(car, prof, **kw)
+    b = rl.simulate(car, prof, method="dopri5", **kw)
+    c = rl.simulate(car, prof, method="scipy-RK45", rtol=1e-8, atol=1e-10, **kw)
+    for o in ("body_acc_front", "body_acc_rear"):
+        r = _rms(b.outputs[o][5000:])
+        assert abs(_rms(a.outputs[o][5000:]) / r - 1) < 1e-4
+        assert abs(_rms(c.outputs[o][5000:]) / r - 1) < 1e-4
+
+
+def _energy(sim, car):
+    ms, mu = 250.0, 35.0
+    ks, kt = 16000.0, 160000.0
+    zs, zu = sim.outputs["body_disp"], sim.outputs["wheel_disp"]
+    i = sim.state_names.index("body.z_dot [m/s]")
+    vs, vu = sim.states[:, i], sim.states[:, i + 1]
+    return 0.5 * ms * vs**2 + 0.5 * mu * vu**2 + 0.5 * ks * (zs - zu) ** 2 + 0.5 * kt * zu**2
+
+
+def test_undamped_linear_model_conserves_energy_to_fourth_order(make_quarter_car):
+    """No damping, no gravity: after a bump has passed, the energy stays constant up to the
+    integrator's error. RK4's amplification factor on an undamped mode is
+    ``|R(iωh)| = 1 − (ωh)⁶/144 + …``, so the energy drift over a fixed time is O(dt⁵) — at least
+    fourth order, observed ≈ 2⁵ per halving."""
+    car = make_quarter_car(cs=0.0, ct=0.0, gravity=0.0)
+    bump = rl.road.bump(0.02, start=0.05, duration=0.1)
+    drifts = []
+    for dt in (2e-3, 1e-3):
+        sim = rl.simulate(car, bump, speed=10.0, duration=5.0, dt=dt)
+        e = _energy(sim, car)
+        after = sim.t >= 0.2
+        e0 = e[after][0]
+        assert e0 > 1.0  # the bump did put energy in
+        drifts.append(np.max(np.abs(e[after] - e0)) / e0)
+    assert drifts[1] < 1e-5
+    assert 2**4 < drifts[0] / drifts[1] < 2**5.5
+    # dopri5 at tight tolerance conserves it to its tolerance
+    sim = rl.simulate(
+        car, bump, speed=10.0, duration=5.0, dt=1e-3, method="dopri5", rtol=1e-11, atol=1e-13
+    )
+    e = _energy(sim, car)[sim.t >= 0.2]
+    assert np.max(np.abs(e - e[0])) / e[0] < 1e-8
+
+
+def test_tyre_lifts_off_exactly_when_dynamic_load_exceeds_static_load(make_quarter_car):
+    """Bump test: the unilateral tyre leaves the road at the first instant the bilateral
+    model's dynamic load reaches −(static load); while airborne the contact force is zero
+    and the dynamic load is exactly −static."""
+    b = rl.road.bump(0.11, start=0.5, duration=0.1)
+    kw = dict(speed=20.0, duration=1.5, dt=2e-4)
+    uni = rl.simulate(make_quarter_car(lift_off=True, ct=100.0), b, **kw)
+    bil = rl.simulate(make_quarter_car(lift_off=False, ct=100.0), b, **kw)
+    static = uni.static_loads["tyre"]
+    assert static == pytest.approx((250.0 + 35.0) * 9.81, rel=1e-9)
+    contact = uni.outputs["tyre_force"]
+    dtl = uni.outputs["dtl"]
+    air = contact == 0.0
+    assert air.sum() > 10
+    np.testing.assert_allclose(dtl[air], -static, rtol=1e-12)
+    assert np.all(dtl[~air] > -static)
+    assert np.all(contact >= 0.0)
+    # identical until the bilateral dynamic load first exceeds the static load
+    first_bil = int(np.argmax(bil.outputs["dtl"] <= -static))
+    first_uni = int(np.argmax(air))
+    assert abs(first_uni - first_bil) <= 1
+    np.testing.assert_allclose(uni.states[:first_bil], bil.states[:first_bil], atol=1e-12)
+
+
+def test_rear_wheel_sees_the_front_track_delayed():
+    car = rl.preset("seed000-calibrated-half-car")
+    b = rl.road.bump(0.02, start=0.1, duration=0.05)
+    sim = rl.simulate(car, b, speed=10.0, duration=1.0, dt=1e-3)
+    tau = (car.get("body.a") + car.get("body.b")) / 10.0
+    np.testing.assert_allclose(sim.road[:, 0], b.elevation(sim.t), atol=1e-15)
+    np.testing.assert_allclose(sim.road[:, 1], b.elevation(sim.t - tau), atol=1e-15)
+    k = int(round(tau / 1e-3))
+    assert abs(np.argmax(sim.outputs["dtl_rear"]) - np.argmax(sim.outputs["dtl_front"]) - k) <= 3

@@ -1,0 +1,142 @@
+"""Contract: the compiled element laws equal the python ``force``/``state_rate`` of every
+element type (reference and compiled backends agree)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ridelab.model import at
+from ridelab.model.elements import (
+    ELEMENT_TYPES,
+    BoucWenSpring,
+    CubicSpringDamper,
+    LinearSpringDamper,
+    PolynomialDamper,
+    PolynomialSpring,
+    SpencerMRDamper,
+    Tyre,
+)
+from ridelab.model.elements.control import CONTROL_ELEMENT_TYPES, PIDActuator, SemiActiveDamper
+from ridelab.simulate import _kernels as K
+
+T, B = at("body"), at("wheel")
+
+EXAMPLES = {
+    LinearSpringDamper: LinearSpringDamper(name="e", top=T, bottom=B, k=2e4, c=1500.0),
+    PolynomialSpring: PolynomialSpring(
+        name="e", top=T, bottom=B, k0=-2316.4, k1=12394.0, k2=-73696.0, k3=3170400.0
+    ),
+    PolynomialDamper: PolynomialDamper(
+        name="e", top=T, bottom=B, c1=1385.4, c2=-524.28, c3=40.0, c1_bump=900.0, c2_bump=300.0
+    ),
+    CubicSpringDamper: CubicSpringDamper(name="e", top=T, bottom=B, k3=1e6, c=30.0),
+    Tyre: Tyre(
+        name="e",
+        top=T,
+        bottom=B,
+        k=2e5,
+        k_cubic=1e6,
+        c=200.0,
+        k_v1=-5501.6,
+        k_v2=520.36,
+        c_v1=-30.11,
+        lift_off=True,
+    ),
+    BoucWenSpring: BoucWenSpring(
+        name="e",
+        top=T,
+        bottom=B,
+        k=2e4,
+        c=1000.0,
+        alpha=0.6,
+        A=1.0,
+        beta=50.0,
+        gamma=30.0,
+        n=1.0,
+        d_static=-0.05,
+    ),
+    SpencerMRDamper: SpencerMRDamper(name="e", top=T, bottom=B, voltage=1.5, x0=0.01),
+    SemiActiveDamper: SemiActiveDamper(
+        name="e", top=T, bottom=B, c_min=300.0, c_max=4000.0, c_sky=2500.0, c_ground=500.0
+    ),
+    PIDActuator: PIDActuator(name="e", top=T, bottom=B, kp=1e4, ki=2e3, kd=800.0, f_max=1500.0),
+}
+VARIANTS = [
+    BoucWenSpring(
+        name="e", top=T, bottom=B, k=1.0, alpha=-0.3, A=1.0, beta=0.5, gamma=0.5, n=1.0, D=0.1
+    ),
+    BoucWenSpring(
+        name="e", top=T, bottom=B, k=3e4, alpha=0.5, A=1.2, beta=2e3, gamma=-500.0, n=2.5
+    ),
+    Tyre(name="e", top=T, bottom=B, k=2e5, c=100.0, lift_off=False),
+    SemiActiveDamper(
+        name="e", top=T, bottom=B, c_min=300.0, c_max=4000.0, c_sky=2500.0, on_off=True
+    ),
+    SpencerMRDamper(name="e", top=T, bottom=B, n=1.0),
+    PIDActuator(name="e", top=T, bottom=B, kp=-3e3, kd=100.0),
+]
+
+
+def test_every_element_type_has_an_example():
+    assert set(EXAMPLES) == set(ELEMENT_TYPES) | set(CONTROL_ELEMENT_TYPES)
+
+
+def _compiled(e, d, v, z, y, ydot, speed):
+    p = e.parameter_row(speed=speed).astype(float)
+    zz = np.asarray(z, float).copy() if e.n_states else np.zeros(1)
+    zd = np.zeros(max(1, e.n_states))
+    f = K.element_force(e.type_code, p, d, v, y, ydot, zz, 0, zd)
+    return f, zd[: e.n_states]
+
+
+def _reference(e, d, v, z, y, ydot, speed):
+    zz = np.asarray(z, float) if e.n_states else None
+    if e.type_code >= 8:
+        f = float(e.force(d, v, zz, speed=speed, y=y, ydot=ydot))
+        rate = e.state_rate(d, v, zz, y=y) if e.n_states else np.zeros(0)
+    else:
+        f = float(e.force(d, v, zz, speed=speed))
+        rate = e.state_rate(d, v, zz) if e.n_states else np.zeros(0)
+    return f, np.asarray(rate, float).reshape(-1)
+
+
+states = st.tuples(
+    st.floats(-0.08, 0.08),
+    st.floats(-2.0, 2.0),
+    st.floats(-0.02, 0.02),
+    st.floats(-0.05, 0.05),
+    st.floats(-0.05, 0.05),
+    st.floats(-1.5, 1.5),
+    st.floats(0.0, 30.0),
+)
+
+
+@pytest.mark.parametrize(
+    "element", [*EXAMPLES.values(), *VARIANTS], ids=lambda e: f"{type(e).__name__}"
+)
+@settings(max_examples=60, deadline=None)
+@given(s=states)
+def test_compiled_force_equals_python_force(element, s):
+    d, v, z1, z2, y, ydot, speed = s
+    z = [z1, z2][: element.n_states]
+    if isinstance(element, SpencerMRDamper):
+        z = [z1, d + z2]
+    f_c, r_c = _compiled(element, d, v, z, y, ydot, speed)
+    f_p, r_p = _reference(element, d, v, z, y, ydot, speed)
+    scale = 1.0 + abs(f_p)
+    assert abs(f_c - f_p) <= 1e-12 * scale + 1e-9 * scale, (f_c, f_p)
+    np.testing.assert_allclose(r_c, r_p, rtol=1e-12, atol=1e-12)
+
+
+def test_tyre_branches_and_zero_velocity_edge():
+    t = EXAMPLES[Tyre]
+    for d, v in [(-0.01, 0.0), (0.01, -1.0), (-0.001, 5.0), (0.0, 0.0)]:
+        assert _compiled(t, d, v, [], 0, 0, 10.0)[0] == pytest.approx(
+            float(t.force(d, v, speed=10.0)), abs=1e-12
+        )
+    sa = EXAMPLES[SemiActiveDamper]
+    assert _compiled(sa, 0.01, 0.0, [], 0.0, 0.3, 0.0)[0] == 0.0
+    assert float(sa.force(0.01, 0.0, ydot=0.3)) == 0.0
