@@ -96,3 +96,39 @@ def test_validate_command(tmp_path):
     example = Path(__file__).resolve().parents[2] / "examples" / "seed000-linear.toml"
     res = runner.invoke(app, ["validate", str(example)])
     assert res.exit_code == 0, res.output
+
+
+SWEEP = """
+speeds = [15.0, 20.0]
+[vehicle]
+preset = "seed000-calibrated-half-car"
+[road]
+iso8608 = "C"
+[random]
+n = 200
+outputs = ["body_acc_front", "sws_front"]
+[sweep]
+parameters = { "front_suspension.c" = [1000.0, 1500.0, 2000.0] }
+"""
+
+
+def test_sweep_on_a_process_pool_equals_sequential_and_is_labelled(tmp_path):
+    from ridelab.io.run import run_scenario
+
+    sc = parse_scenario(__import__("tomllib").loads(SWEEP))
+    seq = run_scenario(sc, tmp_path / "seq")
+    par = run_scenario(sc, tmp_path / "par", workers=2)
+    assert seq["results"] == par["results"]
+    import xarray as xr
+
+    ds = xr.open_dataset(tmp_path / "par" / "sweep.nc", engine="scipy")
+    var = ds["random.rms.sws_front"]
+    assert var.dims == ("speed", "front_suspension.c") and var.attrs["units"] == "m"
+    # independent point check: the library call at one grid point
+    car = sc.vehicle.build().replace({"front_suspension.c": 2000.0})
+    ref = rl.random_response(car, sc.road.build(), speed=15.0, f=np.geomspace(0.05, 80, 200))
+    assert float(var.sel(speed=15.0, **{"front_suspension.c": 2000.0})) == pytest.approx(
+        ref.rms["sws_front"], rel=1e-12
+    )
+    # more damping, less suspension travel at both speeds
+    assert np.all(np.diff(var.values, axis=1) < 0)

@@ -176,9 +176,11 @@ def run_cmd(
     scenario: Path = typer.Argument(..., help="Scenario TOML file."),
     out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+    workers: int = typer.Option(None, help="Local worker processes for the tasks."),
+    scheduler: str = typer.Option(None, help="Dask scheduler address, tcp://HOST:PORT."),
 ) -> None:
-    """Run a scenario: summary.json, CSV tables and PNG figures per analysis and speed.
-    An interrupted run resumes where it stopped."""
+    """Run a scenario: summary.json, CSV tables and PNG figures per analysis, speed and sweep
+    point (sweep.nc for sweeps). An interrupted run resumes where it stopped."""
     import sys
 
     from ridelab.io.run import run_scenario
@@ -195,9 +197,11 @@ def run_cmd(
                 def progress(label, done, total):
                     bar.update(task, completed=done, total=total, description=label)
 
-                summary = run_scenario(sc, out, progress=progress)
+                summary = run_scenario(
+                    sc, out, progress=progress, workers=workers, scheduler=scheduler
+                )
         else:
-            summary = run_scenario(sc, out)
+            summary = run_scenario(sc, out, workers=workers, scheduler=scheduler)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     if as_json:

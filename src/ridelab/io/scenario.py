@@ -133,6 +133,21 @@ class SimulateSpec(_Strict):
     seed: int = 1
 
 
+class SweepSpec(_Strict):
+    """Design parameters to sweep: parameter path to its values; the grid is their product."""
+
+    parameters: dict[str, list[float | bool]] = Field(min_length=1)
+    workers: int | None = Field(None, ge=1, description="local worker processes")
+    scheduler: str | None = Field(None, description="Dask scheduler address tcp://HOST:PORT")
+
+    @model_validator(mode="after")
+    def _nonempty(self):
+        empty = [k for k, v in self.parameters.items() if not v]
+        if empty:
+            raise ValueError(f"sweep parameters {empty} have no values")
+        return self
+
+
 class Scenario(_Strict):
     """A validated scenario."""
 
@@ -145,6 +160,7 @@ class Scenario(_Strict):
     random: RandomSpec | None = None
     equivalent_linearization: LinearizationSpec | None = None
     simulate: SimulateSpec | None = None
+    sweep: SweepSpec | None = None
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -182,7 +198,12 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
         raise ScenarioError(_format(exc, source)) from None
     problems = []
     try:
-        sc.vehicle.build()
+        model = sc.vehicle.build()
+        if sc.sweep is not None:
+            from ridelab.sweep import parameter_grid
+
+            for point in parameter_grid(sc.sweep.parameters):
+                model.replace(point)
     except RidelabError as exc:
         problems.append(f"  vehicle: {exc}")
     if sc.road is not None:

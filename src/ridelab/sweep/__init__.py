@@ -1,1 +1,6 @@
-"""ridelab.sweep — see DESIGN.md §1."""
+"""ridelab.sweep — parameter grids and the executor-based runner (local pool, Dask cluster)."""
+
+from ridelab.sweep.grid import parameter_grid
+from ridelab.sweep.runner import execute, executor_for
+
+__all__ = ["execute", "executor_for", "parameter_grid"]

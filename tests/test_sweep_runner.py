@@ -1,0 +1,44 @@
+"""The executor-based runner: order, completion callbacks, errors, bad settings."""
+
+from __future__ import annotations
+
+import pytest
+
+from ridelab.errors import ParameterError
+from ridelab.sweep import execute, executor_for, parameter_grid
+
+
+def _square(x):
+    if x == 13:
+        raise ValueError("unlucky")
+    return x * x
+
+
+def test_results_in_task_order_on_a_pool_and_sequentially():
+    seen = []
+    with executor_for(workers=2) as ex:
+        out = execute(_square, list(range(8)), executor=ex, on_done=lambda i, r: seen.append(i))
+    assert out == [x * x for x in range(8)] and sorted(seen) == list(range(8))
+    assert execute(_square, [3, 4]) == [9, 16]
+
+
+def test_a_failing_task_raises_after_the_others_are_reported():
+    seen = []
+    with executor_for(workers=2) as ex, pytest.raises(ValueError, match="unlucky"):
+        execute(_square, [1, 13, 2], executor=ex, on_done=lambda i, r: seen.append(r))
+    assert sorted(seen) == [1, 4]
+
+
+def test_bad_worker_count_and_empty_grid():
+    with pytest.raises(ParameterError, match="workers = 0"), executor_for(workers=0):
+        pass
+    with pytest.raises(ParameterError, match="empty"):
+        parameter_grid({"body.mass": []})
+    assert len(parameter_grid({"a.x": [1, 2], "b.y": [3, 4, 5]})) == 6
+
+
+def test_dask_scheduler_runs_the_same_tasks():
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cl:
+        with executor_for(scheduler=cl.scheduler_address) as ex:
+            assert execute(_square, [2, 3, 5], executor=ex) == [4, 9, 25]
