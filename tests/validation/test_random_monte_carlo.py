@@ -1,0 +1,84 @@
+"""PEM and equivalent linearization against time-domain Monte Carlo (``rl.simulate``).
+
+Monte Carlo: ``N_RUNS`` seeded IFFT road realizations (``rl.road.synthesize``, dx = 0.02 m —
+coarser profiles bias the dynamic tyre load by ~0.4 % through the linear interpolation between
+samples), each simulated for 105 s at 20 m/s with the compiled RK4 (dt = 1 ms); the first 5 s
+are dropped. The RMS estimate is the mean over runs of each run's standard deviation; its 99 %
+confidence interval is ``t(0.995, N−1)·s/√N``. The road is band-limited to 0.01–2 cycles/m
+(0.2–40 Hz at 20 m/s) for both methods.
+
+These runs take about a minute: ``@pytest.mark.slow`` (``make test-all``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+
+pytestmark = pytest.mark.slow
+
+N_RUNS = 20
+DURATION, TRANSIENT, DT, DX, SPEED = 105.0, 5.0, 1e-3, 0.02, 20.0
+ROAD = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.0)
+F = np.linspace(0.0, 60.0, 6000)
+
+
+def monte_carlo_rms(model, outputs, road=ROAD, n=N_RUNS):
+    """(mean RMS, 99 % CI half-width) of each output over ``n`` seeded runs."""
+    from scipy.stats import t as student
+
+    length = SPEED * DURATION + 50.0
+    rms = np.empty((n, len(outputs)))
+    for i in range(n):
+        prof = rl.road.synthesize(road, length=length, dx=DX, seed=1000 + i)
+        sim = rl.simulate(model, prof, speed=SPEED, duration=DURATION, dt=DT, outputs=outputs)
+        keep = sim.t >= TRANSIENT
+        rms[i] = [np.std(sim.outputs[o][keep]) for o in outputs]
+    mean = rms.mean(axis=0)
+    half = student.ppf(0.995, n - 1) * rms.std(axis=0, ddof=1) / np.sqrt(n)
+    return dict(zip(outputs, mean, strict=True)), dict(zip(outputs, half, strict=True))
+
+
+HALF_CAR_OUTPUTS = [
+    "body_acc_front",
+    "body_acc_rear",
+    "body_acc_cg",
+    "pitch_acc",
+    "sws_front",
+    "sws_rear",
+    "dtl_front",
+    "dtl_rear",
+]
+
+
+def test_linear_half_car_mc_contains_pem():
+    car = rl.preset("seed000-calibrated-half-car").replace(
+        {"front_tyre.lift_off": False, "rear_tyre.lift_off": False}
+    )
+    pem = rl.random_response(car, ROAD, speed=SPEED, f=F, outputs=HALF_CAR_OUTPUTS)
+    mc, ci = monte_carlo_rms(car, HALF_CAR_OUTPUTS)
+    for o in HALF_CAR_OUTPUTS:
+        assert abs(pem.rms[o] - mc[o]) <= ci[o], (o, pem.rms[o], mc[o], ci[o])
+
+
+@pytest.mark.parametrize("alpha", [0.9, 0.7, 0.5])
+def test_equivalent_linearization_vs_nonlinear_mc(alpha):
+    car = rl.preset("seed000-calibrated-half-car", alpha=alpha)
+    el = rl.equivalent_linearization(car, ROAD, speed=SPEED, f=F, outputs=HALF_CAR_OUTPUTS)
+    mc, ci = monte_carlo_rms(car, HALF_CAR_OUTPUTS)
+    for o in HALF_CAR_OUTPUTS:
+        rel = el.rms[o] / mc[o] - 1
+        assert abs(rel) < 0.03, (o, el.rms[o], mc[o], ci[o])
+        assert ci[o] / mc[o] < 0.01  # the MC is accurate enough to resolve 3 %
+
+
+def test_equivalent_linearization_polynomial_spring_vs_mc():
+    car = rl.preset("elantra-quarter-car-nl-spring")
+    road = rl.road.iso8608("D", n_min=0.01, n_max=2.0)
+    outs = ["body_acc", "sws", "dtl"]
+    el = rl.equivalent_linearization(car, road, speed=SPEED, f=F, outputs=outs)
+    mc, ci = monte_carlo_rms(car, outs, road=road)
+    for o in outs:
+        assert abs(el.rms[o] / mc[o] - 1) < 0.03, (o, el.rms[o], mc[o], ci[o])
