@@ -1,0 +1,145 @@
+"""Semi-active and active force laws in the compiled kernels."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+from ridelab.errors import ParameterError
+from ridelab.model import LinearSpringDamper, PointMass, RoadInput, Tyre, VehicleModel, at, road
+from ridelab.model.builders import quarter_car_outputs
+from ridelab.model.ports import Port
+from ridelab.simulate import PIDActuator, SemiActiveDamper
+
+SKY = Port(())  # a port with no terms: the inertial frame
+
+
+def _car(*damping, name="qc"):
+    return VehicleModel(
+        name=name,
+        bodies=(PointMass(name="body", mass=250.0), PointMass(name="wheel", mass=35.0)),
+        elements=(
+            LinearSpringDamper(name="suspension", top=at("body"), bottom=at("wheel"), k=16000.0),
+            *damping,
+            Tyre(name="tyre", top=at("wheel"), bottom=road("road"), k=160000.0, c=50.0),
+        ),
+        road_inputs=(RoadInput("road"),),
+        outputs=quarter_car_outputs(),
+    )
+
+
+@pytest.fixture(scope="module")
+def profile():
+    return rl.road.synthesize(rl.road.iso8608("C"), length=200.0, dx=0.05, seed=3)
+
+
+KW = dict(speed=20.0, duration=8.0, dt=1e-3)
+
+
+def _rms(sim, name, skip=2000):
+    return float(np.sqrt(np.mean(sim.outputs[name][skip:] ** 2)))
+
+
+def test_semi_active_with_equal_bounds_is_the_passive_damper(profile):
+    b, w = at("body"), at("wheel")
+    passive = _car(LinearSpringDamper(name="damper", top=b, bottom=w, c=1500.0))
+    semi = _car(
+        SemiActiveDamper(name="damper", top=b, bottom=w, c_min=1500.0, c_max=1500.0, c_sky=4000.0)
+    )
+    a = rl.simulate(passive, profile, **KW)
+    s = rl.simulate(semi, profile, **KW)
+    np.testing.assert_allclose(s.states, a.states, atol=1e-12)
+
+
+def test_skyhook_lowers_body_acceleration_groundhook_lowers_tyre_load(profile):
+    b, w = at("body"), at("wheel")
+    passive = rl.simulate(
+        _car(LinearSpringDamper(name="damper", top=b, bottom=w, c=1500.0)), profile, **KW
+    )
+    sky = rl.simulate(
+        _car(
+            SemiActiveDamper(
+                name="damper", top=b, bottom=w, c_min=200.0, c_max=4000.0, c_sky=4000.0
+            )
+        ),
+        profile,
+        **KW,
+    )
+    ground = rl.simulate(
+        _car(
+            SemiActiveDamper(
+                name="damper", top=b, bottom=w, c_min=200.0, c_max=4000.0, c_ground=4000.0
+            )
+        ),
+        profile,
+        **KW,
+    )
+    assert _rms(sky, "body_acc") < 0.9 * _rms(passive, "body_acc")
+    assert _rms(ground, "dtl") < _rms(sky, "dtl")
+    # dissipative: the damper force always opposes the deflection rate
+    i = sky.element_names.index("damper")
+    col = sky.state_names.index("body.z_dot [m/s]")
+    rate = sky.states[:, col] - sky.states[:, col + 1]
+    assert np.all(sky.forces[:, i] * rate >= -1e-9)
+
+
+def test_on_off_skyhook_uses_only_the_two_damping_levels(profile):
+    b, w = at("body"), at("wheel")
+    sim = rl.simulate(
+        _car(
+            SemiActiveDamper(
+                name="damper", top=b, bottom=w, c_min=300.0, c_max=3000.0, c_sky=2000.0, on_off=True
+            )
+        ),
+        profile,
+        **KW,
+    )
+    i = sim.element_names.index("damper")
+    col = sim.state_names.index("body.z_dot [m/s]")
+    rate = sim.states[:, col] - sim.states[:, col + 1]
+    ok = np.abs(rate) > 1e-6
+    c = sim.forces[ok, i] / rate[ok]
+    assert np.all(np.isclose(c, 300.0) | np.isclose(c, 3000.0))
+    assert np.isclose(c, 300.0).any() and np.isclose(c, 3000.0).any()
+
+
+def test_pid_derivative_action_is_an_active_skyhook(profile):
+    """kd-only PID measuring the body, acting between body and the inertial frame, equals a
+    viscous damper to the sky."""
+    b, w = at("body"), at("wheel")
+    base = LinearSpringDamper(name="damper", top=b, bottom=w, c=500.0)
+    pid = _car(base, PIDActuator(name="actuator", top=b, bottom=SKY, kd=2500.0))
+    ref = _car(base, LinearSpringDamper(name="actuator", top=b, bottom=SKY, c=2500.0))
+    a = rl.simulate(pid, profile, **KW)
+    r = rl.simulate(ref, profile, **KW)
+    np.testing.assert_allclose(a.states[:, :4], r.states[:, :4], atol=1e-12)
+
+
+def test_pid_integral_state_and_saturation(profile):
+    b, w = at("body"), at("wheel")
+    car = _car(
+        LinearSpringDamper(name="damper", top=b, bottom=w, c=1000.0),
+        PIDActuator(name="actuator", top=b, bottom=w, kp=2e4, ki=5e4, kd=3000.0, f_max=400.0),
+    )
+    sim = rl.simulate(car, profile, **KW)
+    i = sim.element_names.index("actuator")
+    assert np.max(np.abs(sim.forces[:, i])) == pytest.approx(400.0)
+    col = sim.state_names.index("actuator.integral [m*s]")
+    y = sim.outputs["body_disp"]
+    integ = np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1])) * 1e-3])
+    np.testing.assert_allclose(sim.states[:, col], integ, atol=1e-6)
+    # the same closed loop by the independent solve_ivp path (python force laws) and dopri5
+    kw = dict(speed=20.0, duration=1.0, dt=1e-3, rtol=1e-10, atol=1e-12)
+    ref = rl.simulate(car, profile, method="scipy-RK45", **kw)
+    dop = rl.simulate(car, profile, method="dopri5", **kw)
+    np.testing.assert_allclose(dop.states, ref.states, atol=1e-7)
+    # RK4 is only first-order accurate across the saturation kinks, still close
+    np.testing.assert_allclose(sim.states[:1001, :4], ref.states[:, :4], atol=2e-4)
+
+
+def test_control_parameters_are_validated():
+    with pytest.raises(ParameterError, match="c_min"):
+        SemiActiveDamper(name="d", top=at("body"), bottom=at("wheel"), c_min=5.0, c_max=1.0)
+    with pytest.raises(ParameterError, match="f_max"):
+        PIDActuator(name="a", top=at("body"), bottom=at("wheel"), f_max=-1.0)
