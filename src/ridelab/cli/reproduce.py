@@ -1,0 +1,209 @@
+"""``ridelab reproduce seed-000`` and ``ridelab spectrum PRESET``.
+
+The lead wires :func:`register` into the ``ridelab`` command.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register", "write_seed000", "write_spectrum"]
+
+
+def _fail(exc: Exception) -> None:
+    typer.echo(f"error: {exc}", err=True)
+    raise typer.Exit(code=2)
+
+
+def _jsonable(x):
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, float) and x != x:
+        return None
+    return x
+
+
+def write_seed000(study, outdir: Path) -> dict[str, Path]:
+    """Write the seed-000 study: ``table1.csv`` … ``table5.csv``, ``history_alpha_*.csv``,
+    Figures 2–3 and the convergence plot (PNG), ``summary.json`` and ``report.html``."""
+    from ridelab.plot.seed000 import write_figures, write_report
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths: dict[str, Path] = {}
+    for name, df in study.tables.items():
+        p = outdir / f"{name}.csv"
+        df.to_csv(p, index=False)
+        paths[name] = p
+    for a, df in study.histories.items():
+        p = outdir / f"history_alpha_{a:g}.csv"
+        df.to_csv(p)
+        paths[f"history_{a:g}"] = p
+    paths.update(write_figures(study, outdir))
+    p = outdir / "summary.json"
+    p.write_text(json.dumps(_jsonable(study.summary()), indent=2), encoding="utf-8")
+    paths["summary"] = p
+    paths["report"] = write_report(
+        study, outdir, {k: paths[k] for k in ("figure2", "figure3", "convergence")}
+    )
+    return paths
+
+
+def _road(spec: str):
+    import ridelab as rl
+
+    try:
+        gd = float(spec)
+    except ValueError:
+        return rl.road.iso8608(spec)
+    return rl.road.iso8608(gd_n0=gd)
+
+
+def write_spectrum(res, outdir: Path, *, extra: dict | None = None) -> dict[str, Path]:
+    """Write ``psd.csv``, ``rms.csv``, ``spectrum.png``, ``summary.json`` and ``report.html``
+    of a random response."""
+    import html
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    from ridelab.plot.psd import plot_psd
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = {"psd": outdir / "psd.csv", "rms": outdir / "rms.csv"}
+    res.to_dataframe().to_csv(paths["psd"], index=False)
+    wk = res.weighted_rms
+    rows = [
+        {
+            "output": o,
+            "unit": res.units[o],
+            "rms": res.rms[o],
+            "weighted_rms_Wk [m/s^2]": wk.get(o),
+            "peak_frequency [Hz]": res.peak_frequency[o],
+            "dtl_ratio [-]": res.dtl_ratio.get(o),
+            "liftoff_probability [-]": res.liftoff_probability.get(o),
+        }
+        for o in res.outputs
+    ]
+    table = pd.DataFrame(rows)
+    table.to_csv(paths["rms"], index=False)
+    fig = plot_psd(res)
+    paths["figure"] = outdir / "spectrum.png"
+    fig.savefig(paths["figure"], dpi=100)
+    plt.close(fig)
+    summary = res.summary()
+    if extra:
+        summary.update(extra)
+    paths["summary"] = outdir / "summary.json"
+    paths["summary"].write_text(json.dumps(_jsonable(summary), indent=2), encoding="utf-8")
+    paths["report"] = outdir / "report.html"
+    paths["report"].write_text(
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>ridelab spectrum</title>"
+        "</head><body>"
+        f"<h1>{html.escape(res.model_name)} at {res.speed:g} m/s</h1>"
+        f"<p>{html.escape(str(res.info.get('road', '')))}; method {res.method}.</p>"
+        + table.to_html(index=False, float_format=lambda x: f"{x:.4g}")
+        + "<img src='spectrum.png' style='max-width:100%'></body></html>",
+        encoding="utf-8",
+    )
+    return paths
+
+
+def _reproduce_group(app: typer.Typer) -> typer.Typer:
+    for info in app.registered_groups:
+        if info.name == "reproduce" and info.typer_instance is not None:
+            return info.typer_instance
+    group = typer.Typer(help="Re-create a seed paper's tables and figures.", no_args_is_help=True)
+    app.add_typer(group, name="reproduce")
+    return group
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``reproduce seed-000`` and ``spectrum`` to a Typer app."""
+    group = _reproduce_group(app)
+
+    @group.command("seed-000")
+    def seed_000(
+        output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+            "out/seed-000"
+        ),
+        preset: Annotated[
+            str, typer.Option(help="seed000-calibrated-half-car or ford-granada-half-car.")
+        ] = "seed000-calibrated-half-car",
+        n_f: Annotated[int, typer.Option(help="Points of the 0.05-80 Hz grid.")] = 8000,
+        json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    ) -> None:
+        """Seed 000: Tables 1-5 beside the paper's values, Figures 2-3, report.html."""
+        from ridelab.spectral.studies import run_seed000
+
+        try:
+            study = run_seed000(preset, n_f=n_f)
+        except (ValueError, KeyError, RuntimeError) as exc:
+            _fail(exc)
+        paths = write_seed000(study, output)
+        if json_out:
+            typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        else:
+            d = study.summary()["max_abs_rel_diff"]
+            typer.echo(
+                f"seed 000 ({preset}) written to {output}: max |diff| Table 1 "
+                f"{100 * d['table1_pem']:.2f} %, Table 2 {100 * d['table2']:.2f} %, "
+                f"Table 5-linear {100 * d['table5_linear']:.2f} % (Tables 3-5: see report.html)"
+            )
+
+    @app.command("spectrum")
+    def spectrum(
+        preset: Annotated[str, typer.Argument(help="Preset name (ridelab presets).")],
+        road: Annotated[
+            str, typer.Option(help="ISO 8608 class A-H, or Gd(n0) in m^3 (e.g. 5.07e-4).")
+        ] = "C",
+        speed: Annotated[float, typer.Option(help="Speed, m/s.")] = 20.0,
+        f_max: Annotated[float, typer.Option(help="Highest frequency, Hz.")] = 80.0,
+        n_f: Annotated[int, typer.Option(help="Frequency points (0.05 Hz to f_max).")] = 4000,
+        equivalent: Annotated[
+            bool, typer.Option(help="Equivalent linearization of the nonlinear elements.")
+        ] = False,
+        output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+            "out/spectrum"
+        ),
+        json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    ) -> None:
+        """Random response of any preset on an ISO 8608 road: PSDs, RMS, a_w, lift-off."""
+        import numpy as np
+
+        import ridelab as rl
+
+        try:
+            model = rl.preset(preset)
+            rd = _road(road)
+            f = np.linspace(0.05, f_max, n_f)
+            extra = {"road": repr(rd)}
+            if equivalent:
+                el = rl.equivalent_linearization(model, rd, speed=speed, f=f)
+                res = el.response
+                extra.update(converged=el.converged, iterations=el.iterations)
+            else:
+                res = rl.random_response(model, rd, speed=speed, f=f)
+        except (ValueError, KeyError, RuntimeError) as exc:
+            _fail(exc)
+        paths = write_spectrum(res, output, extra=extra)
+        if json_out:
+            typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        else:
+            typer.echo(f"{preset} at {speed:g} m/s on {rd!r}: written to {output}")
+            for o, v in res.rms.items():
+                typer.echo(f"  rms {o}: {v:.4g} {res.units[o]}")
