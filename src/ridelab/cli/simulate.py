@@ -1,0 +1,223 @@
+"""``ridelab simulate``: time histories of a preset on a random road or a bump, or a Monte
+Carlo ensemble; CSV, PNG and ``summary.json``. Wire it with ``register(app)``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register", "simulate_cmd", "run_simulation"]
+
+
+def _fail(exc: Exception) -> None:
+    typer.secho(f"error: {exc}", fg=typer.colors.RED, err=True)
+    raise typer.Exit(code=2)
+
+
+def _model(preset: str, overrides: list[str]):
+    import ridelab as rl
+
+    model = rl.preset(preset)
+    changes = {}
+    for item in overrides:
+        if "=" not in item:
+            raise ValueError(f"--set {item!r}: expected PATH=VALUE, e.g. body.mass=700")
+        path, value = item.split("=", 1)
+        v = value.strip()
+        changes[path.strip()] = v.lower() == "true" if v.lower() in ("true", "false") else float(v)
+    return model.replace(changes) if changes else model
+
+
+def _plot(sim, names, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = sim.plot(names)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def run_simulation(
+    model,
+    out: Path,
+    *,
+    road_class: str = "C",
+    speed: float = 20.0,
+    duration: float = 20.0,
+    dt: float = 1e-3,
+    method: str = "rk4",
+    seed: int = 1,
+    bump: float | None = None,
+    bump_start: float = 0.5,
+    bump_duration: float = 0.25,
+    discard: float | None = None,
+    n: int = 1,
+    outputs: list[str] | None = None,
+    progress=None,
+) -> dict:
+    """Run one simulation (or an ensemble when ``n > 1``) and write its files into ``out``.
+
+    Files: ``timeseries.csv`` (t [s] and every output with its unit), ``time_histories.png``,
+    ``summary.json``; for ensembles ``ensemble_rms.csv``, ``ensemble_psd.csv`` and
+    ``ensemble_psd.png``. Returns the summary dict.
+    """
+    import numpy as np
+
+    import ridelab as rl
+    from ridelab.model.assembly import wheel_offsets
+
+    out.mkdir(parents=True, exist_ok=True)
+    summary: dict = {
+        "model": model.name,
+        "speed_m_s": speed,
+        "duration_s": duration,
+        "dt_s": dt,
+        "method": method,
+    }
+    if n > 1:
+        if bump is not None:
+            raise ValueError("--n (ensemble) needs a random road, not --bump")
+        road = rl.road.iso8608(road_class)
+        mc = rl.monte_carlo(
+            model,
+            road,
+            speed=speed,
+            n=n,
+            duration=duration,
+            dt=dt,
+            seed=seed,
+            outputs=outputs,
+            discard=discard,
+            progress=progress,
+        )
+        summary.update(
+            {
+                "excitation": f"ISO 8608 class {road_class}, {n} realizations",
+                "seed": seed,
+                "ensemble": mc.summary(),
+            }
+        )
+        mc.to_dataframe().to_csv(out / "ensemble_rms.csv")
+        cols = {"f [Hz]": mc.f}
+        for k, v in mc.psd.items():
+            cols[f"{k} PSD [({mc.units[k]})^2/Hz]"] = v
+        import pandas as pd
+
+        pd.DataFrame(cols).to_csv(out / "ensemble_psd.csv", index=False)
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig = mc.plot()
+        fig.tight_layout()
+        fig.savefig(out / "ensemble_psd.png", dpi=110)
+        plt.close(fig)
+    else:
+        if bump is not None:
+            exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)
+            summary["excitation"] = (
+                f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
+                "(rear wheels delayed by wheelbase/speed)"
+            )
+        else:
+            road = rl.road.iso8608(road_class)
+            length = float(np.max(wheel_offsets(model))) + speed * duration + 1.0
+            length = max(length, 1.0 / road.n_min + 1.0)
+            dx = min(0.05, 1.0 / (2 * road.n_max))
+            exc = rl.road.synthesize(road, length=length, dx=dx, seed=seed)
+            summary["excitation"] = f"ISO 8608 class {road_class} profile, seed {seed}"
+            summary["seed"] = seed
+        if progress is not None:
+            progress(0, 1)
+        sim = rl.simulate(
+            model, exc, speed=speed, duration=duration, dt=dt, method=method, outputs=outputs
+        )
+        if progress is not None:
+            progress(1, 1)
+        if discard is None:
+            discard = 0.0 if bump is not None else min(2.0, 0.25 * duration)
+        summary["discard_s"] = discard
+        summary["metrics"] = sim.metrics(discard=discard)
+        summary["integrator"] = dict(sim.stats)
+        summary["static_tyre_loads_N"] = dict(sim.static_loads)
+        sim.to_dataframe().to_csv(out / "timeseries.csv")
+        names = [k for k in sim.outputs if not k.startswith("tyre_force")]
+        _plot(sim, names, out / "time_histories.png")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    return summary
+
+
+def simulate_cmd(
+    preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")],
+    road: Annotated[str, typer.Option("--road", help="ISO 8608 road class A-H.")] = "C",
+    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 20.0,
+    duration: Annotated[float, typer.Option(help="Simulated time, s.")] = 20.0,
+    dt: Annotated[float, typer.Option(help="Step / output interval, s.")] = 1e-3,
+    method: Annotated[str, typer.Option(help="rk4, dopri5 or scipy-RK45/LSODA/...")] = "rk4",
+    seed: Annotated[int, typer.Option(help="Road seed (numpy SeedSequence).")] = 1,
+    bump: Annotated[
+        float | None, typer.Option(help="Run a (1-cos) bump of this height, m, instead.")
+    ] = None,
+    bump_start: Annotated[float, typer.Option(help="Bump start, s.")] = 0.5,
+    bump_duration: Annotated[float, typer.Option(help="Bump duration, s.")] = 0.25,
+    n: Annotated[int, typer.Option("--n", help="Realizations (> 1: Monte Carlo).")] = 1,
+    discard: Annotated[
+        float | None, typer.Option(help="Start transient left out of the metrics, s.")
+    ] = None,
+    output: Annotated[
+        list[str] | None, typer.Option("--output", help="Output name (repeatable).")
+    ] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="Override PATH=VALUE.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+) -> None:
+    """Simulate a preset on an ISO 8608 road (or a bump): timeseries.csv,
+    time_histories.png and summary.json (RMS, ranges, ISO 2631 a_w, dynamic load ratio);
+    with --n > 1 a Monte Carlo ensemble with a progress bar."""
+    try:
+        model = _model(preset, set_ or [])
+        kw = dict(
+            road_class=road,
+            speed=speed,
+            duration=duration,
+            dt=dt,
+            method=method,
+            seed=seed,
+            bump=bump,
+            bump_start=bump_start,
+            bump_duration=bump_duration,
+            discard=discard,
+            n=n,
+            outputs=output or None,
+        )
+        if sys.stderr.isatty() and not as_json:
+            from rich.progress import Progress
+
+            with Progress(transient=True) as bar:
+                task = bar.add_task(f"simulating {model.name}", total=None)
+
+                def progress(done, total):
+                    bar.update(task, completed=done, total=total)
+
+                summary = run_simulation(model, out, progress=progress, **kw)
+        else:
+            summary = run_simulation(model, out, **kw)
+    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
+        _fail(exc)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2, default=float))
+    else:
+        typer.echo(f"wrote {out / 'summary.json'}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``simulate`` command to a Typer app."""
+    app.command("simulate")(simulate_cmd)
