@@ -126,10 +126,11 @@ def spectra_from_pseudo(Y: np.ndarray) -> np.ndarray:
 
 
 def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz)."""
+    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz), one matrix product."""
+    nf, n, m = Y.shape
     w = _trapezoid_weights(f)
-    G = np.einsum("fik,fjk,f->ij", Y, np.conj(Y), w)
-    C = G.real
+    Y2 = np.ascontiguousarray(np.transpose(Y, (1, 0, 2))).reshape(n, nf * m)
+    C = ((Y2 * np.repeat(w, m)[None, :]) @ np.conj(Y2).T).real
     return 0.5 * (C + C.T)
 
 
