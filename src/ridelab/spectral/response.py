@@ -108,8 +108,14 @@ def pem_solve(
     model = sys.model
     offsets = wheel_offsets(model)
     tracks = np.array([r.track for r in model.road_inputs], int)
-    S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
-    P = pseudo_excitations(S)  # (n_f, n_r, m)
+    if np.all(tracks == tracks[0]):
+        # one track: S = G φ φ^H with φ_j = exp(−i2πf τ_j), rank one (seed 000 eq 21)
+        g = road.temporal_psd(f, speed)
+        tau = offsets / speed
+        P = (np.sqrt(g)[:, None] * np.exp(-2j * np.pi * f[:, None] * tau[None, :]))[:, :, None]
+    else:
+        S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
+        P = pseudo_excitations(S)  # (n_f, n_r, m)
     w = 2 * np.pi * f
     nr = sys.n_inputs
     UP = np.concatenate([P, 1j * w[:, None, None] * P], axis=1)  # u = [r; ṙ]
