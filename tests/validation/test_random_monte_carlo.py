@@ -1,13 +1,12 @@
 """PEM and equivalent linearization against time-domain Monte Carlo (``rl.simulate``).
 
-Monte Carlo: ``N_RUNS`` seeded IFFT road realizations (``rl.road.synthesize``, dx = 0.02 m —
+Monte Carlo: ``rl.monte_carlo`` with ``N_RUNS`` seeded IFFT road realizations (dx = 0.02 m —
 coarser profiles bias the dynamic tyre load by ~0.4 % through the linear interpolation between
 samples), each simulated for 105 s at 20 m/s with the compiled RK4 (dt = 1 ms); the first 5 s
-are dropped. The RMS estimate is the mean over runs of each run's standard deviation; its 99 %
-confidence interval is ``t(0.995, N−1)·s/√N``. The road is band-limited to 0.01–2 cycles/m
-(0.2–40 Hz at 20 m/s) for both methods.
+are dropped. RMS = sqrt(mean of the runs' mean squares) with its 99 % Student
+interval. The road is band-limited to 0.01–2 cycles/m (0.2–40 Hz at 20 m/s) for both methods.
 
-These runs take about a minute: ``@pytest.mark.slow`` (``make test-all``).
+These runs take about 20 s: ``@pytest.mark.slow`` (``make test-all``).
 """
 
 from __future__ import annotations
@@ -26,19 +25,21 @@ F = np.linspace(0.0, 60.0, 6000)
 
 
 def monte_carlo_rms(model, outputs, road=ROAD, n=N_RUNS):
-    """(mean RMS, 99 % CI half-width) of each output over ``n`` seeded runs."""
-    from scipy.stats import t as student
-
-    length = SPEED * DURATION + 50.0
-    rms = np.empty((n, len(outputs)))
-    for i in range(n):
-        prof = rl.road.synthesize(road, length=length, dx=DX, seed=1000 + i)
-        sim = rl.simulate(model, prof, speed=SPEED, duration=DURATION, dt=DT, outputs=outputs)
-        keep = sim.t >= TRANSIENT
-        rms[i] = [np.std(sim.outputs[o][keep]) for o in outputs]
-    mean = rms.mean(axis=0)
-    half = student.ppf(0.995, n - 1) * rms.std(axis=0, ddof=1) / np.sqrt(n)
-    return dict(zip(outputs, mean, strict=True)), dict(zip(outputs, half, strict=True))
+    """(RMS, 99 % CI (lo, hi)) of each output from ``rl.monte_carlo`` over ``n`` runs."""
+    mc = rl.monte_carlo(
+        model,
+        road,
+        speed=SPEED,
+        n=n,
+        duration=DURATION,
+        dt=DT,
+        seed=2026,
+        outputs=outputs,
+        discard=TRANSIENT,
+        dx=DX,
+        confidence=0.99,
+    )
+    return mc.rms, mc.rms_ci
 
 
 HALF_CAR_OUTPUTS = [
@@ -60,7 +61,8 @@ def test_linear_half_car_mc_contains_pem():
     pem = rl.random_response(car, ROAD, speed=SPEED, f=F, outputs=HALF_CAR_OUTPUTS)
     mc, ci = monte_carlo_rms(car, HALF_CAR_OUTPUTS)
     for o in HALF_CAR_OUTPUTS:
-        assert abs(pem.rms[o] - mc[o]) <= ci[o], (o, pem.rms[o], mc[o], ci[o])
+        lo, hi = ci[o]
+        assert lo <= pem.rms[o] <= hi, (o, pem.rms[o], mc[o], ci[o])
 
 
 @pytest.mark.parametrize("alpha", [0.9, 0.7, 0.5])
@@ -71,7 +73,7 @@ def test_equivalent_linearization_vs_nonlinear_mc(alpha):
     for o in HALF_CAR_OUTPUTS:
         rel = el.rms[o] / mc[o] - 1
         assert abs(rel) < 0.03, (o, el.rms[o], mc[o], ci[o])
-        assert ci[o] / mc[o] < 0.01  # the MC is accurate enough to resolve 3 %
+        assert (ci[o][1] - ci[o][0]) / mc[o] < 0.02  # the MC resolves 3 % easily
 
 
 def test_equivalent_linearization_polynomial_spring_vs_mc():
