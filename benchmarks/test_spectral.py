@@ -5,11 +5,12 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
 1. PEM on 2000 frequencies of the equivalent-linear Bouc–Wen half car (10 states): the modal
    path (one eigendecomposition, O(n²) per frequency) against batched ``numpy.linalg.solve`` and a
    Python loop of ``numpy.linalg.solve`` per frequency (what a user would otherwise write).
-2. The full equivalent linearization (α = 0.7, 2000 frequencies, tol 1e-4) against a
-   time-domain Monte Carlo of equal accuracy: the number of 100-s RK4 runs (dt = 1 ms) whose 99 %
-   confidence interval of every output RMS is within ±0.5 % (the level to which EL and a large
-   Monte Carlo agree, tests/validation/test_random_monte_carlo.py), estimated from a pilot
-   ensemble; MC time = that number × the measured time of one run.
+2. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
+   20 000-point grid for these outputs, checked — tol 1e-4) against
+   ``rl.monte_carlo`` of equal accuracy: enough 100-s RK4 runs (dt = 1 ms, compiled, parallel)
+   that the 99 % confidence interval of every output RMS is within about ±0.5 % (the level to
+   which EL and a large Monte Carlo agree, tests/validation/test_random_monte_carlo.py); the
+   number is estimated from a pilot ensemble, then that ensemble is timed.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from ridelab.spectral.response import pem_solve
 
 ROAD = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.0)
 F = np.linspace(0.0, 60.0, 2000)
+#: EL grid: 600 points reproduce the 20 000-point RMS of these outputs within 0.1 %
+F_EL = np.linspace(0.0, 60.0, 600)
 SPEED = 20.0
 OUTPUTS = [
     "body_acc_front",
@@ -93,44 +96,54 @@ def test_pem_modal_vs_batched_vs_loop(benchmark):
 
 
 def test_equivalent_linearization_vs_monte_carlo(benchmark):
-    from scipy.stats import t as student
-
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
 
-    def el_run():
-        return rl.equivalent_linearization(car, ROAD, speed=SPEED, f=F, outputs=OUTPUTS)
+    def el_run(f=F_EL, tol=1e-4):
+        return rl.equivalent_linearization(car, ROAD, speed=SPEED, f=f, outputs=OUTPUTS, tol=tol)
 
-    el_run()
+    fine = el_run(np.linspace(0.0, 60.0, 20000), 1e-7)
+    el_err = max(abs(el_run().rms[o] / fine.rms[o] - 1) for o in OUTPUTS)
+    assert el_err < 1e-3
     t_el = _median_time(el_run, 5)
 
-    duration, dt, dx = 105.0, 1e-3, 0.02
+    def mc_run(n, seed):
+        return rl.monte_carlo(
+            car,
+            ROAD,
+            speed=SPEED,
+            n=n,
+            duration=105.0,
+            dt=1e-3,
+            seed=seed,
+            outputs=OUTPUTS,
+            discard=5.0,
+            dx=0.02,
+            confidence=0.99,
+        )
 
-    def mc_run(seed):
-        prof = rl.road.synthesize(ROAD, length=SPEED * duration + 50.0, dx=dx, seed=seed)
-        sim = rl.simulate(car, prof, speed=SPEED, duration=duration, dt=dt, outputs=OUTPUTS)
-        keep = sim.t >= 5.0
-        return [np.std(sim.outputs[o][keep]) for o in OUTPUTS]
-
-    mc_run(0)  # compile
+    mc_run(2, 0)  # compile
     n_pilot = 8
-    t0 = time.perf_counter()
-    pilot = np.array([mc_run(100 + i) for i in range(n_pilot)])
-    t_run = (time.perf_counter() - t0) / n_pilot
-    cv = pilot.std(axis=0, ddof=1) / pilot.mean(axis=0)
+    pilot = mc_run(n_pilot, 1)
+    half = max((hi - lo) / 2 / pilot.rms[o] for o, (lo, hi) in pilot.rms_ci.items())
     target = 0.005
-    z = student.ppf(0.995, 30)
-    n_needed = int(max(math.ceil((z * c / target) ** 2) for c in cv))
-    t_mc = n_needed * t_run
+    n_needed = max(n_pilot, math.ceil(n_pilot * (half / target) ** 2))
+    t0 = time.perf_counter()
+    mc = mc_run(n_needed, 2)
+    t_mc = time.perf_counter() - t0
+    achieved = max((hi - lo) / 2 / mc.rms[o] for o, (lo, hi) in mc.rms_ci.items())
     benchmark.extra_info.update(
         el_s=t_el,
-        mc_run_s=t_run,
-        mc_runs_for_0p5pct_ci99=n_needed,
+        el_n_frequencies=F_EL.size,
+        el_grid_error_vs_20000_points=el_err,
+        mc_runs=n_needed,
         mc_s=t_mc,
+        mc_ci99_half_width=achieved,
         mc_over_el=t_mc / t_el,
-        per_run_cv=dict(zip(OUTPUTS, cv.tolist(), strict=True)),
+        el_vs_mc_rel_diff={o: el_run().rms[o] / mc.rms[o] - 1 for o in OUTPUTS},
     )
     print(
-        f"\nEL {1e3 * t_el:.1f} ms; Monte Carlo: {n_needed} runs of 100 s for a ±0.5 % 99 % CI "
-        f"x {t_run:.2f} s = {t_mc:.1f} s -> EL is {t_mc / t_el:.0f}x faster"
+        f"\nEL {1e3 * t_el:.1f} ms (grid error {100 * el_err:.3f} %); rl.monte_carlo: "
+        f"{n_needed} runs of 100 s, 99 % CI "
+        f"±{100 * achieved:.2f} %, {t_mc:.1f} s -> EL is {t_mc / t_el:.0f}x faster"
     )
     benchmark(el_run)

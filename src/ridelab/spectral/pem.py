@@ -28,6 +28,7 @@ solvers (threadpoolctl): for these small matrices threaded BLAS is slower.
 from __future__ import annotations
 
 import contextlib
+import functools
 from typing import Literal
 
 import numpy as np
@@ -43,13 +44,24 @@ MODAL_COND_LIMIT = 1e8
 Solver = Literal["auto", "modal", "solve", "loop"]
 
 
-def one_blas_thread():
-    """Context manager limiting BLAS to one thread (no-op without threadpoolctl)."""
+@functools.lru_cache(maxsize=1)
+def _controller():
     try:
-        from threadpoolctl import threadpool_limits
+        from threadpoolctl import ThreadpoolController
     except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+        return None
+    return ThreadpoolController()
+
+
+def one_blas_thread():
+    """Context manager limiting BLAS to one thread (no-op without threadpoolctl).
+
+    The library scan of threadpoolctl is done once per process (cached controller).
+    """
+    ctl = _controller()
+    if ctl is None:  # pragma: no cover
         return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
+    return ctl.limit(limits=1, user_api="blas")
 
 
 def pseudo_excitations(S: np.ndarray, *, rtol: float = 1e-12) -> np.ndarray:

@@ -132,11 +132,12 @@ def spectra_from_pseudo(Y: np.ndarray) -> np.ndarray:
 
 
 def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz), one matrix product."""
+    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz), one real matrix product."""
     nf, n, m = Y.shape
-    w = _trapezoid_weights(f)
-    Y2 = np.ascontiguousarray(np.transpose(Y, (1, 0, 2))).reshape(n, nf * m)
-    C = ((Y2 * np.repeat(w, m)[None, :]) @ np.conj(Y2).T).real
+    w = np.sqrt(_trapezoid_weights(f))
+    Z = np.transpose(Y * w[:, None, None], (1, 0, 2)).reshape(n, nf * m)
+    R = np.concatenate([Z.real, Z.imag], axis=1)
+    C = R @ R.T
     return 0.5 * (C + C.T)
 
 
