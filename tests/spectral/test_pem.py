@@ -160,6 +160,8 @@ def test_result_contents(half_car, seed_road, f_std):
     assert res.state_names[0] == "body.z"
     s = res.summary()
     assert s["rms"]["sws_front"] == res.rms["sws_front"]
+    da = res.to_xarray()
+    assert da.dims == ("f", "output", "output2") and da.sizes["f"] == f_std.size
 
 
 def test_rms_grows_like_sqrt_speed(half_car, seed_road, f_std):
@@ -168,3 +170,34 @@ def test_rms_grows_like_sqrt_speed(half_car, seed_road, f_std):
     r30 = rl.random_response(half_car, seed_road, speed=30.0, f=f_std)
     ratio = r30.rms["body_acc_front"] / r15.rms["body_acc_front"]
     assert ratio == pytest.approx(np.sqrt(2), rel=0.05)
+
+
+def test_full_car_two_tracks_pem_equals_lyapunov():
+    car = rl.preset("granada-full-car")
+    road = filtered_iso8608(2.56e-4, n_cut=0.01)
+    outs = ["body_acc_cg", "pitch_acc", "roll_acc", "sws_fl", "sws_rr"]
+    a = rl.random_response(car, road, speed=20.0, f=F_WIDE, outputs=outs)
+    b = rl.random_response(car, road, speed=20.0, f=F_WIDE, outputs=outs, method="lyapunov")
+    assert np.abs(a.variance / b.variance - 1).max() <= 1e-6
+
+
+def test_track_coherence_splits_bounce_and_roll():
+    """γ² = 0.5 between tracks: bounce variance × (1 + γ), roll × (1 − γ) for a symmetric car."""
+    car = rl.preset("granada-full-car")
+    road = rl.road.iso8608("C", n_min=1e-3, n_max=10.0)
+    f = np.linspace(0.05, 60.0, 3000)
+    outs = ["body_acc_cg", "roll_acc"]
+    ind = rl.random_response(car, road, speed=20.0, f=f, outputs=outs)
+    coh = rl.random_response(car, road, speed=20.0, f=f, outputs=outs, coherence=0.5)
+    g = np.sqrt(0.5)
+    np.testing.assert_allclose(coh.variance / ind.variance, [1 + g, 1 - g], rtol=1e-6)
+    with pytest.raises(rl.errors.ParameterError, match="independent tracks"):
+        rl.random_response(
+            car,
+            filtered_iso8608(2.56e-4),
+            speed=20.0,
+            f=f,
+            outputs=outs,
+            coherence=0.5,
+            method="lyapunov",
+        )

@@ -339,6 +339,23 @@ class RandomResponse:
             cols[f"{o} [({self.units.get(o, '')})^2/Hz]"] = g
         return pd.DataFrame(cols)
 
+    def to_xarray(self):
+        """The cross-PSD matrix as an ``xarray.DataArray`` with dims (f, output, output2)."""
+        import xarray as xr
+
+        return xr.DataArray(
+            self.psd_matrix,
+            dims=("f", "output", "output2"),
+            coords={"f": self.f, "output": list(self.outputs), "output2": list(self.outputs)},
+            attrs={
+                "units": "output_unit*output2_unit/Hz (one-sided)",
+                "method": self.method,
+                "speed_m_s": self.speed,
+                "model": self.model_name,
+            },
+            name="psd",
+        )
+
     def summary(self) -> dict:
         """Every scalar result, JSON-friendly."""
         return {
@@ -555,7 +572,10 @@ def random_response(
     PEM (Lin): with the input spectral matrix ``S(f) = Σ_k p_k p_k^H`` of the wheels
     (``S_jk = G(f)·e^{−i2πf(τ_j − τ_k)}``, ``G(f) = Gd(f/v)/v``), each pseudo-excitation gives
     ``ỹ_k = H(f) p_k`` and ``G_yy = Σ_k ỹ_k ỹ_k^H`` (seed 000 eqs 20–25, per Hz instead of per
-    rad/s). Variance ``σ² = ∫ G df``.
+    rad/s). Variance ``σ² = ∫ G df`` by the trapezoidal rule on ``f``: a band-limited road's
+    PSD jumps at ``n_min·v`` and ``n_max·v``, so outputs that follow the road at low frequency
+    (absolute body displacement) need a fine grid there; accelerations, SWS and tyre loads
+    converge quickly (0.1 % with 300 points over 0–60 Hz on the seed-000 half car).
 
     Examples
     --------
