@@ -46,7 +46,7 @@ def test_unknown_output(half_car, seed_road, fn):
 
 
 def test_bad_method_and_solver(half_car, seed_road):
-    with pytest.raises(ParameterError, match="method"):
+    with pytest.raises(ParameterError, match="method.*rl.monte_carlo"):
         rl.random_response(half_car, seed_road, speed=20.0, f=F, method="monte-carlo")
     with pytest.raises(ParameterError, match="solver"):
         rl.random_response(half_car, seed_road, speed=20.0, f=F, solver="fast")

@@ -231,15 +231,11 @@ def augmented_system(
             return int(pade_sections)
         return default_pade_sections(tau, A, order=pade_order)
 
-    blocks_A, blocks_B, rows = [], [], []  # road-state blocks and r_j = row_j · s
     pos = 0
-    s_of_track = {}
+    s_of_track = {}  # first road state of each track's filter
     for t in track_ids:
-        blocks_A.append(flt.A)
-        blocks_B.append((len(blocks_B), flt.B))
         s_of_track[t] = pos
         pos += flt.A.shape[0]
-    ns_filter = pos
     # delays: each wheel relative to the first wheel of its track
     delay_blocks = []
     wheel_delay: list = [None] * nr
@@ -282,7 +278,6 @@ def augmented_system(
     Aa[nx:, nx:] = As
     Bw = np.vstack([B @ Uw, Bs])
     W = flt.intensity * np.eye(len(track_ids))
-    del ns_filter, blocks_A, blocks_B, rows
     return AugmentedSystem(
         A=Aa,
         Bw=Bw,

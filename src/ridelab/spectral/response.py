@@ -117,12 +117,10 @@ def pem_solve(
         S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
         P = pseudo_excitations(S)  # (n_f, n_r, m)
     w = 2 * np.pi * f
-    nr = sys.n_inputs
     UP = np.concatenate([P, 1j * w[:, None, None] * P], axis=1)  # u = [r; ṙ]
     E = np.matmul(B, UP)
     X, used = solve_resolvent(A, E, f, solver=solver)
     Y = np.matmul(Cy, X) + np.matmul(Dy, UP)
-    del nr
     return PEMSolution(Y=Y, X=X, solver=used)
 
 
@@ -589,7 +587,8 @@ def random_response(
     speed = _check_speed(speed)
     f = check_frequencies(f)
     if method not in METHODS:
-        raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}")
+        hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
+        raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
     if solver not in SOLVERS:
         raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
     if not isinstance(road, SpectralRoad):
