@@ -6,6 +6,7 @@ from ridelab.model.assembly import (
     LinearSystem,
     element_table,
     linearize,
+    reduce_conserved_states,
     static_equilibrium,
     wheel_offsets,
 )
@@ -52,6 +53,7 @@ __all__ = [
     "static_equilibrium",
     "LinearSystem",
     "linearize",
+    "reduce_conserved_states",
     "ElementTable",
     "element_table",
     "wheel_offsets",

@@ -25,6 +25,7 @@ __all__ = [
     "static_equilibrium",
     "LinearSystem",
     "linearize",
+    "reduce_conserved_states",
     "ElementTable",
     "element_table",
     "wheel_offsets",
@@ -199,8 +200,10 @@ class LinearSystem:
 
     ``M q̈ + C q̇ + K q + Gz z = −Kr r − Cr ṙ`` and
     ``ż = Zq q + Zv q̇ + Zz z + Zr r + Zrv ṙ``, with ``q`` deviations from the reference (m, rad),
-    ``z`` the internal states kept as first-order states (states that are pure integrators of
-    the deflection rate, like a Bouc–Wen state at rest, are eliminated exactly: ``z = a·δ``),
+    ``z`` the internal states kept as first-order states (combinations that the linearization
+    conserves, like a Bouc–Wen state at rest, ``z = A·δ``, are eliminated exactly; see
+    :func:`reduce_conserved_states` — ``state_maps[element] = (T, t)`` gives the element's full
+    states as ``T·(its kept states) + t·δ``),
     and ``r`` the road inputs (m).
 
     The first-order form is ``ẋ = A x + B u`` with ``x = [q, q̇, z]`` and ``u = [r, ṙ]``.
@@ -222,6 +225,7 @@ class LinearSystem:
     Zr: np.ndarray
     Zrv: np.ndarray
     element_coefficients: dict[str, Linearization]
+    state_maps: dict[str, tuple[np.ndarray, np.ndarray]]
     equilibrium: Equilibrium | None
     about: str
     speed: float
@@ -294,8 +298,41 @@ class LinearSystem:
         return np.array(idx) if idx else None
 
 
-def _is_integrator(lin: Linearization) -> bool:
-    return not np.any(lin.rate_d) and not np.any(lin.rate_z)
+def reduce_conserved_states(lin: Linearization) -> tuple[Linearization, np.ndarray, np.ndarray]:
+    """Eliminate the internal-state combinations that a linearization conserves.
+
+    A combination ``wᵀz`` with ``wᵀ·rate_d = 0`` and ``wᵀ·rate_z = 0`` obeys
+    ``wᵀż = (wᵀ·rate_v)·δ̇`` exactly, so ``wᵀz = (wᵀ·rate_v)·δ`` about the reference: a zero
+    eigenvalue that carries no dynamics (a Bouc–Wen state at rest, ``z = A·δ``; the Spencer MR
+    damper's ``z + A·y = A·δ``). With ``N`` an orthonormal basis of such ``w`` and ``Q`` its
+    complement, ``z = Q a + t·δ``, ``t = N Nᵀ rate_v``, and only ``a`` stays a state.
+
+    Returns
+    -------
+    reduced : Linearization
+        Coefficients in the kept coordinates ``a`` (the conserved part folded into ``k``).
+    T : ndarray, shape (n_states, n_kept)
+        ``Q``: the element's states are ``z = T a + t δ``.
+    t : ndarray, shape (n_states,)
+        Deflection part of the states, state units per m.
+    """
+    ns = lin.n_states
+    R = np.column_stack([lin.rate_d, lin.rate_z]) if ns else np.zeros((0, 1))
+    U, sv, _ = np.linalg.svd(R)
+    tol = 1e-7 * max(float(sv.max(initial=0.0)), 1e-300)
+    rank = int(np.sum(sv > tol))
+    N, Q = U[:, rank:], U[:, :rank]
+    t = N @ (N.T @ lin.rate_v)
+    reduced = Linearization(
+        k=lin.k + float(lin.kz @ t),
+        c=lin.c,
+        f0=lin.f0,
+        kz=Q.T @ lin.kz,
+        rate_d=Q.T @ (lin.rate_d + lin.rate_z @ t),
+        rate_v=Q.T @ lin.rate_v,
+        rate_z=Q.T @ lin.rate_z @ Q,
+    )
+    return reduced, Q, t
 
 
 def linearize(
@@ -340,17 +377,17 @@ def linearize(
     Cr = np.zeros((n, nr))
     gz, zq, zv, zz, zr, zrv, snames = [], [], [], [], [], [], []
     coeffs: dict[str, Linearization] = {}
+    maps: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for e, g, h in zip(ref_model.elements, G, H, strict=True):
         if coefficients and e.name in coefficients:
             lin = coefficients[e.name]
         else:
             d0 = float(g @ q0)
             lin = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed)
+        if lin.n_states:
+            lin, T, t = reduce_conserved_states(lin)
+            maps[e.name] = (T, t)
         k, c = lin.k, lin.c
-        if lin.n_states and _is_integrator(lin):
-            # z = rate_v·δ exactly: fold the state's force into the stiffness
-            k = k + float(lin.kz @ lin.rate_v)
-            lin = Linearization(k=k, c=c, f0=lin.f0)
         coeffs[e.name] = lin
         K += k * np.outer(g, g)
         C += c * np.outer(g, g)
@@ -388,6 +425,7 @@ def linearize(
         Zr=np.array(zr).reshape(nz, nr),
         Zrv=np.array(zrv).reshape(nz, nr),
         element_coefficients=coeffs,
+        state_maps=maps,
         equilibrium=eq,
         about=about,
         speed=speed,

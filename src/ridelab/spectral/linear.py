@@ -57,7 +57,7 @@ def modes(
     --------
     >>> import ridelab as rl
     >>> m = rl.modes(rl.preset("bifurcation-quarter-car"), about="origin")
-    >>> [round(x, 4) for x in m.frequencies_hz]
+    >>> [round(float(x), 4) for x in m.frequencies_hz]
     [4.0132, 25.2471]
     """
     from scipy.linalg import eig, eigh

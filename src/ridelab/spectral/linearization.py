@@ -159,15 +159,15 @@ def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
     D = np.zeros((2 + ns, 2 * nr))
     C[0, :n], D[0, :nr] = g, h
     C[1, n : 2 * n], D[1, nr:] = g, h
-    cols = [i for i, s in enumerate(sys.state_names) if s.split("[")[0] == name]
     if ns:
-        if len(cols) == ns:
-            for j, col in enumerate(cols):
-                C[2 + j, 2 * n + col] = 1.0
-        else:  # eliminated integrator state: z = rate_v·δ exactly
-            for j in range(ns):
-                C[2 + j] = lin.rate_v[j] * C[0]
-                D[2 + j] = lin.rate_v[j] * D[0]
+        # full states z = T a + t δ, with a the states the linear system kept
+        T, t = sys.state_maps[name]
+        cols = [i for i, s in enumerate(sys.state_names) if s.split("[")[0] == name]
+        for j in range(ns):
+            C[2 + j] = t[j] * C[0]
+            D[2 + j] = t[j] * D[0]
+            for k, col in enumerate(cols):
+                C[2 + j, 2 * n + col] += T[j, k]
     return C, D
 
 

@@ -26,6 +26,7 @@ that compiled kernels loop over.
 
 from __future__ import annotations
 
+import functools
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar
@@ -101,6 +102,18 @@ class GaussianStats:
         return np.sqrt(np.clip(np.diag(self.cov), 0.0, None))
 
 
+@functools.lru_cache(maxsize=8)
+def _standard_nodes_2d(order: int) -> tuple[np.ndarray, np.ndarray]:
+    t, wt = np.polynomial.hermite_e.hermegauss(order)
+    wt = wt / wt.sum()
+    u1, u2 = np.meshgrid(t, t, indexing="ij")
+    pts = np.stack([u1.ravel(), u2.ravel()])
+    pts.setflags(write=False)
+    w = np.outer(wt, wt).ravel()
+    w.setflags(write=False)
+    return pts, w
+
+
 def gauss_hermite_2d(mean: np.ndarray, cov: np.ndarray, order: int = 24):
     """Nodes and weights for E[g(x)] with x ~ N(mean, cov) in two dimensions.
 
@@ -109,16 +122,12 @@ def gauss_hermite_2d(mean: np.ndarray, cov: np.ndarray, order: int = 24):
     x1, x2, w : ndarray
         Flattened node coordinates and weights summing to 1.
     """
-    t, wt = np.polynomial.hermite_e.hermegauss(order)
-    wt = wt / wt.sum()
+    pts, w = _standard_nodes_2d(order)
     cov = np.asarray(cov, float) + 1e-300 * np.eye(2)
     # eigen-factor tolerates a singular covariance (e.g. a zero-velocity state)
     lam, vec = np.linalg.eigh(cov)
     L = vec * np.sqrt(np.clip(lam, 0.0, None))
-    u1, u2 = np.meshgrid(t, t, indexing="ij")
-    pts = np.stack([u1.ravel(), u2.ravel()])
     x = np.asarray(mean, float)[:, None] + L @ pts
-    w = np.outer(wt, wt).ravel()
     return x[0], x[1], w
 
 
