@@ -85,11 +85,13 @@ def test_every_element_type_has_an_example():
 
 
 def _compiled(e, d, v, z, y, ydot, speed):
-    p = e.parameter_row(speed=speed).astype(float)
-    zz = np.asarray(z, float).copy() if e.n_states else np.zeros(1)
-    zd = np.zeros(max(1, e.n_states))
-    f = K.element_force(e.type_code, p, d, v, y, ydot, zz, 0, zd)
-    return f, zd[: e.n_states]
+    p = np.zeros(K.N_PAR)
+    row = e.parameter_row(speed=speed).astype(float)
+    p[: row.size] = row
+    zz = list(z) + [0.0, 0.0]
+    f, r0, r1 = K.element_force(e.type_code, *p, d, v, y, ydot, zz[0], zz[1])
+    assert K.n_states_of(e.type_code) == e.n_states
+    return f, np.array([r0, r1])[: e.n_states]
 
 
 def _reference(e, d, v, z, y, ydot, speed):

@@ -13,6 +13,10 @@ Everything here works on plain arrays (see :class:`ridelab.simulate._system.SimA
 - ``outputs_at``: outputs as a linear map of ``[q − q_s, q̇, q̈, f − f_s, r, ṙ]``;
 - ``mc_rk4``: the ensemble loop, ``prange`` over realizations.
 
+All kernels use numba's ``error_model="numpy"`` (a division by zero gives inf/nan, which the
+divergence check reports) and inline the element laws: raise-capable calls inside the stage
+loops made the generic kernel several times slower.
+
 Status codes returned by the integrators: 0 ok, 1 non-finite state, 2 state beyond the
 divergence limit, 3 non-positive mass, 4 too many steps, 5 step size underflow.
 """
@@ -24,135 +28,204 @@ from numba import njit, prange
 
 OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW = 0, 1, 2, 3, 4, 5
 
+#: width of the parameter rows the kernels read (rows are zero-padded to it)
+N_PAR = 10
 
-@njit(cache=True)
-def element_force(code, p, d, v, ys, vs, z, off, zd):
-    """Force (N, tension positive) of one element; writes its state rates into ``zd[off:]``.
 
-    ``d``, ``v``: deflection (m) and rate (m/s) of the element's port; ``ys``, ``vs``: sensor
-    displacement from static equilibrium (m) and sensor velocity (m/s) (control elements only).
+@njit(cache=True, inline="always", error_model="numpy")
+def n_states_of(code):
+    """Internal states of an element type code (the kernels' copy of ``Element.n_states``)."""
+    if code == 5 or code == 9:
+        return 1
+    if code == 7:
+        return 2
+    return 0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _linear(p0, p1, d, v):
+    return p0 * d + p1 * v
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _poly_spring(p0, p1, p2, p3, d):
+    return p0 + d * (p1 + d * (p2 + d * p3))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _poly_damper(p0, p1, p2, p3, p4, p5, v):
+    reb = v > 0.0
+    a1 = p0 if reb else p3
+    a2 = p1 if reb else p4
+    a3 = p2 if reb else p5
+    return v * (a1 + v * (a2 + v * a3))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _tyre(p0, p1, p2, p3, d, v):
+    f = p0 * d + p1 * d * d * d + p2 * v
+    if p3 != 0.0:
+        f = min(f, 0.0) if d < 0.0 else 0.0
+    return f
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bouc_wen(p0, p1, p2, p3, p4, p5, p6, p7, p8, d, v, u):
+    au = abs(u)
+    aun1 = 1.0 if p6 == 1.0 else au ** (p6 - 1.0)
+    zd = p3 * v - p4 * abs(v) * aun1 * u - p5 * v * aun1 * au
+    f = p8 + p2 * p0 * (d - p7) + (1.0 - p2) * p0 * u + p1 * v
+    return f, zd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _spencer(p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, zz, y):
+    yd = (p0 * zz + p1 * v + p3 * (d - y)) / (p1 + p2)
+    r = v - yd
+    az = abs(zz)
+    azn1 = 1.0 if p9 == 1.0 else az ** (p9 - 1.0)
+    zd = -p7 * abs(r) * zz * azn1 - p6 * r * azn1 * az + p8 * r
+    return p2 * yd + p4 * (d - p5), zd, yd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _semi_active(p0, p1, p2, p3, p4, v, vs):
+    # vs = absolute velocity of the top port; bottom velocity = vs - v
+    fdes = p2 * vs - p3 * (vs - v)
+    vv = v if v != 0.0 else 1.0
+    if p4 != 0.0:
+        c = p1 if fdes * v > 0.0 else p0
+    else:
+        c = min(max(fdes / vv, p0), p1)
+    return c * v if v != 0.0 else 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _pid(p0, p1, p2, p3, ys, vs, z0):
+    f = p0 * ys + p1 * z0 + p2 * vs
+    return min(max(f, -p3), p3)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def element_force(code, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, ys, vs, z0, z1):
+    """Force (N, tension positive) of one element and the rates of its (up to two) states.
+
+    Scalars only (no arrays cross the call): the parameter row ``p0…p9``
+    (``Element.parameter_row``), deflection ``d`` (m) and rate ``v`` (m/s), sensor
+    displacement from equilibrium ``ys`` (m) and velocity ``vs`` (m/s) (control elements),
+    internal states ``z0, z1``. Returns ``(f, ż0, ż1)``. Codes: 1 LinearSpringDamper
+    ``[k, c]``; 2 PolynomialSpring ``[k0..k3]``; 3 PolynomialDamper ``[c1, c2, c3, c1b, c2b,
+    c3b]``; 4 Tyre ``[k(V), k_cubic, c(V), lift_off]``; 5 BoucWenSpring ``[k, c, α, A, β_u,
+    γ_u, n, δ_s, f_s]``; 6 CubicSpringDamper ``[k3, c]``; 7 SpencerMRDamper ``[α, c0, c1, k0,
+    k1, x0, β, γ, A, n]``; 8 SemiActiveDamper ``[c_min, c_max, c_sky, c_ground, on_off]``;
+    9 PIDActuator ``[kp, ki, kd, f_max]``.
     """
-    if code == 1:  # LinearSpringDamper [k, c]
-        return p[0] * d + p[1] * v
-    elif code == 2:  # PolynomialSpring [k0, k1, k2, k3]
-        return p[0] + d * (p[1] + d * (p[2] + d * p[3]))
-    elif code == 3:  # PolynomialDamper [c1, c2, c3, c1b, c2b, c3b]
-        if v > 0.0:
-            return v * (p[0] + v * (p[1] + v * p[2]))
-        return v * (p[3] + v * (p[4] + v * p[5]))
-    elif code == 4:  # Tyre [k(V), k_cubic, c(V), lift_off]
-        f = p[0] * d + p[1] * d * d * d + p[2] * v
-        if p[3] != 0.0:
-            if d < 0.0:
-                if f > 0.0:
-                    f = 0.0
-            else:
-                f = 0.0
-        return f
-    elif code == 5:  # BoucWen [k, c, alpha, A, beta_u, gamma_u, n, d_static, f_static]
-        u = z[off]
-        au = abs(u)
-        n = p[6]
-        if n == 1.0:
-            zd[off] = p[3] * v - p[4] * abs(v) * u - p[5] * v * au
-        else:
-            aun1 = au ** (n - 1.0)
-            zd[off] = p[3] * v - p[4] * abs(v) * aun1 * u - p[5] * v * aun1 * au
-        return p[8] + p[2] * p[0] * (d - p[7]) + (1.0 - p[2]) * p[0] * u + p[1] * v
-    elif code == 6:  # CubicSpringDamper [k3, c]
-        return p[0] * d * d * d + p[1] * v
-    elif code == 7:  # SpencerMRDamper [alpha, c0, c1, k0, k1, x0, beta, gamma, A, n]
-        zz = z[off]
-        y = z[off + 1]
-        yd = (p[0] * zz + p[1] * v + p[3] * (d - y)) / (p[1] + p[2])
-        r = v - yd
-        az = abs(zz)
-        azn = az ** p[9]
-        azn1 = az ** (p[9] - 1.0) if p[9] != 1.0 else 1.0
-        zd[off] = -p[7] * abs(r) * zz * azn1 - p[6] * r * azn + p[8] * r
-        zd[off + 1] = yd
-        return p[2] * yd + p[4] * (d - p[5])
-    elif code == 8:  # SemiActiveDamper [c_min, c_max, c_sky, c_ground, on_off]
-        # vs = absolute velocity of the top port; bottom velocity = vs - v
-        fdes = p[2] * vs - p[3] * (vs - v)
-        if v == 0.0:
-            return 0.0
-        if p[4] != 0.0:
-            c = p[1] if fdes * v > 0.0 else p[0]
-        else:
-            c = fdes / v
-            if c < p[0]:
-                c = p[0]
-            elif c > p[1]:
-                c = p[1]
-        return c * v
-    elif code == 9:  # PIDActuator [kp, ki, kd, f_max]
-        zd[off] = ys
-        f = p[0] * ys + p[1] * z[off] + p[2] * vs
-        if f > p[3]:
-            f = p[3]
-        elif f < -p[3]:
-            f = -p[3]
-        return f
-    return np.nan
+    f = np.nan
+    r0 = 0.0
+    r1 = 0.0
+    if code == 1:
+        f = _linear(p0, p1, d, v)
+    elif code == 2:
+        f = _poly_spring(p0, p1, p2, p3, d)
+    elif code == 3:
+        f = _poly_damper(p0, p1, p2, p3, p4, p5, v)
+    elif code == 4:
+        f = _tyre(p0, p1, p2, p3, d, v)
+    elif code == 5:
+        f, r0 = _bouc_wen(p0, p1, p2, p3, p4, p5, p6, p7, p8, d, v, z0)
+    elif code == 6:
+        f = p0 * d * d * d + p1 * v
+    elif code == 7:
+        f, r0, r1 = _spencer(p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, z0, z1)
+    elif code == 8:
+        f = _semi_active(p0, p1, p2, p3, p4, v, vs)
+    elif code == 9:
+        f = _pid(p0, p1, p2, p3, ys, vs, z0)
+        r0 = ys
+    return f, r0, r1
 
 
-@njit(cache=True)
-def evaluate(x, r, rd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, xd, f):
-    """Right-hand side: writes ``ẋ`` into ``xd`` and element forces into ``f``.
+@njit(cache=True, inline="always", error_model="numpy")
+def evaluate(
+    x, xo, r, rd, code, P, gp, gi, gv, hp, hi, hv, GS, HS, ys0, soff, mass, mpoly, W, qs, xd, o, f
+):
+    """Right-hand side at the state ``x[xo : xo + nx]``: writes ``ẋ`` into ``xd[o : o + nx]``
+    and the element forces into ``f``. Returns False when a mass became non-positive.
 
-    Returns False when a mass became non-positive.
+    Inlined into each kernel at one call site (stage loops), so no arrays cross a call.
     """
     n = mass.shape[0]
     n_el = code.shape[0]
     n_road = r.shape[0]
     for j in range(n):
-        xd[n + j] = W[j]
-    z = x[2 * n :]
-    zd = xd[2 * n :]
+        xd[o + n + j] = W[j]
     for e in range(n_el):
         d = 0.0
         v = 0.0
-        for j in range(n):
-            g = G[e, j]
-            if g != 0.0:
-                d += g * x[j]
-                v += g * x[n + j]
-        for j in range(n_road):
-            h = H[e, j]
-            if h != 0.0:
-                d += h * r[j]
-                v += h * rd[j]
+        for t in range(gp[e], gp[e + 1]):
+            j = gi[t]
+            g = gv[t]
+            d += g * x[xo + j]
+            v += g * x[xo + n + j]
+        for t in range(hp[e], hp[e + 1]):
+            j = hi[t]
+            d += hv[t] * r[j]
+            v += hv[t] * rd[j]
+        c = code[e]
         ys = 0.0
         vs = 0.0
-        if code[e] >= 8:
+        if c >= 8:
             ys = -ys0[e]
             for j in range(n):
-                ys += GS[e, j] * x[j]
-                vs += GS[e, j] * x[n + j]
+                ys += GS[e, j] * x[xo + j]
+                vs += GS[e, j] * x[xo + n + j]
             for j in range(n_road):
                 ys += HS[e, j] * r[j]
                 vs += HS[e, j] * rd[j]
-        fe = element_force(code[e], P[e], d, v, ys, vs, z, soff[e], zd)
+        ns = n_states_of(c)
+        zi = 2 * n + soff[e]
+        z0 = x[xo + zi] if ns >= 1 else 0.0
+        z1 = x[xo + zi + 1] if ns >= 2 else 0.0
+        fe, r0, r1 = element_force(
+            c,
+            P[e, 0],
+            P[e, 1],
+            P[e, 2],
+            P[e, 3],
+            P[e, 4],
+            P[e, 5],
+            P[e, 6],
+            P[e, 7],
+            P[e, 8],
+            P[e, 9],
+            d,
+            v,
+            ys,
+            vs,
+            z0,
+            z1,
+        )
+        if ns >= 1:
+            xd[o + zi] = r0
+        if ns >= 2:
+            xd[o + zi + 1] = r1
         f[e] = fe
-        for j in range(n):
-            g = G[e, j]
-            if g != 0.0:
-                xd[n + j] -= g * fe
+        for t in range(gp[e], gp[e + 1]):
+            xd[o + n + gi[t]] -= gv[t] * fe
     ok = True
     for j in range(n):
-        xd[j] = x[n + j]
+        xd[o + j] = x[xo + n + j]
         m = mass[j]
         if mpoly[j, 0] != 0.0 or mpoly[j, 1] != 0.0:
-            dq = x[j] - qs[j]
+            dq = x[xo + j] - qs[j]
             m = m + dq * (mpoly[j, 0] + dq * mpoly[j, 1])
             if m <= 0.0:
                 ok = False
-        xd[n + j] /= m
+        xd[o + n + j] /= m
     return ok
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _check(x, limit):
     for i in range(x.shape[0]):
         xi = x[i]
@@ -163,8 +236,37 @@ def _check(x, limit):
     return OK
 
 
-@njit(cache=True)
-def rk4(x0, dt, n_steps, R, RD, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, limit, X):
+# RK4 stages: node offset (in half steps) and the weight of the previous stage
+_RK4_NODE = (0, 1, 1, 2)
+_RK4_A = (0.0, 0.5, 0.5, 1.0)
+
+
+@njit(cache=True, error_model="numpy")
+def rk4(
+    x0,
+    dt,
+    n_steps,
+    R,
+    RD,
+    code,
+    P,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
+    GS,
+    HS,
+    ys0,
+    soff,
+    mass,
+    mpoly,
+    W,
+    qs,
+    limit,
+    X,
+):
     """Classical RK4; ``R``/``RD`` hold the road and its rate at nodes ``k·dt/2``.
 
     Writes the state after each step into ``X`` (row 0 = ``x0``). Returns
@@ -174,44 +276,58 @@ def rk4(x0, dt, n_steps, R, RD, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W
     n_el = code.shape[0]
     x = x0.copy()
     xt = np.empty(nx)
-    k1 = np.empty(nx)
-    k2 = np.empty(nx)
-    k3 = np.empty(nx)
-    k4 = np.empty(nx)
+    kk = np.empty(4 * nx)
     f = np.empty(n_el)
     X[0] = x
-    h2 = 0.5 * dt
     h6 = dt / 6.0
     for k in range(n_steps):
-        i = 2 * k
-        ok = evaluate(x, R[i], RD[i], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k1, f)
+        ok = True
+        for s in range(4):
+            if s == 0:
+                for j in range(nx):
+                    xt[j] = x[j]
+            else:
+                a = _RK4_A[s] * dt
+                for j in range(nx):
+                    xt[j] = x[j] + a * kk[(s - 1) * nx + j]
+            i = 2 * k + _RK4_NODE[s]
+            ok &= evaluate(
+                xt,
+                0,
+                R[i],
+                RD[i],
+                code,
+                P,
+                gp,
+                gi,
+                gv,
+                hp,
+                hi,
+                hv,
+                GS,
+                HS,
+                ys0,
+                soff,
+                mass,
+                mpoly,
+                W,
+                qs,
+                kk,
+                s * nx,
+                f,
+            )
         for j in range(nx):
-            xt[j] = x[j] + h2 * k1[j]
-        ok &= evaluate(
-            xt, R[i + 1], RD[i + 1], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k2, f
-        )
-        for j in range(nx):
-            xt[j] = x[j] + h2 * k2[j]
-        ok &= evaluate(
-            xt, R[i + 1], RD[i + 1], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k3, f
-        )
-        for j in range(nx):
-            xt[j] = x[j] + dt * k3[j]
-        ok &= evaluate(
-            xt, R[i + 2], RD[i + 2], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k4, f
-        )
-        for j in range(nx):
-            x[j] += h6 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
         X[k + 1] = x
         if not ok:
             return BAD_MASS, k
-        s = _check(x, limit)
-        if s != OK:
-            return s, k
+        st = _check(x, limit)
+        if st != OK:
+            return st, k
     return OK, n_steps
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _hermite(r0, r1, d0, d1, h, s, out_r, out_rd):
     """Cubic Hermite road and its rate at fraction ``s`` of a node interval of length ``h``."""
     s2 = s * s
@@ -229,31 +345,23 @@ def _hermite(r0, r1, d0, d1, h, s, out_r, out_rd):
         out_rd[j] = g00 * r0[j] + g10 * d0[j] + g01 * r1[j] + g11 * d1[j]
 
 
-# Dormand–Prince 5(4) tableau
-_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
-_A21 = 1.0 / 5.0
-_A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
-_A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
-_A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
-_A61, _A62, _A63, _A64, _A65 = (
-    9017.0 / 3168.0,
-    -355.0 / 33.0,
-    46732.0 / 5247.0,
-    49.0 / 176.0,
-    -5103.0 / 18656.0,
+# Dormand–Prince 5(4): nodes, stage matrix (row 6 = the 5th-order weights, FSAL), error weights
+_DP_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_DP_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
 )
-_B1, _B3, _B4, _B5, _B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
-_E1, _E3, _E4, _E5, _E6, _E7 = (
-    71.0 / 57600.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-)
+_DP_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dopri5(
     x0,
     h_node,
@@ -263,8 +371,12 @@ def dopri5(
     RD,
     code,
     P,
-    G,
-    H,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
     GS,
     HS,
     ys0,
@@ -291,15 +403,8 @@ def dopri5(
     n_el = code.shape[0]
     nr = R.shape[1]
     x = x0.copy()
-    xn = np.empty(nx)
-    xt = np.empty(nx)
-    k1 = np.empty(nx)
-    k2 = np.empty(nx)
-    k3 = np.empty(nx)
-    k4 = np.empty(nx)
-    k5 = np.empty(nx)
-    k6 = np.empty(nx)
-    k7 = np.empty(nx)
+    xt = np.empty(7 * nx)  # stage states; row 6 is the new solution
+    kk = np.empty(7 * nx)  # stage derivatives; row 6 = f(new solution) (FSAL)
     f = np.empty(n_el)
     rr = np.empty(nr)
     rrd = np.empty(nr)
@@ -308,17 +413,13 @@ def dopri5(
     n_acc = 0
     n_rej = 0
     n_f = 0
+    need_k1 = True
     for i in range(n_nodes - 1):
         r0 = R[i]
         r1 = R[i + 1]
         d0 = RD[i]
         d1 = RD[i + 1]
         s = 0.0  # local time inside the interval, s
-        _hermite(r0, r1, d0, d1, h_node, 0.0, rr, rrd)
-        ok = evaluate(x, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k1, f)
-        n_f += 1
-        if not ok:
-            return BAD_MASS, i
         while s < h_node:
             if n_acc + n_rej >= max_steps:
                 stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
@@ -332,63 +433,75 @@ def dopri5(
             if h_try < 1e-14 * h_node:
                 stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
                 return UNDERFLOW, i
-            for j in range(nx):
-                xt[j] = x[j] + h_try * _A21 * k1[j]
-            _hermite(r0, r1, d0, d1, h_node, (s + _C2 * h_try) / h_node, rr, rrd)
-            evaluate(xt, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k2, f)
-            for j in range(nx):
-                xt[j] = x[j] + h_try * (_A31 * k1[j] + _A32 * k2[j])
-            _hermite(r0, r1, d0, d1, h_node, (s + _C3 * h_try) / h_node, rr, rrd)
-            evaluate(xt, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k3, f)
-            for j in range(nx):
-                xt[j] = x[j] + h_try * (_A41 * k1[j] + _A42 * k2[j] + _A43 * k3[j])
-            _hermite(r0, r1, d0, d1, h_node, (s + _C4 * h_try) / h_node, rr, rrd)
-            evaluate(xt, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k4, f)
-            for j in range(nx):
-                xt[j] = x[j] + h_try * (_A51 * k1[j] + _A52 * k2[j] + _A53 * k3[j] + _A54 * k4[j])
-            _hermite(r0, r1, d0, d1, h_node, (s + _C5 * h_try) / h_node, rr, rrd)
-            evaluate(xt, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k5, f)
-            for j in range(nx):
-                xt[j] = x[j] + h_try * (
-                    _A61 * k1[j] + _A62 * k2[j] + _A63 * k3[j] + _A64 * k4[j] + _A65 * k5[j]
+            ok = True
+            for st in range(7):
+                if st == 0 and not need_k1:
+                    continue
+                for j in range(nx):
+                    acc = x[j]
+                    for m in range(st):
+                        acc += h_try * _DP_A[st, m] * kk[m * nx + j]
+                    xt[st * nx + j] = acc
+                frac = (s + _DP_C[st] * h_try) / h_node
+                if st >= 5 or frac > 1.0:
+                    frac = min(frac, 1.0)
+                    if last:
+                        frac = 1.0
+                _hermite(r0, r1, d0, d1, h_node, frac, rr, rrd)
+                ok &= evaluate(
+                    xt,
+                    st * nx,
+                    rr,
+                    rrd,
+                    code,
+                    P,
+                    gp,
+                    gi,
+                    gv,
+                    hp,
+                    hi,
+                    hv,
+                    GS,
+                    HS,
+                    ys0,
+                    soff,
+                    mass,
+                    mpoly,
+                    W,
+                    qs,
+                    kk,
+                    st * nx,
+                    f,
                 )
-            _hermite(r0, r1, d0, d1, h_node, min((s + h_try) / h_node, 1.0), rr, rrd)
-            evaluate(xt, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k6, f)
-            for j in range(nx):
-                xn[j] = x[j] + h_try * (
-                    _B1 * k1[j] + _B3 * k3[j] + _B4 * k4[j] + _B5 * k5[j] + _B6 * k6[j]
-                )
-            ok = evaluate(xn, rr, rrd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k7, f)
-            n_f += 6
+                n_f += 1
+            need_k1 = False
             err = 0.0
             finite = True
             for j in range(nx):
-                e = h_try * (
-                    _E1 * k1[j]
-                    + _E3 * k3[j]
-                    + _E4 * k4[j]
-                    + _E5 * k5[j]
-                    + _E6 * k6[j]
-                    + _E7 * k7[j]
-                )
-                sc = atol + rtol * max(abs(x[j]), abs(xn[j]))
+                e = 0.0
+                for m in range(7):
+                    e += _DP_E[m] * kk[m * nx + j]
+                e *= h_try
+                xn = xt[6 * nx + j]
+                sc = atol + rtol * max(abs(x[j]), abs(xn))
                 q = e / sc
                 err += q * q
-                if not np.isfinite(xn[j]):
+                if not np.isfinite(xn):
                     finite = False
             err = np.sqrt(err / nx) if finite else np.inf
             if err <= 1.0:
                 n_acc += 1
                 s = h_node if last else s + h_try
                 for j in range(nx):
-                    x[j] = xn[j]
-                    k1[j] = k7[j]
+                    x[j] = xt[6 * nx + j]
+                    kk[j] = kk[6 * nx + j]
                 if not ok:
-                    return BAD_MASS, i
-                st = _check(x, limit)
-                if st != OK:
                     stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
-                    return st, i
+                    return BAD_MASS, i
+                stc = _check(x, limit)
+                if stc != OK:
+                    stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+                    return stc, i
                 fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-0.2)))
                 h_new = h_try * fac
                 if not last or h_new < h:
@@ -405,43 +518,83 @@ def dopri5(
     return OK, n_nodes - 1
 
 
-@njit(cache=True)
-def signals(x, r, rd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, fs, sig, xd, f):
-    """Fill ``sig = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` for one state."""
-    n = mass.shape[0]
-    n_el = code.shape[0]
-    nr = r.shape[0]
-    evaluate(x, r, rd, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, xd, f)
-    for j in range(n):
-        sig[j] = x[j] - qs[j]
-        sig[n + j] = x[n + j]
-        sig[2 * n + j] = xd[n + j]
-    for e in range(n_el):
-        sig[3 * n + e] = f[e] - fs[e]
-    for j in range(nr):
-        sig[3 * n + n_el + j] = r[j]
-        sig[3 * n + n_el + nr + j] = rd[j]
-
-
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def outputs_at(
-    X, R, RD, node_step, code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, fs, S, y0, Y, F
+    X,
+    R,
+    RD,
+    node_step,
+    code,
+    P,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
+    GS,
+    HS,
+    ys0,
+    soff,
+    mass,
+    mpoly,
+    W,
+    qs,
+    fs,
+    S,
+    y0,
+    Y,
+    F,
 ):
-    """Outputs ``Y[i] = S·sig_i + y0`` and element forces ``F[i]`` for each stored state."""
+    """Outputs ``Y[i] = S·sig_i + y0`` and element forces ``F[i]`` for each stored state,
+    ``sig = [q − q_s, q̇, q̈, f − f_s, r, ṙ]``."""
     n = mass.shape[0]
     nx = X.shape[1]
     n_el = code.shape[0]
     nr = R.shape[1]
     sig = np.empty(3 * n + n_el + 2 * nr)
+    x = np.empty(nx)
     xd = np.empty(nx)
     f = np.empty(n_el)
     for i in range(X.shape[0]):
         k = i * node_step
-        signals(
-            X[i], R[k], RD[k], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, fs, sig, xd, f
+        for j in range(nx):
+            x[j] = X[i, j]
+        evaluate(
+            x,
+            0,
+            R[k],
+            RD[k],
+            code,
+            P,
+            gp,
+            gi,
+            gv,
+            hp,
+            hi,
+            hv,
+            GS,
+            HS,
+            ys0,
+            soff,
+            mass,
+            mpoly,
+            W,
+            qs,
+            xd,
+            0,
+            f,
         )
+        for j in range(n):
+            sig[j] = x[j] - qs[j]
+            sig[n + j] = x[n + j]
+            sig[2 * n + j] = xd[n + j]
         for e in range(n_el):
+            sig[3 * n + e] = f[e] - fs[e]
             F[i, e] = f[e]
+        for j in range(nr):
+            sig[3 * n + n_el + j] = R[k, j]
+            sig[3 * n + n_el + nr + j] = RD[k, j]
         for o in range(S.shape[0]):
             acc = y0[o]
             for m in range(sig.shape[0]):
@@ -449,7 +602,7 @@ def outputs_at(
             Y[i, o] = acc
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def mc_rk4(
     x0,
     dt,
@@ -459,8 +612,12 @@ def mc_rk4(
     RD,
     code,
     P,
-    G,
-    H,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
     GS,
     HS,
     ys0,
@@ -490,104 +647,74 @@ def mc_rk4(
     for m in prange(n_real):
         x = x0.copy()
         xt = np.empty(nx)
-        k1 = np.empty(nx)
-        k2 = np.empty(nx)
-        k3 = np.empty(nx)
-        k4 = np.empty(nx)
+        kk = np.empty(4 * nx)
         f = np.empty(n_el)
+        f0 = np.empty(n_el)
         sig = np.empty(3 * n + n_el + 2 * nr)
-        Rm = R[m]
-        RDm = RD[m]
         st = OK
-        h2 = 0.5 * dt
         h6 = dt / 6.0
         for k in range(n_steps + 1):
-            i = 2 * k
-            ok = evaluate(
-                x, Rm[i], RDm[i], code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs, k1, f
-            )
+            ok = True
+            last = k == n_steps
+            for s in range(4):
+                if s == 0:
+                    for j in range(nx):
+                        xt[j] = x[j]
+                else:
+                    if last:
+                        break
+                    a = _RK4_A[s] * dt
+                    for j in range(nx):
+                        xt[j] = x[j] + a * kk[(s - 1) * nx + j]
+                i = 2 * k + _RK4_NODE[s]
+                ok &= evaluate(
+                    xt,
+                    0,
+                    R[m, i],
+                    RD[m, i],
+                    code,
+                    P,
+                    gp,
+                    gi,
+                    gv,
+                    hp,
+                    hi,
+                    hv,
+                    GS,
+                    HS,
+                    ys0,
+                    soff,
+                    mass,
+                    mpoly,
+                    W,
+                    qs,
+                    kk,
+                    s * nx,
+                    f,
+                )
+                if s == 0:
+                    for e in range(n_el):
+                        f0[e] = f[e]
             if k >= keep_from:
+                i = 2 * k
                 for j in range(n):
                     sig[j] = x[j] - qs[j]
                     sig[n + j] = x[n + j]
-                    sig[2 * n + j] = k1[n + j]
+                    sig[2 * n + j] = kk[n + j]
                 for e in range(n_el):
-                    sig[3 * n + e] = f[e] - fs[e]
+                    sig[3 * n + e] = f0[e] - fs[e]
                 for j in range(nr):
-                    sig[3 * n + n_el + j] = Rm[i, j]
-                    sig[3 * n + n_el + nr + j] = RDm[i, j]
+                    sig[3 * n + n_el + j] = R[m, i, j]
+                    sig[3 * n + n_el + nr + j] = RD[m, i, j]
                 for o in range(S.shape[0]):
                     acc = y0[o]
                     for q in range(sig.shape[0]):
                         acc += S[o, q] * sig[q]
                     Y[m, k - keep_from, o] = acc
-            if k == n_steps:
+            if last:
                 break
             for j in range(nx):
-                xt[j] = x[j] + h2 * k1[j]
-            ok &= evaluate(
-                xt,
-                Rm[i + 1],
-                RDm[i + 1],
-                code,
-                P,
-                G,
-                H,
-                GS,
-                HS,
-                ys0,
-                soff,
-                mass,
-                mpoly,
-                W,
-                qs,
-                k2,
-                f,
-            )
-            for j in range(nx):
-                xt[j] = x[j] + h2 * k2[j]
-            ok &= evaluate(
-                xt,
-                Rm[i + 1],
-                RDm[i + 1],
-                code,
-                P,
-                G,
-                H,
-                GS,
-                HS,
-                ys0,
-                soff,
-                mass,
-                mpoly,
-                W,
-                qs,
-                k3,
-                f,
-            )
-            for j in range(nx):
-                xt[j] = x[j] + dt * k3[j]
-            ok &= evaluate(
-                xt,
-                Rm[i + 2],
-                RDm[i + 2],
-                code,
-                P,
-                G,
-                H,
-                GS,
-                HS,
-                ys0,
-                soff,
-                mass,
-                mpoly,
-                W,
-                qs,
-                k4,
-                f,
-            )
-            for j in range(nx):
-                x[j] += h6 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
             if not ok:
                 st = BAD_MASS
             else:

@@ -30,6 +30,12 @@ class SimArrays:
     P: np.ndarray
     G: np.ndarray
     H: np.ndarray
+    gp: np.ndarray
+    gi: np.ndarray
+    gv: np.ndarray
+    hp: np.ndarray
+    hi: np.ndarray
+    hv: np.ndarray
     GS: np.ndarray
     HS: np.ndarray
     ys0: np.ndarray
@@ -51,12 +57,17 @@ class SimArrays:
         return self.mass.shape[0]
 
     def kernel_args(self) -> tuple:
-        """``(code, P, G, H, GS, HS, ys0, soff, mass, mpoly, W, qs)`` for the kernels."""
+        """``(code, P, gp, gi, gv, hp, hi, hv, GS, HS, ys0, soff, mass, mpoly, W, qs)`` for the
+        kernels (G and H as compressed rows: pointers, column indices, values)."""
         return (
             self.code,
             self.P,
-            self.G,
-            self.H,
+            self.gp,
+            self.gi,
+            self.gv,
+            self.hp,
+            self.hi,
+            self.hv,
             self.GS,
             self.HS,
             self.ys0,
@@ -105,13 +116,29 @@ def build_arrays(model: VehicleModel, *, speed: float) -> SimArrays:
             )
             labels = e.state_names or tuple(f"z{j}" for j in range(ns[i]))
             names += [f"{e.name}.{lab}" for lab in labels]
-    P = tab.params if tab.params.size else np.zeros((n_el, 1))
+    from ridelab.simulate._kernels import N_PAR
+
+    if tab.params.shape[1] > N_PAR:
+        raise ModelError(
+            f"model {model.name!r}: parameter rows of {tab.params.shape[1]} values exceed the "
+            f"kernels' {N_PAR}"
+        )
+    P = np.zeros((n_el, N_PAR))
+    P[:, : tab.params.shape[1]] = tab.params
+    gp, gi, gv = _csr(tab.G)
+    hp, hi, hv = _csr(tab.H)
     return SimArrays(
         table=tab,
         code=code,
         P=np.ascontiguousarray(P, dtype=float),
         G=np.ascontiguousarray(tab.G, dtype=float),
         H=np.ascontiguousarray(tab.H, dtype=float),
+        gp=gp,
+        gi=gi,
+        gv=gv,
+        hp=hp,
+        hi=hi,
+        hv=hv,
         GS=GS,
         HS=HS,
         ys0=GS @ tab.q_static,
@@ -127,6 +154,23 @@ def build_arrays(model: VehicleModel, *, speed: float) -> SimArrays:
         road_names=tuple(r.name for r in model.road_inputs),
         offsets=wheel_offsets(model),
         tracks=np.array([r.track for r in model.road_inputs], dtype=np.int64),
+    )
+
+
+def _csr(M: np.ndarray):
+    """Compressed rows of a coefficient matrix: (pointers, column indices, values)."""
+    M = np.asarray(M, dtype=float).reshape(M.shape[0], -1)
+    ptr = [0]
+    idx, val = [], []
+    for row in M:
+        nz = np.flatnonzero(row)
+        idx.extend(nz.tolist())
+        val.extend(row[nz].tolist())
+        ptr.append(len(idx))
+    return (
+        np.array(ptr, dtype=np.int64),
+        np.array(idx, dtype=np.int64),
+        np.array(val, dtype=float),
     )
 
 

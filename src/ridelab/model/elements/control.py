@@ -82,7 +82,7 @@ class SemiActiveDamper(MemorylessElement):
         v = np.asarray(v, float)
         vs = np.broadcast_to(np.asarray(ydot, float), v.shape)
         fdes = self.c_sky * vs - self.c_ground * (vs - v)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.on_off:
                 c = np.where(fdes * v > 0, self.c_max, self.c_min)
             else:
