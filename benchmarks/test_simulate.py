@@ -54,7 +54,11 @@ def test_rk4_vs_solve_ivp_rk45(benchmark, prepared):
     _rk4_kernel(arrays, R, RD)  # compile
     X = benchmark(_rk4_kernel, arrays, R, RD)
     t_kernel = benchmark.stats.stats.median
-    t_call, sim = _once(lambda: rl.simulate(CAR, PROFILE, speed=SPEED, duration=DURATION, dt=DT))
+    calls = [
+        _once(lambda: rl.simulate(CAR, PROFILE, speed=SPEED, duration=DURATION, dt=DT))
+        for _ in range(4)
+    ][1:]  # the first call compiles the output kernel
+    t_call, sim = min(calls, key=lambda c: c[0])
     t_ivp, ref = _once(
         lambda: rl.simulate(
             CAR,

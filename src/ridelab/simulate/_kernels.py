@@ -10,7 +10,7 @@ Everything here works on plain arrays (see :class:`ridelab.simulate._system.SimA
 - ``rk4``: fixed-step classical Runge–Kutta with road samples at the step and half-step nodes;
 - ``dopri5``: adaptive Dormand–Prince 5(4) whose steps end on every road node (no step
   straddles a node of the road interpolant);
-- ``outputs_at``: outputs as a linear map of ``[q − q_s, q̇, q̈, f − f_s, r, ṙ]``;
+- ``signals_at``: the signals ``[q − q_s, q̇, q̈, f − f_s, r, ṙ]`` outputs are linear in;
 - ``mc_rk4``: the ensemble loop, ``prange`` over realizations.
 
 All kernels use numba's ``error_model="numpy"`` (a division by zero gives inf/nan, which the
@@ -519,7 +519,7 @@ def dopri5(
 
 
 @njit(cache=True, error_model="numpy")
-def outputs_at(
+def signals_at(
     X,
     R,
     RD,
@@ -541,18 +541,15 @@ def outputs_at(
     W,
     qs,
     fs,
-    S,
-    y0,
-    Y,
+    SIG,
     F,
 ):
-    """Outputs ``Y[i] = S·sig_i + y0`` and element forces ``F[i]`` for each stored state,
-    ``sig = [q − q_s, q̇, q̈, f − f_s, r, ṙ]``."""
+    """Signals ``SIG[i] = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` and element forces ``F[i]`` of each
+    stored state (outputs are ``SIG @ S.T + y0``)."""
     n = mass.shape[0]
     nx = X.shape[1]
     n_el = code.shape[0]
     nr = R.shape[1]
-    sig = np.empty(3 * n + n_el + 2 * nr)
     x = np.empty(nx)
     xd = np.empty(nx)
     f = np.empty(n_el)
@@ -586,20 +583,15 @@ def outputs_at(
             f,
         )
         for j in range(n):
-            sig[j] = x[j] - qs[j]
-            sig[n + j] = x[n + j]
-            sig[2 * n + j] = xd[n + j]
+            SIG[i, j] = x[j] - qs[j]
+            SIG[i, n + j] = x[n + j]
+            SIG[i, 2 * n + j] = xd[n + j]
         for e in range(n_el):
-            sig[3 * n + e] = f[e] - fs[e]
+            SIG[i, 3 * n + e] = f[e] - fs[e]
             F[i, e] = f[e]
         for j in range(nr):
-            sig[3 * n + n_el + j] = R[k, j]
-            sig[3 * n + n_el + nr + j] = RD[k, j]
-        for o in range(S.shape[0]):
-            acc = y0[o]
-            for m in range(sig.shape[0]):
-                acc += S[o, m] * sig[m]
-            Y[i, o] = acc
+            SIG[i, 3 * n + n_el + j] = R[k, j]
+            SIG[i, 3 * n + n_el + nr + j] = RD[k, j]
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

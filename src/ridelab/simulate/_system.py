@@ -202,11 +202,11 @@ def check_time_grid(duration, dt) -> tuple[float, float, int]:
     return duration, dt, n
 
 
-def highest_rate(model: VehicleModel, speed: float) -> float:
+def highest_rate(model: VehicleModel, speed: float, equilibrium=None) -> float:
     """Largest ``|λ|`` (1/s) of the model linearized about its static equilibrium."""
     from ridelab.model.assembly import linearize
 
-    A, _ = linearize(model, speed=speed).state_space()
+    A, _ = linearize(model, speed=speed, equilibrium=equilibrium).state_space()
     if A.size == 0:
         return 0.0
     return float(np.max(np.abs(np.linalg.eigvals(A))))

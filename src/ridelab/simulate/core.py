@@ -57,9 +57,9 @@ def _speed(speed) -> float:
     return v
 
 
-def check_dt(model: VehicleModel, dt: float, method: str, speed: float) -> float:
+def check_dt(model: VehicleModel, dt: float, method: str, speed: float, equilibrium=None) -> float:
     """Raise when ``dt`` cannot resolve the model's fastest linearized mode; returns |λ|max."""
-    lam = highest_rate(model, speed)
+    lam = highest_rate(model, speed, equilibrium)
     if lam <= 0:
         return lam
     f_max = lam / (2 * math.pi)
@@ -287,8 +287,11 @@ def simulate(
     for name, val in (("rtol", rtol), ("atol", atol), ("divergence_limit", divergence_limit)):
         if not (isinstance(val, int | float) and math.isfinite(val) and val > 0):
             raise parameter_error(name, val, "must be a finite number > 0")
+    from ridelab.model.assembly import static_equilibrium
+
     arrays = build_arrays(model, speed=speed)
-    check_dt(model, dt, method, speed)
+    eq = static_equilibrium(model, speed=speed)
+    check_dt(model, dt, method, speed, eq)
     outputs = list(model.output_names if outputs is None else outputs)
     S, y0, units = output_map(model, arrays, outputs)
     if start is None:
@@ -342,12 +345,11 @@ def simulate(
             float(atol),
             limit,
         )
-    Y = np.empty((n_steps + 1, len(outputs)))
+    SIG = np.empty((n_steps + 1, S.shape[1]))
     F = np.empty((n_steps + 1, arrays.code.size))
-    K.outputs_at(X, R, RD, 2, *args, arrays.fs, S, y0, Y, F)
-    from ridelab.model.assembly import static_equilibrium
-
-    loads = static_equilibrium(model, speed=speed).tyre_loads
+    K.signals_at(X, R, RD, 2, *args, arrays.fs, SIG, F)
+    Y = SIG @ S.T + y0
+    loads = eq.tyre_loads
     return SimulationResult(
         t=dt * np.arange(n_steps + 1),
         outputs={name: Y[:, i] for i, name in enumerate(outputs)},
