@@ -156,3 +156,24 @@ def test_rear_wheel_sees_the_front_track_delayed():
     np.testing.assert_allclose(sim.road[:, 1], b.elevation(sim.t - tau), atol=1e-15)
     k = int(round(tau / 1e-3))
     assert abs(np.argmax(sim.outputs["dtl_rear"]) - np.argmax(sim.outputs["dtl_front"]) - k) <= 3
+
+
+def test_newmark_average_acceleration_is_second_order_and_conserves_energy(make_quarter_car):
+    """Seed 003's scheme: second order against a tight dopri5 reference; on an undamped
+    linear model the average-acceleration rule conserves energy exactly (to the Newton
+    tolerance) at any step."""
+    car = rl.preset("elantra-quarter-car-nl-spring")
+    road = rl.road.harmonic(0.01, frequency=3.0)
+    ref = rl.simulate(
+        car, road, speed=20.0, duration=1.0, dt=2.5e-4, method="dopri5", rtol=1e-13, atol=1e-15
+    )
+    errs = []
+    for dt in (2e-3, 1e-3):
+        sim = rl.simulate(car, road, speed=20.0, duration=1.0, dt=dt, method="newmark")
+        errs.append(np.max(np.abs(sim.states - ref.states[:: int(round(dt / 2.5e-4))])))
+    assert 3.6 < errs[0] / errs[1] < 4.4
+    lin = make_quarter_car(cs=0.0, ct=0.0, gravity=0.0)
+    bump = rl.road.bump(0.02, start=0.05, duration=0.1)
+    sim = rl.simulate(lin, bump, speed=10.0, duration=5.0, dt=2e-3, method="newmark", rtol=1e-12)
+    e = _energy(sim, lin)[sim.t >= 0.2]
+    assert np.max(np.abs(e - e[0])) / e[0] < 1e-9

@@ -18,7 +18,8 @@ divergence check reports) and inline the element laws: raise-capable calls insid
 loops made the generic kernel several times slower.
 
 Status codes returned by the integrators: 0 ok, 1 non-finite state, 2 state beyond the
-divergence limit, 3 non-positive mass, 4 too many steps, 5 step size underflow.
+divergence limit, 3 non-positive mass, 4 too many steps, 5 step size underflow, 6 Newton
+failure (Newmark).
 """
 
 from __future__ import annotations
@@ -321,6 +322,195 @@ def rk4(
         X[k + 1] = x
         if not ok:
             return BAD_MASS, k
+        st = _check(x, limit)
+        if st != OK:
+            return st, k
+    return OK, n_steps
+
+
+NEWTON_FAILED = 6
+
+
+@njit(cache=True, error_model="numpy")
+def newmark(
+    x0,
+    dt,
+    n_steps,
+    R,
+    RD,
+    code,
+    P,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
+    GS,
+    HS,
+    ys0,
+    soff,
+    mass,
+    mpoly,
+    W,
+    qs,
+    limit,
+    tol,
+    max_iter,
+    X,
+):
+    """Newmark average acceleration (β = 1/4, γ = 1/2; seed 003's "direct time integration")
+    with the internal states by the trapezoidal rule, solved by Newton's method each step.
+
+    Unknowns of step k → k+1: the accelerations ``a`` and internal states ``z``:
+    ``q = q_k + h v_k + h²/4 (a_k + a)``, ``v = v_k + h/2 (a_k + a)``,
+    ``z = z_k + h/2 (ż_k + ż)``, with ``a, ż`` from the equations at ``t_{k+1}``. The Jacobian
+    is by forward differences of the right-hand side. Returns ``(status, failed_step)``.
+    """
+    nx = x0.shape[0]
+    n = mass.shape[0]
+    nz = nx - 2 * n
+    nu = n + nz
+    n_el = code.shape[0]
+    x = x0.copy()
+    xd = np.empty(nx)
+    xt = np.empty(nx)
+    xdt = np.empty(nx)
+    f = np.empty(n_el)
+    res = np.empty(nu)
+    res2 = np.empty(nu)
+    J = np.empty((nu, nu))
+    u = np.empty(nu)
+    X[0] = x
+    h = dt
+    for k in range(n_steps + 1):
+        i = 2 * k
+        if k == 0:
+            evaluate(
+                x,
+                0,
+                R[0],
+                RD[0],
+                code,
+                P,
+                gp,
+                gi,
+                gv,
+                hp,
+                hi,
+                hv,
+                GS,
+                HS,
+                ys0,
+                soff,
+                mass,
+                mpoly,
+                W,
+                qs,
+                xd,
+                0,
+                f,
+            )
+        if k == n_steps:
+            break
+        # predictor: constant acceleration and state rate
+        for j in range(n):
+            u[j] = xd[n + j]
+        for j in range(nz):
+            u[n + j] = x[2 * n + j] + h * xd[2 * n + j]
+        converged = False
+        for _it in range(max_iter):
+            for c in range(nu + 1):  # c = 0: residual; c >= 1: perturbed column c - 1
+                du = 0.0
+                if c >= 1:
+                    du = 1e-7 * max(1.0, abs(u[c - 1]))
+                    u[c - 1] += du
+                for j in range(n):
+                    asum = xd[n + j] + u[j]
+                    xt[j] = x[j] + h * x[n + j] + 0.25 * h * h * asum
+                    xt[n + j] = x[n + j] + 0.5 * h * asum
+                for j in range(nz):
+                    xt[2 * n + j] = u[n + j]
+                evaluate(
+                    xt,
+                    0,
+                    R[i + 2],
+                    RD[i + 2],
+                    code,
+                    P,
+                    gp,
+                    gi,
+                    gv,
+                    hp,
+                    hi,
+                    hv,
+                    GS,
+                    HS,
+                    ys0,
+                    soff,
+                    mass,
+                    mpoly,
+                    W,
+                    qs,
+                    xdt,
+                    0,
+                    f,
+                )
+                rr = res if c == 0 else res2
+                for j in range(n):
+                    rr[j] = u[j] - xdt[n + j]
+                for j in range(nz):
+                    rr[n + j] = u[n + j] - x[2 * n + j] - 0.5 * h * (xd[2 * n + j] + xdt[2 * n + j])
+                if c >= 1:
+                    u[c - 1] -= du
+                    for j in range(nu):
+                        J[j, c - 1] = (res2[j] - res[j]) / du
+            delta = np.linalg.solve(J, res)
+            big = 0.0
+            for j in range(nu):
+                u[j] -= delta[j]
+                sc = abs(delta[j]) / (1e-12 + tol * max(1.0, abs(u[j])))
+                if sc > big:
+                    big = sc
+            if not np.isfinite(big):
+                break
+            if big <= 1.0:
+                converged = True
+                break
+        if not converged:
+            return NEWTON_FAILED, k
+        for j in range(n):
+            asum = xd[n + j] + u[j]
+            x[j] = x[j] + h * x[n + j] + 0.25 * h * h * asum
+            x[n + j] = x[n + j] + 0.5 * h * asum
+        for j in range(nz):
+            x[2 * n + j] = u[n + j]
+        evaluate(
+            x,
+            0,
+            R[i + 2],
+            RD[i + 2],
+            code,
+            P,
+            gp,
+            gi,
+            gv,
+            hp,
+            hi,
+            hv,
+            GS,
+            HS,
+            ys0,
+            soff,
+            mass,
+            mpoly,
+            W,
+            qs,
+            xd,
+            0,
+            f,
+        )
+        X[k + 1] = x
         st = _check(x, limit)
         if st != OK:
             return st, k

@@ -27,6 +27,7 @@ __all__ = ["simulate", "METHODS", "RK4_STABILITY"]
 METHODS = (
     "rk4",
     "dopri5",
+    "newmark",
     "scipy-RK45",
     "scipy-DOP853",
     "scipy-RK23",
@@ -45,6 +46,7 @@ _STATUS = {
     K.BAD_MASS: "a polynomial body mass became non-positive",
     K.MAX_STEPS: "the adaptive integrator hit max_steps",
     K.UNDERFLOW: "the adaptive step size underflowed",
+    K.NEWTON_FAILED: "Newton's method did not converge in a Newmark step",
 }
 
 
@@ -229,7 +231,10 @@ def simulate(
         Step (``rk4``) and output interval, s. The road is sampled every ``dt/2``.
     method : str
         ``"rk4"`` (compiled fixed-step, default), ``"dopri5"`` (compiled adaptive
-        Dormand–Prince 5(4) whose steps end on every road node), or ``"scipy-RK45"``,
+        Dormand–Prince 5(4) whose steps end on every road node), ``"newmark"`` (compiled
+        implicit average acceleration, seed 003's scheme: second order, unconditionally
+        stable, energy-conserving on linear undamped models; Newton to ``rtol``), or
+        ``"scipy-RK45"``,
         ``"scipy-DOP853"``, ``"scipy-LSODA"``, ``"scipy-Radau"``, ``"scipy-BDF"``,
         ``"scipy-RK23"`` (``scipy.integrate.solve_ivp`` on the elements' python force laws —
         the independent cross-check, slow).
@@ -308,6 +313,12 @@ def simulate(
         if status != K.OK:
             raise _diverged(arrays, status, (k + 1) * dt, X[k + 1], method, limit)
         stats = {"steps": n_steps, "rhs_evaluations": 4 * n_steps}
+    elif method == "newmark":
+        X = np.empty((n_steps + 1, nx))
+        status, k = K.newmark(arrays.x0, dt, n_steps, R, RD, *args, limit, float(rtol), 50, X)
+        if status != K.OK:
+            raise _diverged(arrays, status, (k + 1) * dt, X[k], method, limit)
+        stats = {"steps": n_steps}
     elif method == "dopri5":
         X = np.empty((n_steps + 1, nx))
         st = np.zeros(3, dtype=np.int64)
