@@ -128,6 +128,25 @@ def reference_rhs(model: VehicleModel, arrays: SimArrays, speed: float):
     G, H, GS, HS = arrays.G, arrays.H, arrays.GS, arrays.HS
     soff, ns = settled.state_offset, settled.n_states
 
+    # masses straight from the bodies (not from the element table)
+    from ridelab.model.bodies import PointMass
+
+    m0 = np.array([m for b in model.bodies for m in b.inertias()])
+    m1 = np.array(
+        [
+            getattr(b, "mass_r1", 0.0) if isinstance(b, PointMass) else 0.0
+            for b in model.bodies
+            for _ in b.dofs
+        ]
+    )
+    m2 = np.array(
+        [
+            getattr(b, "mass_r2", 0.0) if isinstance(b, PointMass) else 0.0
+            for b in model.bodies
+            for _ in b.dofs
+        ]
+    )
+
     def rhs(x, r, rd):
         q, qd, z = x[:n], x[n : 2 * n], x[2 * n :]
         d = G @ q + H @ r
@@ -150,7 +169,7 @@ def reference_rhs(model: VehicleModel, arrays: SimArrays, speed: float):
                     xd[2 * n + soff[e] : 2 * n + soff[e] + ns[e]] = el.state_rate(d[e], v[e], ze)
             gen -= G[e] * fe
         dq = q - arrays.qs
-        m = arrays.mass + dq * (arrays.mpoly[:, 0] + dq * arrays.mpoly[:, 1])
+        m = m0 + dq * (m1 + dq * m2)
         xd[:n] = qd
         xd[n : 2 * n] = gen / m
         return xd

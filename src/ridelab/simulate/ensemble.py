@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ridelab.errors import ParameterError, ParameterTypeError, parameter_error
+from ridelab.errors import DivergenceError, ParameterTypeError, parameter_error
 from ridelab.model.vehicle import VehicleModel
 from ridelab.simulate import _kernels as K
 from ridelab.simulate._system import build_arrays, check_time_grid, output_map, sample_road
@@ -242,7 +242,10 @@ def monte_carlo(
             progress(min(n, c0 + chunk), n)
     good = int(ok.sum())
     if good < 2:
-        raise ParameterError(f"monte_carlo: only {good} of {n} realizations finished")
+        raise DivergenceError(
+            f"monte_carlo: only {good} of {n} realizations finished (the others diverged); "
+            "the model is unstable on this road"
+        )
     ms_ok = ms[ok]
     q = float(stats.t.ppf(0.5 * (1 + confidence), good - 1))
     mean = ms_ok.mean(axis=0)

@@ -1,0 +1,55 @@
+"""Every preset (so every element type in a real model) runs in the compiled kernels and
+agrees with the independent solve_ivp path on a bump."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+
+BUMP = rl.road.bump(0.05, start=0.05, duration=0.1)
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")  # RK45 trial steps
+@pytest.mark.parametrize("name", rl.presets())
+def test_preset_compiled_vs_solve_ivp(name):
+    car = rl.preset(name)
+    kw = dict(speed=10.0, duration=0.6, dt=5e-4)
+    # the Spencer MR damper's internal dynamics are stiff: adaptive methods only
+    fast = "dopri5" if name == "mr-half-vehicle" else "rk4"
+    ref_method = "scipy-Radau" if name == "mr-half-vehicle" else "scipy-RK45"
+    a = rl.simulate(car, BUMP, method=fast, **kw)
+    b = rl.simulate(car, BUMP, method=ref_method, rtol=1e-9, atol=1e-11, **kw)
+    for o in a.outputs:
+        x, y = a.outputs[o], b.outputs[o]
+        scale = max(np.max(np.abs(y)), 1e-9)
+        assert np.max(np.abs(x - y)) <= 1e-3 * scale, (o, np.max(np.abs(x - y)), scale)
+
+
+def test_polynomial_mass_scales_the_body_acceleration():
+    """Seed 004 (nl-sprung-mass): m(r) ≈ 220.2 kg near equilibrium instead of 214.65 kg, so
+    the peak body acceleration drops by about 214.65/220.2 (the reported ×0.975)."""
+    b = rl.road.bump(0.005, start=0.05, duration=0.2)
+    kw = dict(speed=10.0, duration=1.0, dt=1e-3)
+    lin = rl.simulate(rl.preset("elantra-quarter-car"), b, **kw)
+    nl = rl.simulate(rl.preset("elantra-quarter-car-nl-sprung-mass"), b, **kw)
+    ratio = np.max(np.abs(nl.outputs["body_acc"])) / np.max(np.abs(lin.outputs["body_acc"]))
+    assert ratio == pytest.approx(214.65 / 220.2, abs=0.01)
+
+
+def test_monte_carlo_can_skip_diverged_realizations():
+    from ridelab.model import PolynomialDamper
+
+    # softening spring: on a class F road some realizations jump over the potential barrier
+    car = rl.preset("elantra-quarter-car").replace(
+        {"suspension_damper.c1": 300.0, "suspension.k3": -3e4}
+    )
+    assert isinstance(car.element("suspension_damper"), PolynomialDamper)
+    road = rl.road.iso8608("F")
+    kw = dict(speed=20.0, n=12, duration=3.0, dt=1e-3, seed=1, outputs=["body_acc"])
+    with pytest.raises(rl.errors.DivergenceError, match="realization"):
+        rl.monte_carlo(car, road, **kw)
+    mc = rl.monte_carlo(car, road, raise_on_failure=False, **{**kw, "n": 12})
+    assert 0 < mc.failed < 12 and mc.n == 12 - mc.failed
+    assert mc.rms_samples["body_acc"].shape == (mc.n,)
