@@ -170,7 +170,10 @@ def monte_carlo(
             )
     offsets = arrays.offsets
     start = float(np.max(offsets, initial=0.0))
-    length = max(start + speed * duration + 2 * dx, 1.0 / road.n_min) * (1 + 1e-9)
+    from scipy.fft import next_fast_len
+
+    length = max(start + speed * duration + 2 * dx, 1.0 / road.n_min)
+    length = next_fast_len(int(math.ceil(length / dx)), real=True) * dx  # FFT-friendly size
     two_tracks = bool(np.any(arrays.tracks != 0))
     threads = _threads()
     chunk = _count("chunk", chunk) if chunk is not None else 8 * threads
@@ -227,17 +230,21 @@ def monte_carlo(
                     )
                     raise type(err)(f"realization {i}: {err}") from None
                 ok[i] = False
-                continue
-            y = Y[k]
-            ms[i] = np.mean(y * y, axis=0)
-            if acc:
-                wms[i, acc] = np.asarray(weighted_rms(y[:, acc], fs, "Wk")) ** 2
-            f, p = signal.welch(y, fs=fs, nperseg=nper, axis=0)
-            if psd_sum is None:
-                psd_sum = np.zeros_like(p)
-                psd_sq = np.zeros_like(p)
-            psd_sum += p
-            psd_sq += p * p
+                Y[k] = 0.0
+        good_k = np.array([ok[i] for i in idx])
+        sl = slice(c0, c0 + m)
+        ms[sl] = np.mean(Y * Y, axis=1)
+        if acc:
+            ya = Y[:, :, acc].transpose(1, 0, 2).reshape(n_keep, m * len(acc))
+            wa = np.asarray(weighted_rms(ya, fs, "Wk")).reshape(m, len(acc))
+            wms[sl][:, acc] = wa**2
+        f, p = signal.welch(Y, fs=fs, nperseg=nper, axis=1)
+        p = p[good_k]
+        if psd_sum is None:
+            psd_sum = np.zeros(p.shape[1:])
+            psd_sq = np.zeros(p.shape[1:])
+        psd_sum += p.sum(axis=0)
+        psd_sq += (p * p).sum(axis=0)
         if progress is not None:
             progress(min(n, c0 + chunk), n)
     good = int(ok.sum())
