@@ -142,3 +142,44 @@ def test_tyre_branches_and_zero_velocity_edge():
     sa = EXAMPLES[SemiActiveDamper]
     assert _compiled(sa, 0.01, 0.0, [], 0.0, 0.3, 0.0)[0] == 0.0
     assert float(sa.force(0.01, 0.0, ydot=0.3)) == 0.0
+
+
+@pytest.mark.parametrize(
+    "element", [EXAMPLES[SemiActiveDamper], EXAMPLES[PIDActuator]], ids=lambda e: type(e).__name__
+)
+def test_control_elements_pass_the_two_port_contract(element):
+    """The shared contract of the model layer (STYLE 10), in the two-port view (sensor
+    signals zero): zero force at rest, vectorized shapes, tangent = finite differences,
+    equivalent-linear at tiny amplitude = tangent, dissipation of the passive ones."""
+    from ridelab.model import GaussianStats
+
+    z0 = element.rest_states(0.0)
+    assert float(element.force(0.0, 0.0, z0)) == 0.0
+    assert element.static_force(0.0) == 0.0
+    d = np.linspace(-0.02, 0.02, 5)
+    v = np.linspace(0.3, -0.3, 5)
+    z = np.zeros((5, element.n_states))
+    assert element.force(d, v, z).shape == (5,)
+    assert element.state_rate(d, v, z).shape == (5, element.n_states)
+    dd, vv = 0.013, -0.21
+    zz = element.rest_states(dd) + 0.002
+    lin = element.tangent(dd, vv, zz)
+    h = 1e-6
+    assert lin.k == pytest.approx(
+        float((element.force(dd + h, vv, zz) - element.force(dd - h, vv, zz)) / (2 * h)), abs=1e-6
+    )
+    assert lin.c == pytest.approx(
+        float((element.force(dd, vv + h, zz) - element.force(dd, vv - h, zz)) / (2 * h)),
+        rel=1e-6,
+        abs=1e-6,
+    )
+    n = 2 + element.n_states
+    mean = np.concatenate([[0.01, 0.05], element.rest_states(0.01)])
+    el = element.equivalent_linear(GaussianStats(mean=mean, cov=np.eye(n) * 1e-12))
+    tan = element.tangent(0.01, 0.05, element.rest_states(0.01))
+    assert el.k == pytest.approx(tan.k, abs=1e-6)
+    assert el.c == pytest.approx(tan.c, rel=1e-3, abs=1e-6)
+    if element.passive:
+        assert element.describing_function(0.01, 2 * np.pi * 2.0).imag >= 0
+    row = element.parameter_row()
+    assert row.ndim == 1 and row.size <= K.N_PAR

@@ -53,3 +53,20 @@ def test_monte_carlo_can_skip_diverged_realizations():
     mc = rl.monte_carlo(car, road, raise_on_failure=False, **{**kw, "n": 12})
     assert 0 < mc.failed < 12 and mc.n == 12 - mc.failed
     assert mc.rms_samples["body_acc"].shape == (mc.n,)
+
+
+def test_full_car_tracks_left_and_right():
+    """Wheels read their own track; identical tracks (γ² = 1) excite no roll of the
+    symmetric full car, independent tracks do."""
+    car = rl.preset("granada-full-car")
+    road = rl.road.iso8608("C")
+    kw = dict(speed=20.0, duration=2.0, dt=1e-3)
+    same = rl.road.synthesize_tracks(road, 100.0, 0.05, seed=3, coherence=1.0)
+    ind = rl.road.synthesize_tracks(road, 100.0, 0.05, seed=3)
+    a = rl.simulate(car, same, **kw)
+    b = rl.simulate(car, ind, **kw)
+    np.testing.assert_allclose(a.road[:, 0], a.road[:, 1], atol=1e-15)
+    assert np.max(np.abs(a.outputs["roll_acc"])) < 1e-9 * np.max(np.abs(b.outputs["roll_acc"]))
+    np.testing.assert_allclose(a.outputs["body_acc_fl"], a.outputs["body_acc_fr"], atol=1e-9)
+    mc = rl.monte_carlo(car, road, n=3, seed=1, outputs=["roll_acc"], coherence=1.0, **kw)
+    assert mc.rms["roll_acc"] < 1e-9
