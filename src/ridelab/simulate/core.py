@@ -396,4 +396,8 @@ def simulate(
         model_name=model.name,
         speed=speed,
         dt=dt,
+        output_elements={
+            o: model.output(o).element for o in outputs if model.output(o).element is not None
+        },
+        output_kinds={o: model.output(o).kind for o in outputs},
     )

@@ -49,6 +49,7 @@ def time_metrics(result, *, discard: float = 0.0) -> dict:
     if not (0.0 <= discard < t[-1]):
         raise parameter_error("discard", discard, f"must be in [0, {t[-1]!r}) s")
     keep = t >= t[0] + discard - 1e-12
+    kinds = result.output_kinds
     fs = result.fs
     out: dict = {}
     for name, y in result.outputs.items():
@@ -67,27 +68,13 @@ def time_metrics(result, *, discard: float = 0.0) -> dict:
             if np.any(y != 0):
                 m["crest_factor_wk"] = float(crest_factor(y, fs, "Wk"))
             m["ride_comfort_index"] = float(ride_comfort_index(y))
-        element = _element_of(result, name)
+        element = result.output_elements.get(name)
         if element is not None and element in result.static_loads:
             load = result.static_loads[element]
-            if name.startswith("dtl") or unit == "N" and "dtl" in name:
-                m["dynamic_load_ratio"] = float(drive_safety_index(y, load))
-            if "force" in name or "contact" in name:
-                m["liftoff_fraction"] = float(np.mean(y <= 0.0))
             m["static_load"] = float(load)
+            if kinds.get(name) == "dynamic_tyre_load":
+                m["dynamic_load_ratio"] = float(drive_safety_index(y, load))
+            elif kinds.get(name) == "contact_force":
+                m["liftoff_fraction"] = float(np.mean(y <= 0.0))
         out[name] = m
     return out
-
-
-def _element_of(result, name: str):
-    """Tyre element behind a tyre output (by the naming convention of DESIGN §5)."""
-    loads = result.static_loads
-    if not loads:
-        return None
-    for tyre in loads:
-        suffix = tyre.replace("_tyre", "").replace("tyre", "")
-        if name in (f"dtl_{suffix}", f"tyre_force_{suffix}") or (
-            suffix == "" and name in ("dtl", "tyre_force")
-        ):
-            return tyre
-    return None

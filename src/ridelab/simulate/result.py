@@ -57,6 +57,10 @@ class SimulationResult:
         Integrator used.
     stats : mapping
         Integrator statistics (steps, rejected steps, right-hand-side evaluations).
+    output_elements : mapping of str to str
+        Element behind each force output (element force, dynamic tyre load, contact force).
+    output_kinds : mapping of str to str
+        Kind of each output (``ridelab.model.OUTPUT_KINDS``).
     model_name : str
     speed : float
         Vehicle speed, m/s.
@@ -79,8 +83,12 @@ class SimulationResult:
     model_name: str = ""
     speed: float = 0.0
     dt: float = 0.0
+    output_elements: Mapping[str, str] = field(default_factory=dict)
+    output_kinds: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "output_elements", MappingProxyType(dict(self.output_elements)))
+        object.__setattr__(self, "output_kinds", MappingProxyType(dict(self.output_kinds)))
         for name in ("t", "states", "road", "forces"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
         object.__setattr__(self, "outputs", _frozen_map(self.outputs))
@@ -106,8 +114,19 @@ class SimulationResult:
         return self.outputs[name]
 
     def to_dataframe(self, *, states: bool = False):
-        """Outputs (and optionally states) as a pandas DataFrame indexed by ``t [s]``; the
-        column names carry the units, e.g. ``"body_acc_front [m/s^2]"``."""
+        """Outputs (and optionally states) as a pandas DataFrame indexed by ``t [s]``.
+
+        Parameters
+        ----------
+        states : bool
+            Also add the state columns (labels of :attr:`state_names`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per time; column names carry the units, e.g.
+            ``"body_acc_front [m/s^2]"``.
+        """
         import pandas as pd
 
         cols = {f"{k} [{self.units.get(k, '')}]": v for k, v in self.outputs.items()}
@@ -133,7 +152,20 @@ class SimulationResult:
         return time_metrics(self, discard=discard)
 
     def plot(self, outputs=None, *, fig=None):
-        """Time histories, one labelled panel per output (matplotlib); returns the figure."""
+        """Time histories, one labelled panel per output (matplotlib).
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Outputs to draw (default all).
+        fig : matplotlib.figure.Figure, optional
+            Figure to draw into (default a new one).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Axes labelled with name and unit; time in s on the x axis.
+        """
         import matplotlib.pyplot as plt
 
         names = list(self.outputs) if outputs is None else list(outputs)
@@ -252,7 +284,19 @@ class MonteCarloResult:
         }
 
     def plot(self, outputs=None, *, fig=None):
-        """Ensemble PSDs with confidence bands (log-log, matplotlib); returns the figure."""
+        """Ensemble PSDs with confidence bands (log-log, matplotlib).
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Outputs to draw (default all).
+        fig : matplotlib.figure.Figure, optional
+            Figure to draw into.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
         import matplotlib.pyplot as plt
 
         names = list(self.psd) if outputs is None else list(outputs)
