@@ -148,7 +148,32 @@ def element_force(code, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, ys, vs, z0
 
 @njit(cache=True, inline="always", error_model="numpy")
 def evaluate(
-    x, xo, r, rd, code, P, gp, gi, gv, hp, hi, hv, GS, HS, ys0, soff, mass, mpoly, W, qs, xd, o, f
+    x,
+    xo,
+    r,
+    rd,
+    code,
+    P,
+    gp,
+    gi,
+    gv,
+    hp,
+    hi,
+    hv,
+    ctl,
+    GS,
+    HS,
+    ys0,
+    soff,
+    mass,
+    varm,
+    mpoly,
+    W,
+    qs,
+    xd,
+    o,
+    f,
+    sv,
 ):
     """Right-hand side at the state ``x[xo : xo + nx]``: writes ``ẋ`` into ``xd[o : o + nx]``
     and the element forces into ``f``. Returns False when a mass became non-positive.
@@ -160,6 +185,19 @@ def evaluate(
     n_road = r.shape[0]
     for j in range(n):
         xd[o + n + j] = W[j]
+    # sensor signals of the control elements (codes 8+) only, before the element loop
+    for t in range(ctl.shape[0]):
+        e = ctl[t]
+        ys = -ys0[e]
+        vs = 0.0
+        for j in range(n):
+            ys += GS[e, j] * x[xo + j]
+            vs += GS[e, j] * x[xo + n + j]
+        for j in range(n_road):
+            ys += HS[e, j] * r[j]
+            vs += HS[e, j] * rd[j]
+        sv[2 * e] = ys
+        sv[2 * e + 1] = vs
     for e in range(n_el):
         d = 0.0
         v = 0.0
@@ -173,16 +211,8 @@ def evaluate(
             d += hv[t] * r[j]
             v += hv[t] * rd[j]
         c = code[e]
-        ys = 0.0
-        vs = 0.0
-        if c >= 8:
-            ys = -ys0[e]
-            for j in range(n):
-                ys += GS[e, j] * x[xo + j]
-                vs += GS[e, j] * x[xo + n + j]
-            for j in range(n_road):
-                ys += HS[e, j] * r[j]
-                vs += HS[e, j] * rd[j]
+        ys = sv[2 * e]
+        vs = sv[2 * e + 1]
         ns = n_states_of(c)
         zi = 2 * n + soff[e]
         z0 = x[xo + zi] if ns >= 1 else 0.0
@@ -213,16 +243,18 @@ def evaluate(
         f[e] = fe
         for t in range(gp[e], gp[e + 1]):
             xd[o + n + gi[t]] -= gv[t] * fe
-    ok = True
     for j in range(n):
         xd[o + j] = x[xo + n + j]
-        m = mass[j]
-        if mpoly[j, 0] != 0.0 or mpoly[j, 1] != 0.0:
-            dq = x[xo + j] - qs[j]
-            m = m + dq * (mpoly[j, 0] + dq * mpoly[j, 1])
-            if m <= 0.0:
-                ok = False
-        xd[o + n + j] /= m
+        xd[o + n + j] /= mass[j]
+    # polynomial masses m(r) = m + m1 r + m2 r² (DOFs listed in varm)
+    ok = True
+    for t in range(varm.shape[0]):
+        j = varm[t]
+        dq = x[xo + j] - qs[j]
+        m = mass[j] + dq * (mpoly[j, 0] + dq * mpoly[j, 1])
+        if m <= 0.0:
+            ok = False
+        xd[o + n + j] *= mass[j] / m
     return ok
 
 
@@ -257,11 +289,13 @@ def rk4(
     hp,
     hi,
     hv,
+    ctl,
     GS,
     HS,
     ys0,
     soff,
     mass,
+    varm,
     mpoly,
     W,
     qs,
@@ -279,6 +313,7 @@ def rk4(
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(n_el)
+    sv = np.zeros(2 * n_el + 2)
     X[0] = x
     h6 = dt / 6.0
     for k in range(n_steps):
@@ -305,17 +340,20 @@ def rk4(
                 hp,
                 hi,
                 hv,
+                ctl,
                 GS,
                 HS,
                 ys0,
                 soff,
                 mass,
+                varm,
                 mpoly,
                 W,
                 qs,
                 kk,
                 s * nx,
                 f,
+                sv,
             )
         for j in range(nx):
             x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
@@ -346,11 +384,13 @@ def newmark(
     hp,
     hi,
     hv,
+    ctl,
     GS,
     HS,
     ys0,
     soff,
     mass,
+    varm,
     mpoly,
     W,
     qs,
@@ -377,6 +417,7 @@ def newmark(
     xt = np.empty(nx)
     xdt = np.empty(nx)
     f = np.empty(n_el)
+    sv = np.zeros(2 * n_el + 2)
     res = np.empty(nu)
     res2 = np.empty(nu)
     J = np.empty((nu, nu))
@@ -399,17 +440,20 @@ def newmark(
                 hp,
                 hi,
                 hv,
+                ctl,
                 GS,
                 HS,
                 ys0,
                 soff,
                 mass,
+                varm,
                 mpoly,
                 W,
                 qs,
                 xd,
                 0,
                 f,
+                sv,
             )
         if k == n_steps:
             break
@@ -444,17 +488,20 @@ def newmark(
                     hp,
                     hi,
                     hv,
+                    ctl,
                     GS,
                     HS,
                     ys0,
                     soff,
                     mass,
+                    varm,
                     mpoly,
                     W,
                     qs,
                     xdt,
                     0,
                     f,
+                    sv,
                 )
                 rr = res if c == 0 else res2
                 for j in range(n):
@@ -498,17 +545,20 @@ def newmark(
             hp,
             hi,
             hv,
+            ctl,
             GS,
             HS,
             ys0,
             soff,
             mass,
+            varm,
             mpoly,
             W,
             qs,
             xd,
             0,
             f,
+            sv,
         )
         X[k + 1] = x
         st = _check(x, limit)
@@ -567,11 +617,13 @@ def dopri5(
     hp,
     hi,
     hv,
+    ctl,
     GS,
     HS,
     ys0,
     soff,
     mass,
+    varm,
     mpoly,
     W,
     qs,
@@ -596,6 +648,7 @@ def dopri5(
     xt = np.empty(7 * nx)  # stage states; row 6 is the new solution
     kk = np.empty(7 * nx)  # stage derivatives; row 6 = f(new solution) (FSAL)
     f = np.empty(n_el)
+    sv = np.zeros(2 * n_el + 2)
     rr = np.empty(nr)
     rrd = np.empty(nr)
     X[0] = x
@@ -651,17 +704,20 @@ def dopri5(
                     hp,
                     hi,
                     hv,
+                    ctl,
                     GS,
                     HS,
                     ys0,
                     soff,
                     mass,
+                    varm,
                     mpoly,
                     W,
                     qs,
                     kk,
                     st * nx,
                     f,
+                    sv,
                 )
                 n_f += 1
             need_k1 = False
@@ -722,11 +778,13 @@ def signals_at(
     hp,
     hi,
     hv,
+    ctl,
     GS,
     HS,
     ys0,
     soff,
     mass,
+    varm,
     mpoly,
     W,
     qs,
@@ -743,6 +801,7 @@ def signals_at(
     x = np.empty(nx)
     xd = np.empty(nx)
     f = np.empty(n_el)
+    sv = np.zeros(2 * n_el + 2)
     for i in range(X.shape[0]):
         k = i * node_step
         for j in range(nx):
@@ -760,17 +819,20 @@ def signals_at(
             hp,
             hi,
             hv,
+            ctl,
             GS,
             HS,
             ys0,
             soff,
             mass,
+            varm,
             mpoly,
             W,
             qs,
             xd,
             0,
             f,
+            sv,
         )
         for j in range(n):
             SIG[i, j] = x[j] - qs[j]
@@ -800,11 +862,13 @@ def mc_rk4(
     hp,
     hi,
     hv,
+    ctl,
     GS,
     HS,
     ys0,
     soff,
     mass,
+    varm,
     mpoly,
     W,
     qs,
@@ -831,6 +895,7 @@ def mc_rk4(
         xt = np.empty(nx)
         kk = np.empty(4 * nx)
         f = np.empty(n_el)
+        sv = np.zeros(2 * n_el + 2)
         f0 = np.empty(n_el)
         sig = np.empty(3 * n + n_el + 2 * nr)
         st = OK
@@ -862,17 +927,20 @@ def mc_rk4(
                     hp,
                     hi,
                     hv,
+                    ctl,
                     GS,
                     HS,
                     ys0,
                     soff,
                     mass,
+                    varm,
                     mpoly,
                     W,
                     qs,
                     kk,
                     s * nx,
                     f,
+                    sv,
                 )
                 if s == 0:
                     for e in range(n_el):

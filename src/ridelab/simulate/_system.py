@@ -36,11 +36,13 @@ class SimArrays:
     hp: np.ndarray
     hi: np.ndarray
     hv: np.ndarray
+    ctl: np.ndarray
     GS: np.ndarray
     HS: np.ndarray
     ys0: np.ndarray
     soff: np.ndarray
     mass: np.ndarray
+    varm: np.ndarray
     mpoly: np.ndarray
     W: np.ndarray
     qs: np.ndarray
@@ -57,8 +59,9 @@ class SimArrays:
         return self.mass.shape[0]
 
     def kernel_args(self) -> tuple:
-        """``(code, P, gp, gi, gv, hp, hi, hv, GS, HS, ys0, soff, mass, mpoly, W, qs)`` for the
-        kernels (G and H as compressed rows: pointers, column indices, values)."""
+        """``(code, P, gp, gi, gv, hp, hi, hv, ctl, GS, HS, ys0, soff, mass, varm, mpoly, W, qs)``
+        for the kernels (G and H as compressed rows: pointers, column indices, values; ``ctl``
+        the control elements, ``varm`` the DOFs with a polynomial mass)."""
         return (
             self.code,
             self.P,
@@ -68,11 +71,13 @@ class SimArrays:
             self.hp,
             self.hi,
             self.hv,
+            self.ctl,
             self.GS,
             self.HS,
             self.ys0,
             self.soff,
             self.mass,
+            self.varm,
             self.mpoly,
             self.W,
             self.qs,
@@ -139,11 +144,13 @@ def build_arrays(model: VehicleModel, *, speed: float) -> SimArrays:
         hp=hp,
         hi=hi,
         hv=hv,
+        ctl=np.flatnonzero(code >= 8).astype(np.int64),
         GS=GS,
         HS=HS,
         ys0=GS @ tab.q_static,
         soff=np.asarray(tab.state_offset, dtype=np.int64),
         mass=np.asarray(tab.mass, dtype=float),
+        varm=np.flatnonzero(np.any(np.asarray(tab.mass_poly) != 0, axis=1)).astype(np.int64),
         mpoly=np.ascontiguousarray(tab.mass_poly, dtype=float),
         W=np.asarray(tab.gravity_force, dtype=float),
         qs=np.asarray(tab.q_static, dtype=float),
