@@ -177,3 +177,18 @@ def test_newmark_average_acceleration_is_second_order_and_conserves_energy(make_
     sim = rl.simulate(lin, bump, speed=10.0, duration=5.0, dt=2e-3, method="newmark", rtol=1e-12)
     e = _energy(sim, lin)[sim.t >= 0.2]
     assert np.max(np.abs(e - e[0])) / e[0] < 1e-9
+
+
+def test_step_on_a_node_gives_a_finite_damper_impulse(make_quarter_car):
+    """A road step without rise exactly on a time node: the tyre damper sees the jump as an
+    impulse over one node interval, not as jump/(2·1e-6 s)."""
+    car = make_quarter_car(ct=300.0)
+    step = rl.road.step(0.01, time=0.1)
+    sim = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3)
+    i = sim.state_names.index("wheel.z_dot [m/s]")
+    dv = np.max(np.abs(np.diff(sim.states[:, i])))
+    # impulse c·H on the wheel mass: Δv ≈ 300·0.01/35 m/s, plus the spring part
+    assert dv < 3 * 300.0 * 0.01 / 35.0 + 0.05
+    # the jump is smeared over one node interval either way: the methods differ by O(dt)
+    ref = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3, method="dopri5")
+    assert np.max(np.abs(sim.states[:, i] - ref.states[:, i])) < 0.1

@@ -252,8 +252,10 @@ def sample_road(excitation, arrays: SimArrays, t_nodes: np.ndarray, *, speed: fl
     """Road elevation ``R`` (m) and rate ``RD`` (m/s) under each wheel at ``t_nodes`` (s).
 
     Wheel ``j`` reads a time-domain input at ``t − x_j/v`` and a distance-domain input at
-    ``start + v·t − x_j``. Rates are central differences of the input (one-sided at the ends
-    of a profile). Raises when a profile is shorter than the run needs.
+    ``start + v·t − x_j``. Rates are central differences of the input over 1e-6 s (one-sided
+    at the ends of a profile); where that exceeds ten times the rate over the node spacing
+    (a jump of the input on a node), the node-spacing rate is used, which keeps the impulse
+    ``∫ṙ dt`` of the jump. Raises when a profile is shorter than the run needs.
     """
     from ridelab.road import Profile
 
@@ -299,6 +301,12 @@ def sample_road(excitation, arrays: SimArrays, t_nodes: np.ndarray, *, speed: fl
         R[:, j] = road.elevation(s)
         width = np.where(sp > sm, sp - sm, 1.0)
         RD[:, j] = scale * (road.elevation(sp) - road.elevation(sm)) / width
+        if t_nodes.size > 2:
+            # a jump (step without rise, rectangular pothole) on a node would give a rate of
+            # jump/(2 eps): there, use the rate over the node spacing (same impulse ∫ṙ dt)
+            coarse = np.gradient(R[:, j], t_nodes)
+            jump = np.abs(RD[:, j]) > 10.0 * np.abs(coarse) + 1e-9 / h
+            RD[jump, j] = coarse[jump]
     if not (np.all(np.isfinite(R)) and np.all(np.isfinite(RD))):
         raise ParameterError("excitation: the road elevation is not finite at some sample")
     return R, RD
