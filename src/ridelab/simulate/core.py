@@ -120,9 +120,9 @@ def _hermite_np(R, RD, h, t):
 def reference_rhs(model: VehicleModel, arrays: SimArrays, speed: float):
     """Right-hand side built from the elements' python ``force``/``state_rate`` (the
     reference implementation, independent of the compiled kernels): ``rhs(x, r, ṙ) -> ẋ``."""
-    settled = arrays.table
     from ridelab.model.assembly import static_equilibrium
 
+    settled = arrays.table
     els = static_equilibrium(model, speed=speed).model.elements
     n = arrays.n_dof
     G, H, GS, HS = arrays.G, arrays.H, arrays.GS, arrays.HS
@@ -133,18 +133,10 @@ def reference_rhs(model: VehicleModel, arrays: SimArrays, speed: float):
 
     m0 = np.array([m for b in model.bodies for m in b.inertias()])
     m1 = np.array(
-        [
-            getattr(b, "mass_r1", 0.0) if isinstance(b, PointMass) else 0.0
-            for b in model.bodies
-            for _ in b.dofs
-        ]
+        [b.mass_r1 if isinstance(b, PointMass) else 0.0 for b in model.bodies for _ in b.dofs]
     )
     m2 = np.array(
-        [
-            getattr(b, "mass_r2", 0.0) if isinstance(b, PointMass) else 0.0
-            for b in model.bodies
-            for _ in b.dofs
-        ]
+        [b.mass_r2 if isinstance(b, PointMass) else 0.0 for b in model.bodies for _ in b.dofs]
     )
 
     def rhs(x, r, rd):
