@@ -161,8 +161,11 @@ def _mc_roads(arrays, n):
     start = float(arrays.offsets.max())
     R = np.empty((n, t_nodes.size, 2))
     RD = np.empty_like(R)
+    from scipy.fft import next_fast_len
+
+    length = next_fast_len(int((start + SPEED * MC_DURATION + 2.0) / 0.01), real=True) * 0.01
     for i in range(n):
-        prof = rl.road.synthesize(road, start + SPEED * MC_DURATION + 2.0, 0.01, seed=kids[i])
+        prof = rl.road.synthesize(road, length, 0.01, seed=kids[i])
         R[i], RD[i] = sample_road(prof, arrays, t_nodes, speed=SPEED, start=start)
     return R, RD
 
@@ -282,7 +285,7 @@ def test_monte_carlo_vs_numpy_vectorized(benchmark):
         f"\nMC {MC_N} x {MC_DURATION:g} s: compiled {t_c:.2f} s, numpy-vectorized {t_np:.1f} s "
         f"({t_np / t_c:.1f}x; with road generation {t_roads:.1f} s each: "
         f"{(t_np + t_roads) / (t_c + t_roads):.1f}x); rl.monte_carlo {t_api:.1f} s "
-        "(target >= 3x)"
+        f"({(t_np + t_roads) / t_api:.1f}x end to end; target >= 3x)"
     )
 
 
