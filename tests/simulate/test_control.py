@@ -9,8 +9,9 @@ import ridelab as rl
 from ridelab.errors import ParameterError
 from ridelab.model import LinearSpringDamper, PointMass, RoadInput, Tyre, VehicleModel, at, road
 from ridelab.model.builders import quarter_car_outputs
+from ridelab.model.elements import SpencerMRDamper
 from ridelab.model.ports import Port
-from ridelab.simulate import PIDActuator, SemiActiveDamper
+from ridelab.simulate import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
 
 SKY = Port(())  # a port with no terms: the inertial frame
 
@@ -143,3 +144,49 @@ def test_control_parameters_are_validated():
         SemiActiveDamper(name="d", top=at("body"), bottom=at("wheel"), c_min=5.0, c_max=1.0)
     with pytest.raises(ParameterError, match="f_max"):
         PIDActuator(name="a", top=at("body"), bottom=at("wheel"), f_max=-1.0)
+
+
+def test_semi_active_mr_damper(profile):
+    """Clipped-optimal skyhook MR damper: without skyhook gain the voltage stays 0 V and it is
+    the Spencer damper at 0 V; with it the voltage switches within [0, v_max] and body
+    acceleration drops; the compiled closed loop equals RK4 on the python force laws. (The
+    Spencer model is stiff — dt = 50 µs — and the on–off law chatters, which stalls adaptive
+    integrators.)"""
+    from ridelab.simulate._system import build_arrays, sample_road
+    from ridelab.simulate.core import reference_rhs
+
+    b, w = at("body"), at("wheel")
+    kw = dict(speed=20.0, duration=1.5, dt=5e-5)
+    off = rl.simulate(
+        _car(SemiActiveMRDamper(name="damper", top=b, bottom=w, c_sky=0.0, scale=0.1)),
+        profile,
+        **kw,
+    )
+    ref = rl.simulate(
+        _car(SpencerMRDamper(name="damper", top=b, bottom=w, scale=0.1)), profile, **kw
+    )
+    np.testing.assert_allclose(off.states[:, :4], ref.states[:, :4], atol=1e-10)
+    ui = off.state_names.index("damper.u [V]")
+    assert np.all(off.states[:, ui] == 0.0)
+    car = _car(
+        SemiActiveMRDamper(name="damper", top=b, bottom=w, c_sky=3000.0, v_max=2.0, scale=0.1)
+    )
+    on = rl.simulate(car, profile, **kw)
+    u = on.states[:, ui]
+    assert u.min() >= -1e-9 and u.max() <= 2.0 + 1e-9 and u.max() > 1.0
+    assert _rms(on, "body_acc", 10000) < _rms(off, "body_acc", 10000)
+    # RK4 on the python reference right-hand side, 0.1 s
+    dt, n = 5e-5, 2000
+    arrays = build_arrays(car, speed=20.0)
+    t_nodes = 0.5 * dt * np.arange(2 * n + 1)
+    R, RD = sample_road(profile, arrays, t_nodes, speed=20.0, start=float(profile.x[0]))
+    rhs = reference_rhs(car, arrays, 20.0)
+    x = arrays.x0.copy()
+    for k in range(n):
+        i = 2 * k
+        k1 = rhs(x, R[i], RD[i])
+        k2 = rhs(x + 0.5 * dt * k1, R[i + 1], RD[i + 1])
+        k3 = rhs(x + 0.5 * dt * k2, R[i + 1], RD[i + 1])
+        k4 = rhs(x + dt * k3, R[i + 2], RD[i + 2])
+        x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    np.testing.assert_allclose(on.states[n], x, rtol=1e-8, atol=1e-10)

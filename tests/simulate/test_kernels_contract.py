@@ -19,7 +19,12 @@ from ridelab.model.elements import (
     SpencerMRDamper,
     Tyre,
 )
-from ridelab.model.elements.control import CONTROL_ELEMENT_TYPES, PIDActuator, SemiActiveDamper
+from ridelab.model.elements.control import (
+    CONTROL_ELEMENT_TYPES,
+    PIDActuator,
+    SemiActiveDamper,
+    SemiActiveMRDamper,
+)
 from ridelab.simulate import _kernels as K
 
 T, B = at("body"), at("wheel")
@@ -63,6 +68,7 @@ EXAMPLES = {
         name="e", top=T, bottom=B, c_min=300.0, c_max=4000.0, c_sky=2500.0, c_ground=500.0
     ),
     PIDActuator: PIDActuator(name="e", top=T, bottom=B, kp=1e4, ki=2e3, kd=800.0, f_max=1500.0),
+    SemiActiveMRDamper: SemiActiveMRDamper(name="e", top=T, bottom=B, x0=0.01, c_sky=3000.0),
 }
 VARIANTS = [
     BoucWenSpring(
@@ -88,9 +94,12 @@ def _compiled(e, d, v, z, y, ydot, speed):
     p = np.zeros(K.N_PAR)
     row = e.parameter_row(speed=speed).astype(float)
     p[: row.size] = row
-    zz = list(z) + [0.0, 0.0]
-    f, r0, r1 = K.element_force(e.type_code, *p, d, v, y, ydot, zz[0], zz[1])
+    zz = list(z) + [0.0, 0.0, 0.0]
     assert K.n_states_of(e.type_code) == e.n_states
+    if e.type_code == 10:
+        f, *rates = K.mr_semi_active(*p, d, v, ydot, zz[0], zz[1], zz[2])
+        return f, np.array(rates)
+    f, r0, r1 = K.element_force(e.type_code, *p[:10], d, v, y, ydot, zz[0], zz[1])
     return f, np.array([r0, r1])[: e.n_states]
 
 
@@ -98,7 +107,7 @@ def _reference(e, d, v, z, y, ydot, speed):
     zz = np.asarray(z, float) if e.n_states else None
     if e.type_code >= 8:
         f = float(e.force(d, v, zz, speed=speed, y=y, ydot=ydot))
-        rate = e.state_rate(d, v, zz, y=y) if e.n_states else np.zeros(0)
+        rate = e.state_rate(d, v, zz, y=y, ydot=ydot) if e.n_states else np.zeros(0)
     else:
         f = float(e.force(d, v, zz, speed=speed))
         rate = e.state_rate(d, v, zz) if e.n_states else np.zeros(0)
@@ -113,6 +122,7 @@ states = st.tuples(
     st.floats(-0.05, 0.05),
     st.floats(-1.5, 1.5),
     st.floats(0.0, 30.0),
+    st.floats(0.0, 2.5),
 )
 
 
@@ -122,10 +132,12 @@ states = st.tuples(
 @settings(max_examples=60, deadline=None)
 @given(s=states)
 def test_compiled_force_equals_python_force(element, s):
-    d, v, z1, z2, y, ydot, speed = s
+    d, v, z1, z2, y, ydot, speed, volts = s
     z = [z1, z2][: element.n_states]
     if isinstance(element, SpencerMRDamper):
         z = [z1, d + z2]
+    if isinstance(element, SemiActiveMRDamper):
+        z = [z1, d + z2, volts]
     f_c, r_c = _compiled(element, d, v, z, y, ydot, speed)
     f_p, r_p = _reference(element, d, v, z, y, ydot, speed)
     scale = 1.0 + abs(f_p)

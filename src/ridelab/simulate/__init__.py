@@ -6,10 +6,10 @@
   Welch PSDs with confidence intervals;
 - :func:`time_metrics`: RMS, ranges, ISO 2631 a_w / VDV, dynamic-load ratio, seed 003 indices;
 - control elements (type codes 8+): :class:`SemiActiveDamper` (skyhook / groundhook),
-  :class:`PIDActuator`.
+  :class:`PIDActuator`, :class:`SemiActiveMRDamper` (clipped-optimal MR damper).
 """
 
-from ridelab.model.elements.control import PIDActuator, SemiActiveDamper
+from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
 from ridelab.simulate.core import METHODS, simulate
 from ridelab.simulate.ensemble import monte_carlo
 from ridelab.simulate.metrics import time_metrics
@@ -20,6 +20,7 @@ __all__ = [
     "MonteCarloResult",
     "PIDActuator",
     "SemiActiveDamper",
+    "SemiActiveMRDamper",
     "SimulationResult",
     "monte_carlo",
     "simulate",

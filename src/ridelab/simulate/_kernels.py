@@ -30,7 +30,7 @@ from numba import njit, prange
 OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW = 0, 1, 2, 3, 4, 5
 
 #: width of the parameter rows the kernels read (rows are zero-padded to it)
-N_PAR = 10
+N_PAR = 16
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -40,6 +40,8 @@ def n_states_of(code):
         return 1
     if code == 7:
         return 2
+    if code == 10:
+        return 3
     return 0
 
 
@@ -108,6 +110,25 @@ def _pid(p0, p1, p2, p3, ys, vs, z0):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def mr_semi_active(
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, d, v, vs, zz, y, u
+):
+    """Code 10, SemiActiveMRDamper ``[αa, αb, c0a, c0b, c1a, c1b, k0, k1, x0, β, γ, A, n,
+    v_max, η, c_sky]`` (force coefficients scaled): returns ``(f, ż, ẏ, u̇)``."""
+    al = p0 + p1 * u
+    c0 = p2 + p3 * u
+    c1 = p4 + p5 * u
+    yd = (al * zz + c0 * v + p6 * (d - y)) / (c0 + c1)
+    r = v - yd
+    az = abs(zz)
+    azn1 = 1.0 if p12 == 1.0 else az ** (p12 - 1.0)
+    zd = -p10 * abs(r) * zz * azn1 - p9 * r * azn1 * az + p11 * r
+    fd = c1 * yd
+    vcmd = p13 if (p15 * vs - fd) * fd > 0.0 else 0.0
+    return fd + p7 * (d - p8), zd, yd, -p14 * (u - vcmd)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def element_force(code, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, ys, vs, z0, z1):
     """Force (N, tension positive) of one element and the rates of its (up to two) states.
 
@@ -119,7 +140,8 @@ def element_force(code, p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, d, v, ys, vs, z0
     c3b]``; 4 Tyre ``[k(V), k_cubic, c(V), lift_off]``; 5 BoucWenSpring ``[k, c, α, A, β_u,
     γ_u, n, δ_s, f_s]``; 6 CubicSpringDamper ``[k3, c]``; 7 SpencerMRDamper ``[α, c0, c1, k0,
     k1, x0, β, γ, A, n]``; 8 SemiActiveDamper ``[c_min, c_max, c_sky, c_ground, on_off]``;
-    9 PIDActuator ``[kp, ki, kd, f_max]``.
+    9 PIDActuator ``[kp, ki, kd, f_max]``; code 10 (three states) is
+    :func:`mr_semi_active`.
     """
     f = np.nan
     r0 = 0.0
@@ -215,6 +237,19 @@ def evaluate(
         vs = sv[2 * e + 1]
         ns = n_states_of(c)
         zi = 2 * n + soff[e]
+        if c == 10:
+            fe, r0, r1, r2 = mr_semi_active(
+                P[e, 0], P[e, 1], P[e, 2], P[e, 3], P[e, 4], P[e, 5], P[e, 6], P[e, 7],
+                P[e, 8], P[e, 9], P[e, 10], P[e, 11], P[e, 12], P[e, 13], P[e, 14], P[e, 15],
+                d, v, vs, x[xo + zi], x[xo + zi + 1], x[xo + zi + 2],
+            )  # fmt: skip
+            xd[o + zi] = r0
+            xd[o + zi + 1] = r1
+            xd[o + zi + 2] = r2
+            f[e] = fe
+            for t in range(gp[e], gp[e + 1]):
+                xd[o + n + gi[t]] -= gv[t] * fe
+            continue
         z0 = x[xo + zi] if ns >= 1 else 0.0
         z1 = x[xo + zi + 1] if ns >= 2 else 0.0
         fe, r0, r1 = element_force(

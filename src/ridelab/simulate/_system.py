@@ -101,11 +101,11 @@ def build_arrays(model: VehicleModel, *, speed: float) -> SimArrays:
         if port is not None and e.type_code >= 8:
             GS[i], HS[i] = resolve_port(model, port)
     code = np.ascontiguousarray(tab.type_code, dtype=np.int64)
-    unknown = sorted(set(code.tolist()) - set(range(1, 10)))
+    unknown = sorted(set(code.tolist()) - set(range(1, 11)))
     if unknown:
         raise ModelError(
             f"model {model.name!r}: element type codes {unknown} have no compiled kernel "
-            "(known codes 1-9); use method='scipy-RK45' only after adding one"
+            "(known codes 1-10)"
         )
     ns = np.asarray(tab.n_states, dtype=np.int64)
     nz = int(ns.sum())

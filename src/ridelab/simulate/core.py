@@ -84,6 +84,15 @@ def check_dt(model: VehicleModel, dt: float, method: str, speed: float, equilibr
 
 def _diverged(arrays: SimArrays, status: int, t: float, x: np.ndarray, method: str, limit):
     pairs = ", ".join(f"{n} = {v:.4g}" for n, v in zip(arrays.state_names, x, strict=False))
+    if status in (K.MAX_STEPS, K.UNDERFLOW, K.NEWTON_FAILED):
+        err = IntegrationError(
+            f"{method}: {_STATUS.get(status, 'failure')} at t = {t:.6g} s; state: {pairs}; "
+            "the right-hand side is stiff or switches very often (a chattering on-off control "
+            "law?): use rk4 with a smaller dt, or scipy-Radau / scipy-BDF"
+        )
+        err.t = t
+        err.state = dict(zip(arrays.state_names, map(float, x), strict=False))
+        return err
     hint = "the parameters may be unstable; otherwise reduce dt" + (
         " or use method='dopri5' (adaptive)" if method == "rk4" else ""
     )
@@ -153,7 +162,7 @@ def reference_rhs(model: VehicleModel, arrays: SimArrays, speed: float):
                 fe = float(el.force(d[e], v[e], ze, speed=speed, y=ys, ydot=vs))
                 if ns[e]:
                     xd[2 * n + soff[e] : 2 * n + soff[e] + ns[e]] = el.state_rate(
-                        d[e], v[e], ze, y=ys
+                        d[e], v[e], ze, y=ys, ydot=vs
                     )
             else:
                 fe = float(el.force(d[e], v[e], ze, speed=speed))
@@ -220,7 +229,7 @@ def simulate(
     atol: float = 1e-10,
     start: float | None = None,
     divergence_limit: float = 1e3,
-    max_steps: int = 50_000_000,
+    max_steps: int = 5_000_000,
 ) -> SimulationResult:
     """Integrate a vehicle model driven by a road input.
 

@@ -26,7 +26,7 @@ from ridelab.model.elements.base import Element, GaussianStats, Linearization, M
 from ridelab.model.params import param
 from ridelab.model.ports import Port
 
-__all__ = ["SemiActiveDamper", "PIDActuator", "CONTROL_ELEMENT_TYPES"]
+__all__ = ["SemiActiveDamper", "PIDActuator", "SemiActiveMRDamper", "CONTROL_ELEMENT_TYPES"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -151,7 +151,7 @@ class PIDActuator(Element):
         lim = self._limit()
         return np.broadcast_to(np.clip(f, -lim, lim), np.broadcast_shapes(d.shape, np.shape(f)))
 
-    def state_rate(self, d, v, z, *, y=0.0):
+    def state_rate(self, d, v, z, *, y=0.0, ydot=0.0):
         shape = np.broadcast_shapes(np.shape(d), np.shape(y))
         return np.broadcast_to(np.asarray(y, float), shape)[..., None].copy()
 
@@ -183,5 +183,159 @@ class PIDActuator(Element):
         return np.array([self.kp, self.ki, self.kd, self._limit()])
 
 
+@dataclass(frozen=True, kw_only=True)
+class SemiActiveMRDamper(Element):
+    """MR damper (Spencer et al. 1997 phenomenological model) with a command voltage from a
+    clipped-optimal skyhook law (Dyke et al. 1996) — the semi-active MR suspension.
+
+    Internal states ``z`` (m), ``y`` (m, internal displacement) and the applied voltage ``u``
+    (V). With ``x = δ``::
+
+        α = αa + αb·u,   c0 = c0a + c0b·u,   c1 = c1a + c1b·u       (all × scale)
+        ẏ = (α·z + c0·ẋ + k0·(x − y)) / (c0 + c1)
+        ż = −γ·|ẋ − ẏ|·z·|z|^(n−1) − β·(ẋ − ẏ)·|z|^n + A·(ẋ − ẏ)
+        f = c1·ẏ + k1·(x − x0)                                  (tension positive)
+        u̇ = −η·(u − v_cmd),   v_cmd = v_max·H((f* − f_d)·f_d)
+
+    with the damping force ``f_d = c1·ẏ``, the desired skyhook force ``f* = c_sky·ẏ_top``
+    (tension positive: ``−c_sky·ẏ_top`` on the body, ``ẏ_top`` the absolute velocity of the
+    sensor port, default ``top``) and H the Heaviside step. Defaults as
+    :class:`~ridelab.model.elements.SpencerMRDamper` and Spencer's η = 190 1/s.
+
+    Parameters
+    ----------
+    c0a, c0b, k0, c1a, c1b, k1, x0, alpha_a, alpha_b, beta, gamma, A, n, scale
+        As :class:`~ridelab.model.elements.SpencerMRDamper` (SI units).
+    v_max : float
+        Largest command voltage, V (>= 0).
+    eta : float
+        Rate of the first-order voltage (current driver) dynamics, 1/s (> 0).
+    c_sky : float
+        Skyhook gain of the desired force, N·s/m (>= 0).
+    sensor : Port or None
+        Port whose absolute velocity the controller reads; None = ``top``.
+    """
+
+    c0a: float = param(2100.0, unit="N*s/m", rule="nonnegative")
+    c0b: float = param(350.0, unit="N*s/(m*V)", rule="nonnegative")
+    k0: float = param(4690.0, unit="N/m", rule="nonnegative")
+    c1a: float = param(28300.0, unit="N*s/m", rule="positive")
+    c1b: float = param(295.0, unit="N*s/(m*V)", rule="nonnegative")
+    k1: float = param(500.0, unit="N/m", rule="nonnegative")
+    x0: float = param(0.0, unit="m")
+    alpha_a: float = param(14000.0, unit="N/m", rule="nonnegative")
+    alpha_b: float = param(69500.0, unit="N/(m*V)", rule="nonnegative")
+    beta: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    gamma: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    A: float = param(301.0, unit="-", rule="positive")
+    n: float = param(2.0, unit="-", rule="at_least_one")
+    scale: float = param(1.0, unit="-", rule="positive")
+    v_max: float = param(2.25, unit="V", rule="nonnegative", doc="largest command voltage")
+    eta: float = param(190.0, unit="1/s", rule="positive", doc="voltage dynamics rate")
+    c_sky: float = param(2000.0, unit="N*s/m", rule="nonnegative", doc="skyhook gain")
+    sensor: Port | None = None
+    n_states: ClassVar[int] = 3
+    type_code: ClassVar[int] = 10
+    passive: ClassVar[bool] = True
+    state_names: ClassVar[tuple[str, ...]] = ("z [m]", "y [m]", "u [V]")
+
+    @property
+    def sensor_port(self) -> Port:
+        """The port the controller measures (``top`` by default)."""
+        return self.top if self.sensor is None else self.sensor
+
+    def _parts(self, d, v, z):
+        d = np.asarray(d, float)
+        v = np.asarray(v, float)
+        if z is None:
+            z = np.stack([np.zeros(d.shape), d, np.zeros(d.shape)], axis=-1)
+        z = np.asarray(z, float)
+        zz, y, u = z[..., 0], z[..., 1], z[..., 2]
+        s = self.scale
+        al = s * (self.alpha_a + self.alpha_b * u)
+        c0 = s * (self.c0a + self.c0b * u)
+        c1 = s * (self.c1a + self.c1b * u)
+        yd = (al * zz + c0 * v + s * self.k0 * (d - y)) / (c0 + c1)
+        fd = c1 * yd
+        return d, v, zz, u, yd, fd
+
+    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+        d, v, zz, u, yd, fd = self._parts(d, v, z)
+        return fd + self.scale * self.k1 * (d - self.x0)
+
+    def state_rate(self, d, v, z, *, y=0.0, ydot=0.0):
+        d, v, zz, u, yd, fd = self._parts(d, v, z)
+        r = v - yd
+        az = np.abs(zz)
+        zd = -self.gamma * np.abs(r) * zz * az ** (self.n - 1) - self.beta * r * az**self.n
+        zd = zd + self.A * r
+        fstar = self.c_sky * np.asarray(ydot, float)
+        vcmd = np.where((fstar - fd) * fd > 0, self.v_max, 0.0)
+        ud = -self.eta * (u - vcmd)
+        return np.stack(np.broadcast_arrays(zd, yd, ud), axis=-1)
+
+    def rest_states(self, d: float) -> np.ndarray:
+        return np.array([0.0, d, 0.0])
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return float(self.scale * self.k1 * (d - self.x0))
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return float(self.scale * self.k1)
+
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        """Central-difference Jacobians over ``(δ, δ̇, z, y, u)`` with the sensor at rest
+        (the command law then holds the voltage at 0 V: the passive-off damper)."""
+        z = self.rest_states(d) if z is None else np.asarray(z, float)
+        x = np.array([d, v, *z])
+        jf, jz = np.zeros(5), np.zeros((3, 5))
+        for i in range(5):
+            h = 1e-7 * max(1.0, abs(x[i]))
+            xp, xm = x.copy(), x.copy()
+            xp[i] += h
+            xm[i] -= h
+            jf[i] = (self.force(xp[0], xp[1], xp[2:]) - self.force(xm[0], xm[1], xm[2:])) / (2 * h)
+            jz[:, i] = (
+                self.state_rate(xp[0], xp[1], xp[2:]) - self.state_rate(xm[0], xm[1], xm[2:])
+            ) / (2 * h)
+        return Linearization(
+            k=float(jf[0]),
+            c=float(jf[1]),
+            f0=float(self.force(d, v, z)),
+            kz=jf[2:],
+            rate_d=jz[:, 0],
+            rate_v=jz[:, 1],
+            rate_z=jz[:, 2:],
+        )
+
+    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+        """The tangent at the mean state (no Gaussian closure for the switching law)."""
+        mean = np.asarray(stats.mean, float)
+        return self.tangent(mean[0], mean[1], mean[2:])
+
+    def parameter_row(self, *, speed: float = 0.0):
+        s = self.scale
+        return np.array(
+            [
+                s * self.alpha_a,
+                s * self.alpha_b,
+                s * self.c0a,
+                s * self.c0b,
+                s * self.c1a,
+                s * self.c1b,
+                s * self.k0,
+                s * self.k1,
+                self.x0,
+                self.beta,
+                self.gamma,
+                self.A,
+                self.n,
+                self.v_max,
+                self.eta,
+                self.c_sky,
+            ]
+        )
+
+
 #: the control element types (codes 8+), for contract tests
-CONTROL_ELEMENT_TYPES = (SemiActiveDamper, PIDActuator)
+CONTROL_ELEMENT_TYPES = (SemiActiveDamper, PIDActuator, SemiActiveMRDamper)
