@@ -162,7 +162,9 @@ def simulate_cmd(
     speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 20.0,
     duration: Annotated[float, typer.Option(help="Simulated time, s.")] = 20.0,
     dt: Annotated[float, typer.Option(help="Step / output interval, s.")] = 1e-3,
-    method: Annotated[str, typer.Option(help="rk4, dopri5 or scipy-RK45/LSODA/...")] = "rk4",
+    method: Annotated[
+        str, typer.Option(help="rk4, dopri5, newmark or scipy-RK45/Radau/...")
+    ] = "rk4",
     seed: Annotated[int, typer.Option(help="Road seed (numpy SeedSequence).")] = 1,
     bump: Annotated[
         float | None, typer.Option(help="Run a (1-cos) bump of this height, m, instead.")
