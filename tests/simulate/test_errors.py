@@ -62,6 +62,14 @@ def test_profile_shorter_than_the_run(car):
         rl.simulate(car, prof, speed=20.0, duration=10.0, dt=1e-3)
 
 
+def test_time_history_shorter_than_the_run(car):
+    t = np.linspace(0.0, 2.0, 201)
+    rec = rl.road.from_arrays(t, 0.01 * np.sin(2 * np.pi * t), domain="time")
+    with pytest.raises(ParameterError, match=r"ends at t = 2 s.*until 3 s"):
+        rl.simulate(car, rec, speed=20.0, duration=3.0, dt=1e-3)
+    rl.simulate(car, rec, speed=20.0, duration=2.0, dt=1e-3)  # the rear wheel reads 0 before
+
+
 def test_unknown_method_output_and_excitation(car, bump):
     with pytest.raises(ParameterError, match="method"):
         rl.simulate(car, bump, speed=20.0, duration=1.0, dt=1e-3, method="euler")

@@ -257,7 +257,7 @@ def sample_road(excitation, arrays: SimArrays, t_nodes: np.ndarray, *, speed: fl
     (a jump of the input on a node), the node-spacing rate is used, which keeps the impulse
     ``∫ṙ dt`` of the jump. Raises when a profile is shorter than the run needs.
     """
-    from ridelab.road import Profile
+    from ridelab.road import Profile, SampledInput
 
     tracks = _tracks_of(excitation, arrays)
     n_road = len(tracks)
@@ -275,6 +275,12 @@ def sample_road(excitation, arrays: SimArrays, t_nodes: np.ndarray, *, speed: fl
             s = t_nodes - (off / speed if off > 0 else 0.0)
             ds = eps
             scale = 1.0
+            if isinstance(road, SampledInput) and road.t[-1] < s.max() - 1e-9:
+                raise ParameterError(
+                    f"excitation: the time history ends at t = {road.t[-1]:g} s but wheel "
+                    f"{arrays.road_names[j]!r} reads it until {s.max():g} s; give a longer "
+                    "record or a shorter duration"
+                )
         else:
             if speed <= 0:
                 raise parameter_error(
