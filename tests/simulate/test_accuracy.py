@@ -192,3 +192,31 @@ def test_step_on_a_node_gives_a_finite_damper_impulse(make_quarter_car):
     # the jump is smeared over one node interval either way: the methods differ by O(dt)
     ref = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3, method="dopri5")
     assert np.max(np.abs(sim.states[:, i] - ref.states[:, i])) < 0.1
+
+
+@pytest.mark.parametrize("f_hz", [1.3, 9.0])
+def test_harmonic_steady_state_equals_the_frf(f_hz):
+    """Linear half car under a harmonic road: after the transient, amplitude and phase of
+    every output equal the model layer's FRF (with the rear wheel's delay e^{-iωτ})."""
+    car = rl.preset("seed000-calibrated-half-car").replace(
+        {"front_tyre.lift_off": False, "rear_tyre.lift_off": False}
+    )
+    v, amp = 20.0, 0.005
+    road = rl.road.harmonic(amp, frequency=f_hz)
+    T = 1.0 / f_hz
+    n_per = int(np.ceil(T / 1e-3))  # dt <= 1 ms for the 11 Hz wheel modes
+    dt = T / n_per
+    n_trans = int(np.ceil(12.0 / T))  # 12 s of transient
+    sim = rl.simulate(car, road, speed=v, duration=(n_trans + 4) * T, dt=dt)
+    outs = [o for o in sim.outputs if not o.startswith("tyre_force")]
+    frf = rl.frequency_response(car, [f_hz], outputs=outs, speed=v)
+    tau = (car.get("body.a") + car.get("body.b")) / v
+    w = 2 * np.pi * f_hz
+    keep = slice(n_trans * n_per, (n_trans + 4) * n_per)
+    t = sim.t[keep]
+    for o in outs:
+        h = frf[o][0]  # per road input (front, rear)
+        c = amp * (h[0] + h[1] * np.exp(-1j * w * tau))
+        expected = np.imag(c * np.exp(1j * w * t))  # the road is Im(amp e^{iωt})
+        y = sim.outputs[o][keep]
+        assert np.max(np.abs(y - expected)) <= 1e-4 * np.max(np.abs(expected)), o
