@@ -128,6 +128,9 @@ def monte_carlo(
     ``s`` the sample standard deviation of ``MS_i`` and ``t_q`` the Student quantile at
     ``(1 + confidence)/2`` (central limit over independent realizations). PSDs: the mean of
     the per-realization Welch estimates with the same Student interval per frequency.
+    ``weighted_rms``: ISO 2631-1 Wk applied causally to each kept record (its own start-up
+    transient included, small against records of several seconds). RK4 only: the fixed step
+    keeps realizations in lock-step.
     """
     from scipy import signal, stats
 
