@@ -70,3 +70,14 @@ def test_full_car_tracks_left_and_right():
     np.testing.assert_allclose(a.outputs["body_acc_fl"], a.outputs["body_acc_fr"], atol=1e-9)
     mc = rl.monte_carlo(car, road, n=3, seed=1, outputs=["roll_acc"], coherence=1.0, **kw)
     assert mc.rms["roll_acc"] < 1e-9
+
+
+@pytest.mark.parametrize(("printed", "u4", "u3"), [(False, 0.038, 0.0217), (True, 0.019, 0.011)])
+def test_seed003_bump_peaks_match_the_reference(printed, u4, u3):
+    """Reference §4.2 stiffness check (seed 003 eq 24 bump, 0.11 m over 0.5–0.75 s at
+    1.1256 m/s, τ = 2.5 s): max chassis bounce U4 and pitch |U3| of the half vehicle."""
+    car = rl.preset("hnes-half-vehicle", printed_stiffness=printed)
+    b = rl.road.bump(0.11, start=0.5, duration=0.25)
+    sim = rl.simulate(car, b, speed=1.1256, duration=6.0, dt=1e-3)
+    assert np.max(sim.outputs["body_disp_cg"]) == pytest.approx(u4, rel=0.03)
+    assert np.max(np.abs(sim.outputs["pitch"])) == pytest.approx(u3, rel=0.04)
