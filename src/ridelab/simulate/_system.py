@@ -307,7 +307,7 @@ def sample_road(excitation, arrays: SimArrays, t_nodes: np.ndarray, *, speed: fl
         R[:, j] = road.elevation(s)
         width = np.where(sp > sm, sp - sm, 1.0)
         RD[:, j] = scale * (road.elevation(sp) - road.elevation(sm)) / width
-        if t_nodes.size > 2:
+        if t_nodes.size > 2 and not isinstance(road, Profile):  # profiles are continuous
             # a jump (step without rise, rectangular pothole) on a node would give a rate of
             # jump/(2 eps): there, use the rate over the node spacing (same impulse ∫ṙ dt)
             coarse = np.gradient(R[:, j], t_nodes)

@@ -379,11 +379,12 @@ def simulate(
     SIG = np.empty((n_steps + 1, S.shape[1]))
     F = np.empty((n_steps + 1, arrays.code.size))
     K.signals_at(X, R, RD, 2, *args, arrays.fs, SIG, F)
-    Y = SIG @ S.T + y0
+    Yc = S @ SIG.T + y0[:, None]  # (n_out, n_t): each output's history is contiguous
+    Yc = [row.copy() for row in Yc]
     loads = eq.tyre_loads
     return SimulationResult(
         t=dt * np.arange(n_steps + 1),
-        outputs={name: Y[:, i] for i, name in enumerate(outputs)},
+        outputs={name: Yc[i] for i, name in enumerate(outputs)},
         states=X,
         state_names=arrays.state_names,
         road=R[::2],

@@ -14,7 +14,11 @@ __all__ = ["SimulationResult", "MonteCarloResult"]
 
 
 def _frozen(a) -> np.ndarray:
-    a = np.array(a, dtype=float, copy=True)
+    """Read-only float array: arrays that own their data are frozen in place (the analyses
+    hand over fresh arrays), views and foreign data are copied first."""
+    a = np.asarray(a, dtype=float)
+    if a.base is not None or not a.flags.owndata:
+        a = a.copy()
     a.flags.writeable = False
     return a
 
