@@ -13,7 +13,10 @@ from ridelab.model.elements import (
     CubicSpringDamper,
     LinearSpringDamper,
     PolynomialDamper,
+    PIDActuator,
     PolynomialSpring,
+    SemiActiveDamper,
+    SemiActiveMRDamper,
     SpencerMRDamper,
     Tyre,
 )
@@ -33,6 +36,11 @@ SAMPLES = {
         name="e", top=TOP, bottom=BOT, k=2e4, c=1500.0, alpha=0.5, beta=50.0, gamma=50.0
     ),
     SpencerMRDamper: SpencerMRDamper(name="e", top=TOP, bottom=BOT, voltage=1.0),
+    SemiActiveDamper: SemiActiveDamper(
+        name="e", top=TOP, bottom=BOT, c_min=300.0, c_max=4000.0, c_sky=2500.0
+    ),
+    PIDActuator: PIDActuator(name="e", top=TOP, bottom=BOT, kp=2e3, ki=50.0, kd=300.0),
+    SemiActiveMRDamper: SemiActiveMRDamper(name="e", top=TOP, bottom=BOT),
 }
 
 
@@ -62,7 +70,7 @@ def test_vectorized_shapes_and_dtypes(element):
     assert f.shape == (5,) and f.dtype == np.float64
     assert element.state_rate(d, v, z).shape == (5, element.n_states)
     row = element.parameter_row()
-    assert row.ndim == 1 and np.all(np.isfinite(row))
+    assert row.ndim == 1 and not np.any(np.isnan(row))  # inf encodes "no limit"
 
 
 def test_tangent_equals_finite_differences(element):

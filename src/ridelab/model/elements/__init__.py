@@ -2,6 +2,7 @@
 
 from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
 from ridelab.model.elements.boucwen import BoucWenSpring
+from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
 from ridelab.model.elements.linear import LinearSpringDamper
 from ridelab.model.elements.mr import SpencerMRDamper
 from ridelab.model.elements.polynomial import CubicSpringDamper, PolynomialDamper, PolynomialSpring
@@ -19,6 +20,9 @@ __all__ = [
     "Tyre",
     "BoucWenSpring",
     "SpencerMRDamper",
+    "SemiActiveDamper",
+    "PIDActuator",
+    "SemiActiveMRDamper",
     "ELEMENT_TYPES",
 ]
 
@@ -31,4 +35,7 @@ ELEMENT_TYPES = (
     Tyre,
     BoucWenSpring,
     SpencerMRDamper,
+    SemiActiveDamper,
+    PIDActuator,
+    SemiActiveMRDamper,
 )
