@@ -478,9 +478,12 @@ class ElementTable:
     names: tuple[str, ...]
 
 
-def element_table(model: VehicleModel, *, speed: float = 0.0) -> ElementTable:
-    """Flat element table of the model settled at its static equilibrium (speed in m/s)."""
-    eq = static_equilibrium(model, speed=speed)
+def element_table(
+    model: VehicleModel, *, speed: float = 0.0, equilibrium: Equilibrium | None = None
+) -> ElementTable:
+    """Flat element table of the model settled at its static equilibrium (speed in m/s);
+    pass a precomputed ``equilibrium`` (at the same speed) to skip the root finding."""
+    eq = equilibrium or static_equilibrium(model, speed=speed)
     m = eq.model
     G, H = _element_vectors(m)
     rows = [e.parameter_row(speed=speed) for e in m.elements]

@@ -84,14 +84,14 @@ class SimArrays:
         )
 
 
-def build_arrays(model: VehicleModel, *, speed: float) -> SimArrays:
+def build_arrays(model: VehicleModel, *, speed: float, equilibrium=None) -> SimArrays:
     """Settle the model (static equilibrium at ``speed``) and flatten it for the kernels."""
     if not isinstance(model, VehicleModel):
         raise ParameterTypeError(
             f"model = {model!r} ({type(model).__name__}): expected a ridelab VehicleModel "
             "(e.g. rl.preset('seed000-calibrated-half-car'))"
         )
-    tab = element_table(model, speed=speed)
+    tab = element_table(model, speed=speed, equilibrium=equilibrium)
     n_el, n_dof = tab.G.shape
     n_road = tab.H.shape[1]
     GS = np.zeros((n_el, n_dof))

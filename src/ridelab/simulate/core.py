@@ -314,8 +314,10 @@ def simulate(
             raise parameter_error(name, val, "must be a finite number > 0")
     from ridelab.model.assembly import static_equilibrium
 
-    arrays = build_arrays(model, speed=speed)
+    if not isinstance(model, VehicleModel):
+        build_arrays(model, speed=speed)  # raises the clear type error
     eq = static_equilibrium(model, speed=speed)
+    arrays = build_arrays(model, speed=speed, equilibrium=eq)
     check_dt(model, dt, method, speed, eq)
     outputs = list(model.output_names if outputs is None else outputs)
     S, y0, units = output_map(model, arrays, outputs)
