@@ -8,6 +8,8 @@ from pathlib import Path
 
 import typer
 
+from ridelab.cli._common import fail, model_from_cli
+
 app = typer.Typer(
     help="ridelab — ride dynamics of road vehicles with nonlinear suspensions.",
     no_args_is_help=True,
@@ -25,11 +27,6 @@ def _register_subcommands() -> None:
 
 
 _register_subcommands()
-
-
-def _fail(exc: Exception) -> None:
-    typer.secho(f"error: {exc}", fg=typer.colors.RED, err=True)
-    raise typer.Exit(code=2)
 
 
 @app.command("presets")
@@ -65,10 +62,10 @@ def modes_cmd(
     import ridelab as rl
 
     try:
-        model = _model(preset, set_)
+        model = model_from_cli(preset, set_)
         m = rl.modes(model, speed=speed, about=about)
     except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        _fail(exc)
+        fail(exc)
     if as_json:
         typer.echo(json.dumps(m.summary(), indent=2))
         return
@@ -85,20 +82,6 @@ def modes_cmd(
     typer.echo(m.to_dataframe().to_string(float_format=lambda x: f"{x: .4f}"))
 
 
-def _model(preset: str, overrides: list[str]):
-    import ridelab as rl
-
-    model = rl.preset(preset)
-    changes = {}
-    for item in overrides:
-        if "=" not in item:
-            raise ValueError(f"--set {item!r}: expected PATH=VALUE, e.g. body.mass=700")
-        path, value = item.split("=", 1)
-        v = value.strip()
-        changes[path.strip()] = v.lower() == "true" if v.lower() in ("true", "false") else float(v)
-    return model.replace(changes) if changes else model
-
-
 @app.command("frf")
 def frf_cmd(
     preset: str = typer.Argument(..., help="Preset name."),
@@ -111,10 +94,10 @@ def frf_cmd(
 ) -> None:
     """FRFs of the standard outputs: CSV (magnitude and phase) and a PNG of |H|."""
     try:
-        model = _model(preset, set_)
+        model = model_from_cli(preset, set_)
         path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
     except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+        fail(exc)
     typer.echo(f"wrote {path}")
 
 
@@ -148,7 +131,7 @@ def demo_cmd(
     try:
         summary = run_demo(out, echo=typer.echo)
     except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+        fail(exc)
     typer.echo(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
 
 
@@ -162,7 +145,7 @@ def validate_cmd(
     try:
         sc = load_scenario(scenario)
     except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+        fail(exc)
     analyses = [
         k
         for k in ("modes", "frf", "random", "equivalent_linearization", "simulate")
@@ -205,7 +188,7 @@ def run_cmd(
         else:
             summary = run_scenario(sc, out, workers=workers, scheduler=scheduler)
     except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+        fail(exc)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
     else:

@@ -11,12 +11,9 @@ from typing import Annotated
 
 import typer
 
+from ridelab.cli._common import fail
+
 __all__ = ["register", "write_seed000", "write_spectrum"]
-
-
-def _fail(exc: Exception) -> None:
-    typer.echo(f"error: {exc}", err=True)
-    raise typer.Exit(code=2)
 
 
 def _jsonable(x):
@@ -153,7 +150,7 @@ def register(app: typer.Typer) -> None:
         try:
             study = run_seed000(preset, n_f=n_f)
         except (ValueError, KeyError, RuntimeError) as exc:
-            _fail(exc)
+            fail(exc)
         paths = write_seed000(study, output)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
@@ -199,7 +196,7 @@ def register(app: typer.Typer) -> None:
             else:
                 res = rl.random_response(model, rd, speed=speed, f=f)
         except (ValueError, KeyError, RuntimeError) as exc:
-            _fail(exc)
+            fail(exc)
         paths = write_spectrum(res, output, extra=extra)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))

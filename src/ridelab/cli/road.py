@@ -9,6 +9,8 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from ridelab.cli._common import fail
+
 app = typer.Typer(
     help="Road profiles: synthesize an ISO 8608 road, or estimate the PSD and class of one.",
     no_args_is_help=True,
@@ -42,11 +44,6 @@ def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> P
     return png
 
 
-def _fail(exc: Exception) -> None:
-    typer.echo(f"error: {exc}", err=True)
-    raise typer.Exit(code=2)
-
-
 @app.command()
 def generate(
     road_class: Annotated[str, typer.Option("--class", help="ISO 8608 class A-H.")] = "C",
@@ -72,7 +69,7 @@ def generate(
         prof.to_csv(output)
         n, gd = road_mod.welch_psd(prof)
     except (RidelabError, ValueError, TypeError) as exc:
-        _fail(exc)
+        fail(exc)
     png = png or output.with_suffix(".png")
     _figure(prof, n, gd, road, title=f"ISO 8608 class {road.road_class}, seed {seed}", png=png)
     typer.echo(
@@ -102,7 +99,7 @@ def psd(
         n, gd = road_mod.welch_psd(prof, segment_length=segment_length)
         est = road_mod.estimate_class((n, gd))
     except (RidelabError, ValueError, TypeError) as exc:
-        _fail(exc)
+        fail(exc)
     fitted = road_mod.iso8608(gd_n0=est.gd_n0, n_min=est.n_min, n_max=est.n_max)
     png = png or profile_csv.with_name(profile_csv.stem + "_psd.png")
     _figure(prof, n, gd, fitted, title=f"{profile_csv.name}: ISO class {est.road_class}", png=png)

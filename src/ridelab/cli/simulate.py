@@ -10,26 +10,9 @@ from typing import Annotated
 
 import typer
 
+from ridelab.cli._common import fail, model_from_cli
+
 __all__ = ["register", "simulate_cmd", "run_simulation"]
-
-
-def _fail(exc: Exception) -> None:
-    typer.secho(f"error: {exc}", fg=typer.colors.RED, err=True)
-    raise typer.Exit(code=2)
-
-
-def _model(preset: str, overrides: list[str]):
-    import ridelab as rl
-
-    model = rl.preset(preset)
-    changes = {}
-    for item in overrides:
-        if "=" not in item:
-            raise ValueError(f"--set {item!r}: expected PATH=VALUE, e.g. body.mass=700")
-        path, value = item.split("=", 1)
-        v = value.strip()
-        changes[path.strip()] = v.lower() == "true" if v.lower() in ("true", "false") else float(v)
-    return model.replace(changes) if changes else model
 
 
 def _plot(sim, names, path: Path) -> None:
@@ -185,7 +168,7 @@ def simulate_cmd(
     time_histories.png and summary.json (RMS, ranges, ISO 2631 a_w, dynamic load ratio);
     with --n > 1 a Monte Carlo ensemble with a progress bar."""
     try:
-        model = _model(preset, set_ or [])
+        model = model_from_cli(preset, set_ or [])
         kw = dict(
             road_class=road,
             speed=speed,
@@ -213,7 +196,7 @@ def simulate_cmd(
         else:
             summary = run_simulation(model, out, **kw)
     except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        _fail(exc)
+        fail(exc)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:
