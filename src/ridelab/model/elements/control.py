@@ -23,6 +23,7 @@ import numpy as np
 
 from ridelab.errors import parameter_error
 from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.mr import SpencerParameters
 from ridelab.model.params import param
 from ridelab.model.ports import Port
 
@@ -184,7 +185,7 @@ class PIDActuator(Element):
 
 
 @dataclass(frozen=True, kw_only=True)
-class SemiActiveMRDamper(Element):
+class SemiActiveMRDamper(SpencerParameters):
     """MR damper (Spencer et al. 1997 phenomenological model) with a command voltage from a
     clipped-optimal skyhook law (Dyke et al. 1996) — the semi-active MR suspension.
 
@@ -216,20 +217,6 @@ class SemiActiveMRDamper(Element):
         Port whose absolute velocity the controller reads; None = ``top``.
     """
 
-    c0a: float = param(2100.0, unit="N*s/m", rule="nonnegative")
-    c0b: float = param(350.0, unit="N*s/(m*V)", rule="nonnegative")
-    k0: float = param(4690.0, unit="N/m", rule="nonnegative")
-    c1a: float = param(28300.0, unit="N*s/m", rule="positive")
-    c1b: float = param(295.0, unit="N*s/(m*V)", rule="nonnegative")
-    k1: float = param(500.0, unit="N/m", rule="nonnegative")
-    x0: float = param(0.0, unit="m")
-    alpha_a: float = param(14000.0, unit="N/m", rule="nonnegative")
-    alpha_b: float = param(69500.0, unit="N/(m*V)", rule="nonnegative")
-    beta: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
-    gamma: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
-    A: float = param(301.0, unit="-", rule="positive")
-    n: float = param(2.0, unit="-", rule="at_least_one")
-    scale: float = param(1.0, unit="-", rule="positive")
     v_max: float = param(2.25, unit="V", rule="nonnegative", doc="largest command voltage")
     eta: float = param(190.0, unit="1/s", rule="positive", doc="voltage dynamics rate")
     c_sky: float = param(2000.0, unit="N*s/m", rule="nonnegative", doc="skyhook gain")

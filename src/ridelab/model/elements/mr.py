@@ -10,11 +10,33 @@ import numpy as np
 from ridelab.model.elements.base import Element, GaussianStats, Linearization
 from ridelab.model.params import param
 
-__all__ = ["SpencerMRDamper"]
+__all__ = ["SpencerMRDamper", "SpencerParameters"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class SpencerMRDamper(Element):
+class SpencerParameters(Element):
+    """Abstract: the parameters of Spencer's phenomenological MR-damper model, shared by the
+    passive-command :class:`SpencerMRDamper` and the semi-active
+    :class:`~ridelab.model.elements.SemiActiveMRDamper` (SI values of Spencer et al. 1997)."""
+
+    c0a: float = param(2100.0, unit="N*s/m", rule="nonnegative")
+    c0b: float = param(350.0, unit="N*s/(m*V)", rule="nonnegative")
+    k0: float = param(4690.0, unit="N/m", rule="nonnegative")
+    c1a: float = param(28300.0, unit="N*s/m", rule="positive")
+    c1b: float = param(295.0, unit="N*s/(m*V)", rule="nonnegative")
+    k1: float = param(500.0, unit="N/m", rule="nonnegative")
+    x0: float = param(0.0, unit="m")
+    alpha_a: float = param(14000.0, unit="N/m", rule="nonnegative")
+    alpha_b: float = param(69500.0, unit="N/(m*V)", rule="nonnegative")
+    beta: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    gamma: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
+    A: float = param(301.0, unit="-", rule="positive")
+    n: float = param(2.0, unit="-", rule="at_least_one")
+    scale: float = param(1.0, unit="-", rule="positive")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpencerMRDamper(SpencerParameters):
     """MR damper, phenomenological model of Spencer, Dyke, Sain & Carlson (1997).
 
     With ``x = δ`` and internal states ``z`` (m) and ``y`` (m, the internal displacement)::
@@ -55,21 +77,7 @@ class SpencerMRDamper(Element):
         Force scale factor applied to c0, c1, k0, k1, α, -.
     """
 
-    c0a: float = param(2100.0, unit="N*s/m", rule="nonnegative")
-    c0b: float = param(350.0, unit="N*s/(m*V)", rule="nonnegative")
-    k0: float = param(4690.0, unit="N/m", rule="nonnegative")
-    c1a: float = param(28300.0, unit="N*s/m", rule="positive")
-    c1b: float = param(295.0, unit="N*s/(m*V)", rule="nonnegative")
-    k1: float = param(500.0, unit="N/m", rule="nonnegative")
-    x0: float = param(0.0, unit="m")
-    alpha_a: float = param(14000.0, unit="N/m", rule="nonnegative")
-    alpha_b: float = param(69500.0, unit="N/(m*V)", rule="nonnegative")
-    beta: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
-    gamma: float = param(3.63e6, unit="1/m^n", rule="nonnegative")
-    A: float = param(301.0, unit="-", rule="positive")
-    n: float = param(2.0, unit="-", rule="at_least_one")
     voltage: float = param(0.0, unit="V", rule="nonnegative")
-    scale: float = param(1.0, unit="-", rule="positive")
     n_states: ClassVar[int] = 2
     type_code: ClassVar[int] = 7
     state_names: ClassVar[tuple[str, ...]] = ("z [m]", "y [m]")
