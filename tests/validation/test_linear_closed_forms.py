@@ -132,8 +132,11 @@ def linear_states(model):
 
 def test_lift_off_tyre_counts_in_the_linear_part_about_the_origin():
     a = rl.modes(rl.preset("ford-granada-half-car"), about="origin").frequencies_hz
-    b = rl.modes(rl.preset("ford-granada-half-car").replace(
-        {"front_tyre.lift_off": False, "rear_tyre.lift_off": False}), about="origin"
+    b = rl.modes(
+        rl.preset("ford-granada-half-car").replace(
+            {"front_tyre.lift_off": False, "rear_tyre.lift_off": False}
+        ),
+        about="origin",
     ).frequencies_hz
     np.testing.assert_allclose(a, b, rtol=1e-12)
     assert a[0] > 0.5
