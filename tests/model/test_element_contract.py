@@ -105,9 +105,10 @@ def test_equivalent_linear_at_tiny_amplitude_equals_tangent(element):
     assert el.f0 == pytest.approx(tan.f0, rel=1e-6, abs=1e-6)
 
 
+@pytest.mark.parametrize(
+    "element", [e for e in SAMPLES.values() if e.passive], ids=lambda e: type(e).__name__
+)
 def test_passive_elements_dissipate(element):
-    if not element.passive:
-        pytest.skip("not a passive element")
     for amp, omega in [(0.005, 2 * np.pi * 1.0), (0.03, 2 * np.pi * 8.0)]:
         # energy dissipated per cycle is π·a²·Im N >= 0
         assert element.describing_function(amp, omega).imag >= -1e-9
