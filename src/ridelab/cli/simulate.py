@@ -22,7 +22,7 @@ def _plot(sim, names, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig = sim.plot(names)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.985))  # leave the suptitle its own line
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
