@@ -19,6 +19,7 @@ import pytest
 from numba import njit
 
 import ridelab as rl
+from ridelab.simulate import _adaptive as KA
 from ridelab.simulate import _kernels as K
 from ridelab.simulate._system import build_arrays, output_map, sample_road
 
@@ -96,7 +97,7 @@ def test_rk4_vs_solve_ivp_rk45(benchmark, prepared):
 def _dopri(arrays, R, RD, rtol, atol):
     X = np.empty((N_STEPS + 1, arrays.x0.size))
     st = np.zeros(3, dtype=np.int64)
-    s, _ = K.dopri5(
+    s, _ = KA.dopri5(
         arrays.x0,
         0.5 * DT,
         2 * N_STEPS + 1,

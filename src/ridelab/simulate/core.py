@@ -9,6 +9,7 @@ import numpy as np
 
 from ridelab.errors import DivergenceError, IntegrationError, ParameterError, parameter_error
 from ridelab.model.vehicle import VehicleModel
+from ridelab.simulate import _adaptive as KA
 from ridelab.simulate import _kernels as K
 from ridelab.simulate._system import (
     SimArrays,
@@ -337,14 +338,14 @@ def simulate(
         stats = {"steps": n_steps, "rhs_evaluations": 4 * n_steps}
     elif method == "newmark":
         X = np.empty((n_steps + 1, nx))
-        status, k = K.newmark(arrays.x0, dt, n_steps, R, RD, *args, limit, float(rtol), 50, X)
+        status, k = KA.newmark(arrays.x0, dt, n_steps, R, RD, *args, limit, float(rtol), 50, X)
         if status != K.OK:
             raise _diverged(arrays, status, (k + 1) * dt, X[k], method, limit)
         stats = {"steps": n_steps}
     elif method == "dopri5":
         X = np.empty((n_steps + 1, nx))
         st = np.zeros(3, dtype=np.int64)
-        status, i = K.dopri5(
+        status, i = KA.dopri5(
             arrays.x0,
             h_node,
             2 * n_steps + 1,
