@@ -7,6 +7,7 @@ here as plain arrays, so that analyses and compiled kernels never see model obje
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 from typing import Literal
 
@@ -121,11 +122,33 @@ def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibriu
     Hysteretic elements carry the static load with their elastic stiffness (see
     :class:`~ridelab.model.elements.BoucWenSpring`). Raises :class:`EquilibriumError` when no
     equilibrium is found, a tyre is not loaded at rest, or the equilibrium is unstable.
-    """
-    from scipy.optimize import root
 
+    Models are immutable values, so the solution is memoized per (model, speed); each call
+    returns its own copies of the arrays and dictionaries.
+    """
     if speed < 0:
         raise parameter_error("speed", speed, "must be >= 0 (m/s)")
+    try:
+        eq = _memoized_equilibrium(model, float(speed))
+    except TypeError:  # an unhashable (hand-built) model: solve without memoizing
+        eq = _solve_equilibrium(model, float(speed))
+    return dataclasses.replace(
+        eq,
+        q=eq.q.copy(),
+        deflections=dict(eq.deflections),
+        forces=dict(eq.forces),
+        tyre_loads=dict(eq.tyre_loads),
+    )
+
+
+@functools.lru_cache(maxsize=32)
+def _memoized_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
+    return _solve_equilibrium(model, speed)
+
+
+def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
+    from scipy.optimize import root
+
     G, _ = _element_vectors(model)
     W = _gravity_forces(model)
     els = model.elements
