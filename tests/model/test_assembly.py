@@ -191,3 +191,12 @@ def test_unstable_equilibrium_is_an_error():
     )
     with pytest.raises(EquilibriumError):
         static_equilibrium(model)
+
+
+def test_memoized_equilibrium_returns_independent_copies():
+    car = rl.preset("seed000-calibrated-half-car")
+    a = static_equilibrium(car, speed=20.0)
+    a.q[:] = 0.0
+    a.tyre_loads["front_tyre"] = -1.0
+    b = static_equilibrium(car, speed=20.0)
+    assert np.all(b.q != 0.0) and b.tyre_loads["front_tyre"] > 0
