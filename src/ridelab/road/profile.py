@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -69,7 +70,7 @@ class Profile(RoadInput):
         """Covered distance ``x[-1] - x[0]``, m."""
         return float(self.x[-1] - self.x[0])
 
-    @property
+    @functools.cached_property
     def dx(self) -> float:
         """Sample spacing, m (``nan`` if the spacing is not uniform to 1e-9 relative)."""
         d = np.diff(self.x)

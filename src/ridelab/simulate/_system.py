@@ -10,6 +10,7 @@ method integrates the same input function.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -210,7 +211,16 @@ def check_time_grid(duration, dt) -> tuple[float, float, int]:
 
 
 def highest_rate(model: VehicleModel, speed: float, equilibrium=None) -> float:
-    """Largest ``|λ|`` (1/s) of the model linearized about its static equilibrium."""
+    """Largest ``|λ|`` (1/s) of the model linearized about its static equilibrium
+    (memoized per model and speed: models are immutable values)."""
+    try:
+        return _highest_rate(model, float(speed))
+    except TypeError:  # unhashable hand-built model
+        return _highest_rate.__wrapped__(model, float(speed), equilibrium)
+
+
+@functools.lru_cache(maxsize=32)
+def _highest_rate(model: VehicleModel, speed: float, equilibrium=None) -> float:
     from ridelab.model.assembly import linearize
 
     A, _ = linearize(model, speed=speed, equilibrium=equilibrium).state_space()
