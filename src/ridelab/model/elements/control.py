@@ -270,33 +270,10 @@ class SemiActiveMRDamper(SpencerParameters):
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1)
 
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
-        """Central-difference Jacobians over ``(δ, δ̇, z, y, u)`` with the sensor at rest
-        (the command law then holds the voltage at 0 V: the passive-off damper)."""
-        z = self.rest_states(d) if z is None else np.asarray(z, float)
-        x = np.array([d, v, *z])
-        jf, jz = np.zeros(5), np.zeros((3, 5))
-        for i in range(5):
-            h = 1e-7 * max(1.0, abs(x[i]))
-            xp, xm = x.copy(), x.copy()
-            xp[i] += h
-            xm[i] -= h
-            jf[i] = (self.force(xp[0], xp[1], xp[2:]) - self.force(xm[0], xm[1], xm[2:])) / (2 * h)
-            jz[:, i] = (
-                self.state_rate(xp[0], xp[1], xp[2:]) - self.state_rate(xm[0], xm[1], xm[2:])
-            ) / (2 * h)
-        return Linearization(
-            k=float(jf[0]),
-            c=float(jf[1]),
-            f0=float(self.force(d, v, z)),
-            kz=jf[2:],
-            rate_d=jz[:, 0],
-            rate_v=jz[:, 1],
-            rate_z=jz[:, 2:],
-        )
-
     def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
-        """The tangent at the mean state (no Gaussian closure for the switching law)."""
+        """The tangent at the mean state (no Gaussian closure for the switching law); the
+        inherited tangent has the sensor at rest, so the command law holds 0 V: the
+        passive-off damper."""
         mean = np.asarray(stats.mean, float)
         return self.tangent(mean[0], mean[1], mean[2:])
 

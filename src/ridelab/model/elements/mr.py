@@ -34,6 +34,31 @@ class SpencerParameters(Element):
     n: float = param(2.0, unit="-", rule="at_least_one")
     scale: float = param(1.0, unit="-", rule="positive")
 
+    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+        """Central-difference Jacobians of force and state rate over ``(δ, δ̇, z…)``."""
+        z = self.rest_states(d) if z is None else np.asarray(z, float)
+        x = np.array([d, v, *z])
+        m = x.size
+        jf, jz = np.zeros(m), np.zeros((m - 2, m))
+        for i in range(m):
+            h = 1e-7 * max(1.0, abs(x[i]))
+            xp, xm = x.copy(), x.copy()
+            xp[i] += h
+            xm[i] -= h
+            jf[i] = (self.force(xp[0], xp[1], xp[2:]) - self.force(xm[0], xm[1], xm[2:])) / (2 * h)
+            jz[:, i] = (
+                self.state_rate(xp[0], xp[1], xp[2:]) - self.state_rate(xm[0], xm[1], xm[2:])
+            ) / (2 * h)
+        return Linearization(
+            k=float(jf[0]),
+            c=float(jf[1]),
+            f0=float(self.force(d, v, z)),
+            kz=jf[2:],
+            rate_d=jz[:, 0],
+            rate_v=jz[:, 1],
+            rate_z=jz[:, 2:],
+        )
+
 
 @dataclass(frozen=True, kw_only=True)
 class SpencerMRDamper(SpencerParameters):
@@ -130,34 +155,6 @@ class SpencerMRDamper(SpencerParameters):
 
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1)
-
-    def _numeric(self, d, v, z):
-        """Jacobians of force and state rate with respect to (d, v, z, y), central differences."""
-        x = np.array([d, v, *np.asarray(z, float)])
-        jf, jz = np.zeros(4), np.zeros((2, 4))
-        for i in range(4):
-            h = 1e-7 * max(1.0, abs(x[i]))
-            xp, xm = x.copy(), x.copy()
-            xp[i] += h
-            xm[i] -= h
-            jf[i] = (self.force(xp[0], xp[1], xp[2:]) - self.force(xm[0], xm[1], xm[2:])) / (2 * h)
-            jz[:, i] = (
-                self.state_rate(xp[0], xp[1], xp[2:]) - self.state_rate(xm[0], xm[1], xm[2:])
-            ) / (2 * h)
-        return jf, jz
-
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
-        z = self.rest_states(d) if z is None else np.asarray(z, float)
-        jf, jz = self._numeric(d, v, z)
-        return Linearization(
-            k=jf[0],
-            c=jf[1],
-            f0=float(self.force(d, v, z)),
-            kz=jf[2:],
-            rate_d=jz[:, 0],
-            rate_v=jz[:, 1],
-            rate_z=jz[:, 2:],
-        )
 
     def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
         """Gaussian equivalent coefficients by Stein's lemma on a 4-D Gauss–Hermite rule
