@@ -14,16 +14,34 @@ __version__ = "0.1.0"
 # public name -> module that defines it (imported on first use)
 _LAZY = {
     "VehicleModel": "ridelab.model",
+    "assemble": "ridelab.model",
+    "AssembledSystem": "ridelab.model",
     "preset": "ridelab.model.presets",
     "presets": "ridelab.model.presets",
     "modes": "ridelab.spectral.linear",
     "frequency_response": "ridelab.spectral.linear",
     "random_response": "ridelab.spectral",
     "equivalent_linearization": "ridelab.spectral",
-    "simulate": "ridelab.simulate",
-    "monte_carlo": "ridelab.simulate",
+    "simulate": "ridelab.timedomain",
+    "monte_carlo": "ridelab.timedomain",
+    "RK4": "ridelab.timedomain",
+    "Dopri5": "ridelab.timedomain",
+    "Newmark": "ridelab.timedomain",
+    "ScipyIVP": "ridelab.timedomain",
 }
-_SUBPACKAGES = {"model", "road", "spectral", "simulate", "comfort", "errors", "nonlinear", "sweep"}
+_SUBPACKAGES = {
+    "model",
+    "road",
+    "kernels",
+    "spectral",
+    "timedomain",
+    "comfort",
+    "results",
+    "errors",
+    "validation",
+    "nonlinear",
+    "sweep",
+}
 
 __all__ = sorted([*_LAZY, *_SUBPACKAGES, "__version__"])
 

@@ -1,29 +1,37 @@
-"""ridelab.model — data only: bodies, ports, elements, VehicleModel, assembly, presets."""
+"""ridelab.model — data only: bodies, ports, elements (one registry), VehicleModel, presets,
+and :func:`assemble`, the one seam between a model and every analysis."""
 
 from ridelab.model.assembly import (
-    ElementTable,
     Equilibrium,
     LinearSystem,
-    element_table,
     linearize,
     reduce_conserved_states,
+    resolve_port,
     static_equilibrium,
     wheel_offsets,
 )
 from ridelab.model.bodies import Body, PointMass, RigidBeam, RigidPlate
 from ridelab.model.elements import (
+    ELEMENT_KINDS,
     ELEMENT_TYPES,
     BoucWenSpring,
     CubicSpringDamper,
     Element,
+    ElementKind,
     GaussianStats,
     Linearization,
     LinearSpringDamper,
+    PIDActuator,
     PolynomialDamper,
     PolynomialSpring,
+    SemiActiveDamper,
+    SemiActiveMRDamper,
+    SpencerMRDamper,
     Tyre,
+    kind_of,
 )
 from ridelab.model.ports import Port, at, dof, road
+from ridelab.model.system import AssembledSystem, OutputMap, assemble, output_map
 from ridelab.model.vehicle import OUTPUT_KINDS, Output, RoadInput, VehicleModel
 
 __all__ = [
@@ -44,7 +52,14 @@ __all__ = [
     "CubicSpringDamper",
     "Tyre",
     "BoucWenSpring",
+    "SpencerMRDamper",
+    "SemiActiveDamper",
+    "PIDActuator",
+    "SemiActiveMRDamper",
     "ELEMENT_TYPES",
+    "ELEMENT_KINDS",
+    "ElementKind",
+    "kind_of",
     "VehicleModel",
     "RoadInput",
     "Output",
@@ -54,7 +69,10 @@ __all__ = [
     "LinearSystem",
     "linearize",
     "reduce_conserved_states",
-    "ElementTable",
-    "element_table",
+    "resolve_port",
     "wheel_offsets",
+    "AssembledSystem",
+    "OutputMap",
+    "assemble",
+    "output_map",
 ]

@@ -1,7 +1,7 @@
-"""Assembly: ports to vectors, static equilibrium, linear systems and the flat element table.
+"""Assembly: ports to vectors, static equilibrium and linear systems.
 
-Everything an analysis needs from a :class:`~ridelab.model.vehicle.VehicleModel` is produced
-here as plain arrays, so that analyses and compiled kernels never see model objects.
+The pieces :func:`ridelab.model.assemble` puts together into the one
+:class:`~ridelab.model.system.AssembledSystem` every analysis consumes.
 """
 
 from __future__ import annotations
@@ -13,11 +13,8 @@ from typing import Literal
 
 import numpy as np
 
-from ridelab.errors import EquilibriumError, ModelError, UnknownOutputError, parameter_error
-from ridelab.model.bodies import PointMass
+from ridelab.errors import EquilibriumError, ModelError, parameter_error
 from ridelab.model.elements.base import Linearization
-from ridelab.model.elements.boucwen import BoucWenSpring
-from ridelab.model.elements.tyre import Tyre
 from ridelab.model.vehicle import VehicleModel
 
 __all__ = [
@@ -27,8 +24,6 @@ __all__ = [
     "LinearSystem",
     "linearize",
     "reduce_conserved_states",
-    "ElementTable",
-    "element_table",
     "wheel_offsets",
 ]
 
@@ -94,34 +89,37 @@ class Equilibrium:
 
     Attributes
     ----------
-    model : VehicleModel
-        The *settled* model: hysteretic elements carry their static deflection.
     q : ndarray
         DOF values at equilibrium, m or rad, from the zero-deflection reference.
     deflections : dict of str to float
-        Static deflection of each element, m.
+        Static deflection of each element, m (the ``static`` argument of its laws).
     forces : dict of str to float
         Static (tension-positive) force of each element, N.
     tyre_loads : dict of str to float
-        Static contact force of each tyre, N (positive = pressing on the road).
+        Static contact force of each road-contact element (tyre), N (positive = pressing on
+        the road).
+    states : dict of str to ndarray
+        Settled internal states of each element with internal states (its ``rest_states``).
     speed : float
         Vehicle speed used for speed-dependent elements, m/s.
     """
 
-    model: VehicleModel
     q: np.ndarray
     deflections: dict[str, float]
     forces: dict[str, float]
     tyre_loads: dict[str, float]
+    states: dict[str, np.ndarray]
     speed: float
 
 
 def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibrium:
     """Solve ``Σ g_e f_e(δ_e) = F_gravity`` at rest on a flat road (scipy.optimize.root).
 
-    Hysteretic elements carry the static load with their elastic stiffness (see
-    :class:`~ridelab.model.elements.BoucWenSpring`). Raises :class:`EquilibriumError` when no
-    equilibrium is found, a tyre is not loaded at rest, or the equilibrium is unstable.
+    Solved whatever the gravity: a preloaded element (a polynomial spring with ``k0 ≠ 0``)
+    moves the equilibrium of a model without gravity too. Hysteretic elements carry the static
+    load with their elastic stiffness (see :class:`~ridelab.model.elements.BoucWenSpring`).
+    Raises :class:`EquilibriumError` when no equilibrium is found, a tyre is not loaded at rest
+    (models with gravity), or the equilibrium is unstable.
 
     Models are immutable values, so the solution is memoized per (model, speed); each call
     returns its own copies of the arrays and dictionaries.
@@ -138,6 +136,7 @@ def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibriu
         deflections=dict(eq.deflections),
         forces=dict(eq.forces),
         tyre_loads=dict(eq.tyre_loads),
+        states={k: v.copy() for k, v in eq.states.items()},
     )
 
 
@@ -166,20 +165,21 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
         )
         return G.T @ (k[:, None] * G)
 
-    if not np.any(W):
-        q = np.zeros(n)
+    r0 = residual(np.zeros(n))
+    scale = max(1.0, float(np.max(np.abs(W), initial=0.0)), float(np.max(np.abs(r0))))
+    if np.max(np.abs(r0), initial=0.0) <= 1e-12 * scale:
+        q = np.zeros(n)  # no load and no preload: the reference configuration
     else:
         # start from the linear solution with every tyre in contact
         K0 = jac(np.zeros(n), eps=1e-9)
         try:
-            q0 = np.linalg.solve(K0, W)
+            q0 = np.linalg.solve(K0, -r0)
         except np.linalg.LinAlgError as exc:
             raise EquilibriumError(
                 f"model {model.name!r}: the static stiffness matrix is singular "
                 "(a DOF is not supported by any spring)"
             ) from exc
         sol = root(residual, q0, jac=jac, method="hybr", tol=1e-12)
-        scale = max(1.0, float(np.max(np.abs(W))))
         if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6 * scale:
             raise EquilibriumError(
                 f"model {model.name!r}: static equilibrium not found ({sol.message}); "
@@ -187,13 +187,8 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
             )
         q = sol.x
     d = G @ q
-    settled = tuple(
-        dataclasses.replace(e, d_static=float(di)) if isinstance(e, BoucWenSpring) else e
-        for e, di in zip(els, d, strict=True)
-    )
-    settled_model = dataclasses.replace(model, elements=settled)
-    forces = {e.name: e.static_force(di, speed=speed) for e, di in zip(settled, d, strict=True)}
-    tyre_loads = {e.name: -forces[e.name] for e in settled if isinstance(e, Tyre)}
+    forces = {e.name: e.static_force(di, speed=speed) for e, di in zip(els, d, strict=True)}
+    tyre_loads = {e.name: -forces[e.name] for e in els if e.contact}
     for name, load in tyre_loads.items():
         if model.gravity > 0 and load <= 0:
             raise EquilibriumError(
@@ -202,17 +197,21 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
             )
     Ks = jac(q)
     lam = np.linalg.eigvalsh(0.5 * (Ks + Ks.T))
-    if lam.min() <= 1e-9 * max(1.0, lam.max()):
+    if lam.size and lam.min() <= 1e-9 * max(1.0, lam.max()):
         raise EquilibriumError(
             f"model {model.name!r}: the static equilibrium is not stable (smallest tangent "
             f"stiffness eigenvalue {lam.min():.4g}); check the spring parameters"
         )
     return Equilibrium(
-        model=settled_model,
         q=q,
         deflections={e.name: float(di) for e, di in zip(els, d, strict=True)},
         forces=forces,
         tyre_loads=tyre_loads,
+        states={
+            e.name: np.asarray(e.rest_states(float(di)), float)
+            for e, di in zip(els, d, strict=True)
+            if e.n_states
+        },
         speed=speed,
     )
 
@@ -230,7 +229,8 @@ class LinearSystem:
     and ``r`` the road inputs (m).
 
     The first-order form is ``ẋ = A x + B u`` with ``x = [q, q̇, z]`` and ``u = [r, ṙ]``.
-    Outputs are ``y = Cy x + Dy u`` (:meth:`output_matrices`).
+    Outputs are ``y = Cy x + Dy u`` (:meth:`output_matrices`), derived from the model's one
+    output map (:func:`ridelab.model.system.output_map`).
     """
 
     model: VehicleModel
@@ -252,6 +252,10 @@ class LinearSystem:
     equilibrium: Equilibrium | None
     about: str
     speed: float
+    G: np.ndarray = dataclasses.field(repr=False, default_factory=lambda: np.zeros((0, 0)))
+    H: np.ndarray = dataclasses.field(repr=False, default_factory=lambda: np.zeros((0, 0)))
+    #: the AssembledSystem this was built from (its cached output maps), or None
+    assembled: object = dataclasses.field(repr=False, default=None, compare=False)
 
     @property
     def n_dof(self) -> int:
@@ -261,8 +265,8 @@ class LinearSystem:
     def n_inputs(self) -> int:
         return self.Kr.shape[1]
 
-    def state_space(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(A, B)`` of ``ẋ = A x + B u``, ``x = [q, q̇, z]``, ``u = [r, ṙ]``."""
+    @functools.cached_property
+    def _state_space(self) -> tuple[np.ndarray, np.ndarray]:
         n, nz, nr = self.n_dof, self.Gz.shape[1], self.n_inputs
         Minv = np.linalg.inv(self.M)
         A = np.zeros((2 * n + nz, 2 * n + nz))
@@ -278,47 +282,55 @@ class LinearSystem:
         A[2 * n :, 2 * n :] = self.Zz
         B[2 * n :, :nr] = self.Zr
         B[2 * n :, nr:] = self.Zrv
+        A.flags.writeable = False
+        B.flags.writeable = False
         return A, B
+
+    def state_space(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, B)`` of ``ẋ = A x + B u``, ``x = [q, q̇, z]``, ``u = [r, ṙ]`` (read-only)."""
+        return self._state_space
+
+    def signal_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(Tx, Tu)`` with the signal vector ``[q − q_s, q̇, q̈, f − f_s, r, ṙ] = Tx x + Tu u``
+        of the linear system (the vector the output map acts on)."""
+        A, B = self.state_space()
+        n, nr = self.n_dof, self.n_inputs
+        n_el = len(self.model.elements)
+        nx = A.shape[0]
+        Tx = np.zeros((3 * n + n_el + 2 * nr, nx))
+        Tu = np.zeros((Tx.shape[0], 2 * nr))
+        Tx[: 2 * n, : 2 * n] = np.eye(2 * n)
+        Tx[2 * n : 3 * n] = A[n : 2 * n]
+        Tu[2 * n : 3 * n] = B[n : 2 * n]
+        cols = self._state_columns()
+        for e, el in enumerate(self.model.elements):
+            lin = self.element_coefficients[el.name]
+            row = 3 * n + e
+            Tx[row, :n] = lin.k * self.G[e]
+            Tx[row, n : 2 * n] = lin.c * self.G[e]
+            Tu[row, :nr] = lin.k * self.H[e]
+            Tu[row, nr:] = lin.c * self.H[e]
+            if el.name in cols:
+                Tx[row, 2 * n + cols[el.name]] = lin.kz
+        Tu[3 * n + n_el :, :] = np.eye(2 * nr)
+        return Tx, Tu
 
     def output_matrices(self, outputs) -> tuple[np.ndarray, np.ndarray]:
         """``(Cy, Dy)`` with ``y = Cy x + Dy u`` for the named outputs (deviations)."""
-        A, B = self.state_space()
-        n, nz, nr = self.n_dof, self.Gz.shape[1], self.n_inputs
-        Cy = np.zeros((len(outputs), 2 * n + nz))
-        Dy = np.zeros((len(outputs), 2 * nr))
-        names = [e.name for e in self.model.elements]
-        for i, name in enumerate(outputs):
-            o = self.model.output(name)
-            if o.kind in ("acceleration", "displacement", "velocity"):
-                g, h = resolve_port(self.model, o.port)
-                if o.kind == "displacement":
-                    Cy[i, :n], Dy[i, :nr] = g, h
-                elif o.kind == "velocity":
-                    Cy[i, n : 2 * n], Dy[i, nr:] = g, h
-                else:
-                    if np.any(h):
-                        raise ModelError(f"output {name!r}: road accelerations are not inputs")
-                    Cy[i] = g @ A[n : 2 * n]
-                    Dy[i] = g @ B[n : 2 * n]
-            elif o.kind in ("element_force", "dynamic_tyre_load", "contact_force"):
-                e = self.model.elements[names.index(o.element)]
-                lin = self.element_coefficients[e.name]
-                g, h = resolve_port(self.model, e.port)
-                sign = 1.0 if o.kind == "element_force" else -1.0
-                Cy[i, :n] = sign * lin.k * g
-                Cy[i, n : 2 * n] = sign * lin.c * g
-                Dy[i, :nr] = sign * lin.k * h
-                Dy[i, nr:] = sign * lin.c * h
-                cols = self._state_columns(e.name)
-                if cols is not None:
-                    Cy[i, 2 * n + cols] = sign * lin.kz
-            else:  # pragma: no cover - Output validates kind
-                raise UnknownOutputError(f"output {name!r}: unknown kind {o.kind!r}")
-        return Cy, Dy
+        from ridelab.model.system import output_map
 
-    def _state_columns(self, element: str):
-        idx = [i for i, s in enumerate(self.state_names) if s.split("[")[0] == element]
-        return np.array(idx) if idx else None
+        if self.assembled is not None:
+            om = self.assembled.output_map(tuple(outputs))
+        else:
+            om = output_map(self.model, tuple(outputs))
+        Tx, Tu = self.signal_matrices()
+        return om.S @ Tx, om.S @ Tu
+
+    def _state_columns(self) -> dict[str, np.ndarray]:
+        cols: dict[str, list[int]] = {}
+        for i, s in enumerate(self.state_names):
+            cols.setdefault(s.split("[")[0], []).append(i)
+        return {k: np.array(v) for k, v in cols.items()}
 
 
 def reduce_conserved_states(lin: Linearization) -> tuple[Linearization, np.ndarray, np.ndarray]:
@@ -364,9 +376,9 @@ def linearize(
     speed: float = 0.0,
     about: Literal["equilibrium", "origin"] = "equilibrium",
     coefficients: dict[str, Linearization] | None = None,
-    equilibrium: Equilibrium | None = None,
 ) -> LinearSystem:
-    """Assemble the linear system of a model.
+    """The linear system of a model: ``rl.assemble(model, speed=speed).linear(coefficients,
+    about=about)``.
 
     Parameters
     ----------
@@ -377,23 +389,40 @@ def linearize(
     about : {"equilibrium", "origin"}
         ``"equilibrium"``: tangent about the static equilibrium under gravity (default);
         ``"origin"``: the linear part about zero deflection without gravity (how papers quote
-        natural frequencies).
+        natural frequencies; no equilibrium is solved).
     coefficients : dict, optional
         Per-element :class:`Linearization` overriding the tangent (equivalent linearization).
-    equilibrium : Equilibrium, optional
-        A precomputed equilibrium (saves the root finding).
     """
     if about not in ("equilibrium", "origin"):
         raise parameter_error("about", about, "must be 'equilibrium' or 'origin'")
-    eq = None
-    ref_model = model
-    q0 = np.zeros(len(model.dof_names))
     if about == "equilibrium":
-        eq = equilibrium or static_equilibrium(model, speed=speed)
-        ref_model, q0 = eq.model, eq.q
-    G, H = _element_vectors(ref_model)
-    n, nr = len(model.dof_names), len(model.road_inputs)
-    M = np.diag(_masses(ref_model))
+        from ridelab.model.system import assemble
+
+        return assemble(model, speed=speed).linear(coefficients)
+    G, H = _element_vectors(model)
+    return build_linear(
+        model, G=G, H=H, q0=np.zeros(G.shape[1]), speed=speed, about="origin",
+        coefficients=coefficients, equilibrium=None,
+    )  # fmt: skip
+
+
+def build_linear(
+    model: VehicleModel,
+    *,
+    G: np.ndarray,
+    H: np.ndarray,
+    q0: np.ndarray,
+    speed: float,
+    about: str,
+    coefficients,
+    equilibrium: Equilibrium | None,
+    assembled=None,
+) -> LinearSystem:
+    """Assemble M, C, K, the road matrices and the internal-state equations from the element
+    tangents at the DOFs ``q0`` (or the given per-element ``coefficients``), port vectors
+    ``G``, ``H`` given (no port is resolved here)."""
+    n, nr = G.shape[1], H.shape[1]
+    M = np.diag(_masses(model))
     K = np.zeros((n, n))
     C = np.zeros((n, n))
     Kr = np.zeros((n, nr))
@@ -401,12 +430,13 @@ def linearize(
     gz, zq, zv, zz, zr, zrv, snames = [], [], [], [], [], [], []
     coeffs: dict[str, Linearization] = {}
     maps: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    for e, g, h in zip(ref_model.elements, G, H, strict=True):
+    for e, g, h in zip(model.elements, G, H, strict=True):
+        d0 = float(g @ q0)
         if coefficients and e.name in coefficients:
             lin = coefficients[e.name]
         else:
-            d0 = float(g @ q0)
-            lin = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed)
+            static = d0 if about == "equilibrium" else 0.0
+            lin = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=static)
         if lin.n_states:
             lin, T, t = reduce_conserved_states(lin)
             maps[e.name] = (T, t)
@@ -424,16 +454,16 @@ def linearize(
             zv.extend(np.outer(lin.rate_v, g))
             zr.extend(np.outer(lin.rate_d, h))
             zrv.extend(np.outer(lin.rate_v, h))
-            zz.append((len(zz), lin.rate_z))
+            zz.append(lin.rate_z)
     nz = len(snames)
     Zz = np.zeros((nz, nz))
     pos = 0
-    for _, block in zz:
+    for block in zz:
         m = block.shape[0]
         Zz[pos : pos + m, pos : pos + m] = block
         pos += m
     return LinearSystem(
-        model=ref_model,
+        model=model,
         dof_names=model.dof_names,
         state_names=tuple(snames),
         M=M,
@@ -449,87 +479,10 @@ def linearize(
         Zrv=np.array(zrv).reshape(nz, nr),
         element_coefficients=coeffs,
         state_maps=maps,
-        equilibrium=eq,
+        equilibrium=equilibrium,
         about=about,
         speed=speed,
-    )
-
-
-@dataclass(frozen=True)
-class ElementTable:
-    """Flat arrays describing a model for compiled kernels.
-
-    Attributes
-    ----------
-    type_code : ndarray of int64, shape (n_el,)
-        Element type codes (``Element.type_code``).
-    params : ndarray of float64, shape (n_el, n_par)
-        Parameter rows (``Element.parameter_row``), zero-padded.
-    G : ndarray, shape (n_el, n_dof)
-        DOF coefficients of each element's deflection.
-    H : ndarray, shape (n_el, n_road)
-        Road-input coefficients of each element's deflection.
-    state_offset : ndarray of int64, shape (n_el,)
-        Index of each element's first internal state in the internal-state vector.
-    n_states : ndarray of int64, shape (n_el,)
-        Number of internal states of each element.
-    mass : ndarray, shape (n_dof,)
-        Mass or inertia of each DOF at equilibrium, kg or kg·m².
-    mass_poly : ndarray, shape (n_dof, 2)
-        Coefficients ``(m1, m2)`` of ``m(r) = mass + m1·r + m2·r²`` (r = deviation of the DOF).
-    gravity_force : ndarray, shape (n_dof,)
-        Gravity generalized forces, N.
-    q_static : ndarray, shape (n_dof,)
-        Static equilibrium, m or rad.
-    static_force : ndarray, shape (n_el,)
-        Static element forces, N.
-    names : tuple of str
-        Element names.
-    """
-
-    type_code: np.ndarray
-    params: np.ndarray
-    G: np.ndarray
-    H: np.ndarray
-    state_offset: np.ndarray
-    n_states: np.ndarray
-    mass: np.ndarray
-    mass_poly: np.ndarray
-    gravity_force: np.ndarray
-    q_static: np.ndarray
-    static_force: np.ndarray
-    names: tuple[str, ...]
-
-
-def element_table(
-    model: VehicleModel, *, speed: float = 0.0, equilibrium: Equilibrium | None = None
-) -> ElementTable:
-    """Flat element table of the model settled at its static equilibrium (speed in m/s);
-    pass a precomputed ``equilibrium`` (at the same speed) to skip the root finding."""
-    eq = equilibrium or static_equilibrium(model, speed=speed)
-    m = eq.model
-    G, H = _element_vectors(m)
-    rows = [e.parameter_row(speed=speed) for e in m.elements]
-    width = max((len(r) for r in rows), default=0)
-    params = np.zeros((len(rows), width))
-    for i, r in enumerate(rows):
-        params[i, : len(r)] = r
-    ns = np.array([e.n_states for e in m.elements], dtype=np.int64)
-    poly = []
-    for b in m.bodies:
-        coeffs = (b.mass_r1, b.mass_r2) if isinstance(b, PointMass) else (0.0, 0.0)
-        poly.extend([coeffs] * len(b.dof_kinds))
-    return ElementTable(
-        type_code=np.array([e.type_code for e in m.elements], dtype=np.int64),
-        params=params,
         G=G,
         H=H,
-        state_offset=(np.cumsum(ns) - ns).astype(np.int64),
-        n_states=ns,
-        mass=_masses(m),
-        mass_poly=np.array(poly, float).reshape(-1, 2),
-        gravity_force=_gravity_forces(m),
-        q_static=eq.q,
-        static_force=np.array([eq.forces[e.name] for e in m.elements]),
-        names=tuple(e.name for e in m.elements),
+        assembled=assembled,
     )

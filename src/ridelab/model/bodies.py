@@ -47,6 +47,16 @@ class Body(ABC):
         """Gravity generalized force on each DOF (N or N·m); only bounce DOFs carry weight."""
         return tuple(-self.inertias()[0] * g if k == "z" else 0.0 for k in self.dof_kinds)
 
+    def mass_polynomials(self) -> tuple[tuple[float, float], ...]:
+        """Per DOF, ``(m1, m2)`` of a displacement-dependent inertia
+        ``m(r) = m + m1·r + m2·r²`` (r the DOF's deviation from static equilibrium); zeros for a
+        constant inertia."""
+        return tuple((0.0, 0.0) for _ in self.dof_kinds)
+
+    def dof_units(self) -> tuple[str, ...]:
+        """SI unit of each DOF: ``"m"`` for bounce, ``"rad"`` for rotations."""
+        return tuple("m" if k == "z" else "rad" for k in self.dof_kinds)
+
 
 @dataclass(frozen=True, kw_only=True)
 class PointMass(Body):
@@ -81,6 +91,9 @@ class PointMass(Body):
     def has_variable_mass(self) -> bool:
         """True when the mass depends on the displacement."""
         return self.mass_r1 != 0.0 or self.mass_r2 != 0.0
+
+    def mass_polynomials(self) -> tuple[tuple[float, float], ...]:
+        return ((self.mass_r1, self.mass_r2),)
 
 
 @dataclass(frozen=True, kw_only=True)

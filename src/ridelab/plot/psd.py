@@ -1,9 +1,13 @@
-"""PSD figures of random responses."""
+"""PSD figures of random responses and Monte Carlo ensembles."""
 
 from __future__ import annotations
 
+import numpy as np
 
-def plot_psd(res, outputs=None):
+from ridelab.plot._axes import panels
+
+
+def plot_psd(res, outputs=None, ax=None):
     """Semilog-y PSDs of the chosen outputs of a random response; returns the figure.
 
     Parameters
@@ -12,27 +16,42 @@ def plot_psd(res, outputs=None):
         Result with ``.f`` (Hz), ``.psd[name]`` (one-sided, unit²/Hz) and ``.units``.
     outputs : sequence of str, optional
         Outputs to show (default every output).
+    ax : matplotlib axes, optional
+        One axes per output.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-    import numpy as np
-
     outputs = list(outputs or res.outputs)
-    ncol = 2 if len(outputs) > 1 else 1
-    nrow = int(np.ceil(len(outputs) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(6 * ncol, 2.6 * nrow), squeeze=False)
-    axes = axes.ravel()
-    for ax, name in zip(axes, outputs, strict=False):
+    fig, axes = panels(len(outputs), ax)
+    for a, name in zip(axes, outputs, strict=False):
         unit = res.units.get(name, "")
-        ax.semilogy(res.f, res.psd[name])
-        ax.set_title(f"{name}: rms {res.rms[name]:.4g} {unit}", fontsize=9)
-        ax.set_xlabel("frequency f [Hz]")
-        ax.set_ylabel(f"PSD [({unit})²/Hz]")
-        ax.grid(True, which="both", alpha=0.3)
-    for ax in axes[len(outputs) :]:
-        ax.set_visible(False)
+        a.semilogy(res.f, res.psd[name])
+        a.set_title(f"{name}: rms {res.rms[name]:.4g} {unit}", fontsize=9)
+        a.set_xlabel("frequency f [Hz]")
+        a.set_ylabel(f"PSD [({unit})²/Hz]")
+        a.grid(True, which="both", alpha=0.3)
     fig.suptitle(f"{res.model_name}: one-sided response PSDs at {res.speed:g} m/s", fontsize=10)
-    fig.tight_layout()
+    return fig
+
+
+def plot_ensemble_psd(res, outputs, ax=None):
+    """Ensemble-mean Welch PSDs of a Monte Carlo result with their confidence band (log-log),
+    titled with the model, speed and number of realizations; returns the figure."""
+    fig, axes = panels(len(outputs), ax)
+    sel = res.f > 0
+    for a, name in zip(axes, outputs, strict=False):
+        unit = res.units.get(name, "")
+        lo, hi = res.psd_ci[name][sel, 0], res.psd_ci[name][sel, 1]
+        a.fill_between(
+            res.f[sel], np.maximum(lo, 1e-300), hi, alpha=0.3,
+            label=f"{100 * res.confidence:g} % confidence band",
+        )  # fmt: skip
+        a.loglog(res.f[sel], res.psd[name][sel], lw=0.8, label="ensemble mean (Welch)")
+        a.set_title(f"{name}: rms {res.rms[name]:.4g} {unit}", fontsize=9)
+        a.set_xlabel("frequency f [Hz]")
+        a.set_ylabel(f"PSD [({unit})²/Hz]")
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle(
+        f"{res.model_name}: Monte Carlo PSDs at {res.speed:g} m/s, n = {res.n} realizations",
+        fontsize=10,
+    )
     return fig

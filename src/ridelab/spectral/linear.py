@@ -7,20 +7,23 @@ from typing import Literal
 
 import numpy as np
 
-from ridelab.errors import ParameterError, parameter_error
+from ridelab import validation as V
+from ridelab.errors import EquilibriumError
 from ridelab.model.assembly import LinearSystem, linearize
+from ridelab.model.system import assemble, check_model
 from ridelab.model.vehicle import VehicleModel
-from ridelab.results import FrequencyResponse, ModesResult, check_frequencies
+from ridelab.results.linear import FrequencyResponse, ModesResult
 
 __all__ = ["modes", "frequency_response", "frf_matrices"]
 
 
-def _check_speed(speed) -> float:
-    if isinstance(speed, bool) or not isinstance(speed, int | float | np.floating):
-        raise ParameterError(f"speed = {speed!r}: expected a number in m/s")
-    if not np.isfinite(speed) or speed < 0:
-        raise parameter_error("speed", speed, "must be finite and >= 0 (m/s)")
-    return float(speed)
+def _linear(model, speed, about) -> LinearSystem:
+    check_model(model)
+    speed = V.real("speed", speed, "m/s", "nonnegative")
+    V.choice("about", about, ("equilibrium", "origin"))
+    if about == "origin":
+        return linearize(model, speed=speed, about="origin")
+    return assemble(model, speed=speed).linear()
 
 
 def _unit_max(v: np.ndarray) -> np.ndarray:
@@ -62,11 +65,11 @@ def modes(
     """
     from scipy.linalg import eig, eigh
 
-    speed = _check_speed(speed)
-    sys = linearize(model, speed=speed, about=about)
+    sys = _linear(model, speed, about)
+    speed = sys.speed
     w2, phi = eigh(sys.K, sys.M)
     if np.any(w2 < -1e-9 * np.max(np.abs(w2))):
-        raise ParameterError(
+        raise EquilibriumError(
             f"model {model.name!r}: the stiffness matrix about the {about} is not positive "
             f"semi-definite (eigenvalue {w2.min():.4g}); the reference state is unstable"
         )
@@ -144,14 +147,15 @@ def frequency_response(
     FrequencyResponse
         ``H[f, output, input]`` in output units per metre of road elevation.
     """
-    f = check_frequencies(f)
-    speed = _check_speed(speed)
+    f = V.frequency_grid("f", f, min_points=1)
+    sys = _linear(model, speed, about)
     if outputs is None:
         outputs = [o.name for o in model.outputs if o.kind != "contact_force"]
+    elif isinstance(outputs, str):
+        outputs = [outputs]
     outputs = list(outputs)
     for o in outputs:
         model.output(o)  # raises UnknownOutputError with the available names
-    sys = linearize(model, speed=speed, about=about)
     H = frf_matrices(sys, f, outputs)
     return FrequencyResponse(
         f=f,

@@ -18,103 +18,29 @@ balance ``Σ g_e (E[f_e] − f_e,static) = 0`` (quasi-Newton with the static tan
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
-from ridelab.errors import ConvergenceError, EquilibriumError, ParameterError, parameter_error
-from ridelab.model.assembly import LinearSystem, linearize, resolve_port, static_equilibrium
+from ridelab import validation as V
+from ridelab.errors import ConvergenceError, EquilibriumError
+from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import GaussianStats, Linearization
+from ridelab.model.system import assemble
 from ridelab.model.vehicle import VehicleModel
-from ridelab.results import check_frequencies
+from ridelab.results.random import GROUPS as _GROUPS
+from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import SOLVERS
 from ridelab.spectral.response import (
-    RandomResponse,
-    _check_outputs,
-    _check_speed,
+    check_road,
     response_from_system,
+    road_speed,
+    spectral_outputs,
 )
 
 __all__ = ["EquivalentLinearization", "equivalent_linearization", "coefficient_change"]
-
-_GROUPS = ("k", "c", "f0", "kz", "rate_d", "rate_v", "rate_z")
-
-
-@dataclass(frozen=True)
-class EquivalentLinearization:
-    """Result of :func:`equivalent_linearization`.
-
-    Attributes
-    ----------
-    converged : bool
-        Whether the coefficient change fell below ``tol``.
-    iterations : int
-        Number of PEM solves.
-    epsilon : float
-        Final relative coefficient change (seed 000 eq 26), -.
-    tol : float
-        Requested tolerance, -.
-    history : tuple of dict
-        One entry per iteration: ``iteration``, ``epsilon``, ``relaxation`` and every
-        nonlinear element's coefficients (``<element>.k`` N/m, ``.c`` N·s/m, ``.f0`` N,
-        ``.rate_v`` -, ``.rate_z`` 1/s …), its deflection std ``<element>.sigma_d`` (m) and the
-        RMS of the outputs (``rms.<output>``).
-    response : RandomResponse
-        Random response of the equivalent linear system (the last iterate).
-    coefficients : dict of str to Linearization
-        Equivalent-linear coefficients of every element used by ``response``.
-    system : LinearSystem
-        The equivalent linear system (the "linearized model").
-    element_stats : dict of str to GaussianStats
-        Means and covariances of each nonlinear element's ``(δ, δ̇, z…)`` (δ absolute, m).
-    model : VehicleModel
-        The nonlinear model.
-    message : str
-        Human-readable status.
-    """
-
-    converged: bool
-    iterations: int
-    epsilon: float
-    tol: float
-    history: tuple[dict, ...]
-    response: RandomResponse
-    coefficients: dict[str, Linearization]
-    system: LinearSystem
-    element_stats: dict[str, GaussianStats]
-    model: VehicleModel
-    message: str = ""
-
-    @property
-    def rms(self) -> dict[str, float]:
-        """RMS of the outputs of the equivalent linear system (``response.rms``)."""
-        return self.response.rms
-
-    def to_dataframe(self):
-        """The convergence history, one row per iteration (pandas)."""
-        import pandas as pd
-
-        return pd.DataFrame(list(self.history)).set_index("iteration")
-
-    def summary(self) -> dict:
-        """JSON-friendly summary: status, iterations and the response summary."""
-        return {
-            "converged": self.converged,
-            "iterations": self.iterations,
-            "epsilon": self.epsilon,
-            "tol": self.tol,
-            "message": self.message,
-            "coefficients": {
-                n: {g: np.asarray(getattr(lin, g)).tolist() for g in _GROUPS}
-                for n, lin in self.coefficients.items()
-                if not self.model.element(n).is_linear
-            },
-            "response": self.response.summary(),
-        }
 
 
 def coefficient_change(
@@ -249,38 +175,31 @@ def equivalent_linearization(
     >>> el.converged
     True
     """
-    speed = _check_speed(speed)
-    f = check_frequencies(f)
-    if not isinstance(road, SpectralRoad):
-        raise ParameterError(
-            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
-            "(rl.road.iso8608(...), ...)"
-        )
-    outputs = _check_outputs(model, outputs)
-    if not (isinstance(tol, int | float) and np.isfinite(tol) and tol > 0):
-        raise parameter_error("tol", tol, "must be a finite number > 0 (relative change)")
+    speed = road_speed(speed)
+    f = V.frequency_grid("f", f)
+    check_road(road)
+    V.real("tol", tol, "relative change", "positive")
     auto = relaxation == "auto"
-    if not auto and not (
-        isinstance(relaxation, int | float)
-        and not isinstance(relaxation, bool)
-        and 0 < relaxation <= 1
-    ):
-        raise parameter_error("relaxation", relaxation, "must be in (0, 1] or 'auto'")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int) or max_iter < 1:
-        raise parameter_error("max_iter", max_iter, "must be an int >= 1")
-    if solver not in SOLVERS:
-        raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
+    if not auto:
+        V.real("relaxation", relaxation, "or 'auto'", "unit_interval")
+    V.integer("max_iter", max_iter, 1)
+    V.choice("solver", solver, SOLVERS)
 
-    eq = static_equilibrium(model, speed=speed)
-    settled = eq.model
-    ports = {e.name: resolve_port(settled, e.port) for e in settled.elements}
-    nonlinear = [e for e in settled.elements if not e.is_linear]
+    system = assemble(model, speed=speed)
+    outputs = spectral_outputs(system, outputs)
+    eq = system.equilibrium
+    elements = system.model.elements
+    ports = {e.name: (system.G[i], system.H[i]) for i, e in enumerate(elements)}
+    static = dict(zip(system.element_names, system.static_deflection.tolist(), strict=True))
+    nonlinear = [e for e in elements if not e.is_linear]
     names = [e.name for e in nonlinear]
-    coeffs: dict[str, Linearization] = {}
-    for e in settled.elements:
-        d0 = eq.deflections[e.name]
-        coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed)
-    sys0 = linearize(model, speed=speed, equilibrium=eq)
+    sys0 = system.linear()
+    coeffs: dict[str, Linearization] = dict(sys0.element_coefficients)
+    # the full (unreduced) tangents of the elements with internal states
+    for e in elements:
+        if e.n_states:
+            d0 = eq.deflections[e.name]
+            coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
     K0 = sys0.K
     mu_q = np.zeros(len(model.dof_names))
     lam = 1.0 if auto else float(relaxation)
@@ -294,7 +213,7 @@ def equivalent_linearization(
     sys = sys0
     for it in range(1, max_iter + 1):
         try:
-            sys = linearize(model, speed=speed, coefficients=coeffs, equilibrium=eq)
+            sys = system.linear(coeffs)
             rows, spans, pos = [], {}, 0
             for e in nonlinear:
                 g, h = ports[e.name]
@@ -337,7 +256,7 @@ def equivalent_linearization(
             mean[0] = eq.deflections[e.name] + float(g @ mu_q)
             st = GaussianStats(mean=mean, cov=c_e)
             stats[e.name] = st
-            new[e.name] = e.equivalent_linear(st, speed=speed)
+            new[e.name] = e.equivalent_linear(st, speed=speed, static=static[e.name])
             entry[f"{e.name}.sigma_d"] = float(np.sqrt(max(c_e[0, 0], 0.0)))
         eps = coefficient_change(new, coeffs, names)
         if auto and eps > eps_prev and it > 2:
@@ -402,5 +321,3 @@ def equivalent_linearization(
         message=message,
     )
 
-
-del dataclasses, field

@@ -1,62 +1,54 @@
 """Random response of a linear(ized) vehicle on a spectral road: PEM and Lyapunov.
 
-``random_response`` is the entry point; :class:`RandomResponse` is its frozen result.
+``random_response`` is the entry point; :class:`~ridelab.results.RandomResponse` is its frozen
+result.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
-from ridelab.errors import EquilibriumError, ParameterError, ParameterTypeError, parameter_error
-from ridelab.model.assembly import (
-    Equilibrium,
-    LinearSystem,
-    linearize,
-    static_equilibrium,
-    wheel_offsets,
-)
+from ridelab import validation as V
+from ridelab.errors import EquilibriumError, ParameterTypeError, parameter_error
+from ridelab.model.assembly import LinearSystem, wheel_offsets
 from ridelab.model.elements.base import Linearization
+from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
-from ridelab.results import check_frequencies
+from ridelab.results.random import RandomResponse
 from ridelab.road.inputs import input_spectral_matrix
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import SOLVERS, pseudo_excitations, solve_resolvent
 
-__all__ = ["RandomResponse", "random_response", "METHODS"]
+__all__ = ["RandomResponse", "random_response", "METHODS", "spectral_outputs", "road_speed"]
 
 METHODS = ("pem", "lyapunov")
-#: the ISO 2631-1 weighting applied by :attr:`RandomResponse.weighted_rms` and its band, Hz
-DEFAULT_WEIGHTING = "Wk"
-DEFAULT_BAND = (0.5, 80.0)
 
 
-def _check_speed(speed) -> float:
-    if isinstance(speed, bool) or not isinstance(speed, int | float | np.integer | np.floating):
-        raise ParameterTypeError(f"speed = {speed!r} ({type(speed).__name__}): expected m/s")
-    if not np.isfinite(speed) or speed <= 0:
-        raise parameter_error(
-            "speed", speed, "must be finite and > 0 (m/s): a spectral road needs motion"
+def road_speed(speed) -> float:
+    """A speed for a spectral road, m/s: finite and > 0 (a spectral road needs motion)."""
+    return V.real("speed", speed, "m/s: a spectral road needs motion", "positive")
+
+
+def check_road(road) -> SpectralRoad:
+    """Raise :class:`ParameterTypeError` unless ``road`` is a spectral road."""
+    if not isinstance(road, SpectralRoad):
+        raise ParameterTypeError(
+            f"road = {V.short(road)!r} ({type(road).__name__}): expected a spectral road "
+            "(rl.road.iso8608(...), rl.road.two_slope(...), rl.road.tabulated(...))"
         )
-    return float(speed)
+    return road
 
 
-def _check_outputs(model: VehicleModel, outputs) -> tuple[str, ...]:
+def spectral_outputs(system: AssembledSystem, outputs) -> tuple[str, ...]:
+    """Validated output names; default every output except absolute contact forces (the
+    spectral analyses give deviations)."""
     if outputs is None:
-        return tuple(o.name for o in model.outputs if o.kind != "contact_force")
-    if isinstance(outputs, str):
-        outputs = [outputs]
-    outputs = tuple(outputs)
-    if not outputs:
-        raise ParameterError("outputs = (): give at least one output name (or None for all)")
-    for o in outputs:
-        model.output(o)  # UnknownOutputError naming the available outputs
-    if len(set(outputs)) != len(outputs):
-        raise parameter_error("outputs", outputs, "must not repeat a name")
-    return outputs
+        return tuple(o.name for o in system.model.outputs if o.kind != "contact_force")
+    return system.outputs(outputs)
 
 
 def check_stable(A: np.ndarray, model_name: str) -> None:
@@ -105,9 +97,7 @@ def pem_solve(
 ) -> PEMSolution:
     """Pseudo-responses ``ỹ_k(f)`` and ``x̃_k(f)`` of a linear system on a spectral road."""
     A, B = sys.state_space()
-    model = sys.model
-    offsets = wheel_offsets(model)
-    tracks = np.array([r.track for r in model.road_inputs], int)
+    offsets, tracks = _wheels(sys)
     if np.all(tracks == tracks[0]):
         # one track: S = G φ φ^H with φ_j = exp(−i2πf τ_j), rank one (seed 000 eq 21)
         g = road.temporal_psd(f, speed)
@@ -139,262 +129,21 @@ def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
     return 0.5 * (C + C.T)
 
 
-@dataclass(frozen=True)
-class RandomResponse:
-    """Stationary random response of a linear(ized) vehicle on a spectral road.
-
-    Attributes
-    ----------
-    f : ndarray, shape (n_f,)
-        Frequencies, Hz.
-    outputs : tuple of str
-        Output names (DESIGN §5), deviations from static equilibrium.
-    units : dict of str to str
-        SI unit of each output.
-    psd_matrix : ndarray, complex, shape (n_f, n_out, n_out)
-        One-sided cross-PSD ``G_ij(f) = E[Y_i Y_j*]`` per Hz (unit_i·unit_j/Hz), frequency first;
-        the auto-PSDs are its real diagonal.
-    variance : ndarray, shape (n_out,)
-        Output variances (unit²): trapezoidal ``∫ G df`` over ``f`` for ``method="pem"``, the
-        Lyapunov solution (the whole frequency axis) for ``method="lyapunov"``.
-    output_cov : ndarray, shape (n_out, n_out)
-        Output covariance matrix, same source as ``variance``.
-    state_names : tuple of str
-        ``q`` (m, rad), ``q̇`` (``d/dt <dof>``) and internal states of the linear system.
-    state_cov : ndarray, shape (n_x, n_x)
-        Stationary covariance of the states.
-    method : str
-        ``"pem"`` or ``"lyapunov"``.
-    solver : str
-        PEM solver used (``"modal"``, ``"solve"``, ``"loop"``) or ``"lyapunov"``.
-    speed : float
-        Vehicle speed, m/s.
-    static_loads : dict of str to float
-        Static tyre load of each dynamic-tyre-load output, N.
-    kinds : dict of str to str
-        Output kind of each output.
-    model_name : str
-        Model name.
-    info : dict
-        Method details (Padé order, filter description, road repr).
-    """
-
-    f: np.ndarray
-    outputs: tuple[str, ...]
-    units: dict[str, str]
-    psd_matrix: np.ndarray
-    variance: np.ndarray
-    output_cov: np.ndarray
-    state_names: tuple[str, ...]
-    state_cov: np.ndarray
-    method: str
-    solver: str
-    speed: float
-    static_loads: dict[str, float] = field(default_factory=dict)
-    kinds: dict[str, str] = field(default_factory=dict)
-    model_name: str = ""
-    info: dict = field(default_factory=dict)
-
-    def _index(self, name: str) -> int:
-        if name not in self.outputs:
-            from ridelab.errors import UnknownOutputError
-
-            raise UnknownOutputError(
-                f"output {name!r} not in this result (outputs: {', '.join(self.outputs)})"
-            )
-        return self.outputs.index(name)
-
-    @property
-    def psd(self) -> dict[str, np.ndarray]:
-        """One-sided auto-PSD per Hz of every output, unit²/Hz."""
-        d = np.einsum("fii->fi", self.psd_matrix).real
-        return {o: np.clip(d[:, i], 0.0, None) for i, o in enumerate(self.outputs)}
-
-    def cross_psd(self, a: str, b: str) -> np.ndarray:
-        """One-sided cross-PSD ``G_ab(f) = E[Y_a Y_b*]`` per Hz (complex)."""
-        return self.psd_matrix[:, self._index(a), self._index(b)]
-
-    @property
-    def rms(self) -> dict[str, float]:
-        """RMS of every output (square root of :attr:`variance`), output unit."""
-        pairs = zip(self.outputs, self.variance, strict=True)
-        return {o: float(np.sqrt(max(v, 0.0))) for o, v in pairs}
-
-    @property
-    def std(self) -> dict[str, float]:
-        """Same as :attr:`rms` (the responses are zero-mean deviations)."""
-        return self.rms
-
-    def weighted(
-        self, weighting="Wk", band: tuple[float, float] | None = DEFAULT_BAND
-    ) -> dict[str, float]:
-        """Frequency-weighted RMS of the translational accelerations (m/s² outputs).
-
-        Parameters
-        ----------
-        weighting : str, Weighting or None
-            As in :func:`ridelab.comfort.weighted_rms_from_psd`: ``"Wk"`` (ISO 2631-1
-            vertical), ``"asymptotic"`` (seed 000 eq. 29), ``None`` (unweighted band RMS) …
-        band : (float, float) or None
-            Integration band, Hz (default 0.5–80 Hz; only the part covered by ``f`` counts).
-
-        Returns
-        -------
-        dict of str to float
-            a_w in m/s², ``[∫ |W(f)|² G(f) df]^{1/2}`` on the grid ``f``.
-        """
-        from ridelab.comfort import weighted_rms_from_psd
-
-        out = {}
-        psd = self.psd
-        for o in self.outputs:
-            if self.kinds.get(o) == "acceleration" and self.units.get(o) == "m/s^2":
-                out[o] = float(weighted_rms_from_psd(self.f, psd[o], weighting, band=band))
-        return out
-
-    @property
-    def weighted_rms(self) -> dict[str, float]:
-        """ISO 2631-1 Wk-weighted RMS a_w (0.5–80 Hz) of every m/s² acceleration output, m/s².
-
-        Vertical accelerations only (pitch acceleration, rad/s², has no Wk weighting); use
-        :meth:`weighted` for another weighting or band (seed 000 uses ``"asymptotic"``).
-        """
-        return self.weighted(DEFAULT_WEIGHTING, DEFAULT_BAND)
-
-    def peak_frequencies(
-        self, name: str, *, prominence: float = 1e-3, band: tuple[float, float] | None = None
-    ) -> np.ndarray:
-        """Frequencies of the local maxima of an auto-PSD, Hz, ascending.
-
-        Each maximum is refined by a parabola through the three grid points around it (in
-        log PSD). Maxima whose prominence is below ``prominence`` × the largest PSD value are
-        dropped; ``band`` (Hz) restricts the search.
-        """
-        from scipy.signal import find_peaks
-
-        g = self.psd[name]
-        f = self.f
-        sel = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
-        idx_all = np.flatnonzero(sel)
-        if idx_all.size < 3:
-            return np.zeros(0)
-        gs = g[idx_all]
-        peaks, _ = find_peaks(gs, prominence=prominence * float(gs.max()))
-        out = []
-        for p in peaks:
-            i = idx_all[p]
-            if 0 < i < f.size - 1 and np.all(g[i - 1 : i + 2] > 0):
-                y = np.log(g[i - 1 : i + 2])
-                x = f[i - 1 : i + 2] - f[i]
-                a, b, _ = np.polyfit(x, y, 2)
-                out.append(f[i] - b / (2 * a) if a < 0 else f[i])
-            else:
-                out.append(f[i])
-        return np.asarray(out, float)
-
-    @property
-    def peak_frequency(self) -> dict[str, float]:
-        """Frequency of the global maximum of every auto-PSD, Hz."""
-        res = {}
-        for o, g in self.psd.items():
-            pk = self.peak_frequencies(o, prominence=0.0)
-            if pk.size:
-                vals = np.interp(pk, self.f, g)
-                res[o] = float(pk[np.argmax(vals)])
-            else:
-                res[o] = float(self.f[np.argmax(g)])
-        return res
-
-    @property
-    def dtl_ratio(self) -> dict[str, float]:
-        """RMS dynamic tyre load over static load for each dynamic-tyre-load output, -."""
-        rms = self.rms
-        return {o: rms[o] / load for o, load in self.static_loads.items() if load > 0}
-
-    @property
-    def liftoff_probability(self) -> dict[str, float]:
-        """Gaussian probability that each tyre's dynamic load falls below −static load, -."""
-        from ridelab.comfort import liftoff_probability
-
-        rms = self.rms
-        return {
-            o: float(liftoff_probability(rms[o], load))
-            for o, load in self.static_loads.items()
-            if load > 0
-        }
-
-    def state_std(self) -> dict[str, float]:
-        """Standard deviation of every state, state unit."""
-        d = np.sqrt(np.clip(np.diag(self.state_cov), 0.0, None))
-        return dict(zip(self.state_names, d.tolist(), strict=True))
-
-    def to_dataframe(self):
-        """Auto-PSDs, one row per frequency (pandas); columns ``"<output> [unit^2/Hz]"``."""
-        import pandas as pd
-
-        cols = {"f [Hz]": self.f}
-        for o, g in self.psd.items():
-            cols[f"{o} [({self.units.get(o, '')})^2/Hz]"] = g
-        return pd.DataFrame(cols)
-
-    def to_xarray(self):
-        """The cross-PSD matrix as an ``xarray.DataArray`` with dims (f, output, output2)."""
-        import xarray as xr
-
-        return xr.DataArray(
-            self.psd_matrix,
-            dims=("f", "output", "output2"),
-            coords={"f": self.f, "output": list(self.outputs), "output2": list(self.outputs)},
-            attrs={
-                "units": "output_unit*output2_unit/Hz (one-sided)",
-                "method": self.method,
-                "speed_m_s": self.speed,
-                "model": self.model_name,
-            },
-            name="psd",
-        )
-
-    def summary(self) -> dict:
-        """Every scalar result, JSON-friendly."""
-        return {
-            "model": self.model_name,
-            "method": self.method,
-            "solver": self.solver,
-            "speed_m_s": self.speed,
-            "f_range_hz": [float(self.f[0]), float(self.f[-1])],
-            "n_frequencies": int(self.f.size),
-            "units": dict(self.units),
-            "rms": self.rms,
-            "weighted_rms_Wk_m_s2": self.weighted_rms,
-            "peak_frequency_hz": self.peak_frequency,
-            "dtl_ratio": self.dtl_ratio,
-            "liftoff_probability": self.liftoff_probability,
-            "info": {
-                k: (v if isinstance(v, int | float | str) else repr(v))
-                for k, v in self.info.items()
-            },
-        }
-
-    def plot(self, outputs: Sequence[str] | None = None, ax=None):
-        """Log–log plot of the auto-PSDs (matplotlib); returns the axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        for o in outputs or self.outputs:
-            ax.loglog(self.f, self.psd[o], label=f"{o} [({self.units.get(o, '')})²/Hz]")
-        ax.set_xlabel("frequency f [Hz]")
-        ax.set_ylabel("one-sided PSD [unit²/Hz]")
-        ax.legend(fontsize=7)
-        return ax
+def _wheels(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
+    """Wheel offsets (m) and tracks of the system's road inputs."""
+    if sys.assembled is not None:
+        return np.asarray(sys.assembled.offsets), np.asarray(sys.assembled.tracks)
+    model = sys.model
+    return wheel_offsets(model), np.array([r.track for r in model.road_inputs], int)
 
 
 def _state_names(sys: LinearSystem) -> tuple[str, ...]:
     return (*sys.dof_names, *(f"d/dt {d}" for d in sys.dof_names), *sys.state_names)
 
 
-def _static_loads(sys: LinearSystem, eq: Equilibrium | None, outputs) -> dict[str, float]:
-    loads = {}
+def _static_loads(sys: LinearSystem, outputs) -> dict[str, float]:
+    loads: dict[str, float] = {}
+    eq = sys.equilibrium
     if eq is None:
         return loads
     for o in outputs:
@@ -442,12 +191,13 @@ def response_from_system(
     elif method == "lyapunov":
         from ridelab.spectral.lyapunov import augmented_system
 
+        offsets, tracks = _wheels(sys)
         aug = augmented_system(
             sys,
             road,
             speed=speed,
-            offsets=wheel_offsets(model),
-            tracks=np.array([r.track for r in model.road_inputs], int),
+            offsets=offsets,
+            tracks=tracks,
             coherence=coherence,
             pade_order=pade_order,
             pade_sections=pade_sections,
@@ -485,7 +235,7 @@ def response_from_system(
         method=method,
         solver=used,
         speed=speed,
-        static_loads=_static_loads(sys, sys.equilibrium, outputs),
+        static_loads=_static_loads(sys, outputs),
         kinds={o: model.output(o).kind for o in outputs},
         model_name=model.name,
         info=info,
@@ -508,7 +258,6 @@ def random_response(
     pade_sections: int | None = None,
     n_cut: float | None = None,
     coefficients: dict[str, Linearization] | None = None,
-    equilibrium: Equilibrium | None = None,
 ) -> RandomResponse:
     """Stationary random response of a vehicle on a spectral road (linearized about its static
     equilibrium).
@@ -524,8 +273,8 @@ def random_response(
     speed : float
         Vehicle speed, m/s (> 0). Wheel ``j`` sees the track delayed by ``x_j / speed``.
     f : array_like
-        Frequency grid, Hz: 1-D, non-empty, strictly increasing, >= 0. RMS values are the
-        trapezoidal integral over this grid (``method="pem"``).
+        Frequency grid, Hz: 1-D, at least two points, strictly increasing, >= 0. RMS values
+        are the trapezoidal integral over this grid (``method="pem"``).
     outputs : sequence of str, optional
         Output names (DESIGN §5); default every output except absolute contact forces.
     method : {"pem", "lyapunov"}
@@ -547,8 +296,6 @@ def random_response(
         ``n_min``).
     coefficients : dict of str to Linearization, optional
         Per-element coefficients overriding the tangent (equivalent linearization).
-    equilibrium : Equilibrium, optional
-        Precomputed static equilibrium.
 
     Returns
     -------
@@ -584,21 +331,16 @@ def random_response(
     >>> round(res.rms["body_acc_front"], 2)
     1.63
     """
-    speed = _check_speed(speed)
-    f = check_frequencies(f)
+    speed = road_speed(speed)
+    f = V.frequency_grid("f", f)
     if method not in METHODS:
         hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
-    if solver not in SOLVERS:
-        raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
-    if not isinstance(road, SpectralRoad):
-        raise ParameterTypeError(
-            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
-            "(rl.road.iso8608(...), rl.road.two_slope(...), ...)"
-        )
-    outputs = _check_outputs(model, outputs)
-    eq = equilibrium or static_equilibrium(model, speed=speed)
-    sys = linearize(model, speed=speed, coefficients=coefficients, equilibrium=eq)
+    V.choice("solver", solver, SOLVERS)
+    check_road(road)
+    system = assemble(model, speed=speed)
+    outputs = spectral_outputs(system, outputs)
+    sys = system.linear(coefficients)
     res, _ = response_from_system(
         sys,
         road,

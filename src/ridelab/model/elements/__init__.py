@@ -6,6 +6,7 @@ from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiAc
 from ridelab.model.elements.linear import LinearSpringDamper
 from ridelab.model.elements.mr import SpencerMRDamper
 from ridelab.model.elements.polynomial import CubicSpringDamper, PolynomialDamper, PolynomialSpring
+from ridelab.model.elements.registry import ELEMENT_KINDS, ElementKind, kind_of
 from ridelab.model.elements.tyre import Tyre
 
 __all__ = [
@@ -24,18 +25,10 @@ __all__ = [
     "PIDActuator",
     "SemiActiveMRDamper",
     "ELEMENT_TYPES",
+    "ELEMENT_KINDS",
+    "ElementKind",
+    "kind_of",
 ]
 
-#: every concrete element type (the contract test runs each of them)
-ELEMENT_TYPES = (
-    LinearSpringDamper,
-    PolynomialSpring,
-    PolynomialDamper,
-    CubicSpringDamper,
-    Tyre,
-    BoucWenSpring,
-    SpencerMRDamper,
-    SemiActiveDamper,
-    PIDActuator,
-    SemiActiveMRDamper,
-)
+#: every concrete element type, from the registry (the contract tests run each of them)
+ELEMENT_TYPES = tuple(k.cls for k in ELEMENT_KINDS)

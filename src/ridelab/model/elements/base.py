@@ -8,7 +8,7 @@ motion as ``−g f`` on the top side (virtual work). Elements with internal stat
 
 Every element type implements the same five operations, which one shared contract test checks:
 
-``force(d, v, z, speed)``
+``force(d, v, z, speed, static)``
     time-domain force law, vectorized over arrays (the reference implementation that the compiled
     kernels are checked against);
 ``state_rate(d, v, z)``
@@ -21,7 +21,13 @@ Every element type implements the same five operations, which one shared contrac
     first-harmonic complex gain for ``δ = mean + amplitude·cos(ωt)`` (harmonic-balance seeds).
 
 Nonlinear elements are also rows of the flat element table (``type_code``, ``parameter_row``)
-that compiled kernels loop over.
+and have a scalar *compiled law* (``law``, a plain function numba compiles; see
+:mod:`ridelab.model.elements.registry`).
+
+``static`` is the element's static deflection δ_s (m) at the reference state of the assembled
+system (:func:`ridelab.model.assemble`). Laws written about the static equilibrium (the
+Bouc–Wen spring) read it; every other element ignores it. It is an argument, never a parameter:
+the model stays the same value whatever its equilibrium.
 """
 
 from __future__ import annotations
@@ -144,8 +150,14 @@ class Element(ABC):
     passive: ClassVar[bool] = True
     #: True when the element is linear in (δ, δ̇) with constant coefficients
     is_linear: ClassVar[bool] = False
-    #: names of the internal states, with units, e.g. ("z [m]",)
+    #: names of the internal states, e.g. ("z",) (state ``<element>.z`` of the assembled system)
     state_names: ClassVar[tuple[str, ...]] = ()
+    #: SI unit of each internal state, e.g. ("m",)
+    state_units: ClassVar[tuple[str, ...]] = ()
+    #: True for a road-contact element whose contact load is ``−force`` (a tyre)
+    contact: ClassVar[bool] = False
+    #: True for a control element: its law also reads the sensor port's motion (``y``, ``ydot``)
+    control: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         validate_fields(self)
@@ -159,9 +171,14 @@ class Element(ABC):
         """The relative-displacement port ``top − bottom``."""
         return self.top - self.bottom
 
+    @property
+    def sensor_port(self) -> Port | None:
+        """The port a control element measures; None for passive elements."""
+        return None
+
     # --- time domain -----------------------------------------------------------------------
     @abstractmethod
-    def force(self, d, v, z=None, *, speed: float = 0.0) -> np.ndarray:
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0) -> np.ndarray:
         """Tension-positive force, N, for deflection ``d`` (m) and rate ``v`` (m/s)."""
 
     def state_rate(self, d, v, z) -> np.ndarray:
@@ -174,7 +191,9 @@ class Element(ABC):
 
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         """Force at rest with deflection ``d`` (used by the static-equilibrium solver), N."""
-        return float(self.force(np.float64(d), np.float64(0.0), self.rest_states(d), speed=speed))
+        return float(
+            self.force(np.float64(d), np.float64(0.0), self.rest_states(d), speed=speed, static=d)
+        )
 
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         """d(static_force)/d(deflection) at ``d``, N/m (central difference by default)."""
@@ -185,15 +204,25 @@ class Element(ABC):
 
     # --- linear and equivalent-linear ------------------------------------------------------
     @abstractmethod
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """Linear coefficients about the state ``(d, v, z)``."""
 
     @abstractmethod
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """Gaussian equivalent-linear coefficients (statistical linearization)."""
 
     def describing_function(
-        self, amplitude: float, omega: float, mean: float = 0.0, *, speed: float = 0.0
+        self,
+        amplitude: float,
+        omega: float,
+        mean: float = 0.0,
+        *,
+        speed: float = 0.0,
+        static: float = 0.0,
     ) -> complex:
         """First-harmonic gain ``N`` of the force for ``δ = mean + amplitude·cos(ωt)``.
 
@@ -202,20 +231,20 @@ class Element(ABC):
         """
         if amplitude <= 0:
             raise ParameterError(f"amplitude = {amplitude!r}: must be > 0 (m)")
-        phi, f = self._periodic_force(amplitude, omega, mean, speed)
+        phi, f = self._periodic_force(amplitude, omega, mean, speed, static)
         first = 2.0 * np.mean(f * np.exp(-1j * phi))
         return complex(first / amplitude)
 
-    def _periodic_force(self, amplitude, omega, mean, speed, n: int = 256):
+    def _periodic_force(self, amplitude, omega, mean, speed, static, n: int = 256):
         phi = 2 * np.pi * np.arange(n) / n
         d = mean + amplitude * np.cos(phi)
         v = -amplitude * omega * np.sin(phi)
-        return phi, self.force(d, v, None, speed=speed)
+        return phi, self.force(d, v, None, speed=speed, static=static)
 
     # --- flat table ------------------------------------------------------------------------
     @abstractmethod
-    def parameter_row(self, *, speed: float = 0.0) -> np.ndarray:
-        """Parameters in the order the compiled kernel for ``type_code`` reads them."""
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0) -> np.ndarray:
+        """Parameters in the order the element's compiled ``law`` reads them."""
 
 
 class MemorylessElement(Element):
@@ -226,12 +255,16 @@ class MemorylessElement(Element):
     def derivatives(self, d, v, *, speed: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """``(∂f/∂δ, ∂f/∂δ̇)`` at arrays of states."""
 
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         k, c = self.derivatives(np.float64(d), np.float64(v), speed=speed)
         f0 = self.force(np.float64(d), np.float64(v), speed=speed)
         return Linearization(k=float(k), c=float(c), f0=float(f0))
 
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         mean = np.asarray(stats.mean, float)[:2]
         cov = np.asarray(stats.cov, float)[:2, :2]
         d, v, w = gauss_hermite_2d(mean, cov)

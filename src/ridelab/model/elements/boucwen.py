@@ -11,16 +11,26 @@ from ridelab.errors import parameter_error
 from ridelab.model.elements.base import Element, GaussianStats, Linearization
 from ridelab.model.params import param
 
-__all__ = ["BoucWenSpring"]
+__all__ = ["BoucWenSpring", "bouc_wen_law"]
 
 _SQRT_2_PI = np.sqrt(2.0 / np.pi)
+
+
+def bouc_wen_law(k, c, alpha, A, beta, gamma, n, d_s, f_s, d, v, ys, vs, u):
+    """Compiled law of :class:`BoucWenSpring` (row ``[k, c, α, A, β_u, γ_u, n, δ_s, f_s]``,
+    displacement-form β, γ): ``(f, u̇)`` in N and m/s."""
+    au = abs(u)
+    aun1 = 1.0 if n == 1.0 else au ** (n - 1.0)
+    rate = A * v - beta * abs(v) * aun1 * u - gamma * v * aun1 * au
+    return (f_s + alpha * k * (d - d_s) + (1.0 - alpha) * k * u + c * v, rate)
 
 
 @dataclass(frozen=True, kw_only=True)
 class BoucWenSpring(Element):
     """Bouc–Wen hysteretic spring in parallel with a viscous damper.
 
-    Displacement-unit form (seed 000, ``D`` is None), internal state ``u`` in m::
+    Displacement-unit form (seed 000, ``D`` is None), internal state ``u`` in m (the state
+    ``<name>.z`` of the assembled system)::
 
         f = f_s + α·k·(δ − δ_s) + (1 − α)·k·u + c·δ̇
         u̇ = A·δ̇ − β·|δ̇|·|u|^(n−1)·u − γ·δ̇·|u|^n
@@ -32,9 +42,11 @@ class BoucWenSpring(Element):
 
     The hysteresis acts on deviations from static equilibrium (``u = 0`` at rest), as the seeds
     write their equations: the static load ``f_s = k·(α + (1 − α)·A)·δ_s`` is carried by the
-    elastic (small-amplitude) stiffness, and ``δ_s`` (``d_static``) is set by the model's
-    static-equilibrium solver — 0 for a model without gravity. ``α`` is the "nonlinear level":
-    α = 1 is a linear spring; α < 0 (seed 003's negative linear stiffness) is allowed.
+    elastic (small-amplitude) stiffness. ``δ_s`` is the ``static`` argument of the laws: the
+    static deflection at the assembled system's equilibrium (:func:`ridelab.model.assemble`),
+    0 for a model without gravity or preload; it is not a parameter. ``α`` is the "nonlinear
+    level": α = 1 is a linear spring; α < 0 (seed 003's negative linear stiffness) is
+    allowed.
 
     Parameters
     ----------
@@ -52,8 +64,6 @@ class BoucWenSpring(Element):
         Smoothness exponent, - (>= 1).
     D : float or None
         Yield displacement, m, selecting the dimensionless form; None for the displacement form.
-    d_static : float
-        Static deflection, m, set by the equilibrium solver.
     """
 
     k: float = param(unit="N/m", rule="nonnegative", doc="elastic stiffness")
@@ -64,10 +74,10 @@ class BoucWenSpring(Element):
     gamma: float = param(unit="1/m^n or -", doc="Bouc-Wen gamma")
     n: float = param(1.0, unit="-", rule="at_least_one", doc="Bouc-Wen smoothness exponent")
     D: float | None = param(None, unit="m", rule="positive", doc="yield displacement")
-    d_static: float = param(0.0, unit="m", doc="static deflection (set by the solver)")
     n_states: ClassVar[int] = 1
     type_code: ClassVar[int] = 5
-    state_names: ClassVar[tuple[str, ...]] = ("u [m]",)
+    state_names: ClassVar[tuple[str, ...]] = ("z",)
+    state_units: ClassVar[tuple[str, ...]] = ("m",)
 
     def _check(self) -> None:
         if self.beta + self.gamma <= 0 and self.alpha < 1:
@@ -93,12 +103,12 @@ class BoucWenSpring(Element):
         """Small-amplitude stiffness ``k·(α + (1 − α)·A)``, N/m."""
         return self.k * (self.alpha + (1 - self.alpha) * self.A)
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         d = np.asarray(d, float)
         u = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
         return (
-            self.elastic_stiffness * self.d_static
-            + self.alpha * self.k * (d - self.d_static)
+            self.elastic_stiffness * static
+            + self.alpha * self.k * (d - static)
             + (1 - self.alpha) * self.k * u
             + self.c * np.asarray(v, float)
         )
@@ -138,10 +148,12 @@ class BoucWenSpring(Element):
             rate_z=np.array([[rate_z]]),
         )
 
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         u = 0.0 if z is None else float(np.asarray(z, float).ravel()[0])
         dv, du = self._rate_derivatives(np.float64(v), np.float64(u))
-        f0 = float(self.force(np.float64(d), np.float64(v), np.array([u])))
+        f0 = float(self.force(np.float64(d), np.float64(v), np.array([u]), static=static))
         return self._linearization(float(dv), float(du), f0)
 
     def wen_coefficients(self, sigma_v: float, sigma_u: float, e_vu: float) -> tuple[float, float]:
@@ -162,15 +174,17 @@ class BoucWenSpring(Element):
         ke = _SQRT_2_PI * (b * sigma_v + g * e_vu / sigma_u)
         return float(ce), float(ke)
 
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         mean = np.asarray(stats.mean, float)
         cov = np.asarray(stats.cov, float)
         mv, mu = mean[1], mean[2]
         cvu = cov[np.ix_([1, 2], [1, 2])]
         sv, su = np.sqrt(max(cvu[0, 0], 0.0)), np.sqrt(max(cvu[1, 1], 0.0))
         f0 = float(
-            self.elastic_stiffness * self.d_static
-            + self.alpha * self.k * (mean[0] - self.d_static)
+            self.elastic_stiffness * static
+            + self.alpha * self.k * (mean[0] - static)
             + (1 - self.alpha) * self.k * mu
             + self.c * mv
         )
@@ -215,7 +229,9 @@ class BoucWenSpring(Element):
         eu = quad(lambda u: cond(u)[1], lo, hi, points=pts, epsabs=1e-13, epsrel=1e-10, limit=200)
         return float(ev[0]), float(eu[0])
 
-    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0) -> complex:
+    def describing_function(
+        self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0
+    ) -> complex:
         if amplitude <= 0:
             raise parameter_error("amplitude", amplitude, "must be > 0 (m)")
         # steady hysteresis loop: integrate u over phase (RK4, 512 steps a cycle, 6 cycles)
@@ -240,10 +256,10 @@ class BoucWenSpring(Element):
         phi = h * np.arange(n)
         d = mean + amplitude * np.cos(phi)
         v = -amplitude * omega * np.sin(phi)
-        f = self.force(d, v, us[:, None])
+        f = self.force(d, v, us[:, None], static=static)
         return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array(
             [
                 self.k,
@@ -253,7 +269,7 @@ class BoucWenSpring(Element):
                 self.beta_u,
                 self.gamma_u,
                 self.n,
-                self.d_static,
-                self.elastic_stiffness * self.d_static,
+                static,
+                self.elastic_stiffness * static,
             ]
         )

@@ -4,7 +4,7 @@ These elements need a measurement besides their own deflection: the *sensor port
 motion the controller reads, by default the element's ``top`` port). Their time-domain laws take
 the sensor signals as keywords, ``force(d, v, z, speed=, y=, ydot=)``, with ``y`` the sensor
 port's displacement from static equilibrium (m) and ``ydot`` its absolute velocity (m/s); the
-compiled kernels of :mod:`ridelab.simulate` resolve the sensor port into DOF and road
+compiled kernels of :mod:`ridelab.kernels` resolve the sensor port into DOF and road
 coefficients and feed them. Everything else follows the element contract of
 :mod:`ridelab.model.elements.base`.
 
@@ -27,7 +27,54 @@ from ridelab.model.elements.mr import SpencerParameters
 from ridelab.model.params import param
 from ridelab.model.ports import Port
 
-__all__ = ["SemiActiveDamper", "PIDActuator", "SemiActiveMRDamper", "CONTROL_ELEMENT_TYPES"]
+__all__ = [
+    "SemiActiveDamper",
+    "PIDActuator",
+    "SemiActiveMRDamper",
+    "CONTROL_ELEMENT_TYPES",
+    "semi_active_law",
+    "pid_law",
+    "semi_active_mr_law",
+]
+
+
+def semi_active_law(c_min, c_max, c_sky, c_ground, on_off, d, v, ys, vs):
+    """Compiled law of :class:`SemiActiveDamper` (row ``[c_min, c_max, c_sky, c_ground,
+    on_off]``; ``vs`` the absolute velocity of the top port, the bottom's is ``vs − v``):
+    ``(f,)``, N."""
+    fdes = c_sky * vs - c_ground * (vs - v)
+    vv = v if v != 0.0 else 1.0
+    if on_off != 0.0:
+        c = c_max if fdes * v > 0.0 else c_min
+    else:
+        c = min(max(fdes / vv, c_min), c_max)
+    return (c * v if v != 0.0 else 0.0,)
+
+
+def pid_law(kp, ki, kd, f_max, d, v, ys, vs, integral):
+    """Compiled law of :class:`PIDActuator` (row ``[kp, ki, kd, f_max]``): ``(f, ∫y rate)`` in
+    N and m."""
+    f = kp * ys + ki * integral + kd * vs
+    return (min(max(f, -f_max), f_max), ys)
+
+
+def semi_active_mr_law(
+    al_a, al_b, c0a, c0b, c1a, c1b, k0, k1, x0, beta, gamma, A, n, v_max, eta, c_sky,
+    d, v, ys, vs, zz, y, u,
+):  # fmt: skip
+    """Compiled law of :class:`SemiActiveMRDamper` (row ``[αa, αb, c0a, c0b, c1a, c1b, k0, k1,
+    x0, β, γ, A, n, v_max, η, c_sky]``, force coefficients scaled): ``(f, ż, ẏ, u̇)``."""
+    al = al_a + al_b * u
+    c0 = c0a + c0b * u
+    c1 = c1a + c1b * u
+    yd = (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
+    r = v - yd
+    az = abs(zz)
+    azn1 = 1.0 if n == 1.0 else az ** (n - 1.0)
+    zd = -gamma * abs(r) * zz * azn1 - beta * r * azn1 * az + A * r
+    fd = c1 * yd
+    vcmd = v_max if (c_sky * vs - fd) * fd > 0.0 else 0.0
+    return (fd + k1 * (d - x0), zd, yd, -eta * (u - vcmd))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -67,6 +114,7 @@ class SemiActiveDamper(MemorylessElement):
     on_off: bool = False
     sensor: Port | None = None
     type_code: ClassVar[int] = 8
+    control: ClassVar[bool] = True
 
     def _check(self) -> None:
         if self.c_min > self.c_max:
@@ -79,7 +127,7 @@ class SemiActiveDamper(MemorylessElement):
         """The port the controller measures (``top`` by default)."""
         return self.top if self.sensor is None else self.sensor
 
-    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
         v = np.asarray(v, float)
         vs = np.broadcast_to(np.asarray(ydot, float), v.shape)
         fdes = self.c_sky * vs - self.c_ground * (vs - v)
@@ -98,7 +146,7 @@ class SemiActiveDamper(MemorylessElement):
             c0 = self.c_max if self.c_ground > 0 else self.c_min
         return np.zeros(np.shape(d)), np.full(np.shape(v), c0)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.c_min, self.c_max, self.c_sky, self.c_ground, float(self.on_off)])
 
 
@@ -135,7 +183,9 @@ class PIDActuator(Element):
     n_states: ClassVar[int] = 1
     type_code: ClassVar[int] = 9
     passive: ClassVar[bool] = False
-    state_names: ClassVar[tuple[str, ...]] = ("integral [m*s]",)
+    control: ClassVar[bool] = True
+    state_names: ClassVar[tuple[str, ...]] = ("integral",)
+    state_units: ClassVar[tuple[str, ...]] = ("m*s",)
 
     @property
     def sensor_port(self) -> Port:
@@ -145,7 +195,7 @@ class PIDActuator(Element):
     def _limit(self) -> float:
         return np.inf if self.f_max is None else self.f_max
 
-    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
         d = np.asarray(d, float)
         integ = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
         f = self.kp * np.asarray(y, float) + self.ki * integ + self.kd * np.asarray(ydot, float)
@@ -162,7 +212,9 @@ class PIDActuator(Element):
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         return 0.0
 
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """Two-port tangent: the force does not depend on the element's own deflection, and
         the integrator is driven by the sensor only (zero in the two-port view)."""
         f0 = float(self.force(np.float64(d), np.float64(v), z))
@@ -176,11 +228,13 @@ class PIDActuator(Element):
             rate_z=np.zeros((1, 1)),
         )
 
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         mean = np.asarray(stats.mean, float)
         return self.tangent(mean[0], mean[1], mean[2:])
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.kp, self.ki, self.kd, self._limit()])
 
 
@@ -224,7 +278,9 @@ class SemiActiveMRDamper(SpencerParameters):
     n_states: ClassVar[int] = 3
     type_code: ClassVar[int] = 10
     passive: ClassVar[bool] = True
-    state_names: ClassVar[tuple[str, ...]] = ("z [m]", "y [m]", "u [V]")
+    control: ClassVar[bool] = True
+    state_names: ClassVar[tuple[str, ...]] = ("z", "y", "u")
+    state_units: ClassVar[tuple[str, ...]] = ("m", "m", "V")
 
     @property
     def sensor_port(self) -> Port:
@@ -246,7 +302,7 @@ class SemiActiveMRDamper(SpencerParameters):
         fd = c1 * yd
         return d, v, zz, u, yd, fd
 
-    def force(self, d, v, z=None, *, speed: float = 0.0, y=0.0, ydot=0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
         d, v, zz, u, yd, fd = self._parts(d, v, z)
         return fd + self.scale * self.k1 * (d - self.x0)
 
@@ -270,14 +326,16 @@ class SemiActiveMRDamper(SpencerParameters):
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1)
 
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """The tangent at the mean state (no Gaussian closure for the switching law); the
         inherited tangent has the sensor at rest, so the command law holds 0 V: the
         passive-off damper."""
         mean = np.asarray(stats.mean, float)
         return self.tangent(mean[0], mean[1], mean[2:])
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         s = self.scale
         return np.array(
             [

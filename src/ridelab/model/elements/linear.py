@@ -10,7 +10,12 @@ import numpy as np
 from ridelab.model.elements.base import MemorylessElement
 from ridelab.model.params import param
 
-__all__ = ["LinearSpringDamper"]
+__all__ = ["LinearSpringDamper", "linear_law"]
+
+
+def linear_law(k, c, d, v, ys, vs):
+    """Compiled law of :class:`LinearSpringDamper` (row ``[k, c]``): ``(f,)``, N."""
+    return (k * d + c * v,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -30,14 +35,14 @@ class LinearSpringDamper(MemorylessElement):
     type_code: ClassVar[int] = 1
     is_linear: ClassVar[bool] = True
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         return self.k * np.asarray(d, float) + self.c * np.asarray(v, float)
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         return np.full(np.shape(d), self.k), np.full(np.shape(v), self.c)
 
-    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0):
+    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0):
         return complex(self.k, omega * self.c)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.k, self.c])

@@ -10,7 +10,18 @@ import numpy as np
 from ridelab.model.elements.base import Element, GaussianStats, Linearization
 from ridelab.model.params import param
 
-__all__ = ["SpencerMRDamper", "SpencerParameters"]
+__all__ = ["SpencerMRDamper", "SpencerParameters", "spencer_law"]
+
+
+def spencer_law(al, c0, c1, k0, k1, x0, beta, gamma, A, n, d, v, ys, vs, zz, y):
+    """Compiled law of :class:`SpencerMRDamper` (row ``[α, c0, c1, k0, k1, x0, β, γ, A, n]``,
+    scaled, at the command voltage): ``(f, ż, ẏ)`` in N, m/s, m/s."""
+    yd = (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
+    r = v - yd
+    az = abs(zz)
+    azn1 = 1.0 if n == 1.0 else az ** (n - 1.0)
+    zd = -gamma * abs(r) * zz * azn1 - beta * r * azn1 * az + A * r
+    return (c1 * yd + k1 * (d - x0), zd, yd)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -34,7 +45,9 @@ class SpencerParameters(Element):
     n: float = param(2.0, unit="-", rule="at_least_one")
     scale: float = param(1.0, unit="-", rule="positive")
 
-    def tangent(self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0) -> Linearization:
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """Central-difference Jacobians of force and state rate over ``(δ, δ̇, z…)``."""
         z = self.rest_states(d) if z is None else np.asarray(z, float)
         x = np.array([d, v, *z])
@@ -105,7 +118,8 @@ class SpencerMRDamper(SpencerParameters):
     voltage: float = param(0.0, unit="V", rule="nonnegative")
     n_states: ClassVar[int] = 2
     type_code: ClassVar[int] = 7
-    state_names: ClassVar[tuple[str, ...]] = ("z [m]", "y [m]")
+    state_names: ClassVar[tuple[str, ...]] = ("z", "y")
+    state_units: ClassVar[tuple[str, ...]] = ("m", "m")
 
     def coefficients(self, voltage: float | None = None):
         """``(α, c0, c1, k0, k1)`` at a command voltage (V), SI units, scaled."""
@@ -123,7 +137,7 @@ class SpencerMRDamper(SpencerParameters):
         al, c0, c1, k0, _ = self.coefficients()
         return (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         d = np.asarray(d, float)
         v = np.asarray(v, float)
         if z is None:
@@ -156,7 +170,9 @@ class SpencerMRDamper(SpencerParameters):
     def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1)
 
-    def equivalent_linear(self, stats: GaussianStats, *, speed: float = 0.0) -> Linearization:
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
         """Gaussian equivalent coefficients by Stein's lemma on a 4-D Gauss–Hermite rule
         (order 7, 2401 nodes) over ``(δ, δ̇, z, y)``; the tangent when the covariance is
         singular."""
@@ -186,7 +202,9 @@ class SpencerMRDamper(SpencerParameters):
             rate_z=gz[:, 2:],
         )
 
-    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0) -> complex:
+    def describing_function(
+        self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0
+    ) -> complex:
         from scipy.integrate import solve_ivp
 
         def rhs(t, s):
@@ -211,6 +229,6 @@ class SpencerMRDamper(SpencerParameters):
         f = self.force(d, v, sol.y.T)
         return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         al, c0, c1, k0, k1 = self.coefficients()
         return np.array([al, c0, c1, k0, k1, self.x0, self.beta, self.gamma, self.A, self.n])

@@ -10,7 +10,32 @@ import numpy as np
 from ridelab.model.elements.base import MemorylessElement
 from ridelab.model.params import param
 
-__all__ = ["PolynomialSpring", "PolynomialDamper", "CubicSpringDamper"]
+__all__ = [
+    "PolynomialSpring",
+    "PolynomialDamper",
+    "CubicSpringDamper",
+    "polynomial_spring_law",
+    "polynomial_damper_law",
+    "cubic_spring_damper_law",
+]
+
+
+def polynomial_spring_law(k0, k1, k2, k3, d, v, ys, vs):
+    """Compiled law of :class:`PolynomialSpring` (row ``[k0, k1, k2, k3]``): ``(f,)``, N."""
+    return (k0 + d * (k1 + d * (k2 + d * k3)),)
+
+
+def polynomial_damper_law(c1, c2, c3, b1, b2, b3, d, v, ys, vs):
+    """Compiled law of :class:`PolynomialDamper` (row ``[c1, c2, c3, c1_bump, c2_bump,
+    c3_bump]``): rebound coefficients for ``v > 0``, bump ones otherwise; ``(f,)``, N."""
+    if v > 0.0:
+        return (v * (c1 + v * (c2 + v * c3)),)
+    return (v * (b1 + v * (b2 + v * b3)),)
+
+
+def cubic_spring_damper_law(k3, c, d, v, ys, vs):
+    """Compiled law of :class:`CubicSpringDamper` (row ``[k3, c]``): ``(f,)``, N."""
+    return (k3 * d * d * d + c * v,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -40,7 +65,7 @@ class PolynomialSpring(MemorylessElement):
     type_code: ClassVar[int] = 2
     passive: ClassVar[bool] = True
 
-    def force(self, d, v=None, z=None, *, speed: float = 0.0):
+    def force(self, d, v=None, z=None, *, speed: float = 0.0, static: float = 0.0):
         d = np.asarray(d, float)
         return self.k0 + d * (self.k1 + d * (self.k2 + d * self.k3))
 
@@ -48,7 +73,7 @@ class PolynomialSpring(MemorylessElement):
         d = np.asarray(d, float)
         return self.k1 + d * (2 * self.k2 + 3 * self.k3 * d), np.zeros(np.shape(v))
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.k0, self.k1, self.k2, self.k3])
 
 
@@ -94,7 +119,7 @@ class PolynomialDamper(MemorylessElement):
         reb = v > 0
         return np.where(reb, self.c1, b1), np.where(reb, self.c2, b2), np.where(reb, self.c3, b3)
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         v = np.asarray(v, float)
         a1, a2, a3 = self._coeffs(v)
         return v * (a1 + v * (a2 + v * a3))
@@ -104,7 +129,7 @@ class PolynomialDamper(MemorylessElement):
         a1, a2, a3 = self._coeffs(v)
         return np.zeros(np.shape(d)), a1 + v * (2 * a2 + 3 * a3 * v)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.c1, self.c2, self.c3, *self._bump()])
 
 
@@ -125,7 +150,7 @@ class CubicSpringDamper(MemorylessElement):
     c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
     type_code: ClassVar[int] = 6
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         d = np.asarray(d, float)
         return self.k3 * d**3 + self.c * np.asarray(v, float)
 
@@ -133,5 +158,5 @@ class CubicSpringDamper(MemorylessElement):
         d = np.asarray(d, float)
         return 3 * self.k3 * d**2, np.full(np.shape(v), self.c)
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.k3, self.c])

@@ -11,7 +11,15 @@ from ridelab.errors import ParameterTypeError
 from ridelab.model.elements.base import MemorylessElement
 from ridelab.model.params import param
 
-__all__ = ["Tyre"]
+__all__ = ["Tyre", "tyre_law"]
+
+
+def tyre_law(k, k3, c, lift_off, d, v, ys, vs):
+    """Compiled law of :class:`Tyre` (row ``[k(V), k_cubic, c(V), lift_off]``): ``(f,)``, N."""
+    f = k * d + k3 * d * d * d + c * v
+    if lift_off != 0.0:
+        f = min(f, 0.0) if d < 0.0 else 0.0
+    return (f,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -52,6 +60,7 @@ class Tyre(MemorylessElement):
     c_v3: float = param(0.0, unit="N*s^4/m^4", doc="damping speed coefficient 3")
     lift_off: bool = True
     type_code: ClassVar[int] = 4
+    contact: ClassVar[bool] = True
 
     def _check(self) -> None:
         if not isinstance(self.lift_off, bool):
@@ -71,7 +80,7 @@ class Tyre(MemorylessElement):
     def _bilateral(self, d, v, speed):
         return self.stiffness_at(speed) * d + self.k_cubic * d**3 + self.damping_at(speed) * v
 
-    def force(self, d, v, z=None, *, speed: float = 0.0):
+    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
         d = np.asarray(d, float)
         v = np.asarray(v, float)
         f = self._bilateral(d, v, speed)
@@ -94,7 +103,7 @@ class Tyre(MemorylessElement):
             kd, cd = np.where(on, kd, 0.0), np.where(on, cd, 0.0)
         return kd, cd
 
-    def parameter_row(self, *, speed: float = 0.0):
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array(
             [self.stiffness_at(speed), self.k_cubic, self.damping_at(speed), float(self.lift_off)]
         )

@@ -7,17 +7,18 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from ridelab import validation as V
 from ridelab.errors import DivergenceError, ParameterTypeError, parameter_error
+from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
-from ridelab.simulate import _kernels as K
-from ridelab.simulate._system import build_arrays, check_time_grid, output_map, sample_road
-from ridelab.simulate.core import _diverged, _speed, check_dt
-from ridelab.simulate.result import MonteCarloResult
+from ridelab.results.timedomain import MonteCarloResult
+from ridelab.timedomain.excitation import check_time_grid, sample_road
+from ridelab.timedomain.integrators import RK4, failure
 
 __all__ = ["monte_carlo", "transient_time"]
 
 
-def transient_time(model: VehicleModel, *, speed: float, duration: float) -> float:
+def transient_time(model: VehicleModel | AssembledSystem, *, speed: float, duration: float) -> float:
     """The default transient discarded by :func:`monte_carlo`, s.
 
     ``5/σ_min`` — five time constants of the slowest decaying mode of the model linearized
@@ -25,9 +26,8 @@ def transient_time(model: VehicleModel, *, speed: float, duration: float) -> flo
     ``1e-9·|λ|max`` of zero, the eliminated integrators, are ignored) — so the start transient
     has decayed to ``e⁻⁵ < 1 %`` in amplitude; capped at half the duration.
     """
-    from ridelab.model.assembly import linearize
-
-    A, _ = linearize(model, speed=speed).state_space()
+    system = model if isinstance(model, AssembledSystem) else assemble(model, speed=speed)
+    A, _ = system.linear().state_space()
     lam = np.linalg.eigvals(A) if A.size else np.zeros(0)
     if lam.size == 0:
         return 0.0
@@ -38,20 +38,8 @@ def transient_time(model: VehicleModel, *, speed: float, duration: float) -> flo
     return float(min(5.0 / sig.min(), 0.5 * duration))
 
 
-def _seed_sequence(seed) -> np.random.SeedSequence:
-    if isinstance(seed, np.random.SeedSequence):
-        return seed
-    if seed is None or (isinstance(seed, int | np.integer) and not isinstance(seed, bool)):
-        return np.random.SeedSequence(seed)
-    raise ParameterTypeError(
-        f"seed = {seed!r} ({type(seed).__name__}): expected an int, a numpy SeedSequence or None"
-    )
-
-
 def _count(name: str, value, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise parameter_error(name, value, f"must be an int >= {minimum}")
-    return int(value)
+    return V.integer(name, value, minimum)
 
 
 def monte_carlo(
@@ -144,17 +132,16 @@ def monte_carlo(
         )
     n = _count("n", n, 2)
     duration, dt, n_steps = check_time_grid(duration, dt)
-    speed = _speed(speed)
-    if speed <= 0:
-        raise parameter_error("speed", speed, "must be > 0 (m/s) for a road ensemble")
-    if not (isinstance(confidence, float | int) and 0 < confidence < 1):
-        raise parameter_error("confidence", confidence, "must lie in (0, 1)")
-    arrays = build_arrays(model, speed=speed)
-    check_dt(model, dt, "rk4", speed)
-    outputs = list(model.output_names if outputs is None else outputs)
-    S, y0, units = output_map(model, arrays, outputs)
+    speed = V.real("speed", speed, "m/s: a road ensemble needs motion", "positive")
+    V.real("confidence", confidence, "", "open_unit_interval")
+    V.real("divergence_limit", divergence_limit, "", "positive")
+    seq = V.seed_sequence("seed", seed)
+    system = assemble(model, speed=speed)
+    RK4(dt).check_step(system, dt)
+    outputs = list(system.outputs(outputs))
+    units = dict(system.output_map(outputs).units)
     if discard is None:
-        discard = transient_time(model, speed=speed, duration=duration)
+        discard = transient_time(system, speed=speed, duration=duration)
     if not (isinstance(discard, int | float) and 0 <= discard < duration):
         raise parameter_error("discard", discard, f"must be in [0, {duration!r}) s")
     keep_from = int(math.ceil(discard / dt - 1e-9))
@@ -171,63 +158,47 @@ def monte_carlo(
             raise parameter_error(
                 "segment", segment, f"must span 8 samples to the kept record ({n_keep * dt} s)"
             )
-    offsets = arrays.offsets
-    start = float(np.max(offsets, initial=0.0))
+    start = float(np.max(system.offsets, initial=0.0))
     from scipy.fft import next_fast_len
 
     length = max(start + speed * duration + 2 * dx, 1.0 / road.n_min)
     length = next_fast_len(int(math.ceil(length / dx)), real=True) * dx  # FFT-friendly size
-    two_tracks = bool(np.any(arrays.tracks != 0))
+    two_tracks = bool(np.any(system.tracks != 0))
     threads = _threads()
     chunk = _count("chunk", chunk) if chunk is not None else 8 * threads
-    children = _seed_sequence(seed).spawn(n)
+    children = seq.spawn(n)
     t_nodes = 0.5 * dt * np.arange(2 * n_steps + 1)
     fs = 1.0 / dt
     ms = np.zeros((n, len(outputs)))
+    tm = np.zeros((n, len(outputs)))
     wms = np.full((n, len(outputs)), np.nan)
     acc = [i for i, o in enumerate(outputs) if units[o] == "m/s^2"]
     psd_sum = psd_sq = None
     f = np.zeros(0)
     ok = np.ones(n, dtype=bool)
-    args = arrays.kernel_args()
+    x0 = system.initial_state()
     for c0 in range(0, n, chunk):
         idx = range(c0, min(n, c0 + chunk))
         m = len(idx)
-        R = np.empty((m, t_nodes.size, len(arrays.road_names)))
+        R = np.empty((m, t_nodes.size, system.n_road))
         RD = np.empty_like(R)
         for k, i in enumerate(idx):
             if two_tracks:
                 prof = synthesize_tracks(road, length, dx, coherence=coherence, seed=children[i])
             else:
                 prof = synthesize(road, length, dx, seed=children[i])
-            R[k], RD[k] = sample_road(prof, arrays, t_nodes, speed=speed, start=start)
-        Y = np.empty((m, n_keep, len(outputs)))
-        status = np.zeros(m, dtype=np.int64)
-        failed = np.zeros(m, dtype=np.int64)
-        K.mc_rk4(
-            arrays.x0,
-            dt,
-            n_steps,
-            keep_from,
-            R,
-            RD,
-            *args,
-            arrays.fs,
-            S,
-            y0,
-            float(divergence_limit),
-            Y,
-            status,
-            failed,
+            R[k], RD[k] = sample_road(prof, system, t_nodes, speed=speed, start=start)
+        status, failed, Y = system.kernel.ensemble(
+            x0, dt, n_steps, keep_from, R, RD, outputs=outputs, limit=float(divergence_limit)
         )
         for k, i in enumerate(idx):
-            if status[k] != K.OK:
+            if status[k] != 0:
                 if raise_on_failure:
-                    err = _diverged(
-                        arrays,
+                    err = failure(
+                        system,
                         int(status[k]),
                         (failed[k] + 1) * dt,
-                        np.full(arrays.x0.size, np.nan),
+                        np.full(system.n_x, np.nan),
                         "monte_carlo rk4",
                         divergence_limit,
                     )
@@ -237,6 +208,7 @@ def monte_carlo(
         good_k = np.array([ok[i] for i in idx])
         sl = slice(c0, c0 + m)
         ms[sl] = np.mean(Y * Y, axis=1)
+        tm[sl] = np.mean(Y, axis=1)
         if acc:
             ya = Y[:, :, acc].transpose(1, 0, 2).reshape(n_keep, m * len(acc))
             wa = np.asarray(weighted_rms(ya, fs, "Wk")).reshape(m, len(acc))
@@ -259,12 +231,16 @@ def monte_carlo(
     ms_ok = ms[ok]
     q = float(stats.t.ppf(0.5 * (1 + confidence), good - 1))
     mean = ms_ok.mean(axis=0)
+    ymean = tm[ok].mean(axis=0)
     half = q * ms_ok.std(axis=0, ddof=1) / math.sqrt(good)
     pm = psd_sum / good
     pvar = np.maximum(psd_sq / good - pm * pm, 0.0) * good / (good - 1)
     phalf = q * np.sqrt(pvar / good)
     return MonteCarloResult(
         n=good,
+        outputs=tuple(outputs),
+        mean={o: float(ymean[j]) for j, o in enumerate(outputs)},
+        std={o: float(np.sqrt(max(mean[j] - ymean[j] ** 2, 0.0))) for j, o in enumerate(outputs)},
         rms={o: float(np.sqrt(mean[j])) for j, o in enumerate(outputs)},
         rms_ci={
             o: (float(np.sqrt(max(mean[j] - half[j], 0.0))), float(np.sqrt(mean[j] + half[j])))
@@ -286,7 +262,7 @@ def monte_carlo(
         speed=speed,
         seed=seed,
         failed=n - good,
-        model_name=model.name,
+        model_name=system.model.name,
     )
 
 

@@ -1,0 +1,236 @@
+"""ridelab.kernels — the compiled backend of the assembled system.
+
+:class:`Kernel` (``rl.assemble(model, speed=v).kernel``) owns the module generated for the
+system's structure (:mod:`~ridelab.kernels.codegen`, cached on disk by
+:mod:`~ridelab.kernels.cache`) and the system's parameter vector, and exposes the primitives
+the analyses are built on: RK4 stepping over a road-sample grid with outputs computed on the
+fly, the parallel ensemble loop, adaptive Dormand–Prince, Newmark, and the outputs of stored
+states. The analyses never call numba themselves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ridelab.kernels.cache import cache_dir, load_module
+from ridelab.kernels.codegen import N_PAR, Structure, parameter_vector, structure_of
+from ridelab.kernels.templates import STATUS
+
+__all__ = ["Kernel", "CompiledOutputs", "STATUS", "N_PAR", "Structure", "cache_dir"]
+
+
+@dataclass(frozen=True)
+class CompiledOutputs:
+    """An output map in the kernels' layout: compressed rows of ``S`` and ``y0``."""
+
+    names: tuple[str, ...]
+    Sp: np.ndarray
+    Si: np.ndarray
+    Sv: np.ndarray
+    y0: np.ndarray
+
+
+def _csr(S: np.ndarray):
+    ptr, idx, val = [0], [], []
+    for row in S:
+        nz = np.flatnonzero(row)
+        idx.extend(nz.tolist())
+        val.extend(row[nz].tolist())
+        ptr.append(len(idx))
+    return (
+        np.array(ptr, dtype=np.int64),
+        np.array(idx, dtype=np.int64),
+        np.array(val, dtype=float),
+    )
+
+
+class Kernel:
+    """Compiled primitives of one :class:`~ridelab.model.system.AssembledSystem`.
+
+    Parameters
+    ----------
+    system : AssembledSystem
+        The system; its structure selects (or generates) the compiled module, its values fill
+        the parameter vector.
+    """
+
+    def __init__(self, system) -> None:
+        self.system = system
+        self.structure: Structure = structure_of(system)
+        self.module = load_module(self.structure)
+        self.pv = parameter_vector(system, self.structure)
+        self.pv.flags.writeable = False
+        self.no_load = np.zeros(system.n_dof)
+        self.no_load.flags.writeable = False
+        self._outputs: dict[tuple[str, ...], CompiledOutputs] = {}
+
+    @property
+    def key(self) -> str:
+        """The structure key (name of the cached module)."""
+        return self.structure.key()
+
+    @property
+    def source(self) -> str:
+        """The generated Python source of this structure's module."""
+        from ridelab.kernels.codegen import generate_source
+
+        return generate_source(self.structure)
+
+    def outputs(self, names=None) -> CompiledOutputs:
+        """The compiled output map of the named outputs (default all), cached."""
+        om = self.system.output_map(names)
+        if om.names not in self._outputs:
+            Sp, Si, Sv = _csr(om.S)
+            self._outputs[om.names] = CompiledOutputs(om.names, Sp, Si, Sv, np.array(om.y0))
+        return self._outputs[om.names]
+
+    def _common(self):
+        s = self.system
+        return np.asarray(s.equilibrium.q, float), np.asarray(s.static_force, float)
+
+    # --- primitives -------------------------------------------------------------------------
+    def rk4(self, x0, dt, n_steps, R, RD, *, save_every=1, outputs=None, limit=1e3, load=None):
+        """Fixed-step RK4 from ``x0`` over road samples ``R``, ``RD`` (rows at ``k·dt/2``).
+
+        Returns
+        -------
+        status, failed_step : int
+        X : ndarray, shape (n_save, n_x)
+            States every ``save_every`` steps (row 0 = ``x0``).
+        Y : ndarray, shape (n_save, n_out)
+            Outputs at the same instants, computed during the integration.
+        F : ndarray, shape (n_save, n_el)
+            Element forces, N.
+        x_last : ndarray, shape (n_x,)
+            The last state (the failing one on failure).
+        """
+        co = self.outputs(outputs)
+        n_save = n_steps // save_every + 1
+        X = np.empty((n_save, self.system.n_x))
+        Y = np.empty((n_save, len(co.names)))
+        F = np.empty((n_save, self.system.n_elements))
+        xlast = np.empty(self.system.n_x)
+        qs, fs = self._common()
+        status, k = self.module.rk4(
+            np.ascontiguousarray(x0, dtype=float),
+            float(dt),
+            int(n_steps),
+            int(save_every),
+            R,
+            RD,
+            self.pv,
+            self.no_load if load is None else load,
+            float(limit),
+            qs,
+            fs,
+            co.Sp,
+            co.Si,
+            co.Sv,
+            co.y0,
+            X,
+            Y,
+            F,
+            xlast,
+        )
+        return int(status), int(k), X, Y, F, xlast
+
+    def ensemble(self, x0, dt, n_steps, keep_from, R, RD, *, outputs=None, limit=1e3):
+        """RK4 over many realizations in parallel: ``R``, ``RD`` of shape
+        (n_real, 2·n_steps + 1, n_road). Returns ``(status, failed, Y)`` with ``Y`` of shape
+        (n_real, n_steps + 1 − keep_from, n_out)."""
+        co = self.outputs(outputs)
+        m = R.shape[0]
+        Y = np.empty((m, n_steps + 1 - keep_from, len(co.names)))
+        status = np.zeros(m, dtype=np.int64)
+        failed = np.zeros(m, dtype=np.int64)
+        qs, fs = self._common()
+        self.module.ensemble(
+            np.ascontiguousarray(x0, dtype=float),
+            float(dt),
+            int(n_steps),
+            int(keep_from),
+            R,
+            RD,
+            self.pv,
+            self.no_load,
+            float(limit),
+            qs,
+            fs,
+            co.Sp,
+            co.Si,
+            co.Sv,
+            co.y0,
+            Y,
+            status,
+            failed,
+        )
+        return status, failed, Y
+
+    def signals(self, X, R, RD, node_step, *, outputs=None):
+        """Outputs and element forces of stored states ``X`` (row i at road node
+        ``i·node_step``): ``(Y, F)``."""
+        co = self.outputs(outputs)
+        Y = np.empty((X.shape[0], len(co.names)))
+        F = np.empty((X.shape[0], self.system.n_elements))
+        qs, fs = self._common()
+        self.module.signals(
+            np.ascontiguousarray(X),
+            R,
+            RD,
+            int(node_step),
+            self.pv,
+            self.no_load,
+            qs,
+            fs,
+            co.Sp,
+            co.Si,
+            co.Sv,
+            co.y0,
+            Y,
+            F,
+        )
+        return Y, F
+
+    def dopri5(self, x0, h_node, n_nodes, out_every, R, RD, *, rtol, atol, max_steps, limit):
+        """Adaptive Dormand–Prince 5(4) ending a step on every road node; returns
+        ``(status, failed_node, X, stats)`` with ``stats = [accepted, rejected, rhs calls]``."""
+        X = np.empty(((n_nodes - 1) // out_every + 1, self.system.n_x))
+        stats = np.zeros(3, dtype=np.int64)
+        status, i = self.module.dopri5(
+            np.ascontiguousarray(x0, dtype=float),
+            float(h_node),
+            int(n_nodes),
+            int(out_every),
+            R,
+            RD,
+            self.pv,
+            self.no_load,
+            float(limit),
+            float(rtol),
+            float(atol),
+            int(max_steps),
+            X,
+            stats,
+        )
+        return int(status), int(i), X, stats
+
+    def newmark(self, x0, dt, n_steps, R, RD, *, save_every=1, tol, max_iter=50, limit):
+        """Newmark average acceleration with Newton iterations; ``(status, failed_step, X)``."""
+        X = np.empty((n_steps // save_every + 1, self.system.n_x))
+        status, k = self.module.newmark(
+            np.ascontiguousarray(x0, dtype=float),
+            float(dt),
+            int(n_steps),
+            int(save_every),
+            R,
+            RD,
+            self.pv,
+            self.no_load,
+            float(limit),
+            float(tol),
+            int(max_iter),
+            X,
+        )
+        return int(status), int(k), X

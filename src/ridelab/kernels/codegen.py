@@ -1,0 +1,305 @@
+"""Source generation: one specialized numba module per model *structure*.
+
+The structure of an assembled system is what its compiled code depends on: the element types
+and their order, which DOFs and road inputs each element (and sensor) reads, with which
+coefficients are 0 or ±1, and which bodies have a displacement-dependent mass. Parameter values
+— element parameter rows, the other port coefficients (lever arms), masses, gravity, the
+equilibrium — are read from arrays when a primitive starts, so ``model.replace(...)`` and
+sweeps over values reuse the compiled code. The key of the generated module hashes the
+structure, the source of the element laws and the ridelab and numba versions.
+
+The generated right-hand side is plain readable Python (``ridelab kernel PRESET --show``
+prints it): each element's deflection and rate as sums of the state variables, its law
+(:mod:`ridelab.model.elements.registry`) called on scalars, the generalized forces and the
+accelerations written out per DOF. The primitives of :mod:`ridelab.kernels.templates` call it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+from dataclasses import dataclass
+
+import numpy as np
+
+from ridelab.model.elements.registry import ELEMENT_KINDS
+
+__all__ = ["Structure", "structure_of", "generate_source", "parameter_vector", "N_PAR"]
+
+#: width of the parameter rows of the kernels' parameter matrix (rows are zero-padded)
+N_PAR = max(k.n_params for k in ELEMENT_KINDS)
+
+_KIND_BY_CODE = {k.code: k for k in ELEMENT_KINDS}
+
+
+def _pattern(row: np.ndarray) -> tuple[tuple[int, str], ...]:
+    """Sparsity of a coefficient row: (index, "+"/"-"/"g") for each non-zero."""
+    out = []
+    for j in np.flatnonzero(row):
+        c = float(row[j])
+        out.append((int(j), "+" if c == 1.0 else "-" if c == -1.0 else "g"))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What the compiled code of an assembled system depends on (hashable).
+
+    Attributes
+    ----------
+    n_dof, n_road : int
+        Numbers of DOFs and road inputs.
+    codes : tuple of int
+        Element type codes, in element order.
+    g, h, gs, hs : tuple
+        Per element, the sparsity patterns of its port and sensor coefficients on the DOFs
+        and road inputs (``(index, "+" | "-" | "g")``).
+    variable_mass : tuple of int
+        DOFs with a displacement-dependent inertia.
+    """
+
+    n_dof: int
+    n_road: int
+    codes: tuple[int, ...]
+    g: tuple
+    h: tuple
+    gs: tuple
+    hs: tuple
+    variable_mass: tuple[int, ...]
+
+    @property
+    def n_el(self) -> int:
+        return len(self.codes)
+
+    @property
+    def n_states(self) -> tuple[int, ...]:
+        return tuple(_KIND_BY_CODE[c].n_states for c in self.codes)
+
+    @property
+    def n_x(self) -> int:
+        return 2 * self.n_dof + sum(self.n_states)
+
+    def general_coefficients(self) -> list[tuple[str, int, int]]:
+        """The coefficients read from arrays (neither 0 nor ±1): (matrix, row, column)."""
+        out = []
+        for name, rows in (("G", self.g), ("H", self.h), ("GS", self.gs), ("HS", self.hs)):
+            for e, row in enumerate(rows):
+                out.extend((name, e, j) for j, kind in row if kind == "g")
+        return out
+
+    def key(self) -> str:
+        """Hash of the structure, the element laws' source and the library versions."""
+        import numba
+
+        import ridelab
+
+        laws = "".join(inspect.getsource(_KIND_BY_CODE[c].law) for c in sorted(set(self.codes)))
+        from ridelab.kernels import templates
+
+        text = repr(self) + laws + inspect.getsource(templates) + _GENERATOR_VERSION
+        text += ridelab.__version__ + numba.__version__
+        return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+#: bump when the generated code changes shape (part of the cache key)
+_GENERATOR_VERSION = "1"
+
+
+def structure_of(system) -> Structure:
+    """The :class:`Structure` of an :class:`~ridelab.model.system.AssembledSystem`."""
+    return Structure(
+        n_dof=system.n_dof,
+        n_road=system.n_road,
+        codes=tuple(int(c) for c in system.type_codes),
+        g=tuple(_pattern(r) for r in system.G),
+        h=tuple(_pattern(r) for r in system.H),
+        gs=tuple(_pattern(r) for r in system.GS),
+        hs=tuple(_pattern(r) for r in system.HS),
+        variable_mass=tuple(int(j) for j in np.flatnonzero(np.any(system.mass_poly != 0, 1))),
+    )
+
+
+def parameter_vector(system, structure: Structure) -> np.ndarray:
+    """The values the generated code reads at entry, in the order of
+    :func:`generate_source`'s ``unpack``: parameter rows (padded to ``N_PAR``), general port
+    coefficients, masses, mass polynomials, gravity forces, ``q_s``, sensor equilibria."""
+    P = np.zeros((structure.n_el, N_PAR))
+    for e, row in enumerate(system.params):
+        P[e, : row.size] = row
+    mats = {"G": system.G, "H": system.H, "GS": system.GS, "HS": system.HS}
+    gv = [mats[m][e, j] for m, e, j in structure.general_coefficients()]
+    return np.concatenate(
+        [
+            P.ravel(),
+            np.asarray(gv, float),
+            system.mass,
+            system.mass_poly.ravel(),
+            system.gravity_force,
+            system.equilibrium.q,
+            system.sensor_static,
+        ]
+    ).astype(float)
+
+
+def _sum(terms: list[str]) -> str:
+    """``0.0 + t1 + t2 …`` written as the interpreter summed (same rounding)."""
+    if not terms:
+        return "0.0"
+    out = terms[0][2:] if terms[0].startswith("+ ") else f"-{terms[0][2:]}"
+    for t in terms[1:]:
+        out += f" {t}"
+    return out
+
+
+def _combination(pattern, var, coef_name) -> list[str]:
+    terms = []
+    for j, kind in pattern:
+        if kind == "+":
+            terms.append(f"+ {var}{j}")
+        elif kind == "-":
+            terms.append(f"- {var}{j}")
+        else:
+            terms.append(f"+ {coef_name(j)} * {var}{j}")
+    return terms
+
+
+def generate_source(structure: Structure) -> str:
+    """Python source of the structure's module: ``unpack`` (parameter vector → tuple),
+    ``rhs`` and the primitives of :mod:`ridelab.kernels.templates`."""
+    from ridelab.kernels import templates
+
+    s = structure
+    n, nr = s.n_dof, s.n_road
+    nx = s.n_x
+    lines: list[str] = []
+    emit = lines.append
+    codes = sorted(set(s.codes))
+    emit(f'"""Generated by ridelab: kernel of structure {s.key()}.')
+    emit("")
+    emit(f"{s.n_dof} DOFs, {s.n_road} road inputs, elements (type codes) {list(s.codes)}.")
+    emit("State x = [q (n_dof), q̇ (n_dof), internal states]. Do not edit: regenerated on change.")
+    emit('"""')
+    emit("import numpy as np")
+    emit("from numba import njit, prange")
+    for c in codes:
+        k = _KIND_BY_CODE[c]
+        emit(f"from {k.law.__module__} import {k.law.__name__} as _law_{c}")
+    emit("")
+    emit('_JIT = dict(cache=True, error_model="numpy")')
+    for c in codes:
+        emit(f'law_{c} = njit(inline="always", **_JIT)(_law_{c})')
+    emit("")
+    emit(f"N_DOF, N_ROAD, N_EL, N_X = {n}, {nr}, {s.n_el}, {nx}")
+    emit("")
+
+    # ---- parameter names, in the order of parameter_vector
+    names: list[str] = []
+    for e in range(s.n_el):
+        names += [f"p{e}_{k}" for k in range(N_PAR)]
+    gnames = {}
+    for m, e, j in s.general_coefficients():
+        nm = f"{m.lower()}{e}_{j}"
+        gnames[(m, e, j)] = nm
+        names.append(nm)
+    names += [f"m{j}" for j in range(n)]
+    names += [f"m{j}_{k}" for j in range(n) for k in (1, 2)]
+    names += [f"w{j}" for j in range(n)]
+    names += [f"qs{j}" for j in range(n)]
+    names += [f"ys{e}" for e in range(s.n_el)]
+    used = _used_parameters(s)
+    emit("")
+    emit('@njit(inline="always", **_JIT)')
+    emit("def unpack(pv):")
+    emit('    """The parameter vector (``parameter_vector``) as a tuple of scalars."""')
+    emit("    return (")
+    for i, nm in enumerate(names):
+        if nm in used:
+            emit(f"        pv[{i}],  # {nm}")
+    emit("    )")
+    emit("")
+    emit("")
+    emit('@njit(inline="always", **_JIT)')
+    emit("def rhs(x, xo, r, rd, load, pars, xd, o, f):")
+    emit('    """ẋ at x[xo:xo+N_X] with road r, ṙ and generalized load into xd[o:o+N_X];')
+    emit("    element forces into f. Returns False when a body mass became non-positive.\"\"\"")
+    emit("    (" + ", ".join(nm for nm in names if nm in used) + ",) = pars")
+    for j in range(n):
+        emit(f"    q{j} = x[xo + {j}]")
+    for j in range(n):
+        emit(f"    u{j} = x[xo + {n + j}]")
+    zi = 2 * n
+    ok_terms = []
+    for j in range(nr):
+        emit(f"    r{j} = r[{j}]")
+        emit(f"    rd{j} = rd[{j}]")
+    for e, c in enumerate(s.codes):
+        k = _KIND_BY_CODE[c]
+        emit(f"    # element {e}: {k.name}")
+
+        def gname(m, e=e):
+            return lambda j: gnames[(m, e, j)]
+
+        d_terms = _combination(s.g[e], "q", gname("G")) + _combination(s.h[e], "r", gname("H"))
+        v_terms = _combination(s.g[e], "u", gname("G")) + _combination(s.h[e], "rd", gname("H"))
+        emit(f"    d{e} = {_sum(d_terms)}")
+        emit(f"    v{e} = {_sum(v_terms)}")
+        if k.control:
+            ys_terms = [f"- ys{e}"] + _combination(s.gs[e], "q", gname("GS"))
+            ys_terms += _combination(s.hs[e], "r", gname("HS"))
+            vs_terms = _combination(s.gs[e], "u", gname("GS"))
+            vs_terms += _combination(s.hs[e], "rd", gname("HS"))
+            emit(f"    ys_{e} = {_sum(ys_terms)}")
+            emit(f"    vs_{e} = {_sum(vs_terms)}")
+            sens = f"ys_{e}, vs_{e}"
+        else:
+            sens = "0.0, 0.0"
+        states = [f"x[xo + {zi + i}]" for i in range(k.n_states)]
+        args = [f"p{e}_{i}" for i in range(k.n_params)] + [f"d{e}", f"v{e}", sens] + states
+        outs = [f"f{e}"] + [f"zd{e}_{i}" for i in range(k.n_states)]
+        emit(f"    ({', '.join(outs)},) = law_{c}({', '.join(args)})")
+        for i in range(k.n_states):
+            emit(f"    xd[o + {zi + i}] = zd{e}_{i}")
+        zi += k.n_states
+    for e in range(s.n_el):
+        emit(f"    f[{e}] = f{e}")
+    for j in range(n):
+        terms = [f"w{j}", f"load[{j}]"]
+        for e in range(s.n_el):
+            for jj, kind in s.g[e]:
+                if jj != j:
+                    continue
+                if kind == "+":
+                    terms.append(f"- f{e}")
+                elif kind == "-":
+                    terms.append(f"+ f{e}")
+                else:
+                    terms.append(f"- {gnames[('G', e, j)]} * f{e}")
+        emit(f"    a{j} = ({' + '.join(terms[:2])} {' '.join(terms[2:])}) / m{j}")
+        if j in s.variable_mass:
+            emit(f"    dq{j} = q{j} - qs{j}")
+            emit(f"    mm{j} = m{j} + dq{j} * (m{j}_1 + dq{j} * m{j}_2)")
+            emit(f"    a{j} *= m{j} / mm{j}")
+            ok_terms.append(f"mm{j} > 0.0")
+    for j in range(n):
+        emit(f"    xd[o + {j}] = u{j}")
+    for j in range(n):
+        emit(f"    xd[o + {n + j}] = a{j}")
+    emit(f"    return {' and '.join(ok_terms) if ok_terms else 'True'}")
+    emit("")
+    lines.append(templates.PRIMITIVES)
+    return "\n".join(lines) + "\n"
+
+
+def _used_parameters(s: Structure) -> set[str]:
+    used: set[str] = set()
+    for e, c in enumerate(s.codes):
+        used |= {f"p{e}_{i}" for i in range(_KIND_BY_CODE[c].n_params)}
+        if _KIND_BY_CODE[c].control:
+            used.add(f"ys{e}")
+    for m, e, j in s.general_coefficients():
+        used.add(f"{m.lower()}{e}_{j}")
+    for j in range(s.n_dof):
+        used |= {f"m{j}", f"w{j}"}
+        if j in s.variable_mass:
+            used |= {f"m{j}_1", f"m{j}_2", f"qs{j}"}
+    return used

@@ -1,0 +1,417 @@
+"""The compiled primitives, written once for every structure.
+
+:data:`PRIMITIVES` is appended to each generated module (:mod:`ridelab.kernels.codegen`), after
+the structure's ``unpack`` and ``rhs``; numba compiles each primitive on first use and caches it
+on disk with the module. Every primitive reads the parameter vector ``pv`` once at entry
+(``pars = unpack(pv)``), so the right-hand side works on scalars in registers.
+
+Status codes (:data:`STATUS`): 0 ok, 1 non-finite state, 2 state beyond the divergence limit,
+3 non-positive mass, 4 too many steps, 5 step size underflow, 6 Newton failure.
+
+Outputs are computed during integration from the stage that evaluates the right-hand side at
+the saved state: the signal vector ``s = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` and ``y = S s + y0``
+with ``S`` in compressed rows (``Sp``, ``Si``, ``Sv``).
+"""
+
+from __future__ import annotations
+
+__all__ = ["PRIMITIVES", "STATUS"]
+
+OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW, NEWTON_FAILED = range(7)
+
+STATUS = {
+    NONFINITE: "the state became non-finite",
+    EXPLODED: "the state exceeded the divergence limit",
+    BAD_MASS: "a polynomial body mass became non-positive",
+    MAX_STEPS: "the adaptive integrator hit max_steps",
+    UNDERFLOW: "the adaptive step size underflowed",
+    NEWTON_FAILED: "Newton's method did not converge in a Newmark step",
+}
+
+PRIMITIVES = '''
+# ------------------------------------------------------------------------------------ primitives
+OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW, NEWTON_FAILED = 0, 1, 2, 3, 4, 5, 6
+N_SIG = 3 * N_DOF + N_EL + 2 * N_ROAD
+
+# RK4 stages: node offset (in half steps) and the weight of the previous stage
+_RK4_NODE = (0, 1, 1, 2)
+_RK4_A = (0.0, 0.5, 0.5, 1.0)
+
+
+@njit(inline="always", **_JIT)
+def check(x, limit):
+    """Status of a state: OK, NONFINITE or EXPLODED (|x_i| > limit)."""
+    for i in range(x.shape[0]):
+        xi = x[i]
+        if not np.isfinite(xi):
+            return NONFINITE
+        if abs(xi) > limit:
+            return EXPLODED
+    return OK
+
+
+@njit(inline="always", **_JIT)
+def outputs_at(x, xd, o, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row):
+    """Outputs y = S s + y0 of the state x with derivative xd[o:] and forces f into Y[row]."""
+    for j in range(N_DOF):
+        sig[j] = x[j] - qs[j]
+        sig[N_DOF + j] = x[N_DOF + j]
+        sig[2 * N_DOF + j] = xd[o + N_DOF + j]
+    for e in range(N_EL):
+        sig[3 * N_DOF + e] = f[e] - fs[e]
+    for j in range(N_ROAD):
+        sig[3 * N_DOF + N_EL + j] = r[j]
+        sig[3 * N_DOF + N_EL + N_ROAD + j] = rd[j]
+    for i in range(Y.shape[1]):
+        acc = y0[i]
+        for t in range(Sp[i], Sp[i + 1]):
+            acc += Sv[t] * sig[Si[t]]
+        Y[row, i] = acc
+
+
+@njit(**_JIT)
+def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv, y0, X, Y, F,
+        xlast):
+    """Classical RK4 with road samples R, RD at the nodes k·dt/2 (rows of R).
+
+    Every save_every-th step (and the start) writes the state into X, the outputs into Y and
+    the element forces into F (row k // save_every); xlast receives the last state (the
+    failing one on failure). Returns (status, failed_step).
+    """
+    pars = unpack(pv)
+    nx = N_X
+    x = x0.copy()
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
+    f = np.empty(N_EL)
+    sig = np.empty(N_SIG)
+    h6 = dt / 6.0
+    for k in range(n_steps + 1):
+        last = k == n_steps
+        save = k % save_every == 0
+        ok = True
+        for s in range(4):
+            if s == 0:
+                for j in range(nx):
+                    xt[j] = x[j]
+            else:
+                a = _RK4_A[s] * dt
+                for j in range(nx):
+                    xt[j] = x[j] + a * kk[(s - 1) * nx + j]
+            i = 2 * k + _RK4_NODE[s]
+            ok &= rhs(xt, 0, R[i], RD[i], load, pars, kk, s * nx, f)
+            if s == 0:
+                if save:
+                    row = k // save_every
+                    for j in range(nx):
+                        X[row, j] = x[j]
+                    for e in range(N_EL):
+                        F[row, e] = f[e]
+                    outputs_at(x, kk, 0, f, R[i], RD[i], qs, fs, Sp, Si, Sv, y0, sig, Y, row)
+                if last:
+                    break
+        if last:
+            break
+        for j in range(nx):
+            x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
+        st = BAD_MASS if not ok else check(x, limit)
+        if st != OK:
+            xlast[:] = x
+            return st, k
+    xlast[:] = x
+    return OK, n_steps
+
+
+@njit(parallel=True, **_JIT)
+def ensemble(x0, dt, n_steps, keep_from, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv, y0,
+             Y, status, failed):
+    """RK4 for many road realizations in parallel (prange), outputs on the fly.
+
+    R, RD: (n_real, 2 n_steps + 1, N_ROAD). Outputs of steps keep_from … n_steps go to
+    Y[real, step − keep_from]; status[real], failed[real] as rk4.
+    """
+    n_real = R.shape[0]
+    nx = N_X
+    for m in prange(n_real):
+        pars = unpack(pv)
+        x = x0.copy()
+        xt = np.empty(nx)
+        kk = np.empty(4 * nx)
+        f = np.empty(N_EL)
+        sig = np.empty(N_SIG)
+        Ym = Y[m]
+        st = OK
+        fail = n_steps
+        h6 = dt / 6.0
+        for k in range(n_steps + 1):
+            ok = True
+            last = k == n_steps
+            for s in range(4):
+                if s == 0:
+                    for j in range(nx):
+                        xt[j] = x[j]
+                else:
+                    a = _RK4_A[s] * dt
+                    for j in range(nx):
+                        xt[j] = x[j] + a * kk[(s - 1) * nx + j]
+                i = 2 * k + _RK4_NODE[s]
+                ok &= rhs(xt, 0, R[m, i], RD[m, i], load, pars, kk, s * nx, f)
+                if s == 0:
+                    if k >= keep_from:
+                        outputs_at(x, kk, 0, f, R[m, i], RD[m, i], qs, fs, Sp, Si, Sv, y0,
+                                   sig, Ym, k - keep_from)
+                    if last:
+                        break
+            if last:
+                break
+            for j in range(nx):
+                x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
+            if not ok:
+                st = BAD_MASS
+            else:
+                st = check(x, limit)
+            if st != OK:
+                fail = k
+                break
+        status[m] = st
+        failed[m] = fail
+
+
+@njit(**_JIT)
+def signals(X, R, RD, node_step, pv, load, qs, fs, Sp, Si, Sv, y0, Y, F):
+    """Outputs Y and element forces F of stored states X (row i at road node i·node_step)."""
+    pars = unpack(pv)
+    xd = np.empty(N_X)
+    f = np.empty(N_EL)
+    sig = np.empty(N_SIG)
+    for i in range(X.shape[0]):
+        k = i * node_step
+        x = X[i]
+        rhs(x, 0, R[k], RD[k], load, pars, xd, 0, f)
+        for e in range(N_EL):
+            F[i, e] = f[e]
+        outputs_at(x, xd, 0, f, R[k], RD[k], qs, fs, Sp, Si, Sv, y0, sig, Y, i)
+
+
+@njit(inline="always", **_JIT)
+def hermite(r0, r1, d0, d1, h, s, out_r, out_rd):
+    """Cubic Hermite road and its rate at fraction s of a node interval of length h."""
+    s2 = s * s
+    s3 = s2 * s
+    h00 = 2.0 * s3 - 3.0 * s2 + 1.0
+    h10 = s3 - 2.0 * s2 + s
+    h01 = -2.0 * s3 + 3.0 * s2
+    h11 = s3 - s2
+    g00 = (6.0 * s2 - 6.0 * s) / h
+    g10 = 3.0 * s2 - 4.0 * s + 1.0
+    g01 = (-6.0 * s2 + 6.0 * s) / h
+    g11 = 3.0 * s2 - 2.0 * s
+    for j in range(r0.shape[0]):
+        out_r[j] = h00 * r0[j] + h10 * h * d0[j] + h01 * r1[j] + h11 * h * d1[j]
+        out_rd[j] = g00 * r0[j] + g10 * d0[j] + g01 * r1[j] + g11 * d1[j]
+
+
+# Dormand–Prince 5(4): nodes, stage matrix (row 6 = the 5th-order weights, FSAL), error weights
+_DP_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_DP_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
+)
+_DP_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+
+
+@njit(**_JIT)
+def dopri5(x0, h_node, n_nodes, out_every, R, RD, pv, load, limit, rtol, atol, max_steps, X,
+           stats):
+    """Adaptive Dormand–Prince 5(4) over the road node intervals [i·h, (i+1)·h].
+
+    The road inside an interval is the cubic Hermite interpolant of the node values and rates.
+    Each interval is integrated with as many adaptive steps as needed and ends exactly on its
+    node; every out_every-th node is written to X. stats receives [accepted, rejected, rhs
+    evaluations]. Returns (status, failed_node).
+    """
+    pars = unpack(pv)
+    nx = N_X
+    x = x0.copy()
+    xt = np.empty(7 * nx)  # stage states; row 6 is the new solution
+    kk = np.empty(7 * nx)  # stage derivatives; row 6 = f(new solution) (FSAL)
+    f = np.empty(N_EL)
+    rr = np.empty(N_ROAD)
+    rrd = np.empty(N_ROAD)
+    X[0] = x
+    h = 0.5 * h_node
+    n_acc = 0
+    n_rej = 0
+    n_f = 0
+    need_k1 = True
+    for i in range(n_nodes - 1):
+        r0 = R[i]
+        r1 = R[i + 1]
+        d0 = RD[i]
+        d1 = RD[i + 1]
+        s = 0.0  # local time inside the interval, s
+        while s < h_node:
+            if n_acc + n_rej >= max_steps:
+                stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+                return MAX_STEPS, i
+            last = False
+            if s + h >= h_node * (1.0 - 1e-12):
+                h_try = h_node - s
+                last = True
+            else:
+                h_try = h
+            if h_try < 1e-14 * h_node:
+                stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+                return UNDERFLOW, i
+            ok = True
+            for st in range(7):
+                if st == 0 and not need_k1:
+                    continue
+                for j in range(nx):
+                    acc = x[j]
+                    for m in range(st):
+                        acc += h_try * _DP_A[st, m] * kk[m * nx + j]
+                    xt[st * nx + j] = acc
+                frac = (s + _DP_C[st] * h_try) / h_node
+                if st >= 5 or frac > 1.0:
+                    frac = min(frac, 1.0)
+                    if last:
+                        frac = 1.0
+                hermite(r0, r1, d0, d1, h_node, frac, rr, rrd)
+                ok &= rhs(xt, st * nx, rr, rrd, load, pars, kk, st * nx, f)
+                n_f += 1
+            need_k1 = False
+            err = 0.0
+            finite = True
+            for j in range(nx):
+                e = 0.0
+                for m in range(7):
+                    e += _DP_E[m] * kk[m * nx + j]
+                e *= h_try
+                xn = xt[6 * nx + j]
+                sc = atol + rtol * max(abs(x[j]), abs(xn))
+                q = e / sc
+                err += q * q
+                if not np.isfinite(xn):
+                    finite = False
+            err = np.sqrt(err / nx) if finite else np.inf
+            if err <= 1.0:
+                n_acc += 1
+                s = h_node if last else s + h_try
+                for j in range(nx):
+                    x[j] = xt[6 * nx + j]
+                    kk[j] = kk[6 * nx + j]
+                if not ok:
+                    stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+                    return BAD_MASS, i
+                stc = check(x, limit)
+                if stc != OK:
+                    stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+                    return stc, i
+                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-0.2)))
+                h_new = h_try * fac
+                if not last or h_new < h:
+                    h = h_new
+            else:
+                n_rej += 1
+                if np.isfinite(err):
+                    h = h_try * max(0.2, 0.9 * err ** (-0.2))
+                else:
+                    h = 0.2 * h_try
+        if (i + 1) % out_every == 0:
+            X[(i + 1) // out_every] = x
+    stats[0], stats[1], stats[2] = n_acc, n_rej, n_f
+    return OK, n_nodes - 1
+
+
+@njit(**_JIT)
+def newmark(x0, dt, n_steps, save_every, R, RD, pv, load, limit, tol, max_iter, X):
+    """Newmark average acceleration (β = 1/4, γ = 1/2) with the internal states by the
+    trapezoidal rule, solved by Newton's method each step (forward-difference Jacobian).
+
+    Unknowns of step k → k+1: the accelerations a and internal states z:
+    q = q_k + h v_k + h²/4 (a_k + a), v = v_k + h/2 (a_k + a), z = z_k + h/2 (ż_k + ż).
+    Every save_every-th state goes to X. Returns (status, failed_step).
+    """
+    pars = unpack(pv)
+    nx = N_X
+    n = N_DOF
+    nz = nx - 2 * n
+    nu = n + nz
+    x = x0.copy()
+    xd = np.empty(nx)
+    xt = np.empty(nx)
+    xdt = np.empty(nx)
+    f = np.empty(N_EL)
+    res = np.empty(nu)
+    res2 = np.empty(nu)
+    J = np.empty((nu, nu))
+    u = np.empty(nu)
+    X[0] = x
+    h = dt
+    rhs(x, 0, R[0], RD[0], load, pars, xd, 0, f)
+    for k in range(n_steps):
+        i = 2 * k
+        # predictor: constant acceleration and state rate
+        for j in range(n):
+            u[j] = xd[n + j]
+        for j in range(nz):
+            u[n + j] = x[2 * n + j] + h * xd[2 * n + j]
+        converged = False
+        for _it in range(max_iter):
+            for c in range(nu + 1):  # c = 0: residual; c >= 1: perturbed column c - 1
+                du = 0.0
+                if c >= 1:
+                    du = 1e-7 * max(1.0, abs(u[c - 1]))
+                    u[c - 1] += du
+                for j in range(n):
+                    asum = xd[n + j] + u[j]
+                    xt[j] = x[j] + h * x[n + j] + 0.25 * h * h * asum
+                    xt[n + j] = x[n + j] + 0.5 * h * asum
+                for j in range(nz):
+                    xt[2 * n + j] = u[n + j]
+                rhs(xt, 0, R[i + 2], RD[i + 2], load, pars, xdt, 0, f)
+                rr = res if c == 0 else res2
+                for j in range(n):
+                    rr[j] = u[j] - xdt[n + j]
+                for j in range(nz):
+                    rr[n + j] = u[n + j] - x[2 * n + j] - 0.5 * h * (xd[2 * n + j] + xdt[2 * n + j])
+                if c >= 1:
+                    u[c - 1] -= du
+                    for j in range(nu):
+                        J[j, c - 1] = (res2[j] - res[j]) / du
+            delta = np.linalg.solve(J, res)
+            big = 0.0
+            for j in range(nu):
+                u[j] -= delta[j]
+                sc = abs(delta[j]) / (1e-12 + tol * max(1.0, abs(u[j])))
+                if sc > big:
+                    big = sc
+            if not np.isfinite(big):
+                break
+            if big <= 1.0:
+                converged = True
+                break
+        if not converged:
+            return NEWTON_FAILED, k
+        for j in range(n):
+            asum = xd[n + j] + u[j]
+            x[j] = x[j] + h * x[n + j] + 0.25 * h * h * asum
+            x[n + j] = x[n + j] + 0.5 * h * asum
+        for j in range(nz):
+            x[2 * n + j] = u[n + j]
+        rhs(x, 0, R[i + 2], RD[i + 2], load, pars, xd, 0, f)
+        if (k + 1) % save_every == 0:
+            X[(k + 1) // save_every] = x
+        st = check(x, limit)
+        if st != OK:
+            return st, k
+    return OK, n_steps
+'''

@@ -1,0 +1,134 @@
+"""The element registry: every element type, its code, internal states, role and compiled law.
+
+This is the one place that lists the element types. The compiled kernels
+(:mod:`ridelab.kernels`) build their code from it, the contract tests run every entry, and the
+assembled system (:func:`ridelab.model.assemble`) reads each element's role from it instead of
+testing classes.
+
+A *compiled law* is a plain Python function on scalars that numba compiles (the model layer
+never imports numba)::
+
+    law(p_0, …, p_{n_params−1}, d, v, ys, vs, z_0, …, z_{n_states−1}) -> (f, ż_0, …)
+
+with the element's parameter row ``p`` (:meth:`Element.parameter_row`), its deflection ``d``
+(m) and rate ``v`` (m/s), the sensor port's displacement from equilibrium ``ys`` (m) and
+absolute velocity ``vs`` (m/s) — zero for elements without a sensor — and its internal states;
+it returns the tension-positive force (N) and the internal-state rates. It is the compiled twin
+of the vectorized ``force`` / ``state_rate`` (the contract test checks they agree).
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ridelab.errors import ModelError
+from ridelab.model.elements.base import Element
+from ridelab.model.elements.boucwen import BoucWenSpring, bouc_wen_law
+from ridelab.model.elements.control import (
+    PIDActuator,
+    SemiActiveDamper,
+    SemiActiveMRDamper,
+    pid_law,
+    semi_active_law,
+    semi_active_mr_law,
+)
+from ridelab.model.elements.linear import LinearSpringDamper, linear_law
+from ridelab.model.elements.mr import SpencerMRDamper, spencer_law
+from ridelab.model.elements.polynomial import (
+    CubicSpringDamper,
+    PolynomialDamper,
+    PolynomialSpring,
+    cubic_spring_damper_law,
+    polynomial_damper_law,
+    polynomial_spring_law,
+)
+from ridelab.model.elements.tyre import Tyre, tyre_law
+
+__all__ = ["ElementKind", "ELEMENT_KINDS", "kind_of"]
+
+#: arguments of every law between the parameters and the internal states
+_KINEMATIC_ARGS = ("d", "v", "ys", "vs")
+
+
+@dataclass(frozen=True)
+class ElementKind:
+    """One registered element type.
+
+    Attributes
+    ----------
+    cls : type
+        The element class.
+    law : callable
+        Its compiled law (module docstring).
+    """
+
+    cls: type[Element]
+    law: Callable
+
+    @property
+    def code(self) -> int:
+        """Type code (``cls.type_code``), unique over the registry."""
+        return self.cls.type_code
+
+    @property
+    def n_states(self) -> int:
+        """Number of internal states."""
+        return self.cls.n_states
+
+    @property
+    def control(self) -> bool:
+        """Whether the law reads a sensor port (``ys``, ``vs``)."""
+        return self.cls.control
+
+    @property
+    def n_params(self) -> int:
+        """Length of the parameter row the law reads."""
+        return len(inspect.signature(self.law).parameters) - 4 - self.n_states
+
+    @property
+    def name(self) -> str:
+        """Class name, e.g. ``"BoucWenSpring"``."""
+        return self.cls.__name__
+
+
+ELEMENT_KINDS: tuple[ElementKind, ...] = (
+    ElementKind(LinearSpringDamper, linear_law),
+    ElementKind(PolynomialSpring, polynomial_spring_law),
+    ElementKind(PolynomialDamper, polynomial_damper_law),
+    ElementKind(Tyre, tyre_law),
+    ElementKind(BoucWenSpring, bouc_wen_law),
+    ElementKind(CubicSpringDamper, cubic_spring_damper_law),
+    ElementKind(SpencerMRDamper, spencer_law),
+    ElementKind(SemiActiveDamper, semi_active_law),
+    ElementKind(PIDActuator, pid_law),
+    ElementKind(SemiActiveMRDamper, semi_active_mr_law),
+)
+
+_BY_CLASS = {k.cls: k for k in ELEMENT_KINDS}
+
+
+def _check_registry() -> None:
+    codes = [k.code for k in ELEMENT_KINDS]
+    if len(set(codes)) != len(codes):  # pragma: no cover - a programming error
+        raise RuntimeError(f"element registry: duplicate type codes {codes}")
+    for k in ELEMENT_KINDS:
+        names = list(inspect.signature(k.law).parameters)
+        kin = names[k.n_params : k.n_params + 4]
+        if tuple(kin) != _KINEMATIC_ARGS:  # pragma: no cover - a programming error
+            raise RuntimeError(f"element registry: law of {k.name} must take {_KINEMATIC_ARGS}")
+
+
+_check_registry()
+
+
+def kind_of(element: Element) -> ElementKind:
+    """The registry entry of an element (raises :class:`ModelError` for an unregistered type)."""
+    try:
+        return _BY_CLASS[type(element)]
+    except KeyError:
+        raise ModelError(
+            f"element {getattr(element, 'name', element)!r} ({type(element).__name__}) is not a "
+            f"registered element type (known: {', '.join(k.name for k in ELEMENT_KINDS)})"
+        ) from None

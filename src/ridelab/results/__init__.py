@@ -1,0 +1,17 @@
+"""ridelab.results — the result protocol (:class:`Result`) and every analysis's result."""
+
+from ridelab.results.base import SUMMARY_KEYS, Result
+from ridelab.results.linear import FrequencyResponse, ModesResult
+from ridelab.results.random import EquivalentLinearization, RandomResponse
+from ridelab.results.timedomain import MonteCarloResult, SimulationResult
+
+__all__ = [
+    "Result",
+    "SUMMARY_KEYS",
+    "ModesResult",
+    "FrequencyResponse",
+    "RandomResponse",
+    "EquivalentLinearization",
+    "SimulationResult",
+    "MonteCarloResult",
+]

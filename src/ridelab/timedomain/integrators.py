@@ -1,0 +1,421 @@
+"""Integrators as strategy objects: one abstract :meth:`Integrator.run`, four implementations.
+
+- :class:`RK4` — compiled fixed-step classical Runge–Kutta, outputs computed during the
+  integration (the fast default; the only one ensembles use: realizations stay in lock-step);
+- :class:`Dopri5` — compiled adaptive Dormand–Prince 5(4), every step ending on a road node
+  (the convergence reference);
+- :class:`Newmark` — compiled implicit average acceleration (seed 003's "direct time
+  integration"), Newton iterations per step;
+- :class:`ScipyIVP` — ``scipy.integrate.solve_ivp`` on the elements' Python laws (the
+  independent check; slow).
+
+The problem (an assembled system and an excitation), the step control (the integrator) and the
+output grid (``t_out``, uniform from 0) are separate: the step of :class:`RK4` may be finer
+than the output interval.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab import validation as V
+from ridelab.errors import DivergenceError, IntegrationError, ParameterError, parameter_error
+from ridelab.kernels import STATUS
+from ridelab.timedomain.excitation import sample_road
+
+__all__ = ["Integrator", "RK4", "Dopri5", "Newmark", "ScipyIVP", "Trajectory", "RK4_STABILITY"]
+
+#: largest ``dt·|λ|max`` accepted for the fixed-step RK4 (its stability boundary is 2.78 on
+#: the negative real axis and 2.83 on the imaginary axis)
+RK4_STABILITY = 2.5
+
+_MAX_STEPS, _UNDERFLOW, _NEWTON = 4, 5, 6
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """What an integrator returns on the output grid.
+
+    Attributes
+    ----------
+    X : ndarray, shape (n_t, n_x)
+        States.
+    Y : ndarray, shape (n_t, n_out)
+        Outputs.
+    F : ndarray, shape (n_t, n_el)
+        Element forces, N.
+    road : ndarray, shape (n_t, n_road)
+        Road elevation under each wheel, m.
+    stats : dict
+        Steps, rejected steps, right-hand-side evaluations.
+    """
+
+    X: np.ndarray
+    Y: np.ndarray
+    F: np.ndarray
+    road: np.ndarray
+    stats: dict
+
+
+def failure(system, status: int, t: float, x, method: str, limit: float) -> IntegrationError:
+    """The exception for a failed integration, with the time and the state (attributes ``t``
+    and ``state`` too)."""
+    pairs = ", ".join(
+        f"{n} = {v:.4g}" for n, v in zip(system.state_names, np.asarray(x), strict=False)
+    )
+    what = STATUS.get(status, "failure")
+    if status in (_MAX_STEPS, _UNDERFLOW, _NEWTON):
+        err: IntegrationError = IntegrationError(
+            f"{method}: {what} at t = {t:.6g} s; state: {pairs}; the right-hand side is stiff "
+            "or switches very often (a chattering on-off control law?): use rk4 with a smaller "
+            "dt, or scipy-Radau / scipy-BDF"
+        )
+    else:
+        hint = "the parameters may be unstable; otherwise reduce dt" + (
+            " or use method='dopri5' (adaptive)" if method == "rk4" else ""
+        )
+        err = DivergenceError(
+            f"{method}: {what} at t = {t:.6g} s (divergence limit {limit:g}); state: {pairs}; "
+            f"{hint}"
+        )
+    err.t = t
+    err.state = dict(zip(system.state_names, map(float, np.asarray(x)), strict=False))
+    return err
+
+
+def _output_interval(t_out: np.ndarray) -> tuple[float, int]:
+    n = t_out.size - 1
+    if n < 1 or t_out[0] != 0.0:
+        raise ParameterError("t_out: expected a uniform grid starting at 0 s with >= 2 points")
+    dt = float(t_out[1] - t_out[0])
+    if not np.allclose(np.diff(t_out), dt, rtol=1e-9, atol=0.0):
+        raise ParameterError("t_out: the output grid must be uniform")
+    return dt, n
+
+
+class Integrator(ABC):
+    """Abstract integrator: ``run(system, excitation, t_out, initial_state)``."""
+
+    #: the ``method`` string of :func:`ridelab.simulate`
+    name: ClassVar[str]
+    #: fixed-step integrators keep realizations in lock-step (ensembles)
+    fixed_step: ClassVar[bool] = False
+
+    @abstractmethod
+    def step(self, dt_out: float) -> float:
+        """The step the integrator takes for outputs every ``dt_out`` s (adaptive: the road
+        node spacing times two)."""
+
+    def check_step(self, system, dt_out: float) -> None:
+        """Raise when the road/output grid cannot resolve the fastest linearized mode."""
+        lam = system.highest_rate()
+        if lam <= 0:
+            return
+        f_max = lam / (2 * math.pi)
+        dt_max = math.pi / lam
+        if dt_out > dt_max:
+            raise parameter_error(
+                "dt",
+                dt_out,
+                f"too large for model {system.model.name!r}: its fastest linearized mode has "
+                f"|λ| = {lam:.4g} 1/s (f = {f_max:.4g} Hz) and the output/road grid must sample "
+                f"it (dt <= 1/(2 f_max) = {dt_max:.4g} s); use dt <= {dt_max:.3g} s (about "
+                f"1/(20 f_max) = {1 / (20 * f_max):.2g} s for accuracy)",
+            )
+
+    def road_samples(self, system, excitation, dt_out: float, n_out: int, *, start: float):
+        """Road elevation and rate on the node grid ``k·h``, ``h = step/2``."""
+        h = 0.5 * self.step(dt_out)
+        n_nodes = int(round(n_out * dt_out / h)) + 1
+        t_nodes = h * np.arange(n_nodes)
+        R, RD = sample_road(excitation, system, t_nodes, speed=system.speed, start=start)
+        return h, R, RD
+
+    @abstractmethod
+    def run(
+        self, system, excitation, t_out, initial_state=None, *, outputs=None, limit=1e3, start=0.0
+    ) -> Trajectory:
+        """Integrate ``system`` driven by ``excitation`` from ``initial_state`` (a state vector,
+        a mapping by state name, or None for the static equilibrium) and return the
+        :class:`Trajectory` on the uniform output grid ``t_out`` (s, from 0)."""
+
+
+@dataclass(frozen=True)
+class RK4(Integrator):
+    """Compiled fixed-step classical RK4.
+
+    Parameters
+    ----------
+    dt : float or None
+        Step, s; None = the output interval. The output interval must be a whole number of
+        steps.
+    """
+
+    dt: float | None = None
+    name: ClassVar[str] = "rk4"
+    fixed_step: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        if self.dt is not None:
+            V.real("RK4.dt", self.dt, "s", "positive")
+
+    def step(self, dt_out: float) -> float:
+        return dt_out if self.dt is None else float(self.dt)
+
+    def save_every(self, dt_out: float) -> int:
+        """Steps per output interval."""
+        k = int(round(dt_out / self.step(dt_out)))
+        if k < 1 or abs(k * self.step(dt_out) - dt_out) > 1e-9 * dt_out:
+            raise parameter_error(
+                "dt", dt_out, f"must be a whole number of RK4 steps of {self.dt!r} s"
+            )
+        return k
+
+    def check_step(self, system, dt_out: float) -> None:
+        lam = system.highest_rate()
+        h = self.step(dt_out)
+        if lam > 0 and h * lam > RK4_STABILITY:
+            dt_max = RK4_STABILITY / lam
+            f_max = lam / (2 * math.pi)
+            raise parameter_error(
+                "dt",
+                h,
+                f"too large for model {system.model.name!r}: its fastest linearized mode has "
+                f"|λ| = {lam:.4g} 1/s (f = {f_max:.4g} Hz) and fixed-step RK4 is unstable above "
+                f"dt = {RK4_STABILITY}/|λ|max = {dt_max:.4g} s; use dt <= {dt_max:.3g} s "
+                f"(about 1/(20 f_max) = {1 / (20 * f_max):.2g} s for accuracy)",
+            )
+
+    def run(self, system, excitation, t_out, initial_state=None, *, outputs=None, limit=1e3,
+            start=0.0) -> Trajectory:  # fmt: skip
+        dt_out, n_out = _output_interval(np.asarray(t_out, float))
+        every = self.save_every(dt_out)
+        h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
+        x0 = system.initial_state(initial_state)
+        n_steps = n_out * every
+        status, k, X, Y, F, xlast = system.kernel.rk4(
+            x0, 2 * h, n_steps, R, RD, save_every=every, outputs=outputs, limit=limit
+        )
+        if status != 0:
+            raise failure(system, status, (k + 1) * 2 * h, xlast, self.name, limit)
+        return Trajectory(
+            X, Y, F, R[:: 2 * every], {"steps": n_steps, "rhs_evaluations": 4 * n_steps}
+        )
+
+
+@dataclass(frozen=True)
+class Dopri5(Integrator):
+    """Compiled adaptive Dormand–Prince 5(4) whose steps end on every road node (the road is
+    the cubic Hermite interpolant of node values and rates in between).
+
+    Parameters
+    ----------
+    rtol, atol : float
+        Relative (-) and absolute (state units) tolerances.
+    max_steps : int
+        Step budget; exceeding it raises :class:`~ridelab.errors.IntegrationError`.
+    """
+
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    max_steps: int = 5_000_000
+    name: ClassVar[str] = "dopri5"
+
+    def __post_init__(self) -> None:
+        V.real("Dopri5.rtol", self.rtol, "-", "positive")
+        V.real("Dopri5.atol", self.atol, "state units", "positive")
+        V.integer("Dopri5.max_steps", self.max_steps, 1)
+
+    def step(self, dt_out: float) -> float:
+        return dt_out
+
+    def run(self, system, excitation, t_out, initial_state=None, *, outputs=None, limit=1e3,
+            start=0.0) -> Trajectory:  # fmt: skip
+        dt_out, n_out = _output_interval(np.asarray(t_out, float))
+        h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
+        x0 = system.initial_state(initial_state)
+        status, i, X, st = system.kernel.dopri5(
+            x0, h, R.shape[0], 2, R, RD, rtol=self.rtol, atol=self.atol,
+            max_steps=self.max_steps, limit=limit,
+        )  # fmt: skip
+        if status != 0:
+            raise failure(system, status, i * h, X[min(i // 2, n_out)], self.name, limit)
+        Y, F = system.kernel.signals(X, R, RD, 2, outputs=outputs)
+        stats = {"steps": int(st[0]), "rejected": int(st[1]), "rhs_evaluations": int(st[2])}
+        return Trajectory(X, Y, F, R[::2], stats)
+
+
+@dataclass(frozen=True)
+class Newmark(Integrator):
+    """Compiled Newmark average acceleration (β = 1/4, γ = 1/2): second order, unconditionally
+    stable, energy-conserving on linear undamped models; Newton iterations to ``tol``.
+
+    Parameters
+    ----------
+    dt : float or None
+        Step, s; None = the output interval.
+    tol : float
+        Relative Newton tolerance, -.
+    max_iter : int
+        Newton iterations per step.
+    """
+
+    dt: float | None = None
+    tol: float = 1e-8
+    max_iter: int = 50
+    name: ClassVar[str] = "newmark"
+    fixed_step: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        if self.dt is not None:
+            V.real("Newmark.dt", self.dt, "s", "positive")
+        V.real("Newmark.tol", self.tol, "-", "positive")
+        V.integer("Newmark.max_iter", self.max_iter, 1)
+
+    def step(self, dt_out: float) -> float:
+        return dt_out if self.dt is None else float(self.dt)
+
+    def run(self, system, excitation, t_out, initial_state=None, *, outputs=None, limit=1e3,
+            start=0.0) -> Trajectory:  # fmt: skip
+        dt_out, n_out = _output_interval(np.asarray(t_out, float))
+        every = RK4(self.dt).save_every(dt_out)
+        h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
+        x0 = system.initial_state(initial_state)
+        n_steps = n_out * every
+        status, k, X = system.kernel.newmark(
+            x0, 2 * h, n_steps, R, RD, save_every=every, tol=self.tol,
+            max_iter=self.max_iter, limit=limit,
+        )  # fmt: skip
+        if status != 0:
+            raise failure(system, status, (k + 1) * 2 * h, X[min(k // every, n_out)],
+                          self.name, limit)  # fmt: skip
+        Y, F = system.kernel.signals(X, R, RD, 2 * every, outputs=outputs)
+        return Trajectory(X, Y, F, R[:: 2 * every], {"steps": n_steps})
+
+
+#: methods of ``scipy.integrate.solve_ivp``
+SCIPY_METHODS = ("RK45", "DOP853", "RK23", "LSODA", "Radau", "BDF")
+
+
+def hermite(R, RD, h, t):
+    """Cubic Hermite interpolant of node values ``R`` and rates ``RD`` (spacing ``h``) at time
+    ``t`` (s): ``(r, ṙ)``."""
+    n = R.shape[0] - 1
+    i = min(max(int(t / h), 0), n - 1)
+    s = t / h - i
+    s2, s3 = s * s, s * s * s
+    r = (
+        (2 * s3 - 3 * s2 + 1) * R[i]
+        + (s3 - 2 * s2 + s) * h * RD[i]
+        + (-2 * s3 + 3 * s2) * R[i + 1]
+        + (s3 - s2) * h * RD[i + 1]
+    )
+    rd = (
+        (6 * s2 - 6 * s) / h * R[i]
+        + (3 * s2 - 4 * s + 1) * RD[i]
+        + (-6 * s2 + 6 * s) / h * R[i + 1]
+        + (3 * s2 - 2 * s) * RD[i + 1]
+    )
+    return r, rd
+
+
+def python_outputs(system, X, R, RD, outputs=None):
+    """Outputs and element forces of states ``X`` from the elements' Python laws (no compiled
+    code): ``(Y, F)``."""
+    om = system.output_map(outputs)
+    n = system.n_dof
+    F, _ = system.forces(X, R, RD)
+    xd = system.rhs(0.0, X, R, RD)
+    sig = np.concatenate(
+        [X[:, :n] - system.equilibrium.q, X[:, n : 2 * n], xd[:, n : 2 * n],
+         F - system.static_force, R, RD],
+        axis=1,
+    )  # fmt: skip
+    return sig @ om.S.T + om.y0, F
+
+
+@dataclass(frozen=True)
+class ScipyIVP(Integrator):
+    """``scipy.integrate.solve_ivp`` on the elements' Python force laws — the independent
+    cross-check of the compiled integrators (slow).
+
+    Parameters
+    ----------
+    method : {"RK45", "DOP853", "RK23", "LSODA", "Radau", "BDF"}
+        solve_ivp method.
+    rtol, atol : float
+        Tolerances (-, state units).
+    """
+
+    method: str = "RK45"
+    rtol: float = 1e-8
+    atol: float = 1e-10
+
+    def __post_init__(self) -> None:
+        V.choice("ScipyIVP.method", self.method, SCIPY_METHODS)
+        V.real("ScipyIVP.rtol", self.rtol, "-", "positive")
+        V.real("ScipyIVP.atol", self.atol, "state units", "positive")
+
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        return f"scipy-{self.method}"
+
+    def step(self, dt_out: float) -> float:
+        return dt_out
+
+    def run(self, system, excitation, t_out, initial_state=None, *, outputs=None, limit=1e3,
+            start=0.0) -> Trajectory:  # fmt: skip
+        from scipy.integrate import solve_ivp
+
+        t_out = np.asarray(t_out, float)
+        dt_out, n_out = _output_interval(t_out)
+        h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
+        x0 = system.initial_state(initial_state)
+
+        def fun(t, x):
+            r, rd = hermite(R, RD, h, t)
+            return system.rhs(t, x, r, rd)
+
+        def blowup(t, x):
+            return (limit - np.max(np.abs(x))) if np.all(np.isfinite(x)) else -1.0
+
+        blowup.terminal = True
+        sol = solve_ivp(
+            fun, (0.0, float(t_out[-1])), x0, method=self.method, t_eval=t_out,
+            rtol=self.rtol, atol=self.atol, events=blowup,
+        )  # fmt: skip
+        if sol.status == 1 or (sol.y.size and not np.all(np.isfinite(sol.y))):
+            hit = sol.t_events[0].size > 0
+            te = float(sol.t_events[0][0]) if hit else float(sol.t[-1])
+            xe = sol.y_events[0][0] if hit else sol.y[:, -1]
+            status = 1 if not np.all(np.isfinite(xe)) else 2
+            raise failure(system, status, te, xe, self.name, limit)
+        if not sol.success:
+            raise IntegrationError(f"{self.name}: solve_ivp failed: {sol.message}")
+        X = sol.y.T.copy()
+        Rn, RDn = R[::2], RD[::2]
+        Y, F = python_outputs(system, X, Rn, RDn, outputs)
+        stats = {"rhs_evaluations": int(sol.nfev), "jacobian_evaluations": int(sol.njev)}
+        return Trajectory(X, Y, F, Rn, stats)
+
+
+def from_method(method: str, *, rtol: float, atol: float, max_steps: int) -> Integrator:
+    """The integrator of a ``method`` string of :func:`ridelab.simulate`."""
+    if method == "rk4":
+        return RK4()
+    if method == "dopri5":
+        return Dopri5(rtol=rtol, atol=atol, max_steps=max_steps)
+    if method == "newmark":
+        return Newmark(tol=rtol)
+    if isinstance(method, str) and method.startswith("scipy-"):
+        return ScipyIVP(method.split("-", 1)[1], rtol=rtol, atol=atol)
+    raise ParameterError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
+
+
+#: the method strings of :func:`ridelab.simulate`
+METHODS = ("rk4", "dopri5", "newmark", *(f"scipy-{m}" for m in SCIPY_METHODS))
