@@ -20,8 +20,8 @@ from ridelab.model import (
     RoadInput,
     Tyre,
     VehicleModel,
+    assemble,
     at,
-    element_table,
     linearize,
     road,
     static_equilibrium,
@@ -122,14 +122,66 @@ def test_polynomial_spring_equilibrium_by_root_finding():
     assert f == pytest.approx(-214.65 * G, rel=1e-9)
 
 
-def test_element_table_layout():
+def test_assembled_system_layout():
     car = rl.preset("seed000-calibrated-half-car", alpha=0.5)
-    tab = element_table(car, speed=20.0)
-    assert tab.type_code.tolist() == [5, 5, 4, 4]
-    assert tab.state_offset.tolist() == [0, 1, 2, 2] and tab.n_states.tolist() == [1, 1, 0, 0]
-    assert tab.G.shape == (4, 4) and tab.H.shape == (4, 2)
+    sys = assemble(car, speed=20.0)
+    assert sys.type_codes.tolist() == [5, 5, 4, 4]
+    assert sys.state_offset.tolist() == [0, 1, 2, 2] and sys.n_states.tolist() == [1, 1, 0, 0]
+    assert sys.G.shape == (4, 4) and sys.H.shape == (4, 2)
+    assert sys.state_names == (
+        "body.z", "body.theta", "front_wheel.z", "rear_wheel.z",
+        "body.z_dot", "body.theta_dot", "front_wheel.z_dot", "rear_wheel.z_dot",
+        "front_suspension.z", "rear_suspension.z",
+    )  # fmt: skip
+    assert sys.state_units[:2] == ("m", "rad") and sys.state_units[5] == "rad/s"
     # static element forces balance gravity: G^T f = F_gravity
-    np.testing.assert_allclose(tab.G.T @ tab.static_force, tab.gravity_force, atol=1e-6)
+    np.testing.assert_allclose(sys.G.T @ sys.static_force, sys.gravity_force, atol=1e-6)
+    # the static state is at rest and the reference right-hand side vanishes there
+    xd = sys.rhs(0.0, sys.x_static, np.zeros(2), np.zeros(2))
+    assert np.max(np.abs(xd)) < 1e-9
+    assert assemble(car, speed=20.0) is sys  # cached per (model, speed)
+
+
+def test_equilibrium_is_not_written_into_parameters():
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.5)
+    assert not any("d_static" in k for k in car.parameters())
+    with pytest.raises(UnknownParameterError):
+        car.replace({"front_suspension.d_static": 0.1})
+    sys = assemble(car, speed=20.0)
+    # the Bouc-Wen parameter row carries the static deflection of the assembled equilibrium
+    i = sys.element_names.index("front_suspension")
+    assert sys.params[i][7] == pytest.approx(sys.equilibrium.deflections["front_suspension"])
+
+
+def test_preloaded_spring_without_gravity_is_in_equilibrium():
+    # regression (seed 004 reading "static preload without gravity"): the equilibrium is solved
+    # whatever the gravity, so a preload k0 moves the body before the run starts
+    from ridelab.model import PolynomialSpring
+
+    model = VehicleModel(
+        name="preload",
+        bodies=(PointMass(name="body", mass=100.0),),
+        elements=(PolynomialSpring(name="s", top=at("body"), bottom=road("r"), k0=-500.0, k1=1e4),),
+        road_inputs=(RoadInput("r"),),
+        gravity=0.0,
+    )
+    eq = static_equilibrium(model)
+    assert eq.q[0] == pytest.approx(0.05, rel=1e-12)
+    sys = assemble(model)
+    assert np.max(np.abs(sys.rhs(0.0, sys.x_static, [0.0], [0.0]))) < 1e-9
+
+
+def test_initial_state_by_name_and_array():
+    sys = assemble(rl.preset("bifurcation-quarter-car"))
+    x = sys.initial_state({"body.z": -0.47, "body.z_dot": -2.29})
+    assert x[0] == -0.47 and x[2] == -2.29 and x[1] == sys.x_static[1]
+    np.testing.assert_array_equal(sys.initial_state(x), x)
+    with pytest.raises(ParameterError, match="no state 'body.y'.*body.z_dot"):
+        sys.initial_state({"body.y": 0.0})
+    with pytest.raises(ParameterError, match=r"shape \(3,\)"):
+        sys.initial_state([0.0, 0.0, 0.0])
+    with pytest.raises(ParameterTypeError):
+        sys.initial_state({"body.z": "1"})
 
 
 def test_replace_with_parameter_paths_is_immutable_and_validated():

@@ -27,11 +27,12 @@ def test_speed_type(half_car, seed_road):
 @pytest.mark.parametrize(
     ("f", "match"),
     [
-        ([], "non-empty"),
+        ([], "at least 2 frequencies"),
+        ([5.0], "at least 2 frequencies"),  # one point would integrate to an RMS of 0
         ([1.0, 3.0, 2.0], "strictly increasing"),
         ([-1.0, 1.0], ">= 0"),
         ([[1.0, 2.0]], "1-D"),
-        ([1.0, np.inf], "non-finite"),
+        ([1.0, np.inf], r"f\[1\] = .*inf.*must be finite"),
     ],
 )
 def test_bad_frequencies(half_car, seed_road, fn, f, match):

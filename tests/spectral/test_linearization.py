@@ -24,7 +24,7 @@ def test_bouc_wen_converges_and_is_consistent(seed_road, f_std, alpha):
     el = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, tol=1e-6)
     assert el.converged and el.epsilon < 1e-6
     assert el.iterations == len(el.history) > 2
-    hist = el.to_dataframe()
+    hist = el.history_dataframe()
     assert hist["epsilon"].iloc[-1] == el.epsilon
     # fixed point: the element stats of the final response give back its coefficients
     e = el.system.model.element("front_suspension")
@@ -75,7 +75,7 @@ def test_polynomial_spring_quarter_car_with_means(f_std):
     assert el.converged
     st = el.element_stats["suspension"]
     eq = rl.model.static_equilibrium(car, speed=20.0)
-    e = eq.model.element("suspension")
+    e = car.element("suspension")
     s = np.sqrt(st.cov[0, 0])
     d0 = st.mean[0]
     # E[∂f/∂δ] of f = k0 + k1 d + k2 d² + k3 d³ for d ~ N(d0, s²)

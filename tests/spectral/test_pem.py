@@ -155,12 +155,15 @@ def test_result_contents(half_car, seed_road, f_std):
     assert 0.9 < res.peak_frequency["sws_front"] < 1.2
     df = res.to_dataframe()
     assert df.shape == (f_std.size, 1 + len(res.outputs))
-    assert "sws_front [(m)^2/Hz]" in df.columns
+    assert "sws_front [(m)^2/Hz]" in df.columns and df.columns[0] == "f [Hz]"
     assert res.state_cov.shape == (8, 8)
     assert res.state_names[0] == "body.z"
     s = res.summary()
     assert s["rms"]["sws_front"] == res.rms["sws_front"]
-    da = res.to_xarray()
+    assert s["std"] == res.std and s["mean"]["sws_front"] == 0.0
+    ds = res.to_xarray()
+    assert ds["sws_front"].dims == ("f",) and ds.sizes["f"] == f_std.size
+    da = res.cross_psd_xarray()
     assert da.dims == ("f", "output", "output2") and da.sizes["f"] == f_std.size
 
 

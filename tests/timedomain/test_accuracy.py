@@ -70,7 +70,7 @@ def test_rk4_dopri5_solve_ivp_agree_on_rms(bouc_wen_runs, output):
 def test_hysteresis_is_active_in_the_agreement_case(bouc_wen_runs):
     """The cross-check exercises the Bouc–Wen state (not a linear spring in disguise)."""
     sim = bouc_wen_runs["rk4"]
-    col = sim.state_names.index("front_suspension.u [m]")
+    col = sim.state_names.index("front_suspension.z")
     u = sim.states[:, col]
     assert np.ptp(u) > 1e-3  # the hysteretic variable moves by millimetres
 
@@ -93,7 +93,7 @@ def _energy(sim, car):
     ms, mu = 250.0, 35.0
     ks, kt = 16000.0, 160000.0
     zs, zu = sim.outputs["body_disp"], sim.outputs["wheel_disp"]
-    i = sim.state_names.index("body.z_dot [m/s]")
+    i = sim.state_names.index("body.z_dot")
     vs, vu = sim.states[:, i], sim.states[:, i + 1]
     return 0.5 * ms * vs**2 + 0.5 * mu * vu**2 + 0.5 * ks * (zs - zu) ** 2 + 0.5 * kt * zu**2
 
@@ -185,7 +185,7 @@ def test_step_on_a_node_gives_a_finite_damper_impulse(make_quarter_car):
     car = make_quarter_car(ct=300.0)
     step = rl.road.step(0.01, time=0.1)
     sim = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3)
-    i = sim.state_names.index("wheel.z_dot [m/s]")
+    i = sim.state_names.index("wheel.z_dot")
     dv = np.max(np.abs(np.diff(sim.states[:, i])))
     # impulse c·H on the wheel mass: Δv ≈ 300·0.01/35 m/s, plus the spring part
     assert dv < 3 * 300.0 * 0.01 / 35.0 + 0.05

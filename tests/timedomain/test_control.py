@@ -7,11 +7,21 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import ParameterError
-from ridelab.model import LinearSpringDamper, PointMass, RoadInput, Tyre, VehicleModel, at, road
+from ridelab.model import (
+    LinearSpringDamper,
+    PIDActuator,
+    PointMass,
+    RoadInput,
+    SemiActiveDamper,
+    SemiActiveMRDamper,
+    Tyre,
+    VehicleModel,
+    at,
+    road,
+)
 from ridelab.model.builders import quarter_car_outputs
 from ridelab.model.elements import SpencerMRDamper
 from ridelab.model.ports import Port
-from ridelab.simulate import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
 
 SKY = Port(())  # a port with no terms: the inertial frame
 
@@ -80,7 +90,7 @@ def test_skyhook_lowers_body_acceleration_groundhook_lowers_tyre_load(profile):
     assert _rms(ground, "dtl") < _rms(sky, "dtl")
     # dissipative: the damper force always opposes the deflection rate
     i = sky.element_names.index("damper")
-    col = sky.state_names.index("body.z_dot [m/s]")
+    col = sky.state_names.index("body.z_dot")
     rate = sky.states[:, col] - sky.states[:, col + 1]
     assert np.all(sky.forces[:, i] * rate >= -1e-9)
 
@@ -97,7 +107,7 @@ def test_on_off_skyhook_uses_only_the_two_damping_levels(profile):
         **KW,
     )
     i = sim.element_names.index("damper")
-    col = sim.state_names.index("body.z_dot [m/s]")
+    col = sim.state_names.index("body.z_dot")
     rate = sim.states[:, col] - sim.states[:, col + 1]
     ok = np.abs(rate) > 1e-6
     c = sim.forces[ok, i] / rate[ok]
@@ -126,7 +136,7 @@ def test_pid_integral_state_and_saturation(profile):
     sim = rl.simulate(car, profile, **KW)
     i = sim.element_names.index("actuator")
     assert np.max(np.abs(sim.forces[:, i])) == pytest.approx(400.0)
-    col = sim.state_names.index("actuator.integral [m*s]")
+    col = sim.state_names.index("actuator.integral")
     y = sim.outputs["body_disp"]
     integ = np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1])) * 1e-3])
     np.testing.assert_allclose(sim.states[:, col], integ, atol=1e-6)
@@ -152,8 +162,7 @@ def test_semi_active_mr_damper(profile):
     acceleration drops; the compiled closed loop equals RK4 on the python force laws. (The
     Spencer model is stiff — dt = 50 µs — and the on–off law chatters, which stalls adaptive
     integrators.)"""
-    from ridelab.simulate._system import build_arrays, sample_road
-    from ridelab.simulate.core import reference_rhs
+    from ridelab.timedomain.excitation import sample_road
 
     b, w = at("body"), at("wheel")
     kw = dict(speed=20.0, duration=1.5, dt=5e-5)
@@ -166,7 +175,7 @@ def test_semi_active_mr_damper(profile):
         _car(SpencerMRDamper(name="damper", top=b, bottom=w, scale=0.1)), profile, **kw
     )
     np.testing.assert_allclose(off.states[:, :4], ref.states[:, :4], atol=1e-10)
-    ui = off.state_names.index("damper.u [V]")
+    ui = off.state_names.index("damper.u")
     assert np.all(off.states[:, ui] == 0.0)
     car = _car(
         SemiActiveMRDamper(name="damper", top=b, bottom=w, c_sky=3000.0, v_max=2.0, scale=0.1)
@@ -177,16 +186,15 @@ def test_semi_active_mr_damper(profile):
     assert _rms(on, "body_acc", 10000) < _rms(off, "body_acc", 10000)
     # RK4 on the python reference right-hand side, 0.1 s
     dt, n = 5e-5, 2000
-    arrays = build_arrays(car, speed=20.0)
+    system = rl.assemble(car, speed=20.0)
     t_nodes = 0.5 * dt * np.arange(2 * n + 1)
-    R, RD = sample_road(profile, arrays, t_nodes, speed=20.0, start=float(profile.x[0]))
-    rhs = reference_rhs(car, arrays, 20.0)
-    x = arrays.x0.copy()
+    R, RD = sample_road(profile, system, t_nodes, speed=20.0, start=float(profile.x[0]))
+    x = system.initial_state()
     for k in range(n):
         i = 2 * k
-        k1 = rhs(x, R[i], RD[i])
-        k2 = rhs(x + 0.5 * dt * k1, R[i + 1], RD[i + 1])
-        k3 = rhs(x + 0.5 * dt * k2, R[i + 1], RD[i + 1])
-        k4 = rhs(x + dt * k3, R[i + 2], RD[i + 2])
+        k1 = system.rhs(0.0, x, R[i], RD[i])
+        k2 = system.rhs(0.0, x + 0.5 * dt * k1, R[i + 1], RD[i + 1])
+        k3 = system.rhs(0.0, x + 0.5 * dt * k2, R[i + 1], RD[i + 1])
+        k4 = system.rhs(0.0, x + dt * k3, R[i + 2], RD[i + 2])
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     np.testing.assert_allclose(on.states[n], x, rtol=1e-8, atol=1e-10)

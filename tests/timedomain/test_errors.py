@@ -107,7 +107,7 @@ def test_negative_damping_diverges_with_time_and_state():
         with pytest.raises(DivergenceError, match=r"at t = .* s.*state: body\.z") as info:
             rl.simulate(car, b, speed=10.0, duration=30.0, dt=1e-3, method=method)
         assert 0 < info.value.t < 30.0
-        assert "body.z [m]" in info.value.state
+        assert "body.z" in info.value.state
 
 
 def test_softening_spring_escape_is_reported_not_nan():

@@ -1,5 +1,6 @@
-"""Contract: the compiled element laws equal the python ``force``/``state_rate`` of every
-element type (reference and compiled backends agree)."""
+"""Contract: the compiled element laws (the registry's ``law``, compiled by numba) equal the
+python ``force``/``state_rate`` of every element type (reference and compiled backends
+agree)."""
 
 from __future__ import annotations
 
@@ -7,9 +8,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from ridelab.model import at
 from ridelab.model.elements import (
+    ELEMENT_KINDS,
     ELEMENT_TYPES,
     BoucWenSpring,
     CubicSpringDamper,
@@ -25,7 +28,6 @@ from ridelab.model.elements.control import (
     SemiActiveDamper,
     SemiActiveMRDamper,
 )
-from ridelab.simulate import _kernels as K
 
 T, B = at("body"), at("wheel")
 
@@ -61,7 +63,6 @@ EXAMPLES = {
         beta=50.0,
         gamma=30.0,
         n=1.0,
-        d_static=-0.05,
     ),
     SpencerMRDamper: SpencerMRDamper(name="e", top=T, bottom=B, voltage=1.5, x0=0.01),
     SemiActiveDamper: SemiActiveDamper(
@@ -90,27 +91,25 @@ def test_every_element_type_has_an_example():
     assert set(EXAMPLES) == set(ELEMENT_TYPES) | set(CONTROL_ELEMENT_TYPES)
 
 
+#: the static deflection every law is evaluated about (only Bouc–Wen reads it)
+STATIC = -0.05
+_LAWS = {k.cls: (k, njit(error_model="numpy")(k.law)) for k in ELEMENT_KINDS}
+
+
 def _compiled(e, d, v, z, y, ydot, speed):
-    p = np.zeros(K.N_PAR)
-    row = e.parameter_row(speed=speed).astype(float)
-    p[: row.size] = row
-    zz = list(z) + [0.0, 0.0, 0.0]
-    assert K.n_states_of(e.type_code) == e.n_states
-    if e.type_code == 10:
-        f, *rates = K.mr_semi_active(*p, d, v, ydot, zz[0], zz[1], zz[2])
-        return f, np.array(rates)
-    f, r0, r1 = K.element_force(e.type_code, *p[:10], d, v, y, ydot, zz[0], zz[1])
-    return f, np.array([r0, r1])[: e.n_states]
+    kind, law = _LAWS[type(e)]
+    row = e.parameter_row(speed=speed, static=STATIC).astype(float)
+    assert row.size == kind.n_params and len(z) == kind.n_states == e.n_states
+    sens = (y, ydot) if kind.control else (0.0, 0.0)
+    f, *rates = law(*row, d, v, *sens, *z)
+    return f, np.array(rates)
 
 
 def _reference(e, d, v, z, y, ydot, speed):
     zz = np.asarray(z, float) if e.n_states else None
-    if e.type_code >= 8:
-        f = float(e.force(d, v, zz, speed=speed, y=y, ydot=ydot))
-        rate = e.state_rate(d, v, zz, y=y, ydot=ydot) if e.n_states else np.zeros(0)
-    else:
-        f = float(e.force(d, v, zz, speed=speed))
-        rate = e.state_rate(d, v, zz) if e.n_states else np.zeros(0)
+    kw = {"y": y, "ydot": ydot} if e.sensor_port is not None else {}
+    f = float(e.force(d, v, zz, speed=speed, static=STATIC, **kw))
+    rate = e.state_rate(d, v, zz, **kw) if e.n_states else np.zeros(0)
     return f, np.asarray(rate, float).reshape(-1)
 
 
@@ -194,4 +193,4 @@ def test_control_elements_pass_the_two_port_contract(element):
     if element.passive:
         assert element.describing_function(0.01, 2 * np.pi * 2.0).imag >= 0
     row = element.parameter_row()
-    assert row.ndim == 1 and row.size <= K.N_PAR
+    assert row.ndim == 1 and row.size == _LAWS[type(element)][0].n_params

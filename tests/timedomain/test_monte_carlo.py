@@ -106,8 +106,11 @@ def test_psd_integrates_to_mean_square_and_has_bands(ensemble):
         assert np.all(lo <= mc.psd[o]) and np.all(mc.psd[o] <= hi)
     assert mc.weighted_rms["body_acc"] < mc.rms["body_acc"]
     assert mc.discard > 0
-    df_ = mc.to_dataframe()
+    df_ = mc.statistics_dataframe()
     assert set(OUTS) <= set(df_.index)
+    for o in OUTS:  # rms² = mean² + std²
+        assert mc.rms[o] ** 2 == pytest.approx(mc.mean[o] ** 2 + mc.std[o] ** 2, rel=1e-9)
+    assert f"{OUTS[0]} [({mc.units[OUTS[0]]})^2/Hz]" in mc.to_dataframe().columns
 
 
 def test_bad_ensemble_input():

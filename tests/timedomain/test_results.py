@@ -23,8 +23,8 @@ def test_shapes_labels_and_units(sim):
     assert sim.t[-1] == pytest.approx(4.0)
     assert set(sim.outputs) == set(rl.preset("seed000-calibrated-half-car").output_names)
     assert sim.states.shape == (4001, len(sim.state_names)) == (4001, 10)
-    assert sim.state_names[0] == "body.z [m]"
-    assert "front_suspension.u [m]" in sim.state_names
+    assert sim.state_names[0] == "body.z" and sim.state_units[0] == "m"
+    assert "front_suspension.z" in sim.state_names
     assert sim.units["body_acc_front"] == "m/s^2"
     assert sim.road.shape == (4001, 2)
     assert sim.forces.shape == (4001, 4)
@@ -49,7 +49,7 @@ def test_outputs_are_deviations_and_contact_forces_absolute(sim):
         sim.outputs["tyre_force_front"], static + sim.outputs["dtl_front"], rtol=1e-12
     )
     # acceleration output equals the derivative of the velocity state
-    i = sim.state_names.index("body.z_dot [m/s]")
+    i = sim.state_names.index("body.z_dot")
     num = np.gradient(sim.states[:, i], sim.t)
     np.testing.assert_allclose(num[10:-10], sim.outputs["body_acc_cg"][10:-10], atol=0.02)
 
@@ -60,7 +60,7 @@ def test_dataframe_xarray_and_plot(sim, tmp_path):
     assert "body_acc_front [m/s^2]" in df.columns
     assert len(df) == sim.t.size
     df2 = sim.to_dataframe(states=True)
-    assert "body.z [m]" in df2.columns
+    assert "state.body.z [m]" in df2.columns
     ds = sim.to_xarray()
     assert ds["sws_front"].attrs["units"] == "m"
     import matplotlib

@@ -97,7 +97,7 @@ def test_frf_bad_input():
         rl.frequency_response(car, [1.0, 2.0], ["body_acc_front"])
     with pytest.raises(ParameterError, match="strictly increasing"):
         rl.frequency_response(car, [2.0, 1.0])
-    with pytest.raises(ParameterError, match="non-empty"):
+    with pytest.raises(ParameterError, match="at least 1 frequency"):
         rl.frequency_response(car, [])
     with pytest.raises(ParameterError, match="speed"):
         rl.modes(car, speed=-1.0)

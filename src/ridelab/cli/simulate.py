@@ -87,7 +87,7 @@ def run_simulation(
                 "ensemble": mc.summary(),
             }
         )
-        mc.to_dataframe().to_csv(out / "ensemble_rms.csv")
+        mc.statistics_dataframe().to_csv(out / "ensemble_rms.csv")
         cols = {"f [Hz]": mc.f}
         for k, v in mc.psd.items():
             cols[f"{k} PSD [({mc.units[k]})^2/Hz]"] = v

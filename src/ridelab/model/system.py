@@ -524,7 +524,9 @@ def _assemble(model: VehicleModel, speed: float) -> AssembledSystem:
     )
     for k, row in zip(kinds, rows, strict=True):
         if row.size != k.n_params:  # pragma: no cover - a programming error
-            raise ModelError(f"{k.name}: parameter row of {row.size} values, law reads {k.n_params}")
+            raise ModelError(
+                f"{k.name}: parameter row of {row.size} values, its law reads {k.n_params}"
+            )
     names, units = [], []
     for b in model.bodies:
         names += list(b.dofs)

@@ -10,7 +10,8 @@ A result is a frozen, labelled value:
     the canonical form: an :class:`xarray.Dataset` of the result's arrays, one variable per
     output where that applies, units in each variable's ``attrs["units"]``;
 ``to_dataframe()``
-    derived from it (``to_xarray().to_dataframe()``, columns named ``"name [unit]"``);
+    derived from it (``to_xarray().to_dataframe()``, the coordinates as the first columns,
+    every column named ``"name [unit]"``);
 ``summary()``
     every scalar result, JSON-friendly, in one key vocabulary (:data:`SUMMARY_KEYS`), the
     dictionary the CLI and the scenario runner write;
@@ -107,19 +108,15 @@ class Result(ABC):
         """The canonical labelled form (an :class:`xarray.Dataset`)."""
 
     def to_dataframe(self):
-        """:meth:`to_xarray` as a pandas DataFrame, columns ``"name [unit]"``."""
+        """:meth:`to_xarray` as a pandas DataFrame: the coordinates first, then the
+        variables, every column named ``"name [unit]"``."""
         ds = self.to_xarray()
-        df = ds.to_dataframe()
+        df = ds.to_dataframe().reset_index()
         cols = {}
         for c in df.columns:
-            unit = ds[c].attrs.get("units", "") if c in ds else ""
+            unit = ds[c].attrs.get("units", "") if c in ds.variables else ""
             cols[c] = f"{c} [{unit}]" if unit else c
-        df = df.rename(columns=cols)
-        df.index.names = [
-            f"{n} [{ds[n].attrs['units']}]" if n in ds.coords and ds[n].attrs.get("units") else n
-            for n in df.index.names
-        ]
-        return df
+        return df.rename(columns=cols)
 
     @abstractmethod
     def summary(self) -> dict[str, Any]:

@@ -84,7 +84,8 @@ class ModesResult(Result):
                      "damped_frequencies_hz", "damping_ratios", "real_eigenvalues"):  # fmt: skip
             object.__setattr__(self, name, frozen_array(getattr(self, name)))
         object.__setattr__(self, "damped_shapes", frozen_array(self.damped_shapes, complex))
-        object.__setattr__(self, "static_tyre_loads", MappingProxyType(dict(self.static_tyre_loads)))
+        loads = MappingProxyType(dict(self.static_tyre_loads))
+        object.__setattr__(self, "static_tyre_loads", loads)
         object.__setattr__(self, "units", MappingProxyType(dict(self.units)))
 
     def to_xarray(self):

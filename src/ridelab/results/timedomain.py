@@ -317,6 +317,26 @@ class MonteCarloResult(Result):
                    "speed_m_s": self.speed},  # fmt: skip
         )
 
+    def statistics_dataframe(self):
+        """One row per output: unit, mean, std, RMS with its confidence bounds and the
+        Wk-weighted RMS (pandas)."""
+        import pandas as pd
+
+        rows = [
+            {
+                "output": k,
+                "unit": self.units.get(k, ""),
+                "mean": self.mean[k],
+                "std": self.std[k],
+                "rms": self.rms[k],
+                "rms_lo": self.rms_ci[k][0],
+                "rms_hi": self.rms_ci[k][1],
+                "weighted_rms": self.weighted_rms.get(k, np.nan),
+            }
+            for k in self.outputs
+        ]
+        return pd.DataFrame(rows).set_index("output")
+
     def summary(self) -> dict:
         """JSON-friendly scalars."""
         return {

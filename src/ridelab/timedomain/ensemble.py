@@ -18,7 +18,9 @@ from ridelab.timedomain.integrators import RK4, failure
 __all__ = ["monte_carlo", "transient_time"]
 
 
-def transient_time(model: VehicleModel | AssembledSystem, *, speed: float, duration: float) -> float:
+def transient_time(
+    model: VehicleModel | AssembledSystem, *, speed: float, duration: float
+) -> float:
     """The default transient discarded by :func:`monte_carlo`, s.
 
     ``5/σ_min`` — five time constants of the slowest decaying mode of the model linearized

@@ -10,9 +10,9 @@ from ridelab import validation as V
 from ridelab.errors import ParameterTypeError
 from ridelab.model.system import assemble
 from ridelab.model.vehicle import VehicleModel
+from ridelab.results.timedomain import SimulationResult
 from ridelab.timedomain.excitation import check_time_grid, default_start
 from ridelab.timedomain.integrators import METHODS, Integrator, from_method
-from ridelab.results.timedomain import SimulationResult
 
 __all__ = ["simulate", "METHODS"]
 

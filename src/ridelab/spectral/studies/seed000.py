@@ -349,7 +349,7 @@ def run_seed000(
         "table4": pd.DataFrame(t4),
         "table5": pd.DataFrame(t5),
     }
-    histories = {a: el.to_dataframe() for a, el in nonlinear.items()}
+    histories = {a: el.history_dataframe() for a, el in nonlinear.items()}
     notes = (
         f"vehicle: preset {preset_name!r}"
         + (
