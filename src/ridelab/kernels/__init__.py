@@ -234,3 +234,93 @@ class Kernel:
             X,
         )
         return int(status), int(k), X
+
+    # --- periodic forcing -------------------------------------------------------------------
+    def periodic(
+        self, x0, n_periods, steps, period, R, RD, LOAD, *, record_from, out_every=1,
+        outputs=None, lyapunov=False, eps=1e-8, limit=1e3,
+    ):  # fmt: skip
+        """RK4 over ``n_periods`` periods of a periodic forcing sampled at the RK4 nodes of one
+        period (``R``, ``RD``, ``LOAD`` of ``2·steps + 1`` rows).
+
+        Returns
+        -------
+        status, failed_period : int
+        sections : ndarray, shape (n_rec, n_x)
+            States at ``t = kT`` of the recorded periods ``k = record_from …``.
+        X, Y : ndarray
+            States and outputs every ``out_every`` steps of the recorded periods.
+        growth : ndarray, shape (n_rec,)
+            Log growth of a tangent vector over each recorded period (``lyapunov``), -.
+        x_last : ndarray, shape (n_x,)
+            The final (or failing) state.
+        """
+        co = self.outputs(outputs)
+        n_rec = n_periods - record_from
+        n_row = n_rec * ((steps + out_every - 1) // out_every)
+        nx = self.system.n_x
+        P = np.empty((n_rec, nx))
+        X = np.empty((n_row, nx))
+        Y = np.empty((n_row, len(co.names)))
+        growth = np.zeros(n_rec)
+        xlast = np.empty(nx)
+        qs, fs = self._common()
+        status, k = self.module.periodic(
+            np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
+            float(period) / steps, R, RD, LOAD, self.pv, float(limit), qs, fs, co.Sp, co.Si,
+            co.Sv, co.y0, int(record_from), int(out_every), bool(lyapunov), float(eps), P, X,
+            Y, growth, xlast,
+        )  # fmt: skip
+        return int(status), int(k), P, X, Y, growth, xlast
+
+    def periodic_batch(self, X0, n_periods, steps, period, R, RD, LOAD, *, record_from,
+                       limit=1e3):  # fmt: skip
+        """:meth:`periodic` for many initial states in parallel, sections only:
+        ``(status, sections)`` with ``sections`` of shape (m, n_rec, n_x)."""
+        X0 = np.ascontiguousarray(X0, dtype=float)
+        m = X0.shape[0]
+        P = np.empty((m, n_periods - record_from, self.system.n_x))
+        status = np.zeros(m, dtype=np.int64)
+        self.module.periodic_batch(
+            X0, int(n_periods), int(steps), float(period) / steps, R, RD, LOAD, self.pv,
+            float(limit), int(record_from), P, status,
+        )  # fmt: skip
+        return status, P
+
+    def monodromy(self, x0, steps, period, R, RD, LOAD, *, eps=1e-6, limit=1e3):
+        """One period from ``x0`` with its monodromy matrix: ``(status, x_T, Φ)``."""
+        nx = self.system.n_x
+        xT = np.empty(nx)
+        PHI = np.full((nx, nx), np.nan)
+        status = self.module.monodromy(
+            np.ascontiguousarray(x0, dtype=float), int(steps), float(period) / steps, R, RD,
+            LOAD, self.pv, float(limit), float(eps), xT, PHI,
+        )  # fmt: skip
+        return int(status), xT, PHI
+
+    def evaluate(self, X, R, RD, LOAD=None):
+        """The right-hand side at many states (rows): ``(ok, Ẋ, F)``."""
+        X = np.ascontiguousarray(X, dtype=float)
+        m = X.shape[0]
+        if LOAD is None:
+            LOAD = np.zeros((m, self.system.n_dof))
+        XD = np.empty_like(X)
+        F = np.empty((m, self.system.n_elements))
+        ok = self.module.evaluate(
+            X, np.ascontiguousarray(R, float), np.ascontiguousarray(RD, float),
+            np.ascontiguousarray(LOAD, float), self.pv, XD, F,
+        )  # fmt: skip
+        return bool(ok), XD, F
+
+    def jacobian(self, X, R, RD, LOAD=None, *, eps=1e-7):
+        """``∂ẋ/∂x`` at many states by central differences: shape (m, n_x, n_x)."""
+        X = np.ascontiguousarray(X, dtype=float)
+        m, nx = X.shape
+        if LOAD is None:
+            LOAD = np.zeros((m, self.system.n_dof))
+        J = np.empty((m, nx, nx))
+        self.module.jacobian(
+            X, np.ascontiguousarray(R, float), np.ascontiguousarray(RD, float),
+            np.ascontiguousarray(LOAD, float), self.pv, float(eps), J,
+        )  # fmt: skip
+        return J

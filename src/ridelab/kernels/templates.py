@@ -414,4 +414,231 @@ def newmark(x0, dt, n_steps, save_every, R, RD, pv, load, limit, tol, max_iter, 
         if st != OK:
             return st, k
     return OK, n_steps
+
+
+# ---------------------------------------------------------------------- periodic forcing
+# A periodic forcing is sampled once at the RK4 nodes of one period (rows 0 … 2·steps of R, RD
+# and LOAD: road elevation, rate and generalized load at t = j·T/(2·steps)); every period
+# reuses the same samples, so the forcing clock restarts exactly at t = kT.
+
+
+@njit(inline="always", **_JIT)
+def rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f):
+    """One RK4 step of length h from x (in place) over the nodes 2j, 2j+1, 2j+2 of the period
+    samples. Returns False when a body mass became non-positive."""
+    nx = N_X
+    ok = True
+    for s in range(4):
+        if s == 0:
+            for i in range(nx):
+                xt[i] = x[i]
+        else:
+            a = _RK4_A[s] * h
+            for i in range(nx):
+                xt[i] = x[i] + a * kk[(s - 1) * nx + i]
+        node = 2 * j + _RK4_NODE[s]
+        ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+    h6 = h / 6.0
+    for i in range(nx):
+        x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+    return ok
+
+
+@njit(**_JIT)
+def periodic(x0, n_periods, steps, h, R, RD, LOAD, pv, limit, qs, fs, Sp, Si, Sv, y0,
+             record_from, out_every, lyapunov, eps, P_out, X_out, Y_out, lle_out, xlast):
+    """RK4 over n_periods periods (steps per period, step h = T/steps) of a periodic forcing.
+
+    For the recorded periods k = record_from … n_periods − 1: P_out[k − record_from] is the
+    stroboscopic (Poincaré) state at t = kT; every out_every-th step the state and the outputs
+    go to X_out and Y_out; with lyapunov, lle_out[k − record_from] is the log growth of a
+    tangent vector over period k — the variational equation integrated with the RK4 stages,
+    each stage's tangent derivative by a directional finite difference of the right-hand side
+    (step eps), the vector renormalized after every step (Benettin). xlast receives the final
+    (or failing) state. Returns (status, failed_period).
+    """
+    pars = unpack(pv)
+    nx = N_X
+    x = x0.copy()
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
+    f = np.empty(N_EL)
+    sig = np.empty(N_SIG)
+    v = np.empty(nx)
+    vt = np.empty(nx)
+    kv = np.empty(4 * nx)
+    xp = np.empty(nx)
+    fp = np.empty(4 * nx)
+    fq = np.empty(N_EL)
+    for i in range(nx):
+        v[i] = 1.0 / np.sqrt(nx)
+    row = 0
+    for k in range(n_periods):
+        rec = k >= record_from
+        if rec:
+            for i in range(nx):
+                P_out[k - record_from, i] = x[i]
+        growth = 0.0
+        for j in range(steps):
+            if rec and j % out_every == 0:
+                node = 2 * j
+                rhs(x, 0, R[node], RD[node], LOAD[node], pars, kk, 0, f)
+                for i in range(nx):
+                    X_out[row, i] = x[i]
+                outputs_at(x, kk, 0, f, R[node], RD[node], qs, fs, Sp, Si, Sv, y0, sig,
+                           Y_out, row)
+                row += 1
+            if lyapunov and rec:
+                ok = True
+                for s in range(4):
+                    if s == 0:
+                        for i in range(nx):
+                            xt[i] = x[i]
+                            vt[i] = v[i]
+                    else:
+                        a = _RK4_A[s] * h
+                        for i in range(nx):
+                            xt[i] = x[i] + a * kk[(s - 1) * nx + i]
+                            vt[i] = v[i] + a * kv[(s - 1) * nx + i]
+                    node = 2 * j + _RK4_NODE[s]
+                    ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+                    for i in range(nx):
+                        xp[i] = xt[i] + eps * vt[i]
+                    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
+                    for i in range(nx):
+                        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
+                h6 = h / 6.0
+                norm = 0.0
+                for i in range(nx):
+                    x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i]
+                                  + kk[3 * nx + i])
+                    v[i] += h6 * (kv[i] + 2.0 * kv[nx + i] + 2.0 * kv[2 * nx + i]
+                                  + kv[3 * nx + i])
+                    norm += v[i] * v[i]
+                norm = np.sqrt(norm)
+                growth += np.log(norm)
+                for i in range(nx):
+                    v[i] /= norm
+            else:
+                ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
+            st = BAD_MASS if not ok else check(x, limit)
+            if st != OK:
+                xlast[:] = x
+                return st, k
+        if lyapunov and rec:
+            lle_out[k - record_from] = growth
+    xlast[:] = x
+    return OK, n_periods
+
+
+@njit(parallel=True, **_JIT)
+def periodic_batch(X0, n_periods, steps, h, R, RD, LOAD, pv, limit, record_from, P_out,
+                   status):
+    """periodic() for many initial states in parallel (prange), sections only:
+    P_out[m, k − record_from] the state of trajectory m at t = kT; status[m] its status."""
+    nx = N_X
+    for m in prange(X0.shape[0]):
+        pars = unpack(pv)
+        x = X0[m].copy()
+        xt = np.empty(nx)
+        kk = np.empty(4 * nx)
+        f = np.empty(N_EL)
+        st = OK
+        for k in range(n_periods):
+            if k >= record_from:
+                for i in range(nx):
+                    P_out[m, k - record_from, i] = x[i]
+            for j in range(steps):
+                ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
+                st = BAD_MASS if not ok else check(x, limit)
+                if st != OK:
+                    break
+            if st != OK:
+                break
+        status[m] = st
+
+
+@njit(**_JIT)
+def monodromy(x0, steps, h, R, RD, LOAD, pv, limit, eps, xT, PHI):
+    """One period from x0 with the variational equation ∂x(T)/∂x0 (the monodromy matrix) in
+    PHI, every column by central finite differences of the right-hand side in the RK4 stages
+    (step eps). xT receives x(T). Returns the status."""
+    pars = unpack(pv)
+    nx = N_X
+    x = x0.copy()
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
+    f = np.empty(N_EL)
+    V = np.eye(nx)
+    vt = np.empty(nx)
+    kv = np.empty((4, nx, nx))
+    xp = np.empty(nx)
+    fp = np.empty(nx)
+    fm = np.empty(nx)
+    fq = np.empty(N_EL)
+    for j in range(steps):
+        ok = True
+        for s in range(4):
+            a = _RK4_A[s] * h
+            for i in range(nx):
+                xt[i] = x[i] + (a * kk[(s - 1) * nx + i] if s > 0 else 0.0)
+            node = 2 * j + _RK4_NODE[s]
+            ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+            for c in range(nx):
+                for i in range(nx):
+                    vt[i] = V[i, c] + (a * kv[s - 1, i, c] if s > 0 else 0.0)
+                for i in range(nx):
+                    xp[i] = xt[i] + eps * vt[i]
+                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, 0, fq)
+                for i in range(nx):
+                    xp[i] = xt[i] - eps * vt[i]
+                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fm, 0, fq)
+                for i in range(nx):
+                    kv[s, i, c] = (fp[i] - fm[i]) / (2.0 * eps)
+        h6 = h / 6.0
+        for i in range(nx):
+            x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+            for c in range(nx):
+                V[i, c] += h6 * (kv[0, i, c] + 2.0 * kv[1, i, c] + 2.0 * kv[2, i, c]
+                                 + kv[3, i, c])
+        st = BAD_MASS if not ok else check(x, limit)
+        if st != OK:
+            xT[:] = x
+            return st
+    xT[:] = x
+    PHI[:, :] = V
+    return OK
+
+
+@njit(**_JIT)
+def evaluate(X, R, RD, LOAD, pv, XD, F):
+    """The right-hand side at many states: XD[i] = ẋ(X[i]; R[i], RD[i], LOAD[i]), F[i] the
+    element forces. Returns False when a body mass became non-positive somewhere."""
+    pars = unpack(pv)
+    ok = True
+    for i in range(X.shape[0]):
+        ok &= rhs(X[i], 0, R[i], RD[i], LOAD[i], pars, XD[i], 0, F[i])
+    return ok
+
+
+@njit(**_JIT)
+def jacobian(X, R, RD, LOAD, pv, eps, J):
+    """J[i] = ∂ẋ/∂x at X[i] by central differences (step eps·max(1, |x_c|) per column)."""
+    pars = unpack(pv)
+    nx = N_X
+    xp = np.empty(nx)
+    fp = np.empty(nx)
+    fm = np.empty(nx)
+    f = np.empty(N_EL)
+    for i in range(X.shape[0]):
+        for c in range(nx):
+            for k in range(nx):
+                xp[k] = X[i, k]
+            hc = eps * max(1.0, abs(X[i, c]))
+            xp[c] = X[i, c] + hc
+            rhs(xp, 0, R[i], RD[i], LOAD[i], pars, fp, 0, f)
+            xp[c] = X[i, c] - hc
+            rhs(xp, 0, R[i], RD[i], LOAD[i], pars, fm, 0, f)
+            for k in range(nx):
+                J[i, k, c] = (fp[k] - fm[k]) / (2.0 * hc)
 '''
