@@ -102,6 +102,8 @@ class Equilibrium:
         Settled internal states of each element with internal states (its ``rest_states``).
     speed : float
         Vehicle speed used for speed-dependent elements, m/s.
+    stiffness_eigenvalue : float
+        Smallest eigenvalue of the static tangent stiffness matrix, N/m (> 0: stable).
     """
 
     q: np.ndarray
@@ -110,16 +112,26 @@ class Equilibrium:
     tyre_loads: dict[str, float]
     states: dict[str, np.ndarray]
     speed: float
+    stiffness_eigenvalue: float = np.inf
+
+    @property
+    def stable(self) -> bool:
+        """Whether the static tangent stiffness is positive definite."""
+        return self.stiffness_eigenvalue > 0
 
 
-def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibrium:
+def static_equilibrium(
+    model: VehicleModel, *, speed: float = 0.0, require_stable: bool = True
+) -> Equilibrium:
     """Solve ``Σ g_e f_e(δ_e) = F_gravity`` at rest on a flat road (scipy.optimize.root).
 
     Solved whatever the gravity: a preloaded element (a polynomial spring with ``k0 ≠ 0``)
     moves the equilibrium of a model without gravity too. Hysteretic elements carry the static
     load with their elastic stiffness (see :class:`~ridelab.model.elements.BoucWenSpring`).
     Raises :class:`EquilibriumError` when no equilibrium is found, a tyre is not loaded at rest
-    (models with gravity), or the equilibrium is unstable.
+    (models with gravity), or — with ``require_stable`` (default) — the equilibrium is
+    unstable; without it an unstable equilibrium (the saddle of a bistable oscillator) is
+    returned with ``stable`` False.
 
     Models are immutable values, so the solution is memoized per (model, speed); each call
     returns its own copies of the arrays and dictionaries.
@@ -130,6 +142,12 @@ def static_equilibrium(model: VehicleModel, *, speed: float = 0.0) -> Equilibriu
         eq = _memoized_equilibrium(model, float(speed))
     except TypeError:  # an unhashable (hand-built) model: solve without memoizing
         eq = _solve_equilibrium(model, float(speed))
+    if require_stable and not eq.stable:
+        raise EquilibriumError(
+            f"model {model.name!r}: the static equilibrium is not stable (smallest tangent "
+            f"stiffness eigenvalue {eq.stiffness_eigenvalue:.4g} N/m); check the spring "
+            "parameters"
+        )
     return dataclasses.replace(
         eq,
         q=eq.q.copy(),
@@ -197,11 +215,9 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
             )
     Ks = jac(q)
     lam = np.linalg.eigvalsh(0.5 * (Ks + Ks.T))
-    if lam.size and lam.min() <= 1e-9 * max(1.0, lam.max()):
-        raise EquilibriumError(
-            f"model {model.name!r}: the static equilibrium is not stable (smallest tangent "
-            f"stiffness eigenvalue {lam.min():.4g}); check the spring parameters"
-        )
+    lam_min = float(lam.min()) if lam.size else np.inf
+    if lam.size and lam_min <= 1e-9 * max(1.0, float(lam.max())):
+        lam_min = min(lam_min, 0.0)  # numerically singular counts as unstable
     return Equilibrium(
         q=q,
         deflections={e.name: float(di) for e, di in zip(els, d, strict=True)},
@@ -213,6 +229,7 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
             if e.n_states
         },
         speed=speed,
+        stiffness_eigenvalue=lam_min,
     )
 
 

@@ -16,6 +16,7 @@ from ridelab.model.ports import Port, at, dof, road
 from ridelab.model.vehicle import Output, RoadInput, VehicleModel
 
 __all__ = [
+    "forced_oscillator",
     "quarter_car",
     "half_car",
     "full_car",
@@ -369,4 +370,59 @@ def full_car(
         gravity=gravity,
         description=description,
         metadata=metadata or {},
+    )
+
+
+def forced_oscillator(
+    name: str = "oscillator",
+    *,
+    mass: float = 1.0,
+    k1: float = 1.0,
+    k3: float = 0.0,
+    c: float = 0.0,
+    gravity: float = 0.0,
+) -> VehicleModel:
+    """A single-DOF oscillator ``m x'' + c x' + k1 x + k3 x³ = F(t)`` built from elements —
+    the classic forced oscillators (Duffing, Ueda ``k1 = 0``, Duffing–Holmes ``k1 < 0``) for
+    the nonlinear analyses, driven by ``rl.HarmonicForce(at("mass"), …)``.
+
+    Body ``mass`` (DOF ``mass.z``) on a :class:`PolynomialSpring` ``spring`` (``k1``, ``k3``)
+    and a :class:`LinearSpringDamper` ``damper`` (``c``) to the ground (road input ``ground``,
+    kept at 0). Outputs ``disp`` (m), ``vel`` (m/s), ``acc`` (m/s²), ``spring_force`` (N).
+
+    Parameters
+    ----------
+    name : str
+        Model name.
+    mass : float
+        Mass, kg (> 0).
+    k1 : float
+        Linear stiffness, N/m (negative for a bistable oscillator).
+    k3 : float
+        Cubic stiffness, N/m³.
+    c : float
+        Viscous damping, N·s/m (>= 0).
+    gravity : float
+        Gravity, m/s² (0 by default: the oscillators of the literature have none).
+    """
+    from ridelab.model.elements import LinearSpringDamper, PolynomialSpring
+
+    top, ground = at("mass"), road("ground")
+    return VehicleModel(
+        name=name,
+        bodies=(PointMass(name="mass", mass=mass),),
+        elements=(
+            PolynomialSpring(name="spring", top=top, bottom=ground, k1=k1, k3=k3),
+            LinearSpringDamper(name="damper", top=top, bottom=ground, c=c),
+        ),
+        road_inputs=(RoadInput("ground"),),
+        outputs=(
+            Output("disp", "displacement", top, unit="m", description="displacement"),
+            Output("vel", "velocity", top, unit="m/s", description="velocity"),
+            Output("acc", "acceleration", top, unit="m/s^2", description="acceleration"),
+            Output("spring_force", "element_force", element="spring", unit="N",
+                   description="spring force (tension positive)"),  # fmt: skip
+        ),
+        gravity=gravity,
+        description="single-DOF forced oscillator m x'' + c x' + k1 x + k3 x^3 = F(t)",
     )

@@ -463,7 +463,9 @@ def _check_speed(speed) -> float:
     return v
 
 
-def assemble(model: VehicleModel, *, speed: float = 0.0) -> AssembledSystem:
+def assemble(
+    model: VehicleModel, *, speed: float = 0.0, require_stable: bool = True
+) -> AssembledSystem:
     """Assemble a model at a speed about its static equilibrium (cached per (model, speed)).
 
     Parameters
@@ -472,6 +474,10 @@ def assemble(model: VehicleModel, *, speed: float = 0.0) -> AssembledSystem:
         The model (immutable; the result is cached on it).
     speed : float
         Vehicle speed, m/s (>= 0): speed-dependent tyres and the wheels' delays.
+    require_stable : bool
+        Raise :class:`~ridelab.errors.EquilibriumError` when the static equilibrium is
+        unstable (default). The nonlinear periodic analyses pass False: a bistable oscillator's
+        saddle is a valid reference for states given explicitly.
 
     Returns
     -------
@@ -496,9 +502,12 @@ def assemble(model: VehicleModel, *, speed: float = 0.0) -> AssembledSystem:
     check_model(model)
     speed = _check_speed(speed)
     try:
-        return _assemble_cached(model, speed)
+        system = _assemble_cached(model, speed)
     except TypeError:  # an unhashable hand-built model: assemble without caching
-        return _assemble(model, speed)
+        system = _assemble(model, speed)
+    if require_stable:
+        static_equilibrium(model, speed=speed)  # memoized: raises if it is not stable
+    return system
 
 
 @functools.lru_cache(maxsize=64)
@@ -507,7 +516,7 @@ def _assemble_cached(model: VehicleModel, speed: float) -> AssembledSystem:
 
 
 def _assemble(model: VehicleModel, speed: float) -> AssembledSystem:
-    eq = static_equilibrium(model, speed=speed)
+    eq = static_equilibrium(model, speed=speed, require_stable=False)
     els = model.elements
     kinds = [kind_of(e) for e in els]
     G, H = _element_vectors(model)

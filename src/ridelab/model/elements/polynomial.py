@@ -42,8 +42,8 @@ def cubic_spring_damper_law(k3, c, d, v, ys, vs):
 class PolynomialSpring(MemorylessElement):
     """Polynomial spring ``f = k0 + k1·δ + k2·δ² + k3·δ³`` (tension-positive, δ in m).
 
-    Softening (``k3 < 0``) and asymmetric (``k2 ≠ 0``) laws are allowed; ``k0`` is a preload
-    (seed 004: −2316.4 N). Seed 002's softening spring ``ks1·d − ks3·d³`` is ``k1 = ks1``,
+    Softening (``k3 < 0``), asymmetric (``k2 ≠ 0``) and negative-stiffness (``k1 < 0``, a
+    bistable oscillator) laws are allowed; ``k0`` is a preload (seed 004: −2316.4 N). Seed 002's softening spring ``ks1·d − ks3·d³`` is ``k1 = ks1``,
     ``k3 = −ks3``.
 
     Parameters
@@ -51,7 +51,8 @@ class PolynomialSpring(MemorylessElement):
     k0 : float
         Force at zero deflection, N.
     k1 : float
-        Linear stiffness, N/m (>= 0).
+        Linear stiffness, N/m (negative for a bistable spring; the static equilibrium must
+        then be stable for the linear analyses).
     k2 : float
         Quadratic coefficient, N/m².
     k3 : float
@@ -59,7 +60,7 @@ class PolynomialSpring(MemorylessElement):
     """
 
     k0: float = param(0.0, unit="N", doc="preload at zero deflection")
-    k1: float = param(0.0, unit="N/m", rule="nonnegative", doc="linear stiffness")
+    k1: float = param(0.0, unit="N/m", doc="linear stiffness")
     k2: float = param(0.0, unit="N/m^2", doc="quadratic coefficient")
     k3: float = param(0.0, unit="N/m^3", doc="cubic coefficient")
     type_code: ClassVar[int] = 2
