@@ -43,8 +43,8 @@ class PolynomialSpring(MemorylessElement):
     """Polynomial spring ``f = k0 + k1·δ + k2·δ² + k3·δ³`` (tension-positive, δ in m).
 
     Softening (``k3 < 0``), asymmetric (``k2 ≠ 0``) and negative-stiffness (``k1 < 0``, a
-    bistable oscillator) laws are allowed; ``k0`` is a preload (seed 004: −2316.4 N). Seed 002's softening spring ``ks1·d − ks3·d³`` is ``k1 = ks1``,
-    ``k3 = −ks3``.
+    bistable oscillator) laws are allowed; ``k0`` is a preload (seed 004: −2316.4 N). Seed
+    002's softening spring ``ks1·d − ks3·d³`` is ``k1 = ks1``, ``k3 = −ks3``.
 
     Parameters
     ----------
