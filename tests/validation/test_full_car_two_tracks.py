@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 
 
 @pytest.mark.slow
@@ -19,5 +20,12 @@ def test_full_car_monte_carlo_contains_pem_for_every_output_kind():
     for name in names:
         lo, hi = mc.rms_ci[name]
         assert lo <= pem.rms[name] <= hi, (name, pem.rms[name], lo, hi)
+    record_agreement(
+        "full car, two tracks: Monte Carlo vs PEM RMS",
+        max(abs(2 * pem.rms[o] - sum(mc.rms_ci[o])) / np.ptp(mc.rms_ci[o]) for o in names),
+        1.0,
+        "PEM",
+        metric="|PEM − CI centre| / CI half-width (99 %)",
+    )
     # roll is excited only by the difference of the tracks: independent tracks give it
     assert pem.rms["roll_acc"] > pem.rms["pitch_acc"]

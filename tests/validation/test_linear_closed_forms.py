@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 from ridelab.errors import ParameterError, UnknownOutputError
 
 
@@ -14,6 +15,13 @@ def test_seed002_natural_frequencies_of_the_linear_part():
     m = rl.modes(rl.preset("bifurcation-quarter-car"), about="origin")
     assert m.about == "origin"
     np.testing.assert_allclose(m.frequencies_hz, [4.0132, 25.2471], atol=5e-5)
+    record_agreement(
+        "seed 002 natural frequencies",
+        max(abs(m.frequencies_hz - [4.0132, 25.2471])),
+        5e-5,
+        "seed 002's printed 4.0132 / 25.2471 Hz",
+        metric="max abs. difference, Hz",
+    )
 
 
 def test_seed002_frequencies_about_gravity_equilibrium_with_cubic_terms():
@@ -49,6 +57,12 @@ def test_damped_modes_of_sdof_like_quarter_car():
     lam = lam[np.argsort(np.abs(lam))]
     np.testing.assert_allclose(m.damped_frequencies_hz, lam.imag / (2 * np.pi), rtol=1e-10)
     np.testing.assert_allclose(m.damping_ratios, -lam.real / np.abs(lam), rtol=1e-10)
+    record_agreement(
+        "quarter-car damped modes",
+        max(abs(m.damping_ratios / (-lam.real / abs(lam)) - 1)),
+        1e-10,
+        "eigenvalues of hand-built matrices",
+    )
 
 
 def test_quarter_car_body_acceleration_transmissibility_closed_form():
@@ -61,6 +75,12 @@ def test_quarter_car_body_acceleration_transmissibility_closed_form():
     xu = zt / (-(w**2) * mu + zt + zs - zs**2 / (zs - w**2 * ms))
     xs = zs * xu / (zs - w**2 * ms)
     np.testing.assert_allclose(res["body_acc"][:, 0], -(w**2) * xs, rtol=1e-10)
+    record_agreement(
+        "quarter-car body-acceleration FRF",
+        max(abs(res["body_acc"][:, 0] / (-(w**2) * xs) - 1)),
+        1e-10,
+        "2-DOF closed form",
+    )
     np.testing.assert_allclose(res["sws"][:, 0], xs - xu, rtol=1e-10)
     np.testing.assert_allclose(res["dtl"][:, 0], -zt * (xu - 1.0), rtol=1e-10)
     assert res.H.shape == (f.size, 3, 1)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 
 pytestmark = pytest.mark.slow
 
@@ -63,6 +64,13 @@ def test_linear_half_car_mc_contains_pem():
     for o in HALF_CAR_OUTPUTS:
         lo, hi = ci[o]
         assert lo <= pem.rms[o] <= hi, (o, pem.rms[o], mc[o], ci[o])
+    record_agreement(
+        "linear half car: Monte Carlo vs PEM RMS",
+        max(abs(2 * pem.rms[o] - sum(ci[o])) / (ci[o][1] - ci[o][0]) for o in HALF_CAR_OUTPUTS),
+        1.0,
+        "PEM",
+        metric="|PEM − CI centre| / CI half-width (99 %)",
+    )
 
 
 @pytest.mark.parametrize("alpha", [0.9, 0.7, 0.5])
@@ -74,6 +82,12 @@ def test_equivalent_linearization_vs_nonlinear_mc(alpha):
         rel = el.rms[o] / mc[o] - 1
         assert abs(rel) < 0.03, (o, el.rms[o], mc[o], ci[o])
         assert (ci[o][1] - ci[o][0]) / mc[o] < 0.02  # the MC resolves 3 % easily
+    record_agreement(
+        f"EL vs Monte Carlo RMS, Bouc–Wen half car, α = {alpha}",
+        max(abs(el.rms[o] / mc[o] - 1) for o in HALF_CAR_OUTPUTS),
+        0.03,
+        "nonlinear Monte Carlo (20 × 100 s)",
+    )
 
 
 def test_equivalent_linearization_polynomial_spring_vs_mc():
@@ -84,3 +98,9 @@ def test_equivalent_linearization_polynomial_spring_vs_mc():
     mc, ci = monte_carlo_rms(car, outs, road=road)
     for o in outs:
         assert abs(el.rms[o] / mc[o] - 1) < 0.03, (o, el.rms[o], mc[o], ci[o])
+    record_agreement(
+        "EL vs Monte Carlo RMS, polynomial-spring quarter car",
+        max(abs(el.rms[o] / mc[o] - 1) for o in outs),
+        0.03,
+        "nonlinear Monte Carlo (20 × 100 s)",
+    )

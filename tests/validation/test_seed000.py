@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _agreement import record_agreement
 from ridelab.spectral.studies import run_seed000
 from ridelab.spectral.studies.seed000 import PAPER
 
@@ -23,6 +24,12 @@ def test_table1_peak_frequencies(study):
     df = study.tables["table1"]
     pem = df[df["row"] == "PEM"]
     assert np.abs(pem["rel_diff"]).max() < 0.02
+    record_agreement(
+        "seed 000 Table 1: PSD peak frequencies",
+        np.abs(pem["rel_diff"]).max(),
+        0.02,
+        "seed 000 Table 1 (calibrated preset)",
+    )
     assert list(pem["ridelab"].round(2)) == [1.04, 1.30, 10.45, 10.70]
 
 
@@ -30,12 +37,24 @@ def test_table2_rms(study):
     df = study.tables["table2"]
     assert len(df) == 18
     assert np.abs(df["rel_diff"]).max() < 0.02
+    record_agreement(
+        "seed 000 Table 2: RMS responses",
+        np.abs(df["rel_diff"]).max(),
+        0.02,
+        "seed 000 Table 2 (calibrated preset)",
+    )
 
 
 def test_table5_linear_weighted_rms(study):
     df = study.tables["table5"]
     lin = df[df["alpha"] == 1.0]
     assert np.abs(lin["rel_diff"]).max() < 0.02
+    record_agreement(
+        "seed 000 Table 5, linear: ISO-weighted RMS",
+        np.abs(lin["rel_diff"]).max(),
+        0.02,
+        "seed 000 Table 5 (calibrated preset)",
+    )
     np.testing.assert_allclose(lin["paper"], PAPER["table5"][1.0])
 
 
