@@ -162,7 +162,7 @@ class FrequencyResponse:
         )
 
     def plot(self, outputs=None, ax=None):
-        """Log-log plot of |H| per output and input (matplotlib); returns the figure."""
+        """Log-log plot of ``|H|`` per output and input (matplotlib); returns the figure."""
         from ridelab.plot.frf import plot_frf
 
         return plot_frf(self, outputs=outputs, ax=ax)

@@ -256,7 +256,7 @@ def vdv(signal: Any, fs: float, weighting: str | Weighting | None = "Wk") -> np.
     Notes
     -----
     ISO 2631-1:1997 clause 6.3.2, eq. (5). The integral is the rectangle sum ``Σ a⁴ / fs`` over
-    the record. For a steady sine of amplitude A and weighted modulus |W| over a duration T
+    the record. For a steady sine of amplitude A and weighted modulus ``|W|`` over a duration T
     (whole periods), ``VDV = (3T/8)^{1/4}·A·|W|``.
     """
     a = _weighted(signal, fs, weighting)

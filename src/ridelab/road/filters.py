@@ -168,7 +168,7 @@ def pade_delay(tau: float, order: int = 4) -> StateSpace:
     Returns
     -------
     StateSpace
-        SISO, ``order`` states; all-pass (|H| = 1 to rounding). The phase error against
+        SISO, ``order`` states; all-pass (``|H| = 1`` to rounding). The phase error against
         ``−ωτ`` grows as ``2 (m!)² / ((2m)! (2m+1)!) · (ωτ)^(2m+1)``; at ``ωτ = m`` it is about
         0.03 rad (m = 2), 6e-3 (m = 4), 1e-3 (m = 6), 2e-4 rad (m = 8).
 
