@@ -3,14 +3,20 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.installed-docs
+AGREEMENT := $(CURDIR)/docs/_build/agreement
 
-.PHONY: setup demo test test-all bench lint clean
+.PHONY: setup demo test test-all bench lint docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
+
+$(DOCS_STAMP): $(STAMP) pyproject.toml
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	touch $(DOCS_STAMP)
 
 setup: $(STAMP)
 
@@ -29,5 +35,13 @@ bench: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 
+# The site, offline: the validation tests record the agreement they achieve (tests/_agreement.py)
+# for the validation matrix, then Sphinx builds with warnings as errors; the gallery runs.
+docs: $(DOCS_STAMP)
+	rm -rf $(AGREEMENT)
+	RIDELAB_AGREEMENT_DIR=$(AGREEMENT) $(BIN)/python -m pytest tests/validation -q -p no:cacheprovider
+	RIDELAB_AGREEMENT_DIR=$(AGREEMENT) $(BIN)/sphinx-build -W --keep-going -b html docs docs/_build/html
+	@echo "documentation: docs/_build/html/index.html"
+
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) out .pytest_cache docs/_build docs/auto_gallery docs/api/generated docs/sg_execution_times.rst

@@ -24,7 +24,6 @@ release = version = ridelab.__version__
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.mathjax",
-    "sphinx.ext.viewcode",
     "numpydoc",
     "sphinx_gallery.gen_gallery",
     "sphinx-mathjax-offline",  # MathJax served from _static: pages render without a network
@@ -68,6 +67,7 @@ sphinx_gallery_conf = {
     "reset_modules": ("matplotlib",),
     "within_subsection_order": "FileNameSortKey",
     "show_memory": False,
+    "write_computation_times": False,  # its page loads sorting scripts from a CDN
     "capture_repr": ("__repr__",),
     "first_notebook_cell": None,
 }

@@ -4,7 +4,8 @@
 - ``.. ridelab-elements::`` / ``.. ridelab-presets::``: element and preset catalogues;
 - ``.. ridelab-scenario-schema::``: the scenario schema from the pydantic models;
 - ``.. ridelab-validation-matrix::``: the agreement the validation tests recorded;
-- ``.. ridelab-road-classes::``, ``.. ridelab-weightings::``, ``.. ridelab-comfort-bands::``:
+- ``.. ridelab-road-classes::``, ``.. ridelab-weightings::``, ``.. ridelab-comfort-bands::``,
+  ``.. ridelab-output-kinds::``:
   reference tables from the library's constants;
 - ``sanitize``: pointers to project-internal notes are rewritten in every docstring shown.
 
@@ -20,7 +21,7 @@ from . import api, sanitize
 from .catalogue import ElementCatalogue, PresetCatalogue
 from .matrix import ValidationMatrix
 from .schema import ScenarioSchema
-from .tables import ComfortBands, RoadClasses, Weightings
+from .tables import ComfortBands, OutputKinds, RoadClasses, Weightings
 
 DIRECTIVES = {
     "ridelab-elements": ElementCatalogue,
@@ -30,6 +31,7 @@ DIRECTIVES = {
     "ridelab-road-classes": RoadClasses,
     "ridelab-weightings": Weightings,
     "ridelab-comfort-bands": ComfortBands,
+    "ridelab-output-kinds": OutputKinds,
 }
 
 

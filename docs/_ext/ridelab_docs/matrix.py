@@ -21,6 +21,7 @@ from pathlib import Path
 from sphinx.util import logging
 
 from .rst import GeneratedRST, escape, list_table, literal, one_line
+from .sanitize import sanitize
 
 logger = logging.getLogger(__name__)
 
@@ -75,7 +76,7 @@ def _module_title(root: Path, test_file: str) -> str:
         doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
     except (OSError, SyntaxError):
         doc = ""
-    first = one_line(doc.split("\n\n", 1)[0])
+    first = sanitize(one_line(doc.split("\n\n", 1)[0]))
     return first.rstrip(".") or test_file
 
 
@@ -123,7 +124,7 @@ def matrix_lines(app, docname: str) -> list[str]:
         by_file.setdefault(rec["test"].split("::", 1)[0], []).append(rec)
     for test_file in sorted(by_file):
         title = _module_title(root, test_file)
-        lines += [escape(title), "-" * len(escape(title)), "", f"``{test_file}``", ""]
+        lines += [title, "-" * len(title), "", f"``{test_file}``", ""]
         rows = []
         for rec in sorted(by_file[test_file], key=lambda r: (r.get("group") or "", r["test"])):
             status, ok = _status(rec, outcomes.get(rec["test"]))

@@ -56,6 +56,9 @@ _RULES: list[tuple[re.Pattern, object]] = [
         re.compile(r"``(?:\.\./)?shared/reference/[\w.-]+``"),
         "the seed papers (see :doc:`/seed_papers`)",
     ),
+    # "(reference set F)": a parameter set of the reconstruction, named by its letter
+    (re.compile(r"\s*\((?:the\s+)?reference\s+set\s+[A-Z]\)"), ""),
+    (re.compile(r"\b(?:the\s+)?reference\s+set\s+([A-Z])\b"), r"set \1 of " + "the developers' reconstruction of the seed papers"),
     # "(reference §4.4)", "(the reference §1.2)"
     (re.compile(rf"\s*\((?:the\s+)?reference\s+{_SECS}\)"), ""),
     # "(ISO 8608 Table 1, reference §0.1)", "(Wong; reference §0.2)"

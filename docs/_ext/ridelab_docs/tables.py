@@ -4,7 +4,8 @@
   (``ridelab.road.ISO8608_CLASSES``, ``ridelab.road.TWO_SLOPE_CLASSES``);
 - ``.. ridelab-weightings::`` — the analog constants of every ISO 2631-1 weighting
   (``ridelab.comfort.weighting(name)`` for ``ridelab.comfort.WEIGHTING_NAMES``);
-- ``.. ridelab-comfort-bands::`` — ISO 2631-1 Annex C ranges (``ridelab.comfort.COMFORT_BANDS``).
+- ``.. ridelab-comfort-bands::`` — ISO 2631-1 Annex C ranges (``ridelab.comfort.COMFORT_BANDS``);
+- ``.. ridelab-output-kinds::`` — the kinds of named outputs (``ridelab.model.OUTPUT_KINDS``).
 """
 
 from __future__ import annotations
@@ -76,6 +77,16 @@ class ComfortBands(GeneratedRST):
             for label, lo, hi in comfort.COMFORT_BANDS
         ]
         return list_table(["likely reaction", "from a_w (m/s²)", "to a_w (m/s²)"], rows)
+
+    def _titles(self) -> bool:
+        return False
+
+
+class OutputKinds(GeneratedRST):
+    def lines(self) -> list[str]:
+        model = importlib.import_module("ridelab.model")
+        rows = [[literal(k), escape(v)] for k, v in model.OUTPUT_KINDS.items()]
+        return list_table(["output kind", "meaning"], rows, widths=[25, 75])
 
     def _titles(self) -> bool:
         return False
