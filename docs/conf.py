@@ -83,7 +83,19 @@ html_theme_options = {
     "footer_end": ["sphinx-version"],
     "secondary_sidebar_items": ["page-toc"],
 }
-html_sidebars = {"**": ["sidebar-nav-bs"]}
+# the section navigation only where a section has pages; elsewhere the tables get the width
+html_sidebars = {
+    page: []
+    for page in (
+        "index",
+        "getting_started",
+        "conventions",
+        "scenario",
+        "validation",
+        "seed_papers",
+        "models/*",
+    )
+}
 html_show_sourcelink = False
 html_copy_source = False
 

@@ -18,12 +18,16 @@ car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
 road = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.0)  # m³; band in cycles/m
 outputs = ["body_acc_front", "body_acc_rear", "pitch_acc", "sws_front", "sws_rear", "dtl_front"]
 
-el = rl.equivalent_linearization(car, road, speed=20.0, f=np.linspace(0.0, 60.0, 3000), outputs=outputs)
+el = rl.equivalent_linearization(
+    car, road, speed=20.0, f=np.linspace(0.0, 60.0, 3000), outputs=outputs
+)
 print(f"equivalent linearization: converged={el.converged} after {el.iterations} iterations")
 
 mc = rl.monte_carlo(car, road, speed=20.0, n=8, duration=60.0, dt=1e-3, seed=2026, outputs=outputs)
 
-print(f"{'output':15s} {'unit':6s} {'EL rms':>10s} {'MC rms':>10s} {'99 % CI':>22s} {'EL/MC-1':>8s}")
+print(
+    f"{'output':15s} {'unit':6s} {'EL rms':>10s} {'MC rms':>10s} {'99 % CI':>22s} {'EL/MC-1':>8s}"
+)
 for name in outputs:
     lo, hi = mc.rms_ci[name]
     print(

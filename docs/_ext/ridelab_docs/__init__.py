@@ -41,7 +41,9 @@ def _generated_pages(app, env, added, changed, removed):
     out = []
     for docname in env.found_docs:
         path = srcdir / f"{docname}.rst"
-        if path.exists() and any(f".. {d}::" in path.read_text(encoding="utf-8") for d in DIRECTIVES):
+        if path.exists() and any(
+            f".. {d}::" in path.read_text(encoding="utf-8") for d in DIRECTIVES
+        ):
             out.append(docname)
     return out
 

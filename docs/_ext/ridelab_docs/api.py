@@ -51,7 +51,7 @@ def public_names(module: ModuleType) -> list[str]:
             for n, obj in vars(module).items()
             if not n.startswith("_") and getattr(obj, "__module__", None) == module.__name__
         ]
-    return [n for n in names if not n.startswith("__")]
+    return [n for n in dict.fromkeys(names) if not n.startswith("__")]
 
 
 def namespaces(roots: list[str], extra: list[str]) -> list[str]:
@@ -135,7 +135,10 @@ def page(namespace: str, registry: Registry) -> str:
         obj = getattr(module, name)
         groups[_kind(namespace, name, obj)].append((name, obj))
 
-    lines = [".. This page is generated at build time from __all__ (docs/_ext/ridelab_docs/api.py).", ""]
+    lines = [
+        ".. This page is generated at build time from __all__ (docs/_ext/ridelab_docs/api.py).",
+        "",
+    ]
     lines += _title(f"``{namespace}``")
     lines += [f".. automodule:: {namespace}", "   :no-members:", ""]
     lines += [f".. currentmodule:: {namespace}", ""]
@@ -155,7 +158,7 @@ def page(namespace: str, registry: Registry) -> str:
             if kind == "data":
                 text = f"constant ({type(obj).__name__})"
             else:
-                text = sanitize(summary_line(obj)) or "\\ "
+                text = _summary(obj) or "\\ "
             lines += [f"   * - {target}", f"     - {text}"]
     lines.append("")
 
@@ -168,17 +171,22 @@ def page(namespace: str, registry: Registry) -> str:
             lines += _autodoc(namespace, name, obj, kind)
     if groups["module"]:
         lines += _title(headings["module"], "-")
-        for name, obj in groups["module"]:
+        for name, _obj in groups["module"]:
             sub = f"{namespace}.{name}"
             fn = _callable_module_function(importlib.import_module(sub), name)
             note = f" Callable: ``{namespace}.{name}(...)`` is :func:`{sub}.{name}`." if fn else ""
-            summary = sanitize(summary_line(importlib.import_module(sub))) or "(no public names yet)"
+            summary = (
+                _summary(importlib.import_module(sub)) or "(no public names yet)"
+            )
             link = f":doc:`{sub}`" if sub in registry.pages else f"``{sub}``"
             lines += [f"- {link} — {summary}{note}", ""]
     results = _result_classes(namespace, names)
     if results:
         lines += _title("Result objects", "-")
-        lines += ["The classes returned by the functions above (from their return annotations):", ""]
+        lines += [
+            "The classes returned by the functions above (from their return annotations):",
+            "",
+        ]
         new = []
         for cls in results:
             public = registry.public.get(id(cls))
@@ -193,6 +201,16 @@ def page(namespace: str, registry: Registry) -> str:
         for cls in new:
             lines += _autodoc(cls.__module__, cls.__qualname__, cls, "class")
     return "\n".join(lines) + "\n"
+
+
+def _summary(obj: object) -> str:
+    """Sanitized one-line summary; a module's leading ``"ridelab.x — "`` is dropped."""
+    text = sanitize(summary_line(obj))
+    if inspect.ismodule(obj):
+        head = f"{obj.__name__} — "
+        text = text[len(head) :] if text.startswith(head) else text
+        text = "" if text.rstrip(".") == obj.__name__ else text
+    return text[:1].upper() + text[1:]
 
 
 def _home(registry: Registry, namespace: str, name: str, obj: object) -> str | None:

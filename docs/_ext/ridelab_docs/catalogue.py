@@ -229,7 +229,9 @@ def preset_section(name: str) -> list[str]:
             if value is None:
                 continue
             unit = f.metadata.get("unit", "")
-            values.append(f"{literal(pname)} = {number(value)} {escape(unit) if unit != '-' else ''}")
+            values.append(
+                f"{literal(pname)} = {number(value)} {escape(unit) if unit != '-' else ''}"
+            )
         for f in dataclasses.fields(part):
             if f.type in ("bool", bool):
                 values.append(f"{literal(f.name)} = {getattr(part, f.name)}")
@@ -258,8 +260,12 @@ class PresetCatalogue(GeneratedRST):
             model = rl.preset(n)
             seed = (getattr(model, "metadata", {}) or {}).get("seed") or "–"
             first = sanitize(one_line(presets.preset_doc(n).split("\n\n", 1)[0]))
-            rows.append([f":ref:`{n} <preset-{n}>`", escape(seed), str(len(model.dof_names)), first])
-        out = list_table(["preset", "seed", "DOFs", "summary"], rows, widths=[28, 8, 8, 56])
+            states = sum(getattr(e, "n_states", 0) for e in model.elements)
+            size = f"{len(model.dof_names)} + {states}" if states else str(len(model.dof_names))
+            rows.append([f":ref:`{n} <preset-{n}>`", escape(seed), size, first])
+        out = list_table(
+            ["preset", "seed", "DOFs (+ element states)", "summary"], rows, widths=[28, 8, 10, 54]
+        )
         for n in names:
             out += preset_section(n)
         return out

@@ -76,8 +76,10 @@ def _module_title(root: Path, test_file: str) -> str:
         doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
     except (OSError, SyntaxError):
         doc = ""
-    first = sanitize(one_line(doc.split("\n\n", 1)[0]))
-    return first.rstrip(".") or test_file
+    first = sanitize(one_line(doc.split("\n\n", 1)[0])).rstrip(".")
+    if len(first) > 90 and ":" in first:  # a long title: its head, the rest is in the module
+        first = first.split(":", 1)[0]
+    return first or test_file
 
 
 def _status(rec: dict, outcome: dict | None) -> tuple[str, bool]:

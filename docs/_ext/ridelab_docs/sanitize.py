@@ -58,13 +58,19 @@ _RULES: list[tuple[re.Pattern, object]] = [
     ),
     # "(reference set F)": a parameter set of the reconstruction, named by its letter
     (re.compile(r"\s*\((?:the\s+)?reference\s+set\s+[A-Z]\)"), ""),
-    (re.compile(r"\b(?:the\s+)?reference\s+set\s+([A-Z])\b"), r"set \1 of " + "the developers' reconstruction of the seed papers"),
+    (
+        re.compile(r"\b(?:the\s+)?reference\s+set\s+([A-Z])\b"),
+        r"set \1 of " + "the developers' reconstruction of the seed papers",
+    ),
     # "(reference §4.4)", "(the reference §1.2)"
     (re.compile(rf"\s*\((?:the\s+)?reference\s+{_SECS}\)"), ""),
     # "(ISO 8608 Table 1, reference §0.1)", "(Wong; reference §0.2)"
     (re.compile(rf"\s*[;,]\s*(?:the\s+)?reference\s+{_SECS}(?=\))"), ""),
     # "The reference (§1.4) scanned" at the start of a sentence
-    (re.compile(rf"\bThe\s+reference\s*(?:\(\s*{_SECS}\s*\)|{_SECS})"), RECONSTRUCTION.capitalize()),
+    (
+        re.compile(rf"\bThe\s+reference\s*(?:\(\s*{_SECS}\s*\)|{_SECS})"),
+        RECONSTRUCTION.capitalize(),
+    ),
     # "the reference (§1.4)", "the reference §1.2", "reference §1.2"
     (re.compile(rf"\b(?:[Tt]he\s+)?reference\s*(?:\(\s*{_SECS}\s*\)|{_SECS})"), RECONSTRUCTION),
     # anything left: a bare section sign with a number

@@ -26,9 +26,9 @@ _CONSTRAINTS = (
     ("exclusiveMaximum", "< {}"),
     ("maximum", "≤ {}"),
     ("minLength", "at least {} characters"),
-    ("minItems", "at least {} items"),
+    ("minItems", "at least {} item(s)"),
     ("maxItems", "at most {} items"),
-    ("minProperties", "at least {} entries"),
+    ("minProperties", "at least {} entry(ies)"),
 )
 
 
@@ -82,7 +82,8 @@ def _constraint(node: dict, defs: dict) -> str:
             if key in cand:
                 parts.append(fmt.format(_toml(cand[key])))
         if cand.get("type") == "array":
-            parts += [_constraint(cand.get("items", {}), defs)]
+            items = _constraint(cand.get("items", {}), defs)
+            parts += [f"each {items}" if items else ""]
     return "; ".join(p for p in dict.fromkeys(parts) if p)
 
 
@@ -98,9 +99,22 @@ def _toml(value) -> str:
     return str(value)
 
 
-def _rows(props: dict, required: set[str], defs: dict) -> list[list[str]]:
+def _inherited_description(model: type | None, key: str) -> str:
+    """A field's description from the pydantic model or the first base class that has one (a
+    subclass that only changes a default keeps its parent's meaning)."""
+    for cls in getattr(model, "__mro__", ()):
+        field = getattr(cls, "model_fields", {}).get(key)
+        if field is not None and field.description:
+            return field.description
+    return ""
+
+
+def _rows(
+    props: dict, required: set[str], defs: dict, model: type | None = None
+) -> list[list[str]]:
     rows = []
     for key, node in props.items():
+        description = node.get("description") or _inherited_description(model, key)
         if key in required:
             default = "*required*"
         elif "default" in node:
@@ -113,14 +127,17 @@ def _rows(props: dict, required: set[str], defs: dict) -> list[list[str]]:
                 _type(node, defs),
                 default,
                 escape(_constraint(node, defs)),
-                sanitize(one_line(node.get("description", ""))),
+                sanitize(one_line(description)),
             ]
         )
     return rows
 
 
-def schema_lines(schema: dict) -> list[str]:
+def schema_lines(schema: dict, models: dict[str, type] | None = None) -> list[str]:
+    """RST tables of a JSON schema; ``models`` maps schema titles to the pydantic classes (for
+    descriptions a subclass does not repeat)."""
     defs = schema.get("$defs", {})
+    models = models or {}
     lines: list[str] = []
 
     def table(path: str, obj: dict, doc: str) -> None:
@@ -139,7 +156,7 @@ def schema_lines(schema: dict) -> list[str]:
             lines.extend(
                 list_table(
                     ["key", "type", "default", "constraint", "meaning"],
-                    _rows(scalars, required, defs),
+                    _rows(scalars, required, defs, models.get(obj.get("title", ""))),
                     widths=[16, 24, 14, 16, 30],
                 )
             )
@@ -164,7 +181,12 @@ class ScenarioSchema(GeneratedRST):
     def lines(self) -> list[str]:
         scenario = importlib.import_module("ridelab.io.scenario")
         self.env.note_dependency(scenario.__file__)
-        out = schema_lines(scenario.Scenario.model_json_schema())
+        models = {
+            name: obj
+            for name, obj in vars(scenario).items()
+            if isinstance(obj, type) and hasattr(obj, "model_fields")
+        }
+        out = schema_lines(scenario.Scenario.model_json_schema(), models)
         examples = sorted((_repo_root(self.env.app) / "examples").glob("*.toml"))
         out += ["Examples", "--------", ""]
         if not examples:

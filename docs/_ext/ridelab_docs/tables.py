@@ -30,9 +30,15 @@ class RoadClasses(GeneratedRST):
         out = []
         for title, table, what in (
             ("ISO 8608", road.ISO8608_CLASSES, "``Gd(n0)``, n0 = 0.1 cycles/m"),
-            ("two-slope (Dodds & Robson; Wong)", road.TWO_SLOPE_CLASSES, "``Sg(Ω0)``, Ω0 = 1/(2π) cycles/m"),
+            (
+                "two-slope (Dodds & Robson; Wong)",
+                road.TWO_SLOPE_CLASSES,
+                "``Sg(Ω0)``, Ω0 = 1/(2π) cycles/m",
+            ),
         ):
-            rows = [[literal(k), _e6(lo), _e6(mean), _e6(hi)] for k, (lo, mean, hi) in table.items()]
+            rows = [
+                [literal(k), _e6(lo), _e6(mean), _e6(hi)] for k, (lo, mean, hi) in table.items()
+            ]
             out += [f".. rubric:: {title} classes: {what}, in 10⁻⁶ m³", ""]
             out += list_table(["class", "lower bound", "geometric mean", "upper bound"], rows)
         return out
@@ -45,7 +51,9 @@ class Weightings(GeneratedRST):
     def lines(self) -> list[str]:
         comfort = importlib.import_module("ridelab.comfort")
         names = list(comfort.WEIGHTING_NAMES)
-        fields = [f.name for f in dataclasses.fields(comfort.weighting(names[0])) if f.name != "name"]
+        fields = [
+            f.name for f in dataclasses.fields(comfort.weighting(names[0])) if f.name != "name"
+        ]
         rows = []
         for n in names:
             w = comfort.weighting(n)
