@@ -59,6 +59,7 @@ sphinx_gallery_conf = {
     "filename_pattern": r"/plot_",
     "ignore_pattern": r"__init__\.py",
     "abort_on_example_error": True,
+    "run_stale_examples": True,  # run every example on every build, not only changed ones
     "download_all_examples": False,
     "remove_config_comments": True,
     "min_reported_time": 1,

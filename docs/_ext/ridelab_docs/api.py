@@ -175,9 +175,7 @@ def page(namespace: str, registry: Registry) -> str:
             sub = f"{namespace}.{name}"
             fn = _callable_module_function(importlib.import_module(sub), name)
             note = f" Callable: ``{namespace}.{name}(...)`` is :func:`{sub}.{name}`." if fn else ""
-            summary = (
-                _summary(importlib.import_module(sub)) or "(no public names yet)"
-            )
+            summary = _summary(importlib.import_module(sub)) or "(no public names yet)"
             link = f":doc:`{sub}`" if sub in registry.pages else f"``{sub}``"
             lines += [f"- {link} — {summary}{note}", ""]
     results = _result_classes(namespace, names)
