@@ -230,7 +230,7 @@ class FrequencyResponse(Result):
         }
 
     def plot(self, outputs=None, ax=None):
-        """Log-log plot of |H| per output and input; returns the figure."""
+        """Log-log plot of ``|H|`` per output and input; returns the figure."""
         from ridelab.plot.frf import plot_frf
 
         return plot_frf(self, outputs=check_output_names(self, outputs), ax=ax)
