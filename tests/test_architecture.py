@@ -1,4 +1,13 @@
-"""DESIGN §1 import rule: model and road import no analysis; analyses import no io/plot/cli."""
+"""DESIGN §1 import rule, enforced on the source tree.
+
+- ``model`` and ``road`` import no analysis (the model's compiled backend, ``kernels``, is
+  reached lazily through ``AssembledSystem.kernel``);
+- ``kernels`` imports only ``model`` (and the shared ``errors``/``validation``);
+- ``results`` imports no analysis (it may draw itself through ``plot`` and compute comfort
+  metrics, lazily);
+- analyses import no edge (``io``, ``plot``, ``cli``, ``studies``);
+- nothing imports ``studies`` but ``cli``.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +15,16 @@ import ast
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "ridelab"
-ANALYSES = {"spectral", "simulate", "nonlinear", "comfort", "sweep"}
-EDGES = {"io", "plot", "cli"}
+ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort", "sweep"}
+EDGES = {"io", "plot", "cli", "studies"}
 FORBIDDEN = {
-    "model": ANALYSES | EDGES | {"road"},
-    "road": ANALYSES | EDGES | {"model"},
+    "model": ANALYSES | EDGES | {"road", "results"},
+    "road": ANALYSES | EDGES | {"model", "kernels", "results"},
+    "kernels": ANALYSES | EDGES | {"road", "results"},
+    "results": (ANALYSES - {"comfort"}) | (EDGES - {"plot"}),
     **{a: EDGES for a in ANALYSES},
+    "io": {"studies"},
+    "plot": {"studies"},
 }
 
 
@@ -31,6 +44,19 @@ def test_layers_respect_the_import_rule():
             for mod in _imports(path):
                 parts = mod.split(".")
                 if parts[0] == "ridelab" and len(parts) > 1 and parts[1] in forbidden:
-                    # result objects may draw themselves: plot imported lazily inside .plot()
                     bad.append(f"{path.relative_to(SRC)} imports {mod}")
+    assert not bad, "\n".join(bad)
+
+
+def test_no_element_class_tests_or_code_thresholds_outside_the_registry():
+    """Element roles come from the contract and the registry, not from class tests."""
+    bad = []
+    for path in SRC.rglob("*.py"):
+        if path.name == "registry.py":
+            continue
+        text = path.read_text()
+        for needle in ("isinstance(e, BoucWenSpring", "isinstance(e, Tyre", "type_code >=",
+                       "isinstance(el, BoucWenSpring", "isinstance(el, Tyre"):  # fmt: skip
+            if needle in text:
+                bad.append(f"{path.relative_to(SRC)}: {needle}")
     assert not bad, "\n".join(bad)

@@ -67,8 +67,8 @@ class EquilibriumError(RidelabError, RuntimeError):
     """The static equilibrium could not be found or is not stable."""
 
 
-class RoadError(RidelabError, ValueError):
-    """A road description or profile is invalid."""
+class RoadError(ParameterError):
+    """A road description or profile is invalid (a :class:`ParameterError` of a road)."""
 
 
 class IntegrationError(RidelabError, RuntimeError):

@@ -160,8 +160,8 @@ def frequency_grid(
     if np.any(d <= 0):
         i = int(np.argmax(d <= 0))
         raise ParameterError(
-            f"{name} is not strictly increasing ({name}[{i}] = {f[i]!r}, "
-            f"{name}[{i + 1}] = {f[i + 1]!r}): sort it"
+            f"{name} = {short(value)!r}: must be strictly increasing (Hz; {name}[{i}] = "
+            f"{float(f[i])!r} >= {name}[{i + 1}] = {float(f[i + 1])!r}): sort it"
         )
     return f
 

@@ -52,7 +52,7 @@ def test_harmonic_step_pothole_arrays():
 def test_deterministic_bad_inputs():
     with pytest.raises(RoadError, match="exactly one of duration"):
         rl.road.bump(0.1, start=0.0)
-    with pytest.raises(ParameterError, match=r"width = -0.2: must be > 0 \(s\)"):
+    with pytest.raises(ParameterError, match=r"width = -0.2: must be finite and > 0 \(s\)"):
         rl.road.bump(0.1, start=0.0, duration=-0.2)
     with pytest.raises(ParameterError, match="depth = -0.1"):
         rl.road.pothole(-0.1, start=0.0, length=1.0)

@@ -147,7 +147,7 @@ def test_bad_inputs():
         rl.road.iso8608("C", gd_n0=1e-4)
     with pytest.raises(RoadError, match="bound = 'median'"):
         rl.road.iso8608("C", bound="median")
-    with pytest.raises(ParameterError, match=r"gd_n0 = -1e-05: must be > 0"):
+    with pytest.raises(ParameterError, match=r"gd_n0 = -1e-05: must be finite and > 0"):
         rl.road.iso8608(gd_n0=-1e-5)
     with pytest.raises(RoadError, match="n_max = 0.01: must be > n_min"):
         rl.road.iso8608("C", n_max=0.01)
@@ -155,5 +155,5 @@ def test_bad_inputs():
         rl.road.tabulated([0.05, 0.1, 0.1], [1.0, 1.0, 1.0])
     with pytest.raises(RoadError, match="must be > 0 m\\^3 for loglog"):
         rl.road.tabulated([0.05, 0.1], [1.0, 0.0])
-    with pytest.raises(ParameterError, match=r"speed = -3.0: must be > 0 \(m/s\)"):
+    with pytest.raises(ParameterError, match=r"speed = -3.0: must be finite and > 0 \(m/s\)"):
         rl.road.iso8608("C").temporal_psd(1.0, -3.0)

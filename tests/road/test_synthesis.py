@@ -186,7 +186,7 @@ def test_profile_sampling_at_wheels():
 
 def test_bad_inputs():
     road = rl.road.iso8608("C")
-    with pytest.raises(ParameterError, match=r"length = -5.0: must be > 0 \(m\)"):
+    with pytest.raises(ParameterError, match=r"length = -5.0: must be finite and > 0 \(m\)"):
         rl.road.synthesize(road, -5.0, 0.05)
     with pytest.raises(ParameterError, match="dx = 0.0"):
         rl.road.synthesize(road, 100.0, 0.0)
@@ -196,9 +196,11 @@ def test_bad_inputs():
         rl.road.synthesize(road, 50.0, 0.05)
     with pytest.raises(RoadError, match="method = 'fft'"):
         rl.road.synthesize(road, 100.0, 0.05, method="fft")
-    with pytest.raises(RoadError, match="seed"):
+    with pytest.raises(ParameterTypeError, match="seed = 'one' .*expected an int"):
         rl.road.synthesize(road, 100.0, 0.05, seed="one")
-    with pytest.raises(RoadError, match="must be a spectral road"):
+    with pytest.raises(ParameterError, match="seed = -1: must be an int >= 0"):
+        rl.road.synthesize(road, 100.0, 0.05, seed=-1)
+    with pytest.raises(ParameterTypeError, match="expected a spectral road"):
         rl.road.synthesize(rl.road.bump(0.1, start=0, duration=1), 100.0, 0.05)
     with pytest.raises(ParameterTypeError, match="length = '100'"):
         rl.road.synthesize(road, "100", 0.05)

@@ -27,6 +27,7 @@ from ridelab.comfort.metrics import (
     weighted_rms,
     weighted_rms_from_psd,
 )
+from ridelab.comfort.simulation import time_metrics
 from ridelab.comfort.weightings import (
     WEIGHTING_NAMES,
     Weighting,
@@ -37,6 +38,7 @@ from ridelab.comfort.weightings import (
 )
 
 __all__ = [
+    "time_metrics",
     "COMFORT_BANDS",
     "STANDARD_GRAVITY",
     "WEIGHTING_NAMES",

@@ -182,8 +182,8 @@ class SimulationResult(Result):
         return df
 
     def metrics(self, *, discard: float = 0.0) -> dict:
-        """Time-domain metrics of every output (:func:`ridelab.timedomain.time_metrics`)."""
-        from ridelab.timedomain.metrics import time_metrics
+        """Time-domain metrics of every output (:func:`ridelab.comfort.time_metrics`)."""
+        from ridelab.comfort.simulation import time_metrics
 
         return time_metrics(self, discard=discard)
 

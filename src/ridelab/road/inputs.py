@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ridelab.errors import ParameterTypeError
 from ridelab.road._validate import as_float_array, positive, road_error
 from ridelab.road.base import wheel_delays
 from ridelab.road.spectral import SpectralRoad
@@ -41,7 +42,10 @@ def temporal_psd(road: SpectralRoad, f, speed: float) -> np.ndarray:
     1.28e-05
     """
     if not isinstance(road, SpectralRoad):
-        raise road_error("road", road, "must be a spectral road (rl.road.iso8608, ...)")
+        raise ParameterTypeError(
+            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
+            "(rl.road.iso8608, two_slope, tabulated, ...)"
+        )
     return road.temporal_psd(f, speed)
 
 
@@ -93,7 +97,10 @@ def input_spectral_matrix(
     (2, 2, 2)
     """
     if not isinstance(road, SpectralRoad):
-        raise road_error("road", road, "must be a spectral road (rl.road.iso8608, ...)")
+        raise ParameterTypeError(
+            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
+            "(rl.road.iso8608, two_slope, tabulated, ...)"
+        )
     v = positive("speed", speed, "m/s")
     f = np.atleast_1d(as_float_array("f", f, ndim=None))
     if f.ndim != 1:

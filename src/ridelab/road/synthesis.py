@@ -23,6 +23,8 @@ from typing import Literal
 
 import numpy as np
 
+from ridelab import validation as V
+from ridelab.errors import ParameterTypeError
 from ridelab.road._validate import positive, road_error
 from ridelab.road.profile import Profile, TrackPair
 from ridelab.road.spectral import SpectralRoad
@@ -37,17 +39,14 @@ _CHUNK = 4_000_000  # elements per block of the direct superposition
 def _rng(seed: SeedLike) -> np.random.Generator:
     if isinstance(seed, np.random.Generator):
         return seed
-    if seed is None or isinstance(seed, (int, np.integer, np.random.SeedSequence)):
-        if isinstance(seed, bool):
-            raise road_error("seed", seed, "must be an int, SeedSequence, Generator or None")
-        return np.random.default_rng(seed)
-    raise road_error("seed", seed, "must be an int, numpy.random.SeedSequence, Generator or None")
+    return np.random.default_rng(V.seed_sequence("seed", seed))
 
 
 def _check(road: SpectralRoad, length: float, dx: float) -> tuple[float, float, int]:
     if not isinstance(road, SpectralRoad):
-        raise road_error(
-            "road", road, "must be a spectral road (rl.road.iso8608, two_slope, tabulated, ...)"
+        raise ParameterTypeError(
+            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
+            "(rl.road.iso8608, two_slope, tabulated, ...)"
         )
     length = positive("length", length, "m")
     dx = positive("dx", dx, "m")

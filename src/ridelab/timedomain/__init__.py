@@ -7,6 +7,7 @@
 - :func:`time_metrics`: RMS, ranges, ISO 2631 a_w / VDV, dynamic-load ratio, seed 003 indices.
 """
 
+from ridelab.comfort.simulation import time_metrics
 from ridelab.results.timedomain import MonteCarloResult, SimulationResult
 from ridelab.timedomain.ensemble import monte_carlo, transient_time
 from ridelab.timedomain.integrators import (
@@ -18,7 +19,6 @@ from ridelab.timedomain.integrators import (
     Newmark,
     ScipyIVP,
 )
-from ridelab.timedomain.metrics import time_metrics
 from ridelab.timedomain.simulate import simulate
 
 __all__ = [

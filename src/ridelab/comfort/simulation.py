@@ -1,10 +1,10 @@
-"""Time-domain metrics of a simulation, computed with :mod:`ridelab.comfort`."""
+"""Time-domain comfort and road-holding metrics of every output of a simulation result."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ridelab.comfort import (
+from ridelab.comfort.metrics import (
     crest_factor,
     drive_safety_index,
     peak_to_peak,
