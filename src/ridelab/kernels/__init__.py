@@ -18,7 +18,26 @@ from ridelab.kernels.cache import cache_dir, load_module
 from ridelab.kernels.codegen import N_PAR, Structure, parameter_vector, structure_of
 from ridelab.kernels.templates import STATUS
 
-__all__ = ["Kernel", "CompiledOutputs", "STATUS", "N_PAR", "Structure", "cache_dir"]
+__all__ = ["Kernel", "CompiledOutputs", "ProfileRoad", "STATUS", "N_PAR", "Structure",
+           "cache_dir"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ProfileRoad:
+    """Road profiles read inside the kernel: uniform grid (``x0``, ``dx``, m), the first wheel
+    at ``start + speed·t`` (m, m/s), each wheel ``offsets[j]`` behind it on track
+    ``tracks[j]``; road rates are ``speed`` × central differences over ``±ds`` (m).
+
+    ``Z`` holds the tracks, shape (n_tracks, n_x) (for ensembles it is passed per call).
+    """
+
+    Z: np.ndarray
+    x0: float
+    dx: float
+    start: float
+    speed: float
+    offsets: np.ndarray
+    tracks: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -91,6 +110,16 @@ class Kernel:
         return np.asarray(s.equilibrium.q, float), np.asarray(s.static_force, float)
 
     # --- primitives -------------------------------------------------------------------------
+    def _buffers(self, n_save, co, *, states=True):
+        nx, ne, nr = self.system.n_x, self.system.n_elements, self.system.n_road
+        return (
+            np.empty((n_save if states else 0, nx)),
+            np.empty((len(co.names), n_save)),
+            np.empty((n_save if states else 0, ne)),
+            np.empty((n_save if states else 0, nr)),
+            np.empty(nx),
+        )
+
     def rk4(self, x0, dt, n_steps, R, RD, *, save_every=1, outputs=None, limit=1e3, load=None):
         """Fixed-step RK4 from ``x0`` over road samples ``R``, ``RD`` (rows at ``k·dt/2``).
 
@@ -99,80 +128,78 @@ class Kernel:
         status, failed_step : int
         X : ndarray, shape (n_save, n_x)
             States every ``save_every`` steps (row 0 = ``x0``).
-        Y : ndarray, shape (n_save, n_out)
-            Outputs at the same instants, computed during the integration.
+        Y : ndarray, shape (n_out, n_save)
+            Outputs at the same instants (one contiguous row per output), computed during the
+            integration.
         F : ndarray, shape (n_save, n_el)
             Element forces, N.
+        road : ndarray, shape (n_save, n_road)
+            Road elevation under each wheel, m.
         x_last : ndarray, shape (n_x,)
             The last state (the failing one on failure).
         """
         co = self.outputs(outputs)
-        n_save = n_steps // save_every + 1
-        X = np.empty((n_save, self.system.n_x))
-        Y = np.empty((n_save, len(co.names)))
-        F = np.empty((n_save, self.system.n_elements))
-        xlast = np.empty(self.system.n_x)
+        X, Y, F, RO, xlast = self._buffers(n_steps // save_every + 1, co)
         qs, fs = self._common()
         status, k = self.module.rk4(
-            np.ascontiguousarray(x0, dtype=float),
-            float(dt),
-            int(n_steps),
-            int(save_every),
-            R,
-            RD,
-            self.pv,
-            self.no_load if load is None else load,
-            float(limit),
-            qs,
-            fs,
-            co.Sp,
-            co.Si,
-            co.Sv,
-            co.y0,
-            X,
-            Y,
-            F,
-            xlast,
-        )
-        return int(status), int(k), X, Y, F, xlast
+            np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
+            R, RD, self.pv, self.no_load if load is None else load, float(limit), qs, fs,
+            co.Sp, co.Si, co.Sv, co.y0, X, Y, F, RO, xlast,
+        )  # fmt: skip
+        return int(status), int(k), X, Y, F, RO, xlast
 
-    def ensemble(self, x0, dt, n_steps, keep_from, R, RD, *, outputs=None, limit=1e3):
-        """RK4 over many realizations in parallel: ``R``, ``RD`` of shape
-        (n_real, 2·n_steps + 1, n_road). Returns ``(status, failed, Y)`` with ``Y`` of shape
-        (n_real, n_steps + 1 − keep_from, n_out)."""
+    def rk4_profile(self, x0, dt, n_steps, road, *, save_every=1, outputs=None, limit=1e3):
+        """Fixed-step RK4 reading the road profiles inside the kernel (``road`` a
+        :class:`ProfileRoad`); returns as :meth:`rk4`."""
         co = self.outputs(outputs)
-        m = R.shape[0]
-        Y = np.empty((m, n_steps + 1 - keep_from, len(co.names)))
+        X, Y, F, RO, xlast = self._buffers(n_steps // save_every + 1, co)
+        qs, fs = self._common()
+        status, k = self.module.rk4_profile(
+            np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
+            road.Z, road.x0, road.dx, road.start, road.speed, road.offsets, road.tracks,
+            self.pv, self.no_load, float(limit), qs, fs, co.Sp, co.Si, co.Sv, co.y0,
+            X, Y, F, RO, xlast,
+        )  # fmt: skip
+        return int(status), int(k), X, Y, F, RO, xlast
+
+    def ensemble(self, x0, dt, n_steps, keep_from, Z, road, *, outputs=None, weighting=None,
+                 weighted=(), limit=1e3):  # fmt: skip
+        """RK4 over many road-profile realizations in parallel, the road read from each
+        realization's profiles ``Z`` (n_real, n_tracks, n_x) on the grid of ``road`` (a
+        :class:`ProfileRoad` giving grid, start, speed, offsets and tracks).
+
+        Returns
+        -------
+        status, failed : ndarray of int, shape (n_real,)
+        Y : ndarray, shape (n_real, n_out, n_steps + 1 − keep_from)
+            Outputs of the kept steps.
+        stats : ndarray, shape (n_real, n_out, 3)
+            Per realization and output: mean, mean square, and the mean square after the
+            weighting filter ``weighting`` (SOS, shape (n_sec, 6)) for the output indices in
+            ``weighted`` (NaN for the others).
+        """
+        co = self.outputs(outputs)
+        m = Z.shape[0]
+        Y = np.empty((m, len(co.names), n_steps + 1 - keep_from))
+        stats = np.empty((m, len(co.names), 3))
         status = np.zeros(m, dtype=np.int64)
         failed = np.zeros(m, dtype=np.int64)
+        sos = np.zeros((0, 6)) if weighting is None else np.ascontiguousarray(weighting, float)
         qs, fs = self._common()
         self.module.ensemble(
-            np.ascontiguousarray(x0, dtype=float),
-            float(dt),
-            int(n_steps),
-            int(keep_from),
-            R,
-            RD,
-            self.pv,
-            self.no_load,
-            float(limit),
-            qs,
-            fs,
-            co.Sp,
-            co.Si,
-            co.Sv,
-            co.y0,
-            Y,
-            status,
-            failed,
-        )
-        return status, failed, Y
+            np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(keep_from),
+            np.ascontiguousarray(Z, float), road.x0, road.dx, road.start, road.speed,
+            road.offsets, road.tracks, self.pv, self.no_load, float(limit), qs, fs,
+            co.Sp, co.Si, co.Sv, co.y0, sos, np.asarray(weighted, dtype=np.int64), Y, stats,
+            status, failed,
+        )  # fmt: skip
+        return status, failed, Y, stats
 
     def signals(self, X, R, RD, node_step, *, outputs=None):
-        """Outputs and element forces of stored states ``X`` (row i at road node
-        ``i·node_step``): ``(Y, F)``."""
+        """Outputs (shape (n_out, n)) and element forces (shape (n, n_el)) of stored states
+        ``X`` (row i at road node ``i·node_step``): ``(Y, F)``."""
         co = self.outputs(outputs)
-        Y = np.empty((X.shape[0], len(co.names)))
+        Y = np.empty((len(co.names), X.shape[0]))
         F = np.empty((X.shape[0], self.system.n_elements))
         qs, fs = self._common()
         self.module.signals(
@@ -248,8 +275,10 @@ class Kernel:
         status, failed_period : int
         sections : ndarray, shape (n_rec, n_x)
             States at ``t = kT`` of the recorded periods ``k = record_from …``.
-        X, Y : ndarray
-            States and outputs every ``out_every`` steps of the recorded periods.
+        X : ndarray, shape (n_row, n_x)
+            States every ``out_every`` steps of the recorded periods.
+        Y : ndarray, shape (n_out, n_row)
+            Outputs at the same instants.
         growth : ndarray, shape (n_rec,)
             Log growth of a tangent vector over each recorded period (``lyapunov``), -.
         x_last : ndarray, shape (n_x,)
@@ -261,7 +290,7 @@ class Kernel:
         nx = self.system.n_x
         P = np.empty((n_rec, nx))
         X = np.empty((n_row, nx))
-        Y = np.empty((n_row, len(co.names)))
+        Y = np.empty((len(co.names), n_row))
         growth = np.zeros(n_rec)
         xlast = np.empty(nx)
         qs, fs = self._common()

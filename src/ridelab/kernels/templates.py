@@ -17,6 +17,45 @@ from __future__ import annotations
 
 __all__ = ["PRIMITIVES", "STATUS"]
 
+#: the RK4 stage loop stamped into each road-driven primitive at ``#RK4_STAGES(r, rd, save)``:
+#: ``r``, ``rd`` the road rows (node ``i0`` + 0, 1, 2 of the step), ``save`` the call writing
+#: a saved step (made at stage 0, when ``save``); a macro rather than a function because the
+#: stage loop must stay in the primitive's own body to be compiled as fast as hand-written
+#: code (measured: an inlined step function with an early return ran 3x slower)
+_STAGES = """ok = True
+for s in range(4):
+    if s == 0:
+        for i in range(nx):
+            xt[i] = x[i]
+    else:
+        a = _RK4_A[s] * dt
+        for i in range(nx):
+            xt[i] = x[i] + a * kk[(s - 1) * nx + i]
+    node = i0 + _RK4_NODE[s]
+    ok &= rhs(xt, 0, {r}[node], {rd}[node], load, pars, kk, s * nx, f)
+    if s == 0:
+        if save:
+            {save}
+        if last:
+            break
+if last:
+    break
+h6 = dt / 6.0
+for i in range(nx):
+    x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])"""
+
+
+def _expand(text: str) -> str:
+    """Replace every ``#RK4_STAGES(r, rd, save)`` line by the stage loop at its indentation."""
+    import re
+
+    def stamp(m):
+        indent, r, rd, save = m.group(1), m.group(2), m.group(3), m.group(4)
+        body = _STAGES.format(r=r, rd=rd, save=save)
+        return "\n".join(indent + line if line else line for line in body.split("\n"))
+
+    return re.sub(r"^( *)#RK4_STAGES\((\w+), (\w+), (.*)\)$", stamp, text, flags=re.M)
+
 OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW, NEWTON_FAILED = range(7)
 
 STATUS = {
@@ -52,7 +91,8 @@ def check(x, limit):
 
 @njit(inline="always", **_JIT)
 def outputs_at(x, xd, o, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row):
-    """Outputs y = S s + y0 of the state x with derivative xd[o:] and forces f into Y[row]."""
+    """Outputs y = S s + y0 of the state x with derivative xd[o:] and forces f into
+    Y[:, row] (one contiguous row per output)."""
     for j in range(N_DOF):
         sig[j] = x[j] - qs[j]
         sig[N_DOF + j] = x[N_DOF + j]
@@ -62,21 +102,75 @@ def outputs_at(x, xd, o, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row):
     for j in range(N_ROAD):
         sig[3 * N_DOF + N_EL + j] = r[j]
         sig[3 * N_DOF + N_EL + N_ROAD + j] = rd[j]
-    for i in range(Y.shape[1]):
+    for i in range(Y.shape[0]):
         acc = y0[i]
         for t in range(Sp[i], Sp[i + 1]):
             acc += Sv[t] * sig[Si[t]]
-        Y[row, i] = acc
+        Y[i, row] = acc
+
+
+@njit(inline="always", **_JIT)
+def profile_sample(Z, t, x0, dx, s):
+    """Value and slope of the linear interpolant of track t of the uniform profiles Z (first
+    sample at x0, spacing dx) at distance s: the slope of the segment containing s, at a
+    sample exactly the mean of both adjacent slopes, 0 outside (the end values held) — as
+    Profile.sample."""
+    n = Z.shape[1]
+    u = (s - x0) * (1.0 / dx)
+    if u <= 0.0:
+        return Z[t, 0], 0.0
+    if u >= n - 1:
+        return Z[t, n - 1], 0.0
+    j = int(u)
+    fr = u - j
+    dz = Z[t, j + 1] - Z[t, j]
+    slope = dz / dx
+    if fr == 0.0 and j > 0:
+        slope = 0.5 * (slope + (Z[t, j] - Z[t, j - 1]) / dx)
+    return Z[t, j] + dz * fr, slope
+
+
+@njit(inline="always", **_JIT)
+def profile_nodes(Z, px0, pdx, start, speed, off, trk, h, k, r3, rd3):
+    """The road of step k (nodes 2k, 2k+1, 2k+2 of spacing h) from the profiles into r3, rd3,
+    the first node carried over from the previous step's last one."""
+    if k > 0:
+        for j in range(N_ROAD):
+            r3[0, j] = r3[2, j]
+            rd3[0, j] = rd3[2, j]
+    for q in range(0 if k == 0 else 1, 3):
+        pos = start + speed * (h * (2 * k + q))
+        for j in range(N_ROAD):
+            value, slope = profile_sample(Z, trk[j], px0, pdx, pos - off[j])
+            r3[q, j] = value
+            rd3[q, j] = speed * slope
+
+
+@njit(inline="always", **_JIT)
+def save_step(x, kk, f, r, rd, row, qs, fs, Sp, Si, Sv, y0, sig, X, Y, F, RO):
+    """Row `row` of X, F and RO (skipped when they have no rows) and of the outputs Y (one row
+    per output) at the state x, its derivative kk[0:N_X], forces f and road r, rd."""
+    if X.shape[0]:
+        for i in range(N_X):
+            X[row, i] = x[i]
+    if F.shape[0]:
+        for e in range(N_EL):
+            F[row, e] = f[e]
+    if RO.shape[0]:
+        for j in range(N_ROAD):
+            RO[row, j] = r[j]
+    outputs_at(x, kk, 0, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row)
 
 
 @njit(**_JIT)
 def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv, y0, X, Y, F,
-        xlast):
+        RO, xlast):
     """Classical RK4 with road samples R, RD at the nodes k·dt/2 (rows of R).
 
-    Every save_every-th step (and the start) writes the state into X, the outputs into Y and
-    the element forces into F (row k // save_every); xlast receives the last state (the
-    failing one on failure). Returns (status, failed_step).
+    Every save_every-th step (and the start) writes the state into X, the outputs into Y
+    (shape (n_out, n_save)), the element forces into F and the road into RO (row
+    k // save_every); xlast receives the last state (the failing one on failure). Returns
+    (status, failed_step).
     """
     pars = unpack(pv)
     nx = N_X
@@ -85,35 +179,11 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv,
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
     sig = np.empty(N_SIG)
-    h6 = dt / 6.0
     for k in range(n_steps + 1):
         last = k == n_steps
         save = k % save_every == 0
-        ok = True
-        for s in range(4):
-            if s == 0:
-                for j in range(nx):
-                    xt[j] = x[j]
-            else:
-                a = _RK4_A[s] * dt
-                for j in range(nx):
-                    xt[j] = x[j] + a * kk[(s - 1) * nx + j]
-            i = 2 * k + _RK4_NODE[s]
-            ok &= rhs(xt, 0, R[i], RD[i], load, pars, kk, s * nx, f)
-            if s == 0:
-                if save:
-                    row = k // save_every
-                    for j in range(nx):
-                        X[row, j] = x[j]
-                    for e in range(N_EL):
-                        F[row, e] = f[e]
-                    outputs_at(x, kk, 0, f, R[i], RD[i], qs, fs, Sp, Si, Sv, y0, sig, Y, row)
-                if last:
-                    break
-        if last:
-            break
-        for j in range(nx):
-            x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
+        i0 = 2 * k
+        #RK4_STAGES(R, RD, save_step(x, kk, f, R[i0], RD[i0], k // save_every, qs, fs, Sp, Si, Sv, y0, sig, X, Y, F, RO))
         st = BAD_MASS if not ok else check(x, limit)
         if st != OK:
             xlast[:] = x
@@ -122,15 +192,80 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv,
     return OK, n_steps
 
 
-@njit(parallel=True, **_JIT)
-def ensemble(x0, dt, n_steps, keep_from, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv, y0,
-             Y, status, failed):
-    """RK4 for many road realizations in parallel (prange), outputs on the fly.
+@njit(**_JIT)
+def rk4_profile(x0, dt, n_steps, save_every, Z, px0, pdx, start, speed, off, trk, pv, load,
+                limit, qs, fs, Sp, Si, Sv, y0, X, Y, F, RO, xlast):
+    """RK4 driven by road profiles read inside the kernel: the first wheel is at distance
+    start + speed·t; wheel j reads track trk[j] of Z (uniform grid from px0, spacing pdx) at
+    offset off[j] behind it (profile_sample). Outputs as rk4; RO the road under each wheel."""
+    pars = unpack(pv)
+    nx = N_X
+    x = x0.copy()
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
+    f = np.empty(N_EL)
+    sig = np.empty(N_SIG)
+    r3 = np.empty((3, N_ROAD))
+    rd3 = np.empty((3, N_ROAD))
+    h = 0.5 * dt
+    for k in range(n_steps + 1):
+        profile_nodes(Z, px0, pdx, start, speed, off, trk, h, k, r3, rd3)
+        last = k == n_steps
+        save = k % save_every == 0
+        i0 = 0
+        #RK4_STAGES(r3, rd3, save_step(x, kk, f, r3[0], rd3[0], k // save_every, qs, fs, Sp, Si, Sv, y0, sig, X, Y, F, RO))
+        st = BAD_MASS if not ok else check(x, limit)
+        if st != OK:
+            xlast[:] = x
+            return st, k
+    xlast[:] = x
+    return OK, n_steps
 
-    R, RD: (n_real, 2 n_steps + 1, N_ROAD). Outputs of steps keep_from … n_steps go to
-    Y[real, step − keep_from]; status[real], failed[real] as rk4.
-    """
-    n_real = R.shape[0]
+
+@njit(inline="always", **_JIT)
+def weighted_stats(Y, W_sos, w_out, STATS):
+    """Per output of Y (n_out, n): STATS[o, 0] the mean, STATS[o, 1] the mean square; for the
+    outputs w_out[i], STATS[w_out[i], 2] the mean square after the ISO weighting filter
+    W_sos (second-order sections, zero initial state, as scipy.signal.sosfilt)."""
+    n = Y.shape[1]
+    for o in range(Y.shape[0]):
+        s1 = 0.0
+        s2 = 0.0
+        for t in range(n):
+            y = Y[o, t]
+            s1 += y
+            s2 += y * y
+        STATS[o, 0] = s1 / n
+        STATS[o, 1] = s2 / n
+        STATS[o, 2] = np.nan
+    ns = W_sos.shape[0]
+    zi = np.zeros((ns, 2))
+    for i in range(w_out.shape[0]):
+        o = w_out[i]
+        zi[:, :] = 0.0
+        s2 = 0.0
+        for t in range(n):
+            v = Y[o, t]
+            for q in range(ns):
+                b0, b1, b2 = W_sos[q, 0], W_sos[q, 1], W_sos[q, 2]
+                a1, a2 = W_sos[q, 4], W_sos[q, 5]
+                yq = b0 * v + zi[q, 0]
+                zi[q, 0] = b1 * v - a1 * yq + zi[q, 1]
+                zi[q, 1] = b2 * v - a2 * yq
+                v = yq
+            s2 += v * v
+        STATS[o, 2] = s2 / n
+
+
+@njit(parallel=True, **_JIT)
+def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv, load, limit,
+             qs, fs, Sp, Si, Sv, y0, W_sos, w_out, Y, STATS, status, failed):
+    """RK4 for many road-profile realizations in parallel (prange), everything per realization
+    inside the loop: the road read from its profiles (Z: (n_real, n_tracks, n_x)), the
+    outputs of steps keep_from … n_steps into Y[real] (n_out, n_keep), their mean, mean
+    square and ISO-weighted mean square into STATS[real] (weighted_stats). status[real],
+    failed[real] as rk4."""
+    n_real = Z.shape[0]
     nx = N_X
     for m in prange(n_real):
         pars = unpack(pv)
@@ -139,42 +274,30 @@ def ensemble(x0, dt, n_steps, keep_from, R, RD, pv, load, limit, qs, fs, Sp, Si,
         kk = np.empty(4 * nx)
         f = np.empty(N_EL)
         sig = np.empty(N_SIG)
+        r3 = np.empty((3, N_ROAD))
+        rd3 = np.empty((3, N_ROAD))
+        none = np.empty((0, nx))
+        none_f = np.empty((0, N_EL))
+        none_r = np.empty((0, N_ROAD))
+        Zm = Z[m]
         Ym = Y[m]
+        h = 0.5 * dt
         st = OK
         fail = n_steps
-        h6 = dt / 6.0
         for k in range(n_steps + 1):
-            ok = True
+            profile_nodes(Zm, px0, pdx, start, speed, off, trk, h, k, r3, rd3)
             last = k == n_steps
-            for s in range(4):
-                if s == 0:
-                    for j in range(nx):
-                        xt[j] = x[j]
-                else:
-                    a = _RK4_A[s] * dt
-                    for j in range(nx):
-                        xt[j] = x[j] + a * kk[(s - 1) * nx + j]
-                i = 2 * k + _RK4_NODE[s]
-                ok &= rhs(xt, 0, R[m, i], RD[m, i], load, pars, kk, s * nx, f)
-                if s == 0:
-                    if k >= keep_from:
-                        outputs_at(x, kk, 0, f, R[m, i], RD[m, i], qs, fs, Sp, Si, Sv, y0,
-                                   sig, Ym, k - keep_from)
-                    if last:
-                        break
-            if last:
-                break
-            for j in range(nx):
-                x[j] += h6 * (kk[j] + 2.0 * kk[nx + j] + 2.0 * kk[2 * nx + j] + kk[3 * nx + j])
-            if not ok:
-                st = BAD_MASS
-            else:
-                st = check(x, limit)
+            save = k >= keep_from
+            i0 = 0
+            #RK4_STAGES(r3, rd3, save_step(x, kk, f, r3[0], rd3[0], k - keep_from, qs, fs, Sp, Si, Sv, y0, sig, none, Ym, none_f, none_r))
+            st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
                 fail = k
                 break
         status[m] = st
         failed[m] = fail
+        if st == OK:
+            weighted_stats(Ym, W_sos, w_out, STATS[m])
 
 
 @njit(**_JIT)
@@ -642,3 +765,4 @@ def jacobian(X, R, RD, LOAD, pv, eps, J):
             for k in range(nx):
                 J[i, k, c] = (fp[k] - fm[k]) / (2.0 * hc)
 '''
+PRIMITIVES = _expand(PRIMITIVES)

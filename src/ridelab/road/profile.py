@@ -99,6 +99,45 @@ class Profile(RoadInput):
             return np.interp(s, self.x, self.z, left=0.0, right=0.0)
         return np.interp(s, self.x, self.z)
 
+    def sample(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation (m) and slope dz/dx (-) at distances ``s`` (m) of the linear interpolant.
+
+        The slope is that of the segment containing ``s`` — at a sample exactly, the mean of
+        the two adjacent segments' slopes — and 0 where the profile holds or zeroes its end
+        values outside ``[x[0], x[-1]]``. On a uniform grid both are computed as the compiled
+        kernels compute them (``u = (s − x0)/dx``, segment ``floor(u)``), so every integrator
+        reads the same road.
+        """
+        s = np.asarray(s, dtype=float)
+        self.elevation(s[:0] if s.size == 0 else np.array([s.min(), s.max()]))  # range check
+        x, z = self.x, self.z
+        n = x.size
+        if np.isfinite(self.dx):
+            u = (s - x[0]) * (1.0 / self.dx)
+        else:
+            j = np.searchsorted(x, s, side="right") - 1
+            jc = np.clip(j, 0, n - 2)
+            u = jc + (s - x[jc]) / (x[jc + 1] - x[jc])
+        inside = (u > 0.0) & (u < n - 1)
+        j = np.clip(np.floor(u).astype(np.int64), 0, n - 2)
+        fr = u - j
+        dz = z[j + 1] - z[j]
+        width = x[j + 1] - x[j] if not np.isfinite(self.dx) else self.dx
+        value = z[j] + dz * fr
+        slope = dz / width
+        node = inside & (fr == 0.0) & (j > 0)
+        if np.any(node):
+            jn = j[node]
+            left = (z[jn] - z[jn - 1]) / (width if np.isscalar(width) else width[node])
+            slope = slope.copy()
+            slope[node] = 0.5 * (slope[node] + left)
+        below, above = u <= 0.0, u >= n - 1
+        end = 0.0 if self.outside == "zero" else None
+        value = np.where(below, z[0] if end is None else end, value)
+        value = np.where(above, z[-1] if end is None else end, value)
+        slope = np.where(inside, slope, 0.0)
+        return value, slope
+
     def with_outside(self, outside: str) -> Profile:
         """Copy with another ``outside`` policy ("raise", "hold" or "zero")."""
         return Profile(self.x, self.z, outside=outside, source=self.source)

@@ -29,7 +29,7 @@ from ridelab.road._validate import positive, road_error
 from ridelab.road.profile import Profile, TrackPair
 from ridelab.road.spectral import SpectralRoad
 
-__all__ = ["synthesize", "synthesize_tracks", "harmonic_grid", "SeedLike"]
+__all__ = ["synthesize", "synthesize_tracks", "synthesize_many", "harmonic_grid", "SeedLike"]
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator | None
 
@@ -288,3 +288,66 @@ def synthesize_tracks(
         _finish(zr, dx, src + ", right"),
         coherence=desc,
     )
+
+
+def synthesize_many(
+    road: SpectralRoad,
+    length: float,
+    dx: float,
+    seeds,
+    *,
+    two_tracks: bool = False,
+    coherence=None,
+    workers: int = 1,
+) -> np.ndarray:
+    """Many IFFT realizations at once: the profiles :func:`synthesize` (one track) or
+    :func:`synthesize_tracks` (two tracks) give for each seed, in one batched inverse FFT.
+
+    Parameters
+    ----------
+    road : SpectralRoad
+        PSD of each track.
+    length, dx : float
+        As in :func:`synthesize`, m.
+    seeds : sequence of int, SeedSequence or Generator
+        One seed per realization.
+    two_tracks : bool
+        Left and right tracks with ``coherence`` (as :func:`synthesize_tracks`).
+    coherence : float or callable, optional
+        Magnitude-squared coherence of the tracks, as :func:`synthesize_tracks`.
+    workers : int
+        Threads of the inverse FFT (:func:`scipy.fft.irfft`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_seeds, n_tracks, n_samples + 1)
+        Elevations, m, on the grid ``x = dx·arange(n_samples + 1)`` (the closing sample
+        equals the first, as in :func:`synthesize`).
+    """
+    from scipy import fft
+
+    length, dx, n_samples = _check(road, length, dx)
+    length = n_samples * dx
+    k, n, a = harmonic_grid(road, length)
+    rho = np.sqrt(_coherence_values(coherence, n)) if two_tracks else None
+    n_tr = 2 if two_tracks else 1
+    spec = np.zeros((len(seeds), n_tr, n_samples // 2 + 1), dtype=complex)
+    nyquist = n_samples % 2 == 0 and k.size and k[-1] == n_samples // 2
+
+    def put(i, t, amp, theta):  # the spectrum of _ifft, accumulated (the IFFT is linear)
+        c = -1j * amp * np.exp(1j * theta)
+        v = 0.5 * n_samples * c
+        if nyquist:
+            v[-1] = n_samples * c[-1].real
+        spec[i, t, k] += v
+
+    for i, seed in enumerate(seeds):
+        rng = _rng(seed)
+        th_left = rng.uniform(-np.pi, np.pi, a.size)
+        put(i, 0, a, th_left)
+        if two_tracks:
+            th_ind = rng.uniform(-np.pi, np.pi, a.size)
+            put(i, 1, a * rho, th_left)
+            put(i, 1, a * np.sqrt(1.0 - rho**2), th_ind)
+    z = fft.irfft(spec, n=n_samples, axis=-1, workers=workers)
+    return np.concatenate([z, z[..., :1]], axis=-1)

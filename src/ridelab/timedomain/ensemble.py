@@ -8,11 +8,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import DivergenceError, ParameterTypeError, parameter_error
+from ridelab.errors import DivergenceError, ParameterError, ParameterTypeError, parameter_error
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
 from ridelab.results.timedomain import MonteCarloResult
-from ridelab.timedomain.excitation import check_time_grid, sample_road
+from ridelab.timedomain.excitation import check_time_grid
 from ridelab.timedomain.integrators import RK4, failure
 
 __all__ = ["monte_carlo", "transient_time"]
@@ -63,6 +63,7 @@ def monte_carlo(
     divergence_limit: float = 1e3,
     raise_on_failure: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    force: bool = False,
 ) -> MonteCarloResult:
     """Ensemble statistics over ``n`` seeded realizations of a spectral road.
 
@@ -92,7 +93,7 @@ def monte_carlo(
     confidence : float
         Level of the confidence intervals, in (0, 1).
     chunk : int, optional
-        Realizations generated and integrated together (memory bound; default 8 per thread).
+        Realizations generated and integrated together (memory bound; default 4 per thread).
     coherence : float or callable, optional
         Left/right coherence for models with two tracks (as ``rl.road.synthesize_tracks``).
     divergence_limit : float
@@ -101,7 +102,12 @@ def monte_carlo(
         Raise :class:`~ridelab.errors.DivergenceError` on the first diverged realization
         (default); False excludes them and counts them in ``failed``.
     progress : callable, optional
-        ``progress(done, total)`` after each chunk (the CLI draws a progress bar with it).
+        ``progress(done, total)`` after each chunk of realizations (the CLI draws a progress
+        bar with it; a long run reports every few seconds).
+    force : bool
+        Run a request estimated to take hours or exhaust memory (profiles of more than
+        2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
+        with the estimate.
 
     Returns
     -------
@@ -110,26 +116,32 @@ def monte_carlo(
 
     Notes
     -----
-    Each realization is one profile from ``rl.road.synthesize`` (IFFT, random phases) long
-    enough for the run, read by every wheel at its delay, integrated by the compiled RK4;
-    realizations run in a numba ``prange`` loop, one chunk of roads at a time. Statistics of
+    Each realization is one profile from ``rl.road.synthesize`` (IFFT, random phases; one
+    batched inverse FFT per chunk on every thread) long enough for the run, read by every
+    wheel at its delay inside the compiled RK4; realizations run in a numba ``prange`` loop
+    that also accumulates each output's mean, mean square and ISO-weighted mean square, one
+    chunk of roads at a time, and the Welch PSDs use every thread too. Statistics of
     the kept record ``t >= discard``: the mean square ``MS_i`` of each realization; the
     ensemble RMS is ``sqrt(mean MS_i)`` and its interval ``sqrt(mean MS ± t_q·s/√n)`` with
     ``s`` the sample standard deviation of ``MS_i`` and ``t_q`` the Student quantile at
     ``(1 + confidence)/2`` (central limit over independent realizations). PSDs: the mean of
     the per-realization Welch estimates with the same Student interval per frequency.
-    ``weighted_rms``: ISO 2631-1 Wk applied causally to each kept record (its own start-up
-    transient included, small against records of several seconds). RK4 only: the fixed step
-    keeps realizations in lock-step.
+    ``weighted_rms``: ISO 2631-1 Wk (second-order sections of
+    :meth:`ridelab.comfort.Weighting.digital`) applied causally to each kept record inside the
+    loop (its own start-up transient included, small against records of several seconds).
+    ``mean`` and ``std``: of each output over every kept sample of the good realizations
+    (``rms² = mean² + std²``). RK4 only: the fixed step keeps realizations in lock-step.
     """
-    from scipy import signal, stats
+    from scipy import fft, signal, stats
 
-    from ridelab.comfort import weighted_rms
-    from ridelab.road import SpectralRoad, synthesize, synthesize_tracks
+    from ridelab.comfort import weighting
+    from ridelab.kernels import ProfileRoad
+    from ridelab.road import SpectralRoad
+    from ridelab.road.synthesis import synthesize_many
 
     if not isinstance(road, SpectralRoad):
         raise ParameterTypeError(
-            f"road = {road!r} ({type(road).__name__}): expected a spectral road "
+            f"road = {V.short(road)!r} ({type(road).__name__}): expected a spectral road "
             "(rl.road.iso8608('C'), two_slope, tabulated); for one profile use rl.simulate"
         )
     n = _count("n", n, 2)
@@ -141,82 +153,77 @@ def monte_carlo(
     system = assemble(model, speed=speed)
     RK4(dt).check_step(system, dt)
     outputs = list(system.outputs(outputs))
-    units = dict(system.output_map(outputs).units)
+    om = system.output_map(outputs)
+    units = dict(om.units)
     if discard is None:
         discard = transient_time(system, speed=speed, duration=duration)
-    if not (isinstance(discard, int | float) and 0 <= discard < duration):
+    V.real("discard", discard, "s", "nonnegative")
+    if discard >= duration:
         raise parameter_error("discard", discard, f"must be in [0, {duration!r}) s")
     keep_from = int(math.ceil(discard / dt - 1e-9))
     n_keep = n_steps + 1 - keep_from
     if n_keep < 16:
         raise parameter_error("discard", discard, "leaves fewer than 16 samples; run longer")
     dx_max = 1.0 / (2.0 * road.n_max)
-    dx = min(0.5 * speed * dt, dx_max) if dx is None else float(dx)
+    dx = min(0.5 * speed * dt, dx_max) if dx is None else V.real("dx", dx, "m", "positive")
     if segment is None:
         nper = min(int(round(10.0 / dt)), n_keep // 2)
     else:
-        nper = int(round(float(segment) / dt))
+        nper = int(round(V.real("segment", segment, "s", "positive") / dt))
         if not 8 <= nper <= n_keep:
             raise parameter_error(
                 "segment", segment, f"must span 8 samples to the kept record ({n_keep * dt} s)"
             )
     start = float(np.max(system.offsets, initial=0.0))
-    from scipy.fft import next_fast_len
-
     length = max(start + speed * duration + 2 * dx, 1.0 / road.n_min)
-    length = next_fast_len(int(math.ceil(length / dx)), real=True) * dx  # FFT-friendly size
+    n_samples = fft.next_fast_len(int(math.ceil(length / dx)), real=True)
+    length = n_samples * dx  # FFT-friendly size
     two_tracks = bool(np.any(system.tracks != 0))
     threads = _threads()
-    chunk = _count("chunk", chunk) if chunk is not None else 8 * threads
+    chunk = _count("chunk", chunk) if chunk is not None else 4 * threads
+    _check_cost(n, n_steps, n_samples, len(outputs), n_keep, chunk, system, force)
     children = seq.spawn(n)
-    t_nodes = 0.5 * dt * np.arange(2 * n_steps + 1)
     fs = 1.0 / dt
-    ms = np.zeros((n, len(outputs)))
-    tm = np.zeros((n, len(outputs)))
-    wms = np.full((n, len(outputs)), np.nan)
-    acc = [i for i, o in enumerate(outputs) if units[o] == "m/s^2"]
+    acc = [
+        i for i, o in enumerate(outputs) if om.kinds[o] == "acceleration" and units[o] == "m/s^2"
+    ]
+    sos = weighting("Wk").digital(fs)
+    grid = ProfileRoad(
+        Z=np.zeros((1, 1)),
+        x0=0.0,
+        dx=float(dx),
+        start=start,
+        speed=speed,
+        offsets=np.ascontiguousarray(system.offsets, dtype=float),
+        tracks=np.asarray(system.tracks, dtype=np.int64),
+    )
+    stats_all = np.zeros((n, len(outputs), 3))
+    ok = np.ones(n, dtype=bool)
     psd_sum = psd_sq = None
     f = np.zeros(0)
-    ok = np.ones(n, dtype=bool)
     x0 = system.initial_state()
     for c0 in range(0, n, chunk):
         idx = range(c0, min(n, c0 + chunk))
-        m = len(idx)
-        R = np.empty((m, t_nodes.size, system.n_road))
-        RD = np.empty_like(R)
-        for k, i in enumerate(idx):
-            if two_tracks:
-                prof = synthesize_tracks(road, length, dx, coherence=coherence, seed=children[i])
-            else:
-                prof = synthesize(road, length, dx, seed=children[i])
-            R[k], RD[k] = sample_road(prof, system, t_nodes, speed=speed, start=start)
-        status, failed, Y = system.kernel.ensemble(
-            x0, dt, n_steps, keep_from, R, RD, outputs=outputs, limit=float(divergence_limit)
+        seeds = [children[i] for i in idx]
+        Z = synthesize_many(
+            road, length, dx, seeds, two_tracks=two_tracks, coherence=coherence, workers=threads
         )
+        status, failed, Y, st = system.kernel.ensemble(
+            x0, dt, n_steps, keep_from, Z, grid, outputs=outputs, weighting=sos,
+            weighted=acc, limit=float(divergence_limit),
+        )  # fmt: skip
         for k, i in enumerate(idx):
             if status[k] != 0:
                 if raise_on_failure:
-                    err = failure(
-                        system,
-                        int(status[k]),
-                        (failed[k] + 1) * dt,
-                        np.full(system.n_x, np.nan),
-                        "monte_carlo rk4",
-                        divergence_limit,
-                    )
+                    err = failure(system, int(status[k]), (failed[k] + 1) * dt,
+                                  np.full(system.n_x, np.nan), "monte_carlo rk4",
+                                  divergence_limit)  # fmt: skip
                     raise type(err)(f"realization {i}: {err}") from None
                 ok[i] = False
-                Y[k] = 0.0
         good_k = np.array([ok[i] for i in idx])
-        sl = slice(c0, c0 + m)
-        ms[sl] = np.mean(Y * Y, axis=1)
-        tm[sl] = np.mean(Y, axis=1)
-        if acc:
-            ya = Y[:, :, acc].transpose(1, 0, 2).reshape(n_keep, m * len(acc))
-            wa = np.asarray(weighted_rms(ya, fs, "Wk")).reshape(m, len(acc))
-            wms[sl][:, acc] = wa**2
-        f, p = signal.welch(Y, fs=fs, nperseg=nper, axis=1)
-        p = p[good_k]
+        stats_all[c0 : c0 + len(idx)] = st
+        with fft.set_workers(threads):
+            f, p = signal.welch(Y[good_k], fs=fs, nperseg=nper, axis=-1)  # (m, n_out, n_f)
         if psd_sum is None:
             psd_sum = np.zeros(p.shape[1:])
             psd_sq = np.zeros(p.shape[1:])
@@ -230,10 +237,10 @@ def monte_carlo(
             f"monte_carlo: only {good} of {n} realizations finished (the others diverged); "
             "the model is unstable on this road"
         )
-    ms_ok = ms[ok]
+    tm, ms_ok, wms = stats_all[ok, :, 0], stats_all[ok, :, 1], stats_all[ok, :, 2]
     q = float(stats.t.ppf(0.5 * (1 + confidence), good - 1))
     mean = ms_ok.mean(axis=0)
-    ymean = tm[ok].mean(axis=0)
+    ymean = tm.mean(axis=0)
     half = q * ms_ok.std(axis=0, ddof=1) / math.sqrt(good)
     pm = psd_sum / good
     pvar = np.maximum(psd_sq / good - pm * pm, 0.0) * good / (good - 1)
@@ -249,11 +256,11 @@ def monte_carlo(
             for j, o in enumerate(outputs)
         },
         rms_samples={o: np.sqrt(ms_ok[:, j]) for j, o in enumerate(outputs)},
-        weighted_rms={outputs[j]: float(np.sqrt(np.nanmean(wms[ok, j]))) for j in acc},
+        weighted_rms={outputs[j]: float(np.sqrt(np.mean(wms[:, j]))) for j in acc},
         f=f,
-        psd={o: pm[:, j] for j, o in enumerate(outputs)},
+        psd={o: pm[j] for j, o in enumerate(outputs)},
         psd_ci={
-            o: np.column_stack([np.maximum(pm[:, j] - phalf[:, j], 0.0), pm[:, j] + phalf[:, j]])
+            o: np.column_stack([np.maximum(pm[j] - phalf[j], 0.0), pm[j] + phalf[j]])
             for j, o in enumerate(outputs)
         },
         units=units,
@@ -266,6 +273,41 @@ def monte_carlo(
         failed=n - good,
         model_name=system.model.name,
     )
+
+
+#: the largest work a call does without ``force=True``: profile samples per realization,
+#: state-steps in all, bytes of one chunk's arrays
+MAX_PROFILE_SAMPLES = 20_000_000
+MAX_STATE_STEPS = 5e10
+MAX_CHUNK_BYTES = 4 * 2**30
+
+
+def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force) -> None:
+    """Refuse (unless ``force``) a request that would take hours or exhaust memory, with the
+    estimate in the message."""
+    work = float(n) * n_steps * system.n_x
+    chunk_bytes = 8.0 * min(chunk, n) * (n_samples * (2 + 2) + n_out * n_keep)
+    problems = []
+    if n_samples > MAX_PROFILE_SAMPLES:
+        problems.append(
+            f"each realization needs a profile of {n_samples:.3g} samples (> "
+            f"{MAX_PROFILE_SAMPLES:.0e}): raise the speed or pass a coarser dx"
+        )
+    if work > MAX_STATE_STEPS:
+        problems.append(
+            f"{n} realizations × {n_steps} steps × {system.n_x} states = {work:.3g} state-steps "
+            f"(> {MAX_STATE_STEPS:.0e}, hours of computing): fewer realizations or a shorter run"
+        )
+    if chunk_bytes > MAX_CHUNK_BYTES:
+        problems.append(
+            f"one chunk of {min(chunk, n)} realizations needs {chunk_bytes / 2**30:.3g} GiB: "
+            "pass a smaller chunk"
+        )
+    if problems and not force:
+        raise ParameterError(
+            "monte_carlo: refused, the request is too large — " + "; ".join(problems)
+            + "; pass force=True to run it anyway"
+        )
 
 
 def _threads() -> int:

@@ -12,7 +12,7 @@ import numpy as np
 
 from ridelab.errors import ParameterError, ParameterTypeError, parameter_error
 
-__all__ = ["sample_road", "default_start", "check_time_grid"]
+__all__ = ["sample_road", "profile_road", "default_start", "check_time_grid"]
 
 
 # ------------------------------------------------------------------------------------ time grid
@@ -76,10 +76,11 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
     """Road elevation ``R`` (m) and rate ``RD`` (m/s) under each wheel at ``t_nodes`` (s).
 
     Wheel ``j`` reads a time-domain input at ``t − x_j/v`` and a distance-domain input at
-    ``start + v·t − x_j``. Rates are central differences of the input over 1e-6 s (one-sided
-    at the ends of a profile); where that exceeds ten times the rate over the node spacing
-    (a jump of the input on a node), the node-spacing rate is used, which keeps the impulse
-    ``∫ṙ dt`` of the jump. Raises when a profile is shorter than the run needs.
+    ``start + v·t − x_j``. A profile's rate is the speed times the slope of its interpolating
+    segment (:meth:`ridelab.road.Profile.sample`); other inputs' rates are central differences
+    over 1e-6 s; where that exceeds ten times the rate over the node spacing (a jump of the
+    input on a node), the node-spacing rate is used, which keeps the impulse ``∫ṙ dt`` of the
+    jump. Raises when a profile is shorter than the run needs.
     """
     from ridelab.road import Profile, SampledInput
 
@@ -88,7 +89,7 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
     R = np.empty((t_nodes.size, n_road))
     RD = np.empty((t_nodes.size, n_road))
     h = t_nodes[1] - t_nodes[0] if t_nodes.size > 1 else 1.0
-    eps = min(1e-6, 1e-3 * h)
+    eps = _rate_step(h)
     for j, road in enumerate(tracks):
         off = system.offsets[j]
         if road.domain == "time":
@@ -124,14 +125,14 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
                     "profile, shorten the duration or lower the speed"
                 )
             s = np.clip(s, lo, hi) if road.outside == "raise" else s
-            sp = np.minimum(s + ds, hi) if road.outside == "raise" else s + ds
-            sm = np.maximum(s - ds, lo) if road.outside == "raise" else s - ds
-        else:
-            sp, sm = s + ds, s - ds
+            # the interpolant's value and segment slope, as the kernels read profiles
+            R[:, j], slope = road.sample(s)
+            RD[:, j] = scale * slope
+            continue
+        sp, sm = s + ds, s - ds
         R[:, j] = road.elevation(s)
-        width = np.where(sp > sm, sp - sm, 1.0)
-        RD[:, j] = scale * (road.elevation(sp) - road.elevation(sm)) / width
-        if t_nodes.size > 2 and not isinstance(road, Profile):  # profiles are continuous
+        RD[:, j] = scale * (road.elevation(sp) - road.elevation(sm)) / (sp - sm)
+        if t_nodes.size > 2:
             # a jump (step without rise, rectangular pothole) on a node would give a rate of
             # jump/(2 eps): there, use the rate over the node spacing (same impulse ∫ṙ dt)
             coarse = np.gradient(R[:, j], t_nodes)
@@ -142,3 +143,45 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
     return R, RD
 
 
+
+
+def _rate_step(h: float) -> float:
+    """Time step of the road-rate central differences for node spacing h, s."""
+    return min(1e-6, 1e-3 * h)
+
+
+def profile_road(excitation, system, t_end: float, h: float, *, speed: float, start: float):
+    """The excitation as profiles the kernel reads itself (:class:`ridelab.kernels.ProfileRoad`),
+    or None when it is not a profile (or a track pair of profiles) on one uniform grid that
+    holds its end values: then :func:`sample_road` samples it.
+
+    Raises the same errors as :func:`sample_road` for a profile shorter than the run.
+    """
+    from ridelab.kernels import ProfileRoad
+    from ridelab.road import Profile, TrackPair
+
+    profs = [excitation.left, excitation.right] if isinstance(excitation, TrackPair) else [
+        excitation
+    ]
+    if not all(isinstance(p, Profile) for p in profs) or speed <= 0:
+        return None
+    x0, dx, n = profs[0].x[0], profs[0].dx, profs[0].x.size
+    if not np.isfinite(dx) or any(
+        p.x.size != n or p.x[0] != x0 or p.dx != dx or p.outside == "zero" for p in profs
+    ):
+        return None
+    # range check by the sampler on the first and last nodes (same message as sample_road)
+    sample_road(excitation, system, np.array([0.0, t_end]), speed=speed, start=start)
+    if isinstance(excitation, TrackPair):
+        tracks = np.asarray(system.tracks, dtype=np.int64)
+    else:
+        tracks = np.zeros(system.n_road, dtype=np.int64)
+    return ProfileRoad(
+        Z=np.ascontiguousarray(np.stack([p.z for p in profs])),
+        x0=float(x0),
+        dx=float(dx),
+        start=float(start),
+        speed=float(speed),
+        offsets=np.ascontiguousarray(system.offsets, dtype=float),
+        tracks=tracks,
+    )

@@ -26,7 +26,7 @@ import numpy as np
 from ridelab import validation as V
 from ridelab.errors import DivergenceError, IntegrationError, ParameterError, parameter_error
 from ridelab.kernels import STATUS
-from ridelab.timedomain.excitation import sample_road
+from ridelab.timedomain.excitation import profile_road, sample_road
 
 __all__ = ["Integrator", "RK4", "Dopri5", "Newmark", "ScipyIVP", "Trajectory", "RK4_STABILITY"]
 
@@ -45,8 +45,8 @@ class Trajectory:
     ----------
     X : ndarray, shape (n_t, n_x)
         States.
-    Y : ndarray, shape (n_t, n_out)
-        Outputs.
+    Y : ndarray, shape (n_out, n_t)
+        Outputs, one contiguous row per output.
     F : ndarray, shape (n_t, n_el)
         Element forces, N.
     road : ndarray, shape (n_t, n_road)
@@ -195,17 +195,22 @@ class RK4(Integrator):
             start=0.0) -> Trajectory:  # fmt: skip
         dt_out, n_out = _output_interval(np.asarray(t_out, float))
         every = self.save_every(dt_out)
-        h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
         x0 = system.initial_state(initial_state)
         n_steps = n_out * every
-        status, k, X, Y, F, xlast = system.kernel.rk4(
-            x0, 2 * h, n_steps, R, RD, save_every=every, outputs=outputs, limit=limit
-        )
+        h = 0.5 * self.step(dt_out)
+        kw = dict(save_every=every, outputs=outputs, limit=limit)
+        road = profile_road(excitation, system, n_steps * 2 * h, h, speed=system.speed,
+                            start=start)  # fmt: skip
+        if road is not None:  # the kernel reads the profiles itself
+            status, k, X, Y, F, RO, xlast = system.kernel.rk4_profile(
+                x0, 2 * h, n_steps, road, **kw
+            )
+        else:
+            h, R, RD = self.road_samples(system, excitation, dt_out, n_out, start=start)
+            status, k, X, Y, F, RO, xlast = system.kernel.rk4(x0, 2 * h, n_steps, R, RD, **kw)
         if status != 0:
             raise failure(system, status, (k + 1) * 2 * h, xlast, self.name, limit)
-        return Trajectory(
-            X, Y, F, R[:: 2 * every], {"steps": n_steps, "rhs_evaluations": 4 * n_steps}
-        )
+        return Trajectory(X, Y, F, RO, {"steps": n_steps, "rhs_evaluations": 4 * n_steps})
 
 
 @dataclass(frozen=True)
@@ -400,6 +405,7 @@ class ScipyIVP(Integrator):
         X = sol.y.T.copy()
         Rn, RDn = R[::2], RD[::2]
         Y, F = python_outputs(system, X, Rn, RDn, outputs)
+        Y = np.ascontiguousarray(Y.T)
         stats = {"rhs_evaluations": int(sol.nfev), "jacobian_evaluations": int(sol.njev)}
         return Trajectory(X, Y, F, Rn, stats)
 

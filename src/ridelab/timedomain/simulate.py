@@ -152,7 +152,7 @@ def simulate(
     om = system.output_map(names)
     return SimulationResult(
         t=t,
-        output_values=np.ascontiguousarray(traj.Y.T),
+        output_values=traj.Y,
         outputs=names,
         states=traj.X,
         state_names=system.state_names,
