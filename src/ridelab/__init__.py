@@ -1,6 +1,6 @@
 """ridelab — ride dynamics of road vehicles with nonlinear suspensions.
 
-The public API (DESIGN §7) is re-exported here. Heavy modules are imported lazily on first
+The public API is re-exported here. Heavy modules are imported lazily on first
 attribute access so that ``import ridelab`` and ``ridelab --help`` stay fast.
 """
 

@@ -45,7 +45,13 @@ _RULES = {
 
 
 def short(value: Any) -> Any:
-    """A value small enough to quote in a message (large arrays by shape and dtype)."""
+    """A value small enough to quote in a message (large arrays by shape and dtype).
+
+    Parameters
+    ----------
+    value : Any
+        The value to quote; arrays, lists and tuples of more than six items are summarized.
+    """
     if isinstance(value, np.ndarray) and value.size > 6:
         return f"array(shape={value.shape}, dtype={value.dtype})"
     if isinstance(value, list | tuple) and len(value) > 6:
@@ -86,7 +92,17 @@ def real(name: str, value: Any, unit: str = "", rule: Rule = "any", *, error=Par
 
 
 def integer(name: str, value: Any, minimum: int | None = None, maximum: int | None = None) -> int:
-    """``value`` as an int within ``[minimum, maximum]``."""
+    """``value`` as an int within ``[minimum, maximum]``.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    value : Any
+        The value (an int or a numpy integer; bool is rejected).
+    minimum, maximum : int or None
+        Inclusive bounds; None = unbounded on that side.
+    """
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise ParameterTypeError(
             f"{name} = {short(value)!r} ({type(value).__name__}): expected an int"
@@ -101,7 +117,17 @@ def integer(name: str, value: Any, minimum: int | None = None, maximum: int | No
 
 
 def choice(name: str, value: Any, options) -> Any:
-    """``value`` if it is one of ``options``."""
+    """``value`` if it is one of ``options``.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    value : Any
+        The value (a str, int, float or None).
+    options : iterable
+        The allowed values.
+    """
     if not isinstance(value, str | int | float | type(None)) or value not in tuple(options):
         raise ParameterError(
             f"{name} = {short(value)!r}: must be one of {', '.join(map(repr, options))}"
@@ -110,7 +136,15 @@ def choice(name: str, value: Any, options) -> Any:
 
 
 def boolean(name: str, value: Any) -> bool:
-    """``value`` if it is True or False."""
+    """``value`` if it is True or False.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    value : Any
+        The value (a bool or a numpy bool).
+    """
     if not isinstance(value, bool | np.bool_):
         raise ParameterTypeError(
             f"{name} = {short(value)!r} ({type(value).__name__}): expected True or False"
@@ -119,7 +153,20 @@ def boolean(name: str, value: Any) -> bool:
 
 
 def real_array(name: str, value: Any, *, ndim: int | None = None, error=ParameterError):
-    """A finite float64 array copy of ``value``."""
+    """A finite float64 array copy of ``value``.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    value : Any
+        Array-like of real numbers (a str or bytes is rejected).
+    ndim : int or None
+        Required number of dimensions; None = any.
+    error : type
+        Exception class of a bad shape or a non-finite entry (``ParameterError``; ``RoadError``
+        for roads).
+    """
     if isinstance(value, str | bytes):
         raise ParameterTypeError(f"{name} = {value!r} (str): expected an array of real numbers")
     try:
@@ -145,6 +192,17 @@ def frequency_grid(
 
     The default of two points makes a one-point grid an error where RMS values are integrals
     over the grid.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    value : Any
+        Array-like of frequencies, Hz.
+    allow_zero : bool
+        Whether the first frequency may be 0.
+    min_points : int
+        Smallest number of points.
     """
     f = real_array(name, value)
     if f.ndim != 1 or f.size < min_points:
@@ -167,7 +225,15 @@ def frequency_grid(
 
 
 def seed_sequence(name: str, seed: Any) -> np.random.SeedSequence:
-    """A :class:`numpy.random.SeedSequence` from an int >= 0, a SeedSequence or None."""
+    """A :class:`numpy.random.SeedSequence` from an int >= 0, a SeedSequence or None.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    seed : int, SeedSequence or None
+        An int >= 0 (a fixed sequence), a SeedSequence (returned as is) or None (fresh entropy).
+    """
     if isinstance(seed, np.random.SeedSequence):
         return seed
     if seed is None:

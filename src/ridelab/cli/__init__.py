@@ -1,1 +1,1 @@
-"""ridelab.cli — see DESIGN.md §1."""
+"""ridelab.cli — the ``ridelab`` command line (:mod:`ridelab.cli.main`)."""

@@ -1,7 +1,5 @@
 """ridelab.comfort — ISO 2631-1 frequency weightings and comfort / road-holding metrics.
 
-See DESIGN.md §4 (comfort) and the reference §0.3–0.4, §4.4.
-
 - :mod:`ridelab.comfort.weightings`: the weightings Wk, Wd, Wc, We, Wf, Wj from their analog
   definitions (response on a frequency grid, analog zpk/ba, digital SOS, filtering), and the
   simplified asymptotic weightings of seed 000 eq. (29).

@@ -1,7 +1,7 @@
 """Comfort and road-holding metrics: ISO 2631-1 a_w, VDV, MTVV, crest factor, comfort category,
 RMS, peak-to-peak, dynamic load ratio, seed 003's indices and the Gaussian lift-off probability.
 
-Conventions (DESIGN §6): SI units, frequencies in Hz, one-sided PSDs per Hz (``∫ G df`` is the
+Conventions: SI units, frequencies in Hz, one-sided PSDs per Hz (``∫ G df`` is the
 variance), time along axis 0 of every time history.
 """
 
@@ -188,6 +188,11 @@ def _scalar_or_array(a: np.ndarray) -> np.ndarray | float:
 def rms(signal: Any) -> np.ndarray | float:
     """Root-mean-square ``[mean(x²)]^{1/2}`` along axis 0 (time), in the unit of `signal`.
 
+    Parameters
+    ----------
+    signal : array_like
+        Time history in any unit, time along axis 0.
+
     Notes
     -----
     Unweighted RMS; ISO 2631-1:1997 clause 6.1, eq. (1) when `signal` is already weighted.
@@ -198,6 +203,11 @@ def rms(signal: Any) -> np.ndarray | float:
 
 def peak_to_peak(signal: Any) -> np.ndarray | float:
     """Range ``max(x) − min(x)`` along axis 0 (time), in the unit of `signal`.
+
+    Parameters
+    ----------
+    signal : array_like
+        Time history in any unit, time along axis 0.
 
     Notes
     -----
@@ -401,6 +411,16 @@ def comfort_categories(a_w: float) -> tuple[str, ...]:
 
     Lower limits are inclusive and upper limits exclusive, except the first range, which is
     ``[0, 0.315)``. Inside an overlap two labels are returned; see :func:`comfort_category`.
+
+    Parameters
+    ----------
+    a_w : float
+        Weighted RMS acceleration (or vibration total value) (m/s²), ≥ 0.
+
+    Returns
+    -------
+    tuple of str
+        Labels of :data:`COMFORT_BANDS`, mildest first.
     """
     v = _nonnegative_scalar("a_w", a_w)
     return tuple(name for name, lo, hi in COMFORT_BANDS if lo <= v < hi)
@@ -451,7 +471,7 @@ def ride_comfort_index(acceleration: Any, g: float = STANDARD_GRAVITY) -> np.nda
 
     Notes
     -----
-    Seed 003 eq. (36) (reference §4.4); the time mean is the sample mean.
+    Seed 003 eq. (36); the time mean is the sample mean.
     """
     g = positive_scalar("g", g, "m/s²")
     return _scalar_or_array(np.asarray(rms(acceleration)) / g)
@@ -474,7 +494,7 @@ def drive_safety_index(dynamic_load: Any, static_load: Any) -> np.ndarray | floa
 
     Notes
     -----
-    Seed 003 eq. (37) (reference §4.4). Eq. (38) prints ``F_stat = (M1 + M_i + M2)·g``; the
+    Seed 003 eq. (37). Eq. (38) prints ``F_stat = (M1 + M_i + M2)·g``; the
     physical static load of one wheel is ``(M2·L_other/(L1+L2) + M_i + M1)·g``. The caller
     chooses and passes `static_load`.
     """

@@ -314,6 +314,21 @@ def apply_weighting(signal: Any, fs: float, weighting_name: str | Weighting = "W
     """Filter `signal` (time along axis 0, sampled at `fs` Hz) with an ISO 2631-1 weighting.
 
     Equivalent to ``weighting(weighting_name).apply(signal, fs)``; see :meth:`Weighting.apply`.
+
+    Parameters
+    ----------
+    signal : array_like
+        Acceleration history (m/s² or rad/s²), time along axis 0, sampled at `fs`.
+    fs : float
+        Sampling rate (Hz), > 0.
+    weighting_name : str or Weighting, default "Wk"
+        ISO 2631-1 weighting, by name (see :func:`~ridelab.comfort.weighting`) or as a
+        :class:`Weighting`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Frequency-weighted history, same shape and unit as `signal`.
     """
     return weighting(weighting_name).apply(signal, fs)
 

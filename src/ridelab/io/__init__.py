@@ -1,1 +1,1 @@
-"""ridelab.io — see DESIGN.md §1."""
+"""ridelab.io — scenario files (TOML) and resumable scenario runs."""

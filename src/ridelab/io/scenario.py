@@ -1,4 +1,4 @@
-"""Scenario files: TOML validated by pydantic (DESIGN §5).
+"""Scenario files: TOML validated by pydantic.
 
 A scenario names a vehicle (a preset plus parameter overrides), a road, the speeds and the
 analyses to run. Unknown keys are errors, and every problem is reported at once with its key

@@ -23,7 +23,24 @@ __all__ = ["Kernel", "CompiledOutputs", "STATUS", "N_PAR", "Structure", "cache_d
 
 @dataclass(frozen=True)
 class CompiledOutputs:
-    """An output map in the kernels' layout: compressed rows of ``S`` and ``y0``."""
+    """An output map in the kernels' layout: compressed rows of ``S`` and ``y0``.
+
+    The outputs are ``y = S s + y0`` of the signal vector ``s = [q − q_s, q̇, q̈, f − f_s, r, ṙ]``
+    (:class:`~ridelab.model.system.OutputMap`), with ``S`` stored as compressed sparse rows.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Output names, in row order.
+    Sp : ndarray of int64, shape (n_out + 1,)
+        Row pointers: the entries of row ``i`` are ``Sp[i]:Sp[i + 1]``.
+    Si : ndarray of int64, shape (nnz,)
+        Signal index of each stored entry.
+    Sv : ndarray of float, shape (nnz,)
+        Value of each stored entry.
+    y0 : ndarray, shape (n_out,)
+        Constant part (the static contact force of absolute contact-force outputs), N.
+    """
 
     names: tuple[str, ...]
     Sp: np.ndarray

@@ -29,7 +29,22 @@ __all__ = [
 
 
 def resolve_port(model: VehicleModel, port) -> tuple[np.ndarray, np.ndarray]:
-    """Resolve a port into DOF coefficients ``g`` (n_dof,) and road coefficients ``h`` (n_road,)."""
+    """Resolve a port into DOF coefficients ``g`` (n_dof,) and road coefficients ``h`` (n_road,).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model whose bodies, DOFs and road inputs the port's terms name.
+    port : Port
+        The port to resolve.
+
+    Returns
+    -------
+    g : ndarray, shape (n_dof,)
+        Coefficients of the DOFs, in ``model.dof_names`` order.
+    h : ndarray, shape (n_road,)
+        Coefficients of the road inputs, in ``model.road_inputs`` order.
+    """
     dofs = model.dof_names
     inputs = [r.name for r in model.road_inputs]
     g = np.zeros(len(dofs))
@@ -52,7 +67,13 @@ def resolve_port(model: VehicleModel, port) -> tuple[np.ndarray, np.ndarray]:
 
 
 def wheel_offsets(model: VehicleModel) -> np.ndarray:
-    """Distance of each road input behind the first one, m (the delays are offsets / speed)."""
+    """Distance of each road input behind the first one, m (the delays are offsets / speed).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model; its road inputs give the wheel positions.
+    """
     xs = []
     for r in model.road_inputs:
         if r.body is not None:
@@ -135,6 +156,19 @@ def static_equilibrium(
 
     Models are immutable values, so the solution is memoized per (model, speed); each call
     returns its own copies of the arrays and dictionaries.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model.
+    speed : float
+        Vehicle speed, m/s (>= 0; speed-dependent elements such as tyres).
+    require_stable : bool
+        Raise :class:`EquilibriumError` when the equilibrium is not stable (default True).
+
+    Returns
+    -------
+    Equilibrium
     """
     if speed < 0:
         raise parameter_error("speed", speed, "must be >= 0 (m/s)")
@@ -248,6 +282,44 @@ class LinearSystem:
     The first-order form is ``ẋ = A x + B u`` with ``x = [q, q̇, z]`` and ``u = [r, ṙ]``.
     Outputs are ``y = Cy x + Dy u`` (:meth:`output_matrices`), derived from the model's one
     output map (:func:`ridelab.model.system.output_map`).
+
+    Attributes
+    ----------
+    model : VehicleModel
+        The linearized model.
+    dof_names : tuple of str
+        DOF names, in the order of ``q``.
+    state_names : tuple of str
+        Kept internal states, ``"element[j]"``, in the order of ``z``.
+    M, C, K : ndarray, shape (n_dof, n_dof)
+        Mass, damping and stiffness matrices, SI units of the DOFs (kg, N·s/m and N/m for
+        bounce DOFs).
+    Kr, Cr : ndarray, shape (n_dof, n_inputs)
+        Road stiffness and damping matrices (the right side ``−Kr r − Cr ṙ``).
+    Gz : ndarray, shape (n_dof, n_states)
+        Generalized force per unit internal state.
+    Zq, Zv : ndarray, shape (n_states, n_dof)
+        Internal-state rates per unit DOF displacement and per unit DOF velocity.
+    Zz : ndarray, shape (n_states, n_states)
+        Internal-state rates per unit internal state (block diagonal), 1/s.
+    Zr, Zrv : ndarray, shape (n_states, n_inputs)
+        Internal-state rates per unit road displacement and per unit road velocity.
+    element_coefficients : dict of str to Linearization
+        Coefficients of each element (its tangent or the given ones), reduced to the kept
+        states.
+    state_maps : dict of str to (ndarray, ndarray)
+        ``(T, t)`` of each element with internal states: its full states are
+        ``T·(kept states) + t·δ`` (:func:`reduce_conserved_states`).
+    equilibrium : Equilibrium or None
+        The static equilibrium linearized about; None for ``about="origin"``.
+    about : str
+        The reference state, ``"equilibrium"`` or ``"origin"``.
+    speed : float
+        Vehicle speed, m/s (speed-dependent elements).
+    G, H : ndarray, shapes (n_elements, n_dof) and (n_elements, n_inputs)
+        Port vectors: element ``e`` sees the deflection ``δ_e = G[e]·q + H[e]·r``.
+    assembled : AssembledSystem or None
+        The assembled system this was built from (its cached output maps), or None.
     """
 
     model: VehicleModel
@@ -358,6 +430,12 @@ def reduce_conserved_states(lin: Linearization) -> tuple[Linearization, np.ndarr
     eigenvalue that carries no dynamics (a Bouc–Wen state at rest, ``z = A·δ``; the Spencer MR
     damper's ``z + A·y = A·δ``). With ``N`` an orthonormal basis of such ``w`` and ``Q`` its
     complement, ``z = Q a + t·δ``, ``t = N Nᵀ rate_v``, and only ``a`` stays a state.
+
+    Parameters
+    ----------
+    lin : Linearization
+        Coefficients of one element with internal states (a tangent or an equivalent
+        linearization).
 
     Returns
     -------

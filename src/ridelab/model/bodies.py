@@ -3,7 +3,7 @@
 Coordinates are vertical displacements (m, positive up) and rotations (rad) measured from the
 reference configuration in which every element has zero deflection; gravity acts downwards.
 The pitch angle θ is positive when the front goes down: a point at longitudinal position x
-(m, positive forward of the CG) moves as ``z − x·θ`` (DESIGN §2: front ``z − a·θ``, rear
+(m, positive forward of the CG) moves as ``z − x·θ`` (the front axle ``z − a·θ``, the rear
 ``z + b·θ``). The roll angle φ of a plate is positive when the left side goes up: a point at
 lateral position y (m, positive to the left) moves as ``z − x·θ + y·φ``.
 """
@@ -22,7 +22,14 @@ __all__ = ["Body", "PointMass", "RigidBeam", "RigidPlate"]
 
 @dataclass(frozen=True, kw_only=True)
 class Body(ABC):
-    """Abstract body. Subclasses declare their DOFs, inertias and named locations."""
+    """Abstract body. Subclasses declare their DOFs, inertias and named locations.
+
+    Parameters
+    ----------
+    name : str
+        Body name: its DOFs are ``"name.z"`` … and its points ``"name:location"``; parameter
+        paths are ``"name.parameter"``.
+    """
 
     name: str
     dof_kinds: ClassVar[tuple[str, ...]]
@@ -68,6 +75,9 @@ class PointMass(Body):
 
     Parameters
     ----------
+    name : str
+        Body name: its DOFs are ``"name.z"`` … and its points ``"name:location"``; parameter
+        paths are ``"name.parameter"``.
     mass : float
         Mass at the static equilibrium, kg (> 0).
     mass_r1, mass_r2 : float
@@ -105,6 +115,9 @@ class RigidBeam(Body):
 
     Parameters
     ----------
+    name : str
+        Body name: its DOFs are ``"name.z"`` … and its points ``"name:location"``; parameter
+        paths are ``"name.parameter"``.
     mass : float
         Body mass, kg.
     inertia : float
@@ -150,6 +163,9 @@ class RigidPlate(Body):
 
     Parameters
     ----------
+    name : str
+        Body name: its DOFs are ``"name.z"`` … and its points ``"name:location"``; parameter
+        paths are ``"name.parameter"``.
     mass : float
         Body mass, kg.
     inertia : float

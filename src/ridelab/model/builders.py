@@ -1,9 +1,10 @@
 """Builders of the standard vehicle layouts with the standard element and output names.
 
 Presets and users build quarter cars and half cars with these, so that every model of a layout
-has the same names (DESIGN §7): quarter car ``body``, ``suspension``, ``tyre``, ``wheel``;
+has the same names: quarter car ``body``, ``suspension``, ``tyre``, ``wheel``;
 half car ``body``, ``front_suspension``, ``rear_suspension``, ``front_tyre``, ``rear_tyre``,
-``front_wheel``, ``rear_wheel``; outputs as in DESIGN §5.
+``front_wheel``, ``rear_wheel``; outputs from :func:`quarter_car_outputs`,
+:func:`half_car_outputs` and :func:`full_car_outputs` (``body_acc``, ``sws``, ``dtl`` …).
 """
 
 from __future__ import annotations

@@ -45,15 +45,35 @@ class Port:
 
 
 def at(body: str, location: str = "cg") -> Port:
-    """Port at a named location of a body (``"cg"``, ``"front"``, ``"rear"``, ``"seat"``, ...)."""
+    """Port at a named location of a body (``"cg"``, ``"front"``, ``"rear"``, ``"seat"``, ...).
+
+    Parameters
+    ----------
+    body : str
+        Body name.
+    location : str
+        Named location of the body (default ``"cg"``); its vertical displacement, m.
+    """
     return Port(((f"{body}:{location}", 1.0),))
 
 
 def dof(name: str) -> Port:
-    """Port equal to one degree of freedom, e.g. ``dof("body.theta")``."""
+    """Port equal to one degree of freedom, e.g. ``dof("body.theta")``.
+
+    Parameters
+    ----------
+    name : str
+        DOF name ``"BODY.DOF"`` (``z`` in m, rotations in rad).
+    """
     return Port(((name, 1.0),))
 
 
 def road(name: str) -> Port:
-    """Port equal to the road elevation under the wheel input ``name``."""
+    """Port equal to the road elevation under the wheel input ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the model's road input (wheel); its road elevation, m.
+    """
     return Port(((f"road:{name}", 1.0),))

@@ -1,8 +1,8 @@
-"""Presets: the seed papers' vehicles as ordinary assembled models (DESIGN §7).
+"""Presets: the seed papers' vehicles as ordinary assembled models.
 
-Every value comes from ``shared/reference/seeds-reference.md``; each preset's docstring gives its
-source, units, element names and every value that had to be inferred. ``rl.presets()`` lists the
-names, ``rl.preset(name, **options)`` builds one.
+Every value comes from a seed paper, a public data table or a documented fit; each preset's
+docstring gives its source, units, element names and every value that had to be inferred.
+``rl.presets()`` lists the names, ``rl.preset(name, **options)`` builds one.
 """
 
 from __future__ import annotations
@@ -103,15 +103,16 @@ def _bouc_wen_half_car(
 def ford_granada_half_car(alpha: float = 1.0) -> VehicleModel:
     """Seed 000's vehicle as far as public data give it: a Granada-type car halved.
 
-    Source: the full-car table cited in reference §1.2 (candidate G; the car is not named
-    there): sprung mass 1460 kg, pitch inertia 2460 kg·m², unsprung 40 / 35.5 kg, suspension
-    19960 / 17500 N/m and 1290 / 1690 N·s/m, tyre 175500 N/m and 14.6 N·s/m, a = 1.011 m,
-    b = 1.803 m. Halved to a half car [inferred]: body 730 kg and 1230 kg·m²; the per-wheel
-    values are kept. Suspension springs are Bouc–Wen springs with the nonlinear level ``alpha``
-    (α = 1 linear) and the documented defaults :data:`BOUC_WEN_DEFAULTS` (no seed gives A, β,
-    γ). Seed 000 printed its vehicle values but they were lost; the reference shows this
-    geometry cannot produce seed 000's front/rear pattern — use ``seed000-calibrated-half-car``
-    to check against its tables.
+    Source: the full-car table at https://www.hindawi.com/journals/isrn/2015/974020/tab2
+    (Granada-type data; the car is not named there): sprung mass 1460 kg, pitch inertia
+    2460 kg·m², unsprung 40 / 35.5 kg, suspension 19960 / 17500 N/m and 1290 / 1690 N·s/m,
+    tyre 175500 N/m and 14.6 N·s/m, a = 1.011 m, b = 1.803 m. Halved to a half car
+    [inferred]: body 730 kg and 1230 kg·m²; the per-wheel values are kept. Suspension springs
+    are Bouc–Wen springs with the nonlinear level ``alpha`` (α = 1 linear) and the documented
+    defaults :data:`BOUC_WEN_DEFAULTS` (no seed gives A, β, γ). Seed 000 printed its vehicle
+    values but they were lost; a fit to its tables shows this geometry cannot produce seed
+    000's front/rear pattern — use ``seed000-calibrated-half-car`` to check against its
+    tables.
 
     Units SI. DOFs ``body.z`` (m), ``body.theta`` (rad, nose down positive), ``front_wheel.z``,
     ``rear_wheel.z``; Bouc–Wen states ``front_suspension[0]``, ``rear_suspension[0]`` (m).
@@ -147,7 +148,7 @@ def ford_granada_half_car(alpha: float = 1.0) -> VehicleModel:
 
 @_register("seed000-calibrated-half-car")
 def seed000_calibrated_half_car(alpha: float = 1.0) -> VehicleModel:
-    """Reproduction set F of reference §1.2 — fitted to seed 000's Tables 1, 2 and 5-linear.
+    """Reproduction set F — a vehicle fitted to seed 000's Tables 1, 2 and 5-linear.
 
     Seed 000's printed vehicle values were lost in extraction. Set F was *fitted* (4-DOF linear
     half car, PEM with wheelbase delay) to the paper's Table 1 peak frequencies, Table 2 RMS
@@ -190,7 +191,7 @@ def seed000_calibrated_half_car(alpha: float = 1.0) -> VehicleModel:
 
 @_register("granada-full-car")
 def granada_full_car() -> VehicleModel:
-    """A 7-DOF full car with the Granada-type data of reference §1.2 (candidate G), linear.
+    """A 7-DOF full car with the Granada-type data of ``ford-granada-half-car``, linear.
 
     Body 1460 kg, pitch inertia 2460 kg·m², roll inertia 460 kg·m², a = 1.011 m,
     b = 1.803 m, track 1.51 m front and rear (``body``: mass, inertia, roll_inertia, a, b,
@@ -400,7 +401,7 @@ def hnes_half_vehicle(printed_stiffness: bool = False) -> VehicleModel:
     seat at L3 = 0.779 m behind the CG (``body.seat_x = −0.779``), seat 23071 N/m and
     1500 N·s/m (``seat``), suspension damping 980 N·s/m. Suspension and tyre stiffness are
     printed as 1600 and 16000 N/m, which look like factor-10 misprints (16000 / 160000 N/m
-    reproduce the paper's pitch peak, reference §4.2): the corrected values are the default,
+    reproduce the paper's pitch peak): the corrected values are the default,
     ``printed_stiffness=True`` gives the printed ones. Tyre damping is not given: 0.
 
     Each axle carries an HNES (Table 1 and 2): a 1 kg mass (``front_hnes_mass``) joined to the

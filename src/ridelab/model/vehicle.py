@@ -20,7 +20,7 @@ from ridelab.model.ports import Port
 
 __all__ = ["RoadInput", "Output", "VehicleModel", "OUTPUT_KINDS"]
 
-#: kinds of output and their meaning (DESIGN §5)
+#: kinds of output and their meaning
 OUTPUT_KINDS = {
     "acceleration": "second derivative of a port (m/s² or rad/s²)",
     "displacement": "port value, deviation from static equilibrium (m or rad)",
@@ -57,7 +57,7 @@ class RoadInput:
 
 @dataclass(frozen=True)
 class Output:
-    """A named response quantity (DESIGN §5).
+    """A named response quantity.
 
     Parameters
     ----------
@@ -92,7 +92,7 @@ class Output:
 
 @dataclass(frozen=True)
 class VehicleModel:
-    """An immutable vehicle model assembled from bodies and elements (DESIGN §2).
+    """An immutable vehicle model assembled from bodies and elements.
 
     Build variants with :meth:`replace`; analyses are functions taking the model first
     (``rl.modes(model)``, ``rl.frequency_response(model, f)``, …).
@@ -113,6 +113,8 @@ class VehicleModel:
         Gravitational acceleration, m/s² (0 disables gravity).
     description : str
         Source, units and inferred values (presets document themselves here).
+    metadata : Mapping of str to Any
+        Free-form provenance (seed, source, inferred values); not compared or hashed.
     """
 
     name: str

@@ -1,1 +1,2 @@
-"""ridelab.nonlinear — see DESIGN.md §1."""
+"""ridelab.nonlinear — periodic excitations of the nonlinear analyses
+(:mod:`ridelab.nonlinear.forcing`)."""

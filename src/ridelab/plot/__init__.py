@@ -1,1 +1,1 @@
-"""ridelab.plot — see DESIGN.md §1."""
+"""ridelab.plot — figures of results: FRFs, mode shapes, PSDs, time histories, seed 000."""

@@ -35,7 +35,7 @@ class RandomResponse(Result):
     f : ndarray, shape (n_f,)
         Frequencies, Hz.
     outputs : tuple of str
-        Output names (DESIGN §5), deviations from static equilibrium.
+        Output names, deviations from static equilibrium.
     units : dict of str to str
         SI unit of each output.
     psd_matrix : ndarray, complex, shape (n_f, n_out, n_out)

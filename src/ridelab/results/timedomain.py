@@ -17,7 +17,7 @@ __all__ = ["SimulationResult", "MonteCarloResult", "OutputNames"]
 
 class OutputNames(tuple):
     """The output names of a simulation (a tuple of str); indexing it by a name returns that
-    output's history (the DESIGN spelling ``sim.outputs["body_acc_front"]``, the same as
+    output's history (``sim.outputs["body_acc_front"]`` is the same as
     ``sim["body_acc_front"]``)."""
 
     def __new__(cls, names, result):

@@ -1,4 +1,4 @@
-"""ridelab.road — road descriptions (DESIGN §3).
+"""ridelab.road — road descriptions.
 
 Spectral roads (one-sided spatial PSD ``Gd(n)`` in m³, n in cycles/m): :func:`iso8608`,
 :func:`two_slope`, :func:`tabulated`, :func:`measured`; seeded synthesis of profiles:

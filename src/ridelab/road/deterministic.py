@@ -269,8 +269,24 @@ def harmonic(
     wavenumber: float | None = None,
     phase: float = 0.0,
 ) -> Harmonic:
-    """Harmonic ``A·sin(2πft + phase)`` (``frequency`` in Hz) or ``A·sin(2πnx + phase)``
-    (``wavenumber`` in cycles/m). ``amplitude`` in m, ``phase`` in rad."""
+    """Harmonic ``A·sin(2πft + phase)`` in time (give ``frequency``) or ``A·sin(2πnx + phase)``
+    in distance (give ``wavenumber``).
+
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude ``A``, m.
+    frequency : float, optional
+        Temporal frequency ``f``, Hz (≥ 0; time domain).
+    wavenumber : float, optional
+        Spatial frequency ``n``, cycles/m (≥ 0; distance domain).
+    phase : float
+        Phase, rad.
+
+    Returns
+    -------
+    Harmonic
+    """
     domain, f = _one_of("frequency, wavenumber", frequency, wavenumber, "frequency", "wavenumber")
     return Harmonic(amplitude, f, phase, domain)
 
@@ -282,7 +298,23 @@ def step(
     distance: float | None = None,
     rise: float = 0.0,
 ) -> Step:
-    """Step of ``height`` (m) at ``time`` (s) or ``distance`` (m), ramped over ``rise`` (s/m)."""
+    """Step of ``height`` at ``time`` or ``distance``, reached linearly over ``rise``.
+
+    Parameters
+    ----------
+    height : float
+        Step height, m (negative for a step down).
+    time : float, optional
+        Start of the step, s (time domain).
+    distance : float, optional
+        Start of the step, m (distance domain).
+    rise : float
+        Ramp duration (s) or length (m), ≥ 0 (0: a jump).
+
+    Returns
+    -------
+    Step
+    """
     domain, at = _one_of("time, distance", time, distance, "time", "distance")
     return Step(height, at, rise, domain)
 
@@ -295,7 +327,25 @@ def pothole(
     duration: float | None = None,
     shape: str = "rectangular",
 ) -> Pothole:
-    """Pothole of ``depth`` (m) from ``start`` (m or s) over ``length`` (m) or ``duration`` (s)."""
+    """Pothole of ``depth`` from ``start`` over ``length`` (distance) or ``duration`` (time).
+
+    Parameters
+    ----------
+    depth : float
+        Depth, m, > 0 (the elevation inside is −depth).
+    start : float
+        Start, m (with ``length``) or s (with ``duration``).
+    length : float, optional
+        Pothole length, m, > 0 (distance domain).
+    duration : float, optional
+        Pothole duration, s, > 0 (time domain).
+    shape : {"rectangular", "cosine"}
+        Flat-bottomed or a (1−cos) dip.
+
+    Returns
+    -------
+    Pothole
+    """
     domain, width = _one_of("duration, length", duration, length, "duration", "length")
     return Pothole(depth, start, width, shape, domain)
 

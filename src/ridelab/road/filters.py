@@ -126,7 +126,7 @@ def shaping_filter(road: ISO8608Road, speed: float, *, n_cut: float | None = Non
 
         G_y(f) = Gd(n0)·n0²·v / (f² + f_c²),
 
-    i.e. the ISO temporal PSD ``Gd(n0) n0² v / f²`` (reference §0.1) with its ``1/f²`` growth
+    i.e. the ISO temporal PSD ``Gd(n0) n0² v / f²`` (w = 2, per Hz) with its ``1/f²`` growth
     stopped below ``f_c``: the relative error against the ISO PSD is ``−f_c²/(f² + f_c²)``
     (−1 % at ``f = 10 f_c``), and there is no cut at ``n_max·v`` (the filter's tail above the band
     holds ``Gd(n0) n0²/n_max`` of variance). Its variance is ``Gd(n0) n0² π / (2 n_cut)``

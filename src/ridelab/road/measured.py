@@ -115,7 +115,7 @@ class ClassEstimate:
     gd_n0 : float
         Fitted ``Gd(n0)`` with the waviness held at ``w``, m³.
     w : float
-        Waviness used in the fit.
+        Waviness exponent used in the fit, -.
     n0 : float
         Reference frequency, cycles/m.
     n_min, n_max : float
@@ -163,9 +163,9 @@ def estimate_class(
     source : SpectralRoad, Profile, or tuple (n, gd)
         A spectral road, a profile (its Welch PSD is used), or arrays of n (cycles/m) and Gd (m³).
     w : float
-        Waviness held in the fit (default 2).
+        Waviness exponent held in the fit, - (default 2).
     n0 : float
-        cycles/m (default 0.1).
+        Reference spatial frequency, cycles/m (default 0.1).
     n_min, n_max : float, optional
         Fitted band, cycles/m (default 0.011–2.83, clipped to what the source covers).
 

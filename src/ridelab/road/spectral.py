@@ -5,7 +5,7 @@ both ends included) and exactly zero outside. ``variance()`` is ``∫ Gd dn`` ov
 computed in closed form (no quadrature). ``temporal_psd(f, speed)`` is the one-sided PSD per Hz
 ``G(f) = Gd(f/v)/v`` seen by a wheel at constant speed ``v``, in m²/Hz.
 
-Conventions (DESIGN §3, §6): SI units; one-sided PSDs so that the integral from 0 to ∞ is the
+Conventions: SI units; one-sided PSDs so that the integral from 0 to ∞ is the
 variance; spatial frequency ``n`` in cycles/m (not rad/m: ``Gd(Ω) = Gd(n)/(2π)``, ``Ω = 2πn``).
 """
 
@@ -265,7 +265,7 @@ def iso8608(
     Notes
     -----
     Class geometric means of ``Gd(0.1)``: A 16e-6, B 64e-6, C 256e-6, … H 262144e-6 m³ (×4 per
-    class); the bounds are half and double the mean (ISO 8608 Table 1, reference §0.1).
+    class); the bounds are half and double the mean (ISO 8608 Table 1).
 
     Examples
     --------
@@ -357,7 +357,8 @@ def two_slope(
     Parameters
     ----------
     road_class : str, optional
-        Class letter A–H of the two-slope table (Wong; reference §0.2). Give this or ``sg0``.
+        Class letter A–H of the two-slope table (Wong, *Theory of Ground Vehicles*). Give
+        this or ``sg0``.
     sg0 : float, optional
         ``Sg(Ω0)`` in m³.
     w1, w2 : float

@@ -103,6 +103,20 @@ def frf_matrices(sys: LinearSystem, f: np.ndarray, outputs: Sequence[str]) -> np
 
     ``H(ω) = Cy (iωI − A)⁻¹ B U(ω) + Dy U(ω)`` with ``U = [I; iω I]`` (road displacement and
     its rate).
+
+    Parameters
+    ----------
+    sys : LinearSystem
+        The linear system.
+    f : ndarray
+        Frequencies, Hz.
+    outputs : sequence of str
+        Output names of the system's model.
+
+    Returns
+    -------
+    ndarray, shape (n_f, n_outputs, n_inputs)
+        Complex ``H[f, output, input]`` in output units per metre of road elevation.
     """
     A, B = sys.state_space()
     Cy, Dy = sys.output_matrices(outputs)
@@ -135,8 +149,7 @@ def frequency_response(
     f : array_like
         Frequencies, Hz, strictly increasing, >= 0.
     outputs : sequence of str, optional
-        Output names (DESIGN §5); default all outputs of the model except absolute contact
-        forces.
+        Output names; default all outputs of the model except absolute contact forces.
     speed : float
         Vehicle speed, m/s (speed-dependent tyres; the FRFs carry no wheelbase delay).
     about : {"equilibrium", "origin"}

@@ -276,7 +276,7 @@ def random_response(
         Frequency grid, Hz: 1-D, at least two points, strictly increasing, >= 0. RMS values
         are the trapezoidal integral over this grid (``method="pem"``).
     outputs : sequence of str, optional
-        Output names (DESIGN §5); default every output except absolute contact forces.
+        Output names; default every output except absolute contact forces.
     method : {"pem", "lyapunov"}
         ``"pem"``: pseudo-excitation method, exact for the road's PSD on the grid;
         ``"lyapunov"``: covariance of the vehicle + shaping filter + Padé delay system (ISO

@@ -31,6 +31,8 @@ class FilteredISORoad(SpectralRoad):
         Roll-off spatial frequency, cycles/m (> 0).
     n0 : float
         Reference spatial frequency, cycles/m.
+    n_min, n_max : float
+        Band of the road, cycles/m (default 0 to ∞: the PSD holds for every ``n >= 0``).
     """
 
     gd_n0: float
@@ -70,6 +72,19 @@ class FilteredISORoad(SpectralRoad):
 
 def filtered_iso8608(gd_n0: float, *, n_cut: float = 0.011, n0: float = 0.1) -> FilteredISORoad:
     """ISO 8608 (w = 2) road with a first-order roll-off below ``n_cut`` (cycles/m).
+
+    Parameters
+    ----------
+    gd_n0 : float
+        ``Gd(n0)``, m³ (> 0).
+    n_cut : float
+        Roll-off spatial frequency, cycles/m (> 0).
+    n0 : float
+        Reference spatial frequency, cycles/m (> 0).
+
+    Returns
+    -------
+    FilteredISORoad
 
     Examples
     --------

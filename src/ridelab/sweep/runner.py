@@ -1,4 +1,4 @@
-"""Run independent tasks on a ``concurrent.futures.Executor`` (DESIGN §5).
+"""Run independent tasks on a ``concurrent.futures.Executor``.
 
 Sequential by default, a local process pool with ``workers=N``, or a Dask cluster with
 ``scheduler="tcp://HOST:PORT"`` (``dask.distributed.Client.get_executor()``). Results are

@@ -27,6 +27,15 @@ def transient_time(
     about its static equilibrium (``σ_min`` the smallest ``−Re λ > 0``; eigenvalues within
     ``1e-9·|λ|max`` of zero, the eliminated integrators, are ignored) — so the start transient
     has decayed to ``e⁻⁵ < 1 %`` in amplitude; capped at half the duration.
+
+    Parameters
+    ----------
+    model : VehicleModel or AssembledSystem
+        The model (assembled at ``speed``), or an assembled system (used as it is).
+    speed : float
+        Vehicle speed, m/s (ignored for an assembled system).
+    duration : float
+        Simulated duration, s (the transient is at most half of it).
     """
     system = model if isinstance(model, AssembledSystem) else assemble(model, speed=speed)
     A, _ = system.linear().state_space()

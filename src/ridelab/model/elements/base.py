@@ -1,4 +1,4 @@
-"""The element contract (DESIGN §2).
+"""The element contract.
 
 An element joins two ports, ``top`` and ``bottom``, and sees the relative displacement
 ``δ = x_top − x_bottom`` (m) and velocity ``δ̇`` (m/s). Its force ``f(δ, δ̇, z)`` (N) is
@@ -139,7 +139,15 @@ def gauss_hermite_2d(mean: np.ndarray, cov: np.ndarray, order: int = 24):
 
 @dataclass(frozen=True, kw_only=True)
 class Element(ABC):
-    """Abstract element joining ``top`` and ``bottom``; subclasses add parameter fields."""
+    """Abstract element joining ``top`` and ``bottom``; subclasses add parameter fields.
+
+    Parameters
+    ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
+    """
 
     name: str
     top: Port

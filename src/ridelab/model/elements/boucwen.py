@@ -50,6 +50,10 @@ class BoucWenSpring(Element):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     k : float
         Initial (elastic) stiffness, N/m (>= 0).
     c : float

@@ -95,6 +95,10 @@ class SemiActiveDamper(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     c_min, c_max : float
         Damping range, N·s/m (0 <= c_min <= c_max).
     c_sky : float
@@ -163,6 +167,10 @@ class PIDActuator(Element):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     kp : float
         Proportional gain, N/m.
     ki : float
@@ -259,8 +267,30 @@ class SemiActiveMRDamper(SpencerParameters):
 
     Parameters
     ----------
-    c0a, c0b, k0, c1a, c1b, k1, x0, alpha_a, alpha_b, beta, gamma, A, n, scale
-        As :class:`~ridelab.model.elements.SpencerMRDamper` (SI units).
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
+    c0a, c0b : float
+        Viscous coefficients, N·s/m and N·s/(m·V).
+    k0 : float
+        Stiffness of the Bouc–Wen branch, N/m.
+    c1a, c1b : float
+        Low-velocity roll-off damping, N·s/m and N·s/(m·V).
+    k1 : float
+        Accumulator stiffness, N/m.
+    x0 : float
+        Accumulator initial displacement, m.
+    alpha_a, alpha_b : float
+        Bouc–Wen force coefficient, N/m and N/(m·V).
+    beta, gamma : float
+        Loop shape, 1/mⁿ.
+    A : float
+        Bouc–Wen A, -.
+    n : float
+        Exponent, -.
+    scale : float
+        Force scale factor applied to c0, c1, k0, k1, α, -.
     v_max : float
         Largest command voltage, V (>= 0).
     eta : float

@@ -24,6 +24,10 @@ class LinearSpringDamper(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     k : float
         Stiffness, N/m (>= 0).
     c : float

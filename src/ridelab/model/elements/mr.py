@@ -91,6 +91,10 @@ class SpencerMRDamper(SpencerParameters):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     c0a, c0b : float
         Viscous coefficients, N·s/m and N·s/(m·V).
     k0 : float

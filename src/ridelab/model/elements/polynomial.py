@@ -48,6 +48,10 @@ class PolynomialSpring(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     k0 : float
         Force at zero deflection, N.
     k1 : float
@@ -90,10 +94,14 @@ class PolynomialDamper(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     c1, c2, c3 : float
         Rebound coefficients, N·s/m, N·s²/m², N·s³/m³.
     c1_bump, c2_bump, c3_bump : float or None
-        Bump coefficients (same units); None = same as rebound.
+        Bump coefficients, N·s/m, N·s²/m², N·s³/m³; None = same as rebound.
     """
 
     c1: float = param(0.0, unit="N*s/m", doc="linear coefficient (rebound)")
@@ -141,6 +149,10 @@ class CubicSpringDamper(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
     k3 : float
         Cubic stiffness, N/m³ (>= 0).
     c : float

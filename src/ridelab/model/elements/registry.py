@@ -124,7 +124,13 @@ _check_registry()
 
 
 def kind_of(element: Element) -> ElementKind:
-    """The registry entry of an element (raises :class:`ModelError` for an unregistered type)."""
+    """The registry entry of an element (raises :class:`ModelError` for an unregistered type).
+
+    Parameters
+    ----------
+    element : Element
+        An element of a registered type (the exact class, not a subclass).
+    """
     try:
         return _BY_CLASS[type(element)]
     except KeyError:

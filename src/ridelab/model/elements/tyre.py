@@ -35,6 +35,10 @@ class Tyre(MemorylessElement):
 
     Parameters
     ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The wheel port and the road port; the tyre sees ``δ = x_top − x_bottom``, m.
     k : float
         Radial stiffness at V = 0, N/m (> 0).
     k_cubic : float

@@ -5,14 +5,14 @@ column of Table 5) and with the equivalent linearization (α = 0.9, 0.7, 0.5; Ta
 set beside the paper's printed values with the relative difference, plus the convergence
 histories and the PSDs behind Figures 2–3.
 
-The paper's vehicle data were lost; ``seed000-calibrated-half-car`` is the reproduction set F
-of the reference (§1.2), *fitted* to Tables 1, 2 and 5-linear, so agreement with those tables
-checks the implementation, not the paper. The road is the effective level the reference
-derives, ``Gq(n0) = 5.07e-4 m³`` (n0 = 0.1 cycles/m, w = 2), integrated per Hz over
+The paper's vehicle data were lost; ``seed000-calibrated-half-car`` is a reproduction set
+*fitted* to Tables 1, 2 and 5-linear, so agreement with those tables checks the
+implementation, not the paper. The road is the effective level the paper's magnitudes need,
+``Gq(n0) = 5.07e-4 m³`` (n0 = 0.1 cycles/m, w = 2), integrated per Hz over
 0.05–80 Hz; the weighted RMS uses the asymptotic weighting of eq. (29) over 0.5–80 Hz.
 
 Tables 3–5 (nonlinear) are *not* reproducible with the standard Bouc–Wen spring
-``F = αkd + (1−α)kz`` (reference §1.4): its high-frequency stiffness is
+``F = αkd + (1−α)kz``: its high-frequency stiffness is
 ``k[α + (1−α)(−c_e)] ≤ k`` and its static stiffness ≥ αk, so the body peak cannot fall to
 0.5 Hz, the weighted-RMS reductions stay at a few per cent and the wheel-hop peaks move *down*
 slightly, not up. The study reports the trends it finds beside the paper's values; nothing is
@@ -44,9 +44,9 @@ __all__ = [
     "run_seed000",
 ]
 
-#: effective one-sided road level Gq(n0) of the reference §1.2, m³
+#: effective one-sided road level Gq(n0) that the paper's magnitudes need, m³
 ROAD_GD_N0 = 5.07e-4
-#: integration band of the reference, Hz
+#: integration band of the PSDs, Hz
 F_BAND = (0.05, 80.0)
 SPEEDS = (15.0, 20.0, 30.0)
 ALPHAS = (1.0, 0.9, 0.7, 0.5)
@@ -77,7 +77,7 @@ AW_POSITIONS = {
 }
 PEAK_QUANTITIES = ("front body", "rear body", "front wheel", "rear wheel")
 
-#: the paper's printed values (reference §1.3)
+#: the paper's printed values (Tables 1–5)
 PAPER = {
     "table1": {
         "PEM": (1.04, 1.30, 10.45, 10.70),
