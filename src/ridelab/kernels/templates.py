@@ -72,6 +72,9 @@ PRIMITIVES = '''
 OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW, NEWTON_FAILED = 0, 1, 2, 3, 4, 5, 6
 N_SIG = 3 * N_DOF + N_EL + 2 * N_ROAD
 
+#: a distance within NODE_TOL·dx of a profile sample counts as on it (Profile.sample)
+NODE_TOL = 1e-9
+
 # RK4 stages: node offset (in half steps) and the weight of the previous stage
 _RK4_NODE = (0, 1, 1, 2)
 _RK4_A = (0.0, 0.5, 0.5, 1.0)
@@ -112,9 +115,9 @@ def outputs_at(x, xd, o, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row):
 @njit(inline="always", **_JIT)
 def profile_sample(Z, t, x0, dx, s):
     """Value and slope of the linear interpolant of track t of the uniform profiles Z (first
-    sample at x0, spacing dx) at distance s: the slope of the segment containing s, at a
-    sample exactly the mean of both adjacent slopes, 0 outside (the end values held) — as
-    Profile.sample."""
+    sample at x0, spacing dx) at distance s: the slope of the segment containing s, on a
+    sample (within NODE_TOL·dx) the mean of both adjacent slopes, 0 outside (the end values
+    held) — as Profile.sample."""
     n = Z.shape[1]
     u = (s - x0) * (1.0 / dx)
     if u <= 0.0:
@@ -125,8 +128,10 @@ def profile_sample(Z, t, x0, dx, s):
     fr = u - j
     dz = Z[t, j + 1] - Z[t, j]
     slope = dz / dx
-    if fr == 0.0 and j > 0:
+    if fr < NODE_TOL and j > 0:  # on sample j: the mean of both adjacent slopes
         slope = 0.5 * (slope + (Z[t, j] - Z[t, j - 1]) / dx)
+    elif fr > 1.0 - NODE_TOL and j + 2 < n:  # on sample j + 1
+        slope = 0.5 * (slope + (Z[t, j + 2] - Z[t, j + 1]) / dx)
     return Z[t, j] + dz * fr, slope
 
 
@@ -223,38 +228,23 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, px0, pdx, start, speed, off, trk
 
 
 @njit(inline="always", **_JIT)
-def weighted_stats(Y, W_sos, w_out, STATS):
-    """Per output of Y (n_out, n): STATS[o, 0] the mean, STATS[o, 1] the mean square; for the
-    outputs w_out[i], STATS[w_out[i], 2] the mean square after the ISO weighting filter
-    W_sos (second-order sections, zero initial state, as scipy.signal.sosfilt)."""
-    n = Y.shape[1]
+def save_stats(x, kk, f, r, rd, row, qs, fs, Sp, Si, Sv, y0, sig, Y, W_sos, w_out, ZI, ACC):
+    """Outputs of a kept step into Y[:, row] and the running sums ACC[o] = (Σy, Σy², Σy_w²)
+    with y_w the output filtered by the ISO weighting W_sos (second-order sections,
+    transposed direct form II as scipy.signal.sosfilt, states ZI[i]) for the outputs w_out."""
+    outputs_at(x, kk, 0, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row)
     for o in range(Y.shape[0]):
-        s1 = 0.0
-        s2 = 0.0
-        for t in range(n):
-            y = Y[o, t]
-            s1 += y
-            s2 += y * y
-        STATS[o, 0] = s1 / n
-        STATS[o, 1] = s2 / n
-        STATS[o, 2] = np.nan
-    ns = W_sos.shape[0]
-    zi = np.zeros((ns, 2))
+        y = Y[o, row]
+        ACC[o, 0] += y
+        ACC[o, 1] += y * y
     for i in range(w_out.shape[0]):
-        o = w_out[i]
-        zi[:, :] = 0.0
-        s2 = 0.0
-        for t in range(n):
-            v = Y[o, t]
-            for q in range(ns):
-                b0, b1, b2 = W_sos[q, 0], W_sos[q, 1], W_sos[q, 2]
-                a1, a2 = W_sos[q, 4], W_sos[q, 5]
-                yq = b0 * v + zi[q, 0]
-                zi[q, 0] = b1 * v - a1 * yq + zi[q, 1]
-                zi[q, 1] = b2 * v - a2 * yq
-                v = yq
-            s2 += v * v
-        STATS[o, 2] = s2 / n
+        v = Y[w_out[i], row]
+        for q in range(W_sos.shape[0]):
+            yq = W_sos[q, 0] * v + ZI[i, q, 0]
+            ZI[i, q, 0] = W_sos[q, 1] * v - W_sos[q, 4] * yq + ZI[i, q, 1]
+            ZI[i, q, 1] = W_sos[q, 2] * v - W_sos[q, 5] * yq
+            v = yq
+        ACC[w_out[i], 2] += v * v
 
 
 @njit(parallel=True, **_JIT)
@@ -263,8 +253,8 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
     """RK4 for many road-profile realizations in parallel (prange), everything per realization
     inside the loop: the road read from its profiles (Z: (n_real, n_tracks, n_x)), the
     outputs of steps keep_from … n_steps into Y[real] (n_out, n_keep), their mean, mean
-    square and ISO-weighted mean square into STATS[real] (weighted_stats). status[real],
-    failed[real] as rk4."""
+    square and ISO-weighted mean square (outputs w_out; NaN for the others) into STATS[real]
+    (save_stats, accumulated during the integration). status[real], failed[real] as rk4."""
     n_real = Z.shape[0]
     nx = N_X
     for m in prange(n_real):
@@ -276,9 +266,8 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
         sig = np.empty(N_SIG)
         r3 = np.empty((3, N_ROAD))
         rd3 = np.empty((3, N_ROAD))
-        none = np.empty((0, nx))
-        none_f = np.empty((0, N_EL))
-        none_r = np.empty((0, N_ROAD))
+        ZI = np.zeros((w_out.shape[0], W_sos.shape[0], 2))
+        ACC = np.zeros((Y.shape[1], 3))
         Zm = Z[m]
         Ym = Y[m]
         h = 0.5 * dt
@@ -289,15 +278,20 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
             last = k == n_steps
             save = k >= keep_from
             i0 = 0
-            #RK4_STAGES(r3, rd3, save_step(x, kk, f, r3[0], rd3[0], k - keep_from, qs, fs, Sp, Si, Sv, y0, sig, none, Ym, none_f, none_r))
+            #RK4_STAGES(r3, rd3, save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, qs, fs, Sp, Si, Sv, y0, sig, Ym, W_sos, w_out, ZI, ACC))
             st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
                 fail = k
                 break
         status[m] = st
         failed[m] = fail
-        if st == OK:
-            weighted_stats(Ym, W_sos, w_out, STATS[m])
+        n_keep = Ym.shape[1]
+        for o in range(Ym.shape[0]):
+            STATS[m, o, 0] = ACC[o, 0] / n_keep
+            STATS[m, o, 1] = ACC[o, 1] / n_keep
+            STATS[m, o, 2] = np.nan
+        for i in range(w_out.shape[0]):
+            STATS[m, w_out[i], 2] = ACC[w_out[i], 2] / n_keep
 
 
 @njit(**_JIT)

@@ -15,6 +15,8 @@ from ridelab.road.base import RoadInput
 __all__ = ["Profile", "TrackPair", "read_profile_csv"]
 
 _OUTSIDE = ("raise", "hold", "zero")
+#: a distance within NODE_TOL × the spacing of a sample counts as on it (:meth:`Profile.sample`)
+NODE_TOL = 1e-9
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -102,8 +104,9 @@ class Profile(RoadInput):
     def sample(self, s) -> tuple[np.ndarray, np.ndarray]:
         """Elevation (m) and slope dz/dx (-) at distances ``s`` (m) of the linear interpolant.
 
-        The slope is that of the segment containing ``s`` — at a sample exactly, the mean of
-        the two adjacent segments' slopes — and 0 where the profile holds or zeroes its end
+        The slope is that of the segment containing ``s`` — on a sample (within ``1e-9`` of
+        the spacing), the mean of the two adjacent segments' slopes — and 0 where the profile
+        holds or zeroes its end
         values outside ``[x[0], x[-1]]``. On a uniform grid both are computed as the compiled
         kernels compute them (``u = (s − x0)/dx``, segment ``floor(u)``), so every integrator
         reads the same road.
@@ -122,15 +125,20 @@ class Profile(RoadInput):
         j = np.clip(np.floor(u).astype(np.int64), 0, n - 2)
         fr = u - j
         dz = z[j + 1] - z[j]
-        width = x[j + 1] - x[j] if not np.isfinite(self.dx) else self.dx
+        width = x[j + 1] - x[j] if not np.isfinite(self.dx) else np.full(j.shape, self.dx)
         value = z[j] + dz * fr
         slope = dz / width
-        node = inside & (fr == 0.0) & (j > 0)
-        if np.any(node):
-            jn = j[node]
-            left = (z[jn] - z[jn - 1]) / (width if np.isscalar(width) else width[node])
-            slope = slope.copy()
-            slope[node] = 0.5 * (slope[node] + left)
+        # on a sample (within NODE_TOL of the spacing): the mean of both adjacent slopes
+        left = inside & (fr < NODE_TOL) & (j > 0)
+        right = inside & (fr > 1.0 - NODE_TOL) & (j + 2 < n)
+        if np.any(left):
+            jl = j[left]
+            slope[left] = 0.5 * (slope[left] + (z[jl] - z[jl - 1]) / (x[jl] - x[jl - 1]
+                                  if not np.isfinite(self.dx) else self.dx))  # fmt: skip
+        if np.any(right):
+            jr = j[right]
+            slope[right] = 0.5 * (slope[right] + (z[jr + 2] - z[jr + 1]) / (
+                x[jr + 2] - x[jr + 1] if not np.isfinite(self.dx) else self.dx))  # fmt: skip
         below, above = u <= 0.0, u >= n - 1
         end = 0.0 if self.outside == "zero" else None
         value = np.where(below, z[0] if end is None else end, value)

@@ -141,7 +141,7 @@ def monte_carlo(
     ``mean`` and ``std``: of each output over every kept sample of the good realizations
     (``rms² = mean² + std²``). RK4 only: the fixed step keeps realizations in lock-step.
     """
-    from scipy import fft, signal, stats
+    from scipy import fft, stats
 
     from ridelab.comfort import weighting
     from ridelab.kernels import ProfileRoad
@@ -231,8 +231,7 @@ def monte_carlo(
                 ok[i] = False
         good_k = np.array([ok[i] for i in idx])
         stats_all[c0 : c0 + len(idx)] = st
-        with fft.set_workers(threads):
-            f, p = signal.welch(Y[good_k], fs=fs, nperseg=nper, axis=-1)  # (m, n_out, n_f)
+        f, p = welch(Y[good_k], fs, nper, workers=threads)  # (m, n_out, n_f)
         if psd_sum is None:
             psd_sum = np.zeros(p.shape[1:])
             psd_sq = np.zeros(p.shape[1:])
@@ -282,6 +281,43 @@ def monte_carlo(
         failed=n - good,
         model_name=system.model.name,
     )
+
+
+def welch(y: np.ndarray, fs: float, nperseg: int, *, workers: int = 1):
+    """One-sided Welch PSD along the last axis, as ``scipy.signal.welch(y, fs,
+    nperseg=nperseg)`` (periodic Hann window, 50 % overlap, constant detrend, density
+    scaling, mean over segments), with every segment of every record in one batched real FFT
+    on ``workers`` threads.
+
+    Parameters
+    ----------
+    y : ndarray, shape (..., n)
+        Records sampled at ``fs``, signal unit.
+    fs : float
+        Sampling rate, Hz.
+    nperseg : int
+        Segment length, samples.
+    workers : int
+        Threads of the FFT.
+
+    Returns
+    -------
+    f : ndarray, shape (nperseg // 2 + 1,)
+        Frequencies, Hz.
+    psd : ndarray, shape (..., nperseg // 2 + 1)
+        One-sided PSD, unit²/Hz.
+    """
+    from scipy import fft, signal
+
+    step = nperseg - nperseg // 2
+    seg = np.lib.stride_tricks.sliding_window_view(y, nperseg, axis=-1)[..., ::step, :]
+    win = signal.get_window("hann", nperseg)
+    # the detrend folded into the spectrum: rfft((x − x̄)·w) = rfft(x·w) − x̄·rfft(w)
+    spec = fft.rfft(seg * win, axis=-1, workers=workers, overwrite_x=True)
+    spec -= seg.mean(axis=-1, keepdims=True) * fft.rfft(win)
+    p = (spec.real**2 + spec.imag**2).mean(axis=-2) / (fs * float(win @ win))
+    p[..., 1 : (nperseg + 1) // 2] *= 2.0  # one-sided: DC (and Nyquist for even n) once
+    return fft.rfftfreq(nperseg, 1.0 / fs), p
 
 
 #: the largest work a call does without ``force=True``: profile samples per realization,
