@@ -58,7 +58,7 @@ def test_model_errors_are_reported_by_section():
             }
         )
     msg = str(info.value)
-    assert "vehicle: body.mass = -1.0" in msg and "road:" in msg and "'Q'" in msg
+    assert 'vehicle.set."body.mass": body.mass = -1.0' in msg and "road:" in msg and "'Q'" in msg
 
 
 def test_analyses_needing_a_road_say_so():
@@ -74,18 +74,19 @@ def test_run_writes_results_and_resumes(tmp_path):
     res = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out"), "--json"])
     assert res.exit_code == 0, res.output
     summary = json.loads(res.output)
-    got = summary["results"]["random"]["20"]["rms"]["sws_front"]
+    got = summary["results"]["random"]["20.0"]["rms"]["sws_front"]
     # independent: the library call with the same model, road and grid
     sc = load_scenario(path)
     f = np.geomspace(0.05, 80.0, 300)
     ref = rl.random_response(sc.vehicle.build(), sc.road.build(), speed=20.0, f=f)
     assert got == pytest.approx(ref.rms["sws_front"], rel=1e-12)
-    assert (tmp_path / "out" / "frf" / "v20" / "frf.png").exists()
+    assert summary["complete"] is True and summary["done"] == summary["total"] == 3
+    assert (tmp_path / "out" / "frf" / "000_v20.0" / "frf.png").exists()
     # resume: a second run reuses the stored task results
-    stamp = (tmp_path / "out" / "random" / "v20" / "result.json").stat().st_mtime_ns
+    stamp = (tmp_path / "out" / "random" / "000_v20.0" / "result.json").stat().st_mtime_ns
     res2 = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out")])
     assert res2.exit_code == 0, res2.output
-    assert (tmp_path / "out" / "random" / "v20" / "result.json").stat().st_mtime_ns == stamp
+    assert (tmp_path / "out" / "random" / "000_v20.0" / "result.json").stat().st_mtime_ns == stamp
 
 
 def test_validate_command(tmp_path):

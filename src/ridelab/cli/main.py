@@ -1,5 +1,11 @@
 """The ``ridelab`` command (Typer). Heavy modules are imported inside the commands so that
-``ridelab --help`` stays fast."""
+``ridelab --help`` stays fast.
+
+Conventions shared by every command: ``-o/--out`` is an output folder; ``--set PATH=VALUE``
+overrides a preset's parameter wherever a preset is named; ``--json`` prints machine-readable
+output on stdout; errors are one ``error: ...`` line on stderr with exit code 2
+(:func:`ridelab.cli._common.guarded`), interrupts exit with 130.
+"""
 
 from __future__ import annotations
 
@@ -8,13 +14,58 @@ from pathlib import Path
 
 import typer
 
-from ridelab.cli._common import fail, model_from_cli
+from ridelab.cli._common import (
+    RidelabGroup,
+    fail,
+    guarded,
+    model_from_cli,
+    parameter_table,
+    progress_reporter,
+)
+
+SCHEMA_HINT = "The file format: `ridelab schema` (JSON schema), examples/*.toml, README."
+
+
+class _MainGroup(RidelabGroup):
+    order = (
+        "presets",
+        "modes",
+        "frf",
+        "spectrum",
+        "simulate",
+        "road",
+        "validate",
+        "schema",
+        "run",
+        "reproduce",
+        "demo",
+    )
+
 
 app = typer.Typer(
     help="ridelab — ride dynamics of road vehicles with nonlinear suspensions.",
     no_args_is_help=True,
     add_completion=False,
+    cls=_MainGroup,
+    rich_markup_mode="markdown",
 )
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        from ridelab import __version__
+
+        typer.echo(f"ridelab {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False, "--version", callback=_show_version, is_eager=True, help="Print the version."
+    ),
+) -> None:
+    """ridelab — ride dynamics of road vehicles with nonlinear suspensions."""
 
 
 def _register_subcommands() -> None:
@@ -29,28 +80,59 @@ def _register_subcommands() -> None:
 _register_subcommands()
 
 
-@app.command("presets")
-def presets_cmd(
-    as_json: bool = typer.Option(False, "--json", help="Print machine-readable JSON."),
-    details: bool = typer.Option(False, "--details", help="Show each preset's documentation."),
-) -> None:
-    """List the built-in vehicle presets."""
+def _preset_entry(name: str, *, parameters: bool) -> dict:
     import ridelab as rl
     from ridelab.model.presets import preset_doc
 
-    names = rl.presets()
+    model = rl.preset(name)
+    entry: dict = {"dofs": list(model.dof_names), "doc": preset_doc(name)}
+    if parameters:
+        entry["parameters"] = parameter_table(model)
+    return entry
+
+
+def _echo_parameters(rows: list[dict]) -> None:
+    width = max(len(r["path"]) for r in rows)
+    for r in rows:
+        v = r["value"]
+        value = f"{v:.6g}" if isinstance(v, float) else str(v).lower()
+        typer.echo(f"  {r['path']:{width}s}  {value:>12s}  {r['unit']:10s}  {r['doc']}")
+
+
+@app.command("presets")
+@guarded
+def presets_cmd(
+    preset: str = typer.Argument(None, help="Show only this preset."),
+    parameters: bool = typer.Option(
+        False, "--parameters", help="List the preset's parameter paths, values and units."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print machine-readable JSON."),
+    details: bool = typer.Option(False, "--details", help="Show each preset's documentation."),
+) -> None:
+    """List the built-in vehicle presets, or one preset's parameters (for --set).
+
+    `ridelab presets PRESET --parameters` lists every parameter path (`element.parameter`)
+    with its value and SI unit: the names `--set` and scenario `[vehicle.set]` accept.
+    """
+    import ridelab as rl
+
+    if parameters and preset is None:
+        fail("--parameters lists one preset's parameters: give PRESET (see `ridelab presets`)")
+    names = rl.presets() if preset is None else [preset]
+    entries = {n: _preset_entry(n, parameters=parameters) for n in names}
     if as_json:
-        out = {n: {"dofs": list(rl.preset(n).dof_names), "doc": preset_doc(n)} for n in names}
-        typer.echo(json.dumps(out, indent=2))
+        typer.echo(json.dumps(entries, indent=2))
         return
-    for n in names:
-        first = preset_doc(n).splitlines()[0]
-        typer.echo(f"{n:40s} {first}")
+    for n, entry in entries.items():
+        typer.echo(f"{n:40s} {entry['doc'].splitlines()[0]}")
         if details:
-            typer.echo(preset_doc(n) + "\n")
+            typer.echo(entry["doc"] + "\n")
+        if parameters:
+            _echo_parameters(entry["parameters"])
 
 
 @app.command("modes")
+@guarded
 def modes_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
     about: str = typer.Option("equilibrium", help="'equilibrium' (gravity) or 'origin'."),
@@ -61,11 +143,8 @@ def modes_cmd(
     """Natural frequencies, damping ratios and mode shapes of a preset."""
     import ridelab as rl
 
-    try:
-        model = model_from_cli(preset, set_)
-        m = rl.modes(model, speed=speed, about=about)
-    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        fail(exc)
+    model = model_from_cli(preset, set_)
+    m = rl.modes(model, speed=speed, about=about)
     if as_json:
         typer.echo(json.dumps(m.summary(), indent=2))
         return
@@ -83,21 +162,19 @@ def modes_cmd(
 
 
 @app.command("frf")
+@guarded
 def frf_cmd(
     preset: str = typer.Argument(..., help="Preset name."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
     fmin: float = typer.Option(0.1, help="Lowest frequency, Hz."),
     fmax: float = typer.Option(50.0, help="Highest frequency, Hz."),
-    n: int = typer.Option(1000, help="Number of frequencies."),
+    n: int = typer.Option(1000, min=2, help="Number of frequencies."),
     speed: float = typer.Option(0.0, help="Vehicle speed, m/s."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
 ) -> None:
     """FRFs of the standard outputs: CSV (magnitude and phase) and a PNG of |H|."""
-    try:
-        model = model_from_cli(preset, set_)
-        path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
+    model = model_from_cli(preset, set_)
+    path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
     typer.echo(f"wrote {path}")
 
 
@@ -121,78 +198,79 @@ def write_frf(model, out: Path, *, fmin=0.1, fmax=50.0, n=1000, speed=0.0) -> Pa
 
 
 @app.command("demo")
+@guarded
 def demo_cmd(
-    out: Path = typer.Option(Path("out/demo"), "-o", "--out", help="Output directory."),
+    out: Path = typer.Option(Path("out/demo"), "-o", "--out", help="Output folder."),
 ) -> None:
-    """The built-in study: modes and FRFs of every seed preset (plus the studies of the
-    random-vibration and time-domain modules where installed), with summary.json."""
+    """The built-in study: seed 000 reproduced, modes and FRFs of every preset.
+
+    Writes summary.json with every scalar result, report.html and the figures.
+    """
     from ridelab.cli.demo import run_demo
 
-    try:
-        summary = run_demo(out, echo=typer.echo)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
+    summary = run_demo(out, echo=typer.echo)
     typer.echo(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
 
 
-@app.command("validate")
+@app.command("validate", epilog=SCHEMA_HINT)
+@guarded
 def validate_cmd(
-    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
+    scenario: Path = typer.Argument(..., help="Scenario TOML file (format: `ridelab schema`)."),
 ) -> None:
-    """Check a scenario file; list every problem with its key path."""
+    """Check a scenario file as `ridelab run` would; list every problem with its key path.
+
+    Checks the schema (unknown keys, types, ranges, finite numbers, distinct speeds and sweep
+    values) and what needs the preset and the road: parameter paths and values, output
+    names, the road each method needs.
+    """
     from ridelab.io.scenario import load_scenario
 
-    try:
-        sc = load_scenario(scenario)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
-    analyses = [
-        k
-        for k in ("modes", "frf", "random", "equivalent_linearization", "simulate")
-        if getattr(sc, k) is not None
-    ]
+    sc = load_scenario(scenario)
     typer.echo(
-        f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {analyses})"
+        f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()})"
     )
 
 
-@app.command("run")
+@app.command("schema")
+@guarded
+def schema_cmd() -> None:
+    """Print the JSON schema of scenario files (`ridelab validate`, `ridelab run`)."""
+    from ridelab.io.scenario import scenario_schema
+
+    typer.echo(json.dumps(scenario_schema(), indent=2))
+
+
+def _warn(message: str) -> None:
+    typer.secho(f"warning: {message}", fg=typer.colors.YELLOW, err=True)
+
+
+@app.command("run", epilog=SCHEMA_HINT)
+@guarded
 def run_cmd(
-    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
+    scenario: Path = typer.Argument(..., help="Scenario TOML file (format: `ridelab schema`)."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
     workers: int = typer.Option(None, help="Local worker processes for the tasks."),
     scheduler: str = typer.Option(None, help="Dask scheduler address, tcp://HOST:PORT."),
 ) -> None:
-    """Run a scenario: summary.json, CSV tables and PNG figures per analysis, speed and sweep
-    point (sweep.nc for sweeps). An interrupted run resumes where it stopped."""
-    import sys
+    """Run a scenario: summary.json, CSV tables and PNG figures per task; resumable.
 
+    One task per analysis, speed and sweep point, each written when it finishes (sweep.nc for
+    sweeps). Rerun the same command after an interruption (Ctrl-C, SIGTERM: exit code 130,
+    partial summary.json) and it resumes where it stopped.
+    """
     from ridelab.io.run import run_scenario
     from ridelab.io.scenario import load_scenario
 
-    try:
-        sc = load_scenario(scenario)
-        if sys.stderr.isatty() and not as_json:
-            from rich.progress import Progress
-
-            with Progress(transient=True) as bar:
-                task = bar.add_task("running", total=None)
-
-                def progress(label, done, total):
-                    bar.update(task, completed=done, total=total, description=label)
-
-                summary = run_scenario(
-                    sc, out, progress=progress, workers=workers, scheduler=scheduler
-                )
-        else:
-            summary = run_scenario(sc, out, workers=workers, scheduler=scheduler)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
+    sc = load_scenario(scenario)
+    with progress_reporter("tasks", enabled=not as_json) as progress:
+        summary = run_scenario(
+            sc, out, progress=progress, workers=workers, scheduler=scheduler, warn=_warn
+        )
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
     else:
-        typer.echo(f"wrote {out / 'summary.json'}")
+        typer.echo(f"wrote {out / 'summary.json'} ({summary['total']} tasks)")
 
 
 def main() -> None:  # pragma: no cover - console entry point

@@ -11,7 +11,8 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import fail
+from ridelab.cli._common import RidelabGroup, guarded, model_from_cli
+from ridelab.io.files import write_text_atomic
 
 __all__ = ["register", "write_seed000", "write_spectrum"]
 
@@ -47,9 +48,9 @@ def write_seed000(study, outdir: Path) -> dict[str, Path]:
         df.to_csv(p)
         paths[f"history_{a:g}"] = p
     paths.update(write_figures(study, outdir))
-    p = outdir / "summary.json"
-    p.write_text(json.dumps(_jsonable(study.summary()), indent=2), encoding="utf-8")
-    paths["summary"] = p
+    paths["summary"] = write_text_atomic(
+        outdir / "summary.json", json.dumps(_jsonable(study.summary()), indent=2)
+    )
     paths["report"] = write_report(
         study, outdir, {k: paths[k] for k in ("figure2", "figure3", "convergence")}
     )
@@ -105,8 +106,9 @@ def write_spectrum(res, outdir: Path, *, extra: dict | None = None) -> dict[str,
     summary = res.summary()
     if extra:
         summary.update(extra)
-    paths["summary"] = outdir / "summary.json"
-    paths["summary"].write_text(json.dumps(_jsonable(summary), indent=2), encoding="utf-8")
+    paths["summary"] = write_text_atomic(
+        outdir / "summary.json", json.dumps(_jsonable(summary), indent=2)
+    )
     paths["report"] = outdir / "report.html"
     paths["report"].write_text(
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>ridelab spectrum</title>"
@@ -124,7 +126,12 @@ def _reproduce_group(app: typer.Typer) -> typer.Typer:
     for info in app.registered_groups:
         if info.name == "reproduce" and info.typer_instance is not None:
             return info.typer_instance
-    group = typer.Typer(help="Re-create a seed paper's tables and figures.", no_args_is_help=True)
+    group = typer.Typer(
+        help="Re-create a seed paper's tables and figures.",
+        no_args_is_help=True,
+        cls=RidelabGroup,
+        rich_markup_mode="markdown",
+    )
     app.add_typer(group, name="reproduce")
     return group
 
@@ -134,35 +141,35 @@ def register(app: typer.Typer) -> None:
     group = _reproduce_group(app)
 
     @group.command("seed-000")
+    @guarded
     def seed_000(
-        output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+        out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
             "out/seed-000"
         ),
         preset: Annotated[
             str, typer.Option(help="seed000-calibrated-half-car or ford-granada-half-car.")
         ] = "seed000-calibrated-half-car",
-        n_f: Annotated[int, typer.Option(help="Points of the 0.05-80 Hz grid.")] = 8000,
+        n_f: Annotated[int, typer.Option(min=2, help="Points of the 0.05-80 Hz grid.")] = 8000,
         json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     ) -> None:
         """Seed 000: Tables 1-5 beside the paper's values, Figures 2-3, report.html."""
         from ridelab.spectral.studies import run_seed000
 
-        try:
-            study = run_seed000(preset, n_f=n_f)
-        except (ValueError, KeyError, RuntimeError) as exc:
-            fail(exc)
-        paths = write_seed000(study, output)
+        _check_seed000_preset(preset)
+        study = run_seed000(preset, n_f=n_f)
+        paths = write_seed000(study, out)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
         else:
             d = study.summary()["max_abs_rel_diff"]
             typer.echo(
-                f"seed 000 ({preset}) written to {output}: max |diff| Table 1 "
+                f"seed 000 ({preset}) written to {out}: max |diff| Table 1 "
                 f"{100 * d['table1_pem']:.2f} %, Table 2 {100 * d['table2']:.2f} %, "
                 f"Table 5-linear {100 * d['table5_linear']:.2f} % (Tables 3-5: see report.html)"
             )
 
     @app.command("spectrum")
+    @guarded
     def spectrum(
         preset: Annotated[str, typer.Argument(help="Preset name (ridelab presets).")],
         road: Annotated[
@@ -170,11 +177,16 @@ def register(app: typer.Typer) -> None:
         ] = "C",
         speed: Annotated[float, typer.Option(help="Speed, m/s.")] = 20.0,
         f_max: Annotated[float, typer.Option(help="Highest frequency, Hz.")] = 80.0,
-        n_f: Annotated[int, typer.Option(help="Frequency points (0.05 Hz to f_max).")] = 4000,
+        n_f: Annotated[
+            int, typer.Option(min=2, help="Frequency points (0.05 Hz to f_max).")
+        ] = 4000,
         equivalent: Annotated[
             bool, typer.Option(help="Equivalent linearization of the nonlinear elements.")
         ] = False,
-        output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+        set_: Annotated[
+            list[str] | None, typer.Option("--set", help="Parameter override PATH=VALUE.")
+        ] = None,
+        out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
             "out/spectrum"
         ),
         json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
@@ -184,23 +196,35 @@ def register(app: typer.Typer) -> None:
 
         import ridelab as rl
 
-        try:
-            model = rl.preset(preset)
-            rd = _road(road)
-            f = np.linspace(0.05, f_max, n_f)
-            extra = {"road": repr(rd)}
-            if equivalent:
-                el = rl.equivalent_linearization(model, rd, speed=speed, f=f)
-                res = el.response
-                extra.update(converged=el.converged, iterations=el.iterations)
-            else:
-                res = rl.random_response(model, rd, speed=speed, f=f)
-        except (ValueError, KeyError, RuntimeError) as exc:
-            fail(exc)
-        paths = write_spectrum(res, output, extra=extra)
+        model = model_from_cli(preset, set_)
+        rd = _road(road)
+        f = np.linspace(0.05, f_max, n_f)
+        extra = {"road": repr(rd)}
+        if equivalent:
+            el = rl.equivalent_linearization(model, rd, speed=speed, f=f)
+            res = el.response
+            extra.update(converged=el.converged, iterations=el.iterations)
+        else:
+            res = rl.random_response(model, rd, speed=speed, f=f)
+        paths = write_spectrum(res, out, extra=extra)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
         else:
-            typer.echo(f"{preset} at {speed:g} m/s on {rd!r}: written to {output}")
+            typer.echo(f"{preset} at {speed:g} m/s on {rd!r}: written to {out}")
             for o, v in res.rms.items():
                 typer.echo(f"  rms {o}: {v:.4g} {res.units[o]}")
+
+
+def _check_seed000_preset(name: str) -> None:
+    """Seed 000 varies the Bouc-Wen ``alpha`` option of a half-car preset: reject others up
+    front, naming the option and the presets that have it."""
+    import ridelab as rl
+    from ridelab.errors import ParameterError
+
+    try:
+        rl.preset(name, alpha=1.0)
+    except TypeError:
+        raise ParameterError(
+            f"--preset {name!r}: seed 000 needs a half car with Bouc-Wen suspensions and an "
+            "'alpha' option: seed000-calibrated-half-car or ford-granada-half-car"
+        ) from None

@@ -9,12 +9,28 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from ridelab.cli._common import fail
+from ridelab.cli._common import RidelabGroup, guarded
 
 app = typer.Typer(
     help="Road profiles: synthesize an ISO 8608 road, or estimate the PSD and class of one.",
     no_args_is_help=True,
+    cls=RidelabGroup,
+    rich_markup_mode="markdown",
 )
+
+
+def _csv_in(out: Path, stem: str) -> Path:
+    """The CSV to write for ``-o OUT``: ``OUT/<stem>.csv`` (``-o`` is a folder). An ``OUT``
+    ending in ``.csv`` is the older file form, still accepted with a warning."""
+    if out.suffix.lower() == ".csv":
+        typer.secho(
+            f"warning: -o {out} names a file; -o/--out is an output folder in every command "
+            f"(writing {out} as asked; use -o {out.parent} next time)",
+            fg=typer.colors.YELLOW,
+            err=True,
+        )
+        return out
+    return out / f"{stem}.csv"
 
 
 def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> Path:
@@ -45,6 +61,7 @@ def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> P
 
 
 @app.command()
+@guarded
 def generate(
     road_class: Annotated[str, typer.Option("--class", help="ISO 8608 class A-H.")] = "C",
     length: Annotated[float, typer.Option(help="Profile length, m.")] = 1000.0,
@@ -52,38 +69,42 @@ def generate(
     seed: Annotated[int, typer.Option(help="Random seed (numpy SeedSequence).")] = 1,
     bound: Annotated[str, typer.Option(help="Class value: mean, lower or upper.")] = "mean",
     method: Annotated[str, typer.Option(help="Synthesis: ifft or harmonic.")] = "ifft",
-    output: Annotated[Path, typer.Option("-o", "--output", help="CSV to write.")] = Path(
-        "road.csv"
-    ),
-    png: Annotated[Path | None, typer.Option(help="Figure (default: OUTPUT with .png).")] = None,
+    out: Annotated[
+        Path, typer.Option("-o", "--out", help="Output folder (writes road.csv, road.png).")
+    ] = Path("."),
+    png: Annotated[Path | None, typer.Option(help="Figure (default: the CSV with .png).")] = None,
 ) -> None:
-    """Synthesize an ISO 8608 profile: CSV (distance_m, elevation_m) plus a PNG of the
-    profile and its Welch PSD against the target."""
-    import ridelab.road as road_mod
-    from ridelab.errors import RidelabError
+    """Synthesize an ISO 8608 profile: road.csv (distance_m, elevation_m) and road.png.
 
-    try:
-        road = road_mod.iso8608(road_class, bound=bound)
-        prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)
-        output.parent.mkdir(parents=True, exist_ok=True)
-        prof.to_csv(output)
-        n, gd = road_mod.welch_psd(prof)
-    except (RidelabError, ValueError, TypeError) as exc:
-        fail(exc)
-    png = png or output.with_suffix(".png")
+    The figure shows the profile and its Welch PSD against the target.
+    """
+    import ridelab.road as road_mod
+
+    road = road_mod.iso8608(road_class, bound=bound)
+    prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)
+    csv = _csv_in(out, "road")
+    csv.parent.mkdir(parents=True, exist_ok=True)
+    prof.to_csv(csv)
+    n, gd = road_mod.welch_psd(prof)
+    png = png or csv.with_suffix(".png")
     _figure(prof, n, gd, road, title=f"ISO 8608 class {road.road_class}, seed {seed}", png=png)
     typer.echo(
-        f"wrote {output} ({prof.x.size} samples, {prof.length:g} m, rms {1e3 * np.std(prof.z):.3f}"
+        f"wrote {csv} ({prof.x.size} samples, {prof.length:g} m, rms {1e3 * np.std(prof.z):.3f}"
         f" mm; target rms {1e3 * road.rms():.3f} mm) and {png}"
     )
 
 
 @app.command()
+@guarded
 def psd(
     profile_csv: Annotated[Path, typer.Argument(help="CSV of distance (m), elevation (m).")],
     segment_length: Annotated[float | None, typer.Option(help="Welch segment length, m.")] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output folder (default: the profile's folder)."),
+    ] = None,
     png: Annotated[
-        Path | None, typer.Option(help="Figure (default: PROFILE with _psd.png).")
+        Path | None, typer.Option(help="Figure (default: OUT/<profile>_psd.png).")
     ] = None,
     csv_out: Annotated[
         Path | None, typer.Option("--csv", help="Write the PSD table (n, Gd) here.")
@@ -92,16 +113,14 @@ def psd(
 ) -> None:
     """Estimate the PSD (scipy.signal.welch) and the ISO 8608 class of a measured profile."""
     import ridelab.road as road_mod
-    from ridelab.errors import RidelabError
 
-    try:
-        prof = road_mod.read_profile_csv(profile_csv)
-        n, gd = road_mod.welch_psd(prof, segment_length=segment_length)
-        est = road_mod.estimate_class((n, gd))
-    except (RidelabError, ValueError, TypeError) as exc:
-        fail(exc)
+    prof = road_mod.read_profile_csv(profile_csv)
+    n, gd = road_mod.welch_psd(prof, segment_length=segment_length)
+    est = road_mod.estimate_class((n, gd))
     fitted = road_mod.iso8608(gd_n0=est.gd_n0, n_min=est.n_min, n_max=est.n_max)
-    png = png or profile_csv.with_name(profile_csv.stem + "_psd.png")
+    folder = profile_csv.parent if out is None else out
+    folder.mkdir(parents=True, exist_ok=True)
+    png = png or folder / f"{profile_csv.stem}_psd.png"
     _figure(prof, n, gd, fitted, title=f"{profile_csv.name}: ISO class {est.road_class}", png=png)
     if csv_out is not None:
         np.savetxt(

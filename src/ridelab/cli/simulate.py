@@ -4,13 +4,13 @@ Carlo ensemble; CSV, PNG and ``summary.json``. Wire it with ``register(app)``.""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import fail, model_from_cli
+from ridelab.cli._common import guarded, model_from_cli, progress_reporter
+from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
 
@@ -66,7 +66,12 @@ def run_simulation(
     }
     if n > 1:
         if bump is not None:
-            raise ValueError("--n (ensemble) needs a random road, not --bump")
+            from ridelab.errors import ParameterError
+
+            raise ParameterError(
+                f"--n {n} with --bump {bump!r}: an ensemble needs a random road; drop --bump "
+                "or use --n 1"
+            )
         road = rl.road.iso8608(road_class)
         mc = rl.monte_carlo(
             model,
@@ -134,13 +139,20 @@ def run_simulation(
         sim.to_dataframe().to_csv(out / "timeseries.csv")
         names = [k for k in sim.outputs if not k.startswith("tyre_force")]
         _plot(sim, names, out / "time_histories.png")
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    write_json_atomic(out / "summary.json", summary)
     return summary
 
 
+def _signals(values: list[str] | None) -> list[str] | None:
+    """``--signal a --signal b,c`` -> ``["a", "b", "c"]``; None for the default (all)."""
+    names = [n.strip() for v in values or [] for n in v.split(",") if n.strip()]
+    return names or None
+
+
+@guarded
 def simulate_cmd(
     preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
-    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")],
     road: Annotated[str, typer.Option("--road", help="ISO 8608 road class A-H.")] = "C",
     speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 20.0,
     duration: Annotated[float, typer.Option(help="Simulated time, s.")] = 20.0,
@@ -158,45 +170,43 @@ def simulate_cmd(
     discard: Annotated[
         float | None, typer.Option(help="Start transient left out of the metrics, s.")
     ] = None,
-    output: Annotated[
-        list[str] | None, typer.Option("--output", help="Output name (repeatable).")
+    signal: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--signal",
+            "--outputs",
+            help="Output signal to record, e.g. body_acc_front (repeatable or comma-separated;"
+            " default all).",
+        ),
     ] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="Override PATH=VALUE.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
 ) -> None:
-    """Simulate a preset on an ISO 8608 road (or a bump): timeseries.csv,
-    time_histories.png and summary.json (RMS, ranges, ISO 2631 a_w, dynamic load ratio);
-    with --n > 1 a Monte Carlo ensemble with a progress bar."""
-    try:
-        model = model_from_cli(preset, set_ or [])
-        kw = dict(
-            road_class=road,
-            speed=speed,
-            duration=duration,
-            dt=dt,
-            method=method,
-            seed=seed,
-            bump=bump,
-            bump_start=bump_start,
-            bump_duration=bump_duration,
-            discard=discard,
-            n=n,
-            outputs=output or None,
-        )
-        if sys.stderr.isatty() and not as_json:
-            from rich.progress import Progress
+    """Simulate a preset on an ISO 8608 road or a bump, or run a Monte Carlo ensemble.
 
-            with Progress(transient=True) as bar:
-                task = bar.add_task(f"simulating {model.name}", total=None)
-
-                def progress(done, total):
-                    bar.update(task, completed=done, total=total)
-
-                summary = run_simulation(model, out, progress=progress, **kw)
-        else:
-            summary = run_simulation(model, out, **kw)
-    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        fail(exc)
+    Writes timeseries.csv, time_histories.png and summary.json (RMS, ranges, ISO 2631 a_w,
+    dynamic load ratio); with --n > 1 the ensemble's RMS with confidence intervals and its
+    PSDs.
+    """
+    model = model_from_cli(preset, set_ or [])
+    kw = dict(
+        road_class=road,
+        speed=speed,
+        duration=duration,
+        dt=dt,
+        method=method,
+        seed=seed,
+        bump=bump,
+        bump_start=bump_start,
+        bump_duration=bump_duration,
+        discard=discard,
+        n=n,
+        outputs=_signals(signal),
+    )
+    what = "realizations" if n > 1 else "simulations"
+    with progress_reporter(what, enabled=not as_json) as report:
+        progress = None if report is None else (lambda done, total: report(model.name, done, total))
+        summary = run_simulation(model, out, progress=progress, **kw)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:

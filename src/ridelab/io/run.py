@@ -1,20 +1,30 @@
 """Run a scenario: every (analysis, speed, parameter point) task writes its result as it
 finishes, so an interrupted run resumes where it stopped; tasks run sequentially, on a local
-process pool or on a Dask cluster (:mod:`ridelab.sweep`)."""
+process pool or on a Dask cluster (:mod:`ridelab.sweep`).
+
+Every file is written atomically (:mod:`ridelab.io.files`): a full disk or a kill leaves the
+previous file or none, never a truncated one. A task result that cannot be read back anyway
+(written by an older version, edited by hand) is moved aside as ``result.json.corrupt-N`` with a
+warning naming it, and the task runs again.
+"""
 
 from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ridelab.io.files import atomic_path, move_aside, write_json_atomic
 from ridelab.io.scenario import Scenario, parse_scenario
-from ridelab.sweep import execute, executor_for, parameter_grid
+from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
-__all__ = ["run_scenario", "results_to_xarray"]
+__all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
 
 
 def _fingerprint(sc: Scenario) -> str:
@@ -25,25 +35,42 @@ def _grid(spec) -> np.ndarray:
     return np.geomspace(spec.fmin, spec.fmax, spec.n)
 
 
+# --- writers (atomic) ----------------------------------------------------------------------
+def _save_csv(df, path: Path, **kw) -> str:
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, **kw)
+    return path.name
+
+
+def _save_figure(fig, path: Path) -> str:
+    import matplotlib.pyplot as plt
+
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110)
+    finally:
+        plt.close(fig)
+    return path.name
+
+
+# --- the analyses: one function per scenario table -----------------------------------------
 def _modes(sc, model, speed, out: Path) -> dict:
     import ridelab as rl
 
     m = rl.modes(model, speed=speed, about=sc.modes.about)
-    m.to_dataframe().to_csv(out / "modes.csv")
+    _save_csv(m.to_dataframe(), out / "modes.csv")
     return m.summary()
 
 
 def _frf(sc, model, speed, out: Path) -> dict:
-    import matplotlib.pyplot as plt
-
     import ridelab as rl
 
     res = rl.frequency_response(model, _grid(sc.frf), speed=speed)
-    res.to_dataframe().to_csv(out / "frf.csv", index=False)
-    fig = res.plot()
-    fig.savefig(out / "frf.png", dpi=110)
-    plt.close(fig)
-    return {"csv": "frf.csv", "figure": "frf.png", "outputs": list(res.outputs)}
+    return {
+        "csv": _save_csv(res.to_dataframe(), out / "frf.csv", index=False),
+        "figure": _save_figure(res.plot(), out / "frf.png"),
+        "outputs": list(res.outputs),
+    }
 
 
 def _random_summary(res) -> dict:
@@ -58,14 +85,10 @@ def _random_summary(res) -> dict:
 
 
 def _write_random(res, out: Path, stem: str) -> None:
-    import matplotlib.pyplot as plt
-
     from ridelab.plot.psd import plot_psd
 
-    res.to_dataframe().to_csv(out / f"{stem}.csv", index=False)
-    fig = plot_psd(res)
-    fig.savefig(out / f"{stem}.png", dpi=110)
-    plt.close(fig)
+    _save_csv(res.to_dataframe(), out / f"{stem}.csv", index=False)
+    _save_figure(plot_psd(res), out / f"{stem}.png")
 
 
 def _random(sc, model, speed, out: Path) -> dict:
@@ -88,6 +111,7 @@ def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
         sc.road.build(),
         speed=speed,
         f=_grid(spec),
+        outputs=spec.outputs,
         tol=spec.tol,
         relaxation=spec.relaxation,
         max_iter=spec.max_iter,
@@ -100,39 +124,216 @@ def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
     }
 
 
-TASKS: dict[str, Callable] = {
+def _psd_table(mc):
+    """The ensemble PSDs with their confidence bounds, one column per quantity and unit."""
+    import pandas as pd
+
+    cols: dict[str, np.ndarray] = {"f [Hz]": np.asarray(mc.f)}
+    for name, psd in mc.psd.items():
+        unit = f"({mc.units.get(name, '')})^2/Hz"
+        cols[f"{name} PSD [{unit}]"] = np.asarray(psd)
+        cols[f"{name} PSD lower [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 0]
+        cols[f"{name} PSD upper [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 1]
+    return pd.DataFrame(cols)
+
+
+def _monte_carlo(sc, model, speed, out: Path) -> dict:
+    import ridelab as rl
+
+    spec = sc.simulate
+    mc = rl.monte_carlo(
+        model,
+        sc.road.build(),
+        speed=speed,
+        n=spec.n,
+        duration=spec.duration,
+        dt=spec.dt,
+        seed=spec.seed,
+        outputs=spec.outputs,
+        discard=spec.discard,
+        confidence=spec.confidence,
+    )
+    fig = mc.plot()
+    fig.suptitle(
+        f"{model.name} at {speed:g} m/s: mean Welch PSD of {mc.n} road realizations, "
+        f"{100 * mc.confidence:g} % confidence band",
+        fontsize=9,
+    )
+    return {
+        **mc.summary(),
+        "seed": spec.seed,
+        "csv": _save_csv(mc.to_dataframe(), out / "monte_carlo.csv"),
+        "psd_csv": _save_csv(_psd_table(mc), out / "monte_carlo_psd.csv", index=False),
+        "figure": _save_figure(fig, out / "monte_carlo_psd.png"),
+    }
+
+
+def _bump(sc, model, speed, out: Path) -> dict:
+    import ridelab as rl
+
+    spec, bump = sc.simulate, sc.simulate.bump
+    sim = rl.simulate(
+        model,
+        bump.build(),
+        speed=speed,
+        duration=spec.duration,
+        dt=spec.dt,
+        method=bump.method,
+        outputs=spec.outputs,
+    )
+    names = [k for k in sim.outputs if not k.startswith("tyre_force")] or list(sim.outputs)
+    return {
+        "excitation": f"(1-cos) bump {bump.height:g} m from {bump.start:g} s for "
+        f"{bump.duration:g} s (rear wheels delayed by wheelbase/speed)",
+        "method": bump.method,
+        "metrics": sim.metrics(discard=0.0),
+        "csv": _save_csv(sim.to_dataframe(), out / "bump.csv"),
+        "figure": _save_figure(sim.plot(names), out / "bump.png"),
+    }
+
+
+def _simulate(sc, model, speed, out: Path) -> dict:
+    spec = sc.simulate
+    result: dict = {"duration_s": spec.duration, "dt_s": spec.dt}
+    if spec.n > 0:
+        result["monte_carlo"] = _monte_carlo(sc, model, speed, out)
+    if spec.bump is not None:
+        result["bump"] = _bump(sc, model, speed, out)
+    return result
+
+
+#: the task of each analysis table, in :data:`ridelab.io.scenario.ANALYSES` order
+TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "modes": _modes,
     "frf": _frf,
     "random": _random,
     "equivalent_linearization": _equivalent_linearization,
+    "simulate": _simulate,
 }
 
 
-def _label(point: dict) -> str:
-    return ",".join(
-        f"{k}={v:g}" if not isinstance(v, bool) else f"{k}={v}" for k, v in point.items()
-    )
+# --- tasks and their folders ---------------------------------------------------------------
+def _text(value) -> str:
+    """Full-precision text of a speed or parameter value (``repr``: round-trips exactly)."""
+    return repr(value) if isinstance(value, bool) else repr(float(value))
 
 
-def _task_dir(out: Path, name: str, speed: float, point: dict) -> Path:
-    d = out / name / f"v{speed:g}"
-    return d / _label(point).replace("/", "_") if point else d
+def point_label(point: dict) -> str:
+    """``"front_suspension.c=1500.0,body.mass=700.0"``: full precision, unique per point."""
+    return ",".join(f"{k}={_text(v)}" for k, v in point.items())
+
+
+@dataclass(frozen=True)
+class Task:
+    """One analysis at one speed (index ``i_speed``) and sweep point (index ``i_point``)."""
+
+    name: str
+    i_speed: int
+    speed: float
+    i_point: int
+    point: dict
+
+    def folder(self, out: Path, n_speeds: int, n_points: int) -> Path:
+        """``out/<analysis>/<i>_v<speed>[/<j>_<point>]``: the index makes it unique, the
+        full-precision label readable."""
+        d = out / self.name / f"{self.i_speed:0{_width(n_speeds)}d}_v{_text(self.speed)}"
+        if not self.point:
+            return d
+        label = point_label(self.point).replace("/", "_")
+        return d / f"{self.i_point:0{_width(n_points)}d}_{label}"
+
+    def describe(self) -> str:
+        text = f"{self.name} @ {self.speed:g} m/s"
+        return f"{text} {point_label(self.point)}" if self.point else text
+
+
+def _width(n: int) -> int:
+    return max(3, len(str(n - 1)))
+
+
+def _points(sc: Scenario) -> list[dict]:
+    return parameter_grid(sc.sweep.parameters) if sc.sweep else [{}]
+
+
+def _tasks(sc: Scenario, points: list[dict]) -> list[Task]:
+    return [
+        Task(name, i, float(v), j, p)
+        for name in sc.analyses()
+        for i, v in enumerate(sc.speeds)
+        for j, p in enumerate(points)
+    ]
 
 
 def _run_task(args) -> dict:
     """One task, in a worker: rebuild the scenario from JSON (picklable), run, write."""
-    data, fingerprint, name, speed, point, task_dir = args
+    data, fingerprint, task, task_dir = args
     sc = parse_scenario(data)
     model = sc.vehicle.build()
-    if point:
-        model = model.replace(point)
+    if task.point:
+        model = model.replace(task.point)
     task_dir = Path(task_dir)
     task_dir.mkdir(parents=True, exist_ok=True)
-    result = TASKS[name](sc, model, speed, task_dir)
-    (task_dir / "result.json").write_text(
-        json.dumps({"fingerprint": fingerprint, "point": point, "result": result}, indent=2)
+    result = TASKS[task.name](sc, model, task.speed, task_dir)
+    write_json_atomic(
+        task_dir / "result.json",
+        {"fingerprint": fingerprint, "point": task.point, "result": result},
     )
     return result
+
+
+# --- resume --------------------------------------------------------------------------------
+def _check_shape(stored: Any) -> None:
+    if not isinstance(stored, dict):
+        raise ValueError(f"expected a JSON object, got {type(stored).__name__}")
+    for key, kind in (("fingerprint", str), ("point", dict), ("result", dict)):
+        if not isinstance(stored.get(key), kind):
+            raise ValueError(f"key {key!r} missing or not a {kind.__name__}")
+
+
+def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) -> dict | None:
+    """The result stored for this scenario at ``path``; None when the task must run (no file,
+    another scenario's result, or a damaged file, which is moved aside with a warning)."""
+    if not path.exists():
+        return None
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        _check_shape(stored)
+    except (OSError, ValueError) as exc:  # JSONDecodeError, UnicodeDecodeError, wrong shape
+        aside = move_aside(path)
+        warn(f"{path}: unreadable task result ({exc}); moved to {aside.name}, the task runs again")
+        return None
+    return stored["result"] if stored["fingerprint"] == fingerprint else None
+
+
+def _warn(message: str) -> None:
+    warnings.warn(message, RuntimeWarning, stacklevel=3)
+
+
+# --- the summary ---------------------------------------------------------------------------
+def _summary(sc, fp, tasks: list[Task], results: dict[int, dict]) -> dict:
+    summary: dict = {
+        "scenario": sc.model_dump(mode="json"),
+        "fingerprint": fp,
+        "complete": len(results) == len(tasks),
+        "done": len(results),
+        "total": len(tasks),
+        "results": {},
+    }
+    for i, task in enumerate(tasks):
+        if i not in results:
+            continue
+        slot = summary["results"].setdefault(task.name, {})
+        if task.point:
+            slot.setdefault(_text(task.speed), {})[point_label(task.point)] = results[i]
+        else:
+            slot[_text(task.speed)] = results[i]
+    return summary
+
+
+def _interrupted(done: int, total: int) -> KeyboardInterrupt:
+    return KeyboardInterrupt(
+        f"interrupted: {done} of {total} tasks done, rerun the same command to resume"
+    )
 
 
 def run_scenario(
@@ -142,10 +343,12 @@ def run_scenario(
     progress: Callable[[str, int, int], None] | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
+    warn: Callable[[str], None] | None = None,
 ) -> dict:
     """Run every analysis of a scenario at every speed (and sweep point) into ``out``.
 
-    Each task writes ``out/<analysis>/v<speed>[/<point>]/result.json`` when it finishes; a task
+    Each task writes ``out/<analysis>/<i>_v<speed>[/<j>_<point>]/result.json`` (indices and
+    full-precision labels, so distinct values never share a folder) when it finishes; a task
     whose result exists for the same scenario fingerprint is not run again (resume).
 
     Parameters
@@ -159,89 +362,112 @@ def run_scenario(
     workers, scheduler : optional
         Local worker processes or a Dask scheduler address; default: the scenario's
         ``[sweep]`` settings, else sequential.
+    warn : callable, optional
+        ``warn(message)`` for a damaged task result moved aside (default
+        :func:`warnings.warn`, ``RuntimeWarning``).
 
     Returns
     -------
     dict
-        The summary written to ``out/summary.json``; sweeps also write ``sweep.nc``
-        (:func:`results_to_xarray`).
+        The summary written to ``out/summary.json`` (``"complete": true``); sweeps also write
+        ``sweep.nc`` (:func:`results_to_xarray`).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C or SIGTERM: queued tasks are cancelled, worker processes terminated, and a
+        partial ``summary.json`` (``"complete": false``, ``done``, ``total``) is written
+        before it propagates with the message ``interrupted: N of M tasks done, ...``. A
+        task's exception likewise propagates after the partial summary is written.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     fp = _fingerprint(sc)
     data = sc.model_dump(mode="json")
-    points = parameter_grid(sc.sweep.parameters) if sc.sweep else [{}]
-    names = [n for n in TASKS if getattr(sc, n) is not None]
-    tasks = [(n, v, p) for n in names for v in sc.speeds for p in points]
+    points = _points(sc)
+    tasks = _tasks(sc, points)
+    folders = [t.folder(out, len(sc.speeds), len(points)) for t in tasks]
     results: dict[int, dict] = {}
-    todo = []
-    for i, (name, speed, point) in enumerate(tasks):
-        done = _task_dir(out, name, speed, point) / "result.json"
-        if done.exists():
-            stored = json.loads(done.read_text())
-            if stored.get("fingerprint") == fp:
-                results[i] = stored["result"]
-                continue
-        todo.append(i)
-    n_done = len(results)
-    if progress and n_done:
-        progress(f"{n_done} tasks already done", n_done, len(tasks))
+    for i, folder in enumerate(folders):
+        stored = _stored_result(folder / "result.json", fp, warn or _warn)
+        if stored is not None:
+            results[i] = stored
+    todo = [i for i in range(len(tasks)) if i not in results]
+    if progress and results:
+        progress(f"{len(results)} tasks already done", len(results), len(tasks))
 
-    def on_done(j, result):
-        nonlocal n_done
-        i = todo[j]
-        results[i] = result
-        n_done += 1
+    def on_done(j: int, result: dict) -> None:
+        results[todo[j]] = result
         if progress:
-            name, speed, point = tasks[i]
-            progress(f"{name} @ {speed:g} m/s {_label(point)}".strip(), n_done, len(tasks))
+            progress(tasks[todo[j]].describe(), len(results), len(tasks))
 
-    args = [(data, fp, *tasks[i], str(_task_dir(out, *tasks[i]))) for i in todo]
+    args = [(data, fp, tasks[i], str(folders[i])) for i in todo]
     workers = workers if workers is not None else (sc.sweep.workers if sc.sweep else None)
     scheduler = scheduler or (sc.sweep.scheduler if sc.sweep else None)
-    with executor_for(workers, scheduler) as executor:
-        execute(_run_task, args, executor=executor, on_done=on_done)
-
-    summary: dict = {"scenario": data, "fingerprint": fp, "results": {}}
-    for i, (name, speed, point) in enumerate(tasks):
-        slot = summary["results"].setdefault(name, {}).setdefault(f"{speed:g}", {})
-        if point:
-            slot[_label(point)] = results[i]
-        else:
-            summary["results"][name][f"{speed:g}"] = results[i]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    try:
+        with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
+            execute(_run_task, args, executor=executor, on_done=on_done)
+    except KeyboardInterrupt:
+        write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
+        raise _interrupted(len(results), len(tasks)) from None
+    except BaseException:
+        write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
+        raise
+    summary = _summary(sc, fp, tasks, results)
+    write_json_atomic(out / "summary.json", summary)
     if sc.sweep:
-        results_to_xarray(sc, [(tasks[i], results[i]) for i in range(len(tasks))]).to_netcdf(
-            out / "sweep.nc", engine="scipy"
-        )
+        ds = results_to_xarray(sc, [(tasks[i], results[i]) for i in range(len(tasks))])
+        with atomic_path(out / "sweep.nc") as tmp:
+            ds.to_netcdf(tmp, engine="scipy")
     return summary
 
 
+# --- sweeps as one labelled Dataset --------------------------------------------------------
+def _scalars(name: str, result: dict) -> Iterator[tuple[str, str, float, str]]:
+    """``(variable, output, value, unit)`` of the scalar results of one task."""
+    if name in ("random", "equivalent_linearization"):
+        units = result.get("units", {})
+        for metric, unit_of in (
+            ("rms", lambda o: units.get(o, "")),
+            ("weighted_rms_m_s2", lambda o: "m/s^2"),
+            ("dtl_to_static_ratio", lambda o: "-"),
+        ):
+            for out_name, value in result.get(metric, {}).items():
+                yield f"{name}.{metric}.{out_name}", out_name, value, unit_of(out_name)
+    elif name == "simulate" and "monte_carlo" in result:
+        mc = result["monte_carlo"]
+        for out_name, value in mc.get("rms", {}).items():
+            yield f"simulate.rms.{out_name}", out_name, value, mc["units"].get(out_name, "")
+        for out_name, value in mc.get("weighted_rms", {}).items():
+            yield f"simulate.weighted_rms.{out_name}", out_name, value, "m/s^2"
+
+
 def results_to_xarray(sc: Scenario, items):
-    """Scalar results of the random-response tasks as one ``xarray.Dataset`` with dimensions
-    ``speed`` (m/s) and one per swept parameter; variables ``<metric>.<output>`` (e.g.
-    ``rms.sws_front`` in m)."""
+    """Scalar results of the random-response and Monte Carlo tasks as one
+    ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter; variables
+    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario (its speeds and sweep values are the coordinates).
+    items : iterable of (Task, dict)
+        Each task with its result.
+    """
     import xarray as xr
 
-    params = list(sc.sweep.parameters) if sc.sweep else []
-    coords = {"speed": list(sc.speeds), **{p: list(v) for p, v in sc.sweep.parameters.items()}}
+    sweep = sc.sweep.parameters if sc.sweep else {}
+    coords = {"speed": list(sc.speeds), **{p: list(v) for p, v in sweep.items()}}
     shape = tuple(len(c) for c in coords.values())
     data: dict[str, np.ndarray] = {}
     units: dict[str, str] = {}
-    for (name, speed, point), result in items:
-        if name not in ("random", "equivalent_linearization"):
-            continue
-        idx = (sc.speeds.index(speed), *(sc.sweep.parameters[p].index(point[p]) for p in params))
-        for metric in ("rms", "weighted_rms_m_s2", "dtl_to_static_ratio"):
-            for out_name, value in result.get(metric, {}).items():
-                key = f"{name}.{metric}.{out_name}"
-                arr = data.setdefault(key, np.full(shape, np.nan))
-                arr[idx] = value
-                units[key] = (
-                    result["units"].get(out_name, "")
-                    if metric == "rms"
-                    else ("m/s^2" if metric.startswith("weighted") else "-")
-                )
+    n_values = [len(v) for v in sweep.values()]
+    for task, result in items:
+        # parameter_grid is row-major over the parameters in order: unravel the point index
+        idx = (task.i_speed, *np.unravel_index(task.i_point, n_values))
+        for key, _, value, unit in _scalars(task.name, result):
+            data.setdefault(key, np.full(shape, np.nan))[idx] = value
+            units[key] = unit
     ds = xr.Dataset(
         {k: (tuple(coords), v, {"units": units[k]}) for k, v in data.items()},
         coords=coords,

@@ -2,10 +2,13 @@
 
 A scenario names a vehicle (a preset plus parameter overrides), a road, the speeds and the
 analyses to run. Unknown keys are errors, and every problem is reported at once with its key
-path. Example::
+path: first the schema (types, ranges, finite numbers, distinct speeds and sweep values), then
+what only the vehicle and road can tell (parameter paths, output names, the road a method
+needs) — everything :func:`ridelab.io.run.run_scenario` would otherwise find out mid-run.
+``ridelab schema`` prints the JSON schema. Example::
 
     name = "alpha sweep point"
-    speeds = [15.0, 20.0, 30.0]          # m/s
+    speeds = [15.0, 20.0, 30.0]          # m/s, each once
 
     [vehicle]
     preset = "seed000-calibrated-half-car"
@@ -21,38 +24,100 @@ path. Example::
     fmin = 0.1                           # Hz
     fmax = 50.0
     [random]
-    method = "pem"
+    method = "pem"                       # or "lyapunov" (ISO 8608 road with w = 2)
+    outputs = ["body_acc_front", "sws_front"]
+    [simulate]                           # time-domain Monte Carlo on the [road]
+    n = 20                               # realizations (0: only the bump below)
+    duration = 20.0                      # s
+    dt = 1e-3                            # s
+    [simulate.bump]                      # and a deterministic (1-cos) bump
+    height = 0.05                        # m
+    [sweep]
+    parameters = { "front_suspension.c" = [1000.0, 1500.0, 2000.0] }
 """
 
 from __future__ import annotations
 
+import math
 import tomllib
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from ridelab.errors import RidelabError, ScenarioError
+from ridelab.sweep.grid import duplicate_positions
 
 __all__ = [
     "Scenario",
     "VehicleSpec",
     "RoadSpec",
+    "SimulateSpec",
+    "BumpSpec",
+    "SweepSpec",
+    "ANALYSES",
+    "INPUT_TABLES",
     "load_scenario",
     "parse_scenario",
+    "scenario_schema",
+]
+
+#: tables that are analyses: each is run by :func:`ridelab.io.run.run_scenario` as one task
+#: per speed and sweep point
+ANALYSES = ("modes", "frf", "random", "equivalent_linearization", "simulate")
+#: tables that describe what the analyses run on
+INPUT_TABLES = ("vehicle", "road", "sweep")
+
+#: exceptions a preset, a parameter change or a road may raise for bad user input
+_BUILD_ERRORS = (RidelabError, TypeError, ValueError)
+
+
+def _param_value(value: Any) -> float | bool:
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int | float) and math.isfinite(value):
+        return float(value)
+    raise ValueError(f"expected a finite number (SI units) or true/false, got {value!r}")
+
+
+#: a parameter value: a finite number in SI units, or a switch
+ParamValue = Annotated[
+    float | bool, PlainValidator(_param_value, json_schema_input_type=float | bool)
 ]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def _no_duplicates(values: list, where: str) -> list:
+    """``values`` unchanged; a ValueError naming both key paths if a value appears twice."""
+    for i, j in duplicate_positions(values):
+        raise ValueError(f"{values[j]!r} at {where}.{j} repeats {where}.{i}: give each value once")
+    return values
 
 
 class VehicleSpec(_Strict):
     """The vehicle: a preset, its options and parameter overrides (``"element.param"``)."""
 
-    preset: str
-    options: dict[str, Any] = Field(default_factory=dict)
-    set: dict[str, float | bool] = Field(default_factory=dict)
+    preset: str = Field(description="preset name (`ridelab presets`)")
+    options: dict[str, Any] = Field(
+        default_factory=dict, description="preset options, e.g. printed_stiffness = true"
+    )
+    set: dict[str, ParamValue] = Field(
+        default_factory=dict,
+        description="parameter overrides: path (`ridelab presets PRESET --parameters`) to value",
+    )
 
     def build(self):
         """The validated :class:`~ridelab.model.VehicleModel`."""
@@ -66,10 +131,10 @@ class RoadSpec(_Strict):
     """A spectral road: one of ``iso8608`` (class letter), ``gd_n0`` (m³, with ``w``) or
     ``two_slope`` (class letter)."""
 
-    iso8608: str | None = None
-    gd_n0: float | None = Field(None, gt=0)
-    w: float = Field(2.0, gt=0)
-    two_slope: str | None = None
+    iso8608: str | None = Field(None, description="ISO 8608 class A-H")
+    gd_n0: float | None = Field(None, gt=0, description="Gd(n0 = 0.1 cycles/m), m^3")
+    w: float = Field(2.0, gt=0, description="waviness of the ISO 8608 PSD, -")
+    two_slope: str | None = Field(None, description="class A-H of the two-slope PSD")
     bound: Literal["mean", "lower", "upper"] = "mean"
 
     @model_validator(mode="after")
@@ -80,6 +145,11 @@ class RoadSpec(_Strict):
                 f"give exactly one of iso8608, gd_n0, two_slope (got {given or 'none'})"
             )
         return self
+
+    @property
+    def has_rational_filter(self) -> bool:
+        """Whether ``method = "lyapunov"`` can use this road (ISO 8608 with w = 2)."""
+        return self.two_slope is None and self.w == 2.0
 
     def build(self):
         """The :class:`~ridelab.road.SpectralRoad`."""
@@ -112,47 +182,106 @@ class FrfSpec(FrequencyGrid):
     pass
 
 
+def _distinct_outputs(outputs: list[str] | None) -> list[str] | None:
+    return None if outputs is None else _no_duplicates(outputs, "outputs")
+
+
+Outputs = Annotated[
+    list[str] | None,
+    AfterValidator(_distinct_outputs),
+    Field(None, description="output names (default: every output of the preset)"),
+]
+
+
 class RandomSpec(FrequencyGrid):
-    fmin: float = Field(0.05, gt=0)
-    fmax: float = Field(80.0, gt=0)
-    n: int = Field(2000, ge=2, le=200_000)
-    method: Literal["pem", "lyapunov"] = "pem"
-    outputs: list[str] | None = None
+    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
+    fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
+    n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
+    method: Literal["pem", "lyapunov"] = Field(
+        "pem", description="pem, or lyapunov (ISO 8608 roads with w = 2 only)"
+    )
+    outputs: Outputs = None
 
 
-class LinearizationSpec(RandomSpec):
-    tol: float = Field(1e-4, gt=0)
-    relaxation: float = Field(0.5, gt=0, le=1)
+class LinearizationSpec(FrequencyGrid):
+    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
+    fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
+    n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
+    outputs: Outputs = None
+    tol: float = Field(1e-4, gt=0, description="relative change of the coefficients, -")
+    relaxation: float = Field(0.5, gt=0, le=1, description="relaxation factor, -")
     max_iter: int = Field(200, ge=1)
 
 
+class BumpSpec(_Strict):
+    """A (1-cos) bump in time (seed 003), run with ``ridelab.simulate``; the rear wheels meet
+    it wheelbase/speed later."""
+
+    height: float = Field(description="peak height, m")
+    start: float = Field(0.5, ge=0, description="start time, s")
+    duration: float = Field(0.25, gt=0, description="bump duration, s")
+    method: str = Field("rk4", description="integrator: rk4, dopri5, newmark, scipy-<method>")
+
+    def build(self):
+        """The :class:`~ridelab.road.CosineBump` road input."""
+        import ridelab as rl
+
+        return rl.road.bump(self.height, start=self.start, duration=self.duration)
+
+
 class SimulateSpec(_Strict):
-    duration: float = Field(20.0, gt=0, description="s")
-    dt: float = Field(1e-3, gt=0, description="s")
-    method: str = "rk4"
-    seed: int = 1
+    """Time domain: a Monte Carlo ensemble of ``n`` seeded realizations of the [road]
+    (compiled RK4), and optionally one deterministic bump run."""
+
+    n: int = Field(20, ge=0, le=100_000, description="road realizations (0: bump only)")
+    duration: float = Field(20.0, gt=0, description="simulated time of each run, s")
+    dt: float = Field(1e-3, gt=0, description="time step, s")
+    seed: int = Field(1, ge=0, description="root seed (numpy SeedSequence)")
+    outputs: Outputs = None
+    discard: float | None = Field(
+        None, ge=0, description="start transient left out of the statistics, s"
+    )
+    confidence: float = Field(0.99, gt=0, lt=1, description="level of the intervals, -")
+    bump: BumpSpec | None = None
+
+    @model_validator(mode="after")
+    def _runs_something(self):
+        if self.dt >= self.duration:
+            raise ValueError(f"dt = {self.dt} must be < duration = {self.duration} (s)")
+        if self.discard is not None and self.discard >= self.duration:
+            raise ValueError(f"discard = {self.discard} must be < duration = {self.duration} (s)")
+        if self.n == 0 and self.bump is None:
+            raise ValueError("n = 0 and no [simulate.bump]: nothing to run")
+        return self
 
 
 class SweepSpec(_Strict):
     """Design parameters to sweep: parameter path to its values; the grid is their product."""
 
-    parameters: dict[str, list[float | bool]] = Field(min_length=1)
+    parameters: dict[str, list[ParamValue]] = Field(
+        min_length=1, description="parameter path to its values (each once)"
+    )
     workers: int | None = Field(None, ge=1, description="local worker processes")
     scheduler: str | None = Field(None, description="Dask scheduler address tcp://HOST:PORT")
 
-    @model_validator(mode="after")
-    def _nonempty(self):
-        empty = [k for k, v in self.parameters.items() if not v]
+    @field_validator("parameters")
+    @classmethod
+    def _distinct(cls, parameters: dict[str, list]) -> dict[str, list]:
+        empty = [k for k, v in parameters.items() if not v]
         if empty:
             raise ValueError(f"sweep parameters {empty} have no values")
-        return self
+        for path, values in parameters.items():
+            _no_duplicates(values, key_path("sweep", "parameters", path))
+        return parameters
 
 
 class Scenario(_Strict):
-    """A validated scenario."""
+    """A validated scenario (``ridelab schema`` prints its JSON schema)."""
 
     name: str = "scenario"
-    speeds: list[Annotated[float, Field(gt=0)]] = Field(min_length=1, description="m/s")
+    speeds: list[Annotated[float, Field(gt=0)]] = Field(
+        min_length=1, description="vehicle speeds, m/s (each once)"
+    )
     vehicle: VehicleSpec
     road: RoadSpec | None = None
     modes: ModesSpec | None = None
@@ -162,67 +291,243 @@ class Scenario(_Strict):
     simulate: SimulateSpec | None = None
     sweep: SweepSpec | None = None
 
-    @model_validator(mode="after")
-    def _consistent(self):
-        needs_road = [
-            k
-            for k in ("random", "equivalent_linearization", "simulate")
-            if getattr(self, k) is not None
-        ]
-        if needs_road and self.road is None:
-            raise ValueError(f"analyses {needs_road} need a [road] table")
-        return self
+    @field_validator("speeds")
+    @classmethod
+    def _distinct_speeds(cls, speeds: list[float]) -> list[float]:
+        return _no_duplicates(speeds, "speeds")
+
+    def analyses(self) -> list[str]:
+        """Names of the analysis tables given, in run order."""
+        return [k for k in ANALYSES if getattr(self, k) is not None]
 
 
-def _format(exc: ValidationError, source: str) -> str:
-    lines = [f"{source}: {exc.error_count()} problem(s)"]
+def scenario_schema() -> dict:
+    """The JSON schema of a scenario file (pydantic ``model_json_schema``)."""
+    return Scenario.model_json_schema()
+
+
+# --- messages ------------------------------------------------------------------------------
+def _key(part) -> str:
+    text = str(part)
+    return f'"{text}"' if "." in text or not text else text
+
+
+def key_path(*parts) -> str:
+    """A key path as written in the messages: ``vehicle.set."body.mass"``, ``speeds.1``."""
+    return ".".join(_key(p) for p in parts) or "(top level)"
+
+
+def _message(err: dict) -> str:
+    if err["type"] == "value_error":
+        return str(err["ctx"]["error"])
+    return err["msg"]
+
+
+def _schema_problems(exc: ValidationError) -> list[str]:
+    lines = []
     for err in exc.errors():
-        path = ".".join(str(p) for p in err["loc"]) or "(top level)"
         value = err.get("input")
-        shown = "" if isinstance(value, dict) else f" (got {value!r})"
-        lines.append(f"  {path}: {err['msg']}{shown}")
-    return "\n".join(lines)
+        own = err["type"] == "value_error"  # ridelab's own messages show the value already
+        shown = "" if own or isinstance(value, dict) else f" (got {value!r})"
+        lines.append(f"  {key_path(*err['loc'])}: {_message(err)}{shown}")
+    return lines
+
+
+# --- checks that need the vehicle or the road ----------------------------------------------
+def _section(data: Any, name: str, cls: type[BaseModel]):
+    """The validated table ``name`` of ``data``; None where it is absent or invalid (its
+    schema problems are reported already)."""
+    if not isinstance(data, dict) or not isinstance(data.get(name), dict):
+        return None
+    try:
+        return cls.model_validate(data[name])
+    except ValidationError:
+        return None
+
+
+def _sections(data: Any) -> dict[str, BaseModel | None]:
+    fields = Scenario.model_fields
+    out: dict[str, BaseModel | None] = {}
+    for name in (*INPUT_TABLES, *ANALYSES):
+        annotation = fields[name].annotation
+        cls = annotation if isinstance(annotation, type) else _optional_type(annotation)
+        out[name] = _section(data, name, cls)
+    return out
+
+
+def _optional_type(annotation) -> type[BaseModel]:
+    from typing import get_args
+
+    return next(a for a in get_args(annotation) if a is not type(None))
+
+
+def _raw_table(data: Any, *keys: str) -> dict:
+    for key in keys:
+        data = data.get(key) if isinstance(data, dict) else None
+    return data if isinstance(data, dict) else {}
+
+
+def _valid_value(value: Any) -> bool:
+    try:
+        _param_value(value)
+    except ValueError:
+        return False
+    return True
+
+
+def _vehicle(data: Any) -> tuple[Any, list[str]]:
+    """The preset with every well-typed ``vehicle.set`` override that it accepts (for the
+    checks that follow), and the problems naming ``vehicle.*`` key paths. Works on the raw
+    table, so that a mistyped value does not hide an unknown parameter path beside it."""
+    raw = _raw_table(data, "vehicle")
+    preset, options = raw.get("preset"), raw.get("options", {})
+    if not isinstance(preset, str) or not isinstance(options, dict):
+        return None, []  # reported by the schema
+    import ridelab as rl
+
+    try:
+        model = rl.preset(preset, **{str(k): v for k, v in options.items()})
+    except _BUILD_ERRORS as exc:
+        return None, [
+            f"  {'vehicle.options' if preset in rl.presets() else 'vehicle.preset'}: {exc}"
+        ]
+    problems = []
+    for path, value in _raw_table(raw, "set").items():
+        if not _valid_value(value):
+            continue  # reported by the schema
+        try:
+            model = model.replace({path: _param_value(value)})
+        except _BUILD_ERRORS as exc:
+            problems.append(f"  {key_path('vehicle', 'set', path)}: {exc}")
+    return model, problems
+
+
+def _check_sweep(model, sweep: SweepSpec | None) -> Iterator[str]:
+    if model is None or sweep is None:
+        return
+    for path, values in sweep.parameters.items():
+        for j, value in enumerate(values):
+            try:
+                model.replace({path: value})
+            except _BUILD_ERRORS as exc:
+                yield f"  {key_path('sweep', 'parameters', path, j)}: {exc}"
+                break
+
+
+def _check_outputs(model, data: Any) -> Iterator[str]:
+    if model is None:
+        return
+    known = model.output_names
+    for name in ("random", "equivalent_linearization", "simulate"):
+        outputs = _raw_table(data, name).get("outputs")
+        for j, out in enumerate(outputs if isinstance(outputs, list) else []):
+            if isinstance(out, str) and out not in known:
+                yield (
+                    f"  {key_path(name, 'outputs', j)}: output {out!r} is not defined for "
+                    f"preset {model.name!r} (available: {', '.join(known)})"
+                )
+
+
+def _check_road(data: Any, sections: dict) -> Iterator[str]:
+    road = sections["road"]
+    if road is not None:
+        try:
+            road.build()
+        except _BUILD_ERRORS as exc:
+            yield f"  road: {exc}"
+    simulate = sections["simulate"]
+    needs = [k for k in ("random", "equivalent_linearization") if sections[k] is not None]
+    if simulate is not None and simulate.n > 0:
+        needs.append("simulate")
+    has_road = isinstance(data, dict) and data.get("road") is not None
+    if needs and not has_road:
+        yield f"  road: analyses {needs} need a [road] table (a spectral road)"
+    method = _raw_table(data, "random").get("method")
+    if method == "lyapunov" and road is not None:
+        if not road.has_rational_filter:
+            kind = f"two_slope = {road.two_slope!r}" if road.two_slope else f"w = {road.w:g}"
+            yield (
+                f"  random.method: 'lyapunov' supports ISO 8608 roads with w = 2 only (the "
+                f"[road] has {kind}); use method = 'pem'"
+            )
+
+
+def _check_bump(sections: dict) -> Iterator[str]:
+    simulate = sections["simulate"]
+    if simulate is None or simulate.bump is None:
+        return
+    from ridelab.simulate import METHODS
+
+    bump = simulate.bump
+    if bump.method not in METHODS:
+        yield (
+            f"  simulate.bump.method: {bump.method!r} is not an integrator "
+            f"(one of {', '.join(METHODS)})"
+        )
+    try:
+        bump.build()
+    except _BUILD_ERRORS as exc:
+        yield f"  simulate.bump: {exc}"
+
+
+def _semantic_problems(data: Any) -> list[str]:
+    sections = _sections(data)
+    model, problems = _vehicle(data)
+    checks: list[Callable[[], Iterator[str]]] = [
+        lambda: _check_sweep(model, sections["sweep"]),
+        lambda: _check_outputs(model, data),
+        lambda: _check_road(data, sections),
+        lambda: _check_bump(sections),
+    ]
+    for check in checks:
+        problems.extend(check())
+    return problems
 
 
 def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
-    """Validate a scenario mapping; also builds the vehicle so parameter paths are checked.
+    """Validate a scenario mapping: the schema, then the parameter paths and values, output
+    names and road requirements against the preset and the road.
 
     Raises
     ------
     ScenarioError
-        Listing every problem with its key path.
+        Listing every problem with its key path (``speeds.1``, ``vehicle.set."body.mass"``,
+        ``random.outputs.0``, ...).
     """
+    problems: list[str] = []
+    sc = None
     try:
         sc = Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(_format(exc, source)) from None
-    problems = []
-    try:
-        model = sc.vehicle.build()
-        if sc.sweep is not None:
-            from ridelab.sweep import parameter_grid
-
-            for point in parameter_grid(sc.sweep.parameters):
-                model.replace(point)
-    except RidelabError as exc:
-        problems.append(f"  vehicle: {exc}")
-    if sc.road is not None:
-        try:
-            sc.road.build()
-        except RidelabError as exc:
-            problems.append(f"  road: {exc}")
+        problems.extend(_schema_problems(exc))
+    problems.extend(_semantic_problems(data))
     if problems:
         raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *problems]))
     return sc
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario TOML file."""
+    """Read and validate a scenario TOML file (UTF-8).
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file when it cannot be read or decoded or is not valid TOML, and every
+        problem of its content otherwise.
+    """
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ScenarioError(f"scenario file {str(path)!r} does not exist") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(
+            f"scenario file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason})"
+        ) from None
+    except OSError as exc:
+        raise ScenarioError(f"scenario file {str(path)!r} cannot be read: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
     return parse_scenario(data, source=str(path))

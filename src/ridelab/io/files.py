@@ -1,0 +1,86 @@
+"""Crash-safe files: every file a run writes appears complete or not at all.
+
+A writer gets a temporary path in the destination's own folder (so the final
+``os.replace`` is an atomic rename on the same file system); only when it has returned is the
+temporary file flushed to disk and renamed over the destination. A full disk, a crash or an
+interrupt in the middle leaves the previous file (or none) and no partial one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+__all__ = ["atomic_path", "write_text_atomic", "write_json_atomic", "move_aside"]
+
+
+@contextmanager
+def atomic_path(path: str | Path) -> Iterator[Path]:
+    """Context manager yielding a temporary path that replaces ``path`` on success.
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination file; its folder must exist.
+
+    Yields
+    ------
+    Path
+        A fresh path in the same folder with the same suffix (writers such as
+        ``DataFrame.to_csv`` or ``Figure.savefig`` pick the format from it). Write the whole
+        file there; it is fsynced and renamed to ``path`` when the block ends without an
+        exception, and removed otherwise.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> with atomic_path(d / "a.txt") as tmp:
+    ...     _ = tmp.write_text("done")
+    >>> (d / "a.txt").read_text()
+    'done'
+    """
+    path = Path(path)
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        _fsync(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _fsync(path: Path) -> None:
+    with open(path, "rb") as fh:
+        os.fsync(fh.fileno())
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically (:func:`atomic_path`); returns the path."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return path
+
+
+def write_json_atomic(path: str | Path, data: Any) -> Path:
+    """Write ``data`` as indented JSON to ``path`` atomically; returns the path."""
+    return write_text_atomic(path, json.dumps(data, indent=2, default=float))
+
+
+def move_aside(path: str | Path) -> Path:
+    """Rename a damaged file to ``<name>.corrupt-N`` (the first free N >= 1) and return the new
+    path, so that it is kept for inspection but no longer read."""
+    path = Path(path)
+    n = 1
+    while (target := path.with_name(f"{path.name}.corrupt-{n}")).exists():
+        n += 1
+    os.replace(path, target)
+    return target
