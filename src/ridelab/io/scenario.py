@@ -470,6 +470,35 @@ def _check_bump(sections: dict) -> Iterator[str]:
         yield f"  simulate.bump: {exc}"
 
 
+def _check_lyapunov(model, data: Any, sections: dict) -> Iterator[str]:
+    """``method = "lyapunov"`` also rejects outputs that the shaping filter's white noise
+    drives directly (tyre damping): a covariance solve at each speed (milliseconds) finds
+    them now rather than in the middle of a run."""
+    random, road = sections["random"], sections["road"]
+    speeds = data.get("speeds") if isinstance(data, dict) else None
+    if model is None or random is None or random.method != "lyapunov" or road is None:
+        return
+    if not road.has_rational_filter or not isinstance(speeds, list):
+        return
+    import numpy as np
+
+    import ridelab as rl
+
+    for speed in speeds:
+        try:
+            rl.random_response(
+                model,
+                road.build(),
+                speed=speed,
+                f=np.array([random.fmin, random.fmax]),
+                outputs=random.outputs,
+                method="lyapunov",
+            )
+        except _BUILD_ERRORS as exc:
+            yield f"  random: {exc}"
+            return
+
+
 def _semantic_problems(data: Any) -> list[str]:
     sections = _sections(data)
     model, problems = _vehicle(data)
@@ -478,6 +507,7 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_outputs(model, data),
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
+        lambda: _check_lyapunov(model, data, sections),
     ]
     for check in checks:
         problems.extend(check())

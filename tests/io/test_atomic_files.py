@@ -1,0 +1,45 @@
+"""Atomic writes: a failing writer (a full disk, a crash) leaves the old file or none."""
+
+from __future__ import annotations
+
+import errno
+
+import pytest
+
+from ridelab.io.files import atomic_path, move_aside, write_json_atomic, write_text_atomic
+
+
+def _disk_full(path):
+    path.write_text("half a fi")
+    raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+
+def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path):
+    target = tmp_path / "result.json"
+    write_json_atomic(target, {"ok": 1})
+    with pytest.raises(OSError, match="No space left"), atomic_path(target) as tmp:
+        _disk_full(tmp)
+    assert target.read_text() == '{\n  "ok": 1\n}'
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["result.json"]
+
+
+def test_a_failed_first_write_leaves_no_file_at_all(tmp_path):
+    target = tmp_path / "summary.json"
+    with pytest.raises(OSError), atomic_path(target) as tmp:
+        _disk_full(tmp)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_writers_keep_the_suffix_and_text_is_utf8(tmp_path):
+    with atomic_path(tmp_path / "a.csv") as tmp:
+        assert tmp.suffix == ".csv" and tmp.parent == tmp_path
+        tmp.write_text("x\n")
+    assert write_text_atomic(tmp_path / "b.txt", "m/s²").read_bytes() == "m/s²".encode()
+
+
+def test_move_aside_numbers_the_copies(tmp_path):
+    bad = tmp_path / "result.json"
+    for n in (1, 2):
+        bad.write_text("")
+        assert move_aside(bad).name == f"result.json.corrupt-{n}"
+    assert not bad.exists()
