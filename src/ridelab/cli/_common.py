@@ -23,6 +23,7 @@ __all__ = [
     "fail",
     "guarded",
     "model_from_cli",
+    "output_folder",
     "parameter_table",
     "parse_overrides",
     "progress_reporter",
@@ -94,6 +95,13 @@ def guarded(command: Callable) -> Callable:
             fail(describe_error(exc, _path_arguments(kwargs)))
 
     return wrapper
+
+
+def output_folder(path: Path) -> Path:
+    """Create the ``-o/--out`` folder now, so that an unwritable path fails before the work
+    (the OSError names the path) rather than after it."""
+    path.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 # --- parameters and --set ------------------------------------------------------------------

@@ -80,11 +80,10 @@ def _register_subcommands() -> None:
 _register_subcommands()
 
 
-def _preset_entry(name: str, *, parameters: bool) -> dict:
-    import ridelab as rl
+def _preset_entry(name: str, *, parameters: bool, overrides: list[str]) -> dict:
     from ridelab.model.presets import preset_doc
 
-    model = rl.preset(name)
+    model = model_from_cli(name, overrides)
     entry: dict = {"dofs": list(model.dof_names), "doc": preset_doc(name)}
     if parameters:
         entry["parameters"] = parameter_table(model)
@@ -108,6 +107,9 @@ def presets_cmd(
     ),
     as_json: bool = typer.Option(False, "--json", help="Print machine-readable JSON."),
     details: bool = typer.Option(False, "--details", help="Show each preset's documentation."),
+    set_: list[str] = typer.Option(
+        [], "--set", help="Parameter override PATH=VALUE (with PRESET)."
+    ),
 ) -> None:
     """List the built-in vehicle presets, or one preset's parameters (for --set).
 
@@ -116,10 +118,11 @@ def presets_cmd(
     """
     import ridelab as rl
 
-    if parameters and preset is None:
-        fail("--parameters lists one preset's parameters: give PRESET (see `ridelab presets`)")
+    if (parameters or set_) and preset is None:
+        option = "--parameters" if parameters else "--set"
+        fail(f"{option} applies to one preset: give PRESET (see `ridelab presets`)")
     names = rl.presets() if preset is None else [preset]
-    entries = {n: _preset_entry(n, parameters=parameters) for n in names}
+    entries = {n: _preset_entry(n, parameters=parameters, overrides=set_) for n in names}
     if as_json:
         typer.echo(json.dumps(entries, indent=2))
         return
@@ -183,7 +186,12 @@ def write_frf(model, out: Path, *, fmin=0.1, fmax=50.0, n=1000, speed=0.0) -> Pa
     import numpy as np
 
     import ridelab as rl
+    from ridelab.errors import ParameterError
 
+    if not 0 < fmin < fmax:
+        raise ParameterError(f"fmin = {fmin!r}, fmax = {fmax!r}: need 0 < fmin < fmax (Hz)")
+    if n < 2:
+        raise ParameterError(f"n = {n!r}: need at least 2 frequencies")
     out.mkdir(parents=True, exist_ok=True)
     f = np.geomspace(fmin, fmax, n)
     res = rl.frequency_response(model, f, speed=speed)

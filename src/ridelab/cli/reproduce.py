@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import RidelabGroup, guarded, model_from_cli
+from ridelab.cli._common import RidelabGroup, guarded, model_from_cli, output_folder
 from ridelab.io.files import write_text_atomic
 
 __all__ = ["register", "write_seed000", "write_spectrum"]
@@ -156,6 +156,7 @@ def register(app: typer.Typer) -> None:
         from ridelab.spectral.studies import run_seed000
 
         _check_seed000_preset(preset)
+        output_folder(out)
         study = run_seed000(preset, n_f=n_f)
         paths = write_seed000(study, out)
         if json_out:
@@ -198,6 +199,7 @@ def register(app: typer.Typer) -> None:
 
         model = model_from_cli(preset, set_)
         rd = _road(road)
+        output_folder(out)
         f = np.linspace(0.05, f_max, n_f)
         extra = {"road": repr(rd)}
         if equivalent:

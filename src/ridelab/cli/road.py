@@ -94,6 +94,17 @@ def generate(
     )
 
 
+def _read_profile(path: Path):
+    """The profile in a CSV file; a content error names the file."""
+    import ridelab.road as road_mod
+    from ridelab.errors import RidelabError, RoadError
+
+    try:
+        return road_mod.read_profile_csv(path)
+    except RidelabError as exc:
+        raise RoadError(f"profile {str(path)!r}: {exc}") from exc
+
+
 @app.command()
 @guarded
 def psd(
@@ -114,7 +125,7 @@ def psd(
     """Estimate the PSD (scipy.signal.welch) and the ISO 8608 class of a measured profile."""
     import ridelab.road as road_mod
 
-    prof = road_mod.read_profile_csv(profile_csv)
+    prof = _read_profile(profile_csv)
     n, gd = road_mod.welch_psd(prof, segment_length=segment_length)
     est = road_mod.estimate_class((n, gd))
     fitted = road_mod.iso8608(gd_n0=est.gd_n0, n_min=est.n_min, n_max=est.n_max)
