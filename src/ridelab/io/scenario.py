@@ -38,7 +38,9 @@ needs) — everything :func:`ridelab.io.run.run_scenario` would otherwise find o
 
 from __future__ import annotations
 
+import json
 import math
+import re
 import tomllib
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -307,9 +309,25 @@ def scenario_schema() -> dict:
 
 
 # --- messages ------------------------------------------------------------------------------
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
 def _key(part) -> str:
+    """A key as TOML writes it: bare when it can be, else quoted (``"body.mass"``)."""
     text = str(part)
-    return f'"{text}"' if "." in text or not text else text
+    if _BARE_KEY.fullmatch(text):
+        return text
+    return _printable(json.dumps(text, ensure_ascii=False))  # its escapes are TOML's too
+
+
+def _printable(text: str) -> str:
+    """``text`` with every non-printable character escaped: one problem, one line."""
+    return "".join(c if c.isprintable() else _escape(c) for c in text)
+
+
+def _escape(char: str) -> str:
+    code = ord(char)
+    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
 
 
 def key_path(*parts) -> str:
@@ -532,7 +550,8 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
         problems.extend(_schema_problems(exc))
     problems.extend(_semantic_problems(data))
     if problems:
-        raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *problems]))
+        lines = [f"  {_printable(p[2:])}" for p in problems]
+        raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *lines]))
     return sc
 
 
