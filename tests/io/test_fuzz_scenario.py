@@ -243,7 +243,18 @@ def test_fuzz_scenarios_give_a_scenario_or_a_scenario_error():
     assert counts["clean errors"] > 0 and counts["successes"] > 0
 
 
+def _valid_text(path: str) -> st.SearchStrategy[str]:
+    bounds = SAFE_SET[QC][path]
+    if bounds is None:
+        return st.sampled_from(["true", "0", "on", "no", "FALSE"])
+    return st.floats(*bounds).map(repr)
+
+
+likely_valid_items = st.sampled_from(sorted(SAFE_SET[QC])).flatmap(
+    lambda p: _valid_text(p).map(lambda v: f"{p}={v}")
+)
 set_items = st.one_of(
+    likely_valid_items,
     st.builds(
         lambda p, sep, v: f"{p}{sep}{v}",
         paths,
