@@ -309,7 +309,9 @@ def test_fuzz_set_strings_through_the_command_line():
     @given(set_items)
     def check(item):
         counts["cases"] += 1
-        res = runner.invoke(app, ["modes", QC, "--json", "--set", item])
+        # `presets PRESET --parameters` parses --set and builds the model, and solves nothing
+        # (an analysis of an extreme but valid model may take long or fail to converge)
+        res = runner.invoke(app, ["presets", QC, "--parameters", "--json", "--set", item])
         assert isinstance(res.exception, SystemExit | None), repr(res.exception)
         assert "Traceback" not in res.output
         if res.exit_code == 0:

@@ -14,7 +14,7 @@ from typing import Any, NoReturn
 import typer
 from typer.core import TyperGroup
 
-from ridelab.errors import ParameterError, ParameterTypeError, RidelabError
+from ridelab.errors import ParameterError, ParameterTypeError, RidelabError, ScenarioError
 
 __all__ = [
     "RidelabGroup",
@@ -74,7 +74,10 @@ def describe_error(exc: BaseException, paths: list[Path] = ()) -> str:
             return f"{str(exc.filename)!r}: {reason}"
         where = ", ".join(repr(str(p)) for p in paths)
         return f"{reason} (while reading or writing {where or 'a file'})"
-    return str(exc) or type(exc).__name__
+    text = str(exc) or type(exc).__name__
+    if isinstance(exc, ScenarioError):  # one problem per line, by design
+        return text
+    return " ".join(line.strip() for line in text.splitlines())
 
 
 def guarded(command: Callable) -> Callable:
