@@ -61,7 +61,7 @@ def test_simulate_runs_monte_carlo_and_the_bump(tmp_path):
     )
     assert mc["rms"]["sws"] == pytest.approx(ref.rms["sws"], rel=1e-12)
     assert mc["rms_ci"]["body_acc"] == pytest.approx(list(ref.rms_ci["body_acc"]), rel=1e-12)
-    assert mc["weighted_rms"]["body_acc"] == pytest.approx(ref.weighted_rms["body_acc"])
+    assert mc["weighted_rms_m_s2"]["body_acc"] == pytest.approx(ref.weighted_rms["body_acc"])
     assert mc["units"] == {"body_acc": "m/s^2", "sws": "m"} and mc["n"] == 3
     sim = rl.simulate(
         car,
@@ -150,3 +150,14 @@ def test_simulate_needs_something_to_run():
         }
     )
     assert sc.analyses() == ["simulate"]
+
+
+def test_the_bump_integrators_are_the_ones_simulate_documents():
+    """The schema lists ``rl.simulate``'s methods (an enum in ``ridelab schema``) rather than
+    importing them from a module that is being renamed; this keeps the two lists equal."""
+    import importlib
+
+    from ridelab.io.scenario import Integrator
+
+    defining = importlib.import_module(rl.simulate.__module__)
+    assert set(typing.get_args(Integrator)) == set(defining.METHODS)

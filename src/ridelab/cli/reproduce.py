@@ -157,7 +157,8 @@ def register(app: typer.Typer) -> None:
 
         _check_seed000_preset(preset)
         output_folder(out)
-        study = run_seed000(preset, n_f=n_f)
+        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        study = run_seed000(preset, n_f=n_f, callback=step)
         paths = write_seed000(study, out)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))

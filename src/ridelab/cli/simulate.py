@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, progress_reporter
+from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
@@ -92,22 +93,15 @@ def run_simulation(
                 "ensemble": mc.summary(),
             }
         )
-        mc.to_dataframe().to_csv(out / "ensemble_rms.csv")
-        cols = {"f [Hz]": mc.f}
-        for k, v in mc.psd.items():
-            cols[f"{k} PSD [({mc.units[k]})^2/Hz]"] = v
-        import pandas as pd
-
-        pd.DataFrame(cols).to_csv(out / "ensemble_psd.csv", index=False)
+        stats, psd = ensemble_tables(mc)
+        save_csv(stats, out / "ensemble_rms.csv", index=False)
+        save_csv(psd, out / "ensemble_psd.csv", index=False)
         import matplotlib
 
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         fig = mc.plot()
         fig.tight_layout()
-        fig.savefig(out / "ensemble_psd.png", dpi=110)
-        plt.close(fig)
+        save_figure(fig, out / "ensemble_psd.png")
     else:
         if bump is not None:
             exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)

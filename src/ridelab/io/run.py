@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ridelab.io.export import ensemble_summary, ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, write_json_atomic
 from ridelab.io.scenario import Scenario, parse_scenario
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
@@ -35,30 +36,12 @@ def _grid(spec) -> np.ndarray:
     return np.geomspace(spec.fmin, spec.fmax, spec.n)
 
 
-# --- writers (atomic) ----------------------------------------------------------------------
-def _save_csv(df, path: Path, **kw) -> str:
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, **kw)
-    return path.name
-
-
-def _save_figure(fig, path: Path) -> str:
-    import matplotlib.pyplot as plt
-
-    try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=110)
-    finally:
-        plt.close(fig)
-    return path.name
-
-
 # --- the analyses: one function per scenario table -----------------------------------------
 def _modes(sc, model, speed, out: Path) -> dict:
     import ridelab as rl
 
     m = rl.modes(model, speed=speed, about=sc.modes.about)
-    _save_csv(m.to_dataframe(), out / "modes.csv")
+    save_csv(m.to_dataframe(), out / "modes.csv")
     return m.summary()
 
 
@@ -67,10 +50,22 @@ def _frf(sc, model, speed, out: Path) -> dict:
 
     res = rl.frequency_response(model, _grid(sc.frf), speed=speed)
     return {
-        "csv": _save_csv(res.to_dataframe(), out / "frf.csv", index=False),
-        "figure": _save_figure(res.plot(), out / "frf.png"),
+        "csv": save_csv(res.to_dataframe(), out / "frf.csv", index=False),
+        "figure": save_figure(res.plot(), out / "frf.png"),
         "outputs": list(res.outputs),
     }
+
+
+def _spec_kwargs(spec, *names: str) -> dict:
+    """The scenario-table fields ``names`` as keyword arguments of the library call."""
+    return {name: getattr(spec, name) for name in names}
+
+
+def _on_road(analysis: str, sc, model, speed: float, **kw):
+    """``rl.<analysis>(model, <the scenario's spectral road>, speed=speed, **kw)``."""
+    import ridelab as rl
+
+    return getattr(rl, analysis)(model, sc.road.build(), speed=speed, **kw)
 
 
 def _random_summary(res) -> dict:
@@ -87,35 +82,22 @@ def _random_summary(res) -> dict:
 def _write_random(res, out: Path, stem: str) -> None:
     from ridelab.plot.psd import plot_psd
 
-    _save_csv(res.to_dataframe(), out / f"{stem}.csv", index=False)
-    _save_figure(plot_psd(res), out / f"{stem}.png")
+    save_csv(res.to_dataframe(), out / f"{stem}.csv", index=False)
+    save_figure(plot_psd(res), out / f"{stem}.png")
 
 
 def _random(sc, model, speed, out: Path) -> dict:
-    import ridelab as rl
-
     spec = sc.random
-    res = rl.random_response(
-        model, sc.road.build(), speed=speed, f=_grid(spec), outputs=spec.outputs, method=spec.method
-    )
+    kw = _spec_kwargs(spec, "outputs", "method")
+    res = _on_road("random_response", sc, model, speed, f=_grid(spec), **kw)
     _write_random(res, out, "random")
     return {"method": spec.method, **_random_summary(res)}
 
 
 def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
-    import ridelab as rl
-
     spec = sc.equivalent_linearization
-    el = rl.equivalent_linearization(
-        model,
-        sc.road.build(),
-        speed=speed,
-        f=_grid(spec),
-        outputs=spec.outputs,
-        tol=spec.tol,
-        relaxation=spec.relaxation,
-        max_iter=spec.max_iter,
-    )
+    kw = _spec_kwargs(spec, "outputs", "tol", "relaxation", "max_iter")
+    el = _on_road("equivalent_linearization", sc, model, speed, f=_grid(spec), **kw)
     _write_random(el.response, out, "equivalent_linearization")
     return {
         "converged": bool(el.converged),
@@ -124,47 +106,23 @@ def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
     }
 
 
-def _psd_table(mc):
-    """The ensemble PSDs with their confidence bounds, one column per quantity and unit."""
-    import pandas as pd
-
-    cols: dict[str, np.ndarray] = {"f [Hz]": np.asarray(mc.f)}
-    for name, psd in mc.psd.items():
-        unit = f"({mc.units.get(name, '')})^2/Hz"
-        cols[f"{name} PSD [{unit}]"] = np.asarray(psd)
-        cols[f"{name} PSD lower [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 0]
-        cols[f"{name} PSD upper [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 1]
-    return pd.DataFrame(cols)
-
-
 def _monte_carlo(sc, model, speed, out: Path) -> dict:
-    import ridelab as rl
-
     spec = sc.simulate
-    mc = rl.monte_carlo(
-        model,
-        sc.road.build(),
-        speed=speed,
-        n=spec.n,
-        duration=spec.duration,
-        dt=spec.dt,
-        seed=spec.seed,
-        outputs=spec.outputs,
-        discard=spec.discard,
-        confidence=spec.confidence,
-    )
+    kw = _spec_kwargs(spec, "n", "duration", "dt", "seed", "outputs", "discard", "confidence")
+    mc = _on_road("monte_carlo", sc, model, speed, **kw)
     fig = mc.plot()
     fig.suptitle(
         f"{model.name} at {speed:g} m/s: mean Welch PSD of {mc.n} road realizations, "
         f"{100 * mc.confidence:g} % confidence band",
         fontsize=9,
     )
+    stats, psd = ensemble_tables(mc)
     return {
-        **mc.summary(),
+        **ensemble_summary(mc),
         "seed": spec.seed,
-        "csv": _save_csv(mc.to_dataframe(), out / "monte_carlo.csv"),
-        "psd_csv": _save_csv(_psd_table(mc), out / "monte_carlo_psd.csv", index=False),
-        "figure": _save_figure(fig, out / "monte_carlo_psd.png"),
+        "csv": save_csv(stats, out / "monte_carlo.csv", index=False),
+        "psd_csv": save_csv(psd, out / "monte_carlo_psd.csv", index=False),
+        "figure": save_figure(fig, out / "monte_carlo_psd.png"),
     }
 
 
@@ -187,8 +145,8 @@ def _bump(sc, model, speed, out: Path) -> dict:
         f"{bump.duration:g} s (rear wheels delayed by wheelbase/speed)",
         "method": bump.method,
         "metrics": sim.metrics(discard=0.0),
-        "csv": _save_csv(sim.to_dataframe(), out / "bump.csv"),
-        "figure": _save_figure(sim.plot(names), out / "bump.png"),
+        "csv": save_csv(sim.to_dataframe(), out / "bump.csv"),
+        "figure": save_figure(sim.plot(names), out / "bump.png"),
     }
 
 
@@ -438,7 +396,7 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, str, float, str]]:
         mc = result["monte_carlo"]
         for out_name, value in mc.get("rms", {}).items():
             yield f"simulate.rms.{out_name}", out_name, value, mc["units"].get(out_name, "")
-        for out_name, value in mc.get("weighted_rms", {}).items():
+        for out_name, value in mc.get("weighted_rms_m_s2", {}).items():
             yield f"simulate.weighted_rms.{out_name}", out_name, value, "m/s^2"
 
 

@@ -215,6 +215,20 @@ class LinearizationSpec(FrequencyGrid):
     max_iter: int = Field(200, ge=1)
 
 
+#: the integrators ``ridelab.simulate(method=...)`` documents
+Integrator = Literal[
+    "rk4",
+    "dopri5",
+    "newmark",
+    "scipy-RK45",
+    "scipy-DOP853",
+    "scipy-RK23",
+    "scipy-LSODA",
+    "scipy-Radau",
+    "scipy-BDF",
+]
+
+
 class BumpSpec(_Strict):
     """A (1-cos) bump in time (seed 003), run with ``ridelab.simulate``; the rear wheels meet
     it wheelbase/speed later."""
@@ -222,7 +236,7 @@ class BumpSpec(_Strict):
     height: float = Field(description="peak height, m")
     start: float = Field(0.5, ge=0, description="start time, s")
     duration: float = Field(0.25, gt=0, description="bump duration, s")
-    method: str = Field("rk4", description="integrator: rk4, dopri5, newmark, scipy-<method>")
+    method: Integrator = Field("rk4", description="integrator of ridelab.simulate")
 
     def build(self):
         """The :class:`~ridelab.road.CosineBump` road input."""
@@ -474,16 +488,8 @@ def _check_bump(sections: dict) -> Iterator[str]:
     simulate = sections["simulate"]
     if simulate is None or simulate.bump is None:
         return
-    from ridelab.simulate import METHODS
-
-    bump = simulate.bump
-    if bump.method not in METHODS:
-        yield (
-            f"  simulate.bump.method: {bump.method!r} is not an integrator "
-            f"(one of {', '.join(METHODS)})"
-        )
     try:
-        bump.build()
+        simulate.bump.build()
     except _BUILD_ERRORS as exc:
         yield f"  simulate.bump: {exc}"
 

@@ -1,0 +1,74 @@
+"""Result export shared by ``ridelab run`` and the commands: CSV tables with a unit in every
+column name and PNG figures, written atomically (:mod:`ridelab.io.files`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ridelab.io.files import atomic_path
+
+__all__ = ["save_csv", "save_figure", "ensemble_summary", "ensemble_tables"]
+
+
+def save_csv(df, path: Path, **kw) -> str:
+    """Write a DataFrame to ``path`` atomically (``DataFrame.to_csv`` keywords); returns the
+    file name."""
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, **kw)
+    return path.name
+
+
+def save_figure(fig, path: Path) -> str:
+    """Save a matplotlib Figure to ``path`` atomically (PNG at 110 dpi) and close it; returns
+    the file name."""
+    import matplotlib.pyplot as plt
+
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110)
+    finally:
+        plt.close(fig)
+    return path.name
+
+
+def ensemble_summary(mc) -> dict:
+    """The scalar results of a Monte Carlo ensemble, from the result's attributes."""
+    return {
+        "n": int(mc.n),
+        "failed": int(mc.failed),
+        "confidence": float(mc.confidence),
+        "discard_s": float(mc.discard),
+        "rms": {k: float(v) for k, v in mc.rms.items()},
+        "rms_ci": {k: [float(a), float(b)] for k, (a, b) in mc.rms_ci.items()},
+        "weighted_rms_m_s2": {k: float(v) for k, v in mc.weighted_rms.items()},
+        "units": dict(mc.units),
+    }
+
+
+def ensemble_tables(mc):
+    """``(statistics, psd)``: one row per output (unit, RMS with its confidence bounds,
+    weighted RMS), and the ensemble PSDs with their bounds, every column with its unit."""
+    import pandas as pd
+
+    stats = pd.DataFrame(
+        [
+            {
+                "output": k,
+                "unit": mc.units.get(k, ""),
+                "rms": mc.rms[k],
+                "rms_lo": mc.rms_ci[k][0],
+                "rms_hi": mc.rms_ci[k][1],
+                "weighted_rms [m/s^2]": mc.weighted_rms.get(k, np.nan),
+            }
+            for k in mc.rms
+        ]
+    )
+    cols: dict[str, np.ndarray] = {"f [Hz]": np.asarray(mc.f)}
+    for name, psd in mc.psd.items():
+        unit = f"({mc.units.get(name, '')})^2/Hz"
+        cols[f"{name} PSD [{unit}]"] = np.asarray(psd)
+        cols[f"{name} PSD lower [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 0]
+        cols[f"{name} PSD upper [{unit}]"] = np.asarray(mc.psd_ci[name])[:, 1]
+    return stats, pd.DataFrame(cols)
