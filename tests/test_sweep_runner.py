@@ -42,3 +42,44 @@ def test_dask_scheduler_runs_the_same_tasks():
     with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cl:
         with executor_for(scheduler=cl.scheduler_address) as ex:
             assert execute(_square, [2, 3, 5], executor=ex) == [4, 9, 25]
+
+
+def _slow(x):
+    import time
+
+    time.sleep(0.3)
+    return x
+
+
+def test_an_interrupt_cancels_the_queue_and_ends_the_workers():
+    import time
+
+    started = time.monotonic()
+
+    def stop(i, result):
+        raise KeyboardInterrupt("stop")
+
+    with pytest.raises(KeyboardInterrupt, match="stop"):
+        with executor_for(workers=2) as ex:
+            procs = ex._processes  # private: the test checks that the workers really end
+            execute(_slow, list(range(40)), executor=ex, on_done=stop)
+    assert time.monotonic() - started < 5, "the queued tasks ran after the interrupt"
+    assert procs and not any(p.is_alive() for p in procs.values())
+
+
+def test_sigterm_raises_keyboard_interrupt_inside_the_block_only():
+    import os
+    import signal
+
+    from ridelab.sweep import sigterm_as_interrupt
+
+    before = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(KeyboardInterrupt, match="SIGTERM"), sigterm_as_interrupt():
+        os.kill(os.getpid(), signal.SIGTERM)  # the handler raises on the next bytecode
+    assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_duplicate_sweep_values_are_rejected_by_the_grid():
+    with pytest.raises(ParameterError, match="'a.x': value 2 \\(1.0\\) repeats value 0"):
+        parameter_grid({"a.x": [1.0, 2.0, 1.0]})
+    assert len(parameter_grid({"a.x": [1.0, True]})) == 2  # a number and a switch differ

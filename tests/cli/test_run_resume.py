@@ -100,3 +100,25 @@ def test_warnings_go_to_python_warnings_by_default(tmp_path):
     (tmp_path / "modes" / "000_v20.0" / "result.json").write_text("")
     with pytest.warns(RuntimeWarning, match="result.json: unreadable task result"):
         run_scenario(sc, tmp_path)
+
+
+def test_an_interrupted_sequential_run_writes_a_partial_summary(tmp_path):
+    sc = parse_scenario(
+        {
+            "speeds": [10.0, 15.0, 20.0, 25.0],
+            "vehicle": {"preset": "elantra-quarter-car"},
+            "modes": {},
+        }
+    )
+
+    def progress(label, done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt, match="interrupted: 2 of 4 tasks done"):
+        run_scenario(sc, tmp_path, progress=progress)
+    partial = json.loads((tmp_path / "summary.json").read_text())
+    assert (partial["complete"], partial["done"], partial["total"]) == (False, 2, 4)
+    assert set(partial["results"]["modes"]) == {"10.0", "15.0"}
+    summary = run_scenario(sc, tmp_path)
+    assert summary["complete"] and summary["done"] == 4
