@@ -111,11 +111,10 @@ def test_an_interrupted_run_stops_its_workers_and_writes_a_partial_summary(tmp_p
     )
     time.sleep(0.2)
     assert not [pid for pid in workers if _alive(pid)], "orphaned worker processes"
-    # nothing is written after the exit
-    n_results = len(list(out.rglob("result.json")))
-    assert n_results == done
-    time.sleep(1.0)
-    assert len(list(out.rglob("result.json"))) == n_results
+    # the summary counts every result on disk, and nothing is written after the exit
+    assert len(list(out.rglob("result.json"))) == done
+    time.sleep(0.5)
+    assert len(list(out.rglob("result.json"))) == done
     if how == "SIGTERM":
         _rerun_completes(scenario, out, done)
 
@@ -133,3 +132,4 @@ def _rerun_completes(scenario: Path, out: Path, done: int) -> None:
     summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is True and summary["done"] == N_TASKS
     assert all(p.stat().st_mtime_ns == t for p, t in stamps.items()), "done tasks recomputed"
+    assert not list(out.rglob(".*.tmp-*")), "temporary files of the killed workers remain"

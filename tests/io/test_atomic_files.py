@@ -6,7 +6,13 @@ import errno
 
 import pytest
 
-from ridelab.io.files import atomic_path, move_aside, write_json_atomic, write_text_atomic
+from ridelab.io.files import (
+    atomic_path,
+    move_aside,
+    remove_temporaries,
+    write_json_atomic,
+    write_text_atomic,
+)
 
 
 def _disk_full(path):
@@ -43,3 +49,13 @@ def test_move_aside_numbers_the_copies(tmp_path):
         bad.write_text("")
         assert move_aside(bad).name == f"result.json.corrupt-{n}"
     assert not bad.exists()
+
+
+def test_temporaries_of_a_killed_writer_are_removed(tmp_path):
+    with pytest.raises(KeyboardInterrupt), atomic_path(tmp_path / "frf.png") as tmp:
+        leftover = tmp.with_name(tmp.name.replace(".frf.png", ".modes.csv"))
+        leftover.write_text("what a killed process leaves")  # its finally never ran
+        raise KeyboardInterrupt
+    (tmp_path / ".hidden-but-mine").write_text("kept")
+    assert remove_temporaries(tmp_path) == 1
+    assert [p.name for p in tmp_path.iterdir()] == [".hidden-but-mine"]

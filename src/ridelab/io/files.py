@@ -16,7 +16,16 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["atomic_path", "write_text_atomic", "write_json_atomic", "move_aside"]
+__all__ = [
+    "atomic_path",
+    "write_text_atomic",
+    "write_json_atomic",
+    "move_aside",
+    "remove_temporaries",
+]
+
+#: marks the temporary files of :func:`atomic_path` (``.<name>.tmp-XXXX<suffix>``)
+_TMP = ".tmp-"
 
 
 @contextmanager
@@ -46,7 +55,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     'done'
     """
     path = Path(path)
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}{_TMP}", suffix=path.suffix)
     os.close(fd)
     tmp = Path(name)
     try:
@@ -84,3 +93,12 @@ def move_aside(path: str | Path) -> Path:
         n += 1
     os.replace(path, target)
     return target
+
+
+def remove_temporaries(folder: str | Path) -> int:
+    """Delete what :func:`atomic_path` left in ``folder`` when its process was killed in the
+    middle of a write (a kill skips the clean-up); returns how many files went."""
+    stale = [p for p in Path(folder).glob(f".*{_TMP}*") if p.is_file()]
+    for p in stale:
+        p.unlink(missing_ok=True)
+    return len(stale)

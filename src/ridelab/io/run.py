@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from ridelab.io.export import ensemble_summary, ensemble_tables, save_csv, save_figure
-from ridelab.io.files import atomic_path, move_aside, write_json_atomic
-from ridelab.io.scenario import Scenario, parse_scenario
+from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
+from ridelab.io.scenario import Scenario
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
 __all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
@@ -225,7 +225,7 @@ def _tasks(sc: Scenario, points: list[dict]) -> list[Task]:
 def _run_task(args) -> dict:
     """One task, in a worker: rebuild the scenario from JSON (picklable), run, write."""
     data, fingerprint, task, task_dir = args
-    sc = parse_scenario(data)
+    sc = Scenario.model_validate(data)  # checked by parse_scenario already
     model = sc.vehicle.build()
     if task.point:
         model = model.replace(task.point)
@@ -251,6 +251,8 @@ def _check_shape(stored: Any) -> None:
 def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) -> dict | None:
     """The result stored for this scenario at ``path``; None when the task must run (no file,
     another scenario's result, or a damaged file, which is moved aside with a warning)."""
+    if path.parent.is_dir():
+        remove_temporaries(path.parent)
     if not path.exists():
         return None
     try:
@@ -261,6 +263,16 @@ def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) ->
         warn(f"{path}: unreadable task result ({exc}); moved to {aside.name}, the task runs again")
         return None
     return stored["result"] if stored["fingerprint"] == fingerprint else None
+
+
+def _stored_results(folders: list[Path], indices, fingerprint: str, warn) -> dict[int, dict]:
+    """The stored results of the tasks ``indices`` (see :func:`_stored_result`)."""
+    found = {}
+    for i in indices:
+        stored = _stored_result(folders[i] / "result.json", fingerprint, warn)
+        if stored is not None:
+            found[i] = stored
+    return found
 
 
 def _warn(message: str) -> None:
@@ -340,16 +352,14 @@ def run_scenario(
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    remove_temporaries(out)
     fp = _fingerprint(sc)
     data = sc.model_dump(mode="json")
     points = _points(sc)
     tasks = _tasks(sc, points)
     folders = [t.folder(out, len(sc.speeds), len(points)) for t in tasks]
-    results: dict[int, dict] = {}
-    for i, folder in enumerate(folders):
-        stored = _stored_result(folder / "result.json", fp, warn or _warn)
-        if stored is not None:
-            results[i] = stored
+    warn = warn or _warn
+    results = _stored_results(folders, range(len(tasks)), fp, warn)
     todo = [i for i in range(len(tasks)) if i not in results]
     if progress and results:
         progress(f"{len(results)} tasks already done", len(results), len(tasks))
@@ -365,11 +375,12 @@ def run_scenario(
     try:
         with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
             execute(_run_task, args, executor=executor, on_done=on_done)
-    except KeyboardInterrupt:
+    except BaseException as exc:  # an interrupt, or a task's error
+        # results the workers wrote but this process had not yet received count as done
+        results.update(_stored_results(folders, set(todo) - set(results), fp, warn))
         write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
-        raise _interrupted(len(results), len(tasks)) from None
-    except BaseException:
-        write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
+        if isinstance(exc, KeyboardInterrupt):
+            raise _interrupted(len(results), len(tasks)) from None
         raise
     summary = _summary(sc, fp, tasks, results)
     write_json_atomic(out / "summary.json", summary)

@@ -44,7 +44,7 @@ import re
 import tomllib
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import (
     AfterValidator,
@@ -388,8 +388,6 @@ def _sections(data: Any) -> dict[str, BaseModel | None]:
 
 
 def _optional_type(annotation) -> type[BaseModel]:
-    from typing import get_args
-
     return next(a for a in get_args(annotation) if a is not type(None))
 
 
@@ -494,33 +492,30 @@ def _check_bump(sections: dict) -> Iterator[str]:
         yield f"  simulate.bump: {exc}"
 
 
-def _check_lyapunov(model, data: Any, sections: dict) -> Iterator[str]:
+def _lyapunov_problems(sc: Scenario) -> list[str]:
     """``method = "lyapunov"`` also rejects outputs that the shaping filter's white noise
     drives directly (tyre damping): a covariance solve at each speed (milliseconds) finds
-    them now rather than in the middle of a run."""
-    random, road = sections["random"], sections["road"]
-    speeds = data.get("speeds") if isinstance(data, dict) else None
-    if model is None or random is None or random.method != "lyapunov" or road is None:
-        return
-    if not road.has_rational_filter or not isinstance(speeds, list):
-        return
+    them now rather than in the middle of a run. Run on a scenario valid otherwise."""
+    if sc.random is None or sc.random.method != "lyapunov":
+        return []
     import numpy as np
 
     import ridelab as rl
 
-    for speed in speeds:
+    model, road, spec = sc.vehicle.build(), sc.road.build(), sc.random
+    for speed in sc.speeds:
         try:
             rl.random_response(
                 model,
-                road.build(),
+                road,
                 speed=speed,
-                f=np.array([random.fmin, random.fmax]),
-                outputs=random.outputs,
+                f=np.array([spec.fmin, spec.fmax]),
+                outputs=spec.outputs,
                 method="lyapunov",
             )
         except _BUILD_ERRORS as exc:
-            yield f"  random: {exc}"
-            return
+            return [f"  random: {exc}"]
+    return []
 
 
 def _semantic_problems(data: Any) -> list[str]:
@@ -531,7 +526,6 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_outputs(model, data),
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
-        lambda: _check_lyapunov(model, data, sections),
     ]
     for check in checks:
         problems.extend(check())
@@ -540,7 +534,8 @@ def _semantic_problems(data: Any) -> list[str]:
 
 def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     """Validate a scenario mapping: the schema, then the parameter paths and values, output
-    names and road requirements against the preset and the road.
+    names and road requirements against the preset and the road; on a scenario valid so far,
+    ``method = "lyapunov"`` is tried at every speed (a covariance solve, milliseconds).
 
     Raises
     ------
@@ -555,6 +550,8 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     except ValidationError as exc:
         problems.extend(_schema_problems(exc))
     problems.extend(_semantic_problems(data))
+    if not problems:
+        problems = _lyapunov_problems(sc)
     if problems:
         lines = [f"  {_printable(p[2:])}" for p in problems]
         raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *lines]))

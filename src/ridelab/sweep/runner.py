@@ -68,10 +68,10 @@ def _local_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
     try:
         yield pool
-    except BaseException:
+        pool.shutdown(wait=True)
+    except BaseException:  # an interrupt included, also one during the shutdown
         _terminate(pool)
         raise
-    pool.shutdown(wait=True)
 
 
 @contextmanager
