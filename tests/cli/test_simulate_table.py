@@ -134,6 +134,13 @@ def test_every_table_the_schema_accepts_is_run(tmp_path):
     sim = summary["results"]["simulate"]["20.0"]["tyre.c=200.0"]
     assert {"monte_carlo", "bump"} <= set(sim)  # both parts of [simulate]
     assert summary["complete"] and summary["total"] == 2 * len(ANALYSES)
+    import xarray as xr
+
+    ds = xr.open_dataset(tmp_path / "sweep.nc", engine="scipy")
+    for name in ("random", "equivalent_linearization", "simulate"):
+        var = ds[f"{name}.rms.sws"]
+        assert var.dims == ("speed", "tyre.c") and var.attrs["units"] == "m", name
+        assert var.notnull().all(), name
 
 
 def test_simulate_needs_something_to_run():

@@ -382,6 +382,11 @@ def run_scenario(
         if isinstance(exc, KeyboardInterrupt):
             raise _interrupted(len(results), len(tasks)) from None
         raise
+    return _write_complete(sc, out, fp, tasks, results)
+
+
+def _write_complete(sc: Scenario, out: Path, fp: str, tasks: list[Task], results: dict) -> dict:
+    """``summary.json`` of a complete run, and ``sweep.nc`` for a sweep."""
     summary = _summary(sc, fp, tasks, results)
     write_json_atomic(out / "summary.json", summary)
     if sc.sweep:
@@ -392,23 +397,22 @@ def run_scenario(
 
 
 # --- sweeps as one labelled Dataset --------------------------------------------------------
-def _scalars(name: str, result: dict) -> Iterator[tuple[str, str, float, str]]:
-    """``(variable, output, value, unit)`` of the scalar results of one task."""
+#: the scalar metrics a sweep collects, with their unit (None: the output's own unit)
+_METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_to_static_ratio": "-"}
+
+
+def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
+    """``(variable, value, unit)`` of the scalar results of one task."""
     if name in ("random", "equivalent_linearization"):
-        units = result.get("units", {})
-        for metric, unit_of in (
-            ("rms", lambda o: units.get(o, "")),
-            ("weighted_rms_m_s2", lambda o: "m/s^2"),
-            ("dtl_to_static_ratio", lambda o: "-"),
-        ):
-            for out_name, value in result.get(metric, {}).items():
-                yield f"{name}.{metric}.{out_name}", out_name, value, unit_of(out_name)
-    elif name == "simulate" and "monte_carlo" in result:
-        mc = result["monte_carlo"]
-        for out_name, value in mc.get("rms", {}).items():
-            yield f"simulate.rms.{out_name}", out_name, value, mc["units"].get(out_name, "")
-        for out_name, value in mc.get("weighted_rms_m_s2", {}).items():
-            yield f"simulate.weighted_rms.{out_name}", out_name, value, "m/s^2"
+        block = result
+    elif name == "simulate":
+        block = result.get("monte_carlo", {})
+    else:
+        return
+    units = block.get("units", {})
+    for metric, unit in _METRIC_UNITS.items():
+        for out_name, value in block.get(metric, {}).items():
+            yield f"{name}.{metric}.{out_name}", value, unit or units.get(out_name, "")
 
 
 def results_to_xarray(sc: Scenario, items):
@@ -434,7 +438,7 @@ def results_to_xarray(sc: Scenario, items):
     for task, result in items:
         # parameter_grid is row-major over the parameters in order: unravel the point index
         idx = (task.i_speed, *np.unravel_index(task.i_point, n_values))
-        for key, _, value, unit in _scalars(task.name, result):
+        for key, value, unit in _scalars(task.name, result):
             data.setdefault(key, np.full(shape, np.nan))[idx] = value
             units[key] = unit
     ds = xr.Dataset(
