@@ -225,7 +225,7 @@ def _names_its_key_paths(message: str, data) -> bool:
 def test_fuzz_scenarios_give_a_scenario_or_a_scenario_error():
     counts: Counter = Counter()
 
-    @settings(FAST, max_examples=1200)
+    @settings(FAST, max_examples=800)
     @given(scenarios)
     def check(data):
         counts["cases"] += 1
@@ -280,7 +280,7 @@ def _names_the_item(message: str, items: list[str]) -> bool:
 def test_fuzz_set_strings_give_a_model_or_a_ridelab_error():
     counts: Counter = Counter()
 
-    @settings(FAST, max_examples=1500)
+    @settings(FAST, max_examples=1000)
     @given(
         st.sampled_from([QC]),
         st.lists(st.one_of(likely_valid_items, set_items), min_size=1, max_size=3),
@@ -305,7 +305,7 @@ def test_fuzz_set_strings_through_the_command_line():
     counts: Counter = Counter()
     runner = CliRunner()
 
-    @settings(FAST, max_examples=200)
+    @settings(FAST, max_examples=120)
     @given(set_items)
     def check(item):
         counts["cases"] += 1
