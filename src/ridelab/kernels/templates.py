@@ -72,7 +72,7 @@ PRIMITIVES = '''
 OK, NONFINITE, EXPLODED, BAD_MASS, MAX_STEPS, UNDERFLOW, NEWTON_FAILED = 0, 1, 2, 3, 4, 5, 6
 N_SIG = 3 * N_DOF + N_EL + 2 * N_ROAD
 
-#: a distance within NODE_TOL·dx of a profile sample counts as on it (Profile.sample)
+#: a distance within NODE_TOL·dx of a profile sample counts as on it (Profile.elevation_and_slope)
 NODE_TOL = 1e-9
 
 # RK4 stages: node offset (in half steps) and the weight of the previous stage
@@ -117,7 +117,7 @@ def profile_sample(Z, t, x0, dx, s):
     """Value and slope of the linear interpolant of track t of the uniform profiles Z (first
     sample at x0, spacing dx) at distance s: the slope of the segment containing s, on a
     sample (within NODE_TOL·dx) the mean of both adjacent slopes, 0 outside (the end values
-    held) — as Profile.sample."""
+    held) — as Profile.elevation_and_slope."""
     n = Z.shape[1]
     u = (s - x0) * (1.0 / dx)
     if u <= 0.0:

@@ -15,7 +15,8 @@ from ridelab.road.base import RoadInput
 __all__ = ["Profile", "TrackPair", "read_profile_csv"]
 
 _OUTSIDE = ("raise", "hold", "zero")
-#: a distance within NODE_TOL × the spacing of a sample counts as on it (:meth:`Profile.sample`)
+#: a distance within NODE_TOL × the spacing of a sample counts as on it
+#: (:meth:`Profile.elevation_and_slope`)
 NODE_TOL = 1e-9
 
 
@@ -101,7 +102,7 @@ class Profile(RoadInput):
             return np.interp(s, self.x, self.z, left=0.0, right=0.0)
         return np.interp(s, self.x, self.z)
 
-    def sample(self, s) -> tuple[np.ndarray, np.ndarray]:
+    def elevation_and_slope(self, s) -> tuple[np.ndarray, np.ndarray]:
         """Elevation (m) and slope dz/dx (-) at distances ``s`` (m) of the linear interpolant.
 
         The slope is that of the segment containing ``s`` — on a sample (within ``1e-9`` of

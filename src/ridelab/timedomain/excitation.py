@@ -77,10 +77,10 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
 
     Wheel ``j`` reads a time-domain input at ``t − x_j/v`` and a distance-domain input at
     ``start + v·t − x_j``. A profile's rate is the speed times the slope of its interpolating
-    segment (:meth:`ridelab.road.Profile.sample`); other inputs' rates are central differences
-    over 1e-6 s; where that exceeds ten times the rate over the node spacing (a jump of the
-    input on a node), the node-spacing rate is used, which keeps the impulse ``∫ṙ dt`` of the
-    jump. Raises when a profile is shorter than the run needs.
+    segment (:meth:`ridelab.road.Profile.elevation_and_slope`); other inputs' rates are
+    central differences over 1e-6 s; where that exceeds ten times the rate over the node
+    spacing (a jump of the input on a node), the node-spacing rate is used, which keeps the
+    impulse ``∫ṙ dt`` of the jump. Raises when a profile is shorter than the run needs.
     """
     from ridelab.road import Profile, SampledInput
 
@@ -126,7 +126,7 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
                 )
             s = np.clip(s, lo, hi) if road.outside == "raise" else s
             # the interpolant's value and segment slope, as the kernels read profiles
-            R[:, j], slope = road.sample(s)
+            R[:, j], slope = road.elevation_and_slope(s)
             RD[:, j] = scale * slope
             continue
         sp, sm = s + ds, s - ds
