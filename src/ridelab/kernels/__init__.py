@@ -24,12 +24,24 @@ __all__ = ["Kernel", "CompiledOutputs", "ProfileRoad", "STATUS", "N_PAR", "Struc
 
 @dataclass(frozen=True)
 class ProfileRoad:
-    """Road profiles read inside the kernel: uniform grid (``x0``, ``dx``, m), the first wheel
-    at ``start + speed·t`` (m, m/s), each wheel ``offsets[j]`` behind it on track
-    ``tracks[j]``; road rates are ``speed`` × central differences over ``±ds`` (m).
+    """Road profiles read inside the kernel; road rates are ``speed`` × the interpolating
+    segment's slope (:meth:`ridelab.road.Profile.elevation_and_slope`).
 
-    ``Z`` holds the tracks, shape (n_tracks, n_x) (for ensembles it is passed per call).
-    """
+    Parameters
+    ----------
+    Z : ndarray, shape (n_tracks, n_x)
+        Elevation of each track on the grid, m (ensembles pass one per realization instead).
+    x0, dx : float
+        First sample and spacing of the uniform grid, m.
+    start : float
+        Distance of the first wheel at t = 0, m (it is at ``start + speed·t``).
+    speed : float
+        Vehicle speed, m/s.
+    offsets : ndarray, shape (n_road,)
+        Distance of each wheel behind the first one, m.
+    tracks : ndarray of int, shape (n_road,)
+        Track (row of ``Z``) each wheel reads.
+    """"""
 
     Z: np.ndarray
     x0: float
