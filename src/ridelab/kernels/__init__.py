@@ -41,7 +41,7 @@ class ProfileRoad:
         Distance of each wheel behind the first one, m.
     tracks : ndarray of int, shape (n_road,)
         Track (row of ``Z``) each wheel reads.
-    """"""
+    """
 
     Z: np.ndarray
     x0: float
