@@ -49,7 +49,8 @@ def test_frf_writes_csv_and_png(tmp_path):
 def test_help_is_fast_and_imports_no_heavy_module():
     code = (
         "import sys; from ridelab.cli.main import app;"
-        "heavy=[m for m in ('scipy','numba','matplotlib','pandas') if m in sys.modules];"
+        "heavy=[m for m in ('numpy','scipy','numba','matplotlib','pandas','xarray')"
+        " if m in sys.modules];"
         "print(heavy)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -42,7 +42,8 @@ def test_pem_equals_lyapunov_without_delay(quarter_car):
     a = rl.random_response(quarter_car, road, speed=20.0, f=F_WIDE, outputs=outs)
     b = rl.random_response(quarter_car, road, speed=20.0, f=F_WIDE, outputs=outs, method="lyapunov")
     rel = np.abs(a.variance / b.variance - 1)
-    assert rel.max() <= 1e-6, dict(zip(outs, rel, strict=True))
+    # achieved 4.0e-7 (the trapezoidal integral of PEM over the geometric grid)
+    assert rel.max() <= 2e-6, dict(zip(outs, rel, strict=True))
     assert b.solver == "lyapunov" and b.info["pade_order"] == 0
     np.testing.assert_allclose(a.state_cov, b.state_cov, rtol=1e-5, atol=1e-12)
 
@@ -53,7 +54,7 @@ def test_pem_equals_lyapunov_with_pade_delay(half_car):
     a = rl.random_response(half_car, road, speed=20.0, f=F_WIDE, outputs=outs)
     b = rl.random_response(half_car, road, speed=20.0, f=F_WIDE, outputs=outs, method="lyapunov")
     rel = np.abs(a.variance / b.variance - 1)
-    assert rel.max() <= 1e-3, dict(zip(outs, rel, strict=True))
+    assert rel.max() <= 5e-7, dict(zip(outs, rel, strict=True))  # achieved 5.1e-8
     assert b.info["pade_sections"] >= 1
     # the Lyapunov PSDs are those of the approximated delay: equal at low frequency
     i = np.searchsorted(F_WIDE, [0.5, 1.0, 5.0])

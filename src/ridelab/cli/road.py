@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from ridelab.cli._common import RidelabGroup, guarded
@@ -35,6 +34,7 @@ def _csv_in(out: Path, stem: str) -> Path:
 
 def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> Path:
     import matplotlib
+    import numpy as np
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -78,6 +78,8 @@ def generate(
 
     The figure shows the profile and its Welch PSD against the target.
     """
+    import numpy as np
+
     import ridelab.road as road_mod
 
     road = road_mod.iso8608(road_class, bound=bound)
@@ -123,6 +125,8 @@ def psd(
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
     """Estimate the PSD (scipy.signal.welch) and the ISO 8608 class of a measured profile."""
+    import numpy as np
+
     import ridelab.road as road_mod
 
     prof = _read_profile(profile_csv)

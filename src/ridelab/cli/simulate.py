@@ -10,7 +10,6 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, progress_reporter
-from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
@@ -23,7 +22,6 @@ def _plot(sim, names, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig = sim.plot(names)
-    fig.tight_layout(rect=(0, 0, 1, 0.985))  # leave the suptitle its own line
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -55,6 +53,7 @@ def run_simulation(
     import numpy as np
 
     import ridelab as rl
+    from ridelab.io.export import ensemble_tables, save_csv, save_figure
     from ridelab.model.assembly import wheel_offsets
 
     out.mkdir(parents=True, exist_ok=True)
