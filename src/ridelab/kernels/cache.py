@@ -62,8 +62,10 @@ def load_module(structure: Structure) -> ModuleType:
         path = cache_dir() / f"k_{key}.py"
         try:
             current = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError):
+        except FileNotFoundError:
             current = None
+        except (OSError, UnicodeDecodeError):
+            current = ""  # unreadable: regenerate, with the warning
         if current != source:
             if current is not None:
                 warnings.warn(
