@@ -12,7 +12,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from scipy import special
 
 from ridelab.comfort._validate import (
     _short,
@@ -528,4 +527,6 @@ def liftoff_probability(sigma_dtl: Any, static_load: Any) -> np.ndarray | float:
     f_st = _positive_array("static_load", static_load, "N")
     with np.errstate(divide="ignore"):
         z = np.where(s > 0.0, -f_st / np.where(s > 0.0, s, 1.0), -np.inf)
+    from scipy import special
+
     return _scalar_or_array(np.asarray(special.ndtr(z)))

@@ -23,7 +23,6 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-from scipy import signal as _sig
 
 from ridelab.comfort._validate import positive_scalar, real_array, signal_array
 from ridelab.errors import ParameterTypeError, parameter_error
@@ -184,6 +183,8 @@ class Weighting:
     def analog_ba(self) -> tuple[np.ndarray, np.ndarray]:
         """Numerator and denominator polynomial coefficients of ``W(s)`` (descending powers)."""
         z, p, k = self.analog_zpk()
+        from scipy import signal as _sig
+
         b, a = _sig.zpk2tf(z, p, k)
         return np.real(b), np.real(a)
 
@@ -223,6 +224,8 @@ class Weighting:
             fw = min(fc, _PREWARP_CAP * fs)
             ww = 2 * np.pi * fw
             fs_eff = ww / (2.0 * math.tan(ww / (2.0 * fs)))  # s = 2·fs_eff·(z−1)/(z+1)
+            from scipy import signal as _sig
+
             zd, pd, kd = _sig.bilinear_zpk(z, p, k, fs_eff)
             rows.append(_sig.zpk2sos(zd, pd, kd))
         return np.vstack(rows)
@@ -249,6 +252,8 @@ class Weighting:
         """
         x = signal_array("signal", signal)
         sos = self.digital(fs)
+        from scipy import signal as _sig
+
         return _sig.sosfilt(sos, x, axis=0)
 
 

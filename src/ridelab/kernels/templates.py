@@ -81,6 +81,21 @@ _RK4_A = (0.0, 0.5, 0.5, 1.0)
 
 
 @njit(inline="always", **_JIT)
+def copy_into(dst, src):
+    """dst[i] = src[i] (an explicit loop: slice assignment compiles a helper per process)."""
+    for i in range(src.shape[0]):
+        dst[i] = src[i]
+
+
+@njit(inline="always", **_JIT)
+def copied(src):
+    """A fresh copy of a 1-D array."""
+    dst = np.empty(src.shape[0])
+    copy_into(dst, src)
+    return dst
+
+
+@njit(inline="always", **_JIT)
 def check(x, limit):
     """Status of a state: OK, NONFINITE or EXPLODED (|x_i| > limit)."""
     for i in range(x.shape[0]):
@@ -179,7 +194,7 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv,
     """
     pars = unpack(pv)
     nx = N_X
-    x = x0.copy()
+    x = copied(x0)
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
@@ -191,9 +206,9 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, qs, fs, Sp, Si, Sv,
         #RK4_STAGES(R, RD, save_step(x, kk, f, R[i0], RD[i0], k // save_every, qs, fs, Sp, Si, Sv, y0, sig, X, Y, F, RO))
         st = BAD_MASS if not ok else check(x, limit)
         if st != OK:
-            xlast[:] = x
+            copy_into(xlast, x)
             return st, k
-    xlast[:] = x
+    copy_into(xlast, x)
     return OK, n_steps
 
 
@@ -205,7 +220,7 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, px0, pdx, start, speed, off, trk
     offset off[j] behind it (profile_sample). Outputs as rk4; RO the road under each wheel."""
     pars = unpack(pv)
     nx = N_X
-    x = x0.copy()
+    x = copied(x0)
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
@@ -221,9 +236,9 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, px0, pdx, start, speed, off, trk
         #RK4_STAGES(r3, rd3, save_step(x, kk, f, r3[0], rd3[0], k // save_every, qs, fs, Sp, Si, Sv, y0, sig, X, Y, F, RO))
         st = BAD_MASS if not ok else check(x, limit)
         if st != OK:
-            xlast[:] = x
+            copy_into(xlast, x)
             return st, k
-    xlast[:] = x
+    copy_into(xlast, x)
     return OK, n_steps
 
 
@@ -259,7 +274,7 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
     nx = N_X
     for m in prange(n_real):
         pars = unpack(pv)
-        x = x0.copy()
+        x = copied(x0)
         xt = np.empty(nx)
         kk = np.empty(4 * nx)
         f = np.empty(N_EL)
@@ -356,7 +371,7 @@ def dopri5(x0, h_node, n_nodes, out_every, R, RD, pv, load, limit, rtol, atol, m
     """
     pars = unpack(pv)
     nx = N_X
-    x = x0.copy()
+    x = copied(x0)
     xt = np.empty(7 * nx)  # stage states; row 6 is the new solution
     kk = np.empty(7 * nx)  # stage derivatives; row 6 = f(new solution) (FSAL)
     f = np.empty(N_EL)
@@ -462,7 +477,7 @@ def newmark(x0, dt, n_steps, save_every, R, RD, pv, load, limit, tol, max_iter, 
     n = N_DOF
     nz = nx - 2 * n
     nu = n + nz
-    x = x0.copy()
+    x = copied(x0)
     xd = np.empty(nx)
     xt = np.empty(nx)
     xdt = np.empty(nx)
@@ -576,7 +591,7 @@ def periodic(x0, n_periods, steps, h, R, RD, LOAD, pv, limit, qs, fs, Sp, Si, Sv
     """
     pars = unpack(pv)
     nx = N_X
-    x = x0.copy()
+    x = copied(x0)
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
@@ -640,11 +655,11 @@ def periodic(x0, n_periods, steps, h, R, RD, LOAD, pv, limit, qs, fs, Sp, Si, Sv
                 ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
             st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
-                xlast[:] = x
+                copy_into(xlast, x)
                 return st, k
         if lyapunov and rec:
             lle_out[k - record_from] = growth
-    xlast[:] = x
+    copy_into(xlast, x)
     return OK, n_periods
 
 
@@ -656,7 +671,7 @@ def periodic_batch(X0, n_periods, steps, h, R, RD, LOAD, pv, limit, record_from,
     nx = N_X
     for m in prange(X0.shape[0]):
         pars = unpack(pv)
-        x = X0[m].copy()
+        x = copied(X0[m])
         xt = np.empty(nx)
         kk = np.empty(4 * nx)
         f = np.empty(N_EL)
@@ -682,7 +697,7 @@ def monodromy(x0, steps, h, R, RD, LOAD, pv, limit, eps, xT, PHI):
     (step eps). xT receives x(T). Returns the status."""
     pars = unpack(pv)
     nx = N_X
-    x = x0.copy()
+    x = copied(x0)
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
@@ -720,10 +735,11 @@ def monodromy(x0, steps, h, R, RD, LOAD, pv, limit, eps, xT, PHI):
                                  + kv[3, i, c])
         st = BAD_MASS if not ok else check(x, limit)
         if st != OK:
-            xT[:] = x
+            copy_into(xT, x)
             return st
-    xT[:] = x
-    PHI[:, :] = V
+    copy_into(xT, x)
+    for i in range(nx):
+        copy_into(PHI[i], V[i])
     return OK
 
 

@@ -116,14 +116,7 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
             scale = speed
         if isinstance(road, Profile):
             lo, hi = float(road.x[0]), float(road.x[-1])
-            if road.outside == "raise" and (s.min() < lo - 1e-9 or s.max() > hi + 1e-9):
-                need = float(s.max() - s.min())
-                raise ParameterError(
-                    f"excitation: the profile covers {lo:g}–{hi:g} m ({hi - lo:g} m) but the "
-                    f"run reads wheel {system.road_names[j]!r} over {s.min():g}–{s.max():g} m "
-                    f"({need:g} m at {speed:g} m/s, start = {start:g} m); synthesize a longer "
-                    "profile, shorten the duration or lower the speed"
-                )
+            _check_profile_range(road, system.road_names[j], s.min(), s.max(), speed, start)
             s = np.clip(s, lo, hi) if road.outside == "raise" else s
             # the interpolant's value and segment slope, as the kernels read profiles
             R[:, j], slope = road.elevation_and_slope(s)
@@ -143,6 +136,19 @@ def sample_road(excitation, system, t_nodes: np.ndarray, *, speed: float, start:
     return R, RD
 
 
+
+
+def _check_profile_range(profile, wheel: str, s_min, s_max, speed: float, start: float):
+    """Raise when a profile that must not be left is read outside its range."""
+    lo, hi = float(profile.x[0]), float(profile.x[-1])
+    if profile.outside == "raise" and (s_min < lo - 1e-9 or s_max > hi + 1e-9):
+        need = float(s_max - s_min)
+        raise ParameterError(
+            f"excitation: the profile covers {lo:g}–{hi:g} m ({hi - lo:g} m) but the "
+            f"run reads wheel {wheel!r} over {s_min:g}–{s_max:g} m "
+            f"({need:g} m at {speed:g} m/s, start = {start:g} m); synthesize a longer "
+            "profile, shorten the duration or lower the speed"
+        )
 
 
 def _rate_step(h: float) -> float:
@@ -170,12 +176,13 @@ def profile_road(excitation, system, t_end: float, h: float, *, speed: float, st
         p.x.size != n or p.x[0] != x0 or p.dx != dx or p.outside == "zero" for p in profs
     ):
         return None
-    # range check by the sampler on the first and last nodes (same message as sample_road)
-    sample_road(excitation, system, np.array([0.0, t_end]), speed=speed, start=start)
     if isinstance(excitation, TrackPair):
         tracks = np.asarray(system.tracks, dtype=np.int64)
     else:
         tracks = np.zeros(system.n_road, dtype=np.int64)
+    for j, off in enumerate(system.offsets):  # the range each wheel reads
+        _check_profile_range(profs[tracks[j]], system.road_names[j], start - off,
+                             start + speed * t_end - off, speed, start)  # fmt: skip
     return ProfileRoad(
         Z=np.ascontiguousarray(np.stack([p.z for p in profs])),
         x0=float(x0),

@@ -89,12 +89,15 @@ def failure(system, status: int, t: float, x, method: str, limit: float) -> Inte
 
 
 def _output_interval(t_out: np.ndarray) -> tuple[float, int]:
+    """``(dt, n)`` of a uniform output grid ``t_out = dt·arange(n + 1)`` (checked at its ends
+    and midpoint: O(1))."""
     n = t_out.size - 1
     if n < 1 or t_out[0] != 0.0:
         raise ParameterError("t_out: expected a uniform grid starting at 0 s with >= 2 points")
     dt = float(t_out[1] - t_out[0])
-    if not np.allclose(np.diff(t_out), dt, rtol=1e-9, atol=0.0):
-        raise ParameterError("t_out: the output grid must be uniform")
+    for i in (n // 2, n):
+        if abs(t_out[i] - i * dt) > 1e-9 * max(i * dt, dt):
+            raise ParameterError(f"t_out: the output grid must be uniform (t_out[{i}])")
     return dt, n
 
 
