@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -16,11 +17,37 @@ if TYPE_CHECKING:
     from ridelab.model.elements.base import GaussianStats, Linearization
     from ridelab.model.vehicle import VehicleModel
 
-__all__ = ["RandomResponse", "EquivalentLinearization", "DEFAULT_WEIGHTING", "DEFAULT_BAND"]
+__all__ = [
+    "RandomResponse",
+    "EquivalentLinearization",
+    "DEFAULT_WEIGHTING",
+    "DEFAULT_BAND",
+    "covariance_from_pseudo",
+]
 
 #: the ISO 2631-1 weighting applied by :attr:`RandomResponse.weighted_rms` and its band, Hz
 DEFAULT_WEIGHTING = "Wk"
 DEFAULT_BAND = (0.5, 80.0)
+
+def trapezoid_weights(f: np.ndarray) -> np.ndarray:
+    """Weights of the trapezoidal rule on the grid ``f`` (Hz)."""
+    w = np.zeros(f.size)
+    if f.size > 1:
+        d = np.diff(f)
+        w[:-1] += 0.5 * d
+        w[1:] += 0.5 * d
+    return w
+
+
+def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz) of the pseudo-responses ``Y``
+    (shape (n_f, m, n); ``G = Σ_k ỹ_k ỹ_kᴴ``): two real matrix products."""
+    nf, m, n = Y.shape
+    Z = (Y * np.sqrt(trapezoid_weights(f))[:, None, None]).reshape(nf * m, n)
+    re, im = Z.real, Z.imag
+    C = re.T @ re + im.T @ im
+    return 0.5 * (C + C.T)
+
 
 #: coefficient groups of a Linearization (convergence checks and summaries)
 GROUPS = ("k", "c", "f0", "kz", "rate_d", "rate_v", "rate_z")
@@ -38,9 +65,9 @@ class RandomResponse(Result):
         Output names, deviations from static equilibrium.
     units : dict of str to str
         SI unit of each output.
-    psd_matrix : ndarray, complex, shape (n_f, n_out, n_out)
-        One-sided cross-PSD ``G_ij(f) = E[Y_i Y_j*]`` per Hz (unit_i·unit_j/Hz), frequency first;
-        the auto-PSDs are its real diagonal.
+    pseudo : ndarray, complex, shape (n_f, n_out, m)
+        Pseudo-responses ``ỹ_k(f)`` of the outputs to the ``m`` pseudo-excitations (unit/√Hz):
+        the one-sided cross-PSD is ``G(f) = Σ_k ỹ_k ỹ_kᴴ`` (:attr:`psd_matrix`).
     variance : ndarray, shape (n_out,)
         Output variances about the mean (unit²): trapezoidal ``∫ G df`` over ``f`` for
         ``method="pem"``, the Lyapunov solution (the whole frequency axis) for
@@ -49,7 +76,9 @@ class RandomResponse(Result):
         Output covariance matrix, same source as ``variance``.
     state_names : tuple of str
         ``q`` (m, rad), ``q̇`` (``d/dt <dof>``) and internal states of the linear system.
-    state_cov : ndarray, shape (n_x, n_x)
+    state_covariance : ndarray, shape (n_x, n_x), or None
+        Stationary covariance of the states when the method gives it directly (Lyapunov);
+        otherwise :attr:`state_cov` integrates ``state_pseudo`` on first use.
         Stationary covariance of the states.
     method : str
         ``"pem"`` or ``"lyapunov"``.
@@ -74,11 +103,11 @@ class RandomResponse(Result):
     f: np.ndarray
     outputs: tuple[str, ...]
     units: dict[str, str]
-    psd_matrix: np.ndarray
+    pseudo: np.ndarray
     variance: np.ndarray
     output_cov: np.ndarray
     state_names: tuple[str, ...]
-    state_cov: np.ndarray
+    state_covariance: np.ndarray | None
     method: str
     solver: str
     speed: float
@@ -87,13 +116,14 @@ class RandomResponse(Result):
     model_name: str = ""
     info: dict = field(default_factory=dict)
     output_mean: np.ndarray | None = None
+    state_pseudo: np.ndarray | None = field(default=None, repr=False)
     analysis: ClassVar[str] = "random_response"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "outputs", tuple(self.outputs))
         object.__setattr__(self, "f", frozen_array(self.f))
-        object.__setattr__(self, "psd_matrix", frozen_array(self.psd_matrix, complex))
-        for name in ("variance", "output_cov", "state_cov"):
+        object.__setattr__(self, "pseudo", frozen_array(self.pseudo, complex))
+        for name in ("variance", "output_cov"):
             object.__setattr__(self, name, frozen_array(getattr(self, name)))
         mean = np.zeros(len(self.outputs)) if self.output_mean is None else self.output_mean
         object.__setattr__(self, "output_mean", frozen_array(mean))
@@ -108,15 +138,37 @@ class RandomResponse(Result):
             )
         return self.outputs.index(name)
 
-    @property
+    @functools.cached_property
     def psd(self) -> dict[str, np.ndarray]:
-        """One-sided auto-PSD per Hz of every output, unit²/Hz."""
-        d = np.einsum("fii->fi", self.psd_matrix).real
-        return {o: np.clip(d[:, i], 0.0, None) for i, o in enumerate(self.outputs)}
+        """One-sided auto-PSD per Hz of every output, unit²/Hz (read-only arrays)."""
+        y = self.pseudo
+        d = (y.real**2 + y.imag**2).sum(axis=-1)
+        d.flags.writeable = False
+        return {o: d[:, i] for i, o in enumerate(self.outputs)}
+
+    @functools.cached_property
+    def state_cov(self) -> np.ndarray:
+        """Stationary covariance of the states (:attr:`state_names`), state units²."""
+        if self.state_covariance is not None:
+            C = np.array(self.state_covariance, dtype=float)
+        else:
+            C = covariance_from_pseudo(self.state_pseudo, self.f)
+        C.flags.writeable = False
+        return C
+
+    @functools.cached_property
+    def psd_matrix(self) -> np.ndarray:
+        """One-sided cross-PSD ``G_ij(f) = E[Y_i Y_j*]`` per Hz (unit_i·unit_j/Hz), shape
+        (n_f, n_out, n_out), frequency first; the auto-PSDs are its real diagonal (computed
+        on first use from :attr:`pseudo`)."""
+        G = np.einsum("fim,fjm->fij", self.pseudo, np.conj(self.pseudo))
+        G.flags.writeable = False
+        return G
 
     def cross_psd(self, a: str, b: str) -> np.ndarray:
         """One-sided cross-PSD ``G_ab(f) = E[Y_a Y_b*]`` per Hz (complex)."""
-        return self.psd_matrix[:, self._index(a), self._index(b)]
+        y = self.pseudo
+        return (y[:, self._index(a)] * np.conj(y[:, self._index(b)])).sum(axis=-1)
 
     @property
     def std(self) -> dict[str, float]:

@@ -36,6 +36,7 @@ from ridelab.spectral.pem import SOLVERS
 from ridelab.spectral.response import (
     check_road,
     response_from_system,
+    road_pseudo_excitations,
     road_speed,
     spectral_outputs,
 )
@@ -201,6 +202,7 @@ def equivalent_linearization(
             d0 = eq.deflections[e.name]
             coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
     K0 = sys0.K
+    excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
     mu_q = np.zeros(len(model.dof_names))
     lam = 1.0 if auto else float(relaxation)
     history: list[dict] = []
@@ -233,6 +235,7 @@ def equivalent_linearization(
                 solver=solver,
                 coherence=coherence,
                 extra_rows=extra,
+                excitations=excitations,
             )
         except EquilibriumError as exc:
             message = f"iteration {it}: the equivalent linear system is unstable ({exc})"

@@ -35,7 +35,14 @@ import numpy as np
 
 from ridelab.errors import parameter_error
 
-__all__ = ["pseudo_excitations", "solve_resolvent", "SOLVERS", "MODAL_COND_LIMIT"]
+__all__ = [
+    "pseudo_excitations",
+    "solve_resolvent",
+    "resolvent_rows",
+    "modal_decomposition",
+    "SOLVERS",
+    "MODAL_COND_LIMIT",
+]
 
 SOLVERS = ("auto", "modal", "solve", "loop")
 #: eigenvector condition number above which ``"auto"`` leaves the modal path
@@ -94,13 +101,44 @@ def pseudo_excitations(S: np.ndarray, *, rtol: float = 1e-12) -> np.ndarray:
     return vec * np.sqrt(lam)[:, None, :]
 
 
-def _modal(A: np.ndarray):
+def modal_decomposition(A: np.ndarray):
+    """``(λ, V, V⁻¹, cond(V))`` of ``A = V Λ V⁻¹`` (V⁻¹ None when V is singular)."""
     lam, V = np.linalg.eig(A)
     try:
-        cond = np.linalg.cond(V)
+        cond = float(np.linalg.cond(V))
+        Vinv = np.linalg.inv(V) if np.isfinite(cond) else None
     except np.linalg.LinAlgError:
-        cond = np.inf
-    return lam, V, cond
+        cond, Vinv = np.inf, None
+    return lam, V, Vinv, cond
+
+
+def resolvent_rows(A: np.ndarray, E: np.ndarray, w: np.ndarray, *, solver: Solver = "auto",
+                   modal=None):  # fmt: skip
+    """``X[r] = (i w[r] I − A)⁻¹ E[r]`` for every row r of ``E`` (shape (n_rows, n)): the
+    pseudo-excitations of every frequency as rows, so that the modal path is two matrix
+    products. ``modal`` is a precomputed :func:`modal_decomposition` of ``A``.
+
+    Returns ``(X, used)`` with ``used`` the solver actually used.
+    """
+    if solver not in SOLVERS:
+        raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
+    n = A.shape[0]
+    if n == 0:
+        return np.zeros(E.shape, complex), "modal"
+    with one_blas_thread():
+        if solver in ("auto", "modal"):
+            lam, V, Vinv, cond = modal if modal is not None else modal_decomposition(A)
+            if Vinv is not None and (solver == "modal" or cond <= MODAL_COND_LIMIT):
+                eta = (E @ Vinv.T) / (1j * w[:, None] - lam[None, :])
+                return eta @ V.T, "modal"
+        if solver == "loop":
+            X = np.empty(E.shape, complex)
+            eye = np.eye(n)
+            for i, wi in enumerate(w):
+                X[i] = np.linalg.solve(1j * wi * eye - A, E[i])
+            return X, "loop"
+        lhs = 1j * w[:, None, None] * np.eye(n) - A[None]
+        return np.linalg.solve(lhs, E[:, :, None])[:, :, 0], "solve"
 
 
 def solve_resolvent(
@@ -129,25 +167,8 @@ def solve_resolvent(
     used : str
         The solver actually used (``"modal"``, ``"solve"`` or ``"loop"``).
     """
-    if solver not in SOLVERS:
-        raise parameter_error("solver", solver, f"must be one of {', '.join(SOLVERS)}")
-    w = 2 * np.pi * np.asarray(f, float)
-    n = A.shape[0]
-    if n == 0:
-        return np.zeros(E.shape, complex), "modal"
-    with one_blas_thread():
-        if solver in ("auto", "modal"):
-            lam, V, cond = _modal(A)
-            if solver == "modal" or cond <= MODAL_COND_LIMIT:
-                Vinv = np.linalg.inv(V)
-                Em = np.matmul(Vinv, E)  # (n_f, n, m)
-                eta = Em / (1j * w[:, None, None] - lam[None, :, None])
-                return np.matmul(V, eta), "modal"
-        if solver == "loop":
-            X = np.empty(E.shape, complex)
-            eye = np.eye(n)
-            for i, wi in enumerate(w):
-                X[i] = np.linalg.solve(1j * wi * eye - A, E[i])
-            return X, "loop"
-        lhs = 1j * w[:, None, None] * np.eye(n) - A[None]
-        return np.linalg.solve(lhs, E), "solve"
+    nf, n, m = E.shape
+    rows = np.swapaxes(E, 1, 2).reshape(nf * m, n)
+    w = np.repeat(2 * np.pi * np.asarray(f, float), m)
+    X, used = resolvent_rows(A, rows, w, solver=solver)
+    return np.swapaxes(X.reshape(nf, m, n), 1, 2), used

@@ -18,10 +18,16 @@ from ridelab.model.assembly import LinearSystem, wheel_offsets
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
-from ridelab.results.random import RandomResponse
+from ridelab.results.random import RandomResponse, covariance_from_pseudo
 from ridelab.road.inputs import input_spectral_matrix
 from ridelab.road.spectral import SpectralRoad
-from ridelab.spectral.pem import SOLVERS, pseudo_excitations, solve_resolvent
+from ridelab.spectral.pem import (
+    SOLVERS,
+    modal_decomposition,
+    one_blas_thread,
+    pseudo_excitations,
+    resolvent_rows,
+)
 
 __all__ = ["RandomResponse", "random_response", "METHODS", "spectral_outputs", "road_speed"]
 
@@ -51,11 +57,10 @@ def spectral_outputs(system: AssembledSystem, outputs) -> tuple[str, ...]:
     return system.outputs(outputs)
 
 
-def check_stable(A: np.ndarray, model_name: str) -> None:
-    """Raise :class:`EquilibriumError` unless every eigenvalue of ``A`` has Re λ < 0."""
-    if A.shape[0] == 0:
+def check_stable(lam: np.ndarray, model_name: str) -> None:
+    """Raise :class:`EquilibriumError` unless every eigenvalue ``lam`` has Re λ < 0."""
+    if lam.size == 0:
         return
-    lam = np.linalg.eigvals(A)
     tol = 1e-9 * max(1.0, float(np.abs(lam).max()))
     worst = lam[np.argmax(lam.real)]
     if worst.real > -tol:
@@ -66,22 +71,43 @@ def check_stable(A: np.ndarray, model_name: str) -> None:
         )
 
 
-def _trapezoid_weights(f: np.ndarray) -> np.ndarray:
-    w = np.zeros(f.size)
-    if f.size > 1:
-        d = np.diff(f)
-        w[:-1] += 0.5 * d
-        w[1:] += 0.5 * d
-    return w
-
-
 @dataclass(frozen=True)
 class PEMSolution:
-    """Raw PEM solution: pseudo-responses of outputs and states (internal)."""
+    """Raw PEM solution: pseudo-responses of outputs and states (internal), frequency-major
+    rows of the m pseudo-excitations."""
 
-    Y: np.ndarray  # (n_f, n_y, m)
-    X: np.ndarray  # (n_f, n_x, m)
+    Y: np.ndarray  # (n_f, m, n_y)
+    X: np.ndarray  # (n_f, m, n_x)
     solver: str
+
+
+def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
+    """Pseudo-excitations of the wheel inputs ``u = [r; ṙ]``, shape (n_f, m, 2 n_road): the
+    eigen-factors of the input spectral matrix (rank one, ``√G·e^{−iωτ_j}``, for one track)."""
+    offsets, tracks = _wheels(sys)
+    w = 2 * np.pi * f
+    if np.all(tracks == tracks[0]):
+        # one track: S = G φ φ^H with φ_j = exp(−i2πf τ_j), rank one (seed 000 eq 21)
+        g = road.temporal_psd(f, speed)
+        tau = offsets / speed
+        P = (np.sqrt(g)[:, None] * np.exp(-1j * w[:, None] * tau[None, :]))[:, None, :]
+    else:
+        S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
+        P = np.swapaxes(pseudo_excitations(S), 1, 2)  # (n_f, m, n_r)
+    return np.concatenate([P, 1j * w[:, None, None] * P], axis=2)
+
+
+def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", modal=None):
+    """Pseudo-responses of outputs ``y = Cy x + Dy u`` and states to the input
+    pseudo-excitations ``U`` (n_f, m, n_u): every frequency's pseudo-excitations as rows of one
+    resolvent solve (:func:`~ridelab.spectral.pem.resolvent_rows`)."""
+    A, B = sys.state_space()
+    nf, m, nu = U.shape
+    rows = U.reshape(nf * m, nu)
+    w = np.repeat(2 * np.pi * np.asarray(f, float), m)
+    X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
+    Y = X @ Cy.T + rows @ Dy.T
+    return PEMSolution(Y=Y.reshape(nf, m, -1), X=X.reshape(nf, m, -1), solver=used)
 
 
 def pem_solve(
@@ -94,39 +120,11 @@ def pem_solve(
     *,
     solver: str = "auto",
     coherence=None,
+    modal=None,
 ) -> PEMSolution:
     """Pseudo-responses ``ỹ_k(f)`` and ``x̃_k(f)`` of a linear system on a spectral road."""
-    A, B = sys.state_space()
-    offsets, tracks = _wheels(sys)
-    if np.all(tracks == tracks[0]):
-        # one track: S = G φ φ^H with φ_j = exp(−i2πf τ_j), rank one (seed 000 eq 21)
-        g = road.temporal_psd(f, speed)
-        tau = offsets / speed
-        P = (np.sqrt(g)[:, None] * np.exp(-2j * np.pi * f[:, None] * tau[None, :]))[:, :, None]
-    else:
-        S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
-        P = pseudo_excitations(S)  # (n_f, n_r, m)
-    w = 2 * np.pi * f
-    UP = np.concatenate([P, 1j * w[:, None, None] * P], axis=1)  # u = [r; ṙ]
-    E = np.matmul(B, UP)
-    X, used = solve_resolvent(A, E, f, solver=solver)
-    Y = np.matmul(Cy, X) + np.matmul(Dy, UP)
-    return PEMSolution(Y=Y, X=X, solver=used)
-
-
-def spectra_from_pseudo(Y: np.ndarray) -> np.ndarray:
-    """``G[f, i, j] = Σ_k ỹ_ik ỹ_jk*`` (one-sided cross-PSD, per Hz)."""
-    return np.matmul(Y, np.conj(np.swapaxes(Y, 1, 2)))
-
-
-def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """``∫ Re G df`` by the trapezoidal rule on ``f`` (Hz), one real matrix product."""
-    nf, n, m = Y.shape
-    w = np.sqrt(_trapezoid_weights(f))
-    Z = np.transpose(Y * w[:, None, None], (1, 0, 2)).reshape(n, nf * m)
-    R = np.concatenate([Z.real, Z.imag], axis=1)
-    C = R @ R.T
-    return 0.5 * (C + C.T)
+    U = road_pseudo_excitations(sys, road, f, speed, coherence)
+    return pem_rows(sys, U, f, Cy, Dy, solver=solver, modal=modal)
 
 
 def _wheels(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
@@ -167,15 +165,29 @@ def response_from_system(
     pade_sections: int | None = None,
     n_cut: float | None = None,
     extra_rows: tuple[np.ndarray, np.ndarray] | None = None,
+    excitations: np.ndarray | None = None,
 ) -> tuple[RandomResponse, np.ndarray | None]:
     """Random response of an assembled linear system (shared by PEM, Lyapunov and EL).
 
     Returns the result and, when ``extra_rows = (Ce, De)`` is given, the covariance of those
-    extra output rows (used by the equivalent linearization).
+    extra output rows (used by the equivalent linearization). ``excitations`` are
+    precomputed :func:`road_pseudo_excitations` (the same for every iteration of an
+    equivalent linearization).
     """
+    with one_blas_thread():  # small dense matrices: one BLAS thread is fastest (and safe)
+        return _response_from_system(
+            sys, road, speed=speed, f=f, outputs=outputs, method=method, solver=solver,
+            coherence=coherence, pade_order=pade_order, pade_sections=pade_sections,
+            n_cut=n_cut, extra_rows=extra_rows, excitations=excitations,
+        )  # fmt: skip
+
+
+def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coherence,
+                          pade_order, pade_sections, n_cut, extra_rows, excitations):  # fmt: skip
     model = sys.model
     A, _ = sys.state_space()
-    check_stable(A, model.name)
+    modal = modal_decomposition(A) if A.size else None
+    check_stable(modal[0] if modal else np.zeros(0), model.name)
     Cy, Dy = sys.output_matrices(list(outputs))
     ny = len(outputs)
     if extra_rows is not None:
@@ -183,10 +195,12 @@ def response_from_system(
         Dy = np.vstack([Dy, extra_rows[1]])
     info: dict = {"road": repr(road)}
     if method == "pem":
-        sol = pem_solve(sys, road, f, speed, Cy, Dy, solver=solver, coherence=coherence)
+        if excitations is None:
+            excitations = road_pseudo_excitations(sys, road, f, speed, coherence)
+        sol = pem_rows(sys, excitations, f, Cy, Dy, solver=solver, modal=modal)
         cov_all = covariance_from_pseudo(sol.Y, f)
-        G = spectra_from_pseudo(sol.Y[:, :ny])
-        state_cov = covariance_from_pseudo(sol.X, f)
+        pseudo = sol.Y[:, :, :ny]
+        state_cov, state_pseudo = None, sol.X  # the state covariance is integrated on demand
         used = sol.solver
     elif method == "lyapunov":
         from ridelab.spectral.lyapunov import augmented_system
@@ -208,14 +222,12 @@ def response_from_system(
         P = aug.covariance()
         cov_all = Ca @ P @ Ca.T
         nx = aug.n_vehicle
-        state_cov = P[:nx, :nx]
+        state_cov, state_pseudo = P[:nx, :nx], None
         # PSDs of the approximated system: the filter and Padé responses as pseudo-excitations
-        Pw = aug.input_pseudo_excitations(f)
+        Pw = np.swapaxes(aug.input_pseudo_excitations(f), 1, 2)  # (n_f, m, n_r)
         w = 2 * np.pi * f
-        UP = np.concatenate([Pw, 1j * w[:, None, None] * Pw], axis=1)
-        A_v, B_v = sys.state_space()
-        Xv, _ = solve_resolvent(A_v, np.matmul(B_v, UP), f, solver=solver)
-        G = spectra_from_pseudo(np.matmul(Cy[:ny], Xv) + np.matmul(Dy[:ny], UP))
+        U = np.concatenate([Pw, 1j * w[:, None, None] * Pw], axis=2)
+        pseudo = pem_rows(sys, U, f, Cy[:ny], Dy[:ny], solver=solver, modal=modal).Y
         used = "lyapunov"
         info.update(
             pade_order=aug.pade_order, pade_sections=aug.pade_sections, filter=aug.description
@@ -227,11 +239,12 @@ def response_from_system(
         f=f,
         outputs=tuple(outputs),
         units={o: model.output(o).unit for o in outputs},
-        psd_matrix=G,
+        pseudo=np.swapaxes(pseudo, 1, 2),
         variance=np.clip(np.diag(out_cov).copy(), 0.0, None),
         output_cov=out_cov,
         state_names=_state_names(sys),
-        state_cov=state_cov,
+        state_covariance=state_cov,
+        state_pseudo=state_pseudo,
         method=method,
         solver=used,
         speed=speed,
