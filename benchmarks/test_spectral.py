@@ -5,7 +5,12 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
 1. PEM on 2000 frequencies of the equivalent-linear Bouc–Wen half car (10 states): the modal
    path (one eigendecomposition, O(n²) per frequency) against batched ``numpy.linalg.solve`` and a
    Python loop of ``numpy.linalg.solve`` per frequency (what a user would otherwise write).
-2. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
+2. ``rl.random_response`` (PEM, modal) against a bare modal PEM of the same linear system
+   written in the benchmark (eigendecomposition, resolvent, outputs, trapezoidal variances) —
+   target ≤ 1.5×;
+3. 20 equivalent-linearization iterations of the half car on 2000 frequencies — target
+   ≤ 25 ms;
+4. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
    20 000-point grid for these outputs, checked — tol 1e-4) against
    ``rl.monte_carlo`` of equal accuracy: enough 100-s RK4 runs (dt = 1 ms, compiled, parallel)
    that the 99 % confidence interval of every output RMS is within about ±0.5 % (the level to
@@ -64,8 +69,8 @@ def test_pem_modal_vs_batched_vs_loop(benchmark):
         return pem_solve(sys, ROAD, F, SPEED, Cy, Dy, solver=solver)
 
     ref = run("solve").Y
-    for s in ("modal", "loop"):
-        np.testing.assert_allclose(run(s).Y, ref, rtol=1e-8, atol=1e-12 * np.abs(ref).max())
+    for s_ in ("modal", "loop"):
+        np.testing.assert_allclose(run(s_).Y, ref, rtol=1e-8, atol=1e-12 * np.abs(ref).max())
     t_modal = _median_time(lambda: run("modal"), 15)
     t_solve = _median_time(lambda: run("solve"), 15)
     t_loop = _median_time(lambda: run("loop"), 5)
@@ -93,6 +98,76 @@ def test_pem_modal_vs_batched_vs_loop(benchmark):
         f"{r_solve / r_modal:.1f}x, loop {r_loop / r_modal:.1f}x slower than modal"
     )
     benchmark(run, "modal")
+
+
+def _bare_modal_pem(A, B, Cy, Dy, tau):
+    """PEM as a user would write it for one track: eigenvectors, the modal resolvent, outputs,
+    trapezoidal variances."""
+    lam, V = np.linalg.eig(A)
+    Vi = np.linalg.inv(V)
+    w = 2 * np.pi * F
+    g = ROAD.temporal_psd(F, SPEED)
+    P = np.sqrt(g)[:, None] * np.exp(-1j * w[:, None] * tau[None, :])
+    U = np.concatenate([P, 1j * w[:, None] * P], axis=1)
+    eta = (U @ (Vi @ B).T) / (1j * w[:, None] - lam[None, :])
+    Y = eta @ (Cy @ V).T + U @ Dy.T
+    return np.trapezoid(np.abs(Y) ** 2, F, axis=0)
+
+
+def test_random_response_vs_bare_modal_pem(benchmark):
+    from ridelab.spectral.pem import one_blas_thread
+
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    system = rl.assemble(car, speed=SPEED)
+    lin = system.linear()
+    A, B = lin.state_space()
+    names = [o.name for o in car.outputs if o.kind != "contact_force"]
+    Cy, Dy = lin.output_matrices(names)
+    tau = system.offsets / SPEED
+
+    def call():
+        return rl.random_response(car, ROAD, speed=SPEED, f=F)
+
+    def bare():
+        with one_blas_thread():
+            return _bare_modal_pem(A, B, Cy, Dy, tau)
+
+    np.testing.assert_allclose(call().variance, bare(), rtol=1e-10)
+    benchmark.pedantic(call, rounds=30, iterations=1, warmup_rounds=3)
+    t_call = (benchmark.stats.stats.min, benchmark.stats.stats.median)
+    bare()
+    times = []
+    for _ in range(30):
+        t0 = time.perf_counter()
+        bare()
+        times.append(time.perf_counter() - t0)
+    t_bare = (min(times), float(np.median(times)))
+    benchmark.extra_info.update(
+        t_random_response_s=t_call[0], t_bare_modal_s=t_bare[0],
+        call_over_bare_min=t_call[0] / t_bare[0], call_over_bare_median=t_call[1] / t_bare[1],
+    )  # fmt: skip
+    print(
+        f"\nrl.random_response {1e3 * t_call[0]:.2f} ms, bare modal PEM {1e3 * t_bare[0]:.2f} ms:"
+        f" {t_call[0] / t_bare[0]:.2f}x min, {t_call[1] / t_bare[1]:.2f}x median (target <= 1.5x)"
+    )
+
+
+def test_twenty_equivalent_linearization_iterations(benchmark):
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+
+    def run():
+        return rl.equivalent_linearization(
+            car, ROAD, speed=SPEED, f=F, tol=1e-14, max_iter=20, raise_on_failure=False
+        )
+
+    assert run().iterations == 20
+    benchmark.pedantic(run, rounds=7, iterations=1, warmup_rounds=1)
+    t = benchmark.stats.stats
+    benchmark.extra_info.update(t_20_iterations_min_s=t.min, t_20_iterations_median_s=t.median)
+    print(
+        f"\n20 equivalent-linearization iterations, {F.size} frequencies: {1e3 * t.min:.1f} ms "
+        f"(median {1e3 * t.median:.1f} ms; target <= 25 ms)"
+    )
 
 
 def test_equivalent_linearization_vs_monte_carlo(benchmark):

@@ -518,15 +518,11 @@ def build_linear(
     ``G``, ``H`` given (no port is resolved here)."""
     n, nr = G.shape[1], H.shape[1]
     M = np.diag(_masses(model))
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    Kr = np.zeros((n, nr))
-    Cr = np.zeros((n, nr))
     gz, zq, zv, zz, zr, zrv, snames = [], [], [], [], [], [], []
     coeffs: dict[str, Linearization] = {}
     maps: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    for e, g, h in zip(model.elements, G, H, strict=True):
-        d0 = float(g @ q0)
+    d0s = G @ q0
+    for e, g, h, d0 in zip(model.elements, G, H, d0s.tolist(), strict=True):
         if coefficients and e.name in coefficients:
             lin = coefficients[e.name]
         else:
@@ -535,12 +531,7 @@ def build_linear(
         if lin.n_states:
             lin, T, t = reduce_conserved_states(lin)
             maps[e.name] = (T, t)
-        k, c = lin.k, lin.c
         coeffs[e.name] = lin
-        K += k * np.outer(g, g)
-        C += c * np.outer(g, g)
-        Kr += k * np.outer(g, h)
-        Cr += c * np.outer(g, h)
         for j in range(lin.n_states):
             snames.append(f"{e.name}[{j}]")
             gz.append(lin.kz[j] * g)
@@ -550,6 +541,10 @@ def build_linear(
             zr.extend(np.outer(lin.rate_d, h))
             zrv.extend(np.outer(lin.rate_v, h))
             zz.append(lin.rate_z)
+    k = np.array([lin.k for lin in coeffs.values()], dtype=float)
+    c = np.array([lin.c for lin in coeffs.values()], dtype=float)
+    K, C = (G.T * k) @ G, (G.T * c) @ G  # Σ_e k_e g_e g_eᵀ
+    Kr, Cr = (G.T * k) @ H, (G.T * c) @ H
     nz = len(snames)
     Zz = np.zeros((nz, nz))
     pos = 0

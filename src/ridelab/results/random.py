@@ -23,6 +23,7 @@ __all__ = [
     "DEFAULT_WEIGHTING",
     "DEFAULT_BAND",
     "covariance_from_pseudo",
+    "variance_from_pseudo",
 ]
 
 #: the ISO 2631-1 weighting applied by :attr:`RandomResponse.weighted_rms` and its band, Hz
@@ -37,6 +38,11 @@ def trapezoid_weights(f: np.ndarray) -> np.ndarray:
         w[:-1] += 0.5 * d
         w[1:] += 0.5 * d
     return w
+
+
+def variance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """The diagonal of :func:`covariance_from_pseudo`: ``∫ Σ_k |ỹ_k|² df``, shape (n,)."""
+    return trapezoid_weights(f) @ (Y.real**2 + Y.imag**2).sum(axis=1)
 
 
 def covariance_from_pseudo(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
@@ -65,15 +71,16 @@ class RandomResponse(Result):
         Output names, deviations from static equilibrium.
     units : dict of str to str
         SI unit of each output.
-    pseudo : ndarray, complex, shape (n_f, n_out, m)
+    pseudo : ndarray, complex, shape (n_f, m, n_out)
         Pseudo-responses ``ỹ_k(f)`` of the outputs to the ``m`` pseudo-excitations (unit/√Hz):
         the one-sided cross-PSD is ``G(f) = Σ_k ỹ_k ỹ_kᴴ`` (:attr:`psd_matrix`).
     variance : ndarray, shape (n_out,)
         Output variances about the mean (unit²): trapezoidal ``∫ G df`` over ``f`` for
         ``method="pem"``, the Lyapunov solution (the whole frequency axis) for
         ``method="lyapunov"``.
-    output_cov : ndarray, shape (n_out, n_out)
-        Output covariance matrix, same source as ``variance``.
+    output_covariance : ndarray, shape (n_out, n_out), or None
+        Output covariance when the method gives it directly (Lyapunov); otherwise
+        :attr:`output_cov` integrates :attr:`pseudo` on first use.
     state_names : tuple of str
         ``q`` (m, rad), ``q̇`` (``d/dt <dof>``) and internal states of the linear system.
     state_covariance : ndarray, shape (n_x, n_x), or None
@@ -105,7 +112,7 @@ class RandomResponse(Result):
     units: dict[str, str]
     pseudo: np.ndarray
     variance: np.ndarray
-    output_cov: np.ndarray
+    output_covariance: np.ndarray | None
     state_names: tuple[str, ...]
     state_covariance: np.ndarray | None
     method: str
@@ -123,8 +130,7 @@ class RandomResponse(Result):
         object.__setattr__(self, "outputs", tuple(self.outputs))
         object.__setattr__(self, "f", frozen_array(self.f))
         object.__setattr__(self, "pseudo", frozen_array(self.pseudo, complex))
-        for name in ("variance", "output_cov"):
-            object.__setattr__(self, name, frozen_array(getattr(self, name)))
+        object.__setattr__(self, "variance", frozen_array(self.variance))
         mean = np.zeros(len(self.outputs)) if self.output_mean is None else self.output_mean
         object.__setattr__(self, "output_mean", frozen_array(mean))
         object.__setattr__(self, "units", MappingProxyType(dict(self.units)))
@@ -142,9 +148,20 @@ class RandomResponse(Result):
     def psd(self) -> dict[str, np.ndarray]:
         """One-sided auto-PSD per Hz of every output, unit²/Hz (read-only arrays)."""
         y = self.pseudo
-        d = (y.real**2 + y.imag**2).sum(axis=-1)
+        d = np.ascontiguousarray((y.real**2 + y.imag**2).sum(axis=1).T)
         d.flags.writeable = False
-        return {o: d[:, i] for i, o in enumerate(self.outputs)}
+        return {o: d[i] for i, o in enumerate(self.outputs)}
+
+    @functools.cached_property
+    def output_cov(self) -> np.ndarray:
+        """Output covariance matrix (unit_i·unit_j), from the same source as
+        :attr:`variance`."""
+        if self.output_covariance is not None:
+            C = np.array(self.output_covariance, dtype=float)
+        else:
+            C = covariance_from_pseudo(self.pseudo, self.f)
+        C.flags.writeable = False
+        return C
 
     @functools.cached_property
     def state_cov(self) -> np.ndarray:
@@ -161,14 +178,14 @@ class RandomResponse(Result):
         """One-sided cross-PSD ``G_ij(f) = E[Y_i Y_j*]`` per Hz (unit_i·unit_j/Hz), shape
         (n_f, n_out, n_out), frequency first; the auto-PSDs are its real diagonal (computed
         on first use from :attr:`pseudo`)."""
-        G = np.einsum("fim,fjm->fij", self.pseudo, np.conj(self.pseudo))
+        G = np.einsum("fmi,fmj->fij", self.pseudo, np.conj(self.pseudo))
         G.flags.writeable = False
         return G
 
     def cross_psd(self, a: str, b: str) -> np.ndarray:
         """One-sided cross-PSD ``G_ab(f) = E[Y_a Y_b*]`` per Hz (complex)."""
         y = self.pseudo
-        return (y[:, self._index(a)] * np.conj(y[:, self._index(b)])).sum(axis=-1)
+        return (y[:, :, self._index(a)] * np.conj(y[:, :, self._index(b)])).sum(axis=1)
 
     @property
     def std(self) -> dict[str, float]:

@@ -50,15 +50,17 @@ def coefficient_change(
     """Largest relative change of a coefficient group, ``max_g ‖new_g − old_g‖/‖new_g‖`` (-)."""
     eps = 0.0
     for g in _GROUPS:
-        a = np.concatenate([np.ravel(getattr(new[n], g)) for n in names] or [np.zeros(0)])
-        b = np.concatenate([np.ravel(getattr(old[n], g)) for n in names] or [np.zeros(0)])
-        if a.shape != b.shape:
-            return np.inf
-        na = np.linalg.norm(a)
-        d = np.linalg.norm(a - b)
-        if na > 0:
-            eps = max(eps, d / na)
-        elif d > 0:
+        sq_new = sq_diff = 0.0
+        for n in names:
+            a, b = getattr(new[n], g), getattr(old[n], g)
+            if np.shape(a) != np.shape(b):
+                return np.inf
+            a, b = np.asarray(a, float), np.asarray(b, float)
+            sq_new += float(np.vdot(a, a))
+            sq_diff += float(np.vdot(a - b, a - b))
+        if sq_new > 0:
+            eps = max(eps, float(np.sqrt(sq_diff / sq_new)))
+        elif sq_diff > 0:
             eps = np.inf
     return float(eps)
 

@@ -18,7 +18,11 @@ from ridelab.model.assembly import LinearSystem, wheel_offsets
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
-from ridelab.results.random import RandomResponse, covariance_from_pseudo
+from ridelab.results.random import (
+    RandomResponse,
+    covariance_from_pseudo,
+    variance_from_pseudo,
+)
 from ridelab.road.inputs import input_spectral_matrix
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import (
@@ -105,9 +109,12 @@ def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", moda
     nf, m, nu = U.shape
     rows = U.reshape(nf * m, nu)
     w = np.repeat(2 * np.pi * np.asarray(f, float), m)
-    X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
-    Y = X @ Cy.T + rows @ Dy.T
-    return PEMSolution(Y=Y.reshape(nf, m, -1), X=X.reshape(nf, m, -1), solver=used)
+    with one_blas_thread():
+        X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
+        Y = np.empty((nf, m, Cy.shape[0]), complex)  # owned: results keep it without a copy
+        np.matmul(X, Cy.T, out=Y.reshape(nf * m, -1))
+        Y.reshape(nf * m, -1)[:] += rows @ Dy.T
+    return PEMSolution(Y=Y, X=X.reshape(nf, m, -1), solver=used)
 
 
 def pem_solve(
@@ -198,9 +205,11 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         if excitations is None:
             excitations = road_pseudo_excitations(sys, road, f, speed, coherence)
         sol = pem_rows(sys, excitations, f, Cy, Dy, solver=solver, modal=modal)
-        cov_all = covariance_from_pseudo(sol.Y, f)
-        pseudo = sol.Y[:, :, :ny]
-        state_cov, state_pseudo = None, sol.X  # the state covariance is integrated on demand
+        pseudo = sol.Y if sol.Y.shape[2] == ny else np.ascontiguousarray(sol.Y[:, :, :ny])
+        variance = variance_from_pseudo(pseudo, f)
+        extra_cov = covariance_from_pseudo(sol.Y[:, :, ny:], f) if extra_rows else None
+        # the output and state covariances are integrated on first use
+        out_cov, state_cov, state_pseudo = None, None, sol.X
         used = sol.solver
     elif method == "lyapunov":
         from ridelab.spectral.lyapunov import augmented_system
@@ -221,6 +230,9 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         Ca = aug.output_matrices(Cy, Dy, names)
         P = aug.covariance()
         cov_all = Ca @ P @ Ca.T
+        out_cov = cov_all[:ny, :ny]
+        variance = np.clip(np.diag(out_cov).copy(), 0.0, None)
+        extra_cov = cov_all[ny:, ny:] if extra_rows else None
         nx = aug.n_vehicle
         state_cov, state_pseudo = P[:nx, :nx], None
         # PSDs of the approximated system: the filter and Padé responses as pseudo-excitations
@@ -234,14 +246,13 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         )
     else:  # pragma: no cover - validated by the caller
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}")
-    out_cov = cov_all[:ny, :ny]
     res = RandomResponse(
         f=f,
         outputs=tuple(outputs),
         units={o: model.output(o).unit for o in outputs},
-        pseudo=np.swapaxes(pseudo, 1, 2),
-        variance=np.clip(np.diag(out_cov).copy(), 0.0, None),
-        output_cov=out_cov,
+        pseudo=pseudo,
+        variance=variance,
+        output_covariance=out_cov,
         state_names=_state_names(sys),
         state_covariance=state_cov,
         state_pseudo=state_pseudo,
@@ -253,7 +264,6 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         model_name=model.name,
         info=info,
     )
-    extra_cov = cov_all[ny:, ny:] if extra_rows is not None else None
     return res, extra_cov
 
 
