@@ -205,3 +205,20 @@ def test_track_coherence_splits_bounce_and_roll():
             coherence=0.5,
             method="lyapunov",
         )
+
+
+def test_a_grid_missing_the_response_band_warns(half_car, seed_road):
+    """A PEM RMS is the integral over the grid: a grid that cuts off a significant part of
+    the road's temporal band warns, naming the outputs; one that covers it does not."""
+    import warnings
+
+    with pytest.warns(RuntimeWarning, match=r"dtl_front .*extend f to 200 Hz"):
+        rl.random_response(half_car, seed_road, speed=20.0, f=np.linspace(0.1, 30.0, 300))
+    with pytest.warns(RuntimeWarning, match="lies outside the frequency grid.*every RMS is 0"):
+        rl.random_response(half_car, seed_road, speed=1e-9, f=np.linspace(0.1, 30.0, 300))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rl.random_response(
+            half_car, seed_road, speed=20.0, f=np.geomspace(0.01, 400.0, 3000),
+            outputs=["body_acc_front", "sws_front", "dtl_front"],
+        )  # fmt: skip

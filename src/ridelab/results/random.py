@@ -402,6 +402,14 @@ class EquivalentLinearization(Result):
         The nonlinear model.
     message : str
         Human-readable status.
+    nonlinearity : mapping of str to float
+        Per nonlinear element, the share of its force and state-rate variance the equivalent
+        linear law leaves unexplained (``1 − R²``, -): large values (> 0.1 warns) mean the
+        Gaussian closure may be inaccurate.
+    check : mapping or None
+        The Monte Carlo verification (``check=``): ensemble size, duration, step, and per
+        output the equivalent-linear and ensemble mean, std, RMS, the RMS interval, the relative
+        RMS difference and whether the interval holds the equivalent-linear RMS.
     """
 
     converged: bool
@@ -415,6 +423,8 @@ class EquivalentLinearization(Result):
     element_stats: dict[str, GaussianStats]
     model: VehicleModel
     message: str = ""
+    nonlinearity: Mapping[str, float] = field(default_factory=dict)
+    check: Mapping | None = None
     analysis: ClassVar[str] = "equivalent_linearization"
 
     @property
@@ -469,6 +479,8 @@ class EquivalentLinearization(Result):
             "epsilon": self.epsilon,
             "tol": self.tol,
             "message": self.message,
+            "nonlinearity": dict(self.nonlinearity),
+            "check": self.check,
             "coefficients": {
                 n: {g: np.asarray(getattr(lin, g)).tolist() for g in GROUPS}
                 for n, lin in self.coefficients.items()

@@ -18,8 +18,10 @@ balance ``Σ g_e (E[f_e] − f_e,static) = 0`` (quasi-Newton with the static tan
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Literal
+import dataclasses
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Literal
 
 import numpy as np
 
@@ -39,6 +41,7 @@ from ridelab.spectral.response import (
     road_pseudo_excitations,
     road_speed,
     spectral_outputs,
+    warn_grid_coverage,
 )
 
 __all__ = ["EquivalentLinearization", "equivalent_linearization", "coefficient_change"]
@@ -63,6 +66,91 @@ def coefficient_change(
         elif sq_diff > 0:
             eps = np.inf
     return float(eps)
+
+
+#: the non-Gaussianity index above which the equivalent linearization warns
+NON_GAUSSIAN_WARNING = 0.1
+
+
+def nonlinearity_index(element, stats: GaussianStats, speed: float, static: float) -> float:
+    """How far an element's law is from linear in its Gaussian inputs: the share of the
+    variance of its force and internal-state rates that the best linear fit in
+    ``(δ, δ̇, z…)`` leaves unexplained, ``1 − R²`` (0 for a linear law, -), by Gauss–Hermite
+    quadrature (order 9 per variable, up to four variables)."""
+    mean = np.asarray(stats.mean, float)
+    cov = np.asarray(stats.cov, float)
+    n = min(mean.size, 4)
+    mean, cov = mean[:n], cov[:n, :n]
+    t, w1 = np.polynomial.hermite_e.hermegauss(9)
+    w1 = w1 / w1.sum()
+    grids = np.meshgrid(*([t] * n), indexing="ij")
+    u = np.stack([g.ravel() for g in grids])
+    w = np.prod(np.meshgrid(*([w1] * n), indexing="ij"), axis=0).ravel()
+    lam, vec = np.linalg.eigh(0.5 * (cov + cov.T))
+    x = mean[:, None] + (vec * np.sqrt(np.clip(lam, 0.0, None))) @ u
+    full = np.zeros((2 + element.n_states, x.shape[1]))
+    full[:n] = x
+    if n < full.shape[0]:  # variables beyond the quadrature kept at their mean
+        full[n:] = np.asarray(stats.mean, float)[n:, None]
+    d, v, z = full[0], full[1], (full[2:].T if element.n_states else None)
+    values = [np.asarray(element.force(d, v, z, speed=speed, static=static), float)]
+    if element.n_states:
+        values.extend(np.asarray(element.state_rate(d, v, z), float).T)
+    X = np.column_stack([np.ones(x.shape[1]), x.T])
+    worst = 0.0
+    for y in values:
+        var = float(w @ (y - w @ y) ** 2)
+        if var <= 1e-300:
+            continue
+        coef, *_ = np.linalg.lstsq(X * np.sqrt(w)[:, None], y * np.sqrt(w), rcond=None)
+        worst = max(worst, float(w @ (y - X @ coef) ** 2) / var)
+    return worst
+
+
+def _output_means(system, outputs, coeffs, nonlinear, mu_q) -> np.ndarray:
+    """Output means ``S·E[s] + y0`` with the mean signals ``E[q − q_s] = μ_q`` and
+    ``E[f − f_s]`` (the equivalent laws' mean forces for the nonlinear elements, the tangent
+    force change ``k g·μ_q`` for the linear ones)."""
+    n, names = system.n_dof, system.element_names
+    nl = {e.name for e in nonlinear}
+    df = np.array([
+        coeffs[e].f0 - system.static_force[i] if e in nl else coeffs[e].k * (system.G[i] @ mu_q)
+        for i, e in enumerate(names)
+    ])  # fmt: skip
+    sig = np.zeros(3 * n + len(names) + 2 * system.n_road)
+    sig[:n] = mu_q
+    sig[3 * n : 3 * n + len(names)] = df
+    om = system.output_map(outputs)
+    return om.S @ sig + om.y0
+
+
+def _monte_carlo_check(model, road, speed, res, coherence, check, system) -> dict:
+    """Monte Carlo of the nonlinear model on the same road; per output the equivalent-linear
+    and the ensemble mean, standard deviation and RMS, the RMS interval and whether it holds
+    the equivalent-linear RMS."""
+    from ridelab.timedomain import monte_carlo
+
+    kw = {"n": check} if isinstance(check, int) and not isinstance(check, bool) else dict(check)
+    lam = system.highest_rate()
+    dt = kw.pop("dt", None)
+    if dt is None:  # a step resolving the fastest mode, on a grid of whole milliseconds
+        dt = min(1e-3, 1.0 / (10.0 * max(lam, 1.0)))
+        dt = 1e-3 / np.ceil(1e-3 / dt)
+    opts = {"n": 8, "duration": 60.0, "seed": 0, "raise_on_failure": False, **kw}
+    mc = monte_carlo(model, road, speed=speed, dt=dt, outputs=list(res.outputs),
+                     coherence=coherence, **opts)  # fmt: skip
+    out = {}
+    for o in res.outputs:
+        lo, hi = mc.rms_ci[o]
+        out[o] = {
+            "el_rms": res.rms[o], "mc_rms": mc.rms[o], "mc_rms_ci": [lo, hi],
+            "el_mean": res.mean[o], "mc_mean": mc.mean[o],
+            "el_std": res.std[o], "mc_std": mc.std[o],
+            "rms_rel_diff": res.rms[o] / mc.rms[o] - 1 if mc.rms[o] > 0 else 0.0,
+            "inside": bool(lo <= res.rms[o] <= hi),
+        }  # fmt: skip
+    return {"n": mc.n, "failed": mc.failed, "duration_s": mc.duration, "dt_s": mc.dt,
+            "confidence": mc.confidence, "outputs": out}  # fmt: skip
 
 
 def _blend(new: Linearization, old: Linearization, lam: float) -> Linearization:
@@ -115,6 +203,7 @@ def equivalent_linearization(
     update_means: bool = True,
     raise_on_failure: bool = True,
     callback: Callable[[dict], None] | None = None,
+    check: int | Mapping[str, Any] | None = None,
 ) -> EquivalentLinearization:
     """Gaussian equivalent linearization of a nonlinear vehicle on a spectral road (seed 000).
 
@@ -150,6 +239,13 @@ def equivalent_linearization(
         the last iterate with ``converged=False`` and the reason in ``message``.
     callback : callable, optional
         Called with each history entry (progress reporting).
+    check : int or mapping, optional
+        Verify the result by a short Monte Carlo of the nonlinear model on the same road
+        (:func:`ridelab.monte_carlo`): the number of realizations, or the keywords of
+        ``monte_carlo`` (``n``, ``duration`` s, ``dt`` s, ``seed``; defaults 8 realizations of
+        60 s with a step resolving the fastest mode; diverged realizations are counted, not
+        raised). The agreement of every output's RMS, mean and standard deviation with its
+        confidence interval is in ``result.check``.
 
     Returns
     -------
@@ -312,6 +408,25 @@ def equivalent_linearization(
             "(raise_on_failure=False returns the last iterate)"
         )
     assert res is not None
+    res = dataclasses.replace(
+        res, output_mean=_output_means(system, outputs, coeffs, nonlinear, mu_q)
+    )
+    warn_grid_coverage(res, road, speed)
+    nonlinearity = {e.name: nonlinearity_index(e, stats[e.name], speed, static[e.name])
+                    for e in nonlinear if e.name in stats}  # fmt: skip
+    for name, value in nonlinearity.items():
+        if value > NON_GAUSSIAN_WARNING:
+            warnings.warn(
+                f"equivalent linearization of model {model.name!r}: element {name!r} is far "
+                f"from linear in its Gaussian inputs ({100 * value:.0f} % of its force and "
+                "state-rate variance is not explained by the equivalent linear law); the "
+                "Gaussian closure may be inaccurate — verify with check=... (a Monte Carlo)",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+    checked = None
+    if check is not None:
+        checked = _monte_carlo_check(model, road, speed, res, coherence, check, system)
     return EquivalentLinearization(
         converged=converged,
         iterations=len(history),
@@ -324,5 +439,7 @@ def equivalent_linearization(
         element_stats=stats,
         model=model,
         message=message,
+        nonlinearity=nonlinearity,
+        check=checked,
     )
 

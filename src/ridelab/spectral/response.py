@@ -6,6 +6,7 @@ result.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -377,4 +378,75 @@ def random_response(
         pade_sections=pade_sections,
         n_cut=n_cut,
     )
+    if method == "pem":
+        warn_grid_coverage(res, road, speed)
     return res
+
+
+#: share of an output's variance left outside the frequency grid above which PEM warns
+COVERAGE_WARNING = 0.01
+
+
+def _tail(f: np.ndarray, g: np.ndarray, hi: float) -> float:
+    """``∫_{f[-1]}^{hi} G df`` with G continued as the power law of the grid's last octave."""
+    fe, ge = f[-1], g[-1]
+    if hi <= fe or ge <= 0:
+        return 0.0
+    i = int(np.searchsorted(f, 0.5 * fe))
+    slope = 0.0
+    if i < f.size - 1 and f[i] > 0 and g[i] > 0:
+        slope = float(np.log(ge / g[i]) / np.log(fe / f[i]))
+    a = slope + 1.0
+    if abs(a) < 1e-9:
+        return float(ge * fe * np.log(hi / fe))
+    return float(ge * fe / a * ((hi / fe) ** a - 1.0))
+
+
+def _head(f: np.ndarray, g: np.ndarray, lo: float) -> float:
+    """``∫_{lo}^{f[0]} G df`` with G continued as the power law of the grid's first octave."""
+    if lo >= f[0] or g[0] <= 0:
+        return 0.0
+    if f[0] <= 0:
+        return 0.0
+    i = min(int(np.searchsorted(f, 2.0 * f[0])), f.size - 1)
+    slope = float(np.log(g[i] / g[0]) / np.log(f[i] / f[0])) if g[i] > 0 and i > 0 else 0.0
+    a = slope + 1.0
+    if abs(a) < 1e-9:
+        return float(g[0] * f[0] * np.log(f[0] / lo))
+    return float(g[0] * f[0] / a * (1.0 - (lo / f[0]) ** a))
+
+
+def warn_grid_coverage(res, road: SpectralRoad, speed: float) -> None:
+    """Warn when the frequency grid misses a part of the response band: the road's temporal
+    band ``[n_min·v, n_max·v]`` Hz reaching beyond the grid while an output's PSD, continued
+    from the grid's edges as the power laws of its first and last octaves, would add more
+    than 1 % to its
+    variance (a PEM RMS is the integral over the grid only), or no overlap at all (all-zero
+    RMS)."""
+    lo, hi = road.n_min * speed, road.n_max * speed
+    f = res.f
+    if hi <= f[0] or lo >= f[-1]:
+        warnings.warn(
+            f"random response of model {res.model_name!r}: the road's temporal band "
+            f"{lo:.4g}–{hi:.4g} Hz at {speed:g} m/s lies outside the frequency grid "
+            f"{f[0]:g}–{f[-1]:g} Hz: every RMS is 0; give f covering the band",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+        return
+    psd = res.psd
+    missing = []
+    for o in res.outputs:
+        var = res.variance[res.outputs.index(o)]
+        tail = _tail(f, psd[o], hi) + _head(f, psd[o], lo)
+        if var > 0 and tail > COVERAGE_WARNING * var:
+            missing.append(f"{o} (~{100 * tail / var:.0f} %)")
+    if missing:
+        warnings.warn(
+            f"random response of model {res.model_name!r}: the frequency grid "
+            f"{f[0]:g}–{f[-1]:g} Hz does not cover the road's band {lo:.4g}–{hi:.4g} Hz and the "
+            f"PSDs of {', '.join(missing)} are still significant at its edge, so their RMS "
+            f"misses that share; extend f to {hi:.4g} Hz",
+            RuntimeWarning,
+            stacklevel=3,
+        )
