@@ -101,6 +101,8 @@ class RandomResponse(Result):
         Model name.
     info : dict
         Method details (Padé order, filter description, road repr).
+    state_pseudo : ndarray, complex, shape (n_f, m, n_x), or None
+        Pseudo-responses of the states (PEM), from which :attr:`state_cov` is integrated.
     output_mean : ndarray, shape (n_out,)
         Mean of each output (deviation from static equilibrium), output unit: zero for a
         linear system on a zero-mean road; the mean response of asymmetric elements for an
