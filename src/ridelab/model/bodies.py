@@ -126,6 +126,10 @@ class RigidBeam(Body):
         CG to front and rear axle, m.
     seat_x : float or None
         Longitudinal position of the seat attachment, m, positive forward of the CG.
+    mass_r1, mass_r2 : float
+        Polynomial coefficients of a bounce mass that depends on the bounce ``r`` from static
+        equilibrium, ``m(r) = mass + mass_r1·r + mass_r2·r²`` (seed 001's nonlinear mass;
+        the pitch inertia stays constant), kg/m and kg/m².
     """
 
     mass: float = param(unit="kg", rule="positive", doc="body mass")
@@ -133,10 +137,15 @@ class RigidBeam(Body):
     a: float = param(unit="m", rule="positive", doc="CG to front axle")
     b: float = param(unit="m", rule="positive", doc="CG to rear axle")
     seat_x: float | None = param(None, unit="m", doc="seat position, positive forward of CG")
+    mass_r1: float = param(0.0, unit="kg/m", doc="bounce mass polynomial, linear coefficient")
+    mass_r2: float = param(0.0, unit="kg/m^2", doc="bounce mass polynomial, quadratic coeff.")
     dof_kinds: ClassVar[tuple[str, ...]] = ("z", "theta")
 
     def inertias(self) -> tuple[float, ...]:
         return (self.mass, self.inertia)
+
+    def mass_polynomials(self) -> tuple[tuple[float, float], ...]:
+        return ((self.mass_r1, self.mass_r2), (0.0, 0.0))
 
     def location(self, name: str) -> dict[str, float]:
         x = {"cg": 0.0, "front": self.a, "rear": -self.b}.get(name)
