@@ -9,7 +9,7 @@ import numpy as np
 
 from ridelab.io.files import atomic_path
 
-__all__ = ["save_csv", "save_figure", "ensemble_summary", "ensemble_tables"]
+__all__ = ["save_csv", "save_figure", "ensemble_tables"]
 
 
 def save_csv(df, path: Path, **kw) -> str:
@@ -31,20 +31,6 @@ def save_figure(fig, path: Path) -> str:
     finally:
         plt.close(fig)
     return path.name
-
-
-def ensemble_summary(mc) -> dict:
-    """The scalar results of a Monte Carlo ensemble, from the result's attributes."""
-    return {
-        "n": int(mc.n),
-        "failed": int(mc.failed),
-        "confidence": float(mc.confidence),
-        "discard_s": float(mc.discard),
-        "rms": {k: float(v) for k, v in mc.rms.items()},
-        "rms_ci": {k: [float(a), float(b)] for k, (a, b) in mc.rms_ci.items()},
-        "weighted_rms_m_s2": {k: float(v) for k, v in mc.weighted_rms.items()},
-        "units": dict(mc.units),
-    }
 
 
 def ensemble_tables(mc):

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ridelab.io.export import ensemble_summary, ensemble_tables, save_csv, save_figure
+from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
 from ridelab.io.scenario import Scenario
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
@@ -30,10 +30,6 @@ __all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
 
 def _fingerprint(sc: Scenario) -> str:
     return hashlib.sha256(sc.model_dump_json().encode()).hexdigest()[:16]
-
-
-def _grid(spec) -> np.ndarray:
-    return np.geomspace(spec.fmin, spec.fmax, spec.n)
 
 
 # --- the analyses: one function per scenario table -----------------------------------------
@@ -48,7 +44,7 @@ def _modes(sc, model, speed, out: Path) -> dict:
 def _frf(sc, model, speed, out: Path) -> dict:
     import ridelab as rl
 
-    res = rl.frequency_response(model, _grid(sc.frf), speed=speed)
+    res = rl.frequency_response(model, sc.frf.values(), speed=speed)
     return {
         "csv": save_csv(res.to_dataframe(), out / "frf.csv", index=False),
         "figure": save_figure(res.plot(), out / "frf.png"),
@@ -68,17 +64,6 @@ def _on_road(analysis: str, sc, model, speed: float, **kw):
     return getattr(rl, analysis)(model, sc.road.build(), speed=speed, **kw)
 
 
-def _random_summary(res) -> dict:
-    return {
-        "rms": {k: float(v) for k, v in res.rms.items()},
-        "weighted_rms_m_s2": {k: float(v) for k, v in res.weighted_rms.items()},
-        "peak_frequency_hz": {k: float(v) for k, v in res.peak_frequency.items()},
-        "dtl_to_static_ratio": {k: float(v) for k, v in res.dtl_ratio.items()},
-        "liftoff_probability": {k: float(v) for k, v in res.liftoff_probability.items()},
-        "units": dict(res.units),
-    }
-
-
 def _write_random(res, out: Path, stem: str) -> None:
     from ridelab.plot.psd import plot_psd
 
@@ -88,22 +73,18 @@ def _write_random(res, out: Path, stem: str) -> None:
 
 def _random(sc, model, speed, out: Path) -> dict:
     spec = sc.random
-    kw = _spec_kwargs(spec, "outputs", "method")
-    res = _on_road("random_response", sc, model, speed, f=_grid(spec), **kw)
+    kw = _spec_kwargs(spec, "outputs", "method", "pade_order", "pade_sections", "n_cut")
+    res = _on_road("random_response", sc, model, speed, f=spec.values(), **kw)
     _write_random(res, out, "random")
-    return {"method": spec.method, **_random_summary(res)}
+    return res.summary()
 
 
 def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
     spec = sc.equivalent_linearization
     kw = _spec_kwargs(spec, "outputs", "tol", "relaxation", "max_iter")
-    el = _on_road("equivalent_linearization", sc, model, speed, f=_grid(spec), **kw)
+    el = _on_road("equivalent_linearization", sc, model, speed, f=spec.values(), **kw)
     _write_random(el.response, out, "equivalent_linearization")
-    return {
-        "converged": bool(el.converged),
-        "iterations": int(el.iterations),
-        **_random_summary(el.response),
-    }
+    return el.summary()
 
 
 def _monte_carlo(sc, model, speed, out: Path) -> dict:
@@ -118,7 +99,7 @@ def _monte_carlo(sc, model, speed, out: Path) -> dict:
     )
     stats, psd = ensemble_tables(mc)
     return {
-        **ensemble_summary(mc),
+        **mc.summary(),
         "seed": spec.seed,
         "csv": save_csv(stats, out / "monte_carlo.csv", index=False),
         "psd_csv": save_csv(psd, out / "monte_carlo_psd.csv", index=False),
@@ -398,7 +379,7 @@ def _write_complete(sc: Scenario, out: Path, fp: str, tasks: list[Task], results
 
 # --- sweeps as one labelled Dataset --------------------------------------------------------
 #: the scalar metrics a sweep collects, with their unit (None: the output's own unit)
-_METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_to_static_ratio": "-"}
+_METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "-"}
 
 
 def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:

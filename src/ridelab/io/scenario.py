@@ -58,6 +58,7 @@ from pydantic import (
 )
 
 from ridelab.errors import RidelabError, ScenarioError
+from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
 
 __all__ = [
@@ -168,20 +169,12 @@ class ModesSpec(_Strict):
     about: Literal["equilibrium", "origin"] = "equilibrium"
 
 
-class FrequencyGrid(_Strict):
+class FrfSpec(FrequencyGrid):
+    """The frequency grid of the FRFs (``ridelab.options.FrequencyGrid``)."""
+
     fmin: float = Field(0.1, gt=0, description="lowest frequency, Hz")
     fmax: float = Field(50.0, gt=0, description="highest frequency, Hz")
     n: int = Field(1000, ge=2, le=200_000, description="number of frequencies")
-
-    @model_validator(mode="after")
-    def _ordered(self):
-        if self.fmax <= self.fmin:
-            raise ValueError(f"fmax = {self.fmax} must be > fmin = {self.fmin} (Hz)")
-        return self
-
-
-class FrfSpec(FrequencyGrid):
-    pass
 
 
 def _distinct_outputs(outputs: list[str] | None) -> list[str] | None:
@@ -195,24 +188,21 @@ Outputs = Annotated[
 ]
 
 
-class RandomSpec(FrequencyGrid):
-    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
-    fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
-    n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
+class RandomSpec(FrequencyGrid, LyapunovOptions):
+    """``rl.random_response``: the grid (``ridelab.options.FrequencyGrid``), the method and
+    the Lyapunov approximations (``ridelab.options.LyapunovOptions``)."""
+
     method: Literal["pem", "lyapunov"] = Field(
         "pem", description="pem, or lyapunov (ISO 8608 roads with w = 2 only)"
     )
     outputs: Outputs = None
 
 
-class LinearizationSpec(FrequencyGrid):
-    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
-    fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
-    n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
+class LinearizationSpec(FrequencyGrid, IterationOptions):
+    """``rl.equivalent_linearization``: the grid and the convergence control
+    (``ridelab.options.FrequencyGrid``, ``ridelab.options.IterationOptions``)."""
+
     outputs: Outputs = None
-    tol: float = Field(1e-4, gt=0, description="relative change of the coefficients, -")
-    relaxation: float = Field(0.5, gt=0, le=1, description="relaxation factor, -")
-    max_iter: int = Field(200, ge=1)
 
 
 #: the integrators ``ridelab.simulate(method=...)`` documents
