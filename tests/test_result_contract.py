@@ -119,3 +119,15 @@ def test_results_are_frozen(result):
     field = dataclasses.fields(result)[0].name
     with pytest.raises(dataclasses.FrozenInstanceError):
         setattr(result, field, None)
+
+
+def test_to_mat_round_trips_the_arrays_and_the_summary(result, tmp_path):
+    from scipy.io import loadmat
+
+    path = result.to_mat(tmp_path / "result.mat")
+    mat = loadmat(path, simplify_cells=True)
+    ds = result.to_xarray()
+    name = next(iter(ds.data_vars))
+    key = name.replace(".", "_")
+    np.testing.assert_allclose(np.squeeze(mat[key]), np.squeeze(ds[name].values))
+    assert mat["summary"]["analysis"] == result.analysis

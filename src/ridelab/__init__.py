@@ -39,6 +39,7 @@ _SUBPACKAGES = {
     "results",
     "errors",
     "validation",
+    "options",
     "nonlinear",
     "sweep",
 }

@@ -18,6 +18,8 @@ A result is a frozen, labelled value:
 ``plot(outputs=None, ax=None)``
     a :class:`matplotlib.figure.Figure` drawn by :mod:`ridelab.plot` (the caller's backend is
     never switched);
+``to_mat(path)``
+    the arrays and the summary in a MATLAB file (:func:`scipy.io.savemat`);
 ``_repr_html_()``
     a compact table of the headline numbers with units (notebooks).
 """
@@ -27,6 +29,7 @@ from __future__ import annotations
 import html
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -58,6 +61,23 @@ SUMMARY_KEYS = {
 
 #: keys whose values are per-output mappings (shown as table columns by _repr_html_)
 _PER_OUTPUT = ("mean", "std", "rms", "weighted_rms_m_s2", "peak_frequency_hz", "dtl_ratio")
+
+
+def _matlab_safe(value):
+    """A summary as nested structs: keys made valid field names, None as an empty array."""
+    import re
+
+    if isinstance(value, Mapping):
+        out = {}
+        for k, v in value.items():
+            key = re.sub(r"\W", "_", str(k))
+            out[key if key[:1].isalpha() else f"f_{key}"] = _matlab_safe(v)
+        return out
+    if value is None:
+        return np.zeros(0)
+    if isinstance(value, list | tuple):
+        return [_matlab_safe(v) for v in value]
+    return value
 
 
 def frozen_array(a, dtype=float) -> np.ndarray:
@@ -117,6 +137,41 @@ class Result(ABC):
             unit = ds[c].attrs.get("units", "") if c in ds.variables else ""
             cols[c] = f"{c} [{unit}]" if unit else c
         return df.rename(columns=cols)
+
+    def to_mat(self, path) -> Path:
+        """Write the result for MATLAB: every variable and coordinate of :meth:`to_xarray`
+        (names made MATLAB-safe: ``.`` → ``_``; units in ``units``) and :meth:`summary` as a
+        struct.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The ``.mat`` file to write (overwritten).
+
+        Returns
+        -------
+        pathlib.Path
+        """
+        import re
+
+        from scipy.io import savemat
+
+        def safe(name: str) -> str:
+            name = re.sub(r"\W", "_", str(name))
+            return name if name[:1].isalpha() else f"v_{name}"
+
+        ds = self.to_xarray()
+        data: dict[str, Any] = {}
+        units: dict[str, str] = {}
+        for name, var in {**ds.coords, **ds.data_vars}.items():
+            key = safe(name)
+            data[key] = np.asarray(var.values) if var.dtype.kind != "U" else list(var.values)
+            units[key] = var.attrs.get("units", "")
+        data["units"] = units
+        data["summary"] = _matlab_safe(self.summary())
+        path = Path(path)
+        savemat(path, data, long_field_names=True)
+        return path
 
     @abstractmethod
     def summary(self) -> dict[str, Any]:
