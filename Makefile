@@ -24,10 +24,10 @@ demo: $(STAMP)
 	$(BIN)/ridelab demo -o out/demo
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow" -q
+	$(BIN)/python -m pytest -m "not slow" -q tests src/ridelab --doctest-modules
 
 test-all: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q tests src/ridelab --doctest-modules
 
 bench: $(STAMP)
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only
