@@ -114,9 +114,19 @@ def write_spectrum(res, outdir: Path, *, extra: dict | None = None) -> dict[str,
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>ridelab spectrum</title>"
         "</head><body>"
         f"<h1>{html.escape(res.model_name)} at {res.speed:g} m/s</h1>"
-        f"<p>{html.escape(str(res.info.get('road', '')))}; method {res.method}.</p>"
-        + table.to_html(index=False, float_format=lambda x: f"{x:.4g}")
-        + "<img src='spectrum.png' style='max-width:100%'></body></html>",
+        f"<p>{html.escape(str(res.info.get('road', '')))}; method {res.method}; frequency "
+        f"grid {res.f[0]:g}–{res.f[-1]:g} Hz ({res.f.size} points): every RMS is the "
+        "integral of the one-sided PSD over this band.</p>"
+        "<p>Columns: <b>rms</b> root mean square of the output (deviation from static "
+        "equilibrium) in its unit; <b>weighted_rms_Wk</b> ISO 2631-1 Wk-weighted RMS a_w "
+        "(vertical accelerations only); <b>peak_frequency</b> frequency of the PSD maximum; "
+        "<b>dtl_ratio</b> RMS dynamic tyre load over the static load; "
+        "<b>liftoff_probability</b> Gaussian probability that the tyre load falls below "
+        "zero. – : not defined for that output.</p>"
+        + table.to_html(index=False, float_format=lambda x: f"{x:.4g}", na_rep="–")
+        + "<figure><img src='spectrum.png' style='max-width:100%'><figcaption>One-sided "
+        "PSD of every output (unit²/Hz) against frequency (Hz).</figcaption></figure>"
+        "</body></html>",
         encoding="utf-8",
     )
     return paths

@@ -23,7 +23,9 @@ def plot_psd(res, outputs=None, ax=None):
     fig, axes = panels(len(outputs), ax)
     for a, name in zip(axes, outputs, strict=False):
         unit = res.units.get(name, "")
-        a.semilogy(res.f, res.psd[name])
+        g = res.psd[name]
+        keep = g > 0  # outside the road's band the PSD is 0: no vertical drop on a log axis
+        a.semilogy(res.f[keep], g[keep])
         a.set_title(f"{name}: rms {res.rms[name]:.4g} {unit}", fontsize=9)
         a.set_xlabel("frequency f [Hz]")
         a.set_ylabel(f"PSD [({unit})²/Hz]")
@@ -37,6 +39,8 @@ def plot_ensemble_psd(res, outputs, ax=None):
     titled with the model, speed and number of realizations; returns the figure."""
     fig, axes = panels(len(outputs), ax)
     sel = res.f > 0
+    if res.band_hz is not None:  # the road's temporal band
+        sel &= (res.f >= res.band_hz[0]) & (res.f <= res.band_hz[1])
     for a, name in zip(axes, outputs, strict=False):
         unit = res.units.get(name, "")
         lo, hi = res.psd_ci[name][sel, 0], res.psd_ci[name][sel, 1]

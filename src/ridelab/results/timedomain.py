@@ -263,6 +263,8 @@ class MonteCarloResult(Result):
     failed : int
         Realizations that diverged (excluded when ``raise_on_failure=False``).
     model_name : str
+    band_hz : (float, float) or None
+        The road's temporal band ``[n_min·v, n_max·v]``, Hz (the PSD figure's x range).
     """
 
     n: int
@@ -285,6 +287,7 @@ class MonteCarloResult(Result):
     seed: object = None
     failed: int = 0
     model_name: str = ""
+    band_hz: tuple[float, float] | None = None
     analysis: ClassVar[str] = "monte_carlo"
 
     def __post_init__(self) -> None:

@@ -280,6 +280,7 @@ def monte_carlo(
         seed=seed,
         failed=n - good,
         model_name=system.model.name,
+        band_hz=(road.n_min * speed, road.n_max * speed),
     )
 
 
