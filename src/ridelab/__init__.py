@@ -28,6 +28,10 @@ _LAZY = {
     "Dopri5": "ridelab.timedomain",
     "Newmark": "ridelab.timedomain",
     "ScipyIVP": "ridelab.timedomain",
+    "harmonic_balance": "ridelab.nonlinear.harmonic_balance",
+    "continuation": "ridelab.nonlinear.continuation",
+    "PeriodicOrbit": "ridelab.results.orbit",
+    "Branch": "ridelab.results.orbit",
 }
 _SUBPACKAGES = {
     "model",

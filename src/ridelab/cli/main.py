@@ -19,11 +19,12 @@ app = typer.Typer(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import reproduce, road, simulate
+    from ridelab.cli import hbm, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
     reproduce.register(app)
+    hbm.register(app)
 
 
 _register_subcommands()

@@ -344,173 +344,6 @@ class _Engine:
         self.st.t_stability += time.perf_counter() - t0
         return _Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet)
 
-    # --- bifurcations --------------------------------------------------------------------
-    def detect(self, a: _Point, b: _Point, index: int, skip_bp: bool = False) -> list:
-        out = []
-        t0 = time.perf_counter()
-        fold = np.sign(a.t[-1]) != np.sign(b.t[-1]) and a.t[-1] != 0.0
-        if fold:
-            out.append(self.locate_fold(a, b, index))
-        elif a.det_sign != b.det_sign and not skip_bp:
-            out.append(self.locate_by(a, b, index, "branch-point", self._g_det(a)))
-        mu_a, mu_b = _multipliers(a.data), _multipliers(b.data)
-        for kind in S.crossings(mu_a, mu_b):
-            if kind == "minus":
-                out.append(self.locate_by(a, b, index, "period-doubling",
-                                          lambda pt: S.indicators(_multipliers(pt.data))[
-                                              "minus"]))  # fmt: skip
-            elif kind == "ns":
-                out.append(self.locate_by(a, b, index, "neimark-sacker",
-                                          lambda pt: S.indicators(_multipliers(pt.data))[
-                                              "ns"]))  # fmt: skip
-        self.st.t_locate += time.perf_counter() - t0
-        return out
-
-    def _g_det(self, a: _Point):
-        ref = a.logdet
-
-        def g(pt):
-            return pt.det_sign * np.exp(np.clip(pt.logdet - ref, -700, 700))
-
-        return g
-
-    def _point_at(self, a: _Point, b: _Point, sigma: float, sigma_b: float, hill=False):
-        z_pred = a.z + sigma * a.t
-        z_start = a.z + (sigma / sigma_b) * (b.z - a.z)
-        z, it, ok, Ru, Rp, r = self.correct(z_pred, a.t, z_start)
-        if not ok or np.linalg.norm(z - z_start) > 0.5 * np.linalg.norm(b.z - a.z):
-            return None  # not converged, or onto another part of the branch
-        return self.make_point(z, a.t, it, Ru, Rp, a.s + sigma, hill=hill)
-
-    def locate_by(self, a, b, index, kind, g, max_iter=40):
-        """Regula falsi (Illinois) on ``g`` along the arclength between points a and b."""
-        sigma_b = float(a.t @ (b.z - a.z))
-        lo, hi, glo, ghi = 0.0, sigma_b, g(a), g(b)
-        best, conv, side, prev = (b if abs(ghi) < abs(glo) else a), False, 0, None
-        tol = 1e-10 * abs(sigma_b)
-        for _ in range(max_iter):
-            if not (np.isfinite(glo) and np.isfinite(ghi)) or np.sign(glo) == np.sign(ghi):
-                break
-            sig = (lo * ghi - hi * glo) / (ghi - glo)
-            pt = self._point_at(a, b, sig, sigma_b)
-            if pt is None:
-                break
-            gs, best = g(pt), pt
-            if gs == 0.0 or (prev is not None and abs(sig - prev) <= tol):
-                conv = True
-                break
-            prev = sig
-            if np.sign(gs) == np.sign(ghi):
-                hi, ghi = sig, gs
-                if side == 1:
-                    glo *= 0.5
-                side = 1
-            else:
-                lo, glo = sig, gs
-                if side == -1:
-                    ghi *= 0.5
-                side = -1
-            if abs(hi - lo) <= tol:
-                conv = True
-                break
-        return self._bifurcation(kind, best, index, "bisection", conv)
-
-    def locate_fold(self, a: _Point, b: _Point, index: int):
-        if self.locate == "bisection":
-            return self.locate_by(a, b, index, "fold", lambda pt: pt.t[-1])
-        start = a if abs(a.t[-1]) < abs(b.t[-1]) else b
-        res = self._extended_fold(start)
-        if res is None:
-            return self.locate_by(a, b, index, "fold", lambda pt: pt.t[-1])
-        z, Ru, Rp, rr = res
-        pt = self.make_point(z, start.t, 0, Ru, Rp, a.s + float(a.t @ (z - a.z)), hill=True)
-        bif = self._bifurcation("fold", pt, index, "minimally-extended-system", True)
-        return bif
-
-    def _extended_fold(self, start: _Point, max_iter: int = 25):
-        """Newton on the minimally extended system ``R = 0, g = 0`` in scaled variables."""
-        z = start.z.copy()
-        u, p = self.unscale(z)
-        R, Ru, Rp, ok = self._lin(u, p)
-        As = Ru * self.su
-        U, sv, Vt = np.linalg.svd(As)
-        bvec, cvec = U[:, -1], Vt[-1]
-        n = As.shape[0]
-        h = 1e-6
-        for _ in range(max_iter):
-            As = Ru * self.su
-            M = np.zeros((n + 1, n + 1))
-            M[:n, :n], M[:n, n], M[n, :n] = As, bvec, cvec
-            e = np.zeros(n + 1)
-            e[-1] = 1.0
-            try:
-                lu = sla.lu_factor(M, check_finite=False)
-            except (np.linalg.LinAlgError, ValueError):
-                return None
-            vg = sla.lu_solve(lu, e, check_finite=False)
-            wg = sla.lu_solve(lu, e, trans=1, check_finite=False)
-            v, g, w = vg[:n], vg[n], wg[:n]
-            dz = np.concatenate([v, [0.0]])
-            Jp = self._jac_scaled(z + h * dz)
-            Jm = self._jac_scaled(z - h * dz)
-            if Jp is None or Jm is None:
-                return None
-            gz = -(Jp.T @ w - Jm.T @ w) / (2 * h)
-            A = np.zeros((n + 1, n + 1))
-            A[:n, :n], A[:n, n] = As, Rp * self.sp
-            A[n] = gz
-            rhs = -np.concatenate([R, [g]])
-            t0 = time.perf_counter()
-            try:
-                step = np.linalg.solve(A, rhs)
-            except np.linalg.LinAlgError:
-                return None
-            self.st.t_solve += time.perf_counter() - t0
-            self.st.newton += 1
-            z = z + step
-            u, p = self.unscale(z)
-            R, Ru, Rp, ok = self._lin(u, p)
-            r = self._rel(R, u, p, ok)
-            if not np.isfinite(r) or np.linalg.norm(z - start.z) > 10 * (
-                    self.step.maximum + 1e-300):  # fmt: skip
-                return None
-            if r <= self.step.tol and np.linalg.norm(step) <= 1e-9 * (1 + np.linalg.norm(z)):
-                return z, Ru, Rp, r
-        return None
-
-    def _jac_scaled(self, z):
-        u, p = self.unscale(z)
-        R, Ru, Rp, ok = self._lin(u, p)
-        if not ok:
-            return None
-        J = np.empty((Ru.shape[0], Ru.shape[1] + 1))
-        J[:, :-1], J[:, -1] = Ru * self.su, Rp * self.sp
-        return J
-
-    def _bifurcation(self, kind, pt: _Point, index, located_by, converged):
-        from ridelab.results.orbit import Bifurcation
-
-        d = pt.data
-        mu = _multipliers(d)
-        if kind == "period-doubling":
-            target = -1.0
-            crit = mu[np.argmin(np.abs(mu + 1.0))] if mu.size else np.nan
-        elif kind == "neimark-sacker":
-            cplx = np.abs(mu.imag) > S.REAL_TOL * np.abs(mu)
-            cand = mu[cplx] if cplx.any() else mu
-            crit = cand[np.argmin(np.abs(np.abs(cand) - 1.0))] if cand.size else np.nan
-            target = None
-        else:
-            target = 1.0
-            crit = mu[np.argmin(np.abs(mu - 1.0))] if mu.size else np.nan
-        del target
-        return Bifurcation(
-            kind=kind, value=float(d.p), index=int(index), arclength=float(pt.s),
-            state=d.x0, coefficients=d.coefficients, multipliers=d.floquet,
-            hill_multipliers=d.hill, critical=complex(crit), located_by=located_by,
-            converged=bool(converged), residual=float(d.residual),
-        )  # fmt: skip
-
     # --- the loop ------------------------------------------------------------------------
     def run(self, u0, p0, p_stop, *, t_ref=None, first_iterations=0, lo=None, hi=None,
             positive=False, progress=None, skip_first_bp=False):  # fmt: skip
@@ -576,7 +409,10 @@ class _Engine:
                     it = itf
                 done = True
             b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)))
-            bifs += self.detect(a, b, len(pts) - 1, skip_bp=skip_first_bp and len(pts) == 1)
+            t0 = time.perf_counter()
+            bifs += S.detect(self, a, b, len(pts) - 1,
+                             skip_bp=skip_first_bp and len(pts) == 1)
+            self.st.t_locate += time.perf_counter() - t0
             pts.append(b)
             self.rescale(b)
             if progress is not None:
@@ -594,10 +430,6 @@ class _Engine:
             ds = float(np.clip(ds * fac, step.minimum, step.maximum))
         self.st.t_total += time.perf_counter() - T0
         return pts, bifs, termination
-
-
-def _multipliers(data) -> np.ndarray:
-    return data.floquet if data.floquet.size else data.hill
 
 
 # --- public entry points ----------------------------------------------------------------------

@@ -432,7 +432,7 @@ class HBProblem(PeriodicProblem):
     method = "harmonic-balance"
 
     def __init__(self, at, basis: FourierBasis, p0: float, subharmonic=1, outputs=None,
-                 floquet_steps=None, *, hill: bool = True, floquet: bool = True) -> None:  # fmt: skip
+                 floquet_steps=None, *, hill=True, floquet=True) -> None:  # fmt: skip
         super().__init__(at, subharmonic, outputs, floquet_steps)
         self.basis = basis
         self.hill_on = hill

@@ -37,6 +37,8 @@ Non-smooth elements
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
@@ -203,3 +205,182 @@ def crossings(mu_a: np.ndarray, mu_b: np.ndarray) -> list[str]:
             and ta["unstable_complex"] != tb["unstable_complex"]):  # fmt: skip
         out.append("ns")
     return out
+
+
+# --- bifurcation location on a branch (the continuation engine's points) -----------------
+def multipliers_of(data) -> np.ndarray:
+    """Floquet multipliers of a point (Hill's where Floquet was not computed)."""
+    return data.floquet if data.floquet.size else data.hill
+
+
+def detect(eng, a, b, index: int, skip_bp: bool = False) -> list:
+    """The bifurcations between consecutive points ``a`` and ``b`` of the engine ``eng``
+    (:class:`ridelab.nonlinear.continuation._Engine`), located (module
+    :mod:`ridelab.nonlinear.continuation`)."""
+    out = []
+    fold = np.sign(a.t[-1]) != np.sign(b.t[-1]) and a.t[-1] != 0.0
+    if fold:
+        out.append(locate_fold(eng, a, b, index))
+    elif a.det_sign != b.det_sign and not skip_bp:
+        out.append(locate_by(eng, a, b, index, "branch-point", g_det(a)))
+    mu_a, mu_b = multipliers_of(a.data), multipliers_of(b.data)
+    for kind in crossings(mu_a, mu_b):
+        if kind == "minus":
+            out.append(locate_by(eng, a, b, index, "period-doubling",
+                                      lambda pt: indicators(multipliers_of(pt.data))[
+                                          "minus"]))  # fmt: skip
+        elif kind == "ns":
+            out.append(locate_by(eng, a, b, index, "neimark-sacker",
+                                      lambda pt: indicators(multipliers_of(pt.data))[
+                                          "ns"]))  # fmt: skip
+    return out
+
+def g_det(a):
+    """Test function of branch points: the augmented Jacobian's determinant relative to
+    ``a``'s."""
+    ref = a.logdet
+
+    def g(pt):
+        return pt.det_sign * np.exp(np.clip(pt.logdet - ref, -700, 700))
+
+    return g
+
+def point_at(eng, a, b, sigma: float, sigma_b: float, hill=False):
+    """The corrected point at arclength ``sigma`` from ``a`` towards ``b`` (None when the
+    corrector fails or lands on another part of the branch)."""
+    z_pred = a.z + sigma * a.t
+    z_start = a.z + (sigma / sigma_b) * (b.z - a.z)
+    z, it, ok, Ru, Rp, r = eng.correct(z_pred, a.t, z_start)
+    if not ok or np.linalg.norm(z - z_start) > 0.5 * np.linalg.norm(b.z - a.z):
+        return None  # not converged, or onto another part of the branch
+    return eng.make_point(z, a.t, it, Ru, Rp, a.s + sigma, hill=hill)
+
+def locate_by(eng, a, b, index, kind, g, max_iter=40):
+    """Regula falsi (Illinois) on ``g`` along the arclength between points a and b."""
+    sigma_b = float(a.t @ (b.z - a.z))
+    lo, hi, glo, ghi = 0.0, sigma_b, g(a), g(b)
+    best, conv, side, prev = (b if abs(ghi) < abs(glo) else a), False, 0, None
+    tol = 1e-10 * abs(sigma_b)
+    for _ in range(max_iter):
+        if not (np.isfinite(glo) and np.isfinite(ghi)) or np.sign(glo) == np.sign(ghi):
+            break
+        sig = (lo * ghi - hi * glo) / (ghi - glo)
+        pt = point_at(eng, a, b, sig, sigma_b)
+        if pt is None:
+            break
+        gs, best = g(pt), pt
+        if gs == 0.0 or (prev is not None and abs(sig - prev) <= tol):
+            conv = True
+            break
+        prev = sig
+        if np.sign(gs) == np.sign(ghi):
+            hi, ghi = sig, gs
+            if side == 1:
+                glo *= 0.5
+            side = 1
+        else:
+            lo, glo = sig, gs
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        if abs(hi - lo) <= tol:
+            conv = True
+            break
+    return bifurcation(eng, kind, best, index, "bisection", conv)
+
+def locate_fold(eng, a, b, index: int):
+    """A fold between ``a`` and ``b``: the minimally extended system (regula falsi on the
+    tangent's parameter component when it fails or with ``locate_folds="bisection"``)."""
+    if eng.locate == "bisection":
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    start = a if abs(a.t[-1]) < abs(b.t[-1]) else b
+    res = extended_fold(eng, start)
+    if res is None:
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    z, Ru, Rp, rr = res
+    pt = eng.make_point(z, start.t, 0, Ru, Rp, a.s + float(a.t @ (z - a.z)), hill=True)
+    bif = bifurcation(eng, "fold", pt, index, "minimally-extended-system", True)
+    return bif
+
+def extended_fold(eng, start, max_iter: int = 25):
+    """Newton on the minimally extended system ``R = 0, g = 0`` in scaled variables."""
+    z = start.z.copy()
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    As = Ru * eng.su
+    U, sv, Vt = np.linalg.svd(As)
+    bvec, cvec = U[:, -1], Vt[-1]
+    n = As.shape[0]
+    h = 1e-6
+    for _ in range(max_iter):
+        As = Ru * eng.su
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n], M[n, :n] = As, bvec, cvec
+        e = np.zeros(n + 1)
+        e[-1] = 1.0
+        try:
+            lu = sla.lu_factor(M, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        vg = sla.lu_solve(lu, e, check_finite=False)
+        wg = sla.lu_solve(lu, e, trans=1, check_finite=False)
+        v, g, w = vg[:n], vg[n], wg[:n]
+        dz = np.concatenate([v, [0.0]])
+        Jp = jac_scaled(eng, z + h * dz)
+        Jm = jac_scaled(eng, z - h * dz)
+        if Jp is None or Jm is None:
+            return None
+        gz = -(Jp.T @ w - Jm.T @ w) / (2 * h)
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n], A[:n, n] = As, Rp * eng.sp
+        A[n] = gz
+        rhs = -np.concatenate([R, [g]])
+        t0 = time.perf_counter()
+        try:
+            step = np.linalg.solve(A, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        eng.st.t_solve += time.perf_counter() - t0
+        eng.st.newton += 1
+        z = z + step
+        u, p = eng.unscale(z)
+        R, Ru, Rp, ok = eng._lin(u, p)
+        r = eng._rel(R, u, p, ok)
+        if not np.isfinite(r) or np.linalg.norm(z - start.z) > 10 * (
+                eng.step.maximum + 1e-300):  # fmt: skip
+            return None
+        if r <= eng.step.tol and np.linalg.norm(step) <= 1e-9 * (1 + np.linalg.norm(z)):
+            return z, Ru, Rp, r
+    return None
+
+def jac_scaled(eng, z):
+    """``[R_u·s_u, R_p·s_p]`` at scaled ``z`` (None when the rhs fails)."""
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    if not ok:
+        return None
+    J = np.empty((Ru.shape[0], Ru.shape[1] + 1))
+    J[:, :-1], J[:, -1] = Ru * eng.su, Rp * eng.sp
+    return J
+
+def bifurcation(eng, kind, pt, index, located_by, converged):
+    """The :class:`~ridelab.results.orbit.Bifurcation` record of a located point."""
+    from ridelab.results.orbit import Bifurcation
+
+    d = pt.data
+    mu = multipliers_of(d)
+    if kind == "period-doubling":
+        crit = mu[np.argmin(np.abs(mu + 1.0))] if mu.size else np.nan
+    elif kind == "neimark-sacker":
+        cplx = np.abs(mu.imag) > REAL_TOL * np.abs(mu)
+        cand = mu[cplx] if cplx.any() else mu
+        crit = cand[np.argmin(np.abs(np.abs(cand) - 1.0))] if cand.size else np.nan
+    else:
+        crit = mu[np.argmin(np.abs(mu - 1.0))] if mu.size else np.nan
+    return Bifurcation(
+        kind=kind, value=float(d.p), index=int(index), arclength=float(pt.s),
+        state=d.x0, coefficients=d.coefficients, multipliers=d.floquet,
+        hill_multipliers=d.hill, critical=complex(crit), located_by=located_by,
+        converged=bool(converged), residual=float(d.residual),
+    )  # fmt: skip
+

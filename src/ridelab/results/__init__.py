@@ -2,6 +2,7 @@
 
 from ridelab.results.base import SUMMARY_KEYS, Result
 from ridelab.results.linear import FrequencyResponse, ModesResult
+from ridelab.results.orbit import Bifurcation, Branch, PeriodicOrbit
 from ridelab.results.random import EquivalentLinearization, RandomResponse
 from ridelab.results.timedomain import MonteCarloResult, SimulationResult
 
@@ -14,4 +15,7 @@ __all__ = [
     "EquivalentLinearization",
     "SimulationResult",
     "MonteCarloResult",
+    "PeriodicOrbit",
+    "Branch",
+    "Bifurcation",
 ]

@@ -1,0 +1,127 @@
+"""``ridelab hbm``: the harmonic-balance branch of a preset over a parameter range, with its
+stability, bifurcations and the time-domain sweep drawn over it; CSV, NetCDF, PNG and
+``summary.json``. Wire it with ``register(app)``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from ridelab.cli._common import fail, model_from_cli
+
+__all__ = ["register", "hbm_cmd", "run_hbm"]
+
+
+def _sweep_overlay(model, parameter, values, *, amplitude, speed):
+    """The forward and backward time-domain sweep of ``rl.sweep_response`` (issue #8), or
+    ``(None, reason)`` where this build has none."""
+    import ridelab as rl
+
+    try:
+        sweep = rl.sweep_response
+    except AttributeError:
+        return None, "rl.sweep_response is not available in this build (no overlay drawn)"
+    return sweep(model, parameter, values, amplitude=amplitude, speed=speed,
+                 direction="both"), "forward and backward sweep_response"  # fmt: skip
+
+
+def run_hbm(
+    model,
+    out: Path,
+    *,
+    start: float,
+    stop: float,
+    parameter: str = "excitation.frequency_hz",
+    amplitude: float | None = 0.01,
+    frequency_hz: float | None = None,
+    harmonics: int = 16,
+    method: str = "harmonic-balance",
+    speed: float = 0.0,
+    sweep_points: int = 0,
+    outputs: list[str] | None = None,
+    progress=None,
+) -> dict:
+    """Continue the branch and write ``branch.csv``, ``branch.nc``, ``branch.png`` (with the
+    sweep overlay when ``sweep_points > 0``), ``bifurcations.csv`` and ``summary.json`` into
+    ``out``; returns the summary."""
+    import numpy as np
+    import pandas as pd
+
+    import ridelab as rl
+
+    out.mkdir(parents=True, exist_ok=True)
+    br = rl.continuation(model, parameter, start, stop, amplitude=amplitude,
+                         frequency_hz=frequency_hz, harmonics=harmonics, method=method,
+                         speed=speed, progress=progress)  # fmt: skip
+    br.to_dataframe().to_csv(out / "branch.csv")
+    br.to_xarray().to_netcdf(out / "branch.nc")
+    rows = [{"kind": b.kind, f"value [{br.parameter_unit}]": b.value,
+             "critical_real": b.critical.real, "critical_imag": b.critical.imag,
+             "located_by": b.located_by, "converged": b.converged}
+            for b in br.bifurcations]  # fmt: skip
+    pd.DataFrame(rows).to_csv(out / "bifurcations.csv", index=False)
+    overlay, note = None, "no sweep requested"
+    if sweep_points > 0:
+        values = np.linspace(min(start, stop), max(start, stop), sweep_points)
+        overlay, note = _sweep_overlay(model, parameter, values, amplitude=amplitude,
+                                       speed=speed)  # fmt: skip
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [br.state_names[0]] + ([outputs[0]] if outputs else [])
+    fig = br.plot(names, overlay=overlay)
+    fig.savefig(out / "branch.png", dpi=110)
+    plt.close(fig)
+    summary = br.summary()
+    summary["overlay"] = note
+    summary["files"] = ["branch.csv", "branch.nc", "branch.png", "bifurcations.csv"]
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def hbm_cmd(
+    preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
+    start: float = typer.Option(1.0, "--from", help="Start of the parameter range."),
+    stop: float = typer.Option(20.0, "--to", help="End of the parameter range."),
+    parameter: str = typer.Option(
+        "excitation.frequency_hz", help="Continuation parameter (or a model path)."
+    ),
+    amplitude: float = typer.Option(0.01, help="Road amplitude, m."),
+    frequency: float = typer.Option(None, help="Forcing frequency, Hz (non-frequency runs)."),
+    harmonics: int = typer.Option(16, help="Harmonics H of the orbit frequency."),
+    method: str = typer.Option("harmonic-balance", help="'harmonic-balance' or 'shooting'."),
+    speed: float = typer.Option(0.0, help="Vehicle speed, m/s (wheel delays)."),
+    sweep: int = typer.Option(141, help="Points of the time-domain sweep overlay (0: none)."),
+    set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
+    as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+) -> None:
+    """Harmonic-balance continuation with Floquet/Hill stability and bifurcations: CSV,
+    NetCDF and a PNG of the branch with the forward/backward time-domain sweep over it."""
+    try:
+        model = model_from_cli(preset, set_)
+        summary = run_hbm(model, out, start=start, stop=stop, parameter=parameter,
+                          amplitude=amplitude, frequency_hz=frequency, harmonics=harmonics,
+                          method=method, speed=speed, sweep_points=sweep)  # fmt: skip
+    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    typer.echo(
+        f"{summary['model']}: {summary['points']} points, {summary['stable_points']} stable, "
+        f"termination: {summary['termination']}"
+    )
+    for b in summary["bifurcations"]:
+        typer.echo(f"  {b['kind']} at {b['value']:.8g} {summary['parameter_unit']}")
+    typer.echo(f"overlay: {summary['overlay']}")
+    typer.echo(f"wrote {out / 'summary.json'}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``hbm`` to a Typer app."""
+    app.command("hbm")(hbm_cmd)
