@@ -553,7 +553,7 @@ def continuation(
     hill : bool
         Hill's multipliers on every HB point (Floquet is always computed).
     floquet_steps : int, optional
-        RK4 steps per forcing period of the monodromy (default ``|λ|_max·h <= 0.05``, >= 200).
+        RK4 steps per forcing period of the monodromy (default ``|λ|_max·h <= 0.02``, >= 200).
     shooting_steps : int, optional
         RK4 steps per forcing period of shooting (default as ``floquet_steps``).
     locate_folds : {"extended", "bisection"}

@@ -672,7 +672,7 @@ def harmonic_balance(
         Newton iterations per start.
     floquet_steps : int, optional
         RK4 steps per forcing period of the monodromy integration (default: ``|λ|_max·h <=
-        0.05`` with at least 200).
+        0.02`` with at least 200).
     raise_on_failure : bool
         Raise :class:`~ridelab.errors.ConvergenceError` when Newton fails (default); else
         return the last iterate with ``converged = False``.

@@ -57,7 +57,7 @@ class ShootingProblem(PeriodicProblem):
     harmonics : int
         Harmonics kept in the orbit's Fourier coefficients.
     steps : int or None
-        RK4 steps per forcing period (None: ``|λ|_max·h <= 0.05``, at least 200).
+        RK4 steps per forcing period (None: ``|λ|_max·h <= 0.02``, at least 200).
     """
 
     method = "shooting"
@@ -231,7 +231,7 @@ def shooting(
     harmonics : int
         Harmonics kept in the result's Fourier coefficients.
     steps : int, optional
-        RK4 steps per forcing period (default ``|λ|_max·h <= 0.05``, at least 200).
+        RK4 steps per forcing period (default ``|λ|_max·h <= 0.02``, at least 200).
     outputs : sequence of str, optional
         Outputs to record.
     tol : float

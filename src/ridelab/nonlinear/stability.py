@@ -56,15 +56,15 @@ __all__ = [
     "is_stable",
 ]
 
-#: RK4 step rule of the monodromy integration: |λ|_max · h <= this
-STEP_RATE = 0.05
+#: RK4 step rule of the monodromy integration: |λ|_max · h <= this (multipliers to ~3e-9)
+STEP_RATE = 0.02
 MIN_STEPS = 200
 #: a multiplier with |Im μ| <= this · |μ| is real
 REAL_TOL = 1e-7
 
 
 def default_steps(system, frequency_hz: float) -> int:
-    """RK4 steps per forcing period: ``|λ|_max·h <= 0.05`` (``|λ|_max`` the fastest rate of
+    """RK4 steps per forcing period: ``|λ|_max·h <= 0.02`` (``|λ|_max`` the fastest rate of
     the system linearized about its equilibrium), at least 200."""
     rate = system.highest_rate()
     return int(max(MIN_STEPS, np.ceil(rate / frequency_hz / STEP_RATE)))
