@@ -125,11 +125,14 @@ def hill(Ju: np.ndarray, omega: float, n: int, basis) -> np.ndarray:
     chosen: list[complex] = []
     for i in order:
         li = lam[i]
+        mi = np.exp(li * period)
         dup = False
         for lj in chosen:
+            # a copy shifted by i·hω (h != 0): the same multiplier, to the truncation error
             shift = (li.imag - lj.imag) / omega
-            if (abs(shift) > 0.25 and abs(shift - round(shift)) < 1e-3
-                    and abs(li.real - lj.real) <= 1e-6 * (abs(lj.real) + omega)):  # fmt: skip
+            mj = np.exp(lj * period)
+            if (round(shift) != 0 and abs(shift - round(shift)) < 0.02
+                    and abs(mi - mj) <= 0.02 * abs(mj) + 1e-300):  # fmt: skip
                 dup = True
                 break
         if not dup:
@@ -349,7 +352,10 @@ def extended_fold(eng, start, max_iter: int = 25):
         if not np.isfinite(r) or np.linalg.norm(z - start.z) > 10 * (
                 eng.step.maximum + 1e-300):  # fmt: skip
             return None
-        if r <= eng.step.tol and np.linalg.norm(step) <= 1e-9 * (1 + np.linalg.norm(z)):
+        # converged: the orbit balanced and the parameter settled (the state along the null
+        # vector is fixed only by g = 0, whose finite-difference gradient leaves ~1e-8 noise)
+        if (r <= eng.step.tol and abs(step[-1]) <= 1e-12 * max(1.0, abs(z[-1]))
+                and np.linalg.norm(step) <= 1e-6):  # fmt: skip
             return z, Ru, Rp, r
     return None
 

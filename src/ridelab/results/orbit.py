@@ -120,6 +120,10 @@ class PeriodicOrbit(_Named, Result):
         Vehicle speed, m/s.
     excitation : str
         Description of the excitation.
+    x0 : ndarray, shape (n_x,)
+        The state at t = 0 (an ``initial_state`` for a time-domain run on this orbit): the
+        Fourier series at t = 0 for HB, the converged initial state for shooting (exact,
+        where the truncated series of a non-smooth orbit is not).
     """
 
     frequency_hz: float
@@ -146,10 +150,15 @@ class PeriodicOrbit(_Named, Result):
     model_name: str = ""
     speed: float = 0.0
     excitation: str = ""
+    x0: np.ndarray | None = None
     analysis: ClassVar[str] = "periodic_orbit"
 
     def __post_init__(self) -> None:
-        for name in ("coefficients", "output_coefficients", "t", "states", "output_values"):
+        if self.x0 is None:
+            C = np.asarray(self.coefficients, float)
+            object.__setattr__(self, "x0", C[0] + C[1::2].sum(axis=0))
+        for name in ("coefficients", "output_coefficients", "t", "states", "output_values",
+                     "x0"):  # fmt: skip
             object.__setattr__(self, name, frozen_array(getattr(self, name)))
         for name in ("floquet_multipliers", "hill_multipliers"):
             object.__setattr__(self, name, frozen_array(getattr(self, name), complex))
@@ -174,7 +183,7 @@ class PeriodicOrbit(_Named, Result):
             hill_multipliers=pt.hill, stability_disagreement=pt.disagreement,
             return_error=pt.return_error, floquet_status=pt.floquet_status, method=method,
             model_name=system.model.name, speed=system.speed,
-            excitation=describe_excitation(forcing.excitation),
+            excitation=describe_excitation(forcing.excitation), x0=pt.x0,
         )  # fmt: skip
 
     # --- derived quantities -----------------------------------------------------------------
@@ -187,12 +196,6 @@ class PeriodicOrbit(_Named, Result):
     def omega(self) -> float:
         """Orbit angular frequency ``2πf/k``, rad/s."""
         return 2 * np.pi * self.frequency_hz / self.subharmonic
-
-    @property
-    def x0(self) -> np.ndarray:
-        """The state at t = 0 (an ``initial_state`` for a time-domain run on this orbit)."""
-        C = self.coefficients
-        return C[0] + C[1::2].sum(axis=0)
 
     def _coeffs(self, name: str) -> np.ndarray:
         kind, i = self._column(name)
@@ -221,12 +224,15 @@ class PeriodicOrbit(_Named, Result):
 
     @property
     def harmonic_tail(self) -> Mapping[str, float]:
-        """Per state and output: amplitude of the highest harmonic over the largest one (the
-        truncation indicator of HB; small when H suffices), -."""
+        """Per state and output: the largest amplitude among the top quarter of the harmonics
+        (``h >= 3H/4``, at least the highest) over the largest one — the truncation
+        indicator of HB (small when H suffices; a quarter, not the last harmonic, because
+        symmetric orbits have only odd harmonics), -."""
         out = {}
+        lo = max(1, min(self.n_harmonics, int(np.ceil(0.75 * self.n_harmonics))))
         for n, v in self.harmonics.items():
             top = float(np.max(v[1:])) if v.size > 1 else 0.0
-            out[n] = float(v[-1] / top) if top > 0 else 0.0
+            out[n] = float(np.max(v[lo:]) / top) if top > 0 else 0.0
         return MappingProxyType(out)
 
     @property
@@ -549,6 +555,7 @@ class Branch(_Named, Result):
             stability_disagreement=float(self.stability_disagreement[i]),
             return_error=float(self.return_error[i]), method=self.method,
             model_name=self.model_name, speed=self.speed, excitation=self.excitation,
+            x0=self.x0[i],
         )  # fmt: skip
 
     # --- protocol -----------------------------------------------------------------------------
