@@ -216,27 +216,46 @@ def multipliers_of(data) -> np.ndarray:
     return data.floquet if data.floquet.size else data.hill
 
 
-def detect(eng, a, b, index: int, skip_bp: bool = False) -> list:
+#: events each crossing kind accounts for in the count of unstable multipliers
+_EVENT_SIZE = {"plus": 1, "minus": 1, "ns": 2}
+
+
+def _test(kind):
+    return lambda pt: indicators(multipliers_of(pt.data))[kind]
+
+
+def detect(eng, a, b, index: int, skip_bp: bool = False, depth: int = 0) -> list:
     """The bifurcations between consecutive points ``a`` and ``b`` of the engine ``eng``
     (:class:`ridelab.nonlinear.continuation._Engine`), located (module
-    :mod:`ridelab.nonlinear.continuation`)."""
+    :mod:`ridelab.nonlinear.continuation`).
+
+    When the change in the number of unstable multipliers is more than the detected
+    crossings account for (two pairs crossing in one step, whose test functions flip twice),
+    the segment is split at its corrected midpoint and each half is examined (up to 6
+    levels)."""
+    mu_a, mu_b = multipliers_of(a.data), multipliers_of(b.data)
+    kinds = crossings(mu_a, mu_b)
+    if mu_a.size and mu_b.size and depth < 6:
+        du = abs(indicators(mu_b)["unstable"] - indicators(mu_a)["unstable"])
+        if du > sum(_EVENT_SIZE[k] for k in kinds) or len(kinds) > 1:
+            sigma_b = float(a.t @ (b.z - a.z))
+            c = point_at(eng, a, b, 0.5 * sigma_b, sigma_b)
+            if c is not None:
+                return (detect(eng, a, c, index, skip_bp, depth + 1)
+                        + detect(eng, c, b, index, skip_bp, depth + 1))  # fmt: skip
     out = []
     fold = np.sign(a.t[-1]) != np.sign(b.t[-1]) and a.t[-1] != 0.0
     if fold:
         out.append(locate_fold(eng, a, b, index))
     elif a.det_sign != b.det_sign and not skip_bp:
         out.append(locate_by(eng, a, b, index, "branch-point", g_det(a)))
-    mu_a, mu_b = multipliers_of(a.data), multipliers_of(b.data)
-    for kind in crossings(mu_a, mu_b):
+    for kind in kinds:
         if kind == "minus":
-            out.append(locate_by(eng, a, b, index, "period-doubling",
-                                      lambda pt: indicators(multipliers_of(pt.data))[
-                                          "minus"]))  # fmt: skip
+            out.append(locate_by(eng, a, b, index, "period-doubling", _test("minus")))
         elif kind == "ns":
-            out.append(locate_by(eng, a, b, index, "neimark-sacker",
-                                      lambda pt: indicators(multipliers_of(pt.data))[
-                                          "ns"]))  # fmt: skip
+            out.append(locate_by(eng, a, b, index, "neimark-sacker", _test("ns")))
     return out
+
 
 def g_det(a):
     """Test function of branch points: the augmented Jacobian's determinant relative to
