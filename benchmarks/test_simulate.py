@@ -17,11 +17,11 @@ import time
 import numpy as np
 import pytest
 from numba import njit
-
-import ridelab as rl
 from ridelab.simulate import _adaptive as KA
 from ridelab.simulate import _kernels as K
 from ridelab.simulate._system import build_arrays, output_map, sample_road
+
+import ridelab as rl
 
 SPEED, DURATION, DT = 20.0, 20.0, 1e-3
 N_STEPS = int(round(DURATION / DT))

@@ -16,7 +16,7 @@ from scipy.optimize import linear_sum_assignment
 import ridelab as rl
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
-from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, period_samples
+from ridelab.nonlinear.forcing import HarmonicForce, period_samples
 from ridelab.nonlinear.harmonic_balance import AFTSystem, Forcing, fourier_basis
 
 TWO_PI = 2 * np.pi

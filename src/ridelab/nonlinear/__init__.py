@@ -1,5 +1,7 @@
 """ridelab.nonlinear — see DESIGN.md §1."""
 
-from ridelab.nonlinear.continuation import StepControl, continuation, switch_branch
-from ridelab.nonlinear.harmonic_balance import harmonic_balance
-from ridelab.nonlinear.shooting import shooting
+from ridelab.nonlinear.continuation import StepControl as StepControl
+from ridelab.nonlinear.continuation import continuation as continuation
+from ridelab.nonlinear.continuation import switch_branch as switch_branch
+from ridelab.nonlinear.harmonic_balance import harmonic_balance as harmonic_balance
+from ridelab.nonlinear.shooting import shooting as shooting

@@ -580,8 +580,10 @@ def continuation(
     >>> import numpy as np
     >>> import ridelab as rl
     >>> from ridelab.model import at
-    >>> duff = rl.model.builders.forced_oscillator(k1=1.0, k3=0.1, c=0.05)
-    >>> force = rl.nonlinear.HarmonicForce(at("mass"), 0.18, np.pi / 2)
+    >>> from ridelab.model.builders import forced_oscillator
+    >>> from ridelab.nonlinear.forcing import HarmonicForce
+    >>> duff = forced_oscillator(k1=1.0, k3=0.1, c=0.05)
+    >>> force = HarmonicForce(at("mass"), 0.18, np.pi / 2)
     >>> br = rl.continuation(duff, "excitation.frequency_hz", 0.8 / (2 * np.pi),
     ...                      1.6 / (2 * np.pi), excitation=force, harmonics=5)
     >>> [(k, round(2 * np.pi * v, 5)) for k, v in br.bifurcations]

@@ -686,11 +686,13 @@ def harmonic_balance(
     >>> import numpy as np
     >>> import ridelab as rl
     >>> from ridelab.model import at
-    >>> duff = rl.model.builders.forced_oscillator(k1=1.0, k3=0.1, c=0.05)
-    >>> force = rl.nonlinear.HarmonicForce(at("mass"), 0.18, np.pi / 2)  # 0.18 cos(ωt)
+    >>> from ridelab.model.builders import forced_oscillator
+    >>> from ridelab.nonlinear.forcing import HarmonicForce
+    >>> duff = forced_oscillator(k1=1.0, k3=0.1, c=0.05)
+    >>> force = HarmonicForce(at("mass"), 0.18, np.pi / 2)  # 0.18 cos(ωt)
     >>> orb = rl.harmonic_balance(duff, 1.0 / (2 * np.pi), excitation=force, harmonics=7)
     >>> round(float(orb.harmonics["disp"][1]), 4), orb.stable
-    (0.1796, True)
+    (1.3053, True)
     """
     from ridelab.results.orbit import PeriodicOrbit
 

@@ -129,10 +129,12 @@ def hill(Ju: np.ndarray, omega: float, n: int, basis) -> np.ndarray:
         dup = False
         for lj in chosen:
             # a copy shifted by i·hω (h != 0): the same multiplier, to the truncation error
+            # (copies deviate by < 1e-4 of ω in the cases measured; a conjugate partner of a
+            # nearly real multiplier sits at 2·Im λ/ω, which must not be taken for a copy)
             shift = (li.imag - lj.imag) / omega
             mj = np.exp(lj * period)
-            if (round(shift) != 0 and abs(shift - round(shift)) < 0.02
-                    and abs(mi - mj) <= 0.02 * abs(mj) + 1e-300):  # fmt: skip
+            if (round(shift) != 0 and abs(shift - round(shift)) < 5e-4
+                    and abs(mi - mj) <= 2e-3 * abs(mj) + 1e-300):  # fmt: skip
                 dup = True
                 break
         if not dup:
