@@ -60,10 +60,12 @@ from ridelab.nonlinear.harmonic_balance import (
     HBProblem,
     PeriodicProblem,
     check_harmonics,
+    check_orbit,
     describe_excitation,
     fourier_basis,
     newton,
     one_blas_thread,
+    solve_from,
     time_domain_coefficients,
 )
 
@@ -641,17 +643,11 @@ def continuation(
                    shooting_steps=shooting_steps, hill=hill, step=step,
                    locate=locate_folds, start=start, stop=stop)  # fmt: skip
     pb = _problem(ctx, start)
-    tried, sol = [], None
-    for label, make in _start_guess(ctx, pb, start, initial_state, initial_guess):
-        u0 = make()
-        if u0 is None:
-            tried.append(f"{label}: diverged")
-            continue
-        u, r, it, ok, _ = newton(pb, u0, start, tol=step.tol, max_iter=30)
-        if ok:
-            sol = (u, it)
-            break
-        tried.append(f"{label}: residual {r:.3g} after {it} iterations")
+    if initial_guess is not None:
+        check_orbit("initial_guess", initial_guess)
+    best, tried = solve_from(pb, _start_guess(ctx, pb, start, initial_state, initial_guess),
+                             start, tol=step.tol, max_iter=30)  # fmt: skip
+    sol = (best[0], best[2]) if best is not None and best[3] else None
     if sol is None:
         raise ConvergenceError(
             f"continuation: the start point {parameter} = {start!r} did not converge "

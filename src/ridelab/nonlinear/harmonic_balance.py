@@ -583,6 +583,39 @@ def newton(problem: PeriodicProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
     return u, r, it, False, Ju
 
 
+def solve_from(problem: PeriodicProblem, starts, p, *, tol, max_iter):
+    """Newton from each labelled first guess ``(label, make)`` in turn (``make()`` returns the
+    unknowns, or None when its time-domain run diverged) until one converges: ``(best,
+    tried)`` with ``best = (u, residual, iterations, converged, R_u)`` the converged or the
+    least-residual result (None if no guess could be made) and ``tried`` the failures."""
+    tried, best = [], None
+    for label, make in starts:
+        u0 = make()
+        if u0 is None:
+            tried.append(f"{label}: the time-domain run diverged")
+            continue
+        res = newton(problem, u0, p, tol=tol, max_iter=max_iter)
+        if best is None or res[3] or res[1] < best[1]:
+            best = res
+        if res[3]:
+            break
+        tried.append(f"{label}: residual {res[1]:.3g} after {res[2]} iterations")
+    return best, tried
+
+
+def check_orbit(name: str, orbit):
+    """``orbit`` if it is a :class:`~ridelab.results.PeriodicOrbit` (a first guess)."""
+    from ridelab.errors import ParameterTypeError
+    from ridelab.results.orbit import PeriodicOrbit
+
+    if not isinstance(orbit, PeriodicOrbit):
+        raise ParameterTypeError(
+            f"{name} = {V.short(orbit)!r} ({type(orbit).__name__}): expected a PeriodicOrbit "
+            "(e.g. branch.orbit(i) or an rl.harmonic_balance result)"
+        )
+    return orbit
+
+
 def time_domain_coefficients(forcing: Forcing, x0, subharmonic, H, *, periods, steps=None):
     """Fourier coefficients (2H+1, n_x) of the last ``subharmonic`` forcing periods of an RK4
     run of ``periods`` transient periods from ``x0`` (a first guess), and the kernel status."""
@@ -711,13 +744,7 @@ def harmonic_balance(
                         floquet_steps)  # fmt: skip
     starts = []
     if initial_guess is not None:
-        if not isinstance(initial_guess, PeriodicOrbit):
-            from ridelab.errors import ParameterTypeError
-
-            raise ParameterTypeError(
-                f"initial_guess = {V.short(initial_guess)!r} ({type(initial_guess).__name__}):"
-                " expected a PeriodicOrbit"
-            )
+        check_orbit("initial_guess", initial_guess)
         starts.append(("initial_guess", lambda: problem.from_orbit(initial_guess)))
     if initial_state is not None:
         x0 = system.initial_state(initial_state)
@@ -726,18 +753,7 @@ def harmonic_balance(
         starts.append(("linear response", lambda: problem.guess(f)))
         starts.append(("time domain from rest", lambda: _td_start(forcing, system.x_static,
                                                                    k, H)))  # fmt: skip
-    tried, best = [], None
-    for label, make in starts:
-        u0 = make()
-        if u0 is None:
-            tried.append(f"{label}: the time-domain run diverged")
-            continue
-        u, r, it, ok, Ju = newton(problem, u0, f, tol=tol, max_iter=max_iter)
-        if best is None or ok or r < best[1]:
-            best = (u, r, it, ok, Ju)
-        if ok:
-            break
-        tried.append(f"{label}: residual {r:.3g} after {it} iterations")
+    best, tried = solve_from(problem, starts, f, tol=tol, max_iter=max_iter)
     if best is None or not best[3]:
         if raise_on_failure or best is None:
             raise ConvergenceError(

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ConvergenceError, ParameterTypeError
+from ridelab.errors import ConvergenceError
 from ridelab.model.system import assemble, check_model
 from ridelab.nonlinear.forcing import Excitation, excitation_of, period_samples
 from ridelab.nonlinear.harmonic_balance import (
@@ -29,9 +29,10 @@ from ridelab.nonlinear.harmonic_balance import (
     PeriodicProblem,
     PointData,
     check_harmonics,
+    check_orbit,
     fourier_basis,
-    newton,
     one_blas_thread,
+    solve_from,
     time_domain_coefficients,
 )
 from ridelab.nonlinear.stability import _sorted, default_steps
@@ -260,11 +261,7 @@ def shooting(
     pb = ShootingProblem(lambda p: forcing, f, k, system.outputs(outputs), None, H, steps=steps)
     starts = []
     if initial_guess is not None:
-        if not isinstance(initial_guess, PeriodicOrbit):
-            raise ParameterTypeError(
-                f"initial_guess = {V.short(initial_guess)!r} ({type(initial_guess).__name__}):"
-                " expected a PeriodicOrbit"
-            )
+        check_orbit("initial_guess", initial_guess)
         starts.append(("initial_guess", lambda: pb.from_orbit(initial_guess)))
     x_start = system.initial_state(initial_state)
     if initial_state is None:
@@ -276,18 +273,7 @@ def shooting(
         return None if C is None else pb.from_coefficients(C)
 
     starts.append(("time domain", td))
-    tried, best = [], None
-    for label, make in starts:
-        u0 = make()
-        if u0 is None:
-            tried.append(f"{label}: diverged")
-            continue
-        u, r, it, ok, Ju = newton(pb, u0, f, tol=tol, max_iter=max_iter)
-        if best is None or ok or r < best[1]:
-            best = (u, r, it, ok, Ju)
-        if ok:
-            break
-        tried.append(f"{label}: residual {r:.3g} after {it} iterations")
+    best, tried = solve_from(pb, starts, f, tol=tol, max_iter=max_iter)
     if best is None or (not best[3] and raise_on_failure):
         raise ConvergenceError(
             f"shooting at frequency_hz = {f!r}: Newton did not reach tol = {tol:g} "

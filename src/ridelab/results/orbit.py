@@ -43,6 +43,16 @@ def _complex_split(name: str, mu: np.ndarray, dims) -> dict:
 class _Named:
     """Shared lookups of orbit-like results by state or output name."""
 
+    def _summary_head(self) -> dict:
+        return {
+            "analysis": self.analysis,
+            "model": self.model_name,
+            "speed_m_s": self.speed,
+            "method": self.method,
+            "outputs": list(self.outputs),
+            "units": dict(self.units),
+        }
+
     state_names: tuple[str, ...]
     state_units: tuple[str, ...]
     outputs: tuple[str, ...]
@@ -307,12 +317,7 @@ class PeriodicOrbit(_Named, Result):
         """Scalars: mean and equivalent RMS of every output and state, residual, stability."""
         mf = self.floquet_multipliers
         return {
-            "analysis": self.analysis,
-            "model": self.model_name,
-            "speed_m_s": self.speed,
-            "method": self.method,
-            "outputs": list(self.outputs),
-            "units": dict(self.units),
+            **self._summary_head(),
             "frequency_hz": self.frequency_hz,
             "subharmonic": self.subharmonic,
             "harmonics": self.n_harmonics,
@@ -629,12 +634,7 @@ class Branch(_Named, Result):
     def summary(self) -> dict:
         """Scalars: the range, point counts, stability share, bifurcations, work counters."""
         return {
-            "analysis": self.analysis,
-            "model": self.model_name,
-            "speed_m_s": self.speed,
-            "method": self.method,
-            "outputs": list(self.outputs),
-            "units": dict(self.units),
+            **self._summary_head(),
             "parameter": self.parameter,
             "parameter_unit": self.parameter_unit,
             "start": float(self.values[0]),
