@@ -180,6 +180,14 @@ def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():
     sh = rl.continuation(model, "excitation.amplitude", 0.2, 0.3, method="shooting",
                          shooting_steps=1000, **kw)  # fmt: skip
     np.testing.assert_allclose([b.value for b in sh.bifurcations], pd[0].value, atol=3e-9)
+    # the period-1 orbit written over two forcing periods: the period doubling is a
+    # symmetry-breaking pitchfork there, found by the sign of the augmented determinant
+    embedded = rl.continuation(model, "excitation.amplitude", 0.2, 0.28, harmonics=24,
+                               subharmonic=2, frequency_hz=fz, excitation=exc,
+                               initial_guess=br.orbit(0))  # fmt: skip
+    (bp,) = embedded.bifurcations
+    assert bp.kind == "branch-point" and abs(bp.critical - 1) < 5e-8  # achieved 8e-9
+    assert abs(bp.value - pd[0].value) < 3e-9  # achieved 5e-10
     two = rl.nonlinear.switch_branch(br, pd[0], stop=0.28)
     assert two.subharmonic == 2 and two.values[-1] == pytest.approx(0.28)
     assert two.stable[: len(two) // 2].all()

@@ -153,20 +153,56 @@ class FourierBasis:
         return out
 
     @functools.cached_property
-    def _pair_weights(self) -> np.ndarray:
-        """``W[p·m + q, j] = P[p, j]·G[j, q]`` (m², N)."""
-        W = (self.P[:, None, :] * self.G.T[None, :, :]).reshape(self.m * self.m, self.N)
-        W.flags.writeable = False
-        return W
+    def _product_rule(self):
+        """The Galerkin blocks as sums of the tangents' Fourier sums ``C_k = Σ J cos kθ / N``
+        and ``S_k = Σ J sin kθ / N`` (k = 0 … 2H): the trigonometric product rules
+        (``2 cos aθ cos bθ = cos (a−b)θ + cos (a+b)θ`` …) give each block ``(p, q)`` as
+        ``s₁ K[i₁] + s₂ K[i₂]`` with ``K = [C_0 … C_2H, S_0 … S_2H]``."""
+        H, m = self.H, self.m
+        K = 2 * H + 1
+        k = np.arange(K)
+        W = np.concatenate([np.cos(np.outer(k, self.theta)), np.sin(np.outer(k, self.theta))])
+        W /= self.N
+        i1, i2 = np.zeros((m, m), int), np.zeros((m, m), int)
+        s1, s2 = np.zeros((m, m)), np.zeros((m, m))
+
+        def kind(p):  # (0: constant / 1: cos / 2: sin, harmonic)
+            return (0, 0) if p == 0 else ((1, (p + 1) // 2) if p % 2 else (2, p // 2))
+
+        def S(j):  # index and sign of S_j for a signed j
+            return K + abs(j), float(np.sign(j))
+
+        for p in range(m):
+            rp, a = kind(p)
+            for q in range(m):
+                rq, b = kind(q)
+                w = 1.0 if rp == 0 else 2.0  # the projection's weight
+                if rp == 0 or rq == 0:
+                    c = a + b  # one of them is 0
+                    cos_like = (rp in (0, 1)) and (rq in (0, 1))
+                    i1[p, q], s1[p, q] = (c, w) if cos_like else (K + c, w)
+                elif rp == 1 and rq == 1:
+                    i1[p, q], s1[p, q], i2[p, q], s2[p, q] = abs(a - b), 1.0, a + b, 1.0
+                elif rp == 1 and rq == 2:
+                    j, sg = S(a - b)
+                    i1[p, q], s1[p, q], i2[p, q], s2[p, q] = K + a + b, 1.0, j, -sg
+                elif rp == 2 and rq == 1:
+                    j, sg = S(a - b)
+                    i1[p, q], s1[p, q], i2[p, q], s2[p, q] = K + a + b, 1.0, j, sg
+                else:
+                    i1[p, q], s1[p, q], i2[p, q], s2[p, q] = abs(a - b), 1.0, a + b, -1.0
+        return W, i1, i2, s1[:, :, None], s2[:, :, None]
 
     def galerkin(self, J: np.ndarray) -> np.ndarray:
         """The Galerkin matrix ``Σ_j P_{·j} J_j Γ_{j·}`` of sampled tangents ``J`` (shape
-        (N, n, n)), shape (m·n, m·n) acting on ``C.ravel()`` — one matrix product of the
-        pair weights ``P[p, j]·G[j, q]`` with the sampled tangents."""
+        (N, n, n)), shape (m·n, m·n) acting on ``C.ravel()``: one product for the tangents'
+        Fourier sums up to harmonic 2H, then the product rules (:attr:`_product_rule`)."""
         n = J.shape[1]
         m = self.m
-        B = (self._pair_weights @ J.reshape(self.N, n * n)).reshape(m, m, n, n)
-        return B.transpose(0, 2, 1, 3).reshape(m * n, m * n)
+        W, i1, i2, s1, s2 = self._product_rule
+        Kx = W @ J.reshape(self.N, n * n)
+        B = s1 * Kx[i1] + s2 * Kx[i2]
+        return B.reshape(m, m, n, n).transpose(0, 2, 1, 3).reshape(m * n, m * n)
 
     def amplitudes(self, C: np.ndarray) -> np.ndarray:
         """Harmonic amplitudes of coefficient rows ``C`` (..., m, k): index 0 the mean, then
