@@ -165,6 +165,12 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
     # 9.8e-5 at H = 16, 2.8e-5 at H = 64; at t = 0: 2.7e-6, 4.2e-6)
     assert max(err[64]) < 1e-4
     assert err[64][0] < 0.5 * err[16][0]
+    # the convergence report: the orbit's change from one H to the next shrinks
+    table = rl.nonlinear.harmonic_convergence(car, f, A, harmonics=(8, 16, 32),
+                                              floquet_steps=2000)  # fmt: skip
+    assert list(table.index) == [8, 16, 32] and table["residual"].max() < 1e-10
+    ch = table["change"].to_numpy()
+    assert np.isnan(ch[0]) and ch[2] < ch[1] < 1e-3
 
 
 def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():

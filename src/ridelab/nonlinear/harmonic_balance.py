@@ -73,6 +73,7 @@ __all__ = [
     "Forcing",
     "check_harmonics",
     "one_blas_thread",
+    "harmonic_convergence",
 ]
 
 #: relative residual of a converged HB solution (‖R‖ / ‖ω D C‖)
@@ -802,6 +803,49 @@ def harmonic_balance(
     return PeriodicOrbit.from_point(pt, system=system, forcing=forcing, subharmonic=k,
                                     harmonics=H, method="harmonic-balance",
                                     outputs=problem.outputs)  # fmt: skip
+
+
+def harmonic_convergence(model, frequency_hz: float, amplitude: float | None = None, *,
+                         harmonics=(8, 16, 32, 64), **kwargs):  # fmt: skip
+    """The convergence in H of one orbit (non-smooth laws converge algebraically): the orbit
+    solved with each H in turn, each from the previous one.
+
+    Parameters
+    ----------
+    model, frequency_hz, amplitude
+        As :func:`harmonic_balance` (Hz, m).
+    harmonics : sequence of int
+        The H to try, increasing.
+    **kwargs
+        Passed to :func:`harmonic_balance` (``excitation``, ``speed``, ``initial_state`` …).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per H: ``n_time``, ``residual`` (-), ``return_error`` (-, the time-domain
+        period map's mismatch), ``harmonic_tail`` (-, the largest over states),
+        ``change`` (-, the largest change of a state over the period from the previous H,
+        over its peak-to-peak), ``stable``, ``stability_disagreement`` (-).
+    """
+    import pandas as pd
+
+    rows, prev, guess = [], None, kwargs.pop("initial_guess", None)
+    for H in harmonics:
+        orb = harmonic_balance(model, frequency_hz, amplitude, harmonics=H,
+                               initial_guess=guess, **kwargs)  # fmt: skip
+        t = np.linspace(0.0, orb.period, 4 * max(harmonics) + 1)[:-1]
+        X = orb.evaluate(t)
+        change = np.nan
+        if prev is not None:
+            span = np.maximum(np.ptp(X, axis=0), 1e-300)
+            change = float(np.max(np.abs(X - prev) / span))
+        tail = max(orb.harmonic_tail[n] for n in orb.state_names)
+        rows.append({"harmonics": H, "n_time": orb.t.size, "residual": orb.residual,
+                     "return_error": orb.return_error, "harmonic_tail": tail,
+                     "change": change, "stable": orb.stable,
+                     "stability_disagreement": orb.stability_disagreement})  # fmt: skip
+        prev, guess = X, orb
+    return pd.DataFrame(rows).set_index("harmonics")
 
 
 def _td_start(forcing, x0, k, H):
