@@ -10,9 +10,11 @@
 - the same on the 9-DOF half vehicle with HNES (``hnes-half-vehicle``, 16 states) at 20 m/s
   (wheelbase delay) with H = 8.
 
-Reported: time ratio sweep / continuation, points on the branch (chosen by the step
-control), bifurcations, the share of a Newton step spent in the linear solve and in AFT
-(residual, tangents and Galerkin assembly), and the time in the stability analysis.
+Reported: time ratio sweep / continuation (and with Floquet only, without Hill's
+eigenproblem of the (2H+1)·n Hill matrix, which dominates the half vehicle), points on the
+branch (chosen by the step control), bifurcations, the share of a Newton step spent in the
+linear solve and in AFT (residual, tangents and Galerkin assembly), and the time in the
+stability analysis.
 """
 
 from __future__ import annotations
@@ -41,9 +43,9 @@ CASES = {
 A_ROAD, F_LO, F_HI, N_SWEEP = 0.01, 1.0, 20.0, 141
 
 
-def _continuation(model, speed, H):
+def _continuation(model, speed, H, hill=True):
     return rl.continuation(model, "excitation.frequency_hz", F_LO, F_HI, amplitude=A_ROAD,
-                           harmonics=H, speed=speed)  # fmt: skip
+                           harmonics=H, speed=speed, hill=hill)  # fmt: skip
 
 
 @pytest.mark.parametrize("case", list(CASES))
@@ -62,6 +64,9 @@ def test_continuation_vs_time_domain_sweep(benchmark, case):
     t_sweep = time.perf_counter() - t0
     br = benchmark.pedantic(_continuation, args=(model, speed, H), rounds=1, iterations=1)
     t_cont = benchmark.stats.stats.median
+    t0 = time.perf_counter()
+    _continuation(model, speed, H, hill=False)  # Floquet only (Hill's eigenproblem skipped)
+    t_floquet_only = time.perf_counter() - t0
     st = br.stats
     benchmark.extra_info.update({
         "model": name,
@@ -70,6 +75,7 @@ def test_continuation_vs_time_domain_sweep(benchmark, case):
         "sweep_time_s": t_sweep,
         "continuation_time_s": t_cont,
         "sweep_over_continuation": t_sweep / t_cont,
+        "sweep_over_continuation_floquet_only": t_sweep / t_floquet_only,
         "points_on_branch": len(br),
         "rejected_steps": int(st["rejected_steps"]),
         "newton_steps": int(st["newton_steps"]),
