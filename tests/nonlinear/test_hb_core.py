@@ -181,3 +181,25 @@ def test_subharmonic_orbit_of_a_period_one_response_is_the_embedded_orbit():
     # multipliers over two forcing periods are the squares
     np.testing.assert_allclose(np.sort_complex(two.floquet_multipliers),
                                np.sort_complex(one.floquet_multipliers**2), atol=1e-9)  # fmt: skip
+
+
+def test_a_branch_back_on_an_earlier_point_is_a_closed_loop():
+    import importlib
+    from types import SimpleNamespace
+
+    C = importlib.import_module("ridelab.nonlinear.continuation")
+    eng = C._Engine.__new__(C._Engine)
+    eng.step, eng.su, eng.sp = StepControl(), np.ones(1), 1.0
+
+    def pt(a):  # a point on the unit circle in (u, p)
+        return C._Point(z=None, t=None, s=a, det_sign=1.0, logdet=0.0,
+                        data=SimpleNamespace(u=np.array([np.cos(a)]), p=np.sin(a)))  # fmt: skip
+
+    th = np.linspace(0.0, 2 * np.pi * 1.02, 80)  # once round and a little more
+    pts = [pt(a) for a in th]
+    ds = th[1] - th[0]
+    first_lap = next(i for i in range(5, len(pts)) if eng.closed(pts[: i + 1], ds))
+    assert th[first_lap] == pytest.approx(2 * np.pi, abs=ds)
+    # going back along the same curve is not a loop
+    back = pts[:40] + [pt(a) for a in th[38::-1]]
+    assert not any(eng.closed(back[: i + 1], ds) for i in range(5, len(back)))

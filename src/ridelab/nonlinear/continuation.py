@@ -346,6 +346,25 @@ class _Engine:
         self.st.t_stability += time.perf_counter() - t0
         return _Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet)
 
+    def closed(self, pts, ds) -> bool:
+        """The newest point is back on an earlier one, going the same way (an isola or a
+        closed branch: the continuation would go round again). Compared in the current
+        scales (points are stored unscaled), directions from consecutive points."""
+        b = pts[-1].data
+        P = np.array([p.data.p for p in pts])
+        near = np.flatnonzero(np.abs(P[:-3] - b.p) < 0.5 * ds * self.sp)
+        if near.size == 0:
+            return False
+        zb, zb0 = self.scale(b.u, b.p), self.scale(pts[-2].data.u, pts[-2].data.p)
+        tb = (zb - zb0) / max(np.linalg.norm(zb - zb0), 1e-300)
+        for i in near:
+            zi = self.scale(pts[i].data.u, pts[i].data.p)
+            zn = self.scale(pts[i + 1].data.u, pts[i + 1].data.p)
+            ti = (zn - zi) / max(np.linalg.norm(zn - zi), 1e-300)
+            if np.linalg.norm(zi - zb) < 0.5 * ds and ti @ tb > 0.9:
+                return True
+        return False
+
     # --- the loop ------------------------------------------------------------------------
     def run(self, u0, p0, p_stop, *, t_ref=None, first_iterations=0, lo=None, hi=None,
             positive=False, progress=None, skip_first_bp=False):  # fmt: skip
@@ -380,7 +399,11 @@ class _Engine:
             z, it, okc, Ru, Rp, r = self.correct(z_pred, a.t)
             moved = np.linalg.norm(z - z_pred) if okc else np.inf
             t_new = None
-            if okc and moved <= max(ds, 10 * step.minimum):
+            # a corrector that moves further than the step, or needs many iterations, may
+            # have jumped to another branch: retry with a shorter step
+            small = ds <= 4 * step.minimum
+            okc = okc and (moved <= ds or small) and (it <= 2 * step.target_iterations or small)
+            if okc:
                 t_new, sign, logdet = self.tangent(Ru, Rp, a.t)
                 angle = float(np.arccos(np.clip(t_new @ a.t, -1.0, 1.0)))
                 if angle > step.max_angle and ds > 2 * step.minimum:
@@ -425,6 +448,9 @@ class _Engine:
                 break
             if pb_ < lo - margin or pb_ > hi + margin or (positive and pb_ <= 0):
                 termination = "left the range"
+                break
+            if len(pts) > 4 and self.closed(pts, ds):
+                termination = "closed loop"
                 break
             fac = float(np.clip(step.target_iterations / max(it, 1), 0.5, 2.0))
             if t_new is not None and np.arccos(np.clip(b.t @ a.t, -1, 1)) > 0.5 * step.max_angle:

@@ -438,7 +438,8 @@ class Branch(_Named, Result):
     bifurcations : tuple of Bifurcation
     termination : str
         Why the continuation stopped: ``"reached stop"``, ``"step size underflow"``,
-        ``"max points"``, ``"left the range"``.
+        ``"max points"``, ``"left the range"``, ``"closed loop"`` (back on an earlier point:
+        an isola).
     stats : mapping
         Work counters: points, rejected steps, Newton steps, time in the linear solves and in
         AFT (s).
