@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
@@ -214,6 +214,8 @@ class Family:
 
 @dataclass
 class _Point:
+    """A point of the branch being followed (scaled variables of the engine)."""
+
     z: np.ndarray  # scaled (û, p̂)
     t: np.ndarray  # unit tangent (scaled)
     s: float  # arclength
@@ -225,6 +227,8 @@ class _Point:
 
 @dataclass
 class _Stats:
+    """Work counters (times in s)."""
+
     newton: int = 0
     rejected: int = 0
     t_aft: float = 0.0
@@ -232,14 +236,13 @@ class _Stats:
     t_stability: float = 0.0
     t_locate: float = 0.0
     t_total: float = 0.0
-    extra: dict = field(default_factory=dict)
 
 
 class _Engine:
     """The continuation of one problem in scaled variables (module docstring)."""
 
     def __init__(self, problem: PeriodicProblem, sp: float, step: StepControl,
-                 locate: str, floquet_only_for_location: bool = True) -> None:  # fmt: skip
+                 locate: str) -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
         self.st = _Stats()
         self.su = None
@@ -412,8 +415,8 @@ class _Engine:
                 self.st.rejected += 1
                 ds *= 0.5
                 if ds < step.minimum:
-                    u, p = self.unscale(z)
-                    Rf, okf = self.pb.residual(u, p)
+                    # report the last iterate (the predictor if it diverged), not converged
+                    u, p = self.unscale(z if np.all(np.isfinite(z)) else z_pred)
                     data = self.pb.point(u, p, it, False, None, hill=False, stability=False)
                     pts.append(_Point(z=z, t=a.t, s=a.s + ds, data=data, det_sign=a.det_sign,
                                       logdet=a.logdet, status="not-converged"))  # fmt: skip
@@ -810,8 +813,7 @@ def _branch(ctx, pb, eng, pts, bifs, term, *, subharmonic, harmonics):
         return_error=np.array([d.return_error for d in D]),
         bifurcations=sorted(bifs, key=lambda b: b.arclength), termination=term, stats=stats,
         model_name=ctx.model.name, speed=system.speed,
-        excitation=describe_excitation(fam.at(pts[0].data.p).excitation)
-        if fam.excitation is not None or fam.kind == "amplitude" else "",
+        excitation=describe_excitation(fam.at(pts[0].data.p).excitation),
         context=ctx,
     )  # fmt: skip
 
