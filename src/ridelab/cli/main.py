@@ -70,11 +70,12 @@ def _main(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import reproduce, road, simulate
+    from ridelab.cli import hbm, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
     reproduce.register(app)
+    hbm.register(app)
 
 
 _register_subcommands()

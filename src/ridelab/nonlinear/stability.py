@@ -1,0 +1,413 @@
+"""Stability of periodic orbits two ways, and the test functions of their bifurcations.
+
+Floquet (the reference)
+    The monodromy matrix ``Φ = ∂x(T)/∂x(0)`` of the compiled kernel's tangent dynamics
+    (:meth:`ridelab.kernels.Kernel.monodromy`: RK4 with the variational equation, every
+    column by central differences of the compiled right-hand side in the RK4 stages), started
+    at the orbit's state at t = 0 and integrated over the orbit period (``k`` forcing periods:
+    ``Φ = Φ_k ⋯ Φ_1``). Its eigenvalues are the Floquet multipliers; an orbit is stable when
+    every ``|μ| < 1`` (a forced system has no trivial multiplier).
+
+Hill
+    The HB Jacobian gives Hill's matrix for free: a perturbation ``e^{λt} p(t)`` of the orbit
+    with ``p`` T-periodic satisfies ``(G − ω D⊗I) p̂ = λ p̂``, i.e. ``λ`` are the eigenvalues
+    of ``−∂R/∂C``. Of the ``(2H+1)·n`` eigenvalues only ``n`` are Floquet exponents; the others
+    are copies shifted by ``i·hω`` (and, far from the centre, truncation artefacts). The
+    selection follows Lazarus & Thomas (2010): the physically meaningful eigenvalues have the
+    eigenvectors concentrated on the lowest harmonics, so the candidates are ranked by the
+    energy-weighted mean harmonic index of their eigenvectors and taken in that order,
+    skipping a candidate that is a shifted copy of one already taken (same multiplier,
+    imaginary parts an integer multiple of ω apart). The multipliers are ``exp(λT)``.
+
+The two sets are matched by an optimal assignment and their largest distance is reported
+(``stability_disagreement``): it measures the truncation of HB (Hill converges with H), or an
+integration that is too coarse (Floquet converges with the RK4 steps).
+
+Non-smooth elements
+    Every law of the registry is continuous in the state (lift-off: the contact force goes to
+    zero continuously; asymmetric dampers: the same force at ``δ̇ = 0`` from both sides; bump
+    stops, Bouc–Wen's ``|δ̇|``), so the vector field is continuous and piecewise smooth and the
+    saltation matrix at a switching surface is the identity: the variational equation with the
+    one-sided tangents is the exact monodromy. The kernel's central differences straddle a
+    switch only in the RK4 stages within ``eps`` of it, where they use the average of the two
+    one-sided tangents (a regularized tangent); the error that introduces is O(eps·h) per
+    crossing and it vanishes as the steps are refined. No saltation correction is applied
+    (none is needed for continuous fields; impacts are not modelled by any element).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import linear_sum_assignment
+
+from ridelab.nonlinear.forcing import period_samples
+
+__all__ = [
+    "default_steps",
+    "monodromy",
+    "floquet",
+    "hill",
+    "compare",
+    "indicators",
+    "crossings",
+    "is_stable",
+]
+
+#: RK4 step rule of the monodromy integration: |λ|_max · h <= this (multipliers to ~3e-9)
+STEP_RATE = 0.02
+MIN_STEPS = 200
+#: a multiplier with |Im μ| <= this · |μ| is real
+REAL_TOL = 1e-7
+
+
+def default_steps(system, frequency_hz: float) -> int:
+    """RK4 steps per forcing period: ``|λ|_max·h <= 0.02`` (``|λ|_max`` the fastest rate of
+    the system linearized about its equilibrium), at least 200."""
+    rate = system.highest_rate()
+    return int(max(MIN_STEPS, np.ceil(rate / frequency_hz / STEP_RATE)))
+
+
+def monodromy(forcing, x0, subharmonic: int = 1, steps: int | None = None):
+    """The monodromy matrix over ``subharmonic`` forcing periods from ``x0``:
+    ``(status, x(T), Φ)`` (status 0 ok, else the kernel status of the failed period)."""
+    s = forcing.system
+    f = forcing.frequency_hz
+    steps = default_steps(s, f) if steps is None else int(steps)
+    R, RD, L = period_samples(s, forcing.excitation, f, steps)
+    x = np.asarray(x0, float)
+    Phi = np.eye(s.n_x)
+    for _ in range(subharmonic):
+        st, xT, P = s.kernel.monodromy(x, steps, 1.0 / f, R, RD, L)
+        if st != 0:
+            return st, xT, Phi
+        Phi = P @ Phi
+        x = xT
+    return 0, x, Phi
+
+
+def _sorted(mu: np.ndarray) -> np.ndarray:
+    mu = np.asarray(mu, complex)
+    return mu[np.lexsort((-mu.imag, -np.abs(mu)))]
+
+
+def floquet(forcing, x0, subharmonic: int = 1, steps: int | None = None):
+    """Floquet multipliers of the orbit through ``x0`` (by decreasing modulus):
+    ``(status, multipliers, x(T))``."""
+    st, xT, Phi = monodromy(forcing, x0, subharmonic, steps)
+    if st != 0:
+        return st, np.zeros(0, complex), xT
+    return 0, _sorted(np.linalg.eigvals(Phi)), xT
+
+
+def hill(Ju: np.ndarray, omega: float, n: int, basis) -> np.ndarray:
+    """Floquet multipliers by Hill's method from the HB Jacobian ``Ju`` (module docstring),
+    by decreasing modulus.
+
+    Parameters
+    ----------
+    Ju : ndarray, shape (m·n, m·n)
+        ``∂R/∂C`` of the HB equations (``C.ravel()``, harmonic-major).
+    omega : float
+        Orbit angular frequency, rad/s.
+    n : int
+        States per harmonic.
+    basis : FourierBasis
+    """
+    lam, vec = sla.eig(-Ju, check_finite=False)
+    w = np.abs(vec.reshape(basis.m, n, -1)) ** 2
+    w = w.sum(axis=1)  # (m, n_eig) energy per coefficient row
+    mean_index = (basis.index @ w) / np.maximum(w.sum(axis=0), 1e-300)
+    order = np.argsort(mean_index, kind="stable")
+    period = 2 * np.pi / omega
+    chosen: list[complex] = []
+    for i in order:
+        li = lam[i]
+        mi = np.exp(li * period)
+        dup = False
+        for lj in chosen:
+            # a copy shifted by i·hω (h != 0): the same multiplier, to the truncation error
+            # (copies deviate by < 1e-4 of ω in the cases measured; a conjugate partner of a
+            # nearly real multiplier sits at 2·Im λ/ω, which must not be taken for a copy)
+            shift = (li.imag - lj.imag) / omega
+            mj = np.exp(lj * period)
+            if (round(shift) != 0 and abs(shift - round(shift)) < 5e-4
+                    and abs(mi - mj) <= 2e-3 * abs(mj) + 1e-300):  # fmt: skip
+                dup = True
+                break
+        if not dup:
+            chosen.append(li)
+        if len(chosen) == n:
+            break
+    return _sorted(np.exp(np.array(chosen) * period))
+
+
+def compare(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance between two multiplier sets matched by an optimal assignment (NaN
+    when either is empty)."""
+    if a.size == 0 or b.size == 0 or a.size != b.size:
+        return float("nan")
+    cost = np.abs(a[:, None] - b[None, :])
+    r, c = linear_sum_assignment(cost)
+    return float(cost[r, c].max())
+
+
+def is_stable(mu: np.ndarray) -> bool:
+    """Every multiplier strictly inside the unit circle."""
+    return bool(mu.size) and bool(np.all(np.abs(mu) < 1.0))
+
+
+def _root(x: complex, k: int) -> float:
+    """``sign(Re x)·|x|^(1/k)``: a sign-preserving, moderately scaled test value."""
+    v = float(np.real(x))
+    return float(np.sign(v) * abs(v) ** (1.0 / max(k, 1)))
+
+
+def indicators(mu: np.ndarray) -> dict:
+    """The bifurcation test functions of a multiplier set (symmetric functions of the
+    multipliers, hence smooth along a branch whatever the eigenvalue order).
+
+    Returns
+    -------
+    dict
+        ``plus``: ``Π(1 − μ) = det(I − Φ)`` (changes sign when a real multiplier crosses +1:
+        fold or branch point); ``minus``: ``Π(1 + μ) = det(I + Φ)`` (crosses −1: period
+        doubling); ``ns``: ``Π_{i<j}(μ_i μ_j − 1)`` (the bialternate product: a complex pair
+        crossing the unit circle, or a neutral saddle) — each as ``sign·|·|^(1/K)`` over its
+        K factors; ``unstable``: the number of multipliers with ``|μ| > 1``;
+        ``unstable_complex``: those with a non-zero imaginary part.
+    """
+    mu = np.asarray(mu, complex)
+    n = mu.size
+    a = np.abs(mu)
+    cplx = np.abs(mu.imag) > REAL_TOL * np.maximum(a, 1e-300)
+    iu = np.triu_indices(n, 1)
+    pair = mu[iu[0]] * mu[iu[1]] - 1.0
+    return {
+        "plus": _root(np.prod(1.0 - mu), n),
+        "minus": _root(np.prod(1.0 + mu), n),
+        "ns": _root(np.prod(pair), pair.size),
+        "unstable": int(np.sum(a > 1.0)),
+        "unstable_complex": int(np.sum(cplx & (a > 1.0))),
+    }
+
+
+def crossings(mu_a: np.ndarray, mu_b: np.ndarray) -> list[str]:
+    """Kinds of multiplier crossings between two consecutive orbits: ``"plus"`` (a real
+    multiplier through +1), ``"minus"`` (through −1), ``"ns"`` (a complex pair through the
+    unit circle: the bialternate product changes sign and so does the number of unstable
+    complex multipliers, which excludes neutral saddles)."""
+    if mu_a.size == 0 or mu_b.size == 0:
+        return []
+    ta, tb = indicators(mu_a), indicators(mu_b)
+    out = []
+    for key in ("plus", "minus"):
+        if np.sign(ta[key]) != np.sign(tb[key]):
+            out.append(key)
+    if (np.sign(ta["ns"]) != np.sign(tb["ns"])
+            and ta["unstable_complex"] != tb["unstable_complex"]):  # fmt: skip
+        out.append("ns")
+    return out
+
+
+# --- bifurcation location on a branch (the continuation engine's points) -----------------
+def multipliers_of(data) -> np.ndarray:
+    """Floquet multipliers of a point (Hill's where Floquet was not computed)."""
+    return data.floquet if data.floquet.size else data.hill
+
+
+#: events each crossing kind accounts for in the count of unstable multipliers
+_EVENT_SIZE = {"plus": 1, "minus": 1, "ns": 2}
+
+
+def _test(kind):
+    return lambda pt: indicators(multipliers_of(pt.data))[kind]
+
+
+def detect(eng, a, b, index: int, skip_bp: bool = False, depth: int = 0) -> list:
+    """The bifurcations between consecutive points ``a`` and ``b`` of the engine ``eng``
+    (:class:`ridelab.nonlinear.continuation._Engine`), located (module
+    :mod:`ridelab.nonlinear.continuation`).
+
+    When the change in the number of unstable multipliers is more than the detected
+    crossings account for (two pairs crossing in one step, whose test functions flip twice),
+    the segment is split at its corrected midpoint and each half is examined (up to 6
+    levels)."""
+    mu_a, mu_b = multipliers_of(a.data), multipliers_of(b.data)
+    kinds = crossings(mu_a, mu_b)
+    if mu_a.size and mu_b.size and depth < 6:
+        du = abs(indicators(mu_b)["unstable"] - indicators(mu_a)["unstable"])
+        if du > sum(_EVENT_SIZE[k] for k in kinds) or len(kinds) > 1:
+            sigma_b = float(a.t @ (b.z - a.z))
+            c = point_at(eng, a, b, 0.5 * sigma_b, sigma_b)
+            if c is not None:
+                return (detect(eng, a, c, index, skip_bp, depth + 1)
+                        + detect(eng, c, b, index, skip_bp, depth + 1))  # fmt: skip
+    out = []
+    fold = np.sign(a.t[-1]) != np.sign(b.t[-1]) and a.t[-1] != 0.0
+    if fold:
+        out.append(locate_fold(eng, a, b, index))
+    elif a.det_sign != b.det_sign and not skip_bp:
+        out.append(locate_by(eng, a, b, index, "branch-point", g_det(a)))
+    for kind in kinds:
+        if kind == "minus":
+            out.append(locate_by(eng, a, b, index, "period-doubling", _test("minus")))
+        elif kind == "ns":
+            out.append(locate_by(eng, a, b, index, "neimark-sacker", _test("ns")))
+    return out
+
+
+def g_det(a):
+    """Test function of branch points: the augmented Jacobian's determinant relative to
+    ``a``'s."""
+    ref = a.logdet
+
+    def g(pt):
+        return pt.det_sign * np.exp(np.clip(pt.logdet - ref, -700, 700))
+
+    return g
+
+def point_at(eng, a, b, sigma: float, sigma_b: float, hill=False):
+    """The corrected point at arclength ``sigma`` from ``a`` towards ``b`` (None when the
+    corrector fails or lands on another part of the branch)."""
+    z_pred = a.z + sigma * a.t
+    z_start = a.z + (sigma / sigma_b) * (b.z - a.z)
+    z, it, ok, Ru, Rp, r = eng.correct(z_pred, a.t, z_start)
+    if not ok or np.linalg.norm(z - z_start) > 0.5 * np.linalg.norm(b.z - a.z):
+        return None  # not converged, or onto another part of the branch
+    return eng.make_point(z, a.t, it, Ru, Rp, a.s + sigma, hill=hill)
+
+def locate_by(eng, a, b, index, kind, g, max_iter=40):
+    """Regula falsi (Illinois) on ``g`` along the arclength between points a and b."""
+    sigma_b = float(a.t @ (b.z - a.z))
+    lo, hi, glo, ghi = 0.0, sigma_b, g(a), g(b)
+    best, conv, side, prev = (b if abs(ghi) < abs(glo) else a), False, 0, None
+    tol = 1e-10 * abs(sigma_b)
+    for _ in range(max_iter):
+        if not (np.isfinite(glo) and np.isfinite(ghi)) or np.sign(glo) == np.sign(ghi):
+            break
+        sig = (lo * ghi - hi * glo) / (ghi - glo)
+        pt = point_at(eng, a, b, sig, sigma_b)
+        if pt is None:
+            break
+        gs, best = g(pt), pt
+        if gs == 0.0 or (prev is not None and abs(sig - prev) <= tol):
+            conv = True
+            break
+        prev = sig
+        if np.sign(gs) == np.sign(ghi):
+            hi, ghi = sig, gs
+            if side == 1:
+                glo *= 0.5
+            side = 1
+        else:
+            lo, glo = sig, gs
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        if abs(hi - lo) <= tol:
+            conv = True
+            break
+    return bifurcation(eng, kind, best, index, "bisection", conv)
+
+def locate_fold(eng, a, b, index: int):
+    """A fold between ``a`` and ``b``: the minimally extended system (regula falsi on the
+    tangent's parameter component when it fails or with ``locate_folds="bisection"``)."""
+    if eng.locate == "bisection":
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    start = a if abs(a.t[-1]) < abs(b.t[-1]) else b
+    res = extended_fold(eng, start)
+    if res is None:
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    z, Ru, Rp, rr = res
+    pt = eng.make_point(z, start.t, 0, Ru, Rp, a.s + float(a.t @ (z - a.z)), hill=True)
+    bif = bifurcation(eng, "fold", pt, index, "minimally-extended-system", True)
+    return bif
+
+def extended_fold(eng, start, max_iter: int = 25):
+    """Newton on the minimally extended system ``R = 0, g = 0`` in scaled variables."""
+    z = start.z.copy()
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    As = Ru * eng.su
+    U, sv, Vt = np.linalg.svd(As)
+    bvec, cvec = U[:, -1], Vt[-1]
+    n = As.shape[0]
+    h = 1e-6
+    for _ in range(max_iter):
+        As = Ru * eng.su
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n], M[n, :n] = As, bvec, cvec
+        e = np.zeros(n + 1)
+        e[-1] = 1.0
+        try:
+            lu = sla.lu_factor(M, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        vg = sla.lu_solve(lu, e, check_finite=False)
+        wg = sla.lu_solve(lu, e, trans=1, check_finite=False)
+        v, g, w = vg[:n], vg[n], wg[:n]
+        dz = np.concatenate([v, [0.0]])
+        Jp = jac_scaled(eng, z + h * dz)
+        Jm = jac_scaled(eng, z - h * dz)
+        if Jp is None or Jm is None:
+            return None
+        gz = -(Jp.T @ w - Jm.T @ w) / (2 * h)
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n], A[:n, n] = As, Rp * eng.sp
+        A[n] = gz
+        rhs = -np.concatenate([R, [g]])
+        t0 = time.perf_counter()
+        try:
+            step = np.linalg.solve(A, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        eng.st.t_solve += time.perf_counter() - t0
+        eng.st.newton += 1
+        z = z + step
+        u, p = eng.unscale(z)
+        R, Ru, Rp, ok = eng._lin(u, p)
+        r = eng._rel(R, u, p, ok)
+        if not np.isfinite(r) or np.linalg.norm(z - start.z) > 10 * (
+                eng.step.maximum + 1e-300):  # fmt: skip
+            return None
+        # converged: the orbit balanced and the parameter settled (the state along the null
+        # vector is fixed only by g = 0, whose finite-difference gradient leaves ~1e-8 noise)
+        if (r <= eng.step.tol and abs(step[-1]) <= 1e-12 * max(1.0, abs(z[-1]))
+                and np.linalg.norm(step) <= 1e-6):  # fmt: skip
+            return z, Ru, Rp, r
+    return None
+
+def jac_scaled(eng, z):
+    """``[R_u·s_u, R_p·s_p]`` at scaled ``z`` (None when the rhs fails)."""
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    if not ok:
+        return None
+    J = np.empty((Ru.shape[0], Ru.shape[1] + 1))
+    J[:, :-1], J[:, -1] = Ru * eng.su, Rp * eng.sp
+    return J
+
+def bifurcation(eng, kind, pt, index, located_by, converged):
+    """The :class:`~ridelab.results.orbit.Bifurcation` record of a located point."""
+    from ridelab.results.orbit import Bifurcation
+
+    d = pt.data
+    mu = multipliers_of(d)
+    if kind == "period-doubling":
+        crit = mu[np.argmin(np.abs(mu + 1.0))] if mu.size else np.nan
+    elif kind == "neimark-sacker":
+        cplx = np.abs(mu.imag) > REAL_TOL * np.abs(mu)
+        cand = mu[cplx] if cplx.any() else mu
+        crit = cand[np.argmin(np.abs(np.abs(cand) - 1.0))] if cand.size else np.nan
+    else:
+        crit = mu[np.argmin(np.abs(mu - 1.0))] if mu.size else np.nan
+    return Bifurcation(
+        kind=kind, value=float(d.p), index=int(index), arclength=float(pt.s),
+        state=d.x0, coefficients=d.coefficients, multipliers=d.floquet,
+        hill_multipliers=d.hill, critical=complex(crit), located_by=located_by,
+        converged=bool(converged), residual=float(d.residual),
+    )  # fmt: skip
+
