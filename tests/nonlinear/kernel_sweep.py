@@ -53,7 +53,7 @@ def _one_direction(system, excitation, values, *, transient, recorded, steps, ha
             outputs=outputs,
         )  # fmt: skip
         assert st == 0, f"the sweep diverged at {f} Hz"
-        sig = np.concatenate([X, Y], axis=1)
+        sig = np.concatenate([X, Y.T], axis=1)
         F = np.fft.rfft(sig, axis=0) / sig.shape[0]
         bins = recorded * np.arange(harmonics + 1)
         A = 2 * np.abs(F[bins])

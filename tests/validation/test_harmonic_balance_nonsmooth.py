@@ -149,7 +149,7 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
     # the wheel is in the air for a tenth of the period
     Y, _ = system.kernel.signals(X, *period_samples(system, HarmonicRoad(A), f, steps)[:2], 2,
                                  outputs=["tyre_force"])  # fmt: skip
-    air = float(np.mean(Y[:, 0] <= 0.0))
+    air = float(np.mean(Y[0] <= 0.0))
     assert 0.05 < air < 0.2
     sh = rl.nonlinear.shooting(car, f, A, steps=steps)
     assert sh.stable

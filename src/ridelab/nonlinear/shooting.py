@@ -80,14 +80,14 @@ class ShootingProblem(PeriodicProblem):
         return forcing, steps, period_samples(forcing.system, forcing.excitation, f, steps)
 
     def orbit(self, u, p, outputs=None):
-        """One orbit period from ``u``: ``(status, x(T), X samples (k·steps, n_x), Y)``."""
+        """One orbit period from ``u``: ``(status, x(T), X samples (k·steps, n_x), Y (k·steps, n_out))``."""
         forcing, steps, (R, RD, L) = self._setup(p)
         k = forcing.system.kernel
         st, _, _, X, Y, _, xl = k.periodic(
             np.asarray(u, float), self.k, steps, 1.0 / forcing.frequency_hz, R, RD, L,
             record_from=0, outputs=outputs,
         )  # fmt: skip
-        return st, xl, X, Y
+        return st, xl, X, Y.T
 
     def _amp(self, X):
         b = fourier_basis(min(self.H, (X.shape[0] - 1) // 2), X.shape[0])
