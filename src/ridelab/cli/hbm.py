@@ -9,7 +9,7 @@ from pathlib import Path
 
 import typer
 
-from ridelab.cli._common import fail, model_from_cli
+from ridelab.cli._common import guarded, model_from_cli, output_folder, progress_reporter
 
 __all__ = ["register", "hbm_cmd", "run_hbm"]
 
@@ -102,13 +102,20 @@ def hbm_cmd(
 ) -> None:
     """Harmonic-balance continuation with Floquet/Hill stability and bifurcations: CSV,
     NetCDF and a PNG of the branch with the forward/backward time-domain sweep over it."""
-    try:
-        model = model_from_cli(preset, set_)
+    model = model_from_cli(preset, set_)
+    output_folder(out)
+    span = abs(stop - start) or 1.0
+    with progress_reporter("of the parameter range", enabled=not as_json) as report:
+
+        def progress(value: float) -> None:
+            if report is not None:
+                done = min(abs(value - start), span)
+                report(f"{parameter} = {value:.6g}", round(1000 * done / span), 1000)
+
         summary = run_hbm(model, out, start=start, stop=stop, parameter=parameter,
                           amplitude=amplitude, frequency_hz=frequency, harmonics=harmonics,
-                          method=method, speed=speed, sweep_points=sweep)  # fmt: skip
-    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        fail(exc)
+                          method=method, speed=speed, sweep_points=sweep,
+                          progress=progress)  # fmt: skip
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
         return
@@ -124,4 +131,4 @@ def hbm_cmd(
 
 def register(app: typer.Typer) -> None:
     """Add ``hbm`` to a Typer app."""
-    app.command("hbm")(hbm_cmd)
+    app.command("hbm")(guarded(hbm_cmd))

@@ -38,6 +38,8 @@ class _MainGroup(RidelabGroup):
         "schema",
         "run",
         "reproduce",
+        "hbm",
+        "kernel",
         "demo",
     )
 
@@ -70,12 +72,13 @@ def _main(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import hbm, reproduce, road, simulate
+    from ridelab.cli import hbm, kernel, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
     reproduce.register(app)
     hbm.register(app)
+    kernel.register(app)
 
 
 _register_subcommands()
