@@ -102,7 +102,7 @@ class Structure:
 
 
 #: bump when the generated code changes shape (part of the cache key)
-_GENERATOR_VERSION = "1"
+_GENERATOR_VERSION = "2"  # 2: nogil (threads run kernels side by side)
 
 
 def structure_of(system) -> Structure:
@@ -185,7 +185,7 @@ def generate_source(structure: Structure) -> str:
         k = _KIND_BY_CODE[c]
         emit(f"from {k.law.__module__} import {k.law.__name__} as _law_{c}")
     emit("")
-    emit('_JIT = dict(cache=True, error_model="numpy")')
+    emit('_JIT = dict(cache=True, error_model="numpy", nogil=True)')
     for c in codes:
         emit(f'law_{c} = njit(inline="always", **_JIT)(_law_{c})')
     emit("")

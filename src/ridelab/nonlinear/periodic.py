@@ -1,0 +1,471 @@
+"""One periodic steady state under harmonic forcing: :func:`periodic_response`.
+
+The building blocks here (:class:`PeriodicOptions`, :func:`prepare`, :func:`steady_state`) are
+shared by the sweeps (:mod:`ridelab.nonlinear.sweep`), the regime maps and the basins; every
+integration runs in the compiled stroboscopic primitive
+(:meth:`ridelab.kernels.Kernel.periodic`) of the assembled system — the forcing is sampled once
+at the RK4 nodes of one period and reused every period, so the forcing clock restarts exactly
+at ``t = kT`` however long the run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ridelab import validation as V
+from ridelab.errors import DivergenceError, IntegrationError, ParameterError
+from ridelab.kernels import STATUS
+from ridelab.model.system import AssembledSystem, assemble, check_model
+from ridelab.nonlinear.classify import classify
+from ridelab.nonlinear.forcing import (
+    Excitation,
+    HarmonicForce,
+    HarmonicRoad,
+    excitation_of,
+    period_samples,
+)
+from ridelab.nonlinear.lyapunov import lle_estimate
+from ridelab.results.periodic import PeriodicResult
+
+__all__ = ["periodic_response", "PeriodicOptions", "prepare", "steady_state", "Problem",
+           "SteadyState", "describe_excitation"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class PeriodicOptions:
+    """How a steady state is computed and classified (validated on construction).
+
+    Parameters
+    ----------
+    transient_periods : int
+        Forcing periods integrated and discarded before recording (>= 0).
+    record_periods : int
+        Periods recorded: the Poincaré section, the histories, the harmonics (>= 2).
+    steps_per_period : int
+        RK4 steps per forcing period (>= 16).
+    samples_per_period : int, optional
+        Recorded samples per period (a divisor of ``steps_per_period``; default every step).
+    lyapunov : bool
+        Integrate the tangent vector over the recorded periods for the largest Lyapunov
+        exponent (about 1.5× the cost of those periods).
+    max_period : int
+        Largest k of a period-k orbit looked for (>= 1).
+    section_tol : float
+        Largest relative spread of a period-k section, - (> 0).
+    lle_zero : float
+        Half-width of the zero band of ``λ·T`` (per period), - (> 0).
+    n_harmonics : int
+        Harmonics of f/k reported per quantity (>= 1; fewer if the sampling cannot resolve
+        them).
+    divergence_limit : float
+        Largest accepted modulus of any state (state units, > 0).
+    """
+
+    transient_periods: int = 300
+    record_periods: int = 100
+    steps_per_period: int = 200
+    samples_per_period: int | None = None
+    lyapunov: bool = True
+    max_period: int = 16
+    section_tol: float = 1e-4
+    lle_zero: float = 0.02
+    n_harmonics: int = 16
+    divergence_limit: float = 1e3
+
+    def __post_init__(self) -> None:
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        set_("transient_periods", V.integer("transient_periods", self.transient_periods, 0))
+        set_("record_periods", V.integer("record_periods", self.record_periods, 2))
+        set_("steps_per_period", V.integer("steps_per_period", self.steps_per_period, 16))
+        spp = self.samples_per_period
+        spp = self.steps_per_period if spp is None else V.integer("samples_per_period", spp, 4)
+        if self.steps_per_period % spp:
+            raise ParameterError(
+                f"samples_per_period = {spp!r}: must divide steps_per_period = "
+                f"{self.steps_per_period} (record every steps_per_period/samples_per_period-th "
+                "step)"
+            )
+        set_("samples_per_period", spp)
+        set_("lyapunov", V.boolean("lyapunov", self.lyapunov))
+        set_("max_period", V.integer("max_period", self.max_period, 1))
+        set_("section_tol", V.real("section_tol", self.section_tol, "-", "positive"))
+        set_("lle_zero", V.real("lle_zero", self.lle_zero, "-", "positive"))
+        set_("n_harmonics", V.integer("n_harmonics", self.n_harmonics, 1))
+        set_("divergence_limit", V.real("divergence_limit", self.divergence_limit, "state units",
+                                        "positive"))  # fmt: skip
+
+    @property
+    def out_every(self) -> int:
+        return self.steps_per_period // self.samples_per_period
+
+    @property
+    def n_periods(self) -> int:
+        return self.transient_periods + self.record_periods
+
+
+def describe_excitation(exc: Excitation) -> str:
+    """A one-line description of an excitation."""
+    if isinstance(exc, HarmonicRoad):
+        return f"harmonic road A = {exc.amplitude:g} m, phase {exc.phase:g} rad at every wheel"
+    return (
+        f"harmonic force {exc.amplitude_n:g} N at {exc.port}, phase {exc.phase:g} rad"
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """A system, its forcing and a start: what one steady-state integration needs."""
+
+    system: AssembledSystem
+    excitation: Excitation
+    frequency_hz: float
+    x0: np.ndarray
+    options: PeriodicOptions
+    outputs: tuple[str, ...]
+    samples: tuple = field(repr=False, default=())
+
+    @property
+    def period_s(self) -> float:
+        return 1.0 / self.frequency_hz
+
+    def with_start(self, x0) -> Problem:
+        return Problem(self.system, self.excitation, self.frequency_hz, np.asarray(x0, float),
+                       self.options, self.outputs, self.samples)  # fmt: skip
+
+    def failure(self, status: int, period: int, x) -> IntegrationError:
+        """The exception of a failed integration, with the time and the state."""
+        T = self.period_s
+        what = STATUS.get(int(status), "failure")
+        pairs = ", ".join(f"{n} = {v:.4g}" for n, v in
+                          zip(self.system.state_names, np.asarray(x), strict=False))  # fmt: skip
+        cls = DivergenceError if status in (1, 2) else IntegrationError
+        err = cls(
+            f"periodic response of {self.system.model.name!r} at f = {self.frequency_hz:g} Hz "
+            f"({describe_excitation(self.excitation)}): {what} in period {period} "
+            f"(t = {period * T:.6g} … {(period + 1) * T:.6g} s, divergence limit "
+            f"{self.options.divergence_limit:g}); state: {pairs}. The motion escapes (e.g. "
+            "over a softening spring's barrier): a smaller amplitude or another initial state; "
+            "or steps_per_period too small"
+        )
+        err.t = period * T
+        err.period = int(period)
+        err.state = dict(zip(self.system.state_names, map(float, np.asarray(x)), strict=False))
+        return err
+
+
+def check_frequency(name: str, value) -> float:
+    return V.real(name, value, "Hz", "positive")
+
+
+def prepare(
+    model,
+    frequency_hz,
+    amplitude=None,
+    *,
+    excitation=None,
+    phase: float = 0.0,
+    speed: float = 0.0,
+    initial_state=None,
+    outputs=None,
+    options: PeriodicOptions,
+    system: AssembledSystem | None = None,
+) -> Problem:
+    """Validate the arguments of one steady state and sample its forcing."""
+    if system is None:
+        check_model(model)
+        system = assemble(model, speed=V.real("speed", speed, "m/s", "nonnegative"),
+                          require_stable=False)  # fmt: skip
+    f = check_frequency("frequency_hz", frequency_hz)
+    if excitation is not None and amplitude is not None:
+        raise ParameterError(
+            f"amplitude = {amplitude!r} and excitation = {excitation!r}: give one of them (the "
+            "amplitude belongs to the excitation)"
+        )
+    if excitation is not None and phase != 0.0:
+        raise ParameterError(
+            f"phase = {phase!r} with excitation = {excitation!r}: give the phase in the "
+            "excitation"
+        )
+    if excitation is None and amplitude is not None:
+        excitation = HarmonicRoad(V.real("amplitude", amplitude, "m", "nonnegative"),
+                                  V.real("phase", phase, "rad"))  # fmt: skip
+    exc = excitation_of(excitation, amplitude)
+    if isinstance(exc, HarmonicForce):
+        from ridelab.nonlinear.forcing import _force_vector
+
+        _force_vector(system, exc)  # the port must exist and not involve the road
+    names = system.outputs(outputs)
+    x0 = system.initial_state(initial_state)
+    samples = period_samples(system, exc, f, options.steps_per_period)
+    return Problem(system, exc, f, x0, options, names, samples)
+
+
+@dataclass(frozen=True, eq=False)
+class SteadyState:
+    """The raw outcome of one steady-state integration (arrays, not yet a result)."""
+
+    status: int
+    failed_period: int
+    sections: np.ndarray
+    X: np.ndarray
+    Y: np.ndarray
+    growth: np.ndarray
+    x_last: np.ndarray
+    lle: float
+    lle_ci: tuple[float, float]
+    regime: str
+    period: int
+    section_spread: np.ndarray
+    line_fraction: float
+    notes: tuple[str, ...]
+    harmonics: np.ndarray  # (n_q, n_h + 1): index 0 the mean, then amplitudes at i·f/k
+    phases: np.ndarray  # (n_q, n_h + 1), rad (cosine phases)
+    equivalent_rms: np.ndarray  # (n_q,)
+    mean: np.ndarray
+    minimum: np.ndarray
+    maximum: np.ndarray
+
+    @property
+    def ok(self) -> bool:
+        return self.status == 0
+
+
+def _statistics(Zt: np.ndarray, k: int, n_rec: int, spp: int, n_h: int):
+    """Mean, amplitudes and cosine phases at multiples of f/k, √2·std, min and max of the
+    record ``Zt`` (rows = quantities, columns = samples, ``spp`` per period).
+
+    The harmonics come from the last whole orbits (``⌊n_rec/k⌋·k`` periods) folded onto one
+    orbit and averaged — the same numbers as the discrete Fourier transform of the whole window
+    at those lines, at a fraction of the cost."""
+    kk = max(k, 1)
+    m = (n_rec // kk) * kk
+    W = Zt[:, -m * spp :]
+    orbit = W.reshape(W.shape[0], m // kk, kk * spp).mean(axis=1)
+    c = np.fft.rfft(orbit, axis=1) / orbit.shape[1]
+    nh = int(min(n_h, c.shape[1] - 2))
+    amp = np.full((Zt.shape[0], n_h + 1), np.nan)
+    ph = np.full((Zt.shape[0], n_h + 1), np.nan)
+    amp[:, : nh + 1] = 2.0 * np.abs(c[:, : nh + 1])
+    amp[:, 0] = c[:, 0].real
+    ph[:, : nh + 1] = np.angle(c[:, : nh + 1])
+    ph[:, 0] = 0.0
+    D = W - W[:, :1]
+    md = D.mean(axis=1)
+    var = np.maximum(np.einsum("ij,ij->i", D, D) / D.shape[1] - md * md, 0.0)
+    return amp, ph, np.sqrt(2.0 * var), amp[:, 0].copy(), Zt.min(axis=1), Zt.max(axis=1)
+
+
+def steady_state(prob: Problem) -> SteadyState:
+    """Integrate one steady state and analyse it (never raises on divergence: the status says)."""
+    opt = prob.options
+    k = prob.system.kernel
+    R, RD, LOAD = prob.samples
+    T = prob.period_s
+    st, kf, P, X, Y, g, xl = k.periodic(
+        prob.x0, opt.n_periods, opt.steps_per_period, T, R, RD, LOAD,
+        record_from=opt.transient_periods, out_every=opt.out_every, outputs=prob.outputs,
+        lyapunov=opt.lyapunov, limit=opt.divergence_limit,
+    )  # fmt: skip
+    nq = len(prob.outputs) + prob.system.n_x
+    if st != 0:
+        nan = np.full(nq, np.nan)
+        return SteadyState(
+            st, kf, P, X, Y, g, xl, np.nan, (np.nan, np.nan), "diverged", 0,
+            np.full(opt.max_period, np.nan), np.nan, (), np.full((nq, opt.n_harmonics + 1),
+            np.nan), np.full((nq, opt.n_harmonics + 1), np.nan), nan, nan, nan, nan,
+        )  # fmt: skip
+    if opt.lyapunov:
+        lle, ci = lle_estimate(g, T)
+    else:
+        lle, ci = np.nan, (np.nan, np.nan)
+    c = classify(P, X, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
+                 max_period=opt.max_period, section_tol=opt.section_tol,
+                 lle_zero=opt.lle_zero)  # fmt: skip
+    Zt = np.empty((nq, X.shape[0]))
+    Zt[: Y.shape[1]] = Y.T
+    Zt[Y.shape[1] :] = X.T
+    amp, ph, eq, mean, lo, hi = _statistics(Zt, c.period, opt.record_periods,
+                                            opt.samples_per_period, opt.n_harmonics)  # fmt: skip
+    return SteadyState(
+        st, kf, P, X, Y, g, xl, lle, ci, c.regime, c.period, c.section_spread, c.line_fraction,
+        c.notes, amp, ph, eq, mean, lo, hi,
+    )  # fmt: skip
+
+
+def periodic_response(
+    model,
+    frequency_hz: float,
+    amplitude: float | None = None,
+    *,
+    excitation: HarmonicRoad | HarmonicForce | None = None,
+    phase: float = 0.0,
+    speed: float = 0.0,
+    initial_state: Mapping[str, float] | Sequence[float] | None = None,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    steps_per_period: int = 200,
+    samples_per_period: int | None = None,
+    outputs: Sequence[str] | None = None,
+    lyapunov: bool = True,
+    max_period: int = 16,
+    section_tol: float = 1e-4,
+    lle_zero: float = 0.02,
+    n_harmonics: int = 16,
+    divergence_limit: float = 1e3,
+) -> PeriodicResult:
+    """The steady state of a model under harmonic forcing: Poincaré section, regime, largest
+    Lyapunov exponent, harmonics and statistics.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Any model (``rl.preset(...)`` or built from elements).
+    frequency_hz : float
+        Forcing frequency f, Hz (> 0); period ``T = 1/f``.
+    amplitude : float, optional
+        Road amplitude A, m (>= 0): ``r_j(t) = A·sin(2πf(t − τ_j) + phase)`` under every wheel
+        ``j`` (delay ``τ_j`` = its distance behind the first wheel / ``speed``). Not needed when
+        ``excitation`` is given.
+    excitation : HarmonicRoad or HarmonicForce, optional
+        The forcing instead of ``amplitude``: ``rl.HarmonicForce(at("body"), F0, phase)`` for a
+        shaker, a wheel imbalance or the classic forced oscillators (a cosine is phase π/2).
+    phase : float
+        Road phase at the first wheel, rad (with ``amplitude``).
+    speed : float
+        Vehicle speed, m/s (>= 0; sets the wheel delays; 0: every wheel in phase, a rig).
+    initial_state : mapping or array_like, optional
+        ``{state_name: value}`` (the others keep the static equilibrium) or a full state in the
+        order of ``result.state_names`` (``body.z``, ``wheel.z``, ``body.z_dot``,
+        ``wheel.z_dot``, then internal states such as ``front_suspension.z``); displacements
+        in the model's own coordinates, gravity included (m, rad, m/s, …). Default: at rest
+        in the static equilibrium.
+    transient_periods : int
+        Periods discarded before recording (>= 0).
+    record_periods : int
+        Periods recorded (>= 2).
+    steps_per_period : int
+        RK4 steps per period (>= 16).
+    samples_per_period : int, optional
+        Recorded samples per period, a divisor of ``steps_per_period`` (default every step).
+    outputs : sequence of str, optional
+        Outputs recorded and analysed (default all outputs of the model); the states are
+        always analysed too.
+    lyapunov : bool
+        Compute the largest Lyapunov exponent (:mod:`ridelab.nonlinear.lyapunov`).
+    max_period : int
+        Largest k of a period-k orbit looked for.
+    section_tol : float
+        Largest relative spread of the section of a period-k orbit, -
+        (:mod:`ridelab.nonlinear.classify`).
+    lle_zero : float
+        Half-width of the zero band of ``λ·T``, - (quasi-periodic vs chaotic).
+    n_harmonics : int
+        Harmonics reported per quantity.
+    divergence_limit : float
+        Largest accepted modulus of any state (state units).
+
+    Returns
+    -------
+    PeriodicResult
+        ``.poincare`` (record_periods × n_states, the section at ``t = kT``: forcing phase
+        ``phase``), ``.regime`` (``"period-1"``, ``"period-2"``, …, ``"quasi-periodic"``,
+        ``"chaotic"``), ``.period`` (k or 0), ``.lle`` and ``.lle_ci`` (1/s), per output and
+        per state ``.harmonics`` (index 0 the mean, index i the amplitude at ``i·f/k``; ``f``
+        for non-periodic motion), ``.equivalent_rms`` (seed 002 eq. 10, ``sqrt(Σ A_i²)`` over
+        every line = √2·std), ``.mean``, ``.min``, ``.max``, ``.final_state``, the recorded
+        ``.t``, ``.states``, ``.outputs``; ``.plot()``.
+
+    Raises
+    ------
+    ParameterError, ParameterTypeError
+        Frequency <= 0, amplitude < 0, steps_per_period < 16, an unknown state or output
+        name, …
+    IntegrationError
+        The motion diverged (:class:`~ridelab.errors.DivergenceError`, with ``.t``, ``.period``
+        and ``.state``).
+
+    Notes
+    -----
+    RK4 with ``h = T/steps_per_period``; the forcing at the RK4 nodes of one period is computed
+    once and reused every period (an exact forcing clock). The harmonics are the discrete
+    Fourier coefficients over the last whole orbits (``⌊record/k⌋·k`` periods), exact for a
+    period-k orbit; for non-periodic motion over the whole record (lines at multiples of f
+    only: see ``.spectrum()`` for all of them).
+
+    Examples
+    --------
+    >>> import ridelab as rl
+    >>> qc = rl.preset("bifurcation-quarter-car")
+    >>> pr = rl.periodic_response(qc, 4.0, 0.2, initial_state={"body.z": -0.4737,
+    ...     "body.z_dot": -2.2901, "wheel.z": -0.0728, "wheel.z_dot": 5.1517})
+    >>> pr.regime, round(pr.equivalent_rms["body.z"], 3)
+    ('period-1', 0.5)
+    """
+    opt = PeriodicOptions(
+        transient_periods=transient_periods, record_periods=record_periods,
+        steps_per_period=steps_per_period, samples_per_period=samples_per_period,
+        lyapunov=lyapunov, max_period=max_period, section_tol=section_tol, lle_zero=lle_zero,
+        n_harmonics=n_harmonics, divergence_limit=divergence_limit,
+    )  # fmt: skip
+    prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,
+                   speed=speed, initial_state=initial_state, outputs=outputs,
+                   options=opt)  # fmt: skip
+    ss = steady_state(prob)
+    if not ss.ok:
+        raise prob.failure(ss.status, ss.failed_period, ss.x_last)
+    return result_of(prob, ss)
+
+
+def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
+    """The :class:`PeriodicResult` of a converged steady state."""
+    s = prob.system
+    opt = prob.options
+    T = prob.period_s
+    om = s.output_map(prob.outputs)
+    quantities = (*prob.outputs, *s.state_names)
+    units = {**dict(om.units), **dict(zip(s.state_names, s.state_units, strict=True))}
+    spp = opt.samples_per_period
+    t = (opt.transient_periods + np.arange(ss.X.shape[0]) / spp) * T
+    base = prob.frequency_hz / max(ss.period, 1)
+    return PeriodicResult(
+        model_name=s.model.name,
+        speed=s.speed,
+        frequency_hz=prob.frequency_hz,
+        excitation=describe_excitation(prob.excitation),
+        state_names=s.state_names,
+        state_units=s.state_units,
+        outputs=prob.outputs,
+        units=units,
+        poincare=ss.sections,
+        regime=ss.regime,
+        period=ss.period,
+        lle=ss.lle,
+        lle_ci=ss.lle_ci,
+        growth=ss.growth if opt.lyapunov else np.zeros(0),
+        harmonic_frequencies_hz=base * np.arange(opt.n_harmonics + 1),
+        harmonics=dict(zip(quantities, ss.harmonics, strict=True)),
+        harmonic_phases=dict(zip(quantities, ss.phases, strict=True)),
+        equivalent_rms=dict(zip(quantities, ss.equivalent_rms.tolist(), strict=True)),
+        mean=dict(zip(quantities, ss.mean.tolist(), strict=True)),
+        min=dict(zip(quantities, ss.minimum.tolist(), strict=True)),
+        max=dict(zip(quantities, ss.maximum.tolist(), strict=True)),
+        final_state=dict(zip(s.state_names, ss.x_last.tolist(), strict=True)),
+        t=t,
+        states=ss.X,
+        output_values=np.ascontiguousarray(ss.Y.T),
+        section_spread=ss.section_spread,
+        line_fraction=ss.line_fraction,
+        notes=ss.notes,
+        options={
+            "transient_periods": opt.transient_periods,
+            "record_periods": opt.record_periods,
+            "steps_per_period": opt.steps_per_period,
+            "samples_per_period": spp,
+            "max_period": opt.max_period,
+            "section_tol": opt.section_tol,
+            "lle_zero": opt.lle_zero,
+        },
+    )

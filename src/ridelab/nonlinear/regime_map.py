@@ -1,0 +1,2 @@
+"""stub"""
+def regime_map(): pass
