@@ -28,6 +28,11 @@ _LAZY = {
     "Dopri5": "ridelab.timedomain",
     "Newmark": "ridelab.timedomain",
     "ScipyIVP": "ridelab.timedomain",
+    "periodic_response": "ridelab.nonlinear",
+    "sweep_response": "ridelab.nonlinear",
+    "basins": "ridelab.nonlinear",
+    "HarmonicRoad": "ridelab.nonlinear",
+    "HarmonicForce": "ridelab.nonlinear",
 }
 _SUBPACKAGES = {
     "model",

@@ -30,6 +30,10 @@ from ridelab.nonlinear.forcing import (
 from ridelab.nonlinear.lyapunov import lle_estimate
 from ridelab.results.periodic import PeriodicResult
 
+#: largest ``h·|λ|max`` accepted for the fixed-step RK4 (its stability limit is 2.83 on the
+#: imaginary axis, 2.79 on the real one)
+RK4_STABILITY = 2.5
+
 __all__ = ["periodic_response", "PeriodicOptions", "prepare", "steady_state", "Problem",
            "SteadyState", "describe_excitation"]  # fmt: skip
 
@@ -160,6 +164,21 @@ def check_frequency(name: str, value) -> float:
     return V.real(name, value, "Hz", "positive")
 
 
+def check_steps(system: AssembledSystem, frequency_hz: float, steps: int) -> None:
+    """Raise unless RK4 with ``h = 1/(f·steps)`` is stable for the system's fastest linearized
+    mode (``h·|λ|max <= 2.5``)."""
+    lam = system.highest_rate()
+    h = 1.0 / (frequency_hz * steps)
+    if lam > 0 and h * lam > RK4_STABILITY:
+        need = int(np.ceil(lam / (RK4_STABILITY * frequency_hz)))
+        raise ParameterError(
+            f"steps_per_period = {steps!r}: too few at f = {frequency_hz:g} Hz for model "
+            f"{system.model.name!r} — its fastest linearized mode has |λ| = {lam:.4g} 1/s and "
+            f"RK4 is unstable above h·|λ| = {RK4_STABILITY}; use steps_per_period >= {need} "
+            f"(about {int(np.ceil(8 * need))} for accuracy)"
+        )
+
+
 def prepare(
     model,
     frequency_hz,
@@ -199,6 +218,7 @@ def prepare(
         _force_vector(system, exc)  # the port must exist and not involve the road
     names = system.outputs(outputs)
     x0 = system.initial_state(initial_state)
+    check_steps(system, f, options.steps_per_period)
     samples = period_samples(system, exc, f, options.steps_per_period)
     return Problem(system, exc, f, x0, options, names, samples)
 

@@ -22,14 +22,14 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, UnknownParameterError
 from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble, check_model
-from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of
+from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of, period_samples
 from ridelab.nonlinear.periodic import (
     PeriodicOptions,
     Problem,
+    check_steps,
     describe_excitation,
     steady_state,
 )
-from ridelab.nonlinear.forcing import period_samples
 from ridelab.results.periodic import Jump, SweepBranch, SweepResult
 
 __all__ = ["sweep_response", "Setting", "settings_of", "run_branch", "find_jumps",
@@ -130,7 +130,7 @@ def settings_of(model, parameter, values, *, amplitude, frequency_hz, excitation
         f = V.real("frequency_hz", frequency_hz, "Hz", "positive")
         if parameter == "excitation.phase":
             unit = "rad"
-        elif parameter.startswith("excitation."):
+        elif parameter.startswith("excitation.") and parameter != "excitation.amplitude":
             raise UnknownParameterError(
                 f"parameter {parameter!r}: the excitation parameters are "
                 f"{', '.join(EXCITATION_PARAMETERS)}"
@@ -419,6 +419,9 @@ def sweep_response(
     sys0, exc0, f0 = setting.at(0)
     names = sys0.outputs(outputs)
     sys0.initial_state(initial_state)  # unknown state names fail before any work
+    for i in range(n):  # RK4 stable at every value
+        system_i, _, f_i = setting.at(i)
+        check_steps(system_i, f_i, opt.steps_per_period)
     orders = {"forward": list(range(n)), "backward": list(range(n))[::-1]}
     run = ["forward", "backward"] if direction == "both" else [direction]
     total = n * len(run)
