@@ -133,7 +133,7 @@ def real_array(name: str, value: Any, *, ndim: int | None = None, error=Paramete
         raise error(f"{name} has shape {arr.shape}: expected a {ndim}-D array")
     if not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.isfinite(arr.ravel()))[0])
-        raise error(f"{name}[{bad}] = {arr.ravel()[bad]!r}: must be finite")
+        raise error(f"{name}[{bad}] = {float(arr.ravel()[bad])!r}: must be finite")
     return arr
 
 

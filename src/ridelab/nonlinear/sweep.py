@@ -103,7 +103,7 @@ def settings_of(model, parameter, values, *, amplitude, frequency_hz, excitation
         exc = excitation_of(excitation, 0.0)
         unit = "N" if isinstance(exc, HarmonicForce) else "m"
         for i, v in enumerate(vals):
-            V.real(f"values[{i}]", v, unit, "nonnegative")
+            V.real(f"values[{i}]", float(v), unit, "nonnegative")
     else:
         if excitation is None and amplitude is not None:
             amplitude = V.real("amplitude", amplitude, "m", "nonnegative")
@@ -120,7 +120,7 @@ def settings_of(model, parameter, values, *, amplitude, frequency_hz, excitation
             )
         unit = "Hz"
         for i, v in enumerate(vals):
-            V.real(f"values[{i}]", v, "Hz", "positive")
+            V.real(f"values[{i}]", float(v), "Hz", "positive")
         f = None
     else:
         if frequency_hz is None:
@@ -255,13 +255,16 @@ def find_jumps(direction: str, values: np.ndarray, order: Sequence[int], quantit
 def find_hysteresis(fw: SweepBranch, bw: SweepBranch, *, tol: float) -> list[tuple[float, float]]:
     """Value intervals (in the order given) where the two branches disagree: one diverged and
     not the other, two periodic orbits of different periods, or an equivalent RMS or a
-    (significant) mean apart by more than ``tol`` of its range over both branches."""
+    (significant) mean apart by more than ``tol`` of its range over both branches. Where both
+    motions are non-periodic only the equivalent RMS is compared: the mean of a finite record
+    of a torus or a chaotic attractor depends on where on it the record starts."""
     n = fw.values.size
     bad = np.zeros(n, bool)
     div_f, div_b = fw.diverged, bw.diverged
     bad |= div_f != div_b
     both = ~div_f & ~div_b
     bad |= both & (fw.period > 0) & (bw.period > 0) & (fw.period != bw.period)
+    some_periodic = both & ((fw.period > 0) | (bw.period > 0))
     for q in fw.quantities:
         eq = np.concatenate([fw.equivalent_rms[q], bw.equivalent_rms[q]])
         if not np.any(np.isfinite(eq)):
@@ -273,8 +276,9 @@ def find_hysteresis(fw: SweepBranch, bw: SweepBranch, *, tol: float) -> list[tup
                 continue
             rng = float(np.nanmax(both_ab) - np.nanmin(both_ab))
             if rng > 0:
+                where = both if m == "equivalent_rms" else some_periodic
                 with np.errstate(invalid="ignore"):
-                    bad |= both & (np.abs(a - b) > tol * rng)
+                    bad |= where & (np.abs(a - b) > tol * rng)
     out = []
     i = 0
     while i < n:
