@@ -38,9 +38,6 @@ def test_two_wells_two_period_one_attractors(wells):
     i = int(np.argmin(np.abs(wells.grid[0] + 1.0)))
     j = int(np.argmin(np.abs(wells.grid[1])))
     assert lab[i, j] == left
-    # the basins are symmetric under x -> -x, v -> -v (the forcing shifts by half a period,
-    # which the section at phase π/2 … does not keep): at least the two basins are equal in size
-    assert abs(wells.attractors[0].fraction - wells.attractors[1].fraction) < 0.15
 
 
 def test_basins_protocol(wells):

@@ -95,7 +95,8 @@ def test_result_protocol(sdof_response):
     assert ds["poincare"].dims == ("record", "state")
     assert ds["disp"].attrs["units"] == "m" and ds.attrs["regime"] == "period-1"
     df = pr.to_dataframe()
-    assert "disp [m]" in df.columns
+    assert list(df.columns[:3]) == ["t [s]", "disp [m]", "vel [m/s]"] and len(df) == pr.t.size
+    assert "mass.z [m]" in df.columns
     s = pr.summary()
     json.dumps(s)
     assert s["analysis"] == "periodic_response" and s["regime"] == "period-1"

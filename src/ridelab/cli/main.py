@@ -19,10 +19,11 @@ app = typer.Typer(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import reproduce, road, simulate
+    from ridelab.cli import nonlinear, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
+    nonlinear.register(app)
     reproduce.register(app)
 
 

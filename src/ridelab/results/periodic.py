@@ -246,6 +246,18 @@ class PeriodicResult(Result):
                    "lle_hi_1_s": self.lle_ci[1], "speed_m_s": self.speed},  # fmt: skip
         )
 
+    def to_dataframe(self):
+        """The recorded histories, one row per sample: ``t [s]``, every output and every state
+        (``"name [unit]"``); the section and the harmonics are in :meth:`to_xarray`."""
+        import pandas as pd
+
+        cols = {"t [s]": self.t}
+        for i, o in enumerate(self.outputs):
+            cols[f"{o} [{self.units.get(o, '')}]"] = self.output_values[i]
+        for i, (n, u) in enumerate(zip(self.state_names, self.state_units, strict=True)):
+            cols[f"{n} [{u}]"] = self.states[:, i]
+        return pd.DataFrame(cols)
+
     def summary(self) -> dict:
         """Regime, period, LLE with its interval, and the statistics of every output and
         state."""

@@ -1,0 +1,218 @@
+"""``ridelab periodic`` and ``ridelab sweep``: a harmonic steady state of a preset and sweeps
+of it with the state carried (NetCDF, CSV, PNG, ``summary.json``). Wire them with
+``register(app)``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ridelab.cli._common import fail, model_from_cli
+
+__all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
+
+
+def parse_initial(spec: str | None) -> dict[str, float] | None:
+    """``"body.z=-0.47,body.z_dot=-2.29"`` as ``{"body.z": -0.47, "body.z_dot": -2.29}``."""
+    if not spec:
+        return None
+    out = {}
+    for item in spec.split(","):
+        if "=" not in item:
+            raise ValueError(f"--initial {item!r}: expected STATE=VALUE, e.g. body.z=-0.47")
+        name, value = item.split("=", 1)
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--initial {item!r}: {value!r} is not a number") from None
+    return out
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _jsonable(x):
+    import math
+
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def write_periodic(pr, out: Path) -> dict[str, Path]:
+    """``summary.json``, ``poincare.csv``, ``timeseries.csv``, ``harmonics.csv`` and
+    ``periodic.png`` of a :class:`~ridelab.results.periodic.PeriodicResult`."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import pandas as pd
+
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {k: out / v for k, v in (("summary", "summary.json"), ("poincare", "poincare.csv"),
+                                     ("timeseries", "timeseries.csv"),
+                                     ("harmonics", "harmonics.csv"),
+                                     ("figure", "periodic.png"))}  # fmt: skip
+    paths["summary"].write_text(json.dumps(_jsonable(pr.summary()), indent=2), encoding="utf-8")
+    cols = [f"{n} [{u}]" for n, u in zip(pr.state_names, pr.state_units, strict=True)]
+    pd.DataFrame(pr.poincare, columns=cols).rename_axis("period").to_csv(paths["poincare"])
+    pr.to_dataframe().to_csv(paths["timeseries"], index=False)
+    h = {"f [Hz]": pr.harmonic_frequencies_hz}
+    h.update({f"{q} [{pr.units[q]}]": pr.harmonics[q] for q in pr.quantities})
+    pd.DataFrame(h).to_csv(paths["harmonics"], index=False)
+    _save(pr.plot(pr.state_names[: max(1, len(pr.state_names) // 2)][:2]), paths["figure"])
+    return paths
+
+
+def write_sweep(sw, out: Path) -> dict[str, Path]:
+    """``sweep.nc`` (the labelled Dataset), ``sweep.csv``, ``bifurcation.png``,
+    ``amplitude.png`` and ``summary.json`` of a :class:`~ridelab.results.periodic.SweepResult`."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {k: out / v for k, v in (("netcdf", "sweep.nc"), ("csv", "sweep.csv"),
+                                     ("bifurcation", "bifurcation.png"),
+                                     ("amplitude", "amplitude.png"),
+                                     ("summary", "summary.json"))}  # fmt: skip
+    sw.to_xarray().to_netcdf(paths["netcdf"], engine="scipy")
+    sw.to_dataframe().to_csv(paths["csv"], index=False)
+    n_dof = len(sw.state_names) // 2 if len(sw.state_names) >= 2 else 1
+    dofs = list(sw.state_names[: min(n_dof, 2)])
+    _save(sw.plot(dofs, kind="bifurcation"), paths["bifurcation"])
+    _save(sw.plot(dofs, kind="amplitude"), paths["amplitude"])
+    paths["summary"].write_text(json.dumps(_jsonable(sw.summary()), indent=2), encoding="utf-8")
+    return paths
+
+
+Initial = Annotated[
+    str | None,
+    typer.Option("--initial", help="Initial state STATE=VALUE,... (e.g. body.z=-0.47,body.z_dot="
+                 "-2.29); the other states at the static equilibrium."),
+]  # fmt: skip
+Set = Annotated[list[str] | None, typer.Option("--set", help="Parameter override PATH=VALUE.")]
+
+
+def periodic_cmd(
+    preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
+    frequency: Annotated[float, typer.Option("--frequency", help="Forcing frequency, Hz.")],
+    amplitude: Annotated[float, typer.Option("--amplitude", help="Road amplitude, m.")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")] = Path(
+        "out/periodic"
+    ),
+    initial: Initial = None,
+    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s (wheel delays).")] = 0.0,
+    transient: Annotated[int, typer.Option(help="Transient periods.")] = 300,
+    record: Annotated[int, typer.Option(help="Recorded periods.")] = 100,
+    steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
+    set_: Set = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+) -> None:
+    """Harmonic steady state of a preset: regime, Poincaré section, LLE, harmonics
+    (summary.json, poincare.csv, timeseries.csv, harmonics.csv, periodic.png)."""
+    import ridelab as rl
+
+    try:
+        model = model_from_cli(preset, set_ or [])
+        pr = rl.periodic_response(model, frequency, amplitude, initial_state=parse_initial(initial),
+                                  speed=speed, transient_periods=transient,
+                                  record_periods=record, steps_per_period=steps)  # fmt: skip
+        paths = write_periodic(pr, out)
+    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
+        fail(exc)
+    if as_json:
+        typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        return
+    first = pr.state_names[0]
+    typer.echo(
+        f"{model.name} at {frequency:g} Hz, A = {amplitude:g} m: {pr.regime}, LLE {pr.lle:.4g} "
+        f"1/s [{pr.lle_ci[0]:.4g}, {pr.lle_ci[1]:.4g}]; {first}: equivalent rms "
+        f"{pr.equivalent_rms[first]:.4g}, mean {pr.mean[first]:.4g} {pr.units[first]}"
+    )
+    typer.echo(f"wrote {out}")
+
+
+def sweep_cmd(
+    preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
+    parameter: Annotated[str, typer.Option(help="excitation.frequency_hz, excitation.amplitude "
+                                                "or a model path (tyre.c).")],  # fmt: skip
+    start: Annotated[float, typer.Option("--from", help="First value.")],
+    stop: Annotated[float, typer.Option("--to", help="Last value.")],
+    n: Annotated[int, typer.Option("--n", help="Number of values.")] = 141,
+    amplitude: Annotated[float | None, typer.Option(help="Road amplitude, m.")] = None,
+    frequency: Annotated[float | None, typer.Option(help="Forcing frequency, Hz.")] = None,
+    direction: Annotated[str, typer.Option(help="forward, backward or both.")] = "forward",
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")] = Path("out/sweep"),
+    initial: Initial = None,
+    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 0.0,
+    transient: Annotated[int, typer.Option(help="Transient periods per value.")] = 300,
+    record: Annotated[int, typer.Option(help="Recorded periods per value.")] = 100,
+    steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
+    set_: Set = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+) -> None:
+    """Sweep a preset's harmonic steady state with the state carried, forward, backward or
+    both: sweep.nc, sweep.csv, bifurcation.png, amplitude.png, summary.json."""
+    import numpy as np
+
+    import ridelab as rl
+
+    try:
+        if n < 1:
+            raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
+        model = model_from_cli(preset, set_ or [])
+        kw = dict(amplitude=amplitude, frequency_hz=frequency, direction=direction,
+                  initial_state=parse_initial(initial), speed=speed,
+                  transient_periods=transient, record_periods=record,
+                  steps_per_period=steps)  # fmt: skip
+        values = np.linspace(start, stop, n)
+        if sys.stderr.isatty() and not as_json:
+            from rich.progress import Progress
+
+            with Progress(transient=True) as bar:
+                task = bar.add_task(f"sweeping {parameter}", total=None)
+
+                def progress(done, total):
+                    bar.update(task, completed=done, total=total)
+
+                sw = rl.sweep_response(model, parameter, values, progress=progress, **kw)
+        else:
+            sw = rl.sweep_response(model, parameter, values, **kw)
+        paths = write_sweep(sw, out)
+    except Exception as exc:  # noqa: BLE001
+        fail(exc)
+    if as_json:
+        typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        return
+    for b in sw.branches:
+        regimes = sw.summary()[b.direction]["regimes"]
+        typer.echo(f"{b.direction}: " + ", ".join(f"{k} x{v}" for k, v in regimes.items()))
+    first = sw.state_names[0]
+    for j in sw.jumps:
+        if j.quantity == first:
+            typer.echo(f"  jump ({j.direction}, {j.measure} {first}): {j.value_before:g} -> "
+                       f"{j.value_after:g}: {j.before:.4g} -> {j.after:.4g}")  # fmt: skip
+    for lo, hi in sw.hysteresis:
+        typer.echo(f"  hysteresis: {lo:g} … {hi:g}")
+    typer.echo(f"wrote {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``periodic`` and ``sweep`` commands to a Typer app."""
+    app.command("periodic")(periodic_cmd)
+    app.command("sweep")(sweep_cmd)
