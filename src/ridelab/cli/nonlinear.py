@@ -13,7 +13,7 @@ import typer
 
 from ridelab.cli._common import fail, model_from_cli
 
-__all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
+__all__ = ["register", "add_seed002", "parse_initial", "write_periodic", "write_sweep"]
 
 
 def parse_initial(spec: str | None) -> dict[str, float] | None:
@@ -210,6 +210,48 @@ def sweep_cmd(
     for lo, hi in sw.hysteresis:
         typer.echo(f"  hysteresis: {lo:g} … {hi:g}")
     typer.echo(f"wrote {out}")
+
+
+def seed002_cmd(
+    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+        "out/seed-002"
+    ),
+    quick: Annotated[bool, typer.Option(help="Coarse grids and short runs (a smoke test).")] = False,
+    json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+) -> None:
+    """Seed 002: natural frequencies, bifurcation diagrams and frequency responses 2-16 Hz,
+    the paper's two 4 Hz initial states, amplitude and tyre-damping studies, the regime map,
+    basins, and a claims table (summary.json, CSV, PNG, report.html; about a minute)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ridelab.studies.seed002 import run_seed002, write_seed002
+
+    try:
+        if sys.stderr.isatty() and not json_out:
+            from rich.console import Console
+
+            with Console(stderr=True).status("seed 002") as status:
+                study = run_seed002(quick=quick,
+                                    progress=lambda label: status.update(f"seed 002: {label}"))
+        else:
+            study = run_seed002(quick=quick)
+        paths = write_seed002(study, output)
+    except Exception as exc:  # noqa: BLE001
+        fail(exc)
+    if json_out:
+        typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        return
+    counts: dict[str, int] = {}
+    for c in study.claims:
+        counts[c["verdict"]] = counts.get(c["verdict"], 0) + 1
+    typer.echo(f"seed 002 written to {output}: claims " +
+               ", ".join(f"{k} {v}" for k, v in counts.items()) + " (see report.html)")
+
+
+def add_seed002(group: typer.Typer) -> None:
+    """Add ``seed-002`` to the ``reproduce`` group."""
+    group.command("seed-002")(seed002_cmd)
 
 
 def register(app: typer.Typer) -> None:

@@ -59,6 +59,18 @@ def _row(task: dict) -> dict:
     return {k: np.asarray(v) for k, v in out.items()}
 
 
+def _described(exc, xp: str, yp: str) -> str:
+    mapped = {xp, yp}
+    if "excitation.amplitude" in mapped or "excitation.frequency_hz" in mapped:
+        kind = "harmonic road at every wheel" if isinstance(exc, HarmonicRoad) else (
+            f"harmonic force at {exc.port}")  # fmt: skip
+        fixed = []
+        if "excitation.amplitude" not in mapped:
+            fixed.append(describe_excitation(exc))
+        return f"{kind}; {xp} × {yp}" + (f"; {fixed[0]}" if fixed else "")
+    return f"{describe_excitation(exc)}; {xp} × {yp}"
+
+
 def _key(task: dict) -> str:
     return hashlib.sha1(pickle.dumps({k: v for k, v in task.items()}, protocol=4)).hexdigest()
 
@@ -224,5 +236,5 @@ def regime_map(
         equivalent_rms={q: eq[:, :, i] for i, q in enumerate(quantities)},
         mean={q: mean[:, :, i] for i, q in enumerate(quantities)}, outputs=names,
         state_names=sys0.state_names, units={q: units[q] for q in allq}, model_name=sys0.model.name,
-        excitation=f"{describe_excitation(exc0)} ({yp} and {xp} mapped)",
+        excitation=_described(exc0, xp, yp),
     )  # fmt: skip

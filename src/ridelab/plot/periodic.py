@@ -142,7 +142,7 @@ def plot_regime_map(res, quantity=None, ax=None):
 
     nd = len(res.directions)
     fig, axes = panels(nd, ax, ncol=nd, width=5.5, height=4.0)
-    ext = (res.x[0], res.x[-1], res.y[0], res.y[-1])
+    xe, ye = _edges(res.x), _edges(res.y)
     for d, name in enumerate(res.directions):
         a = axes[d]
         if quantity is None:
@@ -150,14 +150,12 @@ def plot_regime_map(res, quantity=None, ax=None):
             lut = {c: i for i, c in enumerate(codes)}
             img = np.vectorize(lut.get)(res.regime_code[d])
             cmap = ListedColormap([regime_color(regime_name(c)) for c in codes])
-            a.imshow(img, origin="lower", aspect="auto", extent=ext, cmap=cmap,
-                     vmin=-0.5, vmax=len(codes) - 0.5, interpolation="nearest")  # fmt: skip
+            a.pcolormesh(xe, ye, img, cmap=cmap, vmin=-0.5, vmax=len(codes) - 0.5)
             for c in codes:
                 a.plot([], [], "s", color=regime_color(regime_name(c)), label=regime_name(c))
             a.legend(fontsize=7, loc="upper right")
         else:
-            im = a.imshow(res.equivalent_rms[quantity][d], origin="lower", aspect="auto",
-                          extent=ext, interpolation="nearest")  # fmt: skip
+            im = a.pcolormesh(xe, ye, res.equivalent_rms[quantity][d])
             fig.colorbar(im, ax=a, label=f"equivalent rms {quantity} "
                                          f"[{res.units.get(quantity, '')}]")  # fmt: skip
         a.set_xlabel(f"{res.x_parameter} [{res.x_unit}]")
@@ -165,6 +163,15 @@ def plot_regime_map(res, quantity=None, ax=None):
         a.set_title(name, fontsize=9)
     fig.suptitle(f"{res.model_name}: regimes ({res.excitation})", fontsize=9)
     return fig
+
+
+def _edges(v) -> np.ndarray:
+    """Cell edges around grid values (midpoints, the ends extended by half a cell)."""
+    v = np.asarray(v, float)
+    if v.size == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
 
 
 def plot_basins(res, ax=None):
@@ -175,9 +182,8 @@ def plot_basins(res, ax=None):
     a = axes[0]
     g0, g1 = res.grid
     colors = ["#bbbbbb"] + [f"C{i % 10}" for i in range(len(res.attractors))]
-    a.imshow(res.labels.T + 1, origin="lower", aspect="auto",
-             extent=(g0[0], g0[-1], g1[0], g1[-1]), cmap=ListedColormap(colors),
-             vmin=-0.5, vmax=len(colors) - 0.5, interpolation="nearest")  # fmt: skip
+    a.pcolormesh(_edges(g0), _edges(g1), res.labels.T + 1, cmap=ListedColormap(colors),
+                 vmin=-0.5, vmax=len(colors) - 0.5)
     i0, i1 = res.state_names.index(res.names[0]), res.state_names.index(res.names[1])
     a.plot([], [], "s", color=colors[0], label=f"diverged ({res.diverged_fraction:.0%})")
     for t in res.attractors:

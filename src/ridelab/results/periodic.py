@@ -24,7 +24,8 @@ __all__ = ["PeriodicResult", "SweepBranch", "SweepResult", "Jump", "RegimeMapRes
            "BasinsResult", "Attractor", "REGIME_COLORS"]  # fmt: skip
 
 #: figure colours of the regimes (period-k cycles through the first entries)
-REGIME_COLORS = {"period": ("#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#17becf", "#bcbd22"),
+REGIME_COLORS = {"period": ("#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#17becf", "#bcbd22",
+                            "#e377c2", "#393b79", "#637939", "#8c6d31"),
                  "quasi-periodic": "#ff7f0e", "chaotic": "#d62728",
                  "diverged": "#7f7f7f"}  # fmt: skip
 
@@ -44,6 +45,18 @@ def _check_quantities(result, names, *, default) -> list[str]:
                 f"{', '.join(result.outputs)}; states: {', '.join(result.state_names)})"
             )
     return names
+
+
+def _getstate(self) -> dict:
+    """Pickle state of a frozen result: read-only mappings as dicts (a ``MappingProxyType``
+    cannot be pickled; process pools and Dask pickle results)."""
+    return {k: dict(v) if isinstance(v, MappingProxyType) else v for k, v in vars(self).items()}
+
+
+def _setstate(self, state: dict) -> None:
+    for k, v in state.items():
+        object.__setattr__(self, k, v)
+    self.__post_init__()
 
 
 def _floats(m: Mapping) -> dict:
@@ -143,6 +156,9 @@ class PeriodicResult(Result):
     notes: tuple[str, ...] = ()
     options: Mapping[str, float] = field(default_factory=dict)
     analysis: ClassVar[str] = "periodic_response"
+
+    __getstate__ = _getstate
+    __setstate__ = _setstate
 
     def __post_init__(self) -> None:
         for name in ("poincare", "growth", "harmonic_frequencies_hz", "t", "states",
@@ -397,6 +413,9 @@ class SweepBranch:
     state_names: tuple[str, ...]
     quantities: tuple[str, ...]
 
+    __getstate__ = _getstate
+    __setstate__ = _setstate
+
     def __post_init__(self) -> None:
         for name in ("values", "poincare", "lle", "lle_ci", "harmonic_frequencies_hz",
                      "final_state", "line_fraction"):  # fmt: skip
@@ -472,6 +491,9 @@ class SweepResult(Result):
     fixed: Mapping[str, float] = field(default_factory=dict)
     options: Mapping[str, float] = field(default_factory=dict)
     analysis: ClassVar[str] = "sweep_response"
+
+    __getstate__ = _getstate
+    __setstate__ = _setstate
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "values", frozen_array(self.values))
@@ -647,6 +669,9 @@ class RegimeMapResult(Result):
     excitation: str
     analysis: ClassVar[str] = "regime_map"
 
+    __getstate__ = _getstate
+    __setstate__ = _setstate
+
     def __post_init__(self) -> None:
         for name in ("x", "y", "lle"):
             object.__setattr__(self, name, frozen_array(getattr(self, name)))
@@ -789,6 +814,9 @@ class BasinsResult(Result):
     model_name: str
     outputs: tuple[str, ...] = ()
     analysis: ClassVar[str] = "basins"
+
+    __getstate__ = _getstate
+    __setstate__ = _setstate
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grid", tuple(frozen_array(g) for g in self.grid))

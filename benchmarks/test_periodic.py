@@ -1,0 +1,243 @@
+"""Periodic-forcing benchmarks (issue 10). Ratios go to ``benchmark.extra_info``; no timed
+asserts.
+
+The task: seed 002's quarter car, a forward + backward sweep of 141 frequencies 2–16 Hz at
+A = 0.2 m, each value 300 transient + 100 recorded periods × 200 RK4 steps from the previous
+final state, with the stroboscopic section, the recorded states, the largest Lyapunov
+exponent (tangent vector over the recorded periods) and the equivalent rms, mean, min and max
+of every state and of the body acceleration.
+
+- ``rl.sweep_response`` against the same sweep with a kernel hand-specialized to the seed-002
+  equations (written below: scalar RK4, analytic Jacobian-vector products, the same
+  post-processing in numpy) — target ≤ 1.3×;
+- against ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8, a hand-written Python right-hand
+  side, states only — no tangent, so the ratio is conservative), timed on a few frequencies and
+  extrapolated to the 282 values — target ≥ 150×;
+- the two directions on two threads against one after the other — target ≥ 1.7×.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from numba import njit
+from scipy.integrate import solve_ivp
+
+import ridelab as rl
+
+F = np.linspace(2.0, 16.0, 141)
+A = 0.2
+TRANSIENT, RECORD, STEPS = 300, 100, 200
+#: seed 002, Table 1, cH = 100 N·s/m (the preset): m2, m1, ks1, ks3, cs1, cs3, kH1, kH3, cH, g
+P = np.array([250.0, 40.0, 2e5, 3e5, 250.0, 25.0, 8e5, 1.6e5, 100.0, 9.81])
+QC = rl.preset("bifurcation-quarter-car")
+
+
+def _timed(fn):
+    t0 = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t0, out
+
+
+@njit(inline="always")
+def _rhs(x, r, rd, p, out):
+    m2, m1, ks1, ks3, cs1, cs3, kh1, kh3, ch, g = p
+    d = x[0] - x[1]
+    v = x[2] - x[3]
+    fs = ks1 * d - ks3 * d * d * d - cs1 * v + cs3 * v * v * v
+    dt = x[1] - r
+    ft = kh1 * dt + kh3 * dt * dt * dt + ch * (x[3] - rd)
+    out[0] = x[2]
+    out[1] = x[3]
+    out[2] = (-fs - m2 * g) / m2
+    out[3] = (fs - ft - m1 * g) / m1
+
+
+@njit(inline="always")
+def _jv(x, dt, u, p, out):
+    """J(x)·u of the seed-002 equations (analytic); ``dt`` the tyre deflection x1 − r."""
+    m2, m1, ks1, ks3, cs1, cs3, kh1, kh3, ch, g = p
+    d = x[0] - x[1]
+    v = x[2] - x[3]
+    ks = ks1 - 3.0 * ks3 * d * d
+    cs = -cs1 + 3.0 * cs3 * v * v
+    kt = kh1 + 3.0 * kh3 * dt * dt
+    dfs = ks * (u[0] - u[1]) + cs * (u[2] - u[3])
+    dft = kt * u[1] + ch * u[3]
+    out[0] = u[2]
+    out[1] = u[3]
+    out[2] = -dfs / m2
+    out[3] = (dfs - dft) / m1
+
+
+@njit(nogil=True, cache=True)
+def hand_periodic(x0, f, amp, n_periods, steps, record_from, p, P_out, X_out, ACC_out, G_out,
+                  x_end):  # fmt: skip
+    """RK4 over n_periods of the seed-002 quarter car under A sin(2πft), hand-specialized:
+    sections, states and body acceleration every step of the recorded periods, per-period log
+    growth of a tangent vector (Benettin, analytic J·v, renormalized every step)."""
+    T = 1.0 / f
+    h = T / steps
+    w = 2.0 * np.pi * f
+    nn = 2 * steps + 1
+    R = np.empty(nn)
+    RD = np.empty(nn)
+    for j in range(nn):
+        t = j * (T / (2 * steps))
+        R[j] = amp * np.sin(w * t)
+        RD[j] = amp * w * np.cos(w * t)
+    x = x0.copy()
+    xt = np.empty(4)
+    k = np.empty((4, 4))
+    u = np.full(4, 0.5)
+    ut = np.empty(4)
+    ku = np.empty((4, 4))
+    row = 0
+    for per in range(n_periods):
+        rec = per >= record_from
+        if rec:
+            P_out[per - record_from] = x
+        g = 0.0
+        for j in range(steps):
+            for s in range(4):
+                a = 0.0 if s == 0 else (0.5 * h if s < 3 else h)
+                for i in range(4):
+                    xt[i] = x[i] + (a * k[s - 1, i] if s > 0 else 0.0)
+                node = 2 * j + (0, 1, 1, 2)[s]
+                _rhs(xt, R[node], RD[node], p, k[s])
+                if s == 0 and rec:
+                    X_out[row] = x
+                    ACC_out[row] = k[0, 2]
+                    row += 1
+                if rec:
+                    for i in range(4):
+                        ut[i] = u[i] + (a * ku[s - 1, i] if s > 0 else 0.0)
+                    _jv(xt, xt[1] - R[node], ut, p, ku[s])
+            for i in range(4):
+                x[i] += h / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+            if rec:
+                nrm = 0.0
+                for i in range(4):
+                    u[i] += h / 6.0 * (ku[0, i] + 2.0 * ku[1, i] + 2.0 * ku[2, i] + ku[3, i])
+                    nrm += u[i] * u[i]
+                nrm = np.sqrt(nrm)
+                g += np.log(nrm)
+                for i in range(4):
+                    u[i] /= nrm
+            for i in range(4):
+                if not np.isfinite(x[i]) or abs(x[i]) > 1e3:
+                    return 1
+        if rec:
+            G_out[per - record_from] = g
+    x_end[:] = x
+    return 0
+
+
+def hand_sweep(values, x_static):
+    """The same sweep with the hand kernel and numpy post-processing, both directions."""
+    out = {}
+    n = TRANSIENT + RECORD
+    for direction, order in (("forward", values), ("backward", values[::-1])):
+        x = x_static.copy()
+        rows = []
+        for f in order:
+            P_ = np.empty((RECORD, 4))
+            X = np.empty((RECORD * STEPS, 4))
+            acc = np.empty(RECORD * STEPS)
+            G = np.empty(RECORD)
+            x_end = np.empty(4)
+            st = hand_periodic(x, f, A, n, STEPS, TRANSIENT, P, P_, X, acc, G, x_end)
+            if st:
+                x = x_static.copy()
+                rows.append(None)
+                continue
+            Z = np.column_stack([acc, X])
+            scale = np.ptp(X, axis=0)
+            period = next((kk for kk in range(1, 17)
+                           if np.abs((P_[50 + kk:] - P_[50:-kk]) / scale).max() <= 1e-4), 0)
+            rows.append({"lle": G[10:].mean() * f, "period": period,
+                         "eq": np.sqrt(2) * Z.std(axis=0), "mean": Z.mean(axis=0),
+                         "min": Z.min(axis=0), "max": Z.max(axis=0), "sections": P_})  # fmt: skip
+            x = x_end
+        out[direction] = rows
+    return out
+
+
+def _rhs_py(x, r, rd, out):
+    m2, m1, ks1, ks3, cs1, cs3, kh1, kh3, ch, g = P
+    d, v = x[0] - x[1], x[2] - x[3]
+    fs = ks1 * d - ks3 * d**3 - cs1 * v + cs3 * v**3
+    dt = x[1] - r
+    ft = kh1 * dt + kh3 * dt**3 + ch * (x[3] - rd)
+    out[0], out[1] = x[2], x[3]
+    out[2] = (-fs - m2 * g) / m2
+    out[3] = (fs - ft - m1 * g) / m1
+    return out
+
+
+def ivp_point(x0, f):
+    """One value with solve_ivp (RK45, rtol 1e-8): 400 periods, the last 100 sampled."""
+    w = 2 * np.pi * f
+    T = 1.0 / f
+
+    def rhs(t, x):
+        return _rhs_py(x, A * np.sin(w * t), A * w * np.cos(w * t), np.empty(4))
+
+    t_eval = T * (TRANSIENT + np.arange(RECORD * STEPS) / STEPS)
+    sol = solve_ivp(rhs, (0.0, T * (TRANSIENT + RECORD)), x0, method="RK45", rtol=1e-8,
+                    atol=1e-10, t_eval=t_eval)  # fmt: skip
+    return sol.y.T
+
+
+@pytest.fixture(scope="module")
+def x_static():
+    return rl.assemble(QC).x_static.copy()
+
+
+def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
+    kw = dict(amplitude=A, direction="both", transient_periods=TRANSIENT, record_periods=RECORD,
+              steps_per_period=STEPS, outputs=["body_acc"])  # fmt: skip
+    rl.sweep_response(QC, "excitation.frequency_hz", F[:2], **{**kw, "workers": 1})  # compile
+    hand_sweep(F[:2], x_static)  # compile
+
+    def ours():
+        return rl.sweep_response(QC, "excitation.frequency_hz", F, workers=1, **kw)
+
+    sw = benchmark.pedantic(ours, rounds=1, iterations=1)
+    t_ours = benchmark.stats.stats.median
+    t_hand, hand = min((_timed(lambda: hand_sweep(F, x_static)) for _ in range(2)),
+                       key=lambda c: c[0])  # fmt: skip
+    t_two, _ = _timed(lambda: rl.sweep_response(QC, "excitation.frequency_hz", F, workers=2,
+                                                **kw))  # fmt: skip
+    t_all, _ = _timed(lambda: rl.sweep_response(QC, "excitation.frequency_hz", F, workers=1,
+                                                **{**kw, "outputs": None}))  # fmt: skip
+    # the same numbers: LLE and equivalent rms of x2 agree with the hand-written sweep
+    lle_h = np.array([r["lle"] for r in hand["forward"]])
+    eq_h = np.array([r["eq"][1] for r in hand["forward"]])
+    rel_eq = float(np.max(np.abs(sw.forward.equivalent_rms["body.z"] / eq_h - 1)))
+    d_lle = float(np.max(np.abs(sw.forward.lle - lle_h)))
+    # solve_ivp on three values, extrapolated to the 282 of the sweep
+    picks = [2.0, 9.0, 16.0]
+    t_ivp = []
+    for f in picks:
+        dt, Y = _timed(lambda f=f: ivp_point(x_static, f))
+        t_ivp.append(dt)
+    t_ivp_sweep = float(np.mean(t_ivp)) * 2 * F.size
+    benchmark.extra_info.update({
+        "t_sweep_s": t_ours,
+        "t_hand_kernel_s": t_hand,
+        "ratio_sweep_over_hand (target <= 1.3)": t_ours / t_hand,
+        "t_sweep_all_7_outputs_s": t_all,
+        "ratio_all_outputs_over_hand": t_all / t_hand,
+        "t_solve_ivp_per_value_s": [float(x) for x in t_ivp],
+        "t_solve_ivp_sweep_extrapolated_s": t_ivp_sweep,
+        "ratio_solve_ivp_over_sweep (target >= 150)": t_ivp_sweep / t_ours,
+        "solve_ivp_note": "RK45 rtol 1e-8, states only (no tangent), 3 of 282 values timed",
+        "t_two_threads_s": t_two,
+        "ratio_one_over_two_workers (target >= 1.7)": t_ours / t_two,
+        "max_rel_diff_eq_rms_vs_hand": rel_eq,
+        "max_abs_diff_lle_vs_hand_1_s": d_lle,
+    })
+    assert rel_eq < 1e-6  # the hand sweep computes the same thing

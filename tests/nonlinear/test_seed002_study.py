@@ -1,0 +1,33 @@
+"""``ridelab reproduce seed-002 --quick``: every file, a claims table with reasons."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+from typer.testing import CliRunner
+
+from ridelab.cli.main import app
+
+
+def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
+    res = CliRunner().invoke(app, ["reproduce", "seed-002", "--quick", "-o", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    for name in ("summary.json", "claims.csv", "natural_frequencies.csv", "report.html",
+                 "frequency_response.csv", "initial_states.csv", "sweep_A0.2.nc",
+                 "fig3_bifurcation.png", "fig4_5_initial_states.png",
+                 "fig6_frequency_response.png", "fig7_amplitudes.png", "fig8_tyre_damping.png",
+                 "fig9_tyre_damping_0.1.png", "regime_map.png", "basins_4hz.png",
+                 "liftoff.png"):  # fmt: skip
+        assert (tmp_path / name).stat().st_size > 100, name
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["mode"] == "quick" and "QUICK MODE" in s["notes"][0]
+    claims = pd.read_csv(tmp_path / "claims.csv")
+    assert set(claims["verdict"]) <= {"confirmed", "partly", "not reproduced", "caveat"}
+    assert claims["reason"].notna().sum() >= len(claims) - 1
+    byid = claims.set_index("id")
+    assert byid.loc["C1", "verdict"] == "confirmed"  # natural frequencies
+    assert byid.loc["C4", "verdict"] == "confirmed"  # the printed period-1 state
+    assert byid.loc["C3", "verdict"] == "not reproduced"  # no coexistence at 4 Hz
+    html = (tmp_path / "report.html").read_text()
+    assert "Claims, one by one" in html and "not-reproduced" in html
