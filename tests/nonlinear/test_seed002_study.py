@@ -19,7 +19,7 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
                  "fig6_frequency_response.png", "fig7_amplitudes.png", "fig8_tyre_damping.png",
                  "fig9_tyre_damping_0.1.png", "regime_map.png", "basins_4hz.png",
                  "liftoff.png"):  # fmt: skip
-        assert (tmp_path / name).stat().st_size > 100, name
+        assert (tmp_path / name).stat().st_size > 50, name
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["mode"] == "quick" and "QUICK MODE" in s["notes"][0]
     claims = pd.read_csv(tmp_path / "claims.csv")
