@@ -42,44 +42,40 @@ def _timed(fn):
 
 
 @njit(inline="always")
-def _rhs(x, r, rd, p, out):
+def _f(x0, x1, v0, v1, r, rd, p):
+    """Accelerations of the seed-002 equations (8)."""
     m2, m1, ks1, ks3, cs1, cs3, kh1, kh3, ch, g = p
-    d = x[0] - x[1]
-    v = x[2] - x[3]
+    d = x0 - x1
+    v = v0 - v1
     fs = ks1 * d - ks3 * d * d * d - cs1 * v + cs3 * v * v * v
-    dt = x[1] - r
-    ft = kh1 * dt + kh3 * dt * dt * dt + ch * (x[3] - rd)
-    out[0] = x[2]
-    out[1] = x[3]
-    out[2] = (-fs - m2 * g) / m2
-    out[3] = (fs - ft - m1 * g) / m1
+    dt = x1 - r
+    ft = kh1 * dt + kh3 * dt * dt * dt + ch * (v1 - rd)
+    return (-fs - m2 * g) / m2, (fs - ft - m1 * g) / m1
 
 
 @njit(inline="always")
-def _jv(x, dt, u, p, out):
-    """J(x)·u of the seed-002 equations (analytic); ``dt`` the tyre deflection x1 − r."""
+def _jv(x0, x1, v0, v1, r, u0, u1, u2, u3, p):
+    """J·u of the seed-002 equations (analytic): the accelerations' part."""
     m2, m1, ks1, ks3, cs1, cs3, kh1, kh3, ch, g = p
-    d = x[0] - x[1]
-    v = x[2] - x[3]
-    ks = ks1 - 3.0 * ks3 * d * d
-    cs = -cs1 + 3.0 * cs3 * v * v
-    kt = kh1 + 3.0 * kh3 * dt * dt
-    dfs = ks * (u[0] - u[1]) + cs * (u[2] - u[3])
-    dft = kt * u[1] + ch * u[3]
-    out[0] = u[2]
-    out[1] = u[3]
-    out[2] = -dfs / m2
-    out[3] = (dfs - dft) / m1
+    d = x0 - x1
+    v = v0 - v1
+    dt = x1 - r
+    dfs = (ks1 - 3.0 * ks3 * d * d) * (u0 - u1) + (-cs1 + 3.0 * cs3 * v * v) * (u2 - u3)
+    dft = (kh1 + 3.0 * kh3 * dt * dt) * u1 + ch * u3
+    return -dfs / m2, (dfs - dft) / m1
 
 
 @njit(nogil=True, cache=True)
 def hand_periodic(x0, f, amp, n_periods, steps, record_from, p, P_out, X_out, ACC_out, G_out,
                   x_end):  # fmt: skip
-    """RK4 over n_periods of the seed-002 quarter car under A sin(2πft), hand-specialized:
-    sections, states and body acceleration every step of the recorded periods, per-period log
-    growth of a tangent vector (Benettin, analytic J·v, renormalized every step)."""
+    """RK4 over n_periods of the seed-002 quarter car under A sin(2πft), hand-specialized
+    (scalar state, the forcing sampled once per period at the RK4 nodes): sections, states and
+    body acceleration every step of the recorded periods, per-period log growth of a tangent
+    vector (Benettin, analytic J·u, renormalized every step)."""
     T = 1.0 / f
     h = T / steps
+    h2 = 0.5 * h
+    h6 = h / 6.0
     w = 2.0 * np.pi * f
     nn = 2 * steps + 1
     R = np.empty(nn)
@@ -88,50 +84,53 @@ def hand_periodic(x0, f, amp, n_periods, steps, record_from, p, P_out, X_out, AC
         t = j * (T / (2 * steps))
         R[j] = amp * np.sin(w * t)
         RD[j] = amp * w * np.cos(w * t)
-    x = x0.copy()
-    xt = np.empty(4)
-    k = np.empty((4, 4))
-    u = np.full(4, 0.5)
-    ut = np.empty(4)
-    ku = np.empty((4, 4))
+    a, b, c, d = x0[0], x0[1], x0[2], x0[3]  # body.z, wheel.z, body.z_dot, wheel.z_dot
+    u0 = u1 = u2 = u3 = 0.5
     row = 0
     for per in range(n_periods):
         rec = per >= record_from
         if rec:
-            P_out[per - record_from] = x
+            k = per - record_from
+            P_out[k, 0], P_out[k, 1], P_out[k, 2], P_out[k, 3] = a, b, c, d
         g = 0.0
         for j in range(steps):
-            for s in range(4):
-                a = 0.0 if s == 0 else (0.5 * h if s < 3 else h)
-                for i in range(4):
-                    xt[i] = x[i] + (a * k[s - 1, i] if s > 0 else 0.0)
-                node = 2 * j + (0, 1, 1, 2)[s]
-                _rhs(xt, R[node], RD[node], p, k[s])
-                if s == 0 and rec:
-                    X_out[row] = x
-                    ACC_out[row] = k[0, 2]
-                    row += 1
-                if rec:
-                    for i in range(4):
-                        ut[i] = u[i] + (a * ku[s - 1, i] if s > 0 else 0.0)
-                    _jv(xt, xt[1] - R[node], ut, p, ku[s])
-            for i in range(4):
-                x[i] += h / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+            r0, r1, r2 = R[2 * j], R[2 * j + 1], R[2 * j + 2]
+            q0, q1, q2 = RD[2 * j], RD[2 * j + 1], RD[2 * j + 2]
+            ka1, kb1 = _f(a, b, c, d, r0, q0, p)
             if rec:
-                nrm = 0.0
-                for i in range(4):
-                    u[i] += h / 6.0 * (ku[0, i] + 2.0 * ku[1, i] + 2.0 * ku[2, i] + ku[3, i])
-                    nrm += u[i] * u[i]
-                nrm = np.sqrt(nrm)
+                X_out[row, 0], X_out[row, 1], X_out[row, 2], X_out[row, 3] = a, b, c, d
+                ACC_out[row] = ka1
+                row += 1
+            a2, b2, c2, d2 = a + h2 * c, b + h2 * d, c + h2 * ka1, d + h2 * kb1
+            ka2, kb2 = _f(a2, b2, c2, d2, r1, q1, p)
+            a3, b3, c3, d3 = a + h2 * c2, b + h2 * d2, c + h2 * ka2, d + h2 * kb2
+            ka3, kb3 = _f(a3, b3, c3, d3, r1, q1, p)
+            a4, b4, c4, d4 = a + h * c3, b + h * d3, c + h * ka3, d + h * kb3
+            ka4, kb4 = _f(a4, b4, c4, d4, r2, q2, p)
+            if rec:
+                ja1, jb1 = _jv(a, b, c, d, r0, u0, u1, u2, u3, p)
+                w0, w1, w2, w3 = u0 + h2 * u2, u1 + h2 * u3, u2 + h2 * ja1, u3 + h2 * jb1
+                ja2, jb2 = _jv(a2, b2, c2, d2, r1, w0, w1, w2, w3, p)
+                y0, y1, y2, y3 = u0 + h2 * w2, u1 + h2 * w3, u2 + h2 * ja2, u3 + h2 * jb2
+                ja3, jb3 = _jv(a3, b3, c3, d3, r1, y0, y1, y2, y3, p)
+                z0, z1, z2, z3 = u0 + h * y2, u1 + h * y3, u2 + h * ja3, u3 + h * jb3
+                ja4, jb4 = _jv(a4, b4, c4, d4, r2, z0, z1, z2, z3, p)
+                u0 += h6 * (u2 + 2.0 * w2 + 2.0 * y2 + z2)
+                u1 += h6 * (u3 + 2.0 * w3 + 2.0 * y3 + z3)
+                u2 += h6 * (ja1 + 2.0 * ja2 + 2.0 * ja3 + ja4)
+                u3 += h6 * (jb1 + 2.0 * jb2 + 2.0 * jb3 + jb4)
+                nrm = np.sqrt(u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3)
                 g += np.log(nrm)
-                for i in range(4):
-                    u[i] /= nrm
-            for i in range(4):
-                if not np.isfinite(x[i]) or abs(x[i]) > 1e3:
-                    return 1
+                u0, u1, u2, u3 = u0 / nrm, u1 / nrm, u2 / nrm, u3 / nrm
+            a += h6 * (c + 2.0 * c2 + 2.0 * c3 + c4)
+            b += h6 * (d + 2.0 * d2 + 2.0 * d3 + d4)
+            c += h6 * (ka1 + 2.0 * ka2 + 2.0 * ka3 + ka4)
+            d += h6 * (kb1 + 2.0 * kb2 + 2.0 * kb3 + kb4)
+            if not (abs(a) < 1e3 and abs(b) < 1e3 and abs(c) < 1e3 and abs(d) < 1e3):
+                return 1
         if rec:
             G_out[per - record_from] = g
-    x_end[:] = x
+    x_end[0], x_end[1], x_end[2], x_end[3] = a, b, c, d
     return 0
 
 

@@ -425,22 +425,38 @@ def newmark(x0, dt, n_steps, save_every, R, RD, pv, load, limit, tol, max_iter, 
 @njit(inline="always", **_JIT)
 def rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f):
     """One RK4 step of length h from x (in place) over the nodes 2j, 2j+1, 2j+2 of the period
-    samples. Returns False when a body mass became non-positive."""
+    samples. Returns False when a body mass became non-positive. (The four stages are written
+    out: a loop over the stages with tuple-indexed weights runs about twice as slow.)"""
     nx = N_X
-    ok = True
-    for s in range(4):
-        if s == 0:
-            for i in range(nx):
-                xt[i] = x[i]
-        else:
-            a = _RK4_A[s] * h
-            for i in range(nx):
-                xt[i] = x[i] + a * kk[(s - 1) * nx + i]
-        node = 2 * j + _RK4_NODE[s]
-        ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+    n0 = 2 * j
+    ok = rhs(x, 0, R[n0], RD[n0], LOAD[n0], pars, kk, 0, f)
+    a = 0.5 * h
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[i]
+    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, nx, f)
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[nx + i]
+    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, 2 * nx, f)
+    for i in range(nx):
+        xt[i] = x[i] + h * kk[2 * nx + i]
+    ok &= rhs(xt, 0, R[n0 + 2], RD[n0 + 2], LOAD[n0 + 2], pars, kk, 3 * nx, f)
     h6 = h / 6.0
     for i in range(nx):
         x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+    return ok
+
+
+@njit(inline="always", **_JIT)
+def tangent_stage(xt, vt, node, s, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps):
+    """RK4 stage s of the state and of the tangent vector at (xt, vt): the right-hand side
+    into kk[s·nx:], its directional finite difference along vt (step eps) into kv[s·nx:]."""
+    nx = N_X
+    ok = rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+    for i in range(nx):
+        xp[i] = xt[i] + eps * vt[i]
+    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
+    for i in range(nx):
+        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
     return ok
 
 
@@ -489,24 +505,24 @@ def periodic(x0, n_periods, steps, h, R, RD, LOAD, pv, limit, qs, fs, Sp, Si, Sv
                            Y_out, row)
                 row += 1
             if lyapunov and rec:
-                ok = True
-                for s in range(4):
-                    if s == 0:
-                        for i in range(nx):
-                            xt[i] = x[i]
-                            vt[i] = v[i]
-                    else:
-                        a = _RK4_A[s] * h
-                        for i in range(nx):
-                            xt[i] = x[i] + a * kk[(s - 1) * nx + i]
-                            vt[i] = v[i] + a * kv[(s - 1) * nx + i]
-                    node = 2 * j + _RK4_NODE[s]
-                    ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
-                    for i in range(nx):
-                        xp[i] = xt[i] + eps * vt[i]
-                    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
-                    for i in range(nx):
-                        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
+                n0 = 2 * j
+                a = 0.5 * h
+                ok = tangent_stage(x, v, n0, 0, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+                for i in range(nx):
+                    xt[i] = x[i] + a * kk[i]
+                    vt[i] = v[i] + a * kv[i]
+                ok &= tangent_stage(xt, vt, n0 + 1, 1, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq,
+                                    eps)
+                for i in range(nx):
+                    xt[i] = x[i] + a * kk[nx + i]
+                    vt[i] = v[i] + a * kv[nx + i]
+                ok &= tangent_stage(xt, vt, n0 + 1, 2, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq,
+                                    eps)
+                for i in range(nx):
+                    xt[i] = x[i] + h * kk[2 * nx + i]
+                    vt[i] = v[i] + h * kv[2 * nx + i]
+                ok &= tangent_stage(xt, vt, n0 + 2, 3, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq,
+                                    eps)
                 h6 = h / 6.0
                 norm = 0.0
                 for i in range(nx):

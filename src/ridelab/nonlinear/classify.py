@@ -83,7 +83,8 @@ class Classification:
     period : int
         ``k`` of a period-k orbit, 0 otherwise.
     section_spread : ndarray, shape (max_period,)
-        ``D_k`` for ``k = 1 … max_period`` (relative to the orbit size, -).
+        ``D_k`` for ``k = 1 … max_period`` (relative to the orbit size, -); NaN beyond the
+        period found.
     line_fraction : float
         Fraction of the normalized state spectrum's power in its largest lines, - (1 for a
         period-k orbit, not computed).
@@ -106,9 +107,11 @@ def orbit_scale(X: np.ndarray) -> np.ndarray:
     return np.maximum(rng, max(1e-6 * float(rng.max(initial=0.0)), 1e-300))
 
 
-def section_distances(P: np.ndarray, scale: np.ndarray, max_period: int) -> np.ndarray:
+def section_distances(P: np.ndarray, scale: np.ndarray, max_period: int,
+                      stop_below: float | None = None) -> np.ndarray:  # fmt: skip
     """``D_k`` (module docstring) for ``k = 1 … max_period`` over the second half of the
-    section ``P`` (rows = periods); ``inf`` where the section is too short for ``k``."""
+    section ``P`` (rows = periods); ``inf`` where the section is too short for ``k``. With
+    ``stop_below``, the search stops at the first ``D_k <= stop_below`` (NaN beyond it)."""
     n = P.shape[0]
     start = n // 2
     out = np.full(max_period, np.inf)
@@ -120,6 +123,9 @@ def section_distances(P: np.ndarray, scale: np.ndarray, max_period: int) -> np.n
             break
         d = np.abs(Q[start + k :] - Q[start : n - k])
         out[k - 1] = float(d.max()) if d.size else np.inf
+        if stop_below is not None and out[k - 1] <= stop_below:
+            out[k:] = np.nan
+            break
     return out
 
 
@@ -182,7 +188,7 @@ def classify(
         Half-width of the zero band of ``λT`` (per forcing period), -.
     """
     scale = orbit_scale(trajectory)
-    D = section_distances(np.asarray(sections, float), scale, max_period)
+    D = section_distances(np.asarray(sections, float), scale, max_period, stop_below=section_tol)
     hits = np.flatnonzero(D <= section_tol)
     if hits.size:
         k = int(hits[0]) + 1
@@ -198,7 +204,7 @@ def classify(
     if lo > lle_zero:
         return Classification("chaotic", 0, D, lf)
     if hi < -lle_zero:
-        k = int(np.argmin(D)) + 1
+        k = int(np.nanargmin(D)) + 1
         notes.append(
             f"negative LLE ({lle:.4g} 1/s) but the section has not settled within "
             f"section_tol = {section_tol:g} (spread {D[k - 1]:.2g} at k = {k}): a periodic "
