@@ -45,7 +45,8 @@ def test_sweep_writes_netcdf_csv_png(tmp_path):
 
 def test_bad_input_is_one_error_line(tmp_path):
     res = runner.invoke(app, ["sweep", QC, "--parameter", "tyre.q", "--from", "1", "--to", "2",
-                              "--frequency", "4", "--amplitude", "0.2", "-o", str(tmp_path)])  # fmt: skip
+                              "--frequency", "4", "--amplitude", "0.2", "-o",
+                              str(tmp_path)])  # fmt: skip
     assert res.exit_code == 2 and "tyre.q" in res.output
     res = runner.invoke(app, ["periodic", QC, "--frequency", "-4", "--amplitude", "0.2", "-o",
                               str(tmp_path)])  # fmt: skip

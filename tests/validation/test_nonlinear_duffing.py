@@ -30,7 +30,8 @@ def one_harmonic_folds(c, g, F):
     edges = np.flatnonzero(np.diff(n) != 0)
 
     def disc(x):  # the discriminant of the cubic changes sign at a fold
-        a3, a2, a1, a0 = 9 / 16 * g**2, 1.5 * g * (1 - x**2), (1 - x**2) ** 2 + (c * x) ** 2, -(F**2)
+        a3, a2 = 9 / 16 * g**2, 1.5 * g * (1 - x**2)
+        a1, a0 = (1 - x**2) ** 2 + (c * x) ** 2, -(F**2)
         return (18 * a3 * a2 * a1 * a0 - 4 * a2**3 * a0 + a2**2 * a1**2 - 4 * a3 * a1**3
                 - 27 * a3**2 * a0**2)  # fmt: skip
 

@@ -14,6 +14,7 @@ import ridelab as rl
 PAPER_PERIOD_1 = (-0.4737, -2.2901, -0.0728, 5.1517)
 PAPER_QUASI_PERIODIC = (-0.2298, 6.0892, 0.0176, -4.1816)
 ORDER = ("body.z", "body.z_dot", "wheel.z", "wheel.z_dot")
+P1 = dict(zip(ORDER, PAPER_PERIOD_1, strict=True))
 
 
 @pytest.fixture(scope="module")
@@ -27,13 +28,12 @@ def test_natural_frequencies(qc):
 
 
 def test_period_one_orbit_at_4_hz_through_the_printed_state(qc):
-    pr = rl.periodic_response(qc, 4.0, 0.2, initial_state=dict(zip(ORDER, PAPER_PERIOD_1)),
-                              outputs=["body_disp"])  # fmt: skip
+    pr = rl.periodic_response(qc, 4.0, 0.2, initial_state=P1, outputs=["body_disp"])
     assert pr.regime == "period-1"
     assert pr.lle < 0 and pr.lle_ci[1] < 0
     # the printed state lies 9 % of the orbit's extent (max-norm per state) from the computed
     # orbit, closest at forcing phase 0: it is (nearly) the paper's Poincaré point
-    p = np.array([dict(zip(ORDER, PAPER_PERIOD_1))[n] for n in pr.state_names])
+    p = np.array([P1[n] for n in pr.state_names])
     X = pr.states
     d = np.abs((X - p) / np.ptp(X, axis=0)).max(axis=1)
     assert d.min() < 0.12
@@ -42,10 +42,11 @@ def test_period_one_orbit_at_4_hz_through_the_printed_state(qc):
 
 
 def test_the_other_printed_state_reaches_the_same_orbit_no_coexistence_at_4_hz(qc):
-    a = rl.periodic_response(qc, 4.0, 0.2, initial_state=dict(zip(ORDER, PAPER_PERIOD_1)),
-                             outputs=["body_disp"], lyapunov=False)  # fmt: skip
-    b = rl.periodic_response(qc, 4.0, 0.2, initial_state=dict(zip(ORDER, PAPER_QUASI_PERIODIC)),
-                             outputs=["body_disp"], lyapunov=False)  # fmt: skip
+    a = rl.periodic_response(qc, 4.0, 0.2, initial_state=P1, outputs=["body_disp"],
+                             lyapunov=False)  # fmt: skip
+    qp = dict(zip(ORDER, PAPER_QUASI_PERIODIC, strict=True))
+    b = rl.periodic_response(qc, 4.0, 0.2, initial_state=qp, outputs=["body_disp"],
+                             lyapunov=False)  # fmt: skip
     assert a.regime == b.regime == "period-1"
     np.testing.assert_allclose(a.poincare[-1], b.poincare[-1], rtol=1e-8, atol=1e-10)
 

@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import fail, model_from_cli
+from ridelab.studies._report import jsonable
 
 __all__ = ["register", "add_seed002", "parse_initial", "write_periodic", "write_sweep"]
 
@@ -39,22 +40,6 @@ def _save(fig, path: Path) -> None:
     plt.close(fig)
 
 
-def _jsonable(x):
-    import math
-
-    import numpy as np
-
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
 def write_periodic(pr, out: Path) -> dict[str, Path]:
     """``summary.json``, ``poincare.csv``, ``timeseries.csv``, ``harmonics.csv`` and
     ``periodic.png`` of a :class:`~ridelab.results.periodic.PeriodicResult`."""
@@ -68,7 +53,7 @@ def write_periodic(pr, out: Path) -> dict[str, Path]:
                                      ("timeseries", "timeseries.csv"),
                                      ("harmonics", "harmonics.csv"),
                                      ("figure", "periodic.png"))}  # fmt: skip
-    paths["summary"].write_text(json.dumps(_jsonable(pr.summary()), indent=2), encoding="utf-8")
+    paths["summary"].write_text(json.dumps(jsonable(pr.summary()), indent=2), encoding="utf-8")
     cols = [f"{n} [{u}]" for n, u in zip(pr.state_names, pr.state_units, strict=True)]
     pd.DataFrame(pr.poincare, columns=cols).rename_axis("period").to_csv(paths["poincare"])
     pr.to_dataframe().to_csv(paths["timeseries"], index=False)
@@ -96,7 +81,7 @@ def write_sweep(sw, out: Path) -> dict[str, Path]:
     dofs = list(sw.state_names[: min(n_dof, 2)])
     _save(sw.plot(dofs, kind="bifurcation"), paths["bifurcation"])
     _save(sw.plot(dofs, kind="amplitude"), paths["amplitude"])
-    paths["summary"].write_text(json.dumps(_jsonable(sw.summary()), indent=2), encoding="utf-8")
+    paths["summary"].write_text(json.dumps(jsonable(sw.summary()), indent=2), encoding="utf-8")
     return paths
 
 
@@ -216,7 +201,7 @@ def seed002_cmd(
     output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
         "out/seed-002"
     ),
-    quick: Annotated[bool, typer.Option(help="Coarse grids and short runs (a smoke test).")] = False,
+    quick: Annotated[bool, typer.Option(help="Coarse grids, short runs (a smoke test).")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
 ) -> None:
     """Seed 002: natural frequencies, bifurcation diagrams and frequency responses 2-16 Hz,

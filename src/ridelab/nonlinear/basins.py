@@ -29,8 +29,8 @@ from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.nonlinear.classify import orbit_scale, section_distances
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.periodic import (
-    PeriodicOptions,
     describe_excitation,
+    options_from,
     prepare,
     steady_state,
 )
@@ -134,9 +134,7 @@ def basins(
         ``.labels`` (grid shape, −1 diverged), ``.attractors`` (regime, period, section
         points, LLE, basin fraction each), ``.to_xarray()``, ``.plot()``.
     """
-    opt = PeriodicOptions(transient_periods=transient_periods, record_periods=record_periods,
-                          steps_per_period=steps_per_period, max_period=max_period,
-                          section_tol=section_tol, divergence_limit=divergence_limit)  # fmt: skip
+    opt = options_from(locals())
     match_tol = V.real("match_tol", match_tol, "-", "positive")
     cloud_tol = V.real("cloud_tol", cloud_tol, "-", "positive")
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,

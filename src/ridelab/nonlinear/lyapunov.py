@@ -188,11 +188,9 @@ def lyapunov_spectrum(
     IntegrationError
         The trajectory diverged.
     """
-    from ridelab.nonlinear.periodic import PeriodicOptions, prepare
+    from ridelab.nonlinear.periodic import options_from, prepare
 
-    opt = PeriodicOptions(transient_periods=transient_periods, record_periods=periods,
-                          steps_per_period=steps_per_period, lyapunov=False,
-                          divergence_limit=divergence_limit)  # fmt: skip
+    opt = options_from(locals(), record_periods=periods, lyapunov=False)
     n_batches = V.integer("n_batches", n_batches, 2)
     if periods < 10:
         V.integer("periods", periods, 10)

@@ -34,8 +34,8 @@ from ridelab.results.periodic import PeriodicResult
 #: imaginary axis, 2.79 on the real one)
 RK4_STABILITY = 2.5
 
-__all__ = ["periodic_response", "PeriodicOptions", "prepare", "steady_state", "Problem",
-           "SteadyState", "describe_excitation"]  # fmt: skip
+__all__ = ["periodic_response", "PeriodicOptions", "options_from", "prepare", "steady_state",
+           "Problem", "SteadyState", "describe_excitation"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -108,6 +108,18 @@ class PeriodicOptions:
     @property
     def n_periods(self) -> int:
         return self.transient_periods + self.record_periods
+
+
+#: the fields of :class:`PeriodicOptions` (the keywords every periodic analysis shares)
+OPTION_FIELDS = tuple(PeriodicOptions.__dataclass_fields__)
+
+
+def options_from(arguments: Mapping, **overrides) -> PeriodicOptions:
+    """The :class:`PeriodicOptions` of an analysis's keyword arguments (its ``locals()``):
+    every option field found there, then ``overrides``."""
+    kw = {k: arguments[k] for k in OPTION_FIELDS if k in arguments}
+    kw.update(overrides)
+    return PeriodicOptions(**kw)
 
 
 def describe_excitation(exc: Excitation) -> str:
@@ -424,12 +436,7 @@ def periodic_response(
     >>> pr.regime, round(pr.equivalent_rms["body.z"], 3)
     ('period-1', 0.5)
     """
-    opt = PeriodicOptions(
-        transient_periods=transient_periods, record_periods=record_periods,
-        steps_per_period=steps_per_period, samples_per_period=samples_per_period,
-        lyapunov=lyapunov, max_period=max_period, section_tol=section_tol, lle_zero=lle_zero,
-        n_harmonics=n_harmonics, divergence_limit=divergence_limit,
-    )  # fmt: skip
+    opt = options_from(locals())
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,
                    speed=speed, initial_state=initial_state, outputs=outputs,
                    options=opt)  # fmt: skip

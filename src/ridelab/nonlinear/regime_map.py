@@ -20,7 +20,12 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.nonlinear.classify import regime_code
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
-from ridelab.nonlinear.periodic import PeriodicOptions, check_steps, describe_excitation
+from ridelab.nonlinear.periodic import (
+    PeriodicOptions,
+    check_steps,
+    describe_excitation,
+    options_from,
+)
 from ridelab.nonlinear.sweep import DIRECTIONS, Setting, run_branch, settings_of
 from ridelab.results.periodic import RegimeMapResult
 from ridelab.sweep import execute, executor_for
@@ -149,12 +154,7 @@ def regime_map(
         raise ParameterError("parameters: the two paths must differ")
     direction = V.choice("direction", direction, DIRECTIONS)
     dirs = ("forward", "backward") if direction == "both" else (direction,)
-    opt = PeriodicOptions(
-        transient_periods=transient_periods, record_periods=record_periods,
-        steps_per_period=steps_per_period, samples_per_period=samples_per_period,
-        lyapunov=lyapunov, max_period=max_period, section_tol=section_tol, lle_zero=lle_zero,
-        n_harmonics=1, divergence_limit=divergence_limit,
-    )  # fmt: skip
+    opt = options_from(locals(), n_harmonics=1)
     # the row parameter carries the fixed excitation; the x parameter is checked on row 0
     freq = "excitation.frequency_hz"
     if xp == freq and frequency_hz is not None:

@@ -28,6 +28,7 @@ from ridelab.nonlinear.periodic import (
     Problem,
     check_steps,
     describe_excitation,
+    options_from,
     steady_state,
 )
 from ridelab.results.periodic import Jump, SweepBranch, SweepResult
@@ -406,12 +407,7 @@ def sweep_response(
     >>> sw.forward.regime[-1], len(sw.hysteresis)
     ('period-1', 0)
     """
-    opt = PeriodicOptions(
-        transient_periods=transient_periods, record_periods=record_periods,
-        steps_per_period=steps_per_period, samples_per_period=samples_per_period,
-        lyapunov=lyapunov, max_period=max_period, section_tol=section_tol, lle_zero=lle_zero,
-        n_harmonics=n_harmonics, divergence_limit=divergence_limit,
-    )  # fmt: skip
+    opt = options_from(locals())
     direction = V.choice("direction", direction, DIRECTIONS)
     jump_threshold = V.real("jump_threshold", jump_threshold, "-", "positive")
     hysteresis_tol = V.real("hysteresis_tol", hysteresis_tol, "-", "positive")

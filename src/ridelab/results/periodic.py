@@ -570,7 +570,8 @@ class SweepResult(Result):
                 row = {"direction": b.direction, f"{self.parameter} [{self.parameter_unit}]": v,
                        "regime": b.regime[i], "period": int(b.period[i]),
                        "lle [1/s]": b.lle[i], "lle_lo [1/s]": b.lle_ci[i, 0],
-                       "lle_hi [1/s]": b.lle_ci[i, 1], "restarted": bool(b.restarted[i])}  # fmt: skip
+                       "lle_hi [1/s]": b.lle_ci[i, 1],
+                       "restarted": bool(b.restarted[i])}  # fmt: skip
                 for q in self.quantities:
                     u = self.units.get(q, "")
                     for m in ("equivalent_rms", "mean", "min", "max"):
@@ -775,7 +776,8 @@ class Attractor:
         return {"label": self.label, "regime": self.regime, "period": self.period,
                 "lle_1_s": None if not np.isfinite(self.lle) else float(self.lle),
                 "fraction": self.fraction,
-                "first_point": dict(zip(state_names, self.points[0].tolist(), strict=True))}  # fmt: skip
+                "first_point": dict(zip(state_names, self.points[0].tolist(),
+                                        strict=True))}  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-__all__ = ["Report"]
+__all__ = ["Report", "jsonable"]
 
 _STYLE = (
     "body{font-family:sans-serif;max-width:1150px;margin:auto;line-height:1.35}"
@@ -67,3 +67,20 @@ def _fmt(v) -> str:
     if isinstance(v, float):
         return f"{v:.5g}"
     return str(v)
+
+
+def jsonable(x):
+    """``x`` with numpy scalars as Python numbers and non-finite floats as None (JSON)."""
+    import math
+
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x

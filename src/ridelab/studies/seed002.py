@@ -477,14 +477,14 @@ def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
 
     import pandas as pd
 
-    from ridelab.studies._report import Report
+    from ridelab.studies._report import Report, jsonable
 
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     paths: dict[str, Path] = {}
     s = study.summary()
     paths["summary"] = out / "summary.json"
-    paths["summary"].write_text(json.dumps(_jsonable(s), indent=2), encoding="utf-8")
+    paths["summary"].write_text(json.dumps(jsonable(s), indent=2), encoding="utf-8")
     paths["claims"] = out / "claims.csv"
     pd.DataFrame(study.claims).to_csv(paths["claims"], index=False)
     paths["natural_frequencies"] = out / "natural_frequencies.csv"
@@ -528,16 +528,3 @@ def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
     paths["report"] = rep.write(out / "report.html")
     return paths
 
-
-def _jsonable(x):
-    import math
-
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
