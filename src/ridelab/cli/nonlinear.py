@@ -12,9 +12,8 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import fail, model_from_cli
-from ridelab.studies._report import jsonable
 
-__all__ = ["register", "add_seed002", "parse_initial", "write_periodic", "write_sweep"]
+__all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
 
 
 def parse_initial(spec: str | None) -> dict[str, float] | None:
@@ -48,6 +47,8 @@ def write_periodic(pr, out: Path) -> dict[str, Path]:
     matplotlib.use("Agg")
     import pandas as pd
 
+    from ridelab.studies._report import jsonable
+
     out.mkdir(parents=True, exist_ok=True)
     paths = {k: out / v for k, v in (("summary", "summary.json"), ("poincare", "poincare.csv"),
                                      ("timeseries", "timeseries.csv"),
@@ -70,6 +71,8 @@ def write_sweep(sw, out: Path) -> dict[str, Path]:
     import matplotlib
 
     matplotlib.use("Agg")
+    from ridelab.studies._report import jsonable
+
     out.mkdir(parents=True, exist_ok=True)
     paths = {k: out / v for k, v in (("netcdf", "sweep.nc"), ("csv", "sweep.csv"),
                                      ("bifurcation", "bifurcation.png"),
@@ -234,12 +237,11 @@ def seed002_cmd(
                ", ".join(f"{k} {v}" for k, v in counts.items()) + " (see report.html)")
 
 
-def add_seed002(group: typer.Typer) -> None:
-    """Add ``seed-002`` to the ``reproduce`` group."""
-    group.command("seed-002")(seed002_cmd)
-
-
 def register(app: typer.Typer) -> None:
-    """Add the ``periodic`` and ``sweep`` commands to a Typer app."""
+    """Add the ``periodic`` and ``sweep`` commands and ``reproduce seed-002`` (in the
+    ``reproduce`` group, created here or reused) to a Typer app."""
+    from ridelab.cli.reproduce import _reproduce_group
+
     app.command("periodic")(periodic_cmd)
     app.command("sweep")(sweep_cmd)
+    _reproduce_group(app).command("seed-002")(seed002_cmd)

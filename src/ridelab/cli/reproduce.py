@@ -130,12 +130,8 @@ def _reproduce_group(app: typer.Typer) -> typer.Typer:
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``reproduce seed-000`` (``seed-002`` from the nonlinear commands) and ``spectrum``
-    to a Typer app."""
-    from ridelab.cli.nonlinear import add_seed002
-
+    """Add ``reproduce seed-000`` and ``spectrum`` to a Typer app."""
     group = _reproduce_group(app)
-    add_seed002(group)
 
     @group.command("seed-000")
     def seed_000(
