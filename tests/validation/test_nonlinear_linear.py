@@ -58,3 +58,63 @@ def test_lle_equals_the_largest_real_part_of_the_eigenvalues(linear_qc):
         assert pr.regime == "period-1"
         assert pr.lle == pytest.approx(lam, rel=0.02), f
         assert pr.lle_ci[0] < pr.lle < pr.lle_ci[1]
+
+
+def _walking_beam():
+    """A rigid beam on two spring-dampers to two road inputs a wheelbase apart."""
+    from ridelab.model import LinearSpringDamper, RigidBeam, RoadInput, VehicleModel, at, road
+    from ridelab.model.vehicle import Output
+
+    body = RigidBeam(name="body", mass=500.0, inertia=600.0, a=1.2, b=1.4)
+    return VehicleModel(
+        name="walking-beam",
+        bodies=(body,),
+        elements=(
+            LinearSpringDamper(name="front", top=at("body", "front"), bottom=road("front"),
+                               k=2.0e4, c=1.5e3),
+            LinearSpringDamper(name="rear", top=at("body", "rear"), bottom=road("rear"),
+                               k=2.4e4, c=1.5e3),
+        ),  # fmt: skip
+        road_inputs=(RoadInput("front", body="body", location="front"),
+                     RoadInput("rear", body="body", location="rear")),  # fmt: skip
+        outputs=(Output("z_front", "displacement", at("body", "front"), unit="m"),
+                 Output("z_rear", "displacement", at("body", "rear"), unit="m"),
+                 Output("bounce", "displacement", at("body"), unit="m")),  # fmt: skip
+    )
+
+
+def test_wheelbase_delay_enters_as_a_phase():
+    """At 10 m/s the rear wheel sees the road 0.26 s later: each harmonic amplitude is
+    |Σ_j H_j e^{−iωτ_j}|·A with the FRFs of ``rl.frequency_response`` (no delay in them)."""
+    beam = _walking_beam()
+    f = np.array([0.8, 1.92, 3.5])  # 1.92 Hz: ωτ ≈ π, the bounce nearly cancels
+    outs = ["z_front", "z_rear", "bounce"]
+    sw = rl.sweep_response(beam, "excitation.frequency_hz", f, amplitude=A, speed=10.0,
+                           outputs=outs, transient_periods=60, record_periods=10,
+                           lyapunov=False)  # fmt: skip
+    tau = rl.assemble(beam, speed=10.0).delays
+    assert tau[1] == pytest.approx(0.26)
+    frf = rl.frequency_response(beam, f, outs, speed=10.0)
+    for o in outs:
+        expected = np.abs((frf[o] * np.exp(-2j * np.pi * f[:, None] * tau)).sum(axis=1)) * A
+        got = sw.forward.harmonics[o][:, 1]
+        np.testing.assert_allclose(got, expected, rtol=5e-7, err_msg=o)  # achieved 7e-8
+    # without the delay the bounce at 1.92 Hz would be far larger
+    same = np.abs(frf["bounce"].sum(axis=1))[1] * A
+    assert sw.forward.harmonics["bounce"][1, 1] < 0.3 * same
+
+
+@pytest.mark.slow
+def test_full_car_with_four_delayed_wheels():
+    car = rl.preset("granada-full-car")
+    f = np.array([1.5, 3.0, 8.0])
+    outs = ["body_acc_cg", "pitch_acc", "sws_fl", "dtl_fl"]
+    sw = rl.sweep_response(car, "excitation.frequency_hz", f, amplitude=0.005, speed=20.0,
+                           outputs=outs, transient_periods=100, record_periods=20,
+                           lyapunov=False)  # fmt: skip
+    tau = rl.assemble(car, speed=20.0).delays
+    frf = rl.frequency_response(car, f, outs, speed=20.0)
+    for o in outs:
+        expected = np.abs((frf[o] * np.exp(-2j * np.pi * f[:, None] * tau)).sum(axis=1)) * 0.005
+        # achieved 1.6e-6 (RK4, 200 steps per period)
+        np.testing.assert_allclose(sw.forward.harmonics[o][:, 1], expected, rtol=1e-5)
