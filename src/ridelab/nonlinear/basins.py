@@ -133,6 +133,16 @@ def basins(
     BasinsResult
         ``.labels`` (grid shape, −1 diverged), ``.attractors`` (regime, period, section
         points, LLE, basin fraction each), ``.to_xarray()``, ``.plot()``.
+
+    Examples
+    --------
+    >>> import numpy as np, ridelab as rl
+    >>> qc = rl.preset("bifurcation-quarter-car")
+    >>> bs = rl.basins(qc, 4.0, 0.2, grid={"body.z": np.linspace(-1, 1, 5),
+    ...                                    "body.z_dot": np.linspace(-8, 8, 5)},
+    ...                transient_periods=60, record_periods=8)
+    >>> [a.regime for a in bs.attractors], bs.labels.shape
+    (['period-1'], (5, 5))
     """
     opt = options_from(locals())
     match_tol = V.real("match_tol", match_tol, "-", "positive")

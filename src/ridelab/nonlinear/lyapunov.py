@@ -187,6 +187,20 @@ def lyapunov_spectrum(
     ------
     IntegrationError
         The trajectory diverged.
+
+    Examples
+    --------
+    Duffing–Holmes ``x'' + 0.2x' − x + x³ = 0.3 cos t``: one positive exponent, and the two
+    sum to the trace ``−c/m``:
+
+    >>> import numpy as np, ridelab as rl
+    >>> from ridelab.model import at
+    >>> from ridelab.model.builders import forced_oscillator
+    >>> osc = forced_oscillator("duffing-holmes", k1=-1.0, k3=1.0, c=0.2)
+    >>> ls = lyapunov_spectrum(osc, 1 / (2 * np.pi), excitation=rl.HarmonicForce(at("mass"),
+    ...     0.3, np.pi / 2), initial_state={"mass.z": 1.0}, transient_periods=50, periods=200)
+    >>> bool(ls.exponents[0] > 0), round(ls.total, 6)
+    (True, -0.2)
     """
     from ridelab.nonlinear.periodic import options_from, prepare
 

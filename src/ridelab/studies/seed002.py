@@ -193,7 +193,8 @@ def _claims(st: Seed002Study) -> list[dict]:
         f"; there the wheel's 2nd harmonic is {h[2] / h[1]:.1e} of its 1st"
         + (f"; at A = 0.01 m the wheel response varies by only ×{flat:.2f} over 6–16 Hz"
            if flat is not None else ""),
-        "partly",
+        ("confirmed" if h[2] / h[1] > 0.1 else "partly")
+        if abs(pk2["value_hz"] - f2 / 2) < 1.5 and pk1["value_hz"] < 4.5 else "not reproduced",
         "the main resonance is confirmed, softened below ω1 by the softening spring at 0.2 m; "
         "a second, broad maximum exists near ω2/2, but it is neither sub- nor superharmonic "
         "(no 1/2 or 2nd-harmonic content) and absent at small amplitude: an amplitude-dependent "
