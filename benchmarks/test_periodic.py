@@ -204,12 +204,19 @@ def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
     def ours():
         return rl.sweep_response(QC, "excitation.frequency_hz", F, workers=1, **kw)
 
+    def two():
+        return rl.sweep_response(QC, "excitation.frequency_hz", F, workers=2, **kw)
+
     sw = benchmark.pedantic(ours, rounds=1, iterations=1)
-    t_ours = benchmark.stats.stats.median
-    t_hand, hand = min((_timed(lambda: hand_sweep(F, x_static)) for _ in range(2)),
-                       key=lambda c: c[0])  # fmt: skip
-    t_two, _ = _timed(lambda: rl.sweep_response(QC, "excitation.frequency_hz", F, workers=2,
-                                                **kw))  # fmt: skip
+    # the machine is shared: interleave the contenders and keep each one's best of three
+    t_ours, t_hand, t_two = [benchmark.stats.stats.median], [], []
+    hand = None
+    for _ in range(3):
+        dt, hand = _timed(lambda: hand_sweep(F, x_static))
+        t_hand.append(dt)
+        t_two.append(_timed(two)[0])
+        t_ours.append(_timed(ours)[0])
+    t_ours, t_hand, t_two = min(t_ours), min(t_hand), min(t_two)
     t_all, _ = _timed(lambda: rl.sweep_response(QC, "excitation.frequency_hz", F, workers=1,
                                                 **{**kw, "outputs": None}))  # fmt: skip
     # the same numbers: LLE and equivalent rms of x2 agree with the hand-written sweep
@@ -225,6 +232,7 @@ def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
         t_ivp.append(dt)
     t_ivp_sweep = float(np.mean(t_ivp)) * 2 * F.size
     benchmark.extra_info.update({
+        "timing": "best of 3 interleaved runs each (shared machine)",
         "t_sweep_s": t_ours,
         "t_hand_kernel_s": t_hand,
         "ratio_sweep_over_hand (target <= 1.3)": t_ours / t_hand,

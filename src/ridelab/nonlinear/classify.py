@@ -99,11 +99,11 @@ class Classification:
     notes: tuple[str, ...] = ()
 
 
-def orbit_scale(X: np.ndarray) -> np.ndarray:
-    """Orbit size of each state: its range over the trajectory ``X`` (rows = samples), floored
-    at ``1e-6`` of the largest range (and at a tiny absolute value)."""
-    X = np.asarray(X, float)
-    rng = X.max(axis=0) - X.min(axis=0)
+def orbit_scale(X: np.ndarray | None = None, *, ranges: np.ndarray | None = None) -> np.ndarray:
+    """Orbit size of each state: its range over the trajectory ``X`` (rows = samples) or the
+    given ``ranges``, floored at ``1e-6`` of the largest range (and at a tiny absolute
+    value)."""
+    rng = np.ptp(np.asarray(X, float), axis=0) if ranges is None else np.asarray(ranges, float)
     return np.maximum(rng, max(1e-6 * float(rng.max(initial=0.0)), 1e-300))
 
 
@@ -167,6 +167,7 @@ def classify(
     max_period: int = 16,
     section_tol: float = 1e-4,
     lle_zero: float = 0.02,
+    ranges: np.ndarray | None = None,
 ) -> Classification:
     """Classify a steady state (module docstring).
 
@@ -186,8 +187,10 @@ def classify(
         Largest relative section spread of a period-k orbit, -.
     lle_zero : float
         Half-width of the zero band of ``λT`` (per forcing period), -.
+    ranges : ndarray, shape (n_x,), optional
+        Each state's range over ``trajectory`` when already known.
     """
-    scale = orbit_scale(trajectory)
+    scale = orbit_scale(trajectory, ranges=ranges)
     D = section_distances(np.asarray(sections, float), scale, max_period, stop_below=section_tol)
     hits = np.flatnonzero(D <= section_tol)
     if hits.size:

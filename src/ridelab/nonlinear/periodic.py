@@ -266,8 +266,8 @@ class SteadyState:
 
 
 def _statistics(Zt: np.ndarray, k: int, n_rec: int, spp: int, n_h: int):
-    """Mean, amplitudes and cosine phases at multiples of f/k, √2·std, min and max of the
-    record ``Zt`` (rows = quantities, columns = samples, ``spp`` per period).
+    """Mean, amplitudes and cosine phases at multiples of f/k and √2·std of the record ``Zt``
+    (rows = quantities, columns = samples, ``spp`` per period).
 
     The harmonics come from the last whole orbits (``⌊n_rec/k⌋·k`` periods) folded onto one
     orbit and averaged — the same numbers as the discrete Fourier transform of the whole window
@@ -287,7 +287,7 @@ def _statistics(Zt: np.ndarray, k: int, n_rec: int, spp: int, n_h: int):
     D = W - W[:, :1]
     md = D.mean(axis=1)
     var = np.maximum(np.einsum("ij,ij->i", D, D) / D.shape[1] - md * md, 0.0)
-    return amp, ph, np.sqrt(2.0 * var), amp[:, 0].copy(), Zt.min(axis=1), Zt.max(axis=1)
+    return amp, ph, np.sqrt(2.0 * var), amp[:, 0].copy()
 
 
 def steady_state(prob: Problem) -> SteadyState:
@@ -313,14 +313,16 @@ def steady_state(prob: Problem) -> SteadyState:
         lle, ci = lle_estimate(g, T)
     else:
         lle, ci = np.nan, (np.nan, np.nan)
+    no = Y.shape[1]
+    Zt = np.empty((nq, X.shape[0]))
+    Zt[:no] = Y.T
+    Zt[no:] = X.T
+    lo, hi = Zt.min(axis=1), Zt.max(axis=1)
     c = classify(P, X, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
                  max_period=opt.max_period, section_tol=opt.section_tol,
-                 lle_zero=opt.lle_zero)  # fmt: skip
-    Zt = np.empty((nq, X.shape[0]))
-    Zt[: Y.shape[1]] = Y.T
-    Zt[Y.shape[1] :] = X.T
-    amp, ph, eq, mean, lo, hi = _statistics(Zt, c.period, opt.record_periods,
-                                            opt.samples_per_period, opt.n_harmonics)  # fmt: skip
+                 lle_zero=opt.lle_zero, ranges=hi[no:] - lo[no:])  # fmt: skip
+    amp, ph, eq, mean = _statistics(Zt, c.period, opt.record_periods, opt.samples_per_period,
+                                    opt.n_harmonics)  # fmt: skip
     return SteadyState(
         st, kf, P, X, Y, g, xl, lle, ci, c.regime, c.period, c.section_spread, c.line_fraction,
         c.notes, amp, ph, eq, mean, lo, hi,
