@@ -427,7 +427,12 @@ def periodic_response(
     once and reused every period (an exact forcing clock). The harmonics are the discrete
     Fourier coefficients over the last whole orbits (``⌊record/k⌋·k`` periods), exact for a
     period-k orbit; for non-periodic motion over the whole record (lines at multiples of f
-    only: see ``.spectrum()`` for all of them).
+    only: see ``.spectrum()`` for all of them). The largest Lyapunov exponent is that of the
+    stroboscopic map over T (Benettin renormalization of a tangent vector every step, the
+    tangent from the elements' compiled laws by directional finite differences); at the kinks
+    of non-smooth elements (tyre lift-off, bump stops) no saltation is needed because the
+    forces stay continuous — :mod:`ridelab.nonlinear.lyapunov`. Regime rules:
+    :mod:`ridelab.nonlinear.classify`.
 
     Examples
     --------
