@@ -32,6 +32,11 @@ _LAZY = {
     "continuation": "ridelab.nonlinear.continuation",
     "PeriodicOrbit": "ridelab.results.orbit",
     "Branch": "ridelab.results.orbit",
+    "periodic_response": "ridelab.nonlinear",
+    "sweep_response": "ridelab.nonlinear",
+    "basins": "ridelab.nonlinear",
+    "HarmonicRoad": "ridelab.nonlinear",
+    "HarmonicForce": "ridelab.nonlinear",
 }
 _SUBPACKAGES = {
     "model",

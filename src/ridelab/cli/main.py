@@ -37,8 +37,10 @@ class _MainGroup(RidelabGroup):
         "validate",
         "schema",
         "run",
-        "reproduce",
+        "periodic",
+        "sweep",
         "hbm",
+        "reproduce",
         "kernel",
         "demo",
     )
@@ -72,10 +74,11 @@ def _main(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import hbm, kernel, reproduce, road, simulate
+    from ridelab.cli import hbm, kernel, nonlinear, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
+    nonlinear.register(app)
     reproduce.register(app)
     hbm.register(app)
     kernel.register(app)

@@ -1,9 +1,33 @@
-"""ridelab.nonlinear — periodic excitations (:mod:`ridelab.nonlinear.forcing`), harmonic balance,
-shooting and continuation of periodic orbits (DESIGN.md §1)."""
+"""ridelab.nonlinear — periodic forcing: steady states, sweeps with the state carried, Poincaré
+sections, regime classification, Lyapunov exponents of forced systems, regime maps and basins;
+harmonic balance, shooting and pseudo-arclength continuation of periodic orbits with their
+Floquet stability and bifurcations (DESIGN §4)."""
 
-from ridelab.nonlinear.continuation import StepControl as StepControl
-from ridelab.nonlinear.continuation import continuation as continuation
-from ridelab.nonlinear.continuation import switch_branch as switch_branch
-from ridelab.nonlinear.harmonic_balance import harmonic_balance as harmonic_balance
-from ridelab.nonlinear.harmonic_balance import harmonic_convergence as harmonic_convergence
-from ridelab.nonlinear.shooting import shooting as shooting
+from ridelab.nonlinear.basins import basins
+from ridelab.nonlinear.classify import classify
+from ridelab.nonlinear.continuation import StepControl, continuation, switch_branch
+from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
+from ridelab.nonlinear.harmonic_balance import harmonic_balance, harmonic_convergence
+from ridelab.nonlinear.lyapunov import lyapunov_spectrum
+from ridelab.nonlinear.periodic import PeriodicOptions, periodic_response
+from ridelab.nonlinear.regime_map import regime_map
+from ridelab.nonlinear.shooting import shooting
+from ridelab.nonlinear.sweep import sweep_response
+
+__all__ = [
+    "periodic_response",
+    "sweep_response",
+    "regime_map",
+    "basins",
+    "lyapunov_spectrum",
+    "classify",
+    "PeriodicOptions",
+    "HarmonicRoad",
+    "HarmonicForce",
+    "harmonic_balance",
+    "harmonic_convergence",
+    "shooting",
+    "continuation",
+    "switch_branch",
+    "StepControl",
+]
