@@ -21,6 +21,7 @@ from ridelab.results import SUMMARY_KEYS, Result
 
 CAR = rl.preset("seed000-calibrated-half-car", alpha=0.8)
 QC = rl.preset("elantra-quarter-car")
+NLQC = rl.preset("bifurcation-quarter-car")
 ROAD = rl.road.iso8608("C", n_min=0.01, n_max=10.0)
 F = np.linspace(0.1, 30.0, 300)
 
@@ -41,6 +42,22 @@ def _analyses():
         "simulation": lambda: rl.simulate(CAR, bump, speed=20.0, duration=0.5, dt=1e-3),
         "monte_carlo": lambda: rl.monte_carlo(
             QC, ROAD, speed=20.0, n=4, duration=4.0, dt=2e-3, seed=1
+        ),
+        "periodic_response": lambda: rl.periodic_response(
+            NLQC, 3.0, 0.2, transient_periods=40, record_periods=16
+        ),
+        "sweep_response": lambda: rl.sweep_response(
+            NLQC, "excitation.frequency_hz", np.linspace(3.0, 5.0, 3), amplitude=0.2,
+            direction="both", transient_periods=30, record_periods=8,
+        ),
+        "basins": lambda: rl.basins(
+            NLQC, 4.0, 0.2, grid={"body.z": np.linspace(-0.5, 0.5, 3),
+                                  "body.z_dot": np.linspace(-2.0, 2.0, 3)},
+            transient_periods=20, record_periods=8,
+        ),
+        "harmonic_balance": lambda: rl.harmonic_balance(NLQC, 3.0, amplitude=0.2, harmonics=8),
+        "continuation": lambda: rl.continuation(
+            NLQC, "excitation.frequency_hz", 3.5, 5.0, amplitude=0.2, harmonics=8
         ),
     }
 
@@ -82,12 +99,16 @@ def test_summary_is_json_in_one_vocabulary(result):
     assert s["analysis"] == result.analysis
     assert s["outputs"] == list(result.outputs)
     assert "model" in s
-    for key in ("mean", "std", "rms", "weighted_rms_m_s2", "peak_frequency_hz", "dtl_ratio"):
+    # the periodic analyses report the states beside the outputs
+    quantities = set(result.outputs) | set(getattr(result, "state_names", ()))
+    for key in ("mean", "std", "rms", "weighted_rms_m_s2", "peak_frequency_hz", "dtl_ratio",
+                "equivalent_rms"):
         if key in s:
-            assert set(s[key]) <= set(result.outputs), key
+            assert set(s[key]) <= quantities, key
             assert all(np.isfinite(v) for v in s[key].values()), key
     unknown_per_output = {
-        k for k, v in s.items() if isinstance(v, dict) and set(v) == set(result.outputs)
+        k for k, v in s.items() if isinstance(v, dict) and set(v) in (set(result.outputs),
+                                                                       quantities)
     } - set(SUMMARY_KEYS)
     # per-output dictionaries use the shared vocabulary
     assert unknown_per_output <= {"rms_ci", "peak"}, unknown_per_output

@@ -18,12 +18,13 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
                  "fig3_bifurcation.png", "fig4_5_initial_states.png",
                  "fig6_frequency_response.png", "fig7_amplitudes.png", "fig8_tyre_damping.png",
                  "fig9_tyre_damping_0.1.png", "regime_map.png", "basins_4hz.png",
-                 "liftoff.png"):  # fmt: skip
+                 "liftoff.png", "hbm_branch.png", "hbm_branch.csv"):  # fmt: skip
         assert (tmp_path / name).stat().st_size > 50, name
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["mode"] == "quick" and "QUICK MODE" in s["notes"][0]
     claims = pd.read_csv(tmp_path / "claims.csv")
-    assert set(claims["verdict"]) <= {"confirmed", "partly", "not reproduced", "caveat"}
+    verdicts = {"confirmed", "partly", "not reproduced", "caveat", "agrees", "disagrees"}
+    assert set(claims["verdict"]) <= verdicts
     assert claims["reason"].notna().sum() >= len(claims) - 1
     byid = claims.set_index("id")
     assert byid.loc["C1", "verdict"] == "confirmed"  # natural frequencies

@@ -85,7 +85,7 @@ def run_hbm(
 
 def hbm_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output directory."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
     start: float = typer.Option(1.0, "--from", help="Start of the parameter range."),
     stop: float = typer.Option(20.0, "--to", help="End of the parameter range."),
     parameter: str = typer.Option(
@@ -100,7 +100,9 @@ def hbm_cmd(
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
 ) -> None:
-    """Harmonic-balance continuation with Floquet/Hill stability and bifurcations: CSV,
+    """Harmonic-balance continuation of a periodic orbit: stability and bifurcations.
+
+    Floquet/Hill stability, folds, period doublings and Neimark-Sacker points; writes CSV,
     NetCDF and a PNG of the branch with the forward/backward time-domain sweep over it."""
     model = model_from_cli(preset, set_)
     output_folder(out)

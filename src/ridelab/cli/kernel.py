@@ -59,8 +59,10 @@ def kernel_cmd(
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),
 ) -> None:
-    """The compiled kernel of a preset: cache key, file, structure; `--show` prints the
-    generated numba source (one module per structure, shared by every parameter value)."""
+    """The compiled kernel of a preset: cache key, file and structure.
+
+    `--show` prints the generated numba source (one module per structure, shared by every
+    parameter value)."""
     import ridelab as rl
 
     model = model_from_cli(preset, set_)

@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import fail, model_from_cli
+from ridelab.cli._common import guarded, model_from_cli, output_folder, progress_reporter
 
 __all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
 
@@ -100,7 +100,7 @@ def periodic_cmd(
     preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
     frequency: Annotated[float, typer.Option("--frequency", help="Forcing frequency, Hz.")],
     amplitude: Annotated[float, typer.Option("--amplitude", help="Road amplitude, m.")],
-    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")] = Path(
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
         "out/periodic"
     ),
     initial: Initial = None,
@@ -111,18 +111,17 @@ def periodic_cmd(
     set_: Set = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
 ) -> None:
-    """Harmonic steady state of a preset: regime, Poincaré section, LLE, harmonics
-    (summary.json, poincare.csv, timeseries.csv, harmonics.csv, periodic.png)."""
+    """Harmonic steady state of a preset: regime, Poincaré section, LLE, harmonics.
+
+    Writes summary.json, poincare.csv, timeseries.csv, harmonics.csv and periodic.png."""
     import ridelab as rl
 
-    try:
-        model = model_from_cli(preset, set_ or [])
-        pr = rl.periodic_response(model, frequency, amplitude, initial_state=parse_initial(initial),
-                                  speed=speed, transient_periods=transient,
-                                  record_periods=record, steps_per_period=steps)  # fmt: skip
-        paths = write_periodic(pr, out)
-    except Exception as exc:  # noqa: BLE001 - every ridelab error is shown the same way
-        fail(exc)
+    model = model_from_cli(preset, set_ or [])
+    output_folder(out)
+    pr = rl.periodic_response(model, frequency, amplitude, initial_state=parse_initial(initial),
+                              speed=speed, transient_periods=transient,
+                              record_periods=record, steps_per_period=steps)  # fmt: skip
+    paths = write_periodic(pr, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))
         return
@@ -145,7 +144,7 @@ def sweep_cmd(
     amplitude: Annotated[float | None, typer.Option(help="Road amplitude, m.")] = None,
     frequency: Annotated[float | None, typer.Option(help="Forcing frequency, Hz.")] = None,
     direction: Annotated[str, typer.Option(help="forward, backward or both.")] = "forward",
-    out: Annotated[Path, typer.Option("-o", "--out", help="Output directory.")] = Path("out/sweep"),
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path("out/sweep"),
     initial: Initial = None,
     speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 0.0,
     transient: Annotated[int, typer.Option(help="Transient periods per value.")] = 300,
@@ -154,36 +153,31 @@ def sweep_cmd(
     set_: Set = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
 ) -> None:
-    """Sweep a preset's harmonic steady state with the state carried, forward, backward or
-    both: sweep.nc, sweep.csv, bifurcation.png, amplitude.png, summary.json."""
+    """Sweep a harmonic steady state with the state carried: jumps, hysteresis, regimes.
+
+    Forward, backward or both; writes sweep.nc, sweep.csv, bifurcation.png, amplitude.png and
+    summary.json."""
     import numpy as np
 
     import ridelab as rl
 
-    try:
-        if n < 1:
-            raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
-        model = model_from_cli(preset, set_ or [])
-        kw = dict(amplitude=amplitude, frequency_hz=frequency, direction=direction,
-                  initial_state=parse_initial(initial), speed=speed,
-                  transient_periods=transient, record_periods=record,
-                  steps_per_period=steps)  # fmt: skip
-        values = np.linspace(start, stop, n)
-        if sys.stderr.isatty() and not as_json:
-            from rich.progress import Progress
+    if n < 1:
+        raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
+    model = model_from_cli(preset, set_ or [])
+    output_folder(out)
+    kw = dict(amplitude=amplitude, frequency_hz=frequency, direction=direction,
+              initial_state=parse_initial(initial), speed=speed,
+              transient_periods=transient, record_periods=record,
+              steps_per_period=steps)  # fmt: skip
+    values = np.linspace(start, stop, n)
+    with progress_reporter(f"values of {parameter}", enabled=not as_json) as report:
 
-            with Progress(transient=True) as bar:
-                task = bar.add_task(f"sweeping {parameter}", total=None)
+        def progress(done, total):
+            if report is not None:
+                report(f"sweeping {parameter}", done, total)
 
-                def progress(done, total):
-                    bar.update(task, completed=done, total=total)
-
-                sw = rl.sweep_response(model, parameter, values, progress=progress, **kw)
-        else:
-            sw = rl.sweep_response(model, parameter, values, **kw)
-        paths = write_sweep(sw, out)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
+        sw = rl.sweep_response(model, parameter, values, progress=progress, **kw)
+    paths = write_sweep(sw, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))
         return
@@ -201,32 +195,36 @@ def sweep_cmd(
 
 
 def seed002_cmd(
-    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
+    output: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
         "out/seed-002"
     ),
     quick: Annotated[bool, typer.Option(help="Coarse grids, short runs (a smoke test).")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
 ) -> None:
-    """Seed 002: natural frequencies, bifurcation diagrams and frequency responses 2-16 Hz,
-    the paper's two 4 Hz initial states, amplitude and tyre-damping studies, the regime map,
-    basins, and a claims table (summary.json, CSV, PNG, report.html; about a minute)."""
+    """Seed 002: bifurcation analysis of a quarter car, claim by claim.
+
+    Natural frequencies, bifurcation diagrams and frequency responses 2-16 Hz, the
+    harmonic-balance branch, the paper's two 4 Hz initial states, amplitude and tyre-damping
+    studies, the regime map, basins, and a claims table (summary.json, CSV, PNG, report.html;
+    about a minute)."""
     import matplotlib
 
     matplotlib.use("Agg")
     from ridelab.studies.seed002 import run_seed002, write_seed002
 
-    try:
-        if sys.stderr.isatty() and not json_out:
-            from rich.console import Console
+    output_folder(output)
+    if sys.stderr.isatty() and not json_out:
+        from rich.console import Console
 
-            with Console(stderr=True).status("seed 002") as status:
-                study = run_seed002(quick=quick,
-                                    progress=lambda label: status.update(f"seed 002: {label}"))
-        else:
-            study = run_seed002(quick=quick)
-        paths = write_seed002(study, output)
-    except Exception as exc:  # noqa: BLE001
-        fail(exc)
+        with Console(stderr=True).status("seed 002") as status:
+            study = run_seed002(quick=quick,
+                                progress=lambda label: status.update(f"seed 002: {label}"))
+    elif json_out:
+        study = run_seed002(quick=quick)
+    else:
+        study = run_seed002(quick=quick,
+                            progress=lambda label: typer.echo(f"seed 002: {label}", err=True))
+    paths = write_seed002(study, output)
     if json_out:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))
         return
@@ -242,6 +240,6 @@ def register(app: typer.Typer) -> None:
     ``reproduce`` group, created here or reused) to a Typer app."""
     from ridelab.cli.reproduce import _reproduce_group
 
-    app.command("periodic")(periodic_cmd)
-    app.command("sweep")(sweep_cmd)
-    _reproduce_group(app).command("seed-002")(seed002_cmd)
+    app.command("periodic")(guarded(periodic_cmd))
+    app.command("sweep")(guarded(sweep_cmd))
+    _reproduce_group(app).command("seed-002")(guarded(seed002_cmd))

@@ -313,9 +313,9 @@ def steady_state(prob: Problem) -> SteadyState:
         lle, ci = lle_estimate(g, T)
     else:
         lle, ci = np.nan, (np.nan, np.nan)
-    no = Y.shape[1]
+    no = Y.shape[0]
     Zt = np.empty((nq, X.shape[0]))
-    Zt[:no] = Y.T
+    Zt[:no] = Y
     Zt[no:] = X.T
     lo, hi = Zt.min(axis=1), Zt.max(axis=1)
     c = classify(P, X, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
@@ -489,7 +489,7 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
         final_state=dict(zip(s.state_names, ss.x_last.tolist(), strict=True)),
         t=t,
         states=ss.X,
-        output_values=np.ascontiguousarray(ss.Y.T),
+        output_values=ss.Y,
         section_spread=ss.section_spread,
         line_fraction=ss.line_fraction,
         notes=ss.notes,

@@ -80,7 +80,8 @@ class ShootingProblem(PeriodicProblem):
         return forcing, steps, period_samples(forcing.system, forcing.excitation, f, steps)
 
     def orbit(self, u, p, outputs=None):
-        """One orbit period from ``u``: ``(status, x(T), X samples (k·steps, n_x), Y (k·steps, n_out))``."""
+        """One orbit period from ``u``: ``(status, x(T), X, Y)``, the samples ``X`` of shape
+        (k·steps, n_x) and the outputs ``Y`` of shape (k·steps, n_out)."""
         forcing, steps, (R, RD, L) = self._setup(p)
         k = forcing.system.kernel
         st, _, _, X, Y, _, xl = k.periodic(

@@ -46,7 +46,7 @@ SUMMARY_KEYS = {
     "outputs": "output names",
     "units": "unit of each output",
     "method": "method or integrator used",
-    "mean": "per output: mean, output unit",
+    "mean": "per output (and state, for the periodic analyses): mean, output unit",
     "std": "per output: standard deviation, output unit",
     "rms": "per output: root mean square, output unit",
     "rms_ci": "per output: confidence interval of the RMS, output unit",
@@ -57,6 +57,12 @@ SUMMARY_KEYS = {
     "min": "per output: minimum, output unit",
     "max": "per output: maximum, output unit",
     "peak_to_peak": "per output: max - min, output unit",
+    "equivalent_rms": "per output and state: sqrt(2 var) of a periodic motion (seed 002, "
+    "eq. 10), output unit",
+    "regime": "periodic analyses: period-k, quasi-periodic, chaotic (or diverged)",
+    "frequency_hz": "forcing frequency, Hz",
+    "lle_1_s": "largest Lyapunov exponent, 1/s",
+    "bifurcations": "continuation: located folds, period doublings, Neimark-Sacker points",
 }
 
 #: keys whose values are per-output mappings (shown as table columns by _repr_html_)

@@ -242,8 +242,9 @@ class PeriodicResult(Result):
 
         data = {o: ("t", self.output_values[i], {"units": self.units.get(o, "")})
                 for i, o in enumerate(self.outputs)}  # fmt: skip
-        data["states"] = (("t", "state"), self.states)
-        data["poincare"] = (("record", "state"), self.poincare)
+        per_state = {"units": "per state (coordinate state_unit)"}
+        data["states"] = (("t", "state"), self.states, per_state)
+        data["poincare"] = (("record", "state"), self.poincare, per_state)
         data["lyapunov_growth"] = ("record", self.growth if self.growth.size else
                                    np.full(self.poincare.shape[0], np.nan), {"units": "-"})
         for q in self.quantities:
@@ -253,6 +254,7 @@ class PeriodicResult(Result):
             coords={
                 "t": ("t", self.t, {"units": "s"}),
                 "state": list(self.state_names),
+                "state_unit": ("state", list(self.state_units)),
                 "record": np.arange(self.poincare.shape[0]),
                 "harmonic": ("harmonic", self.harmonic_frequencies_hz, {"units": "Hz"}),
             },
@@ -523,15 +525,18 @@ class SweepResult(Result):
         stack = lambda get: np.stack([get(b) for b in br])  # noqa: E731
         dims2 = ("direction", "value")
         unit = {"units": self.parameter_unit}
+        per_state, none = {"units": "per state (coordinate state_unit)"}, {"units": "-"}
         data = {
-            "poincare": (("direction", "value", "record", "state"), stack(lambda b: b.poincare)),
-            "regime": (dims2, stack(lambda b: np.array(b.regime, dtype=str))),
-            "period": (dims2, stack(lambda b: b.period)),
+            "poincare": (("direction", "value", "record", "state"), stack(lambda b: b.poincare),
+                         per_state),
+            "regime": (dims2, stack(lambda b: np.array(b.regime, dtype=str)), none),
+            "period": (dims2, stack(lambda b: b.period), none),
             "lle": (dims2, stack(lambda b: b.lle), {"units": "1/s"}),
             "lle_lo": (dims2, stack(lambda b: b.lle_ci[:, 0]), {"units": "1/s"}),
             "lle_hi": (dims2, stack(lambda b: b.lle_ci[:, 1]), {"units": "1/s"}),
-            "final_state": (("direction", "value", "state"), stack(lambda b: b.final_state)),
-            "restarted": (dims2, stack(lambda b: b.restarted)),
+            "final_state": (("direction", "value", "state"), stack(lambda b: b.final_state),
+                            per_state),
+            "restarted": (dims2, stack(lambda b: b.restarted), none),
             "line_fraction": (dims2, stack(lambda b: b.line_fraction), {"units": "-"}),
             "harmonic_frequency": (("direction", "value", "harmonic"),
                                    stack(lambda b: b.harmonic_frequencies_hz),
@@ -551,6 +556,7 @@ class SweepResult(Result):
                 "value": ("value", self.values, unit),
                 "record": np.arange(br[0].poincare.shape[1]),
                 "state": list(self.state_names),
+                "state_unit": ("state", [self.units.get(n, "") for n in self.state_names]),
                 "harmonic": np.arange(n_h),
             },
             attrs={"model": self.model_name, "parameter": self.parameter,
@@ -607,16 +613,20 @@ class SweepResult(Result):
             }
         return out
 
-    def plot(self, outputs=None, ax=None, *, kind: str = "bifurcation"):
+    def plot(self, outputs=None, ax=None, *, kind: str | None = None):
         """``kind="bifurcation"``: the Poincaré points of each named state over the values
         (default the first DOF), forward and backward side by side; ``kind="amplitude"``:
         the equivalent RMS and mean of each named quantity (default the first DOF) over the
-        values, both directions, jumps marked. Returns the Figure."""
+        values, both directions, jumps marked. Without ``kind``: the bifurcation diagram when
+        every name is a state, else the amplitudes. Returns the Figure."""
         from ridelab.plot.periodic import plot_sweep
 
-        if kind not in ("bifurcation", "amplitude"):
+        if kind not in (None, "bifurcation", "amplitude"):
             raise ParameterError(f"kind = {kind!r}: must be 'bifurcation' or 'amplitude'")
         names = _check_quantities(self, outputs, default=self.state_names[:1])
+        if kind is None:
+            states = all(n in self.state_names for n in names)
+            kind = "bifurcation" if states else "amplitude"
         if kind == "bifurcation":
             bad = [n for n in names if n not in self.state_names]
             if bad:
@@ -840,7 +850,8 @@ class BasinsResult(Result):
 
         a, b = self.names
         return xr.Dataset(
-            {"labels": ((a, b), self.labels, {"meaning": "attractor index, -1 diverged"})},
+            {"labels": ((a, b), self.labels,
+                        {"units": "-", "meaning": "attractor index, -1 diverged"})},
             coords={a: (a, self.grid[0], {"units": self.units.get(a, "")}),
                     b: (b, self.grid[1], {"units": self.units.get(b, "")})},
             attrs={"model": self.model_name, "frequency_hz": self.frequency_hz,

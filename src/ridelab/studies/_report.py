@@ -13,6 +13,7 @@ _STYLE = (
     "td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top;text-align:left}"
     ".confirmed{background:#e3f6e3}.partly{background:#fff6d6}"
     ".not-reproduced{background:#fde2e2}.caveat{background:#e8eefc}"
+    ".agrees{background:#e3f6e3}.disagrees{background:#fde2e2}"
     "img{max-width:100%;border:1px solid #ddd;margin:6px 0}"
 )
 

@@ -39,6 +39,8 @@ SETTINGS = {
     "full": dict(n_f=141, transient=300, record=100, map_f=57, map_a=15, basin=41),
     "quick": dict(n_f=15, transient=60, record=20, map_f=6, map_a=3, basin=5),
 }
+#: harmonics of the harmonic-balance branch (full, quick)
+HB_HARMONICS = {"full": 16, "quick": 8}
 
 
 @dataclass
@@ -55,6 +57,7 @@ class Seed002Study:
     claims: list[dict] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     liftoff: dict = field(default_factory=dict)
+    branch: object = None
 
     def summary(self) -> dict:
         """Every scalar of the study, JSON-friendly."""
@@ -79,6 +82,7 @@ class Seed002Study:
             "regime_map": self.regime_map.summary(),
             "basins_4hz": self.basins.summary(),
             "liftoff": self.liftoff,
+            "harmonic_balance_branch": None if self.branch is None else self.branch.summary(),
             "claims": self.claims,
             "notes": self.notes,
         }
@@ -107,6 +111,37 @@ def _qp_edge(b) -> float | None:
 def _claim(cid, claim, paper, computed, verdict, reason):
     return {"id": cid, "claim": claim, "paper": paper, "computed": computed, "verdict": verdict,
             "reason": reason}  # fmt: skip
+
+
+def _branch_claim(st: Seed002Study) -> dict:
+    """The harmonic-balance branch against the sweeps: its last Neimark–Sacker point below the
+    resonance is the quasi-periodic edge, its folds the jump."""
+    base, br = st.sweeps["A=0.2"], st.branch
+    step = float(np.diff(base.forward.values).max())
+    ns = [b.value for b in br.bifurcations if b.kind == "neimark-sacker" and b.value < 6.0]
+    folds = [b.value for b in br.bifurcations if b.kind == "fold" and b.value < 6.0]
+    edges = [e for e in (_qp_edge(base.forward), _qp_edge(base.backward)) if e is not None]
+    jumps = [(min(j.value_before, j.value_after), max(j.value_before, j.value_after))
+             for j in base.jumps if j.quantity == "body.z" and j.value_before < 6.0]
+    # the sweeps bracket a bifurcation between two grid values: the NS point must lie between
+    # the last non-periodic value and the next one, each fold inside a jump's interval
+    tol = 1e-9
+    ns_ok = bool(ns and edges) and all(e - tol <= max(ns) <= e + step + tol for e in edges)
+    fold_ok = bool(folds and jumps) and all(
+        any(lo - tol <= x <= hi + tol for lo, hi in jumps) for x in folds)
+    width = max(folds) - min(folds) if len(folds) >= 2 else 0.0
+    return _claim(
+        "C16", "(cross-check, not in the paper) the harmonic-balance branch locates the sweeps' "
+        "quasi-periodic edge and jump", "—",
+        f"Neimark–Sacker at {', '.join(f'{x:.4f}' for x in ns) or 'none'} Hz (last non-periodic "
+        f"sweep value {', '.join(f'{e:g}' for e in edges) or 'none'} Hz, F/B); folds at "
+        f"{', '.join(f'{x:.4f}' for x in folds) or 'none'} Hz, an overlap {width:.4f} Hz wide "
+        f"(sweep jumps {sorted(set(jumps)) or 'none'}, step {step:.3g} Hz)",
+        "agrees" if ns_ok and fold_ok else "disagrees",
+        "the period-1 orbit loses stability by a Neimark–Sacker bifurcation where the sweeps turn "
+        "quasi-periodic, and its two folds are closer together than one sweep step: the jump "
+        "has hysteresis, but too narrow for the sweep to resolve (C7)",
+    )
 
 
 def _claims(st: Seed002Study) -> list[dict]:
@@ -311,6 +346,7 @@ def _claims(st: Seed002Study) -> list[dict]:
         "amplitude and the lift-off variant becomes chaotic over much of the band (the wheel "
         "hops): Table 1's model at 0.2 m is far outside a vehicle's operating range",
     ))
+    out.append(_branch_claim(st))
     return out
 
 
@@ -358,6 +394,12 @@ def run_seed002(*, quick: bool = False,
     for name, (model, a) in cases.items():
         say(f"sweep {name}")
         sweeps[name] = rl.sweep_response(model, "excitation.frequency_hz", f, amplitude=a, **kw)
+    say("harmonic-balance branch")
+    branch = rl.continuation(qc, "excitation.frequency_hz", float(f[0]), float(f[-1]),
+                             amplitude=0.2, harmonics=HB_HARMONICS["quick" if quick else "full"])
+    notes.append(f"Harmonic balance: {branch.n_harmonics} harmonics, pseudo-arclength "
+                 "continuation 2–16 Hz at A = 0.2 m, Floquet stability from the monodromy "
+                 "matrix (an independent check of the sweeps' edges and jumps).")
     say("initial states at 4 Hz")
     states = {}
     for label, x in (("paper P1 state", PAPER["initial_state_p1"]),
@@ -397,7 +439,7 @@ def run_seed002(*, quick: bool = False,
                "liftoff_hysteresis": [list(h) for h in lo.hysteresis]}  # fmt: skip
     st = Seed002Study(mode="quick" if quick else "full", modes=modes, sweeps=sweeps,
                       initial_states=states, regime_map=rmap, basins=bs, notes=notes,
-                      liftoff=liftoff)  # fmt: skip
+                      liftoff=liftoff, branch=branch)  # fmt: skip
     st.claims = _claims(st)
     return st
 
@@ -463,6 +505,11 @@ def _figures(study: Seed002Study, out: Path) -> dict[str, tuple[Path, str]]:
         _curves(ax[0], cases, study, "body.z")
         _curves(ax[1], cases, study, "body.z", "mean")
         save(key, fig, cap)
+    if study.branch is not None:
+        save("hbm_branch", study.branch.plot(["body.z"], overlay=base),
+             f"Harmonic-balance branch (H = {study.branch.n_harmonics}) of the period-1 orbit, "
+             "A = 0.2 m: stable solid, unstable dashed, bifurcations marked, with the forward "
+             "and backward time-domain sweeps (triangles) over it")
     save("regime_map", study.regime_map.plot(), "Regime map over frequency × amplitude, each "
          "row swept forward and backward with the state carried")
     save("basins_4hz", study.basins.plot(), "Basins of attraction at 4 Hz, A = 0.2 m, over "
@@ -508,6 +555,9 @@ def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
             for k, r in study.initial_states.items()]  # fmt: skip
     paths["initial_states"] = out / "initial_states.csv"
     pd.DataFrame(rows).to_csv(paths["initial_states"], index=False)
+    if study.branch is not None:
+        paths["branch"] = out / "hbm_branch.csv"
+        study.branch.to_dataframe().to_csv(paths["branch"])
     paths["netcdf"] = out / "sweep_A0.2.nc"
     study.sweeps["A=0.2"].to_xarray().to_netcdf(paths["netcdf"], engine="scipy")
     figs = _figures(study, out)
