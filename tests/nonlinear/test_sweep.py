@@ -124,7 +124,8 @@ def test_sweep_result_protocol_and_figures(escaping):
     fig = escaping.plot(["body.z", "body_disp"], kind="amplitude")
     assert len(fig.axes) == 4
     with pytest.raises(rl.errors.UnknownOutputError, match="not a state"):
-        escaping.plot(["body_disp"])
+        escaping.plot(["body_disp"], kind="bifurcation")
+    assert len(escaping.plot(["body_disp"]).axes) == 2  # an output: the amplitudes
     with pytest.raises(rl.errors.ParameterError, match="kind"):
         escaping.plot(kind="phase")
     assert "sweep" in escaping._repr_html_() or "SweepResult" in escaping._repr_html_()

@@ -231,7 +231,7 @@ def monte_carlo(
                 ok[i] = False
         good_k = np.array([ok[i] for i in idx])
         stats_all[c0 : c0 + len(idx)] = st
-        f, p = welch(Y[good_k], fs, nper, workers=threads)  # (m, n_out, n_f)
+        f, p = welch(Y if good_k.all() else Y[good_k], fs, nper, workers=threads)  # (m, n_out, n_f)
         if psd_sum is None:
             psd_sum = np.zeros(p.shape[1:])
             psd_sq = np.zeros(p.shape[1:])
@@ -310,15 +310,21 @@ def welch(y: np.ndarray, fs: float, nperseg: int, *, workers: int = 1):
     """
     from scipy import fft, signal
 
+    from ridelab.kernels.spectra import detrended_segments, mean_power
+
+    y = np.asarray(y, dtype=float)
+    lead, n = y.shape[:-1], y.shape[-1]
     step = nperseg - nperseg // 2
-    seg = np.lib.stride_tricks.sliding_window_view(y, nperseg, axis=-1)[..., ::step, :]
+    n_seg = (n - nperseg) // step + 1
     win = signal.get_window("hann", nperseg)
-    # the detrend folded into the spectrum: rfft((x − x̄)·w) = rfft(x·w) − x̄·rfft(w)
-    spec = fft.rfft(seg * win, axis=-1, workers=workers, overwrite_x=True)
-    spec -= seg.mean(axis=-1, keepdims=True) * fft.rfft(win)
-    p = (spec.real**2 + spec.imag**2).mean(axis=-2) / (fs * float(win @ win))
-    p[..., 1 : (nperseg + 1) // 2] *= 2.0  # one-sided: DC (and Nyquist for even n) once
-    return fft.rfftfreq(nperseg, 1.0 / fs), p
+    records = np.ascontiguousarray(y.reshape(-1, n))
+    seg = np.empty((records.shape[0], n_seg, nperseg))
+    detrended_segments(records, nperseg, step, win, seg)
+    spec = fft.rfft(seg, axis=-1, workers=workers, overwrite_x=True)
+    p = np.empty((records.shape[0], spec.shape[-1]))
+    mean_power(spec, 1.0 / (fs * float(win @ win)), p)
+    p[:, 1 : (nperseg + 1) // 2] *= 2.0  # one-sided: DC (and Nyquist for even n) once
+    return fft.rfftfreq(nperseg, 1.0 / fs), p.reshape(*lead, -1)
 
 
 #: the largest work a call does without ``force=True``: profile samples per realization,
