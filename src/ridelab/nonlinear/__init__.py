@@ -1,7 +1,7 @@
 """ridelab.nonlinear — periodic forcing: steady states, sweeps with the state carried, Poincaré
 sections, regime classification, Lyapunov exponents of forced systems, regime maps and basins;
 harmonic balance, shooting and pseudo-arclength continuation of periodic orbits with their
-Floquet stability and bifurcations (DESIGN §4)."""
+Floquet stability and bifurcations."""
 
 from ridelab.nonlinear.basins import basins
 from ridelab.nonlinear.classify import classify
