@@ -1,4 +1,4 @@
-"""DESIGN §1 import rule, enforced on the source tree.
+"""The import rule of the layers, enforced on the source tree.
 
 - ``model`` and ``road`` import no analysis (the model's compiled backend, ``kernels``, is
   reached lazily through ``AssembledSystem.kernel``);
