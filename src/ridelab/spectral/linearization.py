@@ -19,6 +19,7 @@ balance ``Σ g_e (E[f_e] − f_e,static) = 0`` (quasi-Newton with the static tan
 from __future__ import annotations
 
 import dataclasses
+import functools
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal
@@ -34,7 +35,7 @@ from ridelab.model.vehicle import VehicleModel
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
-from ridelab.spectral.pem import SOLVERS
+from ridelab.spectral.pem import SOLVERS, one_blas_thread
 from ridelab.spectral.response import (
     check_road,
     response_from_system,
@@ -188,6 +189,19 @@ def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
     return C, D
 
 
+def _on_one_blas_thread(fn):
+    """Run ``fn`` under one BLAS-thread limit (its iterations' small dense products are
+    fastest single-threaded, and one limit costs less than one per iteration)."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with one_blas_thread():
+            return fn(*args, **kwargs)
+
+    return wrapper
+
+
+@_on_one_blas_thread
 def equivalent_linearization(
     model: VehicleModel,
     road: SpectralRoad,

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import threading
 from typing import Literal
 
 import numpy as np
@@ -60,15 +61,31 @@ def _controller():
     return ThreadpoolController()
 
 
+_LIMITED = threading.local()
+
+
+@contextlib.contextmanager
 def one_blas_thread():
     """Context manager limiting BLAS to one thread (no-op without threadpoolctl).
 
-    The library scan of threadpoolctl is done once per process (cached controller).
+    The library scan of threadpoolctl is done once per process (cached controller); nested
+    uses inside an active limit cost nothing (the equivalent linearization holds one limit
+    over all its iterations).
     """
     ctl = _controller()
-    if ctl is None:  # pragma: no cover
-        return contextlib.nullcontext()
-    return ctl.limit(limits=1, user_api="blas")
+    if ctl is None or getattr(_LIMITED, "depth", 0):
+        _LIMITED.depth = getattr(_LIMITED, "depth", 0) + 1
+        try:
+            yield
+        finally:
+            _LIMITED.depth -= 1
+        return
+    with ctl.limit(limits=1, user_api="blas"):
+        _LIMITED.depth = 1
+        try:
+            yield
+        finally:
+            _LIMITED.depth = 0
 
 
 def pseudo_excitations(S: np.ndarray, *, rtol: float = 1e-12) -> np.ndarray:
@@ -105,10 +122,13 @@ def modal_decomposition(A: np.ndarray):
     """``(λ, V, V⁻¹, cond(V))`` of ``A = V Λ V⁻¹`` (V⁻¹ None when V is singular)."""
     lam, V = np.linalg.eig(A)
     try:
-        cond = float(np.linalg.cond(V))
-        Vinv = np.linalg.inv(V) if np.isfinite(cond) else None
+        Vinv = np.linalg.inv(V)
     except np.linalg.LinAlgError:
-        cond, Vinv = np.inf, None
+        return lam, V, None, np.inf
+    # the 1-norm condition number (within a factor n of the 2-norm one, without an SVD)
+    cond = float(np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1))
+    if not np.isfinite(cond):
+        return lam, V, None, np.inf
     return lam, V, Vinv, cond
 
 

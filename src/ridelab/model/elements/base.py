@@ -43,7 +43,32 @@ from ridelab.errors import ParameterError
 from ridelab.model.params import validate_fields
 from ridelab.model.ports import Port
 
-__all__ = ["Element", "Linearization", "GaussianStats", "MemorylessElement", "gauss_hermite_2d"]
+__all__ = [
+    "Element",
+    "Linearization",
+    "GaussianStats",
+    "MemorylessElement",
+    "gauss_hermite_2d",
+    "covariance_condition",
+]
+
+
+def covariance_condition(cov: np.ndarray) -> float:
+    """Condition number ``λ_max/λ_min`` of a symmetric covariance matrix (the 2-norm condition
+    number where it is positive definite; inf where it is singular or indefinite). Closed form
+    for 2×2 (the equivalent linearization asks for it every iteration)."""
+    cov = np.asarray(cov, float)
+    if cov.shape == (2, 2):
+        a, b, d = float(cov[0, 0]), 0.5 * float(cov[0, 1] + cov[1, 0]), float(cov[1, 1])
+        half = 0.5 * (a + d)
+        r = float(np.hypot(0.5 * (a - d), b))
+        lo, hi = half - r, half + r
+    else:
+        lam = np.linalg.eigvalsh(0.5 * (cov + cov.T))
+        lo, hi = float(lam[0]), float(lam[-1])
+    if not lo > 0.0:
+        return float("inf")
+    return hi / lo
 
 
 @dataclass(frozen=True)
@@ -286,7 +311,7 @@ class MemorylessElement(Element):
         dk, dc = self.derivatives(d, v, speed=speed)
         grad = np.array([w @ dk, w @ dc])
         ok = std > 1e-300
-        if ok.all() and np.linalg.cond(cov) < 1e10:
+        if ok.all() and covariance_condition(cov) < 1e10:
             xm = np.stack([d - mean[0], v - mean[1]])
             grad = np.linalg.solve(cov, xm @ (w * (f - f0)))
         return Linearization(k=float(grad[0]), c=float(grad[1]), f0=f0)

@@ -8,7 +8,12 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.errors import parameter_error
-from ridelab.model.elements.base import Element, GaussianStats, Linearization
+from ridelab.model.elements.base import (
+    Element,
+    GaussianStats,
+    Linearization,
+    covariance_condition,
+)
 from ridelab.model.params import param
 
 __all__ = ["BoucWenSpring", "bouc_wen_law"]
@@ -195,7 +200,7 @@ class BoucWenSpring(Element):
         if self.n == 1.0 and abs(mv) <= 1e-12 * max(sv, 1e-300) and abs(mu) <= 1e-12 * max(su, 1):
             ce, ke = self.wen_coefficients(sv, su, cvu[0, 1])
             return self._linearization(-ce, -ke, f0)
-        if sv <= 0 or su <= 0 or np.linalg.cond(cvu) > 1e10:
+        if sv <= 0 or su <= 0 or covariance_condition(cvu) > 1e10:
             dv, du = self._rate_derivatives(np.float64(mv), np.float64(mu))
             return self._linearization(float(dv), float(du), f0)
         dv, du = self._gaussian_rate_derivatives(mv, mu, cvu)

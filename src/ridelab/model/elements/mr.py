@@ -7,7 +7,12 @@ from typing import ClassVar
 
 import numpy as np
 
-from ridelab.model.elements.base import Element, GaussianStats, Linearization
+from ridelab.model.elements.base import (
+    Element,
+    GaussianStats,
+    Linearization,
+    covariance_condition,
+)
 from ridelab.model.params import param
 
 __all__ = ["SpencerMRDamper", "SpencerParameters", "spencer_law"]
@@ -182,7 +187,7 @@ class SpencerMRDamper(SpencerParameters):
         singular."""
         mean = np.asarray(stats.mean, float)
         cov = np.asarray(stats.cov, float)
-        if np.linalg.cond(cov) > 1e10:
+        if covariance_condition(cov) > 1e10:
             return self.tangent(mean[0], mean[1], mean[2:])
         t, w1 = np.polynomial.hermite_e.hermegauss(7)
         w1 = w1 / w1.sum()
