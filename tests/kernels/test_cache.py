@@ -60,7 +60,9 @@ t0 = time.perf_counter()
 with warnings.catch_warnings(record=True) as w:
     warnings.simplefilter("always")
     st, k, X, Y, F, RO, xl = sys_.kernel.rk4(x0, 1e-3, 1000, R, R)
-print(st, round(time.perf_counter() - t0, 4), len(w), repr(float(X[-1, 0])))
+stats = sys_.kernel.module.rk4.stats
+print(st, round(time.perf_counter() - t0, 4), len(w), repr(float(X[-1, 0])),
+      sum(stats.cache_hits.values()), sum(stats.cache_misses.values()))
 """
 
 
@@ -83,10 +85,11 @@ def test_concurrent_generation_and_reload_from_the_cache(tmp_path):
     files = list(tmp_path.glob("k_*.py"))
     assert len(files) == 1 and not list(tmp_path.glob(".k_*"))  # no temporary left
     again = _run_in_fresh_process(tmp_path, SCRIPT)
-    status, seconds, n_warnings, _ = again.stdout.split()
+    status, _seconds, n_warnings, _, hits, misses = again.stdout.split()
     assert status == "0" and n_warnings == "0"
-    # loaded from numba's cache beside the module: no compilation (cold compiles take seconds)
-    assert float(seconds) < 0.5, again.stdout
+    # loaded from numba's cache beside the module: no compilation (the load time is measured
+    # in benchmarks/test_simulate.py, not asserted here)
+    assert int(hits) >= 1 and int(misses) == 0, again.stdout
 
 
 def test_a_stale_or_corrupt_cache_file_is_regenerated_with_a_warning(tmp_path, monkeypatch):

@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridelab.results.periodic import REGIME_CODES, regime_code, regime_name
+
 __all__ = [
     "Classification",
     "classify",
@@ -50,26 +52,6 @@ N_LINES = 24
 #: fraction of the spectral power the largest lines must hold for a discrete (line) spectrum
 LINE_FRACTION = 0.9
 
-#: integer codes of the regimes (maps, NetCDF): period-k is k, the others are negative
-REGIME_CODES = {"quasi-periodic": -1, "chaotic": -2, "diverged": -3}
-
-
-def regime_code(regime: str) -> int:
-    """Integer code of a regime: ``k`` for ``"period-k"``, negative for the others."""
-    if regime.startswith("period-"):
-        return int(regime.split("-", 1)[1])
-    return REGIME_CODES[regime]
-
-
-def regime_name(code: int) -> str:
-    """Inverse of :func:`regime_code`."""
-    code = int(code)
-    if code > 0:
-        return f"period-{code}"
-    for name, c in REGIME_CODES.items():
-        if c == code:
-            return name
-    raise ValueError(f"regime code {code}: unknown")
 
 
 @dataclass(frozen=True)

@@ -556,7 +556,9 @@ def continuation(
         m, or the force amplitude, N), ``"speed"`` (m/s, wheel delays) or a model parameter
         path such as ``"suspension.k3"`` (its unit).
     start, stop : float
-        Parameter range; the branch starts at ``start`` and ends when it reaches ``stop``.
+        Parameter range, in the parameter's unit (Hz for the frequency, m for the amplitude,
+        SI for a model path); the branch starts at ``start`` and ends when it reaches
+        ``stop``.
     amplitude : float, optional
         Road amplitude, m (unless ``excitation`` is given or the amplitude is the parameter).
     frequency_hz : float, optional
@@ -703,11 +705,12 @@ def switch_branch(branch, bifurcation, stop: float | None = None, *, step=None,
     bifurcation : Bifurcation
         One of ``branch.bifurcations`` with kind ``"period-doubling"``.
     stop : float, optional
-        Where to stop, parameter unit.
+        Where to stop, in the parameter's unit (Hz for the frequency, m for the amplitude).
     step : StepControl, optional
         Step control (default the old branch's).
     amplitude : float, optional
-        Size of the first step onto the new branch, scaled (default the initial step).
+        Size of the first step onto the new branch in the scaled coordinates, - (default the
+        initial step).
     progress : callable, optional
         Called with the parameter value after every point.
 

@@ -43,6 +43,10 @@ class HarmonicRoad:
                                                      "nonnegative"))  # fmt: skip
         object.__setattr__(self, "phase", V.real("phase", self.phase, "rad"))
 
+    def describe(self) -> str:
+        """One line for results and reports."""
+        return f"harmonic road A = {self.amplitude:g} m, phase {self.phase:g} rad at every wheel"
+
 
 @dataclass(frozen=True)
 class HarmonicForce:
@@ -72,6 +76,10 @@ class HarmonicForce:
         object.__setattr__(self, "amplitude_n", V.real("amplitude_n", self.amplitude_n, "N",
                                                        "nonnegative"))  # fmt: skip
         object.__setattr__(self, "phase", V.real("phase", self.phase, "rad"))
+
+    def describe(self) -> str:
+        """One line for results and reports."""
+        return f"harmonic force {self.amplitude_n:g} N at {self.port}, phase {self.phase:g} rad"
 
 
 Excitation = HarmonicRoad | HarmonicForce

@@ -54,8 +54,6 @@ from ridelab.errors import ConvergenceError, ParameterError
 from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear.forcing import (
     Excitation,
-    HarmonicForce,
-    HarmonicRoad,
     excitation_of,
     period_samples,
     time_samples,
@@ -854,10 +852,5 @@ def _td_start(forcing, x0, k, H):
 
 
 def describe_excitation(exc: Excitation) -> str:
-    """A one-line description of an excitation (for results)."""
-    if isinstance(exc, HarmonicRoad):
-        return f"harmonic road, amplitude {exc.amplitude:g} m, phase {exc.phase:g} rad"
-    if isinstance(exc, HarmonicForce):
-        return (f"harmonic force at {exc.port}, amplitude {exc.amplitude_n:g} N, phase "
-                f"{exc.phase:g} rad")  # fmt: skip
-    return str(exc)  # pragma: no cover
+    """A one-line description of an excitation (its ``describe()``)."""
+    return exc.describe()

@@ -123,12 +123,8 @@ def options_from(arguments: Mapping, **overrides) -> PeriodicOptions:
 
 
 def describe_excitation(exc: Excitation) -> str:
-    """A one-line description of an excitation."""
-    if isinstance(exc, HarmonicRoad):
-        return f"harmonic road A = {exc.amplitude:g} m, phase {exc.phase:g} rad at every wheel"
-    return (
-        f"harmonic force {exc.amplitude_n:g} N at {exc.port}, phase {exc.phase:g} rad"
-    )
+    """A one-line description of an excitation (its ``describe()``)."""
+    return exc.describe()
 
 
 @dataclass(frozen=True, eq=False)

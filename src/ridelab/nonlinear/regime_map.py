@@ -118,15 +118,29 @@ def regime_map(
         values: the first is swept along each row, the second sets the rows, e.g.
         ``{"excitation.frequency_hz": np.linspace(2, 16, 57),
         "excitation.amplitude": np.linspace(0.02, 0.3, 15)}``.
-    amplitude, frequency_hz, excitation, phase, speed, initial_state
+    amplitude : float, optional
+        Road amplitude, m (unless swept or ``excitation`` is given).
+    frequency_hz : float, optional
+        Forcing frequency, Hz (unless swept).
+    phase : float
+        Road phase at the first wheel, rad.
+    speed : float
+        Vehicle speed, m/s (>= 0; sets the wheel delays).
+    excitation, initial_state : optional
         The fixed excitation and the start of every row, as in
         :func:`~ridelab.sweep_response`.
     direction : {"forward", "backward", "both"}
         Direction of each row's sweep.
     quantities : sequence of str, optional
         Outputs or states whose equivalent RMS and mean are kept (default the states).
-    transient_periods, record_periods, steps_per_period, samples_per_period, lyapunov,
-    max_period, section_tol, lle_zero, divergence_limit
+    section_tol : float
+        Largest relative spread of a period-k section, - (as in
+        :func:`~ridelab.periodic_response`).
+    lle_zero : float
+        Half-width of the zero band of ``λ·T``, - (as in :func:`~ridelab.periodic_response`).
+    transient_periods, record_periods, steps_per_period, samples_per_period : int
+        As in :func:`~ridelab.periodic_response`.
+    lyapunov, max_period, divergence_limit : optional
         As in :func:`~ridelab.periodic_response`.
     workers : int, optional
         Local worker processes (rows in parallel); None or 1 runs here.

@@ -364,11 +364,22 @@ def sweep_response(
     direction : {"forward", "backward", "both"}
         Forward runs ``values`` in order, backward in reverse; ``"both"`` runs the two at the
         same time.
-    phase, speed, initial_state, transient_periods, record_periods, steps_per_period,
-    samples_per_period, outputs, lyapunov, max_period, section_tol, lle_zero, n_harmonics,
-    divergence_limit
-        As in :func:`~ridelab.periodic_response`; ``initial_state`` is the start of the first
-        value of each branch (default its static equilibrium).
+    phase : float
+        Road phase at the first wheel, rad (with ``amplitude``).
+    speed : float
+        Vehicle speed, m/s (>= 0; sets the wheel delays).
+    section_tol : float
+        Largest relative spread of a period-k section, - (as in
+        :func:`~ridelab.periodic_response`).
+    lle_zero : float
+        Half-width of the zero band of ``λ·T``, - (as in :func:`~ridelab.periodic_response`).
+    initial_state : mapping or array_like, optional
+        As in :func:`~ridelab.periodic_response`: the start of the first value of each branch
+        (default its static equilibrium).
+    transient_periods, record_periods, steps_per_period, samples_per_period : int
+        As in :func:`~ridelab.periodic_response`.
+    outputs, lyapunov, max_period, n_harmonics, divergence_limit : optional
+        As in :func:`~ridelab.periodic_response`.
     jump_threshold : float
         Smallest step of an equivalent RMS or mean, relative to its range on the branch, that
         counts as a jump when it is also three times each neighbouring step, -.

@@ -117,7 +117,8 @@ class PeriodicOrbit(_Named, Result):
     hill_multipliers : ndarray of complex
         From Hill's method (harmonic balance only; empty for shooting).
     stability_disagreement : float
-        Largest distance between the matched Hill and Floquet multipliers (NaN without Hill).
+        Largest distance between the matched Hill and Floquet multipliers, - (NaN without
+        Hill).
     return_error : float
         ``max_i |x_i(T) − x_i(0)| / amplitude_i`` of the time-domain integration over one
         orbit period from the orbit's ``x(0)``, -: HB's truncation error seen by the ODE.
@@ -178,8 +179,6 @@ class PeriodicOrbit(_Named, Result):
     @classmethod
     def from_point(cls, pt, *, system, forcing, subharmonic, harmonics, method, outputs):
         """Build from a solved :class:`~ridelab.nonlinear.harmonic_balance.PointData`."""
-        from ridelab.nonlinear.harmonic_balance import describe_excitation
-
         om = system.output_map(outputs)
         om_names = om.names
         return cls(
@@ -193,7 +192,7 @@ class PeriodicOrbit(_Named, Result):
             hill_multipliers=pt.hill, stability_disagreement=pt.disagreement,
             return_error=pt.return_error, floquet_status=pt.floquet_status, method=method,
             model_name=system.model.name, speed=system.speed,
-            excitation=describe_excitation(forcing.excitation), x0=pt.x0,
+            excitation=forcing.excitation.describe(), x0=pt.x0,
         )  # fmt: skip
 
     # --- derived quantities -----------------------------------------------------------------
@@ -359,7 +358,7 @@ class Bifurcation:
     index : int
         The branch point after which it lies (between ``index`` and ``index + 1``).
     arclength : float
-        Scaled arclength along the branch.
+        Scaled arclength along the branch, -.
     state : ndarray, shape (n_x,)
         The orbit's state at t = 0.
     coefficients : ndarray, shape (2H+1, n_x)
@@ -443,8 +442,13 @@ class Branch(_Named, Result):
     stats : mapping
         Work counters: points, rejected steps, Newton steps, time in the linear solves and in
         AFT (s).
-    model_name, speed, excitation
+    model_name, excitation : str
         As :class:`PeriodicOrbit`.
+    speed : float
+        Vehicle speed, m/s.
+    context : object
+        What :func:`~ridelab.nonlinear.switch_branch` needs to continue from this branch
+        (the forced system and step control; not part of the result's data).
     """
 
     parameter: str

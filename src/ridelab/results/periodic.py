@@ -21,7 +21,29 @@ from ridelab.results.base import Result, frozen_array, frozen_map
 from ridelab.results.timedomain import OutputNames
 
 __all__ = ["PeriodicResult", "SweepBranch", "SweepResult", "Jump", "RegimeMapResult",
-           "BasinsResult", "Attractor", "REGIME_COLORS"]  # fmt: skip
+           "BasinsResult", "Attractor", "REGIME_COLORS", "REGIME_CODES", "regime_code",
+           "regime_name"]  # fmt: skip
+
+#: integer codes of the regimes (maps, NetCDF): period-k is k, the others are negative
+REGIME_CODES = {"quasi-periodic": -1, "chaotic": -2, "diverged": -3}
+
+
+def regime_code(regime: str) -> int:
+    """Integer code of a regime: ``k`` for ``"period-k"``, negative for the others."""
+    if regime.startswith("period-"):
+        return int(regime.split("-", 1)[1])
+    return REGIME_CODES[regime]
+
+
+def regime_name(code: int) -> str:
+    """Inverse of :func:`regime_code`."""
+    code = int(code)
+    if code > 0:
+        return f"period-{code}"
+    for name, c in REGIME_CODES.items():
+        if c == code:
+            return name
+    raise ValueError(f"regime code {code}: unknown")
 
 #: figure colours of the regimes (period-k cycles through the first entries)
 REGIME_COLORS = {"period": ("#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#17becf", "#bcbd22",
@@ -652,7 +674,7 @@ class RegimeMapResult(Result):
         The directions each row was swept in.
     regime_code : ndarray of int, shape (n_dir, n_y, n_x)
         ``k`` for period-k, −1 quasi-periodic, −2 chaotic, −3 diverged
-        (:func:`ridelab.nonlinear.classify.regime_code`).
+        (:func:`regime_code`).
     lle : ndarray, shape (n_dir, n_y, n_x)
         1/s.
     equivalent_rms, mean : mapping of str to ndarray, shape (n_dir, n_y, n_x)
@@ -695,8 +717,6 @@ class RegimeMapResult(Result):
 
     def regime(self, direction: str | None = None) -> np.ndarray:
         """Regime names, shape (n_y, n_x), of one direction (default the first)."""
-        from ridelab.nonlinear.classify import regime_name
-
         d = self.directions.index(direction) if direction is not None else 0
         return np.vectorize(regime_name, otypes=[object])(self.regime_code[d])
 
@@ -724,8 +744,6 @@ class RegimeMapResult(Result):
 
     def summary(self) -> dict:
         """Counts of each regime per direction and where the directions disagree."""
-        from ridelab.nonlinear.classify import regime_name
-
         out = {"analysis": self.analysis, "model": self.model_name,
                "x_parameter": self.x_parameter, "y_parameter": self.y_parameter,
                "x_range": [float(self.x[0]), float(self.x[-1]), int(self.x.size)],
