@@ -9,13 +9,16 @@ from __future__ import annotations
 import dataclasses
 import functools
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ridelab.errors import EquilibriumError, ModelError, parameter_error
 from ridelab.model.elements.base import Linearization
 from ridelab.model.vehicle import VehicleModel
+
+if TYPE_CHECKING:
+    from ridelab.model.system import AssembledSystem
 
 __all__ = [
     "resolve_port",
@@ -82,8 +85,8 @@ def wheel_offsets(model: VehicleModel) -> np.ndarray:
             xs.append(x)
         else:
             xs.append(-r.offset)
-    xs = np.asarray(xs, float)
-    return xs[0] - xs
+    positions = np.asarray(xs, float)
+    return positions[0] - positions
 
 
 def _element_vectors(model: VehicleModel):
@@ -344,7 +347,7 @@ class LinearSystem:
     G: np.ndarray = dataclasses.field(repr=False, default_factory=lambda: np.zeros((0, 0)))
     H: np.ndarray = dataclasses.field(repr=False, default_factory=lambda: np.zeros((0, 0)))
     #: the AssembledSystem this was built from (its cached output maps), or None
-    assembled: object = dataclasses.field(repr=False, default=None, compare=False)
+    assembled: AssembledSystem | None = dataclasses.field(repr=False, default=None, compare=False)
 
     @property
     def n_dof(self) -> int:
@@ -518,7 +521,13 @@ def build_linear(
     ``G``, ``H`` given (no port is resolved here)."""
     n, nr = G.shape[1], H.shape[1]
     M = np.diag(_masses(model))
-    gz, zq, zv, zz, zr, zrv, snames = [], [], [], [], [], [], []
+    gz: list[np.ndarray] = []
+    zq: list[np.ndarray] = []
+    zv: list[np.ndarray] = []
+    zz: list[np.ndarray] = []
+    zr: list[np.ndarray] = []
+    zrv: list[np.ndarray] = []
+    snames: list[str] = []
     coeffs: dict[str, Linearization] = {}
     maps: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     d0s = G @ q0

@@ -15,6 +15,7 @@ from ridelab.model.builders import full_car, half_car, half_car_outputs, quarter
 from ridelab.model.elements import (
     BoucWenSpring,
     CubicSpringDamper,
+    Element,
     LinearSpringDamper,
     PolynomialDamper,
     PolynomialSpring,
@@ -331,7 +332,7 @@ def _seed003_vehicle(name, *, printed_stiffness: bool, hnes: bool, doc: str) -> 
     L1, L2, L3 = 1.011, 1.803, 0.779
     body = RigidBeam(name="body", mass=708.0, inertia=2700.0, a=L1, b=L2, seat_x=-L3)
     extra_bodies = [PointMass(name="driver", mass=65.0)]
-    extra = [
+    extra: list[Element] = [
         LinearSpringDamper(
             name="seat", top=at("driver"), bottom=at("body", "seat"), k=23071.0, c=1500.0
         )

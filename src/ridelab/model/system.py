@@ -121,6 +121,8 @@ def output_map(
                     )
                 S[i, 2 * n : 3 * n] = g
         else:
+            if o.element is None:  # a ValueError (None is not in names) before
+                raise ModelError(f"output {name!r}: a {o.kind} output needs an element")
             e = names.index(o.element)
             elements[name] = o.element
             S[i, 3 * n + e] = 1.0 if o.kind == "element_force" else -1.0

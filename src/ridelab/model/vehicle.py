@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 from ridelab.errors import (
     ModelError,
@@ -187,7 +187,7 @@ class VehicleModel:
     def parameters(self) -> dict[str, float]:
         """Every parameter path and its value (SI units)."""
         out: dict[str, float] = {}
-        for part in (*self.bodies, *self.elements):
+        for part in self._parts():
             for pname in parameter_fields(part):
                 out[f"{part.name}.{pname}"] = getattr(part, pname)
             for f in dataclasses.fields(part):
@@ -200,13 +200,16 @@ class VehicleModel:
         part, pname = self._split(path)
         return getattr(part, pname)
 
-    def _split(self, path: str):
+    def _parts(self) -> tuple[Body | Element, ...]:
+        return (*self.bodies, *self.elements)
+
+    def _split(self, path: str) -> tuple[Body | Element, str]:
         if not isinstance(path, str) or "." not in path:
             raise UnknownParameterError(
                 f"parameter path {path!r}: expected 'element_or_body.parameter'"
             )
         owner, pname = path.split(".", 1)
-        parts = {p.name: p for p in (*self.bodies, *self.elements)}
+        parts = {p.name: p for p in self._parts()}
         if owner not in parts:
             raise UnknownParameterError(
                 f"parameter path {path!r}: model {self.name!r} has no body or element "
@@ -241,7 +244,7 @@ class VehicleModel:
         0.7
         """
         changes = dict(changes or {})
-        parts = {p.name: p for p in (*self.bodies, *self.elements)}
+        parts = {p.name: p for p in self._parts()}
         grouped: dict[str, dict[str, Any]] = {}
         for path, value in changes.items():
             part, pname = self._split(path)
@@ -255,8 +258,9 @@ class VehicleModel:
             parts[owner] = dataclasses.replace(parts[owner], **vals)
         return dataclasses.replace(
             self,
-            bodies=tuple(parts[b.name] for b in self.bodies),
-            elements=tuple(parts[e.name] for e in self.elements),
+            # dataclasses.replace keeps each part's type
+            bodies=tuple(cast(Body, parts[b.name]) for b in self.bodies),
+            elements=tuple(cast(Element, parts[e.name]) for e in self.elements),
             **kw,
         )
 
