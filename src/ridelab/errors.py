@@ -72,7 +72,16 @@ class RoadError(ParameterError):
 
 
 class IntegrationError(RidelabError, RuntimeError):
-    """Time integration failed."""
+    """Time integration failed.
+
+    The integrators set ``t`` (the time of the failure, s) and ``state`` (each state's value);
+    :func:`ridelab.nonlinear.periodic_response` also sets ``period`` (the forcing period).
+    """
+
+    # set by the raising code where known (annotations only: no class-level defaults)
+    t: float
+    state: dict[str, float]
+    period: int
 
 
 class DivergenceError(IntegrationError):

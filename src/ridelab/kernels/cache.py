@@ -76,6 +76,8 @@ def load_module(structure: Structure) -> ModuleType:
             _write_atomically(path, source)
         name = f"ridelab_kernel_{key}"
         spec = importlib.util.spec_from_file_location(name, path)
+        if spec is None or spec.loader is None:  # not for a .py file
+            raise ImportError(f"ridelab kernel cache: cannot load {path}")
         mod = importlib.util.module_from_spec(spec)
         sys.modules[name] = mod
         spec.loader.exec_module(mod)

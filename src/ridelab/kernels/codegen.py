@@ -81,7 +81,7 @@ class Structure:
 
     def general_coefficients(self) -> list[tuple[str, int, int]]:
         """The coefficients read from arrays (neither 0 nor ±1): (matrix, row, column)."""
-        out = []
+        out: list[tuple[str, int, int]] = []
         for name, rows in (("G", self.g), ("H", self.h), ("GS", self.gs), ("HS", self.hs)):
             for e, row in enumerate(rows):
                 out.extend((name, e, j) for j, kind in row if kind == "g")

@@ -136,8 +136,9 @@ class SpectralRoad(ABC):
         v = positive("speed", speed, "m/s")
         return self.psd(np.asarray(f, dtype=float) / v) / v
 
-    def integral(self, a, b) -> np.ndarray:
-        """``∫_a^b Gd(n) dn`` over the part of ``[a, b]`` inside the band, m² (vectorized)."""
+    def integral(self, a, b) -> np.ndarray | float:
+        """``∫_a^b Gd(n) dn`` over the part of ``[a, b]`` inside the band, m² (vectorized; a
+        float for scalar bounds)."""
         a = np.clip(np.asarray(a, dtype=float), self.n_min, self.n_max)
         b = np.clip(np.asarray(b, dtype=float), self.n_min, self.n_max)
         lo = np.minimum(a, b)
@@ -281,6 +282,7 @@ def iso8608(
     if road_class is not None:
         gd_n0 = _class_value(ISO8608_CLASSES, road_class, bound, "Gd(n0)")
         road_class = road_class.upper()
+    assert gd_n0 is not None  # given, or looked up from the class
     return ISO8608Road(
         gd_n0=gd_n0, w=w, n0=n0, n_min=n_min, n_max=n_max, road_class=road_class, bound=bound
     )
@@ -390,6 +392,7 @@ def two_slope(
     if road_class is not None:
         sg0 = _class_value(TWO_SLOPE_CLASSES, road_class, bound, "Sg(Omega0)")
         road_class = road_class.upper()
+    assert sg0 is not None  # given, or looked up from the class
     return TwoSlopeRoad(
         sg0=sg0,
         w1=w1,
@@ -494,7 +497,8 @@ class TabulatedRoad(SpectralRoad):
 
     def _cumulative(self, x):
         i = self._index(x)
-        return self._cum[i] + self._segment(i, x)
+        # _cum: set in __post_init__ through object.__setattr__ (frozen), not a field
+        return self._cum[i] + self._segment(i, x)  # type: ignore[attr-defined]
 
     def _integral(self, a, b):
         return self._cumulative(b) - self._cumulative(a)

@@ -98,7 +98,7 @@ def harmonic_grid(road: SpectralRoad, length: float, n_harmonics: int | None = N
         )
         k = k[k >= 1]
         lo, hi = (k - 0.5) / length, (k + 0.5) / length
-        power = road.integral(lo, hi)
+        power = np.asarray(road.integral(lo, hi))
         keep = power > 0
         k = k[keep]
         return k, k / length, np.sqrt(2.0 * power[keep])
@@ -345,7 +345,7 @@ def synthesize_many(
         rng = _rng(seed)
         th_left = rng.uniform(-np.pi, np.pi, a.size)
         put(i, 0, a, th_left)
-        if two_tracks:
+        if rho is not None:  # two tracks
             th_ind = rng.uniform(-np.pi, np.pi, a.size)
             put(i, 1, a * rho, th_left)
             put(i, 1, a * np.sqrt(1.0 - rho**2), th_ind)

@@ -208,7 +208,8 @@ def monte_carlo(
     )
     stats_all = np.zeros((n, len(outputs), 3))
     ok = np.ones(n, dtype=bool)
-    psd_sum = psd_sq = None
+    psd_sum: np.ndarray | None = None
+    psd_sq: np.ndarray | None = None
     f = np.zeros(0)
     x0 = system.initial_state()
     for c0 in range(0, n, chunk):
@@ -245,6 +246,7 @@ def monte_carlo(
             f"monte_carlo: only {good} of {n} realizations finished (the others diverged); "
             "the model is unstable on this road"
         )
+    assert psd_sum is not None and psd_sq is not None  # n >= 1: one chunk at least
     tm, ms_ok, wms = stats_all[ok, :, 0], stats_all[ok, :, 1], stats_all[ok, :, 2]
     q = float(stats.t.ppf(0.5 * (1 + confidence), good - 1))
     mean = ms_ok.mean(axis=0)

@@ -392,7 +392,7 @@ class ScipyIVP(Integrator):
         def blowup(t, x):
             return (limit - np.max(np.abs(x))) if np.all(np.isfinite(x)) else -1.0
 
-        blowup.terminal = True
+        blowup.terminal = True  # type: ignore[attr-defined]  # solve_ivp's event attribute
         sol = solve_ivp(
             fun, (0.0, float(t_out[-1])), x0, method=self.method, t_eval=t_out,
             rtol=self.rtol, atol=self.atol, events=blowup,
