@@ -53,6 +53,10 @@ class _Named:
             "units": dict(self.units),
         }
 
+    analysis: ClassVar[str]
+    model_name: str
+    speed: float
+    method: str
     state_names: tuple[str, ...]
     state_units: tuple[str, ...]
     outputs: tuple[str, ...]

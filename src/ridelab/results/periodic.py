@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -240,6 +240,7 @@ class PeriodicResult(Result):
         the harmonics over ``harmonic``; the scalars in the attributes."""
         import xarray as xr
 
+        data: dict[str, tuple[Any, ...]]
         data = {o: ("t", self.output_values[i], {"units": self.units.get(o, "")})
                 for i, o in enumerate(self.outputs)}  # fmt: skip
         per_state = {"units": "per state (coordinate state_unit)"}
@@ -726,6 +727,7 @@ class RegimeMapResult(Result):
         """Counts of each regime per direction and where the directions disagree."""
         from ridelab.nonlinear.classify import regime_name
 
+        out: dict[str, Any]
         out = {"analysis": self.analysis, "model": self.model_name,
                "x_parameter": self.x_parameter, "y_parameter": self.y_parameter,
                "x_range": [float(self.x[0]), float(self.x[-1]), int(self.x.size)],

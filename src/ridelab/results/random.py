@@ -170,8 +170,11 @@ class RandomResponse(Result):
         """Stationary covariance of the states (:attr:`state_names`), state units²."""
         if self.state_covariance is not None:
             C = np.array(self.state_covariance, dtype=float)
-        else:
+        elif self.state_pseudo is not None:
             C = covariance_from_pseudo(self.state_pseudo, self.f)
+        else:  # an AttributeError (None has no shape) before, now one that says why
+            raise AttributeError("state_cov: the result has neither state_covariance nor "
+                                 "state_pseudo")
         C.flags.writeable = False
         return C
 
@@ -198,6 +201,7 @@ class RandomResponse(Result):
     @property
     def mean(self) -> dict[str, float]:
         """Mean of every output, output unit (:attr:`output_mean`)."""
+        assert self.output_mean is not None  # __post_init__ fills it in
         return dict(zip(self.outputs, self.output_mean.tolist(), strict=True))
 
     @property

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -19,6 +19,8 @@ class OutputNames(tuple):
     """The output names of a simulation (a tuple of str); indexing it by a name returns that
     output's history (``sim.outputs["body_acc_front"]`` is the same as
     ``sim["body_acc_front"]``)."""
+
+    _result: Any  # the result it belongs to (indexed by output name)
 
     def __new__(cls, names, result):
         obj = super().__new__(cls, names)

@@ -156,7 +156,7 @@ def _monte_carlo_check(model, road, speed, res, coherence, check, system) -> dic
 def _blend(new: Linearization, old: Linearization, lam: float) -> Linearization:
     if lam == 1.0:
         return new
-    kw = {}
+    kw: dict[str, Any] = {}
     for g in _GROUPS:
         a, b = getattr(new, g), getattr(old, g)
         if np.shape(a) != np.shape(b):
@@ -347,6 +347,7 @@ def equivalent_linearization(
             converged, eps = True, 0.0
             history.append({"iteration": it, "epsilon": 0.0, "relaxation": lam})
             break
+        assert cov is not None  # the nonlinear elements' rows were given as extra_rows
         new: dict[str, Linearization] = dict(coeffs)
         entry: dict = {"iteration": it}
         for e in nonlinear:

@@ -14,6 +14,7 @@ whose stationary covariance solves ``A_a P + P A_aᵀ + B_w W B_wᵀ = 0``
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,7 +61,7 @@ class AugmentedSystem:
     pade_order: int
     pade_sections: int
     description: str
-    filter_response: object = None
+    filter_response: Callable[[np.ndarray], np.ndarray] | None = None
     wheel_delays: tuple = ()
     track_of_wheel: tuple = ()
 
@@ -71,6 +72,8 @@ class AugmentedSystem:
         ``H_delay,j`` is the wheel's Padé cascade (one section's response to the power N).
         """
         f = np.asarray(f, float)
+        if self.filter_response is None:  # calling None was a TypeError too
+            raise TypeError("AugmentedSystem: no filter_response, no pseudo-excitations")
         hf = self.filter_response(f)
         ntr = self.W.shape[0]
         P = np.zeros((f.size, len(self.track_of_wheel), ntr), complex)
