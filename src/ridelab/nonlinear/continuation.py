@@ -51,7 +51,7 @@ from ridelab.errors import (
     UnknownParameterError,
 )
 from ridelab.model.params import parameter_fields
-from ridelab.model.system import assemble, check_model
+from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear import stability as S
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of
 from ridelab.nonlinear.harmonic_balance import (
@@ -182,9 +182,9 @@ class Family:
         else:
             self.unit = "m/s"
         self.kind = kind
-        self._systems: dict[float, object] = {}
+        self._systems: dict[float, AssembledSystem] = {}
 
-    def _system(self, model, speed):
+    def _system(self, model, speed) -> AssembledSystem:
         return assemble(model, speed=speed, require_stable=False)
 
     def at(self, p: float) -> Forcing:
@@ -245,7 +245,8 @@ class _Engine:
                  locate: str) -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
         self.st = _Stats()
-        self.su = None
+        self.su: np.ndarray | None = None
+        self._s_state: np.ndarray  # set with su by set_scales
 
     # --- scaled helpers ------------------------------------------------------------------
     def set_scales(self, states_amp: np.ndarray) -> None:
@@ -261,9 +262,11 @@ class _Engine:
         predictor starts from it)."""
         old = self.su
         self.set_scales(self.pb.state_of(*self.unscale(pt.z)))
-        if np.array_equal(old, self.su):
+        new = self.su
+        assert old is not None and new is not None  # set_scales ran before (unscale needs it)
+        if np.array_equal(old, new):
             return
-        f = np.concatenate([old / self.su, [1.0]])
+        f = np.concatenate([old / new, [1.0]])
         pt.z = pt.z * f
         t = pt.t * f
         pt.t = t / np.linalg.norm(t)
@@ -380,6 +383,7 @@ class _Engine:
         margin = 0.05 * (hi - lo)
         # scales: the oscillation now, and its linear growth over the range
         R, Ru, Rp, ok = self._lin(u0, p0)
+        growth: np.ndarray | float
         try:
             dudp = -np.linalg.solve(Ru, Rp)
             growth = self.pb.direction_scale(dudp) * self.sp
@@ -639,9 +643,9 @@ def continuation(
             f"step = {V.short(step)!r} ({type(step).__name__}): expected "
             "rl.nonlinear.StepControl(...)"
         )
-    for name, v in (("floquet_steps", floquet_steps), ("shooting_steps", shooting_steps)):
-        if v is not None:
-            V.integer(name, v, minimum=4)
+    for name, steps in (("floquet_steps", floquet_steps), ("shooting_steps", shooting_steps)):
+        if steps is not None:
+            V.integer(name, steps, minimum=4)
     kind = PARAMETER_ALIASES.get(parameter) if isinstance(parameter, str) else None
     if kind == "amplitude":
         exc = excitation if excitation is not None else None
@@ -807,11 +811,11 @@ def _branch(ctx, pb, eng, pts, bifs, term, *, subharmonic, harmonics):
         coefficients=np.stack([d.coefficients for d in D]),
         output_coefficients=np.stack([d.output_coefficients for d in D]),
         x0=np.stack([d.x0 for d in D]), residual=np.array([d.residual for d in D]),
-        iterations=np.array([d.iterations for d in D]), status=[p.status for p in pts],
+        iterations=np.array([d.iterations for d in D]), status=tuple(p.status for p in pts),
         floquet_multipliers=fl, hill_multipliers=stack_mu("hill"),
         stability_disagreement=np.array([d.disagreement for d in D]),
         return_error=np.array([d.return_error for d in D]),
-        bifurcations=sorted(bifs, key=lambda b: b.arclength), termination=term, stats=stats,
+        bifurcations=tuple(sorted(bifs, key=lambda b: b.arclength)), termination=term, stats=stats,
         model_name=ctx.model.name, speed=system.speed,
         excitation=describe_excitation(fam.at(pts[0].data.p).excitation),
         context=ctx,

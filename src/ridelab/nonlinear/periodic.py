@@ -102,8 +102,14 @@ class PeriodicOptions:
                                         "positive"))  # fmt: skip
 
     @property
+    def _samples_per_period(self) -> int:
+        """``samples_per_period`` as ``__post_init__`` resolved it (never None)."""
+        assert self.samples_per_period is not None
+        return self.samples_per_period
+
+    @property
     def out_every(self) -> int:
-        return self.steps_per_period // self.samples_per_period
+        return self.steps_per_period // self._samples_per_period
 
     @property
     def n_periods(self) -> int:
@@ -321,8 +327,8 @@ def steady_state(prob: Problem) -> SteadyState:
     c = classify(P, X, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
                  max_period=opt.max_period, section_tol=opt.section_tol,
                  lle_zero=opt.lle_zero, ranges=hi[no:] - lo[no:])  # fmt: skip
-    amp, ph, eq, mean = _statistics(Zt, c.period, opt.record_periods, opt.samples_per_period,
-                                    opt.n_harmonics)  # fmt: skip
+    amp, ph, eq, mean = _statistics(Zt, c.period, opt.record_periods,
+                                    opt._samples_per_period, opt.n_harmonics)  # fmt: skip
     return SteadyState(
         st, kf, P, X, Y, g, xl, lle, ci, c.regime, c.period, c.section_spread, c.line_fraction,
         c.notes, amp, ph, eq, mean, lo, hi,
@@ -461,7 +467,7 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
     om = s.output_map(prob.outputs)
     quantities = (*prob.outputs, *s.state_names)
     units = {**dict(om.units), **dict(zip(s.state_names, s.state_units, strict=True))}
-    spp = opt.samples_per_period
+    spp = opt._samples_per_period
     t = (opt.transient_periods + np.arange(ss.X.shape[0]) / spp) * T
     base = prob.frequency_hz / max(ss.period, 1)
     return PeriodicResult(

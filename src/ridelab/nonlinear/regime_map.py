@@ -13,6 +13,7 @@ import hashlib
 import pickle
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -226,7 +227,8 @@ def regime_map(
 
     with executor_for(workers, scheduler) as ex:
         execute(_row, [tasks[j] for j in todo], executor=ex, on_done=on_done)
-    stack = lambda k: np.stack([r[k] for r in results], axis=1)  # noqa: E731 (dir, y, ...)
+    rows = cast(list[dict], results)  # execute ran every task not loaded: each row is set
+    stack = lambda k: np.stack([r[k] for r in rows], axis=1)  # noqa: E731 (dir, y, ...)
     eq, mean = stack("equivalent_rms"), stack("mean")
     units = {**dict(sys0.output_map(names).units),
              **dict(zip(sys0.state_names, sys0.state_units, strict=True))}  # fmt: skip

@@ -159,7 +159,7 @@ def is_stable(mu: np.ndarray) -> bool:
     return bool(mu.size) and bool(np.all(np.abs(mu) < 1.0))
 
 
-def _root(x: complex, k: int) -> float:
+def _root(x: complex | np.number, k: int) -> float:
     """``sign(Re x)·|x|^(1/k)``: a sign-preserving, moderately scaled test value."""
     v = float(np.real(x))
     return float(np.sign(v) * abs(v) ** (1.0 / max(k, 1)))

@@ -22,6 +22,7 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, UnknownParameterError
 from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble, check_model
+from ridelab.model.vehicle import VehicleModel
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of, period_samples
 from ridelab.nonlinear.periodic import (
     PeriodicOptions,
@@ -46,7 +47,7 @@ DIRECTIONS = ("forward", "backward", "both")
 class Setting:
     """How to build the model, excitation and frequency of each value of a sweep."""
 
-    model: object
+    model: VehicleModel
     parameter: str
     unit: str
     values: np.ndarray
@@ -110,6 +111,7 @@ def settings_of(model, parameter, values, *, amplitude, frequency_hz, excitation
             amplitude = V.real("amplitude", amplitude, "m", "nonnegative")
         exc = excitation_of(excitation, amplitude)
     if excitation is None:
+        assert isinstance(exc, HarmonicRoad)  # excitation_of(None, amplitude) is a road
         exc = HarmonicRoad(exc.amplitude, V.real("phase", phase, "rad"))
     elif phase != 0.0:
         raise ParameterError(f"phase = {phase!r} with excitation given: put it in the excitation")
@@ -222,7 +224,7 @@ def _significant_mean(mean: np.ndarray, eq_rms: np.ndarray) -> bool:
     return rng >= MEAN_SIGNIFICANCE * float(np.nanmax(eq_rms))
 
 
-def find_jumps(direction: str, values: np.ndarray, order: Sequence[int], quantities,
+def find_jumps(direction: str, values: np.ndarray, order: Sequence[int] | np.ndarray, quantities,
                measures: Mapping[str, Mapping[str, np.ndarray]], *,
                threshold: float) -> list[Jump]:  # fmt: skip
     """Jumps of one branch: a step ``Δ`` between values adjacent in sweep order (both
@@ -474,6 +476,6 @@ def sweep_response(
         options={"transient_periods": opt.transient_periods,
                  "record_periods": opt.record_periods,
                  "steps_per_period": opt.steps_per_period,
-                 "samples_per_period": opt.samples_per_period, "lyapunov": opt.lyapunov,
+                 "samples_per_period": opt._samples_per_period, "lyapunov": opt.lyapunov,
                  "jump_threshold": jump_threshold, "hysteresis_tol": hysteresis_tol},
     )  # fmt: skip

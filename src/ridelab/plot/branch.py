@@ -65,10 +65,10 @@ def plot_branch(branch, names, ax=None, *, overlay=None, quantity="equivalent_rm
             labelled.add(lab)
         for b in branch.bifurcations:
             yb = np.interp(b.arclength, branch.arclength, y)
-            lab = b.kind if b.kind not in labelled else None
+            mark_label = b.kind if b.kind not in labelled else None
             labelled.add(b.kind)
             a.plot([b.value], [yb], _KIND_MARKERS.get(b.kind, "x"), color="k", ms=6,
-                   mfc="none", label=lab)  # fmt: skip
+                   mfc="none", label=mark_label)  # fmt: skip
         if overlay is not None:
             for attr, mk, col in (("forward", "^", "C1"), ("backward", "v", "C2")):
                 d = getattr(overlay, attr, None)

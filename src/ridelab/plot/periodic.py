@@ -19,7 +19,8 @@ def regime_color(regime: str) -> str:
     if regime.startswith("period-"):
         cyc = REGIME_COLORS["period"]
         return cyc[(int(regime.split("-")[1]) - 1) % len(cyc)]
-    return REGIME_COLORS.get(regime, "k")
+    color = REGIME_COLORS.get(regime, "k")
+    return color if isinstance(color, str) else color[0]  # bare "period": its first colour
 
 
 def _pair(res, name):
