@@ -6,7 +6,7 @@ from __future__ import annotations
 import functools
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
@@ -53,14 +53,14 @@ def _path_arguments(kwargs: dict) -> list[Path]:
     return paths
 
 
-def describe_error(exc: BaseException, paths: list[Path] = ()) -> str:
+def describe_error(exc: BaseException, paths: Sequence[Path] = ()) -> str:
     """One line for an error: ridelab's message, or for I/O and decoding errors the file.
 
     Parameters
     ----------
     exc : Exception
         The error.
-    paths : list of Path
+    paths : sequence of Path
         The command's path arguments: they name the file of a ``UnicodeDecodeError`` (which
         knows no file) or of an ``OSError`` without a file name (a full disk).
     """

@@ -32,7 +32,7 @@ def _csv_in(out: Path, stem: str) -> Path:
     return out / f"{stem}.csv"
 
 
-def _figure(profile, n, gd, target=None, title="", png: Path | None = None) -> Path:
+def _figure(profile, n, gd, target=None, title="", *, png: Path) -> Path:
     import matplotlib
     import numpy as np
 
@@ -82,8 +82,9 @@ def generate(
 
     import ridelab.road as road_mod
 
-    road = road_mod.iso8608(road_class, bound=bound)
-    prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)
+    # bound and method: the option's text, checked by iso8608 and synthesize (a RoadError)
+    road = road_mod.iso8608(road_class, bound=bound)  # type: ignore[arg-type]
+    prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)  # type: ignore[arg-type]
     csv = _csv_in(out, "road")
     csv.parent.mkdir(parents=True, exist_ok=True)
     prof.to_csv(csv)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -181,7 +181,7 @@ def simulate_cmd(
     PSDs.
     """
     model = model_from_cli(preset, set_ or [])
-    kw = dict(
+    kw: dict[str, Any] = dict(
         road_class=road,
         speed=speed,
         duration=duration,

@@ -44,7 +44,7 @@ import re
 import tomllib
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args
+from typing import TYPE_CHECKING, Annotated, Any, Literal, cast, get_args
 
 from pydantic import (
     AfterValidator,
@@ -60,6 +60,9 @@ from pydantic import (
 from ridelab.errors import RidelabError, ScenarioError
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
+
+if TYPE_CHECKING:
+    from pydantic_core import ErrorDetails
 
 __all__ = [
     "Scenario",
@@ -339,7 +342,7 @@ def key_path(*parts) -> str:
     return ".".join(_key(p) for p in parts) or "(top level)"
 
 
-def _message(err: dict) -> str:
+def _message(err: ErrorDetails) -> str:
     if err["type"] == "value_error":
         return str(err["ctx"]["error"])
     return err["msg"]
@@ -492,6 +495,7 @@ def _lyapunov_problems(sc: Scenario) -> list[str]:
 
     import ridelab as rl
 
+    assert sc.road is not None  # _check_road: random needs a [road] table
     model, road, spec = sc.vehicle.build(), sc.road.build(), sc.random
     for speed in sc.speeds:
         try:
@@ -512,7 +516,7 @@ def _semantic_problems(data: Any) -> list[str]:
     sections = _sections(data)
     model, problems = _vehicle(data)
     checks: list[Callable[[], Iterator[str]]] = [
-        lambda: _check_sweep(model, sections["sweep"]),
+        lambda: _check_sweep(model, cast("SweepSpec | None", sections["sweep"])),
         lambda: _check_outputs(model, data),
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
@@ -540,9 +544,9 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     except ValidationError as exc:
         problems.extend(_schema_problems(exc))
     problems.extend(_semantic_problems(data))
-    if not problems:
+    if sc is not None and not problems:
         problems = _lyapunov_problems(sc)
-    if problems:
+    if problems or sc is None:  # sc is None only with schema problems
         lines = [f"  {_printable(p[2:])}" for p in problems]
         raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *lines]))
     return sc
