@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 DOCS_STAMP := $(VENV)/.installed-docs
 AGREEMENT := $(CURDIR)/docs/_build/agreement
 
-.PHONY: setup demo test test-all bench lint docs clean
+.PHONY: setup demo test test-all bench lint typecheck docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,9 @@ bench: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
+
+typecheck: $(STAMP)
+	$(BIN)/mypy src/ridelab
 
 # The site, offline: the validation tests record the agreement they achieve (tests/_agreement.py)
 # for the validation matrix, then Sphinx builds with warnings as errors; the gallery runs.
