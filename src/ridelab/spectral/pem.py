@@ -73,8 +73,9 @@ def one_blas_thread():
     over all its iterations).
     """
     ctl = _controller()
-    if ctl is None or getattr(_LIMITED, "depth", 0):
-        _LIMITED.depth = getattr(_LIMITED, "depth", 0) + 1
+    depth: int = getattr(_LIMITED, "depth", 0)
+    if ctl is None or depth > 0:
+        _LIMITED.depth = depth + 1
         try:
             yield
         finally:
