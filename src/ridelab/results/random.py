@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -244,7 +245,20 @@ class RandomResponse(Result):
 
         Vertical accelerations only (pitch acceleration, rad/s², has no Wk weighting); use
         :meth:`weighted` for another weighting or band (seed 000 uses ``"asymptotic"``).
+        Empty, with a warning, when the frequency grid does not overlap the band (no a_w can
+        be computed from it).
         """
+        lo, hi = DEFAULT_BAND
+        f = np.asarray(self.f, float)
+        if f.size == 0 or f[-1] <= lo or f[0] >= hi:
+            if any(self.kinds.get(o) == "acceleration" for o in self.outputs):
+                warnings.warn(
+                    f"weighted_rms: the frequency grid [{f[0]:g}, {f[-1]:g}] Hz does not "
+                    f"overlap the ISO 2631-1 band {lo:g}–{hi:g} Hz; no a_w is reported",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
+            return {}
         return self.weighted(DEFAULT_WEIGHTING, DEFAULT_BAND)
 
     def peak_frequencies(
