@@ -2,7 +2,7 @@
 
 Set F was fitted to Tables 1, 2 and 5-linear, so the 2 % checks below verify the implementation
 (PEM with wheelbase delay, per-Hz one-sided road, eq 29 weighting), not the paper. Tables 3–5
-are not reproducible with the standard Bouc–Wen spring (reference §1.4): only trends are checked.
+are not reproducible with the standard Bouc–Wen spring (the standard Bouc–Wen spring's stiffness bounds): only trends are checked.
 """
 
 from __future__ import annotations
@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from _agreement import record_agreement
-from ridelab.spectral.studies import run_seed000
-from ridelab.spectral.studies.seed000 import PAPER
+from ridelab.studies.seed000 import PAPER, run_seed000
 
 
 @pytest.fixture(scope="module")

@@ -23,7 +23,7 @@ def run_demo(out: Path, echo: Callable[[str], None] = print) -> dict:
     import ridelab as rl
     from ridelab.cli.main import write_frf
     from ridelab.cli.reproduce import write_seed000
-    from ridelab.spectral.studies.seed000 import run_seed000
+    from ridelab.studies.seed000 import run_seed000
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

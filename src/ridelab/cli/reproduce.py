@@ -32,29 +32,12 @@ def _jsonable(x):
 
 
 def write_seed000(study, outdir: Path) -> dict[str, Path]:
-    """Write the seed-000 study: ``table1.csv`` … ``table5.csv``, ``history_alpha_*.csv``,
-    Figures 2–3 and the convergence plot (PNG), ``summary.json`` and ``report.html``."""
-    from ridelab.plot.seed000 import write_figures, write_report
+    """Write the seed-000 study (:func:`ridelab.studies.seed000.write_seed000`):
+    ``table1.csv`` … ``table5.csv``, ``history_alpha_*.csv``, the figures (PNG),
+    ``summary.json`` and ``report.html``."""
+    from ridelab.studies.seed000 import write_seed000 as write
 
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    paths: dict[str, Path] = {}
-    for name, df in study.tables.items():
-        p = outdir / f"{name}.csv"
-        df.to_csv(p, index=False)
-        paths[name] = p
-    for a, df in study.histories.items():
-        p = outdir / f"history_alpha_{a:g}.csv"
-        df.to_csv(p)
-        paths[f"history_{a:g}"] = p
-    paths.update(write_figures(study, outdir))
-    paths["summary"] = write_text_atomic(
-        outdir / "summary.json", json.dumps(_jsonable(study.summary()), indent=2)
-    )
-    paths["report"] = write_report(
-        study, outdir, {k: paths[k] for k in ("figure2", "figure3", "convergence")}
-    )
-    return paths
+    return write(study, Path(outdir))
 
 
 def _road(spec: str):
@@ -153,7 +136,7 @@ def register(app: typer.Typer) -> None:
         json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     ) -> None:
         """Seed 000: Tables 1-5 beside the paper's values, Figures 2-3, report.html."""
-        from ridelab.spectral.studies import run_seed000
+        from ridelab.studies.seed000 import run_seed000
 
         _check_seed000_preset(preset)
         output_folder(out)
