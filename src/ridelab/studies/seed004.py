@@ -1,0 +1,900 @@
+"""Seed 004 — the Hyundai Elantra 1992 quarter car and its six nonlinear variants on a random
+road (Sawant & Tamboli, IJMET 2012), reproduced (``ridelab reproduce seed-004``).
+
+The paper prints each variant's sprung-mass acceleration range (min … max over its run) beside
+the linear model's −5.00 … 4.49 m/s², and ranks the nonlinearities by the deviation. It does
+not state its road, speed or run length, so the study reconstructs them:
+
+1. the run length is 10 s and each run starts at rest in the static equilibrium on a profile
+   that fades in over its first second [inferred];
+2. for an ISO 8608 road with w = 2 the linear response depends on ``Gd(n0)·v`` only (the road
+   velocity is white), so the linear range −5.00 … 4.49 m/s² fixes that product: the mean range
+   over the realizations is fitted;
+3. the speed is then the only free road parameter and only the two tyre variants depend on
+   it: it is chosen so that the tyre-spring variant's mean deviation equals the paper's. That
+   variant's agreement is therefore a fit, not a confirmation; the other five are predictions.
+
+Every variant runs on the same realizations (common random numbers); the tables give the mean
+deviation and its range over the realizations beside the paper's. The spring, damper and tyre
+damper are each shown in several readings of the printed laws, so the reader sees which
+reading gives the paper's order of magnitude and why the paper's ranking (spring ≫ others) does
+not hold for a model consistent with its own static equilibrium.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ridelab.model.presets import preset
+from ridelab.road import Profile, iso8608, synthesize
+from ridelab.timedomain import simulate
+
+__all__ = [
+    "PAPER_RANGES",
+    "PAPER_PRINTED_DEVIATIONS",
+    "SETTINGS",
+    "Seed004Study",
+    "VariantResult",
+    "run_seed004",
+    "write_seed004",
+]
+
+#: the paper's sprung-mass acceleration ranges (Tables 2–7), m/s²
+PAPER_RANGES = {
+    "linear": (-5.00, 4.49),
+    "nl-sprung-mass": (-4.87, 4.39),
+    "nl-unsprung-mass": (-4.99, 4.48),
+    "nl-spring": (-8.16, 6.46),
+    "nl-tyre-spring": (-4.88, 4.32),
+    "nl-damper": (-4.89, 4.70),
+    "nl-tyre-damper": (-4.46, 3.91),
+}
+#: the deviations the paper prints (upper, lower), %, unsigned
+PAPER_PRINTED_DEVIATIONS = {
+    "nl-sprung-mass": (2.22, 2.6),
+    "nl-unsprung-mass": (0.22, 0.20),
+    "nl-spring": (44.09, 63.20),
+    "nl-tyre-spring": (3.78, 2.4),
+    "nl-damper": (4.67, 2.2),
+    "nl-tyre-damper": (12.91, 10.8),
+}
+VARIANTS = tuple(PAPER_PRINTED_DEVIATIONS)
+LABELS = {
+    "nl-sprung-mass": "sprung mass",
+    "nl-unsprung-mass": "unsprung mass",
+    "nl-spring": "suspension spring",
+    "nl-tyre-spring": "tyre spring",
+    "nl-damper": "suspension damper",
+    "nl-tyre-damper": "tyre damper",
+}
+#: semi-active damping coefficient of Table 1, N·s/m
+CSS = 35441.0
+#: skyhook gain of the semi-active damper, N·s/m [chosen: about twice cs; the paper gives none]
+SKYHOOK_GAIN = 3000.0
+MS, MU, G = 214.65, 21.46, 9.81
+
+#: study settings (quick: a smoke run for tests, not a reproduction)
+SETTINGS = {
+    "full": {"n": 20, "duration": 10.0, "dt": 5e-4, "fade": 1.0, "seed": 2012,
+             "speeds": tuple(np.arange(18.0, 26.01, 0.5)), "check_runs": 3},
+    "quick": {"n": 3, "duration": 10.0, "dt": 5e-4, "fade": 1.0, "seed": 2012,
+              "speeds": (20.0, 22.0, 24.0), "check_runs": 1},
+}  # fmt: skip
+
+
+def paper_deviation(variant: str) -> tuple[float, float]:
+    """The paper's signed deviations (upper, lower) in %, from its printed ranges:
+    ``max/max_lin − 1`` and ``|min|/|min_lin| − 1``."""
+    lo0, hi0 = PAPER_RANGES["linear"]
+    lo, hi = PAPER_RANGES[variant]
+    return 100 * (hi / hi0 - 1), 100 * (abs(lo) / abs(lo0) - 1)
+
+
+# ------------------------------------------------------------------------------- simulation
+def profiles(gd_n0: float, speed: float, settings: dict) -> list[Profile]:
+    """The study's road realizations: ISO 8608 ``Gd(n0)`` (m³, w = 2, 0.011–2.83 cycles/m) at
+    ``speed`` (m/s), each long enough for the run and faded in over its first ``fade`` s."""
+    road = iso8608(gd_n0=gd_n0)
+    length = speed * settings["duration"] + 20.0
+    seeds = np.random.SeedSequence(settings["seed"]).spawn(settings["n"])
+    fade = settings["fade"] * speed
+    out = []
+    for s in seeds:
+        p = synthesize(road, length=max(length, 100.0), dx=0.01, seed=s)
+        w = np.where(p.x < fade, 0.5 * (1 - np.cos(np.pi * np.clip(p.x / fade, 0, 1))), 1.0)
+        out.append(Profile(p.x, p.z * w, source=f"{p.source}, faded in over {fade:g} m"))
+    return out
+
+
+@dataclass(frozen=True)
+class Runs:
+    """Sprung-mass acceleration extremes and RMS over the realizations.
+
+    Attributes
+    ----------
+    minmax : ndarray, shape (n, 2)
+        (min, max) of the body acceleration per realization, m/s².
+    rms : ndarray, shape (n, 3)
+        RMS of body acceleration (m/s²), suspension working space (m) and dynamic tyre load
+        (N) per realization.
+    t, first : ndarray
+        Time (s) and body acceleration (m/s²) of the first realization (figures).
+    """
+
+    minmax: np.ndarray
+    rms: np.ndarray
+    t: np.ndarray
+    first: np.ndarray
+
+    @property
+    def mean_range(self) -> float:
+        """Mean of max − min, m/s²."""
+        return float(np.mean(self.minmax[:, 1] - self.minmax[:, 0]))
+
+
+def run_all(model, profs, speed: float, settings: dict, *, initial_state=None,
+            method: str = "rk4", limit: int | None = None) -> Runs:  # fmt: skip
+    """Simulate ``model`` on each profile (body acceleration, SWS, DTL)."""
+    mm, rms, first, t = [], [], None, None
+    for prof in profs[:limit]:
+        sim = simulate(model, prof, speed=speed, duration=settings["duration"],
+                       dt=settings["dt"], method=method, outputs=["body_acc", "sws", "dtl"],
+                       initial_state=initial_state)  # fmt: skip
+        a = sim["body_acc"]
+        mm.append((a.min(), a.max()))
+        rms.append([float(np.sqrt(np.mean(sim[o] ** 2))) for o in ("body_acc", "sws", "dtl")])
+        if first is None:
+            t, first = sim.t, a.copy()
+    return Runs(np.array(mm), np.array(rms), t, first)
+
+
+def deviations(nl: Runs, lin: Runs) -> tuple[np.ndarray, np.ndarray]:
+    """Per realization (upper, lower) deviation in %: ``max/max_lin − 1``,
+    ``|min|/|min_lin| − 1``."""
+    n = min(len(nl.minmax), len(lin.minmax))
+    a, b = nl.minmax[:n], lin.minmax[:n]
+    return 100 * (a[:, 1] / b[:, 1] - 1), 100 * (np.abs(a[:, 0]) / np.abs(b[:, 0]) - 1)
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    """One variant or reading on the study's realizations.
+
+    Attributes
+    ----------
+    name, label, description : str
+        Key, short label and what the model is.
+    runs : Runs
+        The simulations.
+    upper, lower : ndarray
+        Deviations from the linear model per realization, % (see :func:`deviations`).
+    info : dict
+        Static facts of the reading: equilibrium deflection (m), tangent stiffness there
+        (N/m), unbalanced force at the start (N) …
+    """
+
+    name: str
+    label: str
+    description: str
+    runs: Runs
+    upper: np.ndarray
+    lower: np.ndarray
+    info: dict = field(default_factory=dict)
+
+    def stats(self) -> dict:
+        return {
+            "upper_mean_pct": float(np.mean(self.upper)),
+            "upper_range_pct": [float(np.min(self.upper)), float(np.max(self.upper))],
+            "lower_mean_pct": float(np.mean(self.lower)),
+            "lower_range_pct": [float(np.min(self.lower)), float(np.max(self.lower))],
+            "min_mean": float(np.mean(self.runs.minmax[:, 0])),
+            "max_mean": float(np.mean(self.runs.minmax[:, 1])),
+            "body_acc_rms_mean": float(np.mean(self.runs.rms[:, 0])),
+            **self.info,
+        }
+
+
+def _variant(name, label, description, model, profs, speed, settings, lin, *,
+             initial_state=None, info=None) -> VariantResult:  # fmt: skip
+    runs = run_all(model, profs, speed, settings, initial_state=initial_state)
+    up, lo = deviations(runs, lin)
+    return VariantResult(name, label, description, runs, up, lo, dict(info or {}))
+
+
+def _static_info(model, speed: float, element: str = "suspension") -> dict:
+    from ridelab.model import assemble
+
+    sys = assemble(model, speed=speed)
+    eq = sys.equilibrium
+    el = model.element(element)
+    d = eq.deflections[element]
+    return {
+        "static_deflection_m": float(d),
+        "tangent_stiffness_N_per_m": float(el.static_stiffness(d, speed=speed)),
+        "static_force_N": float(eq.forces[element]),
+    }
+
+
+def _zero_start(model, speed: float) -> tuple[dict, float]:
+    """The state at the zero-deflection reference at rest, and the unbalanced body force
+    there (N, positive up)."""
+    from ridelab.model import assemble
+
+    sys = assemble(model, speed=speed)
+    state = {n: 0.0 for n in sys.state_names}
+    f0 = -float(model.element("suspension").static_force(0.0, speed=speed)) - MS * model.gravity
+    return state, f0
+
+
+# --------------------------------------------------------------------------------- readings
+def spring_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
+    """The printed spring f = k0 + k1 x + k2 x² + k3 x³ in five readings."""
+    nl = preset("elantra-quarter-car-nl-spring")
+    zero_state, f0 = _zero_start(nl, speed)
+    defs = {
+        "consistent": (nl, None, "printed k0 … k3 with gravity; starts in the static "
+                       "equilibrium (root finding: the preload and the weight leave ~210 N, "
+                       "balanced 17 mm away)"),
+        "about-equilibrium": (nl.replace({"suspension.k0": -MS * G}), None,
+                              "k1 … k3 about the static equilibrium: the preload k0 set to "
+                              "−ms·g so that it carries the weight exactly"),
+        "preload-without-gravity": (nl.replace(gravity=0.0), None,
+                                    "printed k0 without gravity: nothing balances the 2316 N "
+                                    "preload until the spring has stretched 83 mm, where the "
+                                    "cubic term makes it 5× stiffer"),
+        "gravity-without-preload": (nl.replace({"suspension.k0": 0.0}), None,
+                                    "gravity without the preload: the weight compresses the "
+                                    "spring 86 mm, where it is 5× stiffer"),
+        "from-rest-out-of-equilibrium": (nl, zero_state,
+                                         "printed k0 and gravity, started at rest from zero "
+                                         "deflection of spring and tyre (integrators started "
+                                         "at zero): a start transient"),
+    }  # fmt: skip
+    out = {}
+    for key, (model, init, desc) in defs.items():
+        info = _static_info(model, speed)
+        if init is not None:
+            info["unbalanced_start_force_N"] = f0
+        out[key] = _variant(key, key.replace("-", " "), desc, model, profs, speed, settings,
+                            lin, initial_state=init, info=info)  # fmt: skip
+    return out
+
+
+def damper_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
+    """The printed damper f = c1 ẋ + c2 ẋ² in three readings."""
+    base = preset("elantra-quarter-car-nl-damper")
+    defs = {
+        "bump-stiffer": (base, "c2 ẋ² with ẋ the compression velocity: bump force above "
+                         "rebound, as the paper states (the preset)"),
+        "rebound-stiffer": (base.replace({"suspension_damper.c2": 524.28}),
+                            "c2 ẋ² with ẋ the extension velocity: rebound force above bump"),
+        "symmetric": (base.replace({"suspension_damper.c2": 524.28,
+                                    "suspension_damper.c2_bump": -524.28}),
+                      "c2 ẋ|ẋ|: the quadratic term opposes the motion both ways"),
+    }  # fmt: skip
+    return {
+        k: _variant(k, k.replace("-", " "), d, m, profs, speed, settings, lin)
+        for k, (m, d) in defs.items()
+    }
+
+
+def tyre_damper_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
+    """The printed tyre damping polynomial c(V) in three readings."""
+    base = preset("elantra-quarter-car-nl-tyre-damper")
+    c0 = 15863.0
+    scale = 138.54 / c0
+    printed = base.element("tyre").damping_at(speed)
+    defs = {
+        "as-printed": (base, f"c(V) as printed: {printed:.0f} N·s/m at {speed:g} m/s, "
+                       f"{printed / 138.54:.0f}× Table 1's ct = 138.54 N·s/m"),
+        "scaled-to-table-1": (base.replace({"tyre.c": 138.54, "tyre.c_v1": -30.11 * scale,
+                                            "tyre.c_v2": 0.896 * scale,
+                                            "tyre.c_v3": 0.011 * scale}),
+                              "the printed shape scaled so that c(0) = Table 1's ct"),
+        "printed-over-100": (base.replace({"tyre.c": c0 / 100, "tyre.c_v1": -0.3011,
+                                           "tyre.c_v2": 0.00896, "tyre.c_v3": 0.00011}),
+                             "c(V)/100 (a units slip of a factor 100)"),
+    }  # fmt: skip
+    return {
+        k: _variant(k, k.replace("-", " "), d, m, profs, speed, settings, lin,
+                    info={"tyre_damping_N_s_per_m": m.element("tyre").damping_at(speed)})
+        for k, (m, d) in defs.items()
+    }  # fmt: skip
+
+
+def semi_active(profs, speed, settings, lin) -> dict[str, VariantResult]:
+    """Table 1's semi-active damping css = 35441 N·s/m: as a passive coefficient, and as the
+    ceiling of a skyhook damper (continuous and on–off)."""
+    from ridelab.model import SemiActiveDamper
+
+    base = preset("elantra-quarter-car")
+
+    def with_damper(damper):
+        els = tuple(damper if e.name == "suspension_damper" else e for e in base.elements)
+        return dataclasses.replace(base, elements=els, name="elantra-quarter-car-semi-active")
+
+    d0 = base.element("suspension_damper")
+    sky = dict(name="suspension_damper", top=d0.top, bottom=d0.bottom, c_min=138.54,
+               c_max=CSS, c_sky=SKYHOOK_GAIN)  # fmt: skip
+    defs = {
+        "css-passive": (base.replace({"suspension_damper.c1": CSS}),
+                        "css as a passive damping coefficient (the suspension nearly locks)"),
+        "skyhook": (with_damper(SemiActiveDamper(**sky)),
+                    "continuous skyhook damper, c between 138.54 and css N·s/m, skyhook gain "
+                    f"{SKYHOOK_GAIN:g} N·s/m [chosen: the paper gives css only]"),
+        "skyhook-on-off": (with_damper(SemiActiveDamper(**sky, on_off=True)),
+                           "on–off skyhook damper switching between 138.54 N·s/m and css "
+                           "(same gain)"),
+    }  # fmt: skip
+    return {
+        k: _variant(k, k.replace("-", " "), d, m, profs, speed, settings, lin)
+        for k, (m, d) in defs.items()
+    }
+
+
+# ------------------------------------------------------------------------------------ study
+@dataclass(frozen=True)
+class Seed004Study:
+    """Result of :func:`run_seed004` (see the module docstring).
+
+    Attributes
+    ----------
+    mode : str
+        ``"full"`` or ``"quick"``.
+    settings : dict
+        The run settings (realizations, duration s, step s, fade-in s, seed, speed grid m/s).
+    gd_v : float
+        The fitted ``Gd(n0)·v``, m⁴/s.
+    speed : float
+        The chosen speed, m/s.
+    gd_n0 : float
+        The road level at that speed, m³.
+    road_class : str
+        The ISO 8608 class whose bounds hold ``gd_n0``.
+    speed_scan : list of dict
+        The tyre-spring deviation per speed of the grid (the speed fit).
+    linear : Runs
+        The linear model.
+    variants : dict of str to VariantResult
+        The six variants as the presets define them.
+    readings : dict of str to dict of str to VariantResult
+        ``"spring"``, ``"damper"``, ``"tyre damper"``, ``"semi-active"``.
+    invariance : list of dict
+        The linear range at other speeds with the same ``Gd(n0)·v``.
+    checks : tuple of Check
+        Second-method checks.
+    warnings : tuple of str
+        Warnings raised during the run.
+    """
+
+    mode: str
+    settings: dict
+    gd_v: float
+    speed: float
+    gd_n0: float
+    road_class: str
+    speed_scan: list
+    linear: Runs
+    variants: dict
+    readings: dict
+    invariance: list
+    checks: tuple = ()
+    warnings: tuple = ()
+
+    def summary(self) -> dict:
+        """Every scalar of the study, JSON-friendly."""
+        lin = self.linear.minmax
+        return {
+            "mode": self.mode,
+            "settings": {k: list(v) if isinstance(v, tuple) else v
+                         for k, v in self.settings.items()},
+            "road": {"gd_n0_m3": self.gd_n0, "class": self.road_class, "speed_m_s": self.speed,
+                     "gd_n0_times_speed_m4_s": self.gd_v, "w": 2.0},
+            "linear": {"min_mean": float(lin[:, 0].mean()), "max_mean": float(lin[:, 1].mean()),
+                       "min_range": [float(lin[:, 0].min()), float(lin[:, 0].max())],
+                       "max_range": [float(lin[:, 1].min()), float(lin[:, 1].max())],
+                       "paper": list(PAPER_RANGES["linear"])},
+            "variants": {k: {**v.stats(), "paper_upper_pct": paper_deviation(k)[0],
+                             "paper_lower_pct": paper_deviation(k)[1]}
+                         for k, v in self.variants.items()},
+            "readings": {g: {k: v.stats() for k, v in r.items()}
+                         for g, r in self.readings.items()},
+            "ranking": ranking(self),
+            "speed_scan": self.speed_scan,
+        }  # fmt: skip
+
+
+def iso_class(gd_n0: float) -> str:
+    """The ISO 8608 class whose bounds (half and double the geometric mean) hold ``gd_n0``."""
+    means = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
+    for c, m in means.items():
+        if m / 2 <= gd_n0 < 2 * m:
+            return c
+    return "A" if gd_n0 < 8e-6 else "H"
+
+
+def run_seed004(*, quick: bool = False, progress: Callable[[str], None] | None = None,
+                **overrides) -> Seed004Study:  # fmt: skip
+    """Run the seed-004 study.
+
+    Parameters
+    ----------
+    quick : bool
+        Three realizations and a three-point speed scan (a smoke test, not a reproduction).
+    progress : callable, optional
+        Called with a short label after each step.
+    **overrides
+        Settings to change (keys of :data:`SETTINGS`: ``n``, ``duration`` s, ``dt`` s,
+        ``fade`` s, ``seed``, ``speeds`` m/s, ``check_runs``).
+
+    Returns
+    -------
+    Seed004Study
+    """
+    from ridelab.studies.report import collect_warnings
+
+    mode = "quick" if quick else "full"
+    settings = {**SETTINGS[mode], **overrides}
+    say = progress or (lambda label: None)
+    with collect_warnings() as caught:
+        study = _run(mode, settings, say)
+    return dataclasses.replace(study, warnings=tuple(caught))
+
+
+def _run(mode, settings, say) -> Seed004Study:
+    lin_model = preset("elantra-quarter-car")
+    lo0, hi0 = PAPER_RANGES["linear"]
+    target = hi0 - lo0
+    # 1. Gd(n0)·v from the linear range (the response scales with sqrt(Gd·v))
+    v_ref, gd_ref = 20.0, 256e-6
+    gd_v = gd_ref * v_ref
+    for _ in range(2):
+        lin = run_all(lin_model, profiles(gd_v / v_ref, v_ref, settings), v_ref, settings)
+        gd_v *= (target / lin.mean_range) ** 2
+    say(f"road level fitted: Gd(n0)*v = {gd_v:.4g} m^4/s")
+    # 2. speed from the tyre-spring variant
+    tyre = preset("elantra-quarter-car-nl-tyre-spring")
+    goal = float(np.mean(paper_deviation("nl-tyre-spring")))
+    scan = []
+    for v in settings["speeds"]:
+        profs = profiles(gd_v / v, v, settings)
+        lin_v = run_all(lin_model, profs, v, settings)
+        up, lo = deviations(run_all(tyre, profs, v, settings), lin_v)
+        scan.append({"speed_m_s": float(v), "mean_deviation_pct": float(np.mean([up, lo])),
+                     "upper_pct": float(up.mean()), "lower_pct": float(lo.mean()),
+                     "tyre_stiffness_N_per_m": tyre.element("tyre").stiffness_at(v)})
+    say("speed scan of the tyre-spring variant")
+    speed = _crossing([s["speed_m_s"] for s in scan],
+                      [s["mean_deviation_pct"] - goal for s in scan])  # fmt: skip
+    gd = gd_v / speed
+    profs = profiles(gd, speed, settings)
+    lin = run_all(lin_model, profs, speed, settings)
+    # 3. the six variants
+    variants = {}
+    for k in VARIANTS:
+        variants[k] = _variant(k, LABELS[k], preset(f"elantra-quarter-car-{k}").description
+                               .split(":")[0], preset(f"elantra-quarter-car-{k}"), profs, speed,
+                               settings, lin)  # fmt: skip
+    say("the six variants")
+    readings = {
+        "spring": spring_readings(profs, speed, settings, lin),
+        "damper": damper_readings(profs, speed, settings, lin),
+        "tyre damper": tyre_damper_readings(profs, speed, settings, lin),
+        "semi-active": semi_active(profs, speed, settings, lin),
+    }
+    say("readings of the spring, damper and tyre damper; semi-active damper")
+    invariance = []
+    for f in (0.75, 1.25):
+        v = speed * f
+        r = run_all(lin_model, profiles(gd_v / v, v, settings), v, settings)
+        invariance.append({"speed_m_s": v, "gd_n0_m3": gd_v / v, "mean_min": float(
+            r.minmax[:, 0].mean()), "mean_max": float(r.minmax[:, 1].mean())})  # fmt: skip
+    study = Seed004Study(mode, settings, gd_v, speed, gd, iso_class(gd), scan, lin, variants,
+                         readings, invariance)  # fmt: skip
+    checks = second_method_checks(study, profs)
+    say("second-method checks")
+    return dataclasses.replace(study, checks=checks)
+
+
+def _crossing(x, y) -> float:
+    """Where the piecewise-linear y(x) first crosses zero (the closest point if never)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    for i in range(len(x) - 1):
+        if y[i] == 0:
+            return float(x[i])
+        if y[i] * y[i + 1] < 0:
+            return float(x[i] - y[i] * (x[i + 1] - x[i]) / (y[i + 1] - y[i]))
+    return float(x[np.argmin(np.abs(y))])
+
+
+def ranking(study: Seed004Study) -> list[dict]:
+    """The variants ordered by mean |deviation|, the paper's and ridelab's."""
+    paper = {k: float(np.mean(np.abs(paper_deviation(k)))) for k in VARIANTS}
+    ours = {k: float(np.mean(np.abs(np.r_[v.upper, v.lower]))) for k, v in
+            study.variants.items()}  # fmt: skip
+    order_p = sorted(paper, key=paper.get, reverse=True)
+    order_o = sorted(ours, key=ours.get, reverse=True)
+    return [{"variant": LABELS[k], "paper_rank": order_p.index(k) + 1,
+             "paper_mean_abs_deviation_pct": paper[k], "ridelab_rank": order_o.index(k) + 1,
+             "ridelab_mean_abs_deviation_pct": ours[k]} for k in order_p]  # fmt: skip
+
+
+def second_method_checks(study: Seed004Study, profs) -> tuple:
+    """The headline numbers by a second method: the linear RMS body acceleration of the
+    realizations against PEM on the same road; every variant's deviation on the first
+    realizations with the adaptive Dormand–Prince integrator instead of RK4."""
+    from ridelab.spectral import random_response
+    from ridelab.studies.report import Check
+
+    s = study.settings
+    lin_model = preset("elantra-quarter-car")
+    v = study.speed
+    road = iso8608(gd_n0=study.gd_n0)
+    f = np.linspace(0.05, 2.83 * v * 1.05, 6000)
+    pem = random_response(lin_model, road, speed=v, f=f, outputs=["body_acc", "sws", "dtl"])
+    out = []
+    r = study.linear.rms
+    n = len(r)
+    for i, (o, unit) in enumerate((("body_acc", "m/s^2"), ("sws", "m"), ("dtl", "N"))):
+        ms = r[:, i] ** 2
+        half = 2.6 * np.std(ms, ddof=1) / np.sqrt(n) if n > 1 else np.inf
+        lo, hi = np.sqrt(max(ms.mean() - half, 0.0)), np.sqrt(ms.mean() + half)
+        out.append(Check(
+            f"linear RMS {o}", unit, float(np.sqrt(ms.mean())),
+            f"time domain, {n} realizations x {s['duration']:g} s (RK4)", float(pem.rms[o]),
+            "PEM on the same ISO 8608 road", 0.1, interval=(lo, hi),
+            note="checks the road synthesis and the fitted level; the faded-in first second "
+                 "lowers the time-domain RMS by a few per cent",
+        ))  # fmt: skip
+    k = s["check_runs"]
+    lin_d = run_all(lin_model, profs, v, s, method="dopri5", limit=k)
+    for name, var in study.variants.items():
+        model = preset(f"elantra-quarter-car-{name}")
+        up, lo = deviations(run_all(model, profs, v, s, method="dopri5", limit=k), lin_d)
+        for side, ours, second in (("upper", var.upper[:k], up), ("lower", var.lower[:k], lo)):
+            a, b = float(np.mean(ours)), float(np.mean(second))
+            out.append(Check(
+                f"{LABELS[name]}: {side} deviation (first {k} realization(s))", "%", a,
+                "RK4, dt = 0.5 ms", b, "adaptive Dormand-Prince 5(4), rtol 1e-8", 0.02,
+                note="relative tolerance on the deviation itself; an absolute difference "
+                     f"of {abs(a - b):.3f} percentage points",
+            ) if abs(b) > 0.5 else Check(
+                f"{LABELS[name]}: {side} deviation (first {k} realization(s))", "%", a,
+                "RK4, dt = 0.5 ms", b, "adaptive Dormand-Prince 5(4), rtol 1e-8", 0.2,
+                interval=(b - 0.05, b + 0.05),
+                note="a deviation under 0.5 %: checked to 0.05 percentage points",
+            ))  # fmt: skip
+    return tuple(out)
+
+
+def write_seed004(study: Seed004Study, outdir) -> dict:
+    """Write ``report.html``, ``summary.json``, the tables (CSV) and figures (PNG)."""
+    return build_report(study).write(outdir, extra=study.summary())
+
+
+# ----------------------------------------------------------------------------------- report
+def _dev_rows(results: dict, paper: dict | None = None) -> list:
+    from ridelab.studies.report import Row
+
+    rows = []
+    for k, v in results.items():
+        pu, pl = paper.get(k, (None, None)) if paper else (None, None)
+        for side, vals, pv in (("upper", v.upper, pu), ("lower", v.lower, pl)):
+            rows.append(Row(f"{side} deviation", "%", float(np.mean(vals)), pv, case=v.label,
+                            spread=(float(np.min(vals)), float(np.max(vals))),
+                            note=v.description if side == "upper" else ""))  # fmt: skip
+    return rows
+
+
+def _paper_order(results: dict, target: tuple[float, float]) -> str:
+    """Which reading comes nearest the paper's (upper, lower) deviation."""
+    dist = {k: float(np.hypot(np.mean(v.upper) - target[0], np.mean(v.lower) - target[1]))
+            for k, v in results.items()}  # fmt: skip
+    return min(dist, key=dist.get)
+
+
+def claims_of(study: Seed004Study) -> list:
+    """The paper's claims and ridelab's finding for each."""
+    from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE, Claim
+
+    v = study.variants
+    out = []
+
+    def mean2(r):
+        return float(np.mean(r.upper)), float(np.mean(r.lower))
+
+    def within(r, key):
+        pu, pl = paper_deviation(key)
+        return (min(r.upper) <= pu <= max(r.upper)) and (min(r.lower) <= pl <= max(r.lower))
+
+    lin = study.linear.minmax
+    out.append(Claim(
+        "The linear passive car's sprung-mass acceleration spans −5.00 … 4.49 m/s² on the "
+        "paper's random road", NOT_REPRODUCIBLE,
+        f"the road is not given: its level was fitted to this range (mean over the "
+        f"realizations {lin[:, 0].mean():.2f} … {lin[:, 1].mean():.2f} m/s²), so this is "
+        "the calibration, not a check",
+    ))  # fmt: skip
+    for key in ("nl-sprung-mass", "nl-unsprung-mass"):
+        r = v[key]
+        u, low = mean2(r)
+        pu, pl = paper_deviation(key)
+        out.append(Claim(
+            f"The nonlinear {LABELS[key]} changes the range by {pu:+.2f} % (upper) and "
+            f"{pl:+.2f} % (lower)",
+            CONFIRMED if within(r, key) or max(abs(u - pu), abs(low - pl)) < 0.5 else
+            NOT_CONFIRMED,
+            f"ridelab: {u:+.2f} % / {low:+.2f} % (over the realizations {min(r.upper):+.2f} … "
+            f"{max(r.upper):+.2f} % and {min(r.lower):+.2f} … {max(r.lower):+.2f} %); the "
+            "mass polynomial's variable is read as the displacement from equilibrium "
+            "[inferred], so the mass is its constant term",
+        ))  # fmt: skip
+    r = v["nl-tyre-spring"]
+    u, low = mean2(r)
+    out.append(Claim(
+        "The speed-dependent tyre stiffness changes the range by −3.78 % / −2.40 %",
+        NOT_REPRODUCIBLE,
+        f"ridelab {u:+.2f} % / {low:+.2f} % — by construction: the speed "
+        f"({study.speed:.1f} m/s, where the printed k(V) gives "
+        f"{preset('elantra-quarter-car-nl-tyre-spring').element('tyre').stiffness_at(study.speed):.0f}"
+        " N/m) was chosen to match this variant, since the paper gives no speed and k(V) falls "
+        "steeply with it (see the speed scan)",
+    ))  # fmt: skip
+    sp = study.readings["spring"]
+    cu, cl = mean2(sp["consistent"])
+    near = _paper_order(sp, paper_deviation("nl-spring"))
+    nu, nl_ = mean2(sp[near])
+    out.append(Claim(
+        "The nonlinear spring widens the range by +44 % (upper) and +63 % (lower)",
+        NOT_CONFIRMED,
+        f"a spring consistent with the static equilibrium changes it by {cu:+.1f} % / "
+        f"{cl:+.1f} %; the paper's order is reached only by an unbalanced reading — nearest "
+        f"is '{near.replace('-', ' ')}' ({nu:+.0f} % / {nl_:+.0f} %), in which the spring "
+        "works far from the point its polynomial was fitted about",
+    ))  # fmt: skip
+    dm = study.readings["damper"]
+    du, dl = mean2(dm["bump-stiffer"])
+    pu, pl = paper_deviation("nl-damper")
+    out.append(Claim(
+        "The asymmetric damper (bump force above rebound) raises the upper extreme "
+        f"({pu:+.2f} %) and lowers the lower one ({pl:+.2f} %)",
+        CONFIRMED if du > 0 and dl < 0 else NOT_CONFIRMED,
+        f"ridelab: {du:+.1f} % / {dl:+.1f} % — the same signs (a larger force in bump pushes "
+        "the body up), about twice the size; the opposite reading (rebound stiffer) flips "
+        f"the signs ({np.mean(dm['rebound-stiffer'].upper):+.1f} % / "
+        f"{np.mean(dm['rebound-stiffer'].lower):+.1f} %)",
+    ))  # fmt: skip
+    td = study.readings["tyre damper"]
+    tu, tl = mean2(td["as-printed"])
+    su, sl = mean2(td["scaled-to-table-1"])
+    out.append(Claim(
+        "The speed-dependent tyre damping narrows the range by 12.9 % / 10.8 %",
+        NOT_CONFIRMED,
+        f"as printed (~{td['as-printed'].info['tyre_damping_N_s_per_m'] / 138.54:.0f}× Table "
+        f"1's ct) it widens it by {tu:+.0f} % / {tl:+.0f} % — stiff damping ties the wheel "
+        f"to the road's velocity; scaled to Table 1's ct it changes it by {su:+.2f} % / "
+        f"{sl:+.2f} %; no reading narrows it by 11–13 %",
+    ))  # fmt: skip
+    rank = ranking(study)
+    top_p = min(rank, key=lambda x: x["paper_rank"])["variant"]
+    top_o = min(rank, key=lambda x: x["ridelab_rank"])["variant"]
+    spring_rank = next(x["ridelab_rank"] for x in rank if x["variant"] == "suspension spring")
+    out.append(Claim(
+        "The spring nonlinearity is by far the most significant; mass and damper matter less",
+        CONFIRMED if top_o == top_p else NOT_CONFIRMED,
+        f"with the variants as printed ridelab ranks the {top_o} first and the spring "
+        f"{spring_rank}th of 6; the spring dominates only in a reading that is out of "
+        "equilibrium",
+    ))  # fmt: skip
+    sa = study.readings["semi-active"]
+    lin_rms = float(np.mean(study.linear.rms[:, 0]))
+    sky = float(np.mean(sa["skyhook"].runs.rms[:, 0]))
+    out.append(Claim(
+        "A semi-active suspension (css = 35441 N·s/m) improves on the passive one",
+        CONFIRMED if sky < lin_rms else NOT_CONFIRMED,
+        f"the paper shows no semi-active result; with css as the ceiling of a continuous "
+        f"skyhook damper (gain {SKYHOOK_GAIN:g} N·s/m, chosen) the RMS body acceleration falls "
+        f"from {lin_rms:.2f} to {sky:.2f} m/s², at the cost of suspension travel and tyre "
+        "load (table above); css "
+        "as a passive coefficient instead locks the suspension "
+        f"({float(np.mean(sa['css-passive'].runs.rms[:, 0])):.2f} m/s²)",
+    ))  # fmt: skip
+    return out
+
+
+def build_report(study: Seed004Study):
+    """The seed-004 report (:class:`~ridelab.studies.report.Report`)."""
+    from ridelab.plot.studies import figure_bars, figure_curves, figure_histories
+    from ridelab.studies.report import Report, Row, Table
+
+    s = study.settings
+    rep = Report("seed-004", "Seed 004 — the Hyundai Elantra 1992 quarter car with nonlinear "
+                 "mass, spring, damper and tyre, reproduced")  # fmt: skip
+    rep.heading("What the paper did")
+    rep.paragraph(
+        "A 2-DOF quarter car (Table 1: 214.65 / 21.46 kg, 12394 N/m, 1385.4 N·s/m, tyre "
+        "123940 N/m and 138.54 N·s/m) runs on an unspecified 'actual random road' in "
+        "Simulink; one nonlinearity at a time replaces the linear law (sprung and unsprung "
+        "mass polynomials, a cubic spring with preload fitted to measured data, a quadratic "
+        "asymmetric damper, speed-dependent tyre stiffness and damping with lift-off) and the "
+        "range of the sprung-mass acceleration is compared with the linear model's."
+    )
+    rep.heading("The road, reconstructed")
+    lin = study.linear.minmax
+    rep.paragraph(
+        f"For an ISO 8608 road with waviness w = 2 the linear response depends on Gd(n0)·v "
+        f"only. Fitting the mean range over {s['n']} realizations of {s['duration']:g} s to "
+        f"the paper's −5.00 … 4.49 m/s² gives Gd(n0)·v = {study.gd_v:.4g} m⁴/s. The speed "
+        f"then only matters to the two tyre variants; it was chosen so that the tyre-spring "
+        f"variant's mean deviation equals the paper's: v = {study.speed:.2f} m/s, hence "
+        f"Gd(n0) = {study.gd_n0 * 1e6:.0f}e-6 m³ — ISO class {study.road_class}. This uses one "
+        "of the paper's numbers, so the tyre-spring agreement below is a fit; every other "
+        "variant is a prediction."
+    )
+    rep.table(Table("road_fit", "The linear model on the reconstructed road", [
+        Row("min body acceleration", "m/s^2", float(lin[:, 0].mean()), -5.00,
+            spread=(float(lin[:, 0].min()), float(lin[:, 0].max())), case="fitted road"),
+        Row("max body acceleration", "m/s^2", float(lin[:, 1].mean()), 4.49,
+            spread=(float(lin[:, 1].min()), float(lin[:, 1].max())), case="fitted road"),
+        *[Row("min / max body acceleration", "m/s^2", x["mean_min"], None,
+              case=f"v = {x['speed_m_s']:.1f} m/s, same Gd·v",
+              note=f"max {x['mean_max']:.2f} m/s²: the range depends on Gd·v only")
+          for x in study.invariance],
+    ]))  # fmt: skip
+    scan = study.speed_scan
+    sv = np.array([x["speed_m_s"] for x in scan])
+    rep.figure("speed_fit", figure_curves(
+        sv, {"upper": np.array([x["upper_pct"] for x in scan]),
+             "lower": np.array([x["lower_pct"] for x in scan]),
+             "mean": np.array([x["mean_deviation_pct"] for x in scan])},
+        xlabel="speed v [m/s] (Gd(n0) = fitted Gd·v / v)",
+        ylabel="tyre-spring deviation [%]", title="choosing the speed",
+        hlines={"paper's mean deviation": float(np.mean(paper_deviation("nl-tyre-spring")))},
+        vlines={f"chosen {study.speed:.2f} m/s": study.speed}),
+        "The tyre-spring variant's deviation from the linear model against speed, with the "
+        "road level adjusted so that Gd(n0)·v stays fitted: the printed k(V) falls from "
+        "170 kN/m at 15 m/s to 89 kN/m at 25 m/s, so the deviation changes sign near 22 m/s; "
+        "the chosen speed is where the mean meets the paper's")  # fmt: skip
+    rep.heading("The six variants beside the paper")
+    paper = {k: paper_deviation(k) for k in VARIANTS}
+    rep.table(Table("variants", "Deviation of the sprung-mass acceleration extremes from the "
+                    "linear model (upper: max/max_lin − 1; lower: |min|/|min_lin| − 1; the "
+                    "paper's values from its printed ranges)",
+                    _dev_rows(study.variants, paper)))  # fmt: skip
+    rep.table(Table("ranges", "Sprung-mass acceleration ranges, mean over the realizations", [
+        Row(q, "m/s^2", float(np.mean(r.runs.minmax[:, i])), PAPER_RANGES[k][i], case=r.label,
+            spread=(float(np.min(r.runs.minmax[:, i])), float(np.max(r.runs.minmax[:, i]))))
+        for k, r in study.variants.items() for i, q in ((0, "min"), (1, "max"))
+    ]))  # fmt: skip
+    names = [LABELS[k] for k in VARIANTS]
+    vals = {k: study.variants[k] for k in VARIANTS}
+    rep.figure("deviations", figure_bars(
+        [f"{n} {side}" for n in names for side in ("upper", "lower")],
+        {"paper": [paper[k][i] for k in VARIANTS for i in (0, 1)],
+         "ridelab (mean)": [float(np.mean(getattr(vals[k], side))) for k in VARIANTS
+                            for side in ("upper", "lower")]},
+        spreads={"ridelab (mean)": [(float(np.min(getattr(vals[k], side))),
+                                     float(np.max(getattr(vals[k], side))))
+                                    for k in VARIANTS for side in ("upper", "lower")]},
+        ylabel="deviation from the linear model [%]", log=True,
+        title="deviation of the acceleration extremes, paper vs ridelab"),
+        "Each variant's deviation of the upper and lower acceleration extreme from the linear "
+        "model: the paper against ridelab's mean, with the min–max over the realizations as "
+        "whiskers (symmetric-log axis)")  # fmt: skip
+    rep.heading("Ranking of the effects")
+    rep.table(Table("ranking", "The variants ordered by the paper's mean |deviation|",
+                    ranking(study), columns={
+                        "variant": "the nonlinearity",
+                        "paper_rank": "its rank in the paper (1 = largest effect)",
+                        "paper_mean_abs_deviation_pct": "the paper's mean |deviation|, %",
+                        "ridelab_rank": "its rank in ridelab (variants as printed)",
+                        "ridelab_mean_abs_deviation_pct": "ridelab's mean |deviation|, %",
+                    }))  # fmt: skip
+    for group, title, key, explain in (
+        ("spring", "The spring, read five ways", "nl-spring",
+         "The printed spring carries a preload k0 = −2316.4 N, close to the body weight "
+         "(2106 N): how the preload and gravity enter decides where on the cubic the spring "
+         "works. Both consistent readings keep the spring near the point its polynomial was "
+         "fitted about and change the range by a few per cent; leaving out gravity or the "
+         "preload moves the operating point 8 cm along the cubic, where the spring is five "
+         "times stiffer, and starting out of equilibrium adds a start transient — these give "
+         "the paper's order of magnitude."),
+        ("damper", "The damper, read three ways", "nl-damper",
+         "The quadratic term keeps its sign, so the damper is asymmetric; which direction is "
+         "stiffer depends on the sign convention of ẋ. The paper states that bump force "
+         "exceeds rebound force."),
+        ("tyre damper", "The tyre damper, read three ways", "nl-tyre-damper",
+         "The printed polynomial starts at c0 = 15863 N·s/m, about 115 times Table 1's tyre "
+         "damping (138.54 N·s/m) and several times the wheel's critical damping."),
+    ):  # fmt: skip
+        rep.heading(title, level=3)
+        rep.paragraph(explain)
+        rows = _dev_rows(study.readings[group], {k: paper_deviation(key)
+                                                 for k in study.readings[group]})
+        rep.table(Table(f"readings_{group.replace(' ', '_')}",
+                        f"The {group} readings beside the paper's deviation", rows))
+        if group == "spring":
+            rep.table(Table("spring_statics", "Where each spring reading works", [
+                {"reading": k, "static_deflection_m": r.info["static_deflection_m"],
+                 "tangent_stiffness_N_per_m": r.info["tangent_stiffness_N_per_m"],
+                 "unbalanced_start_force_N": r.info.get("unbalanced_start_force_N")}
+                for k, r in study.readings["spring"].items()],
+                columns={"reading": "how the printed law is read",
+                         "static_deflection_m": "spring extension at the static equilibrium "
+                                                "(from zero deflection), m",
+                         "tangent_stiffness_N_per_m": "the spring's stiffness there, N/m "
+                                                      "(linear model: 12394)",
+                         "unbalanced_start_force_N": "net force on the body at the start "
+                                                     "(– when started in equilibrium), N"}))
+    sp = study.readings["spring"]
+    rep.figure("spring_readings", figure_histories(study.linear.t, {
+        "linear vs consistent spring": {"linear": study.linear.first,
+                                        "consistent": sp["consistent"].runs.first},
+        "linear vs unbalanced readings": {
+            "linear": study.linear.first,
+            "preload without gravity": sp["preload-without-gravity"].runs.first,
+            "from rest out of equilibrium": sp["from-rest-out-of-equilibrium"].runs.first}},
+        ylabels={k: "body acc. [m/s²]" for k in ("linear vs consistent spring",
+                                                 "linear vs unbalanced readings")},
+        title=f"first realization, v = {study.speed:.1f} m/s"),
+        "Sprung-mass acceleration of the first realization: the linear model against the "
+        "spring consistent with the static equilibrium (nearly the same) and against two "
+        "unbalanced readings (the paper's order of deviation)")  # fmt: skip
+    rep.heading("The semi-active damper (css)")
+    sa = study.readings["semi-active"]
+    rep.paragraph(
+        "Table 1 gives a semi-active damping coefficient css = 35441 N·s/m that no table uses. "
+        "As a passive coefficient it nearly locks the suspension; as the ceiling of a skyhook "
+        f"damper (floor 138.54 N·s/m, skyhook gain {SKYHOOK_GAIN:g} N·s/m — chosen, the paper "
+        "gives no control law) the continuous law isolates the body, while the on–off law's "
+        "hard switching to css jolts it."
+    )
+    lin_rms = study.linear.rms.mean(axis=0)
+    rep.table(Table("semi_active", "RMS responses with the semi-active damper (means over the "
+                    "realizations)", [
+        {"case": "passive (Table 1)", "body_acc_rms": lin_rms[0], "sws_rms_mm": 1e3 * lin_rms[1],
+         "dtl_rms_N": lin_rms[2], "min": float(lin[:, 0].mean()), "max": float(lin[:, 1].mean())},
+        *[{"case": r.label, "body_acc_rms": float(r.runs.rms[:, 0].mean()),
+           "sws_rms_mm": 1e3 * float(r.runs.rms[:, 1].mean()),
+           "dtl_rms_N": float(r.runs.rms[:, 2].mean()),
+           "min": float(r.runs.minmax[:, 0].mean()), "max": float(r.runs.minmax[:, 1].mean())}
+          for r in sa.values()]],
+        columns={"case": "the damper", "body_acc_rms": "RMS sprung-mass acceleration, m/s²",
+                 "sws_rms_mm": "RMS suspension working space, mm",
+                 "dtl_rms_N": "RMS dynamic tyre load, N",
+                 "min": "mean min sprung-mass acceleration, m/s²",
+                 "max": "mean max sprung-mass acceleration, m/s²"}))  # fmt: skip
+    rep.figure("variants_history", figure_histories(study.linear.t, {
+        LABELS[k]: {"linear": study.linear.first, LABELS[k]: study.variants[k].runs.first}
+        for k in VARIANTS}, ylabels={LABELS[k]: "body acc. [m/s²]" for k in VARIANTS},
+        title=f"first realization, v = {study.speed:.1f} m/s", ncols=2),
+        "Figures 3, 5, 7, 9, 11 and 13 of the paper recomputed: the sprung-mass acceleration of "
+        "each variant against the linear model on the first realization")  # fmt: skip
+    rep.claims(claims_of(study))
+    rep.checks(list(study.checks))
+    rep.computed([
+        ("Vehicle", "preset 'elantra-quarter-car' (Table 1) and its variants "
+         "'elantra-quarter-car-nl-sprung-mass', '-nl-unsprung-mass', '-nl-spring', "
+         "'-nl-tyre-spring', '-nl-damper', '-nl-tyre-damper'; the linear tyre is bilateral, the "
+         "tyre variants lift off as printed"),
+        ("Inferred values", "the mass polynomials' variable is the displacement from "
+         "equilibrium; the damper's ẋ is the compression velocity (bump stiffer, as stated); "
+         "V in the tyre polynomials is the speed in m/s; the run length, the fade-in and the "
+         "road (below) are not in the paper"),
+        ("Road", f"ISO 8608, w = 2, 0.011–2.83 cycles/m, Gd(n0) = {study.gd_n0:.4g} m³ (class "
+         f"{study.road_class}) at v = {study.speed:.2f} m/s — Gd(n0)·v fitted to the linear "
+         "range, v chosen by the tyre-spring variant; IFFT synthesis, dx = 1 cm, each "
+         f"profile faded in over its first {s['fade']:g} s; {s['n']} realizations from seed "
+         f"{s['seed']} (the same ones for every variant)"),
+        ("Runs", f"{s['duration']:g} s from rest in the static equilibrium (except the "
+         "reading started out of equilibrium), statistics over the whole run"),
+        ("Solvers", f"compiled fixed-step RK4, dt = {s['dt'] * 1e3:g} ms; adaptive "
+         "Dormand-Prince and PEM as second methods"),
+        ("Run", f"{study.mode} run"),
+        *(("Warning raised", w) for w in study.warnings),
+    ])  # fmt: skip
+    return rep
