@@ -326,7 +326,10 @@ def bifurcation_quarter_car(tyre_damping: float = 100.0) -> VehicleModel:
 
 
 # --- seed 003 --------------------------------------------------------------------------------
-def _seed003_vehicle(name, *, printed_stiffness: bool, hnes: bool, doc: str) -> VehicleModel:
+def _seed003_vehicle(
+    name, *, printed_stiffness: bool, hnes: bool, doc: str, mr: bool | None = None
+) -> VehicleModel:
+    mr = (not hnes) if mr is None else mr
     ks, kt = (1600.0, 16000.0) if printed_stiffness else (16000.0, 160000.0)
     L1, L2, L3 = 1.011, 1.803, 0.779
     body = RigidBeam(name="body", mass=708.0, inertia=2700.0, a=L1, b=L2, seat_x=-L3)
@@ -370,7 +373,7 @@ def _seed003_vehicle(name, *, printed_stiffness: bool, hnes: bool, doc: str) -> 
             ]
 
     def suspension(axle, n, top, bot):
-        if hnes:
+        if not mr:
             return LinearSpringDamper(name=n, top=top, bottom=bot, k=ks, c=980.0)
         return (
             LinearSpringDamper(name=n, top=top, bottom=bot, k=ks, c=0.0),
@@ -393,7 +396,7 @@ def _seed003_vehicle(name, *, printed_stiffness: bool, hnes: bool, doc: str) -> 
 
 
 @_register("hnes-half-vehicle")
-def hnes_half_vehicle(printed_stiffness: bool = False) -> VehicleModel:
+def hnes_half_vehicle(printed_stiffness: bool = False, hnes: bool = True) -> VehicleModel:
     """Seed 003's 9-DOF half vehicle with driver seat and hysteretic nonlinear energy sinks.
 
     Table 2: driver 65 kg (``driver``), chassis 708 kg and 2700 kg·m² (``body``), axles 80 kg
@@ -415,11 +418,16 @@ def hnes_half_vehicle(printed_stiffness: bool = False) -> VehicleModel:
     DOFs: ``body.z``, ``body.theta``, ``driver.z``, ``front_hnes_mass.z``,
     ``rear_hnes_mass.z``, ``front_wheel.z``, ``rear_wheel.z`` and the two Bouc–Wen states:
     9 states of the paper's U vector. Outputs include ``body_acc_seat`` (driver).
+
+    ``hnes=False`` gives the same vehicle without the energy sinks (passive springs and
+    980 N·s/m dampers only, named ``hnes-half-vehicle-passive``): the baseline that shows what
+    the HNES adds.
     """
     return _seed003_vehicle(
-        "hnes-half-vehicle",
+        "hnes-half-vehicle" if hnes else "hnes-half-vehicle-passive",
         printed_stiffness=printed_stiffness,
-        hnes=True,
+        hnes=hnes,
+        mr=False,
         doc=hnes_half_vehicle.__doc__,
     )
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from ridelab.model.presets import preset
 from ridelab.road import Profile, iso8608, synthesize
+from ridelab.studies.common import faded
 from ridelab.timedomain import simulate
 
 __all__ = [
@@ -102,12 +103,8 @@ def profiles(gd_n0: float, speed: float, settings: dict) -> list[Profile]:
     length = speed * settings["duration"] + 20.0
     seeds = np.random.SeedSequence(settings["seed"]).spawn(settings["n"])
     fade = settings["fade"] * speed
-    out = []
-    for s in seeds:
-        p = synthesize(road, length=max(length, 100.0), dx=0.01, seed=s)
-        w = np.where(p.x < fade, 0.5 * (1 - np.cos(np.pi * np.clip(p.x / fade, 0, 1))), 1.0)
-        out.append(Profile(p.x, p.z * w, source=f"{p.source}, faded in over {fade:g} m"))
-    return out
+    return [faded(synthesize(road, length=max(length, 100.0), dx=0.01, seed=s), fade)
+            for s in seeds]  # fmt: skip
 
 
 @dataclass(frozen=True)
