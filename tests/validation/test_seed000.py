@@ -2,7 +2,8 @@
 
 Set F was fitted to Tables 1, 2 and 5-linear, so the 2 % checks below verify the implementation
 (PEM with wheelbase delay, per-Hz one-sided road, eq 29 weighting), not the paper. Tables 3–5
-are not reproducible with the standard Bouc–Wen spring (the standard Bouc–Wen spring's stiffness bounds): only trends are checked.
+are not reproducible with the standard Bouc–Wen spring (its stiffness bounds): only trends are
+checked.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""``ridelab reproduce seed-000`` and ``ridelab spectrum PRESET``.
+"""``ridelab reproduce seed-000|seed-001|seed-003|seed-004|all`` and ``ridelab spectrum PRESET``.
 
 The lead wires :func:`register` into the ``ridelab`` command.
 """
@@ -11,10 +11,17 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import RidelabGroup, guarded, model_from_cli, output_folder
+from ridelab.cli._common import (
+    USER_ERRORS,
+    RidelabGroup,
+    describe_error,
+    guarded,
+    model_from_cli,
+    output_folder,
+)
 from ridelab.io.files import write_text_atomic
 
-__all__ = ["register", "write_seed000", "write_spectrum"]
+__all__ = ["register", "write_seed000", "write_spectrum", "reproduce_all"]
 
 
 def _jsonable(x):
@@ -133,6 +140,9 @@ def register(app: typer.Typer) -> None:
             str, typer.Option(help="seed000-calibrated-half-car or ford-granada-half-car.")
         ] = "seed000-calibrated-half-car",
         n_f: Annotated[int, typer.Option(min=2, help="Points of the 0.05-80 Hz grid.")] = 8000,
+        quick: Annotated[
+            bool, typer.Option(help="Short Monte Carlo checks and 3000 points (a smoke test).")
+        ] = False,
         json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     ) -> None:
         """Seed 000: Tables 1-5 beside the paper's values, Figures 2-3, report.html."""
@@ -141,7 +151,7 @@ def register(app: typer.Typer) -> None:
         _check_seed000_preset(preset)
         output_folder(out)
         step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
-        study = run_seed000(preset, n_f=n_f, callback=step)
+        study = run_seed000(preset, n_f=n_f, callback=step, quick=quick)
         paths = write_seed000(study, out)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
@@ -152,6 +162,29 @@ def register(app: typer.Typer) -> None:
                 f"{100 * d['table1_pem']:.2f} %, Table 2 {100 * d['table2']:.2f} %, "
                 f"Table 5-linear {100 * d['table5_linear']:.2f} % (Tables 3-5: see report.html)"
             )
+
+    for entry in _own_studies():
+        group.command(entry.name)(_study_command(entry))
+
+    @group.command("all")
+    @guarded
+    def all_(
+        out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
+            "out/reproduce"
+        ),
+        quick: Annotated[
+            bool, typer.Option(help="Short settings for a smoke test (not a reproduction).")
+        ] = False,
+        json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    ) -> None:
+        """Every seed study into OUT/seed-00N/ and an index page OUT/index.html."""
+        output_folder(out)
+        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        paths = reproduce_all(out, quick=quick, progress=step)
+        if json_out:
+            typer.echo(paths["summary"].read_text(encoding="utf-8"))
+        else:
+            typer.echo(f"every study written to {out}; open {paths['index']}")
 
     @app.command("spectrum")
     @guarded
@@ -214,3 +247,92 @@ def _check_seed000_preset(name: str) -> None:
             f"--preset {name!r}: seed 000 needs a half car with Bouc-Wen suspensions and an "
             "'alpha' option: seed000-calibrated-half-car or ford-granada-half-car"
         ) from None
+
+
+#: studies with their own command here (seed 000 has its options above; seed 002 registers
+#: its command where it is built)
+_OWN = ("seed-001", "seed-003", "seed-004")
+
+
+def _own_studies():
+    from ridelab.studies.index import STUDIES
+
+    return [e for e in STUDIES if e.name in _OWN]
+
+
+def _study_command(entry):
+    """A ``reproduce seed-00N`` command for a study of :mod:`ridelab.studies.index`."""
+
+    @guarded
+    def command(
+        out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
+            f"out/{entry.name}"
+        ),
+        quick: Annotated[
+            bool, typer.Option(help="Short settings for a smoke test (not a reproduction).")
+        ] = False,
+        json_out: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    ) -> None:
+        import matplotlib
+
+        from ridelab.studies.index import run_study
+
+        matplotlib.use("Agg", force=False)
+        output_folder(out)
+        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        res = run_study(entry, out, quick=quick, progress=step)
+        paths = res["paths"]
+        if json_out:
+            typer.echo(paths["summary"].read_text(encoding="utf-8"))
+            return
+        s = json.loads(paths["summary"].read_text(encoding="utf-8"))
+        counts = ", ".join(f"{v} {k}" for k, v in s.get("claims_count", {}).items())
+        agree = sum(bool(c["agrees"]) for c in s.get("checks", []))
+        typer.echo(
+            f"{entry.name} written to {out} in {res['seconds']:.0f} s: claims {counts}; "
+            f"second-method checks {agree} of {len(s.get('checks', []))} agree "
+            "(see report.html)"
+        )
+
+    command.__doc__ = f"{entry.title.split(':')[0]} (report.html, summary.json, CSV, PNG)."
+    command.__name__ = entry.key
+    return command
+
+
+def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str, Path]:
+    """Run every available study (:func:`ridelab.studies.index.available_studies`) into
+    ``out/<study>/`` and write ``out/index.html`` and ``out/summary.json``.
+
+    A study that fails is reported on the index page with its error (the others still run);
+    the command then exits with an error after writing the index.
+    """
+    import matplotlib
+
+    from ridelab.studies.index import available_studies, run_study, write_index
+
+    matplotlib.use("Agg", force=False)
+    out = Path(out)
+    done: dict[str, dict] = {}
+    failed = []
+    for entry in available_studies():
+        say = None
+        if progress is not None:
+            progress(f"{entry.name}: starting")
+
+            def say(msg, _name=entry.name):
+                progress(f"{_name}: {msg}")
+
+        try:
+            done[entry.name] = run_study(entry, out / entry.name, quick=quick, progress=say)
+        except USER_ERRORS as exc:  # one study's failure does not hide the others
+            done[entry.name] = {"error": describe_error(exc)}
+            failed.append(entry.name)
+    paths = write_index(out, done, quick=quick)
+    if failed:
+        from ridelab.errors import RidelabError
+
+        raise RidelabError(
+            f"reproduce all: {', '.join(failed)} failed (see {paths['index']}); the other "
+            "studies were written"
+        )
+    return paths

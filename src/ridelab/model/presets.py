@@ -16,6 +16,7 @@ from ridelab.model.elements import (
     BoucWenSpring,
     CubicSpringDamper,
     LinearSpringDamper,
+    PIDActuator,
     PolynomialDamper,
     PolynomialSpring,
     SpencerMRDamper,
@@ -225,8 +226,25 @@ def granada_full_car() -> VehicleModel:
 
 
 # --- seed 001 --------------------------------------------------------------------------------
+#: seed 001's nonlinear variants of the front suspension [inferred: seed 004's laws; the mass
+#: polynomial doubled for the half car]
+_BOUNCE_PITCH_VARIANTS = {
+    "nl-spring": {
+        "front_spring.k0": -2316.4,
+        "front_spring.k1": 12394.0,
+        "front_spring.k2": -73696.0,
+        "front_spring.k3": 3170400.0,
+    },
+    "nl-damper": {"front_damper.c1": 1385.4, "front_damper.c2": -524.28},
+    "nl-mass": {"body.mass": 440.4, "body.mass_r1": -27.42, "body.mass_r2": 20.22},
+}
+#: PID gains of the active variant [chosen: the paper prints none]: kp N/m, ki N/(m·s),
+#: kd N·s/m, f_max N per actuator
+BOUNCE_PITCH_PID = {"kp": 4000.0, "ki": 2000.0, "kd": 3000.0, "f_max": 1500.0}
+
+
 @_register("bounce-pitch-half-car")
-def bounce_pitch_half_car() -> VehicleModel:
+def bounce_pitch_half_car(variant: str | None = None, active: bool = False) -> VehicleModel:
     """Seed 001's 2-DOF bounce–pitch half car (no unsprung masses, no wheelbase delay).
 
     The paper prints no numbers. Values [inferred]: the left half of seed 004's Hyundai Elantra
@@ -235,10 +253,30 @@ def bounce_pitch_half_car() -> VehicleModel:
     Table 1). The front spring and damper are polynomial so seed 001's nonlinear variants are
     one parameter away: ``front_spring.k0, k1, k2, k3`` (seed 004: −2316.4 N, 12394 N/m,
     −73696 N/m², 3170400 N/m³) and ``front_damper.c1, c2`` (1385.4 N·s/m, −524.28 N·s²/m² for
-    bump-stiffer damping); the "added mass" variant is ``body.mass``. Both axles see the same
-    road input ``road`` (as printed). Outputs: ``body_acc_front``, ``body_acc_rear``,
-    ``body_acc_cg``, ``pitch_acc``, ``sws_front``, ``sws_rear`` (body point minus road).
-    Elements ``front_spring``, ``front_damper``, ``rear_suspension``; body ``body``.
+    bump-stiffer damping); the "added mass" variant is ``body.mass`` with the bounce-mass
+    polynomial ``body.mass_r1``, ``body.mass_r2``. Both axles see the same road input ``road``
+    (as printed). Outputs: ``body_acc_front``, ``body_acc_rear``, ``body_acc_cg``,
+    ``pitch_acc``, ``body_disp_cg``, ``pitch``, ``sws_front``, ``sws_rear`` (body point minus
+    road). Elements ``front_spring``, ``front_damper``, ``rear_suspension``; body ``body``.
+
+    Parameters
+    ----------
+    variant : {None, "nl-spring", "nl-damper", "nl-mass"}
+        One of seed 001's nonlinear variants (the preset name gets the suffix):
+
+        - ``nl-spring``: the front spring is seed 004's cubic with its preload (−2316.4 N;
+          the front static load is 2358 N, so the equilibrium is solved by root finding);
+        - ``nl-damper``: the front damper is seed 004's c1·ẋ + c2·ẋ², bump stiffer;
+        - ``nl-mass``: the bounce mass is 2 × seed 004's m(r) = 440.4 − 27.42 r + 20.22 r² kg,
+          r the bounce displacement from equilibrium [inferred: doubled for the half car].
+    active : bool
+        The HAVSS of the paper's literature (its conclusion: active beats passive): a PID
+        actuator between each body point and the road (``front_actuator``,
+        ``rear_actuator``, :class:`PIDActuator` on the body point's displacement and
+        velocity) with the gains :data:`BOUNCE_PITCH_PID` (kp 4000 N/m, ki 2000 N/(m·s),
+        kd 3000 N·s/m, ±1500 N) [chosen: the paper prints none; change them with
+        ``front_actuator.kp`` …], and the outputs ``actuator_force_front``,
+        ``actuator_force_rear`` (N).
     """
     body = RigidBeam(name="body", mass=429.3, inertia=429.3 * 1.1**2, a=1.1, b=1.4)
     r = road("road")
@@ -273,15 +311,37 @@ def bounce_pitch_half_car() -> VehicleModel:
             description="rear suspension deflection: body point minus road",
         ),
     )
-    return VehicleModel(
-        name="bounce-pitch-half-car",
+    name = "bounce-pitch-half-car"
+    if active:
+        elements += tuple(
+            PIDActuator(name=f"{axle}_actuator", top=at("body", axle), bottom=r,
+                        **BOUNCE_PITCH_PID)
+            for axle in ("front", "rear")
+        )  # fmt: skip
+        outs += tuple(
+            Output(f"actuator_force_{axle}", "element_force", element=f"{axle}_actuator",
+                   unit="N", description=f"{axle} actuator force (tension positive)")
+            for axle in ("front", "rear")
+        )  # fmt: skip
+        name += "-active"
+    model = VehicleModel(
+        name=name,
         bodies=(body,),
         elements=elements,
         road_inputs=(RoadInput("road"),),
         outputs=outs,
         description=bounce_pitch_half_car.__doc__,
-        metadata={"seed": "001", "inferred": ["all numeric values"]},
-    )
+        metadata={"seed": "001", "inferred": ["all numeric values"],
+                  **({"chosen": ["PID gains"]} if active else {})},
+    )  # fmt: skip
+    if variant is None:
+        return model
+    if variant not in _BOUNCE_PITCH_VARIANTS:
+        raise UnknownPresetError(
+            f"bounce-pitch-half-car variant {variant!r} is not known; variants: "
+            f"{', '.join(_BOUNCE_PITCH_VARIANTS)}"
+        )
+    return model.replace(_BOUNCE_PITCH_VARIANTS[variant], name=f"{name}-{variant}")
 
 
 # --- seed 002 --------------------------------------------------------------------------------

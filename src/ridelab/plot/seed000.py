@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 __all__ = ["figure_psds", "figure_convergence"]
 
 #: (row label, front output, rear output, scale, unit) of Figures 2–3

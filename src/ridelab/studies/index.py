@@ -62,7 +62,7 @@ def available_studies() -> list[StudyEntry]:
     out = []
     for entry in STUDIES:
         try:
-            entry.module
+            importlib.import_module(f"ridelab.studies.{entry.key}")
         except ImportError:
             continue
         out.append(entry)
@@ -111,8 +111,16 @@ def write_index(outdir: Path, done: dict[str, dict], *, quick: bool = False) -> 
     titles = {e.name: e.title for e in STUDIES}
     for name, res in done.items():
         if "error" in res:
-            rows.append({"study": name, "paper": titles.get(name, ""), "report": "–",
-                         "claims": f"failed: {res['error']}", "checks": "–", "seconds": None})
+            rows.append(
+                {
+                    "study": name,
+                    "paper": titles.get(name, ""),
+                    "report": "–",
+                    "claims": f"failed: {res['error']}",
+                    "checks": "–",
+                    "seconds": None,
+                }
+            )
             summaries[name] = {"error": res["error"]}
             continue
         summary = json.loads(Path(res["paths"]["summary"]).read_text(encoding="utf-8"))

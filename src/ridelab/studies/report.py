@@ -401,9 +401,7 @@ class Table:
         else:
             heads = list(self.columns)
             body = [
-                "<tr>"
-                + "".join(f"<td>{html.escape(fmt(r.get(k)))}</td>" for k in heads)
-                + "</tr>"
+                "<tr>" + "".join(f"<td>{html.escape(fmt(r.get(k)))}</td>" for k in heads) + "</tr>"
                 for r in self.rows
             ]
             explain = self.columns
@@ -454,8 +452,7 @@ _CHECK_COLUMNS = {
     "second method": "the second method",
     "interval": "confidence interval of the second value (Monte Carlo), – if none",
     "rel. difference": "value / second − 1, in per cent",
-    "agrees": "yes when the difference is within the tolerance or the value lies in the "
-    "interval",
+    "agrees": "yes when the difference is within the tolerance or the value lies in the interval",
     "note": "what the difference means",
 }
 
@@ -607,9 +604,7 @@ class Report:
                 head(2, payload)
                 counts = {s: sum(c.status == s for c in self.claims_list) for s in STATUSES}
                 parts.append(
-                    "<p>"
-                    + html.escape(", ".join(f"{n} {s}" for s, n in counts.items()))
-                    + ".</p>"
+                    "<p>" + html.escape(", ".join(f"{n} {s}" for s, n in counts.items())) + ".</p>"
                 )
                 parts.append(self._claims_html())
             elif kind == "checks":
@@ -633,8 +628,7 @@ class Report:
         return (
             "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<title>{html.escape(self.title)}</title><style>{_CSS}</style></head><body>"
-            f"<h1>{html.escape(self.title)}</h1>" + "".join(nav) + "".join(parts)
-            + "</body></html>"
+            f"<h1>{html.escape(self.title)}</h1>" + "".join(nav) + "".join(parts) + "</body></html>"
         )
 
     def _claims_html(self) -> str:

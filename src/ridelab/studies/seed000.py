@@ -244,6 +244,7 @@ def run_seed000(
     callback=None,
     checks: bool = True,
     quick: bool = False,
+    progress=None,
 ) -> Seed000Study:
     """Recompute seed 000's Tables 1–5.
 
@@ -262,8 +263,9 @@ def run_seed000(
         Nonlinear levels of Tables 3–5 (v = 20 m/s).
     tol, relaxation
         Equivalent-linearization settings.
-    callback : callable, optional
-        Called with a short progress string after each step.
+    callback, progress : callable, optional
+        Called with a short progress string after each step (``progress`` is the name the
+        other studies use; either may be given).
     checks : bool
         Recompute the headline numbers by a second method (:func:`second_method_checks`).
     quick : bool
@@ -277,8 +279,18 @@ def run_seed000(
     from ridelab.studies.report import collect_warnings
 
     with collect_warnings() as caught:
-        study = _run(preset_name, gd_n0=gd_n0, n_f=n_f, speeds=speeds, alphas=alphas, tol=tol,
-                     relaxation=relaxation, callback=callback, checks=checks, quick=quick)
+        study = _run(
+            preset_name,
+            gd_n0=gd_n0,
+            n_f=n_f,
+            speeds=speeds,
+            alphas=alphas,
+            tol=tol,
+            relaxation=relaxation,
+            callback=callback or progress,
+            checks=checks,
+            quick=quick,
+        )
     return dataclasses.replace(study, warnings=tuple(caught))
 
 
@@ -375,8 +387,8 @@ def _run(preset_name, *, gd_n0, n_f, speeds, alphas, tol, relaxation, callback, 
     notes = (
         f"vehicle: preset {preset_name!r}"
         + (
-            " = a reproduction set fitted to Tables 1, 2 and 5-linear (the printed vehicle values were lost): agreement there checks "
-            "the implementation, not the paper"
+            " = a reproduction set fitted to Tables 1, 2 and 5-linear (the printed vehicle "
+            "values were lost): agreement there checks the implementation, not the paper"
             if preset_name == "seed000-calibrated-half-car"
             else ""
         ),
@@ -479,8 +491,7 @@ _TABLE_CAPTIONS = {
     "the wheel-hop peaks of the body-acceleration PSDs)",
     "table2": "Table 2 — RMS responses of the linear model by speed",
     "table3": "Table 3 — PSD peak frequencies versus the nonlinear level α at 20 m/s",
-    "table4": "Table 4 — RMS responses of the Bouc–Wen model at 20 m/s (equivalent "
-    "linearization)",
+    "table4": "Table 4 — RMS responses of the Bouc–Wen model at 20 m/s (equivalent linearization)",
     "table5": "Table 5 — weighted RMS a_w (asymptotic weighting of eq 29, 0.5–80 Hz) and its "
     "reduction from the linear model",
 }
@@ -520,10 +531,7 @@ def claims_of(study: Seed000Study):
             f"front body acceleration grows as v^{slope:.2f} between {speeds[0]:g} and "
             f"{speeds[-1]:g} m/s",
         ))  # fmt: skip
-    aw = {
-        pos: t5[t5["quantity"] == pos].set_index("alpha")["ridelab"]
-        for pos in AW_POSITIONS
-    }
+    aw = {pos: t5[t5["quantity"] == pos].set_index("alpha")["ridelab"] for pos in AW_POSITIONS}
     alphas = sorted(aw["centre of gravity"].index, reverse=True)
     if len(alphas) >= 2:
         mono = all(np.all(np.diff([a[x] for x in alphas]) < 0) for a in aw.values())

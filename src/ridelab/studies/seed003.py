@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -345,8 +345,10 @@ def second_method_checks(study: Seed003Study) -> tuple:
         dp = simulate(model, b, speed=v, duration=s["bump_duration"], dt=s["dt"],
                       method="dopri5")  # fmt: skip
         m = study.bump[("HNES", v)]
-        for q, key, out_name in (("pitch max", "pitch max", "pitch"),
-                                 ("chassis max", "chassis max", "body_disp_cg")):
+        for q, key, out_name in (
+            ("pitch max", "pitch max", "pitch"),
+            ("chassis max", "chassis max", "body_disp_cg"),
+        ):
             fn = peak if key == "pitch max" else np.max
             out.append(Check(f"bump {q}, {v:g} m/s", "rad" if "pitch" in q else "m", m[key],
                              "compiled RK4, dt = 1 ms", float(fn(nm[out_name])),
@@ -510,8 +512,15 @@ def build_report(study: Seed003Study):
     for v in SPEEDS:
         for q, pv in PAPER["bump"][v].items():
             for veh in ("HNES", "HNES, printed stiffness"):
-                rows.append(Row(q, "rad" if "pitch" in q else ("m/s" if "velocity" in q else "m"),
-                                study.bump[(veh, v)][q], pv, case=f"{veh}, {v:g} m/s"))
+                rows.append(
+                    Row(
+                        q,
+                        "rad" if "pitch" in q else ("m/s" if "velocity" in q else "m"),
+                        study.bump[(veh, v)][q],
+                        pv,
+                        case=f"{veh}, {v:g} m/s",
+                    )
+                )
     rep.table(Table("bump", "Bump of eq 24 (0.11 m, 0.5–0.75 s): the paper's Fig 5–6 readings "
                     "beside ridelab (corrected and printed stiffness); displacements from the "
                     "static equilibrium", rows))  # fmt: skip
@@ -544,10 +553,18 @@ def build_report(study: Seed003Study):
         if "F_dyn" in q:
             axle = q.split()[0]
             for reading in ("printed", "physical"):
-                rows.append(Row(q, "-", bh[f"{axle} F_dyn/F_stat peak ({reading})"], pv,
-                                case=f"static load {reading}",
-                                note="eq 38 as printed: (M1 + Mi + M2)g" if reading == "printed"
-                                else "the tyre's load in the static equilibrium"))
+                rows.append(
+                    Row(
+                        q,
+                        "-",
+                        bh[f"{axle} F_dyn/F_stat peak ({reading})"],
+                        pv,
+                        case=f"static load {reading}",
+                        note="eq 38 as printed: (M1 + Mi + M2)g"
+                        if reading == "printed"
+                        else "the tyre's load in the static equilibrium",
+                    )
+                )
         else:
             rows.append(Row(q, "-", bh[q], pv, case="1.1256 m/s"))
     rep.table(Table("figure10", "Fig 10 (bump, 1.1256 m/s, 20 s): peaks of F_dyn/F_stat and "
@@ -557,10 +574,13 @@ def build_report(study: Seed003Study):
     for v in SPEEDS:
         for veh in ("HNES", "passive (no HNES)", "MR"):
             rr = study.random[(veh, v)]
-            for q, unit in (("chassis peak", "m"), ("pitch max", "rad"),
-                            ("chassis acceleration peak", "m/s^2"),
-                            ("pitch acceleration peak", "rad/s^2"),
-                            ("chassis acceleration rms", "m/s^2")):
+            for q, unit in (
+                ("chassis peak", "m"),
+                ("pitch max", "rad"),
+                ("chassis acceleration peak", "m/s^2"),
+                ("pitch acceleration peak", "rad/s^2"),
+                ("chassis acceleration rms", "m/s^2"),
+            ):
                 m, sp = _mean_rows(rr, q)
                 pv = None
                 if v == 20.0 and veh == "HNES" and q == "chassis peak":
@@ -571,30 +591,66 @@ def build_report(study: Seed003Study):
                     "over the realizations", rows))  # fmt: skip
     for v in SPEEDS:
         sim = study.random_sims[v]
-        rep.figure(f"figure7_9_{v:g}".replace(".", "_"), figure_histories(sim.t, {
-            "chassis U4 and pitch U3": {"U4 [m]": sim["body_disp_cg"], "U3 [rad]": sim["pitch"]},
-            "chassis acceleration A4": {"A4 [m/s²]": sim["body_acc_cg"]},
-            "road": {"front q1 [m]": sim.road[:, 0], "rear q2 [m]": sim.road[:, 1]}},
-            ylabels={"chassis U4 and pitch U3": "m, rad", "chassis acceleration A4": "m/s²",
-                     "road": "m"}, title=f"HNES vehicle on the random road at {v:g} m/s"),
+        rep.figure(
+            f"figure7_9_{v:g}".replace(".", "_"),
+            figure_histories(
+                sim.t,
+                {
+                    "chassis U4 and pitch U3": {
+                        "U4 [m]": sim["body_disp_cg"],
+                        "U3 [rad]": sim["pitch"],
+                    },
+                    "chassis acceleration A4": {"A4 [m/s²]": sim["body_acc_cg"]},
+                    "road": {"front q1 [m]": sim.road[:, 0], "rear q2 [m]": sim.road[:, 1]},
+                },
+                ylabels={
+                    "chassis U4 and pitch U3": "m, rad",
+                    "chassis acceleration A4": "m/s²",
+                    "road": "m",
+                },
+                title=f"HNES vehicle on the random road at {v:g} m/s",
+            ),
             f"Figures 7–9 of the paper recomputed at {v:g} m/s (first realization): chassis "
-            "displacement and pitch, chassis acceleration and the road under each wheel")
+            "displacement and pitch, chassis acceleration and the road under each wheel",
+        )
     rep.heading("Tables 3 and 4 beside the paper")
     rows = []
-    for col, veh, kind in (("HNES bump", "HNES", "bump"), ("HNES random", "HNES", "random"),
-                           ("MR bump", "MR", "bump"), ("MR random", "MR", "random")):
+    for col, veh, kind in (
+        ("HNES bump", "HNES", "bump"),
+        ("HNES random", "HNES", "random"),
+        ("MR bump", "MR", "bump"),
+        ("MR random", "MR", "random"),
+    ):
         for q, pv in PAPER["table3"][col].items():
-            key = {"U4": "chassis peak", "U3": "pitch max", "A4": "chassis acceleration peak",
-                   "A3": "pitch acceleration peak"}[q]
+            key = {
+                "U4": "chassis peak",
+                "U3": "pitch max",
+                "A4": "chassis acceleration peak",
+                "A3": "pitch acceleration peak",
+            }[q]
             if kind == "bump":
                 val, sp = study.bump[(veh, 1.1256)][key], None
             else:
                 val, sp = _mean_rows(study.random[(veh, 1.1256)], key)
-            note = _EXPLAIN_T3[q] if veh == "HNES" else (
-                "the paper's column is another paper's model; ridelab's is a Spencer MR damper "
-                "at 0 V on this vehicle [inferred]")
-            rows.append(Row(q, {"U4": "m", "U3": "rad", "A4": "m/s^2", "A3": "rad/s^2"}[q],
-                            val, pv, case=f"{col}, 1.1256 m/s", spread=sp, note=note))
+            note = (
+                _EXPLAIN_T3[q]
+                if veh == "HNES"
+                else (
+                    "the paper's column is another paper's model; ridelab's is a Spencer MR damper "
+                    "at 0 V on this vehicle [inferred]"
+                )
+            )
+            rows.append(
+                Row(
+                    q,
+                    {"U4": "m", "U3": "rad", "A4": "m/s^2", "A3": "rad/s^2"}[q],
+                    val,
+                    pv,
+                    case=f"{col}, 1.1256 m/s",
+                    spread=sp,
+                    note=note,
+                )
+            )
     rep.table(Table("table3", "Table 3 — peak responses at 1.1256 m/s", rows))
     rows = []
     for veh, pkey in (("HNES", "HNES"), ("MR", "MR")):
@@ -608,15 +664,31 @@ def build_report(study: Seed003Study):
                 val, sp = study.bump[(veh, 1.1256)][key], None
             else:
                 val, sp = _mean_rows(study.random[(veh, 1.1256)], key)
-            note = ("Table 4 contradicts Table 3 (see the claims)" if veh == "HNES" else
-                    "another paper's model and definition")
+            note = (
+                "Table 4 contradicts Table 3 (see the claims)"
+                if veh == "HNES"
+                else "another paper's model and definition"
+            )
             rows.append(Row(q, "-", val, pv, case=veh, spread=sp, note=note))
         for axle in ("front", "rear"):
-            rows.append(Row(f"drive safety bump {axle}", "-",
-                            study.bump[(veh, 1.1256)][f"drive safety {axle} (physical)"], None,
-                            case=veh, note="with the physical static load"))
-    rep.table(Table("table4", "Table 4 — ride comfort (eq 36) and drive safety (eq 37, static "
-                    "load as printed in eq 38 unless noted), 1.1256 m/s, 20 s", rows))
+            rows.append(
+                Row(
+                    f"drive safety bump {axle}",
+                    "-",
+                    study.bump[(veh, 1.1256)][f"drive safety {axle} (physical)"],
+                    None,
+                    case=veh,
+                    note="with the physical static load",
+                )
+            )
+    rep.table(
+        Table(
+            "table4",
+            "Table 4 — ride comfort (eq 36) and drive safety (eq 37, static "
+            "load as printed in eq 38 unless noted), 1.1256 m/s, 20 s",
+            rows,
+        )
+    )
     groups = ["pitch bump", "chassis bump", "A4 rms random"]
     vals = {veh: [study.bump[(veh, 1.1256)]["pitch max"], study.bump[(veh, 1.1256)]["chassis max"],
                   _mean_rows(study.random[(veh, 1.1256)], "chassis acceleration rms")[0]]

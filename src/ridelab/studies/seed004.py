@@ -461,9 +461,15 @@ def _run(mode, settings, say) -> Seed004Study:
         profs = profiles(gd_v / v, v, settings)
         lin_v = run_all(lin_model, profs, v, settings)
         up, lo = deviations(run_all(tyre, profs, v, settings), lin_v)
-        scan.append({"speed_m_s": float(v), "mean_deviation_pct": float(np.mean([up, lo])),
-                     "upper_pct": float(up.mean()), "lower_pct": float(lo.mean()),
-                     "tyre_stiffness_N_per_m": tyre.element("tyre").stiffness_at(v)})
+        scan.append(
+            {
+                "speed_m_s": float(v),
+                "mean_deviation_pct": float(np.mean([up, lo])),
+                "upper_pct": float(up.mean()),
+                "lower_pct": float(lo.mean()),
+                "tyre_stiffness_N_per_m": tyre.element("tyre").stiffness_at(v),
+            }
+        )
     say("speed scan of the tyre-spring variant")
     speed = _crossing([s["speed_m_s"] for s in scan],
                       [s["mean_deviation_pct"] - goal for s in scan])  # fmt: skip
@@ -810,23 +816,41 @@ def build_report(study: Seed004Study):
     ):  # fmt: skip
         rep.heading(title, level=3)
         rep.paragraph(explain)
-        rows = _dev_rows(study.readings[group], {k: paper_deviation(key)
-                                                 for k in study.readings[group]})
-        rep.table(Table(f"readings_{group.replace(' ', '_')}",
-                        f"The {group} readings beside the paper's deviation", rows))
+        rows = _dev_rows(
+            study.readings[group], {k: paper_deviation(key) for k in study.readings[group]}
+        )
+        rep.table(
+            Table(
+                f"readings_{group.replace(' ', '_')}",
+                f"The {group} readings beside the paper's deviation",
+                rows,
+            )
+        )
         if group == "spring":
-            rep.table(Table("spring_statics", "Where each spring reading works", [
-                {"reading": k, "static_deflection_m": r.info["static_deflection_m"],
-                 "tangent_stiffness_N_per_m": r.info["tangent_stiffness_N_per_m"],
-                 "unbalanced_start_force_N": r.info.get("unbalanced_start_force_N")}
-                for k, r in study.readings["spring"].items()],
-                columns={"reading": "how the printed law is read",
-                         "static_deflection_m": "spring extension at the static equilibrium "
-                                                "(from zero deflection), m",
-                         "tangent_stiffness_N_per_m": "the spring's stiffness there, N/m "
-                                                      "(linear model: 12394)",
-                         "unbalanced_start_force_N": "net force on the body at the start "
-                                                     "(– when started in equilibrium), N"}))
+            rep.table(
+                Table(
+                    "spring_statics",
+                    "Where each spring reading works",
+                    [
+                        {
+                            "reading": k,
+                            "static_deflection_m": r.info["static_deflection_m"],
+                            "tangent_stiffness_N_per_m": r.info["tangent_stiffness_N_per_m"],
+                            "unbalanced_start_force_N": r.info.get("unbalanced_start_force_N"),
+                        }
+                        for k, r in study.readings["spring"].items()
+                    ],
+                    columns={
+                        "reading": "how the printed law is read",
+                        "static_deflection_m": "spring extension at the static equilibrium "
+                        "(from zero deflection), m",
+                        "tangent_stiffness_N_per_m": "the spring's stiffness there, N/m "
+                        "(linear model: 12394)",
+                        "unbalanced_start_force_N": "net force on the body at the start "
+                        "(– when started in equilibrium), N",
+                    },
+                )
+            )
     sp = study.readings["spring"]
     rep.figure("spring_readings", figure_histories(study.linear.t, {
         "linear vs consistent spring": {"linear": study.linear.first,
