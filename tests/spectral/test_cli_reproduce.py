@@ -1,4 +1,4 @@
-"""``reproduce seed-000`` and ``spectrum`` through an app built here (the lead wires main)."""
+"""``spectrum`` through an app built here (``reproduce``: tests/studies/)."""
 
 from __future__ import annotations
 
@@ -19,22 +19,6 @@ def _app():
 
     register(app)
     return app
-
-
-def test_reproduce_seed000(tmp_path):
-    out = tmp_path / "s0"
-    r = CliRunner().invoke(_app(), ["reproduce", "seed-000", "-o", str(out), "--n-f", "3000"])
-    assert r.exit_code == 0, r.output
-    for name in ("table1", "table2", "table3", "table4", "table5"):
-        assert (out / f"{name}.csv").stat().st_size > 100
-    for png in ("figure2.png", "figure3.png", "convergence.png"):
-        assert (out / png).read_bytes()[:4] == b"\x89PNG"
-    assert (out / "history_alpha_0.7.csv").exists()
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["max_abs_rel_diff"]["table2"] < 0.02
-    report = (out / "report.html").read_text()
-    assert "Table 3" in report and "figure2.png" in report and "Why Tables 3" in report
-    assert "Table 2" in r.output
 
 
 def test_spectrum_any_preset(tmp_path):
@@ -91,17 +75,3 @@ def test_spectrum_errors(tmp_path):
     assert r.exit_code == 2 and "speed" in r.output
     r = runner.invoke(_app(), ["spectrum", "bifurcation-quarter-car", "-o", str(tmp_path)])
     assert r.exit_code == 2 and "stable" in r.output
-
-
-def test_register_reuses_an_existing_reproduce_group():
-    app = typer.Typer()
-    group = typer.Typer()
-
-    @group.command("seed-002")
-    def s2() -> None:
-        """other study"""
-
-    app.add_typer(group, name="reproduce")
-    register(app)
-    names = [c.name for c in group.registered_commands]
-    assert names == ["seed-002", "seed-000"]

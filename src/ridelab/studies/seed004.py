@@ -72,6 +72,17 @@ LABELS = {
     "nl-damper": "suspension damper",
     "nl-tyre-damper": "tyre damper",
 }
+#: what each variant's preset does
+DESCRIPTIONS = {
+    "nl-sprung-mass": "m(r) = 10.11 r² − 13.71 r + 220.2 kg, r the body displacement from "
+    "equilibrium [inferred]",
+    "nl-unsprung-mass": "m(r) = 1.123 r² − 1.523 r + 22.09 kg",
+    "nl-spring": "f = k0 + k1 x + k2 x² + k3 x³ as printed, with gravity, from the static "
+    "equilibrium",
+    "nl-tyre-spring": "k(V) = 199987.71 − 5501.6 V + 520.36 V² − 19.12 V³ N/m, lift-off",
+    "nl-damper": "f = c1 ẋ + c2 ẋ², bump stiffer (ẋ the compression velocity [inferred])",
+    "nl-tyre-damper": "c(V) = 15863 − 30.11 V + 0.896 V² + 0.011 V³ N·s/m as printed, lift-off",
+}
 #: semi-active damping coefficient of Table 1, N·s/m
 CSS = 35441.0
 #: skyhook gain of the semi-active damper, N·s/m [chosen: about twice cs; the paper gives none]
@@ -479,9 +490,8 @@ def _run(mode, settings, say) -> Seed004Study:
     # 3. the six variants
     variants = {}
     for k in VARIANTS:
-        variants[k] = _variant(k, LABELS[k], preset(f"elantra-quarter-car-{k}").description
-                               .split(":")[0], preset(f"elantra-quarter-car-{k}"), profs, speed,
-                               settings, lin)  # fmt: skip
+        model = preset(f"elantra-quarter-car-{k}")
+        variants[k] = _variant(k, LABELS[k], DESCRIPTIONS[k], model, profs, speed, settings, lin)
     say("the six variants")
     readings = {
         "spring": spring_readings(profs, speed, settings, lin),
