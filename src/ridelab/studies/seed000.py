@@ -441,12 +441,20 @@ def second_method_checks(preset_name, road, linear, nonlinear, *, quick: bool = 
 
     out = []
     mc_kw = {"n": 3, "duration": 20.0} if quick else {"n": 8, "duration": 60.0}
+    from ridelab.errors import ParameterError
+
     for v, res in linear.items():
-        ly = random_response(
-            preset(preset_name, alpha=1.0), road, speed=v, f=res.f, outputs=OUTPUTS,
-            method="lyapunov",
-        )  # fmt: skip
+        outs = list(OUTPUTS)
+        try:
+            ly = random_response(preset(preset_name, alpha=1.0), road, speed=v, f=res.f,
+                                 outputs=outs, method="lyapunov")  # fmt: skip
+        except ParameterError:  # tyre damping passes the road's white velocity to the DTL
+            outs = [o for o in outs if not o.startswith("dtl")]
+            ly = random_response(preset(preset_name, alpha=1.0), road, speed=v, f=res.f,
+                                 outputs=outs, method="lyapunov")  # fmt: skip
         for q, (o, scale, unit) in RMS_QUANTITIES.items():
+            if o not in outs:
+                continue
             dtl = o.startswith("dtl")
             out.append(Check(
                 f"Table 2, {q}, {v:g} m/s", unit, scale * res.rms[o],

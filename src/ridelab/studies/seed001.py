@@ -27,7 +27,7 @@ import numpy as np
 from ridelab.model.presets import BOUNCE_PITCH_PID, preset
 from ridelab.road import synthesize, two_slope
 from ridelab.spectral import equivalent_linearization, random_response
-from ridelab.studies.common import faded
+from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import simulate
 
 __all__ = ["SETTINGS", "VARIANTS", "Seed001Study", "run_seed001", "write_seed001"]
@@ -201,14 +201,7 @@ def run_seed001(*, quick: bool = False, progress: Callable[[str], None] | None =
     **overrides
         Settings to change (keys of :data:`SETTINGS`).
     """
-    from ridelab.studies.report import collect_warnings
-
-    mode = "quick" if quick else "full"
-    settings = {**SETTINGS[mode], **overrides}
-    say = progress or (lambda label: None)
-    with collect_warnings() as caught:
-        study = _run(mode, settings, say)
-    return dataclasses.replace(study, warnings=tuple(caught))
+    return run_with_settings(_run, SETTINGS, quick=quick, progress=progress, overrides=overrides)
 
 
 def _model(variant: str):

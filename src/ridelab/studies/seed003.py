@@ -40,7 +40,7 @@ from ridelab.model.ports import at, road
 from ridelab.model.presets import preset
 from ridelab.model.vehicle import Output, RoadInput
 from ridelab.road import bump, iso8608, step, synthesize
-from ridelab.studies.common import faded, peak, rms
+from ridelab.studies.common import faded, peak, rms, rms_with_interval, run_with_settings
 from ridelab.timedomain import simulate
 
 __all__ = ["PAPER", "SETTINGS", "Seed003Study", "hnes_sdof", "run_seed003", "write_seed003"]
@@ -260,14 +260,7 @@ def run_seed003(*, quick: bool = False, progress: Callable[[str], None] | None =
     -------
     Seed003Study
     """
-    from ridelab.studies.report import collect_warnings
-
-    mode = "quick" if quick else "full"
-    settings = {**SETTINGS[mode], **overrides}
-    say = progress or (lambda label: None)
-    with collect_warnings() as caught:
-        study = _run(mode, settings, say)
-    return dataclasses.replace(study, warnings=tuple(caught))
+    return run_with_settings(_run, SETTINGS, quick=quick, progress=progress, overrides=overrides)
 
 
 def _run(mode, settings, say) -> Seed003Study:
@@ -360,18 +353,16 @@ def second_method_checks(study: Seed003Study) -> tuple:
     f = np.linspace(0.01, 60.0, 6000)
     for v in SPEEDS:
         rows = study.random[("HNES", v)]
-        ms = np.array([r["chassis acceleration rms"] for r in rows]) ** 2
-        n = len(ms)
-        half = 2.6 * np.std(ms, ddof=1) / np.sqrt(n) if n > 1 else np.inf
+        value, interval = rms_with_interval([r["chassis acceleration rms"] for r in rows])
+        n = len(rows)
         rd = iso8608(s["road_class"])
         pem = random_response(preset("hnes-half-vehicle"), rd, speed=v, f=f,
                               outputs=["body_acc_cg"])  # fmt: skip
         out.append(Check(
-            f"random RMS chassis acceleration, {v:g} m/s", "m/s^2", float(np.sqrt(ms.mean())),
+            f"random RMS chassis acceleration, {v:g} m/s", "m/s^2", value,
             f"time domain, {n} harmonic-superposition realizations x {s['random_duration']:g} s",
             float(pem.rms["body_acc_cg"]), "PEM of the model linearized at its equilibrium",
-            0.15, interval=(float(np.sqrt(max(ms.mean() - half, 0.0))),
-                            float(np.sqrt(ms.mean() + half))),
+            0.15, interval=interval,
             note="PEM covers the whole band; a few realizations of 20 s scatter by ~10 %; "
                  "the HNES is nearly linear at these amplitudes",
         ))  # fmt: skip

@@ -31,7 +31,7 @@ import numpy as np
 
 from ridelab.model.presets import preset
 from ridelab.road import Profile, iso8608, synthesize
-from ridelab.studies.common import faded
+from ridelab.studies.common import faded, rms_with_interval, run_with_settings
 from ridelab.timedomain import simulate
 
 __all__ = [
@@ -443,14 +443,7 @@ def run_seed004(*, quick: bool = False, progress: Callable[[str], None] | None =
     -------
     Seed004Study
     """
-    from ridelab.studies.report import collect_warnings
-
-    mode = "quick" if quick else "full"
-    settings = {**SETTINGS[mode], **overrides}
-    say = progress or (lambda label: None)
-    with collect_warnings() as caught:
-        study = _run(mode, settings, say)
-    return dataclasses.replace(study, warnings=tuple(caught))
+    return run_with_settings(_run, SETTINGS, quick=quick, progress=progress, overrides=overrides)
 
 
 def _run(mode, settings, say) -> Seed004Study:
@@ -553,11 +546,9 @@ def second_method_checks(study: Seed004Study, profs) -> tuple:
     r = study.linear.rms
     n = len(r)
     for i, (o, unit) in enumerate((("body_acc", "m/s^2"), ("sws", "m"), ("dtl", "N"))):
-        ms = r[:, i] ** 2
-        half = 2.6 * np.std(ms, ddof=1) / np.sqrt(n) if n > 1 else np.inf
-        lo, hi = np.sqrt(max(ms.mean() - half, 0.0)), np.sqrt(ms.mean() + half)
+        value, (lo, hi) = rms_with_interval(r[:, i])
         out.append(Check(
-            f"linear RMS {o}", unit, float(np.sqrt(ms.mean())),
+            f"linear RMS {o}", unit, value,
             f"time domain, {n} realizations x {s['duration']:g} s (RK4)", float(pem.rms[o]),
             "PEM on the same ISO 8608 road", 0.1, interval=(lo, hi),
             note="checks the road synthesis and the fitted level; the faded-in first second "
