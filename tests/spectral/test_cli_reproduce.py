@@ -4,21 +4,11 @@ from __future__ import annotations
 
 import json
 
-import typer
 from typer.testing import CliRunner
 
-from ridelab.cli.reproduce import register
+from _reproduce_app import reproduce_app
 
-
-def _app():
-    app = typer.Typer()
-
-    @app.callback()
-    def main() -> None:
-        """test app"""
-
-    register(app)
-    return app
+_app = reproduce_app
 
 
 def test_spectrum_any_preset(tmp_path):

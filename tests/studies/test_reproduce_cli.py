@@ -9,18 +9,10 @@ import re
 import typer
 from typer.testing import CliRunner
 
+from _reproduce_app import reproduce_app
 from ridelab.cli.reproduce import register
 
-
-def _app():
-    app = typer.Typer()
-
-    @app.callback()
-    def main() -> None:
-        """test app"""
-
-    register(app)
-    return app
+_app = reproduce_app
 
 
 def test_reproduce_seed000(tmp_path):
