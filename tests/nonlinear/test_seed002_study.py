@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pandas as pd
 from typer.testing import CliRunner
@@ -17,7 +18,7 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
                  "frequency_response.csv", "initial_states.csv", "sweep_A0.2.nc",
                  "fig3_bifurcation.png", "fig4_5_initial_states.png",
                  "fig6_frequency_response.png", "fig7_amplitudes.png", "fig8_tyre_damping.png",
-                 "fig9_tyre_damping_0.1.png", "regime_map.png", "basins_4hz.png",
+                 "fig9_tyre_damping_A0_1.png", "regime_map.png", "basins_4hz.png",
                  "liftoff.png", "hbm_branch.png", "hbm_branch.csv"):  # fmt: skip
         assert (tmp_path / name).stat().st_size > 50, name
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -31,4 +32,7 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     assert byid.loc["C4", "verdict"] == "confirmed"  # the printed period-1 state
     assert byid.loc["C3", "verdict"] == "not reproduced"  # no coexistence at 4 Hz
     html = (tmp_path / "report.html").read_text()
-    assert "Claims, one by one" in html and "not-reproduced" in html
+    assert "Claims of the paper" in html and "Second-method checks" in html
+    assert html.count("data:image/png;base64,") == 10  # every figure embedded
+    assert not re.findall(r"<td>\s*nan\s*</td>", html, flags=re.I)
+    assert s["checks"] and s["claims_count"]["confirmed"] >= 2

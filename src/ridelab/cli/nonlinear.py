@@ -47,7 +47,7 @@ def write_periodic(pr, out: Path) -> dict[str, Path]:
     matplotlib.use("Agg")
     import pandas as pd
 
-    from ridelab.studies._report import jsonable
+    from ridelab.studies.report import jsonable
 
     out.mkdir(parents=True, exist_ok=True)
     paths = {k: out / v for k, v in (("summary", "summary.json"), ("poincare", "poincare.csv"),
@@ -71,7 +71,7 @@ def write_sweep(sw, out: Path) -> dict[str, Path]:
     import matplotlib
 
     matplotlib.use("Agg")
-    from ridelab.studies._report import jsonable
+    from ridelab.studies.report import jsonable
 
     out.mkdir(parents=True, exist_ok=True)
     paths = {k: out / v for k, v in (("netcdf", "sweep.nc"), ("csv", "sweep.csv"),

@@ -18,6 +18,7 @@ import numpy as np
 
 import ridelab as rl
 from ridelab.nonlinear import regime_map
+from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, Check, Claim, Report, Row, Table
 
 __all__ = ["Seed002Study", "run_seed002", "write_seed002", "PAPER", "SETTINGS"]
 
@@ -58,6 +59,7 @@ class Seed002Study:
     notes: list[str] = field(default_factory=list)
     liftoff: dict = field(default_factory=dict)
     branch: object = None
+    orbit_4hz: object = None
 
     def summary(self) -> dict:
         """Every scalar of the study, JSON-friendly."""
@@ -397,6 +399,8 @@ def run_seed002(*, quick: bool = False,
     say("harmonic-balance branch")
     branch = rl.continuation(qc, "excitation.frequency_hz", float(f[0]), float(f[-1]),
                              amplitude=0.2, harmonics=HB_HARMONICS["quick" if quick else "full"])
+    orbit = rl.harmonic_balance(qc, 4.0, amplitude=0.2,
+                                harmonics=HB_HARMONICS["quick" if quick else "full"])
     notes.append(f"Harmonic balance: {branch.n_harmonics} harmonics, pseudo-arclength "
                  "continuation 2–16 Hz at A = 0.2 m, Floquet stability from the monodromy "
                  "matrix (an independent check of the sweeps' edges and jumps).")
@@ -439,7 +443,7 @@ def run_seed002(*, quick: bool = False,
                "liftoff_hysteresis": [list(h) for h in lo.hysteresis]}  # fmt: skip
     st = Seed002Study(mode="quick" if quick else "full", modes=modes, sweeps=sweeps,
                       initial_states=states, regime_map=rmap, basins=bs, notes=notes,
-                      liftoff=liftoff, branch=branch)  # fmt: skip
+                      liftoff=liftoff, branch=branch, orbit_4hz=orbit)  # fmt: skip
     st.claims = _claims(st)
     return st
 
@@ -458,24 +462,16 @@ def _curves(ax, cases, study, quantity, measure="equivalent_rms"):
     ax.legend(fontsize=7, ncol=2)
 
 
-def _figures(study: Seed002Study, out: Path) -> dict[str, tuple[Path, str]]:
-    import matplotlib.pyplot as plt
-
+def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
+    """``(name, figure, caption)`` of every figure of the report."""
     from ridelab.plot._axes import panels
     from ridelab.plot.periodic import draw_portrait, draw_spectrum
 
-    figs: dict[str, tuple[Path, str]] = {}
-
-    def save(key, fig, caption):
-        p = out / f"{key}.png"
-        fig.savefig(p, dpi=100)
-        plt.close(fig)
-        figs[key] = (p, caption)
-
+    figs: list[tuple[str, object, str]] = []
     base = study.sweeps["A=0.2"]
-    save("fig3_bifurcation", base.plot(["body.z", "wheel.z"], kind="bifurcation"),
-         "Fig. 3: forward and backward bifurcation diagrams (x2 = body.z, x1 = wheel.z at "
-         "t = kT), A = 0.2 m, cH = 100 N·s/m")  # fmt: skip
+    figs.append(("fig3_bifurcation", base.plot(["body.z", "wheel.z"], kind="bifurcation"),
+                 "Fig. 3: forward and backward bifurcation diagrams (x2 = body.z, x1 = wheel.z "
+                 "at t = kT), A = 0.2 m, cH = 100 N·s/m"))  # fmt: skip
     fig, ax = panels(4, ncol=2, width=5.5, height=3.4)
     for i, key in enumerate(("paper QP state", "paper P1 state")):
         r = study.initial_states.get(key)
@@ -484,18 +480,25 @@ def _figures(study: Seed002Study, out: Path) -> dict[str, tuple[Path, str]]:
         draw_portrait(ax[2 * i], r, "body.z")
         ax[2 * i].set_title(f"{key} → {r.regime}", fontsize=9)
         draw_spectrum(ax[2 * i + 1], r, "body.z", f_max=30.0)
-    save("fig4_5_initial_states", fig, "Figs. 4–5: the paper's two initial states at 4 Hz, "
-         "order (x2, ẋ2, x1, ẋ1): phase portraits with the Poincaré points (red) and spectra")
-    save("fig6_frequency_response", base.plot(["body.z", "wheel.z"], kind="amplitude"),
-         "Fig. 6: equivalent rms (eq. 10) and mean of x2 and x1, forward and backward, jumps "
-         "marked (arrows)")  # fmt: skip
+    figs.append(("fig4_5_initial_states", fig, "Figs. 4–5: the paper's two initial states at "
+                 "4 Hz, order (x2, ẋ2, x1, ẋ1): phase portraits with the Poincaré points (red) "
+                 "and spectra"))  # fmt: skip
+    figs.append(("fig6_frequency_response", base.plot(["body.z", "wheel.z"], kind="amplitude"),
+                 "Fig. 6: equivalent rms (eq. 10) and mean of x2 and x1, forward and backward, "
+                 "jumps marked (arrows)"))  # fmt: skip
+    if study.branch is not None:
+        figs.append(("hbm_branch", study.branch.plot(["body.z"], overlay=base),
+                     f"Harmonic-balance branch (H = {study.branch.n_harmonics}) of the period-1 "
+                     "orbit, A = 0.2 m: stable solid, unstable dashed, bifurcations marked, with "
+                     "the forward and backward time-domain sweeps (triangles) over "
+                     "it"))  # fmt: skip
     for key, cases, cap in (
         ("fig7_amplitudes", [("A=0.1", "A 0.1"), ("A=0.2", "A 0.2"), ("A=0.3", "A 0.3")],
          "Fig. 7: frequency response for A = 0.1 / 0.2 / 0.3 m"),
         ("fig8_tyre_damping", [("cH=0", "cH 0"), ("A=0.2", "cH 100"), ("cH=200", "cH 200"),
                                ("cH=400", "cH 400")],
          "Fig. 8: frequency response for tyre damping 0 / 100 / 200 / 400 N·s/m, A = 0.2 m"),
-        ("fig9_tyre_damping_0.1", [("A=0.1 cH=0", "cH 0"), ("A=0.1", "cH 100"),
+        ("fig9_tyre_damping_A0_1", [("A=0.1 cH=0", "cH 0"), ("A=0.1", "cH 100"),
                                    ("A=0.1 cH=200", "cH 200")],
          "Fig. 9: frequency response for tyre damping 0 / 100 / 200 N·s/m, A = 0.1 m"),
         ("liftoff", [("A=0.2", "printed (bilateral)"), ("lift-off", "lift-off")],
@@ -504,42 +507,150 @@ def _figures(study: Seed002Study, out: Path) -> dict[str, tuple[Path, str]]:
         fig, ax = panels(2, ncol=2, width=5.5, height=3.6)
         _curves(ax[0], cases, study, "body.z")
         _curves(ax[1], cases, study, "body.z", "mean")
-        save(key, fig, cap)
-    if study.branch is not None:
-        save("hbm_branch", study.branch.plot(["body.z"], overlay=base),
-             f"Harmonic-balance branch (H = {study.branch.n_harmonics}) of the period-1 orbit, "
-             "A = 0.2 m: stable solid, unstable dashed, bifurcations marked, with the forward "
-             "and backward time-domain sweeps (triangles) over it")
-    save("regime_map", study.regime_map.plot(), "Regime map over frequency × amplitude, each "
-         "row swept forward and backward with the state carried")
-    save("basins_4hz", study.basins.plot(), "Basins of attraction at 4 Hz, A = 0.2 m, over "
-         "(x2, ẋ2) with x1, ẋ1 at the static equilibrium")
+        figs.append((key, fig, cap))
+    figs.append(("regime_map", study.regime_map.plot(), "Regime map over frequency × "
+                 "amplitude, each row swept forward and backward with the state carried"))
+    figs.append(("basins_4hz", study.basins.plot(), "Basins of attraction at 4 Hz, A = 0.2 m, "
+                 "over (x2, ẋ2) with x1, ẋ1 at the static equilibrium"))
     return figs
 
 
-def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
-    """Write ``summary.json``, ``claims.csv``, ``natural_frequencies.csv``,
-    ``frequency_response.csv``, ``initial_states.csv``, ``sweep_A0.2.nc``, the figures (PNG)
-    and ``report.html`` into ``outdir``."""
-    import json
+#: the seed-002 verdicts in the vocabulary of the shared claims table
+_STATUS = {"confirmed": CONFIRMED, "partly": NOT_CONFIRMED, "not reproduced": NOT_CONFIRMED}
 
+
+def _report_claims(study: Seed002Study) -> list[Claim]:
+    """The paper's claims (C1–C14) in the shared table: "partly" is not confirmed, with the
+    part that holds in the reason."""
+    out = []
+    for c in study.claims:
+        if c["verdict"] not in _STATUS:
+            continue
+        prefix = "Partly. " if c["verdict"] == "partly" else ""
+        reason = f"{prefix}Computed: {c['computed']}. {c['reason']}".strip()
+        out.append(Claim(f"{c['id']}: {c['claim']} (paper: {c['paper']})", _STATUS[c["verdict"]],
+                         reason))  # fmt: skip
+    return out
+
+
+def _report_checks(study: Seed002Study) -> list[Check]:
+    """Second-method checks: the harmonic-balance branch against the time-domain sweeps (the
+    sweeps bracket each bifurcation between two grid values) and the harmonic-balance orbit at
+    4 Hz against the time-domain steady state."""
+    checks: list[Check] = []
+    base, br = study.sweeps["A=0.2"], study.branch
+    if br is None:
+        return checks
+    step = float(np.diff(base.forward.values).max())
+    ns = [b.value for b in br.bifurcations if b.kind == "neimark-sacker" and b.value < 6.0]
+    edges = [e for e in (_qp_edge(base.forward), _qp_edge(base.backward)) if e is not None]
+    if ns and edges:
+        e = max(edges)
+        checks.append(Check(
+            "quasi-periodic edge below the main resonance, A = 0.2 m", "Hz", max(ns),
+            f"harmonic balance (H = {br.n_harmonics}): Neimark–Sacker point located on the "
+            "branch by its Floquet multipliers", e + 0.5 * step,
+            f"time-domain sweeps, forward and backward: last non-periodic value {e:g} Hz, "
+            f"next value period-1 ({step:g} Hz grid)", tolerance=0.5 * step / (e + 0.5 * step),
+            interval=(e, e + step), note="the sweep brackets the edge between two grid values",
+        ))  # fmt: skip
+    folds = [b.value for b in br.bifurcations if b.kind == "fold" and b.value < 6.0]
+    jumps = sorted({(min(j.value_before, j.value_after), max(j.value_before, j.value_after))
+                    for j in base.jumps if j.quantity == "body.z" and j.value_before < 6.0})
+    hit = [(lo, hi) for lo, hi in jumps if folds and lo <= min(folds) and max(folds) <= hi]
+    if folds and jumps:
+        lo, hi = hit[0] if hit else jumps[-1]
+        checks.append(Check(
+            "jump of the frequency response, A = 0.2 m", "Hz", float(np.mean(folds)),
+            "harmonic balance: the two folds of the branch (mean; they are "
+            f"{max(folds) - min(folds):.4f} Hz apart)", 0.5 * (lo + hi),
+            f"time-domain sweeps: body.z jumps between {lo:g} and {hi:g} Hz",
+            tolerance=0.5 * (hi - lo) / (0.5 * (lo + hi)), interval=(lo, hi),
+            note="the hysteresis is narrower than one sweep step, so the sweeps see one jump",
+        ))  # fmt: skip
+    orbit, p1 = study.orbit_4hz, study.initial_states.get("paper P1 state")
+    if orbit is not None and p1 is not None and p1.regime == "period-1":
+        checks.append(Check(
+            "equivalent rms of body.z on the period-1 orbit at 4 Hz, A = 0.2 m", "m",
+            float(orbit.equivalent_rms["body.z"]),
+            f"harmonic balance (H = {orbit.n_harmonics}), converged orbit",
+            float(p1.equivalent_rms["body.z"]),
+            "time-domain steady state from the paper's P1 state (RK4, 200 steps per period)",
+            tolerance=1e-3,
+        ))  # fmt: skip
+    return checks
+
+
+def build_report(study: Seed002Study) -> Report:
+    """The seed-002 report on the shared builder."""
+    rep = Report("seed-002", "Seed 002 — bifurcation analysis of a quarter car with a van der "
+                 "Pol damper, a softening spring and a hardening tyre")  # fmt: skip
+    rep.paragraph("Everything is computed from the paper's printed equations (1)–(8) and Table 1; "
+                  "nothing is tuned to its numbers. Each claim of the paper is checked below.")
+    rep.bullets(study.notes)
+    rep.table(Table("natural_frequencies", "Natural frequencies of the linear part (eq. 9)", [
+        Row(f"mode {i + 1}", "Hz", float(f), p, note="undamped eigenvalues of (M, K) about the "
+            "origin") for i, (f, p) in enumerate(zip(study.modes.frequencies_hz,
+                                                        PAPER["natural_frequencies_hz"],
+                                                        strict=True))]))  # fmt: skip
+    rep.claims(_report_claims(study))
+    rep.checks(_report_checks(study))
+    beyond = [f"{c['claim']}: {c['computed']} — {c['reason']}" for c in study.claims
+              if c["verdict"] == "caveat"]  # fmt: skip
+    if beyond:
+        rep.heading("Beyond the paper")
+        rep.bullets(beyond)
+    rep.table(Table("initial_states", "The paper's initial states at 4 Hz, A = 0.2 m",
+                    _initial_state_rows(study), columns=_INITIAL_COLUMNS))
+    rep.heading("Figures")
+    for name, fig, caption in _figures(study):
+        rep.figure(name, fig, caption)
+    s = SETTINGS[study.mode]
+    rep.computed([
+        ("model", "preset bifurcation-quarter-car: eqs (1)–(8) and Table 1 as printed, gravity "
+                  "included, the tyre bilateral; tyre damping 100 N·s/m (the captions), Table 1's "
+                  "400 as a variant; tyre lift-off as a variant"),
+        ("road", "x0 = A sin(2πft) under the wheel, f in Hz"),
+        ("sweeps", f"rl.sweep_response: {s['n_f']} frequencies 2–16 Hz, {s['transient']} "
+                   f"transient + {s['record']} recorded periods × 200 RK4 steps, the state "
+                   "carried, forward and backward"),
+        ("harmonic balance", "rl.continuation: AFT harmonic balance, pseudo-arclength "
+                             "continuation, Floquet stability from the monodromy matrix"),
+        ("regime map, basins", f"{s['map_f']} × {s['map_a']} (frequency × amplitude) rows swept "
+                               f"both ways; basins on a {s['basin']} × {s['basin']} grid of "
+                               "(x2, ẋ2)"),
+    ])  # fmt: skip
+    return rep
+
+
+_INITIAL_COLUMNS = {
+    "initial state": "the printed state and the order it is read in",
+    "regime": "regime of the steady state reached (period-k, quasi-periodic, chaotic)",
+    "LLE [1/s]": "largest Lyapunov exponent, 1/s (negative: attracting periodic orbit)",
+    "section": "Poincaré point reached (body.z, wheel.z, body.z_dot, wheel.z_dot), m and m/s",
+}
+
+
+def _initial_state_rows(study: Seed002Study) -> list[dict]:
+    return [{"initial state": k, "regime": r.regime, "LLE [1/s]": r.lle,
+             "section": ", ".join(f"{float(v):.4g}" for v in r.poincare[-1])}
+            for k, r in study.initial_states.items()]  # fmt: skip
+
+
+def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
+    """Write ``report.html``, ``summary.json``, a CSV per table and a PNG per figure (the shared
+    report builder), and beside them ``claims.csv`` (every claim with its verdict),
+    ``frequency_response.csv``, ``sweep_A0.2.nc`` and ``hbm_branch.csv``, into ``outdir``."""
     import pandas as pd
 
-    from ridelab.studies._report import Report, jsonable
+    from ridelab.io.files import atomic_path
 
     out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths: dict[str, Path] = {}
-    s = study.summary()
-    paths["summary"] = out / "summary.json"
-    paths["summary"].write_text(json.dumps(jsonable(s), indent=2), encoding="utf-8")
+    paths = build_report(study).write(out, extra=study.summary())
     paths["claims"] = out / "claims.csv"
-    pd.DataFrame(study.claims).to_csv(paths["claims"], index=False)
-    paths["natural_frequencies"] = out / "natural_frequencies.csv"
-    pd.DataFrame({"mode": [1, 2], "computed [Hz]": study.modes.frequencies_hz,
-                  "paper [Hz]": PAPER["natural_frequencies_hz"]}).to_csv(
-        paths["natural_frequencies"], index=False)  # fmt: skip
-    cols = {}
+    with atomic_path(paths["claims"]) as tmp:
+        pd.DataFrame(study.claims).to_csv(tmp, index=False)
+    cols: dict[str, object] = {}
     for name, sw in study.sweeps.items():
         for b in sw.branches:
             cols.setdefault("f [Hz]", b.values)
@@ -548,34 +659,13 @@ def write_seed002(study: Seed002Study, outdir) -> dict[str, Path]:
                 cols[f"{name} {b.direction} mean {q} [m]"] = b.mean[q]
             cols[f"{name} {b.direction} regime"] = list(b.regime)
     paths["frequency_response"] = out / "frequency_response.csv"
-    pd.DataFrame(cols).to_csv(paths["frequency_response"], index=False)
-    rows = [{"initial state": k, "regime": r.regime, "LLE [1/s]": r.lle,
-             **{f"section {n}": float(v) for n, v in zip(r.state_names, r.poincare[-1],
-                                                           strict=True)}}
-            for k, r in study.initial_states.items()]  # fmt: skip
-    paths["initial_states"] = out / "initial_states.csv"
-    pd.DataFrame(rows).to_csv(paths["initial_states"], index=False)
+    with atomic_path(paths["frequency_response"]) as tmp:
+        pd.DataFrame(cols).to_csv(tmp, index=False)
     if study.branch is not None:
         paths["branch"] = out / "hbm_branch.csv"
-        study.branch.to_dataframe().to_csv(paths["branch"])
+        with atomic_path(paths["branch"]) as tmp:
+            study.branch.to_dataframe().to_csv(tmp)
     paths["netcdf"] = out / "sweep_A0.2.nc"
-    study.sweeps["A=0.2"].to_xarray().to_netcdf(paths["netcdf"], engine="scipy")
-    figs = _figures(study, out)
-    paths.update({k: p for k, (p, _) in figs.items()})
-    rep = Report("ridelab — seed 002 reproduced: bifurcation analysis of a quarter car")
-    rep.bullets(study.notes)
-    rep.heading("Claims, one by one")
-    rep.table([{k: c[k] for k in ("id", "claim", "paper", "computed", "verdict", "reason")}
-               for c in study.claims], row_class="verdict")  # fmt: skip
-    rep.heading("Natural frequencies (eq. 9)")
-    rep.table([{"mode": i + 1, "computed [Hz]": float(f), "paper [Hz]": p} for i, (f, p) in
-               enumerate(zip(study.modes.frequencies_hz, PAPER["natural_frequencies_hz"],
-                             strict=True))])  # fmt: skip
-    rep.heading("Initial states at 4 Hz")
-    rep.table(rows)
-    rep.heading("Figures")
-    for p, cap in figs.values():
-        rep.figure(p, cap)
-    paths["report"] = rep.write(out / "report.html")
+    with atomic_path(paths["netcdf"]) as tmp:
+        study.sweeps["A=0.2"].to_xarray().to_netcdf(tmp, engine="scipy")
     return paths
-
