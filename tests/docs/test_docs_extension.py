@@ -43,6 +43,12 @@ def _docstrings():
         ("(ISO 8608 Table 1, reference §0.1).", "(ISO 8608 Table 1)."),
         ("(Wong; reference §0.2).", "(Wong)."),
         ("the car (reference set F) and", "the car and"),
+        ("runs of it (../shared/reference/nonlinear-references.md).", "runs of it."),
+        ("the table (``../shared/reference/nonlinear-references.md``): x", "the table: x"),
+        (
+            "closed forms and reference values of ``../shared/reference/nonlinear-references.md``.",
+            "closed forms and independently computed reference values.",
+        ),
     ],
 )
 def test_sanitize_rewrites_internal_pointers(text, expected):
@@ -70,6 +76,32 @@ def test_api_pages_cover_every_public_name():
                 ns,
                 name,
             )
+
+
+def test_api_pages_document_the_nonlinear_layer():
+    """The assembled system, the kernels, the option objects and the periodic and
+    harmonic-balance analyses with their results (conf.py's ``ridelab_api_extra``)."""
+    pages = api.namespaces(["ridelab"], ["ridelab.io.scenario", "ridelab.results.periodic"])
+    for ns in ("ridelab.nonlinear", "ridelab.kernels", "ridelab.results", "ridelab.options",
+               "ridelab.results.periodic"):  # fmt: skip
+        assert ns in pages, ns
+    registry = api.Registry(pages)
+    top = api.page("ridelab", registry)
+    for name in ("assemble", "periodic_response", "sweep_response", "basins",
+                 "harmonic_balance", "continuation"):  # fmt: skip
+        assert f".. autofunction:: ridelab.{name}" in top, name
+    for name in ("AssembledSystem", "PeriodicOrbit", "Branch"):
+        assert f".. autoclass:: ridelab.{name}" in top, name
+    periodic = api.page("ridelab.results.periodic", registry)
+    for name in ("PeriodicResult", "SweepResult", "SweepBranch", "Jump", "RegimeMapResult",
+                 "BasinsResult", "Attractor"):  # fmt: skip
+        assert f".. autoclass:: ridelab.results.periodic.{name}" in periodic, name
+    # documented once: the top page links the periodic results instead of repeating them
+    assert ".. autoclass:: ridelab.results.periodic.PeriodicResult" not in top
+    nonlinear = api.page("ridelab.nonlinear", registry)
+    for name in ("regime_map", "lyapunov_spectrum", "shooting", "switch_branch",
+                 "harmonic_convergence"):  # fmt: skip
+        assert f".. autofunction:: ridelab.nonlinear.{name}" in nonlinear, name
 
 
 def test_scenario_schema_has_a_table_per_toml_table():

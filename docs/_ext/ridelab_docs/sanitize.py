@@ -9,6 +9,9 @@ not have. Everything generated from the code goes through :func:`sanitize`:
 - a pointer to a section of the reconstruction is dropped when it is a parenthetical aside, and
   otherwise reads "the developers' reconstruction of the seed papers", which the seed-papers page
   explains.
+- a pointer to the table of nonlinear reference values (computed independently, each by two
+  methods; the validation page describes them) is dropped when it is an aside and otherwise
+  reads "the independently computed reference values".
 
 ``tests/docs`` checks that no such pointer survives in the built HTML.
 """
@@ -20,6 +23,7 @@ import re
 _SEC = r"§\s*\d+(?:\.\d+)*(?:\s*[–-]\s*\d+(?:\.\d+)*)?"
 _SECS = rf"{_SEC}(?:\s*,\s*{_SEC})*"
 _DESIGN = r"DESIGN(?:\.md)?"
+_NONLINEAR_REF = r"(?:\.\./)?shared/reference/nonlinear-references\.md"
 
 #: design-note section -> page that covers it for a reader of the docs
 DESIGN_PAGES = {
@@ -51,6 +55,16 @@ _RULES: list[tuple[re.Pattern, object]] = [
     (re.compile(rf"\({_DESIGN}\s+{_SECS}:\s*"), "("),
     # "as in DESIGN §5" and any other bare mention
     (re.compile(rf"\s*\b(?:as\s+in\s+)?{_DESIGN}\s+(?P<secs>{_SECS})"), _design_link),
+    # the nonlinear reference values (a table of values computed independently, each by two
+    # methods; :doc:`/validation` says so): "(``../shared/reference/nonlinear-references.md``)"
+    # and "(../shared/reference/nonlinear-references.md)" as asides are dropped, "the reference
+    # values of ``…``" reads "the independently computed reference values"
+    (re.compile(rf"\s*\((?:see\s+)?(?:``)?{_NONLINEAR_REF}(?:``)?\)"), ""),
+    (
+        re.compile(rf"\breference values of\s+(?:``)?{_NONLINEAR_REF}(?:``)?"),
+        "independently computed reference values",
+    ),
+    (re.compile(rf"(?:``)?{_NONLINEAR_REF}(?:``)?"), "the independently computed reference values"),
     # "``shared/reference/seeds-reference.md``"
     (
         re.compile(r"``(?:\.\./)?shared/reference/[\w.-]+``"),
