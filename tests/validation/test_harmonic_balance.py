@@ -14,6 +14,7 @@ import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
 
 import ridelab as rl
+from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
 from ridelab.nonlinear.forcing import HarmonicForce, period_samples
@@ -53,6 +54,19 @@ def test_one_harmonic_branch_is_the_closed_form_frequency_response(case):
     a = br.harmonics["disp"][:, 1]
     # a²[(1 − ω² + ¾γa²)² + (cω)²] = F² on every point, stable and unstable
     lhs = a**2 * ((1 - w**2 + 0.75 * g * a**2) ** 2 + (c * w) ** 2)
+    record_agreement(
+        f"Duffing case {case}, H = 1: every branch point on the closed form",
+        np.abs(lhs / F**2 - 1).max(),
+        1e-11,
+        "a²[(1 − ω² + ¾γa²)² + (cω)²] = F²",
+    )
+    record_agreement(
+        f"Duffing case {case}, H = 1: fold frequencies",
+        np.abs(np.subtract(_folds(br), one)).max(),
+        1e-6,
+        "one-harmonic folds (reference table)",
+        metric="max abs. difference, rad/s",
+    )
     np.testing.assert_allclose(lhs, F**2, rtol=1e-11)
     assert (~br.stable).any() and br.stable.any()  # the middle branch is unstable
     np.testing.assert_allclose(_folds(br), one, atol=1e-6)  # table rounded to 1e-6
@@ -65,9 +79,30 @@ def test_converged_folds_by_the_extended_system_match_the_reference(case):
     folds = [b for b in br.bifurcations if b.kind == "fold"]
     assert len(folds) == 2 and all(b.located_by == "minimally-extended-system" for b in folds)
     # the table's 8 digits (its rounding is 5e-8; the issue asks for 1e-6)
+    record_agreement(
+        f"Duffing case {case}, H = 9: folds by the extended system",
+        np.abs(np.subtract(_folds(br), ref)).max(),
+        2e-7,
+        "converged HB folds (reference table)",
+        metric="max abs. difference, rad/s",
+    )
     np.testing.assert_allclose(_folds(br), ref, atol=2e-7)
     # the same folds by regula falsi on the tangent's parameter component (achieved 4e-13)
     bis = _branch(case, 9, locate_folds="bisection")
+    record_agreement(
+        f"Duffing case {case}, H = 9: folds by bisection",
+        np.abs(np.subtract(_folds(bis), _folds(br))).max(),
+        3e-12,
+        "folds by the extended system",
+        metric="max abs. difference, rad/s",
+    )
+    record_agreement(
+        f"Duffing case {case}, H = 9: fold multiplier",
+        max(abs(b.critical - 1.0) for b in folds),
+        3e-6,
+        "1 (a fold)",
+        metric="max |μ − 1|",
+    )
     assert all(b.located_by == "bisection" for b in bis.bifurcations)
     np.testing.assert_allclose(_folds(bis), _folds(br), atol=3e-12)
     for b in folds:
@@ -130,8 +165,22 @@ def test_time_domain_steady_state_balances_the_hb_equations():
     C = basis.P @ X  # the time-domain orbit's harmonics
     aft = AFTSystem(Forcing(system, exc, f), basis)
     res, _ = aft.residual(C)
+    record_agreement(
+        "Duffing: HB residual of the time-domain steady state (H = 15)",
+        aft.relative(res, C),
+        1e-8,
+        "RK4 steady state (800 periods)",
+        metric="‖R‖ / ‖ωDC‖",
+    )
     assert aft.relative(res, C) < 1e-8
     orb = rl.harmonic_balance(model, f, excitation=exc, harmonics=H)
+    record_agreement(
+        "Duffing: HB coefficients against the time-domain orbit (H = 15)",
+        np.abs(orb.coefficients - C).max(),
+        1e-8,
+        "DFT of the RK4 steady state",
+        metric="max abs. difference, m or m/s",
+    )
     np.testing.assert_allclose(orb.coefficients, C, atol=1e-8)
 
 
@@ -148,6 +197,13 @@ def test_hb_orbit_returns_to_itself_as_harmonics_grow():
         errs.append(orb.return_error)
     # algebraic-to-exponential decay down to the RK4 floor (~2e-13 here)
     assert np.all(np.diff(errs[:4]) < 0) and np.all(np.diff(np.log10(errs[:4])) < -2)
+    record_agreement(
+        "Duffing: HB orbit's return error at H = 7 and 9",
+        max(errs[3:]),
+        1e-12,
+        "RK4 over one period from the HB state",
+        metric="return error, -",
+    )
     assert errs[0] > 1e-4 and max(errs[3:]) < 1e-12
 
 
@@ -164,12 +220,14 @@ def test_linear_quarter_car_hb_equals_frequency_response_and_floquet_exp_lambda_
     system = rl.assemble(car)
     A, _ = system.linear().state_space()
     lam = sla.eigvals(A)
+    worst = {"phasor": 0.0, "floquet": 0.0, "hill": 0.0}
     for f in (1.3, 4.2, 11.0, 24.0):
         orb = rl.harmonic_balance(car, f, A_road, harmonics=4)  # default Floquet steps
         frf = rl.frequency_response(car, [f], outs)
         for o in outs:
             expected = frf.H[0, frf.outputs.index(o), 0] * (-1j * A_road)  # r = A sin ωt
             got = orb.phasors(o)[1]
+            worst["phasor"] = max(worst["phasor"], abs(got - expected) / abs(expected))
             assert abs(got - expected) <= 3e-13 * abs(expected)  # issue: 1e-10; achieved 4e-14
             assert np.all(orb.harmonics[o][2:] <= 1e-13 * abs(expected))
         mu = np.exp(lam / f)
@@ -178,7 +236,29 @@ def test_linear_quarter_car_hb_equals_frequency_response_and_floquet_exp_lambda_
         for m, tol in ((orb.floquet_multipliers, 1e-8), (orb.hill_multipliers, 2e-9)):
             cost = np.abs(m[:, None] - mu[None, :])
             r, cidx = linear_sum_assignment(cost)
+            key = "floquet" if m is orb.floquet_multipliers else "hill"
+            worst[key] = max(worst[key], cost[r, cidx].max())
             assert cost[r, cidx].max() < tol
+    record_agreement(
+        "linear quarter car: HB phasors (H = 4)",
+        worst["phasor"],
+        3e-13,
+        "rl.frequency_response × amplitude",
+    )
+    record_agreement(
+        "linear quarter car: Floquet multipliers",
+        worst["floquet"],
+        1e-8,
+        "exp(λT) of the linear system",
+        metric="max |Δμ|",
+    )
+    record_agreement(
+        "linear quarter car: Hill multipliers",
+        worst["hill"],
+        2e-9,
+        "exp(λT) of the linear system",
+        metric="max |Δμ|",
+    )
 
 
 def test_wheel_delays_enter_every_harmonic_as_a_phase():
@@ -191,9 +271,17 @@ def test_wheel_delays_enter_every_harmonic_as_a_phase():
     orb = rl.harmonic_balance(car, f, A_road, harmonics=3, speed=speed, outputs=outs)
     frf = rl.frequency_response(car, [f], outs, speed=speed)
     phase = np.exp(-1j * TWO_PI * f * tau)
+    worst = 0.0
     for o in outs:
         expected = frf.H[0, frf.outputs.index(o)] @ phase * (-1j * A_road)
+        worst = max(worst, abs(orb.phasors(o)[1] - expected) / abs(expected))
         assert abs(orb.phasors(o)[1] - expected) <= 1e-13 * abs(expected)  # achieved 2e-15
+    record_agreement(
+        "half car at 20 m/s: HB phasors with the wheelbase delay",
+        worst,
+        1e-13,
+        "FRF × e^{−iωτ} × amplitude",
+    )
 
 
 def test_shooting_agrees_with_harmonic_balance_on_the_duffing_orbit():
@@ -203,6 +291,27 @@ def test_shooting_agrees_with_harmonic_balance_on_the_duffing_orbit():
     hb = rl.harmonic_balance(model, f, excitation=exc, harmonics=11, floquet_steps=2000)
     sh = rl.nonlinear.shooting(model, f, excitation=exc, steps=2000)
     assert sh.method == "shooting" and sh.converged
+    record_agreement(
+        "Duffing: shooting against HB (H = 11), initial state",
+        np.abs(hb.x0 - sh.x0).max(),
+        5e-11,
+        "harmonic balance",
+        metric="max abs. difference, m or m/s",
+    )
+    record_agreement(
+        "Duffing: shooting against HB, Floquet multipliers",
+        np.abs(sh.floquet_multipliers - hb.floquet_multipliers).max(),
+        1e-10,
+        "harmonic balance",
+        metric="max |Δμ|",
+    )
+    record_agreement(
+        "Duffing: Hill against Floquet multipliers (H = 11)",
+        hb.stability_disagreement,
+        5e-9,
+        "Floquet (monodromy)",
+        metric="max |Δμ|",
+    )
     # achieved: states 7e-12, multipliers 1e-11, Hill against Floquet 1e-9
     np.testing.assert_allclose(hb.x0, sh.x0, rtol=0, atol=5e-11)
     np.testing.assert_allclose(sh.floquet_multipliers, hb.floquet_multipliers, rtol=0, atol=1e-10)

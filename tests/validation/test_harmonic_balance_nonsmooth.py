@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, period_samples
@@ -53,12 +54,21 @@ def test_hardening_quarter_car_folds_are_the_sweep_jumps():
     values = np.linspace(4.2, 5.0, 41)  # step 0.02 Hz
     step = values[1] - values[0]
     sw = kernel_sweep(rl.assemble(car), HarmonicRoad(A), values, outputs=["sws"])
+    jump_error = 0.0
     for d, fold, sign in ((sw.forward, up, -1), (sw.backward, lo, +1)):
         y = d.equivalent_rms["sws"]
         k = int(np.argmax(sign * np.diff(y)))  # the largest drop (forward) / rise (backward)
         jump = 0.5 * (d.values[k] + d.values[k + 1])
+        jump_error = max(jump_error, abs(jump - fold))
         assert abs(np.diff(y)[k]) > 0.3 * y.max()
         assert abs(jump - fold) <= step, (jump, fold)
+    record_agreement(
+        "hardening quarter car: sweep jumps at the HB folds",
+        jump_error,
+        step,
+        "folds of the HB branch (H = 12)",
+        metric="|jump − fold|, Hz (tolerance: one sweep step)",
+    )
     # every steady state of the sweeps is the HB orbit solved at its frequency from the
     # nearest stable branch point with the same amplitude (the sweep's branch)
     y = br.equivalent_rms["sws"]
@@ -69,6 +79,13 @@ def test_hardening_quarter_car_folds_are_the_sweep_jumps():
             i = int(np.argmin(np.where(br.stable, near, np.inf)))
             orb = rl.harmonic_balance(car, v, A, harmonics=12, initial_guess=br.orbit(i))
             worst = max(worst, abs(orb.equivalent_rms["sws"] / ys - 1))
+    record_agreement(
+        "hardening quarter car: sweep steady states on the HB branch",
+        worst,
+        3e-6,
+        "HB orbit at each swept frequency",
+        metric="max rel. difference of sws",
+    )
     assert worst < 3e-6, worst  # achieved 6e-7 (RK4, 200 steps per period)
 
 
@@ -96,11 +113,25 @@ def test_seed002_quasi_periodic_sweep_values_lie_on_the_unstable_branch_with_ns_
     change = periodic[k][1:] != periodic[k][:-1]
     edges = 0.5 * (values[k][1:] + values[k][:-1])[change]
     assert edges.size == 2
+    record_agreement(
+        "seed 002 at 1 cm: edges of the periodic window at Neimark–Sacker points",
+        max(min(abs(np.array(ns) - e)) for e in edges),
+        step,
+        "Neimark–Sacker points of the HB branch (H = 16)",
+        metric="|edge − NS|, Hz (tolerance: one sweep step)",
+    )
     for e in edges:  # each edge of the periodic window has a Neimark–Sacker point
         assert min(abs(np.array(ns) - e)) <= step
     # and on the periodic window HB equals the time-domain steady state
     i = np.flatnonzero(periodic)
     hb = np.interp(values[i], br.values, br.equivalent_rms["body.z"])
+    record_agreement(
+        "seed 002 at 1 cm: periodic sweep values on the HB branch",
+        np.abs(hb / sw.forward.equivalent_rms["body.z"][i] - 1).max(),
+        2e-3,
+        "HB branch (interpolated)",
+        metric="max rel. difference of body.z eq. rms",
+    )
     np.testing.assert_allclose(hb, sw.forward.equivalent_rms["body.z"][i], rtol=2e-3)  # 6e-4
 
 
@@ -135,6 +166,14 @@ def test_bouc_wen_hb_loop_is_the_time_domain_hysteresis_loop():
         errors[H] += (abs(area[0] / area[1] - 1),)
     # convergence in H (|δ̇| in the Bouc–Wen law: algebraic): achieved (force, deflection,
     # loop area) 2.3e-4, 6.6e-6, 2.4e-6 at H = 16 and 1.3e-5, 5.1e-7, 3.8e-7 at H = 64
+    for H, tol in ((16, 1e-3), (64, 5e-5)):
+        record_agreement(
+            f"Bouc–Wen half car: HB hysteresis loop, H = {H}",
+            max(errors[H]),
+            tol,
+            "time-domain steady state (4096 RK4 steps per period)",
+            metric="max rel. error of force, deflection, loop area",
+        )
     assert max(errors[16]) < 1e-3
     assert max(errors[64]) < 5e-5
     assert errors[64][0] < 0.1 * errors[16][0]
@@ -153,6 +192,13 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
     assert 0.05 < air < 0.2
     sh = rl.nonlinear.shooting(car, f, A, steps=steps)
     assert sh.stable
+    record_agreement(
+        "lift-off tyre: shooting against the time-domain steady state",
+        np.abs(sh.x0 - P[-1]).max() / scale.max(),
+        1e-9,
+        "RK4, 2000 periods",
+        metric="max |Δx0| / largest state range",
+    )
     np.testing.assert_allclose(sh.x0, P[-1], rtol=0, atol=1e-9 * scale.max())
     t = np.arange(steps) / steps / f
     err = {}
@@ -163,6 +209,13 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
         assert hb.stable
     # the touchdown force step c·δ̇ makes the convergence slow (achieved over the period
     # 9.8e-5 at H = 16, 2.8e-5 at H = 64; at t = 0: 2.7e-6, 4.2e-6)
+    record_agreement(
+        "lift-off tyre: HB (H = 64) against the time domain and shooting",
+        max(err[64]),
+        1e-4,
+        "RK4 steady state; shooting",
+        metric="max |Δx| / state range over the period",
+    )
     assert max(err[64]) < 1e-4
     assert err[64][0] < 0.5 * err[16][0]
     # the convergence report: the orbit's change from one H to the next shrinks
@@ -181,10 +234,25 @@ def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():
     kw = dict(frequency_hz=fz, excitation=exc, initial_state={"mass.z": 1.0})
     br = rl.continuation(model, "excitation.amplitude", 0.2, 0.3, harmonics=16, **kw)
     pd = [b for b in br.bifurcations if b.kind == "period-doubling"]
+    if len(pd) == 1:
+        record_agreement(
+            "Duffing–Holmes: period-doubling multiplier",
+            abs(pd[0].critical + 1),
+            1e-6,
+            "−1 (a period doubling)",
+            metric="|μ + 1|",
+        )
     assert len(pd) == 1 and abs(pd[0].critical + 1) < 1e-6
     # the independent method: shooting locates the same period doubling (achieved 6e-10)
     sh = rl.continuation(model, "excitation.amplitude", 0.2, 0.3, method="shooting",
                          shooting_steps=1000, **kw)  # fmt: skip
+    record_agreement(
+        "Duffing–Holmes: period doubling by shooting and by HB",
+        max(abs(b.value - pd[0].value) for b in sh.bifurcations),
+        3e-9,
+        "HB continuation (H = 16)",
+        metric="max abs. difference, N",
+    )
     np.testing.assert_allclose([b.value for b in sh.bifurcations], pd[0].value, atol=3e-9)
     # the period-1 orbit written over two forcing periods: the period doubling is a
     # symmetry-breaking pitchfork there, found by the sign of the augmented determinant
@@ -192,6 +260,13 @@ def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():
                                subharmonic=2, frequency_hz=fz, excitation=exc,
                                initial_guess=br.orbit(0))  # fmt: skip
     (bp,) = embedded.bifurcations
+    record_agreement(
+        "Duffing–Holmes: branch point on the embedded period-2 branch",
+        abs(bp.value - pd[0].value),
+        3e-9,
+        "the period doubling (H = 16)",
+        metric="abs. difference, N",
+    )
     assert bp.kind == "branch-point" and abs(bp.critical - 1) < 5e-8  # achieved 8e-9
     assert abs(bp.value - pd[0].value) < 3e-9  # achieved 5e-10
     two = rl.nonlinear.switch_branch(br, pd[0], stop=0.28)
@@ -213,4 +288,11 @@ def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():
                                   initial_guess=two.orbit(i))  # fmt: skip
         x_half = orb.evaluate([1.0 / fz])[0]
         d = min(np.abs(orb.x0 - P[-1]).max(), np.abs(x_half - P[-1]).max())
+        record_agreement(
+            "Duffing–Holmes: period-2 HB orbit against the time-domain 2-cycle",
+            d,
+            1e-10,
+            "RK4, 3000 periods",
+            metric="max abs. difference, m or m/s",
+        )
         assert d < 1e-10  # achieved 2e-11 (RK4 with 1000 steps per period)

@@ -8,6 +8,7 @@ import pytest
 from scipy.optimize import brentq
 
 import ridelab as rl
+from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
 
@@ -40,6 +41,13 @@ def one_harmonic_folds(c, g, F):
 
 def test_one_harmonic_folds_of_case_b_match_the_reference_table():
     lo, hi = one_harmonic_folds(0.1, 0.1, 0.18)
+    record_agreement(
+        "Duffing case B: one-harmonic folds",
+        max(abs(lo - 1.099980), abs(hi - 1.102974)),
+        2e-6,
+        "reference table (1.099980, 1.102974)",
+        metric="max abs. difference, rad/s",
+    )
     assert lo == pytest.approx(1.099980, abs=2e-6)
     assert hi == pytest.approx(1.102974, abs=2e-6)
 
@@ -67,6 +75,13 @@ def test_hardening_duffing_jumps_at_the_one_harmonic_folds_within_one_step():
     # the two directions disagree between the jumps: the edges of that interval lie within a
     # step of the converged harmonic-balance folds of the reference (1.1001550, 1.1033778)
     ((h0, h1),) = sw.hysteresis
+    record_agreement(
+        "Duffing case B: hysteresis interval of the sweeps",
+        max(abs(2 * np.pi * h0 - 1.1001550), abs(2 * np.pi * h1 - 1.1033778)),
+        step,
+        "converged HB folds (reference table)",
+        metric="max |edge − fold|, rad/s (tolerance: one step)",
+    )
     assert 2 * np.pi * h0 == pytest.approx(1.1001550, abs=step)
     assert 2 * np.pi * h1 == pytest.approx(1.1033778, abs=step)
 
@@ -83,6 +98,13 @@ def test_forcing_clock_is_exact_no_period_four_ghost_of_a_period_two_orbit():
     assert pr.regime == "period-2"
     P = pr.poincare
     spread = np.abs(P[2:] - P[:-2]).max() / np.ptp(pr.states, axis=0).max()
+    record_agreement(
+        "Holmes period-2 orbit after 20000 periods: section repeats",
+        spread,
+        1e-10,
+        "exact period 2 (no clock drift)",
+        metric="section spread / orbit size",
+    )
     assert spread < 1e-10
     assert np.abs(P[1:] - P[:-1]).max() > 1e-2  # a true period 2, not a fixed point
 
@@ -100,4 +122,11 @@ def test_poincare_points_converge_at_rk4_order():
     ref = point(1280)
     err = [np.abs(point(n) - ref).max() for n in (20, 40, 80)]
     order = np.log2(np.array(err[:-1]) / np.array(err[1:]))
+    record_agreement(
+        "Poincaré points: RK4 order of convergence",
+        np.abs(order - 4.0).max(),
+        0.3,
+        "theory (4)",
+        metric="max |order − 4|",
+    )
     assert np.all(np.abs(order - 4.0) < 0.3), order

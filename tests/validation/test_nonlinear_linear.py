@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 
 #: seed 002's quarter car with every cubic term 0 and positive suspension damping
 CHANGES = {"suspension.k3": 0.0, "suspension_damper.c1": 1500.0, "suspension_damper.c3": 0.0,
@@ -38,6 +39,24 @@ def test_period_one_at_every_frequency_in_both_directions(sweep):
 def test_harmonic_amplitudes_equal_frf_times_amplitude(linear_qc, sweep):
     # achieved: 2e-5 (dtl at 2 Hz, RK4 with 200 steps per period); asked: 1e-4
     frf = rl.frequency_response(linear_qc, F, OUTPUTS)
+    record_agreement(
+        "linear quarter car: sweep harmonic amplitudes",
+        max(
+            np.abs(sweep.forward.harmonics[o][:, 1] / (np.abs(frf[o][:, 0]) * A) - 1).max()
+            for o in OUTPUTS
+        ),
+        1e-4,
+        "|FRF| × amplitude",
+    )
+    record_agreement(
+        "linear quarter car: sweep equivalent rms",
+        max(
+            np.abs(sweep.forward.equivalent_rms[o] / (np.abs(frf[o][:, 0]) * A) - 1).max()
+            for o in OUTPUTS
+        ),
+        1e-4,
+        "|FRF| × amplitude",
+    )
     for o in OUTPUTS:
         expected = np.abs(frf[o][:, 0]) * A
         got = sweep.forward.harmonics[o][:, 1]
@@ -51,13 +70,21 @@ def test_harmonic_amplitudes_equal_frf_times_amplitude(linear_qc, sweep):
 def test_lle_equals_the_largest_real_part_of_the_eigenvalues(linear_qc):
     A_, _ = rl.assemble(linear_qc).linear().state_space()
     lam = np.linalg.eigvals(A_).real.max()
+    worst = 0.0
     for f in (2.0, 9.0, 25.0):
         # a record of 60 s: the finite-time estimate's bias ~ log(cond)/time (achieved < 0.5 %)
         pr = rl.periodic_response(linear_qc, f, A, record_periods=int(60 * f),
                                   outputs=["body_disp"], transient_periods=100)  # fmt: skip
         assert pr.regime == "period-1"
+        worst = max(worst, abs(pr.lle / lam - 1))
         assert pr.lle == pytest.approx(lam, rel=0.02), f
         assert pr.lle_ci[0] < pr.lle < pr.lle_ci[1]
+    record_agreement(
+        "linear quarter car: largest Lyapunov exponent at 2, 9, 25 Hz",
+        worst,
+        0.02,
+        "largest real part of the eigenvalues",
+    )
 
 
 def _walking_beam():
@@ -95,10 +122,18 @@ def test_wheelbase_delay_enters_as_a_phase():
     tau = rl.assemble(beam, speed=10.0).delays
     assert tau[1] == pytest.approx(0.26)
     frf = rl.frequency_response(beam, f, outs, speed=10.0)
+    worst = 0.0
     for o in outs:
         expected = np.abs((frf[o] * np.exp(-2j * np.pi * f[:, None] * tau)).sum(axis=1)) * A
         got = sw.forward.harmonics[o][:, 1]
+        worst = max(worst, np.abs(got / expected - 1).max())
         np.testing.assert_allclose(got, expected, rtol=5e-7, err_msg=o)  # achieved 7e-8
+    record_agreement(
+        "walking beam at 10 m/s: harmonic amplitudes with the wheelbase delay",
+        worst,
+        5e-7,
+        "|Σ_j FRF_j e^{−iωτ_j}| × amplitude",
+    )
     # without the delay the bounce at 1.92 Hz would be far larger
     same = np.abs(frf["bounce"].sum(axis=1))[1] * A
     assert sw.forward.harmonics["bounce"][1, 1] < 0.3 * same
@@ -114,7 +149,15 @@ def test_full_car_with_four_delayed_wheels():
                            lyapunov=False)  # fmt: skip
     tau = rl.assemble(car, speed=20.0).delays
     frf = rl.frequency_response(car, f, outs, speed=20.0)
+    worst = 0.0
     for o in outs:
         expected = np.abs((frf[o] * np.exp(-2j * np.pi * f[:, None] * tau)).sum(axis=1)) * 0.005
+        worst = max(worst, np.abs(sw.forward.harmonics[o][:, 1] / expected - 1).max())
         # achieved 1.6e-6 (RK4, 200 steps per period)
         np.testing.assert_allclose(sw.forward.harmonics[o][:, 1], expected, rtol=1e-5)
+    record_agreement(
+        "full car at 20 m/s, four delayed wheels: harmonic amplitudes",
+        worst,
+        1e-5,
+        "|Σ_j FRF_j e^{−iωτ_j}| × amplitude",
+    )

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _agreement import record_agreement
 
 #: the paper's two initial states at 4 Hz, in its order (x2, ẋ2, x1, ẋ1)
 PAPER_PERIOD_1 = (-0.4737, -2.2901, -0.0728, 5.1517)
@@ -24,6 +25,13 @@ def qc():
 
 def test_natural_frequencies(qc):
     m = rl.modes(qc, about="origin")
+    record_agreement(
+        "seed 002: natural frequencies of the linear part",
+        np.abs(m.frequencies_hz - [4.0132, 25.2471]).max(),
+        5e-5,
+        "seed 002 (4.0132, 25.2471 Hz)",
+        metric="max abs. difference, Hz",
+    )
     np.testing.assert_allclose(m.frequencies_hz, [4.0132, 25.2471], atol=5e-5)
 
 
@@ -36,6 +44,13 @@ def test_period_one_orbit_at_4_hz_through_the_printed_state(qc):
     p = np.array([P1[n] for n in pr.state_names])
     X = pr.states
     d = np.abs((X - p) / np.ptp(X, axis=0)).max(axis=1)
+    record_agreement(
+        "seed 002 at 4 Hz: the printed state on the computed period-1 orbit",
+        d.min(),
+        0.12,
+        "seed 002's printed initial state",
+        metric="max-norm distance / orbit extent",
+    )
     assert d.min() < 0.12
     phase = (pr.t[np.argmin(d)] * pr.frequency_hz) % 1.0
     assert min(phase, 1 - phase) < 0.02
@@ -48,6 +63,13 @@ def test_the_other_printed_state_reaches_the_same_orbit_no_coexistence_at_4_hz(q
     b = rl.periodic_response(qc, 4.0, 0.2, initial_state=qp, outputs=["body_disp"],
                              lyapunov=False)  # fmt: skip
     assert a.regime == b.regime == "period-1"
+    record_agreement(
+        "seed 002 at 4 Hz: both printed states reach the same orbit",
+        (np.abs(a.poincare[-1] - b.poincare[-1]) / (1e-10 + 1e-8 * np.abs(b.poincare[-1]))).max(),
+        1.0,
+        "the other printed state's orbit",
+        metric="max |ΔP| / (1e-10 + 1e-8 |P|)",
+    )
     np.testing.assert_allclose(a.poincare[-1], b.poincare[-1], rtol=1e-8, atol=1e-10)
 
 
@@ -63,6 +85,12 @@ def test_low_frequency_quasi_periodic_motion_of_the_self_excited_sprung_mode(qc)
     f, amp = pr.spectrum("body.z", window="hann")
     off = np.abs(f / pr.frequency_hz - np.round(f / pr.frequency_hz)) > 0.05
     f_self = f[off][np.argmax(amp[off])]
+    record_agreement(
+        "seed 002 at 2.5 Hz: frequency of the self-excited line",
+        abs(f_self / f_body - 1),
+        0.03,
+        "natural frequency of the sprung mode",
+    )
     assert f_self == pytest.approx(f_body, rel=0.03)
 
 
