@@ -45,8 +45,10 @@ for b in sw.branches:
           f"period-1 {p1.min():.1f}–{p1.max():.1f} Hz")  # fmt: skip
 for j in sw.jumps:
     if j.quantity == "body.z":
-        print(f"{j.direction} sweep: the {j.measure} of body.z jumps from {j.before:.4f} m to "
-              f"{j.after:.4f} m between {j.value_before:.1f} and {j.value_after:.1f} Hz")
+        print(
+            f"{j.direction} sweep: the {j.measure} of body.z jumps from {j.before:.4f} m to "
+            f"{j.after:.4f} m between {j.value_before:.1f} and {j.value_after:.1f} Hz"
+        )
 print("hysteresis intervals (Hz):", sw.hysteresis)
 folds = sorted(br.folds())
 print(f"the folds enclose a hysteresis loop {1e3 * (folds[1] - folds[0]):.1f} mHz wide, "
