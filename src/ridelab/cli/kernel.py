@@ -54,7 +54,9 @@ def kernel_report(system) -> dict:
 
 def kernel_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
-    speed: float = typer.Option(20.0, help="Vehicle speed, m/s (wheel delays)."),
+    speed: float = typer.Option(
+        0.0, help="Vehicle speed, m/s (as rl.assemble; values only, not the structure)."
+    ),
     show: bool = typer.Option(False, "--show", help="Print the generated source."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),

@@ -12,6 +12,16 @@ __all__ = ["plot_periodic", "plot_sweep", "plot_regime_map", "plot_basins", "reg
            "draw_portrait", "draw_spectrum"]  # fmt: skip
 
 
+def _forcing(res) -> str:
+    """The forcing of a sweep for a title: its description where the swept parameter does
+    not change it (frequency, model paths), else only its kind (the amplitude or phase
+    varies along the sweep)."""
+    swept = res.parameter.removeprefix("excitation.")
+    if res.parameter.startswith("excitation.") and swept != "frequency_hz":
+        return " ".join(res.excitation.split()[:2]) + f", {swept} swept"
+    return res.excitation
+
+
 def regime_color(regime: str) -> str:
     """The colour of a regime in every figure."""
     from ridelab.results.periodic import REGIME_COLORS
@@ -107,7 +117,7 @@ def plot_sweep(res, names, *, kind: str, ax=None):
                 a.set_xlabel(xlabel)
                 a.grid(True, alpha=0.3)
                 a.legend(fontsize=7, markerscale=1.5, loc="best")
-        fig.suptitle(f"{res.model_name}: bifurcation diagram ({res.excitation})", fontsize=9)
+        fig.suptitle(f"{res.model_name}: bifurcation diagram ({_forcing(res)})", fontsize=9)
         return fig
     fig, axes = panels(2 * len(names), ax, ncol=2, width=5.5, height=3.2)
     style = {"forward": ("C0", "-", "o"), "backward": ("C3", "--", "s")}
@@ -131,7 +141,8 @@ def plot_sweep(res, names, *, kind: str, ax=None):
             a.grid(True, alpha=0.3)
             if len(res.branches) > 1:
                 a.legend(fontsize=7)
-    fig.suptitle(f"{res.model_name}: frequency response ({res.excitation})", fontsize=9)
+    fig.suptitle(f"{res.model_name}: response over {res.parameter} ({_forcing(res)})",
+                 fontsize=9)
     return fig
 
 

@@ -3,6 +3,15 @@
 from ridelab.results.base import SUMMARY_KEYS, Result
 from ridelab.results.linear import FrequencyResponse, ModesResult
 from ridelab.results.orbit import Bifurcation, Branch, PeriodicOrbit
+from ridelab.results.periodic import (
+    Attractor,
+    BasinsResult,
+    Jump,
+    PeriodicResult,
+    RegimeMapResult,
+    SweepBranch,
+    SweepResult,
+)
 from ridelab.results.random import EquivalentLinearization, RandomResponse
 from ridelab.results.timedomain import MonteCarloResult, SimulationResult
 
@@ -18,4 +27,11 @@ __all__ = [
     "PeriodicOrbit",
     "Branch",
     "Bifurcation",
+    "PeriodicResult",
+    "SweepResult",
+    "SweepBranch",
+    "Jump",
+    "RegimeMapResult",
+    "BasinsResult",
+    "Attractor",
 ]
