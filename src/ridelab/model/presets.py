@@ -241,7 +241,7 @@ _BOUNCE_PITCH_VARIANTS = {
 }
 #: PID gains of the active variant [chosen: the paper prints none]: kp N/m, ki N/(m·s),
 #: kd N·s/m, f_max N per actuator
-BOUNCE_PITCH_PID = {"kp": 4000.0, "ki": 2000.0, "kd": 3000.0, "f_max": 1500.0}
+BOUNCE_PITCH_PID: dict[str, float] = {"kp": 4000.0, "ki": 2000.0, "kd": 3000.0, "f_max": 1500.0}
 
 
 @_register("bounce-pitch-half-car")
@@ -281,7 +281,7 @@ def bounce_pitch_half_car(variant: str | None = None, active: bool = False) -> V
     """
     body = RigidBeam(name="body", mass=429.3, inertia=429.3 * 1.1**2, a=1.1, b=1.4)
     r = road("road")
-    elements = (
+    elements: tuple[Element, ...] = (
         PolynomialSpring(name="front_spring", top=at("body", "front"), bottom=r, k1=12394.0),
         PolynomialDamper(name="front_damper", top=at("body", "front"), bottom=r, c1=1385.4),
         LinearSpringDamper(
@@ -314,11 +314,13 @@ def bounce_pitch_half_car(variant: str | None = None, active: bool = False) -> V
     )
     name = "bounce-pitch-half-car"
     if active:
-        elements += tuple(
-            PIDActuator(name=f"{axle}_actuator", top=at("body", axle), bottom=r,
-                        **BOUNCE_PITCH_PID)
+        pid = BOUNCE_PITCH_PID
+        actuators = tuple(
+            PIDActuator(name=f"{axle}_actuator", top=at("body", axle), bottom=r, kp=pid["kp"],
+                        ki=pid["ki"], kd=pid["kd"], f_max=pid["f_max"])
             for axle in ("front", "rear")
         )  # fmt: skip
+        elements = (*elements, *actuators)
         outs += tuple(
             Output(f"actuator_force_{axle}", "element_force", element=f"{axle}_actuator",
                    unit="N", description=f"{axle} actuator force (tension positive)")

@@ -48,8 +48,8 @@ def figure_bars(
     fig, ax = plt.subplots(figsize=(max(6.5, 1.1 * len(groups) + 2), 4.2))
     x = np.arange(len(groups))
     width = 0.8 / max(len(series), 1)
-    for i, (name, vals) in enumerate(series.items()):
-        vals = np.asarray(vals, float)
+    for i, (name, values) in enumerate(series.items()):
+        vals = np.asarray(values, float)
         pos = x - 0.4 + width * (i + 0.5)
         ax.bar(pos, np.nan_to_num(vals), width, label=name)
         if spreads and name in spreads:
@@ -136,9 +136,9 @@ def figure_curves(
         if bands and label in bands:
             lo, hi = bands[label]
             ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
-    for label, y in (hlines or {}).items():
-        ax.axhline(y, ls="--", color="k", lw=0.9)
-        ax.annotate(label, (x[0], y), fontsize=8, va="bottom")
+    for label, level in (hlines or {}).items():
+        ax.axhline(level, ls="--", color="k", lw=0.9)
+        ax.annotate(label, (x[0], level), fontsize=8, va="bottom")
     for label, v in (vlines or {}).items():
         ax.axvline(v, ls=":", color="C3", lw=1.0)
         ax.annotate(label, (v, ax.get_ylim()[0]), fontsize=8, rotation=90, va="bottom")

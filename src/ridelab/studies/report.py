@@ -30,7 +30,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Final, Literal
 
 __all__ = [
     "CONFIRMED",
@@ -47,9 +47,9 @@ __all__ = [
     "collect_warnings",
 ]
 
-CONFIRMED = "confirmed"
-NOT_CONFIRMED = "not confirmed"
-NOT_REPRODUCIBLE = "not reproducible"
+CONFIRMED: Final = "confirmed"
+NOT_CONFIRMED: Final = "not confirmed"
+NOT_REPRODUCIBLE: Final = "not reproducible"
 STATUSES = (CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE)
 DASH = "–"
 
