@@ -51,16 +51,22 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
     if hasattr(pool, "terminate_workers"):  # pragma: no cover - Python >= 3.14
         pool.terminate_workers()
         return
-    procs = list((getattr(pool, "_processes", None) or {}).values())
+    mapping = getattr(pool, "_processes", None) or {}  # filled in place as workers start
     pool.shutdown(wait=False, cancel_futures=True)
-    for proc in procs:
-        if proc.is_alive():
-            proc.terminate()
-    for proc in procs:
-        proc.join(_JOIN_TIMEOUT_S)
-        if proc.is_alive():  # pragma: no cover - a worker ignoring SIGTERM
-            proc.kill()
-            proc.join()
+    ended: set[int] = set()
+    for _ in range(4):  # a worker may still be starting: look again until none is new
+        new = [p for pid, p in list(mapping.items()) if pid not in ended]
+        if not new:
+            break
+        for proc in new:
+            if proc.is_alive():
+                proc.terminate()
+        for proc in new:
+            proc.join(_JOIN_TIMEOUT_S)
+            if proc.is_alive():  # pragma: no cover - a worker ignoring SIGTERM
+                proc.kill()
+                proc.join()
+            ended.add(proc.pid)
 
 
 @contextmanager
