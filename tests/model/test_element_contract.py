@@ -190,3 +190,21 @@ def test_tyre_speed_polynomials():
         199987.71 - 5501.6 * v + 520.3612 * v**2 - 19.12 * v**3
     )
     assert t.parameter_row(speed=v)[0] == pytest.approx(t.stiffness_at(v))
+
+
+@pytest.mark.parametrize("mu, sd", [(-0.01, 0.004), (-0.003, 0.01), (0.0, 0.01), (0.004, 0.01)])
+def test_lift_off_tyre_equivalent_linear_closed_form_against_sampling(mu, sd):
+    """The closed form of the linear undamped lift-off tyre (E[f], k_eq = E[∂f/∂δ]) against a
+    seeded sample mean of 4e6 draws (its standard error is about 0.1 % here)."""
+    from ridelab.model.elements.base import GaussianStats
+    from ridelab.model.elements.tyre import Tyre
+    from ridelab.model.ports import at
+
+    tyre = Tyre(name="t", top=at("wheel"), bottom=at("road"), k=190000.0)
+    st = GaussianStats(mean=np.array([mu, 0.0]), cov=np.diag([sd**2, 0.04]))
+    lin = tyre.equivalent_linear(st)
+    d = np.random.default_rng(3).normal(mu, sd, 4_000_000)
+    f = tyre.force(d, np.zeros_like(d))
+    assert lin.f0 == pytest.approx(f.mean(), rel=5e-3)
+    assert lin.k == pytest.approx(np.mean((d - mu) * f) / sd**2, rel=5e-3)
+    assert lin.c == 0.0

@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.errors import ParameterTypeError
-from ridelab.model.elements.base import MemorylessElement
+from ridelab.model.elements.base import GaussianStats, Linearization, MemorylessElement
 from ridelab.model.params import param
 
 __all__ = ["Tyre", "tyre_law"]
@@ -106,6 +106,26 @@ class Tyre(MemorylessElement):
             on = (d <= 0) & (self._bilateral(d, np.asarray(v, float), speed) <= 0)
             kd, cd = np.where(on, kd, 0.0), np.where(on, cd, 0.0)
         return kd, cd
+
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """Gaussian equivalent-linear coefficients; in closed form for the linear undamped
+        tyre with lift-off (``f = k·δ`` while ``δ < 0``, else 0): with ``δ ~ N(μ, σ²)``,
+        ``E[f] = k(μ·Φ(−μ/σ) − σ·φ(μ/σ))`` and ``k_eq = E[∂f/∂δ] = k·Φ(−μ/σ)`` (Stein's lemma
+        holds for this continuous, piecewise-linear law); by quadrature otherwise."""
+        c = self.damping_at(speed)
+        sigma2 = float(np.asarray(stats.cov, float)[0, 0])
+        if not (self.lift_off and self.k_cubic == 0.0 and c == 0.0 and sigma2 > 0.0):
+            return super().equivalent_linear(stats, speed=speed, static=static)
+        from scipy.special import ndtr
+
+        k = self.stiffness_at(speed)
+        mu, sigma = float(np.asarray(stats.mean, float)[0]), float(np.sqrt(sigma2))
+        u = mu / sigma
+        p_contact = float(ndtr(-u))
+        pdf = float(np.exp(-0.5 * u * u) / np.sqrt(2.0 * np.pi))
+        return Linearization(k=k * p_contact, c=0.0, f0=k * (mu * p_contact - sigma * pdf))
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array(
