@@ -30,7 +30,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Final, Literal
+from typing import Any, Final, Literal, cast
 
 __all__ = [
     "CONFIRMED",
@@ -353,10 +353,22 @@ class Table:
     def comparison(self) -> bool:
         return self.columns is None
 
+    def _row_objects(self) -> list[Row]:
+        """The rows of a comparison table: all :class:`Row` (``__post_init__`` rejects plain
+        records without ``columns``)."""
+        return [r for r in self.rows if isinstance(r, Row)]
+
+    def _plain(self) -> tuple[Mapping[str, str], Sequence[Mapping[str, Any]]]:
+        """The columns and the records of a plain table (one with ``columns``: its rows are
+        mappings, as the class documents)."""
+        assert self.columns is not None
+        return self.columns, cast("Sequence[Mapping[str, Any]]", self.rows)
+
     def records(self) -> list[dict]:
         if self.comparison:
-            return [r.record() for r in self.rows]  # type: ignore[union-attr]
-        return [{k: jsonable(r.get(k)) for k in self.columns} for r in self.rows]  # type: ignore
+            return [r.record() for r in self._row_objects()]
+        columns, rows = self._plain()
+        return [{k: jsonable(r.get(k)) for k in columns} for r in rows]
 
     def to_dataframe(self):
         import pandas as pd
@@ -365,7 +377,7 @@ class Table:
 
     def html(self) -> str:
         if self.comparison:
-            rows = list(self.rows)
+            rows = self._row_objects()
             drop = set()
             if all(r.spread is None for r in rows):
                 drop.add("spread")
@@ -399,12 +411,13 @@ class Table:
             if any(r.paper_in_spread for r in rows):
                 explain["(green rows)"] = "the paper's value lies inside the spread"
         else:
-            heads = list(self.columns)
+            columns, records = self._plain()
+            heads = list(columns)
             body = [
                 "<tr>" + "".join(f"<td>{html.escape(fmt(r.get(k)))}</td>" for k in heads) + "</tr>"
-                for r in self.rows
+                for r in records
             ]
-            explain = self.columns
+            explain = dict(columns)
         head = "".join(f"<th>{html.escape(h)}</th>" for h in heads)
         legend = "".join(
             f"<li><b>{html.escape(k)}</b>: {html.escape(v)}</li>" for k, v in explain.items()
