@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 __all__ = ["StudyEntry", "STUDIES", "available_studies", "run_study", "write_index"]
 
@@ -81,7 +82,7 @@ def run_study(
     run = getattr(mod, f"run_{entry.key}")
     write = getattr(mod, f"write_{entry.key}")
     t0 = time.monotonic()
-    kw = {"quick": quick}
+    kw: dict[str, Any] = {"quick": quick}
     if progress is not None:
         kw["progress"] = progress
     study = run(**kw)
@@ -107,7 +108,8 @@ def write_index(outdir: Path, done: dict[str, dict], *, quick: bool = False) -> 
     from ridelab.studies.report import Report, Table
 
     outdir = Path(outdir)
-    rows, summaries = [], {}
+    rows: list[dict[str, Any]] = []
+    summaries: dict[str, Any] = {}
     titles = {e.name: e.title for e in STUDIES}
     for name, res in done.items():
         if "error" in res:
