@@ -78,8 +78,8 @@ AW_POSITIONS = {
 }
 PEAK_QUANTITIES = ("front body", "rear body", "front wheel", "rear wheel")
 
-#: the paper's printed values (Tables 1–5)
-PAPER = {
+#: the paper's printed values (Tables 1–5): table -> row key (method, speed or α) -> values
+PAPER: dict[str, dict[str | float, tuple[float, ...]]] = {
     "table1": {
         "PEM": (1.04, 1.30, 10.45, 10.70),
         "Ref. [25]": (1.01, 1.27, 10.43, 10.88),
@@ -151,7 +151,8 @@ def rms_of(res: RandomResponse) -> tuple[float, ...]:
 def aw_of(res: RandomResponse) -> tuple[float, float, float]:
     """Table 5 quantities: a_w with the asymptotic weighting (eq 29), 0.5–80 Hz, m/s²."""
     w = res.weighted("asymptotic", band=(0.5, 80.0))
-    return tuple(w[o] for o in AW_POSITIONS.values())
+    front, rear, cg = (w[o] for o in AW_POSITIONS.values())
+    return front, rear, cg
 
 
 @dataclass(frozen=True)
@@ -440,7 +441,7 @@ def second_method_checks(preset_name, road, linear, nonlinear, *, quick: bool = 
     from ridelab.timedomain import monte_carlo
 
     out = []
-    mc_kw = {"n": 3, "duration": 20.0} if quick else {"n": 8, "duration": 60.0}
+    mc_n, mc_duration = (3, 20.0) if quick else (8, 60.0)
     from ridelab.errors import ParameterError
 
     for v, res in linear.items():
@@ -466,7 +467,9 @@ def second_method_checks(preset_name, road, linear, nonlinear, *, quick: bool = 
             ))  # fmt: skip
     v20 = NONLINEAR_SPEED if NONLINEAR_SPEED in linear else next(iter(linear))
     car = preset(preset_name, alpha=1.0)
-    mc = monte_carlo(car, road, speed=v20, dt=1e-3, seed=1, outputs=list(OUTPUTS), **mc_kw)
+    mc = monte_carlo(
+        car, road, speed=v20, dt=1e-3, seed=1, outputs=list(OUTPUTS), n=mc_n, duration=mc_duration
+    )
     aw = aw_of(linear[v20])
     for (pos, o), a in zip(AW_POSITIONS.items(), aw, strict=True):
         second = float(weighted_rms_from_psd(mc.f, mc.psd[o], "asymptotic", band=(0.5, 80.0)))
@@ -480,7 +483,7 @@ def second_method_checks(preset_name, road, linear, nonlinear, *, quick: bool = 
         el = nonlinear[alpha]
         mcn = monte_carlo(
             preset(preset_name, alpha=alpha), road, speed=NONLINEAR_SPEED, dt=1e-3, seed=2,
-            outputs=list(OUTPUTS), raise_on_failure=False, **mc_kw,
+            outputs=list(OUTPUTS), raise_on_failure=False, n=mc_n, duration=mc_duration,
         )  # fmt: skip
         for q, (o, scale, unit) in RMS_QUANTITIES.items():
             lo, hi = mcn.rms_ci[o]
