@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +30,9 @@ from ridelab.road import synthesize, two_slope
 from ridelab.spectral import equivalent_linearization, random_response
 from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import simulate
+
+if TYPE_CHECKING:
+    from ridelab.results import EquivalentLinearization
 
 __all__ = ["SETTINGS", "VARIANTS", "Seed001Study", "run_seed001", "write_seed001"]
 
@@ -59,21 +63,21 @@ class Ensemble:
     ----------
     means, ms : dict of str to ndarray, shape (n,)
         Time mean and mean square of each output per realization (output unit, unit²).
-    f : ndarray
-        Welch frequencies, Hz.
+    f : ndarray or None
+        Welch frequencies, Hz (None when no output of :data:`PSD_OUTPUTS` is recorded).
     psd : dict of str to ndarray
         Ensemble-mean Welch PSD of :data:`PSD_OUTPUTS`, unit²/Hz.
-    t : ndarray
-        Time of the first realization, s.
+    t : ndarray or None
+        Time of the first realization, s (None for an empty ensemble).
     first : dict of str to ndarray
         Histories of the first realization.
     """
 
     means: dict
     ms: dict
-    f: np.ndarray
+    f: np.ndarray | None
     psd: dict
-    t: np.ndarray
+    t: np.ndarray | None
     first: dict
 
     @property
@@ -107,10 +111,12 @@ def ensemble(model, road, settings: dict, *, outputs=OUTPUTS, method: str = "rk4
 
     v, T = settings["speed"], settings["duration"]
     seeds = np.random.SeedSequence(settings["seed"]).spawn(settings["n"])[:limit]
-    means = {o: [] for o in outputs}
-    ms = {o: [] for o in outputs}
-    psd = {o: [] for o in PSD_OUTPUTS if o in outputs}
-    first, t, f = {}, None, None
+    means: dict[str, list[float]] = {o: [] for o in outputs}
+    ms: dict[str, list[float]] = {o: [] for o in outputs}
+    psd: dict[str, list[np.ndarray]] = {o: [] for o in PSD_OUTPUTS if o in outputs}
+    first: dict[str, np.ndarray] = {}
+    t: np.ndarray | None = None
+    f: np.ndarray | None = None
     for i, s in enumerate(seeds):
         prof = faded(synthesize(road, length=v * T + 20.0, dx=min(0.05, v * 2e-3), seed=s), v)
         sim = simulate(model, prof, speed=v, duration=T, dt=settings["dt"], method=method,
@@ -161,13 +167,13 @@ class Seed001Study:
     settings: dict
     mc: dict
     el: dict
-    el_truncated: object
+    el_truncated: EquivalentLinearization
     checks: tuple = ()
     warnings: tuple = ()
 
     def summary(self) -> dict:
         """Every scalar of the study, JSON-friendly."""
-        out = {"mode": self.mode, "settings": dict(self.settings),
+        out: dict[str, Any] = {"mode": self.mode, "settings": dict(self.settings),
                "pid_gains": dict(BOUNCE_PITCH_PID), "variants": {}}  # fmt: skip
         for k, e in self.mc.items():
             row = {}
