@@ -78,7 +78,7 @@ def basins(
     frequency_hz: float,
     amplitude: float | None = None,
     *,
-    grid: Mapping[str, Sequence[float]],
+    grid: Mapping[str, Sequence[float] | np.ndarray],
     excitation: HarmonicRoad | HarmonicForce | None = None,
     phase: float = 0.0,
     speed: float = 0.0,

@@ -83,7 +83,7 @@ def _key(task: dict) -> str:
 
 def regime_map(
     model,
-    parameters: Mapping[str, Sequence[float]],
+    parameters: Mapping[str, Sequence[float] | np.ndarray],
     *,
     amplitude: float | None = None,
     frequency_hz: float | None = None,
