@@ -38,6 +38,7 @@ __all__ = [
     "NOT_REPRODUCIBLE",
     "Row",
     "Claim",
+    "ClaimStatus",
     "Check",
     "Table",
     "Report",
@@ -51,6 +52,8 @@ CONFIRMED: Final = "confirmed"
 NOT_CONFIRMED: Final = "not confirmed"
 NOT_REPRODUCIBLE: Final = "not reproducible"
 STATUSES = (CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE)
+#: the type of :attr:`Claim.status`
+ClaimStatus = Literal["confirmed", "not confirmed", "not reproducible"]
 DASH = "–"
 
 
@@ -233,7 +236,7 @@ class Claim:
     """
 
     claim: str
-    status: Literal["confirmed", "not confirmed", "not reproducible"]
+    status: ClaimStatus
     reason: str
 
     def __post_init__(self) -> None:

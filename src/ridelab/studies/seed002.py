@@ -13,17 +13,39 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 import ridelab as rl
 from ridelab.nonlinear import regime_map
-from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, Check, Claim, Report, Row, Table
+from ridelab.studies.report import (
+    CONFIRMED,
+    NOT_CONFIRMED,
+    Check,
+    Claim,
+    ClaimStatus,
+    Report,
+    Row,
+    Table,
+)
+
+if TYPE_CHECKING:
+    from ridelab.results import (
+        BasinsResult,
+        Branch,
+        ModesResult,
+        PeriodicOrbit,
+        PeriodicResult,
+        RegimeMapResult,
+        SweepBranch,
+        SweepResult,
+    )
 
 __all__ = ["Seed002Study", "run_seed002", "write_seed002", "PAPER", "SETTINGS"]
 
 #: what the paper states (its text and captions)
-PAPER = {
+PAPER: dict[str, Any] = {
     "natural_frequencies_hz": (4.0132, 25.2471),
     "qp_below_forward_hz": 4.95,
     "qp_below_backward_hz": 3.51,
@@ -50,16 +72,16 @@ class Seed002Study:
     :func:`run_seed002`)."""
 
     mode: str
-    modes: object
-    sweeps: dict
-    initial_states: dict
-    regime_map: object
-    basins: object
-    claims: list[dict] = field(default_factory=list)
+    modes: ModesResult
+    sweeps: dict[str, SweepResult]
+    initial_states: dict[str, PeriodicResult]
+    regime_map: RegimeMapResult
+    basins: BasinsResult
+    claims: list[dict[str, Any]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
-    liftoff: dict = field(default_factory=dict)
-    branch: object = None
-    orbit_4hz: object = None
+    liftoff: dict[str, Any] = field(default_factory=dict)
+    branch: Branch | None = None
+    orbit_4hz: PeriodicOrbit | None = None
 
     def summary(self) -> dict:
         """Every scalar of the study, JSON-friendly."""
@@ -88,6 +110,12 @@ class Seed002Study:
             "claims": self.claims,
             "notes": self.notes,
         }
+
+
+def _forward(sw: SweepResult) -> SweepBranch:
+    """The forward branch of a sweep (every sweep of the study runs both directions)."""
+    assert sw.forward is not None
+    return sw.forward
 
 
 def _f(x):
@@ -119,7 +147,8 @@ def _branch_claim(st: Seed002Study) -> dict:
     """The harmonic-balance branch against the sweeps: its last Neimark–Sacker point below the
     resonance is the quasi-periodic edge, its folds the jump."""
     base, br = st.sweeps["A=0.2"], st.branch
-    step = float(np.diff(base.forward.values).max())
+    assert br is not None  # run_seed002 always computes the branch
+    step = float(np.diff(_forward(base).values).max())
     ns = [b.value for b in br.bifurcations if b.kind == "neimark-sacker" and b.value < 6.0]
     folds = [b.value for b in br.bifurcations if b.kind == "fold" and b.value < 6.0]
     edges = [e for e in (_qp_edge(base.forward), _qp_edge(base.backward)) if e is not None]
@@ -199,10 +228,10 @@ def _claims(st: Seed002Study) -> list[dict]:
         "confirmed" if p1.regime == "period-1" and d.min() < 0.15 else "not reproduced",
         "the printed state is (nearly) the Poincaré point of the computed orbit (phase 0)",
     ))
-    v = base.forward.values
+    v = _forward(base).values
     band = (v >= 10) & (v <= 14)
     regs = sorted({r for b in base.branches for r, s in zip(b.regime, band, strict=True) if s})
-    lle = base.forward.lle[band]
+    lle = _forward(base).lle[band]
     out.append(_claim(
         "C5", "period-1 motion breaks into quasi-periodic and chaotic motion at 10–14 Hz",
         "QP / chaos 10–14 Hz", f"regimes {regs}; LLE {np.nanmin(lle):.3g} … {np.nanmax(lle):.3g} "
@@ -214,11 +243,11 @@ def _claims(st: Seed002Study) -> list[dict]:
     pk2 = _peak(base, "wheel.z", 8, 16)
     pkb = _peak(base, "body.z", 9, 16)
     i2 = int(np.argmin(np.abs(v - pk2["value_hz"])))
-    h = base.forward.harmonics["wheel.z"][i2]
+    h = _forward(base).harmonics["wheel.z"][i2]
     small = st.sweeps.get("A=0.01")
     flat = None
     if small is not None:
-        w = small.forward.equivalent_rms["wheel.z"] / 0.01
+        w = _forward(small).equivalent_rms["wheel.z"] / 0.01
         sel = (small.values >= 6) & (small.values <= 16)
         flat = float(np.nanmax(w[sel]) / np.nanmin(w[sel]))
     f2 = float(fn[1])
@@ -249,7 +278,7 @@ def _claims(st: Seed002Study) -> list[dict]:
         "frequency up and down (no coexistence within the 0.1 Hz step)",
     ))
     amps = (0.1, 0.2, 0.3)
-    off = [float(np.nanmean(st.sweeps[f"A={a:g}"].forward.equivalent_rms["body.z"]
+    off = [float(np.nanmean(_forward(st.sweeps[f"A={a:g}"]).equivalent_rms["body.z"]
                             [(v >= 7) & (v <= 10)])) for a in amps]  # fmt: skip
     pk = [_peak(st.sweeps[f"A={a:g}"], "body.z", 2, 6) for a in amps]
     lin = np.array(off) / np.array(amps)
@@ -431,7 +460,7 @@ def run_seed002(*, quick: bool = False,
                                             base.forward.min["tyre_force"][:, None]),
                                    axis=1) < 0))  # fmt: skip
     lo = sweeps["lift-off"]
-    lr = {}
+    lr: dict[str, int] = {}
     for b in lo.branches:
         for r in b.regime:
             lr[r] = lr.get(r, 0) + 1
@@ -516,7 +545,11 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
 
 
 #: the seed-002 verdicts in the vocabulary of the shared claims table
-_STATUS = {"confirmed": CONFIRMED, "partly": NOT_CONFIRMED, "not reproduced": NOT_CONFIRMED}
+_STATUS: dict[str, ClaimStatus] = {
+    "confirmed": CONFIRMED,
+    "partly": NOT_CONFIRMED,
+    "not reproduced": NOT_CONFIRMED,
+}
 
 
 def _report_claims(study: Seed002Study) -> list[Claim]:
@@ -541,7 +574,7 @@ def _report_checks(study: Seed002Study) -> list[Check]:
     base, br = study.sweeps["A=0.2"], study.branch
     if br is None:
         return checks
-    step = float(np.diff(base.forward.values).max())
+    step = float(np.diff(_forward(base).values).max())
     ns = [b.value for b in br.bifurcations if b.kind == "neimark-sacker" and b.value < 6.0]
     edges = [e for e in (_qp_edge(base.forward), _qp_edge(base.backward)) if e is not None]
     if ns and edges:
