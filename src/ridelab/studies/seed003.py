@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -48,7 +49,7 @@ __all__ = ["PAPER", "SETTINGS", "Seed003Study", "hnes_sdof", "run_seed003", "wri
 G = 9.81
 SPEEDS = (1.1256, 20.0)
 #: the paper's numbers (text, Figs 3, 5, 6, 10, Tables 3 and 4)
-PAPER = {
+PAPER: dict[str, Any] = {
     "sdof": {0.35: (0.12, 0.01), 2.0: (2.1, 2.3)},
     "bump": {
         1.1256: {"chassis max": 0.05, "chassis min": -0.001, "pitch max": 0.021,
