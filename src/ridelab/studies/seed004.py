@@ -26,9 +26,11 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
+from ridelab.model import Tyre, VehicleModel
 from ridelab.model.presets import preset
 from ridelab.road import Profile, iso8608, synthesize
 from ridelab.studies.common import faded, rms_with_interval, run_with_settings
@@ -129,14 +131,15 @@ class Runs:
     rms : ndarray, shape (n, 3)
         RMS of body acceleration (m/s²), suspension working space (m) and dynamic tyre load
         (N) per realization.
-    t, first : ndarray
-        Time (s) and body acceleration (m/s²) of the first realization (figures).
+    t, first : ndarray or None
+        Time (s) and body acceleration (m/s²) of the first realization (figures); None when
+        no profile was run (``limit=0``).
     """
 
     minmax: np.ndarray
     rms: np.ndarray
-    t: np.ndarray
-    first: np.ndarray
+    t: np.ndarray | None
+    first: np.ndarray | None
 
     @property
     def mean_range(self) -> float:
@@ -147,7 +150,10 @@ class Runs:
 def run_all(model, profs, speed: float, settings: dict, *, initial_state=None,
             method: str = "rk4", limit: int | None = None) -> Runs:  # fmt: skip
     """Simulate ``model`` on each profile (body acceleration, SWS, DTL)."""
-    mm, rms, first, t = [], [], None, None
+    mm: list[tuple[float, float]] = []
+    rms: list[list[float]] = []
+    first: np.ndarray | None = None
+    t: np.ndarray | None = None
     for prof in profs[:limit]:
         sim = simulate(model, prof, speed=speed, duration=settings["duration"],
                        dt=settings["dt"], method=method, outputs=["body_acc", "sws", "dtl"],
@@ -290,12 +296,19 @@ def damper_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
     }
 
 
+def _tyre(model: VehicleModel) -> Tyre:
+    """The model's ``tyre`` element (a :class:`~ridelab.model.Tyre` in every Elantra preset)."""
+    tyre = model.element("tyre")
+    assert isinstance(tyre, Tyre)
+    return tyre
+
+
 def tyre_damper_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
     """The printed tyre damping polynomial c(V) in three readings."""
     base = preset("elantra-quarter-car-nl-tyre-damper")
     c0 = 15863.0
     scale = 138.54 / c0
-    printed = base.element("tyre").damping_at(speed)
+    printed = _tyre(base).damping_at(speed)
     defs = {
         "as-printed": (base, f"c(V) as printed: {printed:.0f} N·s/m at {speed:g} m/s, "
                        f"{printed / 138.54:.0f}× Table 1's ct = 138.54 N·s/m"),
@@ -309,7 +322,7 @@ def tyre_damper_readings(profs, speed, settings, lin) -> dict[str, VariantResult
     }  # fmt: skip
     return {
         k: _variant(k, k.replace("-", " "), d, m, profs, speed, settings, lin,
-                    info={"tyre_damping_N_s_per_m": m.element("tyre").damping_at(speed)})
+                    info={"tyre_damping_N_s_per_m": _tyre(m).damping_at(speed)})
         for k, (m, d) in defs.items()
     }  # fmt: skip
 
@@ -326,15 +339,15 @@ def semi_active(profs, speed, settings, lin) -> dict[str, VariantResult]:
         return dataclasses.replace(base, elements=els, name="elantra-quarter-car-semi-active")
 
     d0 = base.element("suspension_damper")
-    sky = dict(name="suspension_damper", top=d0.top, bottom=d0.bottom, c_min=138.54,
-               c_max=CSS, c_sky=SKYHOOK_GAIN)  # fmt: skip
+    sky = partial(SemiActiveDamper, name="suspension_damper", top=d0.top, bottom=d0.bottom,
+                  c_min=138.54, c_max=CSS, c_sky=SKYHOOK_GAIN)  # fmt: skip
     defs = {
         "css-passive": (base.replace({"suspension_damper.c1": CSS}),
                         "css as a passive damping coefficient (the suspension nearly locks)"),
-        "skyhook": (with_damper(SemiActiveDamper(**sky)),
+        "skyhook": (with_damper(sky()),
                     "continuous skyhook damper, c between 138.54 and css N·s/m, skyhook gain "
                     f"{SKYHOOK_GAIN:g} N·s/m [chosen: the paper gives css only]"),
-        "skyhook-on-off": (with_damper(SemiActiveDamper(**sky, on_off=True)),
+        "skyhook-on-off": (with_damper(sky(on_off=True)),
                            "on–off skyhook damper switching between 138.54 N·s/m and css "
                            "(same gain)"),
     }  # fmt: skip
@@ -471,7 +484,7 @@ def _run(mode, settings, say) -> Seed004Study:
                 "mean_deviation_pct": float(np.mean([up, lo])),
                 "upper_pct": float(up.mean()),
                 "lower_pct": float(lo.mean()),
-                "tyre_stiffness_N_per_m": tyre.element("tyre").stiffness_at(v),
+                "tyre_stiffness_N_per_m": _tyre(tyre).stiffness_at(v),
             }
         )
     say("speed scan of the tyre-spring variant")
@@ -522,8 +535,8 @@ def ranking(study: Seed004Study) -> list[dict]:
     paper = {k: float(np.mean(np.abs(paper_deviation(k)))) for k in VARIANTS}
     ours = {k: float(np.mean(np.abs(np.r_[v.upper, v.lower]))) for k, v in
             study.variants.items()}  # fmt: skip
-    order_p = sorted(paper, key=paper.get, reverse=True)
-    order_o = sorted(ours, key=ours.get, reverse=True)
+    order_p = sorted(paper, key=lambda k: paper[k], reverse=True)
+    order_o = sorted(ours, key=lambda k: ours[k], reverse=True)
     return [{"variant": LABELS[k], "paper_rank": order_p.index(k) + 1,
              "paper_mean_abs_deviation_pct": paper[k], "ridelab_rank": order_o.index(k) + 1,
              "ridelab_mean_abs_deviation_pct": ours[k]} for k in order_p]  # fmt: skip
@@ -546,11 +559,11 @@ def second_method_checks(study: Seed004Study, profs) -> tuple:
     r = study.linear.rms
     n = len(r)
     for i, (o, unit) in enumerate((("body_acc", "m/s^2"), ("sws", "m"), ("dtl", "N"))):
-        value, (lo, hi) = rms_with_interval(r[:, i])
+        value, (ci_lo, ci_hi) = rms_with_interval(r[:, i])
         out.append(Check(
             f"linear RMS {o}", unit, value,
             f"time domain, {n} realizations x {s['duration']:g} s (RK4)", float(pem.rms[o]),
-            "PEM on the same ISO 8608 road", 0.1, interval=(lo, hi),
+            "PEM on the same ISO 8608 road", 0.1, interval=(ci_lo, ci_hi),
             note="checks the road synthesis and the fitted level; the faded-in first second "
                  "lowers the time-domain RMS by a few per cent",
         ))  # fmt: skip
@@ -598,7 +611,7 @@ def _paper_order(results: dict, target: tuple[float, float]) -> str:
     """Which reading comes nearest the paper's (upper, lower) deviation."""
     dist = {k: float(np.hypot(np.mean(v.upper) - target[0], np.mean(v.lower) - target[1]))
             for k, v in results.items()}  # fmt: skip
-    return min(dist, key=dist.get)
+    return min(dist, key=lambda k: dist[k])
 
 
 def claims_of(study: Seed004Study) -> list:
@@ -644,7 +657,7 @@ def claims_of(study: Seed004Study) -> list:
         NOT_REPRODUCIBLE,
         f"ridelab {u:+.2f} % / {low:+.2f} % — by construction: the speed "
         f"({study.speed:.1f} m/s, where the printed k(V) gives "
-        f"{preset('elantra-quarter-car-nl-tyre-spring').element('tyre').stiffness_at(study.speed):.0f}"
+        f"{_tyre(preset('elantra-quarter-car-nl-tyre-spring')).stiffness_at(study.speed):.0f}"
         " N/m) was chosen to match this variant, since the paper gives no speed and k(V) falls "
         "steeply with it (see the speed scan)",
     ))  # fmt: skip
@@ -853,11 +866,13 @@ def build_report(study: Seed004Study):
                 )
             )
     sp = study.readings["spring"]
-    rep.figure("spring_readings", figure_histories(study.linear.t, {
-        "linear vs consistent spring": {"linear": study.linear.first,
+    lin_t, lin_first = study.linear.t, study.linear.first
+    assert lin_t is not None and lin_first is not None  # study.linear ran all n >= 1 profiles
+    rep.figure("spring_readings", figure_histories(lin_t, {
+        "linear vs consistent spring": {"linear": lin_first,
                                         "consistent": sp["consistent"].runs.first},
         "linear vs unbalanced readings": {
-            "linear": study.linear.first,
+            "linear": lin_first,
             "preload without gravity": sp["preload-without-gravity"].runs.first,
             "from rest out of equilibrium": sp["from-rest-out-of-equilibrium"].runs.first}},
         ylabels={k: "body acc. [m/s²]" for k in ("linear vs consistent spring",
@@ -890,8 +905,8 @@ def build_report(study: Seed004Study):
                  "dtl_rms_N": "RMS dynamic tyre load, N",
                  "min": "mean min sprung-mass acceleration, m/s²",
                  "max": "mean max sprung-mass acceleration, m/s²"}))  # fmt: skip
-    rep.figure("variants_history", figure_histories(study.linear.t, {
-        LABELS[k]: {"linear": study.linear.first, LABELS[k]: study.variants[k].runs.first}
+    rep.figure("variants_history", figure_histories(lin_t, {
+        LABELS[k]: {"linear": lin_first, LABELS[k]: study.variants[k].runs.first}
         for k in VARIANTS}, ylabels={LABELS[k]: "body acc. [m/s²]" for k in VARIANTS},
         title=f"first realization, v = {study.speed:.1f} m/s", ncols=2),
         "Figures 3, 5, 7, 9, 11 and 13 of the paper recomputed: the sprung-mass acceleration of "
