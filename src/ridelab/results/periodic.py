@@ -356,9 +356,10 @@ class Jump:
     measure : str
         ``"equivalent_rms"`` or ``"mean"``.
     value_before, value_after : float
-        Parameter values either side, in sweep order.
+        Parameter values either side, in sweep order, in the parameter's unit (Hz for the
+        frequency, m for the amplitude).
     before, after : float
-        The measure either side, unit of the quantity.
+        The measure either side, in the quantity's unit (m, m/s, m/s^2, N …).
     relative_size : float
         ``|after − before|`` over the measure's range on the branch, -.
     """
@@ -826,6 +827,7 @@ class BasinsResult(Result):
     base_state : ndarray, shape (n_x,)
         The other states of every initial state.
     frequency_hz : float
+        Forcing frequency, Hz.
     excitation : str
     state_names : tuple of str
     units : mapping of str to str
