@@ -40,7 +40,7 @@ ridelab_api_roots = ["ridelab"]
 # public but not re-exported at the top: the scenario schema, and the results of the periodic
 # analyses with the parts they hold (SweepBranch, Jump, Attractor), which no return annotation
 # reaches
-ridelab_api_extra = ["ridelab.io.scenario", "ridelab.results.periodic"]
+ridelab_api_extra = ["ridelab.io.scenario"]
 # the repository (for examples/*.toml and the test modules' titles); overridable so that the
 # docs can be built from a copy of docs/ (tests/docs/test_docs_build.py does)
 ridelab_repo_root = os.environ.get("RIDELAB_REPO_ROOT", str(HERE.parent))

@@ -81,9 +81,8 @@ def test_api_pages_cover_every_public_name():
 def test_api_pages_document_the_nonlinear_layer():
     """The assembled system, the kernels, the option objects and the periodic and
     harmonic-balance analyses with their results (conf.py's ``ridelab_api_extra``)."""
-    pages = api.namespaces(["ridelab"], ["ridelab.io.scenario", "ridelab.results.periodic"])
-    for ns in ("ridelab.nonlinear", "ridelab.kernels", "ridelab.results", "ridelab.options",
-               "ridelab.results.periodic"):  # fmt: skip
+    pages = api.namespaces(["ridelab"], ["ridelab.io.scenario"])
+    for ns in ("ridelab.nonlinear", "ridelab.kernels", "ridelab.results", "ridelab.options"):
         assert ns in pages, ns
     registry = api.Registry(pages)
     top = api.page("ridelab", registry)
@@ -92,12 +91,12 @@ def test_api_pages_document_the_nonlinear_layer():
         assert f".. autofunction:: ridelab.{name}" in top, name
     for name in ("AssembledSystem", "PeriodicOrbit", "Branch"):
         assert f".. autoclass:: ridelab.{name}" in top, name
-    periodic = api.page("ridelab.results.periodic", registry)
+    results = api.page("ridelab.results", registry)
     for name in ("PeriodicResult", "SweepResult", "SweepBranch", "Jump", "RegimeMapResult",
                  "BasinsResult", "Attractor"):  # fmt: skip
-        assert f".. autoclass:: ridelab.results.periodic.{name}" in periodic, name
+        assert f".. autoclass:: ridelab.results.{name}" in results, name
     # documented once: the top page links the periodic results instead of repeating them
-    assert ".. autoclass:: ridelab.results.periodic.PeriodicResult" not in top
+    assert ".. autoclass:: ridelab.results.PeriodicResult" not in top
     nonlinear = api.page("ridelab.nonlinear", registry)
     for name in ("regime_map", "lyapunov_spectrum", "shooting", "switch_branch",
                  "harmonic_convergence"):  # fmt: skip
