@@ -52,6 +52,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
         pool.terminate_workers()
         return
     mapping = getattr(pool, "_processes", None) or {}  # filled in place as workers start
+    manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)
     ended: set[int] = set()
     for _ in range(4):  # a worker may still be starting: look again until none is new
@@ -67,6 +68,10 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
                 proc.kill()
                 proc.join()
             ended.add(proc.pid)
+    # the pool's manager thread also reaps the workers it sees die: until it is done, a reaped
+    # worker can still look alive to this thread (waitpid then fails and is read as "running")
+    if manager is not None and manager is not threading.current_thread():
+        manager.join(_JOIN_TIMEOUT_S)
 
 
 @contextmanager
