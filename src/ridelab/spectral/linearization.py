@@ -426,7 +426,7 @@ def equivalent_linearization(
     res = dataclasses.replace(
         res, output_mean=_output_means(system, outputs, coeffs, nonlinear, mu_q)
     )
-    warn_grid_coverage(res, road, speed)
+    warn_grid_coverage(res, road, speed, stacklevel=4)  # past _on_one_blas_thread
     nonlinearity = {e.name: nonlinearity_index(e, stats[e.name], speed, static[e.name])
                     for e in nonlinear if e.name in stats}  # fmt: skip
     for name, value in nonlinearity.items():
@@ -437,7 +437,7 @@ def equivalent_linearization(
                 "state-rate variance is not explained by the equivalent linear law); the "
                 "Gaussian closure may be inaccurate — verify with check=... (a Monte Carlo)",
                 RuntimeWarning,
-                stacklevel=2,
+                stacklevel=3,  # the caller of equivalent_linearization, past its wrapper
             )
     checked = None
     if check is not None:

@@ -416,7 +416,7 @@ def _head(f: np.ndarray, g: np.ndarray, lo: float) -> float:
     return float(g[0] * f[0] / a * (1.0 - (lo / f[0]) ** a))
 
 
-def warn_grid_coverage(res, road: SpectralRoad, speed: float) -> None:
+def warn_grid_coverage(res, road: SpectralRoad, speed: float, *, stacklevel: int = 3) -> None:
     """Warn when the frequency grid misses a part of the response band: the road's temporal
     band ``[n_min·v, n_max·v]`` Hz reaching beyond the grid while an output's PSD, continued
     from the grid's edges as the power laws of its first and last octaves, would add more
@@ -431,7 +431,7 @@ def warn_grid_coverage(res, road: SpectralRoad, speed: float) -> None:
             f"{lo:.4g}–{hi:.4g} Hz at {speed:g} m/s lies outside the frequency grid "
             f"{f[0]:g}–{f[-1]:g} Hz: every RMS is 0; give f covering the band",
             RuntimeWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
         return
     psd = res.psd
@@ -448,5 +448,5 @@ def warn_grid_coverage(res, road: SpectralRoad, speed: float) -> None:
             f"PSDs of {', '.join(missing)} are still significant at its edge, so their RMS "
             f"misses that share; extend f to {hi:.4g} Hz",
             RuntimeWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
