@@ -24,20 +24,6 @@ from ridelab.io.files import write_text_atomic
 __all__ = ["register", "write_seed000", "write_spectrum", "reproduce_all"]
 
 
-def _jsonable(x):
-    import numpy as np
-
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    if isinstance(x, float) and x != x:
-        return None
-    return x
-
-
 def write_seed000(study, outdir: Path) -> dict[str, Path]:
     """Write the seed-000 study (:func:`ridelab.studies.seed000.write_seed000`):
     ``table1.csv`` … ``table5.csv``, ``history_alpha_*.csv``, the figures (PNG),
@@ -96,8 +82,10 @@ def write_spectrum(res, outdir: Path, *, extra: dict | None = None) -> dict[str,
     summary = res.summary()
     if extra:
         summary.update(extra)
+    from ridelab.studies.report import jsonable
+
     paths["summary"] = write_text_atomic(
-        outdir / "summary.json", json.dumps(_jsonable(summary), indent=2)
+        outdir / "summary.json", json.dumps(jsonable(summary), indent=2)
     )
     paths["report"] = outdir / "report.html"
     paths["report"].write_text(

@@ -32,6 +32,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from ridelab import validation as V
 from ridelab.errors import ModelError, ParameterError, ParameterTypeError, parameter_error
 from ridelab.model.assembly import (
     Equilibrium,
@@ -344,28 +345,15 @@ class AssembledSystem:
                         f"initial_state[{name!r}]: model {self.model.name!r} has no state "
                         f"{name!r} (states: {', '.join(self.state_names)})"
                     )
-                x[index[name]] = _finite_real(f"initial_state[{name!r}]", value)
+                x[index[name]] = V.real(f"initial_state[{name!r}]", value)
             return x
-        if isinstance(spec, str | bytes):
-            raise ParameterTypeError(
-                f"initial_state = {spec!r} (str): expected a mapping of state names to values "
-                "or an array"
-            )
-        try:
-            arr = np.asarray(spec, dtype=float)
-        except (TypeError, ValueError):
-            raise ParameterTypeError(
-                f"initial_state = {spec!r} ({type(spec).__name__}): expected a mapping of "
-                "state names to values or an array of floats"
-            ) from None
+        arr = V.real_array("initial_state", spec)  # a mapping was handled above
         if arr.shape != (self.n_x,):
             raise ParameterError(
                 f"initial_state has shape {arr.shape}: expected ({self.n_x},), one value per "
                 f"state in the order {', '.join(self.state_names)}"
             )
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError("initial_state contains non-finite values: expected finite")
-        return arr.copy()
+        return arr
 
     # --- reference right-hand side ----------------------------------------------------------
     def forces(self, x, r, rd):
@@ -443,28 +431,6 @@ class AssembledSystem:
         )
 
 
-def _finite_real(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ParameterTypeError(
-            f"{name} = {value!r} ({type(value).__name__}): expected a real number"
-        )
-    v = float(value)
-    if not np.isfinite(v):
-        raise parameter_error(name, value, "must be finite")
-    return v
-
-
-def _check_speed(speed) -> float:
-    if isinstance(speed, bool) or not isinstance(speed, int | float | np.integer | np.floating):
-        raise ParameterTypeError(
-            f"speed = {speed!r} ({type(speed).__name__}): expected a real number in m/s"
-        )
-    v = float(speed)
-    if not np.isfinite(v) or v < 0:
-        raise parameter_error("speed", speed, "must be finite and >= 0 (m/s)")
-    return v
-
-
 def assemble(
     model: VehicleModel, *, speed: float = 0.0, require_stable: bool = True
 ) -> AssembledSystem:
@@ -502,7 +468,7 @@ def assemble(
     ('body.z', 'wheel.z', 'body.z_dot', 'wheel.z_dot')
     """
     check_model(model)
-    speed = _check_speed(speed)
+    speed = V.real("speed", speed, "m/s", "nonnegative")
     try:
         system = _assemble_cached(model, speed)
     except TypeError:  # an unhashable hand-built model: assemble without caching

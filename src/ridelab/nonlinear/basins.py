@@ -29,7 +29,6 @@ from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.nonlinear.classify import orbit_scale, section_distances
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.periodic import (
-    describe_excitation,
     options_from,
     prepare,
     steady_state,
@@ -210,6 +209,6 @@ def basins(
     return BasinsResult(
         names=names, grid=axes, labels=labels.reshape(A.shape), attractors=tuple(found),
         base_state=prob.x0, frequency_hz=prob.frequency_hz,
-        excitation=describe_excitation(prob.excitation), state_names=s.state_names,
+        excitation=prob.excitation.describe(), state_names=s.state_names,
         units=dict(zip(s.state_names, s.state_units, strict=True)), model_name=s.model.name,
     )  # fmt: skip

@@ -61,7 +61,6 @@ from ridelab.nonlinear.harmonic_balance import (
     PeriodicProblem,
     check_harmonics,
     check_orbit,
-    describe_excitation,
     fourier_basis,
     newton,
     one_blas_thread,
@@ -820,7 +819,7 @@ def _branch(ctx, pb, eng, pts, bifs, term, *, subharmonic, harmonics):
         return_error=np.array([d.return_error for d in D]),
         bifurcations=tuple(sorted(bifs, key=lambda b: b.arclength)), termination=term, stats=stats,
         model_name=ctx.model.name, speed=system.speed,
-        excitation=describe_excitation(fam.at(pts[0].data.p).excitation),
+        excitation=fam.at(pts[0].data.p).excitation.describe(),
         context=ctx,
     )  # fmt: skip
 

@@ -851,6 +851,3 @@ def _td_start(forcing, x0, k, H):
     return None if C is None else C.ravel()
 
 
-def describe_excitation(exc: Excitation) -> str:
-    """A one-line description of an excitation (its ``describe()``)."""
-    return exc.describe()

@@ -35,7 +35,7 @@ from ridelab.results.periodic import PeriodicResult
 RK4_STABILITY = 2.5
 
 __all__ = ["periodic_response", "PeriodicOptions", "options_from", "prepare", "steady_state",
-           "Problem", "SteadyState", "describe_excitation"]  # fmt: skip
+           "Problem", "SteadyState"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -128,9 +128,6 @@ def options_from(arguments: Mapping, **overrides) -> PeriodicOptions:
     return PeriodicOptions(**kw)
 
 
-def describe_excitation(exc: Excitation) -> str:
-    """A one-line description of an excitation (its ``describe()``)."""
-    return exc.describe()
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,7 +159,7 @@ class Problem:
         cls = DivergenceError if status in (1, 2) else IntegrationError
         err = cls(
             f"periodic response of {self.system.model.name!r} at f = {self.frequency_hz:g} Hz "
-            f"({describe_excitation(self.excitation)}): {what} in period {period} "
+            f"({self.excitation.describe()}): {what} in period {period} "
             f"(t = {period * T:.6g} … {(period + 1) * T:.6g} s, divergence limit "
             f"{self.options.divergence_limit:g}); state: {pairs}. The motion escapes (e.g. "
             "over a softening spring's barrier): a smaller amplitude or another initial state; "
@@ -470,7 +467,7 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
         model_name=s.model.name,
         speed=s.speed,
         frequency_hz=prob.frequency_hz,
-        excitation=describe_excitation(prob.excitation),
+        excitation=prob.excitation.describe(),
         state_names=s.state_names,
         state_units=s.state_units,
         outputs=prob.outputs,

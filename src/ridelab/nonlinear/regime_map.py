@@ -24,7 +24,6 @@ from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.periodic import (
     PeriodicOptions,
     check_steps,
-    describe_excitation,
     options_from,
 )
 from ridelab.nonlinear.sweep import DIRECTIONS, Setting, run_branch, settings_of
@@ -72,9 +71,9 @@ def _described(exc, xp: str, yp: str) -> str:
             f"harmonic force at {exc.port}")  # fmt: skip
         fixed = []
         if "excitation.amplitude" not in mapped:
-            fixed.append(describe_excitation(exc))
+            fixed.append(exc.describe())
         return f"{kind}; {xp} × {yp}" + (f"; {fixed[0]}" if fixed else "")
-    return f"{describe_excitation(exc)}; {xp} × {yp}"
+    return f"{exc.describe()}; {xp} × {yp}"
 
 
 def _key(task: dict) -> str:

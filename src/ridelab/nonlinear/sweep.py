@@ -28,7 +28,6 @@ from ridelab.nonlinear.periodic import (
     PeriodicOptions,
     Problem,
     check_steps,
-    describe_excitation,
     options_from,
     steady_state,
 )
@@ -483,7 +482,7 @@ def sweep_response(
         parameter=setting.parameter, parameter_unit=setting.unit, values=setting.values,
         forward=fw, backward=bw, jumps=jumps, hysteresis=tuple(hyst), outputs=names,
         state_names=sys0.state_names, units=units, model_name=sys0.model.name,
-        speed=sys0.speed, excitation=describe_excitation(exc0), fixed=fixed,
+        speed=sys0.speed, excitation=exc0.describe(), fixed=fixed,
         options={"transient_periods": opt.transient_periods,
                  "record_periods": opt.record_periods,
                  "steps_per_period": opt.steps_per_period,
