@@ -124,3 +124,19 @@ def test_bad_ensemble_input():
         )
     with pytest.raises(ValueError, match="discard"):
         rl.monte_carlo(car, road, speed=V, n=2, duration=2.0, dt=2e-3, discard=3.0)
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"speed": 2.3e17}, r"profile of .* samples .* check the speed"),  # found by the fuzz suite
+        ({"speed": 1e-4}, r"profile of .* samples"),
+        ({"speed": 20.0, "n": 10_000_000}, r"state-steps"),
+    ],
+)
+def test_requests_that_would_take_hours_are_refused_with_the_estimate(kw, match):
+    args = {"speed": 20.0, "n": 4, "duration": 2.0, "dt": 2e-3, "seed": 1} | kw
+    car = rl.preset("elantra-quarter-car")
+    with pytest.raises(rl.errors.ParameterError, match=match) as err:
+        rl.monte_carlo(car, rl.road.iso8608("C"), **args)
+    assert "pass force=True" in str(err.value)

@@ -185,12 +185,14 @@ def monte_carlo(
             )
     start = float(np.max(system.offsets, initial=0.0))
     length = max(start + speed * duration + 2 * dx, 1.0 / road.n_min)
-    n_samples = fft.next_fast_len(int(math.ceil(length / dx)), real=True)
+    n_samples = math.ceil(length / dx)
+    if n_samples <= MAX_PROFILE_SAMPLES or force:  # a refused size is not rounded (it may overflow)
+        n_samples = fft.next_fast_len(int(n_samples), real=True)
     length = n_samples * dx  # FFT-friendly size
     two_tracks = bool(np.any(system.tracks != 0))
     threads = _threads()
     chunk = _count("chunk", chunk) if chunk is not None else 4 * threads
-    _check_cost(n, n_steps, n_samples, len(outputs), n_keep, chunk, system, force)
+    _check_cost(n, n_steps, n_samples, len(outputs), n_keep, chunk, system, force, dx=dx)
     children = seq.spawn(n)
     fs = 1.0 / dt
     acc = [
@@ -336,7 +338,7 @@ MAX_STATE_STEPS = 5e10
 MAX_CHUNK_BYTES = 4 * 2**30
 
 
-def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force) -> None:
+def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force, *, dx) -> None:
     """Refuse (unless ``force``) a request that would take hours or exhaust memory, with the
     estimate in the message."""
     work = float(n) * n_steps * system.n_x
@@ -345,7 +347,9 @@ def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force) -> N
     if n_samples > MAX_PROFILE_SAMPLES:
         problems.append(
             f"each realization needs a profile of {n_samples:.3g} samples (> "
-            f"{MAX_PROFILE_SAMPLES:.0e}): raise the speed or pass a coarser dx"
+            f"{MAX_PROFILE_SAMPLES:.0e}; {n_samples * dx:.3g} m at dx = {dx:.3g} m): a very low "
+            "speed needs a fine dx, a very high one a long road — check the speed, or pass a "
+            "coarser dx or a shorter duration"
         )
     if work > MAX_STATE_STEPS:
         problems.append(
