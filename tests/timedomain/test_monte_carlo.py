@@ -131,7 +131,7 @@ def test_bad_ensemble_input():
     [
         ({"speed": 2.3e17}, r"profile of .* samples .* check the speed"),  # found by the fuzz suite
         ({"speed": 1e-4}, r"profile of .* samples"),
-        ({"speed": 20.0, "n": 10_000_000}, r"state-steps"),
+        ({"speed": 20.0, "n": 10**9}, r"state-steps"),
     ],
 )
 def test_requests_that_would_take_hours_are_refused_with_the_estimate(kw, match):
