@@ -126,12 +126,12 @@ def test_help_has_no_bool_placeholder(path):
 
 def test_commands_are_listed_in_order_with_one_line_summaries():
     res = runner.invoke(app, ["--help"], terminal_width=200)
-    listed = [
-        line.split()[1]
-        for line in res.output.splitlines()
-        if line.startswith("│ ") and len(line.split()) > 2 and line.split()[1] in _MainGroup.order
-    ]
+    lines = res.output.splitlines()
+    rows = [line.split(maxsplit=1) for line in lines[lines.index("Commands:") + 1 :]]
+    listed = [row[0] for row in rows if row and row[0] in _MainGroup.order]
     assert listed == list(_MainGroup.order)
+    summaries = {row[0]: row[1] for row in rows if len(row) == 2}
+    assert not any(s.endswith("...") for s in summaries.values())  # whole, not cut
     for path, cmd in COMMANDS.items():
         first = (cmd.help or "").strip().split("\n\n")[0]
         assert first and "\n" not in first, f"{' '.join(path)}: summary broken over lines"

@@ -48,10 +48,12 @@ def test_frf_writes_csv_and_png(tmp_path):
 
 def test_help_is_fast_and_imports_no_heavy_module():
     code = (
-        "import sys; from ridelab.cli.main import app;"
-        "heavy=[m for m in ('numpy','scipy','numba','matplotlib','pandas','xarray')"
-        " if m in sys.modules];"
+        "import sys; from ridelab.cli.main import app\n"
+        "try:\n    app(['--help'])\nexcept SystemExit:\n    pass\n"
+        "heavy=[m for m in ('numpy','scipy','numba','matplotlib','pandas','xarray','rich')"
+        " if m in sys.modules]\n"
         "print(heavy)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    assert out.stdout.strip().splitlines()[-1] == "[]"
+    assert "Commands:" in out.stdout  # the help itself was printed

@@ -16,6 +16,10 @@ from typer.core import TyperGroup
 
 from ridelab.errors import ParameterError, ParameterTypeError, RidelabError, ScenarioError
 
+#: help format of every command: click's plain text (Typer's rich/markdown help imports rich,
+#: which triples the start-up of ``ridelab --help``)
+HELP_MARKUP = None
+
 __all__ = [
     "RidelabGroup",
     "USER_ERRORS",
@@ -242,6 +246,8 @@ class RidelabGroup(TyperGroup):
         cmd = super().get_command(ctx, cmd_name)
         if cmd is not None:
             _hide_flag_types(cmd.get_params(ctx))
+            if not cmd.short_help and cmd.help:  # the whole summary line, not cut at 45 chars
+                cmd.short_help = cmd.help.strip().split("\n\n")[0]
         return cmd
 
     def get_params(self, ctx):

@@ -15,6 +15,7 @@ from pathlib import Path
 import typer
 
 from ridelab.cli._common import (
+    HELP_MARKUP,
     RidelabGroup,
     fail,
     guarded,
@@ -51,7 +52,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     cls=_MainGroup,
-    rich_markup_mode="markdown",
+    rich_markup_mode=HELP_MARKUP,
 )
 
 

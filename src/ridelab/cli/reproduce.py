@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import (
+    HELP_MARKUP,
     USER_ERRORS,
     RidelabGroup,
     describe_error,
@@ -118,7 +119,7 @@ def _reproduce_group(app: typer.Typer) -> typer.Typer:
         help="Re-create a seed paper's tables and figures.",
         no_args_is_help=True,
         cls=RidelabGroup,
-        rich_markup_mode="markdown",
+        rich_markup_mode=HELP_MARKUP,
     )
     app.add_typer(group, name="reproduce")
     return group

@@ -8,13 +8,13 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import RidelabGroup, guarded
+from ridelab.cli._common import HELP_MARKUP, RidelabGroup, guarded
 
 app = typer.Typer(
     help="Road profiles: synthesize an ISO 8608 road, or estimate the PSD and class of one.",
     no_args_is_help=True,
     cls=RidelabGroup,
-    rich_markup_mode="markdown",
+    rich_markup_mode=HELP_MARKUP,
 )
 
 
