@@ -1,5 +1,5 @@
 """Time-domain benchmarks. Ratios go to ``benchmark.extra_info`` and are printed; no timed
-asserts (pytest-benchmark).
+asserts (pytest-benchmark). Ratios come from interleaved rounds (``_timing.interleaved``).
 
 - the generated RK4 kernel against an RK4 hand-written in numba for the same model (the Bouc-Wen
   half car and the 2-DOF quarter car), same road samples, same stored states — target ≤ 1.1×;
@@ -25,6 +25,7 @@ import pytest
 from numba import njit
 
 import ridelab as rl
+from _timing import interleaved
 from ridelab.timedomain.excitation import sample_road
 
 SPEED, DURATION, DT = 20.0, 20.0, 1e-3
@@ -32,16 +33,6 @@ N_STEPS = int(round(DURATION / DT))
 HALF = rl.preset("seed000-calibrated-half-car", alpha=0.7)
 QUARTER = rl.preset("elantra-quarter-car")
 PROFILE = rl.road.synthesize(rl.road.iso8608("C"), length=500.0, dx=0.05, seed=1)
-
-
-def _best(fn, n=7):
-    fn()
-    times = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.min(times)), float(np.median(times))
 
 
 def _road(system):
@@ -195,8 +186,8 @@ def test_generated_kernel_vs_hand_written_numba_rk4(benchmark, case):
 
     np.testing.assert_allclose(gen(), run_hand(), rtol=1e-12, atol=1e-12)  # the same numbers
     benchmark.pedantic(gen, rounds=15, iterations=1, warmup_rounds=2)
-    t_gen = (benchmark.stats.stats.min, benchmark.stats.stats.median)
-    t_hand = _best(run_hand, 15)
+    t = interleaved({"generated": gen, "hand": run_hand}, rounds=25)
+    t_gen, t_hand = t["generated"], t["hand"]
     benchmark.extra_info.update(
         {
             "t_generated_min_s": t_gen[0],
@@ -228,8 +219,8 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
         return rl.simulate(model, PROFILE, speed=SPEED, duration=DURATION, dt=DT)
 
     benchmark.pedantic(call, rounds=9, iterations=1, warmup_rounds=2)
-    t_call = (benchmark.stats.stats.min, benchmark.stats.stats.median)
-    t_kernel = _best(kernel_alone, 9)
+    t = interleaved({"call": call, "kernel": kernel_alone}, rounds=25)
+    t_call, t_kernel = t["call"], t["kernel"]
     t0 = time.perf_counter()
     ref = rl.simulate(model, PROFILE, speed=SPEED, duration=DURATION, dt=DT,
                       method="scipy-RK45", rtol=1e-6, atol=1e-9)  # fmt: skip

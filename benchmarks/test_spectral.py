@@ -26,6 +26,7 @@ import time
 import numpy as np
 
 import ridelab as rl
+from _timing import interleaved
 from ridelab.spectral.pem import solve_resolvent
 from ridelab.spectral.response import pem_solve
 
@@ -134,14 +135,8 @@ def test_random_response_vs_bare_modal_pem(benchmark):
 
     np.testing.assert_allclose(call().variance, bare(), rtol=1e-10)
     benchmark.pedantic(call, rounds=30, iterations=1, warmup_rounds=3)
-    t_call = (benchmark.stats.stats.min, benchmark.stats.stats.median)
-    bare()
-    times = []
-    for _ in range(30):
-        t0 = time.perf_counter()
-        bare()
-        times.append(time.perf_counter() - t0)
-    t_bare = (min(times), float(np.median(times)))
+    t = interleaved({"call": call, "bare": bare}, rounds=50)
+    t_call, t_bare = t["call"], t["bare"]
     benchmark.extra_info.update(
         t_random_response_s=t_call[0], t_bare_modal_s=t_bare[0],
         call_over_bare_min=t_call[0] / t_bare[0], call_over_bare_median=t_call[1] / t_bare[1],

@@ -222,3 +222,47 @@ def test_a_grid_missing_the_response_band_warns(half_car, seed_road):
             half_car, seed_road, speed=20.0, f=np.geomspace(0.01, 400.0, 3000),
             outputs=["body_acc_front", "sws_front", "dtl_front"],
         )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("preset", "solver"),
+    [
+        ("seed000-calibrated-half-car", "auto"),
+        ("seed000-calibrated-half-car", "solve"),
+        ("granada-full-car", "auto"),
+    ],  # fmt: skip
+)
+def test_gram_covariance_equals_the_pseudo_responses_covariance(preset, solver):
+    """The equivalent linearization's covariances (Gram blocks of the modal responses, no
+    per-row pseudo-response) against the covariance of the rows' pseudo-responses."""
+    from ridelab.results.random import covariance_from_pseudo
+    from ridelab.spectral.response import PEMCovariance, pem_rows, road_pseudo_excitations
+
+    car = rl.preset(preset)
+    system = rl.assemble(car, speed=20.0)
+    lin = system.linear()
+    road = filtered_iso8608(2.56e-4, n_cut=0.01)
+    f = np.linspace(0.0, 40.0, 801)
+    U = road_pseudo_excitations(lin, road, f, 20.0)
+    names = [o.name for o in car.outputs if o.kind != "contact_force"]
+    C, D = lin.output_matrices(names)
+    rng = np.random.default_rng(3)  # extra rows of every kind of coefficient
+    C, D = (
+        np.vstack([C, rng.normal(size=(3, C.shape[1]))]),
+        np.vstack([D, rng.normal(size=(3, D.shape[1]))]),
+    )
+    ref = covariance_from_pseudo(pem_rows(lin, U, f, C, D, solver="solve").Y, f)
+    gram = PEMCovariance(U, f)
+    for _ in range(2):  # the reused buffers give the same answer again
+        cov = gram(lin, C, D, solver=solver)
+        scale = np.sqrt(np.outer(np.diag(ref), np.diag(ref)))
+        assert np.abs((cov - ref) / scale).max() < 1e-11
+
+
+def test_state_pseudo_responses_are_formed_on_demand(half_car, seed_road, f_std):
+    res = rl.random_response(half_car, seed_road, speed=20.0, f=f_std)
+    assert callable(res.state_pseudo)  # not formed by the call
+    ref = rl.random_response(half_car, seed_road, speed=20.0, f=f_std, solver="solve")
+    np.testing.assert_allclose(
+        res.state_cov, ref.state_cov, rtol=1e-8, atol=1e-12 * abs(ref.state_cov).max()
+    )

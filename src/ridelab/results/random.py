@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, ClassVar
@@ -102,8 +102,9 @@ class RandomResponse(Result):
         Model name.
     info : dict
         Method details (Padé order, filter description, road repr).
-    state_pseudo : ndarray, complex, shape (n_f, m, n_x), or None
-        Pseudo-responses of the states (PEM), from which :attr:`state_cov` is integrated.
+    state_pseudo : ndarray, complex, shape (n_f, m, n_x), callable, or None
+        Pseudo-responses of the states (PEM), from which :attr:`state_cov` is integrated, or
+        a function returning them (formed on first use: most results never need them).
     output_mean : ndarray, shape (n_out,)
         Mean of each output (deviation from static equilibrium), output unit: zero for a
         linear system on a zero-mean road; the mean response of asymmetric elements for an
@@ -126,7 +127,7 @@ class RandomResponse(Result):
     model_name: str = ""
     info: dict = field(default_factory=dict)
     output_mean: np.ndarray | None = None
-    state_pseudo: np.ndarray | None = field(default=None, repr=False)
+    state_pseudo: np.ndarray | Callable[[], np.ndarray] | None = field(default=None, repr=False)
     analysis: ClassVar[str] = "random_response"
 
     def __post_init__(self) -> None:
@@ -172,7 +173,8 @@ class RandomResponse(Result):
         if self.state_covariance is not None:
             C = np.array(self.state_covariance, dtype=float)
         elif self.state_pseudo is not None:
-            C = covariance_from_pseudo(self.state_pseudo, self.f)
+            sp = self.state_pseudo() if callable(self.state_pseudo) else self.state_pseudo
+            C = covariance_from_pseudo(sp, self.f)
         else:  # an AttributeError (None has no shape) before, now one that says why
             raise AttributeError("state_cov: the result has neither state_covariance nor "
                                  "state_pseudo")

@@ -29,15 +29,17 @@ import numpy as np
 from ridelab import validation as V
 from ridelab.errors import ConvergenceError, EquilibriumError
 from ridelab.model.assembly import LinearSystem
-from ridelab.model.elements.base import GaussianStats, Linearization
+from ridelab.model.elements.base import GaussianStats, Linearization, standard_gauss_hermite
 from ridelab.model.system import assemble
 from ridelab.model.vehicle import VehicleModel
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
-from ridelab.spectral.pem import SOLVERS, one_blas_thread
+from ridelab.spectral.pem import SOLVERS, modal_decomposition, one_blas_thread
 from ridelab.spectral.response import (
+    PEMCovariance,
     check_road,
+    check_stable,
     response_from_system,
     road_pseudo_excitations,
     road_speed,
@@ -57,8 +59,14 @@ def coefficient_change(
         sq_new = sq_diff = 0.0
         for n in names:
             a, b = getattr(new[n], g), getattr(old[n], g)
+            if isinstance(a, float) and isinstance(b, float):  # k, c, f0: no array overhead
+                sq_new += a * a
+                sq_diff += (a - b) * (a - b)
+                continue
             if np.shape(a) != np.shape(b):
                 return np.inf
+            if np.size(a) == 0:
+                continue
             a, b = np.asarray(a, float), np.asarray(b, float)
             sq_new += float(np.vdot(a, a))
             sq_diff += float(np.vdot(a - b, a - b))
@@ -82,11 +90,7 @@ def nonlinearity_index(element, stats: GaussianStats, speed: float, static: floa
     cov = np.asarray(stats.cov, float)
     n = min(mean.size, 4)
     mean, cov = mean[:n], cov[:n, :n]
-    t, w1 = np.polynomial.hermite_e.hermegauss(9)
-    w1 = w1 / w1.sum()
-    grids = np.meshgrid(*([t] * n), indexing="ij")
-    u = np.stack([g.ravel() for g in grids])
-    w = np.prod(np.meshgrid(*([w1] * n), indexing="ij"), axis=0).ravel()
+    u, w = standard_gauss_hermite(9, n)
     lam, vec = np.linalg.eigh(0.5 * (cov + cov.T))
     x = mean[:, None] + (vec * np.sqrt(np.clip(lam, 0.0, None))) @ u
     full = np.zeros((2 + element.n_states, x.shape[1]))
@@ -187,6 +191,22 @@ def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
             for k, col in enumerate(cols):
                 C[2 + j, 2 * n + col] += T[j, k]
     return C, D
+
+
+def _iteration_covariances(sys: LinearSystem, covariance, outputs, rows, solver):
+    """``(variance of the outputs, covariance of the element rows)`` of one iteration: one
+    :class:`~ridelab.spectral.response.PEMCovariance` of the outputs and every nonlinear
+    element's ``(δ, δ̇, z…)`` rows, no PSD formed. Raises :class:`EquilibriumError` when the
+    linear system is unstable."""
+    A, _ = sys.state_space()
+    modal = modal_decomposition(A) if A.size else None
+    check_stable(modal[0] if modal else np.zeros(0), sys.model.name)
+    Cy, Dy = sys.output_matrices(list(outputs))
+    C = np.vstack([Cy, *(r[0] for r in rows)])
+    D = np.vstack([Dy, *(r[1] for r in rows)])
+    cov = covariance(sys, C, D, solver=solver, modal=modal)
+    ny = len(outputs)
+    return np.clip(np.diag(cov)[:ny], 0.0, None), cov[ny:, ny:]
 
 
 def _on_one_blas_thread(fn):
@@ -315,6 +335,7 @@ def equivalent_linearization(
             coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
     K0 = sys0.K
     excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
+    covariance = PEMCovariance(excitations, f)
     mu_q = np.zeros(len(model.dof_names))
     lam = 1.0 if auto else float(relaxation)
     history: list[dict] = []
@@ -323,8 +344,7 @@ def equivalent_linearization(
     converged = False
     message = ""
     stats: dict[str, GaussianStats] = {}
-    res = None
-    sys = sys0
+    sys = solved = sys0
     for it in range(1, max_iter + 1):
         try:
             sys = system.linear(coeffs)
@@ -335,20 +355,8 @@ def equivalent_linearization(
                 rows.append((C, D))
                 spans[e.name] = slice(pos, pos + C.shape[0])
                 pos += C.shape[0]
-            extra = (
-                (np.vstack([r[0] for r in rows]), np.vstack([r[1] for r in rows])) if rows else None
-            )
-            res, cov = response_from_system(
-                sys,
-                road,
-                speed=speed,
-                f=f,
-                outputs=outputs,
-                solver=solver,
-                coherence=coherence,
-                extra_rows=extra,
-                excitations=excitations,
-            )
+            variance, cov = _iteration_covariances(sys, covariance, outputs, rows, solver)
+            solved = sys
         except EquilibriumError as exc:
             message = f"iteration {it}: the equivalent linear system is unstable ({exc})"
             if it == 1 or raise_on_failure:
@@ -361,7 +369,6 @@ def equivalent_linearization(
             converged, eps = True, 0.0
             history.append({"iteration": it, "epsilon": 0.0, "relaxation": lam})
             break
-        assert cov is not None  # the nonlinear elements' rows were given as extra_rows
         new: dict[str, Linearization] = dict(coeffs)
         entry: dict = {"iteration": it}
         for e in nonlinear:
@@ -388,8 +395,8 @@ def equivalent_linearization(
                 else:
                     for j, v in enumerate(val):
                         entry[f"{n}.{gname}[{j}]"] = float(v)
-        for o, r in res.rms.items():
-            entry[f"rms.{o}"] = r
+        for o, v in zip(outputs, variance.tolist(), strict=True):
+            entry[f"rms.{o}"] = float(np.sqrt(v))  # zero-mean iterate: RMS = std
         history.append(entry)
         if callback is not None:
             callback(entry)
@@ -422,7 +429,9 @@ def equivalent_linearization(
             "try relaxation=0.3, a larger max_iter, or check the road level "
             "(raise_on_failure=False returns the last iterate)"
         )
-    assert res is not None
+    # the full response (PSDs) once, of the last iterate that was solved
+    res = response_from_system(solved, road, speed=speed, f=f, outputs=outputs, solver=solver,
+                               coherence=coherence, excitations=excitations)  # fmt: skip
     res = dataclasses.replace(
         res, output_mean=_output_means(system, outputs, coeffs, nonlinear, mu_q)
     )

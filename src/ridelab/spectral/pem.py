@@ -41,6 +41,7 @@ __all__ = [
     "solve_resolvent",
     "resolvent_rows",
     "modal_decomposition",
+    "modal_basis",
     "SOLVERS",
     "MODAL_COND_LIMIT",
 ]
@@ -133,6 +134,18 @@ def modal_decomposition(A: np.ndarray):
     return lam, V, Vinv, cond
 
 
+def modal_basis(A: np.ndarray, solver: Solver, modal=None):
+    """``(λ, V, V⁻¹)`` of ``A`` when the modal path applies (``solver`` ``"modal"``, or
+    ``"auto"`` with ``cond(V) <= MODAL_COND_LIMIT``; ``V`` invertible), else None (then the
+    resolvent is solved directly). ``modal`` is a precomputed :func:`modal_decomposition`."""
+    if solver not in ("auto", "modal") or A.shape[0] == 0:
+        return None
+    lam, V, Vinv, cond = modal if modal is not None else modal_decomposition(A)
+    if Vinv is None or (solver == "auto" and cond > MODAL_COND_LIMIT):
+        return None
+    return lam, V, Vinv
+
+
 def resolvent_rows(A: np.ndarray, E: np.ndarray, w: np.ndarray, *, solver: Solver = "auto",
                    modal=None):  # fmt: skip
     """``X[r] = (i w[r] I − A)⁻¹ E[r]`` for every row r of ``E`` (shape (n_rows, n)): the
@@ -147,11 +160,11 @@ def resolvent_rows(A: np.ndarray, E: np.ndarray, w: np.ndarray, *, solver: Solve
     if n == 0:
         return np.zeros(E.shape, complex), "modal"
     with one_blas_thread():
-        if solver in ("auto", "modal"):
-            lam, V, Vinv, cond = modal if modal is not None else modal_decomposition(A)
-            if Vinv is not None and (solver == "modal" or cond <= MODAL_COND_LIMIT):
-                eta = (E @ Vinv.T) / (1j * w[:, None] - lam[None, :])
-                return eta @ V.T, "modal"
+        basis = modal_basis(A, solver, modal)
+        if basis is not None:
+            lam, V, Vinv = basis
+            eta = (E @ Vinv.T) / (1j * w[:, None] - lam[None, :])
+            return eta @ V.T, "modal"
         if solver == "loop":
             X = np.empty(E.shape, complex)
             eye = np.eye(n)

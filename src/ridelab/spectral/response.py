@@ -7,8 +7,8 @@ result.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -22,12 +22,14 @@ from ridelab.model.vehicle import VehicleModel
 from ridelab.results.random import (
     RandomResponse,
     covariance_from_pseudo,
+    trapezoid_weights,
     variance_from_pseudo,
 )
 from ridelab.road.inputs import input_spectral_matrix
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import (
     SOLVERS,
+    modal_basis,
     modal_decomposition,
     one_blas_thread,
     pseudo_excitations,
@@ -78,12 +80,17 @@ def check_stable(lam: np.ndarray, model_name: str) -> None:
 
 @dataclass(frozen=True)
 class PEMSolution:
-    """Raw PEM solution: pseudo-responses of outputs and states (internal), frequency-major
-    rows of the m pseudo-excitations."""
+    """Raw PEM solution: pseudo-responses of the outputs, frequency-major rows of the m
+    pseudo-excitations (internal); those of the states on demand (:attr:`X`)."""
 
     Y: np.ndarray  # (n_f, m, n_y)
-    X: np.ndarray  # (n_f, m, n_x)
     solver: str
+    states: Callable[[], np.ndarray] = field(repr=False)  # X, formed when asked for
+
+    @property
+    def X(self) -> np.ndarray:
+        """State pseudo-responses, shape (n_f, m, n_x)."""
+        return self.states()
 
 
 def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
@@ -102,20 +109,90 @@ def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coh
     return np.concatenate([P, 1j * w[:, None, None] * P], axis=2)
 
 
+def _modal_rows(A, B, rows, w, basis):
+    """Modal pseudo-responses ``η = (iω − λ)⁻¹ V⁻¹ B u`` of input rows ``u`` (x = V η)."""
+    lam, _, Vinv = basis
+    return (rows @ (Vinv @ B).T) / (1j * w[:, None] - lam[None, :])
+
+
 def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", modal=None):
-    """Pseudo-responses of outputs ``y = Cy x + Dy u`` and states to the input
-    pseudo-excitations ``U`` (n_f, m, n_u): every frequency's pseudo-excitations as rows of one
-    resolvent solve (:func:`~ridelab.spectral.pem.resolvent_rows`)."""
+    """Pseudo-responses of outputs ``y = Cy x + Dy u`` (and, on demand, of the states) to the
+    input pseudo-excitations ``U`` (n_f, m, n_u): every frequency's pseudo-excitations as rows
+    of one resolvent solve. On the modal path the outputs come from the modal responses
+    through ``Cy V`` directly (the states ``V η`` are formed only when asked for)."""
     A, B = sys.state_space()
     nf, m, nu = U.shape
     rows = U.reshape(nf * m, nu)
     w = np.repeat(2 * np.pi * np.asarray(f, float), m)
+    Y = np.empty((nf, m, Cy.shape[0]), complex)  # owned: results keep it without a copy
+    Yr = Y.reshape(nf * m, -1)
     with one_blas_thread():
-        X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
-        Y = np.empty((nf, m, Cy.shape[0]), complex)  # owned: results keep it without a copy
-        np.matmul(X, Cy.T, out=Y.reshape(nf * m, -1))
-        Y.reshape(nf * m, -1)[:] += rows @ Dy.T
-    return PEMSolution(Y=Y, X=X.reshape(nf, m, -1), solver=used)
+        basis = modal_basis(A, solver, modal)
+        if basis is not None:
+            eta, V = _modal_rows(A, B, rows, w, basis), basis[1]
+            np.matmul(eta, (Cy @ V).T, out=Yr)
+
+            def states() -> np.ndarray:
+                return (eta @ V.T).reshape(nf, m, -1)
+
+            used = "modal"
+        else:
+            X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
+            np.matmul(X, Cy.T, out=Yr)
+
+            def states() -> np.ndarray:
+                return X.reshape(nf, m, -1)
+
+        Yr += rows @ Dy.T
+    return PEMSolution(Y=Y, solver=used, states=states)
+
+
+class PEMCovariance:
+    """Covariances ``∫ Re G df`` (trapezoidal on ``f``) of rows ``y = C x + D u`` of linear
+    systems driven by fixed pseudo-excitations ``U`` (n_f, m, n_u): what every iteration of an
+    equivalent linearization asks for.
+
+    On the modal path no pseudo-response of a row is formed: with the modal responses ``η``
+    and the inputs ``u`` of every frequency row weighted by the square roots of the
+    trapezoidal weights, the Gram blocks ``ηᴴη``, ``ηᴴu``, ``uᴴu`` (size ``n_x``, ``n_u``) give
+    every covariance as ``Re(M̄ Z^H Z Mᵀ)`` with ``Z = [η, u]``, ``M = [C V, D]``: the cost no
+    longer grows with the number of rows, the input blocks are formed once and the
+    frequency-row buffers are reused. Otherwise (a solver other than the modal one, or an
+    ill-conditioned eigenbasis) the rows come from :func:`pem_rows`.
+    """
+
+    def __init__(self, U: np.ndarray, f) -> None:
+        nf, m, nu = U.shape
+        self.U, self.f = U, np.asarray(f, float)
+        self._iw = np.repeat(2j * np.pi * self.f, m)
+        sw = np.repeat(np.sqrt(trapezoid_weights(self.f)), m)
+        self._uw = U.reshape(nf * m, nu) * sw[:, None]
+        self._huu = (self._uw.conj().T @ self._uw).real  # D is real: Re(D uᴴu Dᵀ) = D Re(uᴴu) Dᵀ
+        self._eta = self._den = self._eta_c = np.empty((0, 0), complex)
+
+    def __call__(self, sys: LinearSystem, C, D, *, solver="auto", modal=None) -> np.ndarray:
+        """Covariance of the rows ``(C, D)`` of ``sys``, shape (n_y, n_y)."""
+        A, B = sys.state_space()
+        with one_blas_thread():
+            basis = modal_basis(A, solver, modal)
+            if basis is None:
+                Y = pem_rows(sys, self.U, self.f, C, D, solver=solver).Y
+                return covariance_from_pseudo(Y, self.f)
+            lam, V, Vinv = basis
+            if self._eta.shape[1] != lam.size:  # buffers of the frequency rows, reused
+                self._eta = np.empty((self._uw.shape[0], lam.size), complex)
+                self._den = np.empty_like(self._eta)
+                self._eta_c = np.empty_like(self._eta)
+            eta, den = self._eta, self._den
+            np.subtract(self._iw[:, None], lam[None, :], out=den)
+            np.matmul(self._uw, (Vinv @ B).T, out=eta)
+            np.divide(eta, den, out=eta)  # weighted modal responses
+            eta_h = np.conjugate(eta, out=self._eta_c).T
+            Mc = (C @ V).conj()
+            states = (Mc @ (eta_h @ eta) @ Mc.conj().T).real
+            cross = (Mc @ (eta_h @ self._uw) @ D.T).real  # its transpose is the other cross term
+            cov = states + 2.0 * cross + D @ self._huu @ D.T
+        return 0.5 * (cov + cov.T)
 
 
 def pem_solve(
@@ -172,45 +249,37 @@ def response_from_system(
     pade_order: int | None = None,
     pade_sections: int | None = None,
     n_cut: float | None = None,
-    extra_rows: tuple[np.ndarray, np.ndarray] | None = None,
     excitations: np.ndarray | None = None,
-) -> tuple[RandomResponse, np.ndarray | None]:
+) -> RandomResponse:
     """Random response of an assembled linear system (shared by PEM, Lyapunov and EL).
 
-    Returns the result and, when ``extra_rows = (Ce, De)`` is given, the covariance of those
-    extra output rows (used by the equivalent linearization). ``excitations`` are
-    precomputed :func:`road_pseudo_excitations` (the same for every iteration of an
-    equivalent linearization).
+    ``excitations`` are precomputed :func:`road_pseudo_excitations` (an equivalent
+    linearization forms them once for all its iterations).
     """
     with one_blas_thread():  # small dense matrices: one BLAS thread is fastest (and safe)
         return _response_from_system(
             sys, road, speed=speed, f=f, outputs=outputs, method=method, solver=solver,
             coherence=coherence, pade_order=pade_order, pade_sections=pade_sections,
-            n_cut=n_cut, extra_rows=extra_rows, excitations=excitations,
+            n_cut=n_cut, excitations=excitations,
         )  # fmt: skip
 
 
 def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coherence,
-                          pade_order, pade_sections, n_cut, extra_rows, excitations):  # fmt: skip
+                          pade_order, pade_sections, n_cut, excitations):  # fmt: skip
     model = sys.model
     A, _ = sys.state_space()
     modal = modal_decomposition(A) if A.size else None
     check_stable(modal[0] if modal else np.zeros(0), model.name)
     Cy, Dy = sys.output_matrices(list(outputs))
-    ny = len(outputs)
-    if extra_rows is not None:
-        Cy = np.vstack([Cy, extra_rows[0]])
-        Dy = np.vstack([Dy, extra_rows[1]])
     info: dict = {"road": repr(road)}
     if method == "pem":
         if excitations is None:
             excitations = road_pseudo_excitations(sys, road, f, speed, coherence)
         sol = pem_rows(sys, excitations, f, Cy, Dy, solver=solver, modal=modal)
-        pseudo = sol.Y if sol.Y.shape[2] == ny else np.ascontiguousarray(sol.Y[:, :, :ny])
+        pseudo = sol.Y
         variance = variance_from_pseudo(pseudo, f)
-        extra_cov = covariance_from_pseudo(sol.Y[:, :, ny:], f) if extra_rows else None
         # the output and state covariances are integrated on first use
-        out_cov, state_cov, state_pseudo = None, None, sol.X
+        out_cov, state_cov, state_pseudo = None, None, sol.states
         used = sol.solver
     elif method == "lyapunov":
         from ridelab.spectral.lyapunov import augmented_system
@@ -227,20 +296,17 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
             pade_sections=pade_sections,
             n_cut=n_cut,
         )
-        names = list(outputs) + [f"element row {i}" for i in range(Cy.shape[0] - ny)]
-        Ca = aug.output_matrices(Cy, Dy, names)
+        Ca = aug.output_matrices(Cy, Dy, list(outputs))
         P = aug.covariance()
-        cov_all = Ca @ P @ Ca.T
-        out_cov = cov_all[:ny, :ny]
+        out_cov = Ca @ P @ Ca.T
         variance = np.clip(np.diag(out_cov).copy(), 0.0, None)
-        extra_cov = cov_all[ny:, ny:] if extra_rows else None
         nx = aug.n_vehicle
         state_cov, state_pseudo = P[:nx, :nx], None
         # PSDs of the approximated system: the filter and Padé responses as pseudo-excitations
         Pw = np.swapaxes(aug.input_pseudo_excitations(f), 1, 2)  # (n_f, m, n_r)
         w = 2 * np.pi * f
         U = np.concatenate([Pw, 1j * w[:, None, None] * Pw], axis=2)
-        pseudo = pem_rows(sys, U, f, Cy[:ny], Dy[:ny], solver=solver, modal=modal).Y
+        pseudo = pem_rows(sys, U, f, Cy, Dy, solver=solver, modal=modal).Y
         used = "lyapunov"
         info.update(
             pade_order=aug.pade_order, pade_sections=aug.pade_sections, filter=aug.description
@@ -265,7 +331,7 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         model_name=model.name,
         info=info,
     )
-    return res, extra_cov
+    return res
 
 
 def random_response(
@@ -365,7 +431,7 @@ def random_response(
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
     sys = system.linear(coefficients)
-    res, _ = response_from_system(
+    res = response_from_system(
         sys,
         road,
         speed=speed,

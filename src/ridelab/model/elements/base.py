@@ -133,14 +133,15 @@ class GaussianStats:
         return np.sqrt(np.clip(np.diag(self.cov), 0.0, None))
 
 
-@functools.lru_cache(maxsize=8)
-def _standard_nodes_2d(order: int) -> tuple[np.ndarray, np.ndarray]:
+@functools.lru_cache(maxsize=16)
+def standard_gauss_hermite(order: int, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """The tensor Gauss–Hermite rule of a standard normal vector in ``dim`` dimensions
+    (cached, read-only): nodes of shape (dim, order**dim) and weights summing to 1."""
     t, wt = np.polynomial.hermite_e.hermegauss(order)
     wt = wt / wt.sum()
-    u1, u2 = np.meshgrid(t, t, indexing="ij")
-    pts = np.stack([u1.ravel(), u2.ravel()])
+    pts = np.stack([g.ravel() for g in np.meshgrid(*([t] * dim), indexing="ij")])
+    w = np.prod(np.meshgrid(*([wt] * dim), indexing="ij"), axis=0).ravel()
     pts.setflags(write=False)
-    w = np.outer(wt, wt).ravel()
     w.setflags(write=False)
     return pts, w
 
@@ -153,7 +154,7 @@ def gauss_hermite_2d(mean: np.ndarray, cov: np.ndarray, order: int = 24):
     x1, x2, w : ndarray
         Flattened node coordinates and weights summing to 1.
     """
-    pts, w = _standard_nodes_2d(order)
+    pts, w = standard_gauss_hermite(order, 2)
     cov = np.asarray(cov, float) + 1e-300 * np.eye(2)
     # eigen-factor tolerates a singular covariance (e.g. a zero-velocity state)
     lam, vec = np.linalg.eigh(cov)

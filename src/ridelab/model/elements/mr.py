@@ -12,6 +12,7 @@ from ridelab.model.elements.base import (
     GaussianStats,
     Linearization,
     covariance_condition,
+    standard_gauss_hermite,
 )
 from ridelab.model.params import param
 
@@ -189,11 +190,7 @@ class SpencerMRDamper(SpencerParameters):
         cov = np.asarray(stats.cov, float)
         if covariance_condition(cov) > 1e10:
             return self.tangent(mean[0], mean[1], mean[2:])
-        t, w1 = np.polynomial.hermite_e.hermegauss(7)
-        w1 = w1 / w1.sum()
-        grids = np.meshgrid(*([t] * 4), indexing="ij")
-        u = np.stack([g.ravel() for g in grids])
-        w = np.prod(np.meshgrid(*([w1] * 4), indexing="ij"), axis=0).ravel()
+        u, w = standard_gauss_hermite(7, 4)
         L = np.linalg.cholesky(cov)
         x = mean[:, None] + L @ u
         f = self.force(x[0], x[1], x[2:].T)
