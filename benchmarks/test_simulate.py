@@ -287,6 +287,8 @@ m = VehicleModel(
 bump = rl.road.bump(0.02, start=0.1, duration=0.1)
 import numba
 numba.njit(lambda x: x + 1)(1)  # numba's own start-up (its typing registries), once a process
+import ridelab.timedomain  # ridelab's lazily imported modules (compiled from source where
+                           # PYTHONDONTWRITEBYTECODE is set), once a process: not the kernel
 system = rl.assemble(m, speed=10.0)
 system.highest_rate()
 t1 = time.perf_counter()
