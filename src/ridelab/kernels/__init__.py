@@ -192,7 +192,7 @@ class Kernel:
         return int(status), int(k), X, Y, F, RO, xlast
 
     def ensemble(self, x0, dt, n_steps, keep_from, Z, road, *, outputs=None, weighting=None,
-                 weighted=(), limit=1e3):  # fmt: skip
+                 weighted=(), limit=1e3, out=None):  # fmt: skip
         """RK4 over many road-profile realizations in parallel, the road read from each
         realization's profiles ``Z`` (n_real, n_tracks, n_x) on the grid of ``road`` (a
         :class:`ProfileRoad` giving grid, start, speed, offsets and tracks).
@@ -206,10 +206,17 @@ class Kernel:
             Per realization and output: mean, mean square, and the mean square after the
             weighting filter ``weighting`` (SOS, shape (n_sec, 6)) for the output indices in
             ``weighted`` (NaN for the others).
+
+        ``out`` is an optional buffer of at least ``n_real`` rows of ``Y``'s shape, reused by
+        a caller that runs many chunks (fresh pages of a large array cost about as much to
+        fault in as the outputs cost to compute); ``Y`` is then a view of it.
         """
         co = self.outputs(outputs)
         m = Z.shape[0]
-        Y = np.empty((m, len(co.names), n_steps + 1 - keep_from))
+        shape = (m, len(co.names), n_steps + 1 - keep_from)
+        Y = np.empty(shape) if out is None else out[:m]
+        if Y.shape != shape or not Y.flags.c_contiguous:
+            raise ValueError(f"Kernel.ensemble: out holds {out.shape}, expected {shape}")
         stats = np.empty((m, len(co.names), 3))
         status = np.zeros(m, dtype=np.int64)
         failed = np.zeros(m, dtype=np.int64)

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable, Sequence
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -102,7 +104,8 @@ def monte_carlo(
     confidence : float
         Level of the confidence intervals, in (0, 1).
     chunk : int, optional
-        Realizations generated and integrated together (memory bound; default 4 per thread).
+        Realizations generated, integrated and transformed together by one thread (memory
+        bound; default 4); the threads run chunks side by side.
     coherence : float or callable, optional
         Left/right coherence for models with two tracks (as ``rl.road.synthesize_tracks``).
     divergence_limit : float
@@ -126,10 +129,10 @@ def monte_carlo(
     Notes
     -----
     Each realization is one profile from ``rl.road.synthesize`` (IFFT, random phases; one
-    batched inverse FFT per chunk on every thread) long enough for the run, read by every
-    wheel at its delay inside the compiled RK4; realizations run in a numba ``prange`` loop
-    that also accumulates each output's mean, mean square and ISO-weighted mean square, one
-    chunk of roads at a time, and the Welch PSDs use every thread too. Statistics of
+    batched inverse FFT per chunk) long enough for the run, read by every wheel at its delay
+    inside the compiled RK4, which also accumulates each output's mean, mean square and
+    ISO-weighted mean square; every thread takes whole chunks from their roads to their Welch
+    PSDs, so no serial phase stands between the parallel ones. Statistics of
     the kept record ``t >= discard``: the mean square ``MS_i`` of each realization; the
     ensemble RMS is ``sqrt(mean MS_i)`` and its interval ``sqrt(mean MS ± t_q·s/√n)`` with
     ``s`` the sample standard deviation of ``MS_i`` and ``t_q`` the Student quantile at
@@ -191,8 +194,9 @@ def monte_carlo(
     length = n_samples * dx  # FFT-friendly size
     two_tracks = bool(np.any(system.tracks != 0))
     threads = _threads()
-    chunk = _count("chunk", chunk) if chunk is not None else 4 * threads
-    _check_cost(n, n_steps, n_samples, len(outputs), n_keep, chunk, system, force, dx=dx)
+    chunk = _count("chunk", chunk) if chunk is not None else DEFAULT_CHUNK
+    _check_cost(n, n_steps, n_samples, len(outputs), n_keep, min(chunk, n) * threads, system,
+                force, dx=dx)  # fmt: skip
     children = seq.spawn(n)
     fs = 1.0 / dt
     acc = [
@@ -208,40 +212,48 @@ def monte_carlo(
         offsets=np.ascontiguousarray(system.offsets, dtype=float),
         tracks=np.asarray(system.tracks, dtype=np.int64),
     )
+    x0 = system.initial_state()
+    local = threading.local()  # each thread's output buffer, reused by its chunks
+
+    def run_chunk(c0: int):
+        """One chunk from its seeds to its PSD sums, on the calling thread alone."""
+        idx = range(c0, min(n, c0 + chunk))
+        with _one_numba_thread():
+            Z = synthesize_many(road, length, dx, [children[i] for i in idx],
+                                two_tracks=two_tracks, coherence=coherence)  # fmt: skip
+            if getattr(local, "Y", None) is None:
+                local.Y = np.empty((min(chunk, n), len(outputs), n_keep))
+            status, failed, Y, st = system.kernel.ensemble(
+                x0, dt, n_steps, keep_from, Z, grid, outputs=outputs, weighting=sos,
+                weighted=acc, limit=float(divergence_limit), out=local.Y,
+            )  # fmt: skip
+            good_k = status == 0
+            f, p = welch(Y if good_k.all() else Y[good_k], fs, nper)  # (m, n_out, n_f)
+        return idx, status, failed, st, f, p.sum(axis=0), (p * p).sum(axis=0)
+
     stats_all = np.zeros((n, len(outputs), 3))
     ok = np.ones(n, dtype=bool)
     psd_sum: np.ndarray | None = None
     psd_sq: np.ndarray | None = None
     f = np.zeros(0)
-    x0 = system.initial_state()
-    for c0 in range(0, n, chunk):
-        idx = range(c0, min(n, c0 + chunk))
-        seeds = [children[i] for i in idx]
-        Z = synthesize_many(
-            road, length, dx, seeds, two_tracks=two_tracks, coherence=coherence, workers=threads
-        )
-        status, failed, Y, st = system.kernel.ensemble(
-            x0, dt, n_steps, keep_from, Z, grid, outputs=outputs, weighting=sos,
-            weighted=acc, limit=float(divergence_limit),
-        )  # fmt: skip
-        for k, i in enumerate(idx):
-            if status[k] != 0:
-                if raise_on_failure:
-                    err = failure(system, int(status[k]), (failed[k] + 1) * dt,
-                                  np.full(system.n_x, np.nan), "monte_carlo rk4",
-                                  divergence_limit)  # fmt: skip
-                    raise type(err)(f"realization {i}: {err}") from None
-                ok[i] = False
-        good_k = np.array([ok[i] for i in idx])
-        stats_all[c0 : c0 + len(idx)] = st
-        f, p = welch(Y if good_k.all() else Y[good_k], fs, nper, workers=threads)  # (m, n_out, n_f)
-        if psd_sum is None:
-            psd_sum = np.zeros(p.shape[1:])
-            psd_sq = np.zeros(p.shape[1:])
-        psd_sum += p.sum(axis=0)
-        psd_sq += (p * p).sum(axis=0)
-        if progress is not None:
-            progress(min(n, c0 + chunk), n)
+    # chunks run side by side, each on one thread from its road to its PSD (no serial phase
+    # between them); they are summed in chunk order, so results do not depend on the threads
+    with _ordered_map(run_chunk, range(0, n, chunk), threads) as results:
+        for idx, status, failed, st, f_chunk, p_sum, p_sq in results:
+            f = f_chunk
+            for k, i in enumerate(idx):
+                if status[k] != 0:
+                    if raise_on_failure:
+                        err = failure(system, int(status[k]), (failed[k] + 1) * dt,
+                                      np.full(system.n_x, np.nan), "monte_carlo rk4",
+                                      divergence_limit)  # fmt: skip
+                        raise type(err)(f"realization {i}: {err}") from None
+                    ok[i] = False
+            stats_all[idx.start : idx.stop] = st
+            psd_sum = p_sum if psd_sum is None else psd_sum + p_sum
+            psd_sq = p_sq if psd_sq is None else psd_sq + p_sq
+            if progress is not None:
+                progress(idx.stop, n)
     good = int(ok.sum())
     if good < 2:
         raise DivergenceError(
@@ -321,14 +333,26 @@ def welch(y: np.ndarray, fs: float, nperseg: int, *, workers: int = 1):
     step = nperseg - nperseg // 2
     n_seg = (n - nperseg) // step + 1
     win = signal.get_window("hann", nperseg)
+    scale = 1.0 / (fs * float(win @ win))
     records = np.ascontiguousarray(y.reshape(-1, n))
-    seg = np.empty((records.shape[0], n_seg, nperseg))
-    detrended_segments(records, nperseg, step, win, seg)
-    spec = fft.rfft(seg, axis=-1, workers=workers, overwrite_x=True)
-    p = np.empty((records.shape[0], spec.shape[-1]))
-    mean_power(spec, 1.0 / (fs * float(win @ win)), p)
+    n_rec = records.shape[0]
+    p = np.empty((n_rec, nperseg // 2 + 1))
+    # blocks of records whose segments stay in cache (~1 MB), one reused buffer: a batch of
+    # all records at once spends as long faulting in fresh pages as transforming them
+    block = max(workers, min(n_rec, WELCH_BLOCK_BYTES // (8 * n_seg * nperseg)))
+    seg = np.empty((min(block, n_rec), n_seg, nperseg))
+    for r0 in range(0, n_rec, block):
+        r1 = min(n_rec, r0 + block)
+        s = seg[: r1 - r0]
+        detrended_segments(records[r0:r1], nperseg, step, win, s)
+        spec = fft.rfft(s, axis=-1, workers=workers)
+        mean_power(spec, scale, p[r0:r1])
     p[:, 1 : (nperseg + 1) // 2] *= 2.0  # one-sided: DC (and Nyquist for even n) once
     return fft.rfftfreq(nperseg, 1.0 / fs), p.reshape(*lead, -1)
+
+
+#: segment bytes :func:`welch` transforms at once
+WELCH_BLOCK_BYTES = 2**20
 
 
 #: the largest work a call does without ``force=True``: profile samples per realization,
@@ -372,3 +396,52 @@ def _threads() -> int:
     import numba
 
     return int(numba.get_num_threads())
+
+
+#: realizations of one chunk (one thread's unit of work) when ``chunk`` is not given
+DEFAULT_CHUNK = 4
+
+
+@contextmanager
+def _one_numba_thread():
+    """Run the compiled kernels called inside on the calling thread alone (numba's thread
+    count is per thread): the chunks are what runs in parallel."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+@contextmanager
+def _ordered_map(fn, items, threads: int):
+    """``fn`` over ``items`` on ``threads`` threads (in this thread when 1), results in the
+    order of ``items``, at most two per thread in flight; leaving the block early (an
+    exception, an interrupt) cancels what has not started."""
+    if threads <= 1:
+        yield map(fn, items)
+        return
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+
+    pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="ridelab-mc")
+    pending: deque = deque()
+
+    def results():
+        it = iter(items)
+        for item in it:
+            pending.append(pool.submit(fn, item))
+            if len(pending) >= 2 * threads:
+                yield pending.popleft().result()
+        while pending:
+            yield pending.popleft().result()
+
+    try:
+        yield results()
+    finally:
+        for fut in pending:
+            fut.cancel()
+        pool.shutdown(wait=True)
