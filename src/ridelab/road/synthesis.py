@@ -326,20 +326,19 @@ def synthesize_many(
     """
     from scipy import fft
 
+    from ridelab.kernels.spectra import add_harmonics
+
     length, dx, n_samples = _check(road, length, dx)
     length = n_samples * dx
     k, n, a = harmonic_grid(road, length)
     rho = np.sqrt(_coherence_values(coherence, n)) if two_tracks else None
     n_tr = 2 if two_tracks else 1
     spec = np.zeros((len(seeds), n_tr, n_samples // 2 + 1), dtype=complex)
-    nyquist = n_samples % 2 == 0 and k.size and k[-1] == n_samples // 2
+    nyquist = bool(n_samples % 2 == 0 and k.size and k[-1] == n_samples // 2)
+    bins = np.ascontiguousarray(k, dtype=np.int64)
 
     def put(i, t, amp, theta):  # the spectrum of _ifft, accumulated (the IFFT is linear)
-        c = -1j * amp * np.exp(1j * theta)
-        v = 0.5 * n_samples * c
-        if nyquist:
-            v[-1] = n_samples * c[-1].real
-        spec[i, t, k] += v
+        add_harmonics(spec[i, t], bins, 0.5 * n_samples * amp, theta, nyquist)
 
     for i, seed in enumerate(seeds):
         rng = _rng(seed)
