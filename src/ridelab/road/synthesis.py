@@ -326,7 +326,7 @@ def synthesize_many(
     """
     from scipy import fft
 
-    from ridelab.kernels.spectra import add_harmonics
+    from ridelab.road._harmonics import add_harmonics
 
     length, dx, n_samples = _check(road, length, dx)
     length = n_samples * dx
