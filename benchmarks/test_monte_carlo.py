@@ -6,7 +6,8 @@ timed asserts.
   the hand-written RK4 of the Bouc–Wen half car with the road interpolated in the loop, the
   mean square accumulated in the loop — target ≤ 1.5×. The hand version followed by
   ``scipy.signal.welch`` (the PSDs ``monte_carlo`` also returns) is reported beside it;
-- all outputs against one output — target ≤ 1.3×;
+- all outputs against one output — target ≤ 1.3× — with every output's Welch PSD (the
+  default) and with the PSD of one output only (``psd_outputs``: the statistics of all);
 - two threads against one on an idle machine — target ≥ 1.8× (``numba.set_num_threads``; the
   ratio only means something when both cores are free: the CPU time per wall second is
   recorded beside it).
@@ -122,9 +123,10 @@ def _hand(with_psd: bool):
     return run
 
 
-def _call(outputs):
+def _call(outputs, psd_outputs=None):
     return lambda: rl.monte_carlo(CAR, ROAD, speed=SPEED, n=N, duration=DURATION, dt=DT,
-                                  seed=SEED, outputs=outputs, discard=DISCARD)  # fmt: skip
+                                  seed=SEED, outputs=outputs, discard=DISCARD,
+                                  psd_outputs=psd_outputs)  # fmt: skip
 
 
 def _timed(fn, rounds):
@@ -148,6 +150,7 @@ def test_monte_carlo_vs_hand_numba_ensemble(benchmark):
     t_hand = _timed(hand, 3)
     t_hand_psd = _timed(hand_psd, 3)
     t_all = _timed(_call(None), 3)
+    t_all_one_psd = _timed(_call(None, [OUTPUT]), 3)
     info = {
         "t_call_min_s": t_call[0],
         "t_call_median_s": t_call[1],
@@ -158,6 +161,8 @@ def test_monte_carlo_vs_hand_numba_ensemble(benchmark):
         "call_over_hand_median": t_call[1] / t_hand[1],
         "call_over_hand_with_welch_min": t_call[0] / t_hand_psd[0],
         "all_outputs_over_one_min": t_all[0] / t_call[0],
+        "t_all_outputs_one_psd_min_s": t_all_one_psd[0],
+        "all_outputs_one_psd_over_one_min": t_all_one_psd[0] / t_call[0],
         "threads": numba.get_num_threads(),
     }
     benchmark.extra_info.update(info)
@@ -167,7 +172,9 @@ def test_monte_carlo_vs_hand_numba_ensemble(benchmark):
         f"{info['call_over_hand_min']:.2f}x (target <= 1.5x); hand + scipy welch "
         f"{t_hand_psd[0]:.3f} s: {info['call_over_hand_with_welch_min']:.2f}x; all "
         f"{len(rl.assemble(CAR, speed=SPEED).outputs())} outputs "
-        f"{t_all[0]:.3f} s: {info['all_outputs_over_one_min']:.2f}x one (target <= 1.3x)"
+        f"{t_all[0]:.3f} s: {info['all_outputs_over_one_min']:.2f}x one (target <= 1.3x); all "
+        f"outputs with one PSD {t_all_one_psd[0]:.3f} s: "
+        f"{info['all_outputs_one_psd_over_one_min']:.2f}x"
     )
 
 

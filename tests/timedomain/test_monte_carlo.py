@@ -140,3 +140,30 @@ def test_requests_that_would_take_hours_are_refused_with_the_estimate(kw, match)
     with pytest.raises(rl.errors.ParameterError, match=match) as err:
         rl.monte_carlo(car, rl.road.iso8608("C"), **args)
     assert "pass force=True" in str(err.value)
+
+
+def test_psds_only_of_the_outputs_asked_for(ensemble):
+    car, road, full = ensemble
+    kw = dict(speed=V, n=40, duration=16.0, dt=2e-3, seed=11, outputs=OUTS)
+    part = rl.monte_carlo(car, road, psd_outputs=["sws", "body_acc"], **kw)
+    assert list(part.psd) == ["body_acc", "sws"]  # in the order of the outputs
+    assert part.rms == full.rms and part.rms_ci == full.rms_ci  # statistics untouched
+    for o in part.psd:
+        np.testing.assert_array_equal(part.psd[o], full.psd[o])
+        np.testing.assert_array_equal(part.psd_ci[o], full.psd_ci[o])
+    assert set(part.to_xarray().data_vars) == {"body_acc", "body_acc.lo", "body_acc.hi", "sws",
+                                               "sws.lo", "sws.hi"}  # fmt: skip
+    with pytest.raises(rl.errors.UnknownOutputError, match="no ensemble PSD of dtl"):
+        part.plot(["dtl"])
+    none = rl.monte_carlo(car, road, psd_outputs=[], **kw)
+    assert dict(none.psd) == {} and none.rms == full.rms
+    with pytest.raises(rl.errors.ParameterError, match="psd_outputs"):
+        rl.monte_carlo(car, road, psd_outputs=["wheel_disp"], **(kw | {"outputs": ["sws"]}))
+
+
+def test_welch_of_no_records_is_empty_not_an_error():
+    """A chunk whose realizations all diverged (raise_on_failure=False) has no records."""
+    from ridelab.timedomain.ensemble import welch
+
+    f, p = welch(np.zeros((0, 3, 400)), 100.0, 64)
+    assert f.shape == (33,) and p.shape == (0, 3, 33)

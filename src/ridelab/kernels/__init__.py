@@ -192,7 +192,7 @@ class Kernel:
         return int(status), int(k), X, Y, F, RO, xlast
 
     def ensemble(self, x0, dt, n_steps, keep_from, Z, road, *, outputs=None, weighting=None,
-                 weighted=(), limit=1e3, out=None):  # fmt: skip
+                 weighted=(), keep=None, limit=1e3, out=None):  # fmt: skip
         """RK4 over many road-profile realizations in parallel, the road read from each
         realization's profiles ``Z`` (n_real, n_tracks, n_x) on the grid of ``road`` (a
         :class:`ProfileRoad` giving grid, start, speed, offsets and tracks).
@@ -200,8 +200,9 @@ class Kernel:
         Returns
         -------
         status, failed : ndarray of int, shape (n_real,)
-        Y : ndarray, shape (n_real, n_out, n_steps + 1 − keep_from)
-            Outputs of the kept steps.
+        Y : ndarray, shape (n_real, n_kept_outputs, n_steps + 1 − keep_from)
+            Histories of the kept steps of the outputs with indices ``keep`` (default all;
+            the statistics cover every output either way).
         stats : ndarray, shape (n_real, n_out, 3)
             Per realization and output: mean, mean square, and the mean square after the
             weighting filter ``weighting`` (SOS, shape (n_sec, 6)) for the output indices in
@@ -213,7 +214,9 @@ class Kernel:
         """
         co = self.outputs(outputs)
         m = Z.shape[0]
-        shape = (m, len(co.names), n_steps + 1 - keep_from)
+        keep = np.arange(len(co.names)) if keep is None else keep
+        keep = np.ascontiguousarray(keep, dtype=np.int64)
+        shape = (m, keep.size, n_steps + 1 - keep_from)
         Y = np.empty(shape) if out is None else out[:m]
         if Y.shape != shape or not Y.flags.c_contiguous:
             raise ValueError(f"Kernel.ensemble: out holds {out.shape}, expected {shape}")
@@ -226,8 +229,8 @@ class Kernel:
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(keep_from),
             np.ascontiguousarray(Z, float), road.x0, road.dx, road.start, road.speed,
             road.offsets, road.tracks, self.pv, self.no_load, float(limit), qs, fs,
-            co.Sp, co.Si, co.Sv, co.y0, sos, np.asarray(weighted, dtype=np.int64), Y, stats,
-            status, failed,
+            co.Sp, co.Si, co.Sv, co.y0, sos, np.asarray(weighted, dtype=np.int64), keep, Y,
+            stats, status, failed,
         )  # fmt: skip
         return status, failed, Y, stats
 

@@ -243,17 +243,21 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, px0, pdx, start, speed, off, trk
 
 
 @njit(inline="always", **_JIT)
-def save_stats(x, kk, f, r, rd, row, qs, fs, Sp, Si, Sv, y0, sig, Y, W_sos, w_out, ZI, ACC):
-    """Outputs of a kept step into Y[:, row] and the running sums ACC[o] = (Σy, Σy², Σy_w²)
-    with y_w the output filtered by the ISO weighting W_sos (second-order sections,
-    transposed direct form II as scipy.signal.sosfilt, states ZI[i]) for the outputs w_out."""
-    outputs_at(x, kk, 0, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, Y, row)
-    for o in range(Y.shape[0]):
-        y = Y[o, row]
+def save_stats(x, kk, f, r, rd, row, qs, fs, Sp, Si, Sv, y0, sig, YV, Ym, keep, W_sos, w_out, ZI,
+               ACC):
+    """Outputs of a kept step into YV[:, 0] (all of them) and Ym[:, row] (the outputs keep),
+    and the running sums ACC[o] = (Σy, Σy², Σy_w²) with y_w the output filtered by the ISO
+    weighting W_sos (second-order sections, transposed direct form II as
+    scipy.signal.sosfilt, states ZI[i]) for the outputs w_out."""
+    outputs_at(x, kk, 0, f, r, rd, qs, fs, Sp, Si, Sv, y0, sig, YV, 0)
+    for o in range(YV.shape[0]):
+        y = YV[o, 0]
         ACC[o, 0] += y
         ACC[o, 1] += y * y
+    for s in range(keep.shape[0]):
+        Ym[s, row] = YV[keep[s], 0]
     for i in range(w_out.shape[0]):
-        v = Y[w_out[i], row]
+        v = YV[w_out[i], 0]
         for q in range(W_sos.shape[0]):
             yq = W_sos[q, 0] * v + ZI[i, q, 0]
             ZI[i, q, 0] = W_sos[q, 1] * v - W_sos[q, 4] * yq + ZI[i, q, 1]
@@ -264,14 +268,17 @@ def save_stats(x, kk, f, r, rd, row, qs, fs, Sp, Si, Sv, y0, sig, Y, W_sos, w_ou
 
 @njit(parallel=True, **_JIT)
 def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv, load, limit,
-             qs, fs, Sp, Si, Sv, y0, W_sos, w_out, Y, STATS, status, failed):
+             qs, fs, Sp, Si, Sv, y0, W_sos, w_out, keep, Y, STATS, status, failed):
     """RK4 for many road-profile realizations in parallel (prange), everything per realization
     inside the loop: the road read from its profiles (Z: (n_real, n_tracks, n_x)), the
-    outputs of steps keep_from … n_steps into Y[real] (n_out, n_keep), their mean, mean
-    square and ISO-weighted mean square (outputs w_out; NaN for the others) into STATS[real]
-    (save_stats, accumulated during the integration). status[real], failed[real] as rk4."""
+    outputs keep of steps keep_from … n_steps into Y[real] (n_keep_out, n_keep), the mean,
+    mean square and ISO-weighted mean square of every output (w_out weighted; NaN for the
+    others) into STATS[real] (save_stats, accumulated during the integration). status[real],
+    failed[real] as rk4."""
     n_real = Z.shape[0]
     nx = N_X
+    n_out = Sp.shape[0] - 1
+    n_keep = n_steps + 1 - keep_from
     for m in prange(n_real):
         pars = unpack(pv)
         x = copied(x0)
@@ -282,7 +289,8 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
         r3 = np.empty((3, N_ROAD))
         rd3 = np.empty((3, N_ROAD))
         ZI = np.zeros((w_out.shape[0], W_sos.shape[0], 2))
-        ACC = np.zeros((Y.shape[1], 3))
+        ACC = np.zeros((n_out, 3))
+        YV = np.empty((n_out, 1))
         Zm = Z[m]
         Ym = Y[m]
         h = 0.5 * dt
@@ -293,15 +301,14 @@ def ensemble(x0, dt, n_steps, keep_from, Z, px0, pdx, start, speed, off, trk, pv
             last = k == n_steps
             save = k >= keep_from
             i0 = 0
-            #RK4_STAGES(r3, rd3, save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, qs, fs, Sp, Si, Sv, y0, sig, Ym, W_sos, w_out, ZI, ACC))
+            #RK4_STAGES(r3, rd3, save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, qs, fs, Sp, Si, Sv, y0, sig, YV, Ym, keep, W_sos, w_out, ZI, ACC))
             st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
                 fail = k
                 break
         status[m] = st
         failed[m] = fail
-        n_keep = Ym.shape[1]
-        for o in range(Ym.shape[0]):
+        for o in range(n_out):
             STATS[m, o, 0] = ACC[o, 0] / n_keep
             STATS[m, o, 1] = ACC[o, 1] / n_keep
             STATS[m, o, 2] = np.nan

@@ -250,7 +250,8 @@ class MonteCarloResult(Result):
     f : ndarray, shape (n_f,)
         Frequencies of the PSDs, Hz.
     psd : mapping of str to ndarray, shape (n_f,)
-        Ensemble-mean one-sided Welch PSD of each output, unit²/Hz.
+        Ensemble-mean one-sided Welch PSD of each output asked for (``psd_outputs``; all by
+        default), unit²/Hz.
     psd_ci : mapping of str to ndarray, shape (n_f, 2)
         Lower and upper confidence bounds of the PSD, unit²/Hz.
     units : mapping of str to str
@@ -310,7 +311,7 @@ class MonteCarloResult(Result):
         import xarray as xr
 
         data = {}
-        for o in self.outputs:
+        for o in self.psd:
             u = f"({self.units.get(o, '')})^2/Hz"
             data[o] = ("f", self.psd[o], {"units": u, "long_name": f"PSD of {o}"})
             data[f"{o}.lo"] = ("f", self.psd_ci[o][:, 0], {"units": u})
@@ -365,7 +366,15 @@ class MonteCarloResult(Result):
         }
 
     def plot(self, outputs=None, ax=None):
-        """Ensemble PSDs with confidence bands (log-log); returns the Figure."""
+        """Ensemble PSDs with confidence bands (log-log; default every output with a PSD);
+        returns the Figure."""
         from ridelab.plot.psd import plot_ensemble_psd
 
-        return plot_ensemble_psd(self, check_output_names(self, outputs), ax=ax)
+        names = list(self.psd) if outputs is None else check_output_names(self, outputs)
+        no_psd = [o for o in names if o not in self.psd]
+        if no_psd or not names:
+            raise UnknownOutputError(
+                f"no ensemble PSD of {', '.join(no_psd) or 'any output'} in this result (PSDs: "
+                f"{', '.join(self.psd) or 'none'}); run monte_carlo with psd_outputs naming it"
+            )
+        return plot_ensemble_psd(self, names, ax=ax)

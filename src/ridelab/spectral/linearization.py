@@ -141,7 +141,8 @@ def _monte_carlo_check(model, road, speed, res, coherence, check, system) -> dic
     if dt is None:  # a step resolving the fastest mode, on a grid of whole milliseconds
         dt = min(1e-3, 1.0 / (10.0 * max(lam, 1.0)))
         dt = 1e-3 / np.ceil(1e-3 / dt)
-    opts = {"n": 8, "duration": 60.0, "seed": 0, "raise_on_failure": False, **kw}
+    opts = {"n": 8, "duration": 60.0, "seed": 0, "raise_on_failure": False, "psd_outputs": [],
+            **kw}  # fmt: skip
     mc = monte_carlo(model, road, speed=speed, dt=dt, outputs=list(res.outputs),
                      coherence=coherence, **opts)  # fmt: skip
     out = {}

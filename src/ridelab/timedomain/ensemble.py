@@ -65,6 +65,7 @@ def monte_carlo(
     dt: float,
     seed=None,
     outputs: Sequence[str] | None = None,
+    psd_outputs: Sequence[str] | None = None,
     discard: float | None = None,
     dx: float | None = None,
     segment: float | None = None,
@@ -95,6 +96,10 @@ def monte_carlo(
         results do not depend on the chunking or the number of threads.
     outputs : sequence of str, optional
         Output names (default all).
+    psd_outputs : sequence of str, optional
+        The outputs whose ensemble Welch PSDs are estimated (default: every output; ``[]``
+        for statistics only). Each PSD costs about as much as integrating its output, so a
+        study of many RMS values names the few PSDs it plots.
     discard : float, optional
         Start transient removed from every run, s (default :func:`transient_time`).
     dx : float, optional
@@ -165,6 +170,17 @@ def monte_carlo(
     system = assemble(model, speed=speed)
     RK4(dt).check_step(system, dt)
     outputs = list(system.outputs(outputs))
+    if psd_outputs is None:
+        psd_names = list(outputs)
+    else:
+        empty = not isinstance(psd_outputs, str) and len(psd_outputs) == 0
+        asked = () if empty else system.outputs(psd_outputs)
+        psd_names = [o for o in outputs if o in asked]
+        missing = [o for o in asked if o not in outputs]
+        if missing:
+            raise parameter_error("psd_outputs", list(psd_outputs),
+                                  f"{', '.join(missing)} not among the outputs")  # fmt: skip
+    psd_idx = np.array([outputs.index(o) for o in psd_names], dtype=np.int64)
     om = system.output_map(outputs)
     units = dict(om.units)
     if discard is None:
@@ -222,13 +238,14 @@ def monte_carlo(
             Z = synthesize_many(road, length, dx, [children[i] for i in idx],
                                 two_tracks=two_tracks, coherence=coherence)  # fmt: skip
             if getattr(local, "Y", None) is None:
-                local.Y = np.empty((min(chunk, n), len(outputs), n_keep))
+                local.Y = np.empty((min(chunk, n), psd_idx.size, n_keep))
+            # statistics of every output; histories (Y) of the PSD outputs only
             status, failed, Y, st = system.kernel.ensemble(
                 x0, dt, n_steps, keep_from, Z, grid, outputs=outputs, weighting=sos,
-                weighted=acc, limit=float(divergence_limit), out=local.Y,
+                weighted=acc, keep=psd_idx, limit=float(divergence_limit), out=local.Y,
             )  # fmt: skip
             good_k = status == 0
-            f, p = welch(Y if good_k.all() else Y[good_k], fs, nper)  # (m, n_out, n_f)
+            f, p = welch(Y if good_k.all() else Y[good_k], fs, nper)  # (m, n_psd, n_f)
         return idx, status, failed, st, f, p.sum(axis=0), (p * p).sum(axis=0)
 
     stats_all = np.zeros((n, len(outputs), 3))
@@ -282,10 +299,10 @@ def monte_carlo(
         rms_samples={o: np.sqrt(ms_ok[:, j]) for j, o in enumerate(outputs)},
         weighted_rms={outputs[j]: float(np.sqrt(np.mean(wms[:, j]))) for j in acc},
         f=f,
-        psd={o: pm[j] for j, o in enumerate(outputs)},
+        psd={o: pm[j] for j, o in enumerate(psd_names)},
         psd_ci={
             o: np.column_stack([np.maximum(pm[j] - phalf[j], 0.0), pm[j] + phalf[j]])
-            for j, o in enumerate(outputs)
+            for j, o in enumerate(psd_names)
         },
         units=units,
         confidence=float(confidence),
@@ -348,7 +365,7 @@ def welch(y: np.ndarray, fs: float, nperseg: int, *, workers: int = 1):
         spec = fft.rfft(s, axis=-1, workers=workers)
         mean_power(spec, scale, p[r0:r1])
     p[:, 1 : (nperseg + 1) // 2] *= 2.0  # one-sided: DC (and Nyquist for even n) once
-    return fft.rfftfreq(nperseg, 1.0 / fs), p.reshape(*lead, -1)
+    return fft.rfftfreq(nperseg, 1.0 / fs), p.reshape(*lead, p.shape[1])  # (no -1: 0 records)
 
 
 #: segment bytes :func:`welch` transforms at once
