@@ -26,7 +26,7 @@ from numba import njit
 
 import ridelab as rl
 from _timing import interleaved
-from ridelab.timedomain.excitation import sample_road
+from ridelab.timedomain.excitation import profile_road, sample_road
 
 SPEED, DURATION, DT = 20.0, 20.0, 1e-3
 N_STEPS = int(round(DURATION / DT))
@@ -215,12 +215,19 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
     def kernel_alone():  # the compiled primitive on precomputed road samples, all outputs
         return system.kernel.rk4(x0, DT, N_STEPS, R, RD)
 
+    start = float(PROFILE.x[0] + system.offsets.max())
+    road = profile_road(PROFILE, system, DURATION, 0.5 * DT, speed=SPEED, start=start)
+
+    def kernel_on_profile():  # the primitive the call runs: the road read inside the kernel
+        return system.kernel.rk4_profile(x0, DT, N_STEPS, road)
+
     def call():
         return rl.simulate(model, PROFILE, speed=SPEED, duration=DURATION, dt=DT)
 
     benchmark.pedantic(call, rounds=9, iterations=1, warmup_rounds=2)
-    t = interleaved({"call": call, "kernel": kernel_alone}, rounds=25)
-    t_call, t_kernel = t["call"], t["kernel"]
+    t = interleaved({"call": call, "kernel": kernel_alone, "profile": kernel_on_profile},
+                    rounds=25)  # fmt: skip
+    t_call, t_kernel, t_profile = t["call"], t["kernel"], t["profile"]
     t0 = time.perf_counter()
     ref = rl.simulate(model, PROFILE, speed=SPEED, duration=DURATION, dt=DT,
                       method="scipy-RK45", rtol=1e-6, atol=1e-9)  # fmt: skip
@@ -236,6 +243,8 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
             "t_kernel_median_s": t_kernel[1],
             "call_over_kernel_min": t_call[0] / t_kernel[0],
             "call_over_kernel_median": t_call[1] / t_kernel[1],
+            "t_kernel_on_profile_min_s": t_profile[0],
+            "call_over_kernel_on_profile_min": t_call[0] / t_profile[0],
             "t_solve_ivp_rk45_s": t_ivp,
             "speedup_call_vs_rk45": t_ivp / t_call[0],
             "rms_rel_diff_vs_rk45": rel,
@@ -243,7 +252,8 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
     )
     print(
         f"\n{case}: rl.simulate {1e3 * t_call[0]:.2f} ms (median {1e3 * t_call[1]:.2f}), kernel "
-        f"alone {1e3 * t_kernel[0]:.2f} ms: {t_call[0] / t_kernel[0]:.2f}x (target <= 1.25x); "
+        f"alone {1e3 * t_kernel[0]:.2f} ms: {t_call[0] / t_kernel[0]:.2f}x (target <= 1.25x; "
+        f"{t_call[0] / t_profile[0]:.2f}x the kernel reading the profile as the call does); "
         f"solve_ivp RK45 {t_ivp:.2f} s: {t_ivp / t_call[0]:.0f}x (target >= 1000x); "
         f"rms difference {rel:.1e}"
     )
