@@ -167,3 +167,28 @@ def test_welch_of_no_records_is_empty_not_an_error():
 
     f, p = welch(np.zeros((0, 3, 400)), 100.0, 64)
     assert f.shape == (33,) and p.shape == (0, 3, 33)
+
+
+def test_runs_on_a_threading_layer_that_is_not_threadsafe():
+    """numba's workqueue layer (no OpenMP or TBB, e.g. some macOS installs) aborts when
+    parallel kernels start from several threads at once: the chunks then run one at a time,
+    with the same numbers."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import json, numba, ridelab as rl\n"
+        "mc = rl.monte_carlo(rl.preset('elantra-quarter-car'), rl.road.iso8608('C'), speed=20.0,"
+        " n=12, duration=4.0, dt=2e-3, seed=3, outputs=['body_acc'])\n"
+        "print(json.dumps([numba.threading_layer(), mc.rms['body_acc']]))"
+    )
+    env = {**os.environ, "NUMBA_THREADING_LAYER": "workqueue", "NUMBA_NUM_THREADS": "2"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         timeout=300)  # fmt: skip
+    assert out.returncode == 0, out.stderr[-2000:]
+    layer, rms = json.loads(out.stdout.strip().splitlines()[-1])
+    ref = rl.monte_carlo(rl.preset("elantra-quarter-car"), rl.road.iso8608("C"), speed=20.0,
+                         n=12, duration=4.0, dt=2e-3, seed=3, outputs=["body_acc"])  # fmt: skip
+    assert layer == "workqueue" and rms == ref.rms["body_acc"]

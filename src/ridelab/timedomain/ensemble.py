@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import threading
 from collections.abc import Callable, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 
 import numpy as np
 
@@ -231,12 +231,19 @@ def monte_carlo(
     x0 = system.initial_state()
     local = threading.local()  # each thread's output buffer, reused by its chunks
 
+    # chunks side by side on threads, where numba's threading layer allows calls from several
+    # threads at once (omp, tbb); else one chunk at a time, each using every thread
+    pooled = threads > 1 and _threadsafe_numba()
+    workers = 1 if pooled else threads
+
     def run_chunk(c0: int):
-        """One chunk from its seeds to its PSD sums, on the calling thread alone."""
+        """One chunk from its seeds to its PSD sums (on the calling thread alone when
+        pooled)."""
         idx = range(c0, min(n, c0 + chunk))
-        with _one_numba_thread():
+        with _one_numba_thread() if pooled else nullcontext():
             Z = synthesize_many(road, length, dx, [children[i] for i in idx],
-                                two_tracks=two_tracks, coherence=coherence)  # fmt: skip
+                                two_tracks=two_tracks, coherence=coherence,
+                                workers=workers)  # fmt: skip
             if getattr(local, "Y", None) is None:
                 local.Y = np.empty((min(chunk, n), psd_idx.size, n_keep))
             # statistics of every output; histories (Y) of the PSD outputs only
@@ -245,7 +252,7 @@ def monte_carlo(
                 weighted=acc, keep=psd_idx, limit=float(divergence_limit), out=local.Y,
             )  # fmt: skip
             good_k = status == 0
-            f, p = welch(Y if good_k.all() else Y[good_k], fs, nper)  # (m, n_psd, n_f)
+            f, p = welch(Y if good_k.all() else Y[good_k], fs, nper, workers=workers)
         return idx, status, failed, st, f, p.sum(axis=0), (p * p).sum(axis=0)
 
     stats_all = np.zeros((n, len(outputs), 3))
@@ -255,7 +262,7 @@ def monte_carlo(
     f = np.zeros(0)
     # chunks run side by side, each on one thread from its road to its PSD (no serial phase
     # between them); they are summed in chunk order, so results do not depend on the threads
-    with _ordered_map(run_chunk, range(0, n, chunk), threads) as results:
+    with _ordered_map(run_chunk, range(0, n, chunk), threads if pooled else 1) as results:
         for idx, status, failed, st, f_chunk, p_sum, p_sq in results:
             f = f_chunk
             for k, i in enumerate(idx):
@@ -417,6 +424,21 @@ def _threads() -> int:
 
 #: realizations of one chunk (one thread's unit of work) when ``chunk`` is not given
 DEFAULT_CHUNK = 4
+
+
+def _threadsafe_numba() -> bool:
+    """Whether numba's threading layer accepts parallel kernels launched from several threads
+    at once (omp and tbb do; workqueue, the fallback without either, aborts)."""
+    import numba
+
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel kernel has run in this process yet: run a tiny one
+        from ridelab.kernels.spectra import mean_power
+
+        mean_power(np.zeros((1, 1, 1), complex), 1.0, np.zeros((1, 1)))
+        layer = numba.threading_layer()
+    return layer in ("omp", "tbb")
 
 
 @contextmanager
