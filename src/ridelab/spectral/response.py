@@ -81,16 +81,12 @@ def check_stable(lam: np.ndarray, model_name: str) -> None:
 @dataclass(frozen=True)
 class PEMSolution:
     """Raw PEM solution: pseudo-responses of the outputs, frequency-major rows of the m
-    pseudo-excitations (internal); those of the states on demand (:attr:`X`)."""
+    pseudo-excitations (internal); ``states()`` forms those of the states, shape
+    (n_f, m, n_x), when asked for."""
 
     Y: np.ndarray  # (n_f, m, n_y)
     solver: str
-    states: Callable[[], np.ndarray] = field(repr=False)  # X, formed when asked for
-
-    @property
-    def X(self) -> np.ndarray:
-        """State pseudo-responses, shape (n_f, m, n_x)."""
-        return self.states()
+    states: Callable[[], np.ndarray] = field(repr=False)
 
 
 def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
