@@ -116,7 +116,7 @@ def _bare_modal_pem(A, B, Cy, Dy, tau):
 
 
 def test_random_response_vs_bare_modal_pem(benchmark):
-    from ridelab.spectral.pem import one_blas_thread
+    from ridelab.threads import one_blas_thread
 
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
     system = rl.assemble(car, speed=SPEED)

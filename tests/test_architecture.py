@@ -5,8 +5,17 @@
 - ``kernels`` imports only ``model`` (and the shared ``errors``/``validation``);
 - ``results`` imports no analysis (it may draw itself through ``plot`` and compute comfort
   metrics, lazily);
-- analyses import no edge (``io``, ``plot``, ``cli``, ``studies``);
+- analyses (``spectral``, ``timedomain``, ``nonlinear``, ``comfort``) import no other
+  analysis, no design layer and no edge (``io``, ``plot``, ``cli``, ``studies``): they meet
+  only in the seam (``model.assemble``) and in the neutral modules below them (``errors``,
+  ``validation``, ``options``, ``progress``, ``threads``, and ``sweep``, the executor runner),
+  which import nothing of ridelab's above them;
+- the design layers (``crosscheck``, ``control``, ``optimize``) may compose analyses; no
+  analysis imports them;
 - nothing imports ``studies`` but ``cli``.
+
+``comfort`` is the one analysis the others may use: it is a library of metrics (ISO 2631
+weightings, a_w, VDV) on PSDs and time histories, not a solver.
 """
 
 from __future__ import annotations
@@ -15,17 +24,29 @@ import ast
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "ridelab"
-ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort", "sweep"}
+ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort"}
+DESIGN = {"crosscheck", "control", "optimize"}
 EDGES = {"io", "plot", "cli", "studies"}
+NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep"}
 FORBIDDEN = {
-    "model": ANALYSES | EDGES | {"road", "results"},
-    "road": ANALYSES | EDGES | {"model", "kernels", "results"},
-    "kernels": ANALYSES | EDGES | {"road", "results"},
-    "results": (ANALYSES - {"comfort"}) | (EDGES - {"plot"}),
-    **{a: EDGES for a in ANALYSES},
+    "model": ANALYSES | DESIGN | EDGES | {"road", "results"},
+    "road": ANALYSES | DESIGN | EDGES | {"model", "kernels", "results"},
+    "kernels": ANALYSES | DESIGN | EDGES | {"road", "results"},
+    "results": (ANALYSES - {"comfort"}) | DESIGN | (EDGES - {"plot"}),
+    **{a: (ANALYSES - {a, "comfort"}) | DESIGN | EDGES for a in ANALYSES},
+    **{d: EDGES for d in DESIGN},
+    **{n: ANALYSES | DESIGN | EDGES | {"model", "road", "kernels", "results"} for n in NEUTRAL},
     "io": {"studies"},
     "plot": {"studies"},
 }
+
+
+def _sources(layer: str):
+    folder = SRC / layer
+    if folder.is_dir():
+        return sorted(folder.rglob("*.py"))
+    module = SRC / f"{layer}.py"
+    return [module] if module.exists() else []
 
 
 def _imports(path: Path):
@@ -40,7 +61,7 @@ def _imports(path: Path):
 def test_layers_respect_the_import_rule():
     bad = []
     for layer, forbidden in FORBIDDEN.items():
-        for path in (SRC / layer).rglob("*.py"):
+        for path in _sources(layer):
             for mod in _imports(path):
                 parts = mod.split(".")
                 if parts[0] == "ridelab" and len(parts) > 1 and parts[1] in forbidden:
@@ -60,3 +81,11 @@ def test_no_element_class_tests_or_code_thresholds_outside_the_registry():
             if needle in text:
                 bad.append(f"{path.relative_to(SRC)}: {needle}")
     assert not bad, "\n".join(bad)
+
+
+def test_every_layer_is_known():
+    """A new top-level module or package must be given a place in the rule above."""
+    known = ANALYSES | DESIGN | EDGES | NEUTRAL | {"model", "road", "kernels", "results"}
+    found = {p.stem for p in SRC.glob("*.py") if p.stem != "__init__"}
+    found |= {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert found <= known, f"layers without a rule: {sorted(found - known)}"

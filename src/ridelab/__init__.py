@@ -49,6 +49,8 @@ _SUBPACKAGES = {
     "errors",
     "validation",
     "options",
+    "progress",
+    "crosscheck",
     "nonlinear",
     "sweep",
 }

@@ -98,3 +98,26 @@ def test_callback_and_summary(seed_road, f_std):
     assert len(seen) == el.iterations
     s = el.summary()
     assert s["converged"] and "front_suspension" in s["coefficients"]
+
+
+def test_monte_carlo_check_is_supplied_from_outside(seed_road, f_std):
+    """``check=`` takes a callable composed outside the analysis (rl.crosscheck); its Monte
+    Carlo interval holds the equivalent-linear RMS of a Bouc-Wen car (seed 000, α = 0.7)."""
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    el = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std,
+                                     outputs=["body_acc_front", "sws_front"],
+                                     check=rl.crosscheck.monte_carlo_check(8, duration=30.0))  # fmt: skip
+    assert el.check["n"] == 8 and el.check["failed"] == 0
+    assert el.check["dt_s"] <= 1e-3
+    for o in ("body_acc_front", "sws_front"):
+        row = el.check["outputs"][o]
+        assert row["el_rms"] == el.rms[o]
+        assert row["mc_rms_ci"][0] < row["mc_rms"] < row["mc_rms_ci"][1]
+        assert abs(row["rms_rel_diff"]) < 0.1  # 8 x 30 s: the interval is about ±5 %
+
+
+def test_check_must_be_a_callable(seed_road, f_std, half_car):
+    with pytest.raises(rl.errors.ParameterTypeError, match="check = 8 .*monte_carlo_check"):
+        rl.equivalent_linearization(half_car, seed_road, speed=20.0, f=f_std, check=8)
+    with pytest.raises(ValueError, match="n = 1"):
+        rl.crosscheck.monte_carlo_check(1)

@@ -63,10 +63,10 @@ from ridelab.nonlinear.harmonic_balance import (
     check_orbit,
     fourier_basis,
     newton,
-    one_blas_thread,
     solve_from,
     time_domain_coefficients,
 )
+from ridelab.threads import with_one_blas_thread
 
 __all__ = ["continuation", "switch_branch", "StepControl", "Family", "PARAMETER_ALIASES"]
 
@@ -521,7 +521,7 @@ def _start_guess(ctx: _Context, pb, p0, initial_state, initial_guess):
     return out
 
 
-@one_blas_thread
+@with_one_blas_thread
 def continuation(
     model,
     parameter: str,
@@ -694,7 +694,7 @@ def continuation(
     return _branch(ctx, pb, eng, pts, bifs, term, subharmonic=k, harmonics=H)
 
 
-@one_blas_thread
+@with_one_blas_thread
 def switch_branch(branch, bifurcation, stop: float | None = None, *, step=None,
                   amplitude: float | None = None, progress=None):  # fmt: skip
     """Start the period-2 branch at a period doubling of ``branch`` and follow it to ``stop``

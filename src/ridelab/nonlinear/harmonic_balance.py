@@ -58,6 +58,7 @@ from ridelab.nonlinear.forcing import (
     period_samples,
     time_samples,
 )
+from ridelab.threads import with_one_blas_thread
 
 __all__ = [
     "harmonic_balance",
@@ -70,7 +71,6 @@ __all__ = [
     "PointData",
     "Forcing",
     "check_harmonics",
-    "one_blas_thread",
     "harmonic_convergence",
 ]
 
@@ -669,22 +669,8 @@ def time_domain_coefficients(forcing: Forcing, x0, subharmonic, H, *, periods, s
     return b.P @ X, 0
 
 
-def one_blas_thread(fn):
-    """Run ``fn`` with BLAS limited to one thread: the HB matrices (a few hundred rows) are
-    solved faster single-threaded, and threads would compete with the kernels."""
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        from ridelab.spectral.pem import one_blas_thread as limit
-
-        with limit():
-            return fn(*args, **kwargs)
-
-    return wrapper
-
-
 # --- public entry point -----------------------------------------------------------------------
-@one_blas_thread
+@with_one_blas_thread
 def harmonic_balance(
     model,
     frequency_hz: float,

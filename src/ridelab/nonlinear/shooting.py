@@ -31,11 +31,11 @@ from ridelab.nonlinear.harmonic_balance import (
     check_harmonics,
     check_orbit,
     fourier_basis,
-    one_blas_thread,
     solve_from,
     time_domain_coefficients,
 )
 from ridelab.nonlinear.stability import _sorted, default_steps
+from ridelab.threads import with_one_blas_thread
 
 __all__ = ["shooting", "ShootingProblem"]
 
@@ -191,7 +191,7 @@ class ShootingProblem(PeriodicProblem):
         )  # fmt: skip
 
 
-@one_blas_thread
+@with_one_blas_thread
 def shooting(
     model,
     frequency_hz: float,

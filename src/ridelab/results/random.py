@@ -429,9 +429,10 @@ class EquivalentLinearization(Result):
         linear law leaves unexplained (``1 − R²``, -): large values (> 0.1 warns) mean the
         Gaussian closure may be inaccurate.
     check : mapping or None
-        The Monte Carlo verification (``check=``): ensemble size, duration, step, and per
+        The verification asked for with ``check=`` (e.g.
+        :func:`ridelab.crosscheck.monte_carlo_check`: ensemble size, duration, step, and per
         output the equivalent-linear and ensemble mean, std, RMS, the RMS interval, the relative
-        RMS difference and whether the interval holds the equivalent-linear RMS.
+        RMS difference and whether the interval holds the equivalent-linear RMS).
     """
 
     converged: bool

@@ -19,7 +19,6 @@ balance ``Σ g_e (E[f_e] − f_e,static) = 0`` (quasi-Newton with the static tan
 from __future__ import annotations
 
 import dataclasses
-import functools
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal
@@ -27,7 +26,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ConvergenceError, EquilibriumError
+from ridelab.errors import ConvergenceError, EquilibriumError, ParameterTypeError
 from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import GaussianStats, Linearization, standard_gauss_hermite
 from ridelab.model.system import assemble
@@ -35,7 +34,7 @@ from ridelab.model.vehicle import VehicleModel
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
-from ridelab.spectral.pem import SOLVERS, modal_decomposition, one_blas_thread
+from ridelab.spectral.pem import SOLVERS, modal_decomposition
 from ridelab.spectral.response import (
     PEMCovariance,
     check_road,
@@ -46,6 +45,7 @@ from ridelab.spectral.response import (
     spectral_outputs,
     warn_grid_coverage,
 )
+from ridelab.threads import with_one_blas_thread
 
 __all__ = ["EquivalentLinearization", "equivalent_linearization", "coefficient_change"]
 
@@ -129,36 +129,6 @@ def _output_means(system, outputs, coeffs, nonlinear, mu_q) -> np.ndarray:
     return om.S @ sig + om.y0
 
 
-def _monte_carlo_check(model, road, speed, res, coherence, check, system) -> dict:
-    """Monte Carlo of the nonlinear model on the same road; per output the equivalent-linear
-    and the ensemble mean, standard deviation and RMS, the RMS interval and whether it holds
-    the equivalent-linear RMS."""
-    from ridelab.timedomain import monte_carlo
-
-    kw = {"n": check} if isinstance(check, int) and not isinstance(check, bool) else dict(check)
-    lam = system.highest_rate()
-    dt = kw.pop("dt", None)
-    if dt is None:  # a step resolving the fastest mode, on a grid of whole milliseconds
-        dt = min(1e-3, 1.0 / (10.0 * max(lam, 1.0)))
-        dt = 1e-3 / np.ceil(1e-3 / dt)
-    opts = {"n": 8, "duration": 60.0, "seed": 0, "raise_on_failure": False, "psd_outputs": [],
-            **kw}  # fmt: skip
-    mc = monte_carlo(model, road, speed=speed, dt=dt, outputs=list(res.outputs),
-                     coherence=coherence, **opts)  # fmt: skip
-    out = {}
-    for o in res.outputs:
-        lo, hi = mc.rms_ci[o]
-        out[o] = {
-            "el_rms": res.rms[o], "mc_rms": mc.rms[o], "mc_rms_ci": [lo, hi],
-            "el_mean": res.mean[o], "mc_mean": mc.mean[o],
-            "el_std": res.std[o], "mc_std": mc.std[o],
-            "rms_rel_diff": res.rms[o] / mc.rms[o] - 1 if mc.rms[o] > 0 else 0.0,
-            "inside": bool(lo <= res.rms[o] <= hi),
-        }  # fmt: skip
-    return {"n": mc.n, "failed": mc.failed, "duration_s": mc.duration, "dt_s": mc.dt,
-            "confidence": mc.confidence, "outputs": out}  # fmt: skip
-
-
 def _blend(new: Linearization, old: Linearization, lam: float) -> Linearization:
     if lam == 1.0:
         return new
@@ -210,19 +180,9 @@ def _iteration_covariances(sys: LinearSystem, covariance, outputs, rows, solver)
     return np.clip(np.diag(cov)[:ny], 0.0, None), cov[ny:, ny:]
 
 
-def _on_one_blas_thread(fn):
-    """Run ``fn`` under one BLAS-thread limit (its iterations' small dense products are
-    fastest single-threaded, and one limit costs less than one per iteration)."""
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        with one_blas_thread():
-            return fn(*args, **kwargs)
-
-    return wrapper
-
-
-@_on_one_blas_thread
+# one BLAS-thread limit over all the iterations: their small dense products are fastest
+# single-threaded, and one limit costs less than one per iteration
+@with_one_blas_thread
 def equivalent_linearization(
     model: VehicleModel,
     road: SpectralRoad,
@@ -238,7 +198,7 @@ def equivalent_linearization(
     update_means: bool = True,
     raise_on_failure: bool = True,
     callback: Callable[[dict], None] | None = None,
-    check: int | Mapping[str, Any] | None = None,
+    check: Callable[..., Mapping[str, Any]] | None = None,
 ) -> EquivalentLinearization:
     """Gaussian equivalent linearization of a nonlinear vehicle on a spectral road (seed 000).
 
@@ -274,13 +234,12 @@ def equivalent_linearization(
         the last iterate with ``converged=False`` and the reason in ``message``.
     callback : callable, optional
         Called with each history entry (progress reporting).
-    check : int or mapping, optional
-        Verify the result by a short Monte Carlo of the nonlinear model on the same road
-        (:func:`ridelab.monte_carlo`): the number of realizations, or the keywords of
-        ``monte_carlo`` (``n``, ``duration`` s, ``dt`` s, ``seed``; defaults 8 realizations of
-        60 s with a step resolving the fastest mode; diverged realizations are counted, not
-        raised). The agreement of every output's RMS, mean and standard deviation with its
-        confidence interval is in ``result.check``.
+    check : callable, optional
+        A verification by a second method, e.g. a Monte Carlo ensemble of the nonlinear model
+        on the same road: ``check=rl.crosscheck.monte_carlo_check(n=8)``. It is called with the
+        keywords ``model``, ``road``, ``speed``, ``response`` (the final
+        :class:`RandomResponse`), ``coherence`` and ``system`` (the assembled system) and its
+        dict is kept in ``result.check``.
 
     Returns
     -------
@@ -318,6 +277,11 @@ def equivalent_linearization(
         V.real("relaxation", relaxation, "or 'auto'", "unit_interval")
     V.integer("max_iter", max_iter, 1)
     V.choice("solver", solver, SOLVERS)
+    if check is not None and not callable(check):
+        raise ParameterTypeError(
+            f"check = {V.short(check)!r} ({type(check).__name__}): expected a callable, e.g. "
+            "check=rl.crosscheck.monte_carlo_check(n=8)"
+        )
 
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
@@ -436,7 +400,7 @@ def equivalent_linearization(
     res = dataclasses.replace(
         res, output_mean=_output_means(system, outputs, coeffs, nonlinear, mu_q)
     )
-    warn_grid_coverage(res, road, speed, stacklevel=4)  # past _on_one_blas_thread
+    warn_grid_coverage(res, road, speed, stacklevel=4)  # past with_one_blas_thread
     nonlinearity = {e.name: nonlinearity_index(e, stats[e.name], speed, static[e.name])
                     for e in nonlinear if e.name in stats}  # fmt: skip
     for name, value in nonlinearity.items():
@@ -445,13 +409,15 @@ def equivalent_linearization(
                 f"equivalent linearization of model {model.name!r}: element {name!r} is far "
                 f"from linear in its Gaussian inputs ({100 * value:.0f} % of its force and "
                 "state-rate variance is not explained by the equivalent linear law); the "
-                "Gaussian closure may be inaccurate — verify with check=... (a Monte Carlo)",
+                "Gaussian closure may be inaccurate — verify with "
+                "check=rl.crosscheck.monte_carlo_check()",
                 RuntimeWarning,
                 stacklevel=3,  # the caller of equivalent_linearization, past its wrapper
             )
     checked = None
     if check is not None:
-        checked = _monte_carlo_check(model, road, speed, res, coherence, check, system)
+        checked = dict(check(model=model, road=road, speed=speed, response=res,
+                             coherence=coherence, system=system))  # fmt: skip
     return EquivalentLinearization(
         converged=converged,
         iterations=len(history),

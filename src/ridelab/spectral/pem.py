@@ -27,14 +27,12 @@ solvers (threadpoolctl): for these small matrices threaded BLAS is slower.
 
 from __future__ import annotations
 
-import contextlib
-import functools
-import threading
 from typing import Literal
 
 import numpy as np
 
 from ridelab.errors import parameter_error
+from ridelab.threads import one_blas_thread
 
 __all__ = [
     "pseudo_excitations",
@@ -51,43 +49,6 @@ SOLVERS = ("auto", "modal", "solve", "loop")
 MODAL_COND_LIMIT = 1e8
 
 Solver = Literal["auto", "modal", "solve", "loop"]
-
-
-@functools.lru_cache(maxsize=1)
-def _controller():
-    try:
-        from threadpoolctl import ThreadpoolController
-    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
-        return None
-    return ThreadpoolController()
-
-
-_LIMITED = threading.local()
-
-
-@contextlib.contextmanager
-def one_blas_thread():
-    """Context manager limiting BLAS to one thread (no-op without threadpoolctl).
-
-    The library scan of threadpoolctl is done once per process (cached controller); nested
-    uses inside an active limit cost nothing (the equivalent linearization holds one limit
-    over all its iterations).
-    """
-    ctl = _controller()
-    depth: int = getattr(_LIMITED, "depth", 0)
-    if ctl is None or depth > 0:
-        _LIMITED.depth = depth + 1
-        try:
-            yield
-        finally:
-            _LIMITED.depth -= 1
-        return
-    with ctl.limit(limits=1, user_api="blas"):
-        _LIMITED.depth = 1
-        try:
-            yield
-        finally:
-            _LIMITED.depth = 0
 
 
 def pseudo_excitations(S: np.ndarray, *, rtol: float = 1e-12) -> np.ndarray:

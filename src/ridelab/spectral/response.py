@@ -31,10 +31,10 @@ from ridelab.spectral.pem import (
     SOLVERS,
     modal_basis,
     modal_decomposition,
-    one_blas_thread,
     pseudo_excitations,
     resolvent_rows,
 )
+from ridelab.threads import one_blas_thread
 
 __all__ = ["RandomResponse", "random_response", "METHODS", "spectral_outputs", "road_speed"]
 
