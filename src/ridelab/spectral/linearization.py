@@ -29,7 +29,7 @@ from ridelab import validation as V
 from ridelab.errors import ConvergenceError, EquilibriumError, ParameterTypeError
 from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import GaussianStats, Linearization, standard_gauss_hermite
-from ridelab.model.system import assemble
+from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
@@ -155,13 +155,24 @@ def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
     if ns:
         # full states z = T a + t δ, with a the states the linear system kept
         T, t = sys.state_maps[name]
-        cols = [i for i, s in enumerate(sys.state_names) if s.split("[")[0] == name]
+        cols = _state_columns(sys, name)
         for j in range(ns):
             C[2 + j] = t[j] * C[0]
             D[2 + j] = t[j] * D[0]
             for k, col in enumerate(cols):
                 C[2 + j, 2 * n + col] += T[j, k]
     return C, D
+
+
+def _state_columns(sys: LinearSystem, name: str) -> range:
+    """Positions in ``z`` of the states the linear system kept of element ``name`` (the state
+    maps are in the model's element order, each keeping ``T.shape[1]`` states)."""
+    pos = 0
+    for element, (T, _) in sys.state_maps.items():
+        if element == name:
+            return range(pos, pos + T.shape[1])
+        pos += T.shape[1]
+    return range(0)
 
 
 def _iteration_covariances(sys: LinearSystem, covariance, outputs, rows, solver):
@@ -285,152 +296,246 @@ def equivalent_linearization(
 
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
-    eq = system.equilibrium
-    elements = system.model.elements
-    ports = {e.name: (system.G[i], system.H[i]) for i, e in enumerate(elements)}
-    static = dict(zip(system.element_names, system.static_deflection.tolist(), strict=True))
-    nonlinear = [e for e in elements if not e.is_linear]
-    names = [e.name for e in nonlinear]
+    problem = _Problem.of(system, speed)
     sys0 = system.linear()
-    coeffs: dict[str, Linearization] = dict(sys0.element_coefficients)
-    # the full (unreduced) tangents of the elements with internal states
-    for e in elements:
-        if e.n_states:
-            d0 = eq.deflections[e.name]
-            coeffs[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
-    K0 = sys0.K
     excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
     covariance = PEMCovariance(excitations, f)
-    mu_q = np.zeros(len(model.dof_names))
-    lam = 1.0 if auto else float(relaxation)
-    history: list[dict] = []
-    eps_prev = np.inf
-    eps = np.inf
-    converged = False
-    message = ""
-    stats: dict[str, GaussianStats] = {}
-    sys = solved = sys0
-    for it in range(1, max_iter + 1):
-        try:
-            sys = system.linear(coeffs)
-            rows, spans, pos = [], {}, 0
-            for e in nonlinear:
-                g, h = ports[e.name]
-                C, D = _element_rows(sys, e.name, coeffs[e.name], g, h)
-                rows.append((C, D))
-                spans[e.name] = slice(pos, pos + C.shape[0])
-                pos += C.shape[0]
-            variance, cov = _iteration_covariances(sys, covariance, outputs, rows, solver)
-            solved = sys
-        except EquilibriumError as exc:
-            message = f"iteration {it}: the equivalent linear system is unstable ({exc})"
-            if it == 1 or raise_on_failure:
-                raise ConvergenceError(
-                    f"equivalent linearization of model {model.name!r} failed: {message}; "
-                    "try relaxation=0.3"
-                ) from exc
-            break
-        if not nonlinear:
-            converged, eps = True, 0.0
-            history.append({"iteration": it, "epsilon": 0.0, "relaxation": lam})
-            break
-        new: dict[str, Linearization] = dict(coeffs)
-        entry: dict = {"iteration": it}
-        for e in nonlinear:
-            s = spans[e.name]
-            c_e = cov[s, s]
-            mean = np.zeros(c_e.shape[0])
-            g, _ = ports[e.name]
-            mean[0] = eq.deflections[e.name] + float(g @ mu_q)
-            st = GaussianStats(mean=mean, cov=c_e)
-            stats[e.name] = st
-            new[e.name] = e.equivalent_linear(st, speed=speed, static=static[e.name])
-            entry[f"{e.name}.sigma_d"] = float(np.sqrt(max(c_e[0, 0], 0.0)))
-        eps = coefficient_change(new, coeffs, names)
-        if auto and eps > eps_prev and it > 2:
-            lam = max(lam / 2.0, 1.0 / 16.0)
-        entry["epsilon"] = eps
-        entry["relaxation"] = lam
-        for n in names:
-            lin = new[n]
-            for gname in _GROUPS:
-                val = np.ravel(getattr(lin, gname))
-                if val.size == 1:
-                    entry[f"{n}.{gname}"] = float(val[0])
-                else:
-                    for j, v in enumerate(val):
-                        entry[f"{n}.{gname}[{j}]"] = float(v)
-        for o, v in zip(outputs, variance.tolist(), strict=True):
-            entry[f"rms.{o}"] = float(np.sqrt(v))  # zero-mean iterate: RMS = std
-        history.append(entry)
-        if callback is not None:
-            callback(entry)
-        if eps < tol:
-            converged = True
-            break
-        eps_prev = eps
-        # relaxation (eq 27) and the mean-force balance
-        coeffs = {n: _blend(new[n], coeffs[n], lam) if n in names else coeffs[n] for n in coeffs}
-        if update_means:
-            resid = np.zeros(len(model.dof_names))
-            for e in nonlinear:
-                g, _ = ports[e.name]
-                resid += g * (eq.forces[e.name] - new[e.name].f0)
-            if np.any(resid):
-                try:
-                    mu_q = mu_q + lam * np.linalg.solve(K0, resid)
-                except np.linalg.LinAlgError:  # pragma: no cover - K0 is checked by eq
-                    pass
-    if not converged and not message:
-        message = (
-            f"not converged after {len(history)} iterations: relative coefficient change "
-            f"{eps:.3g} > tol = {tol:g}"
-        )
-    if converged:
-        message = f"converged in {len(history)} iterations (change {eps:.3g} < tol = {tol:g})"
-    if not converged and raise_on_failure:
-        raise ConvergenceError(
-            f"equivalent linearization of model {model.name!r} at {speed:g} m/s: {message}; "
-            "try relaxation=0.3, a larger max_iter, or check the road level "
-            "(raise_on_failure=False returns the last iterate)"
-        )
+    state = _iterate(problem, sys0, covariance, outputs, solver=solver, tol=tol,
+                     relaxation=relaxation, max_iter=max_iter, update_means=update_means,
+                     raise_on_failure=raise_on_failure, callback=callback)  # fmt: skip
     # the full response (PSDs) once, of the last iterate that was solved
-    res = response_from_system(solved, road, speed=speed, f=f, outputs=outputs, solver=solver,
-                               coherence=coherence, excitations=excitations)  # fmt: skip
-    res = dataclasses.replace(
-        res, output_mean=_output_means(system, outputs, coeffs, nonlinear, mu_q)
-    )
+    res = response_from_system(state.solved, road, speed=speed, f=f, outputs=outputs,
+                               solver=solver, coherence=coherence,
+                               excitations=excitations)  # fmt: skip
+    means = _output_means(system, outputs, state.coeffs, problem.nonlinear, state.mu_q)
+    res = dataclasses.replace(res, output_mean=means)
     warn_grid_coverage(res, road, speed, stacklevel=4)  # past with_one_blas_thread
-    nonlinearity = {e.name: nonlinearity_index(e, stats[e.name], speed, static[e.name])
-                    for e in nonlinear if e.name in stats}  # fmt: skip
-    for name, value in nonlinearity.items():
-        if value > NON_GAUSSIAN_WARNING:
-            warnings.warn(
-                f"equivalent linearization of model {model.name!r}: element {name!r} is far "
-                f"from linear in its Gaussian inputs ({100 * value:.0f} % of its force and "
-                "state-rate variance is not explained by the equivalent linear law); the "
-                "Gaussian closure may be inaccurate — verify with "
-                "check=rl.crosscheck.monte_carlo_check()",
-                RuntimeWarning,
-                stacklevel=3,  # the caller of equivalent_linearization, past its wrapper
-            )
+    nonlinearity = _warn_non_gaussian(problem, state.stats)
     checked = None
     if check is not None:
         checked = dict(check(model=model, road=road, speed=speed, response=res,
                              coherence=coherence, system=system))  # fmt: skip
     return EquivalentLinearization(
-        converged=converged,
-        iterations=len(history),
-        epsilon=float(eps),
+        converged=state.converged,
+        iterations=len(state.history),
+        epsilon=float(state.eps),
         tol=float(tol),
-        history=tuple(history),
+        history=tuple(state.history),
         response=res,
-        coefficients=dict(coeffs),
-        system=sys,
-        element_stats=stats,
+        coefficients=dict(state.coeffs),
+        system=state.sys,
+        element_stats=state.stats,
         model=model,
-        message=message,
+        message=state.message,
         nonlinearity=nonlinearity,
         check=checked,
     )
+
+
+@dataclasses.dataclass(frozen=True)
+class _Problem:
+    """What the iteration needs of the assembled nonlinear system: its nonlinear elements,
+    their port vectors, static deflections and forces, and the starting coefficients (the
+    tangents at the static equilibrium, unreduced for elements with internal states)."""
+
+    system: AssembledSystem
+    speed: float
+    nonlinear: list
+    ports: dict[str, tuple[np.ndarray, np.ndarray]]
+    static: dict[str, float]
+    start: dict[str, Linearization]
+
+    @property
+    def names(self) -> list[str]:
+        return [e.name for e in self.nonlinear]
+
+    @classmethod
+    def of(cls, system: AssembledSystem, speed: float) -> _Problem:
+        elements = system.model.elements
+        eq = system.equilibrium
+        start: dict[str, Linearization] = dict(system.linear().element_coefficients)
+        for e in elements:
+            if e.n_states:
+                d0 = eq.deflections[e.name]
+                start[e.name] = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
+        return cls(
+            system=system,
+            speed=speed,
+            nonlinear=[e for e in elements if not e.is_linear],
+            ports={e.name: (system.G[i], system.H[i]) for i, e in enumerate(elements)},
+            static=dict(zip(system.element_names, system.static_deflection.tolist(),
+                            strict=True)),  # fmt: skip
+            start=start,
+        )
+
+
+@dataclasses.dataclass
+class _State:
+    """The iteration's current point and its record."""
+
+    coeffs: dict[str, Linearization]
+    mu_q: np.ndarray
+    sys: LinearSystem
+    solved: LinearSystem
+    history: list[dict] = dataclasses.field(default_factory=list)
+    stats: dict[str, GaussianStats] = dataclasses.field(default_factory=dict)
+    eps: float = np.inf
+    converged: bool = False
+    message: str = ""
+
+
+def _iterate(problem: _Problem, sys0: LinearSystem, covariance, outputs, *, solver, tol,
+             relaxation, max_iter, update_means, raise_on_failure, callback) -> _State:  # fmt: skip
+    """Seed 000's fixed-point iteration (eqs 26–27) from the tangent system ``sys0``."""
+    model = problem.system.model
+    auto = relaxation == "auto"
+    lam = 1.0 if auto else float(relaxation)
+    state = _State(coeffs=dict(problem.start), mu_q=np.zeros(len(model.dof_names)),
+                   sys=sys0, solved=sys0)  # fmt: skip
+    eps_prev = np.inf
+    for it in range(1, max_iter + 1):
+        try:
+            state.sys = problem.system.linear(state.coeffs)
+            rows, spans = _element_blocks(problem, state)
+            variance, cov = _iteration_covariances(state.sys, covariance, outputs, rows, solver)
+            state.solved = state.sys
+        except EquilibriumError as exc:
+            state.message = f"iteration {it}: the equivalent linear system is unstable ({exc})"
+            if it == 1 or raise_on_failure:
+                raise ConvergenceError(
+                    f"equivalent linearization of model {model.name!r} failed: "
+                    f"{state.message}; try relaxation=0.3"
+                ) from exc
+            break
+        if not problem.nonlinear:
+            state.converged, state.eps = True, 0.0
+            state.history.append({"iteration": it, "epsilon": 0.0, "relaxation": lam})
+            break
+        new, sigma = _equivalent_coefficients(problem, state, cov, spans)
+        state.eps = coefficient_change(new, state.coeffs, problem.names)
+        if auto and state.eps > eps_prev and it > 2:
+            lam = max(lam / 2.0, 1.0 / 16.0)
+        entry = _history_entry(it, state.eps, lam, sigma, new, problem.names, outputs, variance)
+        state.history.append(entry)
+        if callback is not None:
+            callback(entry)
+        if state.eps < tol:
+            state.converged = True
+            break
+        eps_prev = state.eps
+        # relaxation (eq 27) and the mean-force balance
+        names = set(problem.names)
+        state.coeffs = {n: _blend(new[n], c, lam) if n in names else c
+                        for n, c in state.coeffs.items()}  # fmt: skip
+        if update_means:
+            state.mu_q = _update_means(problem, new, state.mu_q, lam, sys0.K)
+    _conclude(state, model, problem.speed, tol, raise_on_failure)
+    return state
+
+
+def _element_blocks(problem: _Problem, state: _State):
+    """The ``(C, D)`` rows of every nonlinear element's ``(δ, δ̇, z…)`` and their spans."""
+    rows, spans, pos = [], {}, 0
+    for e in problem.nonlinear:
+        g, h = problem.ports[e.name]
+        C, D = _element_rows(state.sys, e.name, state.coeffs[e.name], g, h)
+        rows.append((C, D))
+        spans[e.name] = slice(pos, pos + C.shape[0])
+        pos += C.shape[0]
+    return rows, spans
+
+
+def _equivalent_coefficients(problem: _Problem, state: _State, cov, spans):
+    """Each nonlinear element's Gaussian equivalent-linear coefficients from the covariance
+    of its ``(δ, δ̇, z…)`` (and its mean deflection); the deflection standard deviations."""
+    eq = problem.system.equilibrium
+    new: dict[str, Linearization] = dict(state.coeffs)
+    sigma: dict[str, float] = {}
+    for e in problem.nonlinear:
+        s = spans[e.name]
+        c_e = cov[s, s]
+        mean = np.zeros(c_e.shape[0])
+        g, _ = problem.ports[e.name]
+        mean[0] = eq.deflections[e.name] + float(g @ state.mu_q)
+        st = GaussianStats(mean=mean, cov=c_e)
+        state.stats[e.name] = st
+        new[e.name] = e.equivalent_linear(st, speed=problem.speed, static=problem.static[e.name])
+        sigma[e.name] = float(np.sqrt(max(c_e[0, 0], 0.0)))
+    return new, sigma
+
+
+def _history_entry(it, eps, lam, sigma, new, names, outputs, variance) -> dict:
+    """One row of the convergence history: the change, the relaxation, each element's
+    deflection σ (m) and coefficients, each output's RMS of the zero-mean iterate."""
+    entry: dict = {"iteration": it}
+    for n, value in sigma.items():
+        entry[f"{n}.sigma_d"] = value
+    entry["epsilon"] = eps
+    entry["relaxation"] = lam
+    for n in names:
+        lin = new[n]
+        for gname in _GROUPS:
+            val = np.ravel(getattr(lin, gname))
+            if val.size == 1:
+                entry[f"{n}.{gname}"] = float(val[0])
+            else:
+                for j, v in enumerate(val):
+                    entry[f"{n}.{gname}[{j}]"] = float(v)
+    for o, v in zip(outputs, variance.tolist(), strict=True):
+        entry[f"rms.{o}"] = float(np.sqrt(v))  # zero-mean iterate: RMS = std
+    return entry
+
+
+def _update_means(problem: _Problem, new, mu_q, lam, K0) -> np.ndarray:
+    """The mean-force balance ``Σ g_e (E[f_e] − f_e,static) = 0``: a relaxed quasi-Newton step
+    of the mean DOF displacements with the static tangent stiffness ``K0``."""
+    eq = problem.system.equilibrium
+    resid = np.zeros(len(mu_q))
+    for e in problem.nonlinear:
+        g, _ = problem.ports[e.name]
+        resid += g * (eq.forces[e.name] - new[e.name].f0)
+    if np.any(resid):
+        try:
+            return mu_q + lam * np.linalg.solve(K0, resid)
+        except np.linalg.LinAlgError:  # pragma: no cover - K0 is checked by eq
+            pass
+    return mu_q
+
+
+def _conclude(state: _State, model, speed: float, tol: float, raise_on_failure: bool) -> None:
+    """The status message; raise when not converged unless asked not to."""
+    n = len(state.history)
+    if not state.converged and not state.message:
+        state.message = (
+            f"not converged after {n} iterations: relative coefficient change "
+            f"{state.eps:.3g} > tol = {tol:g}"
+        )
+    if state.converged:
+        state.message = f"converged in {n} iterations (change {state.eps:.3g} < tol = {tol:g})"
+    if not state.converged and raise_on_failure:
+        raise ConvergenceError(
+            f"equivalent linearization of model {model.name!r} at {speed:g} m/s: "
+            f"{state.message}; try relaxation=0.3, a larger max_iter, or check the road level "
+            "(raise_on_failure=False returns the last iterate)"
+        )
+
+
+def _warn_non_gaussian(problem: _Problem, stats) -> dict[str, float]:
+    """Each nonlinear element's non-Gaussianity index; a warning above
+    :data:`NON_GAUSSIAN_WARNING`."""
+    nonlinearity = {e.name: nonlinearity_index(e, stats[e.name], problem.speed,
+                                               problem.static[e.name])
+                    for e in problem.nonlinear if e.name in stats}  # fmt: skip
+    for name, value in nonlinearity.items():
+        if value > NON_GAUSSIAN_WARNING:
+            warnings.warn(
+                f"equivalent linearization of model {problem.system.model.name!r}: element "
+                f"{name!r} is far from linear in its Gaussian inputs ({100 * value:.0f} % of "
+                "its force and state-rate variance is not explained by the equivalent linear "
+                "law); the Gaussian closure may be inaccurate — verify with "
+                "check=rl.crosscheck.monte_carlo_check()",
+                RuntimeWarning,
+                stacklevel=4,  # the caller of equivalent_linearization, past its wrapper
+            )
+    return nonlinearity
 
