@@ -59,3 +59,25 @@ def test_temporaries_of_a_killed_writer_are_removed(tmp_path):
     (tmp_path / ".hidden-but-mine").write_text("kept")
     assert remove_temporaries(tmp_path) == 1
     assert [p.name for p in tmp_path.iterdir()] == [".hidden-but-mine"]
+
+
+def test_written_files_follow_the_umask(tmp_path):
+    """A run's files are readable by others under the usual umask (0644 for 022), as a plain
+    open() would make them, not the owner-only 0600 of a temporary file."""
+    import os
+    import stat
+
+    from ridelab.io.files import write_text_atomic
+
+    old = os.umask(0o022)
+    try:
+        p = write_text_atomic(tmp_path / "a.txt", "x")
+        assert stat.S_IMODE(p.stat().st_mode) == 0o644
+        os.umask(0o077)
+        q = write_text_atomic(tmp_path / "b.txt", "x")
+        assert stat.S_IMODE(q.stat().st_mode) == 0o600
+        os.chmod(p, 0o640)  # a replaced file keeps its mode
+        write_text_atomic(p, "y")
+        assert stat.S_IMODE(p.stat().st_mode) == 0o640
+    finally:
+        os.umask(old)

@@ -104,9 +104,9 @@ def test_monte_carlo_check_is_supplied_from_outside(seed_road, f_std):
     """``check=`` takes a callable composed outside the analysis (rl.crosscheck); its Monte
     Carlo interval holds the equivalent-linear RMS of a Bouc-Wen car (seed 000, α = 0.7)."""
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
+    check = rl.crosscheck.monte_carlo_check(8, duration=30.0)
     el = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std,
-                                     outputs=["body_acc_front", "sws_front"],
-                                     check=rl.crosscheck.monte_carlo_check(8, duration=30.0))  # fmt: skip
+                                     outputs=["body_acc_front", "sws_front"], check=check)
     assert el.check["n"] == 8 and el.check["failed"] == 0
     assert el.check["dt_s"] <= 1e-3
     for o in ("body_acc_front", "sws_front"):

@@ -3,7 +3,10 @@
 A writer gets a temporary path in the destination's own folder (so the final
 ``os.replace`` is an atomic rename on the same file system); only when it has returned is the
 temporary file flushed to disk and renamed over the destination. A full disk, a crash or an
-interrupt in the middle leaves the previous file (or none) and no partial one.
+interrupt in the middle leaves the previous file (or none) and no partial one. The file gets
+the permissions an ordinary ``open`` would give it (``0666`` less the umask: ``0644`` under the
+usual ``022``), or keeps those of the file it replaces — not the owner-only ``0600`` of a
+temporary file.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -61,9 +65,38 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     try:
         yield tmp
         _fsync(tmp)
+        os.chmod(tmp, _mode_for(path))
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+_UMASK_LOCK = threading.Lock()
+
+
+def _umask() -> int:
+    """The process umask, without changing it where the system tells it (Linux); elsewhere
+    set and restored at once under a lock."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    with _UMASK_LOCK:
+        mask = os.umask(0o022)
+        os.umask(mask)
+    return mask
+
+
+def _mode_for(path: Path) -> int:
+    """The permission bits of a new ``path``: those of the file it replaces, else
+    ``0666 & ~umask``."""
+    try:
+        return path.stat().st_mode & 0o7777
+    except OSError:
+        return 0o666 & ~_umask()
 
 
 def _fsync(path: Path) -> None:
