@@ -21,8 +21,8 @@ def run_demo(out: Path, echo: Callable[[str], None] = print) -> dict:
         The summary written to ``summary.json``.
     """
     import ridelab as rl
-    from ridelab.cli.main import write_frf
     from ridelab.cli.reproduce import write_seed000
+    from ridelab.io.export import write_frf
     from ridelab.studies.seed000 import run_seed000
 
     out = Path(out)

@@ -185,32 +185,10 @@ def frf_cmd(
 ) -> None:
     """FRFs of the standard outputs: CSV (magnitude and phase) and a PNG of |H|."""
     model = model_from_cli(preset, set_)
+    from ridelab.io.export import write_frf
+
     path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
     typer.echo(f"wrote {path}")
-
-
-def write_frf(model, out: Path, *, fmin=0.1, fmax=50.0, n=1000, speed=0.0) -> Path:
-    """Write ``frf.csv`` and ``frf.png`` of a model into ``out``; returns the CSV path."""
-    import numpy as np
-
-    import ridelab as rl
-    from ridelab.errors import ParameterError
-
-    if not 0 < fmin < fmax:
-        raise ParameterError(f"fmin = {fmin!r}, fmax = {fmax!r}: need 0 < fmin < fmax (Hz)")
-    if n < 2:
-        raise ParameterError(f"n = {n!r}: need at least 2 frequencies")
-    out.mkdir(parents=True, exist_ok=True)
-    f = np.geomspace(fmin, fmax, n)
-    res = rl.frequency_response(model, f, speed=speed)
-    csv = out / "frf.csv"
-    res.to_dataframe().to_csv(csv, index=False)
-    fig = res.plot()
-    fig.savefig(out / "frf.png", dpi=110)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return csv
 
 
 @app.command("demo")

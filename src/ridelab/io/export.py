@@ -9,7 +9,7 @@ import numpy as np
 
 from ridelab.io.files import atomic_path
 
-__all__ = ["save_csv", "save_figure", "ensemble_tables"]
+__all__ = ["save_csv", "save_figure", "ensemble_tables", "write_frf"]
 
 
 def save_csv(df, path: Path, **kw) -> str:
@@ -31,6 +31,38 @@ def save_figure(fig, path: Path) -> str:
     finally:
         plt.close(fig)
     return path.name
+
+
+def write_frf(model, out: Path, *, fmin: float = 0.1, fmax: float = 50.0, n: int = 1000,
+              speed: float = 0.0) -> Path:  # fmt: skip
+    """Write ``frf.csv`` and ``frf.png`` of a model's FRFs into ``out``; returns the CSV path.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+    out : Path
+        Output folder (created).
+    fmin, fmax : float
+        Frequency range, Hz (``0 < fmin < fmax``), geometric grid.
+    n : int
+        Number of frequencies (>= 2).
+    speed : float
+        Vehicle speed, m/s (the wheelbase delays).
+    """
+    import ridelab as rl
+    from ridelab.errors import ParameterError
+
+    if not 0 < fmin < fmax:
+        raise ParameterError(f"fmin = {fmin!r}, fmax = {fmax!r}: need 0 < fmin < fmax (Hz)")
+    if n < 2:
+        raise ParameterError(f"n = {n!r}: need at least 2 frequencies")
+    out.mkdir(parents=True, exist_ok=True)
+    res = rl.frequency_response(model, np.geomspace(fmin, fmax, n), speed=speed)
+    csv = out / "frf.csv"
+    save_csv(res.to_dataframe(), csv, index=False)
+    save_figure(res.plot(), out / "frf.png")
+    return csv
 
 
 def ensemble_tables(mc):
