@@ -252,3 +252,106 @@ def test_memoized_equilibrium_returns_independent_copies():
     a.tyre_loads["front_tyre"] = -1.0
     b = static_equilibrium(car, speed=20.0)
     assert np.all(b.q != 0.0) and b.tyre_loads["front_tyre"] > 0
+
+
+def test_origin_reference_is_an_assembled_system():
+    car = rl.preset("bifurcation-quarter-car")
+    origin = assemble(car, reference="origin")
+    assert origin.reference == "origin" and origin is assemble(car, reference="origin")
+    assert origin is not assemble(car)  # cached per (model, speed, reference)
+    assert not np.any(origin.equilibrium.q) and not np.any(origin.gravity_force)
+    assert not np.any(origin.static_deflection) and not np.any(origin.x_static)
+    lin = origin.linear()
+    assert lin.assembled is origin and lin.about == "origin" and lin.equilibrium is None
+    # the papers' natural frequencies (seed 002) come from this system's linear part
+    from scipy.linalg import eigh
+
+    w2 = eigh(lin.K, lin.M, eigvals_only=True)
+    assert np.sqrt(w2) / (2 * np.pi) == pytest.approx([4.0132, 25.2471], abs=5e-5)
+    assert linearize(car, about="origin") is lin
+    assert assemble(car).linear(about="origin") is lin
+    assert lin.x_names == origin.state_names == assemble(car).state_names
+    with pytest.raises(ParameterError, match="reference"):
+        assemble(car, reference="rest")
+
+
+def test_signals_follow_the_one_layout_of_the_output_map():
+    from ridelab.model.outputs import SIGNALS, signal_layout
+
+    sys = assemble(rl.preset("ford-granada-half-car"), speed=10.0)
+    n, n_el, nr = sys.n_dof, sys.n_elements, sys.n_road
+    at_ = signal_layout(n, n_el, nr)
+    assert list(at_) == list(SIGNALS) and at_["rd"].stop == sys.output_map().S.shape[1]
+    rng = np.random.default_rng(0)
+    pieces = {"dq": rng.normal(size=(3, n)), "df": rng.normal(size=n_el), "rd": rng.normal(size=nr)}
+    s = sys.signals(**pieces)
+    assert s.shape == (3, at_["rd"].stop)
+    for name, sl in at_.items():
+        expected = np.broadcast_to(pieces[name], (3, sl.stop - sl.start)) if name in pieces else 0
+        np.testing.assert_array_equal(s[:, sl], expected)
+    # the linear signal matrices fill the same slots: s = Tx x + Tu u
+    lin = sys.linear()
+    Tx, Tu = lin.signal_matrices()
+    x, u = rng.normal(size=Tx.shape[1]), rng.normal(size=Tu.shape[1])
+    A, B = lin.state_space()
+    qdd = (A @ x + B @ u)[n : 2 * n]
+    np.testing.assert_allclose(
+        Tx @ x + Tu @ u,
+        sys.signals(dq=x[:n], qd=x[n : 2 * n], qdd=qdd, df=Tx[at_["df"]] @ x + Tu[at_["df"]] @ u,
+                    r=u[:nr], rd=u[nr:]),
+        rtol=1e-12, atol=1e-12,
+    )  # fmt: skip
+
+
+def test_one_geometry_call_gives_the_assembled_vectors():
+    from ridelab.model import geometry
+
+    car = rl.preset("granada-full-car")
+    geo, sys = geometry(car), assemble(car, speed=15.0)
+    for name in ("G", "H", "GS", "HS", "offsets", "tracks", "mass", "mass_poly", "gravity_force"):
+        np.testing.assert_array_equal(getattr(geo, name), getattr(sys, name))
+    np.testing.assert_array_equal(geo.offsets, wheel_offsets(car))
+
+
+def test_no_import_circle_among_the_model_modules():
+    """Every import inside ridelab.model counts (module level, lazy and TYPE_CHECKING ones);
+    a package ``__init__`` re-exporting its modules is no node of the graph."""
+    import ast
+    from pathlib import Path
+
+    root = Path(rl.__file__).parent / "model"
+    modules = {
+        "ridelab." + ".".join(p.relative_to(root.parent).with_suffix("").parts): p
+        for p in root.rglob("*.py")
+        if p.name != "__init__.py"
+    }
+    graph: dict[str, set[str]] = {}
+    for mod, path in modules.items():
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            deps |= {m for m in names if m in modules and m != mod}
+        graph[mod] = deps
+    state: dict[str, int] = {}
+    cycles: list[list[str]] = []
+
+    def visit(m, stack):
+        state[m] = 1
+        for d in sorted(graph[m]):
+            if state.get(d) == 1:
+                cycles.append([*stack[stack.index(d) :], d])
+            elif d not in state:
+                visit(d, [*stack, d])
+        state[m] = 2
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    assert not cycles, cycles
+    # the seam's modules stand on their layers
+    assert "ridelab.model.system" not in graph["ridelab.model.vehicle"]
+    assert graph["ridelab.model.geometry"] == {"ridelab.model.vehicle"}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
-from ridelab.model import at, linearize, reduce_conserved_states, road
+from ridelab.model import Linearization, at, linearize, reduce_conserved_states, road
 from ridelab.model.elements import BoucWenSpring, SpencerMRDamper
 
 
@@ -40,6 +40,37 @@ def test_mr_damper_keeps_one_state_and_the_frf_is_unchanged():
 def test_mr_half_vehicle_linear_system_is_stable():
     car = rl.preset("mr-half-vehicle")
     sys = linearize(car)
-    assert sys.state_names == ("front_mr_damper[0]", "rear_mr_damper[0]")
+    # the kept states are states of the assembled system (its names), one per damper
+    assert sys.state_names == ("front_mr_damper.z", "rear_mr_damper.z")
+    assert set(sys.state_names) <= set(sys.assembled.state_names)
+    assert sys.x_names[-4:] == ("front_wheel.z_dot", "rear_wheel.z_dot", *sys.state_names)
     A, _ = sys.state_space()
     assert np.linalg.eigvals(A).real.max() < 0
+
+
+def test_kept_states_are_element_states_less_their_conserved_part():
+    e = SpencerMRDamper(name="e", top=at("b"), bottom=road("r"), voltage=0.5)
+    lin = e.tangent(0.0)
+    red, T, t = reduce_conserved_states(lin)
+    kept = np.flatnonzero(np.all(np.isclose(T, np.eye(1)[0]), axis=1))
+    assert kept.size == red.n_states == 1
+    # the conserved combination w (wᵀ rate_d = wᵀ rate_z = 0) carries no state: z = T a + t δ
+    rng = np.random.default_rng(3)
+    a, d = rng.normal(size=1), rng.normal()
+    z = T @ a + t * d
+    assert z[kept] - t[kept] * d == pytest.approx(a)
+    # the same dynamics as the full tangent: ż from the full law equals T ȧ + t δ̇
+    v = rng.normal()
+    zdot_full = lin.rate_d * d + lin.rate_v * v + lin.rate_z @ z
+    adot = red.rate_d * d + red.rate_v * v + red.rate_z @ a
+    assert zdot_full == pytest.approx(T @ adot + t * v, rel=1e-9, abs=1e-9 * np.abs(zdot_full).max())
+
+
+def test_an_element_that_conserves_nothing_keeps_its_own_states():
+    lin = Linearization(
+        k=1e3, c=10.0, f0=0.0, kz=np.array([2.0, -1.0]), rate_d=np.array([4.0, 0.0]),
+        rate_v=np.array([0.5, 1.0]), rate_z=np.array([[-3.0, 1.0], [0.0, -2.0]]),
+    )  # fmt: skip
+    red, T, t = reduce_conserved_states(lin)
+    assert red is lin
+    assert np.array_equal(T, np.eye(2)) and not np.any(t)

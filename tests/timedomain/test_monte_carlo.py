@@ -8,7 +8,7 @@ import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
 import ridelab as rl
-from ridelab.model.assembly import linearize
+from ridelab.model import linearize
 
 OUTS = ["body_acc", "wheel_acc", "sws", "dtl", "body_disp"]
 V = 20.0

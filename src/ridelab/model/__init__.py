@@ -1,15 +1,6 @@
 """ridelab.model — data only: bodies, ports, elements (one registry), VehicleModel, presets,
 and :func:`assemble`, the one seam between a model and every analysis."""
 
-from ridelab.model.assembly import (
-    Equilibrium,
-    LinearSystem,
-    linearize,
-    reduce_conserved_states,
-    resolve_port,
-    static_equilibrium,
-    wheel_offsets,
-)
 from ridelab.model.bodies import Body, PointMass, RigidBeam, RigidPlate
 from ridelab.model.elements import (
     ELEMENT_KINDS,
@@ -30,9 +21,13 @@ from ridelab.model.elements import (
     Tyre,
     kind_of,
 )
+from ridelab.model.equilibrium import Equilibrium, static_equilibrium
+from ridelab.model.geometry import Geometry, geometry, wheel_offsets
+from ridelab.model.linear import reduce_conserved_states
+from ridelab.model.outputs import OutputMap, output_map
 from ridelab.model.ports import Port, at, dof, road
-from ridelab.model.system import AssembledSystem, OutputMap, assemble, output_map
-from ridelab.model.vehicle import OUTPUT_KINDS, Output, RoadInput, VehicleModel
+from ridelab.model.system import AssembledSystem, LinearSystem, assemble, linearize
+from ridelab.model.vehicle import OUTPUT_KINDS, Output, RoadInput, VehicleModel, resolve_port
 
 __all__ = [
     "Body",
@@ -71,6 +66,8 @@ __all__ = [
     "reduce_conserved_states",
     "resolve_port",
     "wheel_offsets",
+    "Geometry",
+    "geometry",
     "AssembledSystem",
     "OutputMap",
     "assemble",

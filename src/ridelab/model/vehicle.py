@@ -7,6 +7,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, cast
 
+import numpy as np
+
 from ridelab.errors import (
     ModelError,
     ParameterTypeError,
@@ -18,7 +20,7 @@ from ridelab.model.elements.base import Element
 from ridelab.model.params import parameter_fields
 from ridelab.model.ports import Port
 
-__all__ = ["RoadInput", "Output", "VehicleModel", "OUTPUT_KINDS"]
+__all__ = ["RoadInput", "Output", "VehicleModel", "OUTPUT_KINDS", "resolve_port"]
 
 #: kinds of output and their meaning
 OUTPUT_KINDS = {
@@ -139,8 +141,6 @@ class VehicleModel:
         if self.gravity < 0:
             raise ModelError(f"model {self.name!r}: gravity = {self.gravity!r}: must be >= 0")
         # resolving the ports once validates every reference (raises ModelError)
-        from ridelab.model.assembly import resolve_port
-
         for e in self.elements:
             resolve_port(self, e.port)
         for o in self.outputs:
@@ -270,3 +270,46 @@ class VehicleModel:
             f"elements={[e.name for e in self.elements]}, "
             f"inputs={[r.name for r in self.road_inputs]})"
         )
+
+
+def resolve_port(model: VehicleModel, port: Port) -> tuple[np.ndarray, np.ndarray]:
+    """Resolve a port into DOF coefficients ``g`` (n_dof,) and road coefficients ``h`` (n_road,).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model whose bodies, DOFs and road inputs the port's terms name.
+    port : Port
+        The port to resolve.
+
+    Returns
+    -------
+    g : ndarray, shape (n_dof,)
+        Coefficients of the DOFs, in ``model.dof_names`` order (1 or m per m or rad).
+    h : ndarray, shape (n_road,)
+        Coefficients of the road inputs, in ``model.road_inputs`` order.
+
+    Raises
+    ------
+    ModelError
+        A term names no DOF, body location or road input of the model.
+    """
+    dofs = model.dof_names
+    inputs = [r.name for r in model.road_inputs]
+    g = np.zeros(len(dofs))
+    h = np.zeros(len(inputs))
+    for ref, coeff in port.terms:
+        if ref.startswith("road:"):
+            name = ref[5:]
+            if name not in inputs:
+                raise ModelError(f"port term {ref!r}: no road input {name!r} (inputs: {inputs})")
+            h[inputs.index(name)] += coeff
+        elif ":" in ref:
+            body, loc = ref.split(":", 1)
+            for d, c in model.body(body).location(loc).items():
+                g[dofs.index(d)] += coeff * c
+        else:
+            if ref not in dofs:
+                raise ModelError(f"port term {ref!r}: no DOF {ref!r} (DOFs: {list(dofs)})")
+            g[dofs.index(ref)] += coeff
+    return g, h

@@ -1,4 +1,5 @@
-"""Linear analyses about the static equilibrium: modes and frequency responses."""
+"""Linear analyses about a reference state (the static equilibrium or the origin): modes and
+frequency responses, each from the linear system of ``rl.assemble(model, reference=about)``."""
 
 from __future__ import annotations
 
@@ -9,8 +10,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import EquilibriumError
-from ridelab.model.assembly import LinearSystem, linearize
-from ridelab.model.system import assemble, check_model
+from ridelab.model.system import LinearSystem, assemble, check_model
 from ridelab.model.vehicle import VehicleModel
 from ridelab.results.linear import FrequencyResponse, ModesResult
 
@@ -21,9 +21,7 @@ def _linear(model, speed, about) -> LinearSystem:
     check_model(model)
     speed = V.real("speed", speed, "m/s", "nonnegative")
     V.choice("about", about, ("equilibrium", "origin"))
-    if about == "origin":
-        return linearize(model, speed=speed, about="origin")
-    return assemble(model, speed=speed).linear()
+    return assemble(model, speed=speed, reference=about).linear()
 
 
 def _unit_max(v: np.ndarray) -> np.ndarray:

@@ -116,15 +116,13 @@ def _output_means(system, outputs, coeffs, nonlinear, mu_q) -> np.ndarray:
     """Output means ``S·E[s] + y0`` with the mean signals ``E[q − q_s] = μ_q`` and
     ``E[f − f_s]`` (the equivalent laws' mean forces for the nonlinear elements, the tangent
     force change ``k g·μ_q`` for the linear ones)."""
-    n, names = system.n_dof, system.element_names
+    names = system.element_names
     nl = {e.name for e in nonlinear}
     df = np.array([
         coeffs[e].f0 - system.static_force[i] if e in nl else coeffs[e].k * (system.G[i] @ mu_q)
         for i, e in enumerate(names)
     ])  # fmt: skip
-    sig = np.zeros(3 * n + len(names) + 2 * system.n_road)
-    sig[:n] = mu_q
-    sig[3 * n : 3 * n + len(names)] = df
+    sig = system.signals(dq=mu_q, df=df)
     om = system.output_map(outputs)
     return om.S @ sig + om.y0
 
@@ -155,7 +153,7 @@ def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
     if ns:
         # full states z = T a + t δ, with a the states the linear system kept
         T, t = sys.state_maps[name]
-        cols = [i for i, s in enumerate(sys.state_names) if s.split("[")[0] == name]
+        cols = sys.state_columns(name)
         for j in range(ns):
             C[2 + j] = t[j] * C[0]
             D[2 + j] = t[j] * D[0]

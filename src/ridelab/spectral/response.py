@@ -15,7 +15,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import EquilibriumError, ParameterTypeError, parameter_error
-from ridelab.model.assembly import LinearSystem, wheel_offsets
+from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
@@ -210,14 +210,11 @@ def pem_solve(
 
 def _wheels(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     """Wheel offsets (m) and tracks of the system's road inputs."""
-    if sys.assembled is not None:
-        return np.asarray(sys.assembled.offsets), np.asarray(sys.assembled.tracks)
-    model = sys.model
-    return wheel_offsets(model), np.array([r.track for r in model.road_inputs], int)
+    return np.asarray(sys.assembled.offsets), np.asarray(sys.assembled.tracks)
 
 
 def _state_names(sys: LinearSystem) -> tuple[str, ...]:
-    return (*sys.dof_names, *(f"d/dt {d}" for d in sys.dof_names), *sys.state_names)
+    return sys.x_names
 
 
 def _static_loads(sys: LinearSystem, outputs) -> dict[str, float]:
