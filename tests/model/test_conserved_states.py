@@ -63,7 +63,8 @@ def test_kept_states_are_element_states_less_their_conserved_part():
     v = rng.normal()
     zdot_full = lin.rate_d * d + lin.rate_v * v + lin.rate_z @ z
     adot = red.rate_d * d + red.rate_v * v + red.rate_z @ a
-    assert zdot_full == pytest.approx(T @ adot + t * v, rel=1e-9, abs=1e-9 * np.abs(zdot_full).max())
+    tol = 1e-9 * np.abs(zdot_full).max()
+    assert zdot_full == pytest.approx(T @ adot + t * v, rel=1e-9, abs=tol)
 
 
 def test_an_element_that_conserves_nothing_keeps_its_own_states():

@@ -33,7 +33,7 @@ def test_bouc_wen_converges_and_is_consistent(seed_road, f_std, alpha):
     np.testing.assert_allclose(lin.rate_z, el.coefficients["front_suspension"].rate_z, rtol=1e-5)
     # Wen's coefficients: ż = −c_e δ̇ − k_e z with k_e > 0 and a Bouc–Wen state in the system
     assert lin.rate_z[0, 0] < 0
-    assert "front_suspension[0]" in el.system.state_names
+    assert "front_suspension.z" in el.system.state_names
     # the Bouc-Wen state std is below its saturation A/(β+γ) = 10 mm
     assert 0 < np.sqrt(st.cov[2, 2]) < 0.01
 

@@ -107,7 +107,7 @@ def test_auto_falls_back_on_defective_matrix():
 
 
 def test_pseudo_excitations_rank_one_for_one_track(half_car, seed_road):
-    from ridelab.model.assembly import wheel_offsets
+    from ridelab.model import wheel_offsets
 
     f = np.linspace(0.1, 20, 50)
     S = rl.road.input_spectral_matrix(seed_road, f, 20.0, wheel_offsets(half_car))

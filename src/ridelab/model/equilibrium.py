@@ -215,9 +215,7 @@ def origin_reference(model: VehicleModel, *, speed: float = 0.0) -> Equilibrium:
     forces = {e.name: e.static_force(0.0, speed=speed) for e in els}
     rest = {e.name: e.rest_states(0.0) for e in els}
     # the stiffness of the linear part (the tangents about zero deflection)
-    k = np.array(
-        [e.tangent(0.0, 0.0, rest[e.name], speed=speed, static=0.0).k for e in els], float
-    )
+    k = np.array([e.tangent(0.0, 0.0, rest[e.name], speed=speed, static=0.0).k for e in els], float)
     return Equilibrium(
         q=np.zeros(len(model.dof_names)),
         deflections={e.name: 0.0 for e in els},

@@ -105,7 +105,5 @@ def geometry(model: VehicleModel) -> Geometry:
         tracks=np.array([r.track for r in model.road_inputs], dtype=np.int64),
         mass=np.array([m for b in model.bodies for m in b.inertias()], float),
         mass_poly=np.array(poly, float).reshape(n, 2),
-        gravity_force=np.array(
-            [w for b in model.bodies for w in b.weight(model.gravity)], float
-        ),
+        gravity_force=np.array([w for b in model.bodies for w in b.weight(model.gravity)], float),
     )

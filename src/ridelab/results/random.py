@@ -83,7 +83,8 @@ class RandomResponse(Result):
         Output covariance when the method gives it directly (Lyapunov); otherwise
         :attr:`output_cov` integrates :attr:`pseudo` on first use.
     state_names : tuple of str
-        ``q`` (m, rad), ``q̇`` (``d/dt <dof>``) and internal states of the linear system.
+        ``q`` (m, rad), ``q̇`` (``<dof>_dot``) and internal states of the linear system, named
+        as the assembled system names them (:attr:`ridelab.model.LinearSystem.x_names`).
     state_covariance : ndarray, shape (n_x, n_x), or None
         Stationary covariance of the states when the method gives it directly (Lyapunov);
         otherwise :attr:`state_cov` integrates ``state_pseudo`` on first use.
