@@ -27,7 +27,7 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TextIO, TypeAlias
+from typing import Any, TextIO, TypeAlias
 
 from ridelab.errors import ParameterTypeError
 
@@ -138,8 +138,8 @@ class Reporter:
         self.total = total
         self.unit = unit
         self._start = time.monotonic()
-        self._bar = None
-        self._bar_task = None
+        self._bar: Any = None  # a rich Progress, imported when first drawn
+        self._bar_task: Any = None
         self._sink: Callable[[ProgressEvent], object] | None
         if progress is None or progress is False:
             self._sink = None

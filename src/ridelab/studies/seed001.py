@@ -32,7 +32,7 @@ from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import simulate
 
 if TYPE_CHECKING:
-    from ridelab.results import EquivalentLinearization
+    from ridelab.results import EquivalentLinearization, RandomResponse
 
 __all__ = ["SETTINGS", "VARIANTS", "Seed001Study", "run_seed001", "write_seed001"]
 
@@ -218,7 +218,8 @@ def _run(mode, settings, say) -> Seed001Study:
     road = two_slope(settings["road_class"])
     v = settings["speed"]
     f = frequency_grid(settings)
-    mc, el = {}, {}
+    mc: dict = {}
+    el: dict[str, RandomResponse | EquivalentLinearization] = {}
     for k in VARIANTS:
         model = _model(k)
         mc[k] = ensemble(model, road, settings)
