@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ridelab.results.periodic import REGIME_CODES, regime_code, regime_name
+from ridelab.results.regimes import REGIME_CODES, regime_code, regime_name
 
 __all__ = [
     "Classification",

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ridelab.plot._axes import panels
+from ridelab.results.regimes import REGIME_COLORS, regime_name
 
 __all__ = ["plot_periodic", "plot_sweep", "plot_regime_map", "plot_basins", "regime_color",
            "draw_portrait", "draw_spectrum"]  # fmt: skip
@@ -24,8 +25,6 @@ def _forcing(res) -> str:
 
 def regime_color(regime: str) -> str:
     """The colour of a regime in every figure."""
-    from ridelab.results.periodic import REGIME_COLORS
-
     if regime.startswith("period-"):
         cyc = REGIME_COLORS["period"]
         return cyc[(int(regime.split("-")[1]) - 1) % len(cyc)]
@@ -149,8 +148,6 @@ def plot_sweep(res, names, *, kind: str, ax=None):
 def plot_regime_map(res, quantity=None, ax=None):
     """Regime (or the equivalent RMS of ``quantity``) over the grid, one panel per direction."""
     from matplotlib.colors import ListedColormap
-
-    from ridelab.nonlinear.classify import regime_name
 
     nd = len(res.directions)
     fig, axes = panels(nd, ax, ncol=nd, width=5.5, height=4.0)
