@@ -45,7 +45,7 @@ A_ROAD, F_LO, F_HI, N_SWEEP = 0.01, 1.0, 20.0, 141
 
 def _continuation(model, speed, H, hill=True):
     return rl.continuation(model, "excitation.frequency_hz", F_LO, F_HI, amplitude=A_ROAD,
-                           harmonics=H, speed=speed, hill=hill)  # fmt: skip
+                           harmonics=H, speed=speed, options={"hill": hill})  # fmt: skip
 
 
 @pytest.mark.parametrize("case", list(CASES))

@@ -16,9 +16,8 @@ from ridelab.errors import (
 )
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
-from ridelab.nonlinear.continuation import StepControl
-from ridelab.nonlinear.forcing import HarmonicForce
-from ridelab.nonlinear.harmonic_balance import (
+from ridelab.nonlinear import StepControl
+from ridelab.nonlinear.aft import (
     AFTSystem,
     Forcing,
     check_harmonics,
@@ -27,6 +26,7 @@ from ridelab.nonlinear.harmonic_balance import (
     fourier_basis,
     resample,
 )
+from ridelab.nonlinear.forcing import HarmonicForce
 
 DUFF = forced_oscillator("duffing", k1=1.0, k3=0.1, c=0.05)
 FORCE = HarmonicForce(at("mass"), 0.18, np.pi / 2)
@@ -87,7 +87,7 @@ def test_hb_residual_vanishes_on_the_linear_closed_form():
     ("kwargs", "match"),
     [
         ({"harmonics": 0}, r"harmonics = 0: must be an int >= 1"),
-        ({"harmonics": 4, "n_time": 8}, r"n_time = 8: must be > 2·harmonics = 8"),
+        ({"harmonics": 4, "options": {"n_time": 8}}, r"n_time = 8: must be > 2·harmonics = 8"),
         ({"harmonics": 2.5}, r"harmonics = 2\.5 \(float\): expected an int"),
     ],
 )
@@ -119,11 +119,21 @@ def test_continuation_errors_name_the_thing_its_value_and_the_rule():
     with pytest.raises(ParameterError, match=r"method = 'collocation'"):
         rl.continuation(DUFF, "excitation.frequency_hz", 0.1, 0.2, excitation=FORCE,
                         method="collocation")  # fmt: skip
-    with pytest.raises(ParameterError, match=r"minimum <= initial <= maximum"):
+    with pytest.raises(ValueError, match=r"minimum <= initial <= maximum"):
         StepControl(initial=1.0, maximum=0.5)
-    with pytest.raises(ParameterTypeError, match=r"step = .*StepControl"):
+    with pytest.raises(ValueError, match=r"minimum <= initial <= maximum"):
         rl.continuation(DUFF, "excitation.frequency_hz", 0.1, 0.2, excitation=FORCE,
                         step={"initial": 0.1})  # fmt: skip
+    with pytest.raises(ValueError, match=r"bogus"):
+        rl.continuation(DUFF, "excitation.frequency_hz", 0.1, 0.2, excitation=FORCE,
+                        step={"bogus": 0.1})  # fmt: skip
+    with pytest.raises(ParameterTypeError, match=r"step = 0\.1 \(float\): .*StepControl"):
+        rl.continuation(DUFF, "excitation.frequency_hz", 0.1, 0.2, excitation=FORCE, step=0.1)
+    with pytest.raises(ParameterTypeError, match=r"options = .*HBOptions"):
+        rl.harmonic_balance(DUFF, F0, excitation=FORCE, options=[("tol", 1e-9)])
+    with pytest.raises(ValueError, match=r"locate_folds"):
+        rl.continuation(DUFF, "excitation.frequency_hz", 0.1, 0.2, excitation=FORCE,
+                        options={"locate_folds": "secant"})  # fmt: skip
     with pytest.raises(ParameterError, match=r"frequency_hz = 0\.0: must be finite and > 0"):
         rl.harmonic_balance(DUFF, 0.0, excitation=FORCE)
     with pytest.raises(ParameterTypeError, match=r"amplitude = None"):
@@ -145,8 +155,10 @@ def test_a_point_that_fails_is_kept_with_its_status_and_residual():
 
 def test_single_point_non_convergence_raises_or_reports():
     with pytest.raises(ConvergenceError, match=r"did not reach the relative residual"):
-        rl.harmonic_balance(DUFF, F0, excitation=FORCE, harmonics=5, max_iter=1, tol=1e-18)
-    orb = rl.harmonic_balance(DUFF, F0, excitation=FORCE, harmonics=5, max_iter=1, tol=1e-18,
+        rl.harmonic_balance(DUFF, F0, excitation=FORCE, harmonics=5,
+                            options={"max_iter": 1, "tol": 1e-18})  # fmt: skip
+    orb = rl.harmonic_balance(DUFF, F0, excitation=FORCE, harmonics=5,
+                              options=rl.nonlinear.HBOptions(max_iter=1, tol=1e-18),
                               raise_on_failure=False)  # fmt: skip
     assert not orb.converged and orb.residual > 1e-18
 
@@ -187,12 +199,12 @@ def test_a_branch_back_on_an_earlier_point_is_a_closed_loop():
     import importlib
     from types import SimpleNamespace
 
-    C = importlib.import_module("ridelab.nonlinear.continuation")
-    eng = C._Engine.__new__(C._Engine)
+    C = importlib.import_module("ridelab.nonlinear.engine")
+    eng = C.Engine.__new__(C.Engine)
     eng.step, eng.su, eng.sp = StepControl(), np.ones(1), 1.0
 
     def pt(a):  # a point on the unit circle in (u, p)
-        return C._Point(z=None, t=None, s=a, det_sign=1.0, logdet=0.0,
+        return C.Point(z=None, t=None, s=a, det_sign=1.0, logdet=0.0,
                         data=SimpleNamespace(u=np.array([np.cos(a)]), p=np.sin(a)))  # fmt: skip
 
     th = np.linspace(0.0, 2 * np.pi * 1.02, 80)  # once round and a little more
@@ -203,3 +215,42 @@ def test_a_branch_back_on_an_earlier_point_is_a_closed_loop():
     # going back along the same curve is not a loop
     back = pts[:40] + [pt(a) for a in th[38::-1]]
     assert not any(eng.closed(back[: i + 1], ds) for i in range(5, len(back)))
+
+
+def test_continuation_reports_progress_events_and_takes_option_dicts():
+    from ridelab.progress import ProgressEvent
+
+    events = []
+    br = rl.continuation(DUFF, "excitation.frequency_hz", 0.8 * F0, 1.6 * F0, excitation=FORCE,
+                         harmonics=5, step={"maximum": 0.08}, options={"hill": False},
+                         progress=events.append)  # fmt: skip
+    assert all(isinstance(e, ProgressEvent) for e in events)
+    assert len(events) == len(br) - 1  # one event per point after the start
+    assert {e.task for e in events} == {"continuation"} and events[0].unit == "Hz"
+    assert events[-1].total == pytest.approx(0.8 * F0)
+    assert events[-1].done == pytest.approx(0.8 * F0) and events[-1].fraction == 1.0
+    assert events[-1].label.startswith("excitation.frequency_hz = ")
+    assert br.hill_multipliers.size == 0 or np.all(np.isnan(br.hill_multipliers))
+    same = rl.continuation(DUFF, "excitation.frequency_hz", 0.8 * F0, 1.6 * F0,
+                           excitation=FORCE, harmonics=5,
+                           options=rl.nonlinear.ContinuationOptions(hill=False))  # fmt: skip
+    np.testing.assert_array_equal(same.coefficients, br.coefficients)
+    with pytest.raises(ParameterTypeError, match=r"progress = 3"):
+        rl.continuation(DUFF, "excitation.frequency_hz", 0.8 * F0, 1.6 * F0,
+                        excitation=FORCE, harmonics=5, progress=3)  # fmt: skip
+
+
+def test_the_problems_follow_the_continuation_problem_recipe():
+    from ridelab.nonlinear.harmonic_balance import HBProblem
+    from ridelab.nonlinear.problem import ContinuationProblem, PeriodicProblem
+    from ridelab.nonlinear.shooting import ShootingProblem
+
+    for cls in (HBProblem, ShootingProblem):
+        assert issubclass(cls, PeriodicProblem) and issubclass(cls, ContinuationProblem)
+        assert not getattr(cls, "__abstractmethods__", None)
+    # the recipe names every abstract method a new problem must provide
+    for cls in (ContinuationProblem, PeriodicProblem):
+        own = [n for n in cls.__abstractmethods__ if n in vars(cls)]
+        assert own
+        for name in own:
+            assert f":meth:`{name}`" in cls.__doc__, (cls.__name__, name)

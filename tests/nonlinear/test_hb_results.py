@@ -182,3 +182,13 @@ def test_hbm_command_writes_csv_netcdf_png_and_summary(tmp_path):
     bad = CliRunner().invoke(_app(), ["hbm", "bifurcation-quarter-car", "--from", "4",
                                       "--to", "4", "-o", str(tmp_path)])  # fmt: skip
     assert bad.exit_code == 2 and "must differ from start" in bad.output
+
+
+def test_hbm_command_shows_progress_from_the_continuation_events(tmp_path):
+    res = CliRunner().invoke(_app(), [
+        "hbm", "bifurcation-quarter-car", "--from", "3.9", "--to", "4.0", "--amplitude",
+        "0.01", "--harmonics", "4", "--sweep", "0", "-o", str(tmp_path),
+    ])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert "termination: reached stop" in res.output
+    assert "excitation.frequency_hz = 4" in res.output  # the last event's label

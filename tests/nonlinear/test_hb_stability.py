@@ -46,7 +46,8 @@ def test_hill_selection_recovers_the_floquet_multipliers_of_a_period_doubling():
     fz = 1.2 / (2 * np.pi)
     exc = HarmonicForce(at("mass"), 0.2656, np.pi / 2)
     orb = rl.harmonic_balance(model, fz, excitation=exc, harmonics=24,
-                              initial_state={"mass.z": 1.0}, floquet_steps=2000)  # fmt: skip
+                              initial_state={"mass.z": 1.0},
+                              options={"floquet_steps": 2000})  # fmt: skip
     assert orb.floquet_multipliers.real.min() < -0.99
     assert orb.stability_disagreement < 2e-8  # achieved 3e-9
     np.testing.assert_allclose(np.prod(orb.hill_multipliers).real, np.exp(-0.3 / fz),
@@ -61,7 +62,7 @@ def test_hill_eigenvalues_contain_every_shift_and_the_selection_is_central():
     lam = np.linalg.eigvals(np.array([[0.0, 1.0], [-4.0, -0.4]]))
     np.testing.assert_allclose(np.sort_complex(orb.hill_multipliers),
                                np.sort_complex(np.exp(lam / f)), atol=1e-10)  # fmt: skip
-    from ridelab.nonlinear.harmonic_balance import AFTSystem, Forcing, fourier_basis
+    from ridelab.nonlinear.aft import AFTSystem, Forcing, fourier_basis
 
     system = rl.assemble(lin)
     aft = AFTSystem(Forcing(system, HarmonicForce(at("mass"), 1.0), f), fourier_basis(6, 32))
@@ -81,8 +82,8 @@ def test_lift_off_monodromy_needs_no_saltation():
          "tyre.k_cubic": 0.0, "tyre.lift_off": True}  # fmt: skip
     )
     sh = rl.nonlinear.shooting(car, 10.0, 0.02, steps=2000)
+    from ridelab.nonlinear.aft import Forcing
     from ridelab.nonlinear.forcing import HarmonicRoad
-    from ridelab.nonlinear.harmonic_balance import Forcing
 
     system = rl.assemble(car)
     forcing = Forcing(system, HarmonicRoad(0.02), 10.0)

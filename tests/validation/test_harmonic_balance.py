@@ -17,8 +17,8 @@ import ridelab as rl
 from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
+from ridelab.nonlinear.aft import AFTSystem, Forcing, fourier_basis
 from ridelab.nonlinear.forcing import HarmonicForce, period_samples
-from ridelab.nonlinear.harmonic_balance import AFTSystem, Forcing, fourier_basis
 
 TWO_PI = 2 * np.pi
 # nonlinear-references.md, Duffing table: (c, γ, F) -> one-harmonic and converged (H >= 5) folds
@@ -88,7 +88,7 @@ def test_converged_folds_by_the_extended_system_match_the_reference(case):
     )
     np.testing.assert_allclose(_folds(br), ref, atol=2e-7)
     # the same folds by regula falsi on the tangent's parameter component (achieved 4e-13)
-    bis = _branch(case, 9, locate_folds="bisection")
+    bis = _branch(case, 9, options={"locate_folds": "bisection"})
     record_agreement(
         f"Duffing case {case}, H = 9: folds by bisection",
         np.abs(np.subtract(_folds(bis), _folds(br))).max(),
@@ -192,7 +192,7 @@ def test_hb_orbit_returns_to_itself_as_harmonics_grow():
     guess = None
     for H in (1, 3, 5, 7, 9):
         orb = rl.harmonic_balance(model, f, excitation=exc, harmonics=H, initial_guess=guess,
-                                  floquet_steps=4000)  # fmt: skip
+                                  options={"floquet_steps": 4000})  # fmt: skip
         guess = orb
         errs.append(orb.return_error)
     # algebraic-to-exponential decay down to the RK4 floor (~2e-13 here)
@@ -288,7 +288,8 @@ def test_shooting_agrees_with_harmonic_balance_on_the_duffing_orbit():
     (c, g, F), _, _ = CASES["A"]
     model, exc = _duffing(c, g), _force(F)
     f = 1.0 / TWO_PI
-    hb = rl.harmonic_balance(model, f, excitation=exc, harmonics=11, floquet_steps=2000)
+    hb = rl.harmonic_balance(model, f, excitation=exc, harmonics=11,
+                             options={"floquet_steps": 2000})
     sh = rl.nonlinear.shooting(model, f, excitation=exc, steps=2000)
     assert sh.method == "shooting" and sh.converged
     record_agreement(

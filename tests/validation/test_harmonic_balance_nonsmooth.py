@@ -203,7 +203,7 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
     t = np.arange(steps) / steps / f
     err = {}
     for H in (16, 64):
-        hb = rl.harmonic_balance(car, f, A, harmonics=H, floquet_steps=steps)
+        hb = rl.harmonic_balance(car, f, A, harmonics=H, options={"floquet_steps": steps})
         err[H] = (float(np.max(np.abs(hb.evaluate(t) - X) / scale)),
                   float(np.max(np.abs(hb.x0 - sh.x0) / scale)))  # fmt: skip
         assert hb.stable
@@ -220,7 +220,7 @@ def test_lift_off_tyre_hb_shooting_and_time_domain_agree():
     assert err[64][0] < 0.5 * err[16][0]
     # the convergence report: the orbit's change from one H to the next shrinks
     table = rl.nonlinear.harmonic_convergence(car, f, A, harmonics=(8, 16, 32),
-                                              floquet_steps=2000)  # fmt: skip
+                                              options={"floquet_steps": 2000})  # fmt: skip
     assert list(table.index) == [8, 16, 32] and table["residual"].max() < 1e-10
     ch = table["change"].to_numpy()
     assert np.isnan(ch[0]) and ch[2] < ch[1] < 1e-3
@@ -245,7 +245,7 @@ def test_period_doubling_of_a_forced_oscillator_and_its_period_two_branch():
     assert len(pd) == 1 and abs(pd[0].critical + 1) < 1e-6
     # the independent method: shooting locates the same period doubling (achieved 6e-10)
     sh = rl.continuation(model, "excitation.amplitude", 0.2, 0.3, method="shooting",
-                         shooting_steps=1000, **kw)  # fmt: skip
+                         options={"shooting_steps": 1000}, **kw)  # fmt: skip
     record_agreement(
         "Duffing–Holmes: period doubling by shooting and by HB",
         max(abs(b.value - pd[0].value) for b in sh.bifurcations),

@@ -10,6 +10,7 @@ from pathlib import Path
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder, progress_reporter
+from ridelab.progress import Progress, ProgressEvent
 
 __all__ = ["register", "hbm_cmd", "run_hbm"]
 
@@ -41,11 +42,12 @@ def run_hbm(
     speed: float = 0.0,
     sweep_points: int = 0,
     outputs: list[str] | None = None,
-    progress=None,
+    progress: Progress = None,
 ) -> dict:
     """Continue the branch and write ``branch.csv``, ``branch.nc``, ``branch.png`` (with the
     sweep overlay when ``sweep_points > 0``), ``bifurcations.csv`` and ``summary.json`` into
-    ``out``; returns the summary."""
+    ``out``; returns the summary. ``progress`` is :func:`ridelab.continuation`'s
+    (:mod:`ridelab.progress`)."""
     import numpy as np
     import pandas as pd
 
@@ -106,13 +108,11 @@ def hbm_cmd(
     NetCDF and a PNG of the branch with the forward/backward time-domain sweep over it."""
     model = model_from_cli(preset, set_)
     output_folder(out)
-    span = abs(stop - start) or 1.0
     with progress_reporter("of the parameter range", enabled=not as_json) as report:
 
-        def progress(value: float) -> None:
+        def progress(event: ProgressEvent) -> None:
             if report is not None:
-                done = min(abs(value - start), span)
-                report(f"{parameter} = {value:.6g}", round(1000 * done / span), 1000)
+                report(event.label, round(1000 * (event.fraction or 0.0)), 1000)
 
         summary = run_hbm(model, out, start=start, stop=stop, parameter=parameter,
                           amplitude=amplitude, frequency_hz=frequency, harmonics=harmonics,

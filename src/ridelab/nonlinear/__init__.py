@@ -5,9 +5,10 @@ Floquet stability and bifurcations."""
 
 from ridelab.nonlinear.basins import basins
 from ridelab.nonlinear.classify import classify
-from ridelab.nonlinear.continuation import StepControl, continuation, switch_branch
+from ridelab.nonlinear.continuation import continuation, switch_branch
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.harmonic_balance import harmonic_balance, harmonic_convergence
+from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepControl
 from ridelab.nonlinear.lyapunov import lyapunov_spectrum
 from ridelab.nonlinear.periodic import PeriodicOptions, periodic_response
 from ridelab.nonlinear.regime_map import regime_map
@@ -30,4 +31,6 @@ __all__ = [
     "continuation",
     "switch_branch",
     "StepControl",
+    "HBOptions",
+    "ContinuationOptions",
 ]

@@ -21,16 +21,14 @@ import numpy as np
 from ridelab import validation as V
 from ridelab.errors import ConvergenceError
 from ridelab.model.system import assemble, check_model
+from ridelab.nonlinear.aft import Forcing, check_harmonics, fourier_basis, resample
 from ridelab.nonlinear.forcing import Excitation, excitation_of, period_samples
-from ridelab.nonlinear.harmonic_balance import (
+from ridelab.nonlinear.problem import (
     DEFAULT_TOL,
     TRANSIENT_PERIODS,
-    Forcing,
     PeriodicProblem,
     PointData,
-    check_harmonics,
     check_orbit,
-    fourier_basis,
     solve_from,
     time_domain_coefficients,
 )
@@ -166,8 +164,6 @@ class ShootingProblem(PeriodicProblem):
         C = b.P @ X
         Cy = b.P @ Y
         if b.H < self.H:
-            from ridelab.nonlinear.harmonic_balance import resample
-
             C, Cy = resample(C, self.H), resample(Cy, self.H)
         amp = np.sqrt(np.sum(C[1:] ** 2, axis=0))
         res = float(np.max(np.abs(xT - u) / self._scale(amp))) if st == 0 else np.inf

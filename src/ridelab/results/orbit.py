@@ -182,7 +182,7 @@ class PeriodicOrbit(_Named, Result):
 
     @classmethod
     def from_point(cls, pt, *, system, forcing, subharmonic, harmonics, method, outputs):
-        """Build from a solved :class:`~ridelab.nonlinear.harmonic_balance.PointData`."""
+        """Build from a solved :class:`~ridelab.nonlinear.problem.PointData`."""
         om = system.output_map(outputs)
         om_names = om.names
         return cls(

@@ -1,0 +1,236 @@
+"""Bifurcations of periodic orbits along a branch: detected between consecutive points of the
+continuation engine (:class:`ridelab.nonlinear.engine.Engine`) and located on the branch.
+
+fold
+    the parameter component of the tangent changes sign; located by the minimally extended
+    system (Govaerts): ``R(u, p) = 0`` with ``g(u, p) = 0``, ``g`` the border of
+    ``[R_u b; cᵀ 0][v; g] = [0; 1]``, solved by Newton with ``g_z = −wᵀ R_zu v`` from two
+    Jacobians ``(J(z + hv)ᵀ w − J(z − hv)ᵀ w)/2h``;
+branch point
+    the determinant of the augmented Jacobian ``[R_u R_p; tᵀ]`` changes sign without a fold
+    (a symmetry-breaking pitchfork or a transcritical point; multiplier +1);
+period doubling
+    a real Floquet multiplier crosses −1 (``Re Π(1 + μ)`` changes sign);
+Neimark–Sacker
+    a complex pair crosses the unit circle (the count of unstable complex multipliers
+    changes);
+
+the last three are located by regula falsi (Illinois) on the test function along the
+arclength, every evaluation a corrected orbit. The test functions of the multipliers are
+:func:`ridelab.nonlinear.stability.indicators` and :func:`~ridelab.nonlinear.stability.crossings`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import scipy.linalg as sla
+
+from ridelab.nonlinear.stability import REAL_TOL, crossings, indicators
+
+__all__ = ["detect", "locate_by", "locate_fold", "extended_fold", "multipliers_of"]
+
+
+def multipliers_of(data) -> np.ndarray:
+    """Floquet multipliers of a point (Hill's where Floquet was not computed)."""
+    return data.floquet if data.floquet.size else data.hill
+
+
+#: events each crossing kind accounts for in the count of unstable multipliers
+_EVENT_SIZE = {"plus": 1, "minus": 1, "ns": 2}
+
+
+def _test(kind):
+    return lambda pt: indicators(multipliers_of(pt.data))[kind]
+
+
+def detect(eng, a, b, index: int, skip_bp: bool = False, depth: int = 0) -> list:
+    """The bifurcations between consecutive points ``a`` and ``b`` of the engine ``eng``
+    (:class:`ridelab.nonlinear.engine.Engine`), located (module docstring).
+
+    When the change in the number of unstable multipliers is more than the detected
+    crossings account for (two pairs crossing in one step, whose test functions flip twice),
+    the segment is split at its corrected midpoint and each half is examined (up to 6
+    levels)."""
+    mu_a, mu_b = multipliers_of(a.data), multipliers_of(b.data)
+    kinds = crossings(mu_a, mu_b)
+    if mu_a.size and mu_b.size and depth < 6:
+        du = abs(indicators(mu_b)["unstable"] - indicators(mu_a)["unstable"])
+        if du > sum(_EVENT_SIZE[k] for k in kinds) or len(kinds) > 1:
+            sigma_b = float(a.t @ (b.z - a.z))
+            c = point_at(eng, a, b, 0.5 * sigma_b, sigma_b)
+            if c is not None:
+                return (detect(eng, a, c, index, skip_bp, depth + 1)
+                        + detect(eng, c, b, index, skip_bp, depth + 1))  # fmt: skip
+    out = []
+    fold = np.sign(a.t[-1]) != np.sign(b.t[-1]) and a.t[-1] != 0.0
+    if fold:
+        out.append(locate_fold(eng, a, b, index))
+    elif a.det_sign != b.det_sign and not skip_bp:
+        out.append(locate_by(eng, a, b, index, "branch-point", g_det(a)))
+    for kind in kinds:
+        if kind == "minus":
+            out.append(locate_by(eng, a, b, index, "period-doubling", _test("minus")))
+        elif kind == "ns":
+            out.append(locate_by(eng, a, b, index, "neimark-sacker", _test("ns")))
+    return out
+
+
+def g_det(a):
+    """Test function of branch points: the augmented Jacobian's determinant relative to
+    ``a``'s."""
+    ref = a.logdet
+
+    def g(pt):
+        return pt.det_sign * np.exp(np.clip(pt.logdet - ref, -700, 700))
+
+    return g
+
+
+def point_at(eng, a, b, sigma: float, sigma_b: float, hill=False):
+    """The corrected point at arclength ``sigma`` from ``a`` towards ``b`` (None when the
+    corrector fails or lands on another part of the branch)."""
+    z_pred = a.z + sigma * a.t
+    z_start = a.z + (sigma / sigma_b) * (b.z - a.z)
+    z, it, ok, Ru, Rp, r = eng.correct(z_pred, a.t, z_start)
+    if not ok or np.linalg.norm(z - z_start) > 0.5 * np.linalg.norm(b.z - a.z):
+        return None  # not converged, or onto another part of the branch
+    return eng.make_point(z, a.t, it, Ru, Rp, a.s + sigma, hill=hill)
+
+
+def locate_by(eng, a, b, index, kind, g, max_iter=40):
+    """Regula falsi (Illinois) on ``g`` along the arclength between points a and b."""
+    sigma_b = float(a.t @ (b.z - a.z))
+    lo, hi, glo, ghi = 0.0, sigma_b, g(a), g(b)
+    best, conv, side, prev = (b if abs(ghi) < abs(glo) else a), False, 0, None
+    tol = 1e-10 * abs(sigma_b)
+    for _ in range(max_iter):
+        if not (np.isfinite(glo) and np.isfinite(ghi)) or np.sign(glo) == np.sign(ghi):
+            break
+        sig = (lo * ghi - hi * glo) / (ghi - glo)
+        pt = point_at(eng, a, b, sig, sigma_b)
+        if pt is None:
+            break
+        gs, best = g(pt), pt
+        if gs == 0.0 or (prev is not None and abs(sig - prev) <= tol):
+            conv = True
+            break
+        prev = sig
+        if np.sign(gs) == np.sign(ghi):
+            hi, ghi = sig, gs
+            if side == 1:
+                glo *= 0.5
+            side = 1
+        else:
+            lo, glo = sig, gs
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        if abs(hi - lo) <= tol:
+            conv = True
+            break
+    return bifurcation(eng, kind, best, index, "bisection", conv)
+
+
+def locate_fold(eng, a, b, index: int):
+    """A fold between ``a`` and ``b``: the minimally extended system (regula falsi on the
+    tangent's parameter component when it fails or with ``locate_folds="bisection"``)."""
+    if eng.locate == "bisection":
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    start = a if abs(a.t[-1]) < abs(b.t[-1]) else b
+    res = extended_fold(eng, start)
+    if res is None:
+        return locate_by(eng, a, b, index, "fold", lambda pt: pt.t[-1])
+    z, Ru, Rp, rr = res
+    pt = eng.make_point(z, start.t, 0, Ru, Rp, a.s + float(a.t @ (z - a.z)), hill=True)
+    bif = bifurcation(eng, "fold", pt, index, "minimally-extended-system", True)
+    return bif
+
+
+def extended_fold(eng, start, max_iter: int = 25):
+    """Newton on the minimally extended system ``R = 0, g = 0`` in scaled variables."""
+    z = start.z.copy()
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    As = Ru * eng.su
+    U, sv, Vt = np.linalg.svd(As)
+    bvec, cvec = U[:, -1], Vt[-1]
+    n = As.shape[0]
+    h = 1e-6
+    for _ in range(max_iter):
+        As = Ru * eng.su
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n], M[n, :n] = As, bvec, cvec
+        e = np.zeros(n + 1)
+        e[-1] = 1.0
+        try:
+            lu = sla.lu_factor(M, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        vg = sla.lu_solve(lu, e, check_finite=False)
+        wg = sla.lu_solve(lu, e, trans=1, check_finite=False)
+        v, g, w = vg[:n], vg[n], wg[:n]
+        dz = np.concatenate([v, [0.0]])
+        Jp = jac_scaled(eng, z + h * dz)
+        Jm = jac_scaled(eng, z - h * dz)
+        if Jp is None or Jm is None:
+            return None
+        gz = -(Jp.T @ w - Jm.T @ w) / (2 * h)
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n], A[:n, n] = As, Rp * eng.sp
+        A[n] = gz
+        rhs = -np.concatenate([R, [g]])
+        t0 = time.perf_counter()
+        try:
+            step = np.linalg.solve(A, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        eng.st.t_solve += time.perf_counter() - t0
+        eng.st.newton += 1
+        z = z + step
+        u, p = eng.unscale(z)
+        R, Ru, Rp, ok = eng._lin(u, p)
+        r = eng._rel(R, u, p, ok)
+        if not np.isfinite(r) or np.linalg.norm(z - start.z) > 10 * (
+                eng.step.maximum + 1e-300):  # fmt: skip
+            return None
+        # converged: the orbit balanced and the parameter settled (the state along the null
+        # vector is fixed only by g = 0, whose finite-difference gradient leaves ~1e-8 noise)
+        if (r <= eng.step.tol and abs(step[-1]) <= 1e-12 * max(1.0, abs(z[-1]))
+                and np.linalg.norm(step) <= 1e-6):  # fmt: skip
+            return z, Ru, Rp, r
+    return None
+
+
+def jac_scaled(eng, z):
+    """``[R_u·s_u, R_p·s_p]`` at scaled ``z`` (None when the rhs fails)."""
+    u, p = eng.unscale(z)
+    R, Ru, Rp, ok = eng._lin(u, p)
+    if not ok:
+        return None
+    J = np.empty((Ru.shape[0], Ru.shape[1] + 1))
+    J[:, :-1], J[:, -1] = Ru * eng.su, Rp * eng.sp
+    return J
+
+
+def bifurcation(eng, kind, pt, index, located_by, converged):
+    """The :class:`~ridelab.results.orbit.Bifurcation` record of a located point."""
+    from ridelab.results.orbit import Bifurcation
+
+    d = pt.data
+    mu = multipliers_of(d)
+    if kind == "period-doubling":
+        crit = mu[np.argmin(np.abs(mu + 1.0))] if mu.size else np.nan
+    elif kind == "neimark-sacker":
+        cplx = np.abs(mu.imag) > REAL_TOL * np.abs(mu)
+        cand = mu[cplx] if cplx.any() else mu
+        crit = cand[np.argmin(np.abs(np.abs(cand) - 1.0))] if cand.size else np.nan
+    else:
+        crit = mu[np.argmin(np.abs(mu - 1.0))] if mu.size else np.nan
+    return Bifurcation(
+        kind=kind, value=float(d.p), index=int(index), arclength=float(pt.s),
+        state=d.x0, coefficients=d.coefficients, multipliers=d.floquet,
+        hill_multipliers=d.hill, critical=complex(crit), located_by=located_by,
+        converged=bool(converged), residual=float(d.residual),
+    )  # fmt: skip

@@ -1,0 +1,142 @@
+"""Option objects of harmonic balance and continuation, in the style of :mod:`ridelab.options`
+(pydantic, frozen, no unknown keys, no NaN or infinity): one object is both the Python argument
+and a dict of its fields (``step={"initial": 0.01}`` is ``step=StepControl(initial=0.01)``).
+
+- :class:`HBOptions` — how one orbit is solved: AFT samples, Newton tolerance and iterations,
+  the monodromy integration (``rl.harmonic_balance(..., options=...)``);
+- :class:`StepControl` — the pseudo-arclength step (``rl.continuation(..., step=...)``);
+- :class:`ContinuationOptions` — the numerical settings of a branch besides its step: AFT
+  samples, Hill's multipliers, the monodromy and shooting integrations, fold location
+  (``rl.continuation(..., options=...)``).
+
+A bad value raises :class:`pydantic.ValidationError` (a ``ValueError``) naming the field, its
+value and the rule; an argument of another type raises
+:class:`~ridelab.errors.ParameterTypeError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Literal, TypeVar
+
+from pydantic import Field, model_validator
+
+from ridelab import validation as V
+from ridelab.errors import ParameterTypeError
+from ridelab.nonlinear.problem import DEFAULT_TOL
+from ridelab.options import Options
+
+__all__ = ["HBOptions", "StepControl", "ContinuationOptions", "options_of"]
+
+O = TypeVar("O", bound=Options)
+
+
+def options_of(name: str, value: object, cls: type[O]) -> O:
+    """``value`` as a ``cls``: None gives the defaults, a mapping its fields.
+
+    Raises
+    ------
+    pydantic.ValidationError
+        A mapping with an unknown key or a value outside its field's rule (a ``ValueError``).
+    ParameterTypeError
+        ``value`` is neither None, a ``cls`` nor a mapping.
+    """
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, Mapping):
+        return cls(**value)
+    raise ParameterTypeError(
+        f"{name} = {V.short(value)!r} ({type(value).__name__}): expected "
+        f"rl.nonlinear.{cls.__name__}(...) or a dict of its fields "
+        f"({', '.join(cls.model_fields)})"
+    )
+
+
+class HBOptions(Options):
+    """Numerical settings of one harmonic-balance orbit (:func:`ridelab.harmonic_balance`)."""
+
+    n_time: int | None = Field(
+        None, ge=1, description="AFT time samples N (> 2H); None: the smallest power of two > 4H"
+    )
+    tol: float = Field(
+        DEFAULT_TOL, gt=0,
+        description="converged when ‖R‖ / ‖ω D C‖ <= tol (the unbalanced fraction of the "
+                    "state rates), -",
+    )  # fmt: skip
+    max_iter: int = Field(30, ge=1, description="Newton iterations per first guess")
+    floquet_steps: int | None = Field(
+        None, ge=4,
+        description="RK4 steps per forcing period of the monodromy integration; None: "
+                    "|λ|_max·h <= 0.02 with at least 200",
+    )  # fmt: skip
+
+
+class StepControl(Options):
+    """Step control of the pseudo-arclength continuation (scaled arclength: the parameter
+    range counts 1, every state its oscillation amplitude).
+
+    Parameters
+    ----------
+    initial : float
+        First step, - (> 0).
+    minimum : float
+        Smallest step before the continuation gives up, - (> 0).
+    maximum : float
+        Largest step, - (>= initial).
+    max_points : int
+        Most points on the branch (>= 2).
+    target_iterations : int
+        Newton iterations per point the step aims at (fewer: the step grows, up to ×2).
+    max_angle : float
+        Largest turn of the tangent between two points, rad (a larger one halves the step).
+    tol : float
+        Relative residual of a converged point, - (also the start point's).
+    max_iter : int
+        Newton iterations per corrector (>= 2).
+    """
+
+    initial: float = Field(0.02, gt=0, description="first step (scaled arclength), -")
+    minimum: float = Field(1e-7, gt=0, description="smallest step before giving up, -")
+    maximum: float = Field(0.08, gt=0, description="largest step, -")
+    max_points: int = Field(2000, ge=2, description="most points on the branch")
+    target_iterations: int = Field(
+        4, ge=1, description="Newton iterations per point the step aims at"
+    )
+    max_angle: float = Field(
+        0.25, gt=0, description="largest turn of the tangent between two points, rad"
+    )
+    tol: float = Field(DEFAULT_TOL, gt=0, description="relative residual of a converged point, -")
+    max_iter: int = Field(12, ge=2, description="Newton iterations per corrector")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.minimum <= self.initial <= self.maximum:
+            raise ValueError(
+                f"StepControl(minimum={self.minimum!r}, initial={self.initial!r}, "
+                f"maximum={self.maximum!r}): must satisfy minimum <= initial <= maximum"
+            )
+        return self
+
+
+class ContinuationOptions(Options):
+    """Numerical settings of a branch besides its step (:func:`ridelab.continuation`)."""
+
+    n_time: int | None = Field(
+        None, ge=1, description="AFT time samples N (> 2H); None: the smallest power of two > 4H"
+    )
+    hill: bool = Field(True, description="Hill's multipliers on every HB point (Floquet always)")
+    floquet_steps: int | None = Field(
+        None, ge=4,
+        description="RK4 steps per forcing period of the monodromy; None: |λ|_max·h <= 0.02, "
+                    ">= 200",
+    )  # fmt: skip
+    shooting_steps: int | None = Field(
+        None, ge=4, description="RK4 steps per forcing period of shooting; None: as floquet"
+    )
+    locate_folds: Literal["extended", "bisection"] = Field(
+        "extended",
+        description="fold location: the minimally extended system, or regula falsi on the "
+                    "tangent's parameter component",
+    )  # fmt: skip
