@@ -93,7 +93,7 @@ class Structure:
 
         import ridelab
 
-        laws = "".join(inspect.getsource(_KIND_BY_CODE[c].law) for c in sorted(set(self.codes)))
+        laws = "".join(_KIND_BY_CODE[c].source for c in sorted(set(self.codes)))
         from ridelab.kernels import templates
 
         text = repr(self) + laws + inspect.getsource(templates) + _GENERATOR_VERSION

@@ -6,23 +6,37 @@ An element joins two ports, ``top`` and ``bottom``, and sees the relative displa
 motion as ``−g f`` on the top side (virtual work). Elements with internal states ``z`` also give
 ``ż = φ(δ, δ̇, z)``.
 
-Every element type implements the same five operations, which one shared contract test checks:
+Each element law is written once, as the element's scalar *compiled law* (``law``, a plain
+function numba compiles; see :mod:`ridelab.model.elements.registry`); everything else reads it.
+Every element type has the same operations, which one shared contract test checks:
 
-``force(d, v, z, speed, static)``
-    time-domain force law, vectorized over arrays (the reference implementation that the compiled
-    kernels are checked against);
-``state_rate(d, v, z)``
-    internal-state derivative, shape ``(..., n_states)``;
+``force(d, v, z, speed, static)`` and ``state_rate(d, v, z)``
+    time-domain force (N) and internal-state derivative (shape ``(..., n_states)``), vectorized
+    over arrays: the compiled law evaluated by :meth:`Element.law_values` (the reference the
+    compiled kernels are checked against; it cannot drift from them);
 ``tangent(d, v, z, speed)``
     the linear coefficients about a state (for modes and FRFs), a :class:`Linearization`;
 ``equivalent_linear(stats, speed)``
     Gaussian equivalent-linear coefficients given means and covariances of ``(δ, δ̇, z…)``;
 ``describing_function(amplitude, omega, mean, speed)``
-    first-harmonic complex gain for ``δ = mean + amplitude·cos(ωt)`` (harmonic-balance seeds).
+    first-harmonic complex gain for ``δ = mean + amplitude·cos(ωt)``, computed once for every
+    type by alternating frequency–time on the law (never overridden).
 
-Nonlinear elements are also rows of the flat element table (``type_code``, ``parameter_row``)
-and have a scalar *compiled law* (``law``, a plain function numba compiles; see
-:mod:`ridelab.model.elements.registry`).
+Recipe for a new element type (copy :mod:`ridelab.model.elements.linear`, or
+:mod:`ridelab.model.elements.boucwen` for one with internal states):
+
+1. write its compiled law ``law(p…, d, v, ys, vs, z…) -> (f, ż…)`` on scalars; a piece shared
+   with another law goes in a :func:`~ridelab.model.elements.scalar.scalar_helper`;
+2. subclass :class:`Element` (or :class:`MemorylessElement` for a law in ``(δ, δ̇)`` only)
+   with the parameters as :func:`~ridelab.model.params.param` fields, ``law =
+   staticmethod(<law>)``, a unique ``type_code``, ``n_states``/``state_names``/
+   ``state_units``, ``law_on_arrays = True`` when the law has no branch on ``(d, v, ys, vs,
+   z)`` (the reference then runs it on whole arrays instead of point by point), and
+   :meth:`Element.parameter_row` in the order the law reads;
+3. give ``tangent`` and ``equivalent_linear`` (``derivatives`` for a memoryless element), and
+   ``rest_states`` where the rest state is not zero;
+4. add an ``ElementKind`` to ``ELEMENT_KINDS`` in :mod:`ridelab.model.elements.registry` and a
+   sample to ``tests/model/test_element_contract.py``.
 
 ``static`` is the element's static deflection δ_s (m) at the reference state of the assembled
 system (:func:`ridelab.model.assemble`). Laws written about the static equilibrium (the
@@ -34,12 +48,13 @@ from __future__ import annotations
 
 import functools
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
 
-from ridelab.errors import ParameterError
+from ridelab.errors import ConvergenceError, ParameterError
 from ridelab.model.params import validate_fields
 from ridelab.model.ports import Port
 
@@ -51,6 +66,25 @@ __all__ = [
     "gauss_hermite_2d",
     "covariance_condition",
 ]
+
+#: phases of one period sampled by the describing function (alternating frequency–time)
+_AFT_SAMPLES = 256
+
+
+@functools.lru_cache(maxsize=64)
+def _pointwise(law: Callable, n_out: int) -> Callable:
+    """``law`` evaluated point by point over broadcast arrays (numpy.vectorize), for laws with
+    branches on their inputs."""
+    if n_out == 1:
+        one = np.vectorize(lambda *args: law(*args)[0], otypes=[float])
+        return lambda *args: (one(*args),)
+    return np.vectorize(law, otypes=[float] * n_out)
+
+
+def _full(x, shape: tuple[int, ...]) -> np.ndarray:
+    """``x`` as a float array of ``shape`` (a fresh array where it had to be broadcast)."""
+    x = np.asarray(x, float)
+    return x if x.shape == shape else np.broadcast_to(x, shape).copy()
 
 
 def covariance_condition(cov: np.ndarray) -> float:
@@ -192,6 +226,10 @@ class Element(ABC):
     contact: ClassVar[bool] = False
     #: True for a control element: its law also reads the sensor port's motion (``y``, ``ydot``)
     control: ClassVar[bool] = False
+    #: the compiled law (:mod:`ridelab.model.elements.registry`), ``staticmethod(<law>)``
+    law: ClassVar[Callable[..., tuple]]
+    #: True when ``law`` has no branch on its inputs and so also runs on whole arrays
+    law_on_arrays: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         validate_fields(self)
@@ -211,17 +249,64 @@ class Element(ABC):
         return None
 
     # --- time domain -----------------------------------------------------------------------
-    @abstractmethod
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0) -> np.ndarray:
-        """Tension-positive force, N, for deflection ``d`` (m) and rate ``v`` (m/s)."""
+    def law_values(
+        self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled law ``law`` evaluated over arrays: the reference time-domain law.
 
-    def state_rate(self, d, v, z) -> np.ndarray:
-        """Internal-state derivative, shape ``(..., n_states)``; empty for stateless elements."""
-        return np.zeros(np.shape(d) + (0,))
+        Parameters
+        ----------
+        d, v : array_like
+            Deflection (m) and its rate (m/s).
+        z : array_like or None, shape (..., n_states)
+            Internal states; None = :meth:`rest_states` of ``d``.
+        speed : float
+            Vehicle speed, m/s.
+        static : float
+            Static deflection, m.
+        y, ydot : array_like
+            The sensor port's displacement from equilibrium (m) and absolute velocity (m/s);
+            read by control elements only.
 
-    def rest_states(self, d: float) -> np.ndarray:
-        """Internal states of the element at rest with deflection ``d`` (zeros by default)."""
-        return np.zeros(self.n_states)
+        Returns
+        -------
+        f : ndarray
+            Tension-positive force, N, of the broadcast shape of the inputs.
+        rate : ndarray, shape (..., n_states)
+            Internal-state rates.
+        """
+        d = np.asarray(d, float)
+        v = np.asarray(v, float)
+        z = self.rest_states(d) if z is None else np.asarray(z, float)
+        ns = self.n_states
+        zs = [z[..., i] for i in range(ns)]
+        sens = [np.asarray(y, float), np.asarray(ydot, float)] if self.control else [0.0, 0.0]
+        args = (*self.parameter_row(speed=speed, static=static), d, v, *sens, *zs)
+        law = type(self).law
+        out = law(*args) if self.law_on_arrays else _pointwise(law, 1 + ns)(*args)
+        shape = np.broadcast_shapes(d.shape, v.shape, *(np.shape(a) for a in (*sens, *zs)))
+        f = _full(out[0], shape)
+        rate = np.stack([_full(r, shape) for r in out[1:]], axis=-1) if ns else None
+        return f, (np.zeros(shape + (0,)) if rate is None else rate)
+
+    def force(
+        self, d, v=0.0, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0
+    ) -> np.ndarray:
+        """Tension-positive force, N, for deflection ``d`` (m) and rate ``v`` (m/s) (the
+        compiled law, :meth:`law_values`)."""
+        return self.law_values(d, v, z, speed=speed, static=static, y=y, ydot=ydot)[0]
+
+    def state_rate(self, d, v, z, *, y=0.0, ydot=0.0) -> np.ndarray:
+        """Internal-state derivative, shape ``(..., n_states)`` (the compiled law,
+        :meth:`law_values`); empty for stateless elements."""
+        if not self.n_states:
+            return np.zeros(np.shape(d) + (0,))
+        return self.law_values(d, v, z, y=y, ydot=ydot)[1]
+
+    def rest_states(self, d) -> np.ndarray:
+        """Internal states at rest with deflection ``d`` (m, a scalar or an array), shape
+        ``np.shape(d) + (n_states,)`` (zeros by default)."""
+        return np.zeros(np.shape(d) + (self.n_states,))
 
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         """Force at rest with deflection ``d`` (used by the static-equilibrium solver), N."""
@@ -258,22 +343,104 @@ class Element(ABC):
         speed: float = 0.0,
         static: float = 0.0,
     ) -> complex:
-        """First-harmonic gain ``N`` of the force for ``δ = mean + amplitude·cos(ωt)``.
+        """First-harmonic gain ``N`` of the force for ``δ = mean + amplitude·cos(ωt)``, by
+        alternating frequency–time on the compiled law.
 
         The force's fundamental is ``Re(N·amplitude·e^{iωt})``, so ``Re N`` is the equivalent
-        stiffness (N/m) and ``Im N / ω`` the equivalent damping (N·s/m).
-        """
-        if amplitude <= 0:
-            raise ParameterError(f"amplitude = {amplitude!r}: must be > 0 (m)")
-        phi, f = self._periodic_force(amplitude, omega, mean, speed, static)
-        first = 2.0 * np.mean(f * np.exp(-1j * phi))
-        return complex(first / amplitude)
+        stiffness (N/m) and ``Im N / ω`` the equivalent damping (N·s/m); ``π·amplitude²·Im N``
+        is the energy the element dissipates per cycle (J). The law is sampled at 256 phases of
+        one period; internal states are first brought to their periodic steady state
+        (:meth:`periodic_states`). Control elements are seen with their sensor at rest.
 
-    def _periodic_force(self, amplitude, omega, mean, speed, static, n: int = 256):
-        phi = 2 * np.pi * np.arange(n) / n
+        Parameters
+        ----------
+        amplitude : float
+            Deflection amplitude, m (> 0).
+        omega : float
+            Angular frequency, rad/s (> 0).
+        mean : float
+            Mean deflection, m.
+        speed : float
+            Vehicle speed, m/s.
+        static : float
+            Static deflection, m.
+        """
+        if not amplitude > 0:
+            raise ParameterError(f"amplitude = {amplitude!r}: must be > 0 (m)")
+        if not omega > 0:
+            raise ParameterError(f"omega = {omega!r}: must be > 0 (rad/s)")
+        phi = 2 * np.pi * np.arange(_AFT_SAMPLES) / _AFT_SAMPLES
         d = mean + amplitude * np.cos(phi)
         v = -amplitude * omega * np.sin(phi)
-        return phi, self.force(d, v, None, speed=speed, static=static)
+        z = None
+        if self.n_states:
+            z = self.periodic_states(amplitude, omega, mean, speed=speed, static=static)
+        f = self.law_values(d, v, z, speed=speed, static=static)[0]
+        return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
+
+    def periodic_states(
+        self,
+        amplitude: float,
+        omega: float,
+        mean: float = 0.0,
+        *,
+        speed: float = 0.0,
+        static: float = 0.0,
+    ) -> np.ndarray:
+        """Internal states on their periodic steady state under ``δ = mean + amplitude·cos(ωt)``
+        at the 256 phases ``2πk/256`` (shape (256, n_states)): LSODA over the phase (the MR
+        laws are stiff) from the rest state for two periods, then Newton on the period map
+        (finite-difference monodromy, least squares where a state is neutral, e.g. an
+        integrator) to a residual below 1e-9 of the state scale.
+
+        Raises
+        ------
+        ConvergenceError
+            Where the period map does not converge in 30 Newton steps.
+        """
+        from scipy.integrate import solve_ivp
+
+        ns = self.n_states
+        law = type(self).law
+        row = self.parameter_row(speed=speed, static=static).tolist()
+
+        def rhs(th, s):
+            d = mean + amplitude * np.cos(th)
+            v = -amplitude * omega * np.sin(th)
+            return np.array(law(*row, d, v, 0.0, 0.0, *s)[1:]) / omega
+
+        def period(s0, t_eval=None):
+            sol = solve_ivp(rhs, (0.0, 2 * np.pi), s0, method="LSODA", t_eval=t_eval,
+                            rtol=1e-10, atol=1e-12 * amplitude)  # fmt: skip
+            if not sol.success:
+                raise ConvergenceError(f"periodic_states of {self.name!r}: {sol.message}")
+            return sol.y
+
+        s = np.asarray(self.rest_states(mean), float)
+        for _ in range(2):
+            s = period(s)[:, -1]
+        for _ in range(30):
+            end = period(s)[:, -1]
+            res = end - s
+            scale = max(float(np.max(np.abs(s))), amplitude)
+            if np.max(np.abs(res)) <= 1e-9 * scale:
+                break
+            jac = np.empty((ns, ns))
+            for j in range(ns):
+                h = 1e-7 * max(abs(s[j]), scale)
+                sp = s.copy()
+                sp[j] += h
+                jac[:, j] = (period(sp)[:, -1] - end) / h
+            step = np.linalg.lstsq(jac - np.eye(ns), -res, rcond=1e-10)[0]
+            s = s + step
+        else:
+            raise ConvergenceError(
+                f"periodic_states of {self.name!r}: the period map did not converge "
+                f"(residual {np.max(np.abs(res)):.3g}) for amplitude = {amplitude!r} m, "
+                f"omega = {omega!r} rad/s"
+            )
+        phi = 2 * np.pi * np.arange(_AFT_SAMPLES) / _AFT_SAMPLES
+        return period(s, t_eval=phi).T
 
     # --- flat table ------------------------------------------------------------------------
     @abstractmethod

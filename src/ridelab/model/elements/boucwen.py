@@ -14,19 +14,39 @@ from ridelab.model.elements.base import (
     Linearization,
     covariance_condition,
 )
+from ridelab.model.elements.scalar import scalar_helper
 from ridelab.model.params import param
 
-__all__ = ["BoucWenSpring", "bouc_wen_law"]
+__all__ = ["BoucWenSpring", "bouc_wen_law", "bouc_wen_rate", "bouc_wen_rate_derivatives"]
 
 _SQRT_2_PI = np.sqrt(2.0 / np.pi)
+
+
+@scalar_helper
+def bouc_wen_rate(A, beta, gamma, n, v, u):
+    """Bouc–Wen rate ``u̇ = A·δ̇ − β·|δ̇|·|u|^(n−1)·u − γ·δ̇·|u|^n`` (m/s; displacement-form β,
+    γ in 1/mⁿ) — written once, for :func:`bouc_wen_law` (scalars, or arrays)."""
+    au = abs(u)
+    aun1 = 1.0 if n == 1.0 else au ** (n - 1.0)
+    return A * v - beta * abs(v) * aun1 * u - gamma * v * aun1 * au
+
+
+def bouc_wen_rate_derivatives(A, beta, gamma, n, sgn_v, abs_v, v, u):
+    """``(∂u̇/∂δ̇, ∂u̇/∂u)`` of :func:`bouc_wen_rate` (-, 1/s) at arrays of ``u``, given
+    ``sgn δ̇``, ``|δ̇|`` and ``δ̇``. Both are linear in these three, so their conditional
+    expectations given ``u`` in their place give the conditional expectations of the
+    derivatives (the Gaussian equivalent linearization)."""
+    au = np.abs(u)
+    aun1 = au ** (n - 1)
+    dv = A - beta * sgn_v * aun1 * u - gamma * au**n
+    du = -n * aun1 * (beta * abs_v + gamma * v * np.sign(u))
+    return dv, du
 
 
 def bouc_wen_law(k, c, alpha, A, beta, gamma, n, d_s, f_s, d, v, ys, vs, u):
     """Compiled law of :class:`BoucWenSpring` (row ``[k, c, α, A, β_u, γ_u, n, δ_s, f_s]``,
     displacement-form β, γ): ``(f, u̇)`` in N and m/s."""
-    au = abs(u)
-    aun1 = 1.0 if n == 1.0 else au ** (n - 1.0)
-    rate = A * v - beta * abs(v) * aun1 * u - gamma * v * aun1 * au
+    rate = bouc_wen_rate(A, beta, gamma, n, v, u)
     return (f_s + alpha * k * (d - d_s) + (1.0 - alpha) * k * u + c * v, rate)
 
 
@@ -87,6 +107,8 @@ class BoucWenSpring(Element):
     type_code: ClassVar[int] = 5
     state_names: ClassVar[tuple[str, ...]] = ("z",)
     state_units: ClassVar[tuple[str, ...]] = ("m",)
+    law = staticmethod(bouc_wen_law)
+    law_on_arrays = True
 
     def _check(self) -> None:
         if self.beta + self.gamma <= 0 and self.alpha < 1:
@@ -112,28 +134,6 @@ class BoucWenSpring(Element):
         """Small-amplitude stiffness ``k·(α + (1 − α)·A)``, N/m."""
         return self.k * (self.alpha + (1 - self.alpha) * self.A)
 
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        u = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
-        return (
-            self.elastic_stiffness * static
-            + self.alpha * self.k * (d - static)
-            + (1 - self.alpha) * self.k * u
-            + self.c * np.asarray(v, float)
-        )
-
-    def _rate(self, v, u):
-        au = np.abs(u)
-        return (
-            self.A * v
-            - self.beta_u * np.abs(v) * au ** (self.n - 1) * u
-            - self.gamma_u * v * au**self.n
-        )
-
-    def state_rate(self, d, v, z):
-        v = np.asarray(v, float)
-        return self._rate(v, np.asarray(z, float)[..., 0])[..., None]
-
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         return self.elastic_stiffness * d
 
@@ -141,10 +141,9 @@ class BoucWenSpring(Element):
         return self.elastic_stiffness
 
     def _rate_derivatives(self, v, u):
-        n, au = self.n, np.abs(u)
-        dv = self.A - self.beta_u * np.sign(v) * au ** (n - 1) * u - self.gamma_u * au**n
-        du = -n * au ** (n - 1) * (self.beta_u * np.abs(v) + self.gamma_u * v * np.sign(u))
-        return dv, du
+        return bouc_wen_rate_derivatives(
+            self.A, self.beta_u, self.gamma_u, self.n, np.sign(v), np.abs(v), v, u
+        )
 
     def _linearization(self, rate_v, rate_z, f0=0.0) -> Linearization:
         return Linearization(
@@ -191,12 +190,7 @@ class BoucWenSpring(Element):
         mv, mu = mean[1], mean[2]
         cvu = cov[np.ix_([1, 2], [1, 2])]
         sv, su = np.sqrt(max(cvu[0, 0], 0.0)), np.sqrt(max(cvu[1, 1], 0.0))
-        f0 = float(
-            self.elastic_stiffness * static
-            + self.alpha * self.k * (mean[0] - static)
-            + (1 - self.alpha) * self.k * mu
-            + self.c * mv
-        )
+        f0 = float(self.force(mean[0], mv, np.array([mu]), static=static))
         if self.n == 1.0 and abs(mv) <= 1e-12 * max(sv, 1e-300) and abs(mu) <= 1e-12 * max(su, 1):
             ce, ke = self.wen_coefficients(sv, su, cvu[0, 1])
             return self._linearization(-ce, -ke, f0)
@@ -226,10 +220,8 @@ class BoucWenSpring(Element):
                 av = m * sg + s * np.sqrt(2.0 / np.pi) * np.exp(-0.5 * (m / s) ** 2)
             else:
                 sg, av = np.sign(m), abs(m)
-            au = abs(u)
             pdf = np.exp(-0.5 * ((u - mu) / su) ** 2) / (su * np.sqrt(2 * np.pi))
-            dv = A - b * sg * au ** (n - 1) * u - g * au**n
-            du = -n * au ** (n - 1) * (b * av + g * m * np.sign(u))
+            dv, du = bouc_wen_rate_derivatives(A, b, g, n, sg, av, m, u)
             return dv * pdf, du * pdf
 
         lo, hi = mu - 12 * su, mu + 12 * su
@@ -237,36 +229,6 @@ class BoucWenSpring(Element):
         ev = quad(lambda u: cond(u)[0], lo, hi, points=pts, epsabs=1e-13, epsrel=1e-10, limit=200)
         eu = quad(lambda u: cond(u)[1], lo, hi, points=pts, epsabs=1e-13, epsrel=1e-10, limit=200)
         return float(ev[0]), float(eu[0])
-
-    def describing_function(
-        self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0
-    ) -> complex:
-        if amplitude <= 0:
-            raise parameter_error("amplitude", amplitude, "must be > 0 (m)")
-        # steady hysteresis loop: integrate u over phase (RK4, 512 steps a cycle, 6 cycles)
-        n, cycles = 512, 6
-        h = 2 * np.pi / n
-        u = 0.0
-
-        def rate(ph, u):
-            return self._rate(-amplitude * omega * np.sin(ph), u) / omega
-
-        us = np.empty(n)
-        for cyc in range(cycles):
-            for i in range(n):
-                ph = i * h
-                if cyc == cycles - 1:
-                    us[i] = u
-                k1 = rate(ph, u)
-                k2 = rate(ph + h / 2, u + h / 2 * k1)
-                k3 = rate(ph + h / 2, u + h / 2 * k2)
-                k4 = rate(ph + h, u + h * k3)
-                u += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        phi = h * np.arange(n)
-        d = mean + amplitude * np.cos(phi)
-        v = -amplitude * omega * np.sin(phi)
-        f = self.force(d, v, us[:, None], static=static)
-        return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array(

@@ -23,7 +23,7 @@ import numpy as np
 
 from ridelab.errors import parameter_error
 from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
-from ridelab.model.elements.mr import SpencerParameters
+from ridelab.model.elements.mr import SpencerParameters, spencer_core
 from ridelab.model.params import param
 from ridelab.model.ports import Port
 
@@ -67,13 +67,8 @@ def semi_active_mr_law(
     al = al_a + al_b * u
     c0 = c0a + c0b * u
     c1 = c1a + c1b * u
-    yd = (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
-    r = v - yd
-    az = abs(zz)
-    azn1 = 1.0 if n == 1.0 else az ** (n - 1.0)
-    zd = -gamma * abs(r) * zz * azn1 - beta * r * azn1 * az + A * r
-    fd = c1 * yd
-    vcmd = v_max if (c_sky * vs - fd) * fd > 0.0 else 0.0
+    fd, zd, yd = spencer_core(al, c0, c1, k0, beta, gamma, A, n, d, v, zz, y)
+    vcmd = v_max * ((c_sky * vs - fd) * fd > 0.0)  # v_max·H(…), written to run on arrays too
     return (fd + k1 * (d - x0), zd, yd, -eta * (u - vcmd))
 
 
@@ -119,6 +114,7 @@ class SemiActiveDamper(MemorylessElement):
     sensor: Port | None = None
     type_code: ClassVar[int] = 8
     control: ClassVar[bool] = True
+    law = staticmethod(semi_active_law)
 
     def _check(self) -> None:
         if self.c_min > self.c_max:
@@ -130,19 +126,6 @@ class SemiActiveDamper(MemorylessElement):
     def sensor_port(self) -> Port:
         """The port the controller measures (``top`` by default)."""
         return self.top if self.sensor is None else self.sensor
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
-        v = np.asarray(v, float)
-        vs = np.broadcast_to(np.asarray(ydot, float), v.shape)
-        fdes = self.c_sky * vs - self.c_ground * (vs - v)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            if self.on_off:
-                c = np.where(fdes * v > 0, self.c_max, self.c_min)
-            else:
-                c = np.clip(
-                    np.where(v != 0, fdes / np.where(v != 0, v, 1.0), 0.0), self.c_min, self.c_max
-                )
-        return np.where(v != 0, c * v, 0.0) + 0.0 * np.asarray(d, float)
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         c0 = min(max(self.c_ground, self.c_min), self.c_max)
@@ -194,6 +177,7 @@ class PIDActuator(Element):
     control: ClassVar[bool] = True
     state_names: ClassVar[tuple[str, ...]] = ("integral",)
     state_units: ClassVar[tuple[str, ...]] = ("m*s",)
+    law = staticmethod(pid_law)
 
     @property
     def sensor_port(self) -> Port:
@@ -202,17 +186,6 @@ class PIDActuator(Element):
 
     def _limit(self) -> float:
         return np.inf if self.f_max is None else self.f_max
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
-        d = np.asarray(d, float)
-        integ = np.zeros(d.shape) if z is None else np.asarray(z, float)[..., 0]
-        f = self.kp * np.asarray(y, float) + self.ki * integ + self.kd * np.asarray(ydot, float)
-        lim = self._limit()
-        return np.broadcast_to(np.clip(f, -lim, lim), np.broadcast_shapes(d.shape, np.shape(f)))
-
-    def state_rate(self, d, v, z, *, y=0.0, ydot=0.0):
-        shape = np.broadcast_shapes(np.shape(d), np.shape(y))
-        return np.broadcast_to(np.asarray(y, float), shape)[..., None].copy()
 
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         return 0.0
@@ -311,44 +284,17 @@ class SemiActiveMRDamper(SpencerParameters):
     control: ClassVar[bool] = True
     state_names: ClassVar[tuple[str, ...]] = ("z", "y", "u")
     state_units: ClassVar[tuple[str, ...]] = ("m", "m", "V")
+    law = staticmethod(semi_active_mr_law)
+    law_on_arrays = True
 
     @property
     def sensor_port(self) -> Port:
         """The port the controller measures (``top`` by default)."""
         return self.top if self.sensor is None else self.sensor
 
-    def _parts(self, d, v, z):
+    def rest_states(self, d) -> np.ndarray:
         d = np.asarray(d, float)
-        v = np.asarray(v, float)
-        if z is None:
-            z = np.stack([np.zeros(d.shape), d, np.zeros(d.shape)], axis=-1)
-        z = np.asarray(z, float)
-        zz, y, u = z[..., 0], z[..., 1], z[..., 2]
-        s = self.scale
-        al = s * (self.alpha_a + self.alpha_b * u)
-        c0 = s * (self.c0a + self.c0b * u)
-        c1 = s * (self.c1a + self.c1b * u)
-        yd = (al * zz + c0 * v + s * self.k0 * (d - y)) / (c0 + c1)
-        fd = c1 * yd
-        return d, v, zz, u, yd, fd
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0):
-        d, v, zz, u, yd, fd = self._parts(d, v, z)
-        return fd + self.scale * self.k1 * (d - self.x0)
-
-    def state_rate(self, d, v, z, *, y=0.0, ydot=0.0):
-        d, v, zz, u, yd, fd = self._parts(d, v, z)
-        r = v - yd
-        az = np.abs(zz)
-        zd = -self.gamma * np.abs(r) * zz * az ** (self.n - 1) - self.beta * r * az**self.n
-        zd = zd + self.A * r
-        fstar = self.c_sky * np.asarray(ydot, float)
-        vcmd = np.where((fstar - fd) * fd > 0, self.v_max, 0.0)
-        ud = -self.eta * (u - vcmd)
-        return np.stack(np.broadcast_arrays(zd, yd, ud), axis=-1)
-
-    def rest_states(self, d: float) -> np.ndarray:
-        return np.array([0.0, d, 0.0])
+        return np.stack([np.zeros(d.shape), d, np.zeros(d.shape)], axis=-1)
 
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1 * (d - self.x0))

@@ -38,15 +38,11 @@ class LinearSpringDamper(MemorylessElement):
     c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
     type_code: ClassVar[int] = 1
     is_linear: ClassVar[bool] = True
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        return self.k * np.asarray(d, float) + self.c * np.asarray(v, float)
+    law = staticmethod(linear_law)
+    law_on_arrays = True
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         return np.full(np.shape(d), self.k), np.full(np.shape(v), self.c)
-
-    def describing_function(self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0):
-        return complex(self.k, omega * self.c)
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.k, self.c])

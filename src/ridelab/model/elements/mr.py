@@ -14,20 +14,35 @@ from ridelab.model.elements.base import (
     covariance_condition,
     standard_gauss_hermite,
 )
+from ridelab.model.elements.scalar import scalar_helper
 from ridelab.model.params import param
 
-__all__ = ["SpencerMRDamper", "SpencerParameters", "spencer_law"]
+__all__ = ["SpencerMRDamper", "SpencerParameters", "spencer_core", "spencer_law"]
 
 
-def spencer_law(al, c0, c1, k0, k1, x0, beta, gamma, A, n, d, v, ys, vs, zz, y):
-    """Compiled law of :class:`SpencerMRDamper` (row ``[α, c0, c1, k0, k1, x0, β, γ, A, n]``,
-    scaled, at the command voltage): ``(f, ż, ẏ)`` in N, m/s, m/s."""
+@scalar_helper
+def spencer_core(al, c0, c1, k0, beta, gamma, A, n, d, v, zz, y):
+    """The Spencer et al. (1997) MR-damper law at given coefficients — written once, for
+    :func:`spencer_law` and the semi-active MR law (scalars, or arrays of equal shapes):
+    ``(f_d, ż, ẏ)``, the damping force ``c1·ẏ`` (N) and the rates of the Bouc–Wen state
+    ``z`` (m/s) and of the internal displacement ``y`` (m/s), with ``x = d``::
+
+        ẏ = (α·z + c0·ẋ + k0·(x − y)) / (c0 + c1)
+        ż = −γ·|ẋ − ẏ|·z·|z|^(n−1) − β·(ẋ − ẏ)·|z|^n + A·(ẋ − ẏ)
+    """
     yd = (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
     r = v - yd
     az = abs(zz)
     azn1 = 1.0 if n == 1.0 else az ** (n - 1.0)
     zd = -gamma * abs(r) * zz * azn1 - beta * r * azn1 * az + A * r
-    return (c1 * yd + k1 * (d - x0), zd, yd)
+    return (c1 * yd, zd, yd)
+
+
+def spencer_law(al, c0, c1, k0, k1, x0, beta, gamma, A, n, d, v, ys, vs, zz, y):
+    """Compiled law of :class:`SpencerMRDamper` (row ``[α, c0, c1, k0, k1, x0, β, γ, A, n]``,
+    scaled, at the command voltage): ``(f, ż, ẏ)`` in N, m/s, m/s."""
+    fd, zd, yd = spencer_core(al, c0, c1, k0, beta, gamma, A, n, d, v, zz, y)
+    return (fd + k1 * (d - x0), zd, yd)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -143,36 +158,12 @@ class SpencerMRDamper(SpencerParameters):
             s * self.k1,
         )
 
-    def _ydot(self, d, v, zz, y):
-        al, c0, c1, k0, _ = self.coefficients()
-        return (al * zz + c0 * v + k0 * (d - y)) / (c0 + c1)
+    law = staticmethod(spencer_law)
+    law_on_arrays = True
 
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
+    def rest_states(self, d) -> np.ndarray:
         d = np.asarray(d, float)
-        v = np.asarray(v, float)
-        if z is None:
-            z = np.stack([np.zeros(d.shape), d], axis=-1)
-        z = np.asarray(z, float)
-        _, _, c1, _, k1 = self.coefficients()
-        return c1 * self._ydot(d, v, z[..., 0], z[..., 1]) + k1 * (d - self.x0)
-
-    def state_rate(self, d, v, z):
-        d = np.asarray(d, float)
-        v = np.asarray(v, float)
-        z = np.asarray(z, float)
-        zz, y = z[..., 0], z[..., 1]
-        yd = self._ydot(d, v, zz, y)
-        r = v - yd
-        az = np.abs(zz)
-        zd = (
-            -self.gamma * np.abs(r) * zz * az ** (self.n - 1)
-            - self.beta * r * az**self.n
-            + self.A * r
-        )
-        return np.stack([zd, yd], axis=-1)
-
-    def rest_states(self, d: float) -> np.ndarray:
-        return np.array([0.0, d])
+        return np.stack([np.zeros(d.shape), d], axis=-1)
 
     def static_force(self, d: float, *, speed: float = 0.0) -> float:
         return float(self.scale * self.k1 * (d - self.x0))
@@ -207,33 +198,6 @@ class SpencerMRDamper(SpencerParameters):
             rate_v=gz[:, 1],
             rate_z=gz[:, 2:],
         )
-
-    def describing_function(
-        self, amplitude, omega, mean=0.0, *, speed=0.0, static=0.0
-    ) -> complex:
-        from scipy.integrate import solve_ivp
-
-        def rhs(t, s):
-            d = mean + amplitude * np.cos(omega * t)
-            v = -amplitude * omega * np.sin(omega * t)
-            return self.state_rate(d, v, s)
-
-        period = 2 * np.pi / omega
-        t_eval = np.linspace(5 * period, 6 * period, 257)[:-1]
-        sol = solve_ivp(
-            rhs,
-            (0, 6 * period),
-            self.rest_states(mean),
-            t_eval=t_eval,
-            method="LSODA",
-            rtol=1e-8,
-            atol=1e-12,
-        )
-        phi = omega * t_eval
-        d = mean + amplitude * np.cos(phi)
-        v = -amplitude * omega * np.sin(phi)
-        f = self.force(d, v, sol.y.T)
-        return complex(2.0 * np.mean(f * np.exp(-1j * phi)) / amplitude)
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         al, c0, c1, k0, k1 = self.coefficients()

@@ -68,11 +68,9 @@ class PolynomialSpring(MemorylessElement):
     k2: float = param(0.0, unit="N/m^2", doc="quadratic coefficient")
     k3: float = param(0.0, unit="N/m^3", doc="cubic coefficient")
     type_code: ClassVar[int] = 2
+    law = staticmethod(polynomial_spring_law)
+    law_on_arrays = True
     passive: ClassVar[bool] = True
-
-    def force(self, d, v=None, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        return self.k0 + d * (self.k1 + d * (self.k2 + d * self.k3))
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         d = np.asarray(d, float)
@@ -111,6 +109,7 @@ class PolynomialDamper(MemorylessElement):
     c2_bump: float | None = param(None, unit="N*s^2/m^2", doc="quadratic coefficient (bump)")
     c3_bump: float | None = param(None, unit="N*s^3/m^3", doc="cubic coefficient (bump)")
     type_code: ClassVar[int] = 3
+    law = staticmethod(polynomial_damper_law)
 
     @property
     def passive(self) -> bool:  # type: ignore[override]
@@ -127,11 +126,6 @@ class PolynomialDamper(MemorylessElement):
         b1, b2, b3 = self._bump()
         reb = v > 0
         return np.where(reb, self.c1, b1), np.where(reb, self.c2, b2), np.where(reb, self.c3, b3)
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        v = np.asarray(v, float)
-        a1, a2, a3 = self._coeffs(v)
-        return v * (a1 + v * (a2 + v * a3))
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         v = np.asarray(v, float)
@@ -162,10 +156,8 @@ class CubicSpringDamper(MemorylessElement):
     k3: float = param(unit="N/m^3", rule="nonnegative", doc="cubic stiffness")
     c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
     type_code: ClassVar[int] = 6
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        return self.k3 * d**3 + self.c * np.asarray(v, float)
+    law = staticmethod(cubic_spring_damper_law)
+    law_on_arrays = True
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         d = np.asarray(d, float)

@@ -13,8 +13,11 @@ never imports numba)::
 with the element's parameter row ``p`` (:meth:`Element.parameter_row`), its deflection ``d``
 (m) and rate ``v`` (m/s), the sensor port's displacement from equilibrium ``ys`` (m) and
 absolute velocity ``vs`` (m/s) — zero for elements without a sensor — and its internal states;
-it returns the tension-positive force (N) and the internal-state rates. It is the compiled twin
-of the vectorized ``force`` / ``state_rate`` (the contract test checks they agree).
+it returns the tension-positive force (N) and the internal-state rates. The element class holds
+it (``law = staticmethod(<law>)``) and its vectorized ``force`` / ``state_rate`` evaluate it
+(:meth:`~ridelab.model.elements.base.Element.law_values`), so the reference laws and the
+compiled kernels run one definition. A piece several laws share (the Spencer MR core, the
+Bouc–Wen rate) is a :func:`~ridelab.model.elements.scalar.scalar_helper` the laws call.
 """
 
 from __future__ import annotations
@@ -25,26 +28,13 @@ from dataclasses import dataclass
 
 from ridelab.errors import ModelError
 from ridelab.model.elements.base import Element
-from ridelab.model.elements.boucwen import BoucWenSpring, bouc_wen_law
-from ridelab.model.elements.control import (
-    PIDActuator,
-    SemiActiveDamper,
-    SemiActiveMRDamper,
-    pid_law,
-    semi_active_law,
-    semi_active_mr_law,
-)
-from ridelab.model.elements.linear import LinearSpringDamper, linear_law
-from ridelab.model.elements.mr import SpencerMRDamper, spencer_law
-from ridelab.model.elements.polynomial import (
-    CubicSpringDamper,
-    PolynomialDamper,
-    PolynomialSpring,
-    cubic_spring_damper_law,
-    polynomial_damper_law,
-    polynomial_spring_law,
-)
-from ridelab.model.elements.tyre import Tyre, tyre_law
+from ridelab.model.elements.boucwen import BoucWenSpring
+from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
+from ridelab.model.elements.linear import LinearSpringDamper
+from ridelab.model.elements.mr import SpencerMRDamper
+from ridelab.model.elements.polynomial import CubicSpringDamper, PolynomialDamper, PolynomialSpring
+from ridelab.model.elements.scalar import law_source
+from ridelab.model.elements.tyre import Tyre
 
 __all__ = ["ElementKind", "ELEMENT_KINDS", "kind_of"]
 
@@ -59,13 +49,21 @@ class ElementKind:
     Attributes
     ----------
     cls : type
-        The element class.
-    law : callable
-        Its compiled law (module docstring).
+        The element class; its ``law`` is the compiled law (module docstring).
     """
 
     cls: type[Element]
-    law: Callable
+
+    @property
+    def law(self) -> Callable:
+        """The compiled law (``cls.law``)."""
+        return self.cls.law
+
+    @property
+    def source(self) -> str:
+        """Source of the compiled law and of the shared scalar helpers it calls (what a cache
+        of compiled code must hash)."""
+        return law_source(self.law)
 
     @property
     def code(self) -> int:
@@ -94,16 +92,16 @@ class ElementKind:
 
 
 ELEMENT_KINDS: tuple[ElementKind, ...] = (
-    ElementKind(LinearSpringDamper, linear_law),
-    ElementKind(PolynomialSpring, polynomial_spring_law),
-    ElementKind(PolynomialDamper, polynomial_damper_law),
-    ElementKind(Tyre, tyre_law),
-    ElementKind(BoucWenSpring, bouc_wen_law),
-    ElementKind(CubicSpringDamper, cubic_spring_damper_law),
-    ElementKind(SpencerMRDamper, spencer_law),
-    ElementKind(SemiActiveDamper, semi_active_law),
-    ElementKind(PIDActuator, pid_law),
-    ElementKind(SemiActiveMRDamper, semi_active_mr_law),
+    ElementKind(LinearSpringDamper),
+    ElementKind(PolynomialSpring),
+    ElementKind(PolynomialDamper),
+    ElementKind(Tyre),
+    ElementKind(BoucWenSpring),
+    ElementKind(CubicSpringDamper),
+    ElementKind(SpencerMRDamper),
+    ElementKind(SemiActiveDamper),
+    ElementKind(PIDActuator),
+    ElementKind(SemiActiveMRDamper),
 )
 
 _BY_CLASS = {k.cls: k for k in ELEMENT_KINDS}

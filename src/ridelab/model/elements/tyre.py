@@ -65,6 +65,7 @@ class Tyre(MemorylessElement):
     lift_off: bool = True
     type_code: ClassVar[int] = 4
     contact: ClassVar[bool] = True
+    law = staticmethod(tyre_law)
 
     def _check(self) -> None:
         if not isinstance(self.lift_off, bool):
@@ -83,14 +84,6 @@ class Tyre(MemorylessElement):
 
     def _bilateral(self, d, v, speed):
         return self.stiffness_at(speed) * d + self.k_cubic * d**3 + self.damping_at(speed) * v
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        v = np.asarray(v, float)
-        f = self._bilateral(d, v, speed)
-        if self.lift_off:
-            f = np.where(d < 0, np.minimum(f, 0.0), 0.0)
-        return f
 
     def in_contact(self, d, v, *, speed: float = 0.0):
         """Boolean mask of states where the tyre pushes on the road."""
