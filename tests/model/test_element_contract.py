@@ -117,14 +117,92 @@ def test_passive_elements_dissipate(element):
 def test_describing_function_of_linear_part_is_k_plus_i_omega_c():
     e = SAMPLES[LinearSpringDamper]
     w = 2 * np.pi * 3.0
-    assert e.describing_function(0.01, w) == pytest.approx(complex(2e4, w * 1500.0))
+    for mean in (0.0, 0.02):
+        N = e.describing_function(0.01, w, mean)
+        assert N == pytest.approx(complex(2e4, w * 1500.0), rel=1e-13)
 
 
-def test_describing_function_of_cubic_spring_is_three_quarters_k3_a2():
-    # first harmonic of k3·(a cos)^3 is (3/4)·k3·a³  (closed form)
-    e = CubicSpringDamper(name="e", top=TOP, bottom=BOT, k3=5e6, c=0.0)
+def test_describing_function_of_cubic_spring_is_the_one_harmonic_duffing_coefficient():
+    # first harmonic of (k1·x + k3·x³) at x = a·cos is (k1 + (3/4)·k3·a²)·a  (closed form)
     a = 0.02
+    e = CubicSpringDamper(name="e", top=TOP, bottom=BOT, k3=5e6, c=0.0)
     assert e.describing_function(a, 10.0).real == pytest.approx(0.75 * 5e6 * a**2, rel=1e-12)
+    p = PolynomialSpring(name="e", top=TOP, bottom=BOT, k1=2e4, k3=-3e6)
+    N = p.describing_function(a, 10.0)
+    assert N.real == pytest.approx(2e4 + 0.75 * -3e6 * a**2, rel=1e-12)
+    assert abs(N.imag) <= 1e-9 * abs(N.real)
+
+
+def test_describing_function_with_internal_states_equals_the_linear_transfer_function():
+    """Spencer's model with β = γ = 0 is linear: ż = A(ẋ − ẏ), so Z = A(X − Y),
+    Y/X = (αA + k0 + iωc0)/(αA + k0 + iω(c0 + c1)) and N = k1 + iω·c1·Y/X. The AFT with the
+    states on their periodic orbit (shooting) reproduces it, for either MR type."""
+    for cls in (SpencerMRDamper, SemiActiveMRDamper):
+        e = cls(name="e", top=TOP, bottom=BOT, beta=0.0, gamma=0.0, scale=2.0)
+        al, c0, c1 = 2.0 * e.alpha_a, 2.0 * e.c0a, 2.0 * e.c1a
+        k0, k1 = 2.0 * e.k0, 2.0 * e.k1
+        for amp, w in [(0.01, 2 * np.pi * 0.5), (0.003, 2 * np.pi * 6.0)]:
+            ratio = (al * e.A + k0 + 1j * w * c0) / (al * e.A + k0 + 1j * w * (c0 + c1))
+            closed = k1 + 1j * w * c1 * ratio
+            assert e.describing_function(amp, w, 0.004) == pytest.approx(closed, rel=1e-7)
+
+
+def test_periodic_states_are_periodic():
+    e = SAMPLES[SpencerMRDamper]
+    amp, w = 0.01, 2 * np.pi * 1.5
+    z = e.periodic_states(amp, w)
+    assert z.shape == (256, 2)
+    # one more period from the first phase returns to it (the slow internal displacement too)
+    from scipy.integrate import solve_ivp
+
+    def rhs(t, s):
+        return e.state_rate(amp * np.cos(w * t), -amp * w * np.sin(w * t), s)
+
+    end = solve_ivp(rhs, (0, 2 * np.pi / w), z[0], method="LSODA", rtol=1e-10, atol=1e-14)
+    assert np.allclose(end.y[:, -1], z[0], rtol=0, atol=1e-8 * amp)
+
+
+@pytest.mark.parametrize("amplitude, omega", [(0.0, 1.0), (-0.01, 1.0), (0.01, 0.0)])
+def test_describing_function_rejects_bad_amplitude_and_frequency(amplitude, omega):
+    from ridelab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="amplitude|omega"):
+        SAMPLES[BoucWenSpring].describing_function(amplitude, omega)
+
+
+def test_reference_laws_are_the_compiled_laws_on_arrays(element):
+    """``force``/``state_rate`` evaluate the element's compiled law itself (one definition):
+    the vectorized call equals the law called point by point on Python floats."""
+    rng = np.random.default_rng(5)
+    d, v = rng.uniform(-0.05, 0.05, 7), rng.uniform(-1.0, 1.0, 7)
+    z = element.rest_states(d) + rng.uniform(-0.01, 0.01, (7, element.n_states))
+    ys, vs = rng.uniform(-0.02, 0.02, 7), rng.uniform(-0.5, 0.5, 7)
+    kw = {"y": ys, "ydot": vs} if element.control else {}
+    f = element.force(d, v, z, speed=7.0, static=-0.01, **kw)
+    rate = element.state_rate(d, v, z, **kw)
+    row = element.parameter_row(speed=7.0, static=-0.01).tolist()
+    for i in range(7):
+        sens = (ys[i], vs[i]) if element.control else (0.0, 0.0)
+        out = element.law(*row, d[i], v[i], *sens, *z[i])
+        assert f[i] == out[0]
+        if element.n_states:
+            assert np.array_equal(rate[i], np.array(out[1:], float))
+
+
+def test_shared_laws_are_written_once():
+    from ridelab.model.elements import ELEMENT_KINDS
+    from ridelab.model.elements.boucwen import bouc_wen_rate
+    from ridelab.model.elements.mr import spencer_core
+
+    kinds = {k.cls: k for k in ELEMENT_KINDS}
+    for cls in (SpencerMRDamper, SemiActiveMRDamper):
+        assert "def spencer_core(" in kinds[cls].source
+        assert "spencer_core" in kinds[cls].law.__code__.co_names
+    assert "bouc_wen_rate" in kinds[BoucWenSpring].law.__code__.co_names
+    assert "def bouc_wen_rate(" in kinds[BoucWenSpring].source
+    assert callable(spencer_core) and callable(bouc_wen_rate)
+    # the branch helpers are part of the source a compiled-code cache hashes
+    assert "def _select(" in kinds[Tyre].source
 
 
 @settings(max_examples=25, deadline=None)

@@ -25,14 +25,15 @@ Every element type has the same operations, which one shared contract test check
 Recipe for a new element type (copy :mod:`ridelab.model.elements.linear`, or
 :mod:`ridelab.model.elements.boucwen` for one with internal states):
 
-1. write its compiled law ``law(p…, d, v, ys, vs, z…) -> (f, ż…)`` on scalars; a piece shared
-   with another law goes in a :func:`~ridelab.model.elements.scalar.scalar_helper`;
+1. write its compiled law ``law(p…, d, v, ys, vs, z…) -> (f, ż…)``: scalar code that also runs
+   on arrays, so with :func:`~ridelab.model.elements.scalar.select`, ``minimum`` and
+   ``maximum`` where it would branch on ``(d, v, ys, vs, z)`` (a branch on a parameter is
+   fine); a piece shared with another law goes in a
+   :func:`~ridelab.model.elements.scalar.scalar_helper`;
 2. subclass :class:`Element` (or :class:`MemorylessElement` for a law in ``(δ, δ̇)`` only)
    with the parameters as :func:`~ridelab.model.params.param` fields, ``law =
    staticmethod(<law>)``, a unique ``type_code``, ``n_states``/``state_names``/
-   ``state_units``, ``law_on_arrays = True`` when the law has no branch on ``(d, v, ys, vs,
-   z)`` (the reference then runs it on whole arrays instead of point by point), and
-   :meth:`Element.parameter_row` in the order the law reads;
+   ``state_units``, and :meth:`Element.parameter_row` in the order the law reads;
 3. give ``tangent`` and ``equivalent_linear`` (``derivatives`` for a memoryless element), and
    ``rest_states`` where the rest state is not zero;
 4. add an ``ElementKind`` to ``ELEMENT_KINDS`` in :mod:`ridelab.model.elements.registry` and a
@@ -69,16 +70,6 @@ __all__ = [
 
 #: phases of one period sampled by the describing function (alternating frequency–time)
 _AFT_SAMPLES = 256
-
-
-@functools.lru_cache(maxsize=64)
-def _pointwise(law: Callable, n_out: int) -> Callable:
-    """``law`` evaluated point by point over broadcast arrays (numpy.vectorize), for laws with
-    branches on their inputs."""
-    if n_out == 1:
-        one = np.vectorize(lambda *args: law(*args)[0], otypes=[float])
-        return lambda *args: (one(*args),)
-    return np.vectorize(law, otypes=[float] * n_out)
 
 
 def _full(x, shape: tuple[int, ...]) -> np.ndarray:
@@ -228,8 +219,6 @@ class Element(ABC):
     control: ClassVar[bool] = False
     #: the compiled law (:mod:`ridelab.model.elements.registry`), ``staticmethod(<law>)``
     law: ClassVar[Callable[..., tuple]]
-    #: True when ``law`` has no branch on its inputs and so also runs on whole arrays
-    law_on_arrays: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         validate_fields(self)
@@ -280,14 +269,19 @@ class Element(ABC):
         z = self.rest_states(d) if z is None else np.asarray(z, float)
         ns = self.n_states
         zs = [z[..., i] for i in range(ns)]
-        sens = [np.asarray(y, float), np.asarray(ydot, float)] if self.control else [0.0, 0.0]
-        args = (*self.parameter_row(speed=speed, static=static), d, v, *sens, *zs)
-        law = type(self).law
-        out = law(*args) if self.law_on_arrays else _pointwise(law, 1 + ns)(*args)
-        shape = np.broadcast_shapes(d.shape, v.shape, *(np.shape(a) for a in (*sens, *zs)))
+        arrays = [d, v, *zs]
+        sens: list = [0.0, 0.0]
+        if self.control:
+            sens = [np.asarray(y, float), np.asarray(ydot, float)]
+            arrays += sens
+        shape = d.shape
+        if any(a.shape != shape for a in arrays):
+            shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        out = type(self).law(*self.parameter_row(speed=speed, static=static), d, v, *sens, *zs)
         f = _full(out[0], shape)
-        rate = np.stack([_full(r, shape) for r in out[1:]], axis=-1) if ns else None
-        return f, (np.zeros(shape + (0,)) if rate is None else rate)
+        if not ns:
+            return f, np.zeros(shape + (0,))
+        return f, np.stack([_full(r, shape) for r in out[1:]], axis=-1)
 
     def force(
         self, d, v=0.0, z=None, *, speed: float = 0.0, static: float = 0.0, y=0.0, ydot=0.0

@@ -108,7 +108,6 @@ class BoucWenSpring(Element):
     state_names: ClassVar[tuple[str, ...]] = ("z",)
     state_units: ClassVar[tuple[str, ...]] = ("m",)
     law = staticmethod(bouc_wen_law)
-    law_on_arrays = True
 
     def _check(self) -> None:
         if self.beta + self.gamma <= 0 and self.alpha < 1:

@@ -24,6 +24,7 @@ import numpy as np
 from ridelab.errors import parameter_error
 from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
 from ridelab.model.elements.mr import SpencerParameters, spencer_core
+from ridelab.model.elements.scalar import maximum, minimum, select
 from ridelab.model.params import param
 from ridelab.model.ports import Port
 
@@ -43,19 +44,19 @@ def semi_active_law(c_min, c_max, c_sky, c_ground, on_off, d, v, ys, vs):
     on_off]``; ``vs`` the absolute velocity of the top port, the bottom's is ``vs − v``):
     ``(f,)``, N."""
     fdes = c_sky * vs - c_ground * (vs - v)
-    vv = v if v != 0.0 else 1.0
+    vv = select(v != 0.0, v, 1.0)
     if on_off != 0.0:
-        c = c_max if fdes * v > 0.0 else c_min
+        c = select(fdes * v > 0.0, c_max, c_min)
     else:
-        c = min(max(fdes / vv, c_min), c_max)
-    return (c * v if v != 0.0 else 0.0,)
+        c = minimum(maximum(fdes / vv, c_min), c_max)
+    return (select(v != 0.0, c * v, 0.0),)
 
 
 def pid_law(kp, ki, kd, f_max, d, v, ys, vs, integral):
     """Compiled law of :class:`PIDActuator` (row ``[kp, ki, kd, f_max]``): ``(f, ∫y rate)`` in
     N and m."""
     f = kp * ys + ki * integral + kd * vs
-    return (min(max(f, -f_max), f_max), ys)
+    return (minimum(maximum(f, -f_max), f_max), ys)
 
 
 def semi_active_mr_law(
@@ -68,7 +69,7 @@ def semi_active_mr_law(
     c0 = c0a + c0b * u
     c1 = c1a + c1b * u
     fd, zd, yd = spencer_core(al, c0, c1, k0, beta, gamma, A, n, d, v, zz, y)
-    vcmd = v_max * ((c_sky * vs - fd) * fd > 0.0)  # v_max·H(…), written to run on arrays too
+    vcmd = select((c_sky * vs - fd) * fd > 0.0, v_max, 0.0)
     return (fd + k1 * (d - x0), zd, yd, -eta * (u - vcmd))
 
 
@@ -285,7 +286,6 @@ class SemiActiveMRDamper(SpencerParameters):
     state_names: ClassVar[tuple[str, ...]] = ("z", "y", "u")
     state_units: ClassVar[tuple[str, ...]] = ("m", "m", "V")
     law = staticmethod(semi_active_mr_law)
-    law_on_arrays = True
 
     @property
     def sensor_port(self) -> Port:

@@ -39,7 +39,6 @@ class LinearSpringDamper(MemorylessElement):
     type_code: ClassVar[int] = 1
     is_linear: ClassVar[bool] = True
     law = staticmethod(linear_law)
-    law_on_arrays = True
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         return np.full(np.shape(d), self.k), np.full(np.shape(v), self.c)

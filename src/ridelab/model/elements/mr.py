@@ -159,7 +159,6 @@ class SpencerMRDamper(SpencerParameters):
         )
 
     law = staticmethod(spencer_law)
-    law_on_arrays = True
 
     def rest_states(self, d) -> np.ndarray:
         d = np.asarray(d, float)

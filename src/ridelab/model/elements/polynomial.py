@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.model.elements.base import MemorylessElement
+from ridelab.model.elements.scalar import select
 from ridelab.model.params import param
 
 __all__ = [
@@ -28,9 +29,9 @@ def polynomial_spring_law(k0, k1, k2, k3, d, v, ys, vs):
 def polynomial_damper_law(c1, c2, c3, b1, b2, b3, d, v, ys, vs):
     """Compiled law of :class:`PolynomialDamper` (row ``[c1, c2, c3, c1_bump, c2_bump,
     c3_bump]``): rebound coefficients for ``v > 0``, bump ones otherwise; ``(f,)``, N."""
-    if v > 0.0:
-        return (v * (c1 + v * (c2 + v * c3)),)
-    return (v * (b1 + v * (b2 + v * b3)),)
+    reb = v > 0.0
+    a1, a2, a3 = select(reb, c1, b1), select(reb, c2, b2), select(reb, c3, b3)
+    return (v * (a1 + v * (a2 + v * a3)),)
 
 
 def cubic_spring_damper_law(k3, c, d, v, ys, vs):
@@ -69,7 +70,6 @@ class PolynomialSpring(MemorylessElement):
     k3: float = param(0.0, unit="N/m^3", doc="cubic coefficient")
     type_code: ClassVar[int] = 2
     law = staticmethod(polynomial_spring_law)
-    law_on_arrays = True
     passive: ClassVar[bool] = True
 
     def derivatives(self, d, v, *, speed: float = 0.0):
@@ -157,7 +157,6 @@ class CubicSpringDamper(MemorylessElement):
     c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
     type_code: ClassVar[int] = 6
     law = staticmethod(cubic_spring_damper_law)
-    law_on_arrays = True
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         d = np.asarray(d, float)

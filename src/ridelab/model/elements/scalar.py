@@ -2,10 +2,15 @@
 
 A compiled law (:mod:`ridelab.model.elements.registry`) is a plain function that numba
 compiles; a plain function it calls would stop numba ("untyped global name"). A helper
-decorated with :func:`scalar_helper` is called like the plain function from Python (on scalars
-or, where it has no branch on its inputs, on arrays) and is compiled as an inlined numba
-function when a compiled law that calls it is compiled. The model layer imports numba only
-then (never at import time).
+decorated with :func:`scalar_helper` is called like the plain function from Python and is
+compiled as an inlined numba function when a compiled law that calls it is compiled. The model
+layer imports numba only then (never at import time).
+
+Laws run on arrays too (the elements' vectorized reference laws evaluate them on whole arrays),
+so they never branch on their inputs: :func:`select`, :func:`minimum` and :func:`maximum` are
+the branches, ``numpy.where``/``numpy.minimum``/``numpy.maximum`` from Python and the scalar
+conditional expression, ``min`` and ``max`` once compiled (the same values). A branch on a
+parameter (``if n == 1.0``) is fine: parameters are scalars.
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ import inspect
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["ScalarHelper", "scalar_helper", "law_source"]
+import numpy as np
+
+__all__ = ["ScalarHelper", "scalar_helper", "law_source", "select", "minimum", "maximum"]
 
 
 class ScalarHelper:
@@ -25,10 +32,15 @@ class ScalarHelper:
     ----------
     func : callable
         The plain Python function (its source is the one definition).
+    compiled : callable or None
+        The scalar function numba compiles in its place; None = ``func``. Only for the
+        branch helpers, whose array form (``numpy.where``) and scalar form (a conditional
+        expression) give the same values.
     """
 
-    def __init__(self, func: Callable) -> None:
+    def __init__(self, func: Callable, compiled: Callable | None = None) -> None:
         self.py_func = func
+        self.compiled_func = func if compiled is None else compiled
         self._dispatcher: Any = None
         functools.update_wrapper(self, func)
 
@@ -41,13 +53,48 @@ class ScalarHelper:
         if self._dispatcher is None:
             from numba import njit
 
-            self._dispatcher = njit(inline="always", error_model="numpy", nogil=True)(self.py_func)
+            self._dispatcher = njit(inline="always", error_model="numpy", nogil=True)(
+                self.compiled_func
+            )
         return self._dispatcher._numba_type_
 
 
-def scalar_helper(func: Callable) -> ScalarHelper:
-    """Decorator: make ``func`` callable from compiled laws (:class:`ScalarHelper`)."""
-    return ScalarHelper(func)
+def scalar_helper(func: Callable | None = None, *, compiled: Callable | None = None):
+    """Decorator: make ``func`` callable from compiled laws (:class:`ScalarHelper`);
+    ``@scalar_helper(compiled=f)`` gives the scalar form numba compiles."""
+    if func is None:
+        return lambda f: ScalarHelper(f, compiled)
+    return ScalarHelper(func, compiled)
+
+
+def _select(cond, a, b):
+    return a if cond else b
+
+
+def _minimum(a, b):
+    return min(a, b)
+
+
+def _maximum(a, b):
+    return max(a, b)
+
+
+@scalar_helper(compiled=_select)
+def select(cond, a, b):
+    """``a`` where ``cond`` else ``b`` (a conditional expression once compiled)."""
+    return np.where(cond, a, b)
+
+
+@scalar_helper(compiled=_minimum)
+def minimum(a, b):
+    """The smaller of ``a`` and ``b``, elementwise (``min`` once compiled)."""
+    return np.minimum(a, b)
+
+
+@scalar_helper(compiled=_maximum)
+def maximum(a, b):
+    """The larger of ``a`` and ``b``, elementwise (``max`` once compiled)."""
+    return np.maximum(a, b)
 
 
 def law_source(law: Callable) -> str:
@@ -64,6 +111,7 @@ def law_source(law: Callable) -> str:
             obj = glb.get(name)
             if isinstance(obj, ScalarHelper):
                 visit(obj.py_func)
+                visit(obj.compiled_func)
 
     visit(law)
     return "".join(inspect.getsource(fn) for fn in seen)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ridelab.errors import ParameterTypeError
 from ridelab.model.elements.base import GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.scalar import minimum, select
 from ridelab.model.params import param
 
 __all__ = ["Tyre", "tyre_law"]
@@ -18,7 +19,7 @@ def tyre_law(k, k3, c, lift_off, d, v, ys, vs):
     """Compiled law of :class:`Tyre` (row ``[k(V), k_cubic, c(V), lift_off]``): ``(f,)``, N."""
     f = k * d + k3 * d * d * d + c * v
     if lift_off != 0.0:
-        f = min(f, 0.0) if d < 0.0 else 0.0
+        f = select(d < 0.0, minimum(f, 0.0), 0.0)
     return (f,)
 
 
