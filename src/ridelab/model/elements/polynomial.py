@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.model.elements.base import MemorylessElement
+from ridelab.model.elements.scalar import select
 from ridelab.model.params import param
 
 __all__ = [
@@ -28,9 +29,9 @@ def polynomial_spring_law(k0, k1, k2, k3, d, v, ys, vs):
 def polynomial_damper_law(c1, c2, c3, b1, b2, b3, d, v, ys, vs):
     """Compiled law of :class:`PolynomialDamper` (row ``[c1, c2, c3, c1_bump, c2_bump,
     c3_bump]``): rebound coefficients for ``v > 0``, bump ones otherwise; ``(f,)``, N."""
-    if v > 0.0:
-        return (v * (c1 + v * (c2 + v * c3)),)
-    return (v * (b1 + v * (b2 + v * b3)),)
+    reb = v > 0.0
+    a1, a2, a3 = select(reb, c1, b1), select(reb, c2, b2), select(reb, c3, b3)
+    return (v * (a1 + v * (a2 + v * a3)),)
 
 
 def cubic_spring_damper_law(k3, c, d, v, ys, vs):
@@ -68,11 +69,8 @@ class PolynomialSpring(MemorylessElement):
     k2: float = param(0.0, unit="N/m^2", doc="quadratic coefficient")
     k3: float = param(0.0, unit="N/m^3", doc="cubic coefficient")
     type_code: ClassVar[int] = 2
+    law = staticmethod(polynomial_spring_law)
     passive: ClassVar[bool] = True
-
-    def force(self, d, v=None, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        return self.k0 + d * (self.k1 + d * (self.k2 + d * self.k3))
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         d = np.asarray(d, float)
@@ -111,6 +109,7 @@ class PolynomialDamper(MemorylessElement):
     c2_bump: float | None = param(None, unit="N*s^2/m^2", doc="quadratic coefficient (bump)")
     c3_bump: float | None = param(None, unit="N*s^3/m^3", doc="cubic coefficient (bump)")
     type_code: ClassVar[int] = 3
+    law = staticmethod(polynomial_damper_law)
 
     @property
     def passive(self) -> bool:  # type: ignore[override]
@@ -127,11 +126,6 @@ class PolynomialDamper(MemorylessElement):
         b1, b2, b3 = self._bump()
         reb = v > 0
         return np.where(reb, self.c1, b1), np.where(reb, self.c2, b2), np.where(reb, self.c3, b3)
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        v = np.asarray(v, float)
-        a1, a2, a3 = self._coeffs(v)
-        return v * (a1 + v * (a2 + v * a3))
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         v = np.asarray(v, float)
@@ -162,10 +156,7 @@ class CubicSpringDamper(MemorylessElement):
     k3: float = param(unit="N/m^3", rule="nonnegative", doc="cubic stiffness")
     c: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="viscous damping")
     type_code: ClassVar[int] = 6
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        return self.k3 * d**3 + self.c * np.asarray(v, float)
+    law = staticmethod(cubic_spring_damper_law)
 
     def derivatives(self, d, v, *, speed: float = 0.0):
         d = np.asarray(d, float)

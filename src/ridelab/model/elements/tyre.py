@@ -9,6 +9,7 @@ import numpy as np
 
 from ridelab.errors import ParameterTypeError
 from ridelab.model.elements.base import GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.scalar import minimum, select
 from ridelab.model.params import param
 
 __all__ = ["Tyre", "tyre_law"]
@@ -18,7 +19,7 @@ def tyre_law(k, k3, c, lift_off, d, v, ys, vs):
     """Compiled law of :class:`Tyre` (row ``[k(V), k_cubic, c(V), lift_off]``): ``(f,)``, N."""
     f = k * d + k3 * d * d * d + c * v
     if lift_off != 0.0:
-        f = min(f, 0.0) if d < 0.0 else 0.0
+        f = select(d < 0.0, minimum(f, 0.0), 0.0)
     return (f,)
 
 
@@ -65,6 +66,7 @@ class Tyre(MemorylessElement):
     lift_off: bool = True
     type_code: ClassVar[int] = 4
     contact: ClassVar[bool] = True
+    law = staticmethod(tyre_law)
 
     def _check(self) -> None:
         if not isinstance(self.lift_off, bool):
@@ -83,14 +85,6 @@ class Tyre(MemorylessElement):
 
     def _bilateral(self, d, v, speed):
         return self.stiffness_at(speed) * d + self.k_cubic * d**3 + self.damping_at(speed) * v
-
-    def force(self, d, v, z=None, *, speed: float = 0.0, static: float = 0.0):
-        d = np.asarray(d, float)
-        v = np.asarray(v, float)
-        f = self._bilateral(d, v, speed)
-        if self.lift_off:
-            f = np.where(d < 0, np.minimum(f, 0.0), 0.0)
-        return f
 
     def in_contact(self, d, v, *, speed: float = 0.0):
         """Boolean mask of states where the tyre pushes on the road."""
