@@ -380,9 +380,14 @@ class AssembledSystem:
                 kw["y"] = q @ self.GS[e] + r @ self.HS[e] - self.sensor_static[e]
                 kw["ydot"] = qd @ self.GS[e] + rd @ self.HS[e]
             static = self.static_deflection[e]
-            f[..., e] = el.force(d[..., e], v[..., e], ze, speed=self.speed, static=static, **kw)
-            if ns:
-                zdot[..., o : o + ns] = el.state_rate(d[..., e], v[..., e], ze, **kw)
+            if ns:  # one evaluation of the law gives the force and the state rates
+                fe, rate = el.law_values(d[..., e], v[..., e], ze, speed=self.speed,
+                                         static=static, **kw)  # fmt: skip
+                f[..., e] = fe
+                zdot[..., o : o + ns] = rate
+            else:
+                f[..., e] = el.force(d[..., e], v[..., e], ze, speed=self.speed, static=static,
+                                     **kw)  # fmt: skip
         return f, zdot
 
     def rhs(self, t, x, r, rd, load=None) -> np.ndarray:
