@@ -196,8 +196,8 @@ def x_static():
 
 
 def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
-    kw = dict(amplitude=A, direction="both", transient_periods=TRANSIENT, record_periods=RECORD,
-              steps_per_period=STEPS, outputs=["body_acc"])  # fmt: skip
+    opts = {"transient_periods": TRANSIENT, "record_periods": RECORD, "steps_per_period": STEPS}
+    kw = dict(amplitude=A, direction="both", options=opts, outputs=["body_acc"])
     rl.sweep_response(QC, "excitation.frequency_hz", F[:2], **{**kw, "workers": 1})  # compile
     hand_sweep(F[:2], x_static)  # compile
 

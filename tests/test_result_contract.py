@@ -17,6 +17,7 @@ import xarray as xr
 
 import ridelab as rl
 from ridelab.errors import UnknownOutputError
+from ridelab.options import PeriodicOptions
 from ridelab.results import SUMMARY_KEYS, Result
 
 CAR = rl.preset("seed000-calibrated-half-car", alpha=0.8)
@@ -44,16 +45,16 @@ def _analyses():
             QC, ROAD, speed=20.0, n=4, duration=4.0, dt=2e-3, seed=1
         ),
         "periodic_response": lambda: rl.periodic_response(
-            NLQC, 3.0, 0.2, transient_periods=40, record_periods=16
+            NLQC, 3.0, 0.2, options=PeriodicOptions(transient_periods=40, record_periods=16)
         ),
         "sweep_response": lambda: rl.sweep_response(
             NLQC, "excitation.frequency_hz", np.linspace(3.0, 5.0, 3), amplitude=0.2,
-            direction="both", transient_periods=30, record_periods=8,
+            direction="both", options=PeriodicOptions(transient_periods=30, record_periods=8),
         ),
         "basins": lambda: rl.basins(
             NLQC, 4.0, 0.2, grid={"body.z": np.linspace(-0.5, 0.5, 3),
                                   "body.z_dot": np.linspace(-2.0, 2.0, 3)},
-            transient_periods=20, record_periods=8,
+            options={"transient_periods": 20, "record_periods": 8},
         ),
         "harmonic_balance": lambda: rl.harmonic_balance(NLQC, 3.0, amplitude=0.2, harmonics=8),
         "continuation": lambda: rl.continuation(

@@ -23,6 +23,7 @@ import numpy as np
 import ridelab as rl
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
+from ridelab.options import PeriodicOptions
 
 osc = forced_oscillator("duffing-holmes", mass=1.0, k1=-1.0, k3=1.0, c=0.3)
 f = 1.2 / (2 * np.pi)  # forcing frequency, Hz (ω = 1.2 rad/s)
@@ -30,8 +31,9 @@ force = rl.HarmonicForce(at("mass"), 0.2, np.pi / 2)  # γ cos ωt: a sine of ph
 gamma = np.linspace(0.20, 0.38, 73)  # N
 
 sw = rl.sweep_response(osc, "excitation.amplitude", gamma, frequency_hz=f, excitation=force,
-                       initial_state={"mass.z": 1.0}, transient_periods=200,
-                       record_periods=48, outputs=["disp"])  # fmt: skip
+                       initial_state={"mass.z": 1.0}, outputs=["disp"],
+                       options=PeriodicOptions(transient_periods=200,
+                                               record_periods=48))  # fmt: skip
 fw = sw.forward
 for i, (g, r) in enumerate(zip(fw.values, fw.regime, strict=True)):
     if i == 0 or r != fw.regime[i - 1]:
@@ -52,8 +54,9 @@ ax.set_title("forward sweep in γ, ω = 1.2 rad/s", fontsize=9)
 # Poincaré section of the chaotic attractor
 # -----------------------------------------
 pr = rl.periodic_response(osc, f, excitation=rl.HarmonicForce(at("mass"), 0.32, np.pi / 2),
-                          initial_state={"mass.z": 1.0}, transient_periods=100,
-                          record_periods=1500, samples_per_period=40,
+                          initial_state={"mass.z": 1.0},
+                          options=PeriodicOptions(transient_periods=100, record_periods=1500,
+                                                  samples_per_period=40),
                           outputs=["disp"])  # fmt: skip
 lo, hi = pr.lle_ci
 print(f"γ = 0.32 N: {pr.regime}; largest Lyapunov exponent {pr.lle:.4f} 1/s "

@@ -12,12 +12,27 @@ paths.
 
 from __future__ import annotations
 
-from typing import Literal
+import functools
+import inspect
+from collections.abc import Callable, Mapping
+from typing import Any, Literal, ParamSpec, TypeVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
-__all__ = ["Options", "FrequencyGrid", "IterationOptions", "LyapunovOptions"]
+from ridelab import validation as V
+from ridelab.errors import ParameterError, ParameterTypeError, RidelabError
+
+__all__ = ["Options", "FrequencyGrid", "IterationOptions", "LyapunovOptions", "PeriodicOptions",
+           "options_of", "moved_keywords"]  # fmt: skip
 
 
 class Options(BaseModel):
@@ -74,3 +89,232 @@ class LyapunovOptions(Options):
     n_cut: float | None = Field(
         None, gt=0, description="roll-off of the ISO shaping filter, cycles/m"
     )
+
+
+class PeriodicOptions(Options):
+    """How a periodic steady state is integrated and classified: the settings shared by
+    ``rl.periodic_response``, ``rl.sweep_response``, ``rl.nonlinear.regime_map``, ``rl.basins``
+    and ``rl.nonlinear.lyapunov_spectrum`` (their ``options=``).
+
+    Each analysis takes ``options=PeriodicOptions(...)`` (used as it is) or a dict (the fields
+    it changes in the analysis's default, e.g. ``options={"transient_periods": 600}``). The
+    defaults are the same for all five but for ``record_periods`` (64 for basins, 2000 for the
+    Lyapunov spectrum) and the fields an analysis does not read (see each one's docstring).
+
+    Parameters
+    ----------
+    transient_periods : int
+        Forcing periods integrated and discarded before recording, - (>= 0).
+    record_periods : int
+        Periods recorded: the Poincaré section, the histories, the harmonics; the periods
+        averaged by the Lyapunov spectrum, - (>= 2).
+    steps_per_period : int
+        RK4 steps per forcing period, - (>= 16, and RK4-stable at the forcing frequency).
+    samples_per_period : int, optional
+        Recorded samples per period, - (a divisor of ``steps_per_period``; None: every step).
+    lyapunov : bool
+        Integrate the tangent vector over the recorded periods for the largest Lyapunov
+        exponent (about 1.5× the cost of those periods).
+    lle_batches : int
+        Blocks of the batch-means confidence interval of a Lyapunov exponent, - (>= 2).
+    max_period : int
+        Largest k of a period-k orbit looked for, - (>= 1).
+    section_tol : float
+        Largest relative spread of the section of a period-k orbit, - (> 0).
+    lle_zero : float
+        Half-width of the zero band of ``λ·T`` (per period), - (> 0): quasi-periodic against
+        chaotic.
+    n_harmonics : int
+        Harmonics of f/k reported per quantity, - (>= 1; fewer if the sampling cannot resolve
+        them).
+    divergence_limit : float
+        Largest accepted modulus of any state, state units (> 0).
+
+    Examples
+    --------
+    >>> opts = PeriodicOptions(transient_periods=600, record_periods=50)
+    >>> opts.n_periods, opts.recorded_per_period, opts.out_every
+    (650, 200, 1)
+    """
+
+    transient_periods: int = Field(
+        300, ge=0, description="periods integrated and discarded before recording, -"
+    )
+    record_periods: int = Field(100, ge=2, description="periods recorded, -")
+    steps_per_period: int = Field(200, ge=16, description="RK4 steps per forcing period, -")
+    samples_per_period: int | None = Field(
+        None, ge=4, description="recorded samples per period (divides steps_per_period), -"
+    )
+    lyapunov: bool = Field(True, description="compute the largest Lyapunov exponent")
+    lle_batches: int = Field(
+        10, ge=2, description="blocks of the batch-means interval of a Lyapunov exponent, -"
+    )
+    max_period: int = Field(16, ge=1, description="largest k of a period-k orbit looked for, -")
+    section_tol: float = Field(
+        1e-4, gt=0, description="largest relative spread of a period-k section, -"
+    )
+    lle_zero: float = Field(0.02, gt=0, description="half-width of the zero band of λ·T, -")
+    n_harmonics: int = Field(16, ge=1, description="harmonics reported per quantity, -")
+    divergence_limit: float = Field(
+        1e3, gt=0, description="largest accepted modulus of any state, state units"
+    )
+
+    @field_validator(
+        "transient_periods", "record_periods", "steps_per_period", "samples_per_period",
+        "lyapunov", "lle_batches", "max_period", "section_tol", "lle_zero", "n_harmonics",
+        "divergence_limit", mode="before",
+    )  # fmt: skip
+    @classmethod
+    def _checked(cls, value, info: ValidationInfo):
+        """The library's checks (ridelab.validation: same rules and messages as every entry
+        point), before pydantic's."""
+        name = info.field_name
+        assert name is not None
+        try:
+            if name == "samples_per_period":
+                return None if value is None else V.integer(name, value, 4)
+            if name == "lyapunov":
+                return V.boolean(name, value)
+            if name in _REAL_FIELDS:
+                return V.real(name, value, _REAL_FIELDS[name], "positive")
+            return V.integer(name, value, _INT_MINIMUM[name])
+        except ParameterTypeError as exc:  # pydantic passes a TypeError through: report it too
+            raise ValueError(str(exc)) from exc
+
+    @model_validator(mode="after")
+    def _samples_divide_steps(self):
+        spp = self.samples_per_period
+        if spp is not None and self.steps_per_period % spp:
+            raise ParameterError(
+                f"samples_per_period = {spp!r}: must divide steps_per_period = "
+                f"{self.steps_per_period} (record every steps_per_period/samples_per_period-th "
+                "step)"
+            )
+        return self
+
+    @property
+    def recorded_per_period(self) -> int:
+        """Samples recorded per period: ``samples_per_period``, or every step when None."""
+        return self.steps_per_period if self.samples_per_period is None else self.samples_per_period
+
+    @property
+    def out_every(self) -> int:
+        """Steps between two recorded samples."""
+        return self.steps_per_period // self.recorded_per_period
+
+    @property
+    def n_periods(self) -> int:
+        """Periods integrated in all: transient and recorded."""
+        return self.transient_periods + self.record_periods
+
+
+_REAL_FIELDS = {"section_tol": "-", "lle_zero": "-", "divergence_limit": "state units"}
+_INT_MINIMUM = {"transient_periods": 0, "record_periods": 2, "steps_per_period": 16,
+                "lle_batches": 2, "max_period": 1, "n_harmonics": 1}  # fmt: skip
+
+O = TypeVar("O", bound=Options)
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def _ridelab_error(exc: ValidationError, cls: type[Options], name: str) -> RidelabError:
+    """A pydantic error of an option object as the ridelab error of its first problem: the
+    library check's own exception where one failed, else a ParameterError naming the field,
+    its value and the rule."""
+    first = exc.errors()[0]
+    cause = first.get("ctx", {}).get("error")
+    if isinstance(cause, RidelabError):
+        return cause
+    if isinstance(cause, BaseException) and isinstance(cause.__cause__, RidelabError):
+        return cause.__cause__
+    field = ".".join(map(str, first["loc"]))
+    if first["type"] == "extra_forbidden":
+        return ParameterError(
+            f"{name}: {cls.__name__} has no field {field!r} (fields: "
+            f"{', '.join(cls.model_fields)})"
+        )
+    return ParameterError(
+        f"{name}.{field} = {V.short(first['input'])!r}: {first['msg'].lower()}"
+    )
+
+
+def options_of(cls: type[O], value: O | Mapping[str, Any] | None, *, name: str = "options",
+               default: O | None = None) -> O:  # fmt: skip
+    """The option object an analysis runs with.
+
+    Parameters
+    ----------
+    cls : type
+        The option class.
+    value : cls, mapping or None
+        What the caller passed: an object (used as it is), a mapping of the fields that change
+        in ``default``, or None (``default``).
+    name : str
+        The argument's name, for the messages.
+    default : cls, optional
+        The analysis's default (``cls()`` if not given).
+
+    Raises
+    ------
+    ParameterTypeError
+        ``value`` is none of these (or a field has the wrong type).
+    ParameterError
+        A field is unknown or out of its range (the message names it, its value and the rule).
+    """
+    base = cls() if default is None else default
+    if value is None:
+        return base
+    if isinstance(value, cls):
+        return value
+    if not isinstance(value, Mapping):
+        raise ParameterTypeError(
+            f"{name} = {V.short(value)!r} ({type(value).__name__}): expected a {cls.__name__}, a "
+            f"dict of its fields or None"
+        )
+    try:
+        return cls(**{**base.model_dump(exclude_unset=True), **value})
+    except ValidationError as exc:
+        raise _ridelab_error(exc, cls, name) from None
+
+
+def moved_keywords(cls: type[Options], *, into: str = "options",
+                   renamed: Mapping[str, str] | None = None
+                   ) -> Callable[[Callable[P, R]], Callable[P, R]]:  # fmt: skip
+    """Decorate an entry point whose keywords moved into an option object: passing one of the
+    old keywords (a field of ``cls`` that is not a parameter of the function, or a key of
+    ``renamed``: old keyword → field) raises a :class:`~ridelab.errors.ParameterTypeError`
+    that names its new home, e.g. ``transient_periods=60 is now
+    options=PeriodicOptions(transient_periods=60)``.
+
+    Parameters
+    ----------
+    cls : type
+        The option class that holds the moved settings.
+    into : str
+        The keyword that takes the option object.
+    renamed : mapping of str to str, optional
+        Old keywords whose field has another name.
+    """
+
+    def decorate(function: Callable[P, R]) -> Callable[P, R]:
+        params = inspect.signature(function).parameters
+        moved = {f: f for f in cls.model_fields if f not in params}
+        moved.update(renamed or {})
+
+        @functools.wraps(function)
+        def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+            old = [k for k in kwargs if k in moved]
+            if old:
+                given = ", ".join(f"{k}={kwargs[k]!r}" for k in old)
+                new = ", ".join(f"{moved[k]}={kwargs[k]!r}" for k in old)
+                as_dict = ", ".join(f"{moved[k]!r}: {kwargs[k]!r}" for k in old)
+                what = "this keyword is" if len(old) == 1 else "these keywords are"
+                raise ParameterTypeError(
+                    f"{function.__name__}({given}): {what} now {into}={cls.__name__}({new}) "
+                    f"(or {into}={{{as_dict}}})"
+                )
+            return function(*args, **kwargs)
+
+        return wrapper
+
+    return decorate

@@ -6,6 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["ridelab.nonlinear.periodic", "ridelab.nonlinear.sweep", "ridelab.nonlinear.lyapunov",
+           "ridelab.nonlinear.exponents",
            "ridelab.nonlinear.basins"]
 
 

@@ -12,6 +12,7 @@ from ridelab.errors import (
     UnknownOutputError,
     UnknownParameterError,
 )
+from ridelab.options import PeriodicOptions
 
 F = np.linspace(3.0, 4.0, 3)
 
@@ -37,29 +38,77 @@ def test_amplitude_must_be_nonnegative(qc):
 @pytest.mark.parametrize("steps", [15, 0, -200])
 def test_steps_per_period_at_least_16(qc, steps):
     with pytest.raises(ParameterError, match=f"steps_per_period = {steps}: must be an int >= 16"):
-        rl.periodic_response(qc, 4.0, 0.2, steps_per_period=steps)
+        rl.periodic_response(qc, 4.0, 0.2, options={"steps_per_period": steps})
+    with pytest.raises(ValueError, match=f"steps_per_period = {steps}: must be an int >= 16"):
+        PeriodicOptions(steps_per_period=steps)  # a pydantic ValidationError, a ValueError
 
 
 def test_steps_per_period_too_few_for_the_fastest_mode(qc):
     with pytest.raises(ParameterError, match=r"steps_per_period = 16: too few at f = 0.5 Hz.*>= "):
-        rl.periodic_response(qc, 0.5, 0.2, steps_per_period=16)
+        rl.periodic_response(qc, 0.5, 0.2, options=PeriodicOptions(steps_per_period=16))
 
 
 @pytest.mark.parametrize(
-    ("kw", "match"),
+    ("kw", "error", "match"),
     [
-        ({"record_periods": 1}, "record_periods = 1: must be an int >= 2"),
-        ({"transient_periods": -1}, "transient_periods = -1"),
-        ({"samples_per_period": 30}, "samples_per_period = 30: must divide steps_per_period"),
-        ({"section_tol": 0.0}, "section_tol = 0.0"),
-        ({"lyapunov": 1}, "lyapunov = 1"),
-        ({"outputs": ["nope"]}, "nope"),
-        ({"phase": "x"}, "phase = 'x'"),
+        ({"options": {"record_periods": 1}}, ParameterError,
+         "record_periods = 1: must be an int >= 2"),
+        ({"options": {"transient_periods": -1}}, ParameterError, "transient_periods = -1"),
+        ({"options": {"samples_per_period": 30}}, ParameterError,
+         "samples_per_period = 30: must divide steps_per_period"),
+        ({"options": {"section_tol": 0.0}}, ParameterError, "section_tol = 0.0"),
+        ({"options": {"lle_batches": 1}}, ParameterError, "lle_batches = 1: must be an int >= 2"),
+        ({"options": {"lyapunov": 1}}, ParameterTypeError, "lyapunov = 1"),
+        ({"options": {"record_periods": 2.5}}, ParameterTypeError, "record_periods = 2.5"),
+        ({"options": {"transient": 10}}, ParameterError,
+         "options: PeriodicOptions has no field 'transient' \\(fields: transient_periods"),
+        ({"options": 300}, ParameterTypeError,
+         "options = 300 \\(int\\): expected a PeriodicOptions"),
+        ({"outputs": ["nope"]}, UnknownOutputError, "nope"),
+        ({"phase": "x"}, ParameterTypeError, "phase = 'x'"),
     ],
-)
-def test_option_checks(qc, kw, match):
-    with pytest.raises((ParameterError, ParameterTypeError, UnknownOutputError), match=match):
+)  # fmt: skip
+def test_option_checks(qc, kw, error, match):
+    with pytest.raises(error, match=match):
         rl.periodic_response(qc, 4.0, 0.2, **kw)
+
+
+@pytest.mark.parametrize(
+    ("call", "old", "new"),
+    [
+        (lambda qc, **kw: rl.periodic_response(qc, 4.0, 0.2, **kw), "transient_periods=60",
+         "PeriodicOptions\\(transient_periods=60\\)"),
+        (lambda qc, **kw: rl.sweep_response(qc, "excitation.frequency_hz", F, amplitude=0.2, **kw),
+         "lyapunov=False", "PeriodicOptions\\(lyapunov=False\\)"),
+        (lambda qc, **kw: rl.nonlinear.regime_map(
+            qc, {"excitation.frequency_hz": F, "excitation.amplitude": [0.1]}, **kw),
+         "record_periods=10", "PeriodicOptions\\(record_periods=10\\)"),
+        (lambda qc, **kw: rl.basins(qc, 4.0, 0.2, grid={"body.z": [0.0], "body.z_dot": [0.0]},
+                                    **kw),
+         "steps_per_period=400", "PeriodicOptions\\(steps_per_period=400\\)"),
+        (lambda qc, **kw: rl.nonlinear.lyapunov_spectrum(qc, 4.0, 0.2, **kw), "periods=50",
+         "PeriodicOptions\\(record_periods=50\\)"),
+        (lambda qc, **kw: rl.nonlinear.lyapunov_spectrum(qc, 4.0, 0.2, **kw), "n_batches=5",
+         "PeriodicOptions\\(lle_batches=5\\)"),
+    ],
+)  # fmt: skip
+def test_a_moved_keyword_says_where_it_went(qc, call, old, new):
+    name, value = old.split("=")
+    with pytest.raises(ParameterTypeError, match=f"{old}\\): this keyword is now options={new}"):
+        call(qc, **{name: eval(value)})  # noqa: S307 - the test's own literals
+
+
+def test_two_moved_keywords_at_once(qc):
+    with pytest.raises(ParameterTypeError, match=(
+            r"\(transient_periods=60, record_periods=8\): these keywords are now "
+            r"options=PeriodicOptions\(transient_periods=60, record_periods=8\) \(or "
+            r"options=\{'transient_periods': 60, 'record_periods': 8\}\)")):  # fmt: skip
+        rl.periodic_response(qc, 4.0, 0.2, transient_periods=60, record_periods=8)
+
+
+def test_lyapunov_spectrum_needs_ten_periods(qc):
+    with pytest.raises(ParameterError, match="options.record_periods = 5: must be an int >= 10"):
+        rl.nonlinear.lyapunov_spectrum(qc, 4.0, 0.2, options={"record_periods": 5})
 
 
 def test_unknown_state_name(qc):

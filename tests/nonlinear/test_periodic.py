@@ -13,12 +13,14 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import DivergenceError, IntegrationError
+from ridelab.options import PeriodicOptions
 
 
 @pytest.fixture(scope="module")
 def sdof_response(linear_sdof, push):
-    return rl.periodic_response(linear_sdof, 0.25, excitation=push(0.5), transient_periods=60,
-                                record_periods=12)  # fmt: skip
+    return rl.periodic_response(linear_sdof, 0.25, excitation=push(0.5),
+                                options=PeriodicOptions(transient_periods=60,
+                                                        record_periods=12))  # fmt: skip
 
 
 def test_harmonics_of_a_linear_sdof_are_the_closed_form(sdof_response):
@@ -58,17 +60,22 @@ def test_shapes_and_time_axis(sdof_response):
 
 
 def test_initial_state_as_mapping_or_array_and_continuation(qc):
-    kw = dict(transient_periods=20, record_periods=4, outputs=["body_disp"], lyapunov=False)
+    kw = dict(options={"transient_periods": 20, "record_periods": 4, "lyapunov": False},
+              outputs=["body_disp"])
     x0 = {"body.z": -0.4737, "body.z_dot": -2.2901, "wheel.z": -0.0728, "wheel.z_dot": 5.1517}
     a = rl.periodic_response(qc, 4.0, 0.2, initial_state=x0, **kw)
     order = rl.assemble(qc).state_names
     b = rl.periodic_response(qc, 4.0, 0.2, initial_state=[x0[n] for n in order], **kw)
     np.testing.assert_array_equal(a.poincare, b.poincare)
     # the final state continues the run: 20 more periods from it = the 24th period onwards
-    c = rl.periodic_response(qc, 4.0, 0.2, initial_state=a.final_state, transient_periods=0,
-                             record_periods=2, outputs=["body_disp"], lyapunov=False)  # fmt: skip
-    d = rl.periodic_response(qc, 4.0, 0.2, initial_state=x0, transient_periods=24,
-                             record_periods=2, outputs=["body_disp"], lyapunov=False)  # fmt: skip
+    c = rl.periodic_response(qc, 4.0, 0.2, initial_state=a.final_state,
+                             options=PeriodicOptions(transient_periods=0, record_periods=2,
+                                                     lyapunov=False),
+                             outputs=["body_disp"])  # fmt: skip
+    d = rl.periodic_response(qc, 4.0, 0.2, initial_state=x0,
+                             options=PeriodicOptions(transient_periods=24, record_periods=2,
+                                                     lyapunov=False),
+                             outputs=["body_disp"])  # fmt: skip
     np.testing.assert_allclose(c.poincare, d.poincare, rtol=1e-12, atol=1e-12)
 
 
@@ -82,8 +89,9 @@ def test_divergence_raises_with_time_and_state(qc):
 
 
 def test_samples_per_period_subsamples_the_record(linear_sdof, push):
-    pr = rl.periodic_response(linear_sdof, 0.25, excitation=push(0.5), transient_periods=60,
-                              record_periods=12, samples_per_period=20)  # fmt: skip
+    pr = rl.periodic_response(linear_sdof, 0.25, excitation=push(0.5),
+                              options=PeriodicOptions(transient_periods=60, record_periods=12,
+                                                      samples_per_period=20))  # fmt: skip
     assert pr.states.shape == (240, 2)
     w = 2 * np.pi * 0.25
     assert pr.harmonics["disp"][1] == pytest.approx(0.5 / abs(1 - w**2 + 0.2j * w), rel=1e-6)
@@ -111,7 +119,8 @@ def test_result_protocol(sdof_response):
 
 
 def test_road_phase_shifts_the_section(qc):
-    kw = dict(transient_periods=60, record_periods=2, outputs=["body_disp"], lyapunov=False)
+    kw = dict(options=PeriodicOptions(transient_periods=60, record_periods=2, lyapunov=False),
+              outputs=["body_disp"])
     a = rl.periodic_response(qc, 8.0, 0.2, **kw)
     b = rl.periodic_response(qc, 8.0, 0.2, phase=np.pi, **kw)
     assert not np.allclose(a.poincare[-1], b.poincare[-1])

@@ -12,8 +12,10 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from ridelab.options import PeriodicOptions
 
-FAST = dict(transient_periods=100, record_periods=20, outputs=["body_disp"])
+FAST = dict(options=PeriodicOptions(transient_periods=100, record_periods=20),
+            outputs=["body_disp"])
 
 
 @pytest.fixture(scope="module")
@@ -59,11 +61,14 @@ def test_state_is_carried_from_value_to_value(qc):
     """Three sweeps values at 2.5 Hz (a torus: the state never settles) = one run of 3 × 8
     periods: each value starts where the previous one ended."""
     sw = rl.sweep_response(qc, "excitation.frequency_hz", [2.5, 2.5, 2.5], amplitude=0.2,
-                           transient_periods=5, record_periods=3, outputs=["body_disp"],
-                           lyapunov=False)  # fmt: skip
+                           options=PeriodicOptions(transient_periods=5, record_periods=3,
+                                                   lyapunov=False),
+                           outputs=["body_disp"])  # fmt: skip
     b = sw.forward
-    pr = rl.periodic_response(qc, 2.5, 0.2, transient_periods=21, record_periods=3,
-                              outputs=["body_disp"], lyapunov=False)  # fmt: skip
+    pr = rl.periodic_response(qc, 2.5, 0.2, options=PeriodicOptions(transient_periods=21,
+                                                                    record_periods=3,
+                                                                    lyapunov=False),
+                              outputs=["body_disp"])  # fmt: skip
     np.testing.assert_allclose(b.poincare[2], pr.poincare, rtol=1e-10, atol=1e-12)
     assert np.abs(b.poincare[2] - b.poincare[1]).max() > 1e-3  # not converged: a real test
     np.testing.assert_allclose(b.final_state[2], list(pr.final_state.values()), rtol=1e-10)
@@ -71,26 +76,29 @@ def test_state_is_carried_from_value_to_value(qc):
 
 def test_backward_runs_in_reverse_and_reports_in_the_given_order(qc):
     f = np.array([3.0, 3.5, 4.0])
-    sw = rl.sweep_response(qc, "excitation.frequency_hz", f, amplitude=0.2,
-                           direction="backward", transient_periods=40, record_periods=4,
-                           outputs=["body_disp"], lyapunov=False)  # fmt: skip
+    sw = rl.sweep_response(qc, "excitation.frequency_hz", f, amplitude=0.2, direction="backward",
+                           options=PeriodicOptions(transient_periods=40, record_periods=4,
+                                                   lyapunov=False),
+                           outputs=["body_disp"])  # fmt: skip
     assert sw.forward is None and sw.backward is not None
     np.testing.assert_array_equal(sw.backward.values, f)
-    pr = rl.periodic_response(qc, 4.0, 0.2, transient_periods=40, record_periods=4,
-                              outputs=["body_disp"], lyapunov=False)  # fmt: skip
+    pr = rl.periodic_response(qc, 4.0, 0.2, options=PeriodicOptions(transient_periods=40,
+                                                                    record_periods=4,
+                                                                    lyapunov=False),
+                              outputs=["body_disp"])  # fmt: skip
     np.testing.assert_allclose(sw.backward.poincare[2], pr.poincare)  # 4 Hz ran first
     assert list(sw.to_xarray()["direction"].values) == ["backward"]
 
 
 def test_amplitude_and_model_parameter_sweeps(qc):
     amp = rl.sweep_response(qc, "excitation.amplitude", [0.0, 0.1, 0.2], frequency_hz=8.0,
-                            transient_periods=60, record_periods=8,
+                            options=PeriodicOptions(transient_periods=60, record_periods=8),
                             outputs=["body_disp"])  # fmt: skip
     assert amp.parameter_unit == "m" and amp.fixed == {"frequency_hz": 8.0}
     eq = amp.forward.equivalent_rms["body.z"]
     assert eq[0] < eq[1] < eq[2]
     tyre = rl.sweep_response(qc, "tyre.c", [0.0, 400.0], frequency_hz=8.0, amplitude=0.2,
-                             transient_periods=60, record_periods=8,
+                             options=PeriodicOptions(transient_periods=60, record_periods=8),
                              outputs=["body_disp"])  # fmt: skip
     assert tyre.parameter_unit == "N*s/m" or tyre.parameter_unit.startswith("N")
     assert tyre.fixed == {"frequency_hz": 8.0, "amplitude_m": 0.2}
@@ -99,20 +107,33 @@ def test_amplitude_and_model_parameter_sweeps(qc):
 
 def test_force_excitation_sweep(linear_sdof, push):
     sw = rl.sweep_response(linear_sdof, "excitation.amplitude", [0.1, 0.2], frequency_hz=0.25,
-                           excitation=push(0.0), transient_periods=60, record_periods=4,
+                           excitation=push(0.0), options=PeriodicOptions(transient_periods=60,
+                                                                         record_periods=4),
                            outputs=["disp"])  # fmt: skip
     assert sw.parameter_unit == "N"
     a = sw.forward.harmonics["disp"][:, 1]
     assert a[1] == pytest.approx(2 * a[0], rel=1e-9)  # linear
 
 
-def test_progress_callback(qc):
-    calls = []
+@pytest.mark.parametrize("workers", [1, 2])
+def test_progress_events(qc, workers):
+    events = []
     rl.sweep_response(qc, "excitation.frequency_hz", [3.0, 4.0], amplitude=0.2, direction="both",
-                      transient_periods=4, record_periods=2, outputs=["body_disp"],
-                      progress=lambda d, t: calls.append((d, t)))  # fmt: skip
-    assert calls[-1] == (4, 4) and len(calls) == 4
-    assert [d for d, _ in calls] == [1, 2, 3, 4]
+                      options=PeriodicOptions(transient_periods=4, record_periods=2),
+                      outputs=["body_disp"], workers=workers, progress=events.append)  # fmt: skip
+    assert [(e.done, e.total) for e in events] == [(1, 4), (2, 4), (3, 4), (4, 4)]
+    assert all(e.task == "sweep_response" and e.unit == "values" for e in events)
+    labels = sorted(e.label for e in events)
+    assert labels == [f"{d}: excitation.frequency_hz = {v}" for d in ("backward", "forward")
+                      for v in (3, 4)]  # fmt: skip
+
+
+def test_a_moved_keyword_names_its_new_home(qc):
+    with pytest.raises(rl.errors.ParameterTypeError,
+                       match=r"sweep_response\(transient_periods=4\): this keyword is now "
+                             r"options=PeriodicOptions\(transient_periods=4\)"):  # fmt: skip
+        rl.sweep_response(qc, "excitation.frequency_hz", [3.0], amplitude=0.2,
+                          transient_periods=4)  # fmt: skip
 
 
 def test_sweep_result_protocol_and_figures(escaping):

@@ -12,6 +12,7 @@ from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
 from ridelab.nonlinear import lyapunov_spectrum
+from ridelab.options import PeriodicOptions
 
 REFERENCE = (0.1574, 0.0003)  # here, ± 1 s.e. (2e6 time units)
 LITERATURE = 0.1589  # a third-party tool's output
@@ -32,8 +33,9 @@ def test_duffing_holmes_lle_within_the_reference_interval_and_5_percent_of_liter
     holmes, forcing
 ):
     pr = rl.periodic_response(holmes, F, excitation=forcing, initial_state={"mass.z": 1.0},
-                              transient_periods=100, record_periods=5000, steps_per_period=400,
-                              samples_per_period=40, outputs=["disp"])  # fmt: skip
+                              options=PeriodicOptions(transient_periods=100, record_periods=5000,
+                                                      steps_per_period=400, samples_per_period=40),
+                              outputs=["disp"])  # fmt: skip
     assert pr.regime == "chaotic"
     lo, hi = pr.lle_ci
     record_agreement(
@@ -51,7 +53,8 @@ def test_duffing_holmes_lle_within_the_reference_interval_and_5_percent_of_liter
 
 def test_lyapunov_spectrum_sums_to_the_trace(holmes, forcing):
     ls = lyapunov_spectrum(holmes, F, excitation=forcing, initial_state={"mass.z": 1.0},
-                           transient_periods=100, periods=600, steps_per_period=400)  # fmt: skip
+                           options=PeriodicOptions(transient_periods=100, record_periods=600,
+                                                   steps_per_period=400))  # fmt: skip
     # trace of ∂f/∂x is −c/m = −0.2 everywhere (achieved 2e-8)
     record_agreement(
         "Duffing–Holmes: sum of the Lyapunov spectrum",
@@ -71,7 +74,8 @@ def test_lyapunov_spectrum_of_a_linear_system_is_its_eigenvalue_real_parts():
          "tyre.k_cubic": 0.0})  # fmt: skip
     A, _ = rl.assemble(qc).linear().state_space()
     lam = np.sort(np.linalg.eigvals(A).real)[::-1]
-    ls = lyapunov_spectrum(qc, 5.0, 0.01, transient_periods=20, periods=300)
+    ls = lyapunov_spectrum(qc, 5.0, 0.01, options=PeriodicOptions(transient_periods=20,
+                                                                  record_periods=300))
     # pairs of a complex mode share −ζω; the sum is log det of the RK4 propagator
     # (achieved 2e-5: RK4's det differs from exp(trace·h) by O((h|λ|)^5) per step)
     record_agreement(
@@ -98,8 +102,10 @@ def test_duffing_holmes_lle_over_the_reference_run_length(holmes, forcing):
     for x0 in np.linspace(-1.5, 1.5, 8):
         pr = rl.periodic_response(holmes, F, excitation=forcing,
                                   initial_state={"mass.z": float(x0), "mass.z_dot": 0.1},
-                                  transient_periods=100, record_periods=40000,
-                                  steps_per_period=400, samples_per_period=8,
+                                  options=PeriodicOptions(transient_periods=100,
+                                                          record_periods=40000,
+                                                          steps_per_period=400,
+                                                          samples_per_period=8),
                                   outputs=["disp"])  # fmt: skip
         assert pr.regime == "chaotic"
         est.append(pr.lle)

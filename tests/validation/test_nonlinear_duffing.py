@@ -11,6 +11,7 @@ import ridelab as rl
 from _agreement import record_agreement
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
+from ridelab.options import PeriodicOptions
 
 COS = np.pi / 2  # a cosine forcing is the sine of phase π/2
 
@@ -61,8 +62,10 @@ def test_hardening_duffing_jumps_at_the_one_harmonic_folds_within_one_step():
     step = 0.0005
     w = np.concatenate([np.linspace(0.9, 1.09, 12), np.arange(1.0955, 1.1075, step)])
     sw = rl.sweep_response(duf, "excitation.frequency_hz", w / (2 * np.pi), excitation=exc,
-                           direction="both", transient_periods=600, record_periods=8,
-                           steps_per_period=100, lyapunov=False, outputs=["disp"])  # fmt: skip
+                           direction="both", outputs=["disp"],
+                           options=PeriodicOptions(transient_periods=600, record_periods=8,
+                                                   steps_per_period=100,
+                                                   lyapunov=False))  # fmt: skip
     jumps = {j.direction: j for j in sw.jumps
              if j.quantity == "disp" and j.measure == "equivalent_rms"}  # fmt: skip
     assert set(jumps) == {"forward", "backward"}
@@ -91,10 +94,11 @@ def test_forcing_clock_is_exact_no_period_four_ghost_of_a_period_two_orbit():
     period doubling (a Floquet multiplier near −1 amplifies any clock error): after 20000
     periods its section still repeats every 2 periods to round-off."""
     osc = forced_oscillator("holmes", mass=1.0, k1=-1.0, k3=1.0, c=0.3)
+    opts = PeriodicOptions(transient_periods=20000, record_periods=400, steps_per_period=200,
+                           max_period=8, section_tol=1e-9)
     pr = rl.periodic_response(osc, 1.2 / (2 * np.pi), excitation=rl.HarmonicForce(
-        at("mass"), 0.285, COS), initial_state={"mass.z": 1.0}, transient_periods=20000,
-        record_periods=400, steps_per_period=200, outputs=["disp"], max_period=8,
-        section_tol=1e-9)  # fmt: skip
+        at("mass"), 0.285, COS), initial_state={"mass.z": 1.0}, outputs=["disp"],
+        options=opts)  # fmt: skip
     assert pr.regime == "period-2"
     P = pr.poincare
     spread = np.abs(P[2:] - P[:-2]).max() / np.ptp(pr.states, axis=0).max()
@@ -114,8 +118,9 @@ def test_poincare_points_converge_at_rk4_order():
     exc = rl.HarmonicForce(at("mass"), 0.18, COS)
 
     def point(steps):
-        pr = rl.periodic_response(osc, 0.8 / (2 * np.pi), excitation=exc, transient_periods=200,
-                                  record_periods=2, steps_per_period=steps, lyapunov=False,
+        pr = rl.periodic_response(osc, 0.8 / (2 * np.pi), excitation=exc,
+                                  options=PeriodicOptions(transient_periods=200, record_periods=2,
+                                                          steps_per_period=steps, lyapunov=False),
                                   outputs=["disp"])  # fmt: skip
         return pr.poincare[-1]
 

@@ -8,6 +8,7 @@ import pytest
 
 import ridelab as rl
 from _agreement import record_agreement
+from ridelab.options import PeriodicOptions
 
 #: seed 002's quarter car with every cubic term 0 and positive suspension damping
 CHANGES = {"suspension.k3": 0.0, "suspension_damper.c1": 1500.0, "suspension_damper.c3": 0.0,
@@ -24,9 +25,10 @@ def linear_qc():
 
 @pytest.fixture(scope="module")
 def sweep(linear_qc):
-    return rl.sweep_response(linear_qc, "excitation.frequency_hz", F, amplitude=A,
-                             outputs=OUTPUTS, direction="both", transient_periods=200,
-                             record_periods=40, lyapunov=False)  # fmt: skip
+    return rl.sweep_response(linear_qc, "excitation.frequency_hz", F, amplitude=A, outputs=OUTPUTS,
+                             direction="both", options=PeriodicOptions(transient_periods=200,
+                                                                       record_periods=40,
+                                                                       lyapunov=False))  # fmt: skip
 
 
 def test_period_one_at_every_frequency_in_both_directions(sweep):
@@ -73,8 +75,10 @@ def test_lle_equals_the_largest_real_part_of_the_eigenvalues(linear_qc):
     worst = 0.0
     for f in (2.0, 9.0, 25.0):
         # a record of 60 s: the finite-time estimate's bias ~ log(cond)/time (achieved < 0.5 %)
-        pr = rl.periodic_response(linear_qc, f, A, record_periods=int(60 * f),
-                                  outputs=["body_disp"], transient_periods=100)  # fmt: skip
+        pr = rl.periodic_response(linear_qc, f, A,
+                                  options=PeriodicOptions(record_periods=int(60 * f),
+                                                          transient_periods=100),
+                                  outputs=["body_disp"])  # fmt: skip
         assert pr.regime == "period-1"
         worst = max(worst, abs(pr.lle / lam - 1))
         assert pr.lle == pytest.approx(lam, rel=0.02), f
@@ -117,8 +121,9 @@ def test_wheelbase_delay_enters_as_a_phase():
     f = np.array([0.8, 1.92, 3.5])  # 1.92 Hz: ωτ ≈ π, the bounce nearly cancels
     outs = ["z_front", "z_rear", "bounce"]
     sw = rl.sweep_response(beam, "excitation.frequency_hz", f, amplitude=A, speed=10.0,
-                           outputs=outs, transient_periods=60, record_periods=10,
-                           lyapunov=False)  # fmt: skip
+                           outputs=outs, options=PeriodicOptions(transient_periods=60,
+                                                                 record_periods=10,
+                                                                 lyapunov=False))  # fmt: skip
     tau = rl.assemble(beam, speed=10.0).delays
     assert tau[1] == pytest.approx(0.26)
     frf = rl.frequency_response(beam, f, outs, speed=10.0)
@@ -145,8 +150,9 @@ def test_full_car_with_four_delayed_wheels():
     f = np.array([1.5, 3.0, 8.0])
     outs = ["body_acc_cg", "pitch_acc", "sws_fl", "dtl_fl"]
     sw = rl.sweep_response(car, "excitation.frequency_hz", f, amplitude=0.005, speed=20.0,
-                           outputs=outs, transient_periods=100, record_periods=20,
-                           lyapunov=False)  # fmt: skip
+                           outputs=outs, options=PeriodicOptions(transient_periods=100,
+                                                                 record_periods=20,
+                                                                 lyapunov=False))  # fmt: skip
     tau = rl.assemble(car, speed=20.0).delays
     frf = rl.frequency_response(car, f, outs, speed=20.0)
     worst = 0.0

@@ -10,6 +10,7 @@ import pytest
 
 import ridelab as rl
 from _agreement import record_agreement
+from ridelab.options import PeriodicOptions
 
 #: the paper's two initial states at 4 Hz, in its order (x2, ẋ2, x1, ẋ1)
 PAPER_PERIOD_1 = (-0.4737, -2.2901, -0.0728, 5.1517)
@@ -58,10 +59,10 @@ def test_period_one_orbit_at_4_hz_through_the_printed_state(qc):
 
 def test_the_other_printed_state_reaches_the_same_orbit_no_coexistence_at_4_hz(qc):
     a = rl.periodic_response(qc, 4.0, 0.2, initial_state=P1, outputs=["body_disp"],
-                             lyapunov=False)  # fmt: skip
+                             options=PeriodicOptions(lyapunov=False))  # fmt: skip
     qp = dict(zip(ORDER, PAPER_QUASI_PERIODIC, strict=True))
     b = rl.periodic_response(qc, 4.0, 0.2, initial_state=qp, outputs=["body_disp"],
-                             lyapunov=False)  # fmt: skip
+                             options=PeriodicOptions(lyapunov=False))  # fmt: skip
     assert a.regime == b.regime == "period-1"
     record_agreement(
         "seed 002 at 4 Hz: both printed states reach the same orbit",
@@ -78,7 +79,8 @@ def test_low_frequency_quasi_periodic_motion_of_the_self_excited_sprung_mode(qc)
     its natural frequency, beating with the road: a torus (LLE ≈ 0, discrete spectrum) whose
     strongest line off the forcing harmonics lies near 4.01 Hz."""
     f_body = rl.modes(qc, about="origin").frequencies_hz[0]
-    pr = rl.periodic_response(qc, 2.5, 0.2, record_periods=200, outputs=["body_disp"])
+    pr = rl.periodic_response(qc, 2.5, 0.2, options=PeriodicOptions(record_periods=200),
+                              outputs=["body_disp"])
     assert pr.regime == "quasi-periodic"
     assert abs(pr.lle) * pr.period_s < 0.02
     assert pr.line_fraction > 0.95

@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli, output_folder, progress_reporter
+from ridelab.cli._common import guarded, model_from_cli, output_folder
 
 __all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
 
@@ -118,9 +118,9 @@ def periodic_cmd(
 
     model = model_from_cli(preset, set_ or [])
     output_folder(out)
+    opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
     pr = rl.periodic_response(model, frequency, amplitude, initial_state=parse_initial(initial),
-                              speed=speed, transient_periods=transient,
-                              record_periods=record, steps_per_period=steps)  # fmt: skip
+                              speed=speed, options=opts)  # fmt: skip
     paths = write_periodic(pr, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))
@@ -165,18 +165,12 @@ def sweep_cmd(
         raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
     model = model_from_cli(preset, set_ or [])
     output_folder(out)
-    kw = dict(amplitude=amplitude, frequency_hz=frequency, direction=direction,
-              initial_state=parse_initial(initial), speed=speed,
-              transient_periods=transient, record_periods=record,
-              steps_per_period=steps)  # fmt: skip
+    opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
     values = np.linspace(start, stop, n)
-    with progress_reporter(f"values of {parameter}", enabled=not as_json) as report:
-
-        def progress(done, total):
-            if report is not None:
-                report(f"sweeping {parameter}", done, total)
-
-        sw = rl.sweep_response(model, parameter, values, progress=progress, **kw)
+    # a bar on a terminal, plain progress lines on stderr otherwise; none with --json
+    sw = rl.sweep_response(model, parameter, values, amplitude=amplitude, frequency_hz=frequency,
+                           direction=direction, initial_state=parse_initial(initial),
+                           speed=speed, options=opts, progress=not as_json)  # fmt: skip
     paths = write_sweep(sw, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))

@@ -28,14 +28,14 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.nonlinear.classify import orbit_scale, section_distances
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
-from ridelab.nonlinear.periodic import (
-    options_from,
-    prepare,
-    steady_state,
-)
+from ridelab.nonlinear.periodic import Problem, prepare, steady_state
+from ridelab.options import PeriodicOptions, moved_keywords, options_of
 from ridelab.results.periodic import Attractor, BasinsResult
 
-__all__ = ["basins"]
+__all__ = ["basins", "DEFAULT_OPTIONS"]
+
+#: the default settings of :func:`basins` (64 periods in each section)
+DEFAULT_OPTIONS = PeriodicOptions(record_periods=64)
 
 
 def _grid(system, grid) -> tuple[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
@@ -72,6 +72,67 @@ def _same_cycle(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
     return any(np.max(np.abs(np.roll(b, r, axis=0) - a)) <= tol for r in range(k))
 
 
+def _labels(prob: Problem, P: np.ndarray, ok: np.ndarray, *, match_tol: float,
+            cloud_tol: float) -> tuple[np.ndarray, list[dict]]:  # fmt: skip
+    """The attractor label of every section ``P[m]`` (−1 diverged) and one record per
+    attractor (its period k, its cycle or its cloud, one member)."""
+    opt = prob.options
+    labels = np.full(P.shape[0], -1, dtype=np.int64)
+    attractors: list[dict] = []
+    if not np.any(ok):
+        return labels, attractors
+    # orbit size from one converged trajectory, and the spread of every section
+    first = int(np.flatnonzero(ok)[0])
+    ref = steady_state(prob.with_start(P[first, -1]))
+    scale = np.maximum(orbit_scale(ref.X) if ref.ok else 0.0,
+                       orbit_scale(P[ok].reshape(-1, prob.system.n_x)))  # fmt: skip
+    for m in np.flatnonzero(ok):
+        D = section_distances(P[m], scale, opt.max_period)
+        hits = np.flatnonzero(D <= opt.section_tol)
+        Q = P[m] / scale
+        if hits.size:
+            k = int(hits[0]) + 1
+            cyc = Q[-k:]
+            for a in attractors:
+                if a["k"] == k and _same_cycle(a["cycle"], cyc, match_tol):
+                    labels[m] = a["label"]
+                    break
+            else:
+                labels[m] = len(attractors)
+                attractors.append({"label": len(attractors), "k": k, "cycle": cyc,
+                                   "member": m})  # fmt: skip
+        else:
+            mu, sd = Q.mean(axis=0), Q.std(axis=0)
+            for a in attractors:
+                if a["k"] == 0 and np.max(np.abs(a["mu"] - mu)) <= cloud_tol and \
+                        np.max(np.abs(a["sd"] - sd)) <= cloud_tol:  # fmt: skip
+                    labels[m] = a["label"]
+                    break
+            else:
+                labels[m] = len(attractors)
+                attractors.append({"label": len(attractors), "k": 0, "mu": mu, "sd": sd,
+                                   "member": m})  # fmt: skip
+    return labels, attractors
+
+
+def _classified(prob: Problem, P: np.ndarray, labels: np.ndarray,
+                attractors: list[dict]) -> list[Attractor]:  # fmt: skip
+    """Each attractor classified (regime, LLE) from the trajectory of one member."""
+    found = []
+    for a in attractors:
+        m = a["member"]
+        ss = steady_state(prob.with_start(P[m, -1]))
+        pts = P[m, -a["k"]:] if a["k"] else P[m]
+        regime = ss.regime if ss.ok else "diverged"
+        if a["k"] and ss.ok and ss.period != a["k"]:
+            regime = f"period-{a['k']}"
+        found.append(Attractor(label=a["label"], regime=regime, period=a["k"], points=pts,
+                               lle=ss.lle if ss.ok else np.nan,
+                               fraction=float(np.mean(labels == a["label"]))))  # fmt: skip
+    return found
+
+
+@moved_keywords(PeriodicOptions)
 def basins(
     model,
     frequency_hz: float,
@@ -82,14 +143,9 @@ def basins(
     phase: float = 0.0,
     speed: float = 0.0,
     base_state: Mapping[str, float] | Sequence[float] | None = None,
-    transient_periods: int = 300,
-    record_periods: int = 64,
-    steps_per_period: int = 200,
-    max_period: int = 16,
-    section_tol: float = 1e-4,
+    options: PeriodicOptions | Mapping | None = None,
     match_tol: float = 1e-2,
     cloud_tol: float = 0.1,
-    divergence_limit: float = 1e3,
 ) -> BasinsResult:
     """Label a 2-D grid of initial states by the attractor each reaches (module docstring).
 
@@ -113,19 +169,18 @@ def basins(
     base_state : mapping or array_like, optional
         The states not in ``grid`` (default the static equilibrium at rest), as
         ``initial_state`` of :func:`~ridelab.periodic_response`.
-    transient_periods, record_periods, steps_per_period : int
-        Periods before the section, periods in it, RK4 steps per period.
-    max_period : int
-        Largest k of a period-k cycle looked for.
-    section_tol : float
-        Largest relative spread of a period-k section, -.
+    options : PeriodicOptions or dict, optional
+        The numerical settings (:class:`~ridelab.options.PeriodicOptions`): periods before the
+        section (``transient_periods``), periods in it (``record_periods``), RK4 steps per
+        period, the largest k and the spread ``section_tol`` of a period-k cycle, the
+        divergence limit; the others classify each attractor's representative trajectory.
+        Default :data:`DEFAULT_OPTIONS` (``PeriodicOptions(record_periods=64)``); a dict
+        changes fields of it.
     match_tol : float
         Largest relative distance between the points of one cycle reached twice, -.
     cloud_tol : float
         Largest relative difference of the mean and standard deviation of two clouds of one
         non-periodic attractor, -.
-    divergence_limit : float
-        Largest accepted state modulus (state units).
 
     Returns
     -------
@@ -139,11 +194,11 @@ def basins(
     >>> qc = rl.preset("bifurcation-quarter-car")
     >>> bs = rl.basins(qc, 4.0, 0.2, grid={"body.z": np.linspace(-1, 1, 5),
     ...                                    "body.z_dot": np.linspace(-8, 8, 5)},
-    ...                transient_periods=60, record_periods=8)
+    ...                options={"transient_periods": 60, "record_periods": 8})
     >>> [a.regime for a in bs.attractors], bs.labels.shape
     (['period-1'], (5, 5))
     """
-    opt = options_from(locals())
+    opt = options_of(PeriodicOptions, options, default=DEFAULT_OPTIONS)
     match_tol = V.real("match_tol", match_tol, "-", "positive")
     cloud_tol = V.real("cloud_tol", cloud_tol, "-", "positive")
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,
@@ -159,52 +214,8 @@ def basins(
         X0, opt.n_periods, opt.steps_per_period, prob.period_s, R, RD, LOAD,
         record_from=opt.transient_periods, limit=opt.divergence_limit,
     )  # fmt: skip
-    ok = status == 0
-    labels = np.full(A.size, -1, dtype=np.int64)
-    attractors: list[dict] = []
-    if np.any(ok):
-        # orbit size from one converged trajectory, and the spread of every section
-        first = int(np.flatnonzero(ok)[0])
-        ref = steady_state(prob.with_start(P[first, -1]))
-        scale = np.maximum(orbit_scale(ref.X) if ref.ok else 0.0,
-                           orbit_scale(P[ok].reshape(-1, system.n_x)))  # fmt: skip
-        for m in np.flatnonzero(ok):
-            D = section_distances(P[m], scale, opt.max_period)
-            hits = np.flatnonzero(D <= opt.section_tol)
-            Q = P[m] / scale
-            if hits.size:
-                k = int(hits[0]) + 1
-                cyc = Q[-k:]
-                for a in attractors:
-                    if a["k"] == k and _same_cycle(a["cycle"], cyc, match_tol):
-                        labels[m] = a["label"]
-                        break
-                else:
-                    labels[m] = len(attractors)
-                    attractors.append({"label": len(attractors), "k": k, "cycle": cyc,
-                                       "member": m})  # fmt: skip
-            else:
-                mu, sd = Q.mean(axis=0), Q.std(axis=0)
-                for a in attractors:
-                    if a["k"] == 0 and np.max(np.abs(a["mu"] - mu)) <= cloud_tol and \
-                            np.max(np.abs(a["sd"] - sd)) <= cloud_tol:  # fmt: skip
-                        labels[m] = a["label"]
-                        break
-                else:
-                    labels[m] = len(attractors)
-                    attractors.append({"label": len(attractors), "k": 0, "mu": mu, "sd": sd,
-                                       "member": m})  # fmt: skip
-    found = []
-    for a in attractors:
-        m = a["member"]
-        ss = steady_state(prob.with_start(P[m, -1]))
-        pts = P[m, -a["k"]:] if a["k"] else P[m]
-        regime = ss.regime if ss.ok else "diverged"
-        if a["k"] and ss.ok and ss.period != a["k"]:
-            regime = f"period-{a['k']}"
-        found.append(Attractor(label=a["label"], regime=regime, period=a["k"], points=pts,
-                               lle=ss.lle if ss.ok else np.nan,
-                               fraction=float(np.mean(labels == a["label"]))))  # fmt: skip
+    labels, attractors = _labels(prob, P, status == 0, match_tol=match_tol, cloud_tol=cloud_tol)
+    found = _classified(prob, P, labels, attractors)
     s = system
     return BasinsResult(
         names=names, grid=axes, labels=labels.reshape(A.shape), attractors=tuple(found),

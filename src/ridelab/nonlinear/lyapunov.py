@@ -24,13 +24,8 @@ finite difference across the kink takes the one-sided slope of the side ``x + ε
 an ``O(ε)`` error on the steps that straddle it. Discontinuous forces (dry friction) would
 need saltation matrices and are not modelled.
 
-Confidence intervals
---------------------
-Per-period log growths ``g_k`` are averaged after discarding the first tenth (the tangent
-vector's alignment); the interval is a Student-t batch-means interval over ``n_batches``
-contiguous blocks (95 % by default). For a periodic orbit the finite-time estimate converges
-like ``1/(total time)`` (the tangent turns within the slowest mode's plane), so the interval
-says nothing of that bias: allow ``~log(condition number)/record time``.
+Confidence intervals: :mod:`ridelab.nonlinear.exponents` (a batch-means Student-t interval per
+exponent over ``lle_batches`` blocks of the per-period log growths).
 """
 
 from __future__ import annotations
@@ -39,49 +34,19 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 from ridelab import validation as V
 from ridelab.errors import IntegrationError
+from ridelab.nonlinear.exponents import lle_estimate
+from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
+from ridelab.nonlinear.periodic import Problem, prepare
+from ridelab.options import PeriodicOptions, moved_keywords, options_of
+from ridelab.progress import Progress, Reporter, reporter
 
-__all__ = ["lle_estimate", "lyapunov_spectrum", "LyapunovSpectrum"]
+__all__ = ["lle_estimate", "lyapunov_spectrum", "LyapunovSpectrum", "DEFAULT_OPTIONS"]
 
-
-def lle_estimate(
-    growth: np.ndarray, period_s: float, *, n_batches: int = 10, confidence: float = 0.95
-) -> tuple[float, tuple[float, float]]:
-    """Largest Lyapunov exponent (1/s) and its confidence interval from per-period log growths.
-
-    Parameters
-    ----------
-    growth : ndarray, shape (n,)
-        Log growth of the tangent vector over each recorded period, -.
-    period_s : float
-        Forcing period, s.
-    n_batches : int
-        Blocks of the batch-means interval.
-    confidence : float
-        Level of the interval.
-
-    Returns
-    -------
-    lle : float
-        ``mean(g)/T``, 1/s.
-    ci : (float, float)
-        Its interval, 1/s.
-    """
-    g = np.asarray(growth, float)
-    g = g[len(g) // 10 :]
-    if g.size == 0:
-        return float("nan"), (float("nan"), float("nan"))
-    lam = float(g.mean()) / period_s
-    b = int(min(n_batches, g.size))
-    if b < 2:
-        return lam, (lam, lam)
-    m = g.size // b
-    blocks = g[g.size - b * m :].reshape(b, m).mean(axis=1) / period_s
-    half = float(stats.t.ppf(0.5 + confidence / 2, b - 1) * blocks.std(ddof=1) / np.sqrt(b))
-    return lam, (lam - half, lam + half)
+#: the default settings of :func:`lyapunov_spectrum` (2000 periods averaged)
+DEFAULT_OPTIONS = PeriodicOptions(record_periods=2000)
 
 
 @dataclass(frozen=True)
@@ -137,19 +102,45 @@ def _kaplan_yorke(lam: np.ndarray) -> float:
     return float(j + 1 + c[j] / abs(lam[j + 1]) + 1)
 
 
+def _qr_logs(prob: Problem, x: np.ndarray, report: Reporter) -> np.ndarray:
+    """Log of the diagonal of R of the QR re-orthonormalization of every period's monodromy
+    matrix from ``x`` on, shape (record_periods, n_x)."""
+    opt = prob.options
+    k = prob.system.kernel
+    R, RD, LOAD = prob.samples
+    T = prob.period_s
+    nx = prob.system.n_x
+    Q = np.eye(nx)
+    logs = np.empty((opt.record_periods, nx))
+    for p in range(opt.record_periods):
+        st, xT, phi = k.monodromy(x, opt.steps_per_period, T, R, RD, LOAD,
+                                  limit=opt.divergence_limit)  # fmt: skip
+        if st:
+            raise prob.failure(st, opt.transient_periods + p, xT)
+        Q, Rm = np.linalg.qr(phi @ Q)
+        d = np.diag(Rm)
+        sign = np.sign(d)
+        sign[sign == 0] = 1.0
+        Q = Q * sign
+        logs[p] = np.log(np.abs(d))
+        x = xT
+        report(p + 1)
+    if not np.all(np.isfinite(logs)):
+        raise IntegrationError("lyapunov_spectrum: a tangent vector collapsed (log of 0)")
+    return logs
+
+
+@moved_keywords(PeriodicOptions, renamed={"periods": "record_periods", "n_batches": "lle_batches"})
 def lyapunov_spectrum(
     model,
     frequency_hz: float,
     amplitude: float | None = None,
     *,
-    excitation=None,
+    excitation: HarmonicRoad | HarmonicForce | None = None,
     speed: float = 0.0,
     initial_state: Mapping[str, float] | Sequence[float] | None = None,
-    transient_periods: int = 300,
-    periods: int = 2000,
-    steps_per_period: int = 200,
-    n_batches: int = 10,
-    divergence_limit: float = 1e3,
+    options: PeriodicOptions | Mapping | None = None,
+    progress: Progress = None,
 ) -> LyapunovSpectrum:
     """The whole Lyapunov spectrum of a forced steady state by QR re-orthonormalization of the
     monodromy matrix of every period (module docstring).
@@ -168,16 +159,15 @@ def lyapunov_spectrum(
         Vehicle speed, m/s (wheel delays).
     initial_state : mapping or array_like, optional
         Start (default the static equilibrium), as in :func:`~ridelab.periodic_response`.
-    transient_periods : int
-        Periods integrated before the averaging starts (>= 0).
-    periods : int
-        Periods averaged (>= 10).
-    steps_per_period : int
-        RK4 steps per period (>= 16).
-    n_batches : int
-        Blocks of the confidence interval (>= 2).
-    divergence_limit : float
-        Largest accepted state modulus (state units).
+    options : PeriodicOptions or dict, optional
+        Read here: ``transient_periods`` (periods before the averaging starts),
+        ``record_periods`` (periods averaged, >= 10), ``steps_per_period``, ``lle_batches``
+        (blocks of each exponent's interval) and ``divergence_limit``. Default
+        :data:`DEFAULT_OPTIONS` (``PeriodicOptions(record_periods=2000)``); a dict changes
+        fields of it.
+    progress : None, bool or callable
+        ``True`` a bar or plain lines, a callable one :class:`~ridelab.progress.ProgressEvent`
+        per averaged period (:mod:`ridelab.progress`).
 
     Returns
     -------
@@ -198,49 +188,33 @@ def lyapunov_spectrum(
     >>> from ridelab.model.builders import forced_oscillator
     >>> osc = forced_oscillator("duffing-holmes", k1=-1.0, k3=1.0, c=0.2)
     >>> ls = lyapunov_spectrum(osc, 1 / (2 * np.pi), excitation=rl.HarmonicForce(at("mass"),
-    ...     0.3, np.pi / 2), initial_state={"mass.z": 1.0}, transient_periods=50, periods=200)
+    ...     0.3, np.pi / 2), initial_state={"mass.z": 1.0},
+    ...     options={"transient_periods": 50, "record_periods": 200})
     >>> bool(ls.exponents[0] > 0), round(ls.total, 6)
     (True, -0.2)
     """
-    from ridelab.nonlinear.periodic import options_from, prepare
-
-    opt = options_from(locals(), record_periods=periods, lyapunov=False)
-    n_batches = V.integer("n_batches", n_batches, 2)
-    if periods < 10:
-        V.integer("periods", periods, 10)
+    opt = options_of(PeriodicOptions, options, default=DEFAULT_OPTIONS)
+    if opt.record_periods < 10:
+        V.integer("options.record_periods", opt.record_periods, 10)
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, speed=speed,
                    initial_state=initial_state, options=opt)  # fmt: skip
-    k = prob.system.kernel
-    T = 1.0 / prob.frequency_hz
-    R, RD, LOAD = prob.samples
     x = prob.x0
     if opt.transient_periods:
-        st, kf, _, _, _, _, x = k.periodic(x, opt.transient_periods, opt.steps_per_period, T,
-                                           R, RD, LOAD, record_from=opt.transient_periods,
-                                           limit=opt.divergence_limit)  # fmt: skip
+        R, RD, LOAD = prob.samples
+        st, kf, _, _, _, _, x = prob.system.kernel.periodic(
+            x, opt.transient_periods, opt.steps_per_period, prob.period_s, R, RD, LOAD,
+            record_from=opt.transient_periods, limit=opt.divergence_limit)  # fmt: skip
         if st:
             raise prob.failure(st, kf, x)
+    with reporter(progress, "lyapunov_spectrum", total=opt.record_periods,
+                  unit="periods") as report:  # fmt: skip
+        logs = _qr_logs(prob, x, report)
     nx = prob.system.n_x
-    Q = np.eye(nx)
-    logs = np.empty((periods, nx))
-    for p in range(periods):
-        st, xT, phi = k.monodromy(x, opt.steps_per_period, T, R, RD, LOAD,
-                                  limit=opt.divergence_limit)  # fmt: skip
-        if st:
-            raise prob.failure(st, opt.transient_periods + p, xT)
-        Q, Rm = np.linalg.qr(phi @ Q)
-        d = np.diag(Rm)
-        sign = np.sign(d)
-        sign[sign == 0] = 1.0
-        Q = Q * sign
-        logs[p] = np.log(np.abs(d))
-        x = xT
-    if not np.all(np.isfinite(logs)):
-        raise IntegrationError("lyapunov_spectrum: a tangent vector collapsed (log of 0)")
     lam = np.empty(nx)
     ci = np.empty((nx, 2))
     for i in range(nx):
-        lam[i], (ci[i, 0], ci[i, 1]) = lle_estimate(logs[:, i], T, n_batches=n_batches)
+        lam[i], (ci[i, 0], ci[i, 1]) = lle_estimate(logs[:, i], prob.period_s,
+                                                    n_batches=opt.lle_batches)  # fmt: skip
     order = np.argsort(lam)[::-1]
     lam, ci = lam[order], ci[order]
     return LyapunovSpectrum(
@@ -249,6 +223,6 @@ def lyapunov_spectrum(
         total=float(lam.sum()),
         kaplan_yorke_dimension=_kaplan_yorke(lam),
         frequency_hz=prob.frequency_hz,
-        periods=int(periods),
+        periods=int(opt.record_periods),
         state_names=prob.system.state_names,
     )

@@ -1,7 +1,8 @@
 """One periodic steady state under harmonic forcing: :func:`periodic_response`.
 
-The building blocks here (:class:`PeriodicOptions`, :func:`prepare`, :func:`steady_state`) are
-shared by the sweeps (:mod:`ridelab.nonlinear.sweep`), the regime maps and the basins; every
+The building blocks here (:func:`prepare`, :func:`steady_state`; their settings are
+:class:`ridelab.options.PeriodicOptions`) are shared by the sweeps
+(:mod:`ridelab.nonlinear.sweep`), the regime maps, the basins and the Lyapunov spectrum; every
 integration runs in the compiled stroboscopic primitive
 (:meth:`ridelab.kernels.Kernel.periodic`) of the assembled system — the forcing is sampled once
 at the RK4 nodes of one period and reused every period, so the forcing clock restarts exactly
@@ -20,6 +21,7 @@ from ridelab.errors import DivergenceError, IntegrationError, ParameterError
 from ridelab.kernels import STATUS
 from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear.classify import classify
+from ridelab.nonlinear.exponents import lle_estimate
 from ridelab.nonlinear.forcing import (
     Excitation,
     HarmonicForce,
@@ -27,107 +29,15 @@ from ridelab.nonlinear.forcing import (
     excitation_of,
     period_samples,
 )
-from ridelab.nonlinear.lyapunov import lle_estimate
+from ridelab.options import PeriodicOptions, moved_keywords, options_of
 from ridelab.results.periodic import PeriodicResult
 
 #: largest ``h·|λ|max`` accepted for the fixed-step RK4 (its stability limit is 2.83 on the
 #: imaginary axis, 2.79 on the real one)
 RK4_STABILITY = 2.5
 
-__all__ = ["periodic_response", "PeriodicOptions", "options_from", "prepare", "steady_state",
-           "Problem", "SteadyState"]  # fmt: skip
-
-
-@dataclass(frozen=True)
-class PeriodicOptions:
-    """How a steady state is computed and classified (validated on construction).
-
-    Parameters
-    ----------
-    transient_periods : int
-        Forcing periods integrated and discarded before recording (>= 0).
-    record_periods : int
-        Periods recorded: the Poincaré section, the histories, the harmonics (>= 2).
-    steps_per_period : int
-        RK4 steps per forcing period (>= 16).
-    samples_per_period : int, optional
-        Recorded samples per period (a divisor of ``steps_per_period``; default every step).
-    lyapunov : bool
-        Integrate the tangent vector over the recorded periods for the largest Lyapunov
-        exponent (about 1.5× the cost of those periods).
-    max_period : int
-        Largest k of a period-k orbit looked for (>= 1).
-    section_tol : float
-        Largest relative spread of a period-k section, - (> 0).
-    lle_zero : float
-        Half-width of the zero band of ``λ·T`` (per period), - (> 0).
-    n_harmonics : int
-        Harmonics of f/k reported per quantity (>= 1; fewer if the sampling cannot resolve
-        them).
-    divergence_limit : float
-        Largest accepted modulus of any state (state units, > 0).
-    """
-
-    transient_periods: int = 300
-    record_periods: int = 100
-    steps_per_period: int = 200
-    samples_per_period: int | None = None
-    lyapunov: bool = True
-    max_period: int = 16
-    section_tol: float = 1e-4
-    lle_zero: float = 0.02
-    n_harmonics: int = 16
-    divergence_limit: float = 1e3
-
-    def __post_init__(self) -> None:
-        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
-        set_("transient_periods", V.integer("transient_periods", self.transient_periods, 0))
-        set_("record_periods", V.integer("record_periods", self.record_periods, 2))
-        set_("steps_per_period", V.integer("steps_per_period", self.steps_per_period, 16))
-        spp = self.samples_per_period
-        spp = self.steps_per_period if spp is None else V.integer("samples_per_period", spp, 4)
-        if self.steps_per_period % spp:
-            raise ParameterError(
-                f"samples_per_period = {spp!r}: must divide steps_per_period = "
-                f"{self.steps_per_period} (record every steps_per_period/samples_per_period-th "
-                "step)"
-            )
-        set_("samples_per_period", spp)
-        set_("lyapunov", V.boolean("lyapunov", self.lyapunov))
-        set_("max_period", V.integer("max_period", self.max_period, 1))
-        set_("section_tol", V.real("section_tol", self.section_tol, "-", "positive"))
-        set_("lle_zero", V.real("lle_zero", self.lle_zero, "-", "positive"))
-        set_("n_harmonics", V.integer("n_harmonics", self.n_harmonics, 1))
-        set_("divergence_limit", V.real("divergence_limit", self.divergence_limit, "state units",
-                                        "positive"))  # fmt: skip
-
-    @property
-    def _samples_per_period(self) -> int:
-        """``samples_per_period`` as ``__post_init__`` resolved it (never None)."""
-        assert self.samples_per_period is not None
-        return self.samples_per_period
-
-    @property
-    def out_every(self) -> int:
-        return self.steps_per_period // self._samples_per_period
-
-    @property
-    def n_periods(self) -> int:
-        return self.transient_periods + self.record_periods
-
-
-#: the fields of :class:`PeriodicOptions` (the keywords every periodic analysis shares)
-OPTION_FIELDS = tuple(PeriodicOptions.__dataclass_fields__)
-
-
-def options_from(arguments: Mapping, **overrides) -> PeriodicOptions:
-    """The :class:`PeriodicOptions` of an analysis's keyword arguments (its ``locals()``):
-    every option field found there, then ``overrides``."""
-    kw = {k: arguments[k] for k in OPTION_FIELDS if k in arguments}
-    kw.update(overrides)
-    return PeriodicOptions(**kw)
-
-
+__all__ = ["periodic_response", "PeriodicOptions", "prepare", "steady_state", "Problem",
+           "SteadyState"]  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -309,7 +219,7 @@ def steady_state(prob: Problem) -> SteadyState:
             np.nan), np.full((nq, opt.n_harmonics + 1), np.nan), nan, nan, nan, nan,
         )  # fmt: skip
     if opt.lyapunov:
-        lle, ci = lle_estimate(g, T)
+        lle, ci = lle_estimate(g, T, n_batches=opt.lle_batches)
     else:
         lle, ci = np.nan, (np.nan, np.nan)
     no = Y.shape[0]
@@ -321,13 +231,14 @@ def steady_state(prob: Problem) -> SteadyState:
                  max_period=opt.max_period, section_tol=opt.section_tol,
                  lle_zero=opt.lle_zero, ranges=hi[no:] - lo[no:])  # fmt: skip
     amp, ph, eq, mean = _statistics(Zt, c.period, opt.record_periods,
-                                    opt._samples_per_period, opt.n_harmonics)  # fmt: skip
+                                    opt.recorded_per_period, opt.n_harmonics)  # fmt: skip
     return SteadyState(
         st, kf, P, X, Y, g, xl, lle, ci, c.regime, c.period, c.section_spread, c.line_fraction,
         c.notes, amp, ph, eq, mean, lo, hi,
     )  # fmt: skip
 
 
+@moved_keywords(PeriodicOptions)
 def periodic_response(
     model,
     frequency_hz: float,
@@ -337,17 +248,8 @@ def periodic_response(
     phase: float = 0.0,
     speed: float = 0.0,
     initial_state: Mapping[str, float] | Sequence[float] | None = None,
-    transient_periods: int = 300,
-    record_periods: int = 100,
-    steps_per_period: int = 200,
-    samples_per_period: int | None = None,
     outputs: Sequence[str] | None = None,
-    lyapunov: bool = True,
-    max_period: int = 16,
-    section_tol: float = 1e-4,
-    lle_zero: float = 0.02,
-    n_harmonics: int = 16,
-    divergence_limit: float = 1e3,
+    options: PeriodicOptions | Mapping | None = None,
 ) -> PeriodicResult:
     """The steady state of a model under harmonic forcing: Poincaré section, regime, largest
     Lyapunov exponent, harmonics and statistics.
@@ -375,30 +277,14 @@ def periodic_response(
         ``wheel.z_dot``, then internal states such as ``front_suspension.z``); displacements
         in the model's own coordinates, gravity included (m, rad, m/s, …). Default: at rest
         in the static equilibrium.
-    transient_periods : int
-        Periods discarded before recording (>= 0).
-    record_periods : int
-        Periods recorded (>= 2).
-    steps_per_period : int
-        RK4 steps per period (>= 16).
-    samples_per_period : int, optional
-        Recorded samples per period, a divisor of ``steps_per_period`` (default every step).
     outputs : sequence of str, optional
         Outputs recorded and analysed (default all outputs of the model); the states are
         always analysed too.
-    lyapunov : bool
-        Compute the largest Lyapunov exponent (:mod:`ridelab.nonlinear.lyapunov`).
-    max_period : int
-        Largest k of a period-k orbit looked for.
-    section_tol : float
-        Largest relative spread of the section of a period-k orbit, -
-        (:mod:`ridelab.nonlinear.classify`).
-    lle_zero : float
-        Half-width of the zero band of ``λ·T``, - (quasi-periodic vs chaotic).
-    n_harmonics : int
-        Harmonics reported per quantity.
-    divergence_limit : float
-        Largest accepted modulus of any state (state units).
+    options : PeriodicOptions or dict, optional
+        The numerical settings (:class:`~ridelab.options.PeriodicOptions`: transient and
+        recorded periods, RK4 steps and recorded samples per period, the Lyapunov exponent and
+        its interval, the classification tolerances, the harmonics, the divergence limit);
+        a dict changes fields of the default ``PeriodicOptions()``.
 
     Returns
     -------
@@ -414,8 +300,10 @@ def periodic_response(
     Raises
     ------
     ParameterError, ParameterTypeError
-        Frequency <= 0, amplitude < 0, steps_per_period < 16, an unknown state or output
-        name, …
+        Frequency <= 0, amplitude < 0, too few ``steps_per_period`` for RK4 at this
+        frequency, an unknown state or output name, an unknown option, … (a keyword that
+        moved into ``options`` says so: ``transient_periods=60 is now
+        options=PeriodicOptions(transient_periods=60)``)
     IntegrationError
         The motion diverged (:class:`~ridelab.errors.DivergenceError`, with ``.t``, ``.period``
         and ``.state``).
@@ -441,8 +329,15 @@ def periodic_response(
     ...     "body.z_dot": -2.2901, "wheel.z": -0.0728, "wheel.z_dot": 5.1517})
     >>> pr.regime, round(pr.equivalent_rms["body.z"], 3)
     ('period-1', 0.5)
+
+    The numerical settings in one object (or a dict of the fields that change):
+
+    >>> pr = rl.periodic_response(qc, 4.0, 0.2, options=rl.nonlinear.PeriodicOptions(
+    ...     transient_periods=100, record_periods=20, lyapunov=False))
+    >>> pr.poincare.shape, pr.options["transient_periods"]
+    ((20, 4), 100)
     """
-    opt = options_from(locals())
+    opt = options_of(PeriodicOptions, options)
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,
                    speed=speed, initial_state=initial_state, outputs=outputs,
                    options=opt)  # fmt: skip
@@ -460,7 +355,7 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
     om = s.output_map(prob.outputs)
     quantities = (*prob.outputs, *s.state_names)
     units = {**dict(om.units), **dict(zip(s.state_names, s.state_units, strict=True))}
-    spp = opt._samples_per_period
+    spp = opt.recorded_per_period
     t = (opt.transient_periods + np.arange(ss.X.shape[0]) / spp) * T
     base = prob.frequency_hz / max(ss.period, 1)
     return PeriodicResult(

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import pickle
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import cast
 
@@ -21,12 +21,10 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.nonlinear.classify import regime_code
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
-from ridelab.nonlinear.periodic import (
-    PeriodicOptions,
-    check_steps,
-    options_from,
-)
+from ridelab.nonlinear.periodic import check_steps
 from ridelab.nonlinear.sweep import DIRECTIONS, Setting, run_branch, settings_of
+from ridelab.options import PeriodicOptions, moved_keywords, options_of
+from ridelab.progress import Progress, reporter
 from ridelab.results.periodic import RegimeMapResult
 from ridelab.sweep import execute, executor_for
 
@@ -50,7 +48,7 @@ def _row(task: dict) -> dict:
     ys: Setting = task["y_setting"]
     system, exc, f = ys.at(task["j"])
     xs = _x_setting(system, exc, f, task["x_parameter"], task["x_values"], ys.speed)
-    opt: PeriodicOptions = task["options"]
+    opt = PeriodicOptions(**task["options"])
     n = xs.values.size
     q_index = task["q_index"]
     out: dict[str, list] = {"regime_code": [], "lle": [], "equivalent_rms": [], "mean": []}
@@ -77,99 +75,15 @@ def _described(exc, xp: str, yp: str) -> str:
 
 
 def _key(task: dict) -> str:
+    """The store key of a row: a hash of its task (every value in it pickles the same in every
+    process: the options as a plain dict)."""
     return hashlib.sha1(pickle.dumps({k: v for k, v in task.items()}, protocol=4)).hexdigest()
 
 
-def regime_map(
-    model,
-    parameters: Mapping[str, Sequence[float] | np.ndarray],
-    *,
-    amplitude: float | None = None,
-    frequency_hz: float | None = None,
-    excitation: HarmonicRoad | HarmonicForce | None = None,
-    direction: str = "forward",
-    phase: float = 0.0,
-    speed: float = 0.0,
-    initial_state: Mapping[str, float] | Sequence[float] | None = None,
-    quantities: Sequence[str] | None = None,
-    transient_periods: int = 300,
-    record_periods: int = 100,
-    steps_per_period: int = 200,
-    samples_per_period: int | None = None,
-    lyapunov: bool = True,
-    max_period: int = 16,
-    section_tol: float = 1e-4,
-    lle_zero: float = 0.02,
-    divergence_limit: float = 1e3,
-    workers: int | None = None,
-    scheduler: str | None = None,
-    store: str | Path | None = None,
-    progress: Callable[[int, int], None] | None = None,
-) -> RegimeMapResult:
-    """The regime over a grid of two parameters, each row a sweep along the first with the
-    state carried.
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The model.
-    parameters : mapping of str to array_like
-        Exactly two parameters (as ``parameter`` of :func:`~ridelab.sweep_response`) and their
-        values: the first is swept along each row, the second sets the rows, e.g.
-        ``{"excitation.frequency_hz": np.linspace(2, 16, 57),
-        "excitation.amplitude": np.linspace(0.02, 0.3, 15)}``.
-    amplitude : float, optional
-        Road amplitude, m (unless swept or ``excitation`` is given).
-    frequency_hz : float, optional
-        Forcing frequency, Hz (unless swept).
-    phase : float
-        Road phase at the first wheel, rad.
-    speed : float
-        Vehicle speed, m/s (>= 0; sets the wheel delays).
-    excitation, initial_state : optional
-        The fixed excitation and the start of every row, as in
-        :func:`~ridelab.sweep_response`.
-    direction : {"forward", "backward", "both"}
-        Direction of each row's sweep.
-    quantities : sequence of str, optional
-        Outputs or states whose equivalent RMS and mean are kept (default the states).
-    section_tol : float
-        Largest relative spread of a period-k section, - (as in
-        :func:`~ridelab.periodic_response`).
-    lle_zero : float
-        Half-width of the zero band of ``λ·T``, - (as in :func:`~ridelab.periodic_response`).
-    transient_periods, record_periods, steps_per_period, samples_per_period : int
-        As in :func:`~ridelab.periodic_response`.
-    lyapunov, max_period, divergence_limit : optional
-        As in :func:`~ridelab.periodic_response`.
-    workers : int, optional
-        Local worker processes (rows in parallel); None or 1 runs here.
-    scheduler : str, optional
-        Dask scheduler address ``tcp://HOST:PORT`` (``pip install ridelab[dask]``).
-    store : path, optional
-        Folder where every finished row is written (``row_<j>.npz``); rows found there with
-        the same task are loaded instead of recomputed (an interrupted map resumes).
-    progress : callable, optional
-        ``progress(rows_done, rows)``.
-
-    Returns
-    -------
-    RegimeMapResult
-        ``.regime_code`` (direction, y, x), ``.regime()``, ``.lle``, ``.equivalent_rms[q]``,
-        ``.mean[q]``, ``.to_xarray()``, ``.plot()``.
-    """
-    if not isinstance(parameters, Mapping) or len(parameters) != 2:
-        raise ParameterTypeError(
-            f"parameters = {V.short(parameters)!r}: expected a mapping of exactly two parameter "
-            "paths to value arrays (the first swept along each row)"
-        )
-    (xp, xv), (yp, yv) = parameters.items()
-    if xp == yp:  # pragma: no cover - a mapping cannot repeat a key
-        raise ParameterError("parameters: the two paths must differ")
-    direction = V.choice("direction", direction, DIRECTIONS)
-    dirs = ("forward", "backward") if direction == "both" else (direction,)
-    opt = options_from(locals(), n_harmonics=1)
-    # the row parameter carries the fixed excitation; the x parameter is checked on row 0
+def _settings(model, xp: str, xv, yp: str, yv, *, amplitude, frequency_hz, excitation, phase,
+              speed, steps: int) -> tuple[Setting, Setting]:  # fmt: skip
+    """The row setting (``yp`` over ``yv``, carrying the fixed excitation) and the sweep of the
+    first row; every cell checked (the x values and RK4 stability)."""
     freq = "excitation.frequency_hz"
     if xp == freq and frequency_hz is not None:
         raise ParameterError(
@@ -192,24 +106,28 @@ def regime_map(
         xs_j = _x_setting(sys_j, exc_j, f_j, xp, xv, ys.speed)
         for i in range(xs_j.values.size):
             sys_ij, _, f_ij = xs_j.at(i)
-            check_steps(sys_ij, f_ij, opt.steps_per_period)
-    names = sys0.outputs(None)
-    sys0.initial_state(initial_state)
-    allq = (*names, *sys0.state_names)
+            check_steps(sys_ij, f_ij, steps)
+    return ys, xs0
+
+
+def _quantities(system, names, quantities) -> list[str]:
+    allq = (*names, *system.state_names)
     if quantities is None:
-        quantities = sys0.state_names
+        quantities = system.state_names
     if isinstance(quantities, str):
         quantities = [quantities]
     for q in quantities:
         if q not in allq:
             raise ParameterError(
-                f"quantities: {q!r} is neither an output nor a state of {sys0.model.name!r} "
-                f"(outputs: {', '.join(names)}; states: {', '.join(sys0.state_names)})"
+                f"quantities: {q!r} is neither an output nor a state of {system.model.name!r} "
+                f"(outputs: {', '.join(names)}; states: {', '.join(system.state_names)})"
             )
-    q_index = [allq.index(q) for q in quantities]
-    tasks = [{"y_setting": ys, "j": j, "x_parameter": xp, "x_values": xs0.values,
-              "options": opt, "directions": dirs, "initial_state": initial_state,
-              "outputs": names, "q_index": q_index} for j in range(ys.values.size)]  # fmt: skip
+    return list(quantities)
+
+
+def _run_rows(tasks: list[dict], store, workers, scheduler, report) -> list[dict]:
+    """Every row: loaded from ``store`` where it holds the same task, else computed (and
+    written there as soon as it is done)."""
     results: list[dict | None] = [None] * len(tasks)
     folder = None if store is None else Path(store)
     keys = [_key(t) for t in tasks]
@@ -225,22 +143,117 @@ def regime_map(
                         results[j] = {k: z[k] for k in z.files if k != "key"}
                         continue
             todo.append(j)
-    done = [len(tasks) - len(todo)]
-    if progress is not None:
-        progress(done[0], len(tasks))
+    done = len(tasks) - len(todo)
+    report(done, label=f"{done} rows loaded from {folder}" if done else "")
 
     def on_done(i: int, res: dict) -> None:
+        nonlocal done
         j = todo[i]
         results[j] = res
         if folder is not None:
             np.savez(folder / f"row_{j:04d}.npz", key=np.array(keys[j]), **res)
-        done[0] += 1
-        if progress is not None:
-            progress(done[0], len(tasks))
+        done += 1
+        report(done, label=f"row {j}")
 
     with executor_for(workers, scheduler) as ex:
         execute(_row, [tasks[j] for j in todo], executor=ex, on_done=on_done)
-    rows = cast(list[dict], results)  # execute ran every task not loaded: each row is set
+    return cast(list[dict], results)  # execute ran every task not loaded: each row is set
+
+
+@moved_keywords(PeriodicOptions)
+def regime_map(
+    model,
+    parameters: Mapping[str, Sequence[float] | np.ndarray],
+    *,
+    amplitude: float | None = None,
+    frequency_hz: float | None = None,
+    excitation: HarmonicRoad | HarmonicForce | None = None,
+    direction: str = "forward",
+    phase: float = 0.0,
+    speed: float = 0.0,
+    initial_state: Mapping[str, float] | Sequence[float] | None = None,
+    quantities: Sequence[str] | None = None,
+    options: PeriodicOptions | Mapping | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    store: str | Path | None = None,
+    progress: Progress = None,
+) -> RegimeMapResult:
+    """The regime over a grid of two parameters, each row a sweep along the first with the
+    state carried.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model.
+    parameters : mapping of str to array_like
+        Exactly two parameters (as ``parameter`` of :func:`~ridelab.sweep_response`) and their
+        values: the first is swept along each row, the second sets the rows, e.g.
+        ``{"excitation.frequency_hz": np.linspace(2, 16, 57),
+        "excitation.amplitude": np.linspace(0.02, 0.3, 15)}``.
+    amplitude : float, optional
+        Road amplitude, m (unless swept or ``excitation`` is given).
+    frequency_hz : float, optional
+        Forcing frequency, Hz (unless swept).
+    excitation : HarmonicRoad or HarmonicForce, optional
+        The fixed excitation, as in :func:`~ridelab.sweep_response`.
+    direction : {"forward", "backward", "both"}
+        Direction of each row's sweep.
+    phase : float
+        Road phase at the first wheel, rad.
+    speed : float
+        Vehicle speed, m/s (>= 0; sets the wheel delays).
+    initial_state : mapping or array_like, optional
+        The start of every row, as in :func:`~ridelab.sweep_response`.
+    quantities : sequence of str, optional
+        Outputs or states whose equivalent RMS and mean are kept (default the states).
+    options : PeriodicOptions or dict, optional
+        The numerical settings of every cell (:class:`~ridelab.options.PeriodicOptions`, as in
+        :func:`~ridelab.periodic_response`; ``n_harmonics`` is not used); a dict changes
+        fields of the default.
+    workers : int, optional
+        Local worker processes (rows in parallel); None or 1 runs here.
+    scheduler : str, optional
+        Dask scheduler address ``tcp://HOST:PORT`` (``pip install ridelab[dask]``).
+    store : path, optional
+        Folder where every finished row is written (``row_<j>.npz``); rows found there with
+        the same task are loaded instead of recomputed (an interrupted map resumes).
+    progress : None, bool or callable
+        ``True`` a bar or plain lines, a callable one :class:`~ridelab.progress.ProgressEvent`
+        per finished row (first the rows loaded from ``store``; :mod:`ridelab.progress`).
+
+    Returns
+    -------
+    RegimeMapResult
+        ``.regime_code`` (direction, y, x), ``.regime()``, ``.lle``, ``.equivalent_rms[q]``,
+        ``.mean[q]``, ``.to_xarray()``, ``.plot()``.
+    """
+    if not isinstance(parameters, Mapping) or len(parameters) != 2:
+        raise ParameterTypeError(
+            f"parameters = {V.short(parameters)!r}: expected a mapping of exactly two parameter "
+            "paths to value arrays (the first swept along each row)"
+        )
+    (xp, xv), (yp, yv) = parameters.items()
+    if xp == yp:  # pragma: no cover - a mapping cannot repeat a key
+        raise ParameterError("parameters: the two paths must differ")
+    direction = V.choice("direction", direction, DIRECTIONS)
+    dirs = ("forward", "backward") if direction == "both" else (direction,)
+    # the map keeps no harmonics: one is enough
+    opt = options_of(PeriodicOptions, options).model_copy(update={"n_harmonics": 1})
+    ys, xs0 = _settings(model, xp, xv, yp, yv, amplitude=amplitude, frequency_hz=frequency_hz,
+                        excitation=excitation, phase=phase, speed=speed,
+                        steps=opt.steps_per_period)  # fmt: skip
+    sys0, exc0, _ = ys.at(0)
+    names = sys0.outputs(None)
+    sys0.initial_state(initial_state)
+    allq = (*names, *sys0.state_names)
+    quantities = _quantities(sys0, names, quantities)
+    tasks = [{"y_setting": ys, "j": j, "x_parameter": xp, "x_values": xs0.values,
+              "options": opt.model_dump(), "directions": dirs, "initial_state": initial_state,
+              "outputs": names, "q_index": [allq.index(q) for q in quantities]}
+             for j in range(ys.values.size)]  # fmt: skip
+    with reporter(progress, "regime_map", total=len(tasks), unit="rows") as report:
+        rows = _run_rows(tasks, store, workers, scheduler, report)
     stack = lambda k: np.stack([r[k] for r in rows], axis=1)  # noqa: E731 (dir, y, ...)
     eq, mean = stack("equivalent_rms"), stack("mean")
     units = {**dict(sys0.output_map(names).units),

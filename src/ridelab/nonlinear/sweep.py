@@ -11,7 +11,6 @@ equilibrium, which the branch's ``restarted`` and ``failures`` say.
 from __future__ import annotations
 
 import queue
-import threading
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -24,13 +23,9 @@ from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble, check_model
 from ridelab.model.vehicle import VehicleModel
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of, period_samples
-from ridelab.nonlinear.periodic import (
-    PeriodicOptions,
-    Problem,
-    check_steps,
-    options_from,
-    steady_state,
-)
+from ridelab.nonlinear.periodic import Problem, check_steps, steady_state
+from ridelab.options import PeriodicOptions, moved_keywords, options_of
+from ridelab.progress import Progress, Reporter, reporter
 from ridelab.results.periodic import Jump, SweepBranch, SweepResult
 
 __all__ = ["sweep_response", "Setting", "settings_of", "run_branch", "find_jumps",
@@ -172,8 +167,9 @@ class _Rows:
 
 
 def run_branch(setting: Setting, order: Sequence[int], initial_state, opt: PeriodicOptions,
-               outputs, *, tick: Callable[[], None] | None = None) -> _Rows:  # fmt: skip
-    """Run the values in ``order``, each from the previous final state."""
+               outputs, *, tick: Callable[[int], None] | None = None) -> _Rows:  # fmt: skip
+    """Run the values in ``order``, each from the previous final state; ``tick(i)`` after
+    value ``i``."""
     sys0, _, _ = setting.at(order[0])
     names = sys0.outputs(outputs)
     x = sys0.initial_state(initial_state)
@@ -209,7 +205,7 @@ def run_branch(setting: Setting, order: Sequence[int], initial_state, opt: Perio
             )
             x, restart = None, True
         if tick is not None:
-            tick()
+            tick(i)
     return rows
 
 
@@ -315,6 +311,73 @@ def _branch(direction, setting, order, rows: _Rows, names, state_names, jump_thr
     )  # fmt: skip
 
 
+def _orders(n: int) -> dict[str, list[int]]:
+    return {"forward": list(range(n)), "backward": list(range(n))[::-1]}
+
+
+def _run(setting: Setting, run: Sequence[str], initial_state, opt: PeriodicOptions, names,
+         workers: int, report: Reporter) -> dict[str, _Rows]:  # fmt: skip
+    """The branches of ``run``: side by side on two threads (``workers == 2``, the compiled
+    kernels release the GIL) or one after the other; ``report`` after every value, always
+    from the calling thread."""
+    orders = _orders(setting.values.size)
+    done = 0
+
+    def reported(direction: str, i: int) -> None:
+        nonlocal done
+        done += 1
+        report(done, label=f"{direction}: {setting.parameter} = {setting.values[i]:g}")
+
+    if len(run) == 2 and workers == 2:
+        events: queue.Queue = queue.Queue()
+        with ThreadPoolExecutor(max_workers=2, thread_name_prefix="ridelab-sweep") as pool:
+            futs = {d: pool.submit(run_branch, setting, orders[d], initial_state, opt, names,
+                                   tick=lambda i, d=d: events.put((d, i)))
+                    for d in run}  # fmt: skip
+            while not all(f.done() for f in futs.values()) or not events.empty():
+                try:
+                    d, i = events.get(timeout=0.05)
+                except queue.Empty:
+                    continue
+                reported(d, i)
+            return {d: fut.result() for d, fut in futs.items()}
+    return {d: run_branch(setting, orders[d], initial_state, opt, names,
+                          tick=lambda i, d=d: reported(d, i)) for d in run}  # fmt: skip
+
+
+def _result(setting: Setting, sys0, exc0, rows: dict[str, _Rows], names,
+            opt: PeriodicOptions, *, jump_threshold: float,
+            hysteresis_tol: float) -> SweepResult:  # fmt: skip
+    """The :class:`SweepResult` of the branches' rows (``sys0``, ``exc0``: the system and the
+    excitation at the first value): jumps, hysteresis, units, settings."""
+    orders = _orders(setting.values.size)
+    branches = {d: _branch(d, setting, orders[d], r, names, sys0.state_names, jump_threshold)
+                for d, r in rows.items()}  # fmt: skip
+    fw, bw = branches.get("forward"), branches.get("backward")
+    hyst = find_hysteresis(fw, bw, tol=hysteresis_tol) if fw is not None and bw is not None else []
+    jumps = tuple(j for b in (fw, bw) if b is not None for j in b.jumps)
+    om = sys0.output_map(names)
+    units = {**dict(om.units), **dict(zip(sys0.state_names, sys0.state_units, strict=True))}
+    fixed = {}
+    if setting.frequency_hz is not None:
+        fixed["frequency_hz"] = setting.frequency_hz
+    if setting.parameter != "excitation.amplitude":
+        key = "amplitude_m" if isinstance(exc0, HarmonicRoad) else "amplitude_n"
+        fixed[key] = exc0.amplitude if isinstance(exc0, HarmonicRoad) else exc0.amplitude_n
+    return SweepResult(
+        parameter=setting.parameter, parameter_unit=setting.unit, values=setting.values,
+        forward=fw, backward=bw, jumps=jumps, hysteresis=tuple(hyst), outputs=names,
+        state_names=sys0.state_names, units=units, model_name=sys0.model.name,
+        speed=sys0.speed, excitation=exc0.describe(), fixed=fixed,
+        options={"transient_periods": opt.transient_periods,
+                 "record_periods": opt.record_periods,
+                 "steps_per_period": opt.steps_per_period,
+                 "samples_per_period": opt.recorded_per_period, "lyapunov": opt.lyapunov,
+                 "jump_threshold": jump_threshold, "hysteresis_tol": hysteresis_tol},
+    )  # fmt: skip
+
+
+@moved_keywords(PeriodicOptions)
 def sweep_response(
     model,
     parameter: str,
@@ -327,21 +390,12 @@ def sweep_response(
     phase: float = 0.0,
     speed: float = 0.0,
     initial_state: Mapping[str, float] | Sequence[float] | None = None,
-    transient_periods: int = 300,
-    record_periods: int = 100,
-    steps_per_period: int = 200,
-    samples_per_period: int | None = None,
     outputs: Sequence[str] | None = None,
-    lyapunov: bool = True,
-    max_period: int = 16,
-    section_tol: float = 1e-4,
-    lle_zero: float = 0.02,
-    n_harmonics: int = 16,
-    divergence_limit: float = 1e3,
+    options: PeriodicOptions | Mapping | None = None,
     jump_threshold: float = 0.1,
     hysteresis_tol: float = 0.02,
     workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Progress = None,
 ) -> SweepResult:
     """Sweep the periodic steady state over one parameter with the state carried from value to
     value, forward, backward or both; jumps and hysteresis detected.
@@ -369,18 +423,14 @@ def sweep_response(
         Road phase at the first wheel, rad (with ``amplitude``).
     speed : float
         Vehicle speed, m/s (>= 0; sets the wheel delays).
-    section_tol : float
-        Largest relative spread of a period-k section, - (as in
-        :func:`~ridelab.periodic_response`).
-    lle_zero : float
-        Half-width of the zero band of ``λ·T``, - (as in :func:`~ridelab.periodic_response`).
     initial_state : mapping or array_like, optional
         As in :func:`~ridelab.periodic_response`: the start of the first value of each branch
         (default its static equilibrium).
-    transient_periods, record_periods, steps_per_period, samples_per_period : int
-        As in :func:`~ridelab.periodic_response`.
-    outputs, lyapunov, max_period, n_harmonics, divergence_limit : optional
-        As in :func:`~ridelab.periodic_response`.
+    outputs : sequence of str, optional
+        Outputs recorded and analysed at every value, as in :func:`~ridelab.periodic_response`.
+    options : PeriodicOptions or dict, optional
+        The numerical settings of every value (:class:`~ridelab.options.PeriodicOptions`, as
+        in :func:`~ridelab.periodic_response`); a dict changes fields of the default.
     jump_threshold : float
         Smallest step of an equivalent RMS or mean, relative to its range on the branch, that
         counts as a jump when it is also three times each neighbouring step, -.
@@ -391,8 +441,9 @@ def sweep_response(
         Threads for ``direction="both"``: 2 (default) runs the branches side by side, 1 one
         after the other. 2-D maps over a process pool or a Dask cluster:
         :func:`ridelab.nonlinear.regime_map`.
-    progress : callable, optional
-        ``progress(done, total)`` after every value (in the calling thread).
+    progress : None, bool or callable
+        ``True`` a bar or plain lines, a callable one :class:`~ridelab.progress.ProgressEvent`
+        per finished value (in the calling thread; :mod:`ridelab.progress`).
 
     Returns
     -------
@@ -407,19 +458,20 @@ def sweep_response(
     ------
     ParameterError, ParameterTypeError, UnknownParameterError
         Empty values, a frequency <= 0, an amplitude < 0, an unknown parameter path or state
-        name, steps_per_period < 16, …
+        name, too few ``steps_per_period`` for RK4 at some value, a keyword that moved into
+        ``options``, …
 
     Examples
     --------
     >>> import numpy as np, ridelab as rl
     >>> qc = rl.preset("bifurcation-quarter-car")
     >>> sw = rl.sweep_response(qc, "excitation.frequency_hz", np.linspace(3.0, 3.4, 5),
-    ...                        amplitude=0.2, direction="both", transient_periods=100,
-    ...                        record_periods=40)
+    ...                        amplitude=0.2, direction="both",
+    ...                        options={"transient_periods": 100, "record_periods": 40})
     >>> sw.forward.regime[-1], len(sw.hysteresis)
     ('period-1', 0)
     """
-    opt = options_from(locals())
+    opt = options_of(PeriodicOptions, options)
     direction = V.choice("direction", direction, DIRECTIONS)
     jump_threshold = V.real("jump_threshold", jump_threshold, "-", "positive")
     hysteresis_tol = V.real("hysteresis_tol", hysteresis_tol, "-", "positive")
@@ -428,64 +480,14 @@ def sweep_response(
                           frequency_hz=frequency_hz, excitation=excitation, phase=phase,
                           speed=speed)  # fmt: skip
     n = setting.values.size
-    sys0, exc0, f0 = setting.at(0)
+    sys0, exc0, _ = setting.at(0)
     names = sys0.outputs(outputs)
     sys0.initial_state(initial_state)  # unknown state names fail before any work
     for i in range(n):  # RK4 stable at every value
         system_i, _, f_i = setting.at(i)
         check_steps(system_i, f_i, opt.steps_per_period)
-    orders = {"forward": list(range(n)), "backward": list(range(n))[::-1]}
     run = ["forward", "backward"] if direction == "both" else [direction]
-    total = n * len(run)
-    done = [0]
-    rows: dict[str, _Rows] = {}
-    if len(run) == 2 and workers == 2:
-        events: queue.Queue = queue.Queue()
-        with ThreadPoolExecutor(max_workers=2, thread_name_prefix="ridelab-sweep") as pool:
-            futs = {d: pool.submit(run_branch, setting, orders[d], initial_state, opt, names,
-                                   tick=lambda: events.put(1)) for d in run}  # fmt: skip
-            while not all(f.done() for f in futs.values()) or not events.empty():
-                try:
-                    events.get(timeout=0.05)
-                except queue.Empty:
-                    continue
-                done[0] += 1
-                if progress is not None:
-                    progress(done[0], total)
-            for d, fut in futs.items():
-                rows[d] = fut.result()
-    else:
-        lock = threading.Lock()
-
-        def tick():
-            with lock:
-                done[0] += 1
-                if progress is not None:
-                    progress(done[0], total)
-
-        for d in run:
-            rows[d] = run_branch(setting, orders[d], initial_state, opt, names, tick=tick)
-    branches = {d: _branch(d, setting, orders[d], rows[d], names, sys0.state_names,
-                           jump_threshold) for d in run}  # fmt: skip
-    fw, bw = branches.get("forward"), branches.get("backward")
-    hyst = find_hysteresis(fw, bw, tol=hysteresis_tol) if fw is not None and bw is not None else []
-    jumps = tuple(j for b in (fw, bw) if b is not None for j in b.jumps)
-    om = sys0.output_map(names)
-    units = {**dict(om.units), **dict(zip(sys0.state_names, sys0.state_units, strict=True))}
-    fixed = {}
-    if setting.frequency_hz is not None:
-        fixed["frequency_hz"] = setting.frequency_hz
-    if parameter != "excitation.amplitude":
-        key = "amplitude_m" if isinstance(exc0, HarmonicRoad) else "amplitude_n"
-        fixed[key] = exc0.amplitude if isinstance(exc0, HarmonicRoad) else exc0.amplitude_n
-    return SweepResult(
-        parameter=setting.parameter, parameter_unit=setting.unit, values=setting.values,
-        forward=fw, backward=bw, jumps=jumps, hysteresis=tuple(hyst), outputs=names,
-        state_names=sys0.state_names, units=units, model_name=sys0.model.name,
-        speed=sys0.speed, excitation=exc0.describe(), fixed=fixed,
-        options={"transient_periods": opt.transient_periods,
-                 "record_periods": opt.record_periods,
-                 "steps_per_period": opt.steps_per_period,
-                 "samples_per_period": opt._samples_per_period, "lyapunov": opt.lyapunov,
-                 "jump_threshold": jump_threshold, "hysteresis_tol": hysteresis_tol},
-    )  # fmt: skip
+    with reporter(progress, "sweep_response", total=n * len(run), unit="values") as report:
+        rows = _run(setting, run, initial_state, opt, names, workers, report)
+    return _result(setting, sys0, exc0, rows, names, opt, jump_threshold=jump_threshold,
+                   hysteresis_tol=hysteresis_tol)  # fmt: skip

@@ -19,6 +19,7 @@ import numpy as np
 
 import ridelab as rl
 from ridelab.nonlinear import regime_map
+from ridelab.options import PeriodicOptions
 from ridelab.studies.report import (
     CONFIRMED,
     NOT_CONFIRMED,
@@ -396,7 +397,8 @@ def run_seed002(*, quick: bool = False,
     say = progress or (lambda label: None)
     qc = rl.preset("bifurcation-quarter-car")
     f = np.linspace(2.0, 16.0, s["n_f"])
-    kw = dict(direction="both", transient_periods=s["transient"], record_periods=s["record"],
+    opts = PeriodicOptions(transient_periods=s["transient"], record_periods=s["record"])
+    kw = dict(direction="both", options=opts,
               outputs=["body_disp", "wheel_disp", "tyre_force"])  # fmt: skip
     notes = [
         "Model: eqs (1)–(8) as printed, Table 1, gravity included, the tyre bilateral "
@@ -441,20 +443,19 @@ def run_seed002(*, quick: bool = False,
             try:
                 states[label + tag] = rl.periodic_response(
                     qc, 4.0, 0.2, initial_state=dict(zip(order, x, strict=True)),
-                    transient_periods=s["transient"], record_periods=s["record"],
-                    outputs=["body_disp", "wheel_disp"])  # fmt: skip
+                    options=opts, outputs=["body_disp", "wheel_disp"])  # fmt: skip
             except rl.errors.IntegrationError as exc:
                 notes.append(f"initial state {label}{tag}: diverged ({exc.t:.3g} s)")
     say("regime map")
+    map_opts = {"transient_periods": s["transient"], "record_periods": max(s["record"] // 2, 10)}
     rmap = regime_map(qc, {"excitation.frequency_hz": np.linspace(2, 16, s["map_f"]),
                            "excitation.amplitude": np.linspace(0.02, 0.3, s["map_a"])},
-                      direction="both", transient_periods=s["transient"],
-                      record_periods=max(s["record"] // 2, 10))  # fmt: skip
+                      direction="both", options=map_opts)  # fmt: skip
     say("basins at 4 Hz")
     g = s["basin"]
     bs = rl.basins(qc, 4.0, 0.2, grid={"body.z": np.linspace(-1.0, 1.0, g),
                                        "body.z_dot": np.linspace(-8.0, 8.0, g)},
-                   transient_periods=s["transient"], record_periods=32)  # fmt: skip
+                   options={"transient_periods": s["transient"], "record_periods": 32})  # fmt: skip
     base = sweeps["A=0.2"]
     tension = int(np.sum(np.nanmin(np.where(base.forward.diverged[:, None], np.nan,
                                             base.forward.min["tyre_force"][:, None]),

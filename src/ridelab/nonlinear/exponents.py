@@ -1,0 +1,64 @@
+"""The estimate of a Lyapunov exponent from per-period log growths: :func:`lle_estimate`.
+
+Shared by the largest exponent of :func:`ridelab.periodic_response` (one tangent vector) and
+the whole spectrum of :func:`ridelab.nonlinear.lyapunov_spectrum` (one column of the QR
+re-orthonormalization each); it imports neither.
+
+Confidence intervals
+--------------------
+Per-period log growths ``g_k`` are averaged after discarding the first tenth (the tangent
+vector's alignment); the interval is a Student-t batch-means interval over ``n_batches``
+contiguous blocks (95 % by default). For a periodic orbit the finite-time estimate converges
+like ``1/(total time)`` (the tangent turns within the slowest mode's plane), so the interval
+says nothing of that bias: allow ``~log(condition number)/record time``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import stats
+
+__all__ = ["lle_estimate"]
+
+
+def lle_estimate(
+    growth: np.ndarray, period_s: float, *, n_batches: int = 10, confidence: float = 0.95
+) -> tuple[float, tuple[float, float]]:
+    """Largest Lyapunov exponent (1/s) and its confidence interval from per-period log growths.
+
+    Parameters
+    ----------
+    growth : ndarray, shape (n,)
+        Log growth of the tangent vector over each recorded period, -.
+    period_s : float
+        Forcing period, s.
+    n_batches : int
+        Blocks of the batch-means interval.
+    confidence : float
+        Level of the interval.
+
+    Returns
+    -------
+    lle : float
+        ``mean(g)/T``, 1/s.
+    ci : (float, float)
+        Its interval, 1/s.
+
+    Examples
+    --------
+    >>> lam, ci = lle_estimate(np.full(100, -0.05), 0.25)
+    >>> round(lam, 6), tuple(round(c, 6) for c in ci)
+    (-0.2, (-0.2, -0.2))
+    """
+    g = np.asarray(growth, float)
+    g = g[len(g) // 10 :]
+    if g.size == 0:
+        return float("nan"), (float("nan"), float("nan"))
+    lam = float(g.mean()) / period_s
+    b = int(min(n_batches, g.size))
+    if b < 2:
+        return lam, (lam, lam)
+    m = g.size // b
+    blocks = g[g.size - b * m :].reshape(b, m).mean(axis=1) / period_s
+    half = float(stats.t.ppf(0.5 + confidence / 2, b - 1) * blocks.std(ddof=1) / np.sqrt(b))
+    return lam, (lam - half, lam + half)
