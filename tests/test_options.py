@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import doctest
+import inspect
+
 import numpy as np
 import pydantic
 import pytest
 
 import ridelab as rl
+import ridelab.options
 from ridelab.io import scenario as S
-from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
+from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions, PeriodicOptions
 
 
 def test_a_frequency_grid_is_an_f_argument():
@@ -51,8 +55,44 @@ def test_scenario_tables_derive_from_the_options():
         (IterationOptions, {"relaxation": 1.5}, "relaxation"),
         (LyapunovOptions, {"pade_order": 0}, "pade_order"),
         (FrequencyGrid, {"nonsense": 1}, "nonsense"),
+        (PeriodicOptions, {"steps_per_period": 8}, "steps_per_period = 8: must be an int >= 16"),
+        (PeriodicOptions, {"samples_per_period": 30}, "samples_per_period = 30: must divide"),
+        (PeriodicOptions, {"divergence_limit": float("inf")}, "divergence_limit = inf"),
+        (PeriodicOptions, {"lyapunov": "yes"}, "lyapunov = 'yes' \\(str\\): expected True"),
+        (PeriodicOptions, {"transient": 10}, "transient"),
     ],
 )
 def test_bad_options_name_the_field(cls, kw, words):
     with pytest.raises(pydantic.ValidationError, match=words):
         cls(**kw)
+
+
+PERIODIC = [rl.periodic_response, rl.sweep_response, rl.nonlinear.regime_map, rl.basins,
+            rl.nonlinear.lyapunov_spectrum]  # fmt: skip
+
+
+@pytest.mark.parametrize("function", PERIODIC, ids=lambda f: f.__name__)
+def test_the_periodic_analyses_take_one_options_object(function):
+    params = inspect.signature(function).parameters
+    assert params["options"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert not set(params) & set(PeriodicOptions.model_fields)  # no flat copies of the fields
+    assert "periods" not in params and "n_batches" not in params
+
+
+def test_periodic_options_are_frozen_and_a_dict_changes_the_default():
+    opts = PeriodicOptions(transient_periods=10)
+    with pytest.raises(pydantic.ValidationError):
+        opts.transient_periods = 20
+    from ridelab.nonlinear.basins import DEFAULT_OPTIONS
+    from ridelab.options import options_of
+
+    assert options_of(PeriodicOptions, None, default=DEFAULT_OPTIONS).record_periods == 64
+    changed = options_of(PeriodicOptions, {"transient_periods": 5}, default=DEFAULT_OPTIONS)
+    assert (changed.transient_periods, changed.record_periods) == (5, 64)
+    assert options_of(PeriodicOptions, opts, default=DEFAULT_OPTIONS) is opts  # as it is
+    assert opts.recorded_per_period == 200 and opts.out_every == 1 and opts.n_periods == 110
+
+
+def test_option_examples_run():
+    result = doctest.testmod(ridelab.options)
+    assert result.attempted > 0 and result.failed == 0

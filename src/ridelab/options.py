@@ -138,25 +138,32 @@ class PeriodicOptions(Options):
     """
 
     transient_periods: int = Field(
-        300, ge=0, description="periods integrated and discarded before recording, -"
+        default=300, ge=0, description="periods integrated and discarded before recording, -"
     )
-    record_periods: int = Field(100, ge=2, description="periods recorded, -")
-    steps_per_period: int = Field(200, ge=16, description="RK4 steps per forcing period, -")
+    record_periods: int = Field(default=100, ge=2, description="periods recorded, -")
+    steps_per_period: int = Field(
+        default=200, ge=16, description="RK4 steps per forcing period, -"
+    )
     samples_per_period: int | None = Field(
-        None, ge=4, description="recorded samples per period (divides steps_per_period), -"
-    )
-    lyapunov: bool = Field(True, description="compute the largest Lyapunov exponent")
+        default=None, ge=4,
+        description="recorded samples per period (divides steps_per_period; None: every step), -",
+    )  # fmt: skip
+    lyapunov: bool = Field(default=True, description="compute the largest Lyapunov exponent")
     lle_batches: int = Field(
-        10, ge=2, description="blocks of the batch-means interval of a Lyapunov exponent, -"
+        default=10, ge=2, description="blocks of the batch-means interval of an exponent, -"
     )
-    max_period: int = Field(16, ge=1, description="largest k of a period-k orbit looked for, -")
+    max_period: int = Field(
+        default=16, ge=1, description="largest k of a period-k orbit looked for, -"
+    )
     section_tol: float = Field(
-        1e-4, gt=0, description="largest relative spread of a period-k section, -"
+        default=1e-4, gt=0, description="largest relative spread of a period-k section, -"
     )
-    lle_zero: float = Field(0.02, gt=0, description="half-width of the zero band of λ·T, -")
-    n_harmonics: int = Field(16, ge=1, description="harmonics reported per quantity, -")
+    lle_zero: float = Field(
+        default=0.02, gt=0, description="half-width of the zero band of λ·T, -"
+    )
+    n_harmonics: int = Field(default=16, ge=1, description="harmonics reported per quantity, -")
     divergence_limit: float = Field(
-        1e3, gt=0, description="largest accepted modulus of any state, state units"
+        default=1e3, gt=0, description="largest accepted modulus of any state, state units"
     )
 
     @field_validator(

@@ -26,6 +26,7 @@ from ridelab.nonlinear.forcing import (
     Excitation,
     HarmonicForce,
     HarmonicRoad,
+    _force_vector,
     excitation_of,
     period_samples,
 )
@@ -134,8 +135,6 @@ def prepare(
                                   V.real("phase", phase, "rad"))  # fmt: skip
     exc = excitation_of(excitation, amplitude)
     if isinstance(exc, HarmonicForce):
-        from ridelab.nonlinear.forcing import _force_vector
-
         _force_vector(system, exc)  # the port must exist and not involve the road
     names = system.outputs(outputs)
     x0 = system.initial_state(initial_state)

@@ -10,6 +10,7 @@ equilibrium, which the branch's ``restarted`` and ``failures`` say.
 
 from __future__ import annotations
 
+import functools
 import queue
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -315,6 +316,10 @@ def _orders(n: int) -> dict[str, list[int]]:
     return {"forward": list(range(n)), "backward": list(range(n))[::-1]}
 
 
+def _put(events: queue.Queue[tuple[str, int]], direction: str, i: int) -> None:
+    events.put((direction, i))
+
+
 def _run(setting: Setting, run: Sequence[str], initial_state, opt: PeriodicOptions, names,
          workers: int, report: Reporter) -> dict[str, _Rows]:  # fmt: skip
     """The branches of ``run``: side by side on two threads (``workers == 2``, the compiled
@@ -329,10 +334,10 @@ def _run(setting: Setting, run: Sequence[str], initial_state, opt: PeriodicOptio
         report(done, label=f"{direction}: {setting.parameter} = {setting.values[i]:g}")
 
     if len(run) == 2 and workers == 2:
-        events: queue.Queue = queue.Queue()
+        events: queue.Queue[tuple[str, int]] = queue.Queue()
         with ThreadPoolExecutor(max_workers=2, thread_name_prefix="ridelab-sweep") as pool:
             futs = {d: pool.submit(run_branch, setting, orders[d], initial_state, opt, names,
-                                   tick=lambda i, d=d: events.put((d, i)))
+                                   tick=functools.partial(_put, events, d))
                     for d in run}  # fmt: skip
             while not all(f.done() for f in futs.values()) or not events.empty():
                 try:
@@ -342,7 +347,7 @@ def _run(setting: Setting, run: Sequence[str], initial_state, opt: PeriodicOptio
                 reported(d, i)
             return {d: fut.result() for d, fut in futs.items()}
     return {d: run_branch(setting, orders[d], initial_state, opt, names,
-                          tick=lambda i, d=d: reported(d, i)) for d in run}  # fmt: skip
+                          tick=functools.partial(reported, d)) for d in run}  # fmt: skip
 
 
 def _result(setting: Setting, sys0, exc0, rows: dict[str, _Rows], names,
