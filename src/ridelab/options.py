@@ -8,6 +8,13 @@ their defaults, ranges and descriptions are the library's), and ``**IterationOpt
 with pydantic: a bad value raises :class:`pydantic.ValidationError` (a ``ValueError``) naming
 the field, its value and the rule; inside a scenario the problems are reported with their key
 paths.
+
+An analysis that takes an option object as ``options=`` also takes a dict of the fields that
+change in its default (:func:`options_of`; a bad field then raises the library's own
+:class:`~ridelab.errors.ParameterError` or :class:`~ridelab.errors.ParameterTypeError`), and a
+keyword that moved into the object is refused with its new home (:func:`moved_keywords`):
+:class:`PeriodicOptions` for ``rl.periodic_response``, ``rl.sweep_response``,
+``rl.nonlinear.regime_map``, ``rl.basins`` and ``rl.nonlinear.lyapunov_spectrum``.
 """
 
 from __future__ import annotations
