@@ -125,3 +125,19 @@ def test_road_phase_shifts_the_section(qc):
     b = rl.periodic_response(qc, 8.0, 0.2, phase=np.pi, **kw)
     assert not np.allclose(a.poincare[-1], b.poincare[-1])
     assert b.equivalent_rms["body.z"] == pytest.approx(a.equivalent_rms["body.z"], rel=1e-6)
+
+
+def test_lyapunov_spectrum_reports_progress_per_period(linear_sdof, push, capsys):
+    events = []
+    ls = rl.nonlinear.lyapunov_spectrum(
+        linear_sdof, 0.25, excitation=push(0.5), progress=events.append,
+        options={"transient_periods": 5, "record_periods": 10, "steps_per_period": 50},
+    )  # fmt: skip
+    assert ls.periods == 10 and [e.done for e in events] == list(range(1, 11))
+    assert {(e.task, e.total, e.unit) for e in events} == {("lyapunov_spectrum", 10, "periods")}
+    # the sum of the exponents of x'' + 0.2x' + x is the trace −c/m
+    assert ls.total == pytest.approx(-0.2, abs=1e-6)
+    rl.nonlinear.lyapunov_spectrum(linear_sdof, 0.25, excitation=push(0.5), progress=True,
+                                   options={"transient_periods": 0, "record_periods": 10,
+                                            "steps_per_period": 50})  # fmt: skip
+    assert "progress: lyapunov_spectrum: 10/10 periods (100 %)" in capsys.readouterr().err
