@@ -254,3 +254,16 @@ def test_the_problems_follow_the_continuation_problem_recipe():
         assert own
         for name in own:
             assert f":meth:`{name}`" in cls.__doc__, (cls.__name__, name)
+
+
+def test_moved_keywords_name_their_option_object():
+    """The numerical settings of harmonic balance and continuation moved into option objects;
+    the old keywords are refused with their new home."""
+    import ridelab as rl
+    from ridelab.errors import ParameterTypeError
+
+    qc = rl.preset("bifurcation-quarter-car")
+    with pytest.raises(ParameterTypeError, match=r"now options=HBOptions\(n_time=64\)"):
+        rl.harmonic_balance(qc, 4.0, 0.2, n_time=64)
+    with pytest.raises(ParameterTypeError, match=r"options=ContinuationOptions\(hill=False\)"):
+        rl.continuation(qc, "excitation.frequency_hz", 2.0, 3.0, amplitude=0.2, hill=False)

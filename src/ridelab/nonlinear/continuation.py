@@ -36,7 +36,7 @@ from ridelab.nonlinear.aft import Forcing, check_harmonics, fourier_basis
 from ridelab.nonlinear.engine import Engine
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of
 from ridelab.nonlinear.harmonic_balance import HBProblem
-from ridelab.nonlinear.hb_options import ContinuationOptions, StepControl, options_of
+from ridelab.nonlinear.hb_options import ContinuationOptions, StepControl
 from ridelab.nonlinear.problem import (
     TRANSIENT_PERIODS,
     PeriodicProblem,
@@ -45,6 +45,7 @@ from ridelab.nonlinear.problem import (
     time_domain_coefficients,
 )
 from ridelab.nonlinear.shooting import ShootingProblem
+from ridelab.options import moved_keywords, options_of
 from ridelab.progress import Progress, reporter
 from ridelab.threads import with_one_blas_thread
 
@@ -249,6 +250,7 @@ def _start_point(ctx: _Context, pb: PeriodicProblem, initial_state, initial_gues
     return best[0], best[2]
 
 
+@moved_keywords(ContinuationOptions)
 @with_one_blas_thread
 def continuation(
     model,
@@ -348,13 +350,13 @@ def continuation(
     """
     check_model(model)
     method = V.choice("method", method, ("harmonic-balance", "shooting"))
-    opts = options_of("options", options, ContinuationOptions)
+    opts = options_of(ContinuationOptions, options, name="options")
     H, N = check_harmonics(harmonics, opts.n_time)
     k = V.integer("subharmonic", subharmonic, minimum=1)
     start, stop, kind, exc, frequency_hz = _range_and_forcing(
         parameter, start, stop, excitation, amplitude, frequency_hz)  # fmt: skip
     speed = V.real("speed", speed, "m/s", "nonnegative")
-    step = options_of("step", step, StepControl)
+    step = options_of(StepControl, step, name="step")
     family = Family(model, parameter, speed, exc, frequency_hz)
     outs = family.at(start).system.outputs(outputs)
     ctx = _Context(model=model, family=family, method=method, harmonics=H, n_time=N,
@@ -414,7 +416,7 @@ def switch_branch(branch, bifurcation, stop: float | None = None, *,
             "branch (branch switching is implemented at period doublings)"
         )
     ctx: _Context = branch.context
-    step = ctx.step if step is None else options_of("step", step, StepControl)
+    step = ctx.step if step is None else options_of(StepControl, step, name="step")
     hb = ctx.method == "harmonic-balance"
     ctx2 = _Context(**{**ctx.__dict__, "subharmonic": 2 * ctx.subharmonic,
                        "harmonics": 2 * ctx.harmonics if hb else ctx.harmonics,

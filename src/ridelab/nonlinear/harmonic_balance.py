@@ -49,7 +49,7 @@ from ridelab.nonlinear.aft import (
     resample,
 )
 from ridelab.nonlinear.forcing import Excitation, excitation_of
-from ridelab.nonlinear.hb_options import HBOptions, options_of
+from ridelab.nonlinear.hb_options import HBOptions
 from ridelab.nonlinear.problem import (
     TRANSIENT_PERIODS,
     PeriodicProblem,
@@ -58,6 +58,7 @@ from ridelab.nonlinear.problem import (
     solve_from,
     time_domain_coefficients,
 )
+from ridelab.options import moved_keywords, options_of
 from ridelab.threads import with_one_blas_thread
 
 __all__ = ["harmonic_balance", "harmonic_convergence", "HBProblem", "HBOptions"]
@@ -198,6 +199,7 @@ def _return_error(xT, x0, C) -> float:
 
 
 # --- public entry point -----------------------------------------------------------------------
+@moved_keywords(HBOptions)
 @with_one_blas_thread
 def harmonic_balance(
     model,
@@ -275,7 +277,7 @@ def harmonic_balance(
     check_model(model)
     f = V.real("frequency_hz", frequency_hz, "Hz", "positive")
     exc = excitation_of(excitation, amplitude)
-    opts = options_of("options", options, HBOptions)
+    opts = options_of(HBOptions, options, name="options")
     H, N = check_harmonics(harmonics, opts.n_time)
     k = V.integer("subharmonic", subharmonic, minimum=1)
     tol, max_iter = opts.tol, opts.max_iter

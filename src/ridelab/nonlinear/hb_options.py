@@ -9,50 +9,23 @@ and a dict of its fields (``step={"initial": 0.01}`` is ``step=StepControl(initi
   samples, Hill's multipliers, the monodromy and shooting integrations, fold location
   (``rl.continuation(..., options=...)``).
 
-A bad value raises :class:`pydantic.ValidationError` (a ``ValueError``) naming the field, its
-value and the rule; an argument of another type raises
+Built directly, a bad value raises :class:`pydantic.ValidationError` (a ``ValueError``) naming
+the field, its value and the rule; passed as a dict, the analysis reads it with
+:func:`ridelab.options.options_of` (a :class:`~ridelab.errors.ParameterError` naming the field,
+its value and the rule); an argument of another type raises
 :class:`~ridelab.errors.ParameterTypeError`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Literal, TypeVar
+from typing import Literal
 
 from pydantic import Field, model_validator
 
-from ridelab import validation as V
-from ridelab.errors import ParameterTypeError
 from ridelab.nonlinear.problem import DEFAULT_TOL
 from ridelab.options import Options
 
-__all__ = ["HBOptions", "StepControl", "ContinuationOptions", "options_of"]
-
-O = TypeVar("O", bound=Options)
-
-
-def options_of(name: str, value: object, cls: type[O]) -> O:
-    """``value`` as a ``cls``: None gives the defaults, a mapping its fields.
-
-    Raises
-    ------
-    pydantic.ValidationError
-        A mapping with an unknown key or a value outside its field's rule (a ``ValueError``).
-    ParameterTypeError
-        ``value`` is neither None, a ``cls`` nor a mapping.
-    """
-    if value is None:
-        return cls()
-    if isinstance(value, cls):
-        return value
-    if isinstance(value, Mapping):
-        return cls(**value)
-    raise ParameterTypeError(
-        f"{name} = {V.short(value)!r} ({type(value).__name__}): expected "
-        f"rl.nonlinear.{cls.__name__}(...) or a dict of its fields "
-        f"({', '.join(cls.model_fields)})"
-    )
-
+__all__ = ["HBOptions", "StepControl", "ContinuationOptions"]
 
 class HBOptions(Options):
     """Numerical settings of one harmonic-balance orbit (:func:`ridelab.harmonic_balance`)."""
