@@ -152,7 +152,8 @@ def test_twenty_equivalent_linearization_iterations(benchmark):
 
     def run():
         return rl.equivalent_linearization(
-            car, ROAD, speed=SPEED, f=F, tol=1e-14, max_iter=20, raise_on_failure=False
+            car, ROAD, speed=SPEED, f=F, options={"tol": 1e-14, "max_iter": 20},
+            raise_on_failure=False
         )
 
     assert run().iterations == 20
@@ -169,7 +170,8 @@ def test_equivalent_linearization_vs_monte_carlo(benchmark):
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
 
     def el_run(f=F_EL, tol=1e-4):
-        return rl.equivalent_linearization(car, ROAD, speed=SPEED, f=f, outputs=OUTPUTS, tol=tol)
+        return rl.equivalent_linearization(car, ROAD, speed=SPEED, f=f, outputs=OUTPUTS,
+                                          options={"tol": tol})
 
     fine = el_run(np.linspace(0.0, 60.0, 20000), 1e-7)
     el_err = max(abs(el_run().rms[o] / fine.rms[o] - 1) for o in OUTPUTS)

@@ -33,7 +33,7 @@ CALLS = {
     "equivalent_linearization": (
         rl.equivalent_linearization,
         (QC, ROAD),
-        {"speed": 10.0, "f": F, "max_iter": 20},
+        {"speed": 10.0, "f": F, "options": {"max_iter": 20}},
     ),
     "simulate": (rl.simulate, (QC, BUMP), {"speed": 10.0, "duration": 0.2, "dt": 1e-3}),
     "monte_carlo": (
@@ -48,7 +48,7 @@ CALLS = {
 #: nan, inf and -1; those that must be > 0 also 0
 POSITIVE = {
     "random_response": ["speed"],
-    "equivalent_linearization": ["speed", "tol"],
+    "equivalent_linearization": ["speed", "options.tol"],
     "simulate": ["duration", "dt", "rtol", "divergence_limit"],
     "monte_carlo": ["speed", "duration", "dt"],
     "synthesize": ["length", "dx"],
@@ -86,6 +86,8 @@ def _call(fn, arg, value):
     args = list(args)
     if arg == "f" and fn == "frequency_response":
         args[1] = value
+    elif arg.startswith("options."):  # a field of the option object
+        kw = {**kw, "options": {**kw["options"], arg.removeprefix("options."): value}}
     else:
         kw = {**kw, arg: value}
     return func(*args, **kw)
@@ -102,7 +104,7 @@ def test_bad_value_gives_the_class_and_names_argument_value_rule(fn, arg, value,
     if error is UnknownOutputError:
         assert "no_such_output" in msg and "available" in msg
         return
-    assert arg in msg, msg
+    assert arg.removeprefix("options.") in msg, msg
     shown = "nan" if isinstance(value, float) and np.isnan(value) else repr(value)
     if not isinstance(value, list):
         assert shown in msg or str(value) in msg, msg

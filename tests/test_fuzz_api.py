@@ -146,6 +146,16 @@ def test_replace_and_assemble(path, value):
     _check(call, path.split(".")[0], path)
 
 
+@pytest.mark.parametrize("mass", [1.6939487409144601e158, 2.2250738585072014e-308])
+def test_absurd_masses_are_a_clean_error(mass):
+    """Found by the fuzz above: a mass that overflows the tangents or the first-order matrices
+    is an EquilibriumError, not NaN reaching the eigensolver."""
+    with pytest.raises(rl.errors.EquilibriumError, match="not finite"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            rl.modes(QC.replace({"body.mass": mass}))
+
+
 def test_the_fuzz_counts_are_reported():
     """Runs last in this module: the counts for the closing note."""
     total = sum(OUTCOMES.values())
@@ -153,3 +163,4 @@ def test_the_fuzz_counts_are_reported():
           f"{OUTCOMES['finite result']} finite results")  # fmt: skip
     if total == 0:
         pytest.skip("run with the fuzz tests above")
+

@@ -11,6 +11,7 @@ import pytest
 
 import ridelab as rl
 import ridelab.options
+from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.io import scenario as S
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions, PeriodicOptions
 
@@ -27,14 +28,19 @@ def test_a_frequency_grid_is_an_f_argument():
     )
 
 
-def test_iteration_options_are_the_keywords_of_the_linearization():
+def test_iteration_options_are_the_options_of_the_linearization():
     car = rl.preset("seed000-calibrated-half-car", alpha=0.8)
     road = rl.road.iso8608("C", n_min=0.01, n_max=10.0)
     opts = IterationOptions(tol=1e-6, relaxation=0.8, max_iter=50)
-    el = rl.equivalent_linearization(
-        car, road, speed=20.0, f=FrequencyGrid(n=500), **opts.model_dump()
-    )
-    assert el.converged and el.tol == 1e-6
+    f = FrequencyGrid(n=500)
+    el = rl.equivalent_linearization(car, road, speed=20.0, f=f, options=opts)
+    assert el.converged and el.tol == 1e-6 and el.history[0]["relaxation"] == 0.8
+    same = rl.equivalent_linearization(car, road, speed=20.0, f=f, options=opts.model_dump())
+    assert same.rms == el.rms
+    with pytest.raises(ParameterTypeError, match=r"now options=IterationOptions\(tol=1e-06\)"):
+        rl.equivalent_linearization(car, road, speed=20.0, f=f, tol=1e-6)
+    with pytest.raises(ParameterError, match="relaxation = 1.5: must lie in"):
+        rl.equivalent_linearization(car, road, speed=20.0, f=f, options={"relaxation": 1.5})
 
 
 def test_scenario_tables_derive_from_the_options():

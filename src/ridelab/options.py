@@ -1,20 +1,28 @@
 """Option objects shared by the library and the scenario files.
 
-One definition is both the Python argument and the TOML table: a
-:class:`FrequencyGrid` is what ``rl.random_response(..., f=FrequencyGrid(...))`` takes and what
-the ``[random]`` table of a scenario holds (the scenario tables derive from these classes, so
-their defaults, ranges and descriptions are the library's), and ``**IterationOptions(...)
-.model_dump()`` are the keywords of ``rl.equivalent_linearization``. They validate themselves
-with pydantic: a bad value raises :class:`pydantic.ValidationError` (a ``ValueError``) naming
-the field, its value and the rule; inside a scenario the problems are reported with their key
-paths.
+One definition is both the Python argument and the TOML table: a :class:`FrequencyGrid` is what
+``rl.random_response(..., f=FrequencyGrid(...))`` takes and what the ``[random]`` table of a
+scenario holds (the scenario tables derive from these classes, so their defaults, ranges and
+descriptions are the library's). They validate themselves with pydantic: a bad value raises
+:class:`pydantic.ValidationError` (a ``ValueError``) naming the field, its value and the rule;
+inside a scenario the problems are reported with their key paths.
 
-An analysis that takes an option object as ``options=`` also takes a dict of the fields that
-change in its default (:func:`options_of`; a bad field then raises the library's own
-:class:`~ridelab.errors.ParameterError` or :class:`~ridelab.errors.ParameterTypeError`), and a
-keyword that moved into the object is refused with its new home (:func:`moved_keywords`):
-:class:`PeriodicOptions` for ``rl.periodic_response``, ``rl.sweep_response``,
-``rl.nonlinear.regime_map``, ``rl.basins`` and ``rl.nonlinear.lyapunov_spectrum``.
+Every analysis takes its numerical settings as ``options=`` — an option object, or a dict of
+the fields that change in its default (:func:`options_of`; a bad field then raises the
+library's own :class:`~ridelab.errors.ParameterError` or
+:class:`~ridelab.errors.ParameterTypeError`) — and refuses a keyword that moved into the object
+with its new home (:func:`moved_keywords`): :class:`IterationOptions` for
+``rl.equivalent_linearization``, :class:`LyapunovOptions` for ``rl.random_response(...,
+method="lyapunov")``, :class:`PeriodicOptions` for ``rl.periodic_response``,
+``rl.sweep_response``, ``rl.nonlinear.regime_map``, ``rl.basins`` and
+``rl.nonlinear.lyapunov_spectrum``; ``rl.nonlinear.HBOptions``, ``ContinuationOptions`` and
+``StepControl`` for harmonic balance and continuation.
+
+Recipe for new options: a subclass of :class:`Options` with one ``Field`` per setting (its
+default, its range and a description with the unit), a ``model_validator`` for rules between
+fields; the analysis takes ``options: MyOptions | Mapping | None = None``, reads it with
+``options_of(MyOptions, options)`` and is decorated ``@moved_keywords(MyOptions)`` where the
+settings used to be keywords.
 """
 
 from __future__ import annotations
@@ -72,7 +80,8 @@ class FrequencyGrid(Options):
 
 
 class IterationOptions(Options):
-    """Convergence control of the equivalent linearization (seed 000 eqs 26–27)."""
+    """Convergence control of the equivalent linearization (seed 000 eqs 26–27):
+    ``rl.equivalent_linearization(..., options=IterationOptions(tol=1e-6))``."""
 
     tol: float = Field(1e-4, gt=0, description="relative change of the coefficients, -")
     relaxation: float | Literal["auto"] = Field(
@@ -80,22 +89,47 @@ class IterationOptions(Options):
     )
     max_iter: int = Field(200, ge=1, le=100_000, description="largest number of iterations")
 
-    @model_validator(mode="after")
-    def _relaxation(self):
-        if self.relaxation != "auto" and not 0 < self.relaxation <= 1:
-            raise ValueError(f"relaxation = {self.relaxation} must be in (0, 1] or 'auto'")
-        return self
+    @field_validator("tol", "relaxation", "max_iter", mode="before")
+    @classmethod
+    def _checked(cls, value, info: ValidationInfo):
+        """The library's checks (same rules and messages as every entry point)."""
+        name = info.field_name
+        try:
+            if name == "tol":
+                return V.real(name, value, "relative change", "positive")
+            if name == "max_iter":
+                return V.integer(name, value, 1, maximum=100_000)
+            if value == "auto":
+                return value
+            return V.real(name, value, "or 'auto'", "unit_interval")
+        except ParameterTypeError as exc:  # pydantic passes a TypeError through: report it too
+            raise ValueError(str(exc)) from exc
 
 
 class LyapunovOptions(Options):
     """The rational approximations of ``method="lyapunov"``: Padé sections of the wheelbase
-    delays and the roll-off of the ISO shaping filter."""
+    delays and the roll-off of the ISO shaping filter
+    (``rl.random_response(..., method="lyapunov", options=LyapunovOptions(pade_order=6))``)."""
 
     pade_order: int | None = Field(None, ge=1, le=12, description="order of each Padé section")
     pade_sections: int | None = Field(None, ge=1, le=200, description="sections per delay")
     n_cut: float | None = Field(
         None, gt=0, description="roll-off of the ISO shaping filter, cycles/m"
     )
+
+    @field_validator("pade_order", "pade_sections", "n_cut", mode="before")
+    @classmethod
+    def _checked(cls, value, info: ValidationInfo):
+        """The library's checks (same rules and messages as every entry point)."""
+        name = info.field_name
+        if value is None:
+            return None
+        try:
+            if name == "n_cut":
+                return V.real(name, value, "cycles/m", "positive")
+            return V.integer(name, value, 1, maximum=12 if name == "pade_order" else 200)
+        except ParameterTypeError as exc:
+            raise ValueError(str(exc)) from exc
 
 
 class PeriodicOptions(Options):
@@ -247,9 +281,10 @@ def _ridelab_error(exc: ValidationError, cls: type[Options], name: str) -> Ridel
             f"{name}: {cls.__name__} has no field {field!r} (fields: "
             f"{', '.join(cls.model_fields)})"
         )
-    return ParameterError(
-        f"{name}.{field} = {V.short(first['input'])!r}: {first['msg'].lower()}"
-    )
+    msg = first["msg"].removeprefix("Value error, ")
+    if not field:  # a rule between fields (a model validator): its message names them
+        return ParameterError(f"{name}: {msg}")
+    return ParameterError(f"{name}.{field} = {V.short(first['input'])!r}: {msg.lower()}")
 
 
 def options_of(cls: type[O], value: O | Mapping[str, Any] | None, *, name: str = "options",

@@ -74,15 +74,25 @@ def test_no_stable_equilibrium(seed_road):
 @pytest.mark.parametrize(
     ("kw", "match"),
     [
-        ({"tol": 0.0}, "tol"),
-        ({"relaxation": 1.5}, "relaxation"),
-        ({"relaxation": 0}, "relaxation"),
-        ({"max_iter": 0}, "max_iter"),
+        ({"tol": 0.0}, "tol = 0.0: must be finite and > 0"),
+        ({"relaxation": 1.5}, r"relaxation = 1.5: must lie in \(0, 1\]"),
+        ({"relaxation": 0}, "relaxation = 0"),
+        ({"max_iter": 0}, "max_iter = 0: must be an int >= 1"),
     ],
 )
 def test_bad_iteration_settings(half_car, seed_road, kw, match):
     with pytest.raises(ParameterError, match=match):
-        rl.equivalent_linearization(half_car, seed_road, speed=20.0, f=F, **kw)
+        rl.equivalent_linearization(half_car, seed_road, speed=20.0, f=F, options=kw)
+
+
+def test_lyapunov_options_only_with_the_lyapunov_method(half_car, seed_road):
+    with pytest.raises(ParameterError, match="options = .*method='lyapunov' only"):
+        rl.random_response(half_car, seed_road, speed=20.0, f=F, options={"pade_order": 2})
+    with pytest.raises(ParameterError, match="pade_order = 0: must be an int >= 1"):
+        rl.random_response(half_car, seed_road, speed=20.0, f=F, method="lyapunov",
+                           options={"pade_order": 0})  # fmt: skip
+    with pytest.raises(rl.errors.ParameterTypeError, match="now options=LyapunovOptions"):
+        rl.random_response(half_car, seed_road, speed=20.0, f=F, pade_order=2)
 
 
 def test_lazy_exports():

@@ -21,7 +21,7 @@ def test_linear_model_equals_pem(half_car, seed_road, f_std):
 @pytest.mark.parametrize("alpha", [0.9, 0.7, 0.5])
 def test_bouc_wen_converges_and_is_consistent(seed_road, f_std, alpha):
     car = rl.preset("seed000-calibrated-half-car", alpha=alpha)
-    el = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, tol=1e-6)
+    el = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, options={"tol": 1e-6})
     assert el.converged and el.epsilon < 1e-6
     assert el.iterations == len(el.history) > 2
     hist = el.history_dataframe()
@@ -49,8 +49,9 @@ def test_hysteresis_softens_the_body_mode(seed_road, f_std):
 
 def test_relaxation_fixed_and_auto_reach_the_same_point(seed_road, f_std):
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
-    a = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, relaxation=0.5, tol=1e-6)
-    b = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, tol=1e-6)
+    a = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std,
+                                  options={"relaxation": 0.5, "tol": 1e-6})
+    b = rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, options={"tol": 1e-6})
     assert a.converged and b.converged
     assert a.history[0]["relaxation"] == 0.5
     assert a.rms["body_acc_rear"] == pytest.approx(b.rms["body_acc_rear"], rel=1e-5)
@@ -59,9 +60,9 @@ def test_relaxation_fixed_and_auto_reach_the_same_point(seed_road, f_std):
 def test_not_converged_raises_or_reports(seed_road, f_std):
     car = rl.preset("seed000-calibrated-half-car", alpha=0.5)
     with pytest.raises(ConvergenceError, match="not converged after 2 iterations"):
-        rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, max_iter=2)
+        rl.equivalent_linearization(car, seed_road, speed=20.0, f=f_std, options={"max_iter": 2})
     el = rl.equivalent_linearization(
-        car, seed_road, speed=20.0, f=f_std, max_iter=2, raise_on_failure=False
+        car, seed_road, speed=20.0, f=f_std, options={"max_iter": 2}, raise_on_failure=False
     )
     assert not el.converged and el.iterations == 2 and el.epsilon > el.tol
     assert "not converged" in el.message

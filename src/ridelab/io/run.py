@@ -23,6 +23,7 @@ import numpy as np
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
 from ridelab.io.scenario import Scenario
+from ridelab.options import IterationOptions, LyapunovOptions
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
 __all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
@@ -73,7 +74,9 @@ def _write_random(res, out: Path, stem: str) -> None:
 
 def _random(sc, model, speed, out: Path) -> dict:
     spec = sc.random
-    kw = _spec_kwargs(spec, "outputs", "method", "pade_order", "pade_sections", "n_cut")
+    kw = _spec_kwargs(spec, "outputs", "method")
+    if spec.method == "lyapunov":
+        kw["options"] = LyapunovOptions(**_spec_kwargs(spec, *LyapunovOptions.model_fields))
     res = _on_road("random_response", sc, model, speed, f=spec.values(), **kw)
     _write_random(res, out, "random")
     return res.summary()
@@ -81,8 +84,9 @@ def _random(sc, model, speed, out: Path) -> dict:
 
 def _equivalent_linearization(sc, model, speed, out: Path) -> dict:
     spec = sc.equivalent_linearization
-    kw = _spec_kwargs(spec, "outputs", "tol", "relaxation", "max_iter")
-    el = _on_road("equivalent_linearization", sc, model, speed, f=spec.values(), **kw)
+    options = IterationOptions(**_spec_kwargs(spec, *IterationOptions.model_fields))
+    el = _on_road("equivalent_linearization", sc, model, speed, f=spec.values(),
+                  outputs=spec.outputs, options=options)  # fmt: skip
     _write_random(el.response, out, "equivalent_linearization")
     return el.summary()
 

@@ -148,10 +148,11 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
                 "(a DOF is not supported by any spring)"
             ) from exc
         sol = root(residual, q0, jac=jac, method="hybr", tol=1e-12)
-        if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6 * scale:
+        worst = np.max(np.abs(residual(sol.x)))
+        if not sol.success or not worst <= 1e-6 * scale:  # a NaN residual is no equilibrium
             raise EquilibriumError(
                 f"model {model.name!r}: static equilibrium not found ({sol.message}); "
-                f"residual {np.max(np.abs(residual(sol.x))):.3g} N"
+                f"residual {worst:.3g} N"
             )
         q = sol.x
     d = G @ q

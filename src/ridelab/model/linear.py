@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ridelab.errors import EquilibriumError
 from ridelab.model.elements.base import Element, Linearization
 
 __all__ = ["LinearBlocks", "linear_blocks", "reduce_conserved_states", "conserved_reduction"]
@@ -118,6 +119,19 @@ class LinearBlocks:
     kept: dict[str, np.ndarray]
 
 
+def _check_finite(element: Element, lin: Linearization, d0: float) -> None:
+    """Raise :class:`EquilibriumError` unless every coefficient is finite (an overflow at an
+    absurd reference state — a 1e158 kg body — must not reach the eigensolvers as NaN)."""
+    values = [lin.k, lin.c, lin.f0, *(np.ravel(getattr(lin, g)) for g in
+                                      ("kz", "rate_d", "rate_v", "rate_z"))]  # fmt: skip
+    if not all(np.all(np.isfinite(v)) for v in values):
+        raise EquilibriumError(
+            f"element {element.name!r}: its linear coefficients at the reference deflection "
+            f"{d0:.4g} m are not finite (k = {lin.k!r}, c = {lin.c!r}); check the model's "
+            "parameters and loads"
+        )
+
+
 def linear_blocks(
     elements: Sequence[Element],
     G: np.ndarray,
@@ -145,6 +159,7 @@ def linear_blocks(
             lin = coefficients[e.name]
         else:
             lin = e.tangent(d0, 0.0, e.rest_states(d0), speed=speed, static=d0)
+        _check_finite(e, lin, d0)
         if lin.n_states:
             lin, T, t, kept[e.name] = conserved_reduction(lin)
             maps[e.name] = (T, t)

@@ -37,7 +37,13 @@ from typing import Any, Literal
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ModelError, ParameterError, ParameterTypeError, parameter_error
+from ridelab.errors import (
+    EquilibriumError,
+    ModelError,
+    ParameterError,
+    ParameterTypeError,
+    parameter_error,
+)
 from ridelab.model.elements.base import Linearization
 from ridelab.model.elements.registry import kind_of
 from ridelab.model.equilibrium import Equilibrium, origin_reference, static_equilibrium
@@ -708,6 +714,12 @@ class LinearSystem:
         A[2 * n :, 2 * n :] = self.Zz
         B[2 * n :, :nr] = self.Zr
         B[2 * n :, nr:] = self.Zrv
+        if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
+            raise EquilibriumError(
+                f"model {self.model.name!r}: the first-order system matrices are not finite "
+                f"(masses {np.diag(self.M).tolist()!r}: a mass, stiffness or damping out of "
+                "the range of floating point); check the model's parameters"
+            )
         A.flags.writeable = False
         B.flags.writeable = False
         return A, B

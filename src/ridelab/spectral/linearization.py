@@ -31,6 +31,7 @@ from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import GaussianStats, Linearization, standard_gauss_hermite
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
+from ridelab.options import IterationOptions, moved_keywords, options_of
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
@@ -180,6 +181,7 @@ def _iteration_covariances(sys: LinearSystem, covariance, outputs, rows, solver)
 
 # one BLAS-thread limit over all the iterations: their small dense products are fastest
 # single-threaded, and one limit costs less than one per iteration
+@moved_keywords(IterationOptions)
 @with_one_blas_thread
 def equivalent_linearization(
     model: VehicleModel,
@@ -188,9 +190,7 @@ def equivalent_linearization(
     speed: float,
     f,
     outputs: Sequence[str] | None = None,
-    tol: float = 1e-4,
-    relaxation: float | Literal["auto"] = "auto",
-    max_iter: int = 200,
+    options: IterationOptions | Mapping[str, Any] | None = None,
     solver: Literal["auto", "modal", "solve", "loop"] = "auto",
     coherence=None,
     update_means: bool = True,
@@ -214,13 +214,12 @@ def equivalent_linearization(
         over it, so it must cover the response band.
     outputs : sequence of str, optional
         Outputs of the final response (default all but absolute contact forces).
-    tol : float
-        Convergence tolerance on the relative coefficient change (seed 000 eq 26), -.
-    relaxation : float in (0, 1] or "auto"
-        Under-relaxation λ of eq 27. ``"auto"``: λ = 1, halved (down to 1/16) whenever the
-        change grows from one iteration to the next (oscillation).
-    max_iter : int
-        Maximum number of iterations.
+    options : IterationOptions or dict, optional
+        Convergence control (:class:`ridelab.options.IterationOptions`, or a dict of the
+        fields that change): ``tol``, the tolerance on the relative coefficient change (seed
+        000 eq 26, default 1e-4); ``relaxation``, the under-relaxation λ of eq 27 in (0, 1] or
+        ``"auto"`` (λ = 1, halved down to 1/16 whenever the change grows from one iteration to
+        the next); ``max_iter`` (default 200).
     solver : {"auto", "modal", "solve", "loop"}
         PEM solver.
     coherence : float or callable, optional
@@ -246,7 +245,8 @@ def equivalent_linearization(
     Raises
     ------
     ConvergenceError
-        Not converged in ``max_iter`` iterations, or the equivalent system became unstable.
+        Not converged in ``options.max_iter`` iterations, or the equivalent system became
+        unstable.
     ParameterError, UnknownOutputError, EquilibriumError
         Bad input, as for :func:`random_response`.
 
@@ -269,11 +269,7 @@ def equivalent_linearization(
     speed = road_speed(speed)
     f = V.frequency_grid("f", f)
     check_road(road)
-    V.real("tol", tol, "relative change", "positive")
-    auto = relaxation == "auto"
-    if not auto:
-        V.real("relaxation", relaxation, "or 'auto'", "unit_interval")
-    V.integer("max_iter", max_iter, 1)
+    opts = options_of(IterationOptions, options)
     V.choice("solver", solver, SOLVERS)
     if check is not None and not callable(check):
         raise ParameterTypeError(
@@ -287,9 +283,9 @@ def equivalent_linearization(
     sys0 = system.linear()
     excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
     covariance = PEMCovariance(excitations, f)
-    state = _iterate(problem, sys0, covariance, outputs, solver=solver, tol=tol,
-                     relaxation=relaxation, max_iter=max_iter, update_means=update_means,
-                     raise_on_failure=raise_on_failure, callback=callback)  # fmt: skip
+    state = _iterate(problem, sys0, covariance, outputs, solver=solver, options=opts,
+                     update_means=update_means, raise_on_failure=raise_on_failure,
+                     callback=callback)  # fmt: skip
     # the full response (PSDs) once, of the last iterate that was solved
     res = response_from_system(state.solved, road, speed=speed, f=f, outputs=outputs,
                                solver=solver, coherence=coherence,
@@ -306,7 +302,7 @@ def equivalent_linearization(
         converged=state.converged,
         iterations=len(state.history),
         epsilon=float(state.eps),
-        tol=float(tol),
+        tol=float(opts.tol),
         history=tuple(state.history),
         response=res,
         coefficients=dict(state.coeffs),
@@ -371,12 +367,14 @@ class _State:
     message: str = ""
 
 
-def _iterate(problem: _Problem, sys0: LinearSystem, covariance, outputs, *, solver, tol,
-             relaxation, max_iter, update_means, raise_on_failure, callback) -> _State:  # fmt: skip
+def _iterate(problem: _Problem, sys0: LinearSystem, covariance, outputs, *, solver,
+             options: IterationOptions, update_means, raise_on_failure,
+             callback) -> _State:  # fmt: skip
     """Seed 000's fixed-point iteration (eqs 26–27) from the tangent system ``sys0``."""
     model = problem.system.model
-    auto = relaxation == "auto"
-    lam = 1.0 if auto else float(relaxation)
+    tol, max_iter = options.tol, options.max_iter
+    auto = options.relaxation == "auto"
+    lam = 1.0 if auto else float(options.relaxation)
     state = _State(coeffs=dict(problem.start), mu_q=np.zeros(len(model.dof_names)),
                    sys=sys0, solved=sys0)  # fmt: skip
     eps_prev = np.inf
@@ -391,7 +389,7 @@ def _iterate(problem: _Problem, sys0: LinearSystem, covariance, outputs, *, solv
             if it == 1 or raise_on_failure:
                 raise ConvergenceError(
                     f"equivalent linearization of model {model.name!r} failed: "
-                    f"{state.message}; try relaxation=0.3"
+                    f"{state.message}; try options={{'relaxation': 0.3}}"
                 ) from exc
             break
         if not problem.nonlinear:
@@ -502,7 +500,8 @@ def _conclude(state: _State, model, speed: float, tol: float, raise_on_failure: 
     if not state.converged and raise_on_failure:
         raise ConvergenceError(
             f"equivalent linearization of model {model.name!r} at {speed:g} m/s: "
-            f"{state.message}; try relaxation=0.3, a larger max_iter, or check the road level "
+            f"{state.message}; try options={{'relaxation': 0.3}}, a larger max_iter, or check "
+            "the road level "
             "(raise_on_failure=False returns the last iterate)"
         )
 

@@ -7,9 +7,9 @@ result.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -19,6 +19,7 @@ from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
+from ridelab.options import LyapunovOptions, moved_keywords, options_of
 from ridelab.results.random import (
     RandomResponse,
     covariance_from_pseudo,
@@ -327,6 +328,7 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
     return res
 
 
+@moved_keywords(LyapunovOptions)
 def random_response(
     model: VehicleModel,
     road: SpectralRoad,
@@ -337,9 +339,7 @@ def random_response(
     method: Literal["pem", "lyapunov"] = "pem",
     solver: Literal["auto", "modal", "solve", "loop"] = "auto",
     coherence=None,
-    pade_order: int | None = None,
-    pade_sections: int | None = None,
-    n_cut: float | None = None,
+    options: LyapunovOptions | Mapping[str, Any] | None = None,
     coefficients: dict[str, Linearization] | None = None,
 ) -> RandomResponse:
     """Stationary random response of a vehicle on a spectral road (linearized about its static
@@ -363,20 +363,21 @@ def random_response(
     method : {"pem", "lyapunov"}
         ``"pem"``: pseudo-excitation method, exact for the road's PSD on the grid;
         ``"lyapunov"``: covariance of the vehicle + shaping filter + Padé delay system (ISO
-        8608 with w = 2 — approximated by a first-order filter with roll-off at ``n_cut`` and
-        no upper band limit — or an exact :func:`filtered_iso8608` road). Its PSDs are those of
-        the approximated system on ``f``; its RMS covers the whole frequency axis.
+        8608 with w = 2 — approximated by a first-order filter with roll-off at
+        ``options.n_cut`` and no upper band limit — or an exact :func:`filtered_iso8608` road).
+        Its PSDs are those of the approximated system on ``f``; its RMS covers the whole
+        frequency axis.
     solver : {"auto", "modal", "solve", "loop"}
         PEM linear solver (see :mod:`ridelab.spectral.pem`).
     coherence : float or callable, optional
         Coherence of left and right tracks (full cars); None = independent.
-    pade_order, pade_sections : int, optional
-        Each wheelbase delay is a cascade of ``pade_sections`` Padé ``[pade_order/pade_order]``
-        sections (``method="lyapunov"``); defaults 4 and enough sections to cover twice the
-        highest natural frequency.
-    n_cut : float, optional
-        Roll-off of the ISO shaping filter, cycles/m (``method="lyapunov"``; default the road's
-        ``n_min``).
+    options : LyapunovOptions or dict, optional
+        The rational approximations of ``method="lyapunov"``
+        (:class:`ridelab.options.LyapunovOptions`, or a dict of its fields): each wheelbase
+        delay is a cascade of ``pade_sections`` Padé ``[pade_order/pade_order]`` sections
+        (defaults 4 and enough sections to cover twice the highest natural frequency);
+        ``n_cut`` is the roll-off of the ISO shaping filter, cycles/m (default the road's
+        ``n_min``). Refused with ``method="pem"``, which approximates nothing.
     coefficients : dict of str to Linearization, optional
         Per-element coefficients overriding the tangent (equivalent linearization).
 
@@ -420,6 +421,10 @@ def random_response(
         hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
     V.choice("solver", solver, SOLVERS)
+    if options is not None and method != "lyapunov":
+        raise parameter_error("options", options, "applies to method='lyapunov' only (the "
+                              "Padé and shaping-filter approximations)")  # fmt: skip
+    opts = options_of(LyapunovOptions, options)
     check_road(road)
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
@@ -433,9 +438,9 @@ def random_response(
         method=method,
         solver=solver,
         coherence=coherence,
-        pade_order=pade_order,
-        pade_sections=pade_sections,
-        n_cut=n_cut,
+        pade_order=opts.pade_order,
+        pade_sections=opts.pade_sections,
+        n_cut=opts.n_cut,
     )
     if method == "pem":
         warn_grid_coverage(res, road, speed)

@@ -317,8 +317,7 @@ def _run(preset_name, *, gd_n0, n_f, speeds, alphas, tol, relaxation, callback, 
             speed=NONLINEAR_SPEED,
             f=f,
             outputs=OUTPUTS,
-            tol=tol,
-            relaxation=relaxation,
+            options={"tol": tol, "relaxation": relaxation},
             raise_on_failure=False,
         )
         say(f"equivalent linearization at alpha = {a:g}")
