@@ -269,10 +269,7 @@ class AFTSystem:
 def outputs_of(system, om, X, XD, F, R, RD) -> np.ndarray:
     """Outputs ``y = S s + y0`` of sampled states, rates, forces and road inputs."""
     n = system.n_dof
-    s = np.concatenate(
-        [X[:, :n] - system.equilibrium.q, X[:, n : 2 * n], XD[:, n : 2 * n],
-         F - system.static_force, R, RD],
-        axis=1,
-    )  # fmt: skip
+    s = system.signals(dq=X[:, :n] - system.equilibrium.q, qd=X[:, n : 2 * n],
+                       qdd=XD[:, n : 2 * n], df=F - system.static_force, r=R, rd=RD)  # fmt: skip
     return s @ om.S.T + om.y0
 
