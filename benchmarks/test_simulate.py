@@ -26,7 +26,7 @@ from numba import njit
 
 import ridelab as rl
 from _timing import interleaved
-from ridelab.timedomain.excitation import profile_road, sample_road
+from ridelab.integrators.excitation import profile_road, sample_road
 
 SPEED, DURATION, DT = 20.0, 20.0, 1e-3
 N_STEPS = int(round(DURATION / DT))
@@ -230,7 +230,7 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
     t_call, t_kernel, t_profile = t["call"], t["kernel"], t["profile"]
     t0 = time.perf_counter()
     ref = rl.simulate(model, PROFILE, speed=SPEED, duration=DURATION, dt=DT,
-                      method="scipy-RK45", rtol=1e-6, atol=1e-9)  # fmt: skip
+                      integrator=rl.ScipyIVP("RK45", rtol=1e-6, atol=1e-9))  # fmt: skip
     t_ivp = time.perf_counter() - t0
     sim = call()
     o = sim.outputs[0]
@@ -260,15 +260,15 @@ def test_simulate_call_vs_kernel_and_vs_solve_ivp(benchmark, case):
 
 
 def test_dopri5_vs_solve_ivp_rk45_equal_tolerance(benchmark):
-    kw = dict(speed=SPEED, duration=DURATION, dt=DT, rtol=1e-6, atol=1e-9)
+    kw = dict(speed=SPEED, duration=DURATION, dt=DT)
 
     def dopri():
-        return rl.simulate(HALF, PROFILE, method="dopri5", **kw)
+        return rl.simulate(HALF, PROFILE, integrator=rl.Dopri5(rtol=1e-6, atol=1e-9), **kw)
 
     benchmark.pedantic(dopri, rounds=3, iterations=1, warmup_rounds=1)
     t_dop = benchmark.stats.stats.min
     t0 = time.perf_counter()
-    ref = rl.simulate(HALF, PROFILE, method="scipy-RK45", **kw)
+    ref = rl.simulate(HALF, PROFILE, integrator=rl.ScipyIVP("RK45", rtol=1e-6, atol=1e-9), **kw)
     t_ivp = time.perf_counter() - t0
     benchmark.extra_info.update(
         {"t_dopri5_s": t_dop, "t_solve_ivp_rk45_s": t_ivp, "speedup_vs_rk45": t_ivp / t_dop,

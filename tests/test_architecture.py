@@ -3,6 +3,8 @@
 - ``model`` and ``road`` import no analysis (the model's compiled backend, ``kernels``, is
   reached lazily through ``AssembledSystem.kernel``);
 - ``kernels`` imports only ``model`` (and the shared ``errors``/``validation``);
+- ``integrators`` (the integrator strategies every time-domain analysis takes) imports only
+  the seam (``model``, ``road``, ``kernels``) and the neutral modules;
 - ``results`` imports no analysis (it may draw itself through ``plot`` and compute comfort
   metrics, lazily);
 - analyses (``spectral``, ``timedomain``, ``nonlinear``, ``comfort``) import no other
@@ -33,6 +35,7 @@ FORBIDDEN = {
     "road": ANALYSES | DESIGN | EDGES | {"model", "kernels", "results"},
     "kernels": ANALYSES | DESIGN | EDGES | {"road", "results"},
     "results": (ANALYSES - {"comfort"}) | DESIGN | (EDGES - {"plot"}),
+    "integrators": ANALYSES | DESIGN | EDGES | {"results"},  # strategies on the seam, below analyses
     **{a: (ANALYSES - {a, "comfort"}) | DESIGN | EDGES for a in ANALYSES},
     **{d: EDGES for d in DESIGN},
     **{n: ANALYSES | DESIGN | EDGES | {"model", "road", "kernels", "results"} for n in NEUTRAL},
@@ -85,7 +88,8 @@ def test_no_element_class_tests_or_code_thresholds_outside_the_registry():
 
 def test_every_layer_is_known():
     """A new top-level module or package must be given a place in the rule above."""
-    known = ANALYSES | DESIGN | EDGES | NEUTRAL | {"model", "road", "kernels", "results"}
+    known = ANALYSES | DESIGN | EDGES | NEUTRAL | {"model", "road", "kernels", "results",
+                                                    "integrators"}
     found = {p.stem for p in SRC.glob("*.py") if p.stem != "__init__"}
     found |= {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
     assert found <= known, f"layers without a rule: {sorted(found - known)}"

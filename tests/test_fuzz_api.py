@@ -99,8 +99,9 @@ def test_random_response(f, speed, outs, method):
 
 @FUZZ
 @given(speed=numbers, duration=numbers, dt=numbers, outs=outputs,
-       method=st.sampled_from(["rk4", "dopri5", "newmark", "scipy-RK45", "euler"]))  # fmt: skip
-def test_simulate(speed, duration, dt, outs, method):
+       integrator=st.sampled_from([rl.RK4(), rl.Dopri5(), rl.Newmark(), rl.ScipyIVP("RK45"),
+                                   "euler"]))  # fmt: skip
+def test_simulate(speed, duration, dt, outs, integrator):
     # bound the work: only short runs are integrated (the cost guard is monte_carlo's)
     if isinstance(duration, int | float) and not isinstance(duration, bool):
         if duration > 2.0:
@@ -109,8 +110,8 @@ def test_simulate(speed, duration, dt, outs, method):
         dt = 1e-4
     _check(
         lambda: rl.simulate(QC, BUMP, speed=speed, duration=duration, dt=dt, outputs=outs,
-                            method=method),
-        "speed", "duration", "dt", "output", "method",
+                            integrator=integrator),
+        "speed", "duration", "dt", "output", "integrator",
     )  # fmt: skip
 
 

@@ -7,8 +7,9 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import ParameterError
-from ridelab.studies.common import faded, rms_with_interval, run_with_settings
+from ridelab.studies.common import faded, run_with_settings
 from ridelab.studies.seed004 import run_seed004
+from ridelab.timedomain.statistics import rms_interval
 
 
 def test_unknown_setting_is_named():
@@ -35,9 +36,9 @@ def test_run_with_settings_records_warnings():
 
 
 def test_rms_interval_holds_the_rms():
-    rms, (lo, hi) = rms_with_interval([1.0, 1.1, 0.9, 1.05])
+    rms, (lo, hi) = rms_interval(np.square([1.0, 1.1, 0.9, 1.05]))
     assert lo < rms < hi and rms == pytest.approx(np.sqrt(np.mean(np.square([1, 1.1, 0.9, 1.05]))))
-    assert rms_with_interval([2.0])[1][1] == np.inf
+    assert rms_interval([4.0])[1][1] == np.inf
 
 
 def test_faded_profile_starts_flat():

@@ -19,7 +19,8 @@ def test_rk4_converges_at_order_four():
     car = rl.preset("elantra-quarter-car-nl-spring")
     road = rl.road.harmonic(0.01, frequency=3.0)
     ref = rl.simulate(
-        car, road, speed=20.0, duration=1.0, dt=2.5e-4, method="dopri5", rtol=1e-13, atol=1e-15
+        car, road, speed=20.0, duration=1.0, dt=2.5e-4,
+        integrator=rl.Dopri5(rtol=1e-13, atol=1e-15),
     )
     errs = []
     dts = (4e-3, 2e-3, 1e-3)
@@ -34,10 +35,10 @@ def test_rk4_converges_at_order_four():
 def test_dopri5_converges_with_tolerance():
     car = rl.preset("elantra-quarter-car-nl-spring")
     road = rl.road.harmonic(0.01, frequency=3.0)
-    kw = dict(speed=20.0, duration=1.0, dt=0.02, method="dopri5")  # coarse road/output grid
-    ref = rl.simulate(car, road, rtol=1e-13, atol=1e-15, **kw)
-    e1 = rl.simulate(car, road, rtol=1e-5, atol=1e-8, **kw)
-    e2 = rl.simulate(car, road, rtol=1e-9, atol=1e-12, **kw)
+    kw = dict(speed=20.0, duration=1.0, dt=0.02)  # coarse road/output grid
+    ref = rl.simulate(car, road, integrator=rl.Dopri5(rtol=1e-13, atol=1e-15), **kw)
+    e1 = rl.simulate(car, road, integrator=rl.Dopri5(rtol=1e-5, atol=1e-8), **kw)
+    e2 = rl.simulate(car, road, integrator=rl.Dopri5(rtol=1e-9, atol=1e-12), **kw)
     d1 = np.max(np.abs(e1.states - ref.states))
     d2 = np.max(np.abs(e2.states - ref.states))
     assert d2 < d1 / 20
@@ -52,8 +53,9 @@ def bouc_wen_runs():
     kw = dict(speed=20.0, duration=3.0, dt=1e-3)
     return {
         "rk4": rl.simulate(car, prof, **kw),
-        "dopri5": rl.simulate(car, prof, method="dopri5", **kw),
-        "scipy-RK45": rl.simulate(car, prof, method="scipy-RK45", rtol=1e-8, atol=1e-10, **kw),
+        "dopri5": rl.simulate(car, prof, integrator=rl.Dopri5(), **kw),
+        "scipy-RK45": rl.simulate(car, prof, integrator=rl.ScipyIVP("RK45", rtol=1e-8, atol=1e-10),
+                                  **kw),
     }
 
 
@@ -81,8 +83,8 @@ def test_agreement_full_20_s_run():
     prof = rl.road.synthesize(rl.road.iso8608("C"), length=500.0, dx=0.05, seed=1)
     kw = dict(speed=20.0, duration=20.0, dt=1e-3)
     a = rl.simulate(car, prof, **kw)
-    b = rl.simulate(car, prof, method="dopri5", **kw)
-    c = rl.simulate(car, prof, method="scipy-RK45", rtol=1e-8, atol=1e-10, **kw)
+    b = rl.simulate(car, prof, integrator=rl.Dopri5(), **kw)
+    c = rl.simulate(car, prof, integrator=rl.ScipyIVP("RK45", rtol=1e-8, atol=1e-10), **kw)
     for o in ("body_acc_front", "body_acc_rear"):
         r = _rms(b.outputs[o][5000:])
         assert abs(_rms(a.outputs[o][5000:]) / r - 1) < 1e-4
@@ -117,7 +119,8 @@ def test_undamped_linear_model_conserves_energy_to_fourth_order(make_quarter_car
     assert 2**4 < drifts[0] / drifts[1] < 2**5.5
     # dopri5 at tight tolerance conserves it to its tolerance
     sim = rl.simulate(
-        car, bump, speed=10.0, duration=5.0, dt=1e-3, method="dopri5", rtol=1e-11, atol=1e-13
+        car, bump, speed=10.0, duration=5.0, dt=1e-3,
+        integrator=rl.Dopri5(rtol=1e-11, atol=1e-13),
     )
     e = _energy(sim, car)[sim.t >= 0.2]
     assert np.max(np.abs(e - e[0])) / e[0] < 1e-8
@@ -165,16 +168,18 @@ def test_newmark_average_acceleration_is_second_order_and_conserves_energy(make_
     car = rl.preset("elantra-quarter-car-nl-spring")
     road = rl.road.harmonic(0.01, frequency=3.0)
     ref = rl.simulate(
-        car, road, speed=20.0, duration=1.0, dt=2.5e-4, method="dopri5", rtol=1e-13, atol=1e-15
+        car, road, speed=20.0, duration=1.0, dt=2.5e-4,
+        integrator=rl.Dopri5(rtol=1e-13, atol=1e-15),
     )
     errs = []
     for dt in (2e-3, 1e-3):
-        sim = rl.simulate(car, road, speed=20.0, duration=1.0, dt=dt, method="newmark")
+        sim = rl.simulate(car, road, speed=20.0, duration=1.0, dt=dt, integrator=rl.Newmark())
         errs.append(np.max(np.abs(sim.states - ref.states[:: int(round(dt / 2.5e-4))])))
     assert 3.6 < errs[0] / errs[1] < 4.4
     lin = make_quarter_car(cs=0.0, ct=0.0, gravity=0.0)
     bump = rl.road.bump(0.02, start=0.05, duration=0.1)
-    sim = rl.simulate(lin, bump, speed=10.0, duration=5.0, dt=2e-3, method="newmark", rtol=1e-12)
+    sim = rl.simulate(lin, bump, speed=10.0, duration=5.0, dt=2e-3,
+                      integrator=rl.Newmark(tol=1e-12))
     e = _energy(sim, lin)[sim.t >= 0.2]
     assert np.max(np.abs(e - e[0])) / e[0] < 1e-9
 
@@ -190,7 +195,7 @@ def test_step_on_a_node_gives_a_finite_damper_impulse(make_quarter_car):
     # impulse c·H on the wheel mass: Δv ≈ 300·0.01/35 m/s, plus the spring part
     assert dv < 3 * 300.0 * 0.01 / 35.0 + 0.05
     # the jump is smeared over one node interval either way: the methods differ by O(dt)
-    ref = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3, method="dopri5")
+    ref = rl.simulate(car, step, speed=10.0, duration=0.3, dt=1e-3, integrator=rl.Dopri5())
     assert np.max(np.abs(sim.states[:, i] - ref.states[:, i])) < 0.1
 
 

@@ -12,6 +12,7 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import ParameterError, ParameterTypeError
+from ridelab.integrators import by_name
 
 
 def test_simulate_is_a_plain_function_and_the_package_is_timedomain():
@@ -25,17 +26,40 @@ def test_simulate_is_a_plain_function_and_the_package_is_timedomain():
     assert rl.RK4 is td.RK4 and rl.Dopri5 is td.Dopri5
 
 
-def test_method_strings_and_integrator_objects_agree():
+def test_integrator_names_and_objects_agree():
     car = rl.preset("elantra-quarter-car")
     b = rl.road.bump(0.01, start=0.0, duration=0.1)
     kw = dict(speed=10.0, duration=0.2, dt=1e-3)
-    a = rl.simulate(car, b, method="rk4", **kw)
+    a = rl.simulate(car, b, **kw)
     c = rl.simulate(car, b, integrator=rl.RK4(1e-3), **kw)
     np.testing.assert_array_equal(a.states, c.states)
-    d = rl.simulate(car, b, method="dopri5", rtol=1e-9, atol=1e-12, **kw)
+    d = rl.simulate(car, b, integrator=by_name("dopri5", rtol=1e-9, atol=1e-12), **kw)
     e = rl.simulate(car, b, integrator=rl.Dopri5(rtol=1e-9, atol=1e-12), **kw)
     np.testing.assert_array_equal(d.states, e.states)
     assert e.method == "dopri5" and a.method == "rk4"
+    assert by_name("scipy-Radau") == rl.ScipyIVP("Radau") and by_name("newmark") == rl.Newmark()
+
+
+@pytest.mark.parametrize(("kw", "replacement"), [
+    ({"method": "dopri5", "rtol": 1e-9, "atol": 1e-12},
+     r"integrator=rl\.Dopri5\(rtol=1e-09, atol=1e-12\)"),
+    ({"method": "rk4"}, r"integrator=rl\.RK4\(\)"),
+    ({"method": "newmark", "rtol": 1e-12}, r"integrator=rl\.Newmark\(tol=1e-12\)"),
+    ({"method": "scipy-Radau"}, r"integrator=rl\.ScipyIVP\('Radau'\)"),
+    ({"rtol": 1e-6}, r"integrator=rl\.Dopri5\(rtol=1e-06\)"),
+    ({"max_steps": 10}, r"integrator=rl\.Dopri5\(max_steps=10\)"),
+])  # fmt: skip
+def test_removed_keywords_name_their_replacement(kw, replacement):
+    car = rl.preset("elantra-quarter-car")
+    b = rl.road.bump(0.01, start=0.0, duration=0.1)
+    with pytest.raises(ParameterTypeError, match="was removed: pass " + replacement):
+        rl.simulate(car, b, speed=10.0, duration=0.2, dt=1e-3, **kw)
+    with pytest.raises(ParameterTypeError, match="was removed: pass " + replacement):
+        rl.monte_carlo(car, rl.road.iso8608("C"), speed=10.0, n=2, duration=1.0, dt=1e-3, **kw)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'nope'"):
+        rl.simulate(car, b, speed=10.0, duration=0.2, dt=1e-3, nope=1)
+    with pytest.raises(ParameterTypeError, match=r"by_name\('dopri5'\)"):
+        rl.simulate(car, b, speed=10.0, duration=0.2, dt=1e-3, integrator="dopri5")
 
 
 def test_rk4_step_finer_than_the_output_grid():

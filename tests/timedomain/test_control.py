@@ -141,9 +141,9 @@ def test_pid_integral_state_and_saturation(profile):
     integ = np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1])) * 1e-3])
     np.testing.assert_allclose(sim.states[:, col], integ, atol=1e-6)
     # the same closed loop by the independent solve_ivp path (python force laws) and dopri5
-    kw = dict(speed=20.0, duration=1.0, dt=1e-3, rtol=1e-10, atol=1e-12)
-    ref = rl.simulate(car, profile, method="scipy-RK45", **kw)
-    dop = rl.simulate(car, profile, method="dopri5", **kw)
+    kw = dict(speed=20.0, duration=1.0, dt=1e-3)
+    ref = rl.simulate(car, profile, integrator=rl.ScipyIVP("RK45", rtol=1e-10, atol=1e-12), **kw)
+    dop = rl.simulate(car, profile, integrator=rl.Dopri5(rtol=1e-10, atol=1e-12), **kw)
     np.testing.assert_allclose(dop.states, ref.states, atol=1e-7)
     # RK4 is only first-order accurate across the saturation kinks, still close
     np.testing.assert_allclose(sim.states[:1001, :4], ref.states[:, :4], atol=2e-4)
@@ -162,7 +162,7 @@ def test_semi_active_mr_damper(profile):
     acceleration drops; the compiled closed loop equals RK4 on the python force laws. (The
     Spencer model is stiff — dt = 50 µs — and the on–off law chatters, which stalls adaptive
     integrators.)"""
-    from ridelab.timedomain.excitation import sample_road
+    from ridelab.integrators.excitation import sample_road
 
     b, w = at("body"), at("wheel")
     kw = dict(speed=20.0, duration=1.5, dt=5e-5)

@@ -7,6 +7,7 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import DivergenceError, ParameterError, ParameterTypeError
+from ridelab.integrators import by_name
 from ridelab.model import (
     PointMass,
     PolynomialDamper,
@@ -51,9 +52,9 @@ def test_dt_too_large_for_the_highest_frequency(car, bump):
     with pytest.raises(ParameterError, match=r"dt = 0\.04.*Hz.*use dt <="):
         rl.simulate(car, bump, speed=20.0, duration=1.0, dt=0.04)
     # the adaptive method only needs the grid to sample the fastest mode
-    rl.simulate(car, bump, speed=20.0, duration=1.0, dt=0.02, method="dopri5")
+    rl.simulate(car, bump, speed=20.0, duration=1.0, dt=0.02, integrator=rl.Dopri5())
     with pytest.raises(ParameterError, match="sample"):
-        rl.simulate(car, bump, speed=20.0, duration=1.0, dt=0.05, method="dopri5")
+        rl.simulate(car, bump, speed=20.0, duration=1.0, dt=0.05, integrator=rl.Dopri5())
 
 
 def test_profile_shorter_than_the_run(car):
@@ -71,8 +72,10 @@ def test_time_history_shorter_than_the_run(car):
 
 
 def test_unknown_method_output_and_excitation(car, bump):
-    with pytest.raises(ParameterError, match="method"):
-        rl.simulate(car, bump, speed=20.0, duration=1.0, dt=1e-3, method="euler")
+    with pytest.raises(ParameterTypeError, match="integrator = 'euler'"):
+        rl.simulate(car, bump, speed=20.0, duration=1.0, dt=1e-3, integrator="euler")
+    with pytest.raises(ParameterError, match="method = 'euler'"):
+        by_name("euler")
     with pytest.raises(KeyError, match="available"):
         rl.simulate(car, bump, speed=20.0, duration=1.0, dt=1e-3, outputs=["nope"])
     with pytest.raises(ParameterTypeError, match="road input"):
@@ -103,9 +106,9 @@ def test_negative_damping_diverges_with_time_and_state():
         lambda **kw: PolynomialDamper(name="damper", c1=-3000.0, **kw),
     )
     b = rl.road.bump(0.01, start=0.0, duration=0.1)
-    for method in ("rk4", "dopri5", "scipy-RK45"):
+    for integrator in (rl.RK4(), rl.Dopri5(), rl.ScipyIVP("RK45")):
         with pytest.raises(DivergenceError, match=r"at t = .* s.*state: body\.z") as info:
-            rl.simulate(car, b, speed=10.0, duration=30.0, dt=1e-3, method=method)
+            rl.simulate(car, b, speed=10.0, duration=30.0, dt=1e-3, integrator=integrator)
         assert 0 < info.value.t < 30.0
         assert "body.z" in info.value.state
 
@@ -123,5 +126,5 @@ def test_softening_spring_escape_is_reported_not_nan():
 def test_stiff_mr_damper_with_rk4_suggests_dopri5():
     car = rl.preset("mr-half-vehicle")
     b = rl.road.bump(0.11, start=0.5, duration=0.25)
-    with pytest.raises(DivergenceError, match="dopri5"):
+    with pytest.raises(DivergenceError, match=r"rl\.Dopri5\(\)"):
         rl.simulate(car, b, speed=20.0, duration=1.0, dt=1e-3)

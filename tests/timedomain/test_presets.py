@@ -17,10 +17,10 @@ def test_preset_compiled_vs_solve_ivp(name):
     car = rl.preset(name)
     kw = dict(speed=10.0, duration=0.6, dt=5e-4)
     # the Spencer MR damper's internal dynamics are stiff: adaptive methods only
-    fast = "dopri5" if name == "mr-half-vehicle" else "rk4"
-    ref_method = "scipy-Radau" if name == "mr-half-vehicle" else "scipy-RK45"
-    a = rl.simulate(car, BUMP, method=fast, **kw)
-    b = rl.simulate(car, BUMP, method=ref_method, rtol=1e-9, atol=1e-11, **kw)
+    fast = rl.Dopri5() if name == "mr-half-vehicle" else rl.RK4()
+    ref = rl.ScipyIVP("Radau" if name == "mr-half-vehicle" else "RK45", rtol=1e-9, atol=1e-11)
+    a = rl.simulate(car, BUMP, integrator=fast, **kw)
+    b = rl.simulate(car, BUMP, integrator=ref, **kw)
     for o in a.outputs:
         x, y = a.outputs[o], b.outputs[o]
         scale = max(np.max(np.abs(y)), 1e-9)

@@ -86,10 +86,11 @@ def bouc_wen_runs():
     prof = rl.road.synthesize(rl.road.iso8608("C"), length=200.0, dx=0.05, seed=7)
     kw = dict(speed=20.0, duration=2.0, dt=1e-3)
     return {
-        "dopri5": rl.simulate(car, prof, method="dopri5", rtol=1e-10, atol=1e-12, **kw),
+        "dopri5": rl.simulate(car, prof, integrator=rl.Dopri5(rtol=1e-10, atol=1e-12), **kw),
         "rk4": rl.simulate(car, prof, **kw),
-        "newmark": rl.simulate(car, prof, method="newmark", **kw),
-        "scipy-RK45": rl.simulate(car, prof, method="scipy-RK45", rtol=1e-8, atol=1e-10, **kw),
+        "newmark": rl.simulate(car, prof, integrator=rl.Newmark(), **kw),
+        "scipy-RK45": rl.simulate(car, prof, integrator=rl.ScipyIVP("RK45", rtol=1e-8, atol=1e-10),
+                                  **kw),
     }
 
 
@@ -111,7 +112,8 @@ def test_rk4_order_of_convergence():
     car = rl.preset("elantra-quarter-car-nl-spring")
     road_ = rl.road.harmonic(0.01, frequency=3.0)
     kw = dict(speed=20.0, duration=1.0)
-    ref = rl.simulate(car, road_, dt=2.5e-4, method="dopri5", rtol=1e-13, atol=1e-15, **kw)
+    ref = rl.simulate(car, road_, dt=2.5e-4, integrator=rl.Dopri5(rtol=1e-13, atol=1e-15),
+                      **kw)
     errs = []
     for dt in (4e-3, 2e-3, 1e-3):
         sim = rl.simulate(car, road_, dt=dt, **kw)

@@ -46,7 +46,7 @@ def test_static_load_readings():
 def test_sdof_impulse_newmark_matches_dopri5():
     ground = rl.road.step(0.0, time=1.0)
     kw = dict(speed=1.0, duration=50.0, dt=0.01, initial_state={"primary.z_dot": 2.0})
-    a = rl.simulate(hnes_sdof(), ground, method="newmark", **kw)
-    b = rl.simulate(hnes_sdof(), ground, method="dopri5", **kw)
+    a = rl.simulate(hnes_sdof(), ground, integrator=rl.Newmark(), **kw)
+    b = rl.simulate(hnes_sdof(), ground, integrator=rl.Dopri5(), **kw)
     assert np.max(np.abs(a["x1"])) == pytest.approx(np.max(np.abs(b["x1"])), rel=1e-3)
     assert a.state("primary.z_dot")[0] == 2.0

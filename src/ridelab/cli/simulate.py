@@ -9,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli, progress_reporter
+from ridelab.cli._common import guarded, model_from_cli
 from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
@@ -46,6 +46,12 @@ def run_simulation(
 ) -> dict:
     """Run one simulation (or an ensemble when ``n > 1``) and write its files into ``out``.
 
+    ``method`` names the integrator (:func:`ridelab.integrators.by_name`: ``"rk4"``,
+    ``"dopri5"``, ``"newmark"``, ``"scipy-<method>"``), with its default settings; the ensemble
+    integrates the realizations with it too. ``progress`` is the one protocol of
+    :mod:`ridelab.progress` (None/False, True: a bar or plain lines, a callable of
+    :class:`~ridelab.progress.ProgressEvent`).
+
     Files: ``timeseries.csv`` (t [s] and every output with its unit), ``time_histories.png``,
     ``summary.json``; for ensembles ``ensemble_rms.csv``, ``ensemble_psd.csv`` and
     ``ensemble_psd.png``. Returns the summary dict.
@@ -53,8 +59,12 @@ def run_simulation(
     import numpy as np
 
     import ridelab as rl
+    from ridelab.integrators import by_name
     from ridelab.io.export import ensemble_tables, save_csv, save_figure
     from ridelab.model.assembly import wheel_offsets
+    from ridelab.progress import reporter
+
+    integrator = by_name(method)
 
     out.mkdir(parents=True, exist_ok=True)
     summary: dict = {
@@ -83,6 +93,7 @@ def run_simulation(
             seed=seed,
             outputs=outputs,
             discard=discard,
+            integrator=integrator,
             progress=progress,
         )
         summary.update(
@@ -115,13 +126,11 @@ def run_simulation(
             exc = rl.road.synthesize(road, length=length, dx=dx, seed=seed)
             summary["excitation"] = f"ISO 8608 class {road_class} profile, seed {seed}"
             summary["seed"] = seed
-        if progress is not None:
-            progress(0, 1)
-        sim = rl.simulate(
-            model, exc, speed=speed, duration=duration, dt=dt, method=method, outputs=outputs
-        )
-        if progress is not None:
-            progress(1, 1)
+        with reporter(progress, "simulate", total=1, unit="simulations") as report:
+            report(0, label=model.name)
+            sim = rl.simulate(model, exc, speed=speed, duration=duration, dt=dt,
+                              integrator=integrator, outputs=outputs)  # fmt: skip
+            report(1, label=model.name)
         if discard is None:
             discard = 0.0 if bump is not None else min(2.0, 0.25 * duration)
         summary["discard_s"] = discard
@@ -195,10 +204,7 @@ def simulate_cmd(
         n=n,
         outputs=_signals(signal),
     )
-    what = "realizations" if n > 1 else "simulations"
-    with progress_reporter(what, enabled=not as_json) as report:
-        progress = None if report is None else (lambda done, total: report(model.name, done, total))
-        summary = run_simulation(model, out, progress=progress, **kw)
+    summary = run_simulation(model, out, progress=not as_json, **kw)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:

@@ -109,6 +109,7 @@ def _monte_carlo(sc, model, speed, out: Path) -> dict:
 
 def _bump(sc, model, speed, out: Path) -> dict:
     import ridelab as rl
+    from ridelab.integrators import by_name
 
     spec, bump = sc.simulate, sc.simulate.bump
     sim = rl.simulate(
@@ -117,7 +118,7 @@ def _bump(sc, model, speed, out: Path) -> dict:
         speed=speed,
         duration=spec.duration,
         dt=spec.dt,
-        method=bump.method,
+        integrator=by_name(bump.method),
         outputs=spec.outputs,
     )
     names = [k for k in sim.outputs if not k.startswith("tyre_force")] or list(sim.outputs)

@@ -208,7 +208,7 @@ class LinearizationSpec(FrequencyGrid, IterationOptions):
     outputs: Outputs = None
 
 
-#: the integrators ``ridelab.simulate(method=...)`` documents
+#: the integrator names (``ridelab.integrators.METHODS``; ``by_name`` maps them to the objects)
 Integrator = Literal[
     "rk4",
     "dopri5",

@@ -17,6 +17,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import DivergenceError, IntegrationError, ParameterError
+from ridelab.integrators import RK4
 from ridelab.kernels import STATUS
 from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear.classify import classify
@@ -29,10 +30,6 @@ from ridelab.nonlinear.forcing import (
 )
 from ridelab.nonlinear.lyapunov import lle_estimate
 from ridelab.results.periodic import PeriodicResult
-
-#: largest ``h·|λ|max`` accepted for the fixed-step RK4 (its stability limit is 2.83 on the
-#: imaginary axis, 2.79 on the real one)
-RK4_STABILITY = 2.5
 
 __all__ = ["periodic_response", "PeriodicOptions", "options_from", "prepare", "steady_state",
            "Problem", "SteadyState"]  # fmt: skip
@@ -180,12 +177,12 @@ def check_steps(system: AssembledSystem, frequency_hz: float, steps: int) -> Non
     mode (``h·|λ|max <= 2.5``)."""
     lam = system.highest_rate()
     h = 1.0 / (frequency_hz * steps)
-    if lam > 0 and h * lam > RK4_STABILITY:
-        need = int(np.ceil(lam / (RK4_STABILITY * frequency_hz)))
+    if h > RK4.max_stable_step(lam):
+        need = int(np.ceil(lam / (RK4.STABILITY * frequency_hz)))
         raise ParameterError(
             f"steps_per_period = {steps!r}: too few at f = {frequency_hz:g} Hz for model "
             f"{system.model.name!r} — its fastest linearized mode has |λ| = {lam:.4g} 1/s and "
-            f"RK4 is unstable above h·|λ| = {RK4_STABILITY}; use steps_per_period >= {need} "
+            f"RK4 is unstable above h·|λ| = {RK4.STABILITY}; use steps_per_period >= {need} "
             f"(about {int(np.ceil(8 * need))} for accuracy)"
         )
 

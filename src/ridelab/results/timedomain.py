@@ -245,6 +245,8 @@ class MonteCarloResult(Result):
         Confidence interval of the RMS at level :attr:`confidence`.
     rms_samples : mapping of str to ndarray, shape (n,)
         RMS of each realization.
+    mean_samples : mapping of str to ndarray, shape (n,)
+        Time mean of each realization (kept record), output unit.
     weighted_rms : mapping of str to float
         ISO 2631-1 Wk-weighted RMS of acceleration outputs (m/s², ensemble RMS).
     f : ndarray, shape (n_f,)
@@ -291,12 +293,13 @@ class MonteCarloResult(Result):
     failed: int = 0
     model_name: str = ""
     band_hz: tuple[float, float] | None = None
+    mean_samples: Mapping[str, np.ndarray] = field(default_factory=dict)
     analysis: ClassVar[str] = "monte_carlo"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "outputs", tuple(self.outputs))
         object.__setattr__(self, "f", frozen_array(self.f))
-        for name in ("rms_samples", "psd", "psd_ci"):
+        for name in ("rms_samples", "mean_samples", "psd", "psd_ci"):
             object.__setattr__(self, name, frozen_map(getattr(self, name)))
         for name in ("mean", "std", "rms", "rms_ci", "weighted_rms", "units"):
             object.__setattr__(self, name, MappingProxyType(dict(getattr(self, name))))

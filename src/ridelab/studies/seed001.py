@@ -29,7 +29,8 @@ from ridelab.model.presets import BOUNCE_PITCH_PID, preset
 from ridelab.road import synthesize, two_slope
 from ridelab.spectral import equivalent_linearization, random_response
 from ridelab.studies.common import faded, run_with_settings
-from ridelab.timedomain import simulate
+from ridelab.timedomain import Dopri5, monte_carlo, simulate
+from ridelab.timedomain.statistics import mean_interval, rms_interval
 
 if TYPE_CHECKING:
     from ridelab.results import EquivalentLinearization
@@ -85,55 +86,41 @@ class Ensemble:
         return len(next(iter(self.means.values())))
 
     def stats(self, name: str, confidence: float = 0.99) -> dict:
-        """Mean, std, RMS and the intervals of the mean and RMS (Student, over realizations)."""
-        from scipy.stats import t as student
-
+        """Mean, std, RMS and the intervals of the mean and RMS (Student, over realizations:
+        :func:`ridelab.timedomain.statistics.mean_interval`, ``rms_interval``)."""
         m, ms = self.means[name], self.ms[name]
-        n = len(m)
-        tq = float(student.ppf(0.5 + confidence / 2, n - 1)) if n > 1 else np.inf
-        mean, msq = float(m.mean()), float(ms.mean())
-        hm = tq * float(np.std(m, ddof=1)) / np.sqrt(n) if n > 1 else np.inf
-        hs = tq * float(np.std(ms, ddof=1)) / np.sqrt(n) if n > 1 else np.inf
-        std = float(np.sqrt(max(msq - float(np.mean(m**2)), 0.0)))
-        return {
-            "mean": mean,
-            "mean_ci": (mean - hm, mean + hm),
-            "std": std,
-            "rms": float(np.sqrt(msq)),
-            "rms_ci": (float(np.sqrt(max(msq - hs, 0.0))), float(np.sqrt(msq + hs))),
-        }
+        mean, hm = mean_interval(m, confidence)
+        rms, rms_ci = rms_interval(ms, confidence)
+        std = float(np.sqrt(max(float(ms.mean()) - float(np.mean(m**2)), 0.0)))
+        mean = float(mean)
+        return {"mean": mean, "mean_ci": (mean - hm, mean + hm), "std": std, "rms": rms,
+                "rms_ci": rms_ci}  # fmt: skip
 
 
-def ensemble(model, road, settings: dict, *, outputs=OUTPUTS, method: str = "rk4",
+def ensemble(model, road, settings: dict, *, outputs=OUTPUTS, integrator=None,
              limit: int | None = None) -> Ensemble:  # fmt: skip
-    """Simulate ``model`` on ``n`` seeded, faded-in realizations of ``road``."""
-    from scipy.signal import welch
+    """:func:`ridelab.monte_carlo` of ``model`` on ``n`` (or the first ``limit``) seeded
+    realizations of ``road``, each synthesized ``v·T + 20`` m long and faded in over its first
+    ``v`` metres (one second), Welch segments of 8192 samples; the first realization's
+    histories simulated again for the figures."""
+    v, T, dt = settings["speed"], settings["duration"], settings["dt"]
+    n = settings["n"] if limit is None else min(limit, settings["n"])
 
-    v, T = settings["speed"], settings["duration"]
-    seeds = np.random.SeedSequence(settings["seed"]).spawn(settings["n"])[:limit]
-    means: dict[str, list[float]] = {o: [] for o in outputs}
-    ms: dict[str, list[float]] = {o: [] for o in outputs}
-    psd: dict[str, list[np.ndarray]] = {o: [] for o in PSD_OUTPUTS if o in outputs}
-    first: dict[str, np.ndarray] = {}
-    t: np.ndarray | None = None
-    f: np.ndarray | None = None
-    for i, s in enumerate(seeds):
-        prof = faded(synthesize(road, length=v * T + 20.0, dx=min(0.05, v * 2e-3), seed=s), v)
-        sim = simulate(model, prof, speed=v, duration=T, dt=settings["dt"], method=method,
-                       outputs=list(outputs))  # fmt: skip
-        keep = sim.t >= settings["discard"]
-        for o in outputs:
-            y = sim[o][keep]
-            means[o].append(float(np.mean(y)))
-            ms[o].append(float(np.mean(y**2)))
-            if o in psd:
-                f, g = welch(y, fs=1.0 / settings["dt"], nperseg=min(len(y), 8192))
-                psd[o].append(g)
-        if i == 0:
-            t, first = sim.t, {o: sim[o].copy() for o in sim.outputs}
-    return Ensemble({o: np.array(v_) for o, v_ in means.items()},
-                    {o: np.array(v_) for o, v_ in ms.items()}, f,
-                    {o: np.mean(v_, axis=0) for o, v_ in psd.items()}, t, first)  # fmt: skip
+    def profile(seed):
+        return synthesize(road, length=v * T + 20.0, dx=min(0.05, v * 2e-3), seed=seed)
+
+    n_keep = int(round(T / dt)) + 1 - int(np.ceil(settings["discard"] / dt - 1e-9))
+    psd = [o for o in PSD_OUTPUTS if o in outputs]
+    mc = monte_carlo(model, road, speed=v, n=n, duration=T, dt=dt, seed=settings["seed"],
+                     outputs=list(outputs), psd_outputs=psd, discard=settings["discard"],
+                     segment=min(n_keep, 8192) * dt, profiles=profile, fade=v,
+                     integrator=integrator)  # fmt: skip
+    first_seed = np.random.SeedSequence(settings["seed"]).spawn(n)[0]
+    sim = simulate(model, faded(profile(first_seed), v), speed=v, duration=T, dt=dt,
+                   integrator=integrator, outputs=list(outputs))  # fmt: skip
+    return Ensemble(dict(mc.mean_samples), {o: mc.rms_samples[o] ** 2 for o in outputs},
+                    mc.f if psd else None, dict(mc.psd), sim.t,
+                    {o: sim[o].copy() for o in sim.outputs})  # fmt: skip
 
 
 def frequency_grid(settings: dict, f_max: float | None = None) -> np.ndarray:
@@ -271,9 +258,10 @@ def second_method_checks(study: Seed001Study) -> tuple:
         ))  # fmt: skip
     road = two_slope(study.settings["road_class"])
     s = dict(study.settings)
-    p = ensemble(_model("linear"), road, s, outputs=("body_disp_cg",), method="dopri5", limit=2)
+    p = ensemble(_model("linear"), road, s, outputs=("body_disp_cg",), integrator=Dopri5(),
+                 limit=2)  # fmt: skip
     a = ensemble(preset("bounce-pitch-half-car", active=True), road, s, outputs=("body_disp_cg",),
-                 method="dopri5", limit=2)  # fmt: skip
+                 integrator=Dopri5(), limit=2)  # fmt: skip
     red2 = 100 * (1 - np.sqrt(a.ms["body_disp_cg"].mean() / p.ms["body_disp_cg"].mean()))
     pe, ae = study.mc["linear"], study.mc["active"]
     red1 = 100 * (1 - np.sqrt(ae.ms["body_disp_cg"][:2].mean() / pe.ms["body_disp_cg"][:2].mean()))

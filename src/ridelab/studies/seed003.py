@@ -41,8 +41,9 @@ from ridelab.model.ports import at, road
 from ridelab.model.presets import preset
 from ridelab.model.vehicle import Output, RoadInput
 from ridelab.road import bump, iso8608, step, synthesize
-from ridelab.studies.common import faded, peak, rms, rms_with_interval, run_with_settings
-from ridelab.timedomain import simulate
+from ridelab.studies.common import faded, peak, rms, run_with_settings
+from ridelab.timedomain import RK4, Dopri5, Newmark, simulate
+from ridelab.timedomain.statistics import rms_interval
 
 __all__ = ["PAPER", "SETTINGS", "Seed003Study", "hnes_sdof", "run_seed003", "write_seed003"]
 
@@ -127,8 +128,9 @@ VEHICLES = {
 }
 
 
-def _method(name: str) -> str:
-    return "dopri5" if name.startswith("mr") else "rk4"
+def _integrator(name: str):
+    """Dormand–Prince for the stiff MR damper, RK4 otherwise."""
+    return Dopri5() if name.startswith("mr") else RK4()
 
 
 def static_loads(model, speed: float, reading: str) -> dict[str, float]:
@@ -270,13 +272,13 @@ def _run(mode, settings, say) -> Seed003Study:
     for m2 in settings["m2"]:
         for v0 in (0.35, 2.0):
             sim = simulate(hnes_sdof(m2), ground, speed=1.0, duration=settings["sdof_duration"],
-                           dt=settings["sdof_dt"], method="newmark",
+                           dt=settings["sdof_dt"], integrator=Newmark(),
                            initial_state={"primary.z_dot": v0})  # fmt: skip
             sdof[(m2, v0)] = {"x1 max": peak(sim["x1"]), "x2 max": peak(sim["x2"]),
                               "t": sim.t, "x1": sim["x1"], "x2": sim["x2"]}  # fmt: skip
     for v0 in (0.35, 2.0):
         sim = simulate(hnes_sdof(), ground, speed=1.0, duration=settings["sdof_duration"],
-                       dt=settings["sdof_dt"], method="dopri5",
+                       dt=settings["sdof_dt"], integrator=Dopri5(),
                        initial_state={"primary.z_dot": v0})  # fmt: skip
         check[v0] = (peak(sim["x1"]), peak(sim["x2"]))
     say("single-DOF primary system with HNES")
@@ -288,7 +290,7 @@ def _run(mode, settings, say) -> Seed003Study:
             if v == 30.0 and label != "HNES":
                 continue
             sim = simulate(model, b, speed=v, duration=settings["index_duration"],
-                           dt=settings["dt"], method=_method(name))  # fmt: skip
+                           dt=settings["dt"], integrator=_integrator(name))  # fmt: skip
             bumps[(label, v)] = measures(sim, model, v, t_index=settings["index_duration"])
             if label == "HNES":
                 sims[v] = sim
@@ -303,7 +305,7 @@ def _run(mode, settings, say) -> Seed003Study:
             rows = []
             for i, prof in enumerate(profs):
                 sim = simulate(model, prof, speed=v, duration=settings["random_duration"],
-                               dt=settings["dt"], method=_method(name))  # fmt: skip
+                               dt=settings["dt"], integrator=_integrator(name))  # fmt: skip
                 rows.append(measures(sim, model, v, t_index=settings["random_duration"]))
                 if i == 0 and label == "HNES":
                     rsims[v] = sim
@@ -319,8 +321,6 @@ def second_method_checks(study: Seed003Study) -> tuple:
     against RK4; the random RMS chassis acceleration against PEM."""
     from ridelab.spectral import random_response
     from ridelab.studies.report import Check
-    from ridelab.timedomain import Newmark
-
     out = []
     for v0, (x1, x2) in study.sdof_check.items():
         r = study.sdof[(M2_DEFAULT, v0)] if (M2_DEFAULT, v0) in study.sdof else None
@@ -337,7 +337,7 @@ def second_method_checks(study: Seed003Study) -> tuple:
         nm = simulate(model, b, speed=v, duration=s["bump_duration"],
                       integrator=Newmark(dt=0.01))  # fmt: skip
         dp = simulate(model, b, speed=v, duration=s["bump_duration"], dt=s["dt"],
-                      method="dopri5")  # fmt: skip
+                      integrator=Dopri5())  # fmt: skip
         m = study.bump[("HNES", v)]
         for q, key, out_name in (
             ("pitch max", "pitch max", "pitch"),
@@ -354,7 +354,7 @@ def second_method_checks(study: Seed003Study) -> tuple:
     f = np.linspace(0.01, 60.0, 6000)
     for v in SPEEDS:
         rows = study.random[("HNES", v)]
-        value, interval = rms_with_interval([r["chassis acceleration rms"] for r in rows])
+        value, interval = rms_interval(np.square([r["chassis acceleration rms"] for r in rows]))
         n = len(rows)
         rd = iso8608(s["road_class"])
         pem = random_response(preset("hnes-half-vehicle"), rd, speed=v, f=f,

@@ -33,8 +33,9 @@ import numpy as np
 from ridelab.model import Tyre, VehicleModel
 from ridelab.model.presets import preset
 from ridelab.road import Profile, iso8608, synthesize
-from ridelab.studies.common import faded, rms_with_interval, run_with_settings
-from ridelab.timedomain import simulate
+from ridelab.studies.common import faded, run_with_settings
+from ridelab.timedomain import RK4, Dopri5, Integrator, simulate
+from ridelab.timedomain.statistics import rms_interval
 
 __all__ = [
     "PAPER_RANGES",
@@ -148,7 +149,7 @@ class Runs:
 
 
 def run_all(model, profs, speed: float, settings: dict, *, initial_state=None,
-            method: str = "rk4", limit: int | None = None) -> Runs:  # fmt: skip
+            integrator: Integrator | None = None, limit: int | None = None) -> Runs:  # fmt: skip
     """Simulate ``model`` on each profile (body acceleration, SWS, DTL)."""
     mm: list[tuple[float, float]] = []
     rms: list[list[float]] = []
@@ -156,7 +157,8 @@ def run_all(model, profs, speed: float, settings: dict, *, initial_state=None,
     t: np.ndarray | None = None
     for prof in profs[:limit]:
         sim = simulate(model, prof, speed=speed, duration=settings["duration"],
-                       dt=settings["dt"], method=method, outputs=["body_acc", "sws", "dtl"],
+                       dt=settings["dt"], integrator=integrator or RK4(),
+                       outputs=["body_acc", "sws", "dtl"],
                        initial_state=initial_state)  # fmt: skip
         a = sim["body_acc"]
         mm.append((a.min(), a.max()))
@@ -559,7 +561,7 @@ def second_method_checks(study: Seed004Study, profs) -> tuple:
     r = study.linear.rms
     n = len(r)
     for i, (o, unit) in enumerate((("body_acc", "m/s^2"), ("sws", "m"), ("dtl", "N"))):
-        value, (ci_lo, ci_hi) = rms_with_interval(r[:, i])
+        value, (ci_lo, ci_hi) = rms_interval(np.square(r[:, i]))
         out.append(Check(
             f"linear RMS {o}", unit, value,
             f"time domain, {n} realizations x {s['duration']:g} s (RK4)", float(pem.rms[o]),
@@ -568,10 +570,10 @@ def second_method_checks(study: Seed004Study, profs) -> tuple:
                  "lowers the time-domain RMS by a few per cent",
         ))  # fmt: skip
     k = s["check_runs"]
-    lin_d = run_all(lin_model, profs, v, s, method="dopri5", limit=k)
+    lin_d = run_all(lin_model, profs, v, s, integrator=Dopri5(), limit=k)
     for name, var in study.variants.items():
         model = preset(f"elantra-quarter-car-{name}")
-        up, lo = deviations(run_all(model, profs, v, s, method="dopri5", limit=k), lin_d)
+        up, lo = deviations(run_all(model, profs, v, s, integrator=Dopri5(), limit=k), lin_d)
         for side, ours, second in (("upper", var.upper[:k], up), ("lower", var.lower[:k], lo)):
             a, b = float(np.mean(ours)), float(np.mean(second))
             out.append(Check(

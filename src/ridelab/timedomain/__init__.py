@@ -8,9 +8,7 @@
 """
 
 from ridelab.comfort.simulation import time_metrics
-from ridelab.results.timedomain import MonteCarloResult, SimulationResult
-from ridelab.timedomain.ensemble import monte_carlo, transient_time
-from ridelab.timedomain.integrators import (
+from ridelab.integrators import (
     METHODS,
     RK4,
     RK4_STABILITY,
@@ -19,6 +17,8 @@ from ridelab.timedomain.integrators import (
     Newmark,
     ScipyIVP,
 )
+from ridelab.results.timedomain import MonteCarloResult, SimulationResult
+from ridelab.timedomain.ensemble import monte_carlo, transient_time
 from ridelab.timedomain.simulate import simulate
 
 __all__ = [

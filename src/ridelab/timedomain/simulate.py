@@ -7,12 +7,11 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ParameterTypeError
+from ridelab.integrators.excitation import check_time_grid, default_start
+from ridelab.integrators.strategies import METHODS, Integrator, as_integrator, reject_retired
 from ridelab.model.system import assemble
 from ridelab.model.vehicle import VehicleModel
 from ridelab.results.timedomain import SimulationResult
-from ridelab.timedomain.excitation import check_time_grid, default_start
-from ridelab.timedomain.integrators import METHODS, Integrator, from_method
 
 __all__ = ["simulate", "METHODS"]
 
@@ -27,15 +26,12 @@ def simulate(
     speed: float,
     duration: float,
     dt: float | None = None,
-    method: str = "rk4",
     integrator: Integrator | None = None,
     initial_state: Mapping[str, float] | Sequence[float] | None = None,
     outputs: Sequence[str] | None = None,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
     start: float | None = None,
     divergence_limit: float = 1e3,
-    max_steps: int = 5_000_000,
+    **retired,
 ) -> SimulationResult:
     """Integrate a vehicle model driven by a road input.
 
@@ -54,27 +50,22 @@ def simulate(
     duration : float
         Simulated time, s (> 0, a whole number of output intervals).
     dt : float, optional
-        Output interval, s; also the step of ``rk4``/``newmark`` unless the integrator has its
+        Output interval, s; also the step of ``RK4``/``Newmark`` unless the integrator has its
         own. Default: the integrator's step, else 1 ms.
-    method : str
-        ``"rk4"`` (compiled fixed-step, default), ``"dopri5"`` (compiled adaptive
-        Dormand–Prince 5(4) whose steps end on every road node), ``"newmark"`` (compiled
-        implicit average acceleration, seed 003's scheme), or ``"scipy-RK45"``,
-        ``"scipy-DOP853"``, ``"scipy-LSODA"``, ``"scipy-Radau"``, ``"scipy-BDF"``,
-        ``"scipy-RK23"`` (``scipy.integrate.solve_ivp`` on the elements' Python laws — the
-        independent cross-check, slow). Ignored when ``integrator`` is given.
     integrator : Integrator, optional
-        ``rl.RK4(dt)``, ``rl.Dopri5(rtol, atol, max_steps)``, ``rl.Newmark(dt, tol)`` or
-        ``rl.ScipyIVP(method, rtol, atol)``.
+        The integrator strategy (default ``rl.RK4()``, compiled fixed step): ``rl.RK4(dt)``,
+        ``rl.Dopri5(rtol, atol, max_steps)`` (compiled adaptive Dormand–Prince 5(4) whose steps
+        end on every road node), ``rl.Newmark(dt, tol)`` (compiled implicit average
+        acceleration, seed 003's scheme) or ``rl.ScipyIVP(method, rtol, atol)``
+        (``scipy.integrate.solve_ivp`` on the elements' Python laws — the independent
+        cross-check, slow). The keywords ``method=``, ``rtol=``, ``atol=`` and ``max_steps=``
+        were removed (they raise, naming the object to pass).
     initial_state : mapping or array_like, optional
         ``{state_name: value}`` (others keep the static equilibrium) or a full state vector in
         the order of ``result.state_names``; displacements in the model's own coordinates
         (gravity included). Default: at rest in the static equilibrium.
     outputs : sequence of str, optional
         Output names (default: all outputs of the model).
-    rtol, atol : float
-        Tolerances of the adaptive methods given by ``method`` (-, state units); ``rtol`` is
-        also the Newton tolerance of ``"newmark"``.
     start : float, optional
         Distance of the first wheel at t = 0 for distance-domain inputs, m (default: for a
         profile, its start plus the largest wheel offset, so every wheel starts on it; 0
@@ -82,21 +73,21 @@ def simulate(
     divergence_limit : float
         Largest accepted modulus of any state (m, rad, m/s, …); beyond it the run stops with
         :class:`~ridelab.errors.DivergenceError`.
-    max_steps : int
-        Step budget of ``"dopri5"``.
 
     Returns
     -------
     SimulationResult
         ``.t`` (s), ``.outputs`` (names; ``result[name]`` the history), ``.states`` with
         ``.state_names``, ``.road``, ``.forces``, ``.to_xarray()``, ``.plot()``,
-        ``.metrics()``.
+        ``.metrics()``; ``.method`` the integrator's name.
 
     Raises
     ------
     ParameterError
         Non-positive ``duration`` or ``dt``, ``dt`` too large for the model's fastest mode,
-        unknown method, a profile shorter than the run, an unknown state name.
+        a profile shorter than the run, an unknown state name.
+    ParameterTypeError
+        ``integrator`` is not an integrator object; a removed keyword (``method=``...).
     DivergenceError
         The state became non-finite or exceeded ``divergence_limit`` (message and the
         attributes ``t`` and ``state`` say when and where).
@@ -119,17 +110,9 @@ def simulate(
     >>> sim.t.shape, float(abs(sim["body_acc_front"]).max()) > 0
     ((1001,), True)
     """
-    if integrator is None:
-        if not isinstance(method, str) or method not in METHODS:
-            V.choice("method", method, METHODS)
-        integrator = from_method(method, rtol=rtol, atol=atol, max_steps=max_steps)
-    elif not isinstance(integrator, Integrator):
-        raise ParameterTypeError(
-            f"integrator = {integrator!r} ({type(integrator).__name__}): expected rl.RK4, "
-            "rl.Dopri5, rl.Newmark or rl.ScipyIVP"
-        )
-    for name, val in (("rtol", rtol), ("atol", atol), ("divergence_limit", divergence_limit)):
-        V.real(name, val, "", "positive")
+    reject_retired("simulate", retired)
+    integrator = as_integrator(integrator)
+    V.real("divergence_limit", divergence_limit, "", "positive")
     if dt is None:
         own = getattr(integrator, "dt", None)
         dt = own if own is not None else DEFAULT_OUTPUT_INTERVAL
@@ -140,15 +123,13 @@ def simulate(
     if start is None:
         start = default_start(excitation, system)
     t = dt * np.arange(n_out + 1)
-    traj = integrator.run(
-        system,
-        excitation,
-        t,
-        initial_state,
-        outputs=names,
-        limit=float(divergence_limit),
-        start=float(start),
-    )
+    traj = integrator.run(system, excitation, t, initial_state, outputs=names,
+                          limit=float(divergence_limit), start=float(start))  # fmt: skip
+    return _result(system, traj, t, names, integrator.name, dt)
+
+
+def _result(system, traj, t, names, method: str, dt: float) -> SimulationResult:
+    """The :class:`SimulationResult` of a trajectory on the output grid ``t``."""
     om = system.output_map(names)
     return SimulationResult(
         t=t,
@@ -163,7 +144,7 @@ def simulate(
         element_names=system.element_names,
         units=dict(om.units),
         static_loads=dict(system.equilibrium.tyre_loads),
-        method=integrator.name,
+        method=method,
         stats=traj.stats,
         model_name=system.model.name,
         speed=system.speed,

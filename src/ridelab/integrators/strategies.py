@@ -1,5 +1,9 @@
 """Integrators as strategy objects: one abstract :meth:`Integrator.run`, four implementations.
 
+This module sits below the analyses (it reads only the seam: an assembled system, its compiled
+kernel and road inputs), so every time-domain entry point — ``simulate``, ``monte_carlo``, the
+periodic-response steady states — takes the same objects and the same step rules.
+
 - :class:`RK4` — compiled fixed-step classical Runge–Kutta, outputs computed during the
   integration (the fast default; the only one ensembles use: realizations stay in lock-step);
 - :class:`Dopri5` — compiled adaptive Dormand–Prince 5(4), every step ending on a road node
@@ -24,15 +28,18 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import DivergenceError, IntegrationError, ParameterError, parameter_error
+from ridelab.errors import (
+    DivergenceError,
+    IntegrationError,
+    ParameterError,
+    ParameterTypeError,
+    parameter_error,
+)
+from ridelab.integrators.excitation import profile_road, sample_road
 from ridelab.kernels import STATUS
-from ridelab.timedomain.excitation import profile_road, sample_road
 
-__all__ = ["Integrator", "RK4", "Dopri5", "Newmark", "ScipyIVP", "Trajectory", "RK4_STABILITY"]
-
-#: largest ``dt·|λ|max`` accepted for the fixed-step RK4 (its stability boundary is 2.78 on
-#: the negative real axis and 2.83 on the imaginary axis)
-RK4_STABILITY = 2.5
+__all__ = ["Integrator", "RK4", "Dopri5", "Newmark", "ScipyIVP", "Trajectory", "RK4_STABILITY",
+           "METHODS", "by_name", "as_integrator", "reject_retired"]  # fmt: skip
 
 _MAX_STEPS, _UNDERFLOW, _NEWTON = 4, 5, 6
 
@@ -72,12 +79,12 @@ def failure(system, status: int, t: float, x, method: str, limit: float) -> Inte
     if status in (_MAX_STEPS, _UNDERFLOW, _NEWTON):
         err: IntegrationError = IntegrationError(
             f"{method}: {what} at t = {t:.6g} s; state: {pairs}; the right-hand side is stiff "
-            "or switches very often (a chattering on-off control law?): use rk4 with a smaller "
-            "dt, or scipy-Radau / scipy-BDF"
+            "or switches very often (a chattering on-off control law?): use rl.RK4 with a "
+            "smaller dt, or rl.ScipyIVP('Radau') / rl.ScipyIVP('BDF')"
         )
     else:
         hint = "the parameters may be unstable; otherwise reduce dt" + (
-            " or use method='dopri5' (adaptive)" if method == "rk4" else ""
+            " or use integrator=rl.Dopri5() (adaptive)" if method == "rk4" else ""
         )
         err = DivergenceError(
             f"{method}: {what} at t = {t:.6g} s (divergence limit {limit:g}); state: {pairs}; "
@@ -104,7 +111,7 @@ def _output_interval(t_out: np.ndarray) -> tuple[float, int]:
 class Integrator(ABC):
     """Abstract integrator: ``run(system, excitation, t_out, initial_state)``."""
 
-    #: the ``method`` string of :func:`ridelab.simulate`
+    #: the integrator's name (:data:`METHODS`; ``result.method`` of :func:`ridelab.simulate`)
     name: ClassVar[str]
     #: fixed-step integrators keep realizations in lock-step (ensembles)
     fixed_step: ClassVar[bool] = False
@@ -162,10 +169,20 @@ class RK4(Integrator):
     dt: float | None = None
     name: ClassVar[str] = "rk4"
     fixed_step: ClassVar[bool] = True
+    #: largest ``h·|λ|max`` accepted for the fixed-step RK4 (its stability boundary is 2.78
+    #: on the negative real axis and 2.83 on the imaginary axis); every fixed-step RK4 of
+    #: ridelab (simulate, monte_carlo, the periodic steady states) checks its step against it
+    STABILITY: ClassVar[float] = 2.5
 
     def __post_init__(self) -> None:
         if self.dt is not None:
             V.real("RK4.dt", self.dt, "s", "positive")
+
+    @classmethod
+    def max_stable_step(cls, rate: float) -> float:
+        """The largest stable RK4 step for a system whose fastest linearized mode has
+        ``|λ|max = rate`` (1/s): ``STABILITY / rate`` s (infinite for ``rate <= 0``)."""
+        return math.inf if rate <= 0 else cls.STABILITY / rate
 
     def step(self, dt_out: float) -> float:
         return dt_out if self.dt is None else float(self.dt)
@@ -182,15 +199,15 @@ class RK4(Integrator):
     def check_step(self, system, dt_out: float) -> None:
         lam = system.highest_rate()
         h = self.step(dt_out)
-        if lam > 0 and h * lam > RK4_STABILITY:
-            dt_max = RK4_STABILITY / lam
+        dt_max = self.max_stable_step(lam)
+        if h > dt_max:
             f_max = lam / (2 * math.pi)
             raise parameter_error(
                 "dt",
                 h,
                 f"too large for model {system.model.name!r}: its fastest linearized mode has "
                 f"|λ| = {lam:.4g} 1/s (f = {f_max:.4g} Hz) and fixed-step RK4 is unstable above "
-                f"dt = {RK4_STABILITY}/|λ|max = {dt_max:.4g} s; use dt <= {dt_max:.3g} s "
+                f"dt = {self.STABILITY}/|λ|max = {dt_max:.4g} s; use dt <= {dt_max:.3g} s "
                 f"(about 1/(20 f_max) = {1 / (20 * f_max):.2g} s for accuracy)",
             )
 
@@ -413,18 +430,91 @@ class ScipyIVP(Integrator):
         return Trajectory(X, Y, F, Rn, stats)
 
 
-def from_method(method: str, *, rtol: float, atol: float, max_steps: int) -> Integrator:
-    """The integrator of a ``method`` string of :func:`ridelab.simulate`."""
-    if method == "rk4":
-        return RK4()
-    if method == "dopri5":
-        return Dopri5(rtol=rtol, atol=atol, max_steps=max_steps)
-    if method == "newmark":
-        return Newmark(tol=rtol)
-    if isinstance(method, str) and method.startswith("scipy-"):
-        return ScipyIVP(method.split("-", 1)[1], rtol=rtol, atol=atol)
-    raise ParameterError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
-
-
-#: the method strings of :func:`ridelab.simulate`
+#: the names of the integrators (scenario files' ``method`` key, ``ridelab simulate --method``)
 METHODS = ("rk4", "dopri5", "newmark", *(f"scipy-{m}" for m in SCIPY_METHODS))
+
+
+def by_name(name: str, **options) -> Integrator:
+    """The integrator that a scenario file or the command line names.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`METHODS`: ``"rk4"``, ``"dopri5"``, ``"newmark"`` or ``"scipy-<method>"``
+        (a ``solve_ivp`` method).
+    **options
+        Fields of that class (``dt``, ``rtol``, ``atol``, ``max_steps``, ``tol``, ...).
+
+    Examples
+    --------
+    >>> by_name("dopri5", rtol=1e-6)
+    Dopri5(rtol=1e-06, atol=1e-10, max_steps=5000000)
+    """
+    V.choice("method", name, METHODS)
+    if name.startswith("scipy-"):
+        return ScipyIVP(name.split("-", 1)[1], **options)
+    cls = {"rk4": RK4, "dopri5": Dopri5, "newmark": Newmark}[name]
+    return cls(**options)
+
+
+#: largest ``dt·|λ|max`` of the fixed-step RK4 (the bound :class:`RK4` owns)
+RK4_STABILITY = RK4.STABILITY
+
+
+#: the keywords that ``simulate``/``monte_carlo`` took beside ``integrator=`` (now its fields)
+RETIRED = ("method", "rtol", "atol", "max_steps")
+
+
+def _suggestion(kwargs: dict) -> str:
+    """The ``integrator=rl.X(...)`` that replaces retired ``method``/``rtol``/``atol``/
+    ``max_steps`` keywords."""
+    method = kwargs.get("method", "dopri5" if "max_steps" in kwargs else None)
+    tol = {k: kwargs[k] for k in ("rtol", "atol") if k in kwargs}
+    if method is None:
+        args = ", ".join(f"{k}={v!r}" for k, v in tol.items()) or "rtol=..., atol=..."
+        return (f"integrator=rl.Dopri5({args}) or rl.ScipyIVP('RK45', {args}); "
+                "rl.Newmark(tol=...)")  # fmt: skip
+    if not isinstance(method, str) or method not in METHODS:
+        return "one of rl.RK4(), rl.Dopri5(), rl.Newmark(), rl.ScipyIVP(...) as integrator="
+    if method == "rk4":
+        return "integrator=rl.RK4() (the default; rl.RK4(dt) for a step finer than dt)"
+    if method == "newmark":
+        return "integrator=rl.Newmark(" + (f"tol={kwargs['rtol']!r}" if "rtol" in kwargs
+                                            else "dt=..., tol=...") + ")"  # fmt: skip
+    if method.startswith("scipy-"):
+        args = ", ".join([repr(method.split("-", 1)[1])] + [f"{k}={v!r}" for k, v in tol.items()])
+        return f"integrator=rl.ScipyIVP({args})"
+    fields = {**tol, **({"max_steps": kwargs["max_steps"]} if "max_steps" in kwargs else {})}
+    args = ", ".join(f"{k}={v!r}" for k, v in fields.items()) or "rtol=..., atol=..."
+    return f"integrator=rl.Dopri5({args})"
+
+
+def reject_retired(function: str, kwargs: dict) -> None:
+    """Raise for keywords an entry point no longer takes: the retired ``method=``, ``rtol=``,
+    ``atol=``, ``max_steps=`` with the ``integrator=`` that replaces them
+    (:class:`~ridelab.errors.ParameterTypeError`), and any other unknown keyword as Python
+    would (``TypeError``)."""
+    if not kwargs:
+        return
+    unknown = [k for k in kwargs if k not in RETIRED]
+    if unknown:
+        raise TypeError(f"{function}() got an unexpected keyword argument {unknown[0]!r}")
+    given = ", ".join(f"{k}={v!r}" for k, v in kwargs.items())
+    raise ParameterTypeError(
+        f"{function}: {given} was removed: pass {_suggestion(kwargs)} (the integrator "
+        "objects carry their own step and tolerances)"
+    )
+
+
+def as_integrator(integrator) -> Integrator:
+    """``integrator`` checked (None: the default :class:`RK4`)."""
+    if integrator is None:
+        return RK4()
+    if not isinstance(integrator, Integrator):
+        hint = (f"; for the name {integrator!r} use ridelab.integrators.by_name({integrator!r})"
+                if isinstance(integrator, str) else "")  # fmt: skip
+        raise ParameterTypeError(
+            f"integrator = {V.short(integrator)!r} ({type(integrator).__name__}): expected "
+            f"rl.RK4, rl.Dopri5, rl.Newmark or rl.ScipyIVP{hint}"
+        )
+    return integrator
