@@ -35,7 +35,7 @@ FORBIDDEN = {
     "road": ANALYSES | DESIGN | EDGES | {"model", "kernels", "results"},
     "kernels": ANALYSES | DESIGN | EDGES | {"road", "results"},
     "results": (ANALYSES - {"comfort"}) | DESIGN | (EDGES - {"plot"}),
-    "integrators": ANALYSES | DESIGN | EDGES | {"results"},  # strategies on the seam, below analyses
+    "integrators": ANALYSES | DESIGN | EDGES | {"results"},  # strategies below the analyses
     **{a: (ANALYSES - {a, "comfort"}) | DESIGN | EDGES for a in ANALYSES},
     **{d: EDGES for d in DESIGN},
     **{n: ANALYSES | DESIGN | EDGES | {"model", "road", "kernels", "results"} for n in NEUTRAL},

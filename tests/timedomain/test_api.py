@@ -108,7 +108,8 @@ def test_bad_integrator_arguments():
 
 @pytest.mark.parametrize(
     "name",
-    ["ridelab.timedomain.simulate", "ridelab.model.elements.control", "ridelab.model.system"],
+    ["ridelab.timedomain.simulate", "ridelab.timedomain.ensemble", "ridelab.timedomain.statistics",
+     "ridelab.integrators.strategies", "ridelab.model.elements.control", "ridelab.model.system"],
 )
 def test_docstring_examples(name):
     result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)

@@ -5,6 +5,14 @@ The run is split along its seams: :mod:`ridelab.timedomain.plan` checks the argu
 derives the sizes, :mod:`ridelab.timedomain.chunks` takes chunks of realizations from their
 roads to their statistics, :mod:`ridelab.timedomain.statistics` turns those into the
 :class:`~ridelab.results.MonteCarloResult`.
+
+>>> import ridelab as rl
+>>> car, road = rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
+>>> mc = rl.monte_carlo(car, road, speed=20.0, n=4, duration=4.0, dt=1e-3, seed=1,
+...                     psd_outputs=[], integrator=rl.RK4(), fade=2.0)
+>>> lo, hi = mc.rms_ci["body_acc"]
+>>> bool(lo < mc.rms["body_acc"] < hi)
+True
 """
 
 from __future__ import annotations
@@ -107,19 +115,15 @@ def monte_carlo(
     coherence : float or callable, optional
         Left/right coherence for models with two tracks (as ``rl.road.synthesize_tracks``).
     integrator : Integrator, optional
-        The integrator strategy (default ``rl.RK4()``): RK4 stepping at ``dt`` runs the
-        realizations in lock-step in the compiled parallel ensemble; any other
-        (``rl.Dopri5(...)``, ``rl.Newmark(...)``, ``rl.ScipyIVP(...)``, ``rl.RK4(dt)`` with a
-        finer step) runs them one by one through its ``run`` (as :func:`ridelab.simulate`),
-        with the same statistics.
+        Default ``rl.RK4()``: stepping at ``dt``, the realizations run in lock-step in the
+        compiled parallel ensemble; any other (``rl.Dopri5(...)``, ``rl.Newmark(...)``,
+        ``rl.ScipyIVP(...)``, RK4 with a finer step) runs them one by one, same statistics.
     profiles : callable or sequence, optional
-        The profile source instead of synthesis from ``road``: a callable
-        ``profiles(seed) -> Profile | TrackPair`` given realization ``i``'s child seed (your
-        own synthesis: another length, spacing or method), or a sequence of profiles
-        (measured ones, or realizations shared by several calls; realization ``i`` runs on
-        ``profiles[i]``). Each starts with its last wheel on its first sample (as
-        :func:`ridelab.simulate`); profiles on one uniform grid run in the compiled ensemble.
-        ``dx`` and ``coherence`` shape synthesized profiles only.
+        The profile source instead of synthesis from ``road``
+        (:mod:`ridelab.timedomain.sources`): a callable ``profiles(seed) -> Profile |
+        TrackPair`` of realization ``i``'s child seed, or a sequence (measured profiles;
+        realization ``i`` runs on ``profiles[i]``). Each starts with its last wheel on its
+        first sample (as :func:`ridelab.simulate`).
     fade : float, optional
         Fade every realization's profile in over its first ``fade`` metres (half-cosine,
         :func:`ridelab.timedomain.sources.faded`), so the start at rest in the static
@@ -146,34 +150,13 @@ def monte_carlo(
 
     Notes
     -----
-    Each realization is one profile from ``rl.road.synthesize`` (IFFT, random phases; one
-    batched inverse FFT per chunk) long enough for the run, read by every wheel at its delay
-    inside the compiled RK4, which also accumulates each output's mean, mean square and
-    ISO-weighted mean square; every thread takes whole chunks from their roads to their Welch
-    PSDs, so no serial phase stands between the parallel ones. Statistics of
-    the kept record ``t >= discard``: the mean square ``MS_i`` of each realization; the
-    ensemble RMS is ``sqrt(mean MS_i)`` and its interval ``sqrt(mean MS ± t_q·s/√n)`` with
-    ``s`` the sample standard deviation of ``MS_i`` and ``t_q`` the Student quantile at
-    ``(1 + confidence)/2`` (central limit over independent realizations). PSDs: the mean of
-    the per-realization Welch estimates with the same Student interval per frequency.
-    ``weighted_rms``: ISO 2631-1 Wk (second-order sections of
-    :meth:`ridelab.comfort.Weighting.digital`) applied causally to each kept record inside the
-    loop (its own start-up transient included, small against records of several seconds).
-    ``mean`` and ``std``: of each output over every kept sample of the good realizations
-    (``rms² = mean² + std²``); ``mean_samples``/``rms_samples`` per realization. Other
-    integrators compute the same statistics from each realization's output histories
-    (``scipy.signal.sosfilt`` for the weighting). The keywords ``method=``, ``rtol=``,
-    ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator to pass).
-
-    Examples
-    --------
-    >>> import ridelab as rl
-    >>> car, road = rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
-    >>> mc = rl.monte_carlo(car, road, speed=20.0, n=4, duration=4.0, dt=1e-3, seed=1,
-    ...                     psd_outputs=[], integrator=rl.RK4(), fade=2.0)
-    >>> lo, hi = mc.rms_ci["body_acc"]
-    >>> bool(lo < mc.rms["body_acc"] < hi)
-    True
+    Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
+    ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)``
+    over the realizations' mean squares ``MS_i``; PSDs the mean of the realizations' Welch
+    estimates with the same interval per frequency; ``weighted_rms`` ISO 2631-1 Wk applied
+    causally to each kept record; ``mean``/``std`` over every kept sample (``rms² = mean² +
+    std²``). How the chunks run: :mod:`ridelab.timedomain.chunks`. The keywords ``method=``,
+    ``rtol=``, ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
     threads = numba_threads()
