@@ -112,6 +112,7 @@ def run_simulation(
         fig = mc.plot()
         save_figure(fig, out / "ensemble_psd.png")
     else:
+        exc: Any
         if bump is not None:
             exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)
             summary["excitation"] = (

@@ -109,7 +109,17 @@ def _output_interval(t_out: np.ndarray) -> tuple[float, int]:
 
 
 class Integrator(ABC):
-    """Abstract integrator: ``run(system, excitation, t_out, initial_state)``."""
+    """Abstract integrator: ``run(system, excitation, t_out, initial_state)``.
+
+    Recipe for a new one (copy :class:`Dopri5`): a frozen dataclass whose fields are its
+    options, checked in ``__post_init__`` with :mod:`ridelab.validation`; a ``name`` (add it
+    to :data:`METHODS` and :func:`by_name`); ``step(dt_out)``, its step for an output interval
+    (fixed-step methods set ``fixed_step = True``); ``check_step`` when its stability bound
+    differs from sampling the fastest mode; ``run`` sampling the road with
+    :meth:`road_samples`, integrating ``system.rhs`` or a compiled kernel, raising
+    :func:`failure` on divergence and returning a :class:`Trajectory` on ``t_out``. Every
+    entry point (``simulate``, ``monte_carlo``) then takes it as ``integrator=``.
+    """
 
     #: the integrator's name (:data:`METHODS`; ``result.method`` of :func:`ridelab.simulate`)
     name: ClassVar[str]

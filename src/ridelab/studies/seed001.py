@@ -205,7 +205,8 @@ def _run(mode, settings, say) -> Seed001Study:
     road = two_slope(settings["road_class"])
     v = settings["speed"]
     f = frequency_grid(settings)
-    mc, el = {}, {}
+    mc: dict[str, Ensemble] = {}
+    el: dict[str, Any] = {}
     for k in VARIANTS:
         model = _model(k)
         mc[k] = ensemble(model, road, settings)

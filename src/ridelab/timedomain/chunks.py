@@ -70,7 +70,7 @@ def _grid_of(plan, idx: range, workers: int):
         )  # fmt: skip
         return Z, grid
     t_end = plan.n_steps * plan.dt
-    roads = []
+    roads: list = []
     for i in idx:
         p = src.profile(i, plan.children[i])
         r = profile_road(p, system, t_end, 0.5 * plan.dt, speed=plan.speed,

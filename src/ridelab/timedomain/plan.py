@@ -134,7 +134,7 @@ def make_plan(model, road, *, speed, n, duration, dt, seed, outputs, psd_outputs
 
     from ridelab.comfort import weighting
     from ridelab.road import SpectralRoad
-    from ridelab.timedomain.sources import Synthesized, profile_source
+    from ridelab.timedomain.sources import Given, Synthesized, profile_source
 
     if profiles is None and not isinstance(road, SpectralRoad):
         raise ParameterTypeError(
@@ -150,6 +150,7 @@ def make_plan(model, road, *, speed, n, duration, dt, seed, outputs, psd_outputs
     if fade is not None:
         fade = V.real("fade", fade, "m", "positive")
     integrator = as_integrator(integrator)
+    source: Given | Synthesized | None = None
     if profiles is not None:
         source, n = profile_source(profiles, None if n is None else V.integer("n", n, 2), fade)
     n = V.integer("n", n, 2)

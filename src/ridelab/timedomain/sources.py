@@ -19,11 +19,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError
+
+if TYPE_CHECKING:
+    from ridelab.road import SpectralRoad
 
 __all__ = ["faded", "fade_window", "Synthesized", "Given", "profile_source"]
 
@@ -54,7 +58,7 @@ class Synthesized:
     with ``coherence`` as ``rl.road.synthesize_tracks``), ``n_samples`` samples spaced ``dx``
     (m) from x = 0, faded in over ``fade`` m (None: not faded)."""
 
-    road: object
+    road: SpectralRoad
     dx: float
     n_samples: int
     two_tracks: bool = False
@@ -79,7 +83,7 @@ class Synthesized:
         Z = self.batch([seed])[0]
         x = self.dx * np.arange(Z.shape[-1])
         tracks = [Profile(x, z, source=f"realization {i}") for z in Z]
-        return TrackPair(*tracks) if self.two_tracks else tracks[0]
+        return TrackPair(tracks[0], tracks[1]) if self.two_tracks else tracks[0]
 
 
 @dataclass(frozen=True)
