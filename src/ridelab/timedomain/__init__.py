@@ -2,9 +2,13 @@
 
 - :func:`simulate`: one run driven by a road input, with an integrator strategy
   (:class:`RK4`, :class:`Dopri5`, :class:`Newmark`, :class:`ScipyIVP`) and any initial state;
-- :func:`monte_carlo`: ensembles of seeded road realizations on the compiled parallel RK4,
-  RMS and Welch PSDs with confidence intervals;
+- :func:`monte_carlo`: ensembles of seeded road realizations (or given profiles,
+  ``profiles=``) with any integrator (the compiled parallel RK4 by default), RMS and Welch
+  PSDs with confidence intervals (:mod:`ridelab.timedomain.statistics`);
 - :func:`time_metrics`: RMS, ranges, ISO 2631 a_w / VDV, dynamic-load ratio, seed 003 indices.
+
+The integrator strategies are defined in :mod:`ridelab.integrators` (below the analyses) and
+re-exported here.
 """
 
 from ridelab.comfort.simulation import time_metrics
