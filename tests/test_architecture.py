@@ -29,7 +29,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "ridelab"
 ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort"}
 DESIGN = {"crosscheck", "control", "optimize"}
 EDGES = {"io", "plot", "cli", "studies"}
-NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep"}
+NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep", "intervals"}
 FORBIDDEN = {
     "model": ANALYSES | DESIGN | EDGES | {"road", "results"},
     "road": ANALYSES | DESIGN | EDGES | {"model", "kernels", "results"},

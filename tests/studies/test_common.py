@@ -7,9 +7,9 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import ParameterError
+from ridelab.intervals import rms_interval
 from ridelab.studies.common import faded, run_with_settings
 from ridelab.studies.seed004 import run_seed004
-from ridelab.timedomain.statistics import rms_interval
 
 
 def test_unknown_setting_is_named():

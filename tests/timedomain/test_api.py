@@ -108,7 +108,7 @@ def test_bad_integrator_arguments():
 
 @pytest.mark.parametrize(
     "name",
-    ["ridelab.timedomain.simulate", "ridelab.timedomain.ensemble", "ridelab.timedomain.statistics",
+    ["ridelab.timedomain.simulate", "ridelab.timedomain.ensemble", "ridelab.intervals",
      "ridelab.integrators.strategies", "ridelab.model.elements.control", "ridelab.model.system"],
 )
 def test_docstring_examples(name):

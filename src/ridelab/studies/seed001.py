@@ -25,12 +25,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ridelab.intervals import mean_interval, rms_interval
 from ridelab.model.presets import BOUNCE_PITCH_PID, preset
 from ridelab.road import synthesize, two_slope
 from ridelab.spectral import equivalent_linearization, random_response
 from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import Dopri5, monte_carlo, simulate
-from ridelab.timedomain.statistics import mean_interval, rms_interval
 
 if TYPE_CHECKING:
     from ridelab.results import EquivalentLinearization
@@ -87,7 +87,7 @@ class Ensemble:
 
     def stats(self, name: str, confidence: float = 0.99) -> dict:
         """Mean, std, RMS and the intervals of the mean and RMS (Student, over realizations:
-        :func:`ridelab.timedomain.statistics.mean_interval`, ``rms_interval``)."""
+        :func:`ridelab.intervals.mean_interval`, ``rms_interval``)."""
         m, ms = self.means[name], self.ms[name]
         mean, hm = mean_interval(m, confidence)
         rms, rms_ci = rms_interval(ms, confidence)

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from ridelab.intervals import rms_interval
 from ridelab.model import (
     BoucWenSpring,
     CubicSpringDamper,
@@ -43,7 +44,6 @@ from ridelab.model.vehicle import Output, RoadInput
 from ridelab.road import bump, iso8608, step, synthesize
 from ridelab.studies.common import faded, peak, rms, run_with_settings
 from ridelab.timedomain import RK4, Dopri5, Newmark, simulate
-from ridelab.timedomain.statistics import rms_interval
 
 __all__ = ["PAPER", "SETTINGS", "Seed003Study", "hnes_sdof", "run_seed003", "write_seed003"]
 

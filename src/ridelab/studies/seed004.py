@@ -30,12 +30,12 @@ from functools import partial
 
 import numpy as np
 
+from ridelab.intervals import rms_interval
 from ridelab.model import Tyre, VehicleModel
 from ridelab.model.presets import preset
 from ridelab.road import Profile, iso8608, synthesize
 from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import RK4, Dopri5, Integrator, simulate
-from ridelab.timedomain.statistics import rms_interval
 
 __all__ = [
     "PAPER_RANGES",
