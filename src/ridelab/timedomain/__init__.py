@@ -2,15 +2,17 @@
 
 - :func:`simulate`: one run driven by a road input, with an integrator strategy
   (:class:`RK4`, :class:`Dopri5`, :class:`Newmark`, :class:`ScipyIVP`) and any initial state;
-- :func:`monte_carlo`: ensembles of seeded road realizations on the compiled parallel RK4,
-  RMS and Welch PSDs with confidence intervals;
+- :func:`monte_carlo`: ensembles of seeded road realizations (or given profiles,
+  ``profiles=``) with any integrator (the compiled parallel RK4 by default), RMS and Welch
+  PSDs with confidence intervals (:mod:`ridelab.timedomain.statistics`);
 - :func:`time_metrics`: RMS, ranges, ISO 2631 a_w / VDV, dynamic-load ratio, seed 003 indices.
+
+The integrator strategies are defined in :mod:`ridelab.integrators` (below the analyses) and
+re-exported here.
 """
 
 from ridelab.comfort.simulation import time_metrics
-from ridelab.results.timedomain import MonteCarloResult, SimulationResult
-from ridelab.timedomain.ensemble import monte_carlo, transient_time
-from ridelab.timedomain.integrators import (
+from ridelab.integrators import (
     METHODS,
     RK4,
     RK4_STABILITY,
@@ -19,6 +21,8 @@ from ridelab.timedomain.integrators import (
     Newmark,
     ScipyIVP,
 )
+from ridelab.results.timedomain import MonteCarloResult, SimulationResult
+from ridelab.timedomain.ensemble import monte_carlo, transient_time
 from ridelab.timedomain.simulate import simulate
 
 __all__ = [
