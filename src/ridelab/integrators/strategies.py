@@ -366,11 +366,8 @@ def python_outputs(system, X, R, RD, outputs=None):
     n = system.n_dof
     F, _ = system.forces(X, R, RD)
     xd = system.rhs(0.0, X, R, RD)
-    sig = np.concatenate(
-        [X[:, :n] - system.equilibrium.q, X[:, n : 2 * n], xd[:, n : 2 * n],
-         F - system.static_force, R, RD],
-        axis=1,
-    )  # fmt: skip
+    sig = system.signals(dq=X[:, :n] - system.equilibrium.q, qd=X[:, n : 2 * n],
+                         qdd=xd[:, n : 2 * n], df=F - system.static_force, r=R, rd=RD)  # fmt: skip
     return sig @ om.S.T + om.y0, F
 
 

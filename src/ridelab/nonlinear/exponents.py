@@ -16,7 +16,8 @@ says nothing of that bias: allow ``~log(condition number)/record time``.
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
+
+from ridelab.intervals import mean_interval
 
 __all__ = ["lle_estimate"]
 
@@ -60,5 +61,5 @@ def lle_estimate(
         return lam, (lam, lam)
     m = g.size // b
     blocks = g[g.size - b * m :].reshape(b, m).mean(axis=1) / period_s
-    half = float(stats.t.ppf(0.5 + confidence / 2, b - 1) * blocks.std(ddof=1) / np.sqrt(b))
-    return lam, (lam - half, lam + half)
+    _, half = mean_interval(blocks, confidence)  # batch means: the Student interval
+    return lam, (lam - float(half), lam + float(half))
