@@ -78,6 +78,11 @@ class FrequencyGrid(Options):
             return np.linspace(self.fmin, self.fmax, self.n)
         return np.geomspace(self.fmin, self.fmax, self.n)
 
+    def __array__(self, dtype=None, copy=None) -> np.ndarray:
+        """The frequencies as an array (Hz): a grid is array_like wherever ``f`` is."""
+        f = self.values()
+        return f if dtype is None else f.astype(dtype)
+
 
 class IterationOptions(Options):
     """Convergence control of the equivalent linearization (seed 000 eqs 26–27):

@@ -198,17 +198,13 @@ def frequency_grid(
     name : str
         Argument name used in the message.
     value : Any
-        Array-like of frequencies, Hz, or a :class:`ridelab.options.FrequencyGrid`.
+        Array-like of frequencies, Hz (a :class:`ridelab.options.FrequencyGrid` is one).
     allow_zero : bool
         Whether the first frequency may be 0.
     min_points : int
         Smallest number of points.
     """
-    from ridelab.options import FrequencyGrid
-
-    if isinstance(value, FrequencyGrid):
-        value = value.values()
-    f = real_array(name, value)
+    f = real_array(name, value)  # a FrequencyGrid is array_like (its __array__)
     if f.ndim != 1 or f.size < min_points:
         what = "frequency" if min_points == 1 else "frequencies"
         raise ParameterError(
