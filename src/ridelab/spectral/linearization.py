@@ -266,17 +266,7 @@ def equivalent_linearization(
     >>> el.converged
     True
     """
-    speed = road_speed(speed)
-    f = V.frequency_grid("f", f)
-    check_road(road)
-    opts = options_of(IterationOptions, options)
-    V.choice("solver", solver, SOLVERS)
-    if check is not None and not callable(check):
-        raise ParameterTypeError(
-            f"check = {V.short(check)!r} ({type(check).__name__}): expected a callable, e.g. "
-            "check=rl.crosscheck.monte_carlo_check(n=8)"
-        )
-
+    speed, f, opts = _arguments(road, speed, f, options, solver, check)
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
     problem = _Problem.of(system, speed)
@@ -292,7 +282,7 @@ def equivalent_linearization(
                                excitations=excitations)  # fmt: skip
     means = _output_means(system, outputs, state.coeffs, problem.nonlinear, state.mu_q)
     res = dataclasses.replace(res, output_mean=means)
-    warn_grid_coverage(res, road, speed, stacklevel=4)  # past with_one_blas_thread
+    warn_grid_coverage(res, road, speed, stacklevel=5)  # past the two decorators
     nonlinearity = _warn_non_gaussian(problem, state.stats)
     checked = None
     if check is not None:
@@ -313,6 +303,21 @@ def equivalent_linearization(
         nonlinearity=nonlinearity,
         check=checked,
     )
+
+
+def _arguments(road, speed, f, options, solver, check):
+    """The checked ``(speed, f, options)`` of :func:`equivalent_linearization`."""
+    speed = road_speed(speed)
+    f = V.frequency_grid("f", f)
+    check_road(road)
+    opts = options_of(IterationOptions, options)
+    V.choice("solver", solver, SOLVERS)
+    if check is not None and not callable(check):
+        raise ParameterTypeError(
+            f"check = {V.short(check)!r} ({type(check).__name__}): expected a callable, e.g. "
+            "check=rl.crosscheck.monte_carlo_check(n=8)"
+        )
+    return speed, f, opts
 
 
 @dataclasses.dataclass(frozen=True)
@@ -521,7 +526,7 @@ def _warn_non_gaussian(problem: _Problem, stats) -> dict[str, float]:
                 "law); the Gaussian closure may be inaccurate — verify with "
                 "check=rl.crosscheck.monte_carlo_check()",
                 RuntimeWarning,
-                stacklevel=4,  # the caller of equivalent_linearization, past its wrapper
+                stacklevel=5,  # the caller of equivalent_linearization, past its decorators
             )
     return nonlinearity
 

@@ -443,7 +443,7 @@ def random_response(
         n_cut=opts.n_cut,
     )
     if method == "pem":
-        warn_grid_coverage(res, road, speed)
+        warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
     return res
 
 
