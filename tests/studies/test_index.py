@@ -16,9 +16,15 @@ def test_seed002_listed_only_when_it_imports(monkeypatch):
             raise ImportError("not built yet")
         return real(name, *args, **kw)
 
+    real_import_module = index.importlib.import_module
+
+    def fake_import_module(name, package=None):  # the one function: keep its signature
+        if name == "ridelab.studies.seed002":
+            raise ImportError("not built yet")
+        return real_import_module(name, package)
+
     monkeypatch.setattr(builtins, "__import__", fake)
-    monkeypatch.setattr(index.importlib, "import_module",
-                        lambda n: fake(n, fromlist=["x"]))  # fmt: skip
+    monkeypatch.setattr(index.importlib, "import_module", fake_import_module)
     names = [e.name for e in index.available_studies()]
     assert names == ["seed-000", "seed-001", "seed-003", "seed-004"]
 
