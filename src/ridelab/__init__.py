@@ -51,6 +51,8 @@ _SUBPACKAGES = {
     "options",
     "progress",
     "crosscheck",
+    "integrators",
+    "intervals",
     "nonlinear",
     "sweep",
 }
