@@ -93,3 +93,76 @@ def test_every_layer_is_known():
     found = {p.stem for p in SRC.glob("*.py") if p.stem != "__init__"}
     found |= {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
     assert found <= known, f"layers without a rule: {sorted(found - known)}"
+
+
+def _module_graph():
+    """Module -> the ridelab modules it imports (at any depth: a function-level import is an
+    edge too). A package ``__init__`` that re-exports is left out: it is where circles may
+    close."""
+    mods = {}
+    for path in SRC.rglob("*.py"):
+        parts = path.relative_to(SRC.parent).with_suffix("").parts
+        if parts[-1] == "__init__":
+            continue
+        mods[".".join(parts)] = path
+    graph: dict[str, set[str]] = {m: set() for m in mods}
+    for name, path in mods.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            targets = []
+            if isinstance(node, ast.ImportFrom) and node.module:
+                targets = [node.module, *(f"{node.module}.{a.name}" for a in node.names)]
+            elif isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            graph[name].update(t for t in targets if t in mods and t != name)
+    return graph
+
+
+def test_no_import_circles_outside_package_inits():
+    graph = _module_graph()
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    circles = []
+
+    def visit(v: str) -> None:  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                circles.append(sorted(comp))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    assert not circles, "import circles:\n" + "\n".join(" <-> ".join(c) for c in circles)
+
+
+def test_no_long_files_or_functions_outside_the_study_reports():
+    """Files stay under 800 lines and functions under 120 (the seed studies' report builders,
+    which are page layouts, excepted)."""
+    bad = []
+    for path in SRC.rglob("*.py"):
+        text = path.read_text()
+        rel = path.relative_to(SRC)
+        if len(text.splitlines()) > 800:
+            bad.append(f"{rel}: {len(text.splitlines())} lines")
+        if rel.parts[0] == "studies":
+            continue
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                n = node.end_lineno - node.lineno + 1
+                if n > 120:
+                    bad.append(f"{rel}:{node.lineno} {node.name}: {n} lines")
+    assert not bad, "\n".join(bad)
