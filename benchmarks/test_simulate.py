@@ -26,6 +26,7 @@ from numba import njit
 
 import ridelab as rl
 from _timing import interleaved
+from ridelab.kernels.records import Saved
 from ridelab.timedomain.excitation import profile_road, sample_road
 
 SPEED, DURATION, DT = 20.0, 20.0, 1e-3
@@ -44,20 +45,19 @@ def _road(system):
 def _generated(system, R, RD, output):
     """The generated module's RK4 with preallocated buffers: states and one output stored."""
     k = system.kernel
-    co = k.outputs([output])
-    qs, fs = k._common()
-    X = np.empty((N_STEPS + 1, system.n_x))
-    Y = np.empty((1, N_STEPS + 1))
-    none_f = np.empty((0, system.n_elements))
-    none_r = np.empty((0, system.n_road))
-    xl = np.empty(system.n_x)
+    saved = Saved(
+        X=np.empty((N_STEPS + 1, system.n_x)),
+        Y=np.empty((1, N_STEPS + 1)),
+        F=np.empty((0, system.n_elements)),  # no rows: not stored
+        RO=np.empty((0, system.n_road)),
+        xlast=np.empty(system.n_x),
+    )
     x0 = system.initial_state()
-    args = (x0, DT, N_STEPS, 1, R, RD, k.pv, k.no_load, 1e3, qs, fs, co.Sp, co.Si, co.Sv,
-            co.y0, X, Y, none_f, none_r, xl)  # fmt: skip
+    args = (x0, DT, N_STEPS, 1, R, RD, k.pv, k.no_load, 1e3, k.output_rows([output]), saved)
 
     def run():
         k.module.rk4(*args)
-        return X
+        return saved.X
 
     return run
 

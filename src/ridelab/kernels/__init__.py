@@ -6,6 +6,11 @@ system's structure (:mod:`~ridelab.kernels.codegen`, cached on disk by
 the analyses are built on: RK4 stepping over a road-sample grid with outputs computed on the
 fly, the parallel ensemble loop, adaptive Dormand–Prince, Newmark, and the outputs of stored
 states. The analyses never call numba themselves.
+
+The primitives are written once, as real code, in :mod:`~ridelab.kernels.primitives` and
+:mod:`~ridelab.kernels.primitives_periodic`; the generated module is the structure's head
+(sizes, ``unpack``, ``rhs``) followed by their bodies. They take the named tuples of
+:mod:`~ridelab.kernels.records`, which :class:`Kernel` builds.
 """
 
 from __future__ import annotations
@@ -16,7 +21,15 @@ import numpy as np
 
 from ridelab.kernels.cache import cache_dir, load_module
 from ridelab.kernels.codegen import N_PAR, Structure, parameter_vector, structure_of
-from ridelab.kernels.templates import STATUS
+from ridelab.kernels.records import (
+    STATUS,
+    EnsembleOut,
+    Forcing,
+    OutputRows,
+    PeriodicOut,
+    RoadGrid,
+    Saved,
+)
 
 __all__ = ["Kernel", "CompiledOutputs", "ProfileRoad", "STATUS", "N_PAR", "Structure",
            "cache_dir"]  # fmt: skip
@@ -112,7 +125,7 @@ class Kernel:
         self.pv.flags.writeable = False
         self.no_load = np.zeros(system.n_dof)
         self.no_load.flags.writeable = False
-        self._outputs: dict[tuple[str, ...], CompiledOutputs] = {}
+        self._outputs: dict[tuple[str, ...], tuple[CompiledOutputs, OutputRows]] = {}
 
     @property
     def key(self) -> str:
@@ -128,26 +141,39 @@ class Kernel:
 
     def outputs(self, names=None) -> CompiledOutputs:
         """The compiled output map of the named outputs (default all), cached."""
+        return self._output_pair(names)[0]
+
+    def output_rows(self, names=None) -> OutputRows:
+        """The named outputs (default all) as the primitives read them, cached."""
+        return self._output_pair(names)[1]
+
+    def _output_pair(self, names):
         om = self.system.output_map(names)
         if om.names not in self._outputs:
             Sp, Si, Sv = _csr(om.S)
-            self._outputs[om.names] = CompiledOutputs(om.names, Sp, Si, Sv, np.array(om.y0))
+            co = CompiledOutputs(om.names, Sp, Si, Sv, np.array(om.y0))
+            s = self.system
+            qs = np.asarray(s.equilibrium.q, float)
+            fs = np.asarray(s.static_force, float)
+            self._outputs[om.names] = (co, OutputRows(qs, fs, Sp, Si, Sv, co.y0))
         return self._outputs[om.names]
 
-    def _common(self):
-        s = self.system
-        return np.asarray(s.equilibrium.q, float), np.asarray(s.static_force, float)
-
-    # --- primitives -------------------------------------------------------------------------
-    def _buffers(self, n_save, co, *, states=True):
+    def _saved(self, n_save, n_out) -> Saved:
         nx, ne, nr = self.system.n_x, self.system.n_elements, self.system.n_road
-        return (
-            np.empty((n_save if states else 0, nx)),
-            np.empty((len(co.names), n_save)),
-            np.empty((n_save if states else 0, ne)),
-            np.empty((n_save if states else 0, nr)),
+        return Saved(
+            np.empty((n_save, nx)),
+            np.empty((n_out, n_save)),
+            np.empty((n_save, ne)),
+            np.empty((n_save, nr)),
             np.empty(nx),
         )
+
+    @staticmethod
+    def _grid(road: ProfileRoad) -> RoadGrid:
+        return RoadGrid(float(road.x0), float(road.dx), float(road.start), float(road.speed),
+                        road.offsets, road.tracks)  # fmt: skip
+
+    # --- primitives -------------------------------------------------------------------------
 
     def rk4(self, x0, dt, n_steps, R, RD, *, save_every=1, outputs=None, limit=1e3, load=None):
         """Fixed-step RK4 from ``x0`` over road samples ``R``, ``RD`` (rows at ``k·dt/2``).
@@ -167,29 +193,24 @@ class Kernel:
         x_last : ndarray, shape (n_x,)
             The last state (the failing one on failure).
         """
-        co = self.outputs(outputs)
-        X, Y, F, RO, xlast = self._buffers(n_steps // save_every + 1, co)
-        qs, fs = self._common()
+        rows = self.output_rows(outputs)
+        saved = self._saved(n_steps // save_every + 1, rows.y0.size)
         status, k = self.module.rk4(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
-            R, RD, self.pv, self.no_load if load is None else load, float(limit), qs, fs,
-            co.Sp, co.Si, co.Sv, co.y0, X, Y, F, RO, xlast,
+            R, RD, self.pv, self.no_load if load is None else load, float(limit), rows, saved,
         )  # fmt: skip
-        return int(status), int(k), X, Y, F, RO, xlast
+        return int(status), int(k), *saved
 
     def rk4_profile(self, x0, dt, n_steps, road, *, save_every=1, outputs=None, limit=1e3):
         """Fixed-step RK4 reading the road profiles inside the kernel (``road`` a
         :class:`ProfileRoad`); returns as :meth:`rk4`."""
-        co = self.outputs(outputs)
-        X, Y, F, RO, xlast = self._buffers(n_steps // save_every + 1, co)
-        qs, fs = self._common()
+        rows = self.output_rows(outputs)
+        saved = self._saved(n_steps // save_every + 1, rows.y0.size)
         status, k = self.module.rk4_profile(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
-            road.Z, road.x0, road.dx, road.start, road.speed, road.offsets, road.tracks,
-            self.pv, self.no_load, float(limit), qs, fs, co.Sp, co.Si, co.Sv, co.y0,
-            X, Y, F, RO, xlast,
+            road.Z, self._grid(road), self.pv, self.no_load, float(limit), rows, saved,
         )  # fmt: skip
-        return int(status), int(k), X, Y, F, RO, xlast
+        return int(status), int(k), *saved
 
     def ensemble(self, x0, dt, n_steps, keep_from, Z, road, *, outputs=None, weighting=None,
                  weighted=(), keep=None, limit=1e3, out=None):  # fmt: skip
@@ -212,7 +233,7 @@ class Kernel:
         a caller that runs many chunks (fresh pages of a large array cost about as much to
         fault in as the outputs cost to compute); ``Y`` is then a view of it.
         """
-        co = self.outputs(outputs)
+        co, rows = self._output_pair(outputs)
         m = Z.shape[0]
         keep = np.arange(len(co.names)) if keep is None else keep
         keep = np.ascontiguousarray(keep, dtype=np.int64)
@@ -224,38 +245,23 @@ class Kernel:
         status = np.zeros(m, dtype=np.int64)
         failed = np.zeros(m, dtype=np.int64)
         sos = np.zeros((0, 6)) if weighting is None else np.ascontiguousarray(weighting, float)
-        qs, fs = self._common()
+        ens = EnsembleOut(keep, np.asarray(weighted, dtype=np.int64), sos, Y, stats, status,
+                          failed)  # fmt: skip
         self.module.ensemble(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(keep_from),
-            np.ascontiguousarray(Z, float), road.x0, road.dx, road.start, road.speed,
-            road.offsets, road.tracks, self.pv, self.no_load, float(limit), qs, fs,
-            co.Sp, co.Si, co.Sv, co.y0, sos, np.asarray(weighted, dtype=np.int64), keep, Y,
-            stats, status, failed,
+            np.ascontiguousarray(Z, float), self._grid(road), self.pv, self.no_load,
+            float(limit), rows, ens,
         )  # fmt: skip
         return status, failed, Y, stats
 
     def signals(self, X, R, RD, node_step, *, outputs=None):
         """Outputs (shape (n_out, n)) and element forces (shape (n, n_el)) of stored states
         ``X`` (row i at road node ``i·node_step``): ``(Y, F)``."""
-        co = self.outputs(outputs)
-        Y = np.empty((len(co.names), X.shape[0]))
+        rows = self.output_rows(outputs)
+        Y = np.empty((rows.y0.size, X.shape[0]))
         F = np.empty((X.shape[0], self.system.n_elements))
-        qs, fs = self._common()
         self.module.signals(
-            np.ascontiguousarray(X),
-            R,
-            RD,
-            int(node_step),
-            self.pv,
-            self.no_load,
-            qs,
-            fs,
-            co.Sp,
-            co.Si,
-            co.Sv,
-            co.y0,
-            Y,
-            F,
+            np.ascontiguousarray(X), R, RD, int(node_step), self.pv, self.no_load, rows, Y, F
         )
         return Y, F
 
@@ -323,23 +329,23 @@ class Kernel:
         x_last : ndarray, shape (n_x,)
             The final (or failing) state.
         """
-        co = self.outputs(outputs)
+        rows = self.output_rows(outputs)
         n_rec = n_periods - record_from
         n_row = n_rec * ((steps + out_every - 1) // out_every)
         nx = self.system.n_x
-        P = np.empty((n_rec, nx))
-        X = np.empty((n_row, nx))
-        Y = np.empty((len(co.names), n_row))
-        growth = np.zeros(n_rec)
-        xlast = np.empty(nx)
-        qs, fs = self._common()
+        rec = PeriodicOut(
+            np.empty((n_rec, nx)),
+            np.empty((n_row, nx)),
+            np.empty((rows.y0.size, n_row)),
+            np.zeros(n_rec),
+            np.empty(nx),
+        )
         status, k = self.module.periodic(
             np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
-            float(period) / steps, R, RD, LOAD, self.pv, float(limit), qs, fs, co.Sp, co.Si,
-            co.Sv, co.y0, int(record_from), int(out_every), bool(lyapunov), float(eps), P, X,
-            Y, growth, xlast,
+            float(period) / steps, Forcing(R, RD, LOAD), self.pv, float(limit), rows,
+            int(record_from), int(out_every), bool(lyapunov), float(eps), rec,
         )  # fmt: skip
-        return int(status), int(k), P, X, Y, growth, xlast
+        return int(status), int(k), *rec
 
     def periodic_batch(self, X0, n_periods, steps, period, R, RD, LOAD, *, record_from,
                        limit=1e3):  # fmt: skip
@@ -350,8 +356,8 @@ class Kernel:
         P = np.empty((m, n_periods - record_from, self.system.n_x))
         status = np.zeros(m, dtype=np.int64)
         self.module.periodic_batch(
-            X0, int(n_periods), int(steps), float(period) / steps, R, RD, LOAD, self.pv,
-            float(limit), int(record_from), P, status,
+            X0, int(n_periods), int(steps), float(period) / steps, Forcing(R, RD, LOAD),
+            self.pv, float(limit), int(record_from), P, status,
         )  # fmt: skip
         return status, P
 
@@ -361,8 +367,8 @@ class Kernel:
         xT = np.empty(nx)
         PHI = np.full((nx, nx), np.nan)
         status = self.module.monodromy(
-            np.ascontiguousarray(x0, dtype=float), int(steps), float(period) / steps, R, RD,
-            LOAD, self.pv, float(limit), float(eps), xT, PHI,
+            np.ascontiguousarray(x0, dtype=float), int(steps), float(period) / steps,
+            Forcing(R, RD, LOAD), self.pv, float(limit), float(eps), xT, PHI,
         )  # fmt: skip
         return int(status), xT, PHI
 
