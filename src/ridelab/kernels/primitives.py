@@ -13,10 +13,11 @@ Every primitive reads the parameter vector ``pv`` once at entry (``pars = unpack
 right-hand side works on scalars in registers. The arguments come grouped in the named tuples of
 :mod:`ridelab.kernels.records`; the status codes are those of that module.
 
-One RK4 stage (:func:`rk4_stage`, with the tangent variants :func:`rk4_tangent_stage` and
-:func:`rk4_matrix_tangent_stage`) and one update (:func:`rk4_update`) serve every RK4 here; the
-stage loop stays in each primitive's own body, where the saving of a step happens after the first
-stage (measured: an inlined step function with an early return ran 3x slower).
+One RK4 stage template (:func:`rk4_stage`, applied to the state and, for the variational
+equations, to tangent vectors) and one update (:func:`rk4_update`) serve every RK4 here. The stage
+loop and its right-hand-side calls stay in each primitive's own body (measured: a stage helper
+that calls the inlined right-hand side ran 2x slower, an inlined step function with an early
+return 3x); a fixed-step run saves a step after its first stage.
 
 Outputs are computed during integration from the stage that evaluates the right-hand side at
 the saved state: the signal vector ``s = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` and ``y = S s + y0``
@@ -103,70 +104,29 @@ def outputs_at(x, xd, o, f, r, rd, out, sig, Y, row):
 
 
 @njit(inline="always", **_JIT)
-def rk4_stage(s, x, dt, r, rd, load, pars, xt, kk, f):
-    """Stage s of an RK4 step of length dt from x: the stage state xt = x + a_s·dt·k_{s−1}
-    and its right-hand side k_s into kk[s·N_X:] (forces into f). Returns False when a body
-    mass became non-positive."""
-    nx = N_X
+def rk4_stage(s, x, dt, kk, xt):
+    """The state of stage s of an RK4 step of length dt from x into xt: x itself for s = 0,
+    else x + a_s·dt·k_{s−1} (k_{s−1} = kk[(s−1)·N_X:]). The primitive then evaluates
+    the right-hand side there into kk[s·N_X:] — in its own body: measured, a stage helper that
+    also called the inlined right-hand side ran 2x slower. The tangent variant is the same
+    template applied to a tangent vector and its stage derivatives."""
+    n = N_X
     if s == 0:
-        for i in range(nx):
+        for i in range(n):
             xt[i] = x[i]
     else:
         a = _RK4_A[s] * dt
-        for i in range(nx):
-            xt[i] = x[i] + a * kk[(s - 1) * nx + i]
-    return rhs(xt, 0, r, rd, load, pars, kk, s * nx, f)
+        for i in range(n):
+            xt[i] = x[i] + a * kk[(s - 1) * n + i]
 
 
 @njit(inline="always", **_JIT)
 def rk4_update(x, dt, kk):
     """x += dt/6 (k_0 + 2 k_1 + 2 k_2 + k_3) from the stage derivatives in kk."""
-    nx = N_X
+    n = N_X
     h6 = dt / 6.0
-    for i in range(nx):
-        x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
-
-
-@njit(inline="always", **_JIT)
-def rk4_tangent_stage(s, x, v, dt, r, rd, load, pars, xt, vt, kk, kv, xp, fp, f, fq, eps):
-    """:func:`rk4_stage` of the state and of a tangent vector v: the stage tangent
-    vt = v + a_s·dt·kv_{s−1} and its derivative by a directional forward difference of the
-    right-hand side (step eps) into kv[s·N_X:]; fp, fq are scratch."""
-    nx = N_X
-    if s == 0:
-        for i in range(nx):
-            vt[i] = v[i]
-    else:
-        a = _RK4_A[s] * dt
-        for i in range(nx):
-            vt[i] = v[i] + a * kv[(s - 1) * nx + i]
-    ok = rk4_stage(s, x, dt, r, rd, load, pars, xt, kk, f)
-    for i in range(nx):
-        xp[i] = xt[i] + eps * vt[i]
-    rhs(xp, 0, r, rd, load, pars, fp, s * nx, fq)
-    for i in range(nx):
-        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
-    return ok
-
-
-@njit(inline="always", **_JIT)
-def rk4_matrix_tangent_stage(s, V, dt, xt, r, rd, load, pars, vt, kv, xp, fp, fm, fq, eps):
-    """The tangent part of stage s for every column of the matrix V, after
-    :func:`rk4_stage` gave the stage state xt: kv[s, :, c] the central difference (step eps)
-    of the right-hand side along the stage tangent V[:, c] + a_s·dt·kv[s − 1, :, c]."""
-    nx = N_X
-    a = _RK4_A[s] * dt
-    for c in range(nx):
-        for i in range(nx):
-            vt[i] = V[i, c] + (a * kv[s - 1, i, c] if s > 0 else 0.0)
-        for i in range(nx):
-            xp[i] = xt[i] + eps * vt[i]
-        rhs(xp, 0, r, rd, load, pars, fp, 0, fq)
-        for i in range(nx):
-            xp[i] = xt[i] - eps * vt[i]
-        rhs(xp, 0, r, rd, load, pars, fm, 0, fq)
-        for i in range(nx):
-            kv[s, i, c] = (fp[i] - fm[i]) / (2.0 * eps)
+    for i in range(n):
+        x[i] += h6 * (kk[i] + 2.0 * kk[n + i] + 2.0 * kk[2 * n + i] + kk[3 * n + i])
 
 
 @njit(inline="always", **_JIT)
@@ -237,22 +197,27 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, out, saved):
     receives the last state (the failing one on failure). Returns (status, failed_step).
     """
     pars = unpack(pv)
+    nx = N_X
     x = copied(x0)
-    xt = np.empty(N_X)
-    kk = np.empty(4 * N_X)
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
     f = np.empty(N_EL)
     sig = np.empty(N_SIG)
     for k in range(n_steps + 1):
+        last = k == n_steps
+        save = k % save_every == 0
+        i0 = 2 * k
         ok = True
         for s in range(4):
-            node = 2 * k + _RK4_NODE[s]
-            ok &= rk4_stage(s, x, dt, R[node], RD[node], load, pars, xt, kk, f)
+            rk4_stage(s, x, dt, kk, xt)
+            node = i0 + _RK4_NODE[s]
+            ok &= rhs(xt, 0, R[node], RD[node], load, pars, kk, s * nx, f)
             if s == 0:
-                if k % save_every == 0:
-                    save_step(x, kk, f, R[2 * k], RD[2 * k], k // save_every, out, sig, saved)
-                if k == n_steps:
+                if save:
+                    save_step(x, kk, f, R[i0], RD[i0], k // save_every, out, sig, saved)
+                if last:
                     break
-        if k == n_steps:
+        if last:
             break
         rk4_update(x, dt, kk)
         st = BAD_MASS if not ok else check(x, limit)
@@ -270,9 +235,10 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, grid, pv, load, limit, out, save
     grid.x0, spacing grid.dx) at grid.offsets[j] behind it (profile_sample). Saves as rk4;
     saved.RO receives the road under each wheel."""
     pars = unpack(pv)
+    nx = N_X
     x = copied(x0)
-    xt = np.empty(N_X)
-    kk = np.empty(4 * N_X)
+    xt = np.empty(nx)
+    kk = np.empty(4 * nx)
     f = np.empty(N_EL)
     sig = np.empty(N_SIG)
     r3 = np.empty((3, N_ROAD))
@@ -280,16 +246,19 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, grid, pv, load, limit, out, save
     h = 0.5 * dt
     for k in range(n_steps + 1):
         profile_nodes(Z, grid, h, k, r3, rd3)
+        last = k == n_steps
+        save = k % save_every == 0
         ok = True
         for s in range(4):
+            rk4_stage(s, x, dt, kk, xt)
             node = _RK4_NODE[s]
-            ok &= rk4_stage(s, x, dt, r3[node], rd3[node], load, pars, xt, kk, f)
+            ok &= rhs(xt, 0, r3[node], rd3[node], load, pars, kk, s * nx, f)
             if s == 0:
-                if k % save_every == 0:
+                if save:
                     save_step(x, kk, f, r3[0], rd3[0], k // save_every, out, sig, saved)
-                if k == n_steps:
+                if last:
                     break
-        if k == n_steps:
+        if last:
             break
         rk4_update(x, dt, kk)
         st = BAD_MASS if not ok else check(x, limit)
@@ -340,9 +309,10 @@ def ensemble(x0, dt, n_steps, keep_from, Z, grid, pv, load, limit, out, ens):
     Y, STATS, status, failed, w_out = ens.Y, ens.STATS, ens.status, ens.failed, ens.w_out
     for m in prange(n_real):
         pars = unpack(pv)
+        nx = N_X
         x = copied(x0)
-        xt = np.empty(N_X)
-        kk = np.empty(4 * N_X)
+        xt = np.empty(nx)
+        kk = np.empty(4 * nx)
         f = np.empty(N_EL)
         sig = np.empty(N_SIG)
         r3 = np.empty((3, N_ROAD))
@@ -357,17 +327,20 @@ def ensemble(x0, dt, n_steps, keep_from, Z, grid, pv, load, limit, out, ens):
         fail = n_steps
         for k in range(n_steps + 1):
             profile_nodes(Zm, grid, h, k, r3, rd3)
+            last = k == n_steps
+            save = k >= keep_from
             ok = True
             for s in range(4):
+                rk4_stage(s, x, dt, kk, xt)
                 node = _RK4_NODE[s]
-                ok &= rk4_stage(s, x, dt, r3[node], rd3[node], load, pars, xt, kk, f)
+                ok &= rhs(xt, 0, r3[node], rd3[node], load, pars, kk, s * nx, f)
                 if s == 0:
-                    if k >= keep_from:
+                    if save:
                         save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, out, sig, YV, Ym,
                                    ens, ZI, ACC)  # fmt: skip
-                    if k == n_steps:
+                    if last:
                         break
-            if k == n_steps:
+            if last:
                 break
             rk4_update(x, dt, kk)
             st = BAD_MASS if not ok else check(x, limit)

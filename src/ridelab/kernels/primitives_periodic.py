@@ -22,14 +22,13 @@ from ridelab.kernels.records import BAD_MASS, OK
 if TYPE_CHECKING:  # the generated head and the body of ridelab.kernels.primitives precede this
     from ridelab.kernels._generated import N_EL, N_SIG, N_X, rhs, unpack
     from ridelab.kernels.primitives import (
+        _RK4_A,
         _RK4_NODE,
         check,
         copied,
         copy_into,
         outputs_at,
-        rk4_matrix_tangent_stage,
         rk4_stage,
-        rk4_tangent_stage,
         rk4_update,
     )
 
@@ -39,38 +38,15 @@ _JIT: dict[str, Any] = dict(cache=True, error_model="numpy", nogil=True)
 
 
 @njit(inline="always", **_JIT)
-def rk4_step(x, h, j, forcing, pars, xt, kk, f):
-    """One RK4 step of length h from x (in place) over the nodes 2j, 2j+1, 2j+2 of the period
-    samples ``forcing``. Returns False when a body mass became non-positive."""
-    ok = True
-    for s in range(4):
-        node = 2 * j + _RK4_NODE[s]
-        ok &= rk4_stage(s, x, h, forcing.R[node], forcing.RD[node], forcing.LOAD[node], pars,
-                        xt, kk, f)  # fmt: skip
-    rk4_update(x, h, kk)
-    return ok
-
-
-@njit(inline="always", **_JIT)
-def rk4_tangent_step(x, v, h, j, forcing, pars, xt, vt, kk, kv, xp, fp, f, fq, eps):
-    """:func:`rk4_step` of the state and of the tangent vector v (renormalized after the
-    step, Benettin). Returns (ok, log of the tangent's growth)."""
-    nx = N_X
-    ok = True
-    for s in range(4):
-        node = 2 * j + _RK4_NODE[s]
-        ok &= rk4_tangent_stage(s, x, v, h, forcing.R[node], forcing.RD[node],
-                                forcing.LOAD[node], pars, xt, vt, kk, kv, xp, fp, f, fq,
-                                eps)  # fmt: skip
-    rk4_update(x, h, kk)
-    rk4_update(v, h, kv)
+def renormalize(v):
+    """v /= |v|; returns log |v| (the growth of a tangent vector over a step, Benettin)."""
     norm = 0.0
-    for i in range(nx):
+    for i in range(N_X):
         norm += v[i] * v[i]
     norm = np.sqrt(norm)
-    for i in range(nx):
+    for i in range(N_X):
         v[i] /= norm
-    return ok, np.log(norm)
+    return np.log(norm)
 
 
 @njit(**_JIT)
@@ -82,10 +58,10 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
     rec.P[k − record_from] is the stroboscopic (Poincaré) state at t = kT; every out_every-th
     step the state and the outputs ``out`` go to rec.X and rec.Y; with lyapunov,
     rec.growth[k − record_from] is the log growth of a tangent vector over period k — the
-    variational equation integrated with the RK4 stages, each stage's tangent derivative by a
-    directional finite difference of the right-hand side (step eps), the vector renormalized
-    after every step (Benettin). rec.xlast receives the final (or failing) state. Returns
-    (status, failed_period).
+    variational equation integrated with the RK4 stages (the stage template applied to the
+    tangent), each stage's tangent derivative by a directional finite difference of the
+    right-hand side (step eps), the vector renormalized after every step (Benettin).
+    rec.xlast receives the final (or failing) state. Returns (status, failed_period).
     """
     pars = unpack(pv)
     nx = N_X
@@ -106,6 +82,7 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
     row = 0
     for k in range(n_periods):
         recorded = k >= record_from
+        tangent = lyapunov and recorded
         if recorded:
             for i in range(nx):
                 rec.P[k - record_from, i] = x[i]
@@ -118,17 +95,27 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
                     rec.X[row, i] = x[i]
                 outputs_at(x, kk, 0, f, R[node], RD[node], out, sig, rec.Y, row)
                 row += 1
-            if lyapunov and recorded:
-                ok, g = rk4_tangent_step(x, v, h, j, forcing, pars, xt, vt, kk, kv, xp, fp, f,
-                                         fq, eps)  # fmt: skip
-                growth += g
-            else:
-                ok = rk4_step(x, h, j, forcing, pars, xt, kk, f)
+            ok = True
+            for s in range(4):
+                node = 2 * j + _RK4_NODE[s]
+                rk4_stage(s, x, h, kk, xt)
+                ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+                if tangent:
+                    rk4_stage(s, v, h, kv, vt)
+                    for i in range(nx):
+                        xp[i] = xt[i] + eps * vt[i]
+                    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
+                    for i in range(nx):
+                        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
+            rk4_update(x, h, kk)
+            if tangent:
+                rk4_update(v, h, kv)
+                growth += renormalize(v)
             st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
                 copy_into(rec.xlast, x)
                 return st, k
-        if lyapunov and recorded:
+        if tangent:
             rec.growth[k - record_from] = growth
     copy_into(rec.xlast, x)
     return OK, n_periods
@@ -139,6 +126,7 @@ def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_o
     """periodic() for many initial states in parallel (prange), sections only:
     P_out[m, k − record_from] the state of trajectory m at t = kT; status[m] its status."""
     nx = N_X
+    R, RD, LOAD = forcing.R, forcing.RD, forcing.LOAD  # locals: see ensemble
     for m in prange(X0.shape[0]):
         pars = unpack(pv)
         x = copied(X0[m])
@@ -151,7 +139,12 @@ def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_o
                 for i in range(nx):
                     P_out[m, k - record_from, i] = x[i]
             for j in range(steps):
-                ok = rk4_step(x, h, j, forcing, pars, xt, kk, f)
+                ok = True
+                for s in range(4):
+                    node = 2 * j + _RK4_NODE[s]
+                    rk4_stage(s, x, h, kk, xt)
+                    ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+                rk4_update(x, h, kk)
                 st = BAD_MASS if not ok else check(x, limit)
                 if st != OK:
                     break
@@ -163,8 +156,9 @@ def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_o
 @njit(**_JIT)
 def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
     """One period from x0 with the variational equation ∂x(T)/∂x0 (the monodromy matrix) in
-    PHI, every column by central finite differences of the right-hand side in the RK4 stages
-    (step eps, rk4_matrix_tangent_stage). xT receives x(T). Returns the status."""
+    PHI: the stage template applied to every column of the matrix, each column's stage
+    derivative by central finite differences of the right-hand side (step eps). xT receives
+    x(T). Returns the status."""
     pars = unpack(pv)
     nx = N_X
     x = copied(x0)
@@ -178,14 +172,25 @@ def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
     fp = np.empty(nx)
     fm = np.empty(nx)
     fq = np.empty(N_EL)
+    R, RD, LOAD = forcing.R, forcing.RD, forcing.LOAD
     for j in range(steps):
         ok = True
         for s in range(4):
             node = 2 * j + _RK4_NODE[s]
-            r, rd, load = forcing.R[node], forcing.RD[node], forcing.LOAD[node]
-            ok &= rk4_stage(s, x, h, r, rd, load, pars, xt, kk, f)
-            rk4_matrix_tangent_stage(s, V, h, xt, r, rd, load, pars, vt, kv, xp, fp, fm, fq,
-                                     eps)  # fmt: skip
+            rk4_stage(s, x, h, kk, xt)
+            ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+            a = _RK4_A[s] * h
+            for c in range(nx):
+                for i in range(nx):
+                    vt[i] = V[i, c] + (a * kv[s - 1, i, c] if s > 0 else 0.0)
+                for i in range(nx):
+                    xp[i] = xt[i] + eps * vt[i]
+                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, 0, fq)
+                for i in range(nx):
+                    xp[i] = xt[i] - eps * vt[i]
+                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fm, 0, fq)
+                for i in range(nx):
+                    kv[s, i, c] = (fp[i] - fm[i]) / (2.0 * eps)
         rk4_update(x, h, kk)
         h6 = h / 6.0
         for i in range(nx):
