@@ -8,6 +8,12 @@ A periodic forcing is sampled once at the RK4 nodes of one period (rows 0 … 2�
 :class:`~ridelab.kernels.records.Forcing`: road elevation, rate and generalized load at
 t = j·T/(2·steps)); every period reuses the same samples, so the forcing clock restarts exactly
 at t = kT.
+
+These primitives keep their RK4 stages written out (:func:`rk4_step`, the tangent stages of the
+Lyapunov vector, the monodromy's matrix stages) instead of the stage template of
+:mod:`ridelab.kernels.primitives`: measured on the 2-DOF quarter car, the template made
+``periodic`` 25 %, the Lyapunov run 15 % and ``monodromy`` 30 % slower (LLVM compiles these
+small, tightly nested loops differently), while it costs nothing in the road-driven primitives.
 """
 
 from __future__ import annotations
@@ -28,8 +34,6 @@ if TYPE_CHECKING:  # the generated head and the body of ridelab.kernels.primitiv
         copied,
         copy_into,
         outputs_at,
-        rk4_stage,
-        rk4_update,
     )
 
 _JIT: dict[str, Any] = dict(cache=True, error_model="numpy", nogil=True)
@@ -38,15 +42,41 @@ _JIT: dict[str, Any] = dict(cache=True, error_model="numpy", nogil=True)
 
 
 @njit(inline="always", **_JIT)
-def renormalize(v):
-    """v /= |v|; returns log |v| (the growth of a tangent vector over a step, Benettin)."""
-    norm = 0.0
-    for i in range(N_X):
-        norm += v[i] * v[i]
-    norm = np.sqrt(norm)
-    for i in range(N_X):
-        v[i] /= norm
-    return np.log(norm)
+def rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f):
+    """One RK4 step of length h from x (in place) over the nodes 2j, 2j+1, 2j+2 of the period
+    samples. Returns False when a body mass became non-positive. (The four stages are written
+    out: a loop over the stages with tuple-indexed weights runs about twice as slow.)"""
+    nx = N_X
+    n0 = 2 * j
+    ok = rhs(x, 0, R[n0], RD[n0], LOAD[n0], pars, kk, 0, f)
+    a = 0.5 * h
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[i]
+    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, nx, f)
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[nx + i]
+    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, 2 * nx, f)
+    for i in range(nx):
+        xt[i] = x[i] + h * kk[2 * nx + i]
+    ok &= rhs(xt, 0, R[n0 + 2], RD[n0 + 2], LOAD[n0 + 2], pars, kk, 3 * nx, f)
+    h6 = h / 6.0
+    for i in range(nx):
+        x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+    return ok
+
+
+@njit(inline="always", **_JIT)
+def tangent_stage(xt, vt, node, s, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps):
+    """RK4 stage s of the state and of the tangent vector at (xt, vt): the right-hand side
+    into kk[s·nx:], its directional finite difference along vt (step eps) into kv[s·nx:]."""
+    nx = N_X
+    ok = rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+    for i in range(nx):
+        xp[i] = xt[i] + eps * vt[i]
+    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
+    for i in range(nx):
+        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
+    return ok
 
 
 @njit(**_JIT)
@@ -54,15 +84,17 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
              lyapunov, eps, rec):  # fmt: skip
     """RK4 over n_periods periods (steps per period, step h = T/steps) of a periodic forcing.
 
-    For the recorded periods k = record_from … n_periods − 1 (``rec``: PeriodicOut):
-    rec.P[k − record_from] is the stroboscopic (Poincaré) state at t = kT; every out_every-th
-    step the state and the outputs ``out`` go to rec.X and rec.Y; with lyapunov,
-    rec.growth[k − record_from] is the log growth of a tangent vector over period k — the
-    variational equation integrated with the RK4 stages (the stage template applied to the
-    tangent), each stage's tangent derivative by a directional finite difference of the
-    right-hand side (step eps), the vector renormalized after every step (Benettin).
-    rec.xlast receives the final (or failing) state. Returns (status, failed_period).
+    For the recorded periods k = record_from … n_periods − 1: P_out[k − record_from] is the
+    stroboscopic (Poincaré) state at t = kT; every out_every-th step the state and the outputs
+    go to X_out and Y_out; with lyapunov, lle_out[k − record_from] is the log growth of a
+    tangent vector over period k — the variational equation integrated with the RK4 stages,
+    each stage's tangent derivative by a directional finite difference of the right-hand side
+    (step eps), the vector renormalized after every step (Benettin). xlast receives the final
+    (or failing) state. Returns (status, failed_period). (``forcing``: Forcing, ``out``:
+    OutputRows, ``rec``: PeriodicOut = (P_out, X_out, Y_out, lle_out, xlast).)
     """
+    R, RD, LOAD = forcing
+    P_out, X_out, Y_out, lle_out, xlast = rec
     pars = unpack(pv)
     nx = N_X
     x = copied(x0)
@@ -76,48 +108,64 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
     xp = np.empty(nx)
     fp = np.empty(4 * nx)
     fq = np.empty(N_EL)
-    R, RD, LOAD = forcing.R, forcing.RD, forcing.LOAD
     for i in range(nx):
         v[i] = 1.0 / np.sqrt(nx)
     row = 0
     for k in range(n_periods):
-        recorded = k >= record_from
-        tangent = lyapunov and recorded
-        if recorded:
+        rec = k >= record_from
+        if rec:
             for i in range(nx):
-                rec.P[k - record_from, i] = x[i]
+                P_out[k - record_from, i] = x[i]
         growth = 0.0
         for j in range(steps):
-            if recorded and j % out_every == 0:
+            if rec and j % out_every == 0:
                 node = 2 * j
                 rhs(x, 0, R[node], RD[node], LOAD[node], pars, kk, 0, f)
                 for i in range(nx):
-                    rec.X[row, i] = x[i]
-                outputs_at(x, kk, 0, f, R[node], RD[node], out, sig, rec.Y, row)
+                    X_out[row, i] = x[i]
+                outputs_at(x, kk, 0, f, R[node], RD[node], out, sig, Y_out, row)
                 row += 1
-            ok = True
-            for s in range(4):
-                node = 2 * j + _RK4_NODE[s]
-                rk4_stage(s, x, h, kk, xt)
-                ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
-                if tangent:
-                    rk4_stage(s, v, h, kv, vt)
-                    for i in range(nx):
-                        xp[i] = xt[i] + eps * vt[i]
-                    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
-                    for i in range(nx):
-                        kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
-            rk4_update(x, h, kk)
-            if tangent:
-                rk4_update(v, h, kv)
-                growth += renormalize(v)
+            if lyapunov and rec:
+                n0 = 2 * j
+                a = 0.5 * h
+                ok = tangent_stage(x, v, n0, 0, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+                for i in range(nx):
+                    xt[i] = x[i] + a * kk[i]
+                    vt[i] = v[i] + a * kv[i]
+                ok &= tangent_stage(
+                    xt, vt, n0 + 1, 1, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
+                )
+                for i in range(nx):
+                    xt[i] = x[i] + a * kk[nx + i]
+                    vt[i] = v[i] + a * kv[nx + i]
+                ok &= tangent_stage(
+                    xt, vt, n0 + 1, 2, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
+                )
+                for i in range(nx):
+                    xt[i] = x[i] + h * kk[2 * nx + i]
+                    vt[i] = v[i] + h * kv[2 * nx + i]
+                ok &= tangent_stage(
+                    xt, vt, n0 + 2, 3, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
+                )
+                h6 = h / 6.0
+                norm = 0.0
+                for i in range(nx):
+                    x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+                    v[i] += h6 * (kv[i] + 2.0 * kv[nx + i] + 2.0 * kv[2 * nx + i] + kv[3 * nx + i])
+                    norm += v[i] * v[i]
+                norm = np.sqrt(norm)
+                growth += np.log(norm)
+                for i in range(nx):
+                    v[i] /= norm
+            else:
+                ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
             st = BAD_MASS if not ok else check(x, limit)
             if st != OK:
-                copy_into(rec.xlast, x)
+                copy_into(xlast, x)
                 return st, k
-        if tangent:
-            rec.growth[k - record_from] = growth
-    copy_into(rec.xlast, x)
+        if lyapunov and rec:
+            lle_out[k - record_from] = growth
+    copy_into(xlast, x)
     return OK, n_periods
 
 
@@ -125,8 +173,8 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
 def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_out, status):
     """periodic() for many initial states in parallel (prange), sections only:
     P_out[m, k − record_from] the state of trajectory m at t = kT; status[m] its status."""
+    R, RD, LOAD = forcing  # locals: see ensemble
     nx = N_X
-    R, RD, LOAD = forcing.R, forcing.RD, forcing.LOAD  # locals: see ensemble
     for m in prange(X0.shape[0]):
         pars = unpack(pv)
         x = copied(X0[m])
@@ -139,12 +187,7 @@ def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_o
                 for i in range(nx):
                     P_out[m, k - record_from, i] = x[i]
             for j in range(steps):
-                ok = True
-                for s in range(4):
-                    node = 2 * j + _RK4_NODE[s]
-                    rk4_stage(s, x, h, kk, xt)
-                    ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
-                rk4_update(x, h, kk)
+                ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
                 st = BAD_MASS if not ok else check(x, limit)
                 if st != OK:
                     break
@@ -156,9 +199,9 @@ def periodic_batch(X0, n_periods, steps, h, forcing, pv, limit, record_from, P_o
 @njit(**_JIT)
 def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
     """One period from x0 with the variational equation ∂x(T)/∂x0 (the monodromy matrix) in
-    PHI: the stage template applied to every column of the matrix, each column's stage
-    derivative by central finite differences of the right-hand side (step eps). xT receives
-    x(T). Returns the status."""
+    PHI, every column by central finite differences of the right-hand side in the RK4 stages
+    (step eps). xT receives x(T). Returns the status."""
+    R, RD, LOAD = forcing
     pars = unpack(pv)
     nx = N_X
     x = copied(x0)
@@ -172,14 +215,14 @@ def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
     fp = np.empty(nx)
     fm = np.empty(nx)
     fq = np.empty(N_EL)
-    R, RD, LOAD = forcing.R, forcing.RD, forcing.LOAD
     for j in range(steps):
         ok = True
         for s in range(4):
-            node = 2 * j + _RK4_NODE[s]
-            rk4_stage(s, x, h, kk, xt)
-            ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
             a = _RK4_A[s] * h
+            for i in range(nx):
+                xt[i] = x[i] + (a * kk[(s - 1) * nx + i] if s > 0 else 0.0)
+            node = 2 * j + _RK4_NODE[s]
+            ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
             for c in range(nx):
                 for i in range(nx):
                     vt[i] = V[i, c] + (a * kv[s - 1, i, c] if s > 0 else 0.0)
@@ -191,12 +234,11 @@ def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
                 rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fm, 0, fq)
                 for i in range(nx):
                     kv[s, i, c] = (fp[i] - fm[i]) / (2.0 * eps)
-        rk4_update(x, h, kk)
         h6 = h / 6.0
         for i in range(nx):
+            x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
             for c in range(nx):
-                V[i, c] += h6 * (kv[0, i, c] + 2.0 * kv[1, i, c] + 2.0 * kv[2, i, c]
-                                 + kv[3, i, c])  # fmt: skip
+                V[i, c] += h6 * (kv[0, i, c] + 2.0 * kv[1, i, c] + 2.0 * kv[2, i, c] + kv[3, i, c])
         st = BAD_MASS if not ok else check(x, limit)
         if st != OK:
             copy_into(xT, x)
