@@ -13,11 +13,12 @@ Every primitive reads the parameter vector ``pv`` once at entry (``pars = unpack
 right-hand side works on scalars in registers. The arguments come grouped in the named tuples of
 :mod:`ridelab.kernels.records`; the status codes are those of that module.
 
-One RK4 stage template (:func:`rk4_stage`, applied to the state and, for the variational
-equations, to tangent vectors) and one update (:func:`rk4_update`) serve every RK4 here. The stage
-loop and its right-hand-side calls stay in each primitive's own body (measured: a stage helper
-that calls the inlined right-hand side ran 2x slower, an inlined step function with an early
-return 3x); a fixed-step run saves a step after its first stage.
+One RK4 stage template (:func:`rk4_stage`) and one update (:func:`rk4_update`) serve the three
+road-driven RK4s here (they were one text macro stamped into each). The stage loop and its
+right-hand-side calls stay in each primitive's own body (measured: a stage helper that calls the
+inlined right-hand side ran 2x slower, an inlined step function with an early return 3x); a
+fixed-step run saves a step after its first stage. The periodic primitives keep their stages
+written out (:mod:`ridelab.kernels.primitives_periodic` says why).
 
 Outputs are computed during integration from the stage that evaluates the right-hand side at
 the saved state: the signal vector ``s = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` and ``y = S s + y0``
@@ -108,8 +109,7 @@ def rk4_stage(s, x, dt, kk, xt):
     """The state of stage s of an RK4 step of length dt from x into xt: x itself for s = 0,
     else x + a_s·dt·k_{s−1} (k_{s−1} = kk[(s−1)·N_X:]). The primitive then evaluates
     the right-hand side there into kk[s·N_X:] — in its own body: measured, a stage helper that
-    also called the inlined right-hand side ran 2x slower. The tangent variant is the same
-    template applied to a tangent vector and its stage derivatives."""
+    also called the inlined right-hand side ran 2x slower."""
     n = N_X
     if s == 0:
         for i in range(n):
