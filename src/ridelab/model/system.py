@@ -638,6 +638,9 @@ class LinearSystem:
     state_maps : dict of str to (ndarray, ndarray)
         ``(T, t)`` of each element with internal states: its full states are
         ``T·(kept states) + t·δ`` (:func:`~ridelab.model.linear.reduce_conserved_states`).
+    state_elements : tuple of str
+        The element each kept internal state belongs to, in the order of ``z``
+        (:meth:`state_columns`).
     equilibrium : Equilibrium or None
         The static equilibrium linearized about; None for ``about="origin"``.
     about : str
