@@ -98,7 +98,7 @@ class IterationOptions(Options):
     @classmethod
     def _checked(cls, value, info: ValidationInfo):
         """The library's checks (same rules and messages as every entry point)."""
-        name = info.field_name
+        name = str(info.field_name)
         try:
             if name == "tol":
                 return V.real(name, value, "relative change", "positive")
@@ -126,7 +126,7 @@ class LyapunovOptions(Options):
     @classmethod
     def _checked(cls, value, info: ValidationInfo):
         """The library's checks (same rules and messages as every entry point)."""
-        name = info.field_name
+        name = str(info.field_name)
         if value is None:
             return None
         try:

@@ -122,9 +122,8 @@ class LinearBlocks:
 def _check_finite(element: Element, lin: Linearization, d0: float) -> None:
     """Raise :class:`EquilibriumError` unless every coefficient is finite (an overflow at an
     absurd reference state — a 1e158 kg body — must not reach the eigensolvers as NaN)."""
-    values = [lin.k, lin.c, lin.f0, *(np.ravel(getattr(lin, g)) for g in
-                                      ("kz", "rate_d", "rate_v", "rate_z"))]  # fmt: skip
-    if not all(np.all(np.isfinite(v)) for v in values):
+    groups = [lin.k, lin.c, lin.f0, lin.kz, lin.rate_d, lin.rate_v, lin.rate_z]
+    if not all(np.all(np.isfinite(np.asarray(v, float))) for v in groups):
         raise EquilibriumError(
             f"element {element.name!r}: its linear coefficients at the reference deflection "
             f"{d0:.4g} m are not finite (k = {lin.k!r}, c = {lin.c!r}); check the model's "
