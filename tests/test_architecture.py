@@ -149,18 +149,23 @@ def test_no_import_circles_outside_package_inits():
     assert not circles, "import circles:\n" + "\n".join(" <-> ".join(c) for c in circles)
 
 
+#: the seed studies' report layouts (a page of tables, claims and figures), exempt from the
+#: function length rule
+REPORT_LAYOUTS = {"build_report", "_claims", "claims_of"}
+
+
 def test_no_long_files_or_functions_outside_the_study_reports():
-    """Files stay under 800 lines and functions under 120 (the seed studies' report builders,
-    which are page layouts, excepted)."""
+    """Files stay under 800 lines and functions under 120 (the seed studies' report layouts
+    excepted)."""
     bad = []
     for path in SRC.rglob("*.py"):
         text = path.read_text()
         rel = path.relative_to(SRC)
         if len(text.splitlines()) > 800:
             bad.append(f"{rel}: {len(text.splitlines())} lines")
-        if rel.parts[0] == "studies":
-            continue
         for node in ast.walk(ast.parse(text)):
+            if rel.parts[0] == "studies" and getattr(node, "name", "") in REPORT_LAYOUTS:
+                continue
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 n = node.end_lineno - node.lineno + 1
                 if n > 120:

@@ -341,23 +341,11 @@ def _run(preset_name, *, gd_n0, n_f, speeds, alphas, tol, relaxation, callback, 
     for a in alphas:
         a = float(a)
         res = lin20 if (a == 1.0 and lin20 is not None) else nonlinear[a].response
-        t3 += _rows(
-            "alpha",
-            a,
-            PEAK_QUANTITIES,
-            ["Hz"] * 4,
-            peaks_of(res),
-            PAPER["table3"].get(a, (np.nan,) * 4),
-        )
+        t3 += _rows("alpha", a, PEAK_QUANTITIES, ["Hz"] * 4, peaks_of(res),
+                    PAPER["table3"].get(a, (np.nan,) * 4))  # fmt: skip
         if a != 1.0:
-            t4 += _rows(
-                "alpha",
-                a,
-                list(RMS_QUANTITIES),
-                units_rms,
-                rms_of(res),
-                PAPER["table4"].get(a, (np.nan,) * 6),
-            )
+            t4 += _rows("alpha", a, list(RMS_QUANTITIES), units_rms, rms_of(res),
+                        PAPER["table4"].get(a, (np.nan,) * 6))  # fmt: skip
         aw = aw_of(res)
         paper_aw = PAPER["table5"].get(a, (np.nan,) * 3)
         t5 += _rows("alpha", a, list(AW_POSITIONS), ["m/s^2"] * 3, aw, paper_aw)
