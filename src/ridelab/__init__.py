@@ -51,6 +51,7 @@ _SUBPACKAGES = {
     "options",
     "progress",
     "crosscheck",
+    "control",
     "integrators",
     "intervals",
     "nonlinear",

@@ -22,6 +22,7 @@ __all__ = [
     "DivergenceError",
     "ConvergenceError",
     "ScenarioError",
+    "ControlError",
     "parameter_error",
 ]
 
@@ -94,6 +95,11 @@ class ConvergenceError(RidelabError, RuntimeError):
 
 class ScenarioError(RidelabError, ValueError):
     """A scenario file is invalid; the message lists every problem with its key path."""
+
+
+class ControlError(RidelabError, ValueError):
+    """A control design cannot be done (no actuator, an unstabilizable plant, a gain the
+    model cannot realize)."""
 
 
 def parameter_error(path: str, value: Any, rule: str) -> ParameterError:

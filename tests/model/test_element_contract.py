@@ -9,7 +9,10 @@ from hypothesis import strategies as st
 
 from ridelab.model import ELEMENT_TYPES, GaussianStats, at, road
 from ridelab.model.elements import (
+    Actuator,
     BoucWenSpring,
+    ClippedOptimalDamper,
+    LaggedActuator,
     CubicSpringDamper,
     LinearSpringDamper,
     PIDActuator,
@@ -41,6 +44,13 @@ SAMPLES = {
     ),
     PIDActuator: PIDActuator(name="e", top=TOP, bottom=BOT, kp=2e3, ki=50.0, kd=300.0),
     SemiActiveMRDamper: SemiActiveMRDamper(name="e", top=TOP, bottom=BOT),
+    Actuator: Actuator(name="e", top=TOP, bottom=BOT, max_force=1e3),
+    LaggedActuator: LaggedActuator(
+        name="e", top=TOP, bottom=BOT, bandwidth_hz=10.0, max_force=1e3, max_rate=1e5
+    ),
+    ClippedOptimalDamper: ClippedOptimalDamper(
+        name="e", top=TOP, bottom=BOT, c_min=300.0, c_max=4000.0
+    ),
 }
 
 

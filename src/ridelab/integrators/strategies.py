@@ -413,8 +413,10 @@ class ScipyIVP(Integrator):
             r, rd = hermite(R, RD, h, t)
             return system.rhs(t, x, r, rd)
 
+        scale = system.state_scale
+
         def blowup(t, x):
-            return (limit - np.max(np.abs(x))) if np.all(np.isfinite(x)) else -1.0
+            return (limit - np.max(np.abs(x) / scale)) if np.all(np.isfinite(x)) else -1.0
 
         blowup.terminal = True  # type: ignore[attr-defined]  # solve_ivp's event attribute
         sol = solve_ivp(

@@ -168,6 +168,11 @@ class Kernel:
             np.empty(nx),
         )
 
+    def limits(self, limit: float) -> np.ndarray:
+        """The divergence limit of each state: ``limit`` times the state's scale
+        (:attr:`AssembledSystem.state_scale <ridelab.model.AssembledSystem.state_scale>`)."""
+        return float(limit) * self.system.state_scale
+
     @staticmethod
     def _grid(road: ProfileRoad) -> RoadGrid:
         return RoadGrid(float(road.x0), float(road.dx), float(road.start), float(road.speed),
@@ -197,7 +202,7 @@ class Kernel:
         saved = self._saved(n_steps // save_every + 1, rows.y0.size)
         status, k = self.module.rk4(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
-            R, RD, self.pv, self.no_load if load is None else load, float(limit), rows, saved,
+            R, RD, self.pv, self.no_load if load is None else load, self.limits(limit), rows, saved,
         )  # fmt: skip
         return int(status), int(k), *saved
 
@@ -208,7 +213,7 @@ class Kernel:
         saved = self._saved(n_steps // save_every + 1, rows.y0.size)
         status, k = self.module.rk4_profile(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
-            road.Z, self._grid(road), self.pv, self.no_load, float(limit), rows, saved,
+            road.Z, self._grid(road), self.pv, self.no_load, self.limits(limit), rows, saved,
         )  # fmt: skip
         return int(status), int(k), *saved
 
@@ -250,7 +255,7 @@ class Kernel:
         self.module.ensemble(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(keep_from),
             np.ascontiguousarray(Z, float), self._grid(road), self.pv, self.no_load,
-            float(limit), rows, ens,
+            self.limits(limit), rows, ens,
         )  # fmt: skip
         return status, failed, Y, stats
 
@@ -279,7 +284,7 @@ class Kernel:
             RD,
             self.pv,
             self.no_load,
-            float(limit),
+            self.limits(limit),
             float(rtol),
             float(atol),
             int(max_steps),
@@ -300,7 +305,7 @@ class Kernel:
             RD,
             self.pv,
             self.no_load,
-            float(limit),
+            self.limits(limit),
             float(tol),
             int(max_iter),
             X,
@@ -342,7 +347,7 @@ class Kernel:
         )
         status, k = self.module.periodic(
             np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
-            float(period) / steps, Forcing(R, RD, LOAD), self.pv, float(limit), rows,
+            float(period) / steps, Forcing(R, RD, LOAD), self.pv, self.limits(limit), rows,
             int(record_from), int(out_every), bool(lyapunov), float(eps), rec,
         )  # fmt: skip
         return int(status), int(k), *rec
@@ -357,7 +362,7 @@ class Kernel:
         status = np.zeros(m, dtype=np.int64)
         self.module.periodic_batch(
             X0, int(n_periods), int(steps), float(period) / steps, Forcing(R, RD, LOAD),
-            self.pv, float(limit), int(record_from), P, status,
+            self.pv, self.limits(limit), int(record_from), P, status,
         )  # fmt: skip
         return status, P
 
@@ -368,7 +373,7 @@ class Kernel:
         PHI = np.full((nx, nx), np.nan)
         status = self.module.monodromy(
             np.ascontiguousarray(x0, dtype=float), int(steps), float(period) / steps,
-            Forcing(R, RD, LOAD), self.pv, float(limit), float(eps), xT, PHI,
+            Forcing(R, RD, LOAD), self.pv, self.limits(limit), float(eps), xT, PHI,
         )  # fmt: skip
         return int(status), xT, PHI
 

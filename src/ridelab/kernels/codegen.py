@@ -53,9 +53,9 @@ class Structure:
         Numbers of DOFs and road inputs.
     codes : tuple of int
         Element type codes, in element order.
-    g, h, gs, hs : tuple
-        Per element, the sparsity patterns of its port and sensor coefficients on the DOFs
-        and road inputs (``(index, "+" | "-" | "g")``).
+    g, h, gs, hs, gsv, hsv : tuple
+        Per element, the sparsity patterns of its port, sensor and velocity-sensor
+        coefficients on the DOFs and road inputs (``(index, "+" | "-" | "g")``).
     variable_mass : tuple of int
         DOFs with a displacement-dependent inertia.
     """
@@ -67,6 +67,8 @@ class Structure:
     h: tuple
     gs: tuple
     hs: tuple
+    gsv: tuple
+    hsv: tuple
     variable_mass: tuple[int, ...]
 
     @property
@@ -84,7 +86,9 @@ class Structure:
     def general_coefficients(self) -> list[tuple[str, int, int]]:
         """The coefficients read from arrays (neither 0 nor ±1): (matrix, row, column)."""
         out: list[tuple[str, int, int]] = []
-        for name, rows in (("G", self.g), ("H", self.h), ("GS", self.gs), ("HS", self.hs)):
+        pairs = (("G", self.g), ("H", self.h), ("GS", self.gs), ("HS", self.hs),
+                 ("GSv", self.gsv), ("HSv", self.hsv))  # fmt: skip
+        for name, rows in pairs:
             for e, row in enumerate(rows):
                 out.extend((name, e, j) for j, kind in row if kind == "g")
         return out
@@ -102,7 +106,8 @@ class Structure:
 
 
 #: bump when the generated code changes shape (part of the cache key)
-_GENERATOR_VERSION = "3"  # 2: nogil (threads run kernels side by side); 3: primitives.py
+_GENERATOR_VERSION = "4"  # 2: nogil (threads run kernels side by side); 3: primitives.py;
+# 4: velocity sensors of their own
 
 
 def structure_of(system) -> Structure:
@@ -115,6 +120,8 @@ def structure_of(system) -> Structure:
         h=tuple(_pattern(r) for r in system.H),
         gs=tuple(_pattern(r) for r in system.GS),
         hs=tuple(_pattern(r) for r in system.HS),
+        gsv=tuple(_pattern(r) for r in system.GSv),
+        hsv=tuple(_pattern(r) for r in system.HSv),
         variable_mass=tuple(int(j) for j in np.flatnonzero(np.any(system.mass_poly != 0, 1))),
     )
 
@@ -126,7 +133,8 @@ def parameter_vector(system, structure: Structure) -> np.ndarray:
     P = np.zeros((structure.n_el, N_PAR))
     for e, row in enumerate(system.params):
         P[e, : row.size] = row
-    mats = {"G": system.G, "H": system.H, "GS": system.GS, "HS": system.HS}
+    mats = {"G": system.G, "H": system.H, "GS": system.GS, "HS": system.HS,
+            "GSv": system.GSv, "HSv": system.HSv}  # fmt: skip
     gv = [mats[m][e, j] for m, e, j in structure.general_coefficients()]
     return np.concatenate(
         [
@@ -279,8 +287,8 @@ def _emit_elements(s: Structure, emit) -> None:
         if k.control:
             ys_terms = [f"- ys{e}"] + _combination(s.gs[e], "q", gname("GS"))
             ys_terms += _combination(s.hs[e], "r", gname("HS"))
-            vs_terms = _combination(s.gs[e], "u", gname("GS"))
-            vs_terms += _combination(s.hs[e], "rd", gname("HS"))
+            vs_terms = _combination(s.gsv[e], "u", gname("GSv"))
+            vs_terms += _combination(s.hsv[e], "rd", gname("HSv"))
             emit(f"    ys_{e} = {_sum(ys_terms)}")
             emit(f"    vs_{e} = {_sum(vs_terms)}")
             sens = f"ys_{e}, vs_{e}"

@@ -73,12 +73,12 @@ def copied(src):
 
 @njit(inline="always", **_JIT)
 def check(x, limit):
-    """Status of a state: OK, NONFINITE or EXPLODED (|x_i| > limit)."""
+    """Status of a state: OK, NONFINITE or EXPLODED (|x_i| > limit_i; ``limit`` per state)."""
     for i in range(x.shape[0]):
         xi = x[i]
         if not np.isfinite(xi):
             return NONFINITE
-        if abs(xi) > limit:
+        if abs(xi) > limit[i]:
             return EXPLODED
     return OK
 

@@ -26,6 +26,9 @@ class Geometry:
         Port vectors: element ``e`` sees the deflection ``δ_e = G[e]·q + H[e]·r``.
     GS, HS : ndarray, same shapes
         Each element's sensor port (zero rows for elements without one).
+    GSv, HSv : ndarray, same shapes
+        Each element's velocity sensor port (the sensor port unless the element separates
+        them: an actuator's velocity feedback).
     offsets : ndarray, shape (n_road,)
         Distance of each wheel behind the first one, m (the delays are offsets / speed).
     tracks : ndarray of int, shape (n_road,)
@@ -42,6 +45,8 @@ class Geometry:
     H: np.ndarray
     GS: np.ndarray
     HS: np.ndarray
+    GSv: np.ndarray
+    HSv: np.ndarray
     offsets: np.ndarray
     tracks: np.ndarray
     mass: np.ndarray
@@ -91,16 +96,21 @@ def geometry(model: VehicleModel) -> Geometry:
     n_el = len(model.elements)
     G, H = np.zeros((n_el, n)), np.zeros((n_el, nr))
     GS, HS = np.zeros((n_el, n)), np.zeros((n_el, nr))
+    GSv, HSv = np.zeros((n_el, n)), np.zeros((n_el, nr))
     for i, e in enumerate(model.elements):
         G[i], H[i] = resolve_port(model, e.port)
         if e.sensor_port is not None:
             GS[i], HS[i] = resolve_port(model, e.sensor_port)
+        if e.velocity_sensor_port is not None:
+            GSv[i], HSv[i] = resolve_port(model, e.velocity_sensor_port)
     poly = [c for b in model.bodies for c in b.mass_polynomials()]
     return Geometry(
         G=G,
         H=H,
         GS=GS,
         HS=HS,
+        GSv=GSv,
+        HSv=HSv,
         offsets=wheel_offsets(model),
         tracks=np.array([r.track for r in model.road_inputs], dtype=np.int64),
         mass=np.array([m for b in model.bodies for m in b.inertias()], float),

@@ -17,7 +17,13 @@ import numpy as np
 from ridelab.errors import EquilibriumError
 from ridelab.model.elements.base import Element, Linearization
 
-__all__ = ["LinearBlocks", "linear_blocks", "reduce_conserved_states", "conserved_reduction"]
+__all__ = [
+    "LinearBlocks",
+    "SensorVectors",
+    "linear_blocks",
+    "reduce_conserved_states",
+    "conserved_reduction",
+]
 
 
 def conserved_reduction(
@@ -36,7 +42,9 @@ def conserved_reduction(
     ns = lin.n_states
     if ns == 0:
         return lin, np.zeros((0, 0)), np.zeros(0), np.zeros(0, dtype=np.int64)
-    R = np.column_stack([lin.rate_d, lin.rate_z])
+    rate_ys, rate_vs, rate_u = lin.sensor_rates()
+    # a combination driven by a sensor or a command is not conserved
+    R = np.column_stack([lin.rate_d, lin.rate_z, rate_ys, rate_vs, rate_u])
     U, sv, _ = np.linalg.svd(R)
     tol = 1e-7 * max(float(sv.max(initial=0.0)), 1e-300)
     rank = int(np.sum(sv > tol))
@@ -64,6 +72,12 @@ def conserved_reduction(
         rate_d=(lin.rate_d + lin.rate_z @ t)[kept],
         rate_v=(lin.rate_v - t)[kept],
         rate_z=(lin.rate_z @ T)[kept],
+        ks=lin.ks,
+        cs=lin.cs,
+        rate_ys=rate_ys[kept],
+        rate_vs=rate_vs[kept],
+        ku=lin.ku,
+        rate_u=rate_u[kept],
     )
     return reduced, T, t, kept
 
@@ -102,7 +116,8 @@ def reduce_conserved_states(lin: Linearization) -> tuple[Linearization, np.ndarr
 @dataclass(frozen=True)
 class LinearBlocks:
     """The matrices of a linear system (see :class:`ridelab.model.LinearSystem`), with
-    ``kept[element]`` the indices of each element's states that stay states."""
+    ``kept[element]`` the indices of each element's states that stay states, and the command
+    inputs of its actuated elements (``Gu``, ``Zu``, one column per name in ``actuators``)."""
 
     C: np.ndarray
     K: np.ndarray
@@ -117,6 +132,20 @@ class LinearBlocks:
     element_coefficients: dict[str, Linearization]
     state_maps: dict[str, tuple[np.ndarray, np.ndarray]]
     kept: dict[str, np.ndarray]
+    Gu: np.ndarray
+    Zu: np.ndarray
+    actuators: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class SensorVectors:
+    """Each element's sensor and velocity-sensor port vectors on the DOFs and road inputs
+    (:class:`~ridelab.model.AssembledSystem` ``GS``, ``HS``, ``GSv``, ``HSv``)."""
+
+    GS: np.ndarray
+    HS: np.ndarray
+    GSv: np.ndarray
+    HSv: np.ndarray
 
 
 def _check_finite(element: Element, lin: Linearization, d0: float) -> None:
@@ -139,11 +168,16 @@ def linear_blocks(
     *,
     speed: float,
     coefficients: Mapping[str, Linearization] | None = None,
+    sensors: SensorVectors | None = None,
 ) -> LinearBlocks:
     """Sum the element tangents at the reference ``deflections`` (m; the tangent's ``static``
     too), or the given per-element ``coefficients``, through the port vectors ``G``, ``H``
-    into damping, stiffness, road and internal-state matrices (SI units)."""
+    (and the ``sensors`` of control elements) into damping, stiffness, road, internal-state
+    and command-input matrices (SI units)."""
     n, nr = G.shape[1], H.shape[1]
+    if sensors is None:
+        zero = np.zeros_like(G), np.zeros_like(H)
+        sensors = SensorVectors(*zero, *zero)
     gz: list[np.ndarray] = []
     zq: list[np.ndarray] = []
     zv: list[np.ndarray] = []
@@ -153,7 +187,12 @@ def linear_blocks(
     coeffs: dict[str, Linearization] = {}
     maps: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     kept: dict[str, np.ndarray] = {}
-    for e, g, h, d0 in zip(elements, G, H, deflections, strict=True):
+    K_s, C_s = np.zeros((n, n)), np.zeros((n, n))
+    Kr_s, Cr_s = np.zeros((n, nr)), np.zeros((n, nr))
+    gu: list[np.ndarray] = []
+    zu: list[np.ndarray] = []
+    actuators: list[str] = []
+    for i, (e, g, h, d0) in enumerate(zip(elements, G, H, deflections, strict=True)):
         if coefficients and e.name in coefficients:
             lin = coefficients[e.name]
         else:
@@ -163,13 +202,24 @@ def linear_blocks(
             lin, T, t, kept[e.name] = conserved_reduction(lin)
             maps[e.name] = (T, t)
         coeffs[e.name] = lin
+        gs, hs, gsv, hsv = sensors.GS[i], sensors.HS[i], sensors.GSv[i], sensors.HSv[i]
+        # sensor feedback: f += ks·(GS q + HS r) + cs·(GSv q̇ + HSv ṙ), through g
+        K_s += lin.ks * np.outer(g, gs)
+        Kr_s += lin.ks * np.outer(g, hs)
+        C_s += lin.cs * np.outer(g, gsv)
+        Cr_s += lin.cs * np.outer(g, hsv)
+        rate_ys, rate_vs, rate_u = lin.sensor_rates()
+        if type(e).actuated:
+            actuators.append(e.name)
+            gu.append(-lin.ku * g)  # the generalized force −g·f of a unit command
+            zu.append(rate_u)
         for j in range(lin.n_states):
             gz.append(lin.kz[j] * g)
         if lin.n_states:
-            zq.extend(np.outer(lin.rate_d, g))
-            zv.extend(np.outer(lin.rate_v, g))
-            zr.extend(np.outer(lin.rate_d, h))
-            zrv.extend(np.outer(lin.rate_v, h))
+            zq.extend(np.outer(lin.rate_d, g) + np.outer(rate_ys, gs))
+            zv.extend(np.outer(lin.rate_v, g) + np.outer(rate_vs, gsv))
+            zr.extend(np.outer(lin.rate_d, h) + np.outer(rate_ys, hs))
+            zrv.extend(np.outer(lin.rate_v, h) + np.outer(rate_vs, hsv))
             zz.append(lin.rate_z)
     k = np.array([lin.k for lin in coeffs.values()], dtype=float)
     c = np.array([lin.c for lin in coeffs.values()], dtype=float)
@@ -180,11 +230,18 @@ def linear_blocks(
         m = block.shape[0]
         Zz[pos : pos + m, pos : pos + m] = block
         pos += m
+    Zu = np.zeros((nz, len(actuators)))
+    pos = 0
+    for e in elements:
+        ns_e = coeffs[e.name].n_states
+        if type(e).actuated and ns_e:
+            Zu[pos : pos + ns_e, actuators.index(e.name)] = zu[actuators.index(e.name)]
+        pos += ns_e
     return LinearBlocks(
-        C=(G.T * c) @ G,  # Σ_e c_e g_e g_eᵀ
-        K=(G.T * k) @ G,
-        Kr=(G.T * k) @ H,
-        Cr=(G.T * c) @ H,
+        C=(G.T * c) @ G + C_s,  # Σ_e c_e g_e g_eᵀ
+        K=(G.T * k) @ G + K_s,
+        Kr=(G.T * k) @ H + Kr_s,
+        Cr=(G.T * c) @ H + Cr_s,
         Gz=np.array(gz).reshape(nz, n).T if nz else np.zeros((n, 0)),
         Zq=np.array(zq).reshape(nz, n),
         Zv=np.array(zv).reshape(nz, n),
@@ -194,4 +251,7 @@ def linear_blocks(
         element_coefficients=coeffs,
         state_maps=maps,
         kept=kept,
+        Gu=np.array(gu).reshape(len(actuators), n).T if actuators else np.zeros((n, 0)),
+        Zu=Zu,
+        actuators=tuple(actuators),
     )

@@ -38,7 +38,6 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import (
-    EquilibriumError,
     ModelError,
     ParameterError,
     ParameterTypeError,
@@ -48,7 +47,8 @@ from ridelab.model.elements.base import Linearization
 from ridelab.model.elements.registry import kind_of
 from ridelab.model.equilibrium import Equilibrium, origin_reference, static_equilibrium
 from ridelab.model.geometry import geometry
-from ridelab.model.linear import linear_blocks
+from ridelab.model.linear import SensorVectors, linear_blocks
+from ridelab.model.linear_system import LinearSystem
 from ridelab.model.outputs import OutputMap, output_map, signal_layout
 from ridelab.model.vehicle import VehicleModel
 
@@ -112,6 +112,9 @@ class AssembledSystem:
         Each element's deflection ``δ = G q + H r``.
     GS, HS : ndarray, same shapes
         Each control element's sensor port (zero rows for passive elements).
+    GSv, HSv : ndarray, same shapes
+        Each control element's velocity sensor port (``GS``, ``HS`` unless the element
+        separates them: an actuator's velocity feedback).
     sensor_elements : ndarray of int
         Indices of the elements with a sensor.
     type_codes : ndarray of int, shape (n_el,)
@@ -149,6 +152,8 @@ class AssembledSystem:
     H: np.ndarray
     GS: np.ndarray
     HS: np.ndarray
+    GSv: np.ndarray
+    HSv: np.ndarray
     sensor_elements: np.ndarray
     type_codes: np.ndarray
     params: tuple[np.ndarray, ...]
@@ -206,6 +211,18 @@ class AssembledSystem:
         if len(set(names)) != len(names):
             raise parameter_error("outputs", names, "must not repeat a name")
         return names
+
+    @functools.cached_property
+    def state_scale(self) -> np.ndarray:
+        """Scale of each state for the divergence limit of the integrators (shape (n_x,)):
+        1 for the DOFs and their rates, each element's :meth:`Element.state_scale
+        <ridelab.model.elements.Element.state_scale>` for its states (1000 for a force in N),
+        so a limit of 1000 means 1000 m, m/s or rad and 1e6 N (read-only)."""
+        parts = [np.ones(2 * self.n_dof)]
+        parts += [np.asarray(e.state_scale(), float) for e in self.model.elements if e.n_states]
+        out = np.concatenate(parts)
+        out.flags.writeable = False
+        return out
 
     def output_map(self, names: Sequence[str] | None = None) -> OutputMap:
         """The output map of the named outputs (default all), cached."""
@@ -276,6 +293,7 @@ class AssembledSystem:
             self.static_deflection.tolist(),
             speed=self.speed,
             coefficients=None if coefficients is None else dict(coefficients),
+            sensors=SensorVectors(self.GS, self.HS, self.GSv, self.HSv),
         )
         names: list[str] = []
         owners: list[str] = []
@@ -308,6 +326,9 @@ class AssembledSystem:
             H=self.H,
             assembled=self,
             state_elements=tuple(owners),
+            actuator_names=blocks.actuators,
+            Gu=blocks.Gu,
+            Zu=blocks.Zu,
         )
         if coefficients is None:
             self._cache["linear"] = lin
@@ -382,9 +403,9 @@ class AssembledSystem:
             o, ns = self.state_offset[e], self.n_states[e]
             ze = z[..., o : o + ns] if ns else None
             kw = {}
-            if el.sensor_port is not None:
+            if el.control:
                 kw["y"] = q @ self.GS[e] + r @ self.HS[e] - self.sensor_static[e]
-                kw["ydot"] = qd @ self.GS[e] + rd @ self.HS[e]
+                kw["ydot"] = qd @ self.GSv[e] + rd @ self.HSv[e]
             static = self.static_deflection[e]
             if ns:  # one evaluation of the law gives the force and the state rates
                 fe, rate = el.law_values(d[..., e], v[..., e], ze, speed=self.speed,
@@ -577,6 +598,8 @@ def _assemble(model: VehicleModel, speed: float, reference: str) -> AssembledSys
         H=_frozen(geo.H),
         GS=_frozen(geo.GS),
         HS=_frozen(geo.HS),
+        GSv=_frozen(geo.GSv),
+        HSv=_frozen(geo.HSv),
         sensor_elements=_frozen([i for i, k in enumerate(kinds) if k.control], dtype=np.int64),
         type_codes=_frozen([k.code for k in kinds], dtype=np.int64),
         params=rows,
@@ -591,174 +614,3 @@ def _assemble(model: VehicleModel, speed: float, reference: str) -> AssembledSys
         sensor_static=_frozen(geo.GS @ eq.q),
         reference=reference,
     )
-
-
-@dataclass(frozen=True)
-class LinearSystem:
-    """Linear(ized) equations of motion about a reference state.
-
-    ``M q̈ + C q̇ + K q + Gz z = −Kr r − Cr ṙ`` and
-    ``ż = Zq q + Zv q̇ + Zz z + Zr r + Zrv ṙ``, with ``q`` deviations from the reference (m, rad),
-    ``z`` the internal states kept as first-order states (combinations that the linearization
-    conserves, like a Bouc–Wen state at rest, ``z = A·δ``, are eliminated exactly; see
-    :func:`~ridelab.model.linear.reduce_conserved_states` — ``state_maps[element] = (T, t)``
-    gives the element's full states as ``T·(its kept states) + t·δ``),
-    and ``r`` the road inputs (m). Every linear system comes from an :class:`AssembledSystem`
-    (:meth:`AssembledSystem.linear`) and its states carry that system's names.
-
-    The first-order form is ``ẋ = A x + B u`` with ``x = [q, q̇, z]`` and ``u = [r, ṙ]``.
-    Outputs are ``y = Cy x + Dy u`` (:meth:`output_matrices`), derived from the model's one
-    output map (:meth:`AssembledSystem.output_map`).
-
-    Attributes
-    ----------
-    model : VehicleModel
-        The linearized model.
-    dof_names : tuple of str
-        DOF names, in the order of ``q``.
-    state_names : tuple of str
-        Kept internal states, in the order of ``z``: names of the assembled system's states
-        (``"front_mr_damper.z"``); :attr:`x_names` names all of ``x``.
-    M, C, K : ndarray, shape (n_dof, n_dof)
-        Mass, damping and stiffness matrices, SI units of the DOFs (kg, N·s/m and N/m for
-        bounce DOFs).
-    Kr, Cr : ndarray, shape (n_dof, n_inputs)
-        Road stiffness and damping matrices (the right side ``−Kr r − Cr ṙ``).
-    Gz : ndarray, shape (n_dof, n_states)
-        Generalized force per unit internal state.
-    Zq, Zv : ndarray, shape (n_states, n_dof)
-        Internal-state rates per unit DOF displacement and per unit DOF velocity.
-    Zz : ndarray, shape (n_states, n_states)
-        Internal-state rates per unit internal state (block diagonal), 1/s.
-    Zr, Zrv : ndarray, shape (n_states, n_inputs)
-        Internal-state rates per unit road displacement and per unit road velocity.
-    element_coefficients : dict of str to Linearization
-        Coefficients of each element (its tangent or the given ones), reduced to the kept
-        states.
-    state_maps : dict of str to (ndarray, ndarray)
-        ``(T, t)`` of each element with internal states: its full states are
-        ``T·(kept states) + t·δ`` (:func:`~ridelab.model.linear.reduce_conserved_states`).
-    state_elements : tuple of str
-        The element each kept internal state belongs to, in the order of ``z``
-        (:meth:`state_columns`).
-    equilibrium : Equilibrium or None
-        The static equilibrium linearized about; None for ``about="origin"``.
-    about : str
-        The reference state, ``"equilibrium"`` or ``"origin"``.
-    speed : float
-        Vehicle speed, m/s (speed-dependent elements).
-    G, H : ndarray, shapes (n_elements, n_dof) and (n_elements, n_inputs)
-        Port vectors: element ``e`` sees the deflection ``δ_e = G[e]·q + H[e]·r``.
-    assembled : AssembledSystem
-        The assembled system this was built from (its reference, output maps, wheels).
-    """
-
-    model: VehicleModel
-    dof_names: tuple[str, ...]
-    state_names: tuple[str, ...]
-    M: np.ndarray
-    C: np.ndarray
-    K: np.ndarray
-    Kr: np.ndarray
-    Cr: np.ndarray
-    Gz: np.ndarray
-    Zq: np.ndarray
-    Zv: np.ndarray
-    Zz: np.ndarray
-    Zr: np.ndarray
-    Zrv: np.ndarray
-    element_coefficients: dict[str, Linearization]
-    state_maps: dict[str, tuple[np.ndarray, np.ndarray]]
-    equilibrium: Equilibrium | None
-    about: str
-    speed: float
-    G: np.ndarray = field(repr=False)
-    H: np.ndarray = field(repr=False)
-    #: the AssembledSystem this was built from
-    assembled: AssembledSystem = field(repr=False, compare=False)
-    #: the element of each kept state, in the order of ``z``
-    state_elements: tuple[str, ...] = field(repr=False, default=())
-
-    @property
-    def n_dof(self) -> int:
-        return len(self.dof_names)
-
-    @property
-    def n_inputs(self) -> int:
-        return self.Kr.shape[1]
-
-    @property
-    def x_names(self) -> tuple[str, ...]:
-        """Names of the state ``x = [q, q̇, z]``: the assembled system's (``body.z``,
-        ``body.z_dot``, ``front_mr_damper.z`` …)."""
-        n = 2 * self.n_dof
-        return (*self.assembled.state_names[:n], *self.state_names)
-
-    def state_columns(self, element: str) -> np.ndarray:
-        """Indices into ``z`` of the kept states of an element (empty if it keeps none)."""
-        return np.array(
-            [i for i, e in enumerate(self.state_elements) if e == element], dtype=np.int64
-        )
-
-    @functools.cached_property
-    def _state_space(self) -> tuple[np.ndarray, np.ndarray]:
-        n, nz, nr = self.n_dof, self.Gz.shape[1], self.n_inputs
-        Minv = np.linalg.inv(self.M)
-        A = np.zeros((2 * n + nz, 2 * n + nz))
-        B = np.zeros((2 * n + nz, 2 * nr))
-        A[:n, n : 2 * n] = np.eye(n)
-        A[n : 2 * n, :n] = -Minv @ self.K
-        A[n : 2 * n, n : 2 * n] = -Minv @ self.C
-        A[n : 2 * n, 2 * n :] = -Minv @ self.Gz
-        B[n : 2 * n, :nr] = -Minv @ self.Kr
-        B[n : 2 * n, nr:] = -Minv @ self.Cr
-        A[2 * n :, :n] = self.Zq
-        A[2 * n :, n : 2 * n] = self.Zv
-        A[2 * n :, 2 * n :] = self.Zz
-        B[2 * n :, :nr] = self.Zr
-        B[2 * n :, nr:] = self.Zrv
-        if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
-            raise EquilibriumError(
-                f"model {self.model.name!r}: the first-order system matrices are not finite "
-                f"(masses {np.diag(self.M).tolist()!r}: a mass, stiffness or damping out of "
-                "the range of floating point); check the model's parameters"
-            )
-        A.flags.writeable = False
-        B.flags.writeable = False
-        return A, B
-
-    def state_space(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(A, B)`` of ``ẋ = A x + B u``, ``x = [q, q̇, z]``, ``u = [r, ṙ]`` (read-only)."""
-        return self._state_space
-
-    def signal_matrices(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(Tx, Tu)`` with the signal vector ``[q − q_s, q̇, q̈, f − f_s, r, ṙ] = Tx x + Tu u``
-        of the linear system (the vector the output map acts on)."""
-        A, B = self.state_space()
-        n, nr = self.n_dof, self.n_inputs
-        n_el = len(self.model.elements)
-        at = signal_layout(n, n_el, nr)
-        Tx = np.zeros((at["rd"].stop, A.shape[0]))
-        Tu = np.zeros((Tx.shape[0], 2 * nr))
-        Tx[at["dq"], :n] = np.eye(n)
-        Tx[at["qd"], n : 2 * n] = np.eye(n)
-        Tx[at["qdd"]] = A[n : 2 * n]
-        Tu[at["qdd"]] = B[n : 2 * n]
-        for e, el in enumerate(self.model.elements):
-            lin = self.element_coefficients[el.name]
-            row = at["df"].start + e
-            Tx[row, :n] = lin.k * self.G[e]
-            Tx[row, n : 2 * n] = lin.c * self.G[e]
-            Tu[row, :nr] = lin.k * self.H[e]
-            Tu[row, nr:] = lin.c * self.H[e]
-            if lin.n_states:
-                Tx[row, 2 * n + self.state_columns(el.name)] = lin.kz
-        Tu[at["r"], :nr] = np.eye(nr)
-        Tu[at["rd"], nr:] = np.eye(nr)
-        return Tx, Tu
-
-    def output_matrices(self, outputs) -> tuple[np.ndarray, np.ndarray]:
-        """``(Cy, Dy)`` with ``y = Cy x + Dy u`` for the named outputs (deviations)."""
-        om = self.assembled.output_map(tuple(outputs))
-        Tx, Tu = self.signal_matrices()
-        return om.S @ Tx, om.S @ Tu

@@ -143,6 +143,15 @@ class VehicleModel:
         # resolving the ports once validates every reference (raises ModelError)
         for e in self.elements:
             resolve_port(self, e.port)
+            for sensor in (e.sensor_port, e.velocity_sensor_port):
+                if sensor is not None:
+                    resolve_port(self, sensor)
+            if type(e).actuated and not np.any(resolve_port(self, e.port)[0]):
+                raise ModelError(
+                    f"model {self.name!r}: actuator {e.name!r} acts between {e.top} and "
+                    f"{e.bottom}, which move no degree of freedom (both grounded): an "
+                    "actuator needs a body on one side at least"
+                )
         for o in self.outputs:
             if o.port is not None:
                 resolve_port(self, o.port)
@@ -262,6 +271,56 @@ class VehicleModel:
             bodies=tuple(cast(Body, parts[b.name]) for b in self.bodies),
             elements=tuple(cast(Element, parts[e.name]) for e in self.elements),
             **kw,
+        )
+
+    def with_actuator(
+        self,
+        name: str,
+        *,
+        across: str,
+        bandwidth_hz: float | None = None,
+        max_force: float | None = None,
+        max_rate: float | None = None,
+    ) -> VehicleModel:
+        """A copy with a force actuator across the ports of an existing element.
+
+        The actuator pushes the element's ``top`` port up and its ``bottom`` port down with
+        its command (N); the output ``<name>_force`` is its force (tension positive, like
+        every element force). It is a command input of the linear system
+        (:attr:`LinearSystem.actuator_names <ridelab.model.LinearSystem.actuator_names>`)
+        that a controller (:func:`ridelab.control.lqr`) closes.
+
+        Parameters
+        ----------
+        name : str
+            Name of the new element.
+        across : str
+            Name of the element whose ports it acts between (e.g. ``"suspension"``).
+        bandwidth_hz : float or None
+            First-order lag corner frequency, Hz; None = ideal
+            (:func:`~ridelab.model.elements.actuator`).
+        max_force : float or None
+            Force limit, N.
+        max_rate : float or None
+            Force-rate limit, N/s (a lagged actuator only).
+
+        Examples
+        --------
+        >>> import ridelab as rl
+        >>> car = rl.preset("elantra-quarter-car").with_actuator("actuator", across="suspension")
+        >>> rl.assemble(car, speed=20.0).linear().actuator_names
+        ('actuator',)
+        """
+        from ridelab.model.elements.actuator import actuator
+
+        host = self.element(across)
+        new = actuator(name, host.top, host.bottom, bandwidth_hz=bandwidth_hz,
+                       max_force=max_force, max_rate=max_rate)  # fmt: skip
+        force = Output(f"{name}_force", "element_force", element=name, unit="N",
+                       description=f"force of actuator {name!r}, tension positive "
+                       "(minus the force pushing its top up)")  # fmt: skip
+        return dataclasses.replace(
+            self, elements=(*self.elements, new), outputs=(*self.outputs, force)
         )
 
     def __repr__(self) -> str:

@@ -1,5 +1,12 @@
 """Element types. Each implements the contract of :mod:`ridelab.model.elements.base`."""
 
+from ridelab.model.elements.actuator import (
+    ACTUATOR_TYPES,
+    Actuator,
+    ClippedOptimalDamper,
+    LaggedActuator,
+    actuator,
+)
 from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
 from ridelab.model.elements.boucwen import BoucWenSpring
 from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
@@ -24,6 +31,11 @@ __all__ = [
     "SemiActiveDamper",
     "PIDActuator",
     "SemiActiveMRDamper",
+    "Actuator",
+    "LaggedActuator",
+    "ClippedOptimalDamper",
+    "ACTUATOR_TYPES",
+    "actuator",
     "ELEMENT_TYPES",
     "ELEMENT_KINDS",
     "ElementKind",

@@ -117,6 +117,16 @@ class Linearization:
         Internal-state rate per unit displacement (1/s per m) and per unit velocity (per m).
     rate_z : ndarray, shape (n_states, n_states)
         Internal-state rate per unit internal state, 1/s.
+    ks, cs : float
+        Force per unit sensor displacement and per unit sensor velocity of a control element
+        (``y_s``, ``v_s``; units per their sensor ports, 1 for an actuator's feedback ports).
+    rate_ys, rate_vs : ndarray, shape (n_states,) or None
+        Internal-state rates per unit sensor displacement and velocity; None = zeros.
+    ku : float
+        Force per unit command of an actuated element (−1 for an ideal actuator: the command
+        pushes ``top`` up), N/N.
+    rate_u : ndarray, shape (n_states,) or None
+        Internal-state rates per unit command; None = zeros.
     """
 
     k: float
@@ -126,10 +136,25 @@ class Linearization:
     rate_d: np.ndarray = field(default_factory=lambda: np.zeros(0))
     rate_v: np.ndarray = field(default_factory=lambda: np.zeros(0))
     rate_z: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    ks: float = 0.0
+    cs: float = 0.0
+    rate_ys: np.ndarray | None = None
+    rate_vs: np.ndarray | None = None
+    ku: float = 0.0
+    rate_u: np.ndarray | None = None
 
     @property
     def n_states(self) -> int:
         return len(self.kz)
+
+    def sensor_rates(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(rate_ys, rate_vs, rate_u)`` with None as zeros, each shape (n_states,)."""
+        ns = self.n_states
+
+        def full(a):
+            return np.zeros(ns) if a is None else np.asarray(a, float)
+
+        return full(self.rate_ys), full(self.rate_vs), full(self.rate_u)
 
     def as_vector(self) -> np.ndarray:
         """All coefficients in one vector (for convergence checks of iterations)."""
@@ -217,6 +242,8 @@ class Element(ABC):
     contact: ClassVar[bool] = False
     #: True for a control element: its law also reads the sensor port's motion (``y``, ``ydot``)
     control: ClassVar[bool] = False
+    #: True for an element driven by a command (an actuator: an input of linear systems)
+    actuated: ClassVar[bool] = False
     #: the compiled law (:mod:`ridelab.model.elements.registry`), ``staticmethod(<law>)``
     law: ClassVar[Callable[..., tuple]]
 
@@ -236,6 +263,12 @@ class Element(ABC):
     def sensor_port(self) -> Port | None:
         """The port a control element measures; None for passive elements."""
         return None
+
+    @property
+    def velocity_sensor_port(self) -> Port | None:
+        """The port whose velocity a control element reads (``ydot``): :attr:`sensor_port`
+        unless the element separates them (an actuator's velocity feedback)."""
+        return self.sensor_port
 
     # --- time domain -----------------------------------------------------------------------
     def law_values(
@@ -296,6 +329,12 @@ class Element(ABC):
         if not self.n_states:
             return np.zeros(np.shape(d) + (0,))
         return self.law_values(d, v, z, y=y, ydot=ydot)[1]
+
+    def state_scale(self) -> tuple[float, ...]:
+        """Scale of each internal state against the integrators' divergence limit (a limit
+        of 1000 is 1000 state units times this): 1 by default, where a state's size is
+        that of a displacement or velocity."""
+        return (1.0,) * self.n_states
 
     def rest_states(self, d) -> np.ndarray:
         """Internal states at rest with deflection ``d`` (m, a scalar or an array), shape

@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ridelab.errors import ModelError
+from ridelab.model.elements.actuator import Actuator, ClippedOptimalDamper, LaggedActuator
 from ridelab.model.elements.base import Element
 from ridelab.model.elements.boucwen import BoucWenSpring
 from ridelab.model.elements.control import PIDActuator, SemiActiveDamper, SemiActiveMRDamper
@@ -102,6 +103,9 @@ ELEMENT_KINDS: tuple[ElementKind, ...] = (
     ElementKind(SemiActiveDamper),
     ElementKind(PIDActuator),
     ElementKind(SemiActiveMRDamper),
+    ElementKind(Actuator),
+    ElementKind(LaggedActuator),
+    ElementKind(ClippedOptimalDamper),
 )
 
 _BY_CLASS = {k.cls: k for k in ELEMENT_KINDS}

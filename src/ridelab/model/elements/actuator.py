@@ -1,0 +1,345 @@
+"""Force actuators and the clipped-optimal damper: the elements a controller drives.
+
+An actuator delivers a force ``F`` (N) that pushes its ``top`` port up and its ``bottom`` port
+down (tension-positive element force ``f = −F``). It is driven by a *command* ``u`` (N):
+
+- in a linear system (:meth:`ridelab.model.AssembledSystem.linear`) ``u`` is an input beside
+  the road (:attr:`~ridelab.model.LinearSystem.actuator_names`, the input matrix
+  :meth:`~ridelab.model.LinearSystem.input_matrix`), the channel a controller is designed on;
+- closed by a state feedback (:func:`ridelab.control.lqr`, :meth:`StateFeedback.apply
+  <ridelab.control.StateFeedback.apply>`) the command is ``u = −(y_s + v_s)``, with the sensor
+  signals of the element's two feedback ports: ``y_s = Σ K_j·(port terms)`` of the
+  displacement port (from equilibrium) and ``v_s`` of the velocity port. The gains are the
+  ports' coefficients, so ``y_s`` and ``v_s`` are forces (N). Without feedback ports an
+  actuator delivers no force in the time domain (its open-loop command is zero).
+
+:class:`Actuator` delivers the (saturated) command at once; :class:`LaggedActuator` through a
+first-order lag of bandwidth ``bandwidth_hz`` with an optional rate limit (its state, the
+delivered force, named ``force``). :class:`ClippedOptimalDamper` is the semi-active
+realization of the same command: a variable damper delivers the desired force where it
+dissipates and within its damping range, and nothing it cannot (Karnopp's clipped-optimal
+control).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ridelab.errors import parameter_error
+from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.scalar import maximum, minimum, select
+from ridelab.model.params import param
+from ridelab.model.ports import Port
+
+__all__ = [
+    "Actuator",
+    "LaggedActuator",
+    "ClippedOptimalDamper",
+    "ACTUATOR_TYPES",
+    "actuator",
+    "actuator_law",
+    "lagged_actuator_law",
+    "clipped_optimal_law",
+]
+
+
+def actuator_law(f_max, d, v, ys, vs):
+    """Compiled law of :class:`Actuator` (row ``[f_max]``): ``(f,)``, N — the command
+    ``−(ys + vs)`` saturated at ``±f_max``, as a tension-positive force."""
+    return (minimum(maximum(ys + vs, -f_max), f_max),)
+
+
+def lagged_actuator_law(omega, f_max, r_max, k_own, d, v, ys, vs, force):
+    """Compiled law of :class:`LaggedActuator` (row ``[ω, f_max, rate_max, k_own]``):
+    ``(f, Ḟ)`` — the saturated command ``−(ys + vs + k_own·F)`` reached by ``Ḟ = ω(u − F)``
+    within ``±rate_max``."""
+    u = minimum(maximum(-(ys + vs + k_own * force), -f_max), f_max)
+    rate = minimum(maximum(omega * (u - force), -r_max), r_max)
+    return (-force, rate)
+
+
+def clipped_optimal_law(c_min, c_max, d, v, ys, vs):
+    """Compiled law of :class:`ClippedOptimalDamper` (row ``[c_min, c_max]``): ``(f,)``, N —
+    the desired tension-positive force ``ys + vs`` realized as ``c·δ̇`` with
+    ``c = clip((ys + vs)/δ̇, c_min, c_max)``."""
+    vv = select(v != 0.0, v, 1.0)
+    c = minimum(maximum((ys + vs) / vv, c_min), c_max)
+    return (select(v != 0.0, c * v, 0.0),)
+
+
+def _check_port(name: str, field_name: str, port) -> None:
+    if port is not None and not isinstance(port, Port):
+        raise parameter_error(
+            f"{name}.{field_name}", port, "must be a Port (ridelab.model.ports) or None"
+        )
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Feedback:
+    """The two feedback ports of an actuated element (mixin; see the module docstring)."""
+
+    #: displacement feedback: the command reads ``−Σ K·(port terms − equilibrium)``, N
+    feedback: Port | None = None
+    #: velocity feedback: the command reads ``−Σ K·(port terms)˙``, N
+    velocity_feedback: Port | None = None
+
+    @property
+    def sensor_port(self) -> Port | None:
+        """The displacement feedback port (its coefficients are gains, N per m or rad)."""
+        return self.feedback
+
+    @property
+    def velocity_sensor_port(self) -> Port | None:
+        """The velocity feedback port (gains in N·s per m or rad)."""
+        return self.velocity_feedback
+
+
+@dataclass(frozen=True, kw_only=True)
+class Actuator(_Feedback, Element):
+    """Ideal force actuator: delivers its command ``u`` (N, pushing ``top`` up) at once,
+    saturated at ``±max_force``.
+
+    Parameters
+    ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the force acts between (+force pushes ``top`` up, ``bottom`` down).
+    max_force : float or None
+        Force limit, N (> 0); None = unlimited.
+    feedback, velocity_feedback : Port or None
+        State-feedback ports (module docstring); None = open loop (no force in the time
+        domain, an input channel in linear systems).
+    """
+
+    max_force: float | None = param(None, unit="N", rule="positive", doc="force limit")
+    type_code: ClassVar[int] = 11
+    passive: ClassVar[bool] = False
+    control: ClassVar[bool] = True
+    actuated: ClassVar[bool] = True
+    law = staticmethod(actuator_law)
+
+    def _check(self) -> None:
+        _check_port(self.name, "feedback", self.feedback)
+        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
+
+    @property
+    def bandwidth_hz(self) -> None:
+        """None: an ideal actuator has no lag."""
+        return None
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """``f = y_s + v_s − u`` about rest (unsaturated): unit sensor gains, ``∂f/∂u = −1``."""
+        return Linearization(k=0.0, c=0.0, f0=0.0, ks=1.0, cs=1.0, ku=-1.0)
+
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """The tangent (the saturation is not linearized statistically: the element's
+        statistics do not include its command)."""
+        return self.tangent(0.0)
+
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
+        return np.array([np.inf if self.max_force is None else self.max_force])
+
+
+@dataclass(frozen=True, kw_only=True)
+class LaggedActuator(_Feedback, Element):
+    """Force actuator with first-order dynamics: ``Ḟ = ω(u − F)``, ``ω = 2π·bandwidth_hz``,
+    the command saturated at ``±max_force`` and the force rate limited to ``±max_rate``.
+
+    Its internal state is the delivered force ``F`` (N, state ``<name>.force``, 0 at rest).
+
+    Parameters
+    ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the force acts between (+force pushes ``top`` up, ``bottom`` down).
+    bandwidth_hz : float
+        Corner frequency of the lag, Hz (> 0).
+    max_force : float or None
+        Command limit, N (> 0); None = unlimited.
+    max_rate : float or None
+        Force-rate limit, N/s (> 0); None = unlimited.
+    own_gain : float
+        Feedback gain on the delivered force, - (the command reads ``−own_gain·F``).
+    feedback, velocity_feedback : Port or None
+        State-feedback ports (module docstring).
+    """
+
+    bandwidth_hz: float = param(unit="Hz", rule="positive", doc="actuator bandwidth")
+    max_force: float | None = param(None, unit="N", rule="positive", doc="force limit")
+    max_rate: float | None = param(None, unit="N/s", rule="positive", doc="force-rate limit")
+    own_gain: float = param(0.0, unit="-", doc="feedback gain on the delivered force")
+    n_states: ClassVar[int] = 1
+    type_code: ClassVar[int] = 12
+    passive: ClassVar[bool] = False
+    control: ClassVar[bool] = True
+    actuated: ClassVar[bool] = True
+    state_names: ClassVar[tuple[str, ...]] = ("force",)
+    state_units: ClassVar[tuple[str, ...]] = ("N",)
+    law = staticmethod(lagged_actuator_law)
+
+    def _check(self) -> None:
+        _check_port(self.name, "feedback", self.feedback)
+        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
+
+    def state_scale(self) -> tuple[float, ...]:
+        """The delivered force, N, diverges at 1000× the limit of a displacement."""
+        return (1e3,)
+
+    @property
+    def omega(self) -> float:
+        """Lag rate ``2π·bandwidth_hz``, 1/s."""
+        return 2.0 * np.pi * self.bandwidth_hz
+
+    def static_force(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def static_stiffness(self, d: float, *, speed: float = 0.0) -> float:
+        return 0.0
+
+    def tangent(
+        self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """About the delivered force ``F = z[0]`` (0 by default) with the feedback at rest:
+        ``f = −F``, ``Ḟ = ω(u − F)`` with ``u = w − y_s − v_s − own_gain·F`` the command
+        (``w`` the open-loop input) where neither the force nor the rate limit is active."""
+        w = self.omega
+        F = 0.0 if z is None else float(np.asarray(z, float).reshape(-1)[0])
+        f_max = np.inf if self.max_force is None else self.max_force
+        r_max = np.inf if self.max_rate is None else self.max_rate
+        cmd = -self.own_gain * F
+        slope = 1.0 if abs(cmd) < f_max else 0.0  # ∂u/∂(command) of the saturation
+        u = min(max(cmd, -f_max), f_max)
+        free = 1.0 if abs(w * (u - F)) < r_max else 0.0  # the rate limit not active
+        return Linearization(
+            k=0.0,
+            c=0.0,
+            f0=-F,
+            kz=np.array([-1.0]),
+            rate_d=np.zeros(1),
+            rate_v=np.zeros(1),
+            rate_z=np.array([[-w * free * (1.0 + slope * self.own_gain)]]),
+            rate_ys=np.array([-w * free * slope]),
+            rate_vs=np.array([-w * free * slope]),
+            rate_u=np.array([w * free * slope]),
+        )
+
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """The tangent (saturation and rate limit are not linearized statistically)."""
+        return self.tangent(0.0)
+
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
+        return np.array(
+            [
+                self.omega,
+                np.inf if self.max_force is None else self.max_force,
+                np.inf if self.max_rate is None else self.max_rate,
+                self.own_gain,
+            ]
+        )
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClippedOptimalDamper(_Feedback, MemorylessElement):
+    """Variable damper realizing a state-feedback force where it can (clipped-optimal).
+
+    The desired force is the actuator command of the feedback ports, as a tension-positive
+    force ``f* = y_s + v_s`` (N); the damper delivers ``f = c·δ̇`` with
+    ``c = clip(f*/δ̇, c_min, c_max)``, so ``f·δ̇ >= 0``: it only dissipates.
+
+    In linear analyses it is the passive damper ``c_min`` (its two-port view with the
+    feedback at rest).
+
+    Parameters
+    ----------
+    name : str
+        Element name (parameter paths are ``"name.parameter"``).
+    top, bottom : Port
+        The ports the element joins; it sees ``δ = x_top − x_bottom``, m.
+    c_min, c_max : float
+        Damping range, N·s/m (0 <= c_min <= c_max).
+    feedback, velocity_feedback : Port or None
+        The feedback ports of the desired force (module docstring).
+    """
+
+    c_min: float = param(0.0, unit="N*s/m", rule="nonnegative", doc="minimum damping")
+    c_max: float = param(unit="N*s/m", rule="nonnegative", doc="maximum damping")
+    type_code: ClassVar[int] = 13
+    control: ClassVar[bool] = True
+    law = staticmethod(clipped_optimal_law)
+
+    def _check(self) -> None:
+        if self.c_min > self.c_max:
+            raise parameter_error(
+                f"{self.name}.c_min", self.c_min, f"must be <= c_max = {self.c_max!r} (N*s/m)"
+            )
+        _check_port(self.name, "feedback", self.feedback)
+        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
+
+    def derivatives(self, d, v, *, speed: float = 0.0):
+        return np.zeros(np.shape(d)), np.full(np.shape(v), self.c_min)
+
+    def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
+        return np.array([self.c_min, self.c_max])
+
+
+def actuator(
+    name: str,
+    top: Port,
+    bottom: Port,
+    *,
+    bandwidth_hz: float | None = None,
+    max_force: float | None = None,
+    max_rate: float | None = None,
+) -> Actuator | LaggedActuator:
+    """An actuator between two ports: :class:`Actuator` (ideal) without a bandwidth,
+    :class:`LaggedActuator` with one.
+
+    Parameters
+    ----------
+    name : str
+        Element name.
+    top, bottom : Port
+        The ports the force acts between (+force pushes ``top`` up).
+    bandwidth_hz : float or None
+        Lag corner frequency, Hz (> 0); None = ideal.
+    max_force : float or None
+        Force limit, N (> 0).
+    max_rate : float or None
+        Force-rate limit, N/s (> 0); needs a bandwidth (an ideal actuator has no force state
+        to limit the rate of).
+    """
+    if bandwidth_hz is None:
+        if max_rate is not None:
+            raise parameter_error(
+                f"{name}.max_rate", max_rate, "needs bandwidth_hz (a lagged actuator)"
+            )
+        return Actuator(name=name, top=top, bottom=bottom, max_force=max_force)
+    return LaggedActuator(
+        name=name,
+        top=top,
+        bottom=bottom,
+        bandwidth_hz=bandwidth_hz,
+        max_force=max_force,
+        max_rate=max_rate,
+    )
+
+
+#: the actuator types (the elements with a command input)
+ACTUATOR_TYPES = (Actuator, LaggedActuator)
