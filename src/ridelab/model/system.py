@@ -762,3 +762,18 @@ class LinearSystem:
         om = self.assembled.output_map(tuple(outputs))
         Tx, Tu = self.signal_matrices()
         return om.S @ Tx, om.S @ Tu
+
+    def to_control(self, inputs="road", outputs=None, delay=None, **options):
+        """A named ``control.StateSpace`` from the road (python-control):
+        :func:`ridelab.model.bridge.to_control`, which documents the parameters
+        (``pade_order``, ``road_input`` among ``options``)."""
+        from ridelab.model.bridge import to_control
+
+        return to_control(self, inputs, outputs, delay, **options)
+
+    def to_lti(self, inputs="road", outputs=None, delay=None, **options):
+        """The same matrices as a ``scipy.signal.StateSpace`` (no names):
+        :func:`ridelab.model.bridge.to_lti`, which documents the parameters."""
+        from ridelab.model.bridge import to_lti
+
+        return to_lti(self, inputs, outputs, delay, **options)
