@@ -12,10 +12,13 @@ reads ``ṙ`` directly (a tyre force, the dynamic tyre load or the wheel acceler
 damped tyre) has an improper transfer function from the road displacement (it grows like
 ``ω`` without bound) and no state space: naming it raises :class:`~ridelab.errors.ParameterError`;
 the default output set leaves such outputs out (see :func:`to_control`).
+``road_input="rate"`` takes the road rate ``ṙ`` (m/s) as the input instead, the elevations
+becoming integrator states ``road.<wheel>``: every output is then proper.
 
-``A`` is unchanged, so the poles are the linear system's eigenvalues; ``x̃`` differs from ``x``
-only in the states that ``ṙ`` drives directly (the wheel velocities of damped tyres and
-internal states with a road-rate term), which keep their names.
+``A`` is unchanged, so the poles are the linear system's eigenvalues (plus one zero pole per
+wheel for the rate input); ``x̃`` differs from ``x`` only in the states that ``ṙ`` drives
+directly (the wheel velocities of damped tyres and internal states with a road-rate term),
+which keep their names.
 
 With ``delay="pade"`` every wheel of a track sees the track's leading wheel's road delayed
 by ``τ_j = (offset_j − offset_lead) / speed`` (:attr:`AssembledSystem.delays`) through a
