@@ -3,7 +3,9 @@
 Presets and users build quarter cars and half cars with these, so that every model of a layout
 has the same names: quarter car ``body``, ``suspension``, ``tyre``, ``wheel``;
 half car ``body``, ``front_suspension``, ``rear_suspension``, ``front_tyre``, ``rear_tyre``,
-``front_wheel``, ``rear_wheel``; outputs from :func:`quarter_car_outputs`,
+``front_wheel``, ``rear_wheel``; full car ``body``, ``suspension_fl`` …, ``tyre_fl`` …,
+``wheel_fl`` … (and, with a driver seat, ``driver`` and ``seat``); outputs from
+:func:`quarter_car_outputs`,
 :func:`half_car_outputs` and :func:`full_car_outputs` (``body_acc``, ``sws``, ``dtl`` …).
 """
 
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+from ridelab.errors import parameter_error
 from ridelab.model.bodies import Body, PointMass, RigidBeam, RigidPlate
 from ridelab.model.elements.base import Element
 from ridelab.model.ports import Port, at, dof, road
@@ -290,9 +293,52 @@ def half_car(
     )
 
 
-def full_car_outputs() -> tuple[Output, ...]:
-    """Standard full-car outputs: per corner ``body_acc_fl`` …, ``sws_fl`` …, ``dtl_fl`` …;
-    ``body_acc_cg``, ``pitch_acc``, ``roll_acc``."""
+def _seat_outputs(seat: str) -> list[Output]:
+    """Driver-seat outputs of a car whose ``body`` has a ``seat`` location."""
+    return [
+        Output(
+            "body_acc_seat",
+            "acceleration",
+            at(seat),
+            unit="m/s^2",
+            description="driver (seat mass) vertical acceleration",
+        ),
+        Output(
+            "body_acc_seat_base",
+            "acceleration",
+            at("body", "seat"),
+            unit="m/s^2",
+            description="body (floor) vertical acceleration at the seat attachment",
+        ),
+        Output(
+            "sws_seat",
+            "displacement",
+            at(seat) - at("body", "seat"),
+            unit="m",
+            description="seat relative displacement: driver minus the body seat point",
+        ),
+    ]
+
+
+def full_car_outputs(seat: str | None = None) -> tuple[Output, ...]:
+    """Standard full-car outputs.
+
+    Parameters
+    ----------
+    seat : str or None
+        Name of the driver body (a point mass on a seat attached at the body location
+        ``seat``), or None for a car without a driver seat.
+
+    Returns
+    -------
+    tuple of Output
+        ``body_acc_cg`` (m/s²), ``pitch_acc``, ``roll_acc`` (rad/s²), ``pitch``, ``roll``
+        (rad), ``pitch_rate``, ``roll_rate`` (rad/s), ``body_disp_cg`` (m); per corner
+        ``body_acc_fl`` … (m/s²), ``sws_fl`` … (m), ``dtl_fl`` … (N); with a seat also
+        ``body_acc_seat`` (driver acceleration, m/s²), ``body_acc_seat_base`` (body floor
+        under the seat, m/s²) and ``sws_seat`` (driver minus seat point, m). Roll is
+        positive when the left side goes up, pitch when the nose goes down.
+    """
     outs = [
         *_CG_AND_PITCH,
         Output(
@@ -327,6 +373,45 @@ def full_car_outputs() -> tuple[Output, ...]:
                 description=f"{loc.replace('_', ' ')} dynamic tyre load",
             ),
         ]
+    if seat is not None:
+        outs += _seat_outputs(seat)
+    outs += [
+        Output(
+            "body_disp_cg",
+            "displacement",
+            at("body", "cg"),
+            unit="m",
+            description="body bounce at the CG, from static equilibrium",
+        ),
+        Output(
+            "pitch",
+            "displacement",
+            dof("body.theta"),
+            unit="rad",
+            description="body pitch angle from static equilibrium (positive = nose down)",
+        ),
+        Output(
+            "roll",
+            "displacement",
+            dof("body.phi"),
+            unit="rad",
+            description="body roll angle from static equilibrium (positive = left side up)",
+        ),
+        Output(
+            "pitch_rate",
+            "velocity",
+            dof("body.theta"),
+            unit="rad/s",
+            description="body pitch rate (positive = nose going down)",
+        ),
+        Output(
+            "roll_rate",
+            "velocity",
+            dof("body.phi"),
+            unit="rad/s",
+            description="body roll rate (positive = left side going up)",
+        ),
+    ]
     return tuple(outs)
 
 
@@ -337,17 +422,55 @@ def full_car(
     wheel_mass: Callable[[str], float],
     suspension: Callable[[str, str, Port, Port], Element | Sequence[Element]],
     tyre: Callable[[str, str, Port, Port], Element | Sequence[Element]],
+    extra_bodies: Sequence[Body] = (),
+    extra_elements: Sequence[Element] = (),
+    seat: str | None = None,
     description: str = "",
     gravity: float = 9.81,
     metadata: dict | None = None,
 ) -> VehicleModel:
     """A 7-DOF full car: ``body`` (bounce, pitch, roll) on four suspensions ``suspension_fl`` …,
     wheels ``wheel_fl`` …, tyres ``tyre_fl`` …; road inputs ``fl``, ``fr`` (tracks 0 = left and
-    1 = right), ``rl``, ``rr`` (delayed by the wheelbase).
+    1 = right), ``rl``, ``rr`` (delayed by the wheelbase). With a driver seat (``seat``) it is
+    the 8-DOF full car.
 
-    ``wheel_mass(axle)``, ``suspension(axle, name, top, bottom)`` and
-    ``tyre(axle, name, top, bottom)`` give the per-axle values (axle ``"front"``/``"rear"``).
+    Parameters
+    ----------
+    name : str
+        Model name.
+    body : RigidPlate
+        The body, named ``body`` (``mass`` kg, ``inertia`` and ``roll_inertia`` kg·m², ``a``,
+        ``b``, ``track_front``, ``track_rear`` m; ``seat_x``, ``seat_y`` m for a seat).
+    wheel_mass : callable
+        ``wheel_mass(axle)`` → unsprung mass per wheel of the axle ``"front"``/``"rear"``, kg.
+    suspension, tyre : callable
+        ``suspension(axle, name, top, bottom)`` and ``tyre(axle, name, top, bottom)`` return
+        the element(s) of a corner.
+    extra_bodies, extra_elements : sequence
+        Further bodies (e.g. the driver, a :class:`PointMass`) and elements (e.g. the seat
+        spring-damper between ``at(driver)`` and ``at("body", "seat")``); the extra bodies'
+        DOFs follow the body's.
+    seat : str or None
+        Name of the driver body among ``extra_bodies``: adds the seat outputs of
+        :func:`full_car_outputs` (``body_acc_seat``, ``body_acc_seat_base``, ``sws_seat``),
+        as :func:`half_car` does. The body needs ``seat_x`` (the ``seat`` location).
+    description : str
+        Free text.
+    gravity : float
+        Gravity, m/s².
+    metadata : dict or None
+        Free metadata (source, inferred values).
+
+    Returns
+    -------
+    VehicleModel
+        DOFs ``body.z`` (m), ``body.theta``, ``body.phi`` (rad), the extra bodies' DOFs, then
+        ``wheel_fl.z`` … (m); outputs :func:`full_car_outputs`.
     """
+    if seat is not None and body.seat_x is None:
+        raise parameter_error(
+            "body.seat_x", None, f"must be given for a seat ({seat!r}): the seat location"
+        )
     wheels = tuple(
         PointMass(name=f"wheel_{sfx}", mass=wheel_mass(axle)) for sfx, _, axle in CORNERS
     )
@@ -358,16 +481,17 @@ def full_car(
         )
     for sfx, _, axle in CORNERS:
         elements += _as_list(tyre(axle, f"tyre_{sfx}", at(f"wheel_{sfx}"), road(sfx)))
+    elements += list(extra_elements)
     inputs = tuple(
         RoadInput(sfx, "body", loc, track=0 if loc.endswith("left") else 1)
         for sfx, loc, _ in CORNERS
     )
     return VehicleModel(
         name=name,
-        bodies=(body, *wheels),
+        bodies=(body, *extra_bodies, *wheels),
         elements=tuple(elements),
         road_inputs=inputs,
-        outputs=full_car_outputs(),
+        outputs=full_car_outputs(seat),
         gravity=gravity,
         description=description,
         metadata=metadata or {},

@@ -203,9 +203,25 @@ def granada_full_car() -> VehicleModel:
     ``rl``, ``rr``: left/right tracks 0/1, rear delayed by (a + b)/v. The source table does not
     name the car; it is the full-car counterpart of ``ford-granada-half-car``.
     """
-    ks = {"front": (19960.0, 1290.0), "rear": (17500.0, 1690.0)}
-    return full_car(
+    return _granada_full_car(
         "granada-full-car",
+        doc=granada_full_car.__doc__,
+        meta={"seed": None, "source": "reference 1.2 candidate G"},
+    )
+
+
+def _granada_full_car(name, *, doc, meta, seat=None) -> VehicleModel:
+    """The Granada-type full car; ``seat = (x, y, mass, k, c)`` adds the driver seat."""
+    ks = {"front": (19960.0, 1290.0), "rear": (17500.0, 1690.0)}
+    x, y, mass, k, c = seat if seat is not None else (None, None, 0.0, 0.0, 0.0)
+    extra_bodies = [PointMass(name="driver", mass=mass)] if seat is not None else []
+    extra: list[Element] = []
+    if seat is not None:
+        extra.append(
+            LinearSpringDamper(name="seat", top=at("driver"), bottom=at("body", "seat"), k=k, c=c)
+        )
+    return full_car(
+        name,
         body=RigidPlate(
             name="body",
             mass=1460.0,
@@ -215,14 +231,70 @@ def granada_full_car() -> VehicleModel:
             b=1.803,
             track_front=1.51,
             track_rear=1.51,
+            seat_x=x,
+            seat_y=y,
         ),
         wheel_mass=lambda axle: 40.0 if axle == "front" else 35.5,
         suspension=lambda axle, n, top, bot: LinearSpringDamper(
             name=n, top=top, bottom=bot, k=ks[axle][0], c=ks[axle][1]
         ),
         tyre=lambda axle, n, top, bot: Tyre(name=n, top=top, bottom=bot, k=175500.0, c=14.6),
-        description=granada_full_car.__doc__,
-        metadata={"seed": None, "source": "reference 1.2 candidate G"},
+        extra_bodies=extra_bodies,
+        extra_elements=extra,
+        seat="driver" if seat is not None else None,
+        description=doc,
+        metadata=meta,
+    )
+
+
+#: driver seat of ``granada-full-car-seat``: seed 003 Table 2 (driver 65 kg, seat 23071 N/m,
+#: 1500 N·s/m, L3 = 0.779 m) on the same L1/L2 geometry as the Granada-type data
+GRANADA_SEAT: dict[str, float] = {
+    "mass": 65.0,
+    "k": 23071.0,
+    "c": 1500.0,
+    "x": -0.779,
+    "y": 0.37,
+}
+
+
+@_register("granada-full-car-seat")
+def granada_full_car_seat(seat_y: float = GRANADA_SEAT["y"]) -> VehicleModel:
+    """The 8-DOF full car: ``granada-full-car`` plus a driver on a seat spring-damper.
+
+    Body, suspensions, wheels and tyres as ``granada-full-car`` (1460 kg, 2460 / 460 kg·m²,
+    a = 1.011 m, b = 1.803 m, track 1.51 m; 40 / 35.5 kg wheels; 19960 / 17500 N/m and
+    1290 / 1690 N·s/m; tyres 175500 N/m, 14.6 N·s/m). The driver seat is seed 003's (Table 2,
+    the same L1 = 1.011 m / L2 = 1.803 m geometry, see ``hnes-half-vehicle``): driver 65 kg
+    (``driver``, ``driver.mass``), seat 23071 N/m and 1500 N·s/m (``seat``: ``k``, ``c``, a
+    :class:`LinearSpringDamper` from ``driver`` to the body point ``seat``; seat natural
+    frequency on a fixed floor √(k/m)/2π = 3.0 Hz), attached L3 = 0.779 m behind the CG
+    (``body.seat_x = −0.779``, as ``hnes-half-vehicle``) and ``seat_y`` = 0.37 m to the left of
+    the centre line (``body.seat_y``) [chosen: a left-hand-drive driver about a quarter
+    track off-centre; seed 003 is a half car]. ``seat_y=0`` gives the left-right symmetric car
+    (roll then decouples from bounce and pitch).
+
+    Units SI. DOFs ``body.z`` (m), ``body.theta`` (rad, nose down positive), ``body.phi``
+    (rad, left side up positive), ``driver.z`` (m), ``wheel_fl.z`` … ``wheel_rr.z`` (m).
+    Elements ``suspension_fl`` …, ``tyre_fl`` … (as ``granada-full-car``) and ``seat``;
+    bodies ``body`` (mass, inertia, roll_inertia, a, b, track_front, track_rear, seat_x,
+    seat_y), ``driver``, ``wheel_fl`` … (mass). Road inputs ``fl``, ``fr``, ``rl``, ``rr``
+    (left/right tracks 0/1, rear delayed by (a + b)/v). Outputs those of ``granada-full-car``
+    plus ``body_acc_seat`` (driver, m/s²), ``body_acc_seat_base`` (floor under the seat,
+    m/s²), ``sws_seat`` (driver minus seat point, m), and ``roll``, ``roll_rate``,
+    ``roll_acc``, ``pitch``, ``pitch_rate``, ``pitch_acc`` for the ISO 2631-1 seat comfort
+    over z, r_x and r_y (:func:`ridelab.comfort.seat_comfort`).
+    """
+    g = GRANADA_SEAT
+    return _granada_full_car(
+        "granada-full-car-seat",
+        doc=granada_full_car_seat.__doc__,
+        meta={
+            "seed": None,
+            "source": "reference 1.2 candidate G; driver seat of seed 003 Table 2",
+            "chosen": ["seat lateral position 0.37 m"],
+        },
+        seat=(g["x"], seat_y, g["mass"], g["k"], g["c"]),
     )
 
 
