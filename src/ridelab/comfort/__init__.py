@@ -6,6 +6,9 @@
 - :mod:`ridelab.comfort.metrics`: a_w from a PSD or a time history, VDV, MTVV, crest factor,
   comfort category (Annex C), RMS, peak-to-peak, dynamic load ratio, seed 003's ride-comfort and
   drive-safety indices, Gaussian lift-off probability.
+- :mod:`ridelab.comfort.seat`: ISO 2631-1 comfort on a seat over its axes (vertical Wk,
+  horizontal Wd, rotational We with the multiplying factors 0.63 / 0.4 / 0.2 m/rad) and the
+  vibration total value: :func:`seat_comfort`, :func:`vibration_total_value`.
 """
 
 from ridelab.comfort.metrics import (
@@ -25,6 +28,14 @@ from ridelab.comfort.metrics import (
     weighted_rms,
     weighted_rms_from_psd,
 )
+from ridelab.comfort.seat import (
+    DEFAULT_SEAT_OUTPUTS,
+    SEAT_AXES,
+    SeatAxis,
+    SeatComfort,
+    seat_comfort,
+    vibration_total_value,
+)
 from ridelab.comfort.simulation import time_metrics
 from ridelab.comfort.weightings import (
     WEIGHTING_NAMES,
@@ -37,6 +48,12 @@ from ridelab.comfort.weightings import (
 
 __all__ = [
     "time_metrics",
+    "DEFAULT_SEAT_OUTPUTS",
+    "SEAT_AXES",
+    "SeatAxis",
+    "SeatComfort",
+    "seat_comfort",
+    "vibration_total_value",
     "COMFORT_BANDS",
     "STANDARD_GRAVITY",
     "WEIGHTING_NAMES",

@@ -34,7 +34,9 @@ def time_metrics(result, *, discard: float = 0.0) -> dict:
         ``{output: {...}}`` with, for every output, ``rms``, ``peak_to_peak``, ``min``, ``max``
         (output unit); for vertical accelerations (m/s²) also ``weighted_rms_wk`` (ISO 2631-1
         Wk a_w, m/s²), ``vdv_wk`` (m/s^1.75), ``crest_factor_wk`` (-) and
-        ``ride_comfort_index`` (seed 003 eq. 36, -); for dynamic tyre loads (N)
+        ``ride_comfort_index`` (seed 003 eq. 36, -); for angular accelerations (rad/s², roll
+        and pitch) ``weighted_rms_we`` (ISO 2631-1 We a_w, rad/s²) and ``vdv_we``
+        (rad/s^1.75); for dynamic tyre loads (N)
         ``dynamic_load_ratio`` (= drive-safety index, seed 003 eq. 37, -) against the tyre's
         static load; for contact forces ``liftoff_fraction`` (share of the time with zero
         contact force, -). JSON-friendly floats.
@@ -68,6 +70,9 @@ def time_metrics(result, *, discard: float = 0.0) -> dict:
             if np.any(y != 0):
                 m["crest_factor_wk"] = float(crest_factor(y, fs, "Wk"))
             m["ride_comfort_index"] = float(ride_comfort_index(y))
+        elif unit == "rad/s^2" and kinds.get(name, "acceleration") == "acceleration":
+            m["weighted_rms_we"] = float(weighted_rms(y, fs, "We"))
+            m["vdv_we"] = float(vdv(y, fs, "We"))
         element = result.output_elements.get(name)
         if element is not None and element in result.static_loads:
             load = result.static_loads[element]
