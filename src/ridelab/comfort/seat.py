@@ -120,7 +120,7 @@ def vibration_total_value(weighted: Mapping[str, float]) -> float:
     --------
     >>> from ridelab.comfort import vibration_total_value
     >>> round(vibration_total_value({"z": 0.3, "rx": 0.4}), 4)
-    0.3979
+    0.3918
     """
     if not isinstance(weighted, Mapping) or not weighted:
         raise ParameterTypeError(
@@ -246,6 +246,15 @@ def seat_comfort(
     ParameterTypeError
         When the result has neither PSDs nor time histories.
     """
+    if hasattr(result, "psd") and hasattr(result, "f") and not hasattr(result, "fs"):
+        method = "psd"
+    elif hasattr(result, "fs") and hasattr(result, "t"):
+        method = "time"
+    else:
+        raise ParameterTypeError(
+            f"result = {type(result).__name__}: must have PSDs (f, psd) or time histories "
+            "(t, fs, outputs)"
+        )
     chosen = _axes_of(result, axes)
     units = getattr(result, "units", {})
     for axis, name in chosen.items():
@@ -255,14 +264,14 @@ def seat_comfort(
                 f"axes[{axis!r}]", name, f"has unit {units.get(name)!r}; axis {axis} needs {want}"
             )
     aw: dict[str, float] = {}
-    if hasattr(result, "psd") and hasattr(result, "f") and not hasattr(result, "fs"):
-        method, used_band = "psd", band
+    if method == "psd":
+        used_band = band
         for axis, name in chosen.items():
             g = np.asarray(result.psd[name], float)
             w = SEAT_AXES[axis].weighting
             aw[axis] = float(weighted_rms_from_psd(result.f, g, w, band=band))
-    elif hasattr(result, "fs") and hasattr(result, "t"):
-        method, used_band = "time", None
+    else:
+        used_band = None
         t = np.asarray(result.t, float)
         if not (0.0 <= discard < t[-1] - t[0]):
             raise parameter_error("discard", discard, f"must be in [0, {t[-1] - t[0]!r}) s")
@@ -270,11 +279,6 @@ def seat_comfort(
         for axis, name in chosen.items():
             y = np.asarray(result.outputs[name], float)[keep]
             aw[axis] = float(weighted_rms(y, result.fs, SEAT_AXES[axis].weighting))
-    else:
-        raise ParameterTypeError(
-            f"result = {type(result).__name__}: must have PSDs (f, psd) or time histories "
-            "(t, fs, outputs)"
-        )
     contrib = {a: SEAT_AXES[a].factor * v for a, v in aw.items()}
     total = vibration_total_value(aw)
     return SeatComfort(
