@@ -127,7 +127,7 @@ def test_every_preset_builds_documents_itself_and_has_stable_modes():
     from ridelab.model.presets import preset_doc
 
     names = rl.presets()
-    assert len(names) == 14
+    assert len(names) == 15  # granada-full-car-seat is the 15th
     for name in names:
         car = rl.preset(name)
         assert car.name == name
