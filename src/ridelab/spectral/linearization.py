@@ -51,15 +51,27 @@ from ridelab.threads import with_one_blas_thread
 __all__ = ["EquivalentLinearization", "equivalent_linearization", "coefficient_change"]
 
 
+#: a control element's sensor and command coefficients, iterated beside ``_GROUPS``
+_SENSOR_GROUPS = ("ks", "cs", "ku", "rate_ys", "rate_vs", "rate_u")
+_ALL_GROUPS = (*_GROUPS, *_SENSOR_GROUPS)
+
+
+def _coefficient(lin: Linearization, group: str):
+    """One coefficient group of ``lin`` (the sensor-rate groups with None as zeros)."""
+    if group in ("rate_ys", "rate_vs", "rate_u"):
+        return lin.sensor_rates()[("rate_ys", "rate_vs", "rate_u").index(group)]
+    return getattr(lin, group)
+
+
 def coefficient_change(
     new: dict[str, Linearization], old: dict[str, Linearization], names: Sequence[str]
 ) -> float:
     """Largest relative change of a coefficient group, ``max_g ‖new_g − old_g‖/‖new_g‖`` (-)."""
     eps = 0.0
-    for g in _GROUPS:
+    for g in _ALL_GROUPS:
         sq_new = sq_diff = 0.0
         for n in names:
-            a, b = getattr(new[n], g), getattr(old[n], g)
+            a, b = _coefficient(new[n], g), _coefficient(old[n], g)
             if isinstance(a, float) and isinstance(b, float):  # k, c, f0: no array overhead
                 sq_new += a * a
                 sq_diff += (a - b) * (a - b)
@@ -89,19 +101,25 @@ def nonlinearity_index(element, stats: GaussianStats, speed: float, static: floa
     quadrature (order 9 per variable, up to four variables)."""
     mean = np.asarray(stats.mean, float)
     cov = np.asarray(stats.cov, float)
-    n = min(mean.size, 4)
-    mean, cov = mean[:n], cov[:n, :n]
+    size = mean.size
+    n = min(size, 4)
+    # the quadrature's variables: the first four, or for an element reading its sensors
+    # (last two rows y_s, v_s) the last four (an actuator's law does not read δ)
+    first = size - n if element.sensor_statistics else 0
+    sel = slice(first, first + n)
     u, w = standard_gauss_hermite(9, n)
-    lam, vec = np.linalg.eigh(0.5 * (cov + cov.T))
-    x = mean[:, None] + (vec * np.sqrt(np.clip(lam, 0.0, None))) @ u
-    full = np.zeros((2 + element.n_states, x.shape[1]))
-    full[:n] = x
-    if n < full.shape[0]:  # variables beyond the quadrature kept at their mean
-        full[n:] = np.asarray(stats.mean, float)[n:, None]
-    d, v, z = full[0], full[1], (full[2:].T if element.n_states else None)
-    values = [np.asarray(element.force(d, v, z, speed=speed, static=static), float)]
-    if element.n_states:
-        values.extend(np.asarray(element.state_rate(d, v, z), float).T)
+    lam, vec = np.linalg.eigh(0.5 * (cov[sel, sel] + cov[sel, sel].T))
+    x = mean[sel, None] + (vec * np.sqrt(np.clip(lam, 0.0, None))) @ u
+    full = np.repeat(mean[:, None], x.shape[1], axis=1)  # the others kept at their mean
+    full[sel] = x
+    ns = element.n_states
+    d, v, z = full[0], full[1], (full[2 : 2 + ns].T if ns else None)
+    sensors = {}
+    if element.sensor_statistics:
+        sensors = {"y": full[2 + ns], "ydot": full[3 + ns]}
+    values = [np.asarray(element.force(d, v, z, speed=speed, static=static, **sensors), float)]
+    if ns:
+        values.extend(np.asarray(element.state_rate(d, v, z, **sensors), float).T)
     X = np.column_stack([np.ones(x.shape[1]), x.T])
     worst = 0.0
     for y in values:
@@ -132,23 +150,29 @@ def _blend(new: Linearization, old: Linearization, lam: float) -> Linearization:
     if lam == 1.0:
         return new
     kw: dict[str, Any] = {}
-    for g in _GROUPS:
-        a, b = getattr(new, g), getattr(old, g)
+    for g in _ALL_GROUPS:
+        a, b = _coefficient(new, g), _coefficient(old, g)
         if np.shape(a) != np.shape(b):
             return new
         kw[g] = lam * np.asarray(a) + (1.0 - lam) * np.asarray(b)
-        if g in ("k", "c", "f0"):
+        if g in ("k", "c", "f0", "ks", "cs", "ku"):
             kw[g] = float(kw[g])
     return Linearization(**kw)
 
 
-def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h):
-    """Rows ``(C, D)`` giving ``(δ, δ̇, z…)`` deviations of an element from ``x`` and ``u``."""
+def _element_rows(sys: LinearSystem, name: str, lin: Linearization, g, h, sensors=None):
+    """Rows ``(C, D)`` giving ``(δ, δ̇, z…)`` deviations of an element from ``x`` and ``u``,
+    then ``(y_s, v_s)`` where ``sensors = (GS, HS, GSv, HSv)`` rows are given."""
     n, nz, nr = sys.n_dof, len(sys.state_names), sys.n_inputs
     nx = 2 * n + nz
     ns = lin.n_states
-    C = np.zeros((2 + ns, nx))
-    D = np.zeros((2 + ns, 2 * nr))
+    extra = 0 if sensors is None else 2
+    C = np.zeros((2 + ns + extra, nx))
+    D = np.zeros((2 + ns + extra, 2 * nr))
+    if sensors is not None:
+        gs, hs, gsv, hsv = sensors
+        C[2 + ns, :n], D[2 + ns, :nr] = gs, hs
+        C[3 + ns, n : 2 * n], D[3 + ns, nr:] = gsv, hsv
     C[0, :n], D[0, :nr] = g, h
     C[1, n : 2 * n], D[1, nr:] = g, h
     if ns:
@@ -426,9 +450,13 @@ def _iterate(problem: _Problem, sys0: LinearSystem, covariance, outputs, *, solv
 def _element_blocks(problem: _Problem, state: _State):
     """The ``(C, D)`` rows of every nonlinear element's ``(δ, δ̇, z…)`` and their spans."""
     rows, spans, pos = [], {}, 0
-    for e in problem.nonlinear:
+    a = problem.system
+    for i, e in enumerate(problem.system.model.elements):
+        if e not in problem.nonlinear:
+            continue
         g, h = problem.ports[e.name]
-        C, D = _element_rows(state.sys, e.name, state.coeffs[e.name], g, h)
+        sensors = (a.GS[i], a.HS[i], a.GSv[i], a.HSv[i]) if e.sensor_statistics else None
+        C, D = _element_rows(state.sys, e.name, state.coeffs[e.name], g, h, sensors)
         rows.append((C, D))
         spans[e.name] = slice(pos, pos + C.shape[0])
         pos += C.shape[0]
@@ -447,6 +475,9 @@ def _equivalent_coefficients(problem: _Problem, state: _State, cov, spans):
         mean = np.zeros(c_e.shape[0])
         g, _ = problem.ports[e.name]
         mean[0] = eq.deflections[e.name] + float(g @ state.mu_q)
+        if e.sensor_statistics:  # the sensor's mean displacement from equilibrium
+            i = problem.system.element_names.index(e.name)
+            mean[-2] = float(problem.system.GS[i] @ state.mu_q)
         st = GaussianStats(mean=mean, cov=c_e)
         state.stats[e.name] = st
         new[e.name] = e.equivalent_linear(st, speed=problem.speed, static=problem.static[e.name])

@@ -29,7 +29,14 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.errors import parameter_error
-from ridelab.model.elements.base import Element, GaussianStats, Linearization, MemorylessElement
+from ridelab.model.elements.base import (
+    Element,
+    GaussianStats,
+    Linearization,
+    MemorylessElement,
+    covariance_condition,
+    gauss_hermite_2d,
+)
 from ridelab.model.elements.scalar import maximum, minimum, select
 from ridelab.model.params import param
 from ridelab.model.ports import Port
@@ -43,6 +50,7 @@ __all__ = [
     "actuator_law",
     "lagged_actuator_law",
     "clipped_optimal_law",
+    "saturation_statistics",
 ]
 
 
@@ -68,6 +76,43 @@ def clipped_optimal_law(c_min, c_max, d, v, ys, vs):
     vv = select(v != 0.0, v, 1.0)
     c = minimum(maximum((ys + vs) / vv, c_min), c_max)
     return (select(v != 0.0, c * v, 0.0),)
+
+
+def saturation_statistics(mean: float, std: float, limit: float) -> tuple[float, float]:
+    """Gaussian statistical linearization of ``clip(s, −limit, limit)`` for
+    ``s ~ N(mean, std²)``: the equivalent gain ``E[clip′(s)] = Φ(a) − Φ(b)`` and the mean
+    ``E[clip(s)]``, with ``a = (limit − mean)/std``, ``b = (−limit − mean)/std`` (Booton).
+
+    Parameters
+    ----------
+    mean, std : float
+        Mean and standard deviation of the clipped signal (N).
+    limit : float
+        The clip level, N (> 0; inf = no clipping).
+
+    Returns
+    -------
+    gain, mean_output : float
+        ``∂E[clip]/∂mean`` (-) and ``E[clip(s)]`` (N).
+    """
+    from scipy.stats import norm
+
+    if not np.isfinite(limit):
+        return 1.0, float(mean)
+    if not std > 0.0:
+        return (1.0 if abs(mean) < limit else 0.0), float(min(max(mean, -limit), limit))
+    a, b = (limit - mean) / std, (-limit - mean) / std
+    gain = float(norm.cdf(a) - norm.cdf(b))
+    out = mean * gain + std * (norm.pdf(b) - norm.pdf(a)) + limit * (norm.sf(a) - norm.cdf(b))
+    return gain, float(out)
+
+
+def _sensor_sum(stats: GaussianStats, weights) -> tuple[float, float]:
+    """Mean and standard deviation of ``Σ wᵢ·xᵢ`` over the element's statistics."""
+    w = np.asarray(weights, float)
+    mean = float(w @ np.asarray(stats.mean, float))
+    var = float(w @ np.asarray(stats.cov, float) @ w)
+    return mean, float(np.sqrt(max(var, 0.0)))
 
 
 def _check_port(name: str, field_name: str, port) -> None:
@@ -120,6 +165,7 @@ class Actuator(_Feedback, Element):
     passive: ClassVar[bool] = False
     control: ClassVar[bool] = True
     actuated: ClassVar[bool] = True
+    sensor_statistics: ClassVar[bool] = True
     law = staticmethod(actuator_law)
 
     def _check(self) -> None:
@@ -146,9 +192,13 @@ class Actuator(_Feedback, Element):
     def equivalent_linear(
         self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
     ) -> Linearization:
-        """The tangent (the saturation is not linearized statistically: the element's
-        statistics do not include its command)."""
-        return self.tangent(0.0)
+        """The saturation linearized statistically: the command's Gaussian statistics
+        (from the sensor rows, ``y_s + v_s``) give the gain ``P(|·| < max_force)``
+        (:func:`saturation_statistics`) on both sensors and the command input."""
+        mean, std = _sensor_sum(stats, [0.0, 0.0, 1.0, 1.0])
+        limit = np.inf if self.max_force is None else self.max_force
+        gain, f0 = saturation_statistics(mean, std, limit)
+        return Linearization(k=0.0, c=0.0, f0=f0, ks=gain, cs=gain, ku=-gain)
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([np.inf if self.max_force is None else self.max_force])
@@ -188,6 +238,7 @@ class LaggedActuator(_Feedback, Element):
     passive: ClassVar[bool] = False
     control: ClassVar[bool] = True
     actuated: ClassVar[bool] = True
+    sensor_statistics: ClassVar[bool] = True
     state_names: ClassVar[tuple[str, ...]] = ("force",)
     state_units: ClassVar[tuple[str, ...]] = ("N",)
     law = staticmethod(lagged_actuator_law)
@@ -241,8 +292,27 @@ class LaggedActuator(_Feedback, Element):
     def equivalent_linear(
         self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
     ) -> Linearization:
-        """The tangent (saturation and rate limit are not linearized statistically)."""
-        return self.tangent(0.0)
+        """The command saturation linearized statistically (the gain ``P(|u| < max_force)``
+        of the command ``−(y_s + v_s + own_gain·F)``, :func:`saturation_statistics`); the
+        rate limit is not (its linearization is the lag itself)."""
+        w = self.omega
+        k = self.own_gain
+        mean, std = _sensor_sum(stats, [0.0, 0.0, k, 1.0, 1.0])
+        limit = np.inf if self.max_force is None else self.max_force
+        gain, _ = saturation_statistics(mean, std, limit)
+        F = float(np.asarray(stats.mean, float)[2])
+        return Linearization(
+            k=0.0,
+            c=0.0,
+            f0=-F,
+            kz=np.array([-1.0]),
+            rate_d=np.zeros(1),
+            rate_v=np.zeros(1),
+            rate_z=np.array([[-w * (1.0 + gain * k)]]),
+            rate_ys=np.array([-w * gain]),
+            rate_vs=np.array([-w * gain]),
+            rate_u=np.array([w * gain]),
+        )
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array(
@@ -292,8 +362,32 @@ class ClippedOptimalDamper(_Feedback, MemorylessElement):
         _check_port(self.name, "feedback", self.feedback)
         _check_port(self.name, "velocity_feedback", self.velocity_feedback)
 
+    sensor_statistics: ClassVar[bool] = True
+
     def derivatives(self, d, v, *, speed: float = 0.0):
         return np.zeros(np.shape(d)), np.full(np.shape(v), self.c_min)
+
+    def equivalent_linear(
+        self, stats: GaussianStats, *, speed: float = 0.0, static: float = 0.0
+    ) -> Linearization:
+        """Gaussian equivalent damping and desired-force gain of ``f(δ̇, f*)``,
+        ``f* = y_s + v_s``, by Gauss–Hermite quadrature (Stein's lemma); without sensor
+        statistics the passive ``c_min`` damper."""
+        mean = np.asarray(stats.mean, float)
+        cov = np.asarray(stats.cov, float)
+        if mean.size < 4:
+            return super().equivalent_linear(stats, speed=speed, static=static)
+        T = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])  # (δ̇, f*)
+        mu, sig = T @ mean, T @ cov @ T.T
+        v, fd, w = gauss_hermite_2d(mu, sig)
+        f = self.force(np.zeros_like(v), v, y=fd)
+        f0 = float(w @ f)
+        if covariance_condition(sig) < 1e10:
+            grad = np.linalg.solve(sig, np.stack([v - mu[0], fd - mu[1]]) @ (w * (f - f0)))
+        else:  # degenerate statistics (at rest): the passive damper
+            grad = np.array([self.c_min, 0.0])
+        return Linearization(k=0.0, c=float(grad[0]), f0=f0, ks=float(grad[1]),
+                             cs=float(grad[1]))  # fmt: skip
 
     def parameter_row(self, *, speed: float = 0.0, static: float = 0.0):
         return np.array([self.c_min, self.c_max])

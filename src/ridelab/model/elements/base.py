@@ -165,7 +165,8 @@ class Linearization:
 
 @dataclass(frozen=True)
 class GaussianStats:
-    """Gaussian statistics of an element's kinematic variables ``(δ, δ̇, z_1, …)``.
+    """Gaussian statistics of an element's kinematic variables ``(δ, δ̇, z_1, …)`` (and its
+    sensor signals ``(y_s, v_s)`` last, for an element with ``sensor_statistics``).
 
     Attributes
     ----------
@@ -244,6 +245,10 @@ class Element(ABC):
     control: ClassVar[bool] = False
     #: True for an element driven by a command (an actuator: an input of linear systems)
     actuated: ClassVar[bool] = False
+    #: True when the element's Gaussian statistics (:class:`GaussianStats`) also hold its
+    #: sensor signals ``(y_s, v_s)`` as their last two variables (statistical linearization
+    #: of a law in its sensors: an actuator's saturation)
+    sensor_statistics: ClassVar[bool] = False
     #: the compiled law (:mod:`ridelab.model.elements.registry`), ``staticmethod(<law>)``
     law: ClassVar[Callable[..., tuple]]
 
