@@ -23,7 +23,7 @@ def test_saturation_statistics_equal_quadrature():
     x = np.linspace(-12, 12, 400001)
     pdf = norm.pdf(x)
     for mean, std, limit in [(0.0, 1.0, 1.0), (0.4, 2.0, 1.5), (-3.0, 0.7, 2.0)]:
-        def clipped_mean(m):
+        def clipped_mean(m, std=std, limit=limit):
             return np.trapezoid(pdf * np.clip(m + std * x, -limit, limit), x)
 
         gain, out = saturation_statistics(mean, std, limit)
