@@ -10,6 +10,7 @@ from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.harmonic_balance import harmonic_balance, harmonic_convergence
 from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepControl
 from ridelab.nonlinear.lyapunov import lyapunov_spectrum
+from ridelab.nonlinear.modes import backbone
 from ridelab.nonlinear.periodic import PeriodicOptions, periodic_response
 from ridelab.nonlinear.regime_map import regime_map
 from ridelab.nonlinear.shooting import shooting
@@ -21,6 +22,7 @@ __all__ = [
     "regime_map",
     "basins",
     "lyapunov_spectrum",
+    "backbone",
     "classify",
     "PeriodicOptions",
     "HarmonicRoad",

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from ridelab.plot._axes import panels
+from ridelab.plot.backbone import draw_backbone
+from ridelab.results.backbone import Backbone
 
 __all__ = ["plot_branch", "plot_orbit", "branch_quantity"]
 
@@ -44,7 +46,8 @@ def branch_quantity(branch, name: str, quantity: str = "equivalent_rms") -> np.n
 def plot_branch(branch, names, ax=None, *, overlay=None, quantity="equivalent_rms"):
     """One panel per name: the branch's ``quantity`` over the parameter, stable solid and
     unstable dashed, bifurcations marked, ``overlay``'s forward and backward sweeps as
-    markers; returns the figure."""
+    markers (or, for a :class:`~ridelab.results.backbone.Backbone` over a frequency branch,
+    its same ``quantity`` over its orbit frequency, dash-dotted); returns the figure."""
     fig, axes = panels(len(names), ax, ncol=1, width=7.0, height=3.0)
     x = branch.values
     stable = branch.stable
@@ -69,7 +72,18 @@ def plot_branch(branch, names, ax=None, *, overlay=None, quantity="equivalent_rm
             labelled.add(b.kind)
             a.plot([b.value], [yb], _KIND_MARKERS.get(b.kind, "x"), color="k", ms=6,
                    mfc="none", label=mark_label)  # fmt: skip
-        if overlay is not None:
+        if isinstance(overlay, Backbone):
+            if branch.parameter_unit != "Hz":
+                from ridelab.errors import ParameterError
+
+                raise ParameterError(
+                    "overlay (a Backbone): a backbone is drawn over a frequency-response "
+                    f"branch, not one in {branch.parameter!r} [{branch.parameter_unit}]"
+                )
+            yb = _quantity(overlay, name, quantity)
+            if yb is not None:
+                draw_backbone(a, overlay, yb)
+        elif overlay is not None:
             for attr, mk, col in (("forward", "^", "C1"), ("backward", "v", "C2")):
                 d = getattr(overlay, attr, None)
                 if d is None:

@@ -672,7 +672,9 @@ class Branch(_Named, Result):
         stable solid, unstable dashed, bifurcations marked; ``overlay`` a time-domain sweep
         (an object with ``.forward`` / ``.backward``, each None or with ``.values`` and
         ``.equivalent_rms`` / ``.harmonics`` mappings, e.g. ``rl.sweep_response(...)``)
-        drawn over it as markers. Default outputs: the first state. Returns the Figure."""
+        drawn over it as markers, or a backbone (``rl.nonlinear.backbone(...)``, over a
+        branch in the frequency) drawn over it as a dash-dotted line of the same quantity
+        against its orbit frequency. Default outputs: the first state. Returns the Figure."""
         from ridelab.plot.branch import plot_branch
 
         names = [self.state_names[0]] if outputs is None else [outputs] if isinstance(
