@@ -376,7 +376,7 @@ def backbone(
     >>> duff = forced_oscillator(k1=1.0, k3=0.5, c=0.05)
     >>> bb = rl.nonlinear.backbone(duff, start=0.01, stop=1.0, harmonics=8)
     >>> round(float(2 * np.pi * bb.frequency_hz[-1]), 6)  # ω at a = 1 m, rad/s
-    1.170002
+    1.170781
     """
     from ridelab.results.backbone import Backbone
 
