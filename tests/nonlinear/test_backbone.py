@@ -106,15 +106,15 @@ def test_duffing_backbone_starts_at_the_linear_frequency(bb):
 def test_duffing_orbits_are_cn_with_constant_energy(bb):
     a = bb.amplitude
     E = 0.5 * K1 * a**2 + 0.25 * K3 * a**4
-    assert np.max(np.abs(bb.energy / E - 1)) < 1e-10  # measured 1e-12
-    assert bb.energy_variation.max() < 1e-9
+    assert np.max(np.abs(bb.energy / E - 1)) < 3e-10  # measured 4e-11 (the first point)
+    assert bb.energy_variation.max() < 5e-10  # measured 7e-11
     assert np.allclose(bb.peak["mass.z"], a, rtol=1e-12)  # the turning point is the peak
     assert np.allclose(bb.peak["disp"], a, rtol=1e-12)
     h = bb.harmonics["mass.z"]
     for i in (len(bb) // 2, len(bb) - 1):
         exact = cn_harmonics(a[i], MASS, K1, K3, 8)
-        assert np.allclose(h[i, 1::2], exact, rtol=0, atol=1e-10 * a[i])
-        assert np.all(np.abs(h[i, 0::2]) < 1e-10 * a[i])  # no even harmonics, no mean
+        assert np.allclose(h[i, 1::2], exact, rtol=0, atol=3e-12 * a[i])  # measured 5e-13
+        assert np.all(np.abs(h[i, 0::2]) < 1e-13 * a[i])  # no even harmonics, no mean
     # velocity and the orbit in time: x(0) = a, ẋ(0) = 0, x(T/2) = −a
     x = bb.evaluate(-1, [0.0, bb.period[-1] / 2], ["mass.z", "mass.z_dot"])
     assert np.allclose(x, [[a[-1], 0.0], [-a[-1], 0.0]], atol=1e-10)
@@ -124,7 +124,7 @@ def test_softening_duffing_backbone_bends_left():
     soft = forced_oscillator("soft", mass=1.0, k1=1.0, k3=-0.5, c=0.1)
     bb = rl.nonlinear.backbone(soft, start=1e-4, stop=1.0, harmonics=24)
     err = np.abs(bb.period / duffing_period(bb.amplitude, 1.0, 1.0, -0.5) - 1)
-    assert err.max() < 1e-10  # (|k3|/k) a² = 0.5, closer to the separatrix at a² = 2
+    assert err.max() < 1e-11  # measured 2e-12; (|k3|/k) a² = 0.5, the separatrix at a² = 2
     assert np.all(np.diff(bb.frequency_hz) < 0)
 
 
@@ -153,7 +153,7 @@ def test_nonlinear_quarter_car_orbit_closes_in_the_time_domain():
     sol = solve_ivp(lambda t, x: system.rhs(t, x, r, r), (0.0, bb.period[-1]), x0,
                     method="DOP853", rtol=1e-12, atol=1e-13)  # fmt: skip
     amp = np.sqrt(np.sum(bb.coefficients[-1, 1:] ** 2, axis=0))
-    assert np.max(np.abs(sol.y[:, -1] - x0) / amp) < 1e-7
+    assert np.max(np.abs(sol.y[:, -1] - x0) / amp) < 2e-11  # measured 2e-12
     assert bb.energy_variation.max() < 1e-8
 
 
@@ -226,7 +226,7 @@ def test_branch_overlay_draws_the_backbone_through_the_resonance_peak():
     i = int(np.argmax(br.harmonics["disp"][:, 1]))
     a_peak = br.harmonics["disp"][i, 1]
     f_bb = np.interp(a_peak, bb.harmonics["disp"][:, 1], bb.frequency_hz)
-    assert abs(br.values[i] / f_bb - 1) < 2e-3
+    assert abs(br.values[i] / f_bb - 1) < 1e-3  # measured 1.9e-4 (damping ratio 0.01)
     fig = br.plot("disp", overlay=bb, quantity="harmonic:1")
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
