@@ -51,7 +51,7 @@ from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
 from ridelab.threads import with_one_blas_thread
 
-__all__ = ["backbone", "conservative_model", "linear_mode", "BackboneProblem",
+__all__ = ["backbone", "conservative_model", "linear_mode", "orbit_energy", "BackboneProblem",
            "DAMPING_PARAMETERS"]  # fmt: skip
 
 #: per registered element type: the parameters that dissipate (set to 0 in the conservative
@@ -378,8 +378,6 @@ def backbone(
     >>> round(float(2 * np.pi * bb.frequency_hz[-1]), 6)  # ω at a = 1 m, rad/s
     1.170781
     """
-    from ridelab.results.backbone import Backbone
-
     check_model(model)
     mode = V.integer("mode", mode, minimum=0)
     start, stop = _range(start, stop)
@@ -403,6 +401,14 @@ def backbone(
                   unit=system.state_units[lead]) as report:  # fmt: skip
         pts, bifs, term = eng.run(u0, start, stop, first_iterations=it, positive=True,
                                   report=report, label="amplitude")  # fmt: skip
+    return _result(model, system, pb, mode, w0, pts, bifs, term, speed)
+
+
+def _result(model, system, pb: BackboneProblem, mode, w0, pts, bifs, term, speed):
+    """The Backbone result of the engine's points."""
+    from ridelab.results.backbone import Backbone
+
+    lead, H = pb.lead, pb.basis.H
     data = [p.data for p in pts]
     energy, spread = [], []
     for d in data:
