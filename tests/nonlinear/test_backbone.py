@@ -244,3 +244,35 @@ def test_branch_overlay_draws_the_backbone_through_the_resonance_peak():
 def test_docstring_example():
     result = doctest.testmod(modes_module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_damped_backbone_gives_the_modal_damping_ratio():
+    """Extended periodic motion concept: exact for a linear oscillator; for a cubic damper
+    ``c3 ẋ³`` the first-harmonic energy balance ``ξ = (3/4) c3 ω² a² / m`` (an
+    approximation, O(c3²) off)."""
+    lin = forced_oscillator("lin", mass=2.0, k1=3.0, k3=0.0, c=0.3)
+    bb = rl.nonlinear.backbone(lin, start=1e-3, stop=1.0, damped=True)
+    assert bb.damped and bb.termination == "reached stop"
+    zeta = 0.3 / (2 * np.sqrt(2.0 * 3.0))
+    assert np.max(np.abs(bb.damping_ratio / zeta - 1)) < 5e-10  # measured 7e-11
+    assert np.max(np.abs(bb.frequency_hz / bb.linear_frequency_hz - 1)) < 5e-10
+    from ridelab.model import road
+    from ridelab.model.bodies import PointMass
+    from ridelab.model.elements import LinearSpringDamper, PolynomialDamper
+    from ridelab.model.vehicle import RoadInput, VehicleModel
+
+    top, ground = at("mass"), road("ground")
+    c3 = 0.02
+    cubic = VehicleModel(
+        name="cubic-damper", bodies=(PointMass(name="mass", mass=1.0),),
+        elements=(LinearSpringDamper(name="spring", top=top, bottom=ground, k=1.0),
+                  PolynomialDamper(name="damper", top=top, bottom=ground, c3=c3)),
+        road_inputs=(RoadInput("ground"),), gravity=0.0,
+    )  # fmt: skip
+    bb = rl.nonlinear.backbone(cubic, start=1e-2, stop=2.0, damped=True)
+    assert bb.outputs == () and bb.termination == "reached stop"
+    w = 2 * np.pi * bb.frequency_hz
+    balance = 0.75 * c3 * w**2 * bb.amplitude**2
+    assert np.max(np.abs(-bb.unfolding / balance - 1)) < 1e-3  # measured 1.9e-4
+    # the conservative backbone of the same model: no damping left
+    assert np.abs(rl.nonlinear.backbone(cubic, stop=2.0).damping_ratio).max() < 1e-12

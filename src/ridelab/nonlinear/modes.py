@@ -17,7 +17,9 @@ family is unfolded by a mass-proportional damping term ``−ξ q̇`` with ``ξ``
 (Muñoz-Almaraz et al., *Physica D* 181, 2003; the "extended periodic motion concept" of
 Krack, 2015), which the energy balance ``ξ ∮ q̇ᵀ M q̇ dt = 0`` makes zero on every orbit of the
 conservative system (it is reported as :attr:`~ridelab.results.backbone.Backbone.unfolding`,
-a check). The unknowns ``u = [C, ω, ξ]`` are closed by
+a check). With ``damped=True`` the model keeps its damping and ``ξ`` balances it: the extended
+periodic motion concept, whose ``−ξ/(2ω)`` is the amplitude-dependent modal damping ratio.
+The unknowns ``u = [C, ω, ξ]`` are closed by
 
 - the phase condition: the leading DOF's velocity is zero at ``t = 0`` (a turning point),
 - the amplitude condition: the leading DOF's deviation from static equilibrium at ``t = 0``
@@ -236,8 +238,10 @@ class BackboneProblem(ContinuationProblem):
         C, w, _ = self.split(u)
         R, _ = self.residual(u, p)
         _, X, XD, F = self.aft.samples(C)
-        om = self.system.output_map(self.outputs)
-        Y = outputs_of(self.system, om, X, XD, F, self.aft.R, self.aft.RD)
+        Y = np.zeros((X.shape[0], 0))
+        if self.outputs:  # a model may define none
+            om = self.system.output_map(self.outputs)
+            Y = outputs_of(self.system, om, X, XD, F, self.aft.R, self.aft.RD)
         empty = np.zeros(0, complex)
         return PointData(
             u=np.array(u, float), p=float(p), x0=C[0] + C[1::2].sum(axis=0),
@@ -314,6 +318,7 @@ def backbone(
     dof: str | None = None,
     speed: float = 0.0,
     outputs=None,
+    damped: bool = False,
     step: StepControl | dict | None = None,
     options: ContinuationOptions | dict | None = None,
     progress: Progress = None,
@@ -344,6 +349,14 @@ def backbone(
         Vehicle speed, m/s (speed-dependent tyre stiffness; the road stays at rest).
     outputs : sequence of str, optional
         Outputs to record (default all of the model).
+    damped : bool
+        False (default): the backbone of the conservative model. True: the extended periodic
+        motion concept (Krack, *Comput. Struct.* 154, 2015): the model's damping is kept and
+        balanced by the unfolding term ``−ξ q̇``, whose value gives the amplitude-dependent
+        modal damping ratio :attr:`~ridelab.results.backbone.Backbone.damping_ratio`
+        ``= −ξ/(2ω)`` (exact for a linear mode with mass-proportional damping, an
+        energy-balance approximation otherwise); the energy is then that of the conservative
+        part along the orbit.
     step : StepControl or dict, optional
         Step control of the continuation (:class:`~ridelab.nonlinear.StepControl`); its
         ``tol`` is the relative residual of a converged orbit, -.
@@ -385,8 +398,9 @@ def backbone(
     H, N = check_harmonics(harmonics, opts.n_time)
     speed = V.real("speed", speed, "m/s", "nonnegative")
     step = options_of(StepControl, step, name="step")
-    cons = conservative_model(model)
-    system = assemble(cons, speed=speed, require_stable=False)
+    cons = conservative_model(model)  # also refuses what has no conservative part
+    damped = V.boolean("damped", damped)
+    system = assemble(model if damped else cons, speed=speed, require_stable=False)
     w0, shape = linear_mode(system, mode)
     lead = _leading_dof(system, shape, dof)
     pb = BackboneProblem(system, fourier_basis(H, N), lead, w0, system.outputs(outputs))
@@ -401,10 +415,10 @@ def backbone(
                   unit=system.state_units[lead]) as report:  # fmt: skip
         pts, bifs, term = eng.run(u0, start, stop, first_iterations=it, positive=True,
                                   report=report, label="amplitude")  # fmt: skip
-    return _result(model, system, pb, mode, w0, pts, bifs, term, speed)
+    return _result(model, system, pb, mode, w0, pts, bifs, term, speed, damped)
 
 
-def _result(model, system, pb: BackboneProblem, mode, w0, pts, bifs, term, speed):
+def _result(model, system, pb: BackboneProblem, mode, w0, pts, bifs, term, speed, damped):
     """The Backbone result of the engine's points."""
     from ridelab.results.backbone import Backbone
 
@@ -416,19 +430,21 @@ def _result(model, system, pb: BackboneProblem, mode, w0, pts, bifs, term, speed
         energy.append(float(np.mean(E)))
         spread.append(float(np.ptp(E)) / max(abs(float(np.mean(E))), 1e-300))
     U = np.stack([d.u for d in data])
-    om = system.output_map(pb.outputs)
+    names, units, y0 = (), {}, np.zeros(0)
+    if pb.outputs:
+        om = system.output_map(pb.outputs)
+        names, units, y0 = om.names, dict(om.units), np.asarray(om.y0, float)
     return Backbone(
         mode=mode, leading_dof=system.dof_names[lead], leading_unit=system.state_units[lead],
         linear_frequency_hz=w0 / (2 * np.pi), amplitude=np.array([d.p for d in data]),
         frequency_hz=U[:, -2] / (2 * np.pi), unfolding=U[:, -1],
         energy=np.array(energy), energy_variation=np.array(spread),
         state_names=system.state_names, state_units=system.state_units,
-        x_static=system.x_static, outputs=om.names, units=dict(om.units),
-        output_static=np.asarray(om.y0, float),
+        x_static=system.x_static, outputs=names, units=units, output_static=y0,
         coefficients=np.stack([d.coefficients for d in data]),
         output_coefficients=np.stack([d.output_coefficients for d in data]),
         residual=np.array([d.residual for d in data]),
         status=tuple(p.status for p in pts), n_harmonics=H, termination=term,
         bifurcations=tuple((b.kind, float(b.value)) for b in bifs),
-        model_name=model.name, speed=speed,
+        model_name=model.name, speed=speed, damped=damped,
     )  # fmt: skip

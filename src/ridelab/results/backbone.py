@@ -125,6 +125,9 @@ class Backbone(Result):
     model_name : str
     speed : float
         Vehicle speed, m/s.
+    damped : bool
+        True for the extended periodic motion concept (the model's damping kept and
+        balanced by ``ξ``: :attr:`damping_ratio`), False for the conservative backbone.
     """
 
     mode: int
@@ -151,6 +154,7 @@ class Backbone(Result):
     bifurcations: tuple = ()
     model_name: str = ""
     speed: float = 0.0
+    damped: bool = False
     _peaks: dict = field(default_factory=dict, repr=False)
     analysis: ClassVar[str] = "backbone"
     method: ClassVar[str] = "harmonic-balance"
@@ -188,6 +192,13 @@ class Backbone(Result):
     def period(self) -> np.ndarray:
         """Orbit period, s (n_points,)."""
         return 1.0 / self.frequency_hz
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """Modal damping ratio ``−ξ/(2ω)``, - (n_points,): the amplitude-dependent damping
+        of the mode for a ``damped`` backbone (zero, to the residual, on a conservative one).
+        """
+        return -self.unfolding / (4 * np.pi * self.frequency_hz)
 
     @property
     def converged(self) -> np.ndarray:
@@ -256,6 +267,7 @@ class Backbone(Result):
             "energy": ("point", self.energy, {"units": "J"}),
             "energy_variation": ("point", self.energy_variation, {"units": "-"}),
             "unfolding": ("point", self.unfolding, {"units": "1/s"}),
+            "damping_ratio": ("point", self.damping_ratio, {"units": "-"}),
             "residual": ("point", self.residual, {"units": "-"}),
             "converged": ("point", self.converged.astype(np.int8), {"units": "-"}),
         }
@@ -302,6 +314,7 @@ class Backbone(Result):
             "max_residual": float(self.residual.max()),
             "max_energy_variation": float(self.energy_variation.max()),
             "max_abs_unfolding_1_s": float(np.abs(self.unfolding).max()),
+            "damped": self.damped,
             "bifurcations": [{"kind": k, "value": v} for k, v in self.bifurcations],
         }
 
