@@ -25,9 +25,9 @@ The unknowns ``u = [C, ω, ξ]`` are closed by
 - the amplitude condition: the leading DOF's deviation from static equilibrium at ``t = 0``
   equals the continuation parameter ``a`` (m or rad),
 
-so that :class:`BackboneProblem` is a square :class:`~ridelab.nonlinear.problem.
-ContinuationProblem` that the pseudo-arclength engine (:mod:`ridelab.nonlinear.engine`)
-follows in ``a``, folds and branch points (internal resonances) included.
+so that :class:`BackboneProblem` is a square
+:class:`~ridelab.nonlinear.problem.ContinuationProblem` that the pseudo-arclength engine
+(:mod:`ridelab.nonlinear.engine`) follows in ``a``, folds and branch points (internal resonances) included.
 
 The energy (J) of each orbit is ``½ q̇ᵀ M q̇`` plus the elements' potential
 ``Σ_e ∫_{δ_s}^{δ} f_e(s) ds`` (adaptive Gauss–Kronrod quadrature of the element laws,
