@@ -27,7 +27,8 @@ The unknowns ``u = [C, ω, ξ]`` are closed by
 
 so that :class:`BackboneProblem` is a square
 :class:`~ridelab.nonlinear.problem.ContinuationProblem` that the pseudo-arclength engine
-(:mod:`ridelab.nonlinear.engine`) follows in ``a``, folds and branch points (internal resonances) included.
+(:mod:`ridelab.nonlinear.engine`) follows in ``a``, folds and branch points (internal
+resonances) included.
 
 The energy (J) of each orbit is ``½ q̇ᵀ M q̇`` plus the elements' potential
 ``Σ_e ∫_{δ_s}^{δ} f_e(s) ds`` (adaptive Gauss–Kronrod quadrature of the element laws,
