@@ -282,14 +282,22 @@ class Backbone(Result):
             data,
             coords={
                 "point": ("point", np.arange(len(self)), {"units": "-"}),
-                "amplitude": ("point", self.amplitude, {"units": self.leading_unit,
-                                                        "long_name": self.leading_dof}),
+                "amplitude": (
+                    "point",
+                    self.amplitude,
+                    {"units": self.leading_unit, "long_name": self.leading_dof},
+                ),
                 "harmonic": ("harmonic", np.arange(self.n_harmonics + 1), {"units": "-"}),
             },  # fmt: skip
-            attrs={"model": self.model_name, "mode": self.mode, "leading_dof":
-                   self.leading_dof, "linear_frequency_hz": self.linear_frequency_hz,
-                   "harmonics": self.n_harmonics, "termination": self.termination,
-                   "speed_m_s": self.speed},  # fmt: skip
+            attrs={
+                "model": self.model_name,
+                "mode": self.mode,
+                "leading_dof": self.leading_dof,
+                "linear_frequency_hz": self.linear_frequency_hz,
+                "harmonics": self.n_harmonics,
+                "termination": self.termination,
+                "speed_m_s": self.speed,
+            },  # fmt: skip
         )
 
     def summary(self) -> dict:
@@ -306,8 +314,10 @@ class Backbone(Result):
             "leading_dof": self.leading_dof,
             "linear_frequency_hz": self.linear_frequency_hz,
             "amplitude_range": [float(self.amplitude[0]), float(self.amplitude[-1])],
-            "frequency_range_hz": [float(self.frequency_hz.min()),
-                                   float(self.frequency_hz.max())],  # fmt: skip
+            "frequency_range_hz": [
+                float(self.frequency_hz.min()),
+                float(self.frequency_hz.max()),
+            ],  # fmt: skip
             "points": len(self),
             "harmonics": self.n_harmonics,
             "termination": self.termination,
