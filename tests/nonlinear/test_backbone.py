@@ -154,7 +154,29 @@ def test_nonlinear_quarter_car_orbit_closes_in_the_time_domain():
                     method="DOP853", rtol=1e-12, atol=1e-13)  # fmt: skip
     amp = np.sqrt(np.sum(bb.coefficients[-1, 1:] ** 2, axis=0))
     assert np.max(np.abs(sol.y[:, -1] - x0) / amp) < 2e-11  # measured 2e-12
-    assert bb.energy_variation.max() < 1e-8
+    assert bb.energy_variation.max() < 1e-9  # measured 1.6e-10
+    # the energy from the preset's laws in closed form (absolute DOFs, gravity −m g):
+    # V = ks1 d²/2 + ks3 d⁴/4 (d = body − wheel) + kH1 w²/2 + kH3 w⁴/4 + g (m2 z + m1 w)
+    from scipy.optimize import fsolve
+
+    g, m2, m1 = 9.81, 250.0, 40.0
+
+    def grad(q):
+        d, w = q[0] - q[1], q[1]
+        fs, ft = 2e5 * d - 3e5 * d**3, 8e5 * w + 1.6e5 * w**3
+        return [fs + g * m2, -fs + ft + g * m1]
+
+    def potential(q):
+        d, w = q[0] - q[1], q[1]
+        return (1e5 * d**2 - 0.75e5 * d**4 + 4e5 * w**2 + 0.4e5 * w**4
+                + g * (m2 * q[0] + m1 * q[1]))  # fmt: skip
+
+    q_s = fsolve(grad, [0.0, 0.0], xtol=1e-14)
+    assert np.allclose(q_s, system.x_static[:2], rtol=1e-10)
+    for i in (len(bb) // 2, len(bb) - 1):
+        x = bb.evaluate(i, 0.0)[0]
+        E = 0.5 * (m2 * x[2] ** 2 + m1 * x[3] ** 2) + potential(x[:2]) - potential(q_s)
+        assert bb.energy[i] == pytest.approx(E, rel=2e-10)  # measured 3e-11
 
 
 def test_conservative_model_zeroes_the_damping_only():
