@@ -212,6 +212,16 @@ def test_backbone_errors():
         conservative_model(rl.preset("elantra-quarter-car-nl-sprung-mass"))
 
 
+def test_backbone_reports_progress_in_amplitude(duffing):
+    events = []
+    bb = rl.nonlinear.backbone(duffing, start=0.01, stop=0.5, harmonics=8,
+                               progress=events.append)  # fmt: skip
+    assert len(events) == len(bb) - 1 and {e.task for e in events} == {"backbone"}
+    assert events[-1].total == pytest.approx(0.49) and events[-1].unit == "m"
+    assert events[-1].done == pytest.approx(0.49)
+    assert np.all(np.diff([e.done for e in events]) > 0)
+
+
 def test_backbone_protocol_and_plot(bb, tmp_path):
     assert isinstance(bb, Backbone)
     ds = bb.to_xarray()
