@@ -118,6 +118,12 @@ def test_seat_comfort_of_a_random_response_equals_an_independent_integration():
     assert sc.weighted_rms["z"] == pytest.approx(res.weighted_rms["body_acc_seat"], rel=1e-12)
     assert sc.contributions["rx"] > 0.3 * sc.contributions["z"]
     assert sc.category == rl.comfort.comfort_category(sc.total)
+    # the response's own rotational a_w and seat comfort are the same integrals
+    rot = res.weighted_rms_rotational
+    assert set(rot) == {"roll_acc", "pitch_acc"}
+    assert rot["roll_acc"] == pytest.approx(ref["rx"], rel=1e-9)
+    assert rot["pitch_acc"] == pytest.approx(ref["ry"], rel=1e-9)
+    assert res.seat_comfort().total == pytest.approx(total, rel=1e-9)
 
 
 class _Outputs(tuple):

@@ -264,6 +264,40 @@ class RandomResponse(Result):
             return {}
         return self.weighted(DEFAULT_WEIGHTING, DEFAULT_BAND)
 
+    @property
+    def weighted_rms_rotational(self) -> dict[str, float]:
+        """ISO 2631-1 We-weighted RMS (0.5–80 Hz) of every rad/s² acceleration output (roll
+        and pitch accelerations), rad/s², without the axis multiplying factors
+        (:meth:`seat_comfort` applies them)."""
+        from ridelab.comfort import weighted_rms_from_psd
+
+        lo, hi = DEFAULT_BAND
+        f = np.asarray(self.f, float)
+        if f.size == 0 or f[-1] <= lo or f[0] >= hi:
+            return {}
+        psd = self.psd
+        return {
+            o: float(weighted_rms_from_psd(self.f, psd[o], "We", band=DEFAULT_BAND))
+            for o in self.outputs
+            if self.kinds.get(o) == "acceleration" and self.units.get(o) == "rad/s^2"
+        }
+
+    def seat_comfort(self, axes=None, *, band: tuple[float, float] | None = DEFAULT_BAND):
+        """ISO 2631-1 seat comfort over the axes the response has (vertical Wk, roll and
+        pitch We with their multiplying factors, the vibration total value):
+        :func:`ridelab.comfort.seat_comfort`, which documents ``axes`` and the result.
+
+        Parameters
+        ----------
+        axes : mapping of str to str, optional
+            Output of each axis (``{"z": "body_acc_seat", "rx": "roll_acc", …}``).
+        band : (float, float) or None
+            Integration band, Hz.
+        """
+        from ridelab.comfort import seat_comfort
+
+        return seat_comfort(self, axes, band=band)
+
     def peak_frequencies(
         self, name: str, *, prominence: float = 1e-3, band: tuple[float, float] | None = None
     ) -> np.ndarray:
