@@ -14,7 +14,10 @@ from ridelab.model import at
 from ridelab.model.elements import (
     ELEMENT_KINDS,
     ELEMENT_TYPES,
+    Actuator,
     BoucWenSpring,
+    ClippedOptimalDamper,
+    LaggedActuator,
     CubicSpringDamper,
     LinearSpringDamper,
     PolynomialDamper,
@@ -70,6 +73,14 @@ EXAMPLES = {
     ),
     PIDActuator: PIDActuator(name="e", top=T, bottom=B, kp=1e4, ki=2e3, kd=800.0, f_max=1500.0),
     SemiActiveMRDamper: SemiActiveMRDamper(name="e", top=T, bottom=B, x0=0.01, c_sky=3000.0),
+    Actuator: Actuator(name="e", top=T, bottom=B, max_force=800.0, feedback=T * 2e4,
+                       velocity_feedback=T * 1500.0),  # fmt: skip
+    LaggedActuator: LaggedActuator(name="e", top=T, bottom=B, bandwidth_hz=12.0,
+                                   max_force=800.0, max_rate=5e4, own_gain=0.3,
+                                   feedback=T * 2e4, velocity_feedback=B * -900.0),  # fmt: skip
+    ClippedOptimalDamper: ClippedOptimalDamper(name="e", top=T, bottom=B, c_min=200.0,
+                                               c_max=3000.0, feedback=T * 2e4,
+                                               velocity_feedback=T * 1500.0),  # fmt: skip
 }
 VARIANTS = [
     BoucWenSpring(
@@ -107,7 +118,7 @@ def _compiled(e, d, v, z, y, ydot, speed):
 
 def _reference(e, d, v, z, y, ydot, speed):
     zz = np.asarray(z, float) if e.n_states else None
-    kw = {"y": y, "ydot": ydot} if e.sensor_port is not None else {}
+    kw = {"y": y, "ydot": ydot} if e.control else {}
     f = float(e.force(d, v, zz, speed=speed, static=STATIC, **kw))
     rate = e.state_rate(d, v, zz, **kw) if e.n_states else np.zeros(0)
     return f, np.asarray(rate, float).reshape(-1)
