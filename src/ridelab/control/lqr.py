@@ -22,6 +22,7 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -147,7 +148,7 @@ class StateFeedback:
         for el in model.elements:
             if el.name in self.input_names:
                 disp, vel, own = self._ports(self.input_names.index(el.name), model)
-                kw = {"feedback": disp, "velocity_feedback": vel}
+                kw: dict[str, Any] = {"feedback": disp, "velocity_feedback": vel}
                 if isinstance(el, LaggedActuator):
                     kw["own_gain"] = own
                 el = dataclasses.replace(el, **kw)
