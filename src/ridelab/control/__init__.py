@@ -6,5 +6,6 @@ its semi-active (clipped-optimal) realization.
 """
 
 from ridelab.control.lqr import StateFeedback, design_matrices, lqr
+from ridelab.control.tradeoff import Active, Passive, SemiActive, Tradeoff, tradeoff  # noqa: F401
 
 __all__ = ["StateFeedback", "lqr", "design_matrices"]

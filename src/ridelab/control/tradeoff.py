@@ -1,0 +1,704 @@
+"""Ride trade-offs: comfort, working space and tyre load of passive, active and semi-active
+designs on one road (:func:`tradeoff`, result :class:`Tradeoff`).
+
+Each design point is evaluated on the model's linear system where it is linear — the passive
+sweeps and the LQR closed loops — and by Monte Carlo where it is not (the clipped-optimal
+semi-active dampers, :mod:`ridelab.control.designs`).
+
+The linear points share one assembly: the model is assembled once, the LQR gains are computed
+on its design matrices (:func:`~ridelab.control.lqr.design_matrices`, the same Riccati
+equation as :func:`~ridelab.control.lqr`), and the closed loop of gain ``K`` (command
+``w = −K x − K_q P r``) is ``A − Bw K``, ``B − Bw [K_q P, 0]`` with outputs
+``Cy − Dw K``, ``Dy − Dw [K_q P, 0]``. A passive parameter sweep is assembled at the base
+point and once per swept path; where the linear system is affine in the swept parameters (a
+damping coefficient: checked against one more assembly) the points are combinations of those,
+otherwise each point is assembled. The random responses of a chunk of points are then one
+batched pseudo-excitation (PEM) solve: batched eigendecompositions of the stacked ``A``,
+modal responses of the shared road pseudo-excitations (the solver and grid of
+:func:`ridelab.random_response`, so each point equals that analysis of its model). Chunks run
+on the executor of :mod:`ridelab.sweep` and do not depend on it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ridelab import validation as V
+from ridelab.comfort import weighted_rms_from_psd
+from ridelab.control.designs import DESIGN_KINDS, Active, Passive, SemiActive, check_designs
+from ridelab.control.lqr import _weights, design_matrices
+from ridelab.errors import ControlError, EquilibriumError, ParameterError, UnknownOutputError
+from ridelab.model import VehicleModel, assemble
+from ridelab.model.linear_system import LinearSystem
+from ridelab.model.system import check_model
+from ridelab.progress import reporter
+from ridelab.results.base import Result, frozen_array
+from ridelab.results.random import DEFAULT_BAND, DEFAULT_WEIGHTING, trapezoid_weights
+from ridelab.spectral.pem import MODAL_COND_LIMIT, resolvent_rows
+from ridelab.spectral.response import check_road, road_pseudo_excitations, road_speed
+from ridelab.sweep import execute
+from ridelab.threads import one_blas_thread
+
+__all__ = ["Tradeoff", "tradeoff", "pareto_mask", "CRITERIA", "Passive", "Active", "SemiActive"]
+
+#: the three criteria: (name, meaning, unit)
+CRITERIA = (
+    ("comfort", "ISO 2631-1 Wk-weighted RMS body acceleration a_w", "m/s^2"),
+    ("working_space", "RMS suspension working space", "m"),
+    ("dtl", "RMS dynamic tyre load", "N"),
+)
+_NAMES = tuple(c[0] for c in CRITERIA)
+#: linear design points per batched solve (fixed: the chunks do not depend on the executor)
+CHUNK = 25
+#: relative mismatch above which a passive sweep is taken as not affine in its parameters
+_AFFINE_RTOL = 1e-12
+
+
+def pareto_mask(objectives) -> np.ndarray:
+    """Non-dominated rows of ``objectives`` (shape (n_points, n_objectives), all minimized).
+
+    Row ``i`` is dominated when another row is <= in every objective and < in one.
+
+    Parameters
+    ----------
+    objectives : array_like, shape (n, k)
+        Objective values (any units; NaN rows count as dominated and dominate nothing).
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+    """
+    J = np.asarray(objectives, float)
+    if J.ndim != 2:
+        raise ParameterError(f"objectives of shape {J.shape}: expected (n_points, n_objectives)")
+    ok = np.all(np.isfinite(J), axis=1)
+    le = np.all(J[None, :, :] <= J[:, None, :], axis=2)  # le[i, j]: j <= i everywhere
+    lt = np.any(J[None, :, :] < J[:, None, :], axis=2)
+    dominated = np.any(le & lt & ok[None, :], axis=1)
+    return ok & ~dominated
+
+
+# --- outputs ----------------------------------------------------------------------------------
+def _names(system, key: str, value) -> tuple[str, ...]:
+    names = (value,) if isinstance(value, str) else tuple(value)
+    if not names:
+        raise ParameterError(f"outputs[{key!r}] = {value!r}: needs at least one output name")
+    system.outputs(names)  # raises UnknownOutputError naming the output
+    return names
+
+
+def resolve_outputs(system, outputs) -> dict[str, tuple[str, ...]]:
+    """The output names behind each criterion (:data:`CRITERIA`).
+
+    ``outputs`` is None (defaults: ``body_acc``/``sws``/``dtl`` of a quarter car, else
+    ``body_acc_cg``, every ``sws_*`` but the seat's and every dynamic tyre load), a triple
+    ``(comfort, working_space, dtl)`` or a mapping with those keys; each entry one output
+    name or a tuple of them (the criterion is then the largest of their RMS values).
+    """
+    model = system.model
+    kinds = {o.name: o.kind for o in model.outputs}
+    if outputs is None:
+        if "body_acc" in kinds:
+            outputs = ("body_acc", "sws", "dtl")
+        else:
+            sws = tuple(n for n in kinds if n.startswith("sws_") and n != "sws_seat")
+            dtl = tuple(n for n, k in kinds.items() if k == "dynamic_tyre_load")
+            outputs = ("body_acc_cg", sws, dtl)
+    if isinstance(outputs, Mapping):
+        unknown = set(outputs) - set(_NAMES)
+        if unknown or len(outputs) != 3:
+            raise ParameterError(f"outputs = {dict(outputs)!r}: expected the keys {_NAMES}")
+        outputs = tuple(outputs[k] for k in _NAMES)
+    if isinstance(outputs, str) or len(outputs) != 3:
+        raise ParameterError(f"outputs = {outputs!r}: expected (comfort, working_space, dtl), "
+                             "each an output name or a tuple of names")  # fmt: skip
+    out = {k: _names(system, k, v) for k, v in zip(_NAMES, outputs, strict=True)}
+    for name in out["comfort"]:
+        o = model.output(name)
+        if o.kind != "acceleration" or o.unit != "m/s^2":
+            raise UnknownOutputError(f"outputs['comfort']: {name!r} is a {o.kind} in {o.unit}; "
+                                     "the Wk comfort criterion needs an m/s^2 acceleration")
+    return out
+
+
+# --- the linear points ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Plant:
+    """What every LQR point of a chunk needs (picklable)."""
+
+    A: np.ndarray
+    Bw: np.ndarray
+    B: np.ndarray
+    Cy: np.ndarray
+    Dy: np.ndarray
+    Dw: np.ndarray
+    P: np.ndarray
+    n_dof: int
+    outputs: tuple[str, ...]  # every output of the model (weight rows)
+    Cw: np.ndarray  # (Cy, Dw) of the weightable outputs
+    Dww: np.ndarray
+    actuators: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class _Chunk:
+    """A batch of linear points: given matrices, or LQR weights on a plant."""
+
+    labels: tuple[str, ...]
+    U: np.ndarray = field(repr=False)
+    f: np.ndarray = field(repr=False)
+    comfort: tuple[int, ...]
+    matrices: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+    plant: _Plant | None = None
+    #: per point: (weighted output rows, their weights, actuator force weights)
+    weights: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...] = ()
+
+
+def _gain(plant: _Plant, rows: np.ndarray, w: np.ndarray, rw: np.ndarray, label: str):
+    """The LQR gain of :func:`~ridelab.control.lqr` on the plant and its road gain."""
+    from scipy.linalg import solve_continuous_are
+
+    Cy, Dw = plant.Cw[rows], plant.Dww[rows]
+    A, Bw = plant.A, plant.Bw
+    Q = Cy.T @ (w[:, None] * Cy)
+    N = Cy.T @ (w[:, None] * Dw)
+    R = np.diag(rw) + Dw.T @ (w[:, None] * Dw)
+    try:
+        S = solve_continuous_are(A, Bw, Q, R, s=N)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ControlError(f"tradeoff, design {label!r}: no stabilizing Riccati solution "
+                           f"({exc})") from None  # fmt: skip
+    K = np.linalg.solve(R, Bw.T @ S + N.T)
+    return K, K[:, : plant.n_dof] @ plant.P
+
+
+def _closed_loops(chunk: _Chunk):
+    """Stacked ``(A, B, Cy, Dy)`` of the chunk's points."""
+    if chunk.matrices is not None:
+        return chunk.matrices
+    p = chunk.plant
+    assert p is not None
+    mats: list[list[np.ndarray]] = [[], [], [], []]
+    nr = p.P.shape[1]
+    for (rows, w, rw), label in zip(chunk.weights, chunk.labels, strict=True):
+        K, Kr = _gain(p, rows, w, rw, label)
+        Ku = np.hstack([Kr, np.zeros((Kr.shape[0], nr))])
+        for lst, m in zip(mats, (p.A - p.Bw @ K, p.B - p.Bw @ Ku, p.Cy - p.Dw @ K,
+                                 p.Dy - p.Dw @ Ku), strict=True):  # fmt: skip
+            lst.append(m)
+    return tuple(np.stack(m) for m in mats)
+
+
+def _stable(lam: np.ndarray, label: str) -> None:
+    tol = 1e-9 * max(1.0, float(np.abs(lam).max(initial=0.0)))
+    worst = lam[np.argmax(lam.real)]
+    if worst.real > -tol:
+        raise EquilibriumError(f"tradeoff, design {label!r}: the linear system is not "
+                               f"asymptotically stable (eigenvalue {worst:.4g} 1/s)")  # fmt: skip
+
+
+def _evaluate(chunk: _Chunk) -> tuple[np.ndarray, np.ndarray]:
+    """``(variance (n_points, n_y), a_w (n_points, n_comfort))`` of a chunk: one batched
+    modal PEM solve (an ill-conditioned eigenbasis takes the direct solve of that point)."""
+    with one_blas_thread():
+        A, B, C, D = _closed_loops(chunk)
+        nf, m, nu = chunk.U.shape
+        rows = chunk.U.reshape(nf * m, nu)
+        iw = np.repeat(2j * np.pi * chunk.f, m)
+        lam, Vm = np.linalg.eig(A)
+        Y = np.empty((A.shape[0], nf * m, C.shape[1]), complex)
+        for i, label in enumerate(chunk.labels):
+            _stable(lam[i], label)
+            try:
+                Vinv = np.linalg.inv(Vm[i])
+                cond = float(np.linalg.norm(Vm[i], 1) * np.linalg.norm(Vinv, 1))
+            except np.linalg.LinAlgError:
+                cond = math.inf
+            if math.isfinite(cond) and cond <= MODAL_COND_LIMIT:
+                eta = (rows @ (Vinv @ B[i]).T) / (iw[:, None] - lam[i][None, :])
+                np.matmul(eta, (C[i] @ Vm[i]).T, out=Y[i])
+            else:
+                X, _ = resolvent_rows(A[i], rows @ B[i].T, iw.imag, solver="solve")
+                np.matmul(X, C[i].T, out=Y[i])
+            Y[i] += rows @ D[i].T
+        psd = (Y.real**2 + Y.imag**2).reshape(A.shape[0], nf, m, -1).sum(axis=2)
+        var = np.einsum("f,pfy->py", trapezoid_weights(chunk.f), psd)
+        c = list(chunk.comfort)
+        aw = weighted_rms_from_psd(chunk.f, np.moveaxis(psd[:, :, c], 1, 0), DEFAULT_WEIGHTING,
+                                   band=DEFAULT_BAND)  # fmt: skip
+    return var, np.asarray(aw, float).reshape(A.shape[0], len(c))
+
+
+def _system_matrices(lin: LinearSystem, names: list[str]):
+    A, B = lin.state_space()
+    Cy, Dy = lin.output_matrices(names)
+    return [np.array(A), np.array(B), Cy, Dy]
+
+
+def _passive_matrices(model: VehicleModel, speed: float, lin: LinearSystem, design: Passive,
+                      names: list[str]) -> tuple[list, str]:  # fmt: skip
+    """The ``(A, B, Cy, Dy)`` of every point and how they were formed."""
+    points = design.points()
+    base = _system_matrices(lin, names)
+    paths = [p for p in points[0] if any(pt[p] != model.get(p) for pt in points)]
+    if not paths:
+        return [base] * len(points), "the model's linear system"
+
+    def assembled(values):
+        return _system_matrices(assemble(model.replace(values), speed=speed).linear(), names)
+
+    v0 = {p: float(model.get(p)) for p in paths}
+    far = {p: max((pt[p] for pt in points), key=lambda v, p=p: abs(v - v0[p])) for p in paths}
+    slopes = {p: [(m1 - m0) / (far[p] - v0[p]) for m1, m0 in
+                  zip(assembled({p: far[p]}), base, strict=True)] for p in paths}  # fmt: skip
+
+    def affine(pt):
+        return [b + sum((pt[p] - v0[p]) * slopes[p][k] for p in paths) for k, b in enumerate(base)]
+
+    probe = points[len(points) // 2]
+    check = assembled({p: probe[p] for p in paths})
+    if all(np.abs(a - b).max(initial=0.0) <= _AFFINE_RTOL * max(np.abs(b).max(initial=0.0), 1.0)
+           for a, b in zip(affine(probe), check, strict=True)):  # fmt: skip
+        return [affine(pt) for pt in points], f"affine in {paths} (1 + {len(paths)} + 1 assemblies)"
+    return [assembled({p: pt[p] for p in paths}) for pt in points], "assembled per point"
+
+
+def _plant(lin: LinearSystem, names: list[str]) -> _Plant:
+    A, Bw, E, P = design_matrices(lin)
+    _, B = lin.state_space()
+    Cy, Dy = lin.output_matrices(names)
+    every = tuple(lin.assembled.outputs())
+    Cw, _ = lin.output_matrices(list(every))
+    return _Plant(A=np.array(A), Bw=np.array(Bw), B=np.array(B), Cy=Cy, Dy=Dy,
+                  Dw=lin.actuator_output_matrix(names), P=P, n_dof=lin.n_dof, outputs=every,
+                  Cw=Cw, Dww=lin.actuator_output_matrix(list(every)),
+                  actuators=lin.actuator_names)  # fmt: skip
+
+
+def _lqr_weights(plant: _Plant, weights, force_weights):
+    """Validated weight vectors (the checks and messages of :func:`~ridelab.control.lqr`)."""
+    W = _weights("weights", weights, plant.outputs, positive=False)
+    Rw = _weights("force_weights", force_weights, plant.actuators, positive=True)
+    missing = [a for a in plant.actuators if a not in Rw]
+    if missing:
+        raise ParameterError(f"force_weights = {dict(Rw)!r}: needs a weight for every actuator, "
+                             f"missing {missing}")  # fmt: skip
+    # the weighted rows in the order the weights were given (the order lqr sums them in)
+    rows = np.array([plant.outputs.index(k) for k in W], dtype=np.int64)
+    return rows, np.array([W[k] for k in W]), np.array([Rw[a] for a in plant.actuators])
+
+
+# --- the semi-active points (Monte Carlo) -----------------------------------------------------
+@dataclass(frozen=True)
+class _MonteCarloTask:
+    label: str
+    model: VehicleModel = field(repr=False)
+    road: Any = field(repr=False)
+    speed: float
+    design: SemiActive = field(repr=False)
+    outputs: tuple[str, ...]
+
+
+def _monte_carlo(task: _MonteCarloTask) -> dict[str, Any]:
+    from ridelab.timedomain import monte_carlo
+
+    d = task.design
+    res = monte_carlo(task.model, task.road, speed=task.speed, n=d.n, duration=d.duration,
+                      dt=d.dt, seed=d.seed, outputs=list(task.outputs), psd_outputs=[],
+                      confidence=d.confidence)  # fmt: skip
+    return {"rms": {o: res.rms[o] for o in task.outputs},
+            "rms_ci": {o: tuple(res.rms_ci[o]) for o in task.outputs},
+            "weighted_rms": dict(res.weighted_rms), "n": res.n}  # fmt: skip
+
+
+def _run(task):
+    """One task of the executor: a chunk of linear points or one Monte Carlo point."""
+    return _evaluate(task) if isinstance(task, _Chunk) else _monte_carlo(task)
+
+
+# --- the result ---------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Tradeoff(Result):
+    """Comfort, working space and tyre load of a set of suspension designs on one road.
+
+    Attributes
+    ----------
+    labels, kinds, methods : tuple of str
+        Each point's name, kind (``"passive"``, ``"active"``, ``"semi-active"``) and how it
+        was evaluated (``"pem"``: exact on the grid; ``"monte-carlo n=… seed=…"``).
+    parameters : tuple of dict
+        Each point's swept parameters (passive, SI units) or LQR output weights (1/unit²).
+    comfort : ndarray, shape (n_points,)
+        ISO 2631-1 Wk-weighted RMS body acceleration a_w (0.5–80 Hz), m/s² (the largest over
+        the comfort outputs).
+    working_space : ndarray, shape (n_points,)
+        RMS suspension working space, m (the largest over the stroke outputs).
+    dtl : ndarray, shape (n_points,)
+        RMS dynamic tyre load, N (the largest over the tyre-load outputs).
+    interval : ndarray, shape (n_points, 3, 2)
+        Confidence interval of each criterion (Monte Carlo points; NaN for exact points and
+        for the Monte Carlo a_w, whose interval :func:`ridelab.monte_carlo` does not give).
+    output_rms : ndarray, shape (n_points, n_outputs)
+        RMS of every output in :attr:`outputs`, output unit (the comfort outputs' a_w, m/s²).
+    criteria_outputs : dict of str to tuple of str
+        The outputs behind each criterion (:data:`CRITERIA`).
+    outputs : tuple of str
+        The outputs evaluated; ``units`` their units (and the criteria's).
+    speed : float
+        m/s.
+    confidence : float
+        Level of the Monte Carlo intervals (NaN without Monte Carlo points).
+    notes : tuple of str
+        How each design family was evaluated.
+    """
+
+    labels: tuple[str, ...]
+    kinds: tuple[str, ...]
+    methods: tuple[str, ...]
+    parameters: tuple[dict, ...]
+    comfort: np.ndarray
+    working_space: np.ndarray
+    dtl: np.ndarray
+    interval: np.ndarray
+    output_rms: np.ndarray
+    criteria_outputs: dict[str, tuple[str, ...]]
+    outputs: tuple[str, ...]
+    units: Mapping[str, str]
+    speed: float
+    model_name: str = ""
+    road: str = ""
+    confidence: float = math.nan
+    notes: tuple[str, ...] = ()
+    analysis: ClassVar[str] = "tradeoff"
+
+    def __post_init__(self) -> None:
+        for name in ("comfort", "working_space", "dtl", "interval", "output_rms"):
+            object.__setattr__(self, name, frozen_array(getattr(self, name)))
+
+    def __len__(self) -> int:
+        return len(self.labels)
+
+    def criterion(self, name: str) -> np.ndarray:
+        """The values of one criterion (``"comfort"``, ``"working_space"`` or ``"dtl"``)."""
+        if name not in _NAMES:
+            raise ParameterError(f"criterion {name!r}: expected one of {_NAMES}")
+        return getattr(self, name)  # type: ignore[no-any-return]
+
+    def objectives(self, criteria: Sequence[str] = _NAMES) -> np.ndarray:
+        """The chosen criteria as columns, shape (n_points, len(criteria))."""
+        return np.column_stack([self.criterion(c) for c in criteria])
+
+    def pareto(self, criteria: Sequence[str] = _NAMES) -> np.ndarray:
+        """Boolean mask of the non-dominated points in ``criteria`` (default all three;
+        e.g. ``("comfort", "working_space")``), all minimized (:func:`pareto_mask`)."""
+        if isinstance(criteria, str) or len(criteria) < 1:
+            raise ParameterError(f"criteria = {criteria!r}: expected a sequence of criterion "
+                                 f"names from {_NAMES}")  # fmt: skip
+        return pareto_mask(self.objectives(criteria))
+
+    @property
+    def pareto_optimal(self) -> np.ndarray:
+        """Non-dominated points in all three criteria (bool mask)."""
+        return self.pareto()
+
+    def front(self, criteria: Sequence[str] = ("comfort", "working_space")) -> np.ndarray:
+        """Indices of the Pareto points in ``criteria``, sorted by the second criterion."""
+        idx = np.flatnonzero(self.pareto(criteria))
+        key = self.criterion(criteria[-1])[idx]
+        return idx[np.argsort(key, kind="stable")]
+
+    def to_xarray(self):
+        """A Dataset over the dimension ``design`` (coordinates label, kind, method)."""
+        import xarray as xr
+
+        units = dict(self.units)
+        data = {c: ("design", getattr(self, c), {"units": u, "long_name": m})
+                for c, m, u in CRITERIA}  # fmt: skip
+        for k, (c, _, u) in enumerate(CRITERIA):
+            data[f"{c}_lo"] = ("design", self.interval[:, k, 0], {"units": u})
+            data[f"{c}_hi"] = ("design", self.interval[:, k, 1], {"units": u})
+        data["pareto"] = ("design", self.pareto_optimal, {})
+        data["pareto_comfort_working_space"] = ("design", self.pareto(_NAMES[:2]), {})
+        for j, o in enumerate(self.outputs):
+            data[f"rms_{o}"] = ("design", self.output_rms[:, j], {"units": units.get(o, "")})
+        coords = {"design": np.arange(len(self)), "label": ("design", list(self.labels)),
+                  "kind": ("design", list(self.kinds)),
+                  "method": ("design", list(self.methods))}  # fmt: skip
+        return xr.Dataset(data, coords=coords, attrs={
+            "analysis": self.analysis, "model": self.model_name, "speed_m_s": self.speed,
+            "road": self.road, "notes": "; ".join(self.notes)})  # fmt: skip
+
+    def summary(self) -> dict[str, Any]:
+        """Every point's criteria and Pareto flags, JSON-friendly."""
+        pareto, pair = self.pareto_optimal, self.pareto(_NAMES[:2])
+        points = []
+        for i, label in enumerate(self.labels):
+            row = {"label": label, "kind": self.kinds[i], "method": self.methods[i],
+                   "parameters": dict(self.parameters[i]),
+                   "comfort_m_s2": float(self.comfort[i]),
+                   "working_space_m": float(self.working_space[i]), "dtl_N": float(self.dtl[i]),
+                   "pareto": bool(pareto[i]), "pareto_comfort_working_space": bool(pair[i])}
+            if np.isfinite(self.interval[i]).any():
+                row["interval"] = {c: [float(v) for v in self.interval[i, k]]
+                                   for k, (c, _, _) in enumerate(CRITERIA)}  # fmt: skip
+            points.append(row)  # fmt: skip
+        return {"analysis": self.analysis, "model": self.model_name, "speed_m_s": self.speed,
+                "outputs": list(self.outputs), "units": dict(self.units),
+                "method": sorted(set(self.methods)),
+                "criteria": {c: list(self.criteria_outputs[c]) for c in _NAMES},
+                "n_designs": len(self), "n_pareto": int(pareto.sum()), "designs": points,
+                "notes": list(self.notes)}  # fmt: skip
+
+    def plot(self, outputs=None, ax=None, *, criteria: Sequence[str] = ("working_space",
+                                                                          "comfort")):  # fmt: skip
+        """Comfort against working space, coloured by the dynamic tyre load, one marker per
+        design kind, the Pareto front of the plotted pair as a line.
+
+        Parameters
+        ----------
+        outputs : None
+            Unused (the result protocol's signature).
+        ax : matplotlib Axes, optional
+            Draw into it (default a new Figure; the backend is never switched).
+        criteria : (str, str)
+            The x and y criteria (default working space, comfort).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        if ax is None:
+            from matplotlib.figure import Figure
+
+            fig = Figure(figsize=(7.0, 5.0))
+            ax = fig.add_subplot()
+        else:
+            fig = ax.figure
+        x, y = self.criterion(criteria[0]), self.criterion(criteria[1])
+        meaning = {c: (m, u) for c, m, u in CRITERIA}
+        markers = dict(zip(DESIGN_KINDS, ("o", "s", "^"), strict=True))
+        lo, hi = float(np.nanmin(self.dtl)), float(np.nanmax(self.dtl))
+        sc = None
+        kinds = np.array(self.kinds)
+        for kind in DESIGN_KINDS:
+            sel = kinds == kind
+            if sel.any():
+                sc = ax.scatter(x[sel], y[sel], c=self.dtl[sel], vmin=lo, vmax=hi,
+                                marker=markers[kind], cmap="viridis", edgecolors="k",
+                                linewidths=0.5, label=kind, zorder=3)  # fmt: skip
+        front = self.front(tuple(reversed(criteria)))
+        ax.plot(x[front], y[front], "-", color="0.3", lw=1.2, label="Pareto front", zorder=2)
+        if sc is not None:
+            cb = fig.colorbar(sc, ax=ax)
+            cb.set_label(f"{meaning['dtl'][0]} [{meaning['dtl'][1]}]")
+        for axis, c in ((ax.set_xlabel, criteria[0]), (ax.set_ylabel, criteria[1])):
+            axis(f"{meaning[c][0]} [{meaning[c][1]}]")
+        ax.set_title(f"{self.model_name} at {self.speed:g} m/s")
+        ax.legend(loc="best")
+        ax.grid(True, alpha=0.3)
+        return fig
+
+
+# --- the analysis -------------------------------------------------------------------------
+#: default frequency grid, Hz: covers the Wk band and the wheel-hop range
+DEFAULT_F = np.linspace(0.05, 80.0, 3200)
+
+
+@dataclass
+class _Plan:
+    """The points and the tasks that evaluate them."""
+
+    labels: list[str] = field(default_factory=list)
+    kinds: list[str] = field(default_factory=list)
+    parameters: list[dict] = field(default_factory=list)
+    methods: list[str] = field(default_factory=list)
+    tasks: list[Any] = field(default_factory=list)
+    where: list[list[int]] = field(default_factory=list)  # the points of each task
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, labels, kind, params, method) -> list[int]:
+        start = len(self.labels)
+        self.labels += labels
+        self.kinds += [kind] * len(labels)
+        self.parameters += [dict(p) for p in params]
+        self.methods += [method] * len(labels)
+        return list(range(start, len(self.labels)))
+
+
+def _chunks(plan: _Plan, idx: list[int], make: Callable[[slice], _Chunk]) -> None:
+    for s in range(0, len(idx), CHUNK):
+        plan.tasks.append(make(slice(s, s + CHUNK)))
+        plan.where.append(idx[s : s + CHUNK])
+
+
+def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
+    plan = _Plan()
+    plant: _Plant | None = None
+    for fam in families:
+        labels = fam.labels()
+        if isinstance(fam, Passive):
+            mats, how = _passive_matrices(model, speed, lin, fam, names)
+            idx = plan.add(labels, fam.kind, fam.points(), "pem")
+            plan.notes.append(f"{fam.label}: linear, PEM on the grid; matrices {how}")
+            _chunks(plan, idx, lambda s, mats=mats, idx=idx: _Chunk(
+                labels=tuple(plan.labels[i] for i in idx[s]), U=U, f=f, comfort=comfort,
+                matrices=tuple(np.stack([m[k] for m in mats[s]]) for k in range(4))))  # type: ignore[arg-type]
+            continue
+        if not lin.n_actuators:
+            raise ControlError(f"model {model.name!r} has no actuator for the {fam.kind} design "
+                               f"{fam.label!r}: add one with model.with_actuator(name, "
+                               "across=element)")  # fmt: skip
+        if isinstance(fam, Active):
+            plant = plant or _plant(lin, names)
+            weights = [_lqr_weights(plant, w, fw)
+                       for w, fw in zip(fam.weights, fam.force_weights, strict=True)]  # fmt: skip
+            idx = plan.add(labels, fam.kind, fam.points(), "pem")
+            plan.notes.append(f"{fam.label}: LQR on the model's design matrices (one assembly), "
+                              "closed loop A - Bw K, linear, PEM on the grid")  # fmt: skip
+            _chunks(plan, idx, lambda s, w=weights, idx=idx, p=plant: _Chunk(
+                labels=tuple(plan.labels[i] for i in idx[s]), U=U, f=f, comfort=comfort,
+                plant=p, weights=tuple(w[s])))  # fmt: skip
+            continue
+        plan.notes.append(
+            f"{fam.label}: clipped-optimal dampers [{fam.c_min:g}, {fam.c_max:g}] N*s/m, "
+            "nonlinear; the equivalent linearization does not apply (the damper force reads "
+            "sensor ports beyond its own deflection and velocity): Monte Carlo, "
+            f"n = {fam.n} realizations of {fam.duration:g} s at dt = {fam.dt:g} s, seed "
+            f"{fam.seed}, {100 * fam.confidence:g} % Student intervals of the RMS")
+        method = f"monte-carlo n={fam.n} seed={fam.seed}"
+        idx = plan.add(labels, fam.kind, fam.points(), method)
+        base = model.replace(fam.passive) if fam.passive else model
+        from ridelab.control.lqr import lqr
+
+        for i, w, fw in zip(idx, fam.weights, fam.force_weights, strict=True):
+            ctrl = lqr(model, speed=speed, weights=w, force_weights=fw)
+            semi = ctrl.clipped(base, c_min=fam.c_min, c_max=fam.c_max)
+            plan.tasks.append(_MonteCarloTask(label=plan.labels[i], model=semi, road=road,
+                                              speed=speed, design=fam, outputs=tuple(names)))
+            plan.where.append([i])
+    return plan
+
+
+def tradeoff(
+    model: VehicleModel,
+    *,
+    speed: float,
+    road,
+    designs,
+    f=None,
+    outputs=None,
+    executor=None,
+    progress=None,
+) -> Tradeoff:
+    """Comfort, working space and dynamic tyre load of passive, active and semi-active designs.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle; with actuators (:meth:`VehicleModel.with_actuator
+        <ridelab.model.VehicleModel.with_actuator>`) for active and semi-active designs (the
+        passive points are its open loop: an actuator without feedback delivers no force).
+    speed : float
+        Vehicle speed, m/s (> 0).
+    road : SpectralRoad
+        The road (``rl.road.iso8608("C")`` …).
+    designs : Passive, Active, SemiActive or a sequence of them
+        The design families (:mod:`ridelab.control.designs`); each expands to its points.
+    f : array_like, optional
+        Frequency grid of the linear points, Hz (default 0.05–80 Hz, 3200 points); as
+        :func:`ridelab.random_response` with ``method="pem"``, whose numbers each linear
+        point reproduces.
+    outputs : tuple or mapping, optional
+        The outputs of ``(comfort, working_space, dtl)``, each a name or a tuple of names
+        (the criterion is the largest of them); default ``("body_acc", "sws", "dtl")`` for a
+        quarter car, else ``body_acc_cg``, every ``sws_*`` but the seat's and every tyre
+        load.
+    executor : concurrent.futures.Executor, optional
+        Runs the tasks (chunks of linear points, Monte Carlo points), e.g. from
+        :func:`ridelab.sweep.executor_for` (a process pool or a Dask cluster); None runs them
+        here. The numbers do not depend on it.
+    progress : None, bool or callable
+        :mod:`ridelab.progress` (task ``"tradeoff"``, unit ``"designs"``).
+
+    Returns
+    -------
+    Tradeoff
+        Criteria per point, Pareto flags (:meth:`Tradeoff.pareto`), ``plot()``,
+        ``to_dataframe()``, ``to_xarray()``, ``summary()``.
+
+    Raises
+    ------
+    ParameterError, ParameterTypeError
+        Bad speed, road, grid, design or weights (naming them).
+    UnknownOutputError
+        An unknown output, or a comfort output that is not an m/s² acceleration.
+    ControlError
+        An active or semi-active design on a model without actuators, or an LQR design
+        without a stabilizing solution.
+    EquilibriumError
+        A design whose linear system is unstable.
+
+    Examples
+    --------
+    >>> import numpy as np, ridelab as rl
+    >>> car = rl.preset("elantra-quarter-car").with_actuator("actuator", across="suspension")
+    >>> res = rl.control.tradeoff(car, speed=20.0, road=rl.road.iso8608("C"), designs=[
+    ...     rl.control.Passive(damping={"suspension_damper.c1": [500.0, 1500.0, 4000.0]}),
+    ...     rl.control.Active(weights=[{"body_acc": 1.0, "sws": q} for q in (1e3, 1e4)])])
+    >>> len(res), res.kinds[-1]
+    (5, 'active')
+    """
+    model = check_model(model)
+    speed = road_speed(speed)
+    check_road(road)
+    f = V.frequency_grid("f", DEFAULT_F if f is None else f)
+    families = check_designs(designs)
+    system = assemble(model, speed=speed)
+    crit = resolve_outputs(system, outputs)
+    names = list(dict.fromkeys(n for k in _NAMES for n in crit[k]))
+    lin = system.linear()
+    U = road_pseudo_excitations(lin, road, f, speed)
+    comfort = tuple(names.index(n) for n in crit["comfort"])
+    plan = _plan(model, speed, road, families, lin, names, U, f, comfort)
+    n = len(plan.labels)
+    rms = np.full((n, len(names)), np.nan)
+    interval = np.full((n, 3, 2), np.nan)
+    done = [0]
+    confidence = [math.nan]
+    with reporter(progress, "tradeoff", total=n, unit="designs") as report:
+
+        def on_done(t: int, value) -> None:
+            idx = plan.where[t]
+            if isinstance(value, tuple):
+                var, aw = value
+                rms[idx] = np.sqrt(np.maximum(var, 0.0))
+                rms[np.ix_(idx, list(comfort))] = aw
+            else:
+                task = plan.tasks[t]
+                confidence[0] = task.design.confidence
+                rms[idx[0]] = [value["rms"][o] for o in names]
+                rms[idx[0], list(comfort)] = [value["weighted_rms"][names[c]] for c in comfort]
+                for k, key in enumerate(_NAMES[1:], start=1):
+                    j = int(np.argmax([value["rms"][o] for o in crit[key]]))
+                    interval[idx[0], k] = value["rms_ci"][crit[key][j]]
+            done[0] += len(idx)
+            report(done[0])
+
+        execute(_run, plan.tasks, executor=executor, on_done=on_done)
+    cols = {k: [names.index(o) for o in crit[k]] for k in _NAMES}
+    crit_values = {k: rms[:, cols[k]].max(axis=1) for k in _NAMES}
+    units = {o: model.output(o).unit for o in names}
+    units.update({c: u for c, _, u in CRITERIA})
+    return Tradeoff(
+        labels=tuple(plan.labels), kinds=tuple(plan.kinds), methods=tuple(plan.methods),
+        parameters=tuple(plan.parameters), comfort=crit_values["comfort"],
+        working_space=crit_values["working_space"], dtl=crit_values["dtl"], interval=interval,
+        output_rms=rms, criteria_outputs=crit, outputs=tuple(names), units=units, speed=speed,
+        model_name=model.name, road=repr(road), confidence=confidence[0],
+        notes=tuple(plan.notes),
+    )  # fmt: skip
