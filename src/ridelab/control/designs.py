@@ -110,7 +110,7 @@ class Passive:
 
     def points(self) -> tuple[dict[str, float], ...]:
         """The parameter values of each design (path → value)."""
-        return self._points  # type: ignore[attr-defined,no-any-return]
+        return self._points  # type: ignore[attr-defined]
 
     def labels(self) -> list[str]:
         """The name of each design, e.g. ``"passive[suspension_damper.c1=1500]"``."""

@@ -22,7 +22,7 @@ on the executor of :mod:`ridelab.sweep` and do not depend on it.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -253,14 +253,21 @@ def _passive_matrices(model: VehicleModel, speed: float, lin: LinearSystem, desi
         return _system_matrices(assemble(model.replace(values), speed=speed).linear(), names)
 
     v0 = {p: float(model.get(p)) for p in paths}
-    far = {p: max((pt[p] for pt in points), key=lambda v, p=p: abs(v - v0[p])) for p in paths}
+    far = {p: max((pt[p] for pt in points), key=lambda v, p=p: abs(v - v0[p]))  # type: ignore[misc]
+           for p in paths}  # fmt: skip
     slopes = {p: [(m1 - m0) / (far[p] - v0[p]) for m1, m0 in
                   zip(assembled({p: far[p]}), base, strict=True)] for p in paths}  # fmt: skip
 
     def affine(pt):
         return [b + sum((pt[p] - v0[p]) * slopes[p][k] for p in paths) for k, b in enumerate(base)]
 
-    probe = points[len(points) // 2]
+    # the probe: a point that is not one of the assemblies (the farthest from the base)
+    spans = {p: abs(far[p] - v0[p]) for p in paths}
+    known = [v0] + [{**v0, p: far[p]} for p in paths]
+    probes = [pt for pt in points if all(any(pt[p] != k[p] for p in paths) for k in known)]
+    if not probes:
+        return [affine(pt) for pt in points], f"affine in {paths} ({1 + len(paths)} assemblies)"
+    probe = max(probes, key=lambda pt: sum(abs(pt[p] - v0[p]) / spans[p] for p in paths))
     check = assembled({p: probe[p] for p in paths})
     if all(np.abs(a - b).max(initial=0.0) <= _AFFINE_RTOL * max(np.abs(b).max(initial=0.0), 1.0)
            for a, b in zip(affine(probe), check, strict=True)):  # fmt: skip
@@ -387,7 +394,7 @@ class Tradeoff(Result):
         """The values of one criterion (``"comfort"``, ``"working_space"`` or ``"dtl"``)."""
         if name not in _NAMES:
             raise ParameterError(f"criterion {name!r}: expected one of {_NAMES}")
-        return getattr(self, name)  # type: ignore[no-any-return]
+        return np.asarray(getattr(self, name))
 
     def objectives(self, criteria: Sequence[str] = _NAMES) -> np.ndarray:
         """The chosen criteria as columns, shape (n_points, len(criteria))."""
@@ -530,10 +537,9 @@ class _Plan:
         return list(range(start, len(self.labels)))
 
 
-def _chunks(plan: _Plan, idx: list[int], make: Callable[[slice], _Chunk]) -> None:
-    for s in range(0, len(idx), CHUNK):
-        plan.tasks.append(make(slice(s, s + CHUNK)))
-        plan.where.append(idx[s : s + CHUNK])
+    def push(self, task, idx: list[int]) -> None:
+        self.tasks.append(task)
+        self.where.append(idx)
 
 
 def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
@@ -545,9 +551,12 @@ def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
             mats, how = _passive_matrices(model, speed, lin, fam, names)
             idx = plan.add(labels, fam.kind, fam.points(), "pem")
             plan.notes.append(f"{fam.label}: linear, PEM on the grid; matrices {how}")
-            _chunks(plan, idx, lambda s, mats=mats, idx=idx: _Chunk(
-                labels=tuple(plan.labels[i] for i in idx[s]), U=U, f=f, comfort=comfort,
-                matrices=tuple(np.stack([m[k] for m in mats[s]]) for k in range(4))))  # type: ignore[arg-type]
+            for s in range(0, len(idx), CHUNK):
+                part = mats[s : s + CHUNK]
+                stacks = (np.stack([m[0] for m in part]), np.stack([m[1] for m in part]),
+                          np.stack([m[2] for m in part]), np.stack([m[3] for m in part]))
+                plan.push(_Chunk(labels=tuple(labels[s : s + CHUNK]), U=U, f=f, comfort=comfort,
+                                 matrices=stacks), idx[s : s + CHUNK])  # fmt: skip
             continue
         if not lin.n_actuators:
             raise ControlError(f"model {model.name!r} has no actuator for the {fam.kind} design "
@@ -560,9 +569,10 @@ def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
             idx = plan.add(labels, fam.kind, fam.points(), "pem")
             plan.notes.append(f"{fam.label}: LQR on the model's design matrices (one assembly), "
                               "closed loop A - Bw K, linear, PEM on the grid")  # fmt: skip
-            _chunks(plan, idx, lambda s, w=weights, idx=idx, p=plant: _Chunk(
-                labels=tuple(plan.labels[i] for i in idx[s]), U=U, f=f, comfort=comfort,
-                plant=p, weights=tuple(w[s])))  # fmt: skip
+            for s in range(0, len(idx), CHUNK):
+                plan.push(_Chunk(labels=tuple(labels[s : s + CHUNK]), U=U, f=f, comfort=comfort,
+                                 plant=plant, weights=tuple(weights[s : s + CHUNK])),
+                          idx[s : s + CHUNK])  # fmt: skip
             continue
         plan.notes.append(
             f"{fam.label}: clipped-optimal dampers [{fam.c_min:g}, {fam.c_max:g}] N*s/m, "
@@ -578,9 +588,8 @@ def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
         for i, w, fw in zip(idx, fam.weights, fam.force_weights, strict=True):
             ctrl = lqr(model, speed=speed, weights=w, force_weights=fw)
             semi = ctrl.clipped(base, c_min=fam.c_min, c_max=fam.c_max)
-            plan.tasks.append(_MonteCarloTask(label=plan.labels[i], model=semi, road=road,
-                                              speed=speed, design=fam, outputs=tuple(names)))
-            plan.where.append([i])
+            plan.push(_MonteCarloTask(label=plan.labels[i], model=semi, road=road, speed=speed,
+                                      design=fam, outputs=tuple(names)), [i])  # fmt: skip
     return plan
 
 
