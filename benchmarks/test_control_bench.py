@@ -10,13 +10,15 @@ shared; the ratios come from interleaved rounds, :mod:`_timing`).
    closed loops' covariance — the Lyapunov route of ``rl.random_response(method="lyapunov")``:
    the closed loop with the ISO shaping filter and the Padé cascade of the wheelbase delay
    (the closed-loop matrices formed outside the timing). Target ≤ 1.2×. Also recorded: the
-   ratio against the vehicle-only 8-state solves (white road velocity ``E ṙ``), the
-   trade-off's share spent in the Riccati solves (each design's gain: the bare baseline has
-   none), and the ratio against a user's loop of a Riccati and a Lyapunov solve per design.
+   ratio against the vehicle-only 8-state solves (white road velocity ``E ṙ``) and against
+   a user's loop of a ``solve_continuous_are`` and a Lyapunov solve per design (the bare
+   baseline computes no gain; the trade-off computes all 200, batched).
 2. ``rl.control.lqr`` on the 8-DOF full car with seat (four ideal actuators across the four
    suspensions, 16 states) against the bare ``scipy.linalg.solve_continuous_are`` on the same
    matrices. Target ≤ 1.5×; where lqr is slower the time of its parts is recorded
-   (assembly, design matrices, Riccati, gain and poles).
+   (assembly, design matrices, Riccati, gain and poles). Both calls run scipy's Riccati
+   solver on the threaded BLAS, whose triangular solves dominate on a loaded machine (the
+   one-BLAS-thread time is recorded too).
 """
 
 from __future__ import annotations
@@ -116,10 +118,10 @@ def test_lqr_tradeoff_vs_bare_lyapunov(benchmark):
     benchmark.extra_info.update(
         n_designs=N_DESIGNS, n_frequencies=F.size, augmented_states=int(aug.A.shape[0]),
         tradeoff_s=t["tradeoff"][0], bare_lyapunov_s=t["bare"][0],
-        bare_vehicle_lyapunov_s=t["bare_vehicle"][0], riccati_s=t["riccati"][0],
+        bare_vehicle_lyapunov_s=t["bare_vehicle"][0], scipy_riccati_s=t["riccati"][0],
         tradeoff_over_bare_lyapunov=ratio,
+        tradeoff_over_bare_lyapunov_median=t["tradeoff"][1] / t["bare"][1],
         tradeoff_over_bare_vehicle_lyapunov=t["tradeoff"][0] / t["bare_vehicle"][0],
-        riccati_share=t["riccati"][0] / t["tradeoff"][0],
         # what a user's loop would cost: a gain and a covariance per design
         tradeoff_over_bare_riccati_plus_lyapunov=t["tradeoff"][0]
         / (t["riccati"][0] + t["bare"][0]),
@@ -128,8 +130,8 @@ def test_lqr_tradeoff_vs_bare_lyapunov(benchmark):
           f"{t['tradeoff'][0]:.3f} s; bare Lyapunov of the augmented closed loops "
           f"({aug.A.shape[0]} states) {t['bare'][0]:.3f} s -> {ratio:.2f}x (target <= 1.2x); "
           f"vehicle-only 8-state solves {t['bare_vehicle'][0]:.3f} s -> "
-          f"{t['tradeoff'][0] / t['bare_vehicle'][0]:.1f}x; the {N_DESIGNS} Riccati solves "
-          f"alone {t['riccati'][0]:.3f} s (trade-off over Riccati + Lyapunov: "
+          f"{t['tradeoff'][0] / t['bare_vehicle'][0]:.1f}x; {N_DESIGNS} scipy Riccati solves "
+          f"{t['riccati'][0]:.3f} s (trade-off over scipy Riccati + Lyapunov: "
           f"{t['tradeoff'][0] / (t['riccati'][0] + t['bare'][0]):.2f}x)")  # fmt: skip
     benchmark.pedantic(run, rounds=1, iterations=1)
 
@@ -168,7 +170,7 @@ def test_lqr_full_car_vs_bare_riccati(benchmark):
         return rl.assemble(car, speed=SPEED).linear()
 
     t = interleaved({"lqr": call, "bare": bare, "bare_1": bare_one_thread, "assembly": assembly},
-                    rounds=15)  # fmt: skip
+                    rounds=40)  # fmt: skip
     ratio = t["lqr"][0] / t["bare"][0]
     # where lqr's time goes: its parts, timed one by one
     lin = assembly()
@@ -187,10 +189,12 @@ def test_lqr_full_car_vs_bare_riccati(benchmark):
     benchmark.extra_info.update(
         n_states=int(c.A.shape[0]), n_actuators=4, lqr_s=t["lqr"][0], bare_riccati_s=t["bare"][0],
         bare_riccati_one_blas_thread_s=t["bare_1"][0], assembly_s=t["assembly"][0],
-        lqr_over_bare_riccati=ratio, **parts,
+        lqr_over_bare_riccati=ratio, lqr_over_bare_riccati_median=t["lqr"][1] / t["bare"][1],
+        **parts,
     )  # fmt: skip
     print(f"\nlqr, full car (16 states, 4 actuators): {1e3 * t['lqr'][0]:.2f} ms; bare "
-          f"solve_continuous_are {1e3 * t['bare'][0]:.2f} ms -> {ratio:.2f}x (target <= 1.5x); "
+          f"solve_continuous_are {1e3 * t['bare'][0]:.2f} ms -> {ratio:.2f}x (target <= 1.5x; "
+          f"medians {t['lqr'][1] / t['bare'][1]:.2f}x); "
           f"of lqr: assembly + linear {1e3 * t['assembly'][0]:.2f} ms, output matrices "
           f"{1e3 * parts['output_matrices_s']:.2f} ms, design matrices "
           f"{1e3 * parts['design_matrices_s']:.2f} ms, poles {1e3 * parts['poles_s']:.2f} ms; "

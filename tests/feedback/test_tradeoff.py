@@ -49,7 +49,7 @@ def _direct(model, road, outputs, f=F):
 
 def test_every_point_equals_the_direct_random_response(res, car, road):
     """Passive points: rl.random_response of model.replace(damping); active points: of
-    rl.control.lqr(...).apply(model). Achieved 7.5e-15 (relative)."""
+    rl.control.lqr(...).apply(model). Achieved 2.9e-13 (relative)."""
     assert len(res) == len(DAMPING) + len(WEIGHTS)
     assert res.kinds == ("passive",) * len(DAMPING) + ("active",) * len(WEIGHTS)
     models = [car.replace({"suspension_damper.c1": c}) for c in DAMPING]
@@ -65,6 +65,25 @@ def test_every_point_equals_the_direct_random_response(res, car, road):
                                    rtol=1e-12)  # fmt: skip
     assert worst <= 1e-12, worst
     assert res.methods == ("pem",) * len(res)
+
+
+def test_riccati_fallback_gives_the_same_points(res, car, road, monkeypatch):
+    """With the residual check made impossible every gain comes from scipy's
+    solve_continuous_are (lqr's solver): the same points (achieved 3e-13 relative; the
+    batched Hamiltonian route's Riccati residual is 8e-15, scipy's 4e-14)."""
+    import importlib
+
+    module = importlib.import_module("ridelab.control.tradeoff")
+    calls = []
+    scipy_route = module._riccati_scipy
+    monkeypatch.setattr(module, "RICCATI_RTOL", -1.0)
+    monkeypatch.setattr(module, "_riccati_scipy",
+                        lambda *a: calls.append(a[-1]) or scipy_route(*a))  # fmt: skip
+    again = rl.control.tradeoff(car, speed=SPEED, road=road, f=F,
+                                designs=Active(weights=WEIGHTS, force_weights=1e-7))
+    assert len(calls) == len(WEIGHTS)
+    active = np.array(res.kinds) == "active"
+    np.testing.assert_allclose(again.output_rms, res.output_rms[active], rtol=1e-12)
 
 
 def test_half_car_with_two_actuators_equals_the_direct_route(road):

@@ -57,6 +57,8 @@ _NAMES = tuple(c[0] for c in CRITERIA)
 CHUNK = 25
 #: relative mismatch above which a passive sweep is taken as not affine in its parameters
 _AFFINE_RTOL = 1e-12
+#: relative Riccati residual above which a batched gain is solved again by scipy
+RICCATI_RTOL = 1e-12
 
 
 def pareto_mask(objectives) -> np.ndarray:
@@ -159,22 +161,71 @@ class _Chunk:
     weights: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...] = ()
 
 
-def _gain(plant: _Plant, rows: np.ndarray, w: np.ndarray, rw: np.ndarray, label: str):
-    """The LQR gain of :func:`~ridelab.control.lqr` on the plant and its road gain."""
-    from scipy.linalg import solve_continuous_are
-
+def _weight_matrices(plant: _Plant, rows: np.ndarray, w: np.ndarray, rw: np.ndarray):
+    """``(Q, R, N)`` of :func:`~ridelab.control.lqr` for the weighted output rows."""
     Cy, Dw = plant.Cw[rows], plant.Dww[rows]
-    A, Bw = plant.A, plant.Bw
     Q = Cy.T @ (w[:, None] * Cy)
     N = Cy.T @ (w[:, None] * Dw)
     R = np.diag(rw) + Dw.T @ (w[:, None] * Dw)
+    return Q, R, N
+
+
+def _riccati_scipy(plant: _Plant, Q, R, N, label: str) -> np.ndarray:
+    """The stabilizing solution by :func:`scipy.linalg.solve_continuous_are` (as lqr)."""
+    from scipy.linalg import solve_continuous_are
+
     try:
-        S = solve_continuous_are(A, Bw, Q, R, s=N)
+        return np.asarray(solve_continuous_are(plant.A, plant.Bw, Q, R, s=N))
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise ControlError(f"tradeoff, design {label!r}: no stabilizing Riccati solution "
                            f"({exc})") from None  # fmt: skip
-    K = np.linalg.solve(R, Bw.T @ S + N.T)
-    return K, K[:, : plant.n_dof] @ plant.P
+
+
+def _riccati_residual(A, B, Q, R, N, S) -> np.ndarray:
+    """Relative residual of ``AᵀS + SA − (SB + N) R⁻¹ (BᵀS + Nᵀ) + Q = 0`` per design."""
+    At = np.swapaxes(A, -1, -2)
+    L = S @ B + N
+    M = np.linalg.solve(R, np.swapaxes(L, -1, -2))
+    res = At @ S + S @ A - L @ M + Q
+    scale = (np.abs(At @ S).max(axis=(-1, -2)) + np.abs(L @ M).max(axis=(-1, -2))
+             + np.abs(Q).max(axis=(-1, -2)))  # fmt: skip
+    return np.asarray(np.abs(res).max(axis=(-1, -2)) / np.maximum(scale, 1e-300))
+
+
+def _gains(plant: _Plant, weights, labels) -> np.ndarray:
+    """The LQR gains of a chunk, shape (n_points, n_actuators, n_x).
+
+    All points at once from the stable invariant subspaces of their Hamiltonians (batched
+    :func:`numpy.linalg.eig`; ``S = X₂ X₁⁻¹``); a point whose eigenvalues do not split into
+    ``n`` stable and ``n`` unstable ones, whose ``X₁`` is ill-conditioned or whose Riccati
+    residual exceeds ``RICCATI_RTOL`` is solved by :func:`scipy.linalg.solve_continuous_are`
+    (the solver of :func:`~ridelab.control.lqr`) instead.
+    """
+    A, Bw = plant.A, plant.Bw
+    n = A.shape[0]
+    Q, R, N = (np.stack(m) for m in zip(*(_weight_matrices(plant, *w) for w in weights),
+                                          strict=True))  # fmt: skip
+    Nt = np.swapaxes(N, 1, 2)
+    Ri = np.linalg.inv(R)
+    Ab = A[None] - Bw[None] @ Ri @ Nt
+    H = np.block([[Ab, -(Bw[None] @ Ri @ Bw.T[None])],
+                  [-(Q - N @ Ri @ Nt), -np.swapaxes(Ab, 1, 2)]])  # fmt: skip
+    lam, V = np.linalg.eig(H)
+    order = np.argsort(lam.real, axis=1)
+    split = (np.take_along_axis(lam.real, order[:, n - 1 : n], axis=1)[:, 0] < 0) & (
+        np.take_along_axis(lam.real, order[:, n : n + 1], axis=1)[:, 0] > 0
+    )
+    Vs = np.take_along_axis(V, order[:, None, :n], axis=2)
+    X1, X2 = Vs[:, :n], Vs[:, n:]
+    good = split & (np.linalg.cond(X1) < 1e10)
+    S = np.zeros_like(Q)
+    if good.any():  # S = X2 X1⁻¹: solve X1ᵀ Sᵀ = X2ᵀ
+        St = np.linalg.solve(np.swapaxes(X1[good], 1, 2), np.swapaxes(X2[good], 1, 2)).real
+        S[good] = 0.5 * (St + np.swapaxes(St, 1, 2))
+    good &= _riccati_residual(A[None], Bw[None], Q, R, N, S) <= RICCATI_RTOL
+    for i in np.flatnonzero(~good):
+        S[i] = _riccati_scipy(plant, Q[i], R[i], N[i], labels[i])
+    return np.asarray(np.linalg.solve(R, Bw.T[None] @ S + Nt))
 
 
 def _closed_loops(chunk: _Chunk):
@@ -183,15 +234,11 @@ def _closed_loops(chunk: _Chunk):
         return chunk.matrices
     p = chunk.plant
     assert p is not None
-    mats: list[list[np.ndarray]] = [[], [], [], []]
-    nr = p.P.shape[1]
-    for (rows, w, rw), label in zip(chunk.weights, chunk.labels, strict=True):
-        K, Kr = _gain(p, rows, w, rw, label)
-        Ku = np.hstack([Kr, np.zeros((Kr.shape[0], nr))])
-        for lst, m in zip(mats, (p.A - p.Bw @ K, p.B - p.Bw @ Ku, p.Cy - p.Dw @ K,
-                                 p.Dy - p.Dw @ Ku), strict=True):  # fmt: skip
-            lst.append(m)
-    return tuple(np.stack(m) for m in mats)
+    K = _gains(p, chunk.weights, chunk.labels)
+    Kr = K[:, :, : p.n_dof] @ p.P
+    Ku = np.concatenate([Kr, np.zeros_like(Kr)], axis=2)
+    return (p.A[None] - p.Bw[None] @ K, p.B[None] - p.Bw[None] @ Ku,
+            p.Cy[None] - p.Dw[None] @ K, p.Dy[None] - p.Dw[None] @ Ku)  # fmt: skip
 
 
 def _stable(lam: np.ndarray, label: str) -> None:
