@@ -126,6 +126,28 @@ def test_non_affine_sweep_is_assembled_per_point(car, road):
         assert res.comfort[i] == pytest.approx(r.weighted_rms["body_acc"], rel=1e-12)
 
 
+def test_full_car_two_tracks_equals_the_direct_route(road):
+    """The 8-DOF full car (left and right tracks, four actuators): default criteria, one
+    passive and one active point against the direct route."""
+    car = rl.preset("granada-full-car-seat")
+    for c in ("fl", "fr", "rl", "rr"):
+        car = car.with_actuator(f"actuator_{c}", across=f"suspension_{c}")
+    w = {"body_acc_cg": 1.0, "pitch_acc": 1.0, "roll_acc": 1.0,
+         **{f"sws_{c}": 1e4 for c in ("fl", "fr", "rl", "rr")}}  # fmt: skip
+    res = rl.control.tradeoff(car, speed=SPEED, road=road, f=F, designs=[
+        Passive(damping={"suspension_fl.c": [2000.0]}), Active(weights=[w])])  # fmt: skip
+    sws = res.criteria_outputs["working_space"]
+    assert sws == ("sws_fl", "sws_fr", "sws_rl", "sws_rr")
+    models = [car.replace({"suspension_fl.c": 2000.0}),
+              rl.control.lqr(car, speed=SPEED, weights=w, force_weights=1e-7).apply(car)]
+    for i, model in enumerate(models):
+        r = _direct(model, road, ["body_acc_cg", *sws, *res.criteria_outputs["dtl"]])
+        ref = [r.weighted_rms["body_acc_cg"], max(r.rms[o] for o in sws),
+               max(r.rms[o] for o in res.criteria_outputs["dtl"])]  # fmt: skip
+        np.testing.assert_allclose([res.comfort[i], res.working_space[i], res.dtl[i]], ref,
+                                   rtol=1e-12)  # fmt: skip
+
+
 def _dominated(a, b) -> bool:
     """b dominates a: no worse in every objective and better in one."""
     return all(y <= x for x, y in zip(a, b, strict=True)) and any(
@@ -220,8 +242,13 @@ def test_bad_input_names_the_thing(car, road):
 @pytest.mark.slow
 def test_semi_active_points_by_monte_carlo(car, road, res):
     """Clipped-optimal dampers (Monte Carlo, n = 16): with c_min = c_max = 1500 N·s/m the
-    variable damper is the passive one, and its interval contains the exact passive value;
-    the clipped LQR designs then lie between the passive sweep and the active front."""
+    variable damper is the passive one, and its interval contains the exact passive value
+    (achieved: stroke 8.838 mm in [8.730, 8.944] vs 8.846 exact; DTL 431.3 N in [429.2,
+    433.4] vs 431.7; a_w 1.2506 vs 1.2530 m/s²). The clipped LQR designs lie between: a_w
+    0.676 (sws weight 1e3, stroke 20.9 mm, beyond the passive sweep's 19.6 mm, passive end
+    0.775, active 0.220) and 0.663 (weight 1e4, 17.1 mm: passive front 0.834, active
+    0.588 m/s² at 10.1 mm); they use more stroke than the active designs of the same
+    weights and carry about 800 N of DTL (passive 430–610 N)."""
     no_damper = {"suspension_damper.c1": 0.0}
     semi = rl.control.tradeoff(car, speed=SPEED, road=road, f=F, designs=[
         SemiActive(weights=[WEIGHTS[2]], c_min=1500.0, c_max=1500.0, passive=no_damper,

@@ -6,8 +6,11 @@ sweeps and the LQR closed loops — and by Monte Carlo where it is not (the clip
 semi-active dampers, :mod:`ridelab.control.designs`).
 
 The linear points share one assembly: the model is assembled once, the LQR gains are computed
-on its design matrices (:func:`~ridelab.control.lqr.design_matrices`, the same Riccati
-equation as :func:`~ridelab.control.lqr`), and the closed loop of gain ``K`` (command
+on its design matrices (:func:`~ridelab.control.lqr.design_matrices`, the weights and Riccati
+equation of :func:`~ridelab.control.lqr`) for a whole chunk at once — the stable invariant
+subspaces of the chunk's Hamiltonians by one batched eigendecomposition, each solution's
+Riccati residual checked (<= ``RICCATI_RTOL``; a point that fails is solved by scipy's
+``solve_continuous_are``, lqr's solver) — and the closed loop of gain ``K`` (command
 ``w = −K x − K_q P r``) is ``A − Bw K``, ``B − Bw [K_q P, 0]`` with outputs
 ``Cy − Dw K``, ``Dy − Dw [K_q P, 0]``. A passive parameter sweep is assembled at the base
 point and once per swept path; where the linear system is affine in the swept parameters (a
@@ -79,9 +82,12 @@ def pareto_mask(objectives) -> np.ndarray:
     if J.ndim != 2:
         raise ParameterError(f"objectives of shape {J.shape}: expected (n_points, n_objectives)")
     ok = np.all(np.isfinite(J), axis=1)
-    le = np.all(J[None, :, :] <= J[:, None, :], axis=2)  # le[i, j]: j <= i everywhere
-    lt = np.any(J[None, :, :] < J[:, None, :], axis=2)
-    dominated = np.any(le & lt & ok[None, :], axis=1)
+    dominated = np.zeros(J.shape[0], dtype=bool)
+    for s in range(0, J.shape[0], 512):  # blocks of rows: memory O(512 n k)
+        Ji = J[s : s + 512, None, :]
+        le = np.all(J[None, :, :] <= Ji, axis=2)  # le[i, j]: j <= i everywhere
+        lt = np.any(J[None, :, :] < Ji, axis=2)
+        dominated[s : s + 512] = np.any(le & lt & ok[None, :], axis=1)
     return ok & ~dominated
 
 
@@ -614,7 +620,8 @@ def _plan(model, speed, road, families, lin, names, U, f, comfort) -> _Plan:
             weights = [_lqr_weights(plant, w, fw)
                        for w, fw in zip(fam.weights, fam.force_weights, strict=True)]  # fmt: skip
             idx = plan.add(labels, fam.kind, fam.points(), "pem")
-            plan.notes.append(f"{fam.label}: LQR on the model's design matrices (one assembly), "
+            plan.notes.append(f"{fam.label}: LQR on the model's design matrices (one assembly, "
+                              "gains batched by Hamiltonian eigenvectors, residual-checked), "
                               "closed loop A - Bw K, linear, PEM on the grid")  # fmt: skip
             for s in range(0, len(idx), CHUNK):
                 plan.push(_Chunk(labels=tuple(labels[s : s + CHUNK]), U=U, f=f, comfort=comfort,
