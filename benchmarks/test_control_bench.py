@@ -104,8 +104,15 @@ def test_lqr_tradeoff_vs_bare_lyapunov(benchmark):
     for w in weights:
         rows, wv, rw = _lqr_weights(plant, w, 1e-7)
         Cy, Dw = plant.Cw[rows], plant.Dww[rows]
-        care_args.append((plant.A, plant.Bw, Cy.T @ (wv[:, None] * Cy),
-                          np.diag(rw) + Dw.T @ (wv[:, None] * Dw), Cy.T @ (wv[:, None] * Dw)))
+        care_args.append(
+            (
+                plant.A,
+                plant.Bw,
+                Cy.T @ (wv[:, None] * Cy),
+                np.diag(rw) + Dw.T @ (wv[:, None] * Dw),
+                Cy.T @ (wv[:, None] * Dw),
+            )
+        )
 
     def riccati():
         with one_blas_thread():

@@ -79,8 +79,9 @@ def test_riccati_fallback_gives_the_same_points(res, car, road, monkeypatch):
     monkeypatch.setattr(module, "RICCATI_RTOL", -1.0)
     monkeypatch.setattr(module, "_riccati_scipy",
                         lambda *a: calls.append(a[-1]) or scipy_route(*a))  # fmt: skip
-    again = rl.control.tradeoff(car, speed=SPEED, road=road, f=F,
-                                designs=Active(weights=WEIGHTS, force_weights=1e-7))
+    again = rl.control.tradeoff(
+        car, speed=SPEED, road=road, f=F, designs=Active(weights=WEIGHTS, force_weights=1e-7)
+    )
     assert len(calls) == len(WEIGHTS)
     active = np.array(res.kinds) == "active"
     np.testing.assert_allclose(again.output_rms, res.output_rms[active], rtol=1e-12)
@@ -95,8 +96,9 @@ def test_half_car_with_two_actuators_equals_the_direct_route(road):
     damp = {"front_suspension.c": [800.0, 2500.0], "rear_suspension.c": [700.0, 2200.0]}
     weights = [{"body_acc_cg": 1.0, "pitch_acc": 1.0, "sws_front": q, "sws_rear": q}
                for q in (1e3, 1e5)]  # fmt: skip
-    res = rl.control.tradeoff(car, speed=SPEED, road=road, f=F,
-                              designs=[Passive(damping=damp), Active(weights=weights)])
+    res = rl.control.tradeoff(
+        car, speed=SPEED, road=road, f=F, designs=[Passive(damping=damp), Active(weights=weights)]
+    )
     assert res.criteria_outputs == {"comfort": ("body_acc_cg",),
                                     "working_space": ("sws_front", "sws_rear"),
                                     "dtl": ("dtl_front", "dtl_rear")}  # fmt: skip
@@ -117,8 +119,9 @@ def test_non_affine_sweep_is_assembled_per_point(car, road):
     """The linear system is not affine in the body mass (``M⁻¹``): the affinity check fails
     and each point is assembled, still equal to the direct route."""
     masses = [300.0, 400.0]
-    res = rl.control.tradeoff(car, speed=SPEED, road=road, f=F,
-                              designs=Passive(damping={"body.mass": masses}))
+    res = rl.control.tradeoff(
+        car, speed=SPEED, road=road, f=F, designs=Passive(damping={"body.mass": masses})
+    )
     assert "assembled per point" in res.notes[0]
     for i, m in enumerate(masses):
         r = _direct(car.replace({"body.mass": m}), road, OUTS)
@@ -138,8 +141,10 @@ def test_full_car_two_tracks_equals_the_direct_route(road):
         Passive(damping={"suspension_fl.c": [2000.0]}), Active(weights=[w])])  # fmt: skip
     sws = res.criteria_outputs["working_space"]
     assert sws == ("sws_fl", "sws_fr", "sws_rl", "sws_rr")
-    models = [car.replace({"suspension_fl.c": 2000.0}),
-              rl.control.lqr(car, speed=SPEED, weights=w, force_weights=1e-7).apply(car)]
+    models = [
+        car.replace({"suspension_fl.c": 2000.0}),
+        rl.control.lqr(car, speed=SPEED, weights=w, force_weights=1e-7).apply(car),
+    ]
     for i, model in enumerate(models):
         r = _direct(model, road, ["body_acc_cg", *sws, *res.criteria_outputs["dtl"]])
         ref = [r.weighted_rms["body_acc_cg"], max(r.rms[o] for o in sws),
@@ -155,8 +160,10 @@ def _dominated(a, b) -> bool:
     )
 
 
-@pytest.mark.parametrize("criteria", [("comfort", "working_space", "dtl"),
-                                      ("comfort", "working_space"), ("comfort", "dtl")])
+@pytest.mark.parametrize(
+    "criteria",
+    [("comfort", "working_space", "dtl"), ("comfort", "working_space"), ("comfort", "dtl")],
+)
 def test_pareto_flags_equal_a_brute_force_dominance_check(res, criteria):
     pts = [[float(res.criterion(c)[i]) for c in criteria] for i in range(len(res))]
     ref = [not any(_dominated(p, q) for j, q in enumerate(pts) if j != i)

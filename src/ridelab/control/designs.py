@@ -81,8 +81,11 @@ def _force_weight_list(force_weights, n: int) -> tuple[Any, ...]:
     """One force weight (a number or a mapping, checked by the LQR) per weight set."""
     if isinstance(force_weights, Sequence) and not isinstance(force_weights, str):
         if len(force_weights) != n:
-            raise parameter_error("force_weights", force_weights,
-                                  f"a sequence must have one entry per weight set ({n})")
+            raise parameter_error(
+                "force_weights",
+                force_weights,
+                f"a sequence must have one entry per weight set ({n})",
+            )
         return tuple(force_weights)
     return (force_weights,) * n
 
