@@ -2,10 +2,20 @@
 
 A controller is part of the model: :meth:`StateFeedback.apply` returns the closed-loop
 :class:`~ridelab.model.VehicleModel` every analysis takes, and :meth:`StateFeedback.clipped`
-its semi-active (clipped-optimal) realization.
+its semi-active (clipped-optimal) realization; :func:`tradeoff` sets passive, semi-active and
+active designs against each other (comfort, working space, dynamic tyre load).
 """
 
 from ridelab.control.lqr import StateFeedback, design_matrices, lqr
-from ridelab.control.tradeoff import Active, Passive, SemiActive, Tradeoff, tradeoff  # noqa: F401
+from ridelab.control.tradeoff import Active, Passive, SemiActive, Tradeoff, tradeoff
 
-__all__ = ["StateFeedback", "lqr", "design_matrices"]
+__all__ = [
+    "StateFeedback",
+    "lqr",
+    "design_matrices",
+    "tradeoff",
+    "Tradeoff",
+    "Passive",
+    "Active",
+    "SemiActive",
+]
