@@ -41,6 +41,7 @@ class _MainGroup(RidelabGroup):
         "periodic",
         "sweep",
         "hbm",
+        "control",
         "reproduce",
         "kernel",
         "demo",
@@ -75,7 +76,7 @@ def _main(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import hbm, kernel, nonlinear, reproduce, road, simulate
+    from ridelab.cli import control, hbm, kernel, nonlinear, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
@@ -83,6 +84,7 @@ def _register_subcommands() -> None:
     reproduce.register(app)
     hbm.register(app)
     kernel.register(app)
+    control.register(app)
 
 
 _register_subcommands()

@@ -146,6 +146,36 @@ def _simulate(sc, model, speed, out: Path) -> dict:
     return result
 
 
+def _control(sc, model, speed, out: Path) -> dict:
+    """``[control]``: the run of ``ridelab control`` (:func:`ridelab.cli.control.run_control`)
+    in the task folder; the result keeps the design's scalars, the RMS and the files."""
+    from ridelab.cli.control import run_control
+
+    spec = sc.control
+    summary = run_control(model, out, speed=speed, weights=spec.weights,
+                          force_weights=spec.force_weight, road=sc.road.build(),
+                          **spec.settings())  # fmt: skip
+    design = summary["control"]
+    keep = (
+        "rms",
+        "rms_methods",
+        "semi_active",
+        "frequency_grid_hz",
+        "notes",
+        "files",
+        "checks_agree",
+    )
+    return {
+        "cost": design["cost"],
+        "K": design["K"],
+        "state_names": design["state_names"],
+        "input_names": design["input_names"],
+        "poles_real": design["poles_real"],
+        "poles_imag": design["poles_imag"],
+        **{k: summary[k] for k in keep if k in summary},
+    }
+
+
 #: the task of each analysis table, in :data:`ridelab.io.scenario.ANALYSES` order
 TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "modes": _modes,
@@ -153,6 +183,7 @@ TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "random": _random,
     "equivalent_linearization": _equivalent_linearization,
     "simulate": _simulate,
+    "control": _control,
 }
 
 

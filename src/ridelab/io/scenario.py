@@ -34,6 +34,9 @@ needs) — everything :func:`ridelab.io.run.run_scenario` would otherwise find o
     height = 0.05                        # m
     [sweep]
     parameters = { "front_suspension.c" = [1000.0, 1500.0, 2000.0] }
+    [control]                            # LQR: passive vs semi-active vs active on the [road]
+    weights = { body_acc = 1.0, sws_front = 1e4 }   # output weights, 1/unit^2
+    across = ["front_suspension", "rear_suspension"]
 """
 
 from __future__ import annotations
@@ -71,6 +74,7 @@ __all__ = [
     "SimulateSpec",
     "BumpSpec",
     "SweepSpec",
+    "ControlSpec",
     "ANALYSES",
     "INPUT_TABLES",
     "load_scenario",
@@ -80,7 +84,7 @@ __all__ = [
 
 #: tables that are analyses: each is run by :func:`ridelab.io.run.run_scenario` as one task
 #: per speed and sweep point
-ANALYSES = ("modes", "frf", "random", "equivalent_linearization", "simulate")
+ANALYSES = ("modes", "frf", "random", "equivalent_linearization", "simulate", "control")
 #: tables that describe what the analyses run on
 INPUT_TABLES = ("vehicle", "road", "sweep")
 
@@ -284,6 +288,94 @@ class SweepSpec(_Strict):
         return parameters
 
 
+class ControlMonteCarloSpec(_Strict):
+    """The Monte Carlo ensemble of the semi-active (clipped-optimal) car."""
+
+    n: int = Field(16, ge=2, le=100_000, description="road realizations")
+    duration: float = Field(16.0, gt=0, description="simulated time of each run, s")
+    dt: float = Field(1e-3, gt=0, description="time step (also of the bump runs), s")
+    seed: int = Field(1, ge=0, description="root seed (numpy SeedSequence)")
+
+    @model_validator(mode="after")
+    def _step_fits(self):
+        if self.dt >= self.duration:
+            raise ValueError(f"dt = {self.dt} must be < duration = {self.duration} (s)")
+        return self
+
+
+class ControlBumpSpec(_Strict):
+    """The (1-cos) bump the three designs drive over."""
+
+    height: float = Field(0.05, description="peak height, m")
+    start: float = Field(0.5, ge=0, description="start time, s")
+    duration: float = Field(0.25, gt=0, description="bump duration, s")
+    time: float = Field(3.0, gt=0, description="simulated time, s")
+
+
+def _finite_weights(weights: dict[str, float]) -> dict[str, float]:
+    for name, w in weights.items():
+        if w < 0:
+            raise ValueError(f"weight {name!r} = {w!r} must be >= 0 (1/unit^2)")
+    return weights
+
+
+class ControlSpec(FrequencyGrid):
+    """``ridelab control`` as a scenario table (:func:`ridelab.cli.control.run_control`): an
+    LQR design (:func:`ridelab.control.lqr`) with actuators across elements, then passive and
+    active by PEM on the grid (``ridelab.options.FrequencyGrid``), semi-active by Monte Carlo,
+    the three over a bump."""
+
+    weights: Annotated[dict[str, float], AfterValidator(_finite_weights)] = Field(
+        min_length=1, description="output name to its weight in the cost, 1/unit^2 (>= 0)"
+    )
+    force_weight: float = Field(1e-7, gt=0, description="weight of each actuator force, 1/N^2")
+    across: list[str] = Field(
+        default_factory=lambda: ["suspension"], min_length=1,
+        description="elements the actuators act across (each once)",
+    )  # fmt: skip
+    bandwidth_hz: float | None = Field(None, gt=0, description="actuator lag corner, Hz")
+    max_force: float | None = Field(None, gt=0, description="actuator force limit, N")
+    max_rate: float | None = Field(None, gt=0, description="actuator force-rate limit, N/s")
+    semi_active: bool = Field(True, description="run the clipped-optimal semi-active car")
+    c_min: float = Field(100.0, ge=0, description="variable damper, least damping, N s/m")
+    c_max: float = Field(4000.0, gt=0, description="variable damper, most damping, N s/m")
+    variable_dampers: list[str] | None = Field(
+        None, description="passive damping paths set to 0 in the semi-active car (default "
+        "<across>_damper.c1 or <across>.c)",
+    )  # fmt: skip
+    monte_carlo: ControlMonteCarloSpec = Field(
+        default_factory=lambda: ControlMonteCarloSpec.model_validate({})
+    )
+    bump: ControlBumpSpec = Field(default_factory=lambda: ControlBumpSpec.model_validate({}))
+
+    @field_validator("across")
+    @classmethod
+    def _distinct_across(cls, across: list[str]) -> list[str]:
+        return _no_duplicates(across, "across")
+
+    @model_validator(mode="after")
+    def _damper_range(self):
+        if self.c_max <= self.c_min:
+            raise ValueError(f"c_max = {self.c_max} must be > c_min = {self.c_min} (N s/m)")
+        return self
+
+    def settings(self) -> dict[str, Any]:
+        """The keyword settings of :func:`ridelab.cli.control.run_control`."""
+        return {
+            "across": list(self.across),
+            "bandwidth_hz": self.bandwidth_hz,
+            "max_force": self.max_force,
+            "max_rate": self.max_rate,
+            "semi_active": self.semi_active,
+            "c_min": self.c_min,
+            "c_max": self.c_max,
+            "variable_dampers": self.variable_dampers,
+            "f": self.values(),
+            "monte_carlo": self.monte_carlo.model_dump(),
+            "bump": self.bump.model_dump(),
+        }
+
+
 class Scenario(_Strict):
     """A validated scenario (``ridelab schema`` prints its JSON schema)."""
 
@@ -299,6 +391,7 @@ class Scenario(_Strict):
     equivalent_linearization: LinearizationSpec | None = None
     simulate: SimulateSpec | None = None
     sweep: SweepSpec | None = None
+    control: ControlSpec | None = None
 
     @field_validator("speeds")
     @classmethod
@@ -459,7 +552,8 @@ def _check_road(data: Any, sections: dict) -> Iterator[str]:
         except _BUILD_ERRORS as exc:
             yield f"  road: {exc}"
     simulate = sections["simulate"]
-    needs = [k for k in ("random", "equivalent_linearization") if sections[k] is not None]
+    needs = [k for k in ("random", "equivalent_linearization", "control")
+             if sections[k] is not None]  # fmt: skip
     if simulate is not None and simulate.n > 0:
         needs.append("simulate")
     has_road = isinstance(data, dict) and data.get("road") is not None
@@ -483,6 +577,34 @@ def _check_bump(sections: dict) -> Iterator[str]:
         simulate.bump.build()
     except _BUILD_ERRORS as exc:
         yield f"  simulate.bump: {exc}"
+
+
+def _check_control(model, control: ControlSpec | None) -> Iterator[str]:
+    """The actuators' elements, the weighted outputs and the variable dampers' paths of
+    ``[control]`` against the vehicle (the design itself runs with the scenario)."""
+    if model is None or control is None:
+        return
+    from ridelab.cli.control import actuated
+
+    act = {"bandwidth_hz": control.bandwidth_hz, "max_force": control.max_force,
+           "max_rate": control.max_rate}  # fmt: skip
+    try:
+        car = actuated(model, control.across, **act)
+    except _BUILD_ERRORS as exc:
+        yield f"  {key_path('control', 'across')}: {exc}"
+        return
+    for name in control.weights:
+        if name not in car.output_names:
+            yield (
+                f"  {key_path('control', 'weights', name)}: output {name!r} is not defined for "
+                f"preset {model.name!r} with its actuators (available: "
+                f"{', '.join(car.output_names)})"
+            )
+    for j, path in enumerate(control.variable_dampers or []):
+        try:
+            model.get(path)
+        except _BUILD_ERRORS as exc:
+            yield f"  {key_path('control', 'variable_dampers', j)}: {exc}"
 
 
 def _lyapunov_problems(sc: Scenario) -> list[str]:
@@ -520,6 +642,7 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_outputs(model, data),
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
+        lambda: _check_control(model, cast("ControlSpec | None", sections["control"])),
     ]
     for check in checks:
         problems.extend(check())
