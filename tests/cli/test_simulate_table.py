@@ -114,6 +114,15 @@ dt = 2e-3
 outputs = ["sws"]
 [simulate.bump]
 height = 0.02
+[control]
+weights = { body_acc = 1.0, sws = 1e4 }
+n = 50
+[control.monte_carlo]
+n = 2
+duration = 2.0
+dt = 2e-3
+[control.bump]
+time = 1.0
 [sweep]
 parameters = { "tyre.c" = [100.0, 200.0] }
 """
@@ -141,6 +150,8 @@ def test_every_table_the_schema_accepts_is_run(tmp_path):
         var = ds[f"{name}.rms.sws"]
         assert var.dims == ("speed", "tyre.c") and var.attrs["units"] == "m", name
         assert var.notnull().all(), name
+    var = ds["control.rms.active.sws"]
+    assert var.dims == ("speed", "tyre.c") and var.attrs["units"] == "m"
 
 
 def test_simulate_needs_something_to_run():

@@ -536,6 +536,7 @@ def _summary(opts, design, random, notes, label, files) -> dict:
         "actuators_across": opts["across"],
         "actuator": {k: opts[k] for k in ("bandwidth_hz", "max_force", "max_rate")},
         "rms": rms,
+        "units": dict(random["active"].units),
         "rms_methods": {"passive": "pem", "active": "pem", "semi-active": "monte_carlo"},
         "frequency_grid_hz": {"fmin": float(f[0]), "fmax": float(f[-1]), "n": int(f.size)},
         "bump": opts["bump"],

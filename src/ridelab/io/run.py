@@ -158,6 +158,7 @@ def _control(sc, model, speed, out: Path) -> dict:
     design = summary["control"]
     keep = (
         "rms",
+        "units",
         "rms_methods",
         "semi_active",
         "frequency_grid_hz",
@@ -420,6 +421,12 @@ _METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "-"}
 
 def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
     """``(variable, value, unit)`` of the scalar results of one task."""
+    if name == "control":  # control.rms.<case>.<output>, cases passive/semi-active/active
+        units = result.get("units", {})
+        for case, values in result.get("rms", {}).items():
+            for out_name, value in values.items():
+                yield f"control.rms.{case}.{out_name}", value, units.get(out_name, "")
+        return
     if name in ("random", "equivalent_linearization"):
         block = result
     elif name == "simulate":
@@ -435,7 +442,9 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
 def results_to_xarray(sc: Scenario, items):
     """Scalar results of the random-response and Monte Carlo tasks as one
     ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter; variables
-    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m).
+    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m), and
+    ``control.rms.<case>.<output>`` for ``[control]`` (cases ``passive``, ``semi-active``,
+    ``active``).
 
     Parameters
     ----------
