@@ -142,7 +142,11 @@ def test_bump_histories_equal_simulate_called_directly(run, design):
         (["control", QC, "--weights", "body_acc=-1"], "body_acc"),
         (["control", QC, "--weights", "body_acc=1", "--force-weight", "0"], "force_weights"),
         (["control", QC, "--weights", "body_acc=1", "--actuator-across", "spring"], "spring"),
-        (["control", QC, "--weights", "body_acc=1", "--c-min", "5000"], "c_min"),
+        (["control", QC, "--weights", "body_acc=1", "--c-min", "5000"], "--c-min 5000.0"),
+        (["control", QC, "--weights", "body_acc=1", "--n", "1"], "--n 1: must be >= 2"),
+        (["control", QC, "--weights", "body_acc=1", "--dt", "0"], "--dt 0.0"),
+        (["control", QC, "--weights", "body_acc=1", "--speed", "nan"], "--speed nan"),
+        (["control", QC, "--weights", "body_acc=1", "--road", "Q"], "'Q'"),
     ],
 )
 def test_bad_input_is_one_message_and_exit_code_2(tmp_path, args, expected):
@@ -214,3 +218,39 @@ def test_control_table_runs_as_the_command_does(tmp_path, run, design):
             assert result["rms"][case][name] == pytest.approx(value, rel=1e-12), (case, name)
     folder = tmp_path / "control" / "000_v20.0"
     assert (folder / "report.html").is_file() and (folder / "control.json").is_file()
+
+
+def test_actuators_are_named_by_their_element():
+    from ridelab.cli.control import actuated
+
+    hc = rl.preset("seed000-calibrated-half-car")
+    two = actuated(hc, ["front_suspension", "rear_suspension"])
+    lin = rl.assemble(two, speed=SPEED).linear()
+    assert lin.actuator_names == ("front_suspension_actuator", "rear_suspension_actuator")
+    assert rl.assemble(actuated(hc, ["front_suspension"]), speed=SPEED).linear().actuator_names == (
+        "actuator",
+    )
+    with pytest.raises(ParameterError, match="each element once"):
+        actuated(hc, ["front_suspension", "front_suspension"])
+
+
+@pytest.mark.slow
+def test_half_car_with_two_actuators(tmp_path):
+    """Two actuators on the half car: the gain equals rl.control.lqr called directly, and the
+    passive dampers the variable dampers replace are the Bouc-Wen springs' parallel c."""
+    weights = {"body_acc_front": 1.0, "body_acc_rear": 1.0, "sws_front": 1e4, "sws_rear": 1e4}
+    text = ",".join(f"{k}={v}" for k, v in weights.items())
+    args = ["control", "seed000-calibrated-half-car", "--weights", text, "--actuator-across",
+            "front_suspension,rear_suspension", "--n", "2", "--duration", "4", "--n-f", "300",
+            "--json", "-o", str(tmp_path)]  # fmt: skip
+    res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.stdout)
+    car = rl.preset("seed000-calibrated-half-car")
+    for side in ("front", "rear"):
+        car = car.with_actuator(f"{side}_suspension_actuator", across=f"{side}_suspension")
+    ctrl = rl.control.lqr(car, speed=SPEED, weights=weights, force_weights=1e-7)
+    K = np.array(summary["control"]["K"])
+    np.testing.assert_allclose(K, ctrl.K, rtol=1e-12, atol=1e-12 * np.abs(ctrl.K).max())
+    assert summary["semi_active"]["variable_dampers"] == ["front_suspension.c", "rear_suspension.c"]
+    assert summary["checks_agree"]

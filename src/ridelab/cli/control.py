@@ -341,7 +341,8 @@ def _checks(ctrl, cases: dict, speed: float) -> list:
         import control  # type: ignore[import-untyped]
     except ImportError:
         return checks
-    K, _, _ = control.lqr(ctrl.A, ctrl.Bw, ctrl.Q, ctrl.R, ctrl.N)
+    sym = [(M + M.T) / 2 for M in (ctrl.Q, ctrl.R)]  # python-control wants them symmetric
+    K, _, _ = control.lqr(ctrl.A, ctrl.Bw, *sym, ctrl.N)  # to the last bit
     i = np.unravel_index(np.argmax(np.abs(ctrl.K)), ctrl.K.shape)
     gap = float(np.abs(ctrl.K - K).max() / np.abs(K).max())
     checks.append(Check(
@@ -555,6 +556,25 @@ def _summary(opts, design, random, notes, label, files) -> dict:
 
 
 # --- the command ---------------------------------------------------------------------------
+def _check_options(**v: Any) -> None:
+    """The command's numbers, checked before any work; the message names the option."""
+    rules = [
+        ("--n", v["n"] >= 2, "must be >= 2 (Monte Carlo realizations)"),
+        ("--duration", v["duration"] > 0, "must be > 0 (s)"),
+        ("--dt", 0 < v["dt"] < v["duration"], f"must be > 0 and < --duration {v['duration']} s"),
+        ("--bump", math.isfinite(v["bump"]), "must be a finite height (m)"),
+        ("--bump-duration", v["bump_duration"] > 0, "must be > 0 (s)"),
+        ("--c-min", 0 <= v["c_min"] < v["c_max"], f"must be >= 0 and < --c-max {v['c_max']} N s/m"),
+        ("--n-f", v["n_f"] >= 2, "must be >= 2 (frequencies)"),
+        ("--fmax", v["fmax"] > 0.05, "must be > 0.05 Hz (the grid starts there)"),
+        ("--speed", v["speed"] > 0, "must be > 0 (m/s): the road is driven over"),
+    ]
+    for option, ok, rule in rules:
+        if not ok:  # a NaN fails every comparison
+            key = option[2:].replace("-", "_")
+            raise ParameterError(f"{option} {v[key]!r}: {rule}")
+
+
 Opt = typer.Option
 
 
@@ -610,8 +630,8 @@ def control_cmd(
     """
     model = model_from_cli(preset, set_ or [])
     w = parse_weights(weights)
-    if n_f < 2 or not 0.05 < fmax:
-        raise ParameterError(f"--n-f {n_f}, --fmax {fmax}: need n_f >= 2 and fmax > 0.05 Hz")
+    _check_options(n=n, duration=duration, dt=dt, bump=bump, bump_duration=bump_duration,
+                   c_min=c_min, c_max=c_max, n_f=n_f, fmax=fmax, speed=speed)  # fmt: skip
     rd, road_label = _road(road)
     summary = run_control(
         model, out, speed=speed, weights=w, force_weights=force_weight, road=rd,
