@@ -27,7 +27,6 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Annotated, Any
 
-import numpy as np
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder
@@ -152,6 +151,8 @@ def _variable_dampers(model, across: Sequence[str], given: Sequence[str] | None)
 # --- the steps -----------------------------------------------------------------------------
 def _design_record(ctrl, model) -> dict:
     """``control.json``: the gain with its coordinates, poles, cost and weights."""
+    import numpy as np
+
     import ridelab as rl
 
     open_loop = np.linalg.eigvals(ctrl.A)
@@ -258,6 +259,7 @@ def _rms_rows(random: dict) -> list[dict]:
 # --- figures -------------------------------------------------------------------------------
 def _psd_figure(random: dict, outputs: Sequence[str], title: str):
     import matplotlib.pyplot as plt
+    import numpy as np
 
     fig, axes = plt.subplots(len(outputs), 1, figsize=(7.5, 2.6 * len(outputs)), squeeze=False)
     for ax, name in zip(axes[:, 0], outputs, strict=True):
@@ -305,6 +307,7 @@ def _bump_figure(sims: dict, outputs: Sequence[str], title: str):
 
 def _poles_figure(ctrl):
     import matplotlib.pyplot as plt
+    import numpy as np
 
     fig, ax = plt.subplots(figsize=(6.0, 4.5))
     ol = np.linalg.eigvals(ctrl.A)
@@ -314,7 +317,7 @@ def _poles_figure(ctrl):
     ax.set_xlabel("real part [1/s]")
     ax.set_ylabel("imaginary part [rad/s]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="center left")
     ax.set_title("poles of A and of A − Bw K", fontsize=10)
     fig.tight_layout()
     return fig
@@ -324,6 +327,8 @@ def _poles_figure(ctrl):
 def _checks(ctrl, cases: dict, speed: float) -> list:
     """The design recomputed by second methods: the assembled closed loop's poles against
     eig(A − Bw K); python-control's ``lqr`` on the same matrices (where installed)."""
+    import numpy as np
+
     import ridelab as rl
     from ridelab.studies.report import Check
 
@@ -356,6 +361,8 @@ def _checks(ctrl, cases: dict, speed: float) -> list:
 
 
 def _report(ctrl, opts, cases, random, sims, rows, notes, road_label):
+    import numpy as np
+
     from ridelab.studies.report import Report, Table
 
     title = f"{opts['model_name']}: LQR control at {opts['speed']:g} m/s, passive vs " \
@@ -405,6 +412,8 @@ def _report(ctrl, opts, cases, random, sims, rows, notes, road_label):
 # --- the workflow --------------------------------------------------------------------------
 def _settings(model, speed, weights, force_weights, **kw) -> dict:
     """Every setting with its default (see :func:`run_control`)."""
+    import numpy as np
+
     opts: dict[str, Any] = {
         "model_name": model.name, "speed": float(speed), "weights": dict(weights),
         "force_weights": force_weights, "across": list(kw.pop("across", None) or ["suspension"]),
@@ -503,6 +512,7 @@ def run_control(
 
 
 def _write_tables(out: Path, random: dict, sims: dict, save_csv) -> list[str]:
+    import numpy as np
     import pandas as pd
 
     from ridelab.io.export import ensemble_tables
@@ -628,6 +638,8 @@ def control_cmd(
     bump.csv, psd.png, bump.png, poles.png, summary.json and report.html: passive and active
     by PEM, the clipped-optimal semi-active car by Monte Carlo, the three over a bump.
     """
+    import numpy as np
+
     model = model_from_cli(preset, set_ or [])
     w = parse_weights(weights)
     _check_options(n=n, duration=duration, dt=dt, bump=bump, bump_duration=bump_duration,
