@@ -146,6 +146,37 @@ def _simulate(sc, model, speed, out: Path) -> dict:
     return result
 
 
+def _control(sc, model, speed, out: Path) -> dict:
+    """``[control]``: the run of ``ridelab control`` (:func:`ridelab.cli.control.run_control`)
+    in the task folder; the result keeps the design's scalars, the RMS and the files."""
+    from ridelab.cli.control import run_control
+
+    spec = sc.control
+    summary = run_control(model, out, speed=speed, weights=spec.weights,
+                          force_weights=spec.force_weight, road=sc.road.build(),
+                          **spec.settings())  # fmt: skip
+    design = summary["control"]
+    keep = (
+        "rms",
+        "units",
+        "rms_methods",
+        "semi_active",
+        "frequency_grid_hz",
+        "notes",
+        "files",
+        "checks_agree",
+    )
+    return {
+        "cost": design["cost"],
+        "K": design["K"],
+        "state_names": design["state_names"],
+        "input_names": design["input_names"],
+        "poles_real": design["poles_real"],
+        "poles_imag": design["poles_imag"],
+        **{k: summary[k] for k in keep if k in summary},
+    }
+
+
 #: the task of each analysis table, in :data:`ridelab.io.scenario.ANALYSES` order
 TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "modes": _modes,
@@ -153,6 +184,7 @@ TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "random": _random,
     "equivalent_linearization": _equivalent_linearization,
     "simulate": _simulate,
+    "control": _control,
 }
 
 
@@ -389,6 +421,12 @@ _METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "-"}
 
 def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
     """``(variable, value, unit)`` of the scalar results of one task."""
+    if name == "control":  # control.rms.<case>.<output>, cases passive/semi-active/active
+        units = result.get("units", {})
+        for case, values in result.get("rms", {}).items():
+            for out_name, value in values.items():
+                yield f"control.rms.{case}.{out_name}", value, units.get(out_name, "")
+        return
     if name in ("random", "equivalent_linearization"):
         block = result
     elif name == "simulate":
@@ -404,7 +442,9 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
 def results_to_xarray(sc: Scenario, items):
     """Scalar results of the random-response and Monte Carlo tasks as one
     ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter; variables
-    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m).
+    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m), and
+    ``control.rms.<case>.<output>`` for ``[control]`` (cases ``passive``, ``semi-active``,
+    ``active``).
 
     Parameters
     ----------
