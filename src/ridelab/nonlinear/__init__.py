@@ -6,6 +6,7 @@ Floquet stability and bifurcations."""
 from ridelab.nonlinear.basins import basins
 from ridelab.nonlinear.classify import classify
 from ridelab.nonlinear.continuation import continuation, switch_branch
+from ridelab.nonlinear.curves import BifurcationCurve, SpecialPoint, continue_bifurcation
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.harmonic_balance import harmonic_balance, harmonic_convergence
 from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepControl
@@ -33,4 +34,7 @@ __all__ = [
     "StepControl",
     "HBOptions",
     "ContinuationOptions",
+    "continue_bifurcation",
+    "BifurcationCurve",
+    "SpecialPoint",
 ]

@@ -1,0 +1,793 @@
+"""Bifurcation curves in two parameters: a fold of a harmonic-balance :class:`Branch`
+continued in a second parameter (:func:`continue_bifurcation`), with its cusps.
+
+The fold curve is a one-parameter continuation problem on the public engine
+(:class:`~ridelab.nonlinear.engine.Engine`): :class:`FoldCurveProblem` follows the solutions
+of the minimally extended system (Govaerts, *Numerical Methods for Bifurcations of Dynamical
+Equilibria*, SIAM 2000, §4.3; the fold system of MATCONT and BifurcationKit)::
+
+    R(u, p₁; p₂) = 0,      g(u, p₁; p₂) = 0,      [A  b] [v]   [0]
+                                                   [cᵀ 0] [g] = [1],   A = R_u·S / ν
+
+in the unknowns ``(u, p₁)`` (the HB coefficients of
+:class:`~ridelab.nonlinear.harmonic_balance.HBProblem` and the first parameter) over the
+second parameter ``p₂``. ``g`` vanishes exactly where ``R_u`` is singular (the fold), is a
+smooth scalar, and costs one bordered solve of the size of ``R_u`` — the ``n + 1`` equations
+in ``n + 2`` unknowns keep the engine's pseudo-arclength predictor, Keller's corrector and step
+control unchanged. The alternative extended system ``R = 0, R_u φ = 0, |φ| = 1`` doubles the
+unknowns and needs the second derivatives in ``2n`` directions; the bordered one needs only
+the directional derivative ``g_z = −wᵀ (∂R_u/∂z) S v / ν`` (one pair of Jacobians at
+``u ± h S v``, the symmetry of the second derivatives, and ``w`` from the transposed bordered
+system). ``S`` is the per-unknown scale (each state's oscillation at the start), ``ν`` the
+largest singular value of ``R_u·S`` there, so that ``|g|`` is the relative smallest singular
+value; the borders ``b, c`` are the singular vectors at the start, renewed to ``w, v`` at every
+accepted point (MATCONT's adaptation: the zero set of ``g`` does not depend on them).
+
+A cusp — where the two fold branches of a hysteresis loop meet and the loop is born — is an
+extremum of ``p₂`` along the curve: the parameter component of the engine's tangent changes
+sign there; it is located by regula falsi (Illinois) on that component along the chord between
+the two points, each trial point corrected onto the curve, to ``1e-12`` of the chord.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.linalg as sla
+
+from ridelab import validation as V
+from ridelab.errors import (
+    ConvergenceError,
+    ParameterError,
+    ParameterTypeError,
+    UnknownParameterError,
+)
+from ridelab.model.params import parameter_fields
+from ridelab.model.system import assemble
+from ridelab.nonlinear.aft import Forcing, fourier_basis
+from ridelab.nonlinear.continuation import PARAMETER_ALIASES
+from ridelab.nonlinear.engine import Engine
+from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
+from ridelab.nonlinear.harmonic_balance import HBProblem
+from ridelab.nonlinear.hb_options import StepControl
+from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
+from ridelab.options import options_of
+from ridelab.progress import Progress, reporter
+from ridelab.results.base import Result, frozen_array
+from ridelab.threads import with_one_blas_thread
+
+__all__ = ["continue_bifurcation", "BifurcationCurve", "SpecialPoint", "FoldCurveProblem",
+           "TwoParameterFamily"]  # fmt: skip
+
+#: relative step of the directional derivatives of the Jacobian and of g (scaled units): the
+#: Jacobian is itself a central difference (noise ~1e-9), so a smaller step amplifies noise
+_H_SECOND = 1e-4
+#: the kinds whose curves are not implemented yet
+_NOT_YET = ("period-doubling", "neimark-sacker", "branch-point")
+
+
+# --- the two-parameter family -----------------------------------------------------------------
+class TwoParameterFamily:
+    """The forced systems of a branch's context with two parameters set: ``at(p1, p2)``.
+
+    Parameters
+    ----------
+    family : ridelab.nonlinear.continuation.Family
+        The branch's one-parameter family (model, speed, excitation, frequency and the first
+        parameter).
+    parameter : str
+        The second parameter: ``"excitation.amplitude"`` (m or N), ``"excitation.frequency_hz"``
+        (Hz), ``"speed"`` (m/s) or a model path ``"element.parameter"`` (its unit).
+    """
+
+    def __init__(self, family, parameter) -> None:
+        self.first = family
+        if not isinstance(parameter, str):
+            raise ParameterTypeError(
+                f"parameter = {V.short(parameter)!r} ({type(parameter).__name__}): expected a "
+                "str such as 'excitation.amplitude' or 'suspension.k3'"
+            )
+        kind = PARAMETER_ALIASES.get(parameter)
+        if kind is None and parameter.startswith("excitation."):
+            raise UnknownParameterError(
+                f"parameter = {parameter!r}: the excitation has the parameters "
+                "'excitation.frequency_hz' (Hz) and 'excitation.amplitude' (m or N)"
+            )
+        if kind is None:
+            self.unit = _model_unit(family.model, parameter)
+            kind = "model"
+        same = (kind == family.kind and (kind != "model" or parameter == family.parameter))
+        if same:
+            raise ParameterError(
+                f"parameter = {parameter!r}: is the branch's own parameter "
+                f"{family.parameter!r}; a bifurcation curve needs a second, different one "
+                "(e.g. 'excitation.amplitude' for a frequency branch)"
+            )
+        if kind == "frequency":
+            self.unit = "Hz"
+        elif kind == "amplitude":
+            self.unit = "N" if isinstance(family.excitation, HarmonicForce) else "m"
+        elif kind == "speed":
+            self.unit = "m/s"
+        self.parameter, self.kind = parameter, kind
+        self._systems: dict[tuple, Any] = {}
+
+    def value_of_branch(self) -> float:
+        """The second parameter's value on the branch (its fixed value there)."""
+        fam = self.first
+        if self.kind == "frequency":
+            return float(fam.frequency_hz)
+        if self.kind == "speed":
+            return float(fam.speed)
+        if self.kind == "amplitude":
+            exc = fam.excitation
+            if isinstance(exc, HarmonicForce):
+                return float(exc.amplitude_n)
+            return float(exc.amplitude)
+        return float(fam.model.get(self.parameter))
+
+    def at(self, p1: float, p2: float) -> Forcing:
+        """The forced system with the first parameter at ``p1`` and the second at ``p2``."""
+        fam = self.first
+        model, speed, exc, freq = fam.model, fam.speed, fam.excitation, fam.frequency_hz
+        changes: dict[str, float] = {}
+        for kind, path, p in ((fam.kind, fam.parameter, float(p1)),
+                              (self.kind, self.parameter, float(p2))):  # fmt: skip
+            if kind == "frequency":
+                freq = p
+            elif kind == "amplitude":
+                exc = _excitation_at(exc, p)
+            elif kind == "speed":
+                speed = max(p, 0.0)
+            else:
+                changes[path] = p
+        key = (tuple(sorted(changes.items())), speed)
+        system = self._systems.get(key)
+        if system is None:
+            if len(self._systems) > 16:
+                self._systems.clear()
+            m = model.replace(changes) if changes else model
+            system = assemble(m, speed=speed, require_stable=False)
+            self._systems[key] = system
+        return Forcing(system, exc, freq)
+
+
+def _model_unit(model, parameter: str) -> str:
+    model.get(parameter)  # UnknownParameterError naming the path and the known ones
+    owner, pname = parameter.split(".", 1)
+    part = {p.name: p for p in (*model.bodies, *model.elements)}[owner]
+    meta = parameter_fields(part).get(pname)
+    if meta is None:
+        raise UnknownParameterError(
+            f"parameter = {parameter!r}: {pname!r} of {owner!r} is a switch, not a real "
+            "parameter: a bifurcation curve needs a real one"
+        )
+    return str(meta.metadata["unit"])
+
+
+def _excitation_at(exc, p: float):
+    """The excitation with amplitude ``p`` (a negative one as a phase shift of π, as
+    :meth:`ridelab.nonlinear.continuation.Family.at`)."""
+    shift = np.pi if p < 0 else 0.0
+    if isinstance(exc, HarmonicForce):
+        return HarmonicForce(exc.port, abs(p), exc.phase + shift)
+    return HarmonicRoad(abs(p), (exc.phase if exc is not None else 0.0) + shift)
+
+
+# --- the minimally extended fold system -------------------------------------------------------
+class FoldCurveProblem(ContinuationProblem):
+    """The fold of harmonic balance in two parameters as a continuation problem: unknowns
+    ``U = [u, p₁]`` (``u`` the HB coefficients ravelled), parameter ``p₂``, equations
+    ``[R(u, p₁; p₂), g(u, p₁; p₂)]`` (module docstring).
+
+    Parameters
+    ----------
+    family : TwoParameterFamily
+        The forced systems ``at(p1, p2)``.
+    harmonics, n_time, subharmonic : int
+        H, the AFT samples N and the orbit period in forcing periods (the branch's).
+    outputs : tuple of str
+        Outputs recorded at every point.
+    u0 : ndarray
+        HB coefficients of the fold (ravelled) at ``p1_0, p2_0``.
+    p1_0, p2_0 : float
+        The fold's first parameter and the second parameter's value.
+    p1_scale : float
+        Scale of the first parameter in the engine's scaled variables (its unit).
+    """
+
+    def __init__(self, family: TwoParameterFamily, harmonics: int, n_time: int,
+                 subharmonic: int, outputs, u0, p1_0: float, p2_0: float,
+                 p1_scale: float) -> None:  # fmt: skip
+        self.family, self.basis, self.k = family, fourier_basis(harmonics, n_time), subharmonic
+        self.outputs = outputs
+        self._hbs: dict[float, HBProblem] = {}
+        hb = self.hb(p2_0, p1_0)
+        self.n_hb = hb.n
+        self.n = hb.n + 1
+        self.p1_scale = float(p1_scale)
+        amp = hb.state_of(u0)
+        amp = np.maximum(amp, max(1e-3 * float(amp.max(initial=0.0)), 1e-12))
+        self.S = hb.expand(amp)
+        _, Ru, _ = hb.linearize(u0, p1_0)
+        U_, sv, Vt = np.linalg.svd(Ru * self.S)
+        self.nu = float(sv[0]) if sv[0] > 0 else 1.0
+        self.b, self.c = U_[:, -1].copy(), Vt[-1].copy()
+
+    def hb(self, p2: float, p1: float) -> HBProblem:
+        """The harmonic-balance problem in ``p₁`` at ``p₂`` (the last few cached; ``p1`` is
+        where a new one is first built)."""
+        key = float(p2)
+        pb = self._hbs.get(key)
+        if pb is None:
+            if len(self._hbs) > 12:
+                self._hbs.clear()
+            pb = HBProblem(lambda q: self.family.at(q, key), self.basis, p1, self.k,
+                           self.outputs, None, hill=False, floquet=False)  # fmt: skip
+            self._hbs[key] = pb
+        return pb
+
+    def __getstate__(self):  # pragma: no cover - the lambdas of the cache do not pickle
+        return {**self.__dict__, "_hbs": {}}
+
+    def split(self, U):
+        """``(u, p₁)`` of the unknowns."""
+        U = np.asarray(U, float)
+        return U[:-1], float(U[-1])
+
+    def bordered(self, Ru):
+        """``(v, w, g)`` of the bordered system at the Jacobian ``R_u`` (``v`` and ``w`` in the
+        scaled unknowns, ``g`` dimensionless; ``g = nan`` when the bordered matrix is
+        singular)."""
+        n = self.n_hb
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n] = Ru * (self.S / self.nu)
+        M[:n, n], M[n, :n] = self.b, self.c
+        e = np.zeros(n + 1)
+        e[-1] = 1.0
+        try:
+            lu = sla.lu_factor(M, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return np.zeros(n), np.zeros(n), np.nan
+        vg = sla.lu_solve(lu, e, check_finite=False)
+        wh = sla.lu_solve(lu, e, trans=1, check_finite=False)
+        if not np.all(np.isfinite(vg)) or not np.all(np.isfinite(wh)):
+            return np.zeros(n), np.zeros(n), np.nan
+        return vg[:n], wh[:n], float(vg[n])
+
+    def _g(self, u, p1, p2) -> float:
+        _, Ru, ok = self.hb(p2, p1).linearize(u, p1)
+        return self.bordered(Ru)[2] if ok else np.nan
+
+    def residual(self, U, p):
+        u, p1 = self.split(U)
+        hb = self.hb(p, p1)
+        R, Ru, ok = hb.linearize(u, p1)
+        g = self.bordered(Ru)[2] if ok else np.nan
+        return np.concatenate([R, [g]]), bool(ok and np.isfinite(g))
+
+    def linearize(self, U, p):
+        u, p1 = self.split(U)
+        hb = self.hb(p, p1)
+        R, Ru, ok = hb.linearize(u, p1)
+        n = self.n_hb
+        J = np.zeros((n + 1, n + 1))
+        v, w, g = self.bordered(Ru) if ok else (None, None, np.nan)
+        if not ok or not np.isfinite(g):
+            return np.concatenate([R, [np.nan]]), J, False
+        J[:n, :n] = Ru
+        J[:n, n] = hb.parameter_derivative(u, p1)
+        # g_u = −wᵀ (∂R_u/∂u) S v / ν: the directional derivative of the Jacobian along S v
+        h = _H_SECOND
+        dv = self.S * v
+        _, Jp, okp = hb.linearize(u + h * dv, p1)
+        _, Jm, okm = hb.linearize(u - h * dv, p1)
+        if not (okp and okm):
+            return np.concatenate([R, [g]]), J, False
+        J[n, :n] = -(w @ (Jp - Jm)) / (2 * h * self.nu)
+        k = h * self.p1_scale
+        J[n, n] = (self._g(u, p1 + k, p) - self._g(u, p1 - k, p)) / (2 * k)
+        return np.concatenate([R, [g]]), J, bool(np.all(np.isfinite(J)))
+
+    def parameter_derivative(self, U, p, R0=None):
+        """``[R_{p₂}, g_{p₂}]``: central differences, ``1e-6·max(|p₂|, 1e-3)`` for ``R`` and
+        ``1e-4`` of that scale for ``g`` (the Jacobian's noise)."""
+        u, p1 = self.split(U)
+        h = 1e-6 * max(abs(p), 1e-3)
+        rp, _ = self.hb(p + h, p1).residual(u, p1)
+        rm, _ = self.hb(p - h, p1).residual(u, p1)
+        k = 100 * h
+        gp, gm = self._g(u, p1, p + k), self._g(u, p1, p - k)
+        return np.concatenate([(rp - rm) / (2 * h), [(gp - gm) / (2 * k)]])
+
+    def relative(self, R, U, p):
+        u, p1 = self.split(U)
+        g = abs(float(R[-1]))
+        return max(self.hb(p, p1).relative(R[:-1], u, p1), g * G_WEIGHT)
+
+    def state_of(self, U, p=None):
+        u, _ = self.split(U)
+        return np.concatenate([self.hb_any.state_of(u), [self.p1_scale]])
+
+    def direction_scale(self, du):
+        du = np.asarray(du, float)
+        return np.concatenate([self.hb_any.state_of(du[:-1]), [abs(float(du[-1]))]])
+
+    def expand(self, s):
+        s = np.asarray(s, float)
+        return np.concatenate([self.hb_any.expand(s[:-1]), [s[-1]]])
+
+    @property
+    def hb_any(self) -> HBProblem:
+        """Any cached HB problem (the scaling helpers do not depend on the parameters)."""
+        return next(iter(self._hbs.values()))
+
+    def point(self, u, p, iterations, converged, R_u=None, *, hill=True,
+              stability=True) -> PointData:  # fmt: skip
+        uh, p1 = self.split(u)
+        hb = self.hb(p, p1)
+        d = hb.point(uh, p1, iterations, converged, None, hill=False, stability=False)
+        R, Ru, ok = hb.linearize(uh, p1)
+        v, w, g = self.bordered(Ru)
+        if converged and np.isfinite(g):
+            # renew the borders with the null vectors here (the zero set of g is unchanged)
+            self.b, self.c = w / np.linalg.norm(w), v / np.linalg.norm(v)
+        res = max(d.residual, abs(g) * G_WEIGHT) if np.isfinite(g) else np.inf
+        return dataclasses.replace(d, u=np.array(u, float), p=float(p), residual=res)
+
+
+#: weight of |g| (the relative smallest singular value, computed from a central-difference
+#: Jacobian) in the convergence measure: the Jacobian's rounding noise (~1e-9 relative) is
+#: a floor of |g| that the HB tolerance (1e-10) would not let Newton pass
+G_WEIGHT = 1e-2
+
+
+# --- the result ---------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A codimension-2 point on a bifurcation curve.
+
+    Attributes
+    ----------
+    kind : str
+        ``"cusp"`` (two folds meet: the extremum of the second parameter along a fold curve).
+    values : mapping of str to float
+        Both parameters there, each in its unit.
+    index : int
+        The curve point after which it lies (between ``index`` and ``index + 1``).
+    coefficients : ndarray, shape (2H+1, n_x)
+        The orbit's state Fourier coefficients.
+    state : ndarray, shape (n_x,)
+        The orbit's state at t = 0.
+    located_by : str
+        ``"regula-falsi"`` (Illinois, on the tangent's second-parameter component).
+    converged : bool
+        Whether the location reached its tolerance.
+    residual : float
+        Relative residual of the extended system there, -.
+    """
+
+    kind: str
+    values: dict
+    index: int
+    coefficients: np.ndarray
+    state: np.ndarray
+    located_by: str
+    converged: bool
+    residual: float
+
+    def __iter__(self):
+        return iter((self.kind, self.values))
+
+
+@dataclass(frozen=True, eq=False)
+class BifurcationCurve(Result):
+    """A curve of bifurcations (folds) of periodic orbits in two parameters, ordered by the
+    arclength of the continuation (:func:`continue_bifurcation`).
+
+    Attributes
+    ----------
+    kind : str
+        The bifurcation continued (``"fold"``).
+    parameters : tuple of str
+        ``(first, second)``: the branch's parameter and the one the curve was continued in.
+    parameter_units : mapping of str to str
+        Unit of each.
+    values : mapping of str to ndarray, shape (n_points,)
+        Each parameter along the curve, in its unit.
+    coefficients : ndarray, shape (n_points, 2H+1, n_x)
+        The orbit's state Fourier coefficients at every point (``c₀, a₁, b₁, …``).
+    x0 : ndarray, shape (n_points, n_x)
+        The orbit's state at t = 0.
+    state_names, state_units : tuple of str
+    harmonics : int
+        H.
+    subharmonic : int
+        Orbit period in forcing periods.
+    residual : ndarray, shape (n_points,)
+        Relative residual of the extended system at every point, -.
+    iterations : ndarray of int
+        Newton iterations per point.
+    status : tuple of str
+        ``"converged"`` or ``"not-converged"`` per point (only the last can be the latter).
+    special_points : tuple of SpecialPoint
+        Codimension-2 points (``kind`` ``"cusp"``), with both parameter values.
+    termination : str
+        Why the continuation stopped: ``"reached stop"``, ``"left the range"``, ``"closed
+        loop"``, ``"step size underflow"`` or ``"max points"``.
+    message : str
+        Where and why it stopped, in words.
+    model_name : str
+    speed : float
+        Vehicle speed, m/s.
+    stats : mapping
+        Work counters (points, Newton steps, rejected steps, times in s).
+    """
+
+    analysis = "bifurcation-curve"
+
+    kind: str
+    parameters: tuple[str, str]
+    parameter_units: dict
+    values: dict
+    coefficients: np.ndarray
+    x0: np.ndarray
+    state_names: tuple[str, ...]
+    state_units: tuple[str, ...]
+    harmonics: int
+    subharmonic: int
+    residual: np.ndarray
+    iterations: np.ndarray
+    status: tuple[str, ...]
+    special_points: tuple
+    termination: str
+    message: str
+    model_name: str
+    speed: float
+    stats: dict = field(default_factory=dict)
+    outputs: tuple[str, ...] = ()
+    units: dict = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return int(self.residual.size)
+
+    @property
+    def amplitudes(self) -> dict:
+        """Per state, the harmonic amplitudes along the curve (index 0 the mean, then
+        ``sqrt(a_h² + b_h²)``), shape (n_points, H + 1), the state's unit."""
+        C = np.asarray(self.coefficients)
+        A = np.concatenate([C[:, :1], np.hypot(C[:, 1::2], C[:, 2::2])], axis=1)
+        return {n: A[:, :, j] for j, n in enumerate(self.state_names)}
+
+    def to_xarray(self):
+        """The curve as an :class:`xarray.Dataset`: dimension ``point``; both parameters and
+        the state coefficients, residual and status as variables, units in ``attrs``."""
+        import xarray as xr
+
+        p1, p2 = self.parameters
+        C = np.asarray(self.coefficients)
+        H = self.harmonics
+        labels = ["c0"] + [f"{ab}{h}" for h in range(1, H + 1) for ab in ("a", "b")]
+        ds = xr.Dataset(
+            {
+                p1: ("point", np.asarray(self.values[p1]), {"units": self.parameter_units[p1]}),
+                p2: ("point", np.asarray(self.values[p2]), {"units": self.parameter_units[p2]}),
+                "coefficients": (("point", "coefficient", "state"), C),
+                "residual": ("point", np.asarray(self.residual), {"units": "-"}),
+                "status": ("point", np.array(self.status, dtype=str)),
+            },
+            coords={"point": np.arange(len(self)), "coefficient": labels,
+                    "state": list(self.state_names)},  # fmt: skip
+            attrs={"analysis": self.analysis, "kind": self.kind, "model": self.model_name,
+                   "termination": self.termination, "message": self.message,
+                   "harmonics": H},  # fmt: skip
+        )
+        ds["coefficients"].attrs["units"] = ", ".join(
+            f"{n}: {u}" for n, u in zip(self.state_names, self.state_units, strict=True))
+        return ds
+
+    def summary(self) -> dict[str, Any]:
+        """The scalar results: parameters, end, cusps (each with both parameter values)."""
+        return {
+            "analysis": self.analysis,
+            "model": self.model_name,
+            "speed_m_s": float(self.speed),
+            "outputs": list(self.outputs),
+            "units": dict(self.units),
+            "method": "harmonic-balance",
+            "kind": self.kind,
+            "parameters": list(self.parameters),
+            "points": len(self),
+            "termination": self.termination,
+            "message": self.message,
+            "special_points": [{"kind": s.kind, **{k: float(v) for k, v in s.values.items()}}
+                               for s in self.special_points],  # fmt: skip
+        }
+
+    def plot(self, outputs=None, ax=None):
+        """The curve in the plane of the two parameters (first on x, second on y, each
+        labelled with its unit), cusps marked; returns the Figure. ``outputs`` is not used
+        (the curve has none)."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            fig, ax = plt.subplots(figsize=(6.5, 4))
+        else:
+            fig = ax.figure
+        p1, p2 = self.parameters
+        ax.plot(self.values[p1], self.values[p2], "-", lw=1.5, label=f"{self.kind} curve")
+        for s in self.special_points:
+            ax.plot(s.values[p1], s.values[p2], "k^", ms=7, label=s.kind)
+        ax.set_xlabel(f"{p1} [{self.parameter_units[p1]}]")
+        ax.set_ylabel(f"{p2} [{self.parameter_units[p2]}]")
+        ax.set_title(f"{self.model_name}: {self.kind} curve (H = {self.harmonics})",
+                     fontsize=10)  # fmt: skip
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        return fig
+
+
+# --- cusps --------------------------------------------------------------------------------------
+def _locate_cusp(eng: Engine, a, b, max_iter: int = 60):
+    """The extremum of the second parameter between curve points ``a`` and ``b``: Illinois
+    regula falsi on the tangent's parameter component along the chord, every trial point
+    corrected onto the curve in the hyperplane normal to the chord. ``(z, converged,
+    residual)`` in the engine's scaled variables (None when a correction fails)."""
+    za, zb = eng.scale(a.data.u, a.data.p), eng.scale(b.data.u, b.data.p)
+    L = float(np.linalg.norm(zb - za))
+    e = (zb - za) / L
+
+    def trial(sig):
+        z, it, ok, Ru, Rp, r = eng.correct(za + sig * e, e)
+        if not ok:
+            return None
+        t, _, _ = eng.tangent(Ru, Rp, e)
+        return z, float(t[-1]), r
+
+    lo_, hi_ = trial(0.0), trial(L)
+    if lo_ is None or hi_ is None:
+        return None
+    lo, hi, glo, ghi = 0.0, L, lo_[1], hi_[1]
+    best, side, conv, prev = (lo_ if abs(glo) < abs(ghi) else hi_), 0, False, None
+    for _ in range(max_iter):
+        if np.sign(glo) == np.sign(ghi):
+            break
+        sig = (lo * ghi - hi * glo) / (ghi - glo)
+        res = trial(sig)
+        if res is None:
+            break
+        best = res
+        gs = res[1]
+        if gs == 0.0 or (prev is not None and abs(sig - prev) <= 1e-12 * L):
+            conv = True
+            break
+        prev = sig
+        if np.sign(gs) == np.sign(ghi):
+            hi, ghi = sig, gs
+            if side == 1:
+                glo *= 0.5
+            side = 1
+        else:
+            lo, glo = sig, gs
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        if hi - lo <= 1e-12 * L:
+            conv = True
+            break
+    return best[0], conv, best[2]
+
+
+# --- the entry point ----------------------------------------------------------------------------
+def _check_start(point, branch):
+    """The branch's context after checking ``point`` is a fold of a harmonic-balance
+    ``branch``."""
+    from ridelab.results.orbit import Bifurcation, Branch
+
+    if not isinstance(branch, Branch) or branch.context is None:
+        raise ParameterTypeError(
+            f"branch = {V.short(branch)!r} ({type(branch).__name__}): expected the Branch from "
+            "rl.continuation that holds the point"
+        )
+    if not isinstance(point, Bifurcation):
+        raise ParameterTypeError(
+            f"point = {V.short(point)!r} ({type(point).__name__}): expected a Bifurcation of "
+            "branch.bifurcations"
+        )
+    if point.kind in _NOT_YET:
+        raise ParameterError(
+            f"point.kind = {point.kind!r}: continuing a {point.kind} point in a second "
+            "parameter is not supported yet (only folds: kind 'fold')"
+        )
+    if point.kind != "fold":
+        raise ParameterError(f"point.kind = {point.kind!r}: expected a 'fold' point")
+    if not any(b is point for b in branch.bifurcations):
+        raise ParameterError(
+            f"point = {point!r}: not one of branch.bifurcations (pass the branch it was "
+            "located on)"
+        )
+    ctx = branch.context
+    if ctx.method != "harmonic-balance":
+        raise ParameterError(
+            f"branch.method = {ctx.method!r}: fold curves of {ctx.method} branches are not "
+            "supported yet (continue the branch with method='harmonic-balance')"
+        )
+    return ctx
+
+
+def _range(fam2: TwoParameterFamily, start, stop) -> tuple[float, float]:
+    start = V.real("start", start, fam2.unit)
+    stop = V.real("stop", stop, fam2.unit)
+    if start == stop:
+        raise ParameterError(
+            f"stop = {stop!r}: must differ from start = {start!r} (the range of "
+            f"{fam2.parameter!r} is empty)"
+        )
+    rule = {"frequency": ("positive", "> 0 Hz"), "speed": ("nonnegative", ">= 0 m/s")}
+    if fam2.kind in rule:
+        for name, v in (("start", start), ("stop", stop)):
+            if (v <= 0) if fam2.kind == "frequency" else (v < 0):
+                raise ParameterError(f"{name} = {v!r}: {fam2.parameter} must be "
+                                     f"{rule[fam2.kind][1]}")  # fmt: skip
+    return start, stop
+
+
+def _message(fam2: TwoParameterFamily, pts, term, lo, hi, stop) -> str:
+    """Where (both parameters at the last point) and why the curve stopped."""
+    d, fam1 = pts[-1].data, fam2.first
+    where = (f"{fam1.parameter} = {d.u[-1]:.10g} {fam1.unit}, "
+             f"{fam2.parameter} = {d.p:.10g} {fam2.unit}")  # fmt: skip
+    why = {
+        "reached stop": f"reached stop = {stop:.10g} {fam2.unit}",
+        "left the range": f"left the range [{lo:.6g}, {hi:.6g}] {fam2.unit} of "
+                          f"{fam2.parameter} (beyond a 5 % margin)",
+        "closed loop": "came back onto an earlier point going the same way (a closed curve)",
+        "step size underflow": "the corrector failed with the smallest step (the last point "
+                               "is not converged: a kink of the law, or the curve ends)",
+        "max points": "the most points allowed (StepControl.max_points) were computed",
+    }[term]
+    return f"stopped at {where}: {why}"
+
+
+@with_one_blas_thread
+def continue_bifurcation(point, parameter: str, start: float, stop: float, *, branch,
+                         step: StepControl | dict | None = None,
+                         progress: Progress = None) -> BifurcationCurve:  # fmt: skip
+    """Continue a fold of a harmonic-balance branch in a second parameter: the fold curve in
+    the plane of the two parameters, with its cusps (module docstring).
+
+    Parameters
+    ----------
+    point : Bifurcation
+        A fold of ``branch`` (``kind == "fold"``, one of ``branch.bifurcations``).
+    parameter : str
+        The second parameter: ``"excitation.amplitude"`` (road m, or force N),
+        ``"excitation.frequency_hz"`` (Hz), ``"speed"`` (m/s) or a model path
+        ``"element.parameter"`` (its unit); not the branch's own parameter.
+    start, stop : float
+        The range of the second parameter, in its unit. The curve starts at ``start`` (when
+        it differs from the value on the branch, the fold is first carried there) and goes
+        towards ``stop``; past a cusp it turns back and ends where it leaves the range.
+    branch : Branch
+        The branch from :func:`ridelab.continuation` (``method="harmonic-balance"``) that
+        holds ``point``: its model, excitation, harmonics and samples are the curve's.
+    step : StepControl or dict, optional
+        Step control of the curve (default the branch's); its ``tol`` bounds the HB residual
+        and ``1e-3·|g|`` (``g`` the relative smallest singular value of the HB Jacobian).
+    progress : None, bool or callable
+        :mod:`ridelab.progress` (``done``: the distance of the second parameter from
+        ``start``, in its unit).
+
+    Returns
+    -------
+    BifurcationCurve
+        ``values[first]`` and ``values[second]`` along the curve, the orbits, cusps in
+        ``special_points``, ``termination`` and ``message`` (where and why it stopped).
+
+    Raises
+    ------
+    ParameterTypeError
+        ``point`` not a Bifurcation, ``branch`` not a Branch, ``parameter`` not a str.
+    ParameterError
+        A point of another kind (period doubling, Neimark–Sacker and branch points are not
+        supported yet), a point of another branch, a shooting branch, the branch's own
+        parameter, ``start == stop``, a non-positive frequency or a negative speed.
+    UnknownParameterError
+        An unknown parameter path.
+    ConvergenceError
+        The extended system cannot be solved at the fold, or the fold cannot be carried to
+        ``start``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ridelab as rl
+    >>> from ridelab.model import at
+    >>> from ridelab.model.builders import forced_oscillator
+    >>> duff = forced_oscillator(k1=1.0, k3=0.1, c=0.05)
+    >>> force = rl.HarmonicForce(at("mass"), 0.18, np.pi / 2)
+    >>> br = rl.continuation(duff, "excitation.frequency_hz", 0.8 / (2 * np.pi),
+    ...                      1.6 / (2 * np.pi), excitation=force, harmonics=1)
+    >>> curve = rl.nonlinear.continue_bifurcation(br.bifurcations[0], "excitation.amplitude",
+    ...                                           0.18, 0.01, branch=br)
+    >>> [(s.kind, round(s.values["excitation.amplitude"], 6)) for s in curve.special_points]
+    [('cusp', 0.054054)]
+    """
+    ctx = _check_start(point, branch)
+    fam2 = TwoParameterFamily(ctx.family, parameter)
+    start, stop = _range(fam2, start, stop)
+    step = ctx.step if step is None else options_of(StepControl, step, name="step")
+    p2b = fam2.value_of_branch()
+    pb = FoldCurveProblem(fam2, ctx.harmonics, ctx.n_time, ctx.subharmonic, ctx.outputs,
+                          np.asarray(point.coefficients, float).ravel(), point.value, p2b,
+                          abs(ctx.stop - ctx.start))  # fmt: skip
+    U0 = np.concatenate([np.asarray(point.coefficients, float).ravel(), [point.value]])
+    U, r, it, ok, _ = newton(pb, U0, p2b, tol=step.tol, max_iter=30)
+    if not ok:
+        raise ConvergenceError(
+            f"continue_bifurcation: the fold at {ctx.family.parameter} = {point.value!r} did "
+            f"not solve the extended system (relative residual {r:.3g} after {it} Newton "
+            "iterations); locate it again with rl.continuation and a smaller step"
+        )
+    if p2b != start:
+        lead_step = step.model_copy(update={"max_points": StepControl().max_points})
+        lead = Engine(pb, abs(start - p2b), lead_step, "bisection")
+        pts, _, term = lead.run(U, p2b, start, first_iterations=it)
+        if term != "reached stop":
+            raise ConvergenceError(
+                f"continue_bifurcation: the fold could not be carried from {parameter} = "
+                f"{p2b!r} (the branch's) to start = {start!r}: "
+                f"{_message(fam2, pts, term, min(p2b, start), max(p2b, start), start)}"
+            )
+        U, it = pts[-1].data.u, pts[-1].data.iterations
+    eng = Engine(pb, abs(stop - start), step, "bisection")
+    lo, hi = min(start, stop), max(start, stop)
+    with reporter(progress, "continue_bifurcation", total=hi - lo, unit=fam2.unit) as report:
+        pts, _, term = eng.run(U, start, stop, first_iterations=it, lo=lo, hi=hi,
+                               positive=fam2.kind == "frequency", report=report,
+                               label=parameter)  # fmt: skip
+    return _curve(pb, eng, pts, term, _message(fam2, pts, term, lo, hi, stop))
+
+
+def _curve(pb: FoldCurveProblem, eng: Engine, pts, term, message) -> BifurcationCurve:
+    """The result of the engine's points, cusps located between them."""
+    fam2 = pb.family
+    fam1 = fam2.first
+    p1n, p2n = fam1.parameter, fam2.parameter
+    D = [p.data for p in pts]
+    special = []
+    for i in range(len(pts) - 1):
+        a, b = pts[i], pts[i + 1]
+        if "not-converged" in (a.status, b.status) or np.sign(a.t[-1]) == np.sign(b.t[-1]):
+            continue
+        found = _locate_cusp(eng, a, b)
+        if found is None:
+            continue
+        z, conv, res = found
+        U, p2 = eng.unscale(z)
+        uh, p1 = pb.split(U)
+        C = uh.reshape(pb.basis.m, -1)
+        special.append(SpecialPoint(
+            kind="cusp", values={p1n: float(p1), p2n: float(p2)}, index=i,
+            coefficients=frozen_array(C), state=frozen_array(C[0] + C[1::2].sum(axis=0)),
+            located_by="regula-falsi", converged=bool(conv), residual=float(res)))  # fmt: skip
+    system = fam2.at(D[0].u[-1], D[0].p).system
+    st = eng.st
+    stats = {"points": len(pts), "rejected_steps": st.rejected, "newton_steps": st.newton,
+             "time_total_s": st.t_total}  # fmt: skip
+    units = {p1n: fam1.unit, p2n: fam2.unit}
+    return BifurcationCurve(
+        kind="fold", parameters=(p1n, p2n), parameter_units=units,
+        values={p1n: frozen_array([d.u[-1] for d in D]), p2n: frozen_array([d.p for d in D])},
+        coefficients=frozen_array(np.stack([d.coefficients for d in D])),
+        x0=frozen_array(np.stack([d.x0 for d in D])), state_names=system.state_names,
+        state_units=system.state_units, harmonics=pb.basis.H, subharmonic=pb.k,
+        residual=frozen_array([d.residual for d in D]),
+        iterations=frozen_array([d.iterations for d in D], int),
+        status=tuple(p.status for p in pts), special_points=tuple(special), termination=term,
+        message=message, model_name=fam1.model.name, speed=float(system.speed), stats=stats,
+        units=units,
+    )  # fmt: skip
