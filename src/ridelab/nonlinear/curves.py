@@ -32,7 +32,6 @@ the two points, each trial point corrected onto the curve, to ``1e-12`` of the c
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -49,6 +48,7 @@ from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble
 from ridelab.nonlinear.aft import Forcing, fourier_basis
 from ridelab.nonlinear.continuation import PARAMETER_ALIASES
+from ridelab.nonlinear.curve_results import BifurcationCurve, SpecialPoint
 from ridelab.nonlinear.engine import Engine
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.harmonic_balance import HBProblem
@@ -56,7 +56,7 @@ from ridelab.nonlinear.hb_options import StepControl
 from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
 from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
-from ridelab.results.base import Result, frozen_array
+from ridelab.results.base import frozen_array
 from ridelab.threads import with_one_blas_thread
 
 __all__ = ["continue_bifurcation", "BifurcationCurve", "SpecialPoint", "FoldCurveProblem",
@@ -65,6 +65,10 @@ __all__ = ["continue_bifurcation", "BifurcationCurve", "SpecialPoint", "FoldCurv
 #: relative step of the directional derivatives of the Jacobian and of g (scaled units): the
 #: Jacobian is itself a central difference (noise ~1e-9), so a smaller step amplifies noise
 _H_SECOND = 1e-4
+#: weight of |g| (the relative smallest singular value, computed from a central-difference
+#: Jacobian) in the convergence measure: the Jacobian's rounding noise (~1e-9 relative) is
+#: a floor of |g| that the HB tolerance (1e-10) must not be asked to pass
+G_WEIGHT = 1e-2
 #: the kinds whose curves are not implemented yet
 _NOT_YET = ("period-doubling", "neimark-sacker", "branch-point")
 
@@ -339,196 +343,6 @@ class FoldCurveProblem(ContinuationProblem):
         return dataclasses.replace(d, u=np.array(u, float), p=float(p), residual=res)
 
 
-#: weight of |g| (the relative smallest singular value, computed from a central-difference
-#: Jacobian) in the convergence measure: the Jacobian's rounding noise (~1e-9 relative) is
-#: a floor of |g| that the HB tolerance (1e-10) would not let Newton pass
-G_WEIGHT = 1e-2
-
-
-# --- the result ---------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class SpecialPoint:
-    """A codimension-2 point on a bifurcation curve.
-
-    Attributes
-    ----------
-    kind : str
-        ``"cusp"`` (two folds meet: the extremum of the second parameter along a fold curve).
-    values : mapping of str to float
-        Both parameters there, each in its unit.
-    index : int
-        The curve point after which it lies (between ``index`` and ``index + 1``).
-    coefficients : ndarray, shape (2H+1, n_x)
-        The orbit's state Fourier coefficients.
-    state : ndarray, shape (n_x,)
-        The orbit's state at t = 0.
-    located_by : str
-        ``"regula-falsi"`` (Illinois, on the tangent's second-parameter component).
-    converged : bool
-        Whether the location reached its tolerance.
-    residual : float
-        Relative residual of the extended system there, -.
-    """
-
-    kind: str
-    values: dict
-    index: int
-    coefficients: np.ndarray
-    state: np.ndarray
-    located_by: str
-    converged: bool
-    residual: float
-
-    def __iter__(self):
-        return iter((self.kind, self.values))
-
-
-@dataclass(frozen=True, eq=False)
-class BifurcationCurve(Result):
-    """A curve of bifurcations (folds) of periodic orbits in two parameters, ordered by the
-    arclength of the continuation (:func:`continue_bifurcation`).
-
-    Attributes
-    ----------
-    kind : str
-        The bifurcation continued (``"fold"``).
-    parameters : tuple of str
-        ``(first, second)``: the branch's parameter and the one the curve was continued in.
-    parameter_units : mapping of str to str
-        Unit of each.
-    values : mapping of str to ndarray, shape (n_points,)
-        Each parameter along the curve, in its unit.
-    coefficients : ndarray, shape (n_points, 2H+1, n_x)
-        The orbit's state Fourier coefficients at every point (``c₀, a₁, b₁, …``).
-    x0 : ndarray, shape (n_points, n_x)
-        The orbit's state at t = 0.
-    state_names, state_units : tuple of str
-    harmonics : int
-        H.
-    subharmonic : int
-        Orbit period in forcing periods.
-    residual : ndarray, shape (n_points,)
-        Relative residual of the extended system at every point, -.
-    iterations : ndarray of int
-        Newton iterations per point.
-    status : tuple of str
-        ``"converged"`` or ``"not-converged"`` per point (only the last can be the latter).
-    special_points : tuple of SpecialPoint
-        Codimension-2 points (``kind`` ``"cusp"``), with both parameter values.
-    termination : str
-        Why the continuation stopped: ``"reached stop"``, ``"left the range"``, ``"closed
-        loop"``, ``"step size underflow"`` or ``"max points"``.
-    message : str
-        Where and why it stopped, in words.
-    model_name : str
-    speed : float
-        Vehicle speed, m/s.
-    stats : mapping
-        Work counters (points, Newton steps, rejected steps, times in s).
-    """
-
-    analysis = "bifurcation-curve"
-
-    kind: str
-    parameters: tuple[str, str]
-    parameter_units: dict
-    values: dict
-    coefficients: np.ndarray
-    x0: np.ndarray
-    state_names: tuple[str, ...]
-    state_units: tuple[str, ...]
-    harmonics: int
-    subharmonic: int
-    residual: np.ndarray
-    iterations: np.ndarray
-    status: tuple[str, ...]
-    special_points: tuple
-    termination: str
-    message: str
-    model_name: str
-    speed: float
-    stats: dict = field(default_factory=dict)
-    outputs: tuple[str, ...] = ()
-    units: dict = field(default_factory=dict)
-
-    def __len__(self) -> int:
-        return int(self.residual.size)
-
-    @property
-    def amplitudes(self) -> dict:
-        """Per state, the harmonic amplitudes along the curve (index 0 the mean, then
-        ``sqrt(a_h² + b_h²)``), shape (n_points, H + 1), the state's unit."""
-        C = np.asarray(self.coefficients)
-        A = np.concatenate([C[:, :1], np.hypot(C[:, 1::2], C[:, 2::2])], axis=1)
-        return {n: A[:, :, j] for j, n in enumerate(self.state_names)}
-
-    def to_xarray(self):
-        """The curve as an :class:`xarray.Dataset`: dimension ``point``; both parameters and
-        the state coefficients, residual and status as variables, units in ``attrs``."""
-        import xarray as xr
-
-        p1, p2 = self.parameters
-        C = np.asarray(self.coefficients)
-        H = self.harmonics
-        labels = ["c0"] + [f"{ab}{h}" for h in range(1, H + 1) for ab in ("a", "b")]
-        ds = xr.Dataset(
-            {
-                p1: ("point", np.asarray(self.values[p1]), {"units": self.parameter_units[p1]}),
-                p2: ("point", np.asarray(self.values[p2]), {"units": self.parameter_units[p2]}),
-                "coefficients": (("point", "coefficient", "state"), C),
-                "residual": ("point", np.asarray(self.residual), {"units": "-"}),
-                "status": ("point", np.array(self.status, dtype=str)),
-            },
-            coords={"point": np.arange(len(self)), "coefficient": labels,
-                    "state": list(self.state_names)},  # fmt: skip
-            attrs={"analysis": self.analysis, "kind": self.kind, "model": self.model_name,
-                   "termination": self.termination, "message": self.message,
-                   "harmonics": H},  # fmt: skip
-        )
-        ds["coefficients"].attrs["units"] = ", ".join(
-            f"{n}: {u}" for n, u in zip(self.state_names, self.state_units, strict=True))
-        return ds
-
-    def summary(self) -> dict[str, Any]:
-        """The scalar results: parameters, end, cusps (each with both parameter values)."""
-        return {
-            "analysis": self.analysis,
-            "model": self.model_name,
-            "speed_m_s": float(self.speed),
-            "outputs": list(self.outputs),
-            "units": dict(self.units),
-            "method": "harmonic-balance",
-            "kind": self.kind,
-            "parameters": list(self.parameters),
-            "points": len(self),
-            "termination": self.termination,
-            "message": self.message,
-            "special_points": [{"kind": s.kind, **{k: float(v) for k, v in s.values.items()}}
-                               for s in self.special_points],  # fmt: skip
-        }
-
-    def plot(self, outputs=None, ax=None):
-        """The curve in the plane of the two parameters (first on x, second on y, each
-        labelled with its unit), cusps marked; returns the Figure. ``outputs`` is not used
-        (the curve has none)."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            fig, ax = plt.subplots(figsize=(6.5, 4))
-        else:
-            fig = ax.figure
-        p1, p2 = self.parameters
-        ax.plot(self.values[p1], self.values[p2], "-", lw=1.5, label=f"{self.kind} curve")
-        for s in self.special_points:
-            ax.plot(s.values[p1], s.values[p2], "k^", ms=7, label=s.kind)
-        ax.set_xlabel(f"{p1} [{self.parameter_units[p1]}]")
-        ax.set_ylabel(f"{p2} [{self.parameter_units[p2]}]")
-        ax.set_title(f"{self.model_name}: {self.kind} curve (H = {self.harmonics})",
-                     fontsize=10)  # fmt: skip
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-        return fig
-
 
 # --- cusps --------------------------------------------------------------------------------------
 def _locate_cusp(eng: Engine, a, b, max_iter: int = 60):
@@ -668,7 +482,8 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
         ``"excitation.frequency_hz"`` (Hz), ``"speed"`` (m/s) or a model path
         ``"element.parameter"`` (its unit); not the branch's own parameter.
     start, stop : float
-        The range of the second parameter, in its unit. The curve starts at ``start`` (when
+        The range of the second parameter, in its unit (m or N for the amplitude, Hz, m/s, or
+        the model parameter's SI unit). The curve starts at ``start`` (when
         it differs from the value on the branch, the fold is first carried there) and goes
         towards ``stop``; past a cusp it turns back and ends where it leaves the range.
     branch : Branch
@@ -676,7 +491,7 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
         holds ``point``: its model, excitation, harmonics and samples are the curve's.
     step : StepControl or dict, optional
         Step control of the curve (default the branch's); its ``tol`` bounds the HB residual
-        and ``1e-3·|g|`` (``g`` the relative smallest singular value of the HB Jacobian).
+        and ``1e-2·|g|`` (``g`` the relative smallest singular value of the HB Jacobian).
     progress : None, bool or callable
         :mod:`ridelab.progress` (``done``: the distance of the second parameter from
         ``start``, in its unit).
@@ -733,7 +548,8 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
             "iterations); locate it again with rl.continuation and a smaller step"
         )
     if p2b != start:
-        lead_step = step.model_copy(update={"max_points": StepControl().max_points})
+        default_points = StepControl.model_fields["max_points"].default
+        lead_step = step.model_copy(update={"max_points": default_points})
         lead = Engine(pb, abs(start - p2b), lead_step, "bisection")
         pts, _, term = lead.run(U, p2b, start, first_iterations=it)
         if term != "reached stop":
