@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import doctest
+import json
 
 import numpy as np
 import pytest
@@ -23,6 +24,7 @@ from ridelab.errors import ParameterError, ParameterTypeError, UnknownParameterE
 from ridelab.model import at
 from ridelab.model.builders import forced_oscillator
 from ridelab.nonlinear import curves
+from ridelab.results import Result
 
 C, GAMMA, F0 = 0.05, 0.1, 0.18
 P, A = "excitation.frequency_hz", "excitation.amplitude"
@@ -170,9 +172,17 @@ def test_result_labels_units_and_stop_message(branch1, curve1):
     s = curve1.summary()
     assert s["special_points"][0]["kind"] == "cusp" and A in s["special_points"][0]
     assert "left the range" in curve1.message and P in curve1.message
+    # the result contract of every analysis
+    assert isinstance(curve1, Result) and curve1.outputs == ()
+    json.dumps(s)
+    assert all("units" in ds[v].attrs for v in ds.data_vars)
+    assert len(curve1.to_dataframe()) > 0
+    events = []
     short = rl.nonlinear.continue_bifurcation(_folds(branch1)[0], A, F0, 0.01, branch=branch1,
-                                              step={"max_points": 4})  # fmt: skip
+                                              step={"max_points": 4},
+                                              progress=events.append)  # fmt: skip
     assert short.termination == "max points" and len(short) == 4
+    assert events and all(0 <= e.done <= e.total for e in events)
     last = short.values[A][-1]
     assert f"{A} = {last:.10g}" in short.message and "max_points" in short.message
 

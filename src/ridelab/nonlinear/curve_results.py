@@ -150,7 +150,7 @@ class BifurcationCurve(Result):
                 p2: ("point", np.asarray(self.values[p2]), {"units": self.parameter_units[p2]}),
                 "coefficients": (("point", "coefficient", "state"), C),
                 "residual": ("point", np.asarray(self.residual), {"units": "-"}),
-                "status": ("point", np.array(self.status, dtype=str)),
+                "status": ("point", np.array(self.status, dtype=str), {"units": "-"}),
             },
             coords={"point": np.arange(len(self)), "coefficient": labels,
                     "state": list(self.state_names)},  # fmt: skip
