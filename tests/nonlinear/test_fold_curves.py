@@ -83,7 +83,7 @@ def curve1(branch1):
     return rl.nonlinear.continue_bifurcation(_folds(branch1)[0], A, F0, 0.01, branch=branch1)
 
 
-# --- (a) H = 1: the amplitude equation ----------------------------------------------------------
+# --- (a) H = 1: the amplitude equation ------------------------------------------------------
 def test_one_harmonic_fold_curve_is_the_amplitude_equation(curve1):
     f, F = curve1.values[P], curve1.values[A]
     a = curve1.amplitudes["mass.z"][:, 1]
@@ -121,7 +121,7 @@ def test_one_harmonic_cusp_is_the_amplitude_equation(branch1, curve1):
     assert other.special_points[0].values[A] == pytest.approx(F, abs=1e-9)
 
 
-# --- (b) the start meets the one-parameter fold -------------------------------------------------
+# --- (b) the start meets the one-parameter fold ---------------------------------------------
 def test_curve_at_its_start_meets_the_one_parameter_fold(duffing, branch1):
     folds = _folds(branch1)
     for fold in folds:
@@ -139,7 +139,7 @@ def test_curve_at_its_start_meets_the_one_parameter_fold(duffing, branch1):
         assert abs(cv.values[P][0] - ref.value) < 1e-10
 
 
-# --- (c) H = 8: through the folds of continuations at other amplitudes ---------------------------
+# --- (c) H = 8: through the folds of continuations at other amplitudes -----------------------
 def test_fold_curve_passes_through_one_parameter_folds_at_three_amplitudes(duffing):
     br = _branch(duffing, F0, 8)
     upper, lower = _folds(br)
@@ -160,7 +160,7 @@ def test_curve_in_a_model_parameter_meets_the_continuation_there(duffing, branch
     assert abs(cv.values[P][-1] - ref.value) < 1e-9
 
 
-# --- the result -----------------------------------------------------------------------------------
+# --- the result -------------------------------------------------------------------------------
 def test_result_labels_units_and_stop_message(branch1, curve1):
     ds = curve1.to_xarray()
     assert ds[P].attrs["units"] == "Hz" and ds[A].attrs["units"] == "N"
@@ -192,7 +192,7 @@ def test_docstring_example_runs():
     assert res.attempted > 0 and res.failed == 0
 
 
-# --- bad input ------------------------------------------------------------------------------------
+# --- bad input --------------------------------------------------------------------------------
 def test_bad_input_names_the_thing(duffing, branch1):
     fold = _folds(branch1)[0]
     for kind in ("period-doubling", "neimark-sacker"):
@@ -215,3 +215,30 @@ def test_bad_input_names_the_thing(duffing, branch1):
         rl.nonlinear.continue_bifurcation(fold, A, F0, 0.1, branch="br")
     with pytest.raises(ParameterTypeError, match="point"):
         rl.nonlinear.continue_bifurcation((fold.kind, fold.value), A, F0, 0.1, branch=branch1)
+
+
+# --- seed 002's quarter car: the critical amplitude ----------------------------------------
+@pytest.mark.slow
+def test_quarter_car_cusp_brackets_the_birth_of_the_fold_pair():
+    """The cusp of the fold curve (road amplitude over frequency) is where the hysteresis is
+    born: one-parameter continuations 5 % above it find the fold pair, 5 % below none."""
+    qc = rl.preset("bifurcation-quarter-car")
+
+    def branch(a):
+        return rl.continuation(qc, P, 2.0, 5.0, amplitude=a, harmonics=8,
+                               options={"hill": False})  # fmt: skip
+
+    br = branch(0.3)
+    folds = _folds(br)
+    assert len(folds) == 2
+    cusps = [rl.nonlinear.continue_bifurcation(f, A, 0.3, 0.02, branch=br).special_points[0]
+             for f in folds]  # fmt: skip
+    # the two fold branches meet in one cusp (measured 7e-10 m apart, at 0.16966 m, 3.2109 Hz)
+    assert cusps[0].values[A] == pytest.approx(cusps[1].values[A], abs=1e-8)
+    ac = cusps[0].values[A]
+    assert len(_folds(branch(1.05 * ac))) == 2
+    assert len(_folds(branch(0.95 * ac))) == 0
+    # the curve is the folds at an amplitude between (the upper one, 0.25 m)
+    ref = _folds(branch(0.25))
+    cv = rl.nonlinear.continue_bifurcation(folds[0], A, 0.3, 0.25, branch=br)
+    assert abs(cv.values[P][-1] - ref[0].value) < 1e-8

@@ -234,9 +234,6 @@ class FoldCurveProblem(ContinuationProblem):
             self._hbs[key] = pb
         return pb
 
-    def __getstate__(self):  # pragma: no cover - the lambdas of the cache do not pickle
-        return {**self.__dict__, "_hbs": {}}
-
     def split(self, U):
         """``(u, p₁)`` of the unknowns."""
         U = np.asarray(U, float)
