@@ -160,6 +160,41 @@ def test_curve_in_a_model_parameter_meets_the_continuation_there(duffing, branch
     assert abs(cv.values[P][-1] - ref.value) < 1e-9
 
 
+# --- period doublings ------------------------------------------------------------------------
+def test_period_doubling_curve_meets_continuations_and_has_multiplier_minus_one():
+    """Duffing–Holmes x'' + 0.25x' − x + x³ = F cos ωt in the right well: the period
+    doubling of the amplitude branch at ω = 1 continued in frequency. Oracles: the period
+    doublings that rl.continuation locates from the time-domain Floquet multipliers (RK4
+    monodromy, not HB) at two other frequencies, and the Floquet multiplier −1 of orbits on
+    the curve solved afresh."""
+    hw = forced_oscillator("holmes-wells", mass=1.0, k1=-1.0, k3=1.0, c=0.25)
+    H, w0 = 12, 1.0 / TWO_PI
+
+    def branch(f):
+        return rl.continuation(hw, A, 0.1, 0.3, frequency_hz=f, excitation=_force(0.1),
+                               harmonics=H, initial_state={"mass.z": 1.0},
+                               options={"hill": False, "floquet_steps": 2000})  # fmt: skip
+
+    def doubling(br):
+        return next(b for b in br.bifurcations if b.kind == "period-doubling")
+
+    br = branch(w0)
+    pd = doubling(br)
+    for fac in (1.1, 1.2):
+        cv = rl.nonlinear.continue_bifurcation(pd, P, w0, fac * w0, branch=br)
+        assert cv.kind == "period-doubling" and cv.termination == "reached stop"
+        # measured: 6.4e-10 and 7.9e-11 N
+        assert abs(cv.values[A][-1] - doubling(branch(fac * w0)).value) < 1e-8
+    for i in (len(cv) // 3, len(cv) - 1):
+        f, F = cv.values[P][i], cv.values[A][i]
+        x0 = dict(zip(cv.state_names, cv.x0[i], strict=True))
+        orb = rl.harmonic_balance(hw, f, excitation=_force(F), harmonics=H, initial_state=x0,
+                                  options={"floquet_steps": 2000})  # fmt: skip
+        np.testing.assert_allclose(orb.coefficients, cv.coefficients[i], atol=1e-9)
+        # measured: 1.1e-7 (the RK4 monodromy with 2000 steps per period)
+        assert np.min(np.abs(orb.floquet_multipliers + 1.0)) < 1e-6
+
+
 # --- the result -------------------------------------------------------------------------------
 def test_result_labels_units_and_stop_message(branch1, curve1):
     ds = curve1.to_xarray()
@@ -195,7 +230,7 @@ def test_docstring_example_runs():
 # --- bad input --------------------------------------------------------------------------------
 def test_bad_input_names_the_thing(duffing, branch1):
     fold = _folds(branch1)[0]
-    for kind in ("period-doubling", "neimark-sacker"):
+    for kind in ("neimark-sacker", "branch-point"):
         with pytest.raises(ParameterError, match=f"{kind}.*not supported yet"):
             rl.nonlinear.continue_bifurcation(dataclasses.replace(fold, kind=kind), A, F0,
                                               0.1, branch=branch1)  # fmt: skip

@@ -22,7 +22,9 @@ class SpecialPoint:
     Attributes
     ----------
     kind : str
-        ``"cusp"`` (two folds meet: the extremum of the second parameter along a fold curve).
+        ``"cusp"`` (two folds meet: both parameters stationary along a fold curve) or
+        ``"extremum"`` (the second parameter alone stationary: an isola born, or a
+        period-doubling curve turning back).
     values : mapping of str to float
         Both parameters there, each in its unit.
     index : int
@@ -54,13 +56,14 @@ class SpecialPoint:
 
 @dataclass(frozen=True, eq=False)
 class BifurcationCurve(Result):
-    """A curve of bifurcations (folds) of periodic orbits in two parameters, ordered by the
+    """A curve of bifurcations (folds or period doublings) of periodic orbits in two
+    parameters, ordered by the
     arclength of the continuation (:func:`continue_bifurcation`).
 
     Attributes
     ----------
     kind : str
-        The bifurcation continued (``"fold"``).
+        The bifurcation continued (``"fold"`` or ``"period-doubling"``).
     parameters : tuple of str
         ``(first, second)``: the branch's parameter and the one the curve was continued in.
     parameter_units : mapping of str to str
@@ -83,7 +86,8 @@ class BifurcationCurve(Result):
     status : tuple of str
         ``"converged"`` or ``"not-converged"`` per point (only the last can be the latter).
     special_points : tuple of SpecialPoint
-        Codimension-2 points (``kind`` ``"cusp"``), with both parameter values.
+        Cusps (``kind`` ``"cusp"``) and other extrema of the second parameter
+        (``"extremum"``), with both parameter values.
     termination : str
         Why the continuation stopped: ``"reached stop"``, ``"left the range"``, ``"closed
         loop"``, ``"step size underflow"`` or ``"max points"``.

@@ -1,5 +1,6 @@
-"""Bifurcation curves in two parameters: a fold of a harmonic-balance :class:`Branch`
-continued in a second parameter (:func:`continue_bifurcation`), with its cusps.
+"""Bifurcation curves in two parameters: a fold or a period doubling of a harmonic-balance
+:class:`Branch` continued in a second parameter (:func:`continue_bifurcation`), with the
+cusps of fold curves.
 
 The fold curve is a one-parameter continuation problem on the public engine
 (:class:`~ridelab.nonlinear.engine.Engine`): :class:`FoldCurveProblem` follows the solutions
@@ -23,15 +24,27 @@ largest singular value of ``R_u·S`` there, so that ``|g|`` is the relative smal
 value; the borders ``b, c`` are the singular vectors at the start, renewed to ``w, v`` at every
 accepted point (MATCONT's adaptation: the zero set of ``g`` does not depend on them).
 
-A cusp — where the two fold branches of a hysteresis loop meet and the loop is born — is an
-extremum of ``p₂`` along the curve: the parameter component of the engine's tangent changes
-sign there; it is located by regula falsi (Illinois) on that component along the chord between
-the two points, each trial point corrected onto the curve, to ``1e-12`` of the chord.
+Period doublings (:class:`DoublingCurveProblem`) use the same system with another test
+matrix: the odd-harmonic block of the Jacobian of the orbit written over two periods, singular
+where a Floquet multiplier is −1 (the block whose null vector
+:meth:`~ridelab.nonlinear.harmonic_balance.HBProblem.doubling_direction` follows onto the
+period-2 branch); its gradient comes from the sampled tangents (class docstring).
+Neimark–Sacker curves (a complex pair on the unit circle: a bialternate-product or a
+doubled-frequency test matrix) are not implemented yet.
+
+An extremum of ``p₂`` along the curve is where the parameter component of the engine's
+tangent changes sign; it is located by regula falsi (Illinois) on that component along the
+chord between the two points, each trial point corrected onto the curve, to ``1e-12`` of the
+chord. On a fold curve it is a cusp — where the two fold branches of a hysteresis loop meet and
+the loop is born — when ``p₁`` is stationary there too (the tangent's ``p₁`` component below
+:data:`CUSP_RATIO` of its largest along the curve); otherwise (an isola born, a period-doubling
+curve turning) its kind is ``"extremum"``.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from abc import ABC, abstractmethod
 from typing import Any
 
 import numpy as np
@@ -46,7 +59,7 @@ from ridelab.errors import (
 )
 from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble
-from ridelab.nonlinear.aft import Forcing, fourier_basis
+from ridelab.nonlinear.aft import Forcing, embed, fourier_basis
 from ridelab.nonlinear.continuation import PARAMETER_ALIASES
 from ridelab.nonlinear.curve_results import BifurcationCurve, SpecialPoint
 from ridelab.nonlinear.engine import Engine
@@ -59,8 +72,8 @@ from ridelab.progress import Progress, reporter
 from ridelab.results.base import frozen_array
 from ridelab.threads import with_one_blas_thread
 
-__all__ = ["continue_bifurcation", "BifurcationCurve", "SpecialPoint", "FoldCurveProblem",
-           "TwoParameterFamily"]  # fmt: skip
+__all__ = ["continue_bifurcation", "BifurcationCurve", "SpecialPoint", "CurveProblem",
+           "FoldCurveProblem", "DoublingCurveProblem", "TwoParameterFamily"]  # fmt: skip
 
 #: relative step of the directional derivatives of the Jacobian and of g (scaled units): the
 #: Jacobian is itself a central difference (noise ~1e-9), so a smaller step amplifies noise
@@ -69,8 +82,14 @@ _H_SECOND = 1e-4
 #: Jacobian) in the convergence measure: the Jacobian's rounding noise (~1e-9 relative) is
 #: a floor of |g| that the HB tolerance (1e-10) must not be asked to pass
 G_WEIGHT = 1e-2
+#: a p₂-extremum of a fold curve is a cusp when the tangent's p₁ component there is below
+#: this fraction of its largest along the curve (both parameters stationary; measured
+#: 1e-5 at the Duffing and quarter-car cusps, where the tangent's noise is ~1e-5)
+CUSP_RATIO = 1e-3
 #: the kinds whose curves are not implemented yet
-_NOT_YET = ("period-doubling", "neimark-sacker", "branch-point")
+_NOT_YET = ("neimark-sacker", "branch-point")
+#: the problem of each supported kind (filled below the classes)
+_PROBLEMS: dict[str, type] = {}
 
 
 # --- the two-parameter family -----------------------------------------------------------------
@@ -181,11 +200,17 @@ def _excitation_at(exc, p: float):
     return HarmonicRoad(abs(p), (exc.phase if exc is not None else 0.0) + shift)
 
 
-# --- the minimally extended fold system -------------------------------------------------------
-class FoldCurveProblem(ContinuationProblem):
-    """The fold of harmonic balance in two parameters as a continuation problem: unknowns
-    ``U = [u, p₁]`` (``u`` the HB coefficients ravelled), parameter ``p₂``, equations
-    ``[R(u, p₁; p₂), g(u, p₁; p₂)]`` (module docstring).
+# --- the minimally extended systems ----------------------------------------------------------
+class CurveProblem(ContinuationProblem, ABC):
+    """A codimension-1 bifurcation of harmonic balance in two parameters as a continuation
+    problem: unknowns ``U = [u, p₁]`` (``u`` the HB coefficients ravelled), parameter ``p₂``,
+    equations ``[R(u, p₁; p₂), g(u, p₁; p₂)]`` with ``g`` the border of the bordered test
+    matrix ``T(u, p₁; p₂)·S_T / ν`` (module docstring).
+
+    Recipe for a kind: ``kind`` (the name), :meth:`test_matrix` ``(u, p1, p2, Ru) -> (T,
+    ok)`` (singular exactly at the bifurcation), :meth:`test_scale` (the per-column scale
+    ``S_T`` of ``T`` from per-state amplitudes) and :meth:`test_gradient` ``(u, p1, p2, v, w)
+    -> ∂g/∂u`` (``v``, ``w`` the bordered system's null vectors, scaled).
 
     Parameters
     ----------
@@ -196,12 +221,14 @@ class FoldCurveProblem(ContinuationProblem):
     outputs : tuple of str
         Outputs recorded at every point.
     u0 : ndarray
-        HB coefficients of the fold (ravelled) at ``p1_0, p2_0``.
+        HB coefficients of the bifurcation (ravelled) at ``p1_0, p2_0``.
     p1_0, p2_0 : float
-        The fold's first parameter and the second parameter's value.
+        The bifurcation's first parameter and the second parameter's value.
     p1_scale : float
         Scale of the first parameter in the engine's scaled variables (its unit).
     """
+
+    kind: str
 
     def __init__(self, family: TwoParameterFamily, harmonics: int, n_time: int,
                  subharmonic: int, outputs, u0, p1_0: float, p2_0: float,
@@ -210,42 +237,59 @@ class FoldCurveProblem(ContinuationProblem):
         self.outputs = outputs
         self._hbs: dict[float, HBProblem] = {}
         hb = self.hb(p2_0, p1_0)
-        self.n_hb = hb.n
+        self.nx, self.n_hb = hb.nx, hb.n
         self.n = hb.n + 1
         self.p1_scale = float(p1_scale)
         amp = hb.state_of(u0)
         amp = np.maximum(amp, max(1e-3 * float(amp.max(initial=0.0)), 1e-12))
         self.S = hb.expand(amp)
+        self.T = self.test_scale(amp)
         _, Ru, _ = hb.linearize(u0, p1_0)
-        U_, sv, Vt = np.linalg.svd(Ru * self.S)
+        Tm, _ = self.test_matrix(u0, p1_0, p2_0, Ru)
+        U_, sv, Vt = np.linalg.svd(Tm * self.T)
         self.nu = float(sv[0]) if sv[0] > 0 else 1.0
         self.b, self.c = U_[:, -1].copy(), Vt[-1].copy()
+
+    @abstractmethod
+    def test_scale(self, amp) -> np.ndarray:
+        """Per-column scale of the test matrix from per-state amplitudes ``amp``."""
+
+    @abstractmethod
+    def test_matrix(self, u, p1, p2, Ru) -> tuple[np.ndarray, bool]:
+        """``(T, ok)``: the matrix singular at the bifurcation (``Ru`` the HB Jacobian)."""
+
+    @abstractmethod
+    def test_gradient(self, u, p1, p2, v, w) -> np.ndarray | None:
+        """``∂g/∂u`` (None when the right-hand side fails)."""
+
+    def _cached(self, cache, basis, k, p2, p1) -> HBProblem:
+        key = float(p2)
+        pb = cache.get(key)
+        if pb is None:
+            if len(cache) > 12:
+                cache.clear()
+            pb = HBProblem(lambda q: self.family.at(q, key), basis, p1, k, self.outputs, None,
+                           hill=False, floquet=False)  # fmt: skip
+            cache[key] = pb
+        return pb
 
     def hb(self, p2: float, p1: float) -> HBProblem:
         """The harmonic-balance problem in ``p₁`` at ``p₂`` (the last few cached; ``p1`` is
         where a new one is first built)."""
-        key = float(p2)
-        pb = self._hbs.get(key)
-        if pb is None:
-            if len(self._hbs) > 12:
-                self._hbs.clear()
-            pb = HBProblem(lambda q: self.family.at(q, key), self.basis, p1, self.k,
-                           self.outputs, None, hill=False, floquet=False)  # fmt: skip
-            self._hbs[key] = pb
-        return pb
+        return self._cached(self._hbs, self.basis, self.k, p2, p1)
 
     def split(self, U):
         """``(u, p₁)`` of the unknowns."""
         U = np.asarray(U, float)
         return U[:-1], float(U[-1])
 
-    def bordered(self, Ru):
-        """``(v, w, g)`` of the bordered system at the Jacobian ``R_u`` (``v`` and ``w`` in the
-        scaled unknowns, ``g`` dimensionless; ``g = nan`` when the bordered matrix is
+    def bordered(self, Tm):
+        """``(v, w, g)`` of the bordered system of the test matrix ``Tm`` (``v`` and ``w`` in
+        the scaled unknowns, ``g`` dimensionless; ``g = nan`` when the bordered matrix is
         singular)."""
-        n = self.n_hb
+        n = Tm.shape[0]
         M = np.zeros((n + 1, n + 1))
-        M[:n, :n] = Ru * (self.S / self.nu)
+        M[:n, :n] = Tm * (self.T / self.nu)
         M[:n, n], M[n, :n] = self.b, self.c
         e = np.zeros(n + 1)
         e[-1] = 1.0
@@ -259,15 +303,21 @@ class FoldCurveProblem(ContinuationProblem):
             return np.zeros(n), np.zeros(n), np.nan
         return vg[:n], wh[:n], float(vg[n])
 
+    def _vwg(self, u, p1, p2, Ru=None):
+        if Ru is None:
+            _, Ru, ok = self.hb(p2, p1).linearize(u, p1)
+            if not ok:
+                return None, None, np.nan
+        Tm, ok = self.test_matrix(u, p1, p2, Ru)
+        return self.bordered(Tm) if ok else (None, None, np.nan)
+
     def _g(self, u, p1, p2) -> float:
-        _, Ru, ok = self.hb(p2, p1).linearize(u, p1)
-        return self.bordered(Ru)[2] if ok else np.nan
+        return self._vwg(u, p1, p2)[2]
 
     def residual(self, U, p):
         u, p1 = self.split(U)
-        hb = self.hb(p, p1)
-        R, Ru, ok = hb.linearize(u, p1)
-        g = self.bordered(Ru)[2] if ok else np.nan
+        R, Ru, ok = self.hb(p, p1).linearize(u, p1)
+        g = self._vwg(u, p1, p, Ru)[2] if ok else np.nan
         return np.concatenate([R, [g]]), bool(ok and np.isfinite(g))
 
     def linearize(self, U, p):
@@ -276,20 +326,16 @@ class FoldCurveProblem(ContinuationProblem):
         R, Ru, ok = hb.linearize(u, p1)
         n = self.n_hb
         J = np.zeros((n + 1, n + 1))
-        v, w, g = self.bordered(Ru) if ok else (None, None, np.nan)
+        v, w, g = self._vwg(u, p1, p, Ru) if ok else (None, None, np.nan)
         if not ok or not np.isfinite(g):
             return np.concatenate([R, [np.nan]]), J, False
         J[:n, :n] = Ru
         J[:n, n] = hb.parameter_derivative(u, p1)
-        # g_u = −wᵀ (∂R_u/∂u) S v / ν: the directional derivative of the Jacobian along S v
-        h = _H_SECOND
-        dv = self.S * v
-        _, Jp, okp = hb.linearize(u + h * dv, p1)
-        _, Jm, okm = hb.linearize(u - h * dv, p1)
-        if not (okp and okm):
+        gu = self.test_gradient(u, p1, p, v, w)
+        if gu is None:
             return np.concatenate([R, [g]]), J, False
-        J[n, :n] = -(w @ (Jp - Jm)) / (2 * h * self.nu)
-        k = h * self.p1_scale
+        J[n, :n] = gu
+        k = _H_SECOND * self.p1_scale
         J[n, n] = (self._g(u, p1 + k, p) - self._g(u, p1 - k, p)) / (2 * k)
         return np.concatenate([R, [g]]), J, bool(np.all(np.isfinite(J)))
 
@@ -331,14 +377,96 @@ class FoldCurveProblem(ContinuationProblem):
         uh, p1 = self.split(u)
         hb = self.hb(p, p1)
         d = hb.point(uh, p1, iterations, converged, None, hill=False, stability=False)
-        R, Ru, ok = hb.linearize(uh, p1)
-        v, w, g = self.bordered(Ru)
+        v, w, g = self._vwg(uh, p1, p)
         if converged and np.isfinite(g):
             # renew the borders with the null vectors here (the zero set of g is unchanged)
             self.b, self.c = w / np.linalg.norm(w), v / np.linalg.norm(v)
         res = max(d.residual, abs(g) * G_WEIGHT) if np.isfinite(g) else np.inf
         return dataclasses.replace(d, u=np.array(u, float), p=float(p), residual=res)
 
+
+class FoldCurveProblem(CurveProblem):
+    """Folds: ``T = R_u``; ``g_u = −wᵀ (∂R_u/∂u) S v / ν``, the directional derivative of
+    the Jacobian along ``S v`` (two Jacobians, by the symmetry of the second derivatives).
+    Parameters as :class:`CurveProblem`."""
+
+    kind = "fold"
+
+    def test_scale(self, amp):
+        return np.tile(amp, self.basis.m)
+
+    def test_matrix(self, u, p1, p2, Ru):
+        return Ru, True
+
+    def test_gradient(self, u, p1, p2, v, w):
+        hb, h = self.hb(p2, p1), _H_SECOND
+        dv = self.S * v
+        _, Jp, okp = hb.linearize(u + h * dv, p1)
+        _, Jm, okm = hb.linearize(u - h * dv, p1)
+        if not (okp and okm):
+            return None
+        return -(w @ (Jp - Jm)) / (2 * h * self.nu)
+
+
+class DoublingCurveProblem(CurveProblem):
+    """Period doublings: the orbit written over two periods (``2H`` harmonics of
+    ``ω/2``, :func:`~ridelab.nonlinear.aft.embed`) has a Jacobian that splits into the even
+    harmonics (``R_u``) and the odd ones; ``T`` is the odd block, singular where a Floquet
+    multiplier is −1 (the new branch's direction, as
+    :meth:`~ridelab.nonlinear.harmonic_balance.HBProblem.doubling_direction`).
+    ``g_u = wᵀ (∂T/∂u) S_T v / ν`` from the sampled tangents: with ``a_t = (Pᵀ W)_t`` and
+    ``b_t = (Γ V)_t`` the samples of the two null vectors, ``∂/∂x_t (a_tᵀ J(x_t) b_t) =
+    [(J(x_t + h b_t) − J(x_t − h b_t)) / 2h]ᵀ a_t`` (two batched tangent evaluations), then
+    back to the coefficients through ``Γᵀ`` and the embedding. Parameters as
+    :class:`CurveProblem`."""
+
+    kind = "period-doubling"
+
+    def __init__(self, family, harmonics, n_time, subharmonic, outputs, u0, p1_0, p2_0,
+                 p1_scale) -> None:  # fmt: skip
+        self.basis2 = fourier_basis(2 * harmonics, 2 * n_time)
+        self._hb2s: dict[float, HBProblem] = {}
+        H = harmonics
+        self.rows = np.concatenate([[0], np.ravel([[4 * h - 1, 4 * h] for h in range(1, H + 1)])])
+        super().__init__(family, harmonics, n_time, subharmonic, outputs, u0, p1_0, p2_0,
+                         p1_scale)  # fmt: skip
+
+    def _odd(self):
+        return np.repeat(self.basis2.index % 2 == 1, self.nx)
+
+    def hb2(self, p2, p1) -> HBProblem:
+        """The HB problem of the orbit over two periods (cached as :meth:`hb`)."""
+        return self._cached(self._hb2s, self.basis2, 2 * self.k, p2, p1)
+
+    def _C2(self, u):
+        return embed(np.asarray(u).reshape(self.basis.m, self.nx), 2)
+
+    def test_scale(self, amp):
+        return np.tile(amp, self.basis2.m)[self._odd()]
+
+    def test_matrix(self, u, p1, p2, Ru):
+        _, J2, ok = self.hb2(p2, p1).linearize(self._C2(u).ravel(), p1)
+        odd = self._odd()
+        return J2[np.ix_(odd, odd)], ok
+
+    def test_gradient(self, u, p1, p2, v, w):
+        aft = self.hb2(p2, p1).aft(p1)
+        b2, odd, h = self.basis2, self._odd(), _H_SECOND
+        W2, V2 = np.zeros(odd.size), np.zeros(odd.size)
+        W2[odd], V2[odd] = w, self.T * v
+        a = b2.P.T @ W2.reshape(b2.m, self.nx)
+        bt = b2.G @ V2.reshape(b2.m, self.nx)
+        X = b2.G @ self._C2(u)
+        Jp = aft.kernel.jacobian(X + h * bt, aft.R, aft.RD, aft.LOAD)
+        Jm = aft.kernel.jacobian(X - h * bt, aft.R, aft.RD, aft.LOAD)
+        gx = np.einsum("tij,ti->tj", (Jp - Jm) / (2 * h), a) / self.nu
+        if not np.all(np.isfinite(gx)):
+            return None
+        return (b2.G.T @ gx)[self.rows].ravel()
+
+
+_PROBLEMS.update({FoldCurveProblem.kind: FoldCurveProblem,
+                  DoublingCurveProblem.kind: DoublingCurveProblem})  # fmt: skip
 
 
 # --- cusps --------------------------------------------------------------------------------------
@@ -356,7 +484,7 @@ def _locate_cusp(eng: Engine, a, b, max_iter: int = 60):
         if not ok:
             return None
         t, _, _ = eng.tangent(Ru, Rp, e)
-        return z, float(t[-1]), r
+        return z, float(t[-1]), r, t
 
     lo_, hi_ = trial(0.0), trial(L)
     if lo_ is None or hi_ is None:
@@ -389,13 +517,13 @@ def _locate_cusp(eng: Engine, a, b, max_iter: int = 60):
         if hi - lo <= 1e-12 * L:
             conv = True
             break
-    return best[0], conv, best[2]
+    return best[0], conv, best[2], best[3]
 
 
 # --- the entry point ----------------------------------------------------------------------------
 def _check_start(point, branch):
-    """The branch's context after checking ``point`` is a fold of a harmonic-balance
-    ``branch``."""
+    """The branch's context after checking ``point`` is a fold or period doubling of a
+    harmonic-balance ``branch``."""
     from ridelab.results.orbit import Bifurcation, Branch
 
     if not isinstance(branch, Branch) or branch.context is None:
@@ -411,10 +539,11 @@ def _check_start(point, branch):
     if point.kind in _NOT_YET:
         raise ParameterError(
             f"point.kind = {point.kind!r}: continuing a {point.kind} point in a second "
-            "parameter is not supported yet (only folds: kind 'fold')"
+            "parameter is not supported yet (only 'fold' and 'period-doubling')"
         )
-    if point.kind != "fold":
-        raise ParameterError(f"point.kind = {point.kind!r}: expected a 'fold' point")
+    if point.kind not in _PROBLEMS:
+        raise ParameterError(f"point.kind = {point.kind!r}: expected a 'fold' or "
+                             "'period-doubling' point")  # fmt: skip
     if not any(b is point for b in branch.bifurcations):
         raise ParameterError(
             f"point = {point!r}: not one of branch.bifurcations (pass the branch it was "
@@ -423,7 +552,7 @@ def _check_start(point, branch):
     ctx = branch.context
     if ctx.method != "harmonic-balance":
         raise ParameterError(
-            f"branch.method = {ctx.method!r}: fold curves of {ctx.method} branches are not "
+            f"branch.method = {ctx.method!r}: bifurcation curves of {ctx.method} branches are not "
             "supported yet (continue the branch with method='harmonic-balance')"
         )
     return ctx
@@ -467,13 +596,15 @@ def _message(fam2: TwoParameterFamily, pts, term, lo, hi, stop) -> str:
 def continue_bifurcation(point, parameter: str, start: float, stop: float, *, branch,
                          step: StepControl | dict | None = None,
                          progress: Progress = None) -> BifurcationCurve:  # fmt: skip
-    """Continue a fold of a harmonic-balance branch in a second parameter: the fold curve in
-    the plane of the two parameters, with its cusps (module docstring).
+    """Continue a fold or a period doubling of a harmonic-balance branch in a second
+    parameter: the bifurcation curve in the plane of the two parameters, with the cusps of
+    fold curves (module docstring).
 
     Parameters
     ----------
     point : Bifurcation
-        A fold of ``branch`` (``kind == "fold"``, one of ``branch.bifurcations``).
+        A fold or a period doubling of ``branch`` (``kind`` ``"fold"`` or
+        ``"period-doubling"``, one of ``branch.bifurcations``).
     parameter : str
         The second parameter: ``"excitation.amplitude"`` (road m, or force N),
         ``"excitation.frequency_hz"`` (Hz), ``"speed"`` (m/s) or a model path
@@ -481,14 +612,14 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     start, stop : float
         The range of the second parameter, in its unit (m or N for the amplitude, Hz, m/s, or
         the model parameter's SI unit). The curve starts at ``start`` (when
-        it differs from the value on the branch, the fold is first carried there) and goes
+        it differs from the value on the branch, the point is first carried there) and goes
         towards ``stop``; past a cusp it turns back and ends where it leaves the range.
     branch : Branch
         The branch from :func:`ridelab.continuation` (``method="harmonic-balance"``) that
         holds ``point``: its model, excitation, harmonics and samples are the curve's.
     step : StepControl or dict, optional
         Step control of the curve (default the branch's); its ``tol`` bounds the HB residual
-        and ``1e-2·|g|`` (``g`` the relative smallest singular value of the HB Jacobian).
+        and ``1e-2·|g|`` (``g`` the relative smallest singular value of the test matrix).
     progress : None, bool or callable
         :mod:`ridelab.progress` (``done``: the distance of the second parameter from
         ``start``, in its unit).
@@ -496,22 +627,23 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     Returns
     -------
     BifurcationCurve
-        ``values[first]`` and ``values[second]`` along the curve, the orbits, cusps in
-        ``special_points``, ``termination`` and ``message`` (where and why it stopped).
+        ``values[first]`` and ``values[second]`` along the curve, the orbits, cusps and
+        extrema of the second parameter in ``special_points``, ``termination`` and
+        ``message`` (where and why it stopped).
 
     Raises
     ------
     ParameterTypeError
         ``point`` not a Bifurcation, ``branch`` not a Branch, ``parameter`` not a str.
     ParameterError
-        A point of another kind (period doubling, Neimark–Sacker and branch points are not
-        supported yet), a point of another branch, a shooting branch, the branch's own
-        parameter, ``start == stop``, a non-positive frequency or a negative speed.
+        A point of another kind (Neimark–Sacker and branch points are not supported yet),
+        a point of another branch, a shooting branch, the branch's own parameter,
+        ``start == stop``, a non-positive frequency or a negative speed.
     UnknownParameterError
         An unknown parameter path.
     ConvergenceError
-        The extended system cannot be solved at the fold, or the fold cannot be carried to
-        ``start``.
+        The extended system cannot be solved at the point, or the point cannot be carried
+        to ``start``.
 
     Examples
     --------
@@ -533,14 +665,15 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     start, stop = _range(fam2, start, stop)
     step = ctx.step if step is None else options_of(StepControl, step, name="step")
     p2b = fam2.value_of_branch()
-    pb = FoldCurveProblem(fam2, ctx.harmonics, ctx.n_time, ctx.subharmonic, ctx.outputs,
+    pb = _PROBLEMS[point.kind](fam2, ctx.harmonics, ctx.n_time, ctx.subharmonic, ctx.outputs,
                           np.asarray(point.coefficients, float).ravel(), point.value, p2b,
                           abs(ctx.stop - ctx.start))  # fmt: skip
     U0 = np.concatenate([np.asarray(point.coefficients, float).ravel(), [point.value]])
     U, r, it, ok, _ = newton(pb, U0, p2b, tol=step.tol, max_iter=30)
     if not ok:
         raise ConvergenceError(
-            f"continue_bifurcation: the fold at {ctx.family.parameter} = {point.value!r} did "
+            f"continue_bifurcation: the {point.kind} at {ctx.family.parameter} = "
+            f"{point.value!r} did "
             f"not solve the extended system (relative residual {r:.3g} after {it} Newton "
             "iterations); locate it again with rl.continuation and a smaller step"
         )
@@ -551,7 +684,7 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
         pts, _, term = lead.run(U, p2b, start, first_iterations=it)
         if term != "reached stop":
             raise ConvergenceError(
-                f"continue_bifurcation: the fold could not be carried from {parameter} = "
+                f"continue_bifurcation: the {point.kind} could not be carried from {parameter} = "
                 f"{p2b!r} (the branch's) to start = {start!r}: "
                 f"{_message(fam2, pts, term, min(p2b, start), max(p2b, start), start)}"
             )
@@ -565,13 +698,14 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     return _curve(pb, eng, pts, term, _message(fam2, pts, term, lo, hi, stop))
 
 
-def _curve(pb: FoldCurveProblem, eng: Engine, pts, term, message) -> BifurcationCurve:
+def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurve:
     """The result of the engine's points, cusps located between them."""
     fam2 = pb.family
     fam1 = fam2.first
     p1n, p2n = fam1.parameter, fam2.parameter
     D = [p.data for p in pts]
     special = []
+    t1_ref = max(abs(float(p.t[-2])) for p in pts)
     for i in range(len(pts) - 1):
         a, b = pts[i], pts[i + 1]
         if "not-converged" in (a.status, b.status) or np.sign(a.t[-1]) == np.sign(b.t[-1]):
@@ -579,12 +713,14 @@ def _curve(pb: FoldCurveProblem, eng: Engine, pts, term, message) -> Bifurcation
         found = _locate_cusp(eng, a, b)
         if found is None:
             continue
-        z, conv, res = found
+        z, conv, res, t = found
+        # both parameters stationary: a cusp; the second alone: a turning point of the curve
+        cusp = pb.kind == "fold" and abs(float(t[-2])) <= CUSP_RATIO * t1_ref
         U, p2 = eng.unscale(z)
         uh, p1 = pb.split(U)
         C = uh.reshape(pb.basis.m, -1)
         special.append(SpecialPoint(
-            kind="cusp", values={p1n: float(p1), p2n: float(p2)}, index=i,
+            kind="cusp" if cusp else "extremum", values={p1n: float(p1), p2n: float(p2)}, index=i,
             coefficients=frozen_array(C), state=frozen_array(C[0] + C[1::2].sum(axis=0)),
             located_by="regula-falsi", converged=bool(conv), residual=float(res)))  # fmt: skip
     system = fam2.at(D[0].u[-1], D[0].p).system
@@ -593,7 +729,7 @@ def _curve(pb: FoldCurveProblem, eng: Engine, pts, term, message) -> Bifurcation
              "time_total_s": st.t_total}  # fmt: skip
     units = {p1n: fam1.unit, p2n: fam2.unit}
     return BifurcationCurve(
-        kind="fold", parameters=(p1n, p2n), parameter_units=units,
+        kind=pb.kind, parameters=(p1n, p2n), parameter_units=units,
         values={p1n: frozen_array([d.u[-1] for d in D]), p2n: frozen_array([d.p for d in D])},
         coefficients=frozen_array(np.stack([d.coefficients for d in D])),
         x0=frozen_array(np.stack([d.x0 for d in D])), state_names=system.state_names,
