@@ -469,12 +469,12 @@ _PROBLEMS.update({FoldCurveProblem.kind: FoldCurveProblem,
                   DoublingCurveProblem.kind: DoublingCurveProblem})  # fmt: skip
 
 
-# --- cusps --------------------------------------------------------------------------------------
-def _locate_cusp(eng: Engine, a, b, max_iter: int = 60):
+# --- cusps and extrema -----------------------------------------------------------------------
+def _locate_extremum(eng: Engine, a, b, max_iter: int = 60):
     """The extremum of the second parameter between curve points ``a`` and ``b``: Illinois
     regula falsi on the tangent's parameter component along the chord, every trial point
     corrected onto the curve in the hyperplane normal to the chord. ``(z, converged,
-    residual)`` in the engine's scaled variables (None when a correction fails)."""
+    residual, tangent)`` in the engine's scaled variables (None when a correction fails)."""
     za, zb = eng.scale(a.data.u, a.data.p), eng.scale(b.data.u, b.data.p)
     L = float(np.linalg.norm(zb - za))
     e = (zb - za) / L
@@ -710,7 +710,7 @@ def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurv
         a, b = pts[i], pts[i + 1]
         if "not-converged" in (a.status, b.status) or np.sign(a.t[-1]) == np.sign(b.t[-1]):
             continue
-        found = _locate_cusp(eng, a, b)
+        found = _locate_extremum(eng, a, b)
         if found is None:
             continue
         z, conv, res, t = found
