@@ -195,6 +195,30 @@ def test_period_doubling_curve_meets_continuations_and_has_multiplier_minus_one(
         assert np.min(np.abs(orb.floquet_multipliers + 1.0)) < 1e-6
 
 
+@pytest.mark.slow
+def test_period_doubling_curve_turning_is_an_extremum_not_a_cusp():
+    """The least force amplitude of period doubling (Duffing–Holmes, ≈ 0.1716 N near
+    ω = 0.82): the curve of the frequency branch's period doubling continued in amplitude
+    turns there; it is labelled "extremum" (the frequency is not stationary), lies at the
+    curve's least amplitude, and does not depend on the points the curve happened to take."""
+    hw = forced_oscillator("holmes-wells", mass=1.0, k1=-1.0, k3=1.0, c=0.25)
+    br = rl.continuation(hw, P, 1.2 / TWO_PI, 1.0 / TWO_PI, excitation=_force(0.2),
+                         harmonics=6, initial_state={"mass.z": 1.0},
+                         options={"hill": False})  # fmt: skip
+    pd = next(b for b in br.bifurcations if b.kind == "period-doubling")
+    ext = []
+    for step in (None, {"maximum": 0.03, "initial": 0.01}):
+        cv = rl.nonlinear.continue_bifurcation(pd, A, 0.2, 0.1, branch=br, step=step)
+        (sp,) = cv.special_points
+        assert sp.kind == "extremum" and sp.converged
+        assert sp.values[A] <= cv.values[A].min() + 1e-12
+        ext.append(sp.values)
+    # measured 1.0e-10 N and 1.7e-7 Hz apart (the tangent's noise ~1e-5 along the chord: the
+    # stationary amplitude's error is its square, the frequency's its first power)
+    assert ext[0][A] == pytest.approx(ext[1][A], abs=1e-9)
+    assert ext[0][P] == pytest.approx(ext[1][P], abs=1e-6)
+
+
 # --- the result -------------------------------------------------------------------------------
 def test_result_labels_units_and_stop_message(branch1, curve1):
     ds = curve1.to_xarray()
