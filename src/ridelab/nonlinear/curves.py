@@ -229,6 +229,8 @@ class CurveProblem(ContinuationProblem, ABC):
     """
 
     kind: str
+    #: auxiliary unknowns between the coefficients and p₁ (a Neimark–Sacker frequency)
+    n_aux = 0
 
     def __init__(self, family: TwoParameterFamily, harmonics: int, n_time: int,
                  subharmonic: int, outputs, u0, p1_0: float, p2_0: float,
@@ -238,29 +240,39 @@ class CurveProblem(ContinuationProblem, ABC):
         self._hbs: dict[float, HBProblem] = {}
         hb = self.hb(p2_0, p1_0)
         self.nx, self.n_hb = hb.nx, hb.n
-        self.n = hb.n + 1
+        self.n = hb.n + self.n_aux + 1
         self.p1_scale = float(p1_scale)
         amp = hb.state_of(u0)
         amp = np.maximum(amp, max(1e-3 * float(amp.max(initial=0.0)), 1e-12))
         self.S = hb.expand(amp)
         self.T = self.test_scale(amp)
         _, Ru, _ = hb.linearize(u0, p1_0)
-        Tm, _ = self.test_matrix(u0, p1_0, p2_0, Ru)
+        self.aux0 = self.start_aux(u0, p1_0, p2_0, Ru)
+        Tm, _ = self.test_matrix(u0, self.aux0, p1_0, p2_0, Ru)
         U_, sv, Vt = np.linalg.svd(Tm * self.T)
         self.nu = float(sv[0]) if sv[0] > 0 else 1.0
         self.b, self.c = U_[:, -1].copy(), Vt[-1].copy()
+
+    def start_aux(self, u, p1, p2, Ru) -> np.ndarray:
+        """The auxiliary unknowns at the start (none by default)."""
+        return np.zeros(0)
+
+    def aux_scale(self) -> np.ndarray:
+        """Scales of the auxiliary unknowns (none by default)."""
+        return np.zeros(0)
 
     @abstractmethod
     def test_scale(self, amp) -> np.ndarray:
         """Per-column scale of the test matrix from per-state amplitudes ``amp``."""
 
     @abstractmethod
-    def test_matrix(self, u, p1, p2, Ru) -> tuple[np.ndarray, bool]:
+    def test_matrix(self, u, aux, p1, p2, Ru) -> tuple[np.ndarray, bool]:
         """``(T, ok)``: the matrix singular at the bifurcation (``Ru`` the HB Jacobian)."""
 
     @abstractmethod
-    def test_gradient(self, u, p1, p2, v, w) -> np.ndarray | None:
-        """``∂g/∂u`` (None when the right-hand side fails)."""
+    def test_gradient(self, u, aux, p1, p2, v, w) -> np.ndarray | None:
+        """``∂g/∂[u, aux]`` (complex for a complex test matrix; None when the right-hand side
+        fails)."""
 
     def _cached(self, cache, basis, k, p2, p1) -> HBProblem:
         key = float(p2)
@@ -279,16 +291,20 @@ class CurveProblem(ContinuationProblem, ABC):
         return self._cached(self._hbs, self.basis, self.k, p2, p1)
 
     def split(self, U):
-        """``(u, p₁)`` of the unknowns."""
+        """``(u, p₁)`` of the unknowns (``u`` the HB coefficients)."""
         U = np.asarray(U, float)
-        return U[:-1], float(U[-1])
+        return U[: self.n_hb], float(U[-1])
+
+    def aux(self, U) -> np.ndarray:
+        """The auxiliary unknowns of ``U``."""
+        return np.asarray(U, float)[self.n_hb : self.n_hb + self.n_aux]
 
     def bordered(self, Tm):
         """``(v, w, g)`` of the bordered system of the test matrix ``Tm`` (``v`` and ``w`` in
-        the scaled unknowns, ``g`` dimensionless; ``g = nan`` when the bordered matrix is
-        singular)."""
+        the scaled unknowns, ``wᵀ`` the left null vector; ``g`` dimensionless, complex for a
+        complex ``Tm``; ``g = nan`` when the bordered matrix is singular)."""
         n = Tm.shape[0]
-        M = np.zeros((n + 1, n + 1))
+        M = np.zeros((n + 1, n + 1), dtype=np.result_type(Tm, self.b, self.c))
         M[:n, :n] = Tm * (self.T / self.nu)
         M[:n, n], M[n, :n] = self.b, self.c
         e = np.zeros(n + 1)
@@ -301,71 +317,81 @@ class CurveProblem(ContinuationProblem, ABC):
         wh = sla.lu_solve(lu, e, trans=1, check_finite=False)
         if not np.all(np.isfinite(vg)) or not np.all(np.isfinite(wh)):
             return np.zeros(n), np.zeros(n), np.nan
-        return vg[:n], wh[:n], float(vg[n])
+        return vg[:n], wh[:n], vg[n]
 
-    def _vwg(self, u, p1, p2, Ru=None):
+    def _vwg(self, u, aux, p1, p2, Ru=None):
         if Ru is None:
             _, Ru, ok = self.hb(p2, p1).linearize(u, p1)
             if not ok:
                 return None, None, np.nan
-        Tm, ok = self.test_matrix(u, p1, p2, Ru)
+        Tm, ok = self.test_matrix(u, aux, p1, p2, Ru)
         return self.bordered(Tm) if ok else (None, None, np.nan)
 
-    def _g(self, u, p1, p2) -> float:
-        return self._vwg(u, p1, p2)[2]
+    def _rows(self, g) -> np.ndarray:
+        """The real equations of ``g`` (one, or the real and imaginary parts)."""
+        g = np.atleast_1d(g)
+        return np.concatenate([g.real, g.imag]) if self.n_aux else g.real.astype(float)
+
+    def _g(self, u, aux, p1, p2) -> np.ndarray:
+        return self._rows(self._vwg(u, aux, p1, p2)[2])
 
     def residual(self, U, p):
         u, p1 = self.split(U)
         R, Ru, ok = self.hb(p, p1).linearize(u, p1)
-        g = self._vwg(u, p1, p, Ru)[2] if ok else np.nan
-        return np.concatenate([R, [g]]), bool(ok and np.isfinite(g))
+        g = self._rows(self._vwg(u, self.aux(U), p1, p, Ru)[2] if ok else np.nan)
+        return np.concatenate([R, g]), bool(ok and np.all(np.isfinite(g)))
 
     def linearize(self, U, p):
         u, p1 = self.split(U)
+        aux = self.aux(U)
         hb = self.hb(p, p1)
         R, Ru, ok = hb.linearize(u, p1)
-        n = self.n_hb
-        J = np.zeros((n + 1, n + 1))
-        v, w, g = self._vwg(u, p1, p, Ru) if ok else (None, None, np.nan)
-        if not ok or not np.isfinite(g):
-            return np.concatenate([R, [np.nan]]), J, False
+        n, m = self.n_hb, self.n_hb + self.n_aux
+        J = np.zeros((self.n, self.n))
+        v, w, g = self._vwg(u, aux, p1, p, Ru) if ok else (None, None, np.nan)
+        rows = self._rows(g)
+        if not ok or not np.all(np.isfinite(rows)):
+            return np.concatenate([R, rows]), J, False
         J[:n, :n] = Ru
-        J[:n, n] = hb.parameter_derivative(u, p1)
-        gu = self.test_gradient(u, p1, p, v, w)
+        J[:n, -1] = hb.parameter_derivative(u, p1)
+        gu = self.test_gradient(u, aux, p1, p, v, w)
         if gu is None:
-            return np.concatenate([R, [g]]), J, False
-        J[n, :n] = gu
+            return np.concatenate([R, rows]), J, False
+        J[n:, :m] = self._rows(gu).reshape(-1, m) if self.n_aux else np.real(gu)
         k = _H_SECOND * self.p1_scale
-        J[n, n] = (self._g(u, p1 + k, p) - self._g(u, p1 - k, p)) / (2 * k)
-        return np.concatenate([R, [g]]), J, bool(np.all(np.isfinite(J)))
+        J[n:, -1] = (self._g(u, aux, p1 + k, p) - self._g(u, aux, p1 - k, p)) / (2 * k)
+        return np.concatenate([R, rows]), J, bool(np.all(np.isfinite(J)))
 
     def parameter_derivative(self, U, p, R0=None):
         """``[R_{p₂}, g_{p₂}]``: central differences, ``1e-6·max(|p₂|, 1e-3)`` for ``R`` and
         ``1e-4`` of that scale for ``g`` (the Jacobian's noise)."""
         u, p1 = self.split(U)
+        aux = self.aux(U)
         h = 1e-6 * max(abs(p), 1e-3)
         rp, _ = self.hb(p + h, p1).residual(u, p1)
         rm, _ = self.hb(p - h, p1).residual(u, p1)
         k = 100 * h
-        gp, gm = self._g(u, p1, p + k), self._g(u, p1, p - k)
-        return np.concatenate([(rp - rm) / (2 * h), [(gp - gm) / (2 * k)]])
+        gp, gm = self._g(u, aux, p1, p + k), self._g(u, aux, p1, p - k)
+        return np.concatenate([(rp - rm) / (2 * h), (gp - gm) / (2 * k)])
 
     def relative(self, R, U, p):
         u, p1 = self.split(U)
-        g = abs(float(R[-1]))
-        return max(self.hb(p, p1).relative(R[:-1], u, p1), g * G_WEIGHT)
+        g = float(np.max(np.abs(R[self.n_hb :])))
+        return max(self.hb(p, p1).relative(R[: self.n_hb], u, p1), g * G_WEIGHT)
 
     def state_of(self, U, p=None):
         u, _ = self.split(U)
-        return np.concatenate([self.hb_any.state_of(u), [self.p1_scale]])
+        return np.concatenate([self.hb_any.state_of(u), self.aux_scale(), [self.p1_scale]])
 
     def direction_scale(self, du):
         du = np.asarray(du, float)
-        return np.concatenate([self.hb_any.state_of(du[:-1]), [abs(float(du[-1]))]])
+        return np.concatenate([self.hb_any.state_of(du[: self.n_hb]),
+                               np.abs(du[self.n_hb :])])  # fmt: skip
 
     def expand(self, s):
         s = np.asarray(s, float)
-        return np.concatenate([self.hb_any.expand(s[:-1]), [s[-1]]])
+        k = self.n_aux + 1
+        return np.concatenate([self.hb_any.expand(s[:-k]), s[-k:]])
 
     @property
     def hb_any(self) -> HBProblem:
@@ -377,11 +403,12 @@ class CurveProblem(ContinuationProblem, ABC):
         uh, p1 = self.split(u)
         hb = self.hb(p, p1)
         d = hb.point(uh, p1, iterations, converged, None, hill=False, stability=False)
-        v, w, g = self._vwg(uh, p1, p)
-        if converged and np.isfinite(g):
+        v, w, g = self._vwg(uh, self.aux(u), p1, p)
+        ok = v is not None and np.isfinite(g)
+        if converged and ok:
             # renew the borders with the null vectors here (the zero set of g is unchanged)
-            self.b, self.c = w / np.linalg.norm(w), v / np.linalg.norm(v)
-        res = max(d.residual, abs(g) * G_WEIGHT) if np.isfinite(g) else np.inf
+            self.b, self.c = np.conj(w) / np.linalg.norm(w), np.conj(v) / np.linalg.norm(v)
+        res = max(d.residual, abs(g) * G_WEIGHT) if ok else np.inf
         return dataclasses.replace(d, u=np.array(u, float), p=float(p), residual=res)
 
 
@@ -395,10 +422,10 @@ class FoldCurveProblem(CurveProblem):
     def test_scale(self, amp):
         return np.tile(amp, self.basis.m)
 
-    def test_matrix(self, u, p1, p2, Ru):
+    def test_matrix(self, u, aux, p1, p2, Ru):
         return Ru, True
 
-    def test_gradient(self, u, p1, p2, v, w):
+    def test_gradient(self, u, aux, p1, p2, v, w):
         hb, h = self.hb(p2, p1), _H_SECOND
         dv = self.S * v
         _, Jp, okp = hb.linearize(u + h * dv, p1)
@@ -444,12 +471,12 @@ class DoublingCurveProblem(CurveProblem):
     def test_scale(self, amp):
         return np.tile(amp, self.basis2.m)[self._odd()]
 
-    def test_matrix(self, u, p1, p2, Ru):
+    def test_matrix(self, u, aux, p1, p2, Ru):
         _, J2, ok = self.hb2(p2, p1).linearize(self._C2(u).ravel(), p1)
         odd = self._odd()
         return J2[np.ix_(odd, odd)], ok
 
-    def test_gradient(self, u, p1, p2, v, w):
+    def test_gradient(self, u, aux, p1, p2, v, w):
         aft = self.hb2(p2, p1).aft(p1)
         b2, odd, h = self.basis2, self._odd(), _H_SECOND
         W2, V2 = np.zeros(odd.size), np.zeros(odd.size)
