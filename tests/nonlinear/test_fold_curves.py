@@ -219,6 +219,39 @@ def test_period_doubling_curve_turning_is_an_extremum_not_a_cusp():
     assert ext[0][P] == pytest.approx(ext[1][P], abs=1e-6)
 
 
+# --- Neimark–Sacker points ----------------------------------------------------------------
+def test_neimark_sacker_curves_meet_continuations_and_have_multipliers_on_the_circle():
+    """Seed 002's quarter car at 1 cm: its two Neimark–Sacker points (3.823 and 3.848 Hz)
+    continued in road amplitude to 2 cm meet the ones rl.continuation locates there from the
+    time-domain Floquet multipliers; orbits on the curves solved afresh have a complex pair on
+    the unit circle. H = 16: at H = 8 Hill's method puts the first one 2e-4 Hz off."""
+    qc = rl.preset("bifurcation-quarter-car")
+
+    def branch(a, lo, hi):
+        return rl.continuation(qc, P, lo, hi, amplitude=a, harmonics=16,
+                               options={"hill": False, "floquet_steps": 4000})  # fmt: skip
+
+    def ns(br):
+        return [b for b in br.bifurcations if b.kind == "neimark-sacker"]
+
+    br = branch(0.01, 3.75, 3.9)
+    ref = [b.value for b in ns(branch(0.02, 3.6, 3.8))]
+    assert len(ns(br)) == 2 and len(ref) == 2
+    for point, r in zip(ns(br), ref, strict=True):
+        cv = rl.nonlinear.continue_bifurcation(point, A, 0.01, 0.02, branch=br)
+        assert cv.kind == "neimark-sacker" and cv.termination == "reached stop"
+        # measured: 1.8e-10 and 6.7e-11 Hz
+        assert abs(cv.values[P][-1] - r) < 2e-9
+        i = len(cv) // 2
+        orb = rl.harmonic_balance(qc, cv.values[P][i], cv.values[A][i], harmonics=16,
+                                  options={"floquet_steps": 4000})  # fmt: skip
+        np.testing.assert_allclose(orb.coefficients, cv.coefficients[i], atol=1e-8)
+        mu = orb.floquet_multipliers
+        pair = mu[np.abs(mu.imag) > 1e-3]
+        # measured: 2.4e-9 and 2.9e-10 (RK4 monodromy, 4000 steps per period)
+        assert np.min(np.abs(np.abs(pair) - 1.0)) < 1e-8
+
+
 # --- the result -------------------------------------------------------------------------------
 def test_result_labels_units_and_stop_message(branch1, curve1):
     ds = curve1.to_xarray()
@@ -254,7 +287,7 @@ def test_docstring_example_runs():
 # --- bad input --------------------------------------------------------------------------------
 def test_bad_input_names_the_thing(duffing, branch1):
     fold = _folds(branch1)[0]
-    for kind in ("neimark-sacker", "branch-point"):
+    for kind in ("branch-point",):
         with pytest.raises(ParameterError, match=f"{kind}.*not supported yet"):
             rl.nonlinear.continue_bifurcation(dataclasses.replace(fold, kind=kind), A, F0,
                                               0.1, branch=branch1)  # fmt: skip

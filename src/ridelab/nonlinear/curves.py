@@ -66,7 +66,7 @@ from ridelab.nonlinear.engine import Engine
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.harmonic_balance import HBProblem
 from ridelab.nonlinear.hb_options import StepControl
-from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
+from ridelab.nonlinear.problem import ContinuationProblem, PointData
 from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
 from ridelab.results.base import frozen_array
@@ -87,7 +87,7 @@ G_WEIGHT = 1e-2
 #: 1e-5 at the Duffing and quarter-car cusps, where the tangent's noise is ~1e-5)
 CUSP_RATIO = 1e-3
 #: the kinds whose curves are not implemented yet
-_NOT_YET = ("neimark-sacker", "branch-point")
+_NOT_YET = ("branch-point",)
 #: the problem of each supported kind (filled below the classes)
 _PROBLEMS: dict[str, type] = {}
 
@@ -226,6 +226,9 @@ class CurveProblem(ContinuationProblem, ABC):
         The bifurcation's first parameter and the second parameter's value.
     p1_scale : float
         Scale of the first parameter in the engine's scaled variables (its unit).
+    critical : complex
+        The critical Floquet multiplier of the starting point (sets a Neimark–Sacker
+        frequency), -.
     """
 
     kind: str
@@ -234,9 +237,9 @@ class CurveProblem(ContinuationProblem, ABC):
 
     def __init__(self, family: TwoParameterFamily, harmonics: int, n_time: int,
                  subharmonic: int, outputs, u0, p1_0: float, p2_0: float,
-                 p1_scale: float) -> None:  # fmt: skip
+                 p1_scale: float, critical: complex = 1.0) -> None:  # fmt: skip
         self.family, self.basis, self.k = family, fourier_basis(harmonics, n_time), subharmonic
-        self.outputs = outputs
+        self.outputs, self.critical = outputs, complex(critical)
         self._hbs: dict[float, HBProblem] = {}
         hb = self.hb(p2_0, p1_0)
         self.nx, self.n_hb = hb.nx, hb.n
@@ -450,13 +453,13 @@ class DoublingCurveProblem(CurveProblem):
     kind = "period-doubling"
 
     def __init__(self, family, harmonics, n_time, subharmonic, outputs, u0, p1_0, p2_0,
-                 p1_scale) -> None:  # fmt: skip
+                 p1_scale, critical=-1.0) -> None:  # fmt: skip
         self.basis2 = fourier_basis(2 * harmonics, 2 * n_time)
         self._hb2s: dict[float, HBProblem] = {}
         H = harmonics
         self.rows = np.concatenate([[0], np.ravel([[4 * h - 1, 4 * h] for h in range(1, H + 1)])])
         super().__init__(family, harmonics, n_time, subharmonic, outputs, u0, p1_0, p2_0,
-                         p1_scale)  # fmt: skip
+                         p1_scale, critical)  # fmt: skip
 
     def _odd(self):
         return np.repeat(self.basis2.index % 2 == 1, self.nx)
@@ -492,8 +495,52 @@ class DoublingCurveProblem(CurveProblem):
         return (b2.G.T @ gx)[self.rows].ravel()
 
 
+class NeimarkSackerCurveProblem(CurveProblem):
+    """Neimark–Sacker points: a Floquet exponent ``iκ`` on the imaginary axis, i.e. Hill's
+    matrix ``T = R_u + iκ I`` singular (``(R_u + λ I) Y = 0`` for a perturbation
+    ``e^{λt} y(t)``); the frequency ``κ`` (rad/s) is an auxiliary unknown and the complex
+    border ``g`` gives two real equations. It starts at the Hill eigenvalue nearest
+    ``i·|arg μ|/T`` (``μ`` the critical multiplier, T the orbit period);
+    ``g_u = −wᵀ (∂R_u/∂u) S v / ν`` from the Jacobians along the real and imaginary parts of
+    ``S v``, ``g_κ = −wᵀ (i S v) / ν``. Parameters as :class:`CurveProblem`."""
+
+    kind = "neimark-sacker"
+    n_aux = 1
+
+    def start_aux(self, u, p1, p2, Ru):
+        omega = self.hb(p2, p1).aft(p1).omega
+        self.omega0 = float(omega)
+        target = abs(np.angle(self.critical)) * omega / (2 * np.pi)
+        lam = -np.linalg.eigvals(Ru)
+        return np.array([float(lam[np.argmin(np.abs(lam - 1j * target))].imag)])
+
+    def aux_scale(self):
+        return np.array([self.omega0])
+
+    def test_scale(self, amp):
+        return np.tile(amp, self.basis.m)
+
+    def test_matrix(self, u, aux, p1, p2, Ru):
+        return Ru + 1j * float(aux[0]) * np.eye(Ru.shape[0]), True
+
+    def test_gradient(self, u, aux, p1, p2, v, w):
+        hb, h = self.hb(p2, p1), _H_SECOND
+        dv = self.S * v
+        dJ = []
+        for part in (dv.real, dv.imag):
+            _, Jp, okp = hb.linearize(u + h * part, p1)
+            _, Jm, okm = hb.linearize(u - h * part, p1)
+            if not (okp and okm):
+                return None
+            dJ.append((Jp - Jm) / (2 * h))
+        gu = -(w @ (dJ[0] + 1j * dJ[1])) / self.nu
+        gk = -(w @ (1j * self.T * v)) / self.nu
+        return np.concatenate([gu, [gk]])
+
+
 _PROBLEMS.update({FoldCurveProblem.kind: FoldCurveProblem,
-                  DoublingCurveProblem.kind: DoublingCurveProblem})  # fmt: skip
+                  DoublingCurveProblem.kind: DoublingCurveProblem,
+                  NeimarkSackerCurveProblem.kind: NeimarkSackerCurveProblem})  # fmt: skip
 
 
 # --- cusps and extrema -----------------------------------------------------------------------
@@ -694,9 +741,18 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     p2b = fam2.value_of_branch()
     pb = _PROBLEMS[point.kind](fam2, ctx.harmonics, ctx.n_time, ctx.subharmonic, ctx.outputs,
                           np.asarray(point.coefficients, float).ravel(), point.value, p2b,
-                          abs(ctx.stop - ctx.start))  # fmt: skip
-    U0 = np.concatenate([np.asarray(point.coefficients, float).ravel(), [point.value]])
-    U, r, it, ok, _ = newton(pb, U0, p2b, tol=step.tol, max_iter=30)
+                          abs(ctx.stop - ctx.start), point.critical)  # fmt: skip
+    U0 = np.concatenate([np.asarray(point.coefficients, float).ravel(), pb.aux0,
+                         [point.value]])
+    # Keller's corrector at fixed p₂ (undamped: a monotone line search on max(HB residual,
+    # |g|) stalls when the HB part starts converged and the first step trades it for g)
+    eng0 = Engine(pb, abs(stop - start), step, "bisection")
+    eng0.set_scales(pb.state_of(U0, p2b))
+    z0 = eng0.scale(U0, p2b)
+    e2 = np.zeros(z0.size)
+    e2[-1] = 1.0
+    z, it, ok, _, _, r = eng0.correct(z0, e2)
+    U = eng0.unscale(z)[0]
     if not ok:
         raise ConvergenceError(
             f"continue_bifurcation: the {point.kind} at {ctx.family.parameter} = "
