@@ -24,7 +24,7 @@ class SpecialPoint:
     kind : str
         ``"cusp"`` (two folds meet: both parameters stationary along a fold curve) or
         ``"extremum"`` (the second parameter alone stationary: an isola born, or a
-        period-doubling curve turning back).
+        period-doubling or Neimark–Sacker curve turning back).
     values : mapping of str to float
         Both parameters there, each in its unit.
     index : int
@@ -56,14 +56,15 @@ class SpecialPoint:
 
 @dataclass(frozen=True, eq=False)
 class BifurcationCurve(Result):
-    """A curve of bifurcations (folds or period doublings) of periodic orbits in two
-    parameters, ordered by the
+    """A curve of bifurcations (folds, period doublings or Neimark–Sacker points) of periodic
+    orbits in two parameters, ordered by the
     arclength of the continuation (:func:`continue_bifurcation`).
 
     Attributes
     ----------
     kind : str
-        The bifurcation continued (``"fold"`` or ``"period-doubling"``).
+        The bifurcation continued (``"fold"``, ``"period-doubling"`` or
+        ``"neimark-sacker"``).
     parameters : tuple of str
         ``(first, second)``: the branch's parameter and the one the curve was continued in.
     parameter_units : mapping of str to str
