@@ -224,7 +224,8 @@ def test_neimark_sacker_curves_meet_continuations_and_have_multipliers_on_the_ci
     """Seed 002's quarter car at 1 cm: its two Neimark–Sacker points (3.823 and 3.848 Hz)
     continued in road amplitude to 2 cm meet the ones rl.continuation locates there from the
     time-domain Floquet multipliers; orbits on the curves solved afresh have a complex pair on
-    the unit circle. H = 16: at H = 8 Hill's method puts the first one 2e-4 Hz off."""
+    the unit circle at the angle of the curve's exponent frequency. H = 16: at H = 8 Hill's
+    method puts the first one 2e-4 Hz off."""
     qc = rl.preset("bifurcation-quarter-car")
 
     def branch(a, lo, hi):
@@ -250,6 +251,12 @@ def test_neimark_sacker_curves_meet_continuations_and_have_multipliers_on_the_ci
         pair = mu[np.abs(mu.imag) > 1e-3]
         # measured: 2.4e-9 and 2.9e-10 (RK4 monodromy, 4000 steps per period)
         assert np.min(np.abs(np.abs(pair) - 1.0)) < 1e-8
+        # the curve's exponent frequency is the angle of the critical pair, exp(±iκT)
+        # (measured 2.0e-9 and 1.4e-10 rad)
+        theta = 2 * np.pi * cv.exponent_frequency_hz[i] / cv.values[P][i]
+        err = np.abs(np.angle(pair * np.exp(-1j * theta)))
+        err = np.minimum(err, np.abs(np.angle(pair * np.exp(1j * theta))))
+        assert err.min() < 1e-8
 
 
 # --- the result -------------------------------------------------------------------------------

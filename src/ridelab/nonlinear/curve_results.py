@@ -99,6 +99,10 @@ class BifurcationCurve(Result):
         Vehicle speed, m/s.
     stats : mapping
         Work counters (points, Newton steps, rejected steps, times in s).
+    exponent_frequency_hz : ndarray or None
+        Neimark–Sacker curves: the frequency ``κ/2π`` of the critical Floquet exponent
+        ``iκ`` along the curve, Hz (the critical multipliers are ``exp(±iκT)``, T the orbit
+        period; the torus's second frequency modulo the orbit frequency); None otherwise.
     outputs : tuple of str
         Empty (a curve has no outputs; the orbits are in ``coefficients``).
     units : mapping of str to str
@@ -126,6 +130,7 @@ class BifurcationCurve(Result):
     model_name: str
     speed: float
     stats: dict = field(default_factory=dict)
+    exponent_frequency_hz: np.ndarray | None = None
     outputs: tuple[str, ...] = ()
     units: dict = field(default_factory=dict)
 
@@ -155,6 +160,9 @@ class BifurcationCurve(Result):
                 p2: ("point", np.asarray(self.values[p2]), {"units": self.parameter_units[p2]}),
                 "coefficients": (("point", "coefficient", "state"), C),
                 "residual": ("point", np.asarray(self.residual), {"units": "-"}),
+                **({} if self.exponent_frequency_hz is None else {
+                    "exponent_frequency_hz": ("point", np.asarray(self.exponent_frequency_hz),
+                                              {"units": "Hz"})}),  # fmt: skip
                 "status": ("point", np.array(self.status, dtype=str), {"units": "-"}),
             },
             coords={"point": np.arange(len(self)), "coefficient": labels,

@@ -353,5 +353,7 @@ def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurv
         iterations=frozen_array([d.iterations for d in D], int),
         status=tuple(p.status for p in pts), special_points=tuple(special), termination=term,
         message=message, model_name=fam1.model.name, speed=float(system.speed), stats=stats,
+        exponent_frequency_hz=frozen_array([d.u[pb.n_hb] / (2 * np.pi) for d in D])
+        if pb.n_aux else None,
         units=units,
     )  # fmt: skip
