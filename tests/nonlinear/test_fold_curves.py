@@ -130,7 +130,7 @@ def test_curve_at_its_start_meets_the_one_parameter_fold(duffing, branch1):
         assert cv.values[A][0] == F0
         assert abs(cv.values[P][0] - fold.value) < 1e-10
     # a branch at F = 0.25 whose fold is carried to start = 0.18 first: the curve's first
-    # point meets the fold of the continuation at 0.18 (measured 1e-12 Hz)
+    # point meets the fold of the continuation at 0.18 (measured <= 3e-14 Hz)
     br25 = _branch(duffing, 0.25, 1, top=2.0)
     for fold, ref in zip(_folds(br25), folds, strict=True):
         cv = rl.nonlinear.continue_bifurcation(fold, A, F0, 0.3, branch=br25,
