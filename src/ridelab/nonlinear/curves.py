@@ -6,7 +6,7 @@ The fold curve is a one-parameter continuation problem on the public engine
 (:class:`~ridelab.nonlinear.engine.Engine`):
 :class:`~ridelab.nonlinear.curve_problems.FoldCurveProblem` follows the solutions of the
 minimally extended system (Govaerts, *Numerical Methods for Bifurcations of Dynamical
-Equilibria*, SIAM 2000, §4.3; the fold system of MATCONT and BifurcationKit)::
+Equilibria*, SIAM 2000, section 4.3; the fold system of MATCONT and BifurcationKit)::
 
     R(u, p₁; p₂) = 0,      g(u, p₁; p₂) = 0,      [A  b] [v]   [0]
                                                    [cᵀ 0] [g] = [1],   A = R_u·S / ν

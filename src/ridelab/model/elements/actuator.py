@@ -195,6 +195,8 @@ class Actuator(_Feedback, Element):
         """The saturation linearized statistically: the command's Gaussian statistics
         (from the sensor rows, ``y_s + v_s``) give the gain ``P(|·| < max_force)``
         (:func:`saturation_statistics`) on both sensors and the command input."""
+        if np.size(stats.mean) < 4:  # no sensor statistics: the tangent (sensors at rest)
+            return self.tangent(0.0)
         mean, std = _sensor_sum(stats, [0.0, 0.0, 1.0, 1.0])
         limit = np.inf if self.max_force is None else self.max_force
         gain, f0 = saturation_statistics(mean, std, limit)
@@ -295,6 +297,8 @@ class LaggedActuator(_Feedback, Element):
         """The command saturation linearized statistically (the gain ``P(|u| < max_force)``
         of the command ``−(y_s + v_s + own_gain·F)``, :func:`saturation_statistics`); the
         rate limit is not (its linearization is the lag itself)."""
+        if np.size(stats.mean) < 5:  # no sensor statistics: the tangent at the mean force
+            return self.tangent(0.0, 0.0, np.asarray(stats.mean, float)[2:3])
         w = self.omega
         k = self.own_gain
         mean, std = _sensor_sum(stats, [0.0, 0.0, k, 1.0, 1.0])
