@@ -6,5 +6,7 @@ its semi-active (clipped-optimal) realization.
 """
 
 from ridelab.control.lqr import StateFeedback, design_matrices, lqr
+from ridelab.control.lqr import Preview, PreviewFeedback  # full-information and preview LQ
 
 __all__ = ["StateFeedback", "lqr", "design_matrices"]
+__all__ += ["Preview", "PreviewFeedback"]

@@ -14,6 +14,11 @@ The cost is ``J = E[yᵀ W y + wᵀ R_w w]`` over the weighted outputs ``y = Cy 
 directly), so the Riccati equation (:func:`scipy.linalg.solve_continuous_are`) carries the
 cross term ``N = Cyᵀ W Dw`` and ``R = R_w + Dwᵀ W Dw``; the gain is
 ``K = R⁻¹ (Bwᵀ S + Nᵀ)`` and the command ``w = −K ξ``.
+
+``road=`` gives the H2-optimal full-information design for that road and ``preview=`` adds
+what the controller knows of the road ahead (wheelbase preview, a look-ahead horizon): a
+:class:`PreviewFeedback` whose gain also reads the road model's states
+(:mod:`ridelab.control.preview`).
 """
 
 from __future__ import annotations
@@ -26,13 +31,22 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ridelab.errors import ControlError, UnknownOutputError, parameter_error
+from ridelab.control.preview import (
+    ClosedLoopSystem,
+    Preview,
+    RoadModel,
+    as_preview,
+    closed_loop,
+    full_information,
+    road_model,
+)
 from ridelab.model import VehicleModel, assemble
 from ridelab.model.elements.actuator import ClippedOptimalDamper, LaggedActuator
 from ridelab.model.linear_system import LinearSystem
 from ridelab.model.ports import Port
 from ridelab.model.system import check_model
 
-__all__ = ["StateFeedback", "lqr", "design_matrices"]
+__all__ = ["StateFeedback", "PreviewFeedback", "Preview", "lqr", "design_matrices"]
 
 #: relative size below which a gain on a state the actuator cannot read is taken as zero
 _UNREALIZABLE = 1e-10
@@ -196,6 +210,97 @@ class StateFeedback:
         return "\n".join(lines)
 
 
+@dataclass(frozen=True)
+class PreviewFeedback(StateFeedback):
+    """A full-information (and preview) design: ``w = −K ξ − K_road s`` with ``s`` the states
+    of the road model (:mod:`ridelab.control.preview`).
+
+    The inherited attributes are those of the plain design on the same weights (``K``,
+    ``riccati`` and ``poles`` are the plain design's: the LQ separation property), except
+    ``cost``.
+
+    Attributes
+    ----------
+    cost : float
+        The H2 cost ``J = E[yᵀ W_y y + wᵀ R_w w]`` of this design on its road model, in the
+        units of the weighted outputs² (the road's own intensity, not a unit road velocity).
+    road_K : ndarray, shape (n_actuators, n_s)
+        Gain on the road model's states (N per state unit; a filter or chain state is an
+        elevation-like signal, m).
+    road_state_names : tuple of str
+        Names of the road model's states (the columns of ``road_K``).
+    road_model : RoadModel
+        The road model the design knows (filters and delay chains).
+    riccati_full : ndarray, shape (n_x + n_s, n_x + n_s)
+        The Riccati solution of the augmented plant ``[ξ, s]``.
+    plain_cost : float
+        The cost of the plain gain ``K`` (``road_K = 0``) on the same road model, units of the
+        weighted outputs².
+    road : SpectralRoad or None
+        The road designed for.
+    preview : Preview or None
+        The preview designed for (None: the road is known under the wheels only).
+    """
+
+    road_K: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
+    road_state_names: tuple[str, ...] = field(repr=False, default=())
+    road_model: RoadModel | None = field(repr=False, default=None)
+    riccati_full: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 0)))
+    plain_cost: float = math.nan
+    road: object = field(repr=False, default=None)
+    preview: Preview | None = None
+
+    def apply(self, model: VehicleModel) -> VehicleModel:
+        """Not available: the road-state feedback has no time-domain realization yet.
+
+        Parameters
+        ----------
+        model : VehicleModel
+            The model with the actuators.
+
+        Raises
+        ------
+        ControlError
+            Always; use :meth:`closed_loop_linear` for the closed loop's linear system.
+        """
+        raise ControlError(
+            f"a full-information design (road = {self.road!r}, preview = {self.preview!r}) "
+            "feeds back the road model's states, which no model element can realize in the "
+            "time domain yet; use closed_loop_linear() (the closed loop's linear system and "
+            "its H2 cost), or apply the plain lqr design"
+        )
+
+    def clipped(self, model: VehicleModel, *, c_min: float, c_max: float) -> VehicleModel:
+        """Not available for a full-information design (see :meth:`apply`).
+
+        Parameters
+        ----------
+        model : VehicleModel
+            The model with the actuators.
+        c_min, c_max : float
+            Damping range of the variable dampers, N·s/m.
+        """
+        return self.apply(model)
+
+    def closed_loop_linear(self) -> ClosedLoopSystem:
+        """The closed loop on the road model: ``[ξ, s]`` driven by the road's white noise,
+        with the cost weight (:meth:`ClosedLoopSystem.h2_cost` is ``cost`` by Lyapunov)."""
+        assert self.road_model is not None
+        return closed_loop(self.A, self.Bw, self.E, self.Q, self.R, self.N, self.K,
+                           self.road_K, self.road_model, self.state_names)  # fmt: skip
+
+    def summary(self) -> str:
+        """The gains, poles and costs as text."""
+        lines = [super().summary().replace("LQR state feedback", "Full-information LQ", 1)]
+        lines.append(f"  road: {self.road!r}, preview: {self.preview!r}")
+        lines.append(f"  H2 cost on the road J = {self.cost:.6g} (plain gain: {self.plain_cost:.6g})")
+        for i, a in enumerate(self.input_names):
+            big = np.argsort(-np.abs(self.road_K[i]))[:6]
+            gains = ", ".join(f"{self.road_state_names[j]}: {self.road_K[i, j]:.4g}" for j in big)
+            lines.append(f"  {a} largest road-state gains [N per m]: {gains}")
+        return "\n".join(lines)
+
+
 def _weights(name: str, values, allowed: tuple[str, ...], *, positive: bool) -> dict[str, float]:
     if (
         isinstance(values, (int, float))
@@ -274,21 +379,33 @@ def lqr(
         ``{"body_acc": 1, "sws": 1e4, "dtl": 1e-5}``.
     force_weights : mapping of str to float, or float
         Weight of each actuator's force, 1/N² (> 0); a number weighs every actuator alike.
-    road, preview : None
-        Full-information (road shaping-filter states) and preview designs: not available yet
-        (a :class:`~ridelab.errors.ControlError` when given).
+    road : SpectralRoad or None
+        The road of a full-information design: an ISO 8608 road with w = 2 and n_min > 0
+        (``rl.road.iso8608("C")``: its filter's corner is at ``n_min``) or a filtered one
+        (:func:`ridelab.spectral.filtered_iso8608`). The gain then also reads the states of
+        the road's shaping filter at the design speed (the H2-optimal full-information
+        controller for that road).
+    preview : Preview, float or None
+        What the controller knows of the road ahead (needs ``road``): a
+        :class:`~ridelab.control.Preview` (wheelbase preview, a look-ahead horizon in m), or
+        a number, the look-ahead horizon in m with wheelbase preview. None: the road is known
+        under each wheel only (every wheel a filter of its own).
 
     Returns
     -------
-    StateFeedback
+    StateFeedback or PreviewFeedback
         The gain, closed-loop poles and cost; :meth:`StateFeedback.apply` closes the loop.
+        With ``road``, a :class:`PreviewFeedback` (its ``apply`` raises:
+        :meth:`PreviewFeedback.closed_loop_linear` gives the closed loop).
 
     Raises
     ------
     ControlError
-        Without actuators, for an unstabilizable design, or for ``road``/``preview``.
+        Without actuators, for an unstabilizable design, a road without a stable rational
+        filter, or ``preview`` without ``road``.
     UnknownOutputError, ParameterError
-        A weight on an unknown output or actuator, or a negative or non-finite weight.
+        A weight on an unknown output or actuator, or a negative or non-finite weight; a bad
+        preview.
 
     Examples
     --------
@@ -299,15 +416,33 @@ def lqr(
     >>> bool((ctrl.poles.real < 0).all())
     True
     """
-    from scipy.linalg import solve_continuous_are
-
     model = check_model(model)
-    if road is not None or preview is not None:
+    preview = as_preview(preview)
+    if preview is not None and road is None:
         raise ControlError(
-            "lqr: full-information (road=) and preview (preview=) designs are not available "
-            "yet; design the state feedback without them"
+            f"lqr: preview = {preview!r} needs road=: the road model whose states the "
+            "preview knows (e.g. road=rl.road.iso8608('C'))"
         )
     lin = assemble(model, speed=speed).linear()
+    plain = _plain(model, lin, speed, weights, force_weights)
+    if road is None:
+        return plain
+    rm = road_model(road, speed=speed, offsets=lin.assembled.offsets,
+                    tracks=lin.assembled.tracks, road_names=lin.assembled.road_names,
+                    preview=preview, A_vehicle=plain.A)  # fmt: skip
+    fi = full_information(plain.A, plain.Bw, plain.E, plain.Q, plain.R, plain.N, plain.K,
+                          plain.riccati, rm)  # fmt: skip
+    fields = {f.name: getattr(plain, f.name) for f in dataclasses.fields(plain)}
+    fields["cost"] = fi.cost
+    return PreviewFeedback(**fields, road_K=fi.K_road, road_state_names=rm.state_names,
+                           road_model=rm, riccati_full=fi.riccati, plain_cost=fi.plain_cost,
+                           road=road, preview=preview)  # fmt: skip
+
+
+def _plain(model, lin, speed, weights, force_weights) -> StateFeedback:
+    """The plain LQR design (module docstring) on a linear system."""
+    from scipy.linalg import solve_continuous_are
+
     if not lin.n_actuators:
         raise ControlError(
             f"model {model.name!r} has no actuator: add one with "
