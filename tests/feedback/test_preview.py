@@ -15,6 +15,7 @@ from scipy.linalg import solve_continuous_lyapunov
 import ridelab as rl
 from ridelab.control import Preview, PreviewFeedback
 from ridelab.errors import ControlError, ParameterError
+from ridelab.threads import one_blas_thread
 
 control = pytest.importorskip("control")
 
@@ -92,7 +93,9 @@ def _cost(Aa, Ba, Bn, Qa, Na, R, Ka):
 def _ff_response(K, A, B, f):
     """Frequency response K (i2πf I − A)⁻¹ B (realization-invariant), shape (n_f, n_u, n_n)."""
     s = 2j * np.pi * np.asarray(f)
-    x = np.linalg.solve(s[:, None, None] * np.eye(A.shape[0]) - A[None], B[None].astype(complex))
+    with one_blas_thread():  # 60 small solves: threaded BLAS only competes
+        m = s[:, None, None] * np.eye(A.shape[0]) - A[None]
+        x = np.linalg.solve(m, B[None].astype(complex))
     return K[None] @ x
 
 
@@ -109,11 +112,12 @@ def test_full_information_gain_is_the_plain_gain_plus_road_gains(car):
     Ka, Sa, _ = control.lqr(Aa, Ba, Qa, fi.R, Na)
     nx = fi.A.shape[0]
     scale = np.abs(Ka).max()
-    np.testing.assert_allclose(Ka[:, :nx], plain.K, rtol=0, atol=1e-8 * scale)
-    np.testing.assert_allclose(fi.K, plain.K, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(Ka[:, nx:], fi.road_K, rtol=1e-8)
-    np.testing.assert_allclose(fi.riccati_full, Sa, rtol=0, atol=1e-8 * np.abs(Sa).max())
-    assert fi.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=1e-9)
+    # achieved 2e-13, 7e-13, 1.2e-13 and 1.3e-13
+    np.testing.assert_allclose(Ka[:, :nx], plain.K, rtol=0, atol=2e-12 * scale)
+    np.testing.assert_array_equal(fi.K, plain.K)
+    np.testing.assert_allclose(Ka[:, nx:], fi.road_K, rtol=3e-12)
+    np.testing.assert_allclose(fi.riccati_full, Sa, rtol=0, atol=1e-12 * np.abs(Sa).max())
+    assert fi.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=1e-12)
 
 
 def test_full_information_cost_is_below_the_plain_lqr_on_the_same_road(car):
@@ -127,16 +131,17 @@ def test_full_information_cost_is_below_the_plain_lqr_on_the_same_road(car):
     nx = fi.A.shape[0]
     j_full = _cost(Aa, Ba, Bn, Qa, Na, fi.R, np.hstack([fi.K, fi.road_K]))
     j_plain = _cost(Aa, Ba, Bn, Qa, Na, fi.R, np.hstack([fi.K, np.zeros((1, Aa.shape[0] - nx))]))
-    assert fi.cost == pytest.approx(j_full, rel=1e-9)
-    assert fi.plain_cost == pytest.approx(j_plain, rel=1e-9)
-    assert fi.closed_loop_linear().h2_cost() == pytest.approx(j_full, rel=1e-9)
-    assert j_full < 0.99 * j_plain  # 1.5 % here (the slow road filter carries little)
+    # achieved 1.5e-13, 1.4e-13, 3e-16
+    assert fi.cost == pytest.approx(j_full, rel=1e-12)
+    assert fi.plain_cost == pytest.approx(j_plain, rel=1e-12)
+    assert fi.closed_loop_linear().h2_cost() == pytest.approx(j_full, rel=1e-12)
+    assert j_full < 0.96 * j_plain  # 0.945: the filter's slow state tells the road's level
     plain = rl.control.lqr(car, speed=SPEED, weights=weights, force_weights=1e-7)
     res = rl.random_response(plain.apply(car), ROAD, speed=SPEED, method="lyapunov", f=F_BAND,
                              outputs=["body_acc", "sws", "actuator_force"])  # fmt: skip
     j_spec = weights["body_acc"] * res.variance[0] + weights["sws"] * res.variance[1]
     j_spec += 1e-7 * res.variance[2]
-    assert j_spec == pytest.approx(j_plain, rel=1e-8)
+    assert j_spec == pytest.approx(j_plain, rel=1e-12)  # achieved 4e-14
 
 
 HORIZONS = (0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 12.0)
@@ -145,25 +150,53 @@ HORIZONS = (0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 12.0)
 @pytest.fixture(scope="module")
 def preview_designs(car):
     return {
-        L: rl.control.lqr(car, speed=SPEED, weights=WEIGHTS, force_weights=1e-7, road=ROAD,
-                          preview=Preview(horizon_m=L))  # fmt: skip
+        L: rl.control.lqr(
+            car, speed=SPEED, weights=WEIGHTS, force_weights=1e-7, road=ROAD, preview=L
+        )  # fmt: skip
         for L in HORIZONS
     }
 
 
+def _exact_preview_cost(c0, horizons):
+    """The continuous-time LQ preview (Tomizuka 1975, Hać 1992) on the plant + road filter
+    under the wheel, x = [ξ, s_w], whose white noise n_w is known τ = L/v ahead: the
+    feedforward kernel R⁻¹ Bᵀ exp(A_clᵀ σ) S B_n (σ in [0, τ]) takes
+    tr(W B_nᵀ S Y(τ) S B_n) off the full-information cost, Y(τ) = ∫₀^τ exp(A_cl σ) B R⁻¹ Bᵀ
+    exp(A_clᵀ σ) dσ = Y∞ − exp(A_cl τ) Y∞ exp(A_clᵀ τ). No delay chain: S from python-control
+    on matrices formed here, Y∞ from scipy's Lyapunov solver, exp from scipy's expm."""
+    from scipy.linalg import expm
+
+    Aa, Ba, Bn, Qa, Na = _augment(c0, _filter_ss())
+    Ka, Sa, _ = control.lqr(Aa, Ba, Qa, c0.R, Na)
+    Acl = Aa - Ba @ Ka
+    Yinf = solve_continuous_lyapunov(Acl, -Ba @ np.linalg.solve(c0.R, Ba.T))
+    h = Sa @ Bn
+    j0 = float(np.trace(Bn.T @ Sa @ Bn))
+    out = []
+    for L in horizons:
+        ph = expm(Acl * L / SPEED)
+        out.append(j0 - float(np.trace(h.T @ (Yinf - ph @ Yinf @ ph.T) @ h)))
+    return np.array(out), j0 - float(np.trace(h.T @ Yinf @ h))
+
+
 def test_preview_lowers_the_cost_monotonically_and_the_gain_converges(preview_designs):
-    """J(L) falls with the horizon L (3.69 at 0 m, 2.36 at 2 m, 2.016 at 8 m, 2.0121 at 12 m;
-    the plain gain 3.753 at every L: a delay does not change the wheel's road); the
+    """J(L) falls with the horizon L (3.6926 at 0 m, 3.1300 at 0.5 m, 2.3567 at 2 m,
+    2.0159 at 8 m, 2.01228 at 12 m) and equals the exact continuous-time preview cost
+    (no delay chain) to 1.7e-8, converging on its infinite-horizon value 2.01147; the
+    plain gain costs 3.7530 at every L (a delay does not change the wheel's road). The
     feedforward seen from the front-wheel road, K_s (iωI − A_s)⁻¹ B_s over the road's
     C_r (iωI − A_s)⁻¹ B_s (realization-invariant), converges."""
     d = preview_designs
     cost = np.array([d[L].cost for L in HORIZONS])
     assert np.all(np.diff(cost) < 0), cost
-    assert cost[-1] < 0.6 * cost[0]
+    exact, j_inf = _exact_preview_cost(d[0.0], HORIZONS)
+    np.testing.assert_allclose(cost, exact, rtol=1e-7)  # achieved 1.7e-8 (0.5 m), 1e-9 (8 m)
+    gap = (cost - j_inf) / j_inf  # 0.84, 0.56, 0.40, 0.17, 0.032, 2.2e-3, 4.0e-4
+    assert np.all(np.diff(gap) < 0) and 0 < gap[-1] < 1e-3, gap
     plain = np.array([d[L].plain_cost for L in HORIZONS])
-    np.testing.assert_allclose(plain, plain[0], rtol=1e-7)
+    np.testing.assert_allclose(plain, plain[0], rtol=5e-9)  # achieved 7.9e-10 (189 states)
     assert cost[0] < plain[0]
-    for L in HORIZONS:  # the design's cost = closed-loop Lyapunov (achieved 2e-10)
+    for L in HORIZONS:  # the design's cost = closed-loop Lyapunov (achieved 1.5e-9 at 12 m)
         assert d[L].closed_loop_linear().h2_cost() == pytest.approx(d[L].cost, rel=1e-8)
     ff = {}
     for L in HORIZONS:
@@ -175,8 +208,9 @@ def test_preview_lowers_the_cost_monotonically_and_the_gain_converges(preview_de
         np.abs(ff[b] - ff[a]).max() / np.abs(ff[b]).max()
         for a, b in zip(HORIZONS[:-1], HORIZONS[1:], strict=True)
     ])  # fmt: skip
+    # relative change 1.04, 0.46, 0.41, 0.19, 0.075, 0.0165 between successive horizons
     assert np.all(np.diff(change[2:]) < 0), change
-    assert change[-1] < 0.02, change
+    assert change[-1] < 0.05 and change[-1] < 0.5 * change[-2], change
     # the cost has converged: the last 4 m of look-ahead buy < 0.5 %
     assert (cost[-2] - cost[-1]) / cost[-1] < 5e-3
 
@@ -193,16 +227,17 @@ def test_look_ahead_gain_equals_the_python_control_delay_chain(car):
     Aa, Ba, Bn, Qa, Na = _augment(c, G)
     Ka, Sa, _ = control.lqr(Aa, Ba, Qa, c.R, Na)
     nx = c.A.shape[0]
-    np.testing.assert_allclose(Ka[:, :nx], c.K, rtol=0, atol=1e-8 * np.abs(c.K).max())
-    assert c.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=1e-8)
+    # achieved 8e-13 (gain), 2.2e-11 (cost), 6e-11 (feedforward), 2e-15 (road model)
+    np.testing.assert_allclose(Ka[:, :nx], c.K, rtol=0, atol=5e-12 * np.abs(c.K).max())
+    assert c.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=1e-10)
     ours = _ff_response(c.road_K, c.road_model.A, c.road_model.B, F_BAND)
     theirs = _ff_response(Ka[:, nx:], np.asarray(G.A), np.asarray(G.B), F_BAND)
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-8 * np.abs(theirs).max())
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=3e-10 * np.abs(theirs).max())
     # the road models agree (the chain's repeated poles make an eigenvalue comparison
     # ill-conditioned; the frequency responses are not)
     ours = _ff_response(c.road_model.C, c.road_model.A, c.road_model.B, F_BAND)
     theirs = _ff_response(np.asarray(G.C), np.asarray(G.A), np.asarray(G.B), F_BAND)
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-10 * np.abs(theirs).max())
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-14 * np.abs(theirs).max())
 
 
 def test_wheelbase_preview_of_a_half_car_equals_python_control(half):
@@ -224,19 +259,21 @@ def test_wheelbase_preview_of_a_half_car_equals_python_control(half):
     Aa, Ba, Bn, Qa, Na = _augment(wb, G)
     Ka, Sa, _ = control.lqr(Aa, Ba, Qa, wb.R, Na)
     nx = wb.A.shape[0]
-    np.testing.assert_allclose(Ka[:, :nx], wb.K, rtol=0, atol=1e-8 * np.abs(wb.K).max())
-    assert wb.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=1e-8)
+    # achieved 3.4e-10 (gain), 3.4e-11 (cost), 4.2e-10 (feedforward)
+    np.testing.assert_allclose(Ka[:, :nx], wb.K, rtol=0, atol=2e-9 * np.abs(wb.K).max())
+    assert wb.cost == pytest.approx(float(np.trace(Bn.T @ Sa @ Bn)), rel=2e-10)
     ours = _ff_response(wb.road_K, wb.road_model.A, wb.road_model.B, F_BAND)
     theirs = _ff_response(Ka[:, nx:], np.asarray(G.A), np.asarray(G.B), F_BAND)
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-8 * np.abs(theirs).max())
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=2e-9 * np.abs(theirs).max())
     # the independent-wheel design reads each wheel's filter state, its elevation: on the
     # true road r = C_G s_G
     assert ind.road_state_names == ("road_filter[front]", "road_filter[rear]")
     K_ind = np.hstack([ind.K, ind.road_K @ np.asarray(G.C)])
     j_ind = _cost(Aa, Ba, Bn, Qa, Na, wb.R, K_ind)
     j_plain = _cost(Aa, Ba, Bn, Qa, Na, wb.R, np.hstack([wb.K, 0 * Ka[:, nx:]]))
-    assert j_plain == pytest.approx(wb.plain_cost, rel=1e-8)
-    assert wb.cost < j_ind < j_plain, (wb.cost, j_ind, j_plain)
+    assert j_plain == pytest.approx(wb.plain_cost, rel=3e-10)  # achieved 5.7e-11
+    # 8.537 < 12.049 < 12.134: the wheelbase preview takes 30 % off the plain gain's cost
+    assert wb.cost < 0.75 * j_ind and j_ind < j_plain, (wb.cost, j_ind, j_plain)
 
 
 def test_road_state_feedback_is_not_applied_and_bad_input_names_the_thing(car):

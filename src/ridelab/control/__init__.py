@@ -5,8 +5,7 @@ A controller is part of the model: :meth:`StateFeedback.apply` returns the close
 its semi-active (clipped-optimal) realization.
 """
 
-from ridelab.control.lqr import StateFeedback, design_matrices, lqr
-from ridelab.control.lqr import Preview, PreviewFeedback  # full-information and preview LQ
+from ridelab.control.lqr import Preview, PreviewFeedback, StateFeedback, design_matrices, lqr
 
 __all__ = ["StateFeedback", "lqr", "design_matrices"]
 __all__ += ["Preview", "PreviewFeedback"]

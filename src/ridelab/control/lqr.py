@@ -27,10 +27,10 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from ridelab.errors import ControlError, UnknownOutputError, parameter_error
 from ridelab.control.preview import (
     ClosedLoopSystem,
     Preview,
@@ -40,6 +40,7 @@ from ridelab.control.preview import (
     full_information,
     road_model,
 )
+from ridelab.errors import ControlError, UnknownOutputError, parameter_error
 from ridelab.model import VehicleModel, assemble
 from ridelab.model.elements.actuator import ClippedOptimalDamper, LaggedActuator
 from ridelab.model.linear_system import LinearSystem
@@ -161,7 +162,7 @@ class StateFeedback:
         for el in model.elements:
             if el.name in self.input_names:
                 disp, vel, own = self._ports(self.input_names.index(el.name), model)
-                kw = {"feedback": disp, "velocity_feedback": vel}
+                kw: dict[str, Any] = {"feedback": disp, "velocity_feedback": vel}
                 if isinstance(el, LaggedActuator):
                     kw["own_gain"] = own
                 el = dataclasses.replace(el, **kw)
@@ -293,7 +294,9 @@ class PreviewFeedback(StateFeedback):
         """The gains, poles and costs as text."""
         lines = [super().summary().replace("LQR state feedback", "Full-information LQ", 1)]
         lines.append(f"  road: {self.road!r}, preview: {self.preview!r}")
-        lines.append(f"  H2 cost on the road J = {self.cost:.6g} (plain gain: {self.plain_cost:.6g})")
+        lines.append(
+            f"  H2 cost on the road J = {self.cost:.6g} (plain gain: {self.plain_cost:.6g})"
+        )
         for i, a in enumerate(self.input_names):
             big = np.argsort(-np.abs(self.road_K[i]))[:6]
             gains = ", ".join(f"{self.road_state_names[j]}: {self.road_K[i, j]:.4g}" for j in big)

@@ -38,6 +38,7 @@ from ridelab.errors import ControlError, parameter_error
 from ridelab.road import ISO8608Road, shaping_filter
 from ridelab.spectral.lyapunov import default_pade_sections, pade_cascade
 from ridelab.spectral.roads import FilteredISORoad
+from ridelab.threads import one_blas_thread, with_one_blas_thread
 
 __all__ = [
     "Preview",
@@ -198,15 +199,16 @@ def road_model(
     else:
         groups = [np.array([j]) for j in range(offsets.size)]
     names: list[str] = []
-    C = [None] * offsets.size
+    C: list[np.ndarray] = [np.zeros(0)] * offsets.size
     delays = []
     n = 0
-    A_rows: list[tuple[int, np.ndarray, np.ndarray]] = []  # (start, A block, input coupling)
-    for wheels in groups:
+    # (first state, state block, its input from the states before it, its noise column or -1)
+    blocks: list[tuple[int, np.ndarray, np.ndarray, int]] = []
+    for g, wheels in enumerate(groups):
         wheels = wheels[np.argsort(offsets[wheels], kind="stable")]
         lead = road_names[wheels[0]]
         start = n
-        A_rows.append((start, flt.A, np.zeros((1, 0))))
+        blocks.append((start, flt.A, np.zeros((flt.A.shape[0], 0)), g))
         names.append(f"road_filter[{lead}]")
         n += flt.A.shape[0]
         here = np.zeros(n)
@@ -218,7 +220,7 @@ def road_model(
                 nsec = p.sections or default_pade_sections(tau, A_vehicle, order=p.pade_order)
                 ch = pade_cascade(float(tau), int(p.pade_order), int(nsec))
                 m = ch.A.shape[0]
-                A_rows.append((n, ch.A, ch.B @ here[None, :]))
+                blocks.append((n, ch.A, ch.B @ here[None, :], -1))
                 names += [f"delay[{road_names[j]}].{k}" for k in range(m)]
                 new = np.zeros(n + m)
                 new[:n] = ch.D[0, 0] * here
@@ -229,20 +231,16 @@ def road_model(
             C[j] = here
             point = offsets[j]
     A = np.zeros((n, n))
-    for start, a, coupling in A_rows:
+    B = np.zeros((n, len(groups)))
+    for start, a, coupling, col in blocks:
         m = a.shape[0]
         A[start : start + m, start : start + m] = a
-        if coupling.size:
-            A[start : start + m, : coupling.shape[1]] += coupling
-    B = np.zeros((n, len(groups)))
-    col = 0
-    for start, a, coupling in A_rows:
-        if not coupling.size:
-            B[start : start + a.shape[0], col] = flt.B[:, 0]
-            col += 1
+        A[start : start + m, : coupling.shape[1]] += coupling
+        if col >= 0:
+            B[start : start + m, col] = flt.B[:, 0]
     Cr = np.zeros((offsets.size, n))
-    for j, c in enumerate(C):
-        Cr[j, : c.size] = c
+    for row, c in enumerate(C):
+        Cr[row, : c.size] = c
     return RoadModel(
         A=A,
         B=B,
@@ -289,7 +287,8 @@ class ClosedLoopSystem:
         """Stationary covariance of ``X`` (:func:`scipy.linalg.solve_continuous_lyapunov`)."""
         from scipy.linalg import solve_continuous_lyapunov
 
-        X = solve_continuous_lyapunov(self.A, -self.B @ self.W @ self.B.T)
+        with one_blas_thread():  # small matrices: threaded BLAS is slower
+            X = solve_continuous_lyapunov(self.A, -self.B @ self.W @ self.B.T)
         return 0.5 * (X + X.T)
 
     def h2_cost(self) -> float:
@@ -308,6 +307,7 @@ class FullInformation:
     plain_cost: float
 
 
+@with_one_blas_thread
 def full_information(A, Bw, E, Q, R, N, K, S, road: RoadModel) -> FullInformation:
     """The road gain, augmented Riccati solution and H2 costs (module docstring).
 
