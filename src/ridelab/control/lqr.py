@@ -222,9 +222,16 @@ class PreviewFeedback(StateFeedback):
 
     Attributes
     ----------
+    K, state_names, input_names, poles, riccati, road_gain, A, Bw, E
+        As in :class:`StateFeedback`, of the plain design (gains in N per state unit).
+    Q, R, N, weights, force_weights, speed, dof_names, road_names
+        As in :class:`StateFeedback` (speed in m/s).
     cost : float
         The H2 cost ``J = E[yᵀ W_y y + wᵀ R_w w]`` of this design on its road model, in the
         units of the weighted outputs² (the road's own intensity, not a unit road velocity).
+        The road model of a car with several axles depends on ``preview.wheelbase`` (the
+        rear road independent, or the front road delayed): compare costs of designs on the
+        same road model (:attr:`plain_cost` gives the plain gain's on it).
     road_K : ndarray, shape (n_actuators, n_s)
         Gain on the road model's states (N per state unit; a filter or chain state is an
         elevation-like signal, m).
@@ -235,8 +242,8 @@ class PreviewFeedback(StateFeedback):
     riccati_full : ndarray, shape (n_x + n_s, n_x + n_s)
         The Riccati solution of the augmented plant ``[ξ, s]``.
     plain_cost : float
-        The cost of the plain gain ``K`` (``road_K = 0``) on the same road model, units of the
-        weighted outputs².
+        The cost of the plain gain ``K`` (``road_K = 0``) on the same road model, in the
+        weighted output units².
     road : SpectralRoad or None
         The road designed for.
     preview : Preview or None
@@ -418,6 +425,14 @@ def lqr(
     ...                       force_weights={"actuator": 1e-7})
     >>> bool((ctrl.poles.real < 0).all())
     True
+
+    Full information on an ISO C road with a 4 m look-ahead: the H2 cost against the plain
+    gain's on the same road (the closed loop is linear only: ``apply`` raises)
+
+    >>> fi = rl.control.lqr(car, speed=20.0, weights={"body_acc": 1, "sws": 1e4, "dtl": 1e-5},
+    ...                     force_weights=1e-7, road=rl.road.iso8608("C"), preview=4.0)
+    >>> round(fi.cost / fi.plain_cost, 3), fi.closed_loop_linear().A.shape
+    (0.553, (69, 69))
     """
     model = check_model(model)
     preview = as_preview(preview)

@@ -25,6 +25,14 @@ the rear wheel (``wheelbase=True``: the rear axle knows the front road). The con
 every chain state: the finite-dimensional LQ preview on the delay chain. Without the wheelbase
 link (``preview=None``, or ``wheelbase=False``) every wheel has a road filter of its own, as
 if the tracks were independent.
+
+Road invariance: the vehicle part still acts on ``ξ``, but the road-state gain reads the
+filter and chain states, which are road elevations (the filter's output is its state): on a
+hill held longer than the filter's time constant ``1/(2π n_min v)`` the filter model expects
+the road to come back down, and ``K_s s`` is a persistent force (2.75 kN/m of elevation for
+the quarter car of the tests at ``n_min`` = 0.011 cycles/m and 20 m/s). That is the road
+model's low-frequency cut, not a defect of the solution; the force falls with the corner
+(about in proportion: 289 N/m at ``n_min`` = 0.001, 29 N/m at 1e-4).
 """
 
 from __future__ import annotations
@@ -47,6 +55,8 @@ __all__ = [
     "as_preview",
     "road_model",
     "full_information",
+    "FullInformation",
+    "closed_loop",
 ]
 
 #: default order of each Padé section of a preview chain
