@@ -276,6 +276,34 @@ def test_wheelbase_preview_of_a_half_car_equals_python_control(half):
     assert wb.cost < 0.75 * j_ind and j_ind < j_plain, (wb.cost, j_ind, j_plain)
 
 
+def test_full_car_tracks_are_independent_and_the_rear_follows_the_front():
+    """The full car (two tracks): left and right roads from separate noises, each rear road
+    the front road of its track through control.pade sections of wheelbase/v (frequency
+    responses to 1e-14); the cost is the closed-loop Lyapunov cost and below the plain gain's."""
+    car = rl.preset("granada-full-car")
+    for w in ("fl", "fr", "rl", "rr"):
+        car = car.with_actuator(f"act_{w}", across=f"suspension_{w}")
+    weights = {"body_acc_cg": 1.0, "pitch_acc": 1.0, "roll_acc": 1.0, "sws_fl": 1e4,
+               "sws_fr": 1e4, "sws_rl": 1e4, "sws_rr": 1e4}  # fmt: skip
+    c = rl.control.lqr(car, speed=SPEED, weights=weights, force_weights=1e-7, road=ROAD,
+                       preview=Preview(sections=3))  # fmt: skip
+    rm = c.road_model
+    tau = float(rl.assemble(car, speed=SPEED).offsets[2]) / SPEED
+    assert rm.delays == (("rl", tau, 3), ("rr", tau, 3)) and rm.B.shape == (rm.A.shape[0], 2)
+    h = _ff_response(rm.C, rm.A, rm.B, F_BAND)  # (n_f, wheel, noise): fl, fr, rl, rr
+    filt = _ff_response(np.asarray(_filter_ss().C), np.asarray(_filter_ss().A),
+                        np.asarray(_filter_ss().B), F_BAND)[:, 0, 0]  # fmt: skip
+    chain = _delay_chain(tau, rm.pade_order, 3)
+    pade = np.asarray(control.frequency_response(chain, 2 * np.pi * F_BAND).complex).ravel()
+    scale = np.abs(filt).max()
+    for wheel, noise, ref in ((0, 0, filt), (1, 1, filt), (2, 0, filt * pade), (3, 1, filt * pade)):
+        # achieved 1.2e-15
+        np.testing.assert_allclose(h[:, wheel, noise], ref, rtol=0, atol=1e-14 * scale)
+        np.testing.assert_array_equal(h[:, wheel, 1 - noise], 0.0)
+    assert c.closed_loop_linear().h2_cost() == pytest.approx(c.cost, rel=1e-12)  # 7e-14
+    assert c.cost < 0.8 * c.plain_cost  # 2.360 against 3.175
+
+
 def test_road_state_feedback_is_not_applied_and_bad_input_names_the_thing(car):
     c = rl.control.lqr(car, speed=SPEED, weights=WEIGHTS, force_weights=1e-7, road=ROAD,
                        preview=1.0)  # fmt: skip
