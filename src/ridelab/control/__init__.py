@@ -6,11 +6,13 @@ its semi-active (clipped-optimal) realization; :func:`tradeoff` sets passive, se
 active designs against each other (comfort, working space, dynamic tyre load).
 """
 
-from ridelab.control.lqr import StateFeedback, design_matrices, lqr
+from ridelab.control.lqr import Preview, PreviewFeedback, StateFeedback, design_matrices, lqr
 from ridelab.control.tradeoff import Active, Passive, SemiActive, Tradeoff, tradeoff
 
 __all__ = [
     "StateFeedback",
+    "PreviewFeedback",
+    "Preview",
     "lqr",
     "design_matrices",
     "tradeoff",
