@@ -12,6 +12,11 @@ from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepCon
 from ridelab.nonlinear.lyapunov import lyapunov_spectrum
 from ridelab.nonlinear.modes import backbone
 from ridelab.nonlinear.periodic import PeriodicOptions, periodic_response
+from ridelab.nonlinear.quasi_periodic import (
+    QuasiPeriodicOptions,
+    quasi_periodic,
+    quasi_periodic_convergence,
+)
 from ridelab.nonlinear.regime_map import regime_map
 from ridelab.nonlinear.shooting import shooting
 from ridelab.nonlinear.sweep import sweep_response
@@ -29,6 +34,7 @@ __all__ = [
     "HarmonicForce",
     "harmonic_balance",
     "harmonic_convergence",
+    "quasi_periodic", "quasi_periodic_convergence", "QuasiPeriodicOptions",
     "shooting",
     "continuation",
     "switch_branch",
