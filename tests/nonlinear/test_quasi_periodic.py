@@ -14,7 +14,12 @@ import numpy as np
 import pytest
 
 import ridelab as rl
-from ridelab.errors import ConvergenceError, ParameterError, ParameterTypeError
+from ridelab.errors import (
+    ConvergenceError,
+    ParameterError,
+    ParameterTypeError,
+    UnknownOutputError,
+)
 
 F1, A = 3.5, 0.01
 
@@ -93,7 +98,7 @@ def test_time_series_matches_a_simulation_started_on_the_torus(qc, qp44):
     assert np.max(np.abs(other.states[:, 0] - ref[:, 0])) / span[0] > 0.5
 
 
-def test_result_protocol_and_parseval(qp44):
+def test_result_protocol_and_parseval(qp44, tmp_path):
     H1, H2 = qp44.harmonics
     amp = qp44.amplitudes["body.z"]
     assert amp.shape == (2 * H1 + 1, 2 * H2 + 1)
@@ -102,10 +107,10 @@ def test_result_protocol_and_parseval(qp44):
     assert tuple(k[j]) == (0, 1)  # the self-excited line dominates the body
     assert qp44.line_frequencies_hz[j] == pytest.approx(qp44.second_frequency_hz)
     # Parseval: sqrt(Σ A²) = √2 × the standard deviation of a long time series
-    # over 400 s (measured 1.0e-4 relative for body_acc)
+    # over 200 s (measured 3.8e-4 relative for body_acc: the finite window)
     name = "body_acc"
-    y = qp44.evaluate(np.arange(0.0, 400.0, 0.004), name)[:, 0]
-    assert np.sqrt(2) * y.std() == pytest.approx(qp44.equivalent_rms[name], rel=1e-3)
+    y = qp44.evaluate(np.arange(0.0, 200.0, 0.005), name)[:, 0]
+    assert np.sqrt(2) * y.std() == pytest.approx(qp44.equivalent_rms[name], rel=2e-3)
     np.testing.assert_allclose(qp44.evaluate(0.0)[0], qp44.x0)
     s = qp44.summary()
     json.dumps(s)
@@ -119,6 +124,12 @@ def test_result_protocol_and_parseval(qp44):
 
     plt.close(fig)
     assert "<table>" in qp44._repr_html_()
+    with pytest.raises(UnknownOutputError, match="nope"):
+        qp44.plot(outputs=["nope"])
+    from scipy.io import loadmat
+
+    mat = loadmat(qp44.to_mat(tmp_path / "qp.mat"), simplify_cells=True)
+    np.testing.assert_allclose(mat["state_body_z"], amp)
 
 
 def test_diamond_truncation_agrees(qc, qp44):
@@ -152,3 +163,20 @@ def test_bad_frequency_guess_and_regime(qc):
     # 4 Hz, 0.2 m is a stable period-1 orbit (tests/nonlinear/test_basins_maps.py): no torus
     with pytest.raises(ConvergenceError, match="periodic"):
         rl.nonlinear.quasi_periodic(qc, 4.0, 0.2, harmonics=(2, 2))
+
+
+def test_periodic_response_names_the_second_frequency(qc, qp44):
+    # 100 recorded periods at 3.5 Hz: bins of 0.035 Hz, the parabola-refined peak measured
+    # 1.3e-4 Hz from the torus's f₂
+    res = rl.periodic_response(qc, F1, A)
+    assert res.regime == "quasi-periodic" and res.options["record_periods"] == 100
+    assert abs(res.second_frequency_hz - qp44.second_frequency_hz) < 1e-3
+    assert rl.periodic_response(qc, 4.0, 0.2).second_frequency_hz is None  # period-1
+
+
+def test_docstring_example_runs():
+    import doctest
+    import importlib
+
+    mod = importlib.import_module("ridelab.nonlinear.quasi_periodic")
+    assert doctest.testmod(mod, optionflags=doctest.ELLIPSIS).failed == 0

@@ -21,7 +21,7 @@ sampled tangents, :meth:`ridelab.kernels.Kernel.jacobian`).
 
 First guess: an RK4 run of the compiled kernel (transient, then recorded forcing periods,
 from the static equilibrium or ``initial_state``); ``f₂`` is the largest off-harmonic peak of
-its Hann-windowed spectrum (:func:`ridelab.results.quasi_periodic.off_harmonic_peak`), refined
+its Hann-windowed spectrum (:func:`ridelab.results.quasi_periodic.second_frequency`), refined
 with the torus coefficients by variable projection (the least-squares fit of the record onto
 the torus basis at ``θ = (ω₁t, ω₂t)``, minimized over ``ω₂`` within one FFT bin,
 :func:`scipy.optimize.minimize_scalar`). Torus stability is not computed: a torus the
@@ -194,14 +194,12 @@ def first_guess(aft: TorusAFT, t, X) -> tuple[np.ndarray, float, int, float]:
     coefficients rotated in ``θ₂`` so that the phase condition holds."""
     from scipy.optimize import minimize_scalar
 
-    from ridelab.results.quasi_periodic import off_harmonic_peak
+    from ridelab.results.quasi_periodic import second_frequency
 
     f1 = aft.forcing.frequency_hz
     scale = np.maximum(X.std(axis=0), 1e-300)
-    peaks = [off_harmonic_peak(t, X[:, i], f1) for i in range(X.shape[1])]
-    best = int(np.argmax([p[1] / scale[i] for i, p in enumerate(peaks)]))
-    f_peak, a_peak, df = peaks[best]
-    if not np.isfinite(f_peak) or a_peak <= _COLLAPSED * scale[best]:
+    f_peak, a_peak, df, _ = second_frequency(t, X, f1)
+    if not np.isfinite(f_peak) or a_peak <= _COLLAPSED:
         raise ConvergenceError(
             f"quasi_periodic at frequency_hz = {f1!r}: the time-domain response has no line "
             "off the harmonics of the forcing (it is periodic, not quasi-periodic); try "

@@ -21,7 +21,7 @@ import numpy as np
 from ridelab.results.base import Result, frozen_array
 from ridelab.results.orbit import _Named
 
-__all__ = ["QuasiPeriodicOrbit", "off_harmonic_peak"]
+__all__ = ["QuasiPeriodicOrbit", "off_harmonic_peak", "second_frequency"]
 
 
 def off_harmonic_peak(t, x, frequency_hz: float, *, guard: int = 3):
@@ -69,6 +69,34 @@ def off_harmonic_peak(t, x, frequency_hz: float, *, guard: int = 3):
         if den < 0:
             f_peak += df * 0.5 * (a - c) / den
     return f_peak, float(S[i]), df
+
+
+def second_frequency(t, X, frequency_hz: float) -> tuple[float, float, float, int]:
+    """The second base frequency of a quasi-periodic record: :func:`off_harmonic_peak` of
+    every column of ``X``, the one whose peak is the largest relative to its standard
+    deviation.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform sample times, s.
+    X : array_like, shape (n, k)
+        The record (states in their units).
+    frequency_hz : float
+        Forcing frequency f, Hz.
+
+    Returns
+    -------
+    (float, float, float, int)
+        The peak frequency (Hz; NaN if no column has a line off the harmonics), its amplitude
+        over that column's standard deviation (-), the bin width (Hz) and the column.
+    """
+    X = np.asarray(X, float)
+    scale = np.maximum(X.std(axis=0), 1e-300)
+    peaks = [off_harmonic_peak(t, X[:, i], frequency_hz) for i in range(X.shape[1])]
+    best = int(np.argmax([p[1] / scale[i] for i, p in enumerate(peaks)]))
+    f, a, df = peaks[best]
+    return f, a / scale[best], df, best
 
 
 @dataclass(frozen=True, eq=False)

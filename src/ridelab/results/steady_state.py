@@ -166,6 +166,24 @@ class PeriodicResult(Result):
             )
         return self.poincare[:, self.state_names.index(name)]
 
+    @property
+    def second_frequency_hz(self) -> float | None:
+        """The self-excited (second) base frequency of a quasi-periodic response, Hz; None
+        unless :attr:`regime` is ``"quasi-periodic"``.
+
+        The largest Hann-windowed spectral peak of the recorded states away from the
+        multiples of the forcing frequency (the state whose peak is the largest relative to
+        its standard deviation; :func:`ridelab.results.quasi_periodic.second_frequency`),
+        refined by a parabola through the log magnitudes: good to a fraction of the bin
+        ``f/record_periods``. :func:`ridelab.nonlinear.quasi_periodic` solves it exactly.
+        """
+        if self.regime != "quasi-periodic" or self.t.size < 8:
+            return None
+        from ridelab.results.quasi_periodic import second_frequency
+
+        f2 = second_frequency(self.t, self.states, self.frequency_hz)[0]
+        return float(f2) if np.isfinite(f2) else None
+
     def spectrum(self, name: str, *, window: str = "rect"):
         """One-sided amplitude spectrum of an output's or a state's record.
 
