@@ -143,9 +143,13 @@ def test_diamond_truncation_agrees(qc, qp44):
 @pytest.mark.parametrize(
     "kw, match",
     [
-        ({"harmonics": (3, 0)}, r"harmonics\[1\] \(H2\).*>= 1"),
+        ({"harmonics": (3, 0)}, r"harmonics = \(3, 0\): H2 = 0 must be an int >= 1"),
+        ({"harmonics": (-1, 3)}, r"H1 = -1 must be an int >= 1"),
         ({"harmonics": 3}, r"harmonics = 3: must be a pair"),
-        ({"harmonics": (3, 3), "options": {"n_time": (6, 16)}}, r"n_time\[0\] \(N1\)"),
+        (
+            {"harmonics": (3, 3), "options": {"n_time": (6, 16)}},
+            r"n_time = \(6, 16\): N1 = 6 must be > 2·H1 = 6",
+        ),  # fmt: skip
     ],
 )
 def test_bad_harmonics_are_named(qc, kw, match):
@@ -180,3 +184,50 @@ def test_docstring_example_runs():
 
     mod = importlib.import_module("ridelab.nonlinear.quasi_periodic")
     assert doctest.testmod(mod, optionflags=doctest.ELLIPSIS).failed == 0
+
+
+def _rayleigh(eps):
+    """Rayleigh's oscillator x'' − ε(ẋ − ẋ³/3) + x = F cos ωt assembled from elements: a unit
+    mass on a unit spring and a PolynomialDamper c1 = −ε, c3 = ε/3 (negative linear damping)."""
+    from ridelab.model.bodies import PointMass
+    from ridelab.model.elements import PolynomialDamper, PolynomialSpring
+    from ridelab.model.ports import at, road
+    from ridelab.model.vehicle import Output, RoadInput, VehicleModel
+
+    top, ground = at("mass"), road("ground")
+    return VehicleModel(
+        name=f"rayleigh-{eps:g}",
+        bodies=(PointMass(name="mass", mass=1.0),),
+        elements=(PolynomialSpring(name="spring", top=top, bottom=ground, k1=1.0),
+                  PolynomialDamper(name="damper", top=top, bottom=ground, c1=-eps,
+                                   c3=eps / 3)),
+        road_inputs=(RoadInput("ground"),),
+        outputs=(Output("disp", "displacement", top, unit="m", description="displacement"),),
+        gravity=0.0,
+    )  # fmt: skip
+
+
+def test_forced_rayleigh_oscillator_matches_two_frequency_averaging():
+    # ω = 2.5 rad/s, F = 1 (no resonance k₁ω + k₂ = 0 of order <= 4). First-order averaging
+    # with independent phases: the forced line B = F/(ω² − 1), the free line at 1 rad/s
+    # with a² = 4 − 2(Bω)² (the power balance ⟨(−ẋ + ẋ³/3) ẋ_free⟩ = 0). HB minus averaging,
+    # measured, is O(ε²): ω₂ − 1 = −2.36e-4 / −9.42e-4, a/a_avg − 1 = 2.9e-4 / 1.15e-3 at
+    # ε = 0.05 / 0.1 (ratios 3.99 and 4.00)
+    from ridelab.model.ports import at
+
+    w, F = 2.5, 1.0
+    B = F / (w * w - 1)
+    a_avg = np.sqrt(4 - 2 * (B * w) ** 2)
+    errs = []
+    for eps in (0.05, 0.1):
+        qp = rl.nonlinear.quasi_periodic(
+            _rayleigh(eps), w / (2 * np.pi), excitation=rl.HarmonicForce(at("mass"), F, np.pi / 2),
+            harmonics=(3, 3),
+        )  # fmt: skip
+        amp = qp.amplitudes["mass.z"]
+        H1, H2 = qp.harmonics
+        errs.append((2 * np.pi * qp.second_frequency_hz - 1, amp[H1, H2 + 1] / a_avg - 1,
+                     amp[H1 + 1, H2] / B - 1))  # fmt: skip
+    e = np.array(errs)
+    assert abs(e[0, 0]) < 1e-3 and abs(e[0, 1]) < 1.5e-3 and abs(e[0, 2]) < 1e-3
+    np.testing.assert_allclose(e[1, :2] / e[0, :2], 4.0, rtol=0.1)  # the O(ε²) of averaging

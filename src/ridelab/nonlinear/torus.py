@@ -37,7 +37,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import ParameterError
-from ridelab.nonlinear.aft import Forcing, check_harmonics, outputs_of
+from ridelab.nonlinear.aft import Forcing, default_n_time, outputs_of
 from ridelab.nonlinear.forcing import time_samples
 
 __all__ = ["TorusBasis", "torus_basis", "check_torus_harmonics", "TorusAFT", "TRUNCATIONS"]
@@ -50,17 +50,30 @@ def check_torus_harmonics(harmonics, n_time) -> tuple[tuple[int, int], tuple[int
     ``N_i > 2H_i`` (default :func:`~ridelab.nonlinear.aft.default_n_time`)."""
     hs = _pair("harmonics", harmonics, "(H1, H2): harmonics of the forcing and of the "
                "self-excited frequency")  # fmt: skip
-    ns = (None, None) if n_time is None else _pair("n_time", n_time, "(N1, N2): torus grid")
-    out_h, out_n = [], []
+    what = ("the forcing frequency", "the self-excited frequency")
+    H = []
     for i in range(2):
-        try:
-            H, N = check_harmonics(hs[i], ns[i])
-        except ParameterError as exc:
-            which = f"harmonics[{i}] (H{i + 1})" if ns[i] is None else f"n_time[{i}] (N{i + 1})"
-            raise ParameterError(f"{which}: {exc}") from None
-        out_h.append(H)
-        out_n.append(N)
-    return (out_h[0], out_h[1]), (out_n[0], out_n[1])
+        h = V.integer(f"harmonics[{i}]", hs[i])
+        if h < 1:
+            raise ParameterError(
+                f"harmonics = {V.short(harmonics)!r}: H{i + 1} = {h} must be an int >= 1 (the "
+                f"harmonics of {what[i]})"
+            )
+        H.append(h)
+    if n_time is None:
+        return (H[0], H[1]), (default_n_time(H[0]), default_n_time(H[1]))
+    ns = _pair("n_time", n_time, "(N1, N2): the torus grid")
+    N = []
+    for i in range(2):
+        n = V.integer(f"n_time[{i}]", ns[i])
+        if n <= 2 * H[i]:
+            raise ParameterError(
+                f"n_time = {V.short(n_time)!r}: N{i + 1} = {n} must be > 2·H{i + 1} = "
+                f"{2 * H[i]} (the grid cannot represent the harmonics); the default is "
+                f"{default_n_time(H[i])} (> 4H, alias-free for cubic laws)"
+            )
+        N.append(n)
+    return (H[0], H[1]), (N[0], N[1])
 
 
 def _pair(name, value, what):
