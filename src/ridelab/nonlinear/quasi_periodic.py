@@ -26,6 +26,14 @@ with the torus coefficients by variable projection (the least-squares fit of the
 the torus basis at ``θ = (ω₁t, ω₂t)``, minimized over ``ω₂`` within one FFT bin,
 :func:`scipy.optimize.minimize_scalar`). Torus stability is not computed: a torus the
 time-domain run reaches is attracting.
+
+The second base frequency is defined only up to the generators of the same torus: ``f₂`` and
+``|k₁f₁ ± f₂|`` describe one motion. The solver takes the strongest off-harmonic line as
+``k = (0, 1)``; near a low-order resonance (``f₁ ≈ 2f₂``: the lines ``f₂`` and ``f₁ − f₂``
+nearly coincide) either may be chosen, and a truncation set centred on the weaker one needs
+more harmonics. The Newton residual is zero at every converged ``(H₁, H₂)``: the truncation
+error is :attr:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit.defect` (the ODE defect
+of the series on a finer grid), which :func:`quasi_periodic_convergence` follows.
 """
 
 from __future__ import annotations

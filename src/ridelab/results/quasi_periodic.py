@@ -334,9 +334,12 @@ class QuasiPeriodicOrbit(_Named, Result):
             a_t.set_ylabel(f"{name}\n[{unit}]", fontsize=8)
             a_t.grid(True, alpha=0.3)
             amp = self.line_amplitudes(name)[1:]
-            keep = amp > 0
-            a_f.vlines(lf[keep], 0.0, amp[keep], lw=1.5)
+            floor = 1e-8 * float(amp.max()) if amp.size and amp.max() > 0 else 1e-300
+            keep = amp > floor
+            a_f.vlines(lf[keep], floor, amp[keep], lw=1.2)
+            a_f.plot(lf[keep], amp[keep], "o", ms=3)
             a_f.set_yscale("log")
+            a_f.set_ylim(bottom=floor)
             a_f.set_xlabel("frequency |k1 f1 + k2 f2| [Hz]")
             a_f.set_ylabel(f"amplitude [{unit}]", fontsize=8)
             a_f.grid(True, alpha=0.3)
