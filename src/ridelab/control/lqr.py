@@ -46,6 +46,7 @@ from ridelab.model.elements.actuator import ClippedOptimalDamper, LaggedActuator
 from ridelab.model.linear_system import LinearSystem
 from ridelab.model.ports import Port
 from ridelab.model.system import check_model
+from ridelab.threads import one_blas_thread
 
 __all__ = ["StateFeedback", "PreviewFeedback", "Preview", "lqr", "design_matrices"]
 
@@ -482,7 +483,8 @@ def _plain(model, lin, speed, weights, force_weights) -> StateFeedback:
     N = Cy.T @ (w[:, None] * Dw)
     R = np.diag([Rw[a] for a in lin.actuator_names]) + Dw.T @ (w[:, None] * Dw)
     try:
-        S = solve_continuous_are(A, Bw, Q, R, s=N)
+        with one_blas_thread():  # small dense problems: threads only add contention
+            S = solve_continuous_are(A, Bw, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise ControlError(
             f"lqr on {model.name!r}: no stabilizing Riccati solution ({exc}); the actuators "
