@@ -51,7 +51,7 @@ def _param_docs(doc: NumpyDocString) -> dict[str, str]:
 
 def _public_home(cls: type) -> str | None:
     """The public dotted name of a class (first API namespace that exports it)."""
-    for ns in ("ridelab.model", "ridelab.simulate", "ridelab", "ridelab.road"):
+    for ns in ("ridelab.model", "ridelab.model.elements", "ridelab", "ridelab.road"):
         module = importlib.import_module(ns)
         if cls in [getattr(module, n, None) for n in getattr(module, "__all__", ())]:
             return f"{ns}.{cls.__name__}"
