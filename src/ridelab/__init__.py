@@ -37,6 +37,8 @@ _LAZY = {
     "basins": "ridelab.nonlinear",
     "HarmonicRoad": "ridelab.nonlinear",
     "HarmonicForce": "ridelab.nonlinear",
+    "sensitivity": "ridelab.optimize",
+    "optimize": "ridelab.optimize",
 }
 _SUBPACKAGES = {
     "model",
@@ -56,6 +58,7 @@ _SUBPACKAGES = {
     "intervals",
     "nonlinear",
     "sweep",
+    "optimize",
 }
 
 __all__ = sorted([*_LAZY, *_SUBPACKAGES, "__version__"])

@@ -1,0 +1,3 @@
+"""placeholder"""
+Optimum = None
+def optimize(): ...
