@@ -31,6 +31,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Real
+from typing import Any
 
 import numpy as np
 
@@ -89,7 +90,8 @@ def parameter_values(model: VehicleModel, parameters: Sequence[str]) -> dict[str
 def parameter_unit(model: VehicleModel, path: str) -> str:
     """SI unit of a parameter path (``"N/m"``, ``"kg"`` …)."""
     owner, pname = path.split(".", 1)
-    for part in (*model.bodies, *model.elements):
+    parts: list[Any] = [*model.bodies, *model.elements]
+    for part in parts:
         if part.name == owner:
             f = parameter_fields(part).get(pname)
             return str(f.metadata.get("unit", "")) if f is not None else ""
@@ -263,7 +265,7 @@ class SystemDerivatives:
         d0 = float(s0.static_deflection[e])
         lins = []
         for v in (value + h, value - h):
-            other = dataclasses.replace(el, **{pname: v})
+            other: Any = dataclasses.replace(el, **{pname: v})  # type: ignore[arg-type]
             lin = other.tangent(d0, 0.0, other.rest_states(d0), speed=self.speed, static=d0)
             if lin.n_states:  # states the linearization conserves are eliminated (as assembled)
                 lin = conserved_reduction(lin)[0]

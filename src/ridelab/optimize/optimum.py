@@ -193,7 +193,7 @@ def _check_metric(model: VehicleModel, name: Any, role: str, f) -> str:
     if not isinstance(name, str):
         raise ParameterTypeError(f"{role} = {name!r}: expected a metric name such as 'body_acc' "
                                  "or 'weighted:body_acc'")  # fmt: skip
-    out = name[len(WEIGHTED_PREFIX):] if name.startswith(WEIGHTED_PREFIX) else name
+    out = name[len(WEIGHTED_PREFIX) :] if name.startswith(WEIGHTED_PREFIX) else name
     try:
         o = model.output(out)
     except UnknownOutputError as exc:
@@ -438,7 +438,7 @@ def _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, met
     names = (objective, *cons)
     units: dict[str, str] = {}
     for n in names:
-        units[n] = ("m/s^2" if n.startswith(WEIGHTED_PREFIX) else model.output(n).unit)
+        units[n] = "m/s^2" if n.startswith(WEIGHTED_PREFIX) else model.output(n).unit
     units.update({p: parameter_unit(model, p) for p in pars})
     if not all(math.isfinite(values[n]) for n in names):  # pragma: no cover - defensive
         raise ParameterError(f"optimize: a metric is not finite at {params}: {values}")
@@ -448,13 +448,14 @@ def _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, met
         parameters=frozen_map(params),
         objective=float(values[objective]),
         objective_name=objective,
-        objective_gradient=frozen_map(dict(zip(pars, map(float, grads[objective]),
-                                               strict=True))),  # fmt: skip
+        objective_gradient=frozen_map(
+            dict(zip(pars, map(float, grads[objective]), strict=True))
+        ),  # fmt: skip
         constraints=frozen_map({n: float(values[n]) for n in cons}),
         constraint_limits=frozen_map(dict(cons)),
-        constraint_gradients=frozen_map({
-            n: frozen_map(dict(zip(pars, map(float, grads[n]), strict=True))) for n in cons
-        }),
+        constraint_gradients=frozen_map(
+            {n: frozen_map(dict(zip(pars, map(float, grads[n]), strict=True))) for n in cons}
+        ),
         violations=frozen_map(violations),
         status=status,
         message=message,

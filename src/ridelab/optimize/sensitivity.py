@@ -264,8 +264,10 @@ def _lyapunov(sd: SystemDerivatives, road, speed, opts, outputs):
                     "the delay between p - h and p + h; fix options.pade_sections"
                 )
             augs.append(a)
-        cas = [a.output_matrices(m.Cy, m.Dy, list(outputs)) for a, m in zip(augs, (plus, minus),
-                                                                           strict=True)]
+        cas = [
+            a.output_matrices(m.Cy, m.Dy, list(outputs))
+            for a, m in zip(augs, (plus, minus), strict=True)
+        ]
         return lyapunov_moved(grad, augs[0], augs[1], cas[0], cas[1], h)
 
     return [grad], moved, {"pade_sections": aug.pade_sections, "filter": aug.description}
