@@ -120,9 +120,15 @@ def _matrices(sys: LinearSystem, outputs: Sequence[str]) -> Matrices:
     )
 
 
-def _blocks(sys: LinearSystem) -> np.ndarray:
-    A, B = sys.state_space()
-    return np.hstack([A, B])
+def _tangent_vector(el, d: float, speed: float) -> np.ndarray:
+    """An element's tangent coefficients about rest at deflection ``d``, as one vector."""
+    lin = el.tangent(d, 0.0, el.rest_states(d), speed=speed, static=d)
+    parts = [lin.k, lin.c, lin.ks, lin.cs, lin.kz, lin.rate_d, lin.rate_v, lin.rate_z]
+    return np.concatenate([np.ravel(np.asarray(v, float)) for v in parts])
+
+
+#: (body type, parameter) -> whether the parameter leaves every port in place (a mass)
+_PORT_FREE: dict[tuple[type, str], bool] = {}
 
 
 class SystemDerivatives:
@@ -149,17 +155,20 @@ class SystemDerivatives:
         self._coefficients = dict(self.nominal.system.element_coefficients)
 
     def _tangents_invariant(self) -> bool:
-        """Whether the linear system is the same about shifted static deflections."""
+        """Whether every element's tangent is the same about shifted static deflections (then
+        the linear system does not depend on where the equilibrium lies: the tangents are all
+        :func:`~ridelab.model.linear.linear_blocks` reads of it)."""
         s0 = self.assembled
-        d = np.asarray(s0.static_deflection, float)
-        ref = _blocks(s0.linear())
-        for shift in (1e-3, -2e-3):
-            moved = dataclasses.replace(
-                s0, static_deflection=d + shift * np.maximum(np.abs(d), 1e-2), _cache={}
-            )
-            other = _blocks(moved.linear())
-            if not np.allclose(other, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max()):
-                return False
+        for e, el in enumerate(self.model.elements):
+            d0 = float(s0.static_deflection[e])
+            ref = _tangent_vector(el, d0, self.speed)
+            for shift in (1e-3, -2e-3):
+                d = d0 + shift * max(abs(d0), 1e-2)
+                other = _tangent_vector(el, d, self.speed)
+                if other.shape != ref.shape or not np.allclose(
+                    other, ref, rtol=1e-12, atol=1e-12 * max(np.abs(ref).max(initial=0.0), 1e-300)
+                ):
+                    return False
         return True
 
     def _linear_at(self, changes: Mapping[str, float]) -> LinearSystem:
@@ -292,16 +301,28 @@ class SystemDerivatives:
     def _mass_derivative(self, path: str, value: float, h: float):
         """A body parameter that changes only the masses (not the ports): ``d(M⁻¹) =
         −M⁻¹ dM M⁻¹``, so the rows of ``q̈`` change by ``−M⁻¹ dM`` times themselves. None when
-        the parameter moves a port (a geometry parameter)."""
-        geos = [geometry(self.model.replace({path: v})) for v in (value + h, value - h)]
+        the parameter moves a port (a geometry parameter: checked once per body type and
+        parameter by resolving the ports at ``p ± h``)."""
+        owner, pname = path.split(".", 1)
+        k = [b.name for b in self.model.bodies].index(owner)
+        body: Any = self.model.bodies[k]
+        key = (type(body), pname)
         s0 = self.assembled
-        for geo in geos:
-            for name in ("G", "H", "GS", "HS", "GSv", "HSv", "offsets"):
-                if not np.array_equal(np.asarray(getattr(geo, name)), getattr(s0, name)):
-                    return None
-            if not np.array_equal(np.asarray(geo.mass_poly), s0.mass_poly):
-                return None
-        dm = (np.asarray(geos[0].mass) - np.asarray(geos[1].mass)) / (2.0 * h)
+        if key not in _PORT_FREE:
+            geos = [geometry(self.model.replace({path: v})) for v in (value + h, value - h)]
+            names = ("G", "H", "GS", "HS", "GSv", "HSv", "offsets")
+            _PORT_FREE[key] = all(
+                np.array_equal(np.asarray(getattr(g, n)), getattr(s0, n))
+                for g in geos
+                for n in names
+            )
+        if not _PORT_FREE[key]:
+            return None
+        first = sum(len(b.inertias()) for b in self.model.bodies[:k])
+        pm = [np.asarray(dataclasses.replace(body, **{pname: v}).inertias(), float)
+              for v in (value + h, value - h)]  # fmt: skip
+        dm = np.zeros(s0.n_dof)
+        dm[first : first + pm[0].size] = (pm[0] - pm[1]) / (2.0 * h)
         n = s0.n_dof
         A, B = self.nominal.A, self.nominal.B
         scale = -dm / np.asarray(s0.mass, float)

@@ -1,0 +1,150 @@
+"""Adjoint gradients against finite differences: the cost of a gradient in 10 parameters.
+
+Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
+
+A user without :func:`ridelab.sensitivity` differentiates ``rl.random_response`` by central
+differences: 2 metric evaluations per parameter, 20 for 10 parameters. The adjoint gradient
+costs one metric evaluation plus one adjoint solve per output and a few matrix sums per
+parameter — target ≤ 3× one metric evaluation for 10 parameters (against ≥ 20× for central
+differences).
+
+Every call is at a new design point (the damping moved by a relative 1e-9 per call), so the
+model's assembly and static equilibrium are not cached, as in a finite-difference loop or an
+optimizer's iterations. The half car of seed 000 (Padé cascade of the wheelbase delay: 53
+augmented states on the Lyapunov route).
+
+1. Lyapunov route: ``rl.sensitivity`` (one output, and three outputs) against one
+   ``rl.random_response(..., method="lyapunov")`` and against the 20-evaluation central
+   difference;
+2. PEM route on 2000 frequencies: the gradient of the RMS and of the Wk-weighted RMS against
+   one ``rl.random_response`` (PEM).
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+import ridelab as rl
+from _timing import interleaved
+
+SPEED = 20.0
+ROAD = rl.spectral.filtered_iso8608(5.07e-4, n_cut=0.01)
+F = np.linspace(0.0, 60.0, 2000)
+PARAMS = [
+    "front_suspension.k",
+    "front_suspension.c",
+    "rear_suspension.k",
+    "rear_suspension.c",
+    "front_tyre.k",
+    "rear_tyre.k",
+    "body.mass",
+    "body.inertia",
+    "front_wheel.mass",
+    "rear_wheel.mass",
+]
+CAR = rl.preset("seed000-calibrated-half-car")
+_count = itertools.count(1)
+
+
+def _fresh():
+    """The car at a new design point (no cached assembly)."""
+    c = CAR.get("front_suspension.c")
+    return CAR.replace({"front_suspension.c": c * (1.0 + 1e-9 * next(_count))})
+
+
+def _metric(outputs, method="lyapunov"):
+    def run():
+        return rl.random_response(_fresh(), ROAD, speed=SPEED, f=F if method == "pem" else
+                                  [0.0, 1.0], outputs=outputs, method=method)  # fmt: skip
+
+    return run
+
+
+def _gradient(outputs, method="lyapunov"):
+    def run():
+        return rl.sensitivity(_fresh(), ROAD, speed=SPEED, outputs=outputs, parameters=PARAMS,
+                              method=method, f=F if method == "pem" else None)  # fmt: skip
+
+    return run
+
+
+def _central_differences(outputs):
+    def run():
+        car = _fresh()
+        out = {}
+        for p in PARAMS:
+            v = car.get(p)
+            h = 1e-4 * abs(v)
+            r = [
+                rl.random_response(car.replace({p: v + s * h}), ROAD, speed=SPEED,
+                                   f=[0.0, 1.0], outputs=outputs, method="lyapunov")
+                for s in (1.0, -1.0)
+            ]  # fmt: skip
+            out[p] = {o: (r[0].rms[o] - r[1].rms[o]) / (2 * h) for o in outputs}
+        return out
+
+    return run
+
+
+def test_lyapunov_gradient_vs_metric_and_central_differences(benchmark):
+    one = ["body_acc_front"]
+    three = ["body_acc_front", "sws_rear", "pitch_acc"]
+    s = _gradient(one)()
+    fd = _central_differences(one)()
+    for p in PARAMS:  # the same gradient (to the central difference's own error)
+        ref = fd[p]["body_acc_front"]
+        scale = max(abs(ref), 1e-2 * s.rms["body_acc_front"] / CAR.get(p))
+        assert abs(s.gradient["body_acc_front"][p] - ref) <= 1e-5 * scale, p
+    t = interleaved(
+        {
+            "metric": _metric(one),
+            "gradient_1": _gradient(one),
+            "gradient_3": _gradient(three),
+        },
+        rounds=15,
+    )
+    t_fd = interleaved({"metric": _metric(one), "fd": _central_differences(one)}, rounds=3)
+    metric = t["metric"][1]
+    ratios = {
+        "gradient_10_params_over_metric": t["gradient_1"][1] / metric,
+        "gradient_10_params_3_outputs_over_metric": t["gradient_3"][1] / metric,
+        "central_differences_over_metric": t_fd["fd"][1] / t_fd["metric"][1],
+    }
+    benchmark.extra_info.update(
+        n_parameters=len(PARAMS),
+        metric_s=metric,
+        gradient_1_output_s=t["gradient_1"][1],
+        gradient_3_outputs_s=t["gradient_3"][1],
+        central_differences_s=t_fd["fd"][1],
+        **ratios,
+    )
+    print(
+        f"\nLyapunov, seed-000 half car, {len(PARAMS)} parameters: one metric evaluation "
+        f"{1e3 * metric:.2f} ms; adjoint gradient {1e3 * t['gradient_1'][1]:.2f} ms "
+        f"({ratios['gradient_10_params_over_metric']:.2f}x; 3 outputs "
+        f"{ratios['gradient_10_params_3_outputs_over_metric']:.2f}x); central differences "
+        f"{1e3 * t_fd['fd'][1]:.1f} ms ({ratios['central_differences_over_metric']:.1f}x)"
+    )
+    benchmark.pedantic(_gradient(one), rounds=10, iterations=1, warmup_rounds=1)
+
+
+def test_pem_gradient_vs_metric(benchmark):
+    outs = ["body_acc_front"]
+    t = interleaved({"metric": _metric(outs, "pem"), "gradient": _gradient(outs, "pem")},
+                    rounds=10)  # fmt: skip
+    ratio = t["gradient"][1] / t["metric"][1]
+    benchmark.extra_info.update(
+        n_parameters=len(PARAMS),
+        n_frequencies=F.size,
+        metric_s=t["metric"][1],
+        gradient_s=t["gradient"][1],
+        gradient_rms_and_weighted_over_metric=ratio,
+    )
+    print(
+        f"\nPEM, {F.size} frequencies, {len(PARAMS)} parameters: one metric evaluation "
+        f"{1e3 * t['metric'][1]:.2f} ms; gradient of the RMS and of the Wk-weighted RMS "
+        f"{1e3 * t['gradient'][1]:.2f} ms ({ratio:.2f}x)"
+    )
+    benchmark.pedantic(_gradient(outs, "pem"), rounds=5, iterations=1, warmup_rounds=1)
