@@ -300,3 +300,16 @@ def test_public_names():
     assert rl.sensitivity is rl.optimize.sensitivity
     assert callable(rl.optimize)
     assert "optimize" in dir(rl) and "sensitivity" in dir(rl)
+
+
+def test_optimize_is_one_callable_object_in_a_fresh_interpreter():
+    import subprocess
+    import sys
+
+    code = (
+        "import ridelab as rl; f = rl.optimize; import ridelab.optimize as m; "
+        "assert f is m is rl.optimize and callable(f) and f.sensitivity is rl.sensitivity; "
+        "from ridelab.optimize.optimum import optimize; "
+        "assert f.__call__.__doc__ == optimize.__doc__"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

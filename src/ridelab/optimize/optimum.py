@@ -126,7 +126,7 @@ class Optimum(Result):
 
     def plot(self, outputs=None, ax=None):
         """Each metric over the evaluations (constraint limits dashed); returns the figure."""
-        from ridelab.plot._axes import panels
+        from ridelab.optimize._figure import panels
         from ridelab.results.base import check_output_names
 
         outputs = check_output_names(self, outputs)
@@ -343,8 +343,6 @@ def optimize(
     >>> opt.status
     'converged'
     """
-    from scipy.optimize import minimize
-
     check_model(model)
     V.choice("method", method, METHODS)
     V.choice("analysis", analysis, ("lyapunov", "pem"))
@@ -359,7 +357,19 @@ def optimize(
                               "'trust-constr'")  # fmt: skip
     maxiter = V.integer("maxiter", maxiter, 1)
     tol = V.real("tol", tol, "-", "positive")
-    nominal = parameter_values(model, parameters)
+    start_values = _check_start(parameter_values(model, parameters), start)
+    pars = list(start_values)
+    lo, hi = _check_bounds(pars, bounds, start_values)
+    metrics = _Metrics(model, road, speed, [objective, *cons], pars, analysis, f, options)
+    x0 = (np.array([start_values[p] for p in pars]) - lo) / (hi - lo)
+    res, p_opt = _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol)
+    values, grads = metrics(p_opt)
+    return _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, metrics,
+                    start_values, lo, hi, method)  # fmt: skip
+
+
+def _check_start(nominal: dict[str, float], start) -> dict[str, float]:
+    """The start values: the model's, with ``start`` (path → value) applied."""
     start_values = dict(nominal)
     if start is not None:
         if not isinstance(start, Mapping):
@@ -369,15 +379,19 @@ def optimize(
             raise parameter_error("start", dict(start), f"names {unknown} not in parameters")
         for p, v in start.items():
             start_values[p] = V.real(f"start[{p!r}]", v, "the parameter's unit")
-    pars = list(nominal)
-    lo, hi = _check_bounds(pars, bounds, start_values)
+    return start_values
+
+
+def _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol):
+    """:func:`scipy.optimize.minimize` on the scaled problem (module docstring); returns the
+    scipy result and the parameters it ended at (SI)."""
+    from scipy.optimize import minimize
+
     span = hi - lo
-    metrics = _Metrics(model, road, speed, [objective, *cons], pars, analysis, f, options)
 
     def point(x):
         return lo + np.clip(x, 0.0, 1.0) * span
 
-    x0 = (np.array([start_values[p] for p in pars]) - lo) / span
     v0, _ = metrics(point(x0))
     scale = v0[objective] if v0[objective] > 0 else 1.0
 
@@ -396,7 +410,7 @@ def optimize(
             return -sign * metrics(point(x))[1][name] * span / limit
 
         scipy_cons.append({"type": "ineq", "fun": c_fun, "jac": c_jac})
-    kw: dict[str, Any] = {"method": method, "jac": True, "bounds": [(0.0, 1.0)] * len(pars)}
+    kw: dict[str, Any] = {"method": method, "jac": True, "bounds": [(0.0, 1.0)] * len(x0)}
     if scipy_cons:
         kw["constraints"] = scipy_cons
     if method == "SLSQP":
@@ -406,10 +420,7 @@ def optimize(
     else:
         kw["options"] = {"maxiter": maxiter, "ftol": tol, "gtol": tol}
     res = minimize(fun, x0, **kw)
-    p_opt = point(res.x)
-    values, grads = metrics(p_opt)
-    return _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, metrics,
-                    start_values, lo, hi, method)  # fmt: skip
+    return res, point(res.x)
 
 
 def _status(res, violations, cons, values) -> tuple[str, str]:

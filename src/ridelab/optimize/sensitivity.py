@@ -194,7 +194,7 @@ class Sensitivity(Result):
         """Bar plot of the elasticities ``(p/RMS)·∂RMS/∂p`` per parameter (one axes per
         output; the Wk-weighted metric alongside when present), each bar labelled with its
         gradient and unit; returns the figure."""
-        from ridelab.plot._axes import panels
+        from ridelab.optimize._figure import panels
 
         outputs = check_output_names(self, outputs)
         fig, axes = panels(len(outputs), ax)
