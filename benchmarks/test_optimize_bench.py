@@ -18,11 +18,17 @@ augmented states on the Lyapunov route).
    difference;
 2. PEM route on 2000 frequencies: the gradient of the RMS and of the Wk-weighted RMS against
    one ``rl.random_response`` (PEM).
+3. ``rl.optimize`` of the seed 000 half car's four suspension parameters (front and rear
+   stiffness and damping; RMS body acceleration at the centre of gravity, both suspension
+   working spaces at most 80 % of the stock car's) against a 5-level grid of them (625
+   ``rl.random_response`` evaluations) — target ≥ 10× fewer metric evaluations; the optimum
+   must be at least as good as the grid's best feasible point.
 """
 
 from __future__ import annotations
 
 import itertools
+import time
 
 import numpy as np
 
@@ -148,3 +154,57 @@ def test_pem_gradient_vs_metric(benchmark):
         f"{1e3 * t['gradient'][1]:.2f} ms ({ratio:.2f}x)"
     )
     benchmark.pedantic(_gradient(outs, "pem"), rounds=5, iterations=1, warmup_rounds=1)
+
+
+SUSPENSION = {
+    "front_suspension.k": (8000.0, 40000.0),
+    "front_suspension.c": (400.0, 5000.0),
+    "rear_suspension.k": (8000.0, 40000.0),
+    "rear_suspension.c": (400.0, 5000.0),
+}
+
+
+def test_optimize_four_suspension_parameters_vs_grid(benchmark):
+    outs = ["body_acc_cg", "sws_front", "sws_rear"]
+    stock = rl.random_response(CAR, ROAD, speed=SPEED, f=[0.0, 1.0], outputs=outs,
+                               method="lyapunov")  # fmt: skip
+    cons = {o: ("<=", 0.8 * stock.rms[o]) for o in ("sws_front", "sws_rear")}
+
+    def run():
+        return rl.optimize(CAR, ROAD, speed=SPEED, objective="body_acc_cg", constraints=cons,
+                           parameters=list(SUSPENSION), bounds=SUSPENSION)  # fmt: skip
+
+    t0 = time.perf_counter()
+    opt = run()
+    t_opt = time.perf_counter() - t0
+    assert opt.status == "converged", opt.message
+    levels = [np.linspace(lo, hi, 5) for lo, hi in SUSPENSION.values()]
+    t0 = time.perf_counter()
+    best = np.inf
+    n_grid = 0
+    for values in itertools.product(*levels):
+        r = rl.random_response(CAR.replace(dict(zip(SUSPENSION, values, strict=True))), ROAD,
+                               speed=SPEED, f=[0.0, 1.0], outputs=outs,
+                               method="lyapunov")  # fmt: skip
+        n_grid += 1
+        if all(r.rms[o] <= lim for o, (_, lim) in cons.items()):
+            best = min(best, r.rms["body_acc_cg"])
+    t_grid = time.perf_counter() - t0
+    assert opt.objective <= best * (1 + 1e-9)
+    benchmark.extra_info.update(
+        optimize_evaluations=opt.n_evaluations,
+        grid_evaluations=n_grid,
+        grid_over_optimize_evaluations=n_grid / opt.n_evaluations,
+        optimize_s=t_opt,
+        grid_s=t_grid,
+        grid_over_optimize_time=t_grid / t_opt,
+        optimum_body_acc_cg=opt.objective,
+        grid_best_body_acc_cg=best,
+    )
+    print(
+        f"\nrl.optimize, seed-000 half car, 4 suspension parameters: {opt.n_evaluations} metric "
+        f"evaluations in {t_opt:.2f} s (body_acc_cg {opt.objective:.4g} m/s^2) against a "
+        f"5-level grid: {n_grid} evaluations in {t_grid:.1f} s (best feasible {best:.4g} m/s^2): "
+        f"{n_grid / opt.n_evaluations:.0f}x fewer evaluations, {t_grid / t_opt:.0f}x less time"
+    )
+    benchmark.pedantic(run, rounds=3, iterations=1, warmup_rounds=0)

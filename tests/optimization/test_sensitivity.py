@@ -313,3 +313,31 @@ def test_optimize_is_one_callable_object_in_a_fresh_interpreter():
         "assert f.__call__.__doc__ == optimize.__doc__"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_control_gain_against_finite_differences(qc, agreement):
+    """A control gain: the groundhook gain of a semi-active damper between body and wheel
+    (about rest its linear damping is ``clip(c_ground, c_min, c_max)``). And the Bouc-Wen α of
+    the seed 000 springs, which the tangent about rest does not see (``k·(α + (1 − α)·A)`` with
+    ``A = 1``): its gradient is exactly 0 here, as the finite difference says (α acts through
+    the equivalent linearization, which this sensitivity does not differentiate)."""
+    import dataclasses
+
+    from ridelab.model import SemiActiveDamper, at
+
+    sa = SemiActiveDamper(name="semi_active", top=at("body"), bottom=at("wheel"), c_min=100.0,
+                          c_max=4000.0, c_sky=1000.0, c_ground=600.0)  # fmt: skip
+    car = dataclasses.replace(qc, name="elantra-semi-active", elements=(*qc.elements, sa))
+    gains = ["semi_active.c_ground", "suspension_damper.c1"]
+    s = rl.sensitivity(car, ROAD, speed=SPEED, outputs=["body_acc", "sws"], parameters=gains)
+    # achieved 1e-10
+    worst = _check(s, car, gains, ["body_acc", "sws"], method="lyapunov", rtol=1e-9)
+    assert abs(s.elasticity("body_acc", "semi_active.c_ground")) > 1e-2  # not 0 against 0
+    agreement("sensitivity: control gain vs FD", worst, 1e-9,
+              "finite differences of rl.random_response")  # fmt: skip
+    hc8 = rl.preset("seed000-calibrated-half-car", alpha=0.8)
+    p = "front_suspension.alpha"
+    s = rl.sensitivity(hc8, ROAD, speed=SPEED, outputs=["body_acc_front"], parameters=[p])
+    fd = fd_gradient(hc8, p, ["body_acc_front"], method="lyapunov")[0]
+    assert s.gradient["body_acc_front"][p] == 0.0
+    assert abs(fd) <= 1e-10 * s.rms["body_acc_front"]
