@@ -91,8 +91,8 @@ def test_lyapunov_half_car_against_finite_differences(hc):
     outs = ["body_acc_front", "sws_rear", "pitch_acc"]
     s = rl.sensitivity(hc, ROAD, speed=SPEED, outputs=outs, parameters=HC_PARAMS,
                        options=HC_OPTIONS)  # fmt: skip
-    # achieved 9e-8 (the 53-state Padé system's Lyapunov solves limit the difference)
-    _check(s, hc, HC_PARAMS, outs, method="lyapunov", options=HC_OPTIONS, rtol=5e-7)
+    # achieved 3e-8 (the 53-state Padé system's Lyapunov solves limit the difference)
+    _check(s, hc, HC_PARAMS, outs, method="lyapunov", options=HC_OPTIONS, rtol=2e-7)
     assert s.routes["body.a"] == "linear"  # a geometry parameter: the wheels move
 
 
@@ -109,10 +109,10 @@ def test_pem_and_weighted_against_finite_differences(qc, hc):
         for o in s.weighted_rms:
             assert s.weighted_rms[o] == pytest.approx(ref.weighted_rms[o], rel=1e-12)
         assert set(s.weighted_rms) == {o for o in outs if "acc" in o}
-        # achieved 2e-9
-        _check(s, model, params, outs, method="pem", rtol=2e-8)
+        # achieved 5e-10
+        _check(s, model, params, outs, method="pem", rtol=3e-9)
         wout = list(s.weighted_rms)
-        _check(s, model, params, wout, method="pem", weighted=True, rtol=2e-8)
+        _check(s, model, params, wout, method="pem", weighted=True, rtol=3e-9)
 
 
 def quarter_car_white_velocity(ms, mu, ks, cs, kt, g0):
@@ -207,34 +207,35 @@ def test_nonlinear_model_reassembles(agreement):
                        parameters=["body.mass", "suspension.k1"])  # fmt: skip
     assert set(s.routes.values()) == {"assemble"}
     err = _check(
-        s, car, ["body.mass", "suspension.k1"], ["body_acc", "sws"], method="lyapunov", rtol=3e-8
-    )  # achieved 3e-9
-    agreement("sensitivity: nonlinear quarter car (re-assembled) vs FD", err, 3e-8,
+        s, car, ["body.mass", "suspension.k1"], ["body_acc", "sws"], method="lyapunov", rtol=1e-8
+    )  # achieved 2e-9
+    agreement("sensitivity: nonlinear quarter car (re-assembled) vs FD", err, 1e-8,
               "finite differences of rl.random_response")  # fmt: skip
 
 
 def test_one_adjoint_solve_per_output(qc, monkeypatch):
-    """Lyapunov: one covariance solve, then one adjoint solve per output, for any number of
-    parameters."""
-    from scipy import linalg
+    """Lyapunov: one Schur decomposition, the covariance, then one adjoint per output (each a
+    triangular Sylvester solve and its refinement steps): the same number of solves for any
+    number of parameters."""
+    from scipy.linalg import lapack
 
     import ridelab.optimize._adjoint as adj
-    import ridelab.spectral.lyapunov as lyap
 
     calls = []
-    solve = linalg.solve_continuous_lyapunov
+    dtrsyl = lapack.dtrsyl
 
-    def counting(a, q):
-        calls.append(a.shape)
-        return solve(a, q)
+    def counting(*args, **kw):
+        calls.append(kw.get("trana"))
+        return dtrsyl(*args, **kw)
 
-    monkeypatch.setattr(adj, "solve_continuous_lyapunov", counting)
-    monkeypatch.setattr(linalg, "solve_continuous_lyapunov", counting)
+    monkeypatch.setattr(lapack, "dtrsyl", counting)
+    counts = []
     for params in (QC_PARAMS[:1], QC_PARAMS):
         calls.clear()
         rl.sensitivity(qc, ROAD, speed=SPEED, outputs=["body_acc", "sws"], parameters=params)
-        assert len(calls) == 1 + 2
-    assert lyap is not None
+        counts.append(len(calls))
+        assert 1 <= calls.count("N") <= 1 + adj.REFINE_STEPS  # the covariance
+    assert counts[0] == counts[1] <= (1 + 2) * (1 + adj.REFINE_STEPS)
 
 
 def test_weighted_quadrature_is_the_comfort_rule():
@@ -341,3 +342,16 @@ def test_control_gain_against_finite_differences(qc, agreement):
     fd = fd_gradient(hc8, p, ["body_acc_front"], method="lyapunov")[0]
     assert s.gradient["body_acc_front"][p] == 0.0
     assert abs(fd) <= 1e-10 * s.rms["body_acc_front"]
+
+
+def test_lyapunov_full_car_two_tracks(agreement):
+    """Two tracks, each with its wheelbase delay (112 augmented states): the adjoint needs its
+    Lyapunov solves refined (a single solve left 5e-7 in the gradients)."""
+    car = rl.preset("granada-full-car")
+    outs = ["body_acc_fl", "roll_acc", "sws_rr"]
+    pars = ["suspension_fl.k", "body.roll_inertia", "body.track_front"]
+    s = rl.sensitivity(car, ROAD, speed=SPEED, outputs=outs, parameters=pars, options=HC_OPTIONS)
+    # achieved 1.6e-8
+    err = _check(s, car, pars, outs, method="lyapunov", options=HC_OPTIONS, rtol=1e-7)
+    agreement("sensitivity/lyapunov: full car vs FD", err, 1e-7,
+              "finite differences of rl.random_response")  # fmt: skip
