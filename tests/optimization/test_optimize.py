@@ -22,6 +22,7 @@ SPEED = 20.0
 GD = 2.56e-4
 G0 = 4 * np.pi**2 * GD * 0.1**2 * SPEED  # one-sided PSD of the road velocity, m²/s² per Hz
 WHITE = filtered_iso8608(GD, n_cut=1e-7)  # road velocity white to 1e-10
+ROUGH = filtered_iso8608(GD, n_cut=0.01)
 DAMPER = "suspension_damper.c1"
 BOUNDS = {DAMPER: (200.0, 5000.0)}
 
@@ -175,3 +176,35 @@ def test_bad_input(car):
         rl.optimize(car, WHITE, **kw, constraints={"sws": ("<=", 0.01)}, method="L-BFGS-B")
     with pytest.raises(ParameterError, match="method"):
         rl.optimize(car, WHITE, **kw, method="Nelder-Mead")
+
+
+def test_dynamic_tyre_load_ratio_metric(car):
+    """``ratio:dtl`` = RMS(dtl)/static load: value and gradient (the static load moves with the
+    masses) against rl.random_response's dtl_ratio and its central differences."""
+    pars = [DAMPER, "body.mass", "tyre.k"]
+    bounds = {DAMPER: (300.0, 4000.0), "body.mass": (150.0, 300.0), "tyre.k": (8e4, 2e5)}
+    start = {p: car.get(p) for p in pars}
+    opt = rl.optimize(car, ROUGH, speed=SPEED, objective="body_acc",
+                      constraints={"ratio:dtl": ("<=", 0.3)}, parameters=pars, bounds=bounds,
+                      maxiter=1)  # fmt: skip
+    first = opt.history[0]
+    assert first["body.mass"] == start["body.mass"]
+
+    def ratio(model):
+        r = rl.random_response(model, ROUGH, speed=SPEED, f=[0.0, 1.0], outputs=["dtl"],
+                               method="lyapunov")  # fmt: skip
+        return r.dtl_ratio["dtl"]
+
+    at = car.replace(dict(opt.parameters))
+    assert opt.constraints["ratio:dtl"] == pytest.approx(ratio(at), rel=1e-12)
+    assert opt.units["ratio:dtl"] == "-"
+    for p in pars:
+        v = at.get(p)
+        h = 1e-4 * v
+        fd = (ratio(at.replace({p: v + h})) - ratio(at.replace({p: v - h}))) / (2 * h)
+        got = opt.constraint_gradients["ratio:dtl"][p]
+        # achieved 8e-9 (body.mass moves the static load: without that term the error is 120 %)
+        assert got == pytest.approx(fd, rel=5e-8), p
+    with pytest.raises(ParameterError, match="dynamic-tyre-load"):
+        rl.optimize(car, ROUGH, speed=SPEED, objective="ratio:sws", parameters=[DAMPER],
+                    bounds=BOUNDS)  # fmt: skip

@@ -9,7 +9,12 @@ A *metric* is named by a string:
     whole frequency axis; ``"pem"``: the trapezoidal integral over ``f``);
 ``"weighted:<output>"`` (e.g. ``"weighted:body_acc"``)
     the ISO 2631-1 Wk-weighted RMS a_w (0.5–80 Hz) of an m/s² acceleration output, m/s²,
-    always by PEM on ``f`` (a frequency weighting has no Lyapunov form here).
+    always by PEM on ``f`` (a frequency weighting has no Lyapunov form here);
+``"ratio:<output>"`` (e.g. ``"ratio:dtl"``)
+    the RMS of a dynamic-tyre-load output over that tyre's static load, dimensionless (the
+    ``dtl_ratio`` of :class:`~ridelab.results.RandomResponse`); the static load's own
+    parameter derivative (masses, geometry) enters its gradient, by central differences of the
+    static equilibrium.
 
 The objective is one metric, each constraint a metric with ``("<=", limit)`` or
 ``(">=", limit)`` (limit in the metric's unit). Every metric and its exact gradient come from
@@ -36,7 +41,7 @@ from ridelab.optimize.sensitivity import sensitivity
 from ridelab.results.base import Result, frozen_map
 from ridelab.road.spectral import SpectralRoad
 
-__all__ = ["Optimum", "optimize", "METHODS", "STATUSES", "WEIGHTED_PREFIX"]
+__all__ = ["Optimum", "optimize", "METHODS", "STATUSES", "WEIGHTED_PREFIX", "RATIO_PREFIX"]
 
 #: scipy.optimize.minimize methods that take the bounds and (except L-BFGS-B) constraints
 METHODS = ("SLSQP", "trust-constr", "L-BFGS-B")
@@ -44,6 +49,8 @@ METHODS = ("SLSQP", "trust-constr", "L-BFGS-B")
 STATUSES = ("converged", "infeasible", "max-iterations", "failed")
 #: prefix of the ISO 2631-1 Wk-weighted RMS metrics
 WEIGHTED_PREFIX = "weighted:"
+#: prefix of the dynamic-tyre-load ratio metrics (RMS over the static load)
+RATIO_PREFIX = "ratio:"
 #: relative violation of a constraint (share of |limit|) above which the result is infeasible
 FEASIBILITY_TOL = 1e-6
 
@@ -155,9 +162,11 @@ class _Metrics:
         self.model, self.road, self.speed = model, road, speed
         self.parameters = list(parameters)
         self.analysis, self.f, self.options = analysis, f, options
-        self.plain = sorted({n for n in names if not n.startswith(WEIGHTED_PREFIX)})
         self.weighted = sorted({n[len(WEIGHTED_PREFIX):] for n in names
                                 if n.startswith(WEIGHTED_PREFIX)})  # fmt: skip
+        self.ratio = sorted({n[len(RATIO_PREFIX) :] for n in names if n.startswith(RATIO_PREFIX)})
+        plain = {n for n in names if not n.startswith((WEIGHTED_PREFIX, RATIO_PREFIX))}
+        self.plain = sorted(plain | set(self.ratio))
         self._cache: dict[bytes, tuple[dict, dict]] = {}
         self.history: list[dict[str, float]] = []
 
@@ -184,20 +193,51 @@ class _Metrics:
                 grads[WEIGHTED_PREFIX + o] = np.array(
                     [s.weighted_gradient[o][q] for q in self.parameters]
                 )
+        for o in self.ratio:
+            load, dload = self._static_load(model, o)
+            values[RATIO_PREFIX + o] = values[o] / load
+            grads[RATIO_PREFIX + o] = grads[o] / load - values[o] * dload / load**2
         self.history.append({**dict(zip(self.parameters, map(float, p), strict=True)), **values})
         self._cache[key] = (values, grads)
         return values, grads
+
+    def _static_load(self, model: VehicleModel, output: str) -> tuple[float, np.ndarray]:
+        """Static load of the tyre of a dynamic-tyre-load output (N) and its gradient (N per
+        parameter unit): central differences of the static equilibrium, step 1e-4·|p| (the
+        loads are linear in the masses, so exact there up to the equilibrium's tolerance)."""
+        from ridelab.model.equilibrium import static_equilibrium
+
+        element = model.output(output).element
+        if element is None:  # pragma: no cover - refused by _check_metric
+            raise parameter_error("output", output, "names no tyre element")
+        load = float(static_equilibrium(model, speed=self.speed).tyre_loads[element])
+        grad = np.empty(len(self.parameters))
+        for i, q in enumerate(self.parameters):
+            v = float(model.get(q))
+            h = 1e-4 * (abs(v) if v != 0.0 else 1.0)
+            lo, hi = (
+                static_equilibrium(model.replace({q: v + s}), speed=self.speed).tyre_loads[element]
+                for s in (-h, h)
+            )
+            grad[i] = (hi - lo) / (2.0 * h)
+        return load, grad
 
 
 def _check_metric(model: VehicleModel, name: Any, role: str, f) -> str:
     if not isinstance(name, str):
         raise ParameterTypeError(f"{role} = {name!r}: expected a metric name such as 'body_acc' "
                                  "or 'weighted:body_acc'")  # fmt: skip
-    out = name[len(WEIGHTED_PREFIX) :] if name.startswith(WEIGHTED_PREFIX) else name
+    out = name
+    for prefix in (WEIGHTED_PREFIX, RATIO_PREFIX):
+        if name.startswith(prefix):
+            out = name[len(prefix) :]
     try:
         o = model.output(out)
     except UnknownOutputError as exc:
         raise UnknownOutputError(f"{role} {name!r}: {exc}") from None
+    if name.startswith(RATIO_PREFIX) and (o.kind != "dynamic_tyre_load" or o.element is None):
+        raise parameter_error(role, name, "a ratio metric needs a dynamic-tyre-load output "
+                              f"({out!r} is a {o.kind})")  # fmt: skip
     if name.startswith(WEIGHTED_PREFIX):
         if not (o.kind == "acceleration" and o.unit == "m/s^2"):
             raise parameter_error(role, name, "a Wk-weighted metric needs an m/s² acceleration "
@@ -449,7 +489,12 @@ def _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, met
     names = (objective, *cons)
     units: dict[str, str] = {}
     for n in names:
-        units[n] = "m/s^2" if n.startswith(WEIGHTED_PREFIX) else model.output(n).unit
+        if n.startswith(WEIGHTED_PREFIX):
+            units[n] = "m/s^2"
+        elif n.startswith(RATIO_PREFIX):
+            units[n] = "-"
+        else:
+            units[n] = model.output(n).unit
     units.update({p: parameter_unit(model, p) for p in pars})
     if not all(math.isfinite(values[n]) for n in names):  # pragma: no cover - defensive
         raise ParameterError(f"optimize: a metric is not finite at {params}: {values}")
