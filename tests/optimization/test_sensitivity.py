@@ -76,27 +76,31 @@ def _check(sens, model, params, outputs, *, method, options=None, weighted=False
     return worst
 
 
-def test_lyapunov_quarter_car_against_finite_differences(qc):
+def test_lyapunov_quarter_car_against_finite_differences(qc, agreement):
     outs = ["body_acc", "sws", "body_disp"]
     s = rl.sensitivity(qc, ROAD, speed=SPEED, outputs=outs, parameters=QC_PARAMS)
     ref = rl.random_response(qc, ROAD, speed=SPEED, f=[0.0, 1.0], outputs=outs, method="lyapunov")
     for o in outs:
         assert s.rms[o] == pytest.approx(ref.rms[o], rel=1e-13)
     # achieved 5e-9 (the difference's own error)
-    _check(s, qc, QC_PARAMS, outs, method="lyapunov", rtol=3e-8)
+    err = _check(s, qc, QC_PARAMS, outs, method="lyapunov", rtol=3e-8)
+    agreement("sensitivity/lyapunov: quarter car vs FD", err, 3e-8,
+              "finite differences of rl.random_response")  # fmt: skip
     assert set(s.routes.values()) == {"element", "mass"}
 
 
-def test_lyapunov_half_car_against_finite_differences(hc):
+def test_lyapunov_half_car_against_finite_differences(hc, agreement):
     outs = ["body_acc_front", "sws_rear", "pitch_acc"]
     s = rl.sensitivity(hc, ROAD, speed=SPEED, outputs=outs, parameters=HC_PARAMS,
                        options=HC_OPTIONS)  # fmt: skip
     # achieved 3e-8 (the 53-state Padé system's Lyapunov solves limit the difference)
-    _check(s, hc, HC_PARAMS, outs, method="lyapunov", options=HC_OPTIONS, rtol=2e-7)
+    err = _check(s, hc, HC_PARAMS, outs, method="lyapunov", options=HC_OPTIONS, rtol=2e-7)
+    agreement("sensitivity/lyapunov: half car (Padé delay) vs FD", err, 2e-7,
+              "finite differences of rl.random_response")  # fmt: skip
     assert s.routes["body.a"] == "linear"  # a geometry parameter: the wheels move
 
 
-def test_pem_and_weighted_against_finite_differences(qc, hc):
+def test_pem_and_weighted_against_finite_differences(qc, hc, agreement):
     for model, outs, params in (
         (qc, ["body_acc", "sws", "dtl"], QC_PARAMS),
         (hc, ["body_acc_front", "body_acc_cg", "sws_front"], HC_PARAMS),
@@ -110,9 +114,11 @@ def test_pem_and_weighted_against_finite_differences(qc, hc):
             assert s.weighted_rms[o] == pytest.approx(ref.weighted_rms[o], rel=1e-12)
         assert set(s.weighted_rms) == {o for o in outs if "acc" in o}
         # achieved 5e-10
-        _check(s, model, params, outs, method="pem", rtol=3e-9)
+        err = _check(s, model, params, outs, method="pem", rtol=3e-9)
         wout = list(s.weighted_rms)
-        _check(s, model, params, wout, method="pem", weighted=True, rtol=3e-9)
+        err_w = _check(s, model, params, wout, method="pem", weighted=True, rtol=3e-9)
+        agreement(f"sensitivity/pem: {model.name} RMS and a_w vs FD", max(err, err_w), 3e-9,
+                  "finite differences of rl.random_response")  # fmt: skip
 
 
 def quarter_car_white_velocity(ms, mu, ks, cs, kt, g0):
