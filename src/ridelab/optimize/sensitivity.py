@@ -62,7 +62,8 @@ class Sensitivity(Result):
         RMS of each output, output unit (Lyapunov: over the whole frequency axis; PEM: the
         trapezoidal integral over ``f``, as :func:`ridelab.random_response`).
     gradient : mapping of str to mapping of str to float
-        ``gradient[output][parameter]`` = ∂RMS/∂p, output unit per parameter unit.
+        ``gradient[output][parameter]`` = ∂RMS/∂p, output unit per parameter unit (0 for an
+        output whose RMS is 0: nothing excites it, and the RMS has no derivative there).
     weighted_rms : mapping of str to float
         ``method="pem"``: ISO 2631-1 Wk-weighted RMS a_w (0.5–80 Hz) of every m/s²
         acceleration output, m/s² (as ``RandomResponse.weighted_rms``); empty otherwise.
