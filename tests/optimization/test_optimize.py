@@ -208,3 +208,21 @@ def test_dynamic_tyre_load_ratio_metric(car):
     with pytest.raises(ParameterError, match="dynamic-tyre-load"):
         rl.optimize(car, ROUGH, speed=SPEED, objective="ratio:sws", parameters=[DAMPER],
                     bounds=BOUNDS)  # fmt: skip
+
+
+def test_other_scipy_methods(car):
+    """trust-constr (interior point: it stops inside the feasible side, 2e-4 from the active
+    bound here) and L-BFGS-B (bounds only) on the closed-form problems."""
+    m, ks, kt = _masses(car)
+    c_star = ks * np.sqrt(m / kt)
+    s_max = 0.8 * np.sqrt(G0 * m / (4 * c_star))
+    c_min = G0 * m / (4 * s_max**2)
+    kw = dict(speed=SPEED, objective="body_acc", parameters=[DAMPER], bounds=BOUNDS)
+    opt = rl.optimize(car, WHITE, **kw, constraints={"sws": ("<=", s_max)},
+                      method="trust-constr")  # fmt: skip
+    assert opt.status == "converged", opt.message
+    assert opt.parameters[DAMPER] == pytest.approx(c_min, rel=1e-3)
+    assert opt.parameters[DAMPER] >= c_min * (1 - 1e-9)  # feasible
+    opt = rl.optimize(car, WHITE, **kw, method="L-BFGS-B")
+    assert opt.status == "converged", opt.message
+    assert opt.parameters[DAMPER] == pytest.approx(c_star, rel=3e-7)  # achieved 4e-8

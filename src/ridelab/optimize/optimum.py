@@ -26,6 +26,7 @@ constraint by its limit.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -456,10 +457,14 @@ def _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol):
     if method == "SLSQP":
         kw["options"] = {"maxiter": maxiter, "ftol": tol}
     elif method == "trust-constr":
-        kw["options"] = {"maxiter": maxiter, "gtol": tol, "xtol": tol}
+        kw["options"] = {"maxiter": maxiter, "gtol": tol, "xtol": tol, "barrier_tol": tol}
     else:
         kw["options"] = {"maxiter": maxiter, "ftol": tol, "gtol": tol}
-    res = minimize(fun, x0, **kw)
+    with warnings.catch_warnings():
+        # trust-constr's quasi-Newton update warns when a step leaves the gradient unchanged
+        # (a converged 1-D problem); benign
+        warnings.filterwarnings("ignore", message="delta_grad == 0.0", category=UserWarning)
+        res = minimize(fun, x0, **kw)
     return res, point(res.x)
 
 
