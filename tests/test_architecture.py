@@ -12,7 +12,7 @@
   only in the seam (``model.assemble``) and in the neutral modules below them (``errors``,
   ``validation``, ``options``, ``progress``, ``threads``, and ``sweep``, the executor runner),
   which import nothing of ridelab's above them;
-- the design layers (``crosscheck``, ``control``, ``optimize``) may compose analyses; no
+- the design layers (``crosscheck``, ``control``, ``optimization``) may compose analyses; no
   analysis imports them;
 - nothing imports ``studies`` but ``cli``.
 
@@ -27,7 +27,7 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "ridelab"
 ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort"}
-DESIGN = {"crosscheck", "control", "optimize"}
+DESIGN = {"crosscheck", "control", "optimization"}
 EDGES = {"io", "plot", "cli", "studies"}
 NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep", "intervals"}
 FORBIDDEN = {

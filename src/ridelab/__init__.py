@@ -37,8 +37,8 @@ _LAZY = {
     "basins": "ridelab.nonlinear",
     "HarmonicRoad": "ridelab.nonlinear",
     "HarmonicForce": "ridelab.nonlinear",
-    "sensitivity": "ridelab.optimize",
-    "optimize": "ridelab.optimize",
+    "sensitivity": "ridelab.optimization",
+    "optimize": "ridelab.optimization",
 }
 _SUBPACKAGES = {
     "model",
@@ -58,7 +58,7 @@ _SUBPACKAGES = {
     "intervals",
     "nonlinear",
     "sweep",
-    "optimize",
+    "optimization",
 }
 
 __all__ = sorted([*_LAZY, *_SUBPACKAGES, "__version__"])

@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["ridelab.optimize.sensitivity", "ridelab.optimize.optimum"]
+MODULES = ["ridelab.optimization.sensitivity", "ridelab.optimization.optimum"]
 
 
 @pytest.mark.parametrize("name", MODULES)

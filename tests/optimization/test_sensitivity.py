@@ -21,8 +21,8 @@ from ridelab.errors import (
     UnknownOutputError,
     UnknownParameterError,
 )
-from ridelab.optimize._adjoint import quadrature_weights
-from ridelab.optimize._matrices import SystemDerivatives
+from ridelab.optimization._adjoint import quadrature_weights
+from ridelab.optimization._matrices import SystemDerivatives
 from ridelab.spectral import filtered_iso8608
 
 SPEED = 20.0
@@ -225,7 +225,7 @@ def test_one_adjoint_solve_per_output(qc, monkeypatch):
     number of parameters."""
     from scipy.linalg import lapack
 
-    import ridelab.optimize._adjoint as adj
+    import ridelab.optimization._adjoint as adj
 
     calls = []
     dtrsyl = lapack.dtrsyl
@@ -304,22 +304,11 @@ def test_bad_input(qc, hc):
 
 
 def test_public_names():
-    assert rl.sensitivity is rl.optimize.sensitivity
-    assert callable(rl.optimize)
-    assert "optimize" in dir(rl) and "sensitivity" in dir(rl)
+    from ridelab.optimization import optimize, sensitivity
 
-
-def test_optimize_is_one_callable_object_in_a_fresh_interpreter():
-    import subprocess
-    import sys
-
-    code = (
-        "import ridelab as rl; f = rl.optimize; import ridelab.optimize as m; "
-        "assert f is m is rl.optimize and callable(f) and f.sensitivity is rl.sensitivity; "
-        "from ridelab.optimize.optimum import optimize; "
-        "assert f.__call__.__doc__ == optimize.__doc__"
-    )
-    subprocess.run([sys.executable, "-c", code], check=True)
+    assert rl.sensitivity is sensitivity and rl.sensitivity is rl.optimization.sensitivity
+    assert rl.optimize is optimize and callable(rl.optimize)
+    assert {"optimize", "sensitivity", "optimization"} <= set(dir(rl))
 
 
 def test_control_gain_against_finite_differences(qc, agreement):

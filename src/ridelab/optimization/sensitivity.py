@@ -1,10 +1,10 @@
 """Exact gradients of random-response RMS values in model parameters: :func:`sensitivity`.
 
 The RMS of an output and its derivative in any number of parameter paths, by the adjoint
-method (:mod:`ridelab.optimize._adjoint`): one extra Lyapunov solve (or one adjoint pass over
+method (:mod:`ridelab.optimization._adjoint`): one extra Lyapunov solve (or one adjoint pass over
 the PEM frequency rows) per output, whatever the number of parameters; the parameter
 derivatives of the system matrices come from the model's own assembly
-(:mod:`ridelab.optimize._matrices`).
+(:mod:`ridelab.optimization._matrices`).
 """
 
 from __future__ import annotations
@@ -20,14 +20,14 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, parameter_error
 from ridelab.model.system import check_model
 from ridelab.model.vehicle import VehicleModel
-from ridelab.optimize._adjoint import (
+from ridelab.optimization._adjoint import (
     Gradients,
     lyapunov_gradients,
     lyapunov_moved,
     pem_gradients,
     quadrature_weights,
 )
-from ridelab.optimize._matrices import SystemDerivatives, parameter_unit, parameter_values
+from ridelab.optimization._matrices import SystemDerivatives, parameter_unit, parameter_values
 from ridelab.options import LyapunovOptions, options_of
 from ridelab.results.base import Result, check_output_names, frozen_map
 from ridelab.road.spectral import SpectralRoad
@@ -195,7 +195,7 @@ class Sensitivity(Result):
         """Bar plot of the elasticities ``(p/RMS)·∂RMS/∂p`` per parameter (one axes per
         output; the Wk-weighted metric alongside when present), each bar labelled with its
         gradient and unit; returns the figure."""
-        from ridelab.optimize._figure import panels
+        from ridelab.optimization._figure import panels
 
         outputs = check_output_names(self, outputs)
         fig, axes = panels(len(outputs), ax)
@@ -357,11 +357,11 @@ def sensitivity(
     Notes
     -----
     With ``σ²`` the variance, ``∂RMS/∂p = (∂σ²/∂p)/(2 RMS)``. The variance derivative is the
-    adjoint formula of :mod:`ridelab.optimize._adjoint`, exact for the given matrices; the
+    adjoint formula of :mod:`ridelab.optimization._adjoint`, exact for the given matrices; the
     matrices' own derivatives ``dA/dp`` … are central differences of the assembled matrices
     (exact up to rounding for stiffness and damping coefficients, which enter affinely;
     relative error ~1e-10 for masses, step ``eps^{1/3}·|p|``:
-    :mod:`ridelab.optimize._matrices`).
+    :mod:`ridelab.optimization._matrices`).
 
     Examples
     --------

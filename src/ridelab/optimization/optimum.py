@@ -18,7 +18,7 @@ A *metric* is named by a string:
 
 The objective is one metric, each constraint a metric with ``("<=", limit)`` or
 ``(">=", limit)`` (limit in the metric's unit). Every metric and its exact gradient come from
-:func:`ridelab.optimize.sensitivity`; :func:`scipy.optimize.minimize` searches the parameters
+:func:`ridelab.optimization.sensitivity`; :func:`scipy.optimize.minimize` searches the parameters
 scaled to ``[0, 1]`` by their bounds, the objective scaled by its value at the start and each
 constraint by its limit.
 """
@@ -37,8 +37,8 @@ from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, UnknownOutputError, parameter_error
 from ridelab.model.system import check_model
 from ridelab.model.vehicle import VehicleModel
-from ridelab.optimize._matrices import parameter_unit, parameter_values
-from ridelab.optimize.sensitivity import sensitivity
+from ridelab.optimization._matrices import parameter_unit, parameter_values
+from ridelab.optimization.sensitivity import sensitivity
 from ridelab.results.base import Result, frozen_map
 from ridelab.road.spectral import SpectralRoad
 
@@ -134,7 +134,7 @@ class Optimum(Result):
 
     def plot(self, outputs=None, ax=None):
         """Each metric over the evaluations (constraint limits dashed); returns the figure."""
-        from ridelab.optimize._figure import panels
+        from ridelab.optimization._figure import panels
         from ridelab.results.base import check_output_names
 
         outputs = check_output_names(self, outputs)
@@ -336,7 +336,7 @@ def optimize(
     start : mapping of str to float, optional
         Start values (default the model's).
     analysis : {"lyapunov", "pem"}
-        Route of the unweighted RMS metrics (:func:`ridelab.optimize.sensitivity`).
+        Route of the unweighted RMS metrics (:func:`ridelab.optimization.sensitivity`).
     f : array_like, optional
         Frequency grid, Hz: needed by ``analysis="pem"`` and by weighted metrics.
     options : mapping, optional
@@ -363,7 +363,7 @@ def optimize(
         Bad bounds (not ``lo < hi``, or excluding the start), constraints, method, analysis;
         a weighted metric without ``f``.
     UnknownOutputError, UnknownParameterError, ParameterTypeError
-        As :func:`ridelab.optimize.sensitivity`.
+        As :func:`ridelab.optimization.sensitivity`.
 
     Notes
     -----

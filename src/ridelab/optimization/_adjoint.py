@@ -6,7 +6,7 @@ four fixed *gradient matrices* ``(GA_i, GB_i, GC_i, GD_i)`` of that output, form
     dσ_i²/dp = Σ GA_i ∘ dA + Σ GB_i ∘ dB + GC_i · dCy[i] + GD_i · dDy[i]
 
 (``∘`` the element-wise product), with ``dA, dB, dCy, dDy`` the derivatives of the vehicle's
-``ẋ = A x + B u``, ``y = Cy x + Dy u`` (:mod:`ridelab.optimize._matrices`). The cost per
+``ẋ = A x + B u``, ``y = Cy x + Dy u`` (:mod:`ridelab.optimization._matrices`). The cost per
 parameter is then a few sums over matrices of the size of ``A``; the expensive solves are one
 per output whatever the number of parameters.
 
