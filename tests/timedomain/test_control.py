@@ -198,3 +198,26 @@ def test_semi_active_mr_damper(profile):
         k4 = system.rhs(0.0, x + dt * k3, R[i + 2], RD[i + 2])
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     np.testing.assert_allclose(on.states[n], x, rtol=1e-8, atol=1e-10)
+
+
+def test_pid_closed_loop_in_the_linear_analyses_equals_the_time_domain():
+    """The PID's tangent carries its sensor gains: the FRF of the linear closed loop at 1.5 Hz
+    equals the steady-state amplitude and phase of a simulation on a small sine road (the
+    force limit not reached), and differs from the open loop."""
+    b, w = at("body"), at("wheel")
+    damper = LinearSpringDamper(name="damper", top=b, bottom=w, c=800.0)
+    pid = PIDActuator(name="actuator", top=b, bottom=w, kp=8e3, ki=2e4, kd=1500.0, f_max=1e5)
+    closed, open_ = _car(damper, pid), _car(damper)
+    f0, amp = 1.5, 0.005
+    H = rl.frequency_response(closed, [f0], outputs=["body_disp"], speed=20.0)
+    H0 = rl.frequency_response(open_, [f0], outputs=["body_disp"], speed=20.0)
+    h = complex(np.ravel(H.H)[0])
+    assert abs(h) < 0.8 * abs(complex(np.ravel(H0.H)[0]))
+    T = 1 / f0
+    sim = rl.simulate(closed, rl.road.harmonic(amp, frequency=f0), speed=20.0,
+                      duration=30 * T, dt=T / 1000, outputs=["body_disp"])  # fmt: skip
+    t, y = sim.t[-4000:], sim.outputs["body_disp"][-4000:]  # the last four periods
+    fit = np.linalg.lstsq(np.column_stack([np.cos(2 * np.pi * f0 * t),
+                                           np.sin(2 * np.pi * f0 * t)]), y, rcond=None)[0]
+    measured = (fit[1] + 1j * fit[0]) / amp  # road amp·sin(ωt): y = Im(H·amp·e^{iωt})
+    assert abs(measured / h - 1) < 5e-9, abs(measured / h - 1)  # achieved 8.5e-10

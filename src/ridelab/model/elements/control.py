@@ -8,10 +8,12 @@ compiled kernels of :mod:`ridelab.kernels` resolve the sensor port into DOF and 
 coefficients and feed them. Everything else follows the element contract of
 :mod:`ridelab.model.elements.base`.
 
-Linear and equivalent-linear analyses (modes, FRFs, PEM) see these elements through the
-two-port contract only, i.e. with the sensor signals at zero: the semi-active damper as its
-passive damping ``clip(c_ground, c_min, c_max)`` and the PID actuator as no force. Use
-:func:`ridelab.simulate` for their closed-loop behaviour.
+Linear and equivalent-linear analyses (modes, FRFs, PEM) see the semi-active dampers through
+the two-port contract only, with the sensor signals at zero: the semi-active damper as its
+passive damping ``clip(c_ground, c_min, c_max)``. The PID actuator is linear in its sensor
+where it does not saturate, and its tangent carries the sensor gains (``ks = kp``,
+``cs = kd``, the integral driven by the sensor), so linear analyses see its closed loop. Use
+:func:`ridelab.simulate` for the switching laws' closed-loop behaviour.
 """
 
 from __future__ import annotations
@@ -197,17 +199,23 @@ class PIDActuator(Element):
     def tangent(
         self, d: float, v: float = 0.0, z=None, *, speed: float = 0.0, static: float = 0.0
     ) -> Linearization:
-        """Two-port tangent: the force does not depend on the element's own deflection, and
-        the integrator is driven by the sensor only (zero in the two-port view)."""
+        """About the state with the sensor at rest: the force does not depend on the
+        element's own deflection; it reads the sensor (``ks = kp``, ``cs = kd``) and its
+        integral (``kz = ki``), which the sensor drives (``rate_ys = 1``), where the force
+        limit is not active."""
         f0 = float(self.force(np.float64(d), np.float64(v), z))
+        free = 1.0 if abs(f0) < self._limit() else 0.0
         return Linearization(
             k=0.0,
             c=0.0,
             f0=f0,
-            kz=np.array([self.ki]),
+            kz=np.array([free * self.ki]),
             rate_d=np.zeros(1),
             rate_v=np.zeros(1),
             rate_z=np.zeros((1, 1)),
+            ks=free * self.kp,
+            cs=free * self.kd,
+            rate_ys=np.ones(1),
         )
 
     def equivalent_linear(
