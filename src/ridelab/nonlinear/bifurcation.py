@@ -29,7 +29,8 @@ import scipy.linalg as sla
 
 from ridelab.nonlinear.stability import REAL_TOL, crossings, indicators
 
-__all__ = ["detect", "locate_by", "locate_fold", "extended_fold", "multipliers_of"]
+__all__ = ["detect", "locate_by", "locate_fold", "extended_fold", "multipliers_of",
+           "cancel_pairs"]
 
 
 def multipliers_of(data) -> np.ndarray:
@@ -234,3 +235,24 @@ def bifurcation(eng, kind, pt, index, located_by, converged):
         hill_multipliers=d.hill, critical=complex(crit), located_by=located_by,
         converged=bool(converged), residual=float(d.residual),
     )  # fmt: skip
+
+
+def cancel_pairs(bifurcations, within: float, kind: str = "neimark-sacker"):
+    """Pairs of consecutive ``kind`` bifurcations (along the arclength, no other bifurcation
+    of that kind between them) whose parameter values are at most ``within`` apart: a pair
+    that crosses the unit circle and comes straight back (at a kink of a non-smooth law the
+    multipliers of a nearly neutral complex pair jump across it and back). ``(kept,
+    cancelled)``, both ordered by arclength."""
+    bifs = sorted(bifurcations, key=lambda b: b.arclength)
+    idx = [i for i, b in enumerate(bifs) if b.kind == kind]
+    drop: set[int] = set()
+    j = 0
+    while j + 1 < len(idx):
+        a, b = bifs[idx[j]], bifs[idx[j + 1]]
+        if abs(a.value - b.value) <= within:
+            drop.update((idx[j], idx[j + 1]))
+            j += 2
+        else:
+            j += 1
+    kept = [b for i, b in enumerate(bifs) if i not in drop]
+    return kept, [b for i, b in enumerate(bifs) if i in drop]

@@ -19,7 +19,7 @@ the multiplier −1 eigenvector (shooting).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -33,7 +33,8 @@ from ridelab.errors import (
 from ridelab.model.params import parameter_fields
 from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear.aft import Forcing, check_harmonics, fourier_basis
-from ridelab.nonlinear.engine import Engine
+from ridelab.nonlinear.bifurcation import cancel_pairs
+from ridelab.nonlinear.engine import Engine, Stats
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of
 from ridelab.nonlinear.harmonic_balance import HBProblem
 from ridelab.nonlinear.hb_options import ContinuationOptions, StepControl
@@ -41,6 +42,7 @@ from ridelab.nonlinear.problem import (
     TRANSIENT_PERIODS,
     PeriodicProblem,
     check_orbit,
+    newton,
     solve_from,
     time_domain_coefficients,
 )
@@ -367,10 +369,8 @@ def continuation(
     eng = Engine(pb, abs(stop - start), step, opts.locate_folds)
     with reporter(progress, "continuation", total=abs(stop - start),
                   unit=family.unit) as report:  # fmt: skip
-        pts, bifs, term = eng.run(u0, start, stop, first_iterations=iterations,
-                                  positive=kind == "frequency", report=report,
-                                  label=parameter)  # fmt: skip
-    return _branch(ctx, pb, eng, pts, bifs, term)
+        fw = _follow(ctx, pb, eng, u0, iterations, report)
+    return _branch(ctx, pb, eng, fw.pts, fw.bifs, fw.term, follow=fw)
 
 
 @with_one_blas_thread
@@ -450,9 +450,220 @@ def switch_branch(branch, bifurcation, stop: float | None = None, *,
     return _branch(ctx2, pb, eng, pts, bifs, term)
 
 
-def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term):
-    """The Branch result of the engine's points."""
+# --- kinks: the hand-over to shooting -----------------------------------------------------
+@dataclass
+class _Followed:
+    """The points of one continuation, its segments joined (:func:`_follow`)."""
+
+    pts: list = field(default_factory=list)
+    bifs: list = field(default_factory=list)
+    kinks: list = field(default_factory=list)  # (global index, engine record, method)
+    handovers: list = field(default_factory=list)  # (first, last, reason)
+    methods: list = field(default_factory=list)  # per point
+    term: str = "max points"
+
+    def add(self, method, pts, bifs, kinks, term) -> None:
+        """Append a segment whose first point repeats the last one kept (dropped), its
+        indices and arclengths shifted onto the branch."""
+        off = max(len(self.pts) - 1, 0)
+        s_off = self.pts[-1].s if self.pts else 0.0
+        new = pts[1:] if self.pts else pts
+        self.pts += [replace(q, s=q.s + s_off) for q in new]
+        self.methods += [method] * len(new)
+        self.bifs += [replace(b, index=b.index + off, arclength=b.arclength + s_off)
+                      for b in bifs]  # fmt: skip
+        self.kinks += [(k["index"] + off, k, method) for k in kinks]
+        self.term = term
+
+    def drop_failed(self) -> None:
+        """Drop the last point where it did not converge (a hand-over replaces it)."""
+        if self.pts and self.pts[-1].status != "converged":
+            self.pts.pop()
+            self.methods.pop()
+
+
+def _x0_direction(eng: Engine, pts) -> np.ndarray:
+    """The direction of travel of ``(x(0), p)`` at the last of the HB points ``pts``, in
+    the engine's per-state and parameter scales: the secant from the previous point (the
+    tangent at a point next to a kink is the Jacobian's of one side), the tangent when there
+    is only one."""
+    s = eng._s_state
+    if len(pts) < 2:
+        du = pts[-1].t[:-1] * eng.su
+        dC = du.reshape(-1, s.size)
+        return np.concatenate([(dC[0] + dC[1::2].sum(axis=0)) / s, [pts[-1].t[-1]]])
+    a, b = pts[-2].data, pts[-1].data
+    return np.concatenate([(b.x0 - a.x0) / s, [(b.p - a.p) / eng.sp]])
+
+
+def _shoot_from(ctx: _Context, spb, d):
+    """The shooting orbit of the HB orbit ``d`` (PointData): Newton from its ``x(0)``, else
+    from the state after 100 periods from it (a stable orbit that HB truncates coarsely),
+    kept when it is the same orbit within HB's truncation (30 % of the amplitude):
+    ``(x0, iterations)`` or None."""
+    amp = np.sqrt(np.sum(d.coefficients[1:] ** 2, axis=0))
+    scale = np.maximum(amp, 1e-3 * amp.max())
+    tries = [lambda: d.x0]
+
+    def td():
+        C, st = time_domain_coefficients(ctx.family.at(d.p), d.x0, ctx.subharmonic, 1,
+                                         periods=100)  # fmt: skip
+        return None if C is None else spb.from_coefficients(C)
+
+    tries.append(td)
+    for make in tries:
+        x = make()
+        if x is None:
+            continue
+        us, _, its, ok, _ = newton(spb, x, d.p, tol=ctx.step.tol, max_iter=30)
+        if ok and np.max(np.abs(us - d.x0) / scale) <= 0.3:
+            return us, its
+    return None
+
+
+def _hand_back(ctx: _Context, pb, eng: Engine, spts, agree: float = 1e-2):
+    """HB orbits at the last two converged shooting points (the same orbits to ``agree`` of
+    the amplitude): ``(u, p, iterations, t_ref)`` of the last, or None."""
+    good = [q for q in spts if q.status == "converged"]
+    # the direction from a point a few steps back (at a stall the last steps are tiny and
+    # the secant of two HB solutions there is noise)
+    out = []
+    for q in (good[max(len(good) - 6, 0)], good[-1]) if len(good) > 1 else ():
+        u0 = pb.from_coefficients(q.data.coefficients)
+        u, r, it, ok, _ = newton(pb, u0, q.data.p, tol=ctx.step.tol, max_iter=30)
+        if not ok:
+            return None
+        x0 = pb.point(u, q.data.p, it, True, hill=False, stability=False).x0
+        amp = np.sqrt(np.sum(q.data.coefficients[1:] ** 2, axis=0))
+        if np.max(np.abs(x0 - q.data.x0) / np.maximum(amp, 1e-3 * amp.max())) > agree:
+            return None
+        out.append((u, q.data.p, it))
+    if len(out) < 2:
+        return None
+    (u1, p1, _), (u2, p2, it2) = out
+    eng.set_scales(np.maximum(pb.state_of(u2, p2), eng._s_state))
+    t = eng.scale(u2, p2) - eng.scale(u1, p1)
+    n = float(np.linalg.norm(t))
+    return None if n == 0.0 else (u2, p2, it2, t / n)
+
+
+def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed:
+    """The branch from the solved start ``u0``: HB (or shooting) by the engine, and where
+    HB stops with a step size underflow (a kink it cannot pass: the discrete residual of a
+    non-smooth law jumps where an AFT sample crosses the switching surface, and near a
+    fold no root is left on one side) a shooting segment of ``handover_points`` points from
+    the last converged HB point, then HB again from the shooting orbit (when its Newton
+    converges to the same orbit at the last two shooting points), as often as needed."""
+    opts, step = ctx.options, ctx.step
+    kw = {"lo": min(ctx.start, ctx.stop), "hi": max(ctx.start, ctx.stop),
+          "positive": ctx.family.kind == "frequency", "report": report,
+          "label": ctx.family.parameter}  # fmt: skip
+    fw = _Followed()
+    pts, bifs, term = eng.run(u0, ctx.start, ctx.stop, first_iterations=iterations, **kw)
+    fw.add(ctx.method, pts, bifs, eng.kinks, term)
+    if ctx.method != "harmonic-balance" or opts.handover == "none":
+        return fw
+    spb, seng, reason = None, None, ""
+    while fw.term in ("step size underflow", "max points") and len(fw.pts) < step.max_points:
+        room = step.max_points - len(fw.pts) + 1
+        if fw.term == "step size underflow" and fw.methods[-1] == "harmonic-balance":
+            fw.drop_failed()
+            a = fw.pts[-1]
+            reason = f"harmonic balance: step size underflow at {pts[-1].data.p:.8g}"
+            if spb is None:
+                spb = ShootingProblem(ctx.family.at, a.data.p, ctx.subharmonic, ctx.outputs,
+                                      opts.floquet_steps, ctx.harmonics,
+                                      steps=opts.shooting_steps)  # fmt: skip
+            got = _shoot_from(ctx, spb, a.data)
+            if got is None:
+                break
+            us, its = got
+            sstep = step.model_copy(update={"max_points": min(opts.handover_points + 1, room)})
+            seng = Engine(spb, eng.sp, sstep, eng.locate)
+            t_ref = _x0_direction(eng, fw.pts[-2:])
+            first = len(fw.pts) - 1
+        elif fw.methods[-1] == "shooting" and seng is not None:
+            # the segment is done (max points): HB back where it is the same orbit to 1 %;
+            # shooting stalled too (a corner of its RK4 map): HB back where it converges to
+            # the same orbit within its truncation (30 %: coexisting orbits differ by more)
+            stalled = fw.term == "step size underflow"
+            back = _hand_back(ctx, pb, eng, pts, 0.3 if stalled else 1e-2)
+            if stalled and back is None:
+                break
+            if stalled:
+                fw.drop_failed()
+            if back is not None:
+                fw.handovers.append((first, len(fw.pts) - 1, reason))
+                ub, pb_, itb, t_ref = back
+                n0 = len(eng.kinks)
+                eng.step = step.model_copy(update={"max_points": room})
+                pts, bifs, term = eng.run(ub, pb_, ctx.stop, t_ref=t_ref,
+                                          first_iterations=itb, **kw)  # fmt: skip
+                eng.step = step
+                fw.add("harmonic-balance", pts, bifs, eng.kinks[n0:], term)
+                continue
+            a = fw.pts[-1]
+            us, its, t_ref = a.data.u, a.data.iterations, a.t
+        else:
+            break
+        n0 = len(seng.kinks)
+        seng.step = seng.step.model_copy(
+            update={"max_points": min(opts.handover_points + 1, room)})
+        pts, bifs, term = seng.run(us, a.data.p, ctx.stop, t_ref=t_ref, first_iterations=its,
+                                   **kw)  # fmt: skip
+        fw.add("shooting", pts, bifs, seng.kinks[n0:], term)
+        _merge_stats(eng, seng)
+    if fw.methods and fw.methods[-1] == "shooting" and seng is not None:
+        fw.handovers.append((first, len(fw.pts) - 1, reason))
+    return fw
+
+
+def _merge_stats(eng: Engine, other: Engine) -> None:
+    """Add the work of ``other`` since the last merge to ``eng``'s counters."""
+    done = getattr(other, "_merged", Stats())
+    for name in ("newton", "rejected", "t_aft", "t_solve", "t_stability", "t_locate",
+                 "t_total"):  # fmt: skip
+        setattr(eng.st, name, getattr(eng.st, name) + getattr(other.st, name)
+                - getattr(done, name))  # fmt: skip
+    other._merged = replace(other.st)  # type: ignore[attr-defined]
+
+
+def _reports(ctx: _Context, fw: _Followed | None, bifs):
+    """``(bifurcations, cancelled, kinks, handovers, warnings)`` of a followed branch."""
+    from ridelab.results.orbit import Handover, Kink
+
+    within = ctx.options.cancel_pairs * abs(ctx.stop - ctx.start)
+    cancelled: list = []
+    warnings = []
+    for kind in ("neimark-sacker", "period-doubling", "fold"):
+        bifs, gone = cancel_pairs(bifs, within, kind)
+        cancelled += gone
+        if gone:
+            warnings.append(
+                f"{len(gone) // 2} {kind} pair(s) cancelled (both within {within:.3g} "
+                f"{ctx.family.unit}: " + ", ".join(f"{b.value:.8g}" for b in gone)
+                + "); see Branch.cancelled")  # fmt: skip
+    cancelled.sort(key=lambda b: b.arclength)
+    if fw is None:
+        return bifs, cancelled, (), (), tuple(warnings)
+    P = [q.data.p for q in fw.pts]
+    kinks = tuple(Kink(value=float(k["p"]), index=int(i), reason=k["reason"],
+                       angle=float(k["angle"]), residual=float(k["residual"]),
+                       step=float(k["step"]), method=m) for i, k, m in fw.kinks)  # fmt: skip
+    hos = tuple(Handover(start=float(P[a]), stop=float(P[b]), first=int(a), last=int(b),
+                         method="shooting", reason=r) for a, b, r in fw.handovers)  # fmt: skip
+    for h in hos:
+        warnings.append(f"{ctx.family.parameter} {h.start:.6g} → {h.stop:.6g}: followed by "
+                        f"shooting ({h.reason})")  # fmt: skip
+    return bifs, cancelled, kinks, hos, tuple(warnings)
+
+
+def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed | None = None):
+    """The Branch result of the engine's points (and of the segments that ``follow`` joined:
+    the kinks stepped over and the hand-overs to shooting)."""
     from ridelab.results.orbit import Branch
+
+    bifs, cancelled, kinks, handovers, warnings = _reports(ctx, follow, bifs)
 
     fam = ctx.family
     system = fam.at(pts[0].data.p).system
@@ -476,6 +687,8 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term):
     n_newton = max(st.newton, 1)
     stats = {
         "points": len(pts),
+        "kinks": len(kinks),
+        "shooting_points": sum(h.last - h.first for h in handovers),
         "rejected_steps": st.rejected,
         "newton_steps": st.newton,
         "time_total_s": st.t_total,
@@ -501,6 +714,7 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term):
         stability_disagreement=np.array([d.disagreement for d in D]),
         return_error=np.array([d.return_error for d in D]),
         bifurcations=tuple(sorted(bifs, key=lambda b: b.arclength)), termination=term, stats=stats,
+        kinks=kinks, handovers=handovers, cancelled=tuple(cancelled), warnings=warnings,
         model_name=fam.model.name, speed=system.speed,
         excitation=fam.at(pts[0].data.p).excitation.describe(),
         context=ctx,

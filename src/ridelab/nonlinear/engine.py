@@ -11,6 +11,18 @@ tangent predictor ``ẑ + ds·t`` and Keller's corrector (Newton on ``R(u, p) = 
 is halved when the tangent turns by more than ``max_angle``, the corrector fails or moves
 further than the step; a point that cannot be reached with the smallest step is kept in the
 branch with its residual and the status ``"not-converged"`` and the continuation stops there.
+
+Kinks. A non-smooth law (tyre lift-off, a bump stop, an asymmetric damper) makes the residual
+piecewise smooth: its Jacobian jumps where an AFT sample (or an RK4 stage) crosses a switching
+surface, and so does the tangent computed from it — near a fold, where the Jacobian is nearly
+singular, by up to 80°, however short the step. Halving the step cannot cure that. With
+``StepControl.kinks = "accept"`` (the default) a step that is down to ``kink_step`` and whose
+corrected point lies along the predictor (the secant turns by less than ``max_angle``) is
+accepted although the new tangent turns more: the point is a corner of the discrete branch,
+the secant through it replaces the tangent for the next predictor, and no branch point is
+sought across it (the determinant's sign flips with the one-sided Jacobians). A corrector that
+stalls at such a corner (linear convergence: the Jacobian is one side's) is accepted with a
+relative residual up to ``kink_tol``. Every accepted corner is recorded in ``Engine.kinks``.
 The loop also stops at ``stop`` (the last point solved there exactly), when the branch leaves
 the range, or when it comes back onto an earlier point going the same way (a closed loop).
 
@@ -44,6 +56,7 @@ class Point:
     det_sign: float
     logdet: float
     status: str = "converged"
+    kink: bool = False  # a corner of the discrete branch, accepted along the secant
 
 
 @dataclass
@@ -79,6 +92,8 @@ class Engine:
                  locate: str) -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
         self.st = Stats()
+        #: accepted corners: ``{"index", "p", "reason", "angle", "residual", "step"}`` each
+        self.kinks: list[dict] = []
         self.su: np.ndarray | None = None
         self._s_state: np.ndarray  # set with su by set_scales
 
@@ -178,13 +193,18 @@ class Engine:
         t = x / np.linalg.norm(x)
         return t, sign, logdet
 
-    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True):
+    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True, tangent=None):
+        """The analysed point at ``z`` (its tangent from the Jacobian oriented along
+        ``t_ref``, or ``tangent`` where given: the secant through a kink)."""
         t, sign, logdet = self.tangent(Ru, Rp, t_ref)
+        if tangent is not None:
+            t = np.asarray(tangent, float)
         u, p = self.unscale(z)
         t0 = time.perf_counter()
         data = self.pb.point(u, p, it, True, Ru, hill=hill)
         self.st.t_stability += time.perf_counter() - t0
-        return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet)
+        return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
+                     kink=tangent is not None)
 
     def closed(self, pts, ds) -> bool:
         """The newest point is back on an earlier one, going the same way (an isola or a
@@ -204,6 +224,44 @@ class Engine:
             if np.linalg.norm(zi - zb) < 0.5 * ds and ti @ tb > 0.9:
                 return True
         return False
+
+    def _kink(self, a, z, ds, r):
+        """The secant through ``z`` when the step from ``a`` may be accepted at a kink (the
+        step is down to ``kink_step``, the residual below ``kink_tol``, and the point lies
+        along the predictor), else None."""
+        step = self.step
+        if step.kinks != "accept" or ds > step.kink_step or not np.all(np.isfinite(z)):
+            return None
+        if not r <= max(step.kink_tol, step.tol):
+            return None
+        d = z - a.z
+        n = float(np.linalg.norm(d))
+        if n == 0.0 or n > 2.0 * ds:
+            return None
+        sec = d / n
+        if float(np.arccos(np.clip(sec @ a.t, -1.0, 1.0))) > step.max_angle:
+            return None
+        return sec
+
+    def _bridge(self, a):
+        """Across a gap of the discrete branch (the residual of a discontinuous law jumps
+        where a sample crosses the switching surface; next to a fold no root is left on one
+        side): predictor steps of 4, 16, 64 and 256 ``kink_step`` from ``a``, along the
+        tangent and then along its mirror image in the parameter (a corner where the branch
+        turns back: a fold of the non-smooth law, e.g. at grazing), the first that converges
+        to ``tol``: ``(z, iterations, R_u, R_p, residual, step, secant)``."""
+        step = self.step
+        mirror = a.t.copy()
+        mirror[-1] = -mirror[-1]
+        for t in (a.t, mirror / np.linalg.norm(mirror)):
+            for fac in (4.0, 16.0, 64.0, 256.0):
+                h = min(fac * step.kink_step, step.maximum)
+                z_pred = a.z + h * t
+                z, it, ok, Ru, Rp, r = self.correct(z_pred, t)
+                if ok and np.linalg.norm(z - z_pred) <= h:
+                    d = z - a.z
+                    return z, it, Ru, Rp, r, h, d / np.linalg.norm(d)
+        return None
 
     # --- the loop ------------------------------------------------------------------------
     def run(self, u0, p0, p_stop, *, t_ref=None, first_iterations=0, lo=None, hi=None,
@@ -243,16 +301,26 @@ class Engine:
             z_pred = a.z + ds * a.t
             z, it, okc, Ru, Rp, r = self.correct(z_pred, a.t)
             moved = np.linalg.norm(z - z_pred) if okc else np.inf
-            t_new = None
+            t_new, secant, reason, angle = None, None, "", 0.0
             # a corrector that moves further than the step, or needs many iterations, may
             # have jumped to another branch: retry with a shorter step
             small = ds <= 4 * step.minimum
+            stalled = not okc
             okc = okc and (moved <= ds or small) and (it <= 2 * step.target_iterations or small)
             if okc:
                 t_new, sign, logdet = self.tangent(Ru, Rp, a.t)
                 angle = float(np.arccos(np.clip(t_new @ a.t, -1.0, 1.0)))
                 if angle > step.max_angle and ds > 2 * step.minimum:
-                    okc = False
+                    secant, reason = self._kink(a, z, ds, r), "tangent"
+                    okc = secant is not None
+            elif stalled:  # the corrector did not reach tol: a corner it cannot settle on?
+                secant, reason = self._kink(a, z, ds, r), "residual"
+                okc = secant is not None
+                if not okc and step.kinks == "accept" and ds <= step.kink_step:
+                    got = self._bridge(a)
+                    if got is not None:
+                        z, it, Ru, Rp, r, ds, secant = got
+                        okc, reason = True, "bridge"
             if not okc:
                 self.st.rejected += 1
                 ds *= 0.5
@@ -278,10 +346,14 @@ class Engine:
                     R, Ru, Rp, _ = self._lin(uf, p_stop)
                     it = itf
                 done = True
-            b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)))
+            b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)),
+                                tangent=secant if not done else None)  # fmt: skip
+            if b.kink:
+                self.kinks.append({"index": len(pts), "p": p, "reason": reason,
+                                   "angle": angle, "residual": r, "step": ds})  # fmt: skip
             t0 = time.perf_counter()
             bifs += detect(self, a, b, len(pts) - 1,
-                             skip_bp=skip_first_bp and len(pts) == 1)
+                           skip_bp=(skip_first_bp and len(pts) == 1) or a.kink or b.kink)
             self.st.t_locate += time.perf_counter() - t0
             pts.append(b)
             self.rescale(b)

@@ -68,6 +68,20 @@ class StepControl(Options):
         Relative residual of a converged point, - (also the start point's).
     max_iter : int
         Newton iterations per corrector (>= 2).
+    kinks : {"accept", "stop"}
+        What the step does at a kink of a non-smooth residual (tyre lift-off, bump stops,
+        asymmetric dampers: the Jacobian jumps where an AFT sample crosses a switching
+        surface, so the tangent turns by more than ``max_angle`` however short the step):
+        ``"accept"`` (default) takes the corrected point once the step is down to
+        ``kink_step`` and continues along the secant through it (reported in
+        ``Branch.kinks``); ``"stop"`` halves the step down to ``minimum`` as before
+        (``"step size underflow"``).
+    kink_step : float
+        Step at or below which a turn of the tangent (or a stalled corrector) is taken for a
+        kink, - (> 0).
+    kink_tol : float
+        Relative residual a corrector that stalls at a kink may be accepted with, - (the
+        larger of it and ``tol`` counts; the point is reported with its residual).
     """
 
     initial: float = Field(0.02, gt=0, description="first step (scaled arclength), -")
@@ -82,6 +96,17 @@ class StepControl(Options):
     )
     tol: float = Field(DEFAULT_TOL, gt=0, description="relative residual of a converged point, -")
     max_iter: int = Field(12, ge=2, description="Newton iterations per corrector")
+    kinks: Literal["accept", "stop"] = Field(
+        "accept", description="at a kink of a non-smooth residual: accept the point and go "
+                              "on along the secant, or halve the step to the minimum"
+    )
+    kink_step: float = Field(
+        1e-4, gt=0, description="step at or below which a turn of the tangent is a kink, -"
+    )
+    kink_tol: float = Field(
+        1e-6, gt=0, description="relative residual a stalled corrector at a kink is "
+                                "accepted with, -"
+    )
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -112,4 +137,22 @@ class ContinuationOptions(Options):
         "extended",
         description="fold location: the minimally extended system, or regula falsi on the "
                     "tangent's parameter component",
+    )  # fmt: skip
+    handover: Literal["shooting", "none"] = Field(
+        "shooting",
+        description="where harmonic balance cannot go on (a step size underflow at a kink of "
+                    "a non-smooth law, e.g. tyre lift-off at a grazing fold): follow the "
+                    "branch by shooting for handover_points points, then hand back to HB "
+                    "(reported in Branch.handovers); none: stop there as before",
+    )  # fmt: skip
+    handover_points: int = Field(
+        24, ge=2, description="points of each shooting segment before HB is tried again"
+    )
+    cancel_pairs: float = Field(
+        1e-4, ge=0,
+        description="consecutive Neimark-Sacker, period-doubling or fold pairs whose two "
+                    "locations are closer than this fraction of |stop - start| are "
+                    "cancelled (a multiplier that crosses and comes straight back at a kink "
+                    "of a non-smooth law, a zigzag of the discrete branch), listed in "
+                    "Branch.cancelled; 0: keep every pair",
     )  # fmt: skip

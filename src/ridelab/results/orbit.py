@@ -22,7 +22,7 @@ import numpy as np
 from ridelab.errors import UnknownOutputError
 from ridelab.results.base import Result, frozen_array
 
-__all__ = ["PeriodicOrbit", "Branch", "Bifurcation", "BIFURCATION_KINDS"]
+__all__ = ["PeriodicOrbit", "Branch", "Bifurcation", "BIFURCATION_KINDS", "Kink", "Handover"]
 
 BIFURCATION_KINDS = ("fold", "period-doubling", "neimark-sacker", "branch-point")
 
@@ -404,6 +404,71 @@ class Bifurcation:
                 f"converged={self.converged})")  # fmt: skip
 
 
+@dataclass(frozen=True)
+class Kink:
+    """A corner of the discrete branch that the continuation stepped over
+    (:class:`~ridelab.nonlinear.StepControl` ``kinks="accept"``): the Jacobian of a
+    non-smooth law jumps there, so the tangent turned by more than ``max_angle`` however
+    short the step (``reason="tangent"``), or the corrector stalled at a small residual
+    (``reason="residual"``); the point was accepted and the secant through it replaced the
+    tangent.
+
+    Attributes
+    ----------
+    value : float
+        Parameter at the corner, in the parameter's unit.
+    index : int
+        The branch point accepted there.
+    reason : str
+        ``"tangent"`` or ``"residual"``.
+    angle : float
+        Turn of the Jacobian's tangent there, rad.
+    residual : float
+        Relative residual of the accepted point, -.
+    step : float
+        Step size at acceptance (scaled arclength), -.
+    method : str
+        The method of the segment (``"harmonic-balance"`` or ``"shooting"``).
+    """
+
+    value: float
+    index: int
+    reason: str
+    angle: float
+    residual: float
+    step: float
+    method: str
+
+
+@dataclass(frozen=True)
+class Handover:
+    """A stretch of a harmonic-balance branch that was followed by shooting
+    (:class:`~ridelab.nonlinear.ContinuationOptions` ``handover="shooting"``): HB stopped
+    with a step size underflow at a kink it could not pass; shooting took over from the last
+    converged HB point and HB took the branch back once its Newton converged on the shooting
+    orbits.
+
+    Attributes
+    ----------
+    start, stop : float
+        Parameter at the first and the last shooting point, in the parameter's unit
+        (``stop < start`` where the stretch runs backwards, beyond a fold).
+    first, last : int
+        Indices of those points on the branch.
+    method : str
+        ``"shooting"``.
+    reason : str
+        Why HB handed over.
+    """
+
+    start: float
+    stop: float
+    first: int
+    last: int
+    method: str
+    reason: str
+
+
 @dataclass(frozen=True, eq=False)
 class Branch(_Named, Result):
     """A branch of periodic orbits followed by pseudo-arclength continuation, ordered by
@@ -453,6 +518,17 @@ class Branch(_Named, Result):
     context : object
         What :func:`~ridelab.nonlinear.switch_branch` needs to continue from this branch
         (the forced system and step control; not part of the result's data).
+    kinks : tuple of Kink
+        Corners of a non-smooth law's branch that the step accepted (lift-off, bump stops).
+    handovers : tuple of Handover
+        Stretches followed by shooting where harmonic balance could not go on (their
+        points have Floquet multipliers but no Hill multipliers: NaN).
+    cancelled : tuple of Bifurcation
+        Neimark–Sacker pairs removed from ``bifurcations``: the two crossings of one pair
+        within the location tolerance of each other (a complex pair that grazes the unit
+        circle at a kink: the time domain is period-1 there).
+    warnings : tuple of str
+        What the continuation wants the user to know (hand-overs, cancelled pairs).
     """
 
     parameter: str
@@ -484,6 +560,10 @@ class Branch(_Named, Result):
     speed: float = 0.0
     excitation: str = ""
     context: Any = field(default=None, repr=False)
+    kinks: tuple[Kink, ...] = ()
+    handovers: tuple[Handover, ...] = ()
+    cancelled: tuple[Bifurcation, ...] = ()
+    warnings: tuple[str, ...] = ()
     analysis: ClassVar[str] = "continuation"
 
     def __post_init__(self) -> None:
@@ -499,6 +579,8 @@ class Branch(_Named, Result):
         object.__setattr__(self, "bifurcations", tuple(self.bifurcations))
         object.__setattr__(self, "units", MappingProxyType(dict(self.units)))
         object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
+        for name in ("kinks", "handovers", "cancelled", "warnings"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
 
     def __len__(self) -> int:
         return int(self.values.size)
@@ -654,6 +736,11 @@ class Branch(_Named, Result):
             "stable_points": int(self.stable.sum()),
             "not_converged_points": int((~self.converged).sum()),
             "termination": self.termination,
+            "kinks": len(self.kinks),
+            "handovers": [{"start": h.start, "stop": h.stop, "method": h.method}
+                          for h in self.handovers],
+            "cancelled": [{"kind": b.kind, "value": b.value} for b in self.cancelled],
+            "warnings": list(self.warnings),
             "bifurcations": [
                 {"kind": b.kind, "value": b.value, "critical_multiplier": [
                     float(np.real(b.critical)), float(np.imag(b.critical))],
