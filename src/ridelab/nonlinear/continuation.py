@@ -11,6 +11,15 @@ Keller's corrector, step control); and the bifurcation test functions and their 
 (:mod:`ridelab.nonlinear.bifurcation`: folds by the minimally extended system, branch points,
 period doublings and Neimark–Sacker points by regula falsi on the arclength).
 
+Non-smooth laws (tyre lift-off, bump stops): the engine steps over the corners of the discrete
+branch (``StepControl.kinks``, reported in ``Branch.kinks``); where harmonic balance still
+stops with a step size underflow (near a grazing fold the discrete HB residual has gaps with no
+root) the branch is followed by shooting for ``ContinuationOptions.handover_points`` points and
+handed back to HB where its Newton converges on the same orbit (``Branch.handovers``). Pairs of
+Neimark–Sacker, period-doubling or fold points closer than ``ContinuationOptions.cancel_pairs``
+of the range (a multiplier that crosses and comes straight back at a kink) are removed from the
+bifurcations and listed in ``Branch.cancelled``, with a line in ``Branch.warnings``.
+
 :func:`switch_branch` starts the period-2 branch at a period doubling: the orbit is written over
 two forcing periods (``2H`` harmonics of ``f/2k``), where the period doubling is a pitchfork
 whose new direction is the null vector of the Jacobian restricted to the odd harmonics (HB) or
@@ -313,7 +322,8 @@ def continuation(
         The other numerical settings (:class:`~ridelab.nonlinear.ContinuationOptions`): AFT
         samples ``n_time`` (> 2H), Hill's multipliers on every HB point ``hill`` (Floquet
         is always computed), the RK4 steps per forcing period ``floquet_steps`` and
-        ``shooting_steps``, and ``locate_folds`` (``"extended"`` or ``"bisection"``).
+        ``shooting_steps``, ``locate_folds``, ``handover`` (to shooting where HB stops, or
+        ``"none"``), ``handover_points`` and ``cancel_pairs`` (a fraction of the range).
     initial_state : mapping or array, optional
         Seed the start point from the steady state of a time-domain run from this state.
     initial_guess : PeriodicOrbit, optional
@@ -326,6 +336,7 @@ def continuation(
     Returns
     -------
     Branch
+        With ``kinks``, ``handovers``, ``cancelled`` and ``warnings`` (module docstring).
 
     Raises
     ------
@@ -563,9 +574,10 @@ def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed
     fw.add(ctx.method, pts, bifs, eng.kinks, term)
     if ctx.method != "harmonic-balance" or opts.handover == "none":
         return fw
-    spb, seng, reason = None, None, ""
+    spb, seng, reason, seg = None, None, "", opts.handover_points
     while fw.term in ("step size underflow", "max points") and len(fw.pts) < step.max_points:
         room = step.max_points - len(fw.pts) + 1
+        kw["report"] = _offset_report(report, ctx, fw.pts[-1].data.p)
         if fw.term == "step size underflow" and fw.methods[-1] == "harmonic-balance":
             fw.drop_failed()
             a = fw.pts[-1]
@@ -578,16 +590,15 @@ def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed
             if got is None:
                 break
             us, its = got
-            sstep = step.model_copy(update={"max_points": min(opts.handover_points + 1, room)})
-            seng = Engine(spb, eng.sp, sstep, eng.locate)
+            seng = Engine(spb, eng.sp, step, eng.locate)
             t_ref = _x0_direction(eng, fw.pts[-2:])
             first = len(fw.pts) - 1
         elif fw.methods[-1] == "shooting" and seng is not None:
             # the segment is done (max points): HB back where it is the same orbit to 1 %;
-            # shooting stalled too (a corner of its RK4 map): HB back where it converges to
-            # the same orbit within its truncation (30 %: coexisting orbits differ by more)
+            # shooting stalled too (a corner of its RK4 map): HB back where it is the same
+            # orbit to 5 % (HB beyond that is its truncation's branch, not the model's)
             stalled = fw.term == "step size underflow"
-            back = _hand_back(ctx, pb, eng, pts, 0.3 if stalled else 1e-2)
+            back = _hand_back(ctx, pb, eng, pts, 5e-2 if stalled else 1e-2)
             if stalled and back is None:
                 break
             if stalled:
@@ -601,14 +612,15 @@ def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed
                                           first_iterations=itb, **kw)  # fmt: skip
                 eng.step = step
                 fw.add("harmonic-balance", pts, bifs, eng.kinks[n0:], term)
+                # HB that fails again at once: longer shooting segments from now on
+                seg = 2 * seg if len(pts) < 4 and term == "step size underflow" else seg
                 continue
             a = fw.pts[-1]
             us, its, t_ref = a.data.u, a.data.iterations, a.t
         else:
             break
         n0 = len(seng.kinks)
-        seng.step = seng.step.model_copy(
-            update={"max_points": min(opts.handover_points + 1, room)})
+        seng.step = step.model_copy(update={"max_points": min(seg + 1, room)})
         pts, bifs, term = seng.run(us, a.data.p, ctx.stop, t_ref=t_ref, first_iterations=its,
                                    **kw)  # fmt: skip
         fw.add("shooting", pts, bifs, seng.kinks[n0:], term)
@@ -616,6 +628,19 @@ def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed
     if fw.methods and fw.methods[-1] == "shooting" and seng is not None:
         fw.handovers.append((first, len(fw.pts) - 1, reason))
     return fw
+
+
+def _offset_report(report, ctx: _Context, p_seg: float):
+    """The progress reporter of a segment that starts at ``p_seg`` (the engine reports the
+    distance from its own start)."""
+    if report is None:
+        return None
+    base, total = abs(p_seg - ctx.start), abs(ctx.stop - ctx.start)
+
+    def seg_report(done, label=""):
+        report(min(base + done, total), label=label)
+
+    return seg_report
 
 
 def _merge_stats(eng: Engine, other: Engine) -> None:
