@@ -22,7 +22,10 @@ accepted although the new tangent turns more: the point is a corner of the discr
 the secant through it replaces the tangent for the next predictor, and no branch point is
 sought across it (the determinant's sign flips with the one-sided Jacobians). A corrector that
 stalls at such a corner (linear convergence: the Jacobian is one side's) is accepted with a
-relative residual up to ``kink_tol``. Every accepted corner is recorded in ``Engine.kinks``.
+relative residual up to ``kink_tol``; where no root is left next to the last point (the
+residual of a discontinuous law jumps, and near a fold the branch has a gap) steps of 4 to 256
+``kink_step`` along the tangent bridge the gap. Every accepted corner is recorded in
+``Engine.kinks``.
 The loop also stops at ``stop`` (the last point solved there exactly), when the branch leaves
 the range, or when it comes back onto an earlier point going the same way (a closed loop).
 
@@ -246,21 +249,17 @@ class Engine:
     def _bridge(self, a):
         """Across a gap of the discrete branch (the residual of a discontinuous law jumps
         where a sample crosses the switching surface; next to a fold no root is left on one
-        side): predictor steps of 4, 16, 64 and 256 ``kink_step`` from ``a``, along the
-        tangent and then along its mirror image in the parameter (a corner where the branch
-        turns back: a fold of the non-smooth law, e.g. at grazing), the first that converges
-        to ``tol``: ``(z, iterations, R_u, R_p, residual, step, secant)``."""
+        side): predictor steps of 4, 16, 64 and 256 ``kink_step`` from ``a`` along its
+        tangent, the first that converges to ``tol`` within its step: ``(z, iterations,
+        R_u, R_p, residual, step, secant)``."""
         step = self.step
-        mirror = a.t.copy()
-        mirror[-1] = -mirror[-1]
-        for t in (a.t, mirror / np.linalg.norm(mirror)):
-            for fac in (4.0, 16.0, 64.0, 256.0):
-                h = min(fac * step.kink_step, step.maximum)
-                z_pred = a.z + h * t
-                z, it, ok, Ru, Rp, r = self.correct(z_pred, t)
-                if ok and np.linalg.norm(z - z_pred) <= h:
-                    d = z - a.z
-                    return z, it, Ru, Rp, r, h, d / np.linalg.norm(d)
+        for fac in (4.0, 16.0, 64.0, 256.0):
+            h = min(fac * step.kink_step, step.maximum)
+            z_pred = a.z + h * a.t
+            z, it, ok, Ru, Rp, r = self.correct(z_pred, a.t)
+            if ok and np.linalg.norm(z - z_pred) <= h:
+                d = z - a.z
+                return z, it, Ru, Rp, r, h, d / np.linalg.norm(d)
         return None
 
     # --- the loop ------------------------------------------------------------------------

@@ -73,9 +73,9 @@ class StepControl(Options):
         asymmetric dampers: the Jacobian jumps where an AFT sample crosses a switching
         surface, so the tangent turns by more than ``max_angle`` however short the step):
         ``"accept"`` (default) takes the corrected point once the step is down to
-        ``kink_step`` and continues along the secant through it (reported in
-        ``Branch.kinks``); ``"stop"`` halves the step down to ``minimum`` as before
-        (``"step size underflow"``).
+        ``kink_step`` (or bridges a gap with a longer step) and continues along the secant
+        through it (reported in ``Branch.kinks``); ``"stop"`` halves the step down to
+        ``minimum`` as before (``"step size underflow"``).
     kink_step : float
         Step at or below which a turn of the tangent (or a stalled corrector) is taken for a
         kink, - (> 0).

@@ -409,9 +409,10 @@ class Kink:
     """A corner of the discrete branch that the continuation stepped over
     (:class:`~ridelab.nonlinear.StepControl` ``kinks="accept"``): the Jacobian of a
     non-smooth law jumps there, so the tangent turned by more than ``max_angle`` however
-    short the step (``reason="tangent"``), or the corrector stalled at a small residual
-    (``reason="residual"``); the point was accepted and the secant through it replaced the
-    tangent.
+    short the step (``reason="tangent"``), the corrector stalled at a small residual
+    (``reason="residual"``), or it found no root next to the last point and a longer step
+    landed beyond the gap (``reason="bridge"``); the point was accepted and the secant
+    through it replaced the tangent.
 
     Attributes
     ----------
@@ -420,7 +421,7 @@ class Kink:
     index : int
         The branch point accepted there.
     reason : str
-        ``"tangent"`` or ``"residual"``.
+        ``"tangent"``, ``"residual"`` or ``"bridge"``.
     angle : float
         Turn of the Jacobian's tangent there, rad.
     residual : float
