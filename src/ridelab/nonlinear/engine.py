@@ -207,7 +207,7 @@ class Engine:
         data = self.pb.point(u, p, it, True, Ru, hill=hill)
         self.st.t_stability += time.perf_counter() - t0
         return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
-                     kink=tangent is not None)
+                     kink=tangent is not None)  # fmt: skip
 
     def closed(self, pts, ds) -> bool:
         """The newest point is back on an earlier one, going the same way (an isola or a
@@ -351,8 +351,8 @@ class Engine:
                 self.kinks.append({"index": len(pts), "p": p, "reason": reason,
                                    "angle": angle, "residual": r, "step": ds})  # fmt: skip
             t0 = time.perf_counter()
-            bifs += detect(self, a, b, len(pts) - 1,
-                           skip_bp=(skip_first_bp and len(pts) == 1) or a.kink or b.kink)
+            no_bp = (skip_first_bp and len(pts) == 1) or a.kink or b.kink
+            bifs += detect(self, a, b, len(pts) - 1, skip_bp=no_bp)
             self.st.t_locate += time.perf_counter() - t0
             pts.append(b)
             self.rescale(b)
