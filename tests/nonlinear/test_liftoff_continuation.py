@@ -100,3 +100,43 @@ def test_close_pairs_are_cancelled_and_others_kept():
     assert [b.value for b in kept] == [2.4, 2.3, 2.2]
     kept, gone = cancel_pairs(bifs, 0.0)
     assert gone == [] and len(kept) == 5
+
+
+@pytest.mark.slow
+def test_default_continuation_reaches_20_hz_with_the_folds_of_shooting_and_the_sweeps():
+    # the case: 1 → 20 Hz, H = 16 (stopped at 3.25 Hz with "step size underflow")
+    br = rl.continuation(CAR, "excitation.frequency_hz", 1.0, 20.0, amplitude=A, harmonics=16,
+                         options=FAST)  # fmt: skip
+    assert br.termination == "reached stop" and br.values[-1] == 20.0
+    assert all(s == "converged" for s in br.status)
+    sh = rl.continuation(CAR, "excitation.frequency_hz", 1.0, 20.0, amplitude=A, harmonics=16,
+                         method="shooting", options=FAST)  # fmt: skip
+    assert sh.termination == "reached stop"
+    # folds next to a bridged gap of the HB branch are flagged in the warnings (2.3751 Hz
+    # here: no shooting fold there); every other fold is one of shooting's
+    flagged = [b.value for b in br.bifurcations if b.kind == "fold"
+               and any(f"fold at {b.value:.8g}" in w for w in br.warnings)]  # fmt: skip
+    folds = sorted(f for f in br.folds() if f not in flagged)
+    assert len(flagged) <= 1 and len(folds) == len(sh.folds()) == 4
+    err = np.abs(np.array(folds) - np.sort(sh.folds()))
+    # achieved 5e-6 Hz (HB, grazing fold), 4.7e-5 Hz (lower fold: both by shooting, whose
+    # discrete branch zigzags over ~2e-4 Hz there), < 1e-7 Hz (wheel-hop folds 16.2 / 17.4)
+    assert err.max() < 3e-4, (folds, sh.folds())
+    # each fold lies inside a jump of a time-domain sweep: the forward sweep jumps down at
+    # the folds where the branch turns back (3.27, 17.43), the backward one up (1.88, 16.21)
+    sw = rl.sweep_response(CAR, "excitation.frequency_hz", np.round(np.arange(1.5, 20.0, 0.01), 10),
+                           amplitude=A, direction="both", outputs=["sws"],
+                           options={"lyapunov": False})  # fmt: skip
+    brackets = [sorted((j.value_before, j.value_after)) for j in sw.jumps
+                if j.quantity == "sws" and j.measure == "equivalent_rms"]  # fmt: skip
+    for f in folds:
+        assert any(lo <= f <= hi for lo, hi in brackets), (f, brackets)
+    # no Neimark–Sacker pair is left within the cancelling distance; the cancelled pairs
+    # (2.37524 / 2.37525 Hz) are listed and warned about
+    within = 1e-4 * 19.0
+    ns = sorted(b.value for b in br.bifurcations if b.kind == "neimark-sacker")
+    assert all(b - a > within for a, b in zip(ns[:-1], ns[1:], strict=True))
+    gone = [b for b in br.cancelled if b.kind == "neimark-sacker"]
+    assert len(gone) % 2 == 0 and all(
+        abs(a.value - b.value) <= within for a, b in zip(gone[::2], gone[1::2], strict=True))
+    assert any("neimark-sacker pair" in w for w in br.warnings) == bool(gone)

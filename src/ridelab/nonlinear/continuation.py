@@ -620,9 +620,16 @@ def _follow(ctx: _Context, pb, eng: Engine, u0, iterations, report) -> _Followed
         else:
             break
         n0 = len(seng.kinks)
-        seng.step = step.model_copy(update={"max_points": min(seg + 1, room)})
+        upd: dict = {"max_points": min(seg + 1, room)}
+        if len(fw.pts) > 1 and fw.methods[-1] == "shooting":
+            # going on: from the last step's length, not the initial step (a restart with a
+            # long step next to a fold of a non-smooth law jumps onto another piece)
+            last = float(fw.pts[-1].s - fw.pts[-2].s)
+            upd["initial"] = float(np.clip(last, step.minimum, step.maximum))
+        seng.step = step.model_copy(update=upd)
+        going_on = len(fw.pts) > 1 and fw.methods[-1] == "shooting"
         pts, bifs, term = seng.run(us, a.data.p, ctx.stop, t_ref=t_ref, first_iterations=its,
-                                   **kw)  # fmt: skip
+                                   tangent=a.t if going_on else None, **kw)  # fmt: skip
         fw.add("shooting", pts, bifs, seng.kinks[n0:], term)
         _merge_stats(eng, seng)
     if fw.methods and fw.methods[-1] == "shooting" and seng is not None:
@@ -680,6 +687,11 @@ def _reports(ctx: _Context, fw: _Followed | None, bifs):
     for h in hos:
         warnings.append(f"{ctx.family.parameter} {h.start:.6g} → {h.stop:.6g}: followed by "
                         f"shooting ({h.reason})")  # fmt: skip
+    bridges = {k.index for k in kinks if k.reason == "bridge"}
+    for b in bifs:
+        if b.kind == "fold" and bridges & {b.index - 1, b.index, b.index + 1}:
+            warnings.append(f"fold at {b.value:.8g}: next to a gap of the branch that a longer "
+                            "step bridged (a kink); confirm it with method='shooting'")  # fmt: skip
     return bifs, cancelled, kinks, hos, tuple(warnings)
 
 

@@ -264,12 +264,16 @@ class Engine:
 
     # --- the loop ------------------------------------------------------------------------
     def run(self, u0, p0, p_stop, *, t_ref=None, first_iterations=0, lo=None, hi=None,
-            positive=False, report=None, label="p", skip_first_bp=False):  # fmt: skip
+            positive=False, report=None, label="p", skip_first_bp=False,
+            tangent=None):  # fmt: skip
         """Follow the branch from the solved ``(u0, p0)`` towards ``p_stop``: ``(points,
         bifurcations, termination)``.
 
         ``report`` (a :class:`ridelab.progress.Reporter`, optional) receives the parameter
-        distance from ``p0`` after every point, labelled ``"<label> = <value>"``."""
+        distance from ``p0`` after every point, labelled ``"<label> = <value>"``.
+        ``tangent`` (optional, in this engine's current scales) is the first point's tangent
+        instead of the Jacobian's: going on from a point of an earlier run of this engine
+        (the secant through a kink, where the Jacobian's tangent is one side's)."""
         T0 = time.perf_counter()
         step = self.step
         sgn = 1.0 if p_stop > p0 else -1.0
@@ -284,12 +288,18 @@ class Engine:
             growth = self.pb.direction_scale(dudp) * self.sp
         except np.linalg.LinAlgError:
             growth = 0.0
+        d_start = None
+        if tangent is not None and self.su is not None:
+            d_start = np.concatenate([np.asarray(tangent[:-1]) * self.su, [tangent[-1]]])
         self.set_scales(np.maximum(self.pb.state_of(u0, p0), growth))
         z0 = self.scale(u0, p0)
         if t_ref is None:
             t_ref = np.zeros(z0.size)
             t_ref[-1] = sgn
-        pts = [self.make_point(z0, t_ref, first_iterations, Ru, Rp, 0.0)]
+        if d_start is not None:
+            d_start[:-1] /= self.su
+            d_start /= np.linalg.norm(d_start)
+        pts = [self.make_point(z0, t_ref, first_iterations, Ru, Rp, 0.0, tangent=d_start)]
         if pts[0].t @ t_ref < 0:  # pragma: no cover - the solve orients along t_ref
             pts[0].t = -pts[0].t
         bifs: list = []

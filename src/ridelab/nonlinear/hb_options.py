@@ -146,7 +146,7 @@ class ContinuationOptions(Options):
                     "(reported in Branch.handovers); none: stop there as before",
     )  # fmt: skip
     handover_points: int = Field(
-        24, ge=2, description="points of each shooting segment before HB is tried again"
+        400, ge=2, description="points of each shooting segment before HB is tried again"
     )
     cancel_pairs: float = Field(
         1e-4, ge=0,
