@@ -262,6 +262,13 @@ class Engine:
                 return z, it, Ru, Rp, r, h, d / np.linalg.norm(d)
         return None
 
+    def _rescaled(self, t, old_su):
+        """A unit tangent of the scales ``old_su`` in the current ones (None if none)."""
+        if t is None or old_su is None:
+            return None
+        d = np.concatenate([np.asarray(t[:-1]) * old_su / self.su, [t[-1]]])
+        return d / np.linalg.norm(d)
+
     # --- the loop ------------------------------------------------------------------------
     def run(self, u0, p0, p_stop, *, t_ref=None, first_iterations=0, lo=None, hi=None,
             positive=False, report=None, label="p", skip_first_bp=False,
@@ -288,18 +295,14 @@ class Engine:
             growth = self.pb.direction_scale(dudp) * self.sp
         except np.linalg.LinAlgError:
             growth = 0.0
-        d_start = None
-        if tangent is not None and self.su is not None:
-            d_start = np.concatenate([np.asarray(tangent[:-1]) * self.su, [tangent[-1]]])
+        old_su = self.su
         self.set_scales(np.maximum(self.pb.state_of(u0, p0), growth))
         z0 = self.scale(u0, p0)
         if t_ref is None:
             t_ref = np.zeros(z0.size)
             t_ref[-1] = sgn
-        if d_start is not None:
-            d_start[:-1] /= self.su
-            d_start /= np.linalg.norm(d_start)
-        pts = [self.make_point(z0, t_ref, first_iterations, Ru, Rp, 0.0, tangent=d_start)]
+        t_start = self._rescaled(tangent, old_su)
+        pts = [self.make_point(z0, t_ref, first_iterations, Ru, Rp, 0.0, tangent=t_start)]
         if pts[0].t @ t_ref < 0:  # pragma: no cover - the solve orients along t_ref
             pts[0].t = -pts[0].t
         bifs: list = []
