@@ -688,6 +688,10 @@ class Branch(_Named, Result):
             "excitation": self.excitation,
             "bifurcations": "; ".join(f"{b.kind} at {b.value:.10g}" for b in
                                       self.bifurcations),
+            "handovers": "; ".join(f"{h.method} {h.start:.10g} to {h.stop:.10g}"
+                                   for h in self.handovers),
+            "kinks": len(self.kinks),
+            "cancelled": "; ".join(f"{b.kind} at {b.value:.10g}" for b in self.cancelled),
         }  # fmt: skip
         return xr.Dataset(
             data,
