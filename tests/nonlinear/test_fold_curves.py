@@ -341,3 +341,12 @@ def test_quarter_car_cusp_brackets_the_birth_of_the_fold_pair():
     ref = _folds(branch(0.25))
     cv = rl.nonlinear.continue_bifurcation(folds[0], A, 0.3, 0.25, branch=br)
     assert abs(cv.values[P][-1] - ref[0].value) < 1e-8
+
+
+def test_the_point_knows_its_branch(branch1, curve1):
+    """DESIGN's call without ``branch=``: the fold carries the branch it was located on, and
+    the curve equals the one with the branch given."""
+    fold = _folds(branch1)[0]
+    assert fold.branch is branch1
+    same = rl.nonlinear.continue_bifurcation(fold, A, F0, 0.01)
+    np.testing.assert_array_equal(same.values[A], curve1.values[A])

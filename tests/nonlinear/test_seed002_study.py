@@ -36,3 +36,18 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     assert html.count("data:image/png;base64,") == 10  # every figure embedded
     assert not re.findall(r"<td>\s*nan\s*</td>", html, flags=re.I)
     assert s["checks"] and s["claims_count"]["confirmed"] >= 2
+
+    # C11 is decided from the fold curve's cusp, by a rule a perturbed number flips
+    c11 = byid.loc["C11"]
+    assert "cusp of the fold curve at A = " in c11["computed"]
+    cusp = s["fold_curve"]["special_points"][0]["excitation.amplitude"]
+    assert 0.1 < cusp < 0.3
+
+
+def test_critical_amplitude_verdict_follows_the_number():
+    from ridelab.studies.seed002 import critical_amplitude_verdict
+
+    assert critical_amplitude_verdict(0.1697) == "confirmed"  # rounds to the paper's 0.2 m
+    assert critical_amplitude_verdict(0.1497) == "not reproduced"
+    assert critical_amplitude_verdict(0.2501) == "not reproduced"
+    assert critical_amplitude_verdict(None) == "not reproduced"

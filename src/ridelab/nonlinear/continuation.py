@@ -737,7 +737,7 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed |
         "aft_share_of_newton_step": st.t_aft / max(st.t_solve + st.t_aft, 1e-300),
         "time_per_newton_step_s": (st.t_solve + st.t_aft) / n_newton,
     }
-    return Branch(
+    branch = Branch(
         parameter=fam.parameter, parameter_unit=fam.unit,
         values=np.array([d.p for d in D]), arclength=np.array([p.s for p in pts]),
         method=ctx.method, subharmonic=ctx.subharmonic, n_harmonics=ctx.harmonics,
@@ -756,3 +756,6 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed |
         excitation=fam.at(pts[0].data.p).excitation.describe(),
         context=ctx,
     )  # fmt: skip
+    for b in branch.bifurcations:  # each point knows its branch (continue_bifurcation)
+        object.__setattr__(b, "branch", branch)
+    return branch

@@ -199,7 +199,7 @@ def _message(fam2: TwoParameterFamily, pts, term, lo, hi, stop) -> str:
 
 
 @with_one_blas_thread
-def continue_bifurcation(point, parameter: str, start: float, stop: float, *, branch,
+def continue_bifurcation(point, parameter: str, start: float, stop: float, *, branch=None,
                          step: StepControl | dict | None = None,
                          progress: Progress = None) -> BifurcationCurve:  # fmt: skip
     """Continue a fold, a period doubling or a Neimark–Sacker point of a harmonic-balance
@@ -220,9 +220,10 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
         the model parameter's SI unit). The curve starts at ``start`` (when
         it differs from the value on the branch, the point is first carried there) and goes
         towards ``stop``; past a cusp it turns back and ends where it leaves the range.
-    branch : Branch
+    branch : Branch, optional
         The branch from :func:`ridelab.continuation` (``method="harmonic-balance"``) that
         holds ``point``: its model, excitation, harmonics and samples are the curve's.
+        Default: the branch the point was located on (``point.branch``).
     step : StepControl or dict, optional
         Step control of the curve (default the branch's); its ``tol`` bounds the HB residual
         and ``1e-2·|g|`` (``g`` the relative smallest singular value of the test matrix).
@@ -266,6 +267,8 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     >>> [(s.kind, round(s.values["excitation.amplitude"], 6)) for s in curve.special_points]
     [('cusp', 0.054054)]
     """
+    if branch is None:  # the branch the point was located on
+        branch = getattr(point, "branch", None)
     ctx = _check_start(point, branch)
     fam2 = TwoParameterFamily(ctx.family, parameter)
     start, stop = _range(fam2, start, stop)

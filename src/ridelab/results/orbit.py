@@ -380,6 +380,8 @@ class Bifurcation:
         Whether the location converged.
     residual : float
         Residual of the located orbit (and of the extended system for folds), -.
+    branch : Branch or None
+        The branch it lies on (set by :func:`ridelab.continuation`).
     """
 
     kind: str
@@ -394,6 +396,7 @@ class Bifurcation:
     located_by: str
     converged: bool
     residual: float
+    branch: Any = field(default=None, repr=False, compare=False)
 
     def __iter__(self) -> Iterator:
         return iter((self.kind, self.value))

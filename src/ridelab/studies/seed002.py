@@ -83,6 +83,8 @@ class Seed002Study:
     liftoff: dict[str, Any] = field(default_factory=dict)
     branch: Branch | None = None
     orbit_4hz: PeriodicOrbit | None = None
+    #: the branch's lower fold continued in the road amplitude (its cusp: the critical amplitude)
+    fold_curve: Any = None
 
     def summary(self) -> dict:
         """Every scalar of the study, JSON-friendly."""
@@ -108,6 +110,7 @@ class Seed002Study:
             "basins_4hz": self.basins.summary(),
             "liftoff": self.liftoff,
             "harmonic_balance_branch": None if self.branch is None else self.branch.summary(),
+            "fold_curve": None if self.fold_curve is None else self.fold_curve.summary(),
             "claims": self.claims,
             "notes": self.notes,
         }
@@ -173,6 +176,51 @@ def _branch_claim(st: Seed002Study) -> dict:
         "the period-1 orbit loses stability by a Neimark–Sacker bifurcation where the sweeps turn "
         "quasi-periodic, and its two folds are closer together than one sweep step: the jump "
         "has hysteresis, but too narrow for the sweep to resolve (C7)",
+    )
+
+
+#: half a unit of the paper's one significant digit in "≈ 0.2 m": the rounding it allows
+CRITICAL_AMPLITUDE_ROUNDING_M = 0.05
+
+
+def critical_amplitude_verdict(computed_m: float | None, paper_m: float = 0.2,
+                               rounding_m: float = CRITICAL_AMPLITUDE_ROUNDING_M) -> str:
+    """``"confirmed"`` where the computed critical amplitude (m) rounds to the paper's
+    one-digit value (``|computed − paper| <= rounding``), else ``"not reproduced"``."""
+    if computed_m is None or not np.isfinite(computed_m):
+        return "not reproduced"
+    return "confirmed" if abs(computed_m - paper_m) <= rounding_m else "not reproduced"
+
+
+def _cusp(st: Seed002Study) -> tuple[float | None, float | None]:
+    """The cusp of the study's fold curve: (amplitude m, frequency Hz), or (None, None)."""
+    curve = st.fold_curve
+    cusps = [] if curve is None else [p for p in curve.special_points if p.kind == "cusp"]
+    if not cusps:
+        return None, None
+    v = cusps[0].values
+    return float(v["excitation.amplitude"]), float(v["excitation.frequency_hz"])
+
+
+def _critical_claim(st: Seed002Study, cells: list[str], real: list[str]) -> dict:
+    """C11 decided from the fold curve: the critical amplitude is the cusp where the fold pair
+    (the hysteresis, so the dependence on the initial condition) is born."""
+    amp, freq = _cusp(st)
+    rm = st.regime_map
+    dis = rm.regime_code[0] != rm.regime_code[1]
+    where = (f"cusp of the fold curve at A = {amp:.4g} m, {freq:.4g} Hz (the fold pair exists "
+             "above it)" if amp is not None else "no cusp found on the fold curve")
+    return _claim(
+        "C11", "critical amplitude ≈ 0.2 m above which the response depends on the initial "
+        "condition", "0.2 m (Tong et al. 2013: 0.31 m)",
+        f"{where}; the regime map's forward and backward regimes differ in {int(dis.sum())} of "
+        f"{dis.size} cells: " + ("; ".join(cells[:8]) if cells else "none")
+        + ("; …" if len(cells) > 8 else ""),
+        critical_amplitude_verdict(amp, PAPER["critical_amplitude_m"]),
+        f"rule: |cusp − 0.2 m| ≤ {CRITICAL_AMPLITUDE_ROUNDING_M:g} m (the paper's one digit). "
+        "Below the cusp the main-resonance branch has no fold, so no two coexisting period-1 "
+        "orbits; the regime map's differing cells are, but for " + str(len(real)) + ", a torus "
+        "classified as locked one way and quasi-periodic the other near the quasi-periodic edge",
     )
 
 
@@ -323,18 +371,7 @@ def _claims(st: Seed002Study) -> list[dict]:
     real = [c for c, (j, i) in zip(cells, zip(*np.nonzero(dis), strict=True), strict=True)
             if "diverged" in (rf[j, i], rb[j, i])
             or (rf[j, i].startswith("period") and rb[j, i].startswith("period"))]  # fmt: skip
-    high = rm.y[np.any(dis, axis=1)]
-    threshold = bool(high.size) and bool(np.all(high >= PAPER["critical_amplitude_m"] - 1e-9))
-    out.append(_claim(
-        "C11", "critical amplitude ≈ 0.2 m above which the response depends on the initial "
-        "condition", "0.2 m (Tong et al. 2013: 0.31 m)",
-        f"forward and backward regimes differ in {int(dis.sum())} of {dis.size} cells: "
-        + ("; ".join(cells[:8]) if cells else "none") + ("; …" if len(cells) > 8 else ""),
-        "confirmed" if threshold else "not reproduced",
-        "no amplitude threshold: the few cells that differ are scattered over the amplitudes "
-        "and are, but for " + str(len(real)) + ", a torus classified as locked (period-k) one "
-        "way and quasi-periodic the other near the quasi-periodic edge",
-    ))
+    out.append(_critical_claim(st, cells, real))
     cs = [0.0, 100.0, 200.0, 400.0]
     pks = [_peak(st.sweeps["A=0.2" if c == 100 else f"cH={c:g}"], "body.z", 2, 6) for c in cs]
     grows = all(pks[i + 1]["equivalent_rms"] >= pks[i]["equivalent_rms"] for i in range(3))
@@ -430,6 +467,13 @@ def run_seed002(*, quick: bool = False,
     say("harmonic-balance branch")
     branch = rl.continuation(qc, "excitation.frequency_hz", float(f[0]), float(f[-1]),
                              amplitude=0.2, harmonics=HB_HARMONICS["quick" if quick else "full"])
+    say("fold curve in the road amplitude")
+    folds = [b for b in branch.bifurcations if b.kind == "fold" and b.value < 6.0]
+    curve = None
+    if folds:
+        curve = rl.nonlinear.continue_bifurcation(folds[0], "excitation.amplitude", 0.2, 0.02)
+        notes.append("Fold curve: the branch's fold below 6 Hz continued in the road amplitude "
+                     "from 0.2 m down; its cusp is the critical amplitude (C11).")
     orbit = rl.harmonic_balance(qc, 4.0, amplitude=0.2,
                                 harmonics=HB_HARMONICS["quick" if quick else "full"])
     notes.append(f"Harmonic balance: {branch.n_harmonics} harmonics, pseudo-arclength "
@@ -473,7 +517,8 @@ def run_seed002(*, quick: bool = False,
                "liftoff_hysteresis": [list(h) for h in lo.hysteresis]}  # fmt: skip
     st = Seed002Study(mode="quick" if quick else "full", modes=modes, sweeps=sweeps,
                       initial_states=states, regime_map=rmap, basins=bs, notes=notes,
-                      liftoff=liftoff, branch=branch, orbit_4hz=orbit)  # fmt: skip
+                      liftoff=liftoff, branch=branch, orbit_4hz=orbit,
+                      fold_curve=curve)  # fmt: skip
     st.claims = _claims(st)
     return st
 
@@ -538,8 +583,20 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
         _curves(ax[0], cases, study, "body.z")
         _curves(ax[1], cases, study, "body.z", "mean")
         figs.append((key, fig, cap))
-    figs.append(("regime_map", study.regime_map.plot(), "Regime map over frequency × "
-                 "amplitude, each row swept forward and backward with the state carried"))
+    rfig = study.regime_map.plot()
+    caption = ("Regime map over frequency × amplitude, each row swept forward and backward "
+               "with the state carried")
+    if study.fold_curve is not None:
+        curve = study.fold_curve
+        for ax in rfig.axes[:2]:
+            ax.plot(curve.values["excitation.frequency_hz"], curve.values["excitation.amplitude"],
+                    color="k", lw=1.2, label="fold curve (HB)")
+            amp, freq = _cusp(study)
+            if amp is not None:
+                ax.plot([freq], [amp], "k*", ms=9, label=f"cusp {amp:.3g} m")
+            ax.legend(loc="upper right", fontsize=7)
+        caption += "; the black line is the fold curve of the main resonance and its cusp"
+    figs.append(("regime_map", rfig, caption))
     figs.append(("basins_4hz", study.basins.plot(), "Basins of attraction at 4 Hz, A = 0.2 m, "
                  "over (x2, ẋ2) with x1, ẋ1 at the static equilibrium"))
     return figs
