@@ -43,11 +43,15 @@ def run_hbm(
     sweep_points: int = 0,
     outputs: list[str] | None = None,
     progress: Progress = None,
+    track: str | None = None,
+    amplitude_range: tuple[float, float] | None = None,
 ) -> dict:
     """Continue the branch and write ``branch.csv``, ``branch.nc``, ``branch.png`` (with the
     sweep overlay when ``sweep_points > 0``), ``bifurcations.csv`` and ``summary.json`` into
     ``out``; returns the summary. ``progress`` is :func:`ridelab.continuation`'s
-    (:mod:`ridelab.progress`)."""
+    (:mod:`ridelab.progress`). ``track="fold"`` continues every fold in the road amplitude
+    towards the far end of ``amplitude_range`` (m): ``fold_curve_<k>.nc``/``.png``, their
+    cusps in the summary (:func:`ridelab.cli.frontier.write_fold_curves`)."""
     import numpy as np
     import pandas as pd
 
@@ -81,6 +85,21 @@ def run_hbm(
     summary = br.summary()
     summary["overlay"] = note
     summary["files"] = ["branch.csv", "branch.nc", "branch.png", "bifurcations.csv"]
+    if track is not None:
+        from ridelab.cli.frontier import write_fold_curves
+        from ridelab.errors import parameter_error
+
+        if track != "fold":
+            raise parameter_error("track", track, "must be 'fold' (curves of the folds)")
+        if amplitude_range is None or amplitude is None:
+            raise parameter_error("amplitude_range", amplitude_range,
+                                  "--track fold needs --amplitude-range A0 A1 (m) and a road "
+                                  "amplitude")  # fmt: skip
+        curves = write_fold_curves(br, out, amplitude=float(amplitude),
+                                   amplitude_range=amplitude_range)  # fmt: skip
+        summary["fold_curves"] = curves
+        summary["files"] += [f"fold_curve_{k}.{e}" for k in range(len(curves))
+                             for e in ("nc", "png")]  # fmt: skip
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
 
@@ -99,6 +118,10 @@ def hbm_cmd(
     method: str = typer.Option("harmonic-balance", help="'harmonic-balance' or 'shooting'."),
     speed: float = typer.Option(0.0, help="Vehicle speed, m/s (wheel delays)."),
     sweep: int = typer.Option(141, help="Points of the time-domain sweep overlay (0: none)."),
+    track: str = typer.Option(None, help="'fold': continue each fold in the road amplitude."),
+    amplitude_range: tuple[float, float] | None = typer.Option(
+        None, help="Amplitude range A0 A1 of the fold curves, m."
+    ),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
 ) -> None:
@@ -117,7 +140,8 @@ def hbm_cmd(
         summary = run_hbm(model, out, start=start, stop=stop, parameter=parameter,
                           amplitude=amplitude, frequency_hz=frequency, harmonics=harmonics,
                           method=method, speed=speed, sweep_points=sweep,
-                          progress=progress)  # fmt: skip
+                          progress=progress, track=track,
+                          amplitude_range=amplitude_range)  # fmt: skip
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
         return
@@ -127,6 +151,10 @@ def hbm_cmd(
     )
     for b in summary["bifurcations"]:
         typer.echo(f"  {b['kind']} at {b['value']:.8g} {summary['parameter_unit']}")
+    for k, c in enumerate(summary.get("fold_curves", [])):
+        points = ", ".join(f"{p['kind']} at A = {p['excitation.amplitude']:.6g} m"
+                           for p in c.get("special_points", [])) or "no special point"
+        typer.echo(f"  fold curve {k}: {points}")
     typer.echo(f"overlay: {summary['overlay']}")
     typer.echo(f"wrote {out / 'summary.json'}")
 

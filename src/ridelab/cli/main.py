@@ -41,6 +41,8 @@ class _MainGroup(RidelabGroup):
         "periodic",
         "sweep",
         "hbm",
+        "backbone",
+        "qp",
         "control",
         "reproduce",
         "kernel",
@@ -76,7 +78,7 @@ def _main(
 
 def _register_subcommands() -> None:
     """Attach the commands that live in their own modules (each imports lazily)."""
-    from ridelab.cli import control, hbm, kernel, nonlinear, reproduce, road, simulate
+    from ridelab.cli import control, frontier, hbm, kernel, nonlinear, reproduce, road, simulate
 
     app.add_typer(road.app, name="road", help="Road profiles: generate, estimate PSD and class.")
     simulate.register(app)
@@ -85,6 +87,7 @@ def _register_subcommands() -> None:
     hbm.register(app)
     kernel.register(app)
     control.register(app)
+    frontier.register(app)
 
 
 _register_subcommands()

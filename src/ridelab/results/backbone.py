@@ -291,7 +291,7 @@ class Backbone(Result):
             },  # fmt: skip
             attrs={
                 "model": self.model_name,
-                "mode": self.mode,
+                "mode_index": self.mode,  # not "mode": the scipy netCDF writer owns that name
                 "leading_dof": self.leading_dof,
                 "linear_frequency_hz": self.linear_frequency_hz,
                 "harmonics": self.n_harmonics,
