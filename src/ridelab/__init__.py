@@ -39,6 +39,7 @@ _LAZY = {
     "HarmonicForce": "ridelab.nonlinear",
     "sensitivity": "ridelab.optimization",
     "optimize": "ridelab.optimization",
+    "pareto": "ridelab.optimization",
 }
 _SUBPACKAGES = {
     "model",

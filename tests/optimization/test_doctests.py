@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-MODULES = ["ridelab.optimization.sensitivity", "ridelab.optimization.optimum"]
+MODULES = ["ridelab.optimization.sensitivity", "ridelab.optimization.optimum",
+           "ridelab.optimization.pareto"]
 
 
 @pytest.mark.parametrize("name", MODULES)

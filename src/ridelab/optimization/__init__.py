@@ -4,12 +4,16 @@
   random-response outputs and their gradients in any parameter paths, by the adjoint Lyapunov
   equation or the adjoint of the pseudo-excitation sum (ISO 2631-1 Wk-weighted RMS too);
 - :func:`optimize` (:mod:`~ridelab.optimization.optimum`): constrained minimization of such
-  a metric over parameter paths with those exact gradients (:func:`scipy.optimize.minimize`).
+  a metric over parameter paths with those exact gradients (:func:`scipy.optimize.minimize`);
+- :func:`pareto` (:mod:`~ridelab.optimization.pareto`): the Pareto front of two such metrics
+  by an ε-constraint scan of :func:`optimize`.
 
-Both are also top-level names: ``rl.sensitivity(...)``, ``rl.optimize(...)``.
+All three are also top-level names: ``rl.sensitivity(...)``, ``rl.optimize(...)``,
+``rl.pareto(...)``.
 """
 
 from ridelab.optimization.optimum import Optimum, optimize
+from ridelab.optimization.pareto import ParetoFront, pareto
 from ridelab.optimization.sensitivity import Sensitivity, sensitivity
 
-__all__ = ["sensitivity", "Sensitivity", "optimize", "Optimum"]
+__all__ = ["sensitivity", "Sensitivity", "optimize", "Optimum", "pareto", "ParetoFront"]
