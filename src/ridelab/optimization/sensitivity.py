@@ -41,7 +41,7 @@ from ridelab.spectral.response import (
 
 __all__ = ["Sensitivity", "sensitivity", "METHODS", "WEIGHTED_BAND_HZ"]
 
-METHODS = ("lyapunov", "pem")
+METHODS = ("lyapunov", "pem", "el")
 #: band of the ISO 2631-1 Wk-weighted RMS (that of ``RandomResponse.weighted_rms``), Hz
 WEIGHTED_BAND_HZ = (0.5, 80.0)
 
@@ -303,7 +303,7 @@ def sensitivity(
     speed: float,
     outputs: Sequence[str],
     parameters: Sequence[str],
-    method: Literal["lyapunov", "pem"] = "lyapunov",
+    method: Literal["lyapunov", "pem", "el"] = "lyapunov",
     f=None,
     options: LyapunovOptions | Mapping[str, Any] | None = None,
 ) -> Sensitivity:
@@ -323,17 +323,22 @@ def sensitivity(
     parameters : sequence of str
         Parameter paths (``"suspension_damper.c1"``, ``"body.mass"``, ``"tyre.k"`` …) whose
         values are numbers.
-    method : {"lyapunov", "pem"}
+    method : {"lyapunov", "pem", "el"}
         ``"lyapunov"``: the RMS over the whole frequency axis of the vehicle + shaping filter +
         Padé delay system, and its gradient by the adjoint Lyapunov equation (one extra solve
         per output). ``"pem"``: the trapezoidal RMS over ``f`` (that of
         :func:`ridelab.random_response` with ``method="pem"``), its gradient by the adjoint of
         the pseudo-excitation sum, and the same for the ISO 2631-1 Wk-weighted RMS of every
-        m/s² acceleration output.
+        m/s² acceleration output. ``"el"``: a nonlinear model's Gaussian equivalent
+        linearization on ``f`` (the RMS of :func:`ridelab.equivalent_linearization`'s
+        ``response``, means included) and its gradient by implicit differentiation of the
+        fixed point (:mod:`ridelab.optimization.el_sensitivity`; no weighted RMS).
     f : array_like, optional
-        Frequency grid, Hz (``method="pem"`` only, required there).
-    options : LyapunovOptions or dict, optional
-        The rational approximations of ``method="lyapunov"`` (as :func:`ridelab.random_response`).
+        Frequency grid, Hz (``method="pem"`` and ``"el"``, required there).
+    options : LyapunovOptions, IterationOptions or dict, optional
+        The rational approximations of ``method="lyapunov"`` (as :func:`ridelab.random_response`);
+        with ``method="el"`` the fixed point's :class:`~ridelab.options.IterationOptions`
+        (default ``tol=1e-12``).
 
     Returns
     -------
@@ -377,6 +382,15 @@ def sensitivity(
     check_road(road)
     speed = road_speed(speed)
     V.choice("method", method, METHODS)
+    if method == "el":
+        if f is None:
+            raise parameter_error("f", f, "method='el' needs a frequency grid f (Hz)")
+        from ridelab.model.system import assemble as _assemble
+        from ridelab.optimization.el_sensitivity import el_sensitivity
+
+        outputs = _check_outputs(_assemble(model, speed=speed), outputs)
+        return el_sensitivity(model, road, speed=speed, outputs=outputs, parameters=parameters,
+                              f=V.frequency_grid("f", f), options=options)  # fmt: skip
     if method == "pem":
         if f is None:
             raise parameter_error("f", f, "method='pem' needs a frequency grid f (Hz)")
