@@ -6,7 +6,12 @@
 - :func:`optimize` (:mod:`~ridelab.optimization.optimum`): constrained minimization of such
   a metric over parameter paths with those exact gradients (:func:`scipy.optimize.minimize`);
 - :func:`pareto` (:mod:`~ridelab.optimization.pareto`): the Pareto front of two such metrics
-  by an ε-constraint scan of :func:`optimize`.
+  by an ε-constraint scan of :func:`optimize`;
+- :func:`verify_optimum` (``Optimum.verify``, :mod:`~ridelab.optimization.verify`): a Monte
+  Carlo of an optimum with each metric's interval beside its prediction.
+
+``sensitivity(..., method="el")`` differentiates the equivalent-linearization fixed point
+(:mod:`~ridelab.optimization.el_sensitivity`).
 
 All three are also top-level names: ``rl.sensitivity(...)``, ``rl.optimize(...)``,
 ``rl.pareto(...)``.
@@ -15,5 +20,15 @@ All three are also top-level names: ``rl.sensitivity(...)``, ``rl.optimize(...)`
 from ridelab.optimization.optimum import Optimum, optimize
 from ridelab.optimization.pareto import ParetoFront, pareto
 from ridelab.optimization.sensitivity import Sensitivity, sensitivity
+from ridelab.optimization.verify import Verification, verify_optimum
 
-__all__ = ["sensitivity", "Sensitivity", "optimize", "Optimum", "pareto", "ParetoFront"]
+__all__ = [
+    "sensitivity",
+    "Sensitivity",
+    "optimize",
+    "Optimum",
+    "pareto",
+    "ParetoFront",
+    "verify_optimum",
+    "Verification",
+]

@@ -150,14 +150,13 @@ def _fixed_point(model, road, speed, f, outputs, opts, update_means, coherence):
 
 def el_sensitivity(model: VehicleModel, road, *, speed: float, outputs: Sequence[str],
                    parameters: Sequence[str], f, options=None, update_means: bool = True,
-                   coherence=None):  # fmt: skip
+                   coherence=None) -> dict[str, Any]:  # fmt: skip
     """RMS of outputs under the equivalent linearization and their gradients by implicit
     differentiation of its fixed point (module docstring); called by
     :func:`ridelab.optimization.sensitivity` with ``method="el"``, whose arguments it takes
     (checked there). ``options``: :class:`ridelab.options.IterationOptions` of the fixed point
-    (default ``tol = EL_TOL``)."""
-    from ridelab.optimization.sensitivity import Sensitivity
-
+    (default ``tol = EL_TOL``). Returns the fields of a
+    :class:`~ridelab.optimization.Sensitivity` (a dict; the caller builds it)."""
     opts = options_of(IterationOptions, {"tol": EL_TOL, **dict(options or {})}
                       if not isinstance(options, IterationOptions) else options)  # fmt: skip
     values = parameter_values(model, parameters)
@@ -195,7 +194,7 @@ def el_sensitivity(model: VehicleModel, road, *, speed: float, outputs: Sequence
     units = {o: model.output(o).unit for o in outputs}
     units.update({p: parameter_unit(model, p) for p in values})
     residual = float(np.max(np.abs(phi0 - s0) / np.maximum(np.abs(s0), h / FD_STEP)))
-    return Sensitivity(
+    return dict(
         outputs=tuple(outputs),
         units=frozen_map(units),
         parameters=frozen_map(dict(values)),

@@ -86,6 +86,7 @@ class Optimum(Result):
     model: VehicleModel = field(repr=False)
     model_name: str = ""
     speed: float = 0.0
+    road: Any = field(default=None, repr=False)
 
     @property
     def success(self) -> bool:
@@ -131,6 +132,15 @@ class Optimum(Result):
             "violations": dict(self.violations),
             "n_evaluations": self.n_evaluations,
         }
+
+    def verify(self, n: int = 16, *, duration: float = 60.0, dt: float = 1e-3, seed=0,
+               confidence: float = 0.99, **monte_carlo_kw):  # fmt: skip
+        """A Monte Carlo of the optimal model on the optimization's road, each metric's
+        interval beside its predicted value (:func:`ridelab.optimization.verify_optimum`)."""
+        from ridelab.optimization.verify import verify_optimum
+
+        return verify_optimum(self, n=n, duration=duration, dt=dt, seed=seed,
+                              confidence=confidence, **monte_carlo_kw)  # fmt: skip
 
     def plot(self, outputs=None, ax=None):
         """Each metric over the evaluations (constraint limits dashed); returns the figure."""
@@ -528,4 +538,5 @@ def _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, met
         model=model.replace(params),
         model_name=model.name,
         speed=float(speed),
+        road=metrics.road,
     )

@@ -332,6 +332,15 @@ def pareto(
     lo_eps = b.objective
     single = (a, b)
     evals = a.n_evaluations + b.n_evaluations
+    opts, eps = _scan(model, road, m1, m2, a, b, hi_eps, lo_eps, n, kw)
+    evals += sum(o.n_evaluations for o in opts)
+    return _front(model, road, speed, (m1, m2), opts, single, eps, evals, method,
+                  metric_options)  # fmt: skip
+
+
+def _scan(model, road, m1, m2, a, b, hi_eps, lo_eps, n, kw):
+    """The ε-constraint optimizations from ``argmin m1`` (``a``) to ``argmin m2`` (``b``)
+    (module docstring) and their bounds on ``m2``."""
     if hi_eps <= lo_eps * (1.0 + END_SLACK):
         opts = [a]
         eps = np.array([hi_eps])
@@ -353,9 +362,7 @@ def pareto(
         opts.append(last)
         eps = eps.copy()
         eps[-1] = lo_eps * (1.0 + END_SLACK)
-    evals += sum(o.n_evaluations for o in opts)
-    return _front(model, road, speed, (m1, m2), opts, single, eps, evals, method,
-                  metric_options)  # fmt: skip
+    return opts, eps
 
 
 def _evaluate(model, road, speed, metric: str, params: Mapping[str, float],

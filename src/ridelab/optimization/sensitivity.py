@@ -319,33 +319,27 @@ def sensitivity(
     speed : float
         Vehicle speed, m/s (> 0).
     outputs : sequence of str
-        Output names (``"body_acc"``, ``"sws"`` …).
+        Output names.
     parameters : sequence of str
-        Parameter paths (``"suspension_damper.c1"``, ``"body.mass"``, ``"tyre.k"`` …) whose
-        values are numbers.
+        Parameter paths (``"suspension_damper.c1"``, ``"body.mass"`` …), numbers.
     method : {"lyapunov", "pem", "el"}
         ``"lyapunov"``: the RMS over the whole frequency axis of the vehicle + shaping filter +
         Padé delay system, and its gradient by the adjoint Lyapunov equation (one extra solve
         per output). ``"pem"``: the trapezoidal RMS over ``f`` (that of
         :func:`ridelab.random_response` with ``method="pem"``), its gradient by the adjoint of
         the pseudo-excitation sum, and the same for the ISO 2631-1 Wk-weighted RMS of every
-        m/s² acceleration output. ``"el"``: a nonlinear model's Gaussian equivalent
-        linearization on ``f`` (the RMS of :func:`ridelab.equivalent_linearization`'s
-        ``response``, means included) and its gradient by implicit differentiation of the
-        fixed point (:mod:`ridelab.optimization.el_sensitivity`; no weighted RMS).
+        m/s² acceleration output. ``"el"``: :func:`ridelab.equivalent_linearization`'s RMS on
+        ``f`` (means included), its gradient through the fixed point (:mod:`.el_sensitivity`).
     f : array_like, optional
-        Frequency grid, Hz (``method="pem"`` and ``"el"``, required there).
+        Frequency grid, Hz (required by ``method="pem"`` and ``"el"``).
     options : LyapunovOptions, IterationOptions or dict, optional
-        The rational approximations of ``method="lyapunov"`` (as :func:`ridelab.random_response`);
-        with ``method="el"`` the fixed point's :class:`~ridelab.options.IterationOptions`
-        (default ``tol=1e-12``).
+        ``"lyapunov"``: its rational approximations; ``"el"``: the fixed point's (tol 1e-12).
 
     Returns
     -------
     Sensitivity
         ``rms[output]`` (output unit), ``gradient[output][parameter]`` (output unit per
-        parameter unit), and with PEM ``weighted_rms``/``weighted_gradient`` (m/s², m/s² per
-        parameter unit).
+        parameter unit), with PEM ``weighted_rms``/``weighted_gradient`` (m/s², per unit).
 
     Raises
     ------
@@ -383,14 +377,7 @@ def sensitivity(
     speed = road_speed(speed)
     V.choice("method", method, METHODS)
     if method == "el":
-        if f is None:
-            raise parameter_error("f", f, "method='el' needs a frequency grid f (Hz)")
-        from ridelab.model.system import assemble as _assemble
-        from ridelab.optimization.el_sensitivity import el_sensitivity
-
-        outputs = _check_outputs(_assemble(model, speed=speed), outputs)
-        return el_sensitivity(model, road, speed=speed, outputs=outputs, parameters=parameters,
-                              f=V.frequency_grid("f", f), options=options)  # fmt: skip
+        return _el(model, road, speed, outputs, parameters, f, options)
     if method == "pem":
         if f is None:
             raise parameter_error("f", f, "method='pem' needs a frequency grid f (Hz)")
@@ -429,6 +416,19 @@ def sensitivity(
                 dvar[0][p] = extra
     return _result(model, speed, method, outputs, values, grads, dvar, weighted_rows, derivs,
                    info)  # fmt: skip
+
+
+def _el(model, road, speed, outputs, parameters, f, options) -> Sensitivity:
+    """``method="el"``: :func:`ridelab.optimization.el_sensitivity.el_sensitivity`."""
+    if f is None:
+        raise parameter_error("f", f, "method='el' needs a frequency grid f (Hz)")
+    from ridelab.model.system import assemble
+    from ridelab.optimization.el_sensitivity import el_sensitivity
+
+    outputs = _check_outputs(assemble(model, speed=speed), outputs)
+    fields = el_sensitivity(model, road, speed=speed, outputs=outputs, parameters=parameters,
+                            f=V.frequency_grid("f", f), options=options)  # fmt: skip
+    return Sensitivity(**fields)
 
 
 def _rms_and_gradient(names, g: Gradients, dvar: Mapping[str, np.ndarray]):
