@@ -40,6 +40,8 @@ def _check(model, road, f, outputs, parameters, agreement, label):
             # achieved ≤ 1.2e-7 (the oracle's own truncation and the EL tolerance)
             assert err <= 1e-5, (o, p, s.gradient[o][p], fd)
     agreement(label, worst, 1e-5, "central differences of rl.equivalent_linearization rms")
+    # the adjoint variance partials against their finite differences: achieved ≤ 3.6e-8
+    assert s.info["variance_partials_fd_vs_adjoint"] <= 1e-6
     return s
 
 

@@ -18,15 +18,21 @@ At the converged point ``s* = Φ(s*, p)`` the implicit function theorem gives
 and ``RMS = sqrt(m² + σ²)`` (:attr:`RandomResponse.rms <ridelab.results.RandomResponse.rms>`),
 ``dRMS/dp = (m dm/dp + ½ dσ²/dp)/RMS``.
 
-The partial Jacobians ``∂Φ/∂s``, ``∂Φ/∂p``, ``∂σ²/∂(s, p)``, ``∂m/∂(s, p)`` are central
-finite differences of that evaluation at the converged point — there is no analytic route
-through every element type's ``equivalent_linear`` (Gauss–Hermite, Wen's closed form …).
-The map is smooth (quadratures and linear solves), so the relative step
-:data:`FD_STEP` gives a truncation error ~``FD_STEP²`` and a rounding error ~``eps/FD_STEP``.
-The implicit solve replaces differentiating the iteration itself: its cost is
-``2 (n_s + n_p)`` map evaluations (each one PEM covariance), independent of the number of
-iterations, and it is exact at the fixed point where a finite difference of the converged
-EL carries the iteration's tolerance.
+The partial Jacobians of the EL update, ``∂Φ/∂s`` and ``∂Φ/∂p``, and those of the means
+``∂m/∂(s, p)`` are central finite differences of that evaluation at the converged point —
+there is no analytic route through every element type's ``equivalent_linear``
+(Gauss–Hermite, Wen's closed form …). The map is smooth (quadratures and linear solves), so
+the relative step :data:`FD_STEP` gives a truncation error ~``FD_STEP²`` and a rounding error
+~``eps/FD_STEP``. The variance partials ``∂σ²/∂(s, p)`` — the RMS through the linear system at
+``θ(p)`` — come from the PEM adjoint of :mod:`ridelab.optimization._adjoint` (one adjoint per
+output on the converged system, the matrix derivatives ``dA/dθ_j``, ``dA/dp`` … by central
+differences of the assembled matrices, no PEM solve each); their finite-difference values
+are kept as a check (``info["variance_partials_fd_vs_adjoint"]``, the largest relative
+difference: ~3e-8 on the presets tested). A parameter that moves the road inputs (wheelbase)
+keeps its finite-difference variance column. The implicit solve replaces differentiating the
+iteration itself: its cost is ``2 (n_s + n_p)`` map evaluations (each one PEM covariance),
+independent of the number of iterations, and it is exact at the fixed point, where a finite
+difference of the converged EL carries the iteration's tolerance.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ import numpy as np
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import assemble
 from ridelab.model.vehicle import VehicleModel
+from ridelab.optimization._adjoint import pem_gradients, quadrature_weights
 from ridelab.optimization._matrices import parameter_unit, parameter_values
 from ridelab.options import IterationOptions, options_of
 from ridelab.results.base import frozen_map
@@ -138,6 +145,45 @@ class _UpdateMap:
                               state.mu_q)  # fmt: skip
         return layout.flatten(new, mu_new), np.asarray(variance, float), np.asarray(means, float)
 
+    def matrices(self, layout: _Layout, s: np.ndarray):
+        """``(A, B, Cy, Dy)`` of the linear system at ``s`` (it does not depend on ``μ_q``)."""
+        theta, _ = layout.unflatten(s)
+        coeffs = dict(self.problem.start)
+        coeffs.update(theta)
+        sys = self.system.linear(coeffs)
+        A, B = sys.state_space()
+        Cy, Dy = sys.output_matrices(self.outputs)
+        return A, B, Cy, Dy
+
+
+def _adjoint_partials(umap, maps_p, layout, s0, h, hp, f, fd_vs, fd_vp):
+    """``∂σ²/∂s`` and ``∂σ²/∂p`` by the PEM adjoint (:func:`pem_gradients`) at the converged
+    linear system, the matrix derivatives by central differences of the assembled matrices
+    (steps ``h``, ``hp``); a parameter that moves the inputs keeps its finite-difference
+    column ``fd_vp``. Returns the two and the largest relative difference to ``fd_vs``,
+    ``fd_vp`` (a check of both)."""
+    A, B, Cy, Dy = umap.matrices(layout, s0)
+    ny = Cy.shape[0]
+    g = pem_gradients(A, B, Cy, Dy, umap.covariance.U, f,
+                      [(quadrature_weights(f), np.arange(ny))])[0]  # fmt: skip
+    Vs = np.zeros_like(fd_vs)
+    for j in range(layout.n_theta):
+        e = np.zeros(layout.size)
+        e[j] = h[j]
+        plus, minus = umap.matrices(layout, s0 + e), umap.matrices(layout, s0 - e)
+        Vs[:, j] = g.dvariance(*((a - b) / (2 * h[j]) for a, b in zip(plus, minus, strict=True)))
+    Vp = np.array(fd_vp, float)
+    for k, (up, um) in enumerate(maps_p):
+        if not (np.array_equal(up.covariance.U, umap.covariance.U)
+                and np.array_equal(um.covariance.U, umap.covariance.U)):  # fmt: skip
+            continue
+        plus, minus = up.matrices(layout, s0), um.matrices(layout, s0)
+        Vp[:, k] = g.dvariance(*((a - b) / (2 * hp[k]) for a, b in zip(plus, minus, strict=True)))
+    scale = max(float(np.abs(Vs).max(initial=0.0)), float(np.abs(Vp).max(initial=0.0)), 1e-300)
+    diff = max(float(np.abs(Vs - fd_vs).max(initial=0.0)),
+               float(np.abs(Vp - fd_vp).max(initial=0.0))) / scale  # fmt: skip
+    return Vs, Vp, diff
+
 
 def _fixed_point(model, road, speed, f, outputs, opts, update_means, coherence):
     umap = _UpdateMap(model, road, speed, f, outputs, update_means, coherence)
@@ -174,15 +220,17 @@ def el_sensitivity(model: VehicleModel, road, *, speed: float, outputs: Sequence
         Js[:, j], Vs[:, j], Ms[:, j] = (pp - pm) / (2 * h[j]), (vp - vm) / (2 * h[j]), \
             (mp - mm) / (2 * h[j])  # fmt: skip
     Jp, Vp, Mp = np.empty((ns, npar)), np.empty((ny, npar)), np.empty((ny, npar))
-    steps = {}
+    steps, maps_p = {}, []
     for k, (p, v) in enumerate(values.items()):
         hp = FD_STEP * (abs(v) if v != 0.0 else 1.0)
         steps[p] = hp
-        up = _UpdateMap(model.replace({p: v + hp}), road, speed, f, outputs, update_means,
-                        coherence)(layout, s0)  # fmt: skip
-        um = _UpdateMap(model.replace({p: v - hp}), road, speed, f, outputs, update_means,
-                        coherence)(layout, s0)  # fmt: skip
+        maps = tuple(_UpdateMap(model.replace({p: v + d}), road, speed, f, outputs, update_means,
+                                coherence) for d in (hp, -hp))  # fmt: skip
+        maps_p.append(maps)
+        up, um = (m(layout, s0) for m in maps)
         Jp[:, k], Vp[:, k], Mp[:, k] = [(a - b) / (2 * hp) for a, b in zip(up, um, strict=True)]
+    Vs, Vp, fd_adjoint = _adjoint_partials(umap, maps_p, layout, s0, h, list(steps.values()),
+                                           f, Vs, Vp)  # fmt: skip
     ds = np.linalg.solve(np.eye(ns) - Js, Jp)
     dvar, dmean = Vp + Vs @ ds, Mp + Ms @ ds
     rms = np.hypot(mean0, np.sqrt(np.clip(var0, 0.0, None)))
@@ -213,6 +261,7 @@ def el_sensitivity(model: VehicleModel, road, *, speed: float, outputs: Sequence
                 "fixed_point_residual": residual,
                 "n_state": ns,
                 "state_derivative": ds,
+                "variance_partials_fd_vs_adjoint": fd_adjoint,
             }
         ),  # fmt: skip
     )
