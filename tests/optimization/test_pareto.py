@@ -138,6 +138,11 @@ def test_protocol_and_plot(car, front2):
     assert s["n_points"] == 9 and s["statuses"] == ["converged"] * 9
     assert s["values"]["sws"] == pytest.approx(list(front2.values["sws"]))
     assert front2.n_evaluations >= 9
+    import json
+
+    assert json.loads(json.dumps(s))["values"]["body_acc"] == pytest.approx(
+        list(front2.values["body_acc"])
+    )
     fig = front2.plot(sweep={DAMPER: np.linspace(300.0, 5000.0, 12)})
     a = fig.axes[0]
     assert a.get_xlabel() == "sws [m]" and a.get_ylabel() == "body_acc [m/s^2]"
