@@ -53,7 +53,7 @@ def test_front_closed_form_two_parameters(car, front2, agreement):
     err = np.max(np.abs(c[1:] / c_cf[1:] - 1))
     print("closed-form damping error", err)
     assert err <= 1e-7  # achieved ~2e-10 (the constraint is met to the optimizer's tolerance)
-    assert np.allclose(k, BOUNDS2[SPRING][0], rtol=1e-6)  # achieved 1.8e-7 (END_SLACK)
+    assert np.allclose(k, BOUNDS2[SPRING][0], rtol=1e-8)  # achieved 1.8e-9 (END_SLACK)
     assert np.allclose(sws[1:-1], front2.epsilon[1:-1], rtol=1e-7)
     # both metrics monotone along the front
     assert np.all(np.diff(sws) < 0) and np.all(np.diff(front2.values["body_acc"]) > 0)
@@ -67,12 +67,13 @@ def test_end_points_are_single_objective_optima(car, front2):
     b = rl.optimize(car, WHITE, speed=SPEED, objective="sws", parameters=[DAMPER, SPRING],
                     bounds=BOUNDS2)  # fmt: skip
     assert a.success and b.success
-    assert front2.values["body_acc"][0] == pytest.approx(a.objective, rel=1e-6)
+    # achieved 1.0e-9 for both (END_SLACK = 1e-9 on the lexicographic end points)
+    assert front2.values["body_acc"][0] == pytest.approx(a.objective, rel=1e-8)
     # the comfort minimum is flat: END_SLACK (1e-9) on it moves the damping by
     # ~sqrt(2·END_SLACK/curvature) — measured 2e-5 relative
     assert front2.points[0][DAMPER] == pytest.approx(a.parameters[DAMPER], rel=2e-4)
     assert front2.points[0][SPRING] == pytest.approx(a.parameters[SPRING], rel=1e-7)
-    assert front2.values["sws"][-1] == pytest.approx(b.objective, rel=1e-6)
+    assert front2.values["sws"][-1] == pytest.approx(b.objective, rel=1e-8)
     assert front2.points[-1][DAMPER] == pytest.approx(b.parameters[DAMPER], rel=1e-6)
     # argmin sws does not fix the spring (σ(sws) does not depend on it): the end point is the
     # best comfort there, the spring at its lower bound
