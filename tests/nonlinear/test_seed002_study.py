@@ -24,8 +24,9 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["mode"] == "quick" and "QUICK MODE" in s["notes"][0]
     claims = pd.read_csv(tmp_path / "claims.csv")
-    verdicts = {"confirmed", "partly", "not reproduced", "caveat", "agrees", "disagrees"}
-    assert set(claims["verdict"]) <= verdicts
+    from ridelab.studies.verdicts import STATUSES
+
+    assert set(claims["verdict"]) <= set(STATUSES)  # one vocabulary
     assert claims["reason"].notna().sum() >= len(claims) - 1
     byid = claims.set_index("id")
     assert byid.loc["C1", "verdict"] == "confirmed"  # natural frequencies
@@ -36,6 +37,20 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     assert html.count("data:image/png;base64,") == 10  # every figure embedded
     assert not re.findall(r"<td>\s*nan\s*</td>", html, flags=re.I)
     assert s["checks"] and s["claims_count"]["confirmed"] >= 2
+    # the report counts the same claims, with the same statuses, as claims.csv and stdout
+    assert sum(s["claims_count"].values()) == len(claims)
+    for st in STATUSES:
+        assert s["claims_count"][st] == int((claims["verdict"] == st).sum())
+        n = int((claims["verdict"] == st).sum())
+        if n:
+            assert f"{st} {n}" in res.output or f"{n} {st}" in res.output
+    # the jump claims from the harmonic-balance folds and the two sweep directions: at
+    # A = 0.1 m the branch has no fold and the directions agree (independently of the sweep's
+    # grid), at 0.2 m the fold pair exists; the 9–16 Hz peak grows ~2.5× for 1.5× amplitude
+    assert byid.loc["C9", "verdict"] == "confirmed"
+    assert byid.loc["C7", "verdict"] in ("partly", "confirmed")
+    assert byid.loc["C10", "verdict"] == "partly"
+    assert byid.loc["C11", "verdict"] == "confirmed"
 
     # C11 is decided from the fold curve's cusp, by a rule a perturbed number flips
     c11 = byid.loc["C11"]

@@ -96,7 +96,7 @@ def test_report_page_and_files(tmp_path):
     assert "<b>unit</b>" in page  # every column is explained
     s = json.loads(paths["summary"].read_text())
     assert s["x"] is None and s["claims_count"] == {
-        "confirmed": 1, "not confirmed": 0, "not reproducible": 1}  # fmt: skip
+        "confirmed": 1, "partly": 0, "not reproduced": 0, "not checkable": 1}  # fmt: skip
     assert s["checks_agree"] is True and s["tables"]["cmp"][0]["rel_difference_pct"] == -50.0
     assert (tmp_path / "fig1.png").read_bytes()[:4] == b"\x89PNG"
     assert (tmp_path / "cmp.csv").read_text().startswith("case,quantity")

@@ -143,7 +143,8 @@ def write_index(outdir: Path, done: dict[str, dict], *, quick: bool = False) -> 
     rep = Report("index", "ridelab — the seed papers reproduced")
     rep.paragraph(
         "Each seed paper's study recomputed by ridelab: its tables beside the paper's values, "
-        "a claims table (confirmed / not confirmed / not reproducible, with the reason), every "
+        "a claims table (confirmed / partly / not reproduced / not checkable, each status computed "
+        "from the run's numbers by a stated rule, with the reason), every "
         "headline number checked by a second method, and how it was computed."
         + (" Quick run: shortened settings for a smoke test, not a reproduction." if quick
            else "")

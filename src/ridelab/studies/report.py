@@ -13,7 +13,8 @@ and :meth:`Report.write` renders it into a folder:
 
 Comparison tables are lists of :class:`Row` (a computed value beside the paper's, with the
 difference, the spread over realizations where there is one, and a note); claims are
-:class:`Claim` (confirmed / not confirmed / not reproducible, with the reason); checks are
+:class:`Claim` (its status computed from numbers by a rule of
+:mod:`ridelab.studies.verdicts`: confirmed / partly / not reproduced / not checkable); checks are
 :class:`Check` (a headline number recomputed by a second, independent method).
 """
 
@@ -32,10 +33,24 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final, Literal, cast
 
+from ridelab.studies.verdicts import (
+    CONFIRMED,
+    NOT_CHECKABLE,
+    NOT_REPRODUCED,
+    PARTLY,
+    STATUS_MEANINGS,
+    STATUSES,
+    Rule,
+)
+
 __all__ = [
     "CONFIRMED",
+    "PARTLY",
+    "NOT_REPRODUCED",
+    "NOT_CHECKABLE",
     "NOT_CONFIRMED",
     "NOT_REPRODUCIBLE",
+    "STATUSES",
     "Row",
     "Claim",
     "ClaimStatus",
@@ -48,12 +63,12 @@ __all__ = [
     "collect_warnings",
 ]
 
-CONFIRMED: Final = "confirmed"
-NOT_CONFIRMED: Final = "not confirmed"
-NOT_REPRODUCIBLE: Final = "not reproducible"
-STATUSES = (CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE)
+#: the former names, kept for callers: "not confirmed" is now "not reproduced" and
+#: "not reproducible" is "not checkable" (one vocabulary across stdout, CSV, HTML and index)
+NOT_CONFIRMED: Final = NOT_REPRODUCED
+NOT_REPRODUCIBLE: Final = NOT_CHECKABLE
 #: the type of :attr:`Claim.status`
-ClaimStatus = Literal["confirmed", "not confirmed", "not reproducible"]
+ClaimStatus = Literal["confirmed", "partly", "not reproduced", "not checkable"]
 DASH = "–"
 
 
@@ -227,26 +242,53 @@ class Claim:
     ----------
     claim : str
         The paper's claim, in its substance.
-    status : {"confirmed", "not confirmed", "not reproducible"}
-        ``confirmed``: ridelab's result supports it; ``not confirmed``: ridelab's result
-        contradicts it; ``not reproducible``: it cannot be checked (data missing, internally
-        inconsistent numbers).
+    status : {"confirmed", "partly", "not reproduced", "not checkable"} or None
+        The verdict (see :data:`ridelab.studies.verdicts.STATUS_MEANINGS`). Leave it ``None``
+        and give ``rule`` and ``numbers``: the status is then ``rule(numbers)``. A typed
+        status without a rule is kept only for tests of the report builder.
     reason : str
-        The evidence, with numbers.
+        The evidence, with numbers (the rule is appended when there is one).
+    rule : Rule, optional
+        The verdict rule (:mod:`ridelab.studies.verdicts`).
+    numbers : mapping, optional
+        The numbers the rule decides from (computed values, the paper's values, booleans of
+        computed numbers).
     """
 
     claim: str
-    status: ClaimStatus
+    status: ClaimStatus | None
     reason: str
+    rule: Rule | None = None
+    numbers: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if self.rule is not None:
+            decided = self.rule(self.numbers)
+            if self.status is not None and self.status != decided:
+                raise ValueError(f"Claim.status = {self.status!r} but its rule gives "
+                                 f"{decided!r}: leave the status to the rule")
+            object.__setattr__(self, "status", decided)
         if self.status not in STATUSES:
             raise ValueError(
                 f"Claim.status = {self.status!r}: expected one of {', '.join(STATUSES)}"
             )
 
+    @property
+    def computed(self) -> bool:
+        """Whether the status follows from numbers by a rule (True) or was typed."""
+        return self.rule is not None
+
+    def full_reason(self) -> str:
+        """The reason with the rule appended."""
+        if self.rule is None:
+            return self.reason
+        sep = "; " if self.reason else ""
+        return f"{self.reason}{sep}{self.rule.describe()}"
+
     def record(self) -> dict:
-        return {"claim": self.claim, "status": self.status, "reason": self.reason}
+        return {"claim": self.claim, "status": self.status, "reason": self.full_reason(),
+                "rule": None if self.rule is None else self.rule.text,
+                "numbers": dict(self.numbers)}
 
 
 @dataclass(frozen=True)
@@ -443,8 +485,8 @@ td{text-align:right}td:first-child,td:nth-child(2),td:last-child{text-align:left
 caption{font-weight:bold;text-align:left;padding:.3em 0}
 ul.columns{font-size:12px;color:#555;margin-top:0}
 tr.good{background:#e8f6e8}
-.confirmed{background:#e3f6e3}.not-confirmed{background:#fde2e2}
-.not-reproducible{background:#eee}
+.confirmed{background:#e3f6e3}.not-reproduced{background:#fde2e2}
+.partly{background:#fdf3d6}.not-checkable{background:#eee}
 .fail{background:#fde2e2}.pass{background:#e3f6e3}
 figure{margin:1em 0}figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:13px;color:#333}
@@ -454,9 +496,7 @@ nav ul{margin:.2em 0}
 
 _CLAIM_COLUMNS = {
     "claim": "what the paper claims",
-    "status": "confirmed: ridelab's results support it; not confirmed: they contradict it; "
-    "not reproducible: it cannot be checked (data missing, or the paper's numbers "
-    "contradict each other)",
+    "status": "; ".join(f"{k}: {v}" for k, v in STATUS_MEANINGS.items()),
     "reason": "the evidence, with numbers",
 }
 _CHECK_COLUMNS = {
@@ -649,8 +689,8 @@ class Report:
 
     def _claims_html(self) -> str:
         rows = "".join(
-            f"<tr class='{c.status.replace(' ', '-')}'><td>{html.escape(c.claim)}</td>"
-            f"<td>{html.escape(c.status)}</td><td>{html.escape(c.reason)}</td></tr>"
+            f"<tr class='{str(c.status).replace(' ', '-')}'><td>{html.escape(c.claim)}</td>"
+            f"<td>{html.escape(str(c.status))}</td><td>{html.escape(c.full_reason())}</td></tr>"
             for c in self.claims_list
         )
         legend = "".join(

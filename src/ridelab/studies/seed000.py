@@ -32,6 +32,7 @@ from ridelab.model.presets import preset
 from ridelab.road.spectral import ISO8608Road, iso8608
 from ridelab.spectral.linearization import equivalent_linearization
 from ridelab.spectral.response import RandomResponse, random_response
+from ridelab.studies import verdicts as V
 
 __all__ = [
     "ROAD_GD_N0",
@@ -506,46 +507,75 @@ def _rows_of(df):
     ]
 
 
+#: the verdict rules of the seed-000 claims (functions of numbers: see tests/studies)
+RULES = {
+    "table2": V.interval(0.0, 0.02, "the vehicle was fitted to these tables: 2 % is their "
+                         "printed precision", key="max_rel_diff",
+                         example={"max_rel_diff": 0.004}),
+    "sqrt_speed": V.interval(0.35, 0.65, "a linear car on a road of waviness 2 gives RMS ∝ "
+                             "v^0.5; ±0.15 allows the wheel-base filter's bend",
+                             key="speed_exponent", example={"speed_exponent": 0.5}),
+    "aw_falls": V.predicate("largest step of a_w towards lower α < 0", "monotone: every step "
+                            "down", lambda n: n["largest_step"] < 0,
+                            example={"largest_step": -0.01}),
+    "body_peak": V.tiers(
+        "|peak / 0.5 Hz − 1| ≤ 10 % confirmed; else not checkable where the paper's peaks "
+        "rise as α falls (0.48 Hz at 0.7 < 0.50 Hz at 0.5), else not reproduced",
+        "10 %: the paper reads its peaks off a PSD plot; its own non-monotone rows cannot "
+        "both be the converged answer",
+        ((lambda n: abs(n["computed"] / n["paper"] - 1) <= 0.10, V.CONFIRMED),
+         (lambda n: n["paper_alpha_07"] < n["paper_alpha_05"], V.NOT_CHECKABLE)),
+        example={"computed": 0.86, "paper": 0.5, "paper_alpha_07": 0.48,
+                 "paper_alpha_05": 0.50}),
+    "wheel_hop": V.predicate("wheel-hop peak shift at the lowest α > 0 Hz", "the sign is the "
+                             "claim", lambda n: n["shift_hz"] > 0,
+                             example={"shift_hz": -0.2}),
+}
+
+
 def claims_of(study: Seed000Study):
     """The paper's claims and ridelab's finding for each."""
-    from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE, Claim
+    from ridelab.studies.report import Claim
 
     t2, t3, t5 = (study.tables[k] for k in ("table2", "table3", "table5"))
     out = []
     d2 = study.max_abs_rel_diff("table2")
     out.append(Claim(
         "Table 2: RMS body acceleration, suspension working space and dynamic tyre load of "
-        "the linear half car at 15, 20 and 30 m/s", CONFIRMED if d2 < 0.02 else NOT_CONFIRMED,
+        "the linear half car at 15, 20 and 30 m/s", None,
         f"largest difference {100 * d2:.2f} % — with a vehicle fitted to these tables (the "
         "printed vehicle values were lost), so this checks the method, not the paper's data",
+        RULES["table2"], {"max_rel_diff": d2},
     ))  # fmt: skip
     speeds = sorted(t2["speed_m_s"].unique())
     if len(speeds) >= 2:
         ba = t2[t2["quantity"] == "BA front"].set_index("speed_m_s")["ridelab"]
         slope = float(np.polyfit(np.log(speeds), np.log([ba[v] for v in speeds]), 1)[0])
         out.append(Claim(
-            "RMS responses grow roughly as the square root of the speed",
-            CONFIRMED if 0.35 < slope < 0.65 else NOT_CONFIRMED,
+            "RMS responses grow roughly as the square root of the speed", None,
             f"front body acceleration grows as v^{slope:.2f} between {speeds[0]:g} and "
             f"{speeds[-1]:g} m/s",
+            RULES["sqrt_speed"], {"speed_exponent": slope},
         ))  # fmt: skip
     aw = {pos: t5[t5["quantity"] == pos].set_index("alpha")["ridelab"] for pos in AW_POSITIONS}
     alphas = sorted(aw["centre of gravity"].index, reverse=True)
     if len(alphas) >= 2:
-        mono = all(np.all(np.diff([a[x] for x in alphas]) < 0) for a in aw.values())
+        # the largest change of a_w from one α to the next lower one (negative: falls everywhere)
+        step = max(float(np.max(np.diff([a[x] for x in alphas]))) for a in aw.values())
         red = 100 * (1 - aw["centre of gravity"][alphas[-1]] / aw["centre of gravity"][1.0])
         paper_red = {0.9: 5.00, 0.7: 11.63, 0.5: 13.56}.get(alphas[-1], float("nan"))
         out.append(Claim(
             "The weighted RMS acceleration falls monotonically as the nonlinear level α falls",
-            CONFIRMED if mono else NOT_CONFIRMED,
+            None,
             f"a_w falls at every position; at the centre of gravity by {red:.1f} % at "
             f"α = {alphas[-1]:g} (the paper: {paper_red:.2f} %) — the trend holds, the size "
             "does not (see the next claim)",
+            RULES["aw_falls"], {"largest_step": step},
         ))  # fmt: skip
         pk = t3[t3["quantity"] == "front body"].set_index("alpha")["ridelab"]
         out.append(Claim(
             "The body PSD peak falls to about 0.5 Hz at α = 0.7 and 0.5 and the weighted RMS "
-            "by 9–14 %", NOT_REPRODUCIBLE,
+            "by 9–14 %", None,
             f"ridelab's front body peak at α = {alphas[-1]:g} is {pk[alphas[-1]]:.2f} Hz: with "
             "the standard Bouc–Wen spring F = αkd + (1−α)kz the static stiffness stays above "
             "αk and the high-frequency stiffness below k, so the body frequency cannot fall "
@@ -553,14 +583,17 @@ def claims_of(study: Seed000Study):
             "the α = 0.7 and 0.5 rows, and the paper's own 0.48 Hz at α = 0.7 against 0.50 Hz "
             "at α = 0.5 points to an unconverged iteration; the Bouc–Wen A, β, γ the paper "
             "used were not recovered",
+            RULES["body_peak"], {"computed": float(pk[alphas[-1]]), "paper": 0.5,
+                                 "paper_alpha_07": 0.48, "paper_alpha_05": 0.50},
         ))  # fmt: skip
         wh = t3[t3["quantity"] == "front wheel"].set_index("alpha")["ridelab"]
         out.append(Claim(
             "The wheel-hop peaks move up slightly as α falls (10.45 → 10.63 Hz)",
-            NOT_CONFIRMED if wh[alphas[-1]] < wh[1.0] else CONFIRMED,
+            None,
             f"ridelab's front wheel-hop peak moves from {wh[1.0]:.2f} to "
             f"{wh[alphas[-1]]:.2f} Hz: the hysteretic branch softens the spring at high "
             "frequency, which lowers the wheel-hop frequency",
+            RULES["wheel_hop"], {"shift_hz": float(wh[alphas[-1]] - wh[1.0])},
         ))  # fmt: skip
     return out
 

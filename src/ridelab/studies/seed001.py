@@ -29,6 +29,7 @@ from ridelab.intervals import mean_interval, rms_interval
 from ridelab.model.presets import BOUNCE_PITCH_PID, preset
 from ridelab.road import synthesize, two_slope
 from ridelab.spectral import equivalent_linearization, random_response
+from ridelab.studies import verdicts as V
 from ridelab.studies.common import faded, run_with_settings
 from ridelab.timedomain import Dopri5, monte_carlo, simulate
 
@@ -312,33 +313,62 @@ def _el_rows(study: Seed001Study, keys, results=None) -> list[dict]:
     return rows
 
 
+#: the terms of the printed pitch equations found wrong by deriving them from the element
+#: deflections (the front spring and damper signs; the nonlinear-mass equation's l_f): a
+#: reading of the paper against ridelab's assembly, not a number of the run
+PRINTED_EQUATION_ERRORS = 3
+
+#: the verdict rules of the seed-001 claims (functions of numbers: see tests/studies)
+RULES = {
+    "active": V.predicate("bounce and pitch RMS reductions both > 0", "the sign is the claim",
+                          lambda n: n["bounce_reduction_pct"] > 0 and n["pitch_reduction_pct"] > 0,
+                          example={"bounce_reduction_pct": 40.0, "pitch_reduction_pct": 30.0}),
+    "nonlinear_effect": V.tiers(
+        "not checkable where the paper prints no numbers; else a change ≥ 1 %",
+        "figures only: nothing to compare against",
+        ((lambda n: n["paper_numbers"] == 0, V.NOT_CHECKABLE),
+         (lambda n: n["largest_change_pct"] >= 1.0, V.CONFIRMED)),
+        example={"paper_numbers": 0, "largest_change_pct": 3.0}),
+    "linearization": V.interval(0.0, 10.0, "10 %: the accuracy the literature quotes for "
+                                "Gaussian equivalent linearization", key="worst_abs_diff_pct",
+                                example={"worst_abs_diff_pct": 6.0}),
+    "equations": V.predicate("no printed term contradicts the derived equations",
+                             "a wrong sign changes the dynamics", lambda n:
+                             n["printed_terms_wrong"] == 0, otherwise=V.NOT_CHECKABLE,
+                             example={"printed_terms_wrong": 3}),
+}
+
+
 def claims_of(study: Seed001Study) -> list:
     """The paper's claims and ridelab's finding for each."""
-    from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE, Claim
+    from ridelab.studies.report import Claim
 
     red = active_reductions(study)
     a = study.mc["active"]
     f_rms = a.stats("actuator_force_front")["rms"]
     out = [Claim(
         "Vibrations in bounce and pitch are smaller with the active (PID) half car than with "
-        "the passive one", CONFIRMED if red["body_disp_cg"] > 0 and red["pitch"] > 0 else
-        NOT_CONFIRMED,
+        "the passive one", None,
         f"with the chosen gains (kp {BOUNCE_PITCH_PID['kp']:g} N/m, ki "
         f"{BOUNCE_PITCH_PID['ki']:g} N/(m·s), kd {BOUNCE_PITCH_PID['kd']:g} N·s/m, ±"
         f"{BOUNCE_PITCH_PID['f_max']:g} N; the paper prints none) the RMS bounce falls by "
         f"{red['body_disp_cg']:.0f} %, the pitch by {red['pitch']:.0f} %, the bounce "
         f"acceleration by {red['body_acc_cg']:.1f} %, for an RMS actuator force of "
         f"{f_rms:.0f} N per axle and a working space changed by {-red['sws_front']:+.0f} %",
+        RULES["active"], {"bounce_reduction_pct": red["body_disp_cg"],
+                          "pitch_reduction_pct": red["pitch"]},
     )]  # fmt: skip
     lin = study.mc["linear"]
     eff = {k: 100 * (study.mc[k].stats("body_acc_cg")["rms"] / lin.stats("body_acc_cg")["rms"]
                      - 1) for k in ("nl-spring", "nl-damper", "nl-mass")}  # fmt: skip
     out.append(Claim(
         "The nonlinear spring, damper and mass change the response of the half car (the "
-        "paper shows it in figures only)", NOT_REPRODUCIBLE,
+        "paper shows it in figures only)", None,
         "no numbers to compare; ridelab's RMS bounce acceleration changes by "
         + ", ".join(f"{k[3:]} {v:+.1f} %" for k, v in eff.items())
         + " against the linear car (inferred parameters)",
+        RULES["nonlinear_effect"], {"paper_numbers": 0,
+                                    "largest_change_pct": max(abs(x) for x in eff.values())},
     ))  # fmt: skip
     e, r = study.mc["nl-damper"], study.el["nl-damper"]
     rms_diff = {o: 100 * (r.rms[o] / e.stats(o)["rms"] - 1) for o in HEADLINE}
@@ -350,7 +380,7 @@ def claims_of(study: Seed001Study) -> list:
     out.append(Claim(
         "Statistical (equivalent) linearization represents the nonlinear half car on a random "
         "road (the literature the paper builds on)",
-        CONFIRMED if worst < 10 else NOT_CONFIRMED,
+        None,
         "for the quadratic damper, on a grid that covers the road's temporal band, the "
         "equivalent-linear RMS values differ from Monte Carlo by "
         + ", ".join(f"{o} {v:+.1f} %" for o, v in rms_diff.items())
@@ -361,12 +391,14 @@ def claims_of(study: Seed001Study) -> list:
         f"quadratic force c2(ẋ² − σ²), which excites the pitch; cut at "
         f"{study.settings['truncated_f_max']:g} Hz the grid understates the accelerations by "
         "40–50 % (below)",
+        RULES["linearization"], {"worst_abs_diff_pct": worst},
     ))  # fmt: skip
     out.append(Claim(
-        "The printed equations of motion", NOT_REPRODUCIBLE,
+        "The printed equations of motion", None,
         "the front spring and damper terms of the pitch equation carry the wrong sign for the "
         "stated geometry and the nonlinear-mass pitch equation wraps every term in l_f; ridelab "
         "derives the equations from the element deflections instead",
+        RULES["equations"], {"printed_terms_wrong": PRINTED_EQUATION_ERRORS},
     ))  # fmt: skip
     return out
 

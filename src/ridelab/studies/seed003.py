@@ -42,6 +42,7 @@ from ridelab.model.ports import at, road
 from ridelab.model.presets import preset
 from ridelab.model.vehicle import Output, RoadInput
 from ridelab.road import bump, iso8608, step, synthesize
+from ridelab.studies import verdicts as V
 from ridelab.studies.common import faded, peak, rms, run_with_settings
 from ridelab.timedomain import RK4, Dopri5, Newmark, simulate
 
@@ -385,35 +386,81 @@ def _mean_rows(rows, key):
     return float(np.mean(vals)), (float(np.min(vals)), float(np.max(vals)))
 
 
+#: the verdict rules of the seed-003 claims (functions of numbers: see tests/studies)
+RULES = {
+    "bump_pitch": V.relative(0.05, "5 %: the paper prints two digits (0.022 vs 0.021 in its "
+                             "own text)", example={"computed": 0.0225, "paper": 0.022}),
+    "bump_chassis": V.interval(0.032, 0.05, "the paper's own three values bound it",
+                               example={"computed": 0.04}),
+    "bump_20": V.tiers(
+        "chassis and pitch within 20 % of 0.09 m / 0.04 rad: confirmed; one of them: partly",
+        "20 %: values read at one digit",
+        ((lambda n: abs(n["chassis"] / 0.09 - 1) <= 0.2 and abs(n["pitch"] / 0.04 - 1) <= 0.2,
+          V.CONFIRMED),
+         (lambda n: abs(n["chassis"] / 0.09 - 1) <= 0.2 or abs(n["pitch"] / 0.04 - 1) <= 0.2,
+          V.PARTLY)),
+        example={"chassis": 0.05, "pitch": 0.01}),
+    "hnes_effect": V.predicate(
+        "the HNES changes the bump pitch peak or the random RMS acceleration by ≥ 5 %",
+        "5 %: a change a rider could notice (ISO 2631 comfort bands are wider)",
+        lambda n: max(n["bump_pitch_change"], n["random_acc_change"]) >= 0.05,
+        example={"bump_pitch_change": 1e-5, "random_acc_change": 1e-5}),
+    "vs_mr": V.tiers(
+        "not checkable without ref. [23]'s model; else HNES pitch < MR pitch",
+        "the comparison needs the other paper's vehicle and damper",
+        ((lambda n: not n["ref23_model_given"], V.NOT_CHECKABLE),
+         (lambda n: n["hnes_pitch"] < n["mr_pitch"], V.CONFIRMED)),
+        example={"ref23_model_given": False, "mr_pitch": 0.01, "hnes_pitch": 0.02}),
+    "table4": V.tiers(
+        "not checkable where Table 3's acceleration gives an index beyond a factor 2 of Table "
+        "4's; else ridelab's index within 25 % of Table 4's",
+        "a factor 2: the index (eq 36) is linear in the acceleration",
+        ((lambda n: not 0.5 <= n["table3_index_over_table4"] <= 2.0, V.NOT_CHECKABLE),
+         (lambda n: abs(n["computed"] / n["paper"] - 1) <= 0.25, V.CONFIRMED)),
+        example={"table3_index_over_table4": 75.0, "computed": 0.0155, "paper": 2.0739e-4}),
+    "random_20": V.relative(0.2, "20 %: one realization of the paper against ridelab's mean",
+                            example={"computed": 0.02, "paper": 0.51}),
+    "overall": V.tiers(
+        "every checkable claim confirmed: confirmed; at least half: partly",
+        "the paper stands on its claims",
+        ((lambda n: n["checked"] > 0 and n["confirmed"] == n["checked"], V.CONFIRMED),
+         (lambda n: n["checked"] > 0 and n["confirmed"] >= n["checked"] / 2, V.PARTLY)),
+        example={"confirmed": 2, "checked": 5}),
+}
+
+
 def claims_of(study: Seed003Study) -> list:
     """The paper's claims and ridelab's finding for each."""
-    from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE, Claim
+    from ridelab.studies.report import Claim
 
     out = []
     bh, bp = study.bump[("HNES", 1.1256)], study.bump[("passive (no HNES)", 1.1256)]
     bpr = study.bump[("HNES, printed stiffness", 1.1256)]
     out.append(Claim(
         "Bump at 1.1256 m/s: the chassis pitch peaks at 0.022 rad (Table 3; 0.021 in the text)",
-        CONFIRMED if abs(bh["pitch max"] / 0.022 - 1) < 0.05 else NOT_CONFIRMED,
+        None,
         f"ridelab {bh['pitch max']:.4f} rad with the suspension and tyre stiffness ×10 "
         f"(16000 / 160000 N/m); with the printed 1600 / 16000 N/m it is "
         f"{bpr['pitch max']:.4f} rad — the printed values are most likely a factor-10 "
         "misprint",
+        RULES["bump_pitch"], {"computed": bh["pitch max"], "paper": 0.022},
     ))  # fmt: skip
     out.append(Claim(
         "Bump at 1.1256 m/s: the chassis rises 0.032 m (Table 3), 0.036 m (text) or 0.05 m "
-        "(Fig 5)", CONFIRMED if 0.032 <= bh["chassis max"] <= 0.05 else NOT_CONFIRMED,
+        "(Fig 5)", None,
         f"ridelab {bh['chassis max']:.4f} m (corrected stiffness) — inside the paper's own "
         "spread of three different numbers for one quantity",
+        RULES["bump_chassis"], {"computed": bh["chassis max"]},
     ))  # fmt: skip
     b20 = study.bump[("HNES", 20.0)]
     out.append(Claim(
-        "Bump at 20 m/s: chassis 0.09 m, pitch 0.04 rad", NOT_CONFIRMED,
+        "Bump at 20 m/s: chassis 0.09 m, pitch 0.04 rad", None,
         f"ridelab {b20['chassis max']:.3f} m and {b20['pitch max']:.4f} rad: at 20 m/s the "
         "rear wheel meets the bump 0.14 s after the front (the paper quotes τ = 0.0938 s, "
         "which is the wheelbase at 30 m/s), so the two inputs overlap and the pitch falls; "
         f"with the paper's τ (30 m/s) ridelab gives {study.bump[('HNES', 30.0)]['pitch max']:.4f}"
         " rad",
+        RULES["bump_20"], {"chassis": b20["chassis max"], "pitch": b20["pitch max"]},
     ))  # fmt: skip
     diff = abs(bh["pitch max"] / bp["pitch max"] - 1)
     rh = study.random[("HNES", 20.0)]
@@ -421,44 +468,52 @@ def claims_of(study: Seed003Study) -> list:
     da = abs(_mean_rows(rh, "chassis acceleration rms")[0]
              / _mean_rows(rp, "chassis acceleration rms")[0] - 1)  # fmt: skip
     out.append(Claim(
-        "The HNES 'has a significant potential of reducing the road input disturbance'",
-        NOT_CONFIRMED,
+        "The HNES 'has a significant potential of reducing the road input disturbance'", None,
         f"with the printed HNES values (1 kg, KEL = 1 N/m, KNL = 1 N/m³, C1, C2 ≤ 0.01 N·s/m) "
         f"the sinks transmit almost no force: against the same vehicle without them the bump "
         f"pitch peak changes by {100 * diff:.3f} % and the random RMS chassis acceleration at "
         f"20 m/s by {100 * da:.3f} %",
+        RULES["hnes_effect"], {"bump_pitch_change": diff, "random_acc_change": da},
     ))  # fmt: skip
     mr = study.bump[("MR", 1.1256)]
     out.append(Claim(
         "The HNES vehicle responds much less than the MR vehicle of the paper's ref. [23] "
-        "(Tables 3–4)", NOT_REPRODUCIBLE,
+        "(Tables 3–4)", None,
         "the comparison values come from another paper's 10-DOF model with its own MR damper "
         f"and parameters, which are not given; ridelab's stand-in (Spencer MR damper at 0 V on "
         f"the same vehicle) gives a bump pitch peak {mr['pitch max']:.4f} rad against the "
         f"HNES vehicle's {bh['pitch max']:.4f} rad — a difference of damping, not of the HNES",
+        RULES["vs_mr"], {"ref23_model_given": False, "mr_pitch": mr["pitch max"],
+                         "hnes_pitch": bh["pitch max"]},
     ))  # fmt: skip
     rc = _mean_rows(study.random[("HNES", 1.1256)], "ride comfort")[0]
     a4 = PAPER["table3"]["HNES random"]["A4"]
     out.append(Claim(
         "Ride comfort and drive safety indices of Table 4 (e.g. 2.0739e−4 on the random road)",
-        NOT_REPRODUCIBLE,
+        None,
         f"Table 4 contradicts Table 3: a chassis acceleration of {a4} m/s² (Table 3) gives an "
         f"index (eq 36) of up to {a4 / G:.4f}, 75 times Table 4's; the rear drive-safety value "
         f"2.5438e−5 is printed for both roads. ridelab's index on the class B road is "
         f"{rc:.3g}",
+        RULES["table4"], {"table3_index_over_table4": a4 / G / 2.0739e-4, "computed": rc,
+                          "paper": 2.0739e-4},
     ))  # fmt: skip
     r20 = _mean_rows(study.random[("HNES", 20.0)], "chassis peak")
     out.append(Claim(
-        "Random road at 20 m/s: the chassis displacement reaches 0.51 m", NOT_CONFIRMED,
+        "Random road at 20 m/s: the chassis displacement reaches 0.51 m", None,
         f"ridelab {r20[0]:.4f} m (over the realizations {r20[1][0]:.4f} … {r20[1][1]:.4f} m) "
         "on a class B road; 0.51 m would need a road far rougher than any ISO class in "
         "ordinary traffic",
+        RULES["random_20"], {"computed": r20[0], "paper": 0.51},
     ))  # fmt: skip
     out.append(Claim(
-        "The paper's results stand", NOT_REPRODUCIBLE,
-        "the article was retracted by its publisher; its printed equations carry sign errors "
-        "and typos (rebuilt here from element deflections), and two parameters (κ, m2) are "
-        "missing",
+        "The paper's results stand", None,
+        f"{sum(c.status == V.CONFIRMED for c in out)} of the {len(out)} claims above are "
+        "confirmed; the article was retracted by its publisher; its printed equations carry "
+        "sign errors and typos (rebuilt here from element deflections), and two parameters "
+        "(κ, m2) are missing",
+        RULES["overall"], {"confirmed": sum(c.status == V.CONFIRMED for c in out),
+                           "checked": sum(c.status != V.NOT_CHECKABLE for c in out)},
     ))  # fmt: skip
     return out
 

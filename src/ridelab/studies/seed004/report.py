@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ridelab.model.presets import preset
+from ridelab.studies import verdicts as V
 from ridelab.studies.seed004.study import (
     LABELS,
     PAPER_RANGES,
@@ -46,9 +47,83 @@ def _paper_order(results: dict, target: tuple[float, float]) -> str:
     return min(dist, key=lambda k: dist[k])
 
 
+def _range_rule(n, up: str, lo: str, pu: str, pl: str, rel: float) -> bool:
+    """Both deviations within ``rel`` of the paper's (relative)."""
+    return (abs(n[up] - n[pu]) <= rel * abs(n[pu])) and (abs(n[lo] - n[pl]) <= rel * abs(n[pl]))
+
+
+def _same_signs(n, up: str, lo: str, pu: str, pl: str) -> bool:
+    return n[up] * n[pu] > 0 and n[lo] * n[pl] > 0
+
+
+def _within_factor(n, factor: float) -> bool:
+    """The same signs and each deviation within ``factor`` of the paper's (either way)."""
+    return _same_signs(n, "upper", "lower", "paper_upper", "paper_lower") and all(
+        1 / factor <= n[a] / n[b] <= factor for a, b in (("upper", "paper_upper"),
+                                                        ("lower", "paper_lower")))
+
+
+def _deviation_rule(example: dict) -> V.Rule:
+    """Confirmed within a factor 1.5 of the paper's deviations (same signs), partly within a
+    factor 10, else not reproduced."""
+    return V.tiers(
+        "the same signs and each deviation within a factor 1.5 of the paper's: confirmed; "
+        "within a factor 10: partly", "a factor 1.5: the paper's single realization against "
+        "ridelab's mean over realizations of a road with the same spectrum; within an order "
+        "of magnitude the effect is the same in kind, its size is not",
+        ((lambda n: _within_factor(n, 1.5), V.CONFIRMED),
+         (lambda n: _within_factor(n, 10.0), V.PARTLY)), example=example)
+
+
+#: the verdict rules of the seed-004 claims (functions of numbers: see tests/studies)
+RULES = {
+    "linear_range": V.tiers(
+        "not checkable where the road level was fitted to this range; else both extremes "
+        "within 5 % of −5.00 / 4.49 m/s²", "a fitted quantity checks the calibration only",
+        ((lambda n: bool(n["road_level_fitted_to_it"]), V.NOT_CHECKABLE),
+         (lambda n: abs(n["upper"] / 4.49 - 1) <= 0.05 and abs(n["lower"] / -5.00 - 1) <= 0.05,
+          V.CONFIRMED)),
+        example={"road_level_fitted_to_it": True, "upper": 4.49, "lower": -5.0}),
+    "mass": V.predicate(
+        "the paper's deviation inside ridelab's spread over the realizations, or both "
+        "within 0.5 percentage points", "0.5 pp: the paper prints two decimals of a few-per-"
+        "cent effect of one realization",
+        lambda n: bool(n["paper_in_spread"]) or n["largest_deviation_pp"] < 0.5,
+        example={"paper_in_spread": False, "largest_deviation_pp": 0.3}),
+    "tyre_spring": V.tiers(
+        "not checkable where the speed was chosen to match it; else both within 0.5 pp",
+        "a fitted quantity checks the calibration only",
+        ((lambda n: bool(n["speed_fitted_to_it"]), V.NOT_CHECKABLE),
+         (lambda n: n["largest_deviation_pp"] < 0.5, V.CONFIRMED)),
+        example={"speed_fitted_to_it": True, "largest_deviation_pp": 0.1}),
+    "spring": _deviation_rule(example={"upper": 2.0, "lower": 1.0, "paper_upper": 44.0,
+                                       "paper_lower": 63.0}),
+    "damper": _deviation_rule(example={"upper": 4.0, "lower": -11.5, "paper_upper": 2.0,
+                                       "paper_lower": -2.2}),
+    "tyre_damper": V.tiers(
+        "a reading within 25 % of the paper's narrowing: confirmed; a reading that narrows "
+        "(both deviations < 0): partly", "25 %: one realization against ridelab's mean",
+        ((lambda n: any(_range_rule(n, f"{r}_upper", f"{r}_lower", "paper_upper",
+                                    "paper_lower", 0.25) for r in ("printed", "scaled")),
+          V.CONFIRMED),
+         (lambda n: any(n[f"{r}_upper"] < 0 and n[f"{r}_lower"] < 0
+                        for r in ("printed", "scaled")), V.PARTLY)),
+        example={"printed_upper": 30.0, "printed_lower": 25.0, "scaled_upper": 0.1,
+                 "scaled_lower": 0.2, "paper_upper": -12.9, "paper_lower": -10.8}),
+    "ranking": V.predicate(
+        "ridelab ranks the spring first, as the paper does", "the ordering is the claim",
+        lambda n: n["spring_rank"] == 1 and bool(n["paper_top_is_spring"]),
+        example={"spring_rank": 4, "paper_top_is_spring": True}),
+    "semi_active": V.predicate(
+        "skyhook RMS body acceleration < the passive car's", "the sign is the claim",
+        lambda n: n["skyhook_rms"] < n["passive_rms"],
+        example={"skyhook_rms": 1.5, "passive_rms": 1.9}),
+}
+
+
 def claims_of(study: Seed004Study) -> list:
     """The paper's claims and ridelab's finding for each."""
-    from ridelab.studies.report import CONFIRMED, NOT_CONFIRMED, NOT_REPRODUCIBLE, Claim
+    from ridelab.studies.report import Claim
 
     v = study.variants
     out = []
@@ -63,10 +138,12 @@ def claims_of(study: Seed004Study) -> list:
     lin = study.linear.minmax
     out.append(Claim(
         "The linear passive car's sprung-mass acceleration spans −5.00 … 4.49 m/s² on the "
-        "paper's random road", NOT_REPRODUCIBLE,
+        "paper's random road", None,
         f"the road is not given: its level was fitted to this range (mean over the "
         f"realizations {lin[:, 0].mean():.2f} … {lin[:, 1].mean():.2f} m/s²), so this is "
         "the calibration, not a check",
+        RULES["linear_range"], {"road_level_fitted_to_it": True,
+                                "upper": float(lin[:, 1].mean()), "lower": float(lin[:, 0].mean())},
     ))  # fmt: skip
     for key in ("nl-sprung-mass", "nl-unsprung-mass"):
         r = v[key]
@@ -75,35 +152,37 @@ def claims_of(study: Seed004Study) -> list:
         out.append(Claim(
             f"The nonlinear {LABELS[key]} changes the range by {pu:+.2f} % (upper) and "
             f"{pl:+.2f} % (lower)",
-            CONFIRMED if within(r, key) or max(abs(u - pu), abs(low - pl)) < 0.5 else
-            NOT_CONFIRMED,
+            None,
             f"ridelab: {u:+.2f} % / {low:+.2f} % (over the realizations {min(r.upper):+.2f} … "
             f"{max(r.upper):+.2f} % and {min(r.lower):+.2f} … {max(r.lower):+.2f} %); the "
             "mass polynomial's variable is read as the displacement from equilibrium "
             "[inferred], so the mass is its constant term",
+            RULES["mass"], {"paper_in_spread": within(r, key),
+                            "largest_deviation_pp": max(abs(u - pu), abs(low - pl))},
         ))  # fmt: skip
     r = v["nl-tyre-spring"]
     u, low = mean2(r)
     out.append(Claim(
-        "The speed-dependent tyre stiffness changes the range by −3.78 % / −2.40 %",
-        NOT_REPRODUCIBLE,
+        "The speed-dependent tyre stiffness changes the range by −3.78 % / −2.40 %", None,
         f"ridelab {u:+.2f} % / {low:+.2f} % — by construction: the speed "
         f"({study.speed:.1f} m/s, where the printed k(V) gives "
         f"{_tyre(preset('elantra-quarter-car-nl-tyre-spring')).stiffness_at(study.speed):.0f}"
         " N/m) was chosen to match this variant, since the paper gives no speed and k(V) falls "
         "steeply with it (see the speed scan)",
+        RULES["tyre_spring"], {"speed_fitted_to_it": True,
+                               "largest_deviation_pp": max(abs(u + 3.78), abs(low + 2.40))},
     ))  # fmt: skip
     sp = study.readings["spring"]
     cu, cl = mean2(sp["consistent"])
     near = _paper_order(sp, paper_deviation("nl-spring"))
     nu, nl_ = mean2(sp[near])
     out.append(Claim(
-        "The nonlinear spring widens the range by +44 % (upper) and +63 % (lower)",
-        NOT_CONFIRMED,
+        "The nonlinear spring widens the range by +44 % (upper) and +63 % (lower)", None,
         f"a spring consistent with the static equilibrium changes it by {cu:+.1f} % / "
         f"{cl:+.1f} %; the paper's order is reached only by an unbalanced reading — nearest "
         f"is '{near.replace('-', ' ')}' ({nu:+.0f} % / {nl_:+.0f} %), in which the spring "
         "works far from the point its polynomial was fitted about",
+        RULES["spring"], {"upper": cu, "lower": cl, "paper_upper": 44.0, "paper_lower": 63.0},
     ))  # fmt: skip
     dm = study.readings["damper"]
     du, dl = mean2(dm["bump-stiffer"])
@@ -111,22 +190,27 @@ def claims_of(study: Seed004Study) -> list:
     out.append(Claim(
         "The asymmetric damper (bump force above rebound) raises the upper extreme "
         f"({pu:+.2f} %) and lowers the lower one ({pl:+.2f} %)",
-        CONFIRMED if du > 0 and dl < 0 else NOT_CONFIRMED,
-        f"ridelab: {du:+.1f} % / {dl:+.1f} % — the same signs (a larger force in bump pushes "
-        "the body up), about twice the size; the opposite reading (rebound stiffer) flips "
+        None,
+        f"ridelab: {du:+.1f} % / {dl:+.1f} % — "
+        + ("the same signs (a larger force in bump pushes the body up)" if du * pu > 0
+           and dl * pl > 0 else "other signs")
+        + f", {du / pu:.1f}× the paper's upper and {dl / pl:.1f}× its lower deviation; the "
+        "opposite reading (rebound stiffer) flips "
         f"the signs ({np.mean(dm['rebound-stiffer'].upper):+.1f} % / "
         f"{np.mean(dm['rebound-stiffer'].lower):+.1f} %)",
+        RULES["damper"], {"upper": du, "lower": dl, "paper_upper": pu, "paper_lower": pl},
     ))  # fmt: skip
     td = study.readings["tyre damper"]
     tu, tl = mean2(td["as-printed"])
     su, sl = mean2(td["scaled-to-table-1"])
     out.append(Claim(
-        "The speed-dependent tyre damping narrows the range by 12.9 % / 10.8 %",
-        NOT_CONFIRMED,
+        "The speed-dependent tyre damping narrows the range by 12.9 % / 10.8 %", None,
         f"as printed (~{td['as-printed'].info['tyre_damping_N_s_per_m'] / 138.54:.0f}× Table "
         f"1's ct) it widens it by {tu:+.0f} % / {tl:+.0f} % — stiff damping ties the wheel "
         f"to the road's velocity; scaled to Table 1's ct it changes it by {su:+.2f} % / "
         f"{sl:+.2f} %; no reading narrows it by 11–13 %",
+        RULES["tyre_damper"], {"printed_upper": tu, "printed_lower": tl, "scaled_upper": su,
+                               "scaled_lower": sl, "paper_upper": -12.9, "paper_lower": -10.8},
     ))  # fmt: skip
     rank = ranking(study)
     top_p = min(rank, key=lambda x: x["paper_rank"])["variant"]
@@ -134,23 +218,26 @@ def claims_of(study: Seed004Study) -> list:
     spring_rank = next(x["ridelab_rank"] for x in rank if x["variant"] == "suspension spring")
     out.append(Claim(
         "The spring nonlinearity is by far the most significant; mass and damper matter less",
-        CONFIRMED if top_o == top_p else NOT_CONFIRMED,
+        None,
         f"with the variants as printed ridelab ranks the {top_o} first and the spring "
         f"{spring_rank}th of 6; the spring dominates only in a reading that is out of "
         "equilibrium",
+        RULES["ranking"], {"spring_rank": spring_rank,
+                           "paper_top_is_spring": top_p == "suspension spring"},
     ))  # fmt: skip
     sa = study.readings["semi-active"]
     lin_rms = float(np.mean(study.linear.rms[:, 0]))
     sky = float(np.mean(sa["skyhook"].runs.rms[:, 0]))
     out.append(Claim(
         "A semi-active suspension (css = 35441 N·s/m) improves on the passive one",
-        CONFIRMED if sky < lin_rms else NOT_CONFIRMED,
+        None,
         f"the paper shows no semi-active result; with css as the ceiling of a continuous "
         f"skyhook damper (gain {SKYHOOK_GAIN:g} N·s/m, chosen) the RMS body acceleration falls "
         f"from {lin_rms:.2f} to {sky:.2f} m/s², at the cost of suspension travel and tyre "
         "load (table above); css "
         "as a passive coefficient instead locks the suspension "
         f"({float(np.mean(sa['css-passive'].runs.rms[:, 0])):.2f} m/s²)",
+        RULES["semi_active"], {"skyhook_rms": sky, "passive_rms": lin_rms},
     ))  # fmt: skip
     return out
 

@@ -260,19 +260,24 @@ def spring_readings(profs, speed, settings, lin) -> dict[str, VariantResult]:
                               "−ms·g so that it carries the weight exactly"),
         "preload-without-gravity": (nl.replace(gravity=0.0), None,
                                     "printed k0 without gravity: nothing balances the 2316 N "
-                                    "preload until the spring has stretched 83 mm, where the "
-                                    "cubic term makes it 5× stiffer"),
+                                    "preload until the spring has stretched {defl_mm:.1f} mm, "
+                                    "where the cubic term makes it {stiff:.1f}× stiffer"),
         "gravity-without-preload": (nl.replace({"suspension.k0": 0.0}), None,
                                     "gravity without the preload: the weight compresses the "
-                                    "spring 86 mm, where it is 5× stiffer"),
+                                    "spring {defl_mm:.1f} mm, where it is {stiff:.1f}× "
+                                    "stiffer"),
         "from-rest-out-of-equilibrium": (nl, zero_state,
                                          "printed k0 and gravity, started at rest from zero "
                                          "deflection of spring and tyre (integrators started "
                                          "at zero): a start transient"),
     }  # fmt: skip
     out = {}
+    # the stiffness about the static equilibrium: the reference of the "× stiffer" in the texts
+    k_ref = _static_info(defs["about-equilibrium"][0], speed)["tangent_stiffness_N_per_m"]
     for key, (model, init, desc) in defs.items():
         info = _static_info(model, speed)
+        desc = desc.format(defl_mm=1e3 * abs(info["static_deflection_m"]),
+                           stiff=info["tangent_stiffness_N_per_m"] / k_ref)
         if init is not None:
             info["unbalanced_start_force_N"] = f0
         out[key] = _variant(key, key.replace("-", " "), desc, model, profs, speed, settings,
