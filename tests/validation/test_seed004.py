@@ -74,5 +74,8 @@ def test_claims_and_checks(study):
     from ridelab.studies.seed004 import claims_of
 
     claims = {c.claim.split(" by ")[0]: c.status for c in claims_of(study)}
-    assert claims["The nonlinear spring widens the range"] == "not confirmed"
+    # the consistent spring: +5.7 % / +1.2 % against +44 / +63 %, beyond a factor 10
+    assert claims["The nonlinear spring widens the range"] == "not reproduced"
+    damper = next(c for c in claims_of(study) if c.claim.startswith("The asymmetric damper"))
+    assert damper.status == "partly"  # the same signs, the lower side ~5× the paper's
     assert all(c.agrees for c in study.checks), [c.record() for c in study.checks if not c.agrees]

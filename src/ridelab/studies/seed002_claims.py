@@ -9,6 +9,7 @@ sweep's grid.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -95,7 +96,7 @@ def fb_difference(sw, quantity: str = "body.z", band: tuple[float, float] = MAIN
     return float(np.max(np.abs(yf[sel] - yb[sel])) / scale) if scale > 0 else 0.0
 
 
-def _jump(n: dict, folds: str, fb: str) -> bool:
+def _jump(n: Mapping[str, Any], folds: str, fb: str) -> bool:
     """A jump: a fold pair on the branch, or coexisting orbits seen by the sweeps."""
     return n[folds] >= 2 or n[fb] > FB_TOL
 

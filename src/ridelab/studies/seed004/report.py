@@ -157,7 +157,7 @@ def claims_of(study: Seed004Study) -> list:
             f"{max(r.upper):+.2f} % and {min(r.lower):+.2f} … {max(r.lower):+.2f} %); the "
             "mass polynomial's variable is read as the displacement from equilibrium "
             "[inferred], so the mass is its constant term",
-            RULES["mass"], {"paper_in_spread": within(r, key),
+            RULES["mass"], {"paper_in_spread": bool(within(r, key)),
                             "largest_deviation_pp": max(abs(u - pu), abs(low - pl))},
         ))  # fmt: skip
     r = v["nl-tyre-spring"]
