@@ -51,6 +51,15 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     assert byid.loc["C7", "verdict"] in ("partly", "confirmed")
     assert byid.loc["C10", "verdict"] == "partly"
     assert byid.loc["C11", "verdict"] == "confirmed"
+    # every verdict of the run is its rule applied to the run's numbers, and a number moves it
+    from ridelab.studies.seed002_claims import RULES
+    from ridelab.studies.verdicts import flips
+
+    ids = [c["claim"].split(":")[0] for c in s["claims"]]
+    assert ids == list(RULES) == list(byid.index)  # the report holds every claim of the CSV
+    for cid, c in zip(ids, s["claims"], strict=True):
+        assert RULES[cid](c["numbers"]) == c["status"] == byid.loc[cid, "verdict"], cid
+        assert flips(RULES[cid], c["numbers"]), f"{cid}: typed"
 
     # C11 is decided from the fold curve's cusp, by a rule a perturbed number flips
     c11 = byid.loc["C11"]
