@@ -106,3 +106,28 @@ def test_seed000_run_claims_all_computed_and_sensitive(seed000_claims):
         assert c.rule is not None and c.rule in seed000.RULES.values(), c.claim
         assert c.status == c.rule(c.numbers)
         assert V.flips(c.rule, c.numbers), f"{c.claim}: typed ({c.status})"
+
+
+def test_no_study_builds_a_claim_with_a_typed_status():
+    """Every ``Claim(...)`` a study module builds leaves the status ``None`` and passes a rule
+    and its numbers (read from the source: no study needs to run)."""
+    import ast
+    from pathlib import Path
+
+    import ridelab.studies as pkg
+
+    root = Path(pkg.__file__).parent
+    calls = 0
+    for path in sorted(root.rglob("*.py")):
+        if path.name in ("report.py", "verdicts.py") and path.parent == root:
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "Claim":
+                calls += 1
+                where = f"{path.relative_to(root)}:{node.lineno}"
+                status = node.args[1] if len(node.args) > 1 else next(
+                    (k.value for k in node.keywords if k.arg == "status"), None)
+                assert isinstance(status, ast.Constant) and status.value is None, where
+                n_rule = len(node.args) >= 4 or any(k.arg == "rule" for k in node.keywords)
+                assert n_rule, f"{where}: a claim without a rule"
+    assert calls >= 20  # seeds 000, 001, 003, 004 and seed 002's report table
