@@ -128,3 +128,15 @@ def test_stiff_mr_damper_with_rk4_suggests_dopri5():
     b = rl.road.bump(0.11, start=0.5, duration=0.25)
     with pytest.raises(DivergenceError, match=r"rl\.Dopri5\(\)"):
         rl.simulate(car, b, speed=20.0, duration=1.0, dt=1e-3)
+
+
+def test_monte_carlo_needs_a_band_limited_road():
+    """A rational road spectrum over all wavenumbers (n_min = 0, n_max = inf) cannot be
+    synthesized: a RoadError naming the band, not a ZeroDivisionError."""
+    from ridelab.errors import RoadError
+    from ridelab.spectral import filtered_iso8608
+
+    road = filtered_iso8608(2.56e-4, n_cut=0.01)
+    with pytest.raises(RoadError, match=r"band \[n_min, n_max\] = \[0, inf\]"):
+        rl.monte_carlo(rl.preset("elantra-quarter-car"), road, speed=20.0, n=2, duration=2.0,
+                       dt=1e-3, seed=1)  # fmt: skip

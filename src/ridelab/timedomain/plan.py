@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ParameterError, ParameterTypeError, parameter_error
+from ridelab.errors import ParameterError, ParameterTypeError, RoadError, parameter_error
 from ridelab.integrators.excitation import check_time_grid
 from ridelab.integrators.strategies import RK4, Integrator, as_integrator
 from ridelab.model.system import AssembledSystem, assemble
@@ -169,6 +169,14 @@ def make_plan(model, road, *, speed, n, duration, dt, seed, outputs, psd_outputs
     chunk = V.integer("chunk", chunk, 1) if chunk is not None else DEFAULT_CHUNK
     n_samples = 0
     if profiles is None:
+        n_lo, n_hi = float(road.n_min), float(road.n_max)
+        if not (n_lo > 0.0 and np.isfinite(n_hi) and n_hi > n_lo):
+            raise RoadError(
+                f"road = {road!r}: its band [n_min, n_max] = [{n_lo:g}, {n_hi:g}] cycles/m is "
+                "not finite, so no profile can be synthesized from it (a profile is "
+                "1/n_min long at spacing 1/(2·n_max)); give a band-limited road "
+                "(rl.road.iso8608(..., n_min=, n_max=)) or profiles="
+            )
         dx_max = 1.0 / (2.0 * road.n_max)
         dx = min(0.5 * speed * dt, dx_max) if dx is None else V.real("dx", dx, "m", "positive")
         start = float(np.max(system.offsets, initial=0.0))
