@@ -302,3 +302,13 @@ def test_harmonic_balance_of_the_nonlinear_closed_loop_equals_the_time_domain(ct
     amplitude = np.ptp(x, axis=0)
     err = np.abs(orb.evaluate(sim.t[tail]) - x).max(axis=0)
     assert np.all(err <= 1e-8 * amplitude), err / amplitude
+
+
+def test_feedback_ports_must_be_ports():
+    from ridelab.model.elements import Actuator, ClippedOptimalDamper
+
+    with pytest.raises(ParameterError, match=r"a\.feedback"):
+        Actuator(name="a", top=at("body"), bottom=road("road"), feedback=3.0)
+    with pytest.raises(ParameterError, match=r"d\.velocity_feedback"):
+        ClippedOptimalDamper(name="d", top=at("body"), bottom=road("road"), c_max=1e3,
+                             velocity_feedback="body.z")  # fmt: skip

@@ -16,6 +16,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -26,6 +27,7 @@ from ridelab.nonlinear.forcing import period_samples
 __all__ = [
     "ContinuationProblem",
     "PeriodicProblem",
+    "NewtonProblem",
     "PointData",
     "newton",
     "solve_from",
@@ -231,7 +233,18 @@ class PeriodicProblem(ContinuationProblem):
 
 
 # --- Newton ---------------------------------------------------------------------------------
-def newton(problem: ContinuationProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
+class NewtonProblem(Protocol):
+    """What :func:`newton` reads of a problem (a :class:`ContinuationProblem` has it): the
+    residual, its Jacobian and the scaled residual norm."""
+
+    def residual(self, u, p) -> tuple[np.ndarray, bool]: ...
+
+    def linearize(self, u, p) -> tuple[np.ndarray, np.ndarray, bool]: ...
+
+    def relative(self, R, u, p) -> float: ...
+
+
+def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
     """Damped Newton on ``R(u, p) = 0`` at fixed ``p``: ``(u, residual, iterations,
     converged, R_u)``."""
     u = np.array(u0, float)

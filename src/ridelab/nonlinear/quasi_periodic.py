@@ -48,7 +48,7 @@ from ridelab.errors import ConvergenceError, ParameterTypeError
 from ridelab.model.system import assemble, check_model
 from ridelab.nonlinear.aft import Forcing
 from ridelab.nonlinear.forcing import Excitation, excitation_of, period_samples
-from ridelab.nonlinear.problem import DEFAULT_TOL, ContinuationProblem, newton
+from ridelab.nonlinear.problem import DEFAULT_TOL, newton
 from ridelab.nonlinear.torus import TorusAFT, TorusBasis, check_torus_harmonics, torus_basis
 from ridelab.options import Options, options_of
 from ridelab.threads import with_one_blas_thread
@@ -94,11 +94,11 @@ class QuasiPeriodicOptions(Options):
     defect_refine: int = Field(2, ge=1, le=8, description="defect grid refinement, -")
 
 
-class TorusProblem(ContinuationProblem):
+class TorusProblem:
     """The bordered torus equations in ``u = [C.ravel(), ω₂]`` at a fixed forcing, solved by
     :func:`~ridelab.nonlinear.problem.newton` (``p`` is the forcing frequency, not varied
-    here). The scaling methods are those of the engine's recipe; :meth:`point` is not
-    implemented (the continuation of tori is not provided).
+    here): the residual, Jacobian and scaled residual Newton reads
+    (:class:`~ridelab.nonlinear.problem.NewtonProblem`); tori are not continued.
 
     Parameters
     ----------
@@ -143,20 +143,6 @@ class TorusProblem(ContinuationProblem):
     def relative(self, R, u, p=None) -> float:
         C, w2 = self.split(u)
         return float(np.linalg.norm(R)) / self.aft.scale(C, w2)
-
-    def state_of(self, u, p=None) -> np.ndarray:
-        C, _ = self.split(u)
-        return np.sqrt(np.sum(C[1:] ** 2, axis=0))
-
-    def direction_scale(self, du) -> np.ndarray:
-        return self.state_of(du)
-
-    def expand(self, s) -> np.ndarray:
-        s = np.asarray(s, float)
-        return np.append(np.tile(s, self.basis.m), 1.0)
-
-    def point(self, u, p, iterations, converged, R_u=None, *, hill=True, stability=True):
-        raise NotImplementedError("the continuation of quasi-periodic tori is not provided")
 
 
 # --- first guess ------------------------------------------------------------------------------

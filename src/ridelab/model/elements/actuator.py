@@ -24,7 +24,7 @@ control).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -115,6 +115,12 @@ def _sensor_sum(stats: GaussianStats, weights) -> tuple[float, float]:
     return mean, float(np.sqrt(max(var, 0.0)))
 
 
+def _check_feedback(element: Any) -> None:
+    """Each feedback port of an actuated element is a Port or None."""
+    for field_name in ("feedback", "velocity_feedback"):
+        _check_port(element.name, field_name, getattr(element, field_name))
+
+
 def _check_port(name: str, field_name: str, port) -> None:
     if port is not None and not isinstance(port, Port):
         raise parameter_error(
@@ -140,6 +146,9 @@ class _Feedback:
     def velocity_sensor_port(self) -> Port | None:
         """The velocity feedback port (gains in N·s per m or rad)."""
         return self.velocity_feedback
+
+    def _check(self) -> None:
+        _check_feedback(self)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -167,10 +176,6 @@ class Actuator(_Feedback, Element):
     actuated: ClassVar[bool] = True
     sensor_statistics: ClassVar[bool] = True
     law = staticmethod(actuator_law)
-
-    def _check(self) -> None:
-        _check_port(self.name, "feedback", self.feedback)
-        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
 
     @property
     def bandwidth_hz(self) -> None:
@@ -244,10 +249,6 @@ class LaggedActuator(_Feedback, Element):
     state_names: ClassVar[tuple[str, ...]] = ("force",)
     state_units: ClassVar[tuple[str, ...]] = ("N",)
     law = staticmethod(lagged_actuator_law)
-
-    def _check(self) -> None:
-        _check_port(self.name, "feedback", self.feedback)
-        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
 
     def state_scale(self) -> tuple[float, ...]:
         """The delivered force, N, diverges at 1000× the limit of a displacement."""
@@ -363,8 +364,7 @@ class ClippedOptimalDamper(_Feedback, MemorylessElement):
             raise parameter_error(
                 f"{self.name}.c_min", self.c_min, f"must be <= c_max = {self.c_max!r} (N*s/m)"
             )
-        _check_port(self.name, "feedback", self.feedback)
-        _check_port(self.name, "velocity_feedback", self.velocity_feedback)
+        super()._check()
 
     sensor_statistics: ClassVar[bool] = True
 
