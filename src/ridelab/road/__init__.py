@@ -9,6 +9,7 @@ Lyapunov path: :func:`shaping_filter`, :func:`pade_delay`.
 """
 
 from ridelab.road.base import RoadInput, wheel_delays
+from ridelab.road.crg import read_crg, read_profile, write_crg
 from ridelab.road.deterministic import (
     CosineBump,
     Harmonic,
@@ -41,6 +42,9 @@ from ridelab.road.spectral import (
 from ridelab.road.synthesis import harmonic_grid, synthesize, synthesize_tracks
 
 __all__ = [
+    "read_crg",
+    "read_profile",
+    "write_crg",
     "ClassEstimate",
     "CosineBump",
     "DEFAULT_N_MAX",
