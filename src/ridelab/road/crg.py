@@ -148,7 +148,9 @@ def write_crg(path: str | Path, tracks: Profile | TrackPair, *,
     """
     pycrg = _pycrg()
     pair = isinstance(tracks, TrackPair)
-    profiles = [tracks.left, tracks.right] if pair else [tracks]
+    profiles: list[Profile] = (
+        [tracks.left, tracks.right] if isinstance(tracks, TrackPair) else [tracks]
+    )
     if not all(isinstance(p, Profile) for p in profiles):
         raise road_error("tracks", type(tracks).__name__, "must be a Profile or a TrackPair")
     offsets = _lanes(lanes)
