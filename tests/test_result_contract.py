@@ -85,7 +85,8 @@ def test_to_xarray_is_canonical_and_to_dataframe_derived(result):
     ds = result.to_xarray()
     assert isinstance(ds, xr.Dataset)
     for name in ds.data_vars:
-        assert "units" in ds[name].attrs, name
+        # a stack of several quantities (a periodic orbit's states) describes its units
+        assert "units" in ds[name].attrs or "units_description" in ds[name].attrs, name
     for coord in ds.coords:
         if ds[coord].dtype.kind == "f":
             assert "units" in ds[coord].attrs, coord
@@ -153,3 +154,51 @@ def test_to_mat_round_trips_the_arrays_and_the_summary(result, tmp_path):
     key = name.replace(".", "_")
     np.testing.assert_allclose(np.squeeze(mat[key]), np.squeeze(ds[name].values))
     assert mat["summary"]["analysis"] == result.analysis
+
+
+def test_repr_is_one_line_and_names_the_result(result):
+    text = repr(result)
+    assert "\n" not in text and len(text) <= 200, text
+    assert text.startswith(type(result).__name__ + "(")
+    assert "array(" not in text
+
+
+def test_every_to_xarray_is_quantified_by_pint(result):
+    pint_xarray = pytest.importorskip("pint_xarray")  # noqa: F841
+    ds = result.to_xarray()
+    for var in (*ds.coords.values(), *ds.data_vars.values()):
+        assert var.attrs.get("units") != "-", var.name
+    quantified = ds.pint.quantify()
+    name = next(iter(ds.data_vars))
+    assert str(quantified[name].pint.units) != "" or ds[name].attrs.get("units") in ("1",)
+
+
+def test_repr_html_holds_the_key_numbers(results):
+    modes = results["modes"]
+    html = modes._repr_html_()
+    for f, z in zip(modes.natural_frequencies_hz, modes.damping_ratios, strict=True):
+        assert f"{f:.4g}" in html and f"{z:.4g}" in html
+    frf = results["frequency_response"]
+    mag = np.abs(frf.H[:, 0, 0])
+    html = frf._repr_html_()
+    assert f"{mag.max():.4g}" in html and f"{frf.f[np.argmax(mag)]:.4g}" in html
+    basins = results["basins"]
+    html = basins._repr_html_()
+    for t in basins.attractors:
+        assert f"{t.fraction:.4g}" in html
+
+
+def test_plot_under_the_inline_backend_leaves_no_open_pyplot_figure(results, monkeypatch):
+    import matplotlib.pyplot as plt
+
+    import ridelab.results.base as base
+
+    plt.close("all")
+    monkeypatch.setattr(base, "_inline_backend", lambda: True)
+    fig = results["modes"].plot()
+    # the notebook shows the returned figure once; pyplot holds none to show a second time
+    assert plt.get_fignums() == [] and fig.axes
+    monkeypatch.setattr(base, "_inline_backend", lambda: False)
+    fig = results["modes"].plot()
+    assert plt.get_fignums() == [fig.number]
+    plt.close("all")

@@ -26,6 +26,7 @@ A result is a frozen, labelled value:
 
 from __future__ import annotations
 
+import functools
 import html
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
@@ -188,26 +189,140 @@ class Result(ABC):
     def plot(self, outputs=None, ax=None):
         """Draw the result; returns the :class:`matplotlib.figure.Figure`."""
 
-    def _repr_html_(self) -> str:
+    def __init_subclass__(cls, **kwargs) -> None:
+        # installed on the class before @dataclass runs, which then keeps them: a one-line
+        # repr instead of every array; CF units in to_xarray; a plot that a notebook shows once
+        super().__init_subclass__(**kwargs)
+        if "__repr__" not in cls.__dict__:
+            cls.__repr__ = Result._one_line_repr  # type: ignore[method-assign]
+        to_xarray = cls.__dict__.get("to_xarray")
+        if to_xarray is not None and not getattr(to_xarray, "__isabstractmethod__", False):
+            cls.to_xarray = _with_cf_units(to_xarray)  # type: ignore[method-assign]
+        plot = cls.__dict__.get("plot")
+        if plot is not None and not getattr(plot, "__isabstractmethod__", False):
+            cls.plot = _shown_once(plot)  # type: ignore[method-assign]
+
+    def _repr_items(self) -> list[str]:
+        """The ``key=value`` parts of the one-line repr (subclasses add their headline)."""
         s = self.summary()
-        title = f"{type(self).__name__}: {s.get('model', '')}"
-        if s.get("speed_m_s") is not None:
-            title += f" at {s['speed_m_s']:g} m/s"
+        items = []
+        if s.get("model"):
+            items.append(repr(s["model"]))
+        if isinstance(s.get("speed_m_s"), int | float):
+            items.append(f"{s['speed_m_s']:g} m/s")
+        for key in ("regime", "method", "frequency_hz"):
+            if isinstance(s.get(key), str | int | float) and not isinstance(s.get(key), bool):
+                items.append(f"{key}={_rounded(s[key])}")
+        if self.outputs:
+            items.append(f"{len(self.outputs)} outputs")
+            rms = s.get("rms")
+            if isinstance(rms, Mapping) and rms:
+                first = next(iter(rms))
+                unit = self.units.get(first, "")
+                items.append(f"rms {first}={_rounded(rms[first])} {unit}".rstrip())
+        return items
+
+    def _one_line_repr(self) -> str:
+        text = f"{type(self).__name__}({', '.join(self._repr_items())})"
+        return text if len(text) <= 200 else text[:197] + "..."
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        """Header and rows of the notebook table: by default one row per output with the
+        per-output summary values; results without outputs give their own."""
+        s = self.summary()
         cols = [k for k in _PER_OUTPUT if isinstance(s.get(k), Mapping) and s[k]]
         rows = []
         for o in self.outputs:
-            cells = [html.escape(o), html.escape(self.units.get(o, ""))]
-            for k in cols:
-                v = s[k].get(o)
-                cells.append("–" if v is None or not np.isfinite(v) else f"{v:.4g}")
-            rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-        head = "".join(f"<th>{h}</th>" for h in ["output", "unit", *cols])
+            cells = [o, self.units.get(o, "")]
+            cells += [_rounded(s[k].get(o)) for k in cols]
+            rows.append(cells)
+        return ["output", "unit", *cols], rows
+
+    def _repr_html_(self) -> str:
+        s = self.summary()
+        title = f"{type(self).__name__}: {s.get('model', '')}"
+        if isinstance(s.get("speed_m_s"), int | float):
+            title += f" at {s['speed_m_s']:g} m/s"
+        head, rows = self._html_table()
+        body = "".join(
+            "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>"
+            for r in rows
+        )
         extra = "".join(
-            f"<div>{html.escape(k)}: {html.escape(str(v))}</div>"
+            f"<div>{html.escape(k)}: {html.escape(_rounded(v))}</div>"
             for k, v in s.items()
             if isinstance(v, str | int | float | bool) and k not in ("model", "speed_m_s")
         )
+        heading = "".join(f"<th>{html.escape(h)}</th>" for h in head)
         return (
             f"<div><strong>{html.escape(title)}</strong>{extra}"
-            f"<table><tr>{head}</tr>{''.join(rows)}</table></div>"
+            f"<table><tr>{heading}</tr>{body}</table></div>"
         )
+
+
+def _rounded(value) -> str:
+    """A value as a notebook or repr shows it: floats to 4 significant digits, "–" for
+    missing or non-finite numbers."""
+    if value is None:
+        return "–"
+    if isinstance(value, bool | str):
+        return str(value)
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    if isinstance(value, float | np.floating):
+        return f"{float(value):.4g}" if np.isfinite(value) else "–"
+    return str(value)
+
+
+#: dimensionless in the CF conventions (and for pint): "1", not ridelab's "-"
+_CF_UNITS = {"-": "1", "": "1"}
+
+
+def _with_cf_units(to_xarray):
+    """Wrap a ``to_xarray`` so that every variable's and coordinate's ``units`` follow CF
+    (``"-"`` → ``"1"``), which pint-xarray and CF readers parse. A variable that stacks
+    quantities of several units (the states of a periodic orbit) has no single unit: its
+    ``units`` description moves to ``units_description`` (CF has no unit for it, and pint
+    leaves a variable without ``units`` as it is)."""
+    if getattr(to_xarray, "_cf_units", False):
+        return to_xarray
+
+    @functools.wraps(to_xarray)
+    def wrapped(self, *args, **kwargs):
+        ds = to_xarray(self, *args, **kwargs)
+        for var in (*ds.coords.values(), *ds.data_vars.values()):
+            unit = var.attrs.get("units")
+            if isinstance(unit, str) and unit in _CF_UNITS:
+                var.attrs["units"] = _CF_UNITS[unit]
+            elif isinstance(unit, str) and ("per " in unit or "(" in unit):
+                var.attrs["units_description"] = var.attrs.pop("units")
+        return ds
+
+    wrapped._cf_units = True  # type: ignore[attr-defined]
+    return wrapped
+
+
+def _inline_backend() -> bool:
+    import matplotlib
+
+    return "inline" in matplotlib.get_backend().lower()
+
+
+def _shown_once(plot):
+    """Wrap a ``plot`` so that under a notebook's inline backend the figure is handed back
+    without staying registered with pyplot: the notebook then shows it once, as the cell's
+    value, instead of once for pyplot's open figure and once for the returned object."""
+    if getattr(plot, "_shown_once", False):
+        return plot
+
+    @functools.wraps(plot)
+    def wrapped(self, *args, **kwargs):
+        fig = plot(self, *args, **kwargs)
+        if kwargs.get("ax") is None and _inline_backend():
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
+        return fig
+
+    wrapped._shown_once = True  # type: ignore[attr-defined]
+    return wrapped

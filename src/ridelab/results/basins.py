@@ -13,7 +13,7 @@ import numpy as np
 
 from ridelab.errors import ParameterError
 from ridelab.results._shared import _getstate, _setstate
-from ridelab.results.base import Result, frozen_array
+from ridelab.results.base import Result, _rounded, frozen_array
 
 __all__ = ["BasinsResult", "Attractor"]
 
@@ -105,6 +105,18 @@ class BasinsResult(Result):
     def diverged_fraction(self) -> float:
         """Fraction of the grid that diverged, -."""
         return float(np.mean(self.labels < 0))
+
+    def _repr_items(self) -> list[str]:
+        shape = "×".join(str(g.size) for g in self.grid)
+        return [repr(self.model_name), f"{_rounded(self.frequency_hz)} Hz", f"{shape} grid",
+                f"{len(self.attractors)} attractors",
+                f"diverged {_rounded(self.diverged_fraction)}"]
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        rows = [[str(t.label), t.regime, str(t.period), _rounded(t.fraction), _rounded(t.lle)]
+                for t in self.attractors]
+        rows.append(["diverged", "–", "–", _rounded(self.diverged_fraction), "–"])
+        return ["attractor", "regime", "period", "basin fraction [1]", "LLE [1/s]"], rows
 
     def to_xarray(self):
         """``labels`` over the two state axes; the attractors in the attributes."""

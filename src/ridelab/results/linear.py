@@ -14,7 +14,7 @@ from typing import ClassVar
 import numpy as np
 
 from ridelab.errors import UnknownOutputError
-from ridelab.results.base import Result, check_output_names, frozen_array
+from ridelab.results.base import Result, _rounded, check_output_names, frozen_array
 
 __all__ = ["ModesResult", "FrequencyResponse"]
 
@@ -113,6 +113,22 @@ class ModesResult(Result):
         df.index.name = "mode"
         return df
 
+    def _repr_items(self) -> list[str]:
+        f = ", ".join(_rounded(v) for v in self.natural_frequencies_hz[:4])
+        more = ", ..." if self.natural_frequencies_hz.size > 4 else ""
+        return [repr(self.model_name), f"{self.speed:g} m/s", f"about {self.about}",
+                f"natural frequencies [{f}{more}] Hz"]
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        rows = [[str(k + 1), _rounded(fn), _rounded(fd), _rounded(z)]
+                for k, (fn, fd, z) in enumerate(zip(self.natural_frequencies_hz,
+                                                    self.damped_frequencies_hz,
+                                                    self.damping_ratios, strict=True))]
+        rows += [["overdamped", "–", "–", f"λ = {_rounded(lam)} 1/s"]
+                 for lam in self.real_eigenvalues]
+        return ["mode", "natural frequency [Hz]", "damped frequency [Hz]",
+                "damping ratio [1]"], rows
+
     def summary(self) -> dict:
         """Machine-readable summary (JSON-friendly)."""
         return {
@@ -208,6 +224,20 @@ class FrequencyResponse(Result):
                 cols[f"|H| {o}/{r} [{unit}]"] = np.abs(h)
                 cols[f"phase {o}/{r} [deg]"] = np.degrees(np.angle(h))
         return pd.DataFrame(cols)
+
+    def _repr_items(self) -> list[str]:
+        return [repr(self.model_name), f"{len(self.outputs)} outputs × {len(self.inputs)} inputs",
+                f"{self.f.size} frequencies {_rounded(self.f[0])}–{_rounded(self.f[-1])} Hz"]
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        mag = np.abs(self.H)
+        rows = []
+        for i, o in enumerate(self.outputs):
+            for j, r in enumerate(self.inputs):
+                k = int(np.argmax(mag[:, i, j]))
+                rows.append([o, r, f"{self.units.get(o, '')}/m", _rounded(mag[k, i, j]),
+                             _rounded(self.f[k])])
+        return ["output", "input", "unit", "peak |H|", "at [Hz]"], rows
 
     def summary(self) -> dict:
         """Peak magnitude and its frequency per output and input."""
