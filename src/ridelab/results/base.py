@@ -194,7 +194,7 @@ class Result(ABC):
         # repr instead of every array; CF units in to_xarray; a plot that a notebook shows once
         super().__init_subclass__(**kwargs)
         if "__repr__" not in cls.__dict__:
-            cls.__repr__ = Result._one_line_repr  # type: ignore[method-assign]
+            cls.__repr__ = Result._one_line_repr  # type: ignore[method-assign, assignment]
         to_xarray = cls.__dict__.get("to_xarray")
         if to_xarray is not None and not getattr(to_xarray, "__isabstractmethod__", False):
             cls.to_xarray = _with_cf_units(to_xarray)  # type: ignore[method-assign]
