@@ -59,3 +59,19 @@ def test_true_without_a_terminal_writes_plain_lines(capsys):
 def test_a_bad_progress_names_the_rule():
     with pytest.raises(ParameterTypeError, match="progress = 'yes' .*ProgressEvent"):
         reporter("yes", "task")
+
+
+def test_equivalent_linearization_reports_each_iteration():
+    import numpy as np
+
+    import ridelab as rl
+
+    car = rl.preset("seed000-calibrated-half-car", alpha=0.8)
+    road = rl.road.iso8608("C", n_min=0.01, n_max=10.0)
+    events, entries = [], []
+    el = rl.equivalent_linearization(car, road, speed=20.0, f=np.linspace(0.1, 30.0, 300),
+                                     progress=events.append, callback=entries.append)
+    # one event per iteration that the history records after the start, the callback kept
+    assert [e.done for e in events] == [h["iteration"] for h in entries]
+    assert len(events) == el.iterations and events[-1].total == 200
+    assert all(e.task == "equivalent_linearization" and "ε = " in e.label for e in events)

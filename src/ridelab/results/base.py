@@ -294,7 +294,7 @@ def _with_cf_units(to_xarray):
             unit = var.attrs.get("units")
             if isinstance(unit, str) and unit in _CF_UNITS:
                 var.attrs["units"] = _CF_UNITS[unit]
-            elif isinstance(unit, str) and ("per " in unit or "(" in unit):
+            elif isinstance(unit, str) and (unit.startswith("per ") or " (" in unit):
                 var.attrs["units_description"] = var.attrs.pop("units")
         return ds
 

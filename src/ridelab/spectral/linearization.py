@@ -32,6 +32,7 @@ from ridelab.model.elements.base import GaussianStats, Linearization, standard_g
 from ridelab.model.system import AssembledSystem, assemble
 from ridelab.model.vehicle import VehicleModel
 from ridelab.options import IterationOptions, moved_keywords, options_of
+from ridelab.progress import Progress, reporter
 from ridelab.results.random import GROUPS as _GROUPS
 from ridelab.results.random import EquivalentLinearization
 from ridelab.road.spectral import SpectralRoad
@@ -203,6 +204,17 @@ def _iteration_covariances(sys: LinearSystem, covariance, outputs, rows, solver)
     return np.clip(np.diag(cov)[:ny], 0.0, None), cov[ny:, ny:]
 
 
+def _reporting(report, tol: float, callback):
+    """The iteration callback: one progress event per iteration, then the user's callback."""
+
+    def step(entry: dict) -> None:
+        report(entry["iteration"], label=f"ε = {entry['epsilon']:.3g} (tol {tol:g})")
+        if callback is not None:
+            callback(entry)
+
+    return step
+
+
 # one BLAS-thread limit over all the iterations: their small dense products are fastest
 # single-threaded, and one limit costs less than one per iteration
 @moved_keywords(IterationOptions)
@@ -221,6 +233,7 @@ def equivalent_linearization(
     raise_on_failure: bool = True,
     callback: Callable[[dict], None] | None = None,
     check: Callable[..., Mapping[str, Any]] | None = None,
+    progress: Progress = None,
 ) -> EquivalentLinearization:
     """Gaussian equivalent linearization of a nonlinear vehicle on a spectral road (seed 000).
 
@@ -261,6 +274,8 @@ def equivalent_linearization(
         keywords ``model``, ``road``, ``speed``, ``response`` (the final
         :class:`RandomResponse`), ``coherence`` and ``system`` (the assembled system) and its
         dict is kept in ``result.check``.
+    progress : None, bool or callable
+        One event per iteration, the change ε in its label (:mod:`ridelab.progress`).
 
     Returns
     -------
@@ -297,9 +312,11 @@ def equivalent_linearization(
     sys0 = system.linear()
     excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
     covariance = PEMCovariance(excitations, f)
-    state = _iterate(problem, sys0, covariance, outputs, solver=solver, options=opts,
-                     update_means=update_means, raise_on_failure=raise_on_failure,
-                     callback=callback)  # fmt: skip
+    with reporter(progress, "equivalent_linearization", total=opts.max_iter,
+                  unit="iterations") as report:
+        state = _iterate(problem, sys0, covariance, outputs, solver=solver, options=opts,
+                         update_means=update_means, raise_on_failure=raise_on_failure,
+                         callback=_reporting(report, opts.tol, callback))  # fmt: skip
     # the full response (PSDs) once, of the last iterate that was solved
     res = response_from_system(state.solved, road, speed=speed, f=f, outputs=outputs,
                                solver=solver, coherence=coherence,
@@ -308,25 +325,14 @@ def equivalent_linearization(
     res = dataclasses.replace(res, output_mean=means)
     warn_grid_coverage(res, road, speed, stacklevel=5)  # past the two decorators
     nonlinearity = _warn_non_gaussian(problem, state.stats)
-    checked = None
-    if check is not None:
-        checked = dict(check(model=model, road=road, speed=speed, response=res,
-                             coherence=coherence, system=system))  # fmt: skip
+    checked = None if check is None else dict(check(
+        model=model, road=road, speed=speed, response=res, coherence=coherence, system=system))
     return EquivalentLinearization(
-        converged=state.converged,
-        iterations=len(state.history),
-        epsilon=float(state.eps),
-        tol=float(opts.tol),
-        history=tuple(state.history),
-        response=res,
-        coefficients=dict(state.coeffs),
-        system=state.sys,
-        element_stats=state.stats,
-        model=model,
-        message=state.message,
-        nonlinearity=nonlinearity,
-        check=checked,
-    )
+        converged=state.converged, iterations=len(state.history), epsilon=float(state.eps),
+        tol=float(opts.tol), history=tuple(state.history), response=res,
+        coefficients=dict(state.coeffs), system=state.sys, element_stats=state.stats,
+        model=model, message=state.message, nonlinearity=nonlinearity, check=checked,
+    )  # fmt: skip
 
 
 def _arguments(road, speed, f, options, solver, check):
