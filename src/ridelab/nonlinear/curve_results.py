@@ -22,9 +22,15 @@ class SpecialPoint:
     Attributes
     ----------
     kind : str
-        ``"cusp"`` (two folds meet: both parameters stationary along a fold curve) or
+        ``"cusp"`` (two folds meet: both parameters stationary along a fold curve),
         ``"extremum"`` (the second parameter alone stationary: an isola born, or a
-        period-doubling or Neimark–Sacker curve turning back).
+        period-doubling or Neimark–Sacker curve turning back), or a point where a second
+        Floquet multiplier becomes critical: ``"fold-neimark-sacker"`` (a multiplier +1 and
+        a complex pair ``e^{±iθ}`` on the unit circle: a complex pair crossing on a fold
+        curve, a real multiplier reaching +1 on a Neimark–Sacker curve), ``"fold-flip"``
+        (+1 and −1), ``"flip-neimark-sacker"`` (−1 and a pair), ``"double-neimark-sacker"``
+        (two pairs), ``"resonance-1:1"`` (a double +1: the Neimark–Sacker angle θ → 0, or a
+        second +1 on a fold curve) and ``"resonance-1:2"`` (a double −1: θ → π).
     values : mapping of str to float
         Both parameters there, each in its unit.
     index : int
@@ -34,11 +40,16 @@ class SpecialPoint:
     state : ndarray, shape (n_x,)
         The orbit's state at t = 0.
     located_by : str
-        ``"regula-falsi"`` (Illinois, on the tangent's second-parameter component).
+        ``"regula-falsi"`` (Illinois, along the chord between two curve points, on the
+        tangent's second-parameter component for cusps and extrema, on the test function of
+        the multipliers for the others).
     converged : bool
         Whether the location reached its tolerance.
     residual : float
         Relative residual of the extended system there, -.
+    multipliers : ndarray of complex or None
+        The Floquet multipliers of the orbit there (RK4 monodromy), -; None for cusps and
+        extrema.
     """
 
     kind: str
@@ -49,6 +60,7 @@ class SpecialPoint:
     located_by: str
     converged: bool
     residual: float
+    multipliers: np.ndarray | None = None
 
     def __iter__(self):
         return iter((self.kind, self.values))
@@ -87,8 +99,10 @@ class BifurcationCurve(Result):
     status : tuple of str
         ``"converged"`` or ``"not-converged"`` per point (only the last can be the latter).
     special_points : tuple of SpecialPoint
-        Cusps (``kind`` ``"cusp"``) and other extrema of the second parameter
-        (``"extremum"``), with both parameter values.
+        Cusps (``kind`` ``"cusp"``), other extrema of the second parameter
+        (``"extremum"``) and the codimension-2 points of the multipliers
+        (``"fold-neimark-sacker"`` and the others of :class:`SpecialPoint`), with both
+        parameter values, in the order of the curve.
     termination : str
         Why the continuation stopped: ``"reached stop"``, ``"left the range"``, ``"closed
         loop"``, ``"step size underflow"`` or ``"max points"``.
@@ -103,6 +117,9 @@ class BifurcationCurve(Result):
         Neimark–Sacker curves: the frequency ``κ/2π`` of the critical Floquet exponent
         ``iκ`` along the curve, Hz (the critical multipliers are ``exp(±iκT)``, T the orbit
         period; the torus's second frequency modulo the orbit frequency); None otherwise.
+    multipliers : ndarray of complex, shape (n_points, n_x), or None
+        The Floquet multipliers (RK4 monodromy from ``x0``) at every point, NaN where the
+        integration failed; None when ``continue_bifurcation(..., codimension_two=False)``.
     outputs : tuple of str
         Empty (a curve has no outputs; the orbits are in ``coefficients``).
     units : mapping of str to str
@@ -131,6 +148,7 @@ class BifurcationCurve(Result):
     speed: float
     stats: dict = field(default_factory=dict)
     exponent_frequency_hz: np.ndarray | None = None
+    multipliers: np.ndarray | None = None
     outputs: tuple[str, ...] = ()
     units: dict = field(default_factory=dict)
 

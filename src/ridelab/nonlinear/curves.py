@@ -1,6 +1,7 @@
 """Bifurcation curves in two parameters: a fold, a period doubling or a Neimark–Sacker point
 of a harmonic-balance :class:`Branch` continued in a second parameter
-(:func:`continue_bifurcation`), with the cusps of fold curves.
+(:func:`continue_bifurcation`), with the cusps of fold curves and the codimension-2 points
+where a second Floquet multiplier becomes critical (fold–Neimark–Sacker and the others).
 
 The fold curve is a one-parameter continuation problem on the public engine
 (:class:`~ridelab.nonlinear.engine.Engine`):
@@ -43,6 +44,34 @@ chord. On a fold curve it is a cusp — where the two fold branches of a hystere
 the loop is born — when ``p₁`` is stationary there too (the tangent's ``p₁`` component below
 :data:`CUSP_RATIO` of its largest along the curve); otherwise (an isola born, a period-doubling
 curve turning) its kind is ``"extremum"``.
+
+The other codimension-2 points are where a second Floquet multiplier of the curve's orbit
+becomes critical. At every point the multipliers ``μ`` of the orbit (the RK4 monodromy of
+:func:`ridelab.nonlinear.stability.floquet` from the orbit's state at t = 0, the branch's
+``floquet_steps``) are computed and the critical ones removed — the one nearest +1 on a fold
+curve, nearest −1 on a period-doubling curve, the pair nearest ``e^{±iθ}`` on a
+Neimark–Sacker curve (``θ = κT``, the curve's exponent frequency ``κ`` and orbit period
+``T``). Three test functions of the others ``r`` (Kuznetsov, *Elements of Applied
+Bifurcation Theory*, 3rd ed., section 10.3; MATCONT's and BifurcationKit's for maps) are
+real, smooth along the curve and vanish exactly where::
+
+    ∏ (rᵢ − 1)              a real multiplier reaches +1
+    ∏ (rᵢ + 1)              a real multiplier reaches −1
+    ∏_{i<j} (rᵢ rⱼ − 1)     a complex pair crosses the unit circle (or a real pair μ, 1/μ:
+                            a neutral saddle, no bifurcation, recognized and dropped)
+
+and, on Neimark–Sacker curves, ``sin θ`` (the critical pair meets at +1, θ → 0, or at −1,
+θ → π). A sign change between two curve points is located by the regula falsi above on the
+test function (every trial point corrected onto the curve) and named from the curve's kind
+(:data:`CODIM2`): on a fold curve a pair crossing is a **fold–Neimark–Sacker** point
+(multipliers ``1, e^{±iθ}``; the zero-Hopf point of the Poincaré map, where a
+Neimark–Sacker curve ends on the fold curve, tangent to it), a second +1 the 1:1 resonance
+and −1 a fold–flip point; on a Neimark–Sacker curve a real multiplier at +1 is a
+fold–Neimark–Sacker point, −1 a flip–Neimark–Sacker point, θ → 0 or π the 1:1 or 1:2
+resonance; on a period-doubling curve +1 is fold–flip, a second −1 the 1:2 resonance and a
+pair flip–Neimark–Sacker. The multipliers come from the time domain, not from the HB
+Jacobian: Hill's selection of n of its ``(2H+1)·n`` eigenvalues can swap near the
+crossings, a test function must not.
 """
 
 from __future__ import annotations
@@ -59,6 +88,7 @@ from ridelab.nonlinear.curve_problems import PROBLEMS, CurveProblem, TwoParamete
 from ridelab.nonlinear.curve_results import BifurcationCurve, SpecialPoint
 from ridelab.nonlinear.engine import Engine
 from ridelab.nonlinear.hb_options import StepControl
+from ridelab.nonlinear.stability import floquet
 from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
 from ridelab.results.base import frozen_array
@@ -75,11 +105,12 @@ _NOT_YET = ("branch-point",)
 
 
 # --- cusps and extrema -----------------------------------------------------------------------
-def _locate_extremum(eng: Engine, a, b, max_iter: int = 60):
-    """The extremum of the second parameter between curve points ``a`` and ``b``: Illinois
-    regula falsi on the tangent's parameter component along the chord, every trial point
-    corrected onto the curve in the hyperplane normal to the chord. ``(z, converged,
-    residual, tangent)`` in the engine's scaled variables (None when a correction fails)."""
+def _locate(eng: Engine, a, b, value, max_iter: int = 60):
+    """The zero of the scalar ``value(z, t)`` between curve points ``a`` and ``b``: Illinois
+    regula falsi along the chord, every trial point corrected onto the curve in the
+    hyperplane normal to the chord (``t`` the tangent there). ``(z, converged, residual,
+    tangent)`` in the engine's scaled variables (None when a correction or ``value``
+    fails)."""
     za, zb = eng.scale(a.data.u, a.data.p), eng.scale(b.data.u, b.data.p)
     L = float(np.linalg.norm(zb - za))
     e = (zb - za) / L
@@ -89,7 +120,8 @@ def _locate_extremum(eng: Engine, a, b, max_iter: int = 60):
         if not ok:
             return None
         t, _, _ = eng.tangent(Ru, Rp, e)
-        return z, float(t[-1]), r, t
+        g = value(z, t)
+        return None if g is None or not np.isfinite(g) else (z, float(g), r, t)
 
     lo_, hi_ = trial(0.0), trial(L)
     if lo_ is None or hi_ is None:
@@ -123,6 +155,138 @@ def _locate_extremum(eng: Engine, a, b, max_iter: int = 60):
             conv = True
             break
     return best[0], conv, best[2], best[3]
+
+
+def _locate_extremum(eng: Engine, a, b, max_iter: int = 60):
+    """The extremum of the second parameter between curve points ``a`` and ``b``: the zero
+    of the tangent's parameter component (:func:`_locate`)."""
+    return _locate(eng, a, b, lambda z, t: float(t[-1]), max_iter)
+
+
+# --- codimension-2 points from the Floquet multipliers -------------------------------------
+#: per curve kind, the codimension-2 point where each test function of the non-critical
+#: Floquet multipliers vanishes (module docstring): ``"plus"`` ∏(μ − 1) (a real multiplier
+#: at +1), ``"minus"`` ∏(μ + 1) (at −1), ``"pairs"`` ∏_{i<j}(μᵢμⱼ − 1) (a complex pair on
+#: the unit circle) and, on Neimark–Sacker curves, ``"angle"`` sin θ (the critical pair
+#: ``e^{±iθ}`` at +1 or −1)
+CODIM2 = {
+    "fold": {"plus": "resonance-1:1", "minus": "fold-flip", "pairs": "fold-neimark-sacker"},
+    "period-doubling": {"plus": "fold-flip", "minus": "resonance-1:2",
+                        "pairs": "flip-neimark-sacker"},  # fmt: skip
+    "neimark-sacker": {"plus": "fold-neimark-sacker", "minus": "flip-neimark-sacker",
+                       "pairs": "double-neimark-sacker", "angle": "resonance-1:k"},  # fmt: skip
+}
+#: a multiplier with ``|Im μ|`` at most this fraction of ``|μ|`` is real: a real pair
+#: ``μ, 1/μ`` (a neutral saddle, no bifurcation) zeroes the ``"pairs"`` test too and is
+#: not reported
+REAL_PAIR = 1e-6
+
+
+class _Codim2:
+    """The test functions of the codimension-2 points along a curve of the problem ``pb``:
+    the Floquet multipliers of the orbit (RK4 monodromy, ``steps`` per forcing period), the
+    critical ones of the curve's kind removed."""
+
+    def __init__(self, pb: CurveProblem, eng: Engine, steps) -> None:
+        self.pb, self.eng, self.steps = pb, eng, steps
+        self.names = CODIM2[pb.kind]
+
+    def multipliers(self, U, p2):
+        """``(μ, θ)`` at the unknowns ``U`` and second parameter ``p2`` (θ the critical
+        angle of a Neimark–Sacker curve, rad, else None); None when the integration fails."""
+        pb = self.pb
+        uh, p1 = pb.split(U)
+        C = np.asarray(uh, float).reshape(pb.basis.m, -1)
+        x0 = C[0] + C[1::2].sum(axis=0)
+        st, mu, _ = floquet(pb.family.at(p1, p2), x0, pb.k, self.steps)
+        if st != 0 or mu.size == 0 or not np.all(np.isfinite(mu)):
+            return None
+        theta = None
+        if pb.n_aux:
+            omega = pb.hb(p2, p1).aft(p1).omega
+            theta = 2 * np.pi * float(pb.aux(U)[0]) / omega
+        return mu, theta
+
+    def rest(self, mu, theta) -> np.ndarray:
+        """The multipliers other than the critical ones (the one nearest +1 on a fold curve,
+        −1 on a period-doubling curve, the pair nearest ``e^{±iθ}`` on a Neimark–Sacker
+        curve)."""
+        if self.pb.kind == "fold":
+            return np.delete(mu, np.argmin(np.abs(mu - 1.0)))
+        if self.pb.kind == "period-doubling":
+            return np.delete(mu, np.argmin(np.abs(mu + 1.0)))
+        i = int(np.argmin(np.abs(mu - np.exp(1j * theta))))
+        d = np.abs(mu - np.exp(-1j * theta))
+        d[i] = np.inf
+        return np.delete(mu, [i, int(np.argmin(d))])
+
+    def tests(self, U, p2):
+        """The test functions at ``(U, p2)`` (a dict by name) and ``(μ, θ)``; None when
+        the multipliers cannot be computed."""
+        got = self.multipliers(U, p2)
+        if got is None:
+            return None
+        mu, theta = got
+        r = self.rest(mu, theta)
+        iu = np.triu_indices(r.size, 1)
+        out = {"plus": float(np.prod(r - 1.0).real), "minus": float(np.prod(r + 1.0).real),
+               "pairs": float(np.prod(r[iu[0]] * r[iu[1]] - 1.0).real)}  # fmt: skip
+        if theta is not None:
+            out["angle"] = float(np.sin(theta))
+        return out, got
+
+    def value(self, name):
+        """The test function ``name`` as a function of the engine's scaled point."""
+
+        def f(z, t):
+            U, p2 = self.eng.unscale(z)
+            got = self.tests(U, p2)
+            return None if got is None else got[0][name]
+
+        return f
+
+    def kind_at(self, name, mu, theta) -> str | None:
+        """The codimension-2 kind of a zero of test ``name`` with the multipliers ``(μ, θ)``
+        there, or None where it is no bifurcation (a real pair ``μ, 1/μ``)."""
+        if name == "angle":
+            return "resonance-1:1" if np.cos(theta) > 0 else "resonance-1:2"
+        if name == "pairs":
+            r = self.rest(mu, theta)
+            iu = np.triu_indices(r.size, 1)
+            k = int(np.argmin(np.abs(r[iu[0]] * r[iu[1]] - 1.0)))
+            a, b = r[iu[0][k]], r[iu[1][k]]
+            if min(abs(a.imag) / abs(a), abs(b.imag) / abs(b)) <= REAL_PAIR:
+                return None
+        return self.names[name]
+
+    def locate(self, pts) -> tuple[list, np.ndarray]:
+        """``(i, kind, z, converged, residual, μ)`` of every zero of a test function between
+        consecutive converged points ``pts[i]``, ``pts[i + 1]``, and the multipliers at every
+        point (NaN where they could not be computed), shape (n_points, n_x)."""
+        vals, mus = [], np.full((len(pts), self.pb.nx), np.nan + 0j)
+        for j, p in enumerate(pts):
+            got = None if p.status == "not-converged" else self.tests(p.data.u, p.data.p)
+            vals.append(None if got is None else got[0])
+            if got is not None:
+                mus[j] = got[1][0]
+        found = []
+        for i in range(len(pts) - 1):
+            va, vb = vals[i], vals[i + 1]
+            if va is None or vb is None:
+                continue
+            for name in self.names:
+                if np.sign(va[name]) == np.sign(vb[name]) or 0.0 in (va[name], vb[name]):
+                    continue
+                loc = _locate(self.eng, pts[i], pts[i + 1], self.value(name))
+                if loc is None:
+                    continue
+                z, conv, res, _ = loc
+                U, p2 = self.eng.unscale(z)
+                got = self.multipliers(U, p2)
+                kind = None if got is None else self.kind_at(name, *got)
+                if kind is not None:
+                    found.append((i, kind, z, conv, res, got[0]))
+        return found, mus
 
 
 # --- the entry point ----------------------------------------------------------------------------
@@ -200,7 +364,7 @@ def _message(fam2: TwoParameterFamily, pts, term, lo, hi, stop) -> str:
 
 @with_one_blas_thread
 def continue_bifurcation(point, parameter: str, start: float, stop: float, *, branch=None,
-                         step: StepControl | dict | None = None,
+                         step: StepControl | dict | None = None, codimension_two: bool = True,
                          progress: Progress = None) -> BifurcationCurve:  # fmt: skip
     """Continue a fold, a period doubling or a Neimark–Sacker point of a harmonic-balance
     branch in a second parameter: the bifurcation curve in the plane of the two parameters,
@@ -227,6 +391,10 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     step : StepControl or dict, optional
         Step control of the curve (default the branch's); its ``tol`` bounds the HB residual
         and ``1e-2·|g|`` (``g`` the relative smallest singular value of the test matrix).
+    codimension_two : bool
+        Compute the Floquet multipliers at every point (one RK4 monodromy each) and locate
+        where a second one becomes critical (``"fold-neimark-sacker"``, …; module
+        docstring). False: cusps and extrema only.
     progress : None, bool or callable
         :mod:`ridelab.progress` (``done``: the distance of the second parameter from
         ``start``, in its unit).
@@ -234,9 +402,9 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
     Returns
     -------
     BifurcationCurve
-        ``values[first]`` and ``values[second]`` along the curve, the orbits, cusps and
-        extrema of the second parameter in ``special_points``, ``termination`` and
-        ``message`` (where and why it stopped).
+        ``values[first]`` and ``values[second]`` along the curve, the orbits, cusps, extrema
+        and other codimension-2 points in ``special_points``, the multipliers,
+        ``termination`` and ``message`` (where and why it stopped).
 
     Raises
     ------
@@ -313,11 +481,28 @@ def continue_bifurcation(point, parameter: str, start: float, stop: float, *, br
         pts, _, term = eng.run(U, start, stop, first_iterations=it, lo=lo, hi=hi,
                                positive=fam2.kind == "frequency", report=report,
                                label=parameter)  # fmt: skip
-    return _curve(pb, eng, pts, term, _message(fam2, pts, term, lo, hi, stop))
+    codim2 = _Codim2(pb, eng, ctx.options.floquet_steps) if codimension_two else None
+    return _curve(pb, eng, pts, term, _message(fam2, pts, term, lo, hi, stop), codim2)
 
 
-def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurve:
-    """The result of the engine's points, cusps located between them."""
+def _special(pb: CurveProblem, eng: Engine, z, kind, index, conv, res, mu=None):
+    """The :class:`SpecialPoint` at the engine's scaled point ``z``."""
+    fam2 = pb.family
+    U, p2 = eng.unscale(z)
+    uh, p1 = pb.split(U)
+    C = uh.reshape(pb.basis.m, -1)
+    mults = None if mu is None else frozen_array(np.asarray(mu, complex), complex)
+    return SpecialPoint(
+        kind=kind, values={fam2.first.parameter: float(p1), fam2.parameter: float(p2)},
+        index=index, coefficients=frozen_array(C), state=frozen_array(C[0] + C[1::2].sum(axis=0)),
+        located_by="regula-falsi", converged=bool(conv), residual=float(res),
+        multipliers=mults)  # fmt: skip
+
+
+def _curve(pb: CurveProblem, eng: Engine, pts, term, message,
+           codim2: _Codim2 | None = None) -> BifurcationCurve:  # fmt: skip
+    """The result of the engine's points, cusps and the codimension-2 points of ``codim2``
+    located between them."""
     fam2 = pb.family
     fam1 = fam2.first
     p1n, p2n = fam1.parameter, fam2.parameter
@@ -334,13 +519,13 @@ def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurv
         z, conv, res, t = found
         # both parameters stationary: a cusp; the second alone: a turning point of the curve
         cusp = pb.kind == "fold" and abs(float(t[-2])) <= CUSP_RATIO * t1_ref
-        U, p2 = eng.unscale(z)
-        uh, p1 = pb.split(U)
-        C = uh.reshape(pb.basis.m, -1)
-        special.append(SpecialPoint(
-            kind="cusp" if cusp else "extremum", values={p1n: float(p1), p2n: float(p2)}, index=i,
-            coefficients=frozen_array(C), state=frozen_array(C[0] + C[1::2].sum(axis=0)),
-            located_by="regula-falsi", converged=bool(conv), residual=float(res)))  # fmt: skip
+        special.append(_special(pb, eng, z, "cusp" if cusp else "extremum", i, conv, res))
+    mus = None
+    if codim2 is not None:
+        found2, mus = codim2.locate(pts)
+        special += [_special(pb, eng, z, kind, i, conv, res, mu)
+                    for i, kind, z, conv, res, mu in found2]  # fmt: skip
+        special.sort(key=lambda sp: sp.index)
     system = fam2.at(D[0].u[-1], D[0].p).system
     st = eng.st
     stats = {"points": len(pts), "rejected_steps": st.rejected, "newton_steps": st.newton,
@@ -358,5 +543,6 @@ def _curve(pb: CurveProblem, eng: Engine, pts, term, message) -> BifurcationCurv
         message=message, model_name=fam1.model.name, speed=float(system.speed), stats=stats,
         exponent_frequency_hz=frozen_array([d.u[pb.n_hb] / (2 * np.pi) for d in D])
         if pb.n_aux else None,
+        multipliers=None if mus is None else frozen_array(mus, complex),
         units=units,
     )  # fmt: skip

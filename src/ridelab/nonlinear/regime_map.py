@@ -26,6 +26,7 @@ from ridelab.nonlinear.sweep import DIRECTIONS, Setting, run_branch, settings_of
 from ridelab.options import PeriodicOptions, moved_keywords, options_of
 from ridelab.progress import Progress, reporter
 from ridelab.results.periodic import RegimeMapResult
+from ridelab.results.regime_map import check_curves
 from ridelab.sweep import execute, executor_for
 
 __all__ = ["regime_map"]
@@ -177,6 +178,7 @@ def regime_map(
     workers: int | None = None,
     scheduler: str | None = None,
     store: str | Path | None = None,
+    curves=None,
     progress: Progress = None,
 ) -> RegimeMapResult:
     """The regime over a grid of two parameters, each row a sweep along the first with the
@@ -218,6 +220,11 @@ def regime_map(
     store : path, optional
         Folder where every finished row is written (``row_<j>.npz``); rows found there with
         the same task are loaded instead of recomputed (an interrupted map resumes).
+    curves : BifurcationCurve or sequence of them, optional
+        Bifurcation curves (:func:`~ridelab.nonlinear.continue_bifurcation`) continued in the
+        map's two parameters (either order), stored on the result and drawn over its cells by
+        ``plot()`` with their cusps and other codimension-2 points; checked before any row
+        is computed.
     progress : None, bool or callable
         ``True`` a bar or plain lines, a callable one :class:`~ridelab.progress.ProgressEvent`
         per finished row (first the rows loaded from ``store``; :mod:`ridelab.progress`).
@@ -226,7 +233,15 @@ def regime_map(
     -------
     RegimeMapResult
         ``.regime_code`` (direction, y, x), ``.regime()``, ``.lle``, ``.equivalent_rms[q]``,
-        ``.mean[q]``, ``.to_xarray()``, ``.plot()``.
+        ``.mean[q]``, ``.curves``, ``.to_xarray()``, ``.plot(curves=...)``.
+
+    Raises
+    ------
+    ParameterError
+        A curve whose parameters are not the map's two (naming both), a mapped parameter
+        also given as ``amplitude`` or ``frequency_hz``, an unknown quantity.
+    ParameterTypeError
+        ``parameters`` not a mapping of two paths, ``curves`` not curves.
     """
     if not isinstance(parameters, Mapping) or len(parameters) != 2:
         raise ParameterTypeError(
@@ -237,6 +252,7 @@ def regime_map(
     if xp == yp:  # pragma: no cover - a mapping cannot repeat a key
         raise ParameterError("parameters: the two paths must differ")
     direction = V.choice("direction", direction, DIRECTIONS)
+    curves = tuple(check_curves(curves, xp, yp))
     dirs = ("forward", "backward") if direction == "both" else (direction,)
     # the map keeps no harmonics: one is enough
     opt = options_of(PeriodicOptions, options).model_copy(update={"n_harmonics": 1})
@@ -264,5 +280,5 @@ def regime_map(
         equivalent_rms={q: eq[:, :, i] for i, q in enumerate(quantities)},
         mean={q: mean[:, :, i] for i, q in enumerate(quantities)}, outputs=names,
         state_names=sys0.state_names, units={q: units[q] for q in allq}, model_name=sys0.model.name,
-        excitation=_described(exc0, xp, yp),
+        excitation=_described(exc0, xp, yp), curves=curves,
     )  # fmt: skip
