@@ -180,6 +180,10 @@ CODIM2 = {
 #: ``μ, 1/μ`` (a neutral saddle, no bifurcation) zeroes the ``"pairs"`` test too and is
 #: not reported
 REAL_PAIR = 1e-6
+#: a point whose time-domain multipliers miss the curve's own critical one (+1, −1 or the
+#: unit circle) by more than this has too few harmonics for its orbit (HB and the time
+#: domain disagree): its test functions are not used (no codimension-2 point is read there)
+CRITICAL_TOL = 1e-2
 
 
 class _Codim2:
@@ -222,11 +226,19 @@ class _Codim2:
 
     def tests(self, U, p2):
         """The test functions at ``(U, p2)`` (a dict by name) and ``(μ, θ)``; None when
-        the multipliers cannot be computed."""
+        the multipliers cannot be computed; the dict is None where they miss the critical
+        one (:data:`CRITICAL_TOL`)."""
         got = self.multipliers(U, p2)
         if got is None:
             return None
         mu, theta = got
+        kind = self.pb.kind
+        if kind == "neimark-sacker":
+            miss = float(np.min(np.abs(mu - np.exp(1j * theta))))
+        else:
+            miss = float(np.min(np.abs(mu - (1.0 if kind == "fold" else -1.0))))
+        if miss > CRITICAL_TOL:
+            return None, got
         r = self.rest(mu, theta)
         iu = np.triu_indices(r.size, 1)
         out = {"plus": float(np.prod(r - 1.0).real), "minus": float(np.prod(r + 1.0).real),
@@ -241,7 +253,7 @@ class _Codim2:
         def f(z, t):
             U, p2 = self.eng.unscale(z)
             got = self.tests(U, p2)
-            return None if got is None else got[0][name]
+            return None if got is None or got[0] is None else got[0][name]
 
         return f
 
@@ -282,7 +294,8 @@ class _Codim2:
                     continue
                 z, conv, res, _ = loc
                 U, p2 = self.eng.unscale(z)
-                got = self.multipliers(U, p2)
+                checked = self.tests(U, p2)
+                got = None if checked is None or checked[0] is None else checked[1]
                 kind = None if got is None else self.kind_at(name, *got)
                 if kind is not None:
                     found.append((i, kind, z, conv, res, got[0]))
