@@ -297,7 +297,7 @@ class _Codim2:
                 checked = self.tests(U, p2)
                 got = None if checked is None or checked[0] is None else checked[1]
                 kind = None if got is None else self.kind_at(name, *got)
-                if kind is not None:
+                if kind is not None and got is not None:
                     found.append((i, kind, z, conv, res, got[0]))
         return found, mus
 
