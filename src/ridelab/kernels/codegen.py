@@ -106,8 +106,8 @@ class Structure:
 
 
 #: bump when the generated code changes shape (part of the cache key)
-_GENERATOR_VERSION = "4"  # 2: nogil (threads run kernels side by side); 3: primitives.py;
-# 4: velocity sensors of their own
+_GENERATOR_VERSION = "5"  # 2: nogil (threads run kernels side by side); 3: primitives.py;
+# 4: velocity sensors of their own; 5: numba's cache replaced by the verified one (trust.py)
 
 
 def structure_of(system) -> Structure:
@@ -200,7 +200,9 @@ def _emit_head(s: Structure, emit) -> None:
         k = _KIND_BY_CODE[c]
         emit(f"from {k.law.__module__} import {k.law.__name__} as _law_{c}")
     emit("")
-    emit('_JIT = dict(cache=True, error_model="numpy", nogil=True)')
+    # numba's own disk cache unpickles what it finds: ridelab.kernels.trust attaches a
+    # verified one to every function after the module is executed
+    emit('_JIT = dict(cache=False, error_model="numpy", nogil=True)  # cache: see trust.py')
     for c in codes:
         emit(f'law_{c} = njit(inline="always", **_JIT)(_law_{c})')
     emit("")
