@@ -5,8 +5,8 @@ elsewhere — applied to the generated module and to numba's index and data file
 give one warning naming the file, the right numbers (the closed-form right-hand side of
 ``m x'' + c x' + k x = 0``), a rebuilt file, and a silent next run that loads it.
 
-The default run applies each shape to the module and to one of the two compiled files (each
-costs a recompilation, about a second); ``-m slow`` adds the other one.
+The default run applies each shape to the module and five of them to the compiled files (each
+of those costs a recompilation, about a second); the ``slow`` cases do the rest.
 """
 
 from __future__ import annotations
@@ -52,9 +52,12 @@ SHAPES = {
     "another file's seal": lambda b, rng, other: other,  # valid, but for another name
     "link elsewhere": None,  # handled below
 }
-#: (shape, kind) cases of the default run; the slow run adds the other compiled file kind
-CASES = [(s, k) for i, s in enumerate(SHAPES) for k in (".py", (".nbi", ".nbc")[i % 2])]
-SLOW = [(s, (".nbc", ".nbi")[i % 2]) for i, s in enumerate(SHAPES)]
+#: (shape, kind) cases of the default run: every shape on the module, five on numba's files
+#: (each costs a recompilation); the slow run has every other (shape, compiled kind) pair
+_FAST = {("cut in the MAC", ".nbi"), ("one bit flipped", ".nbc"), ("unsealed pickle", ".nbi"),
+         ("another file's seal", ".nbc"), ("link elsewhere", ".nbi")}  # fmt: skip
+CASES = [(s, ".py") for s in SHAPES] + sorted(_FAST)
+SLOW = [(s, k) for s in SHAPES for k in (".nbi", ".nbc") if (s, k) not in _FAST]
 
 
 @pytest.fixture(scope="module")

@@ -24,8 +24,9 @@ Nothing in the cache is run or unpickled unchecked:
   secret key (``<cache>/cache-key``, mode 0600), checked on the bytes read before they are
   unpickled; one that does not match is deleted with one warning and recompiled.
 
-The cache folders and the key are private by design; the module and compiled-code files
-follow the umask.
+numba's own disk cache (``cache=True``, ``NUMBA_CACHE_DIR``) is not used for the kernels:
+it would unpickle unchecked files. The cache folders and the key are private by design; the
+module and compiled-code files follow the umask.
 """
 
 from __future__ import annotations

@@ -195,8 +195,9 @@ class _SealedFiles(IndexDataCacheFile):
                 blob = fh.read()
         except FileNotFoundError:
             return None
-        except OSError as exc:
-            blob = f"unreadable: {exc.strerror}".encode()
+        except OSError as exc:  # a folder, a file of mode 000 copied in, an I/O error
+            self._discard(path, f"could not be read ({exc.strerror})")
+            return None
         payload = unseal(self._key, os.path.basename(path), blob)
         if payload is None:
             self._discard(path, "failed its integrity check (damaged, truncated or not "
