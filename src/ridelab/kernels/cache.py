@@ -45,8 +45,8 @@ from pathlib import Path
 from types import ModuleType
 
 from ridelab.errors import RidelabError
-from ridelab.kernels import trust
 from ridelab.kernels.codegen import Structure, generate_source
+from ridelab.kernels.trust import attach, secret_key
 
 __all__ = ["cache_dir", "compiled_dir", "load_module", "ENV_VAR"]
 
@@ -234,7 +234,7 @@ def _execute(name: str, path: Path, source: str, compiled: Path, key: bytes) -> 
     except BaseException:
         sys.modules.pop(name, None)
         raise
-    trust.attach(mod, compiled, key)
+    attach(mod, compiled, key)
     return mod
 
 
@@ -259,7 +259,7 @@ def load_module(structure: Structure) -> ModuleType:
             return mod
         source = generate_source(structure)
         root = cache_dir()
-        secret = trust.secret_key(root)
+        secret = secret_key(root)
         compiled = compiled_dir(root)
         path = root / f"k_{key}.py"
         _check_source(path, source)
