@@ -38,7 +38,14 @@ from ridelab.errors import ParameterError, ParameterTypeError, UnknownOutputErro
 from ridelab.model.system import check_model
 from ridelab.model.vehicle import VehicleModel
 from ridelab.optimization._matrices import parameter_unit, parameter_values
-from ridelab.optimization.sensitivity import sensitivity
+from ridelab.optimization._metrics import (
+    RATIO_PREFIX,
+    WEIGHTED_PREFIX,
+    Case,
+    Evaluator,
+    base_metric,
+    check_cases,
+)
 from ridelab.results.base import Result, frozen_map
 from ridelab.road.spectral import SpectralRoad
 
@@ -48,10 +55,6 @@ __all__ = ["Optimum", "optimize", "METHODS", "STATUSES", "WEIGHTED_PREFIX", "RAT
 METHODS = ("SLSQP", "trust-constr", "L-BFGS-B")
 #: what :attr:`Optimum.status` may say
 STATUSES = ("converged", "infeasible", "max-iterations", "failed")
-#: prefix of the ISO 2631-1 Wk-weighted RMS metrics
-WEIGHTED_PREFIX = "weighted:"
-#: prefix of the dynamic-tyre-load ratio metrics (RMS over the static load)
-RATIO_PREFIX = "ratio:"
 #: relative violation of a constraint (share of |limit|) above which the result is infeasible
 FEASIBILITY_TOL = 1e-6
 
@@ -87,6 +90,10 @@ class Optimum(Result):
     model_name: str = ""
     speed: float = 0.0
     road: Any = field(default=None, repr=False)
+    route: str = "lyapunov"
+    cases: tuple[Case, ...] = field(default=(), repr=False)
+    case_values: tuple[Mapping[str, float], ...] = field(default=(), repr=False)
+    metrics: tuple[str, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -108,7 +115,7 @@ class Optimum(Result):
             ds[k].attrs["units"] = self.units[k]
         ds.attrs.update(
             model=self.model_name, speed_m_s=self.speed, status=self.status,
-            objective=self.objective_name, method=self.method,
+            objective=self.objective_name, method=self.method, route=self.route,
         )  # fmt: skip
         return ds
 
@@ -122,6 +129,10 @@ class Optimum(Result):
             "outputs": list(self.outputs),
             "units": dict(self.units),
             "method": self.method,
+            "route": self.route,
+            "cases": [{"road": repr(c.road), "speed_m_s": c.speed, "weight": c.weight,
+                       "route": c.analysis} for c in self.cases],
+            "case_values": [dict(v) for v in self.case_values],
             "status": self.status,
             "message": self.message,
             "parameters": dict(self.parameters),
@@ -134,13 +145,14 @@ class Optimum(Result):
         }
 
     def verify(self, n: int = 16, *, duration: float = 60.0, dt: float = 1e-3, seed=0,
-               confidence: float = 0.99, **monte_carlo_kw):  # fmt: skip
-        """A Monte Carlo of the optimal model on the optimization's road, each metric's
-        interval beside its predicted value (:func:`ridelab.optimization.verify_optimum`)."""
+               confidence: float = 0.99, case: int = 0, **monte_carlo_kw):  # fmt: skip
+        """A Monte Carlo of the optimal model on the road and speed of case ``case`` (0: the
+        only one of a single-road problem), each metric's interval beside its predicted value
+        (:func:`ridelab.optimization.verify_optimum`)."""
         from ridelab.optimization.verify import verify_optimum
 
         return verify_optimum(self, n=n, duration=duration, dt=dt, seed=seed,
-                              confidence=confidence, **monte_carlo_kw)  # fmt: skip
+                              confidence=confidence, case=case, **monte_carlo_kw)  # fmt: skip
 
     def plot(self, outputs=None, ax=None):
         """Each metric over the evaluations (constraint limits dashed); returns the figure."""
@@ -166,75 +178,7 @@ class Optimum(Result):
         return fig
 
 
-class _Metrics:
-    """Metric values and gradients at a parameter point, one sensitivity per route, cached."""
-
-    def __init__(self, model, road, speed, names, parameters, analysis, f, options):
-        self.model, self.road, self.speed = model, road, speed
-        self.parameters = list(parameters)
-        self.analysis, self.f, self.options = analysis, f, options
-        self.weighted = sorted({n[len(WEIGHTED_PREFIX):] for n in names
-                                if n.startswith(WEIGHTED_PREFIX)})  # fmt: skip
-        self.ratio = sorted({n[len(RATIO_PREFIX) :] for n in names if n.startswith(RATIO_PREFIX)})
-        plain = {n for n in names if not n.startswith((WEIGHTED_PREFIX, RATIO_PREFIX))}
-        self.plain = sorted(plain | set(self.ratio))
-        self._cache: dict[bytes, tuple[dict, dict]] = {}
-        self.history: list[dict[str, float]] = []
-
-    def __call__(self, p: np.ndarray) -> tuple[dict[str, float], dict[str, np.ndarray]]:
-        key = np.asarray(p, float).tobytes()
-        if key in self._cache:
-            return self._cache[key]
-        model = self.model.replace(dict(zip(self.parameters, map(float, p), strict=True)))
-        values: dict[str, float] = {}
-        grads: dict[str, np.ndarray] = {}
-        if self.plain:
-            s = sensitivity(model, self.road, speed=self.speed, outputs=self.plain,
-                            parameters=self.parameters, method=self.analysis,
-                            f=self.f if self.analysis == "pem" else None,
-                            options=self.options)  # fmt: skip
-            for o in self.plain:
-                values[o] = s.rms[o]
-                grads[o] = np.array([s.gradient[o][q] for q in self.parameters])
-        if self.weighted:
-            s = sensitivity(model, self.road, speed=self.speed, outputs=self.weighted,
-                            parameters=self.parameters, method="pem", f=self.f)  # fmt: skip
-            for o in self.weighted:
-                values[WEIGHTED_PREFIX + o] = s.weighted_rms[o]
-                grads[WEIGHTED_PREFIX + o] = np.array(
-                    [s.weighted_gradient[o][q] for q in self.parameters]
-                )
-        for o in self.ratio:
-            load, dload = self._static_load(model, o)
-            values[RATIO_PREFIX + o] = values[o] / load
-            grads[RATIO_PREFIX + o] = grads[o] / load - values[o] * dload / load**2
-        self.history.append({**dict(zip(self.parameters, map(float, p), strict=True)), **values})
-        self._cache[key] = (values, grads)
-        return values, grads
-
-    def _static_load(self, model: VehicleModel, output: str) -> tuple[float, np.ndarray]:
-        """Static load of the tyre of a dynamic-tyre-load output (N) and its gradient (N per
-        parameter unit): central differences of the static equilibrium, step 1e-4·|p| (the
-        loads are linear in the masses, so exact there up to the equilibrium's tolerance)."""
-        from ridelab.model.equilibrium import static_equilibrium
-
-        element = model.output(output).element
-        if element is None:  # pragma: no cover - refused by _check_metric
-            raise parameter_error("output", output, "names no tyre element")
-        load = float(static_equilibrium(model, speed=self.speed).tyre_loads[element])
-        grad = np.empty(len(self.parameters))
-        for i, q in enumerate(self.parameters):
-            v = float(model.get(q))
-            h = 1e-4 * (abs(v) if v != 0.0 else 1.0)
-            lo, hi = (
-                static_equilibrium(model.replace({q: v + s}), speed=self.speed).tyre_loads[element]
-                for s in (-h, h)
-            )
-            grad[i] = (hi - lo) / (2.0 * h)
-        return load, grad
-
-
-def _check_metric(model: VehicleModel, name: Any, role: str, f) -> str:
+def _check_metric(model: VehicleModel, name: Any, role: str, f=None) -> str:
     if not isinstance(name, str):
         raise ParameterTypeError(f"{role} = {name!r}: expected a metric name such as 'body_acc' "
                                  "or 'weighted:body_acc'")  # fmt: skip
@@ -253,9 +197,6 @@ def _check_metric(model: VehicleModel, name: Any, role: str, f) -> str:
         if not (o.kind == "acceleration" and o.unit == "m/s^2"):
             raise parameter_error(role, name, "a Wk-weighted metric needs an m/s² acceleration "
                                   f"output ({out!r} is a {o.kind} in {o.unit})")  # fmt: skip
-        if f is None:
-            raise parameter_error("f", f, f"{role} {name!r} (a weighted metric, by PEM) needs "
-                                  "a frequency grid f (Hz)")  # fmt: skip
     return name
 
 
@@ -306,20 +247,23 @@ def _check_bounds(parameters, bounds, start) -> tuple[np.ndarray, np.ndarray]:
 
 def optimize(
     model: VehicleModel,
-    road: SpectralRoad,
+    road: SpectralRoad | Sequence[SpectralRoad] | None = None,
     *,
-    speed: float,
+    speed: float | Sequence[float] | None = None,
     objective: str,
     constraints: Mapping[str, tuple[str, float]] | None = None,
     parameters: Sequence[str],
     bounds: Mapping[str, tuple[float, float]] | Sequence[tuple[float, float]],
+    cases: Sequence[tuple] | None = None,
+    weights: Sequence[float] | None = None,
     method: str = "SLSQP",
     start: Mapping[str, float] | None = None,
-    analysis: str = "lyapunov",
+    analysis: str | None = None,
     f=None,
     options: Mapping[str, Any] | None = None,
     maxiter: int = 100,
     tol: float = 1e-10,
+    journal=None,
 ) -> Optimum:
     """Minimize a random-response metric over parameter paths, subject to metric constraints.
 
@@ -327,34 +271,49 @@ def optimize(
     ----------
     model : VehicleModel
         The vehicle (linearized about its static equilibrium at every point).
-    road : SpectralRoad
-        The road.
-    speed : float
-        Vehicle speed, m/s.
+    road : SpectralRoad or sequence of SpectralRoad, optional
+        The road; a list gives one case per road (with ``speed`` one number or one per road).
+    speed : float or sequence of float, optional
+        Vehicle speed, m/s; a list gives one case per speed.
     objective : str
         Metric to minimize (module docstring: ``"body_acc"`` = its RMS, ``"weighted:body_acc"``
-        = its ISO 2631-1 Wk-weighted RMS).
+        = its ISO 2631-1 Wk-weighted RMS); over several cases, its weighted sum
+        ``Σ w_k m_k``.
     constraints : mapping of str to (str, float), optional
         ``{metric: ("<=" | ">=", limit)}``, limit in the metric's unit (> 0), e.g.
-        ``{"sws": ("<=", 0.012)}`` (m).
+        ``{"sws": ("<=", 0.012)}`` (m); over several cases it holds in each (one row
+        ``"sws@k"`` per case ``k``).
     parameters : sequence of str
         Parameter paths to vary (``"suspension_damper.c1"`` …), numbers.
     bounds : mapping of str to (float, float), or sequence of pairs
         ``(lo, hi)`` of each parameter, its unit; they must contain the start.
+    cases : sequence of (road, speed, weight), optional
+        A weighted set of roads and speeds instead of ``road``/``speed``/``weights``
+        (speed m/s, weight > 0, -).
+    weights : sequence of float, optional
+        Weight of each case of ``road``/``speed`` lists (> 0; default ``1/K`` each).
     method : {"SLSQP", "trust-constr", "L-BFGS-B"}
         :func:`scipy.optimize.minimize` method (L-BFGS-B without constraints only).
     start : mapping of str to float, optional
         Start values (default the model's).
-    analysis : {"lyapunov", "pem"}
-        Route of the unweighted RMS metrics (:func:`ridelab.optimization.sensitivity`).
+    analysis : {None, "lyapunov", "pem"}
+        Route of the unweighted RMS metrics (:func:`ridelab.optimization.sensitivity`). None
+        (default): per case, ``"lyapunov"`` where the road's shaping filter is exact (a
+        :func:`ridelab.spectral.filtered_iso8608` road), ``"pem"`` otherwise (e.g. an ISO
+        8608 road, whose first-order filter is an approximation that biases the optimum);
+        :attr:`Optimum.route` says which.
     f : array_like, optional
-        Frequency grid, Hz: needed by ``analysis="pem"`` and by weighted metrics.
+        Frequency grid, Hz, of PEM and of weighted metrics (default: 2000 geometric points
+        over the road's band ``n_min·v``–``n_max·v``; a road without a finite band needs it).
     options : mapping, optional
-        :class:`ridelab.options.LyapunovOptions` fields for ``analysis="lyapunov"``.
+        :class:`ridelab.options.LyapunovOptions` fields for the Lyapunov route.
     maxiter : int
         Iteration limit of the optimizer.
     tol : float
         Tolerance of the optimizer on the scaled objective (its value at the start is 1).
+    journal : Journal, optional
+        A :class:`ridelab.optimization.journal.Journal`: each design evaluation is looked up
+        there first and added when computed (a resumable run).
 
     Returns
     -------
@@ -364,14 +323,16 @@ def optimize(
         ``objective_gradient`` (metric unit per parameter unit), ``violations`` (metric →
         amount by which its limit is exceeded, 0 when met), ``status`` (``"converged"``,
         ``"infeasible"``, ``"max-iterations"``, ``"failed"``), ``message``, ``history`` (one
-        row per metric evaluation: parameters and metrics), ``n_evaluations``, and ``model``
-        (the model with the optimal parameters).
+        row per metric evaluation: parameters and metrics), ``n_evaluations``, ``model``
+        (the model with the optimal parameters), ``route`` (``"lyapunov"``, ``"pem"`` or
+        ``"lyapunov+pem"``), ``cases`` and ``case_values`` (each case's metrics at the
+        optimum).
 
     Raises
     ------
     ParameterError
-        Bad bounds (not ``lo < hi``, or excluding the start), constraints, method, analysis;
-        a weighted metric without ``f``.
+        Bad bounds (not ``lo < hi``, or excluding the start), constraints, method, analysis,
+        cases or weights; PEM or a weighted metric without ``f`` on a road without a band.
     UnknownOutputError, UnknownParameterError, ParameterTypeError
         As :func:`ridelab.optimization.sensitivity`.
 
@@ -394,29 +355,79 @@ def optimize(
     >>> opt.status
     'converged'
     """
+    prob = problem(model, road, speed=speed, cases=cases, weights=weights,
+                   objective=objective, constraints=constraints, parameters=parameters,
+                   bounds=bounds, method=method, start=start, analysis=analysis, f=f,
+                   options=options, maxiter=maxiter, tol=tol)  # fmt: skip
+    return solve(prob, journal=journal)
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """A validated design problem (:func:`problem`): what :func:`solve` minimizes.
+
+    ``constraints`` maps each metric to ``(op, limit)``; it holds in every case, or on the
+    weighted sum for the metrics in ``summed``. ``lo``, ``hi``: the bounds, parameter units.
+    """
+
+    model: VehicleModel
+    cases: tuple[Case, ...]
+    objective: str
+    constraints: Mapping[str, tuple[str, float]]
+    parameters: tuple[str, ...]
+    lo: np.ndarray
+    hi: np.ndarray
+    start: Mapping[str, float]
+    method: str
+    maxiter: int
+    tol: float
+    options: Any = None
+    summed: tuple[str, ...] = ()
+
+    def with_(self, **changes) -> Problem:
+        """A copy with fields changed (a new objective, constraints, start …)."""
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+    def evaluator(self, journal=None) -> Evaluator:
+        """The :class:`~ridelab.optimization._metrics.Evaluator` of this problem."""
+        return Evaluator(self.model, self.cases, self.objective, list(self.constraints),
+                         self.parameters, self.options, summed=self.summed,
+                         journal=journal)  # fmt: skip
+
+
+def problem(model, road=None, *, speed=None, cases=None, weights=None, objective,
+            constraints=None, parameters, bounds, method="SLSQP", start=None, analysis=None,
+            f=None, options=None, maxiter=100, tol=1e-10) -> Problem:  # fmt: skip
+    """The checked :class:`Problem` of :func:`optimize`'s arguments (same meaning, same
+    errors)."""
     check_model(model)
     V.choice("method", method, METHODS)
-    V.choice("analysis", analysis, ("lyapunov", "pem"))
-    if f is not None:
-        f = V.frequency_grid("f", f)
-    elif analysis == "pem":
-        raise parameter_error("f", f, "analysis='pem' needs a frequency grid f (Hz)")
-    _check_metric(model, objective, "objective", f)
+    _check_metric(model, objective, "objective")
     cons = _check_constraints(model, constraints, f)
     if cons and method == "L-BFGS-B":
         raise parameter_error("method", method, "takes no constraints; use 'SLSQP' or "
                               "'trust-constr'")  # fmt: skip
+    needs_grid = any(n.startswith(WEIGHTED_PREFIX) for n in (objective, *cons))
+    case_list = check_cases(road, speed, cases, weights, analysis, f, needs_grid)
     maxiter = V.integer("maxiter", maxiter, 1)
     tol = V.real("tol", tol, "-", "positive")
     start_values = _check_start(parameter_values(model, parameters), start)
-    pars = list(start_values)
+    pars = tuple(start_values)
     lo, hi = _check_bounds(pars, bounds, start_values)
-    metrics = _Metrics(model, road, speed, [objective, *cons], pars, analysis, f, options)
-    x0 = (np.array([start_values[p] for p in pars]) - lo) / (hi - lo)
-    res, p_opt = _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol)
-    values, grads = metrics(p_opt)
-    return _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, metrics,
-                    start_values, lo, hi, method)  # fmt: skip
+    return Problem(model=model, cases=case_list, objective=objective, constraints=cons,
+                   parameters=pars, lo=lo, hi=hi, start=start_values, method=method,
+                   maxiter=maxiter, tol=tol, options=options)  # fmt: skip
+
+
+def solve(prob: Problem, journal=None) -> Optimum:
+    """Minimize a :class:`Problem` (:func:`optimize`); each design evaluation looked up in
+    and added to ``journal`` (a :class:`~ridelab.optimization.journal.Journal`) where given."""
+    ev = prob.evaluator(journal)
+    x0 = (np.array([prob.start[p] for p in prob.parameters]) - prob.lo) / (prob.hi - prob.lo)
+    res, p_opt = _minimize(ev, prob, x0)
+    return _optimum(prob, ev, p_opt, res)
 
 
 def _check_start(nominal: dict[str, float], start) -> dict[str, float]:
@@ -433,37 +444,40 @@ def _check_start(nominal: dict[str, float], start) -> dict[str, float]:
     return start_values
 
 
-def _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol):
+def _minimize(ev: Evaluator, prob: Problem, x0: np.ndarray):
     """:func:`scipy.optimize.minimize` on the scaled problem (module docstring); returns the
     scipy result and the parameters it ended at (SI)."""
     from scipy.optimize import minimize
 
+    lo, hi, objective, method = prob.lo, prob.hi, prob.objective, prob.method
     span = hi - lo
 
     def point(x):
         return lo + np.clip(x, 0.0, 1.0) * span
 
-    v0, _ = metrics(point(x0))
+    v0, _ = ev(point(x0))
     scale = v0[objective] if v0[objective] > 0 else 1.0
 
     def fun(x):
-        v, g = metrics(point(x))
+        v, g = ev(point(x))
         return v[objective] / scale, g[objective] * span / scale
 
     scipy_cons = []
-    for name, (op, limit) in cons.items():
+    for row in ev.rows():
+        op, limit = prob.constraints[base_metric(row)]
         sign = 1.0 if op == "<=" else -1.0
 
-        def c_fun(x, name=name, limit=limit, sign=sign):
-            return sign * (limit - metrics(point(x))[0][name]) / limit
+        def c_fun(x, row=row, limit=limit, sign=sign):
+            return sign * (limit - ev(point(x))[0][row]) / limit
 
-        def c_jac(x, name=name, limit=limit, sign=sign):
-            return -sign * metrics(point(x))[1][name] * span / limit
+        def c_jac(x, row=row, limit=limit, sign=sign):
+            return -sign * ev(point(x))[1][row] * span / limit
 
         scipy_cons.append({"type": "ineq", "fun": c_fun, "jac": c_jac})
     kw: dict[str, Any] = {"method": method, "jac": True, "bounds": [(0.0, 1.0)] * len(x0)}
     if scipy_cons:
         kw["constraints"] = scipy_cons
+    tol, maxiter = prob.tol, prob.maxiter
     if method == "SLSQP":
         kw["options"] = {"maxiter": maxiter, "ftol": tol}
     elif method == "trust-constr":
@@ -478,11 +492,11 @@ def _minimize(metrics, objective, cons, lo, hi, x0, method, maxiter, tol):
     return res, point(res.x)
 
 
-def _status(res, violations, cons, values) -> tuple[str, str]:
-    bad = {n: v for n, v in violations.items() if v > FEASIBILITY_TOL * cons[n][1]}
+def _status(res, violations, limits, values) -> tuple[str, str]:
+    bad = {n: v for n, v in violations.items() if v > FEASIBILITY_TOL * limits[n][1]}
     scipy_msg = f"scipy.optimize.minimize: {res.message}"
     if bad:
-        parts = [f"{n} = {values[n]:.6g} {cons[n][0]} {cons[n][1]:.6g} violated by {v:.3g}"
+        parts = [f"{n} = {values[n]:.6g} {limits[n][0]} {limits[n][1]:.6g} violated by {v:.3g}"
                  for n, v in bad.items()]  # fmt: skip
         return "infeasible", "no feasible point found: " + "; ".join(parts) + f" ({scipy_msg})"
     if res.success:
@@ -493,50 +507,63 @@ def _status(res, violations, cons, values) -> tuple[str, str]:
     return "failed", scipy_msg
 
 
-def _optimum(model, speed, objective, cons, pars, p_opt, values, grads, res, metrics,
-             start_values, lo, hi, method) -> Optimum:  # fmt: skip
+def metric_unit(model: VehicleModel, metric: str) -> str:
+    """Unit of a metric (or a constraint row ``"<metric>@<k>"``): m/s² for weighted metrics,
+    ``"-"`` for ratios, the output's unit otherwise."""
+    metric = base_metric(metric)
+    if metric.startswith(WEIGHTED_PREFIX):
+        return "m/s^2"
+    if metric.startswith(RATIO_PREFIX):
+        return "-"
+    return model.output(metric).unit
+
+
+def _optimum(prob: Problem, ev: Evaluator, p_opt: np.ndarray, res) -> Optimum:
+    model, pars, objective = prob.model, list(prob.parameters), prob.objective
+    values, grads = ev(p_opt)
+    rows = ev.rows()
+    limits = {r: prob.constraints[base_metric(r)] for r in rows}
     violations = {}
-    for name, (op, limit) in cons.items():
-        excess = values[name] - limit if op == "<=" else limit - values[name]
-        violations[name] = max(0.0, float(excess))
-    status, message = _status(res, violations, cons, values)
+    for r, (op, limit) in limits.items():
+        excess = values[r] - limit if op == "<=" else limit - values[r]
+        violations[r] = max(0.0, float(excess))
+    status, message = _status(res, violations, limits, values)
     params = {p: float(v) for p, v in zip(pars, p_opt, strict=True)}
-    names = (objective, *cons)
-    units: dict[str, str] = {}
-    for n in names:
-        if n.startswith(WEIGHTED_PREFIX):
-            units[n] = "m/s^2"
-        elif n.startswith(RATIO_PREFIX):
-            units[n] = "-"
-        else:
-            units[n] = model.output(n).unit
+    names = (objective, *rows)
+    units = {n: metric_unit(model, n) for n in names}
     units.update({p: parameter_unit(model, p) for p in pars})
     if not all(math.isfinite(values[n]) for n in names):  # pragma: no cover - defensive
         raise ParameterError(f"optimize: a metric is not finite at {params}: {values}")
+    routes = sorted({c.analysis for c in prob.cases})
+
+    def grad_map(name):
+        return frozen_map(dict(zip(pars, map(float, grads[name]), strict=True)))
+
     return Optimum(
         outputs=tuple(names),
         units=frozen_map(units),
         parameters=frozen_map(params),
         objective=float(values[objective]),
         objective_name=objective,
-        objective_gradient=frozen_map(
-            dict(zip(pars, map(float, grads[objective]), strict=True))
-        ),  # fmt: skip
-        constraints=frozen_map({n: float(values[n]) for n in cons}),
-        constraint_limits=frozen_map(dict(cons)),
-        constraint_gradients=frozen_map(
-            {n: frozen_map(dict(zip(pars, map(float, grads[n]), strict=True))) for n in cons}
-        ),
+        objective_gradient=grad_map(objective),
+        constraints=frozen_map({n: float(values[n]) for n in rows}),
+        constraint_limits=frozen_map(limits),
+        constraint_gradients=frozen_map({n: grad_map(n) for n in rows}),
         violations=frozen_map(violations),
         status=status,
         message=message,
-        history=tuple(frozen_map(h) for h in metrics.history),
-        n_evaluations=len(metrics.history),
-        start=frozen_map(dict(start_values)),
-        bounds=frozen_map({p: (float(a), float(b)) for p, a, b in zip(pars, lo, hi, strict=True)}),
-        method=method,
+        history=tuple(frozen_map(h) for h in ev.history),
+        n_evaluations=len(ev.history),
+        start=frozen_map(dict(prob.start)),
+        bounds=frozen_map({p: (float(a), float(b))
+                           for p, a, b in zip(pars, prob.lo, prob.hi, strict=True)}),  # fmt: skip
+        method=prob.method,
         model=model.replace(params),
         model_name=model.name,
-        speed=float(speed),
-        road=metrics.road,
+        speed=float(prob.cases[0].speed),
+        road=prob.cases[0].road,
+        route="+".join(routes),
+        cases=prob.cases,
+        case_values=tuple(frozen_map(v) for v in ev.case_values(p_opt)),
+        metrics=(objective, *prob.constraints),
     )

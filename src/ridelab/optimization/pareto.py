@@ -29,13 +29,14 @@ from ridelab import validation as V
 from ridelab.errors import ConvergenceError, ParameterTypeError, parameter_error
 from ridelab.model.system import check_model
 from ridelab.model.vehicle import VehicleModel
+from ridelab.optimization._metrics import WEIGHTED_PREFIX, _Metrics
 from ridelab.optimization.optimum import (
-    RATIO_PREFIX,
-    WEIGHTED_PREFIX,
     Optimum,
+    Problem,
     _check_metric,
-    _Metrics,
-    optimize,
+    metric_unit,
+    problem,
+    solve,
 )
 from ridelab.results.base import Result, frozen_array, frozen_map
 from ridelab.road.spectral import SpectralRoad
@@ -82,7 +83,13 @@ class ParetoFront(Result):
     single : tuple of Optimum
         The two single-objective optima (``argmin m1``, ``argmin m2``).
     n_evaluations : int
-        Metric evaluations (each one sensitivity analysis) of the whole scan.
+        Design evaluations (each one sensitivity analysis per case) of the whole scan.
+    method : str
+        ``"SLSQP"``, ``"trust-constr"`` (the ε-constraint scan) or ``"nsga2"``.
+    route : str
+        Route of the metrics (:attr:`Optimum.route`).
+    computed : int
+        Evaluations computed in this run (the rest replayed from a journal).
     """
 
     analysis: ClassVar[str] = "pareto"
@@ -102,6 +109,8 @@ class ParetoFront(Result):
     metric_options: Mapping[str, Any] = field(repr=False)
     model_name: str = ""
     speed: float = 0.0
+    route: str = "lyapunov"
+    computed: int = 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "epsilon", frozen_array(self.epsilon))
@@ -111,8 +120,8 @@ class ParetoFront(Result):
 
     @property
     def success(self) -> bool:
-        """True when every point converged."""
-        return all(s == "converged" for s in self.statuses)
+        """True when every point converged (or, by NSGA-II, is non-dominated)."""
+        return all(s in ("converged", "non-dominated") for s in self.statuses)
 
     def to_xarray(self):
         """A Dataset over ``point``: one variable per parameter and per metric, ``epsilon``
@@ -142,6 +151,7 @@ class ParetoFront(Result):
             "outputs": list(self.outputs),
             "units": dict(self.units),
             "method": self.method,
+            "route": self.route,
             "parameters": [dict(p) for p in self.points],
             "values": {m: [float(v) for v in self.values[m]] for m in self.outputs},
             "statuses": list(self.statuses),
@@ -222,7 +232,7 @@ class ParetoFront(Result):
                 a.plot(x[sel][order], y[sel][order], style + ":", ms=3, lw=0.8, label=label)
 
 
-def _check_objectives(model, objectives, f) -> tuple[str, str]:
+def _check_objectives(model, objectives) -> tuple[str, str]:
     if isinstance(objectives, str) or not isinstance(objectives, Sequence):
         raise ParameterTypeError(f"objectives = {objectives!r}: expected two metric names, "
                                  "e.g. ('weighted:body_acc', 'sws')")  # fmt: skip
@@ -230,52 +240,77 @@ def _check_objectives(model, objectives, f) -> tuple[str, str]:
     if len(names) != 2 or names[0] == names[1]:
         raise parameter_error("objectives", names, "must be two different metric names")
     for k, name in enumerate(names):
-        _check_metric(model, name, f"objectives[{k}]", f)
+        _check_metric(model, name, f"objectives[{k}]")
     return names[0], names[1]
 
 
 def pareto(
     model: VehicleModel,
-    road: SpectralRoad,
+    road: SpectralRoad | Sequence[SpectralRoad] | None = None,
     *,
-    speed: float,
+    speed: float | Sequence[float] | None = None,
     objectives: Sequence[str] = ("weighted:body_acc", "sws"),
-    parameters: Sequence[str],
-    bounds: Mapping[str, tuple[float, float]] | Sequence[tuple[float, float]],
+    parameters: Sequence[str] = (),
+    bounds: Mapping[str, tuple[float, float]] | Sequence[tuple[float, float]] | None = None,
+    cases: Sequence[tuple] | None = None,
+    weights: Sequence[float] | None = None,
     n: int = 15,
     method: str = "SLSQP",
     start: Mapping[str, float] | None = None,
-    analysis: str = "lyapunov",
+    analysis: str | None = None,
     f=None,
     options: Mapping[str, Any] | None = None,
     maxiter: int = 100,
     tol: float = 1e-10,
+    workers: int | None = None,
+    journal=None,
+    choices: Mapping[str, Sequence[float]] | None = None,
+    pop_size: int = 40,
+    n_gen: int = 40,
+    seed: int = 0,
 ) -> ParetoFront:
-    """Pareto front of two random-response metrics by an ε-constraint scan (module docstring).
+    """Pareto front of two random-response metrics by an ε-constraint scan (module
+    docstring) or by NSGA-II (``method="nsga2"``, :mod:`ridelab.optimization.nsga`).
 
     Parameters
     ----------
     model : VehicleModel
         The vehicle (linearized about its static equilibrium at every point).
-    road : SpectralRoad
-        The road.
-    speed : float
-        Vehicle speed, m/s.
+    road : SpectralRoad or sequence of SpectralRoad, optional
+        The road, or one case per road (as :func:`ridelab.optimize`).
+    speed : float or sequence of float, optional
+        Vehicle speed, m/s (one per case, or one for all).
     objectives : pair of str
         The two metrics ``(m1, m2)`` to minimize (names of :func:`ridelab.optimize`:
-        ``"body_acc"``, ``"weighted:body_acc"`` (needs ``f``), ``"sws"``, ``"ratio:dtl"`` …).
+        ``"body_acc"``, ``"weighted:body_acc"``, ``"sws"``, ``"ratio:dtl"`` …); over several
+        cases, each metric's weighted sum.
     parameters : sequence of str
-        Parameter paths to vary.
+        Parameter paths to vary continuously (may be empty with ``choices`` and NSGA-II).
     bounds : mapping of str to (float, float), or sequence of pairs
         ``(lo, hi)`` of each parameter, its unit.
+    cases, weights
+        A weighted set of roads and speeds, as :func:`ridelab.optimize`.
     n : int
-        Points on the front (>= 2), end points included.
-    method : {"SLSQP", "trust-constr"}
-        :func:`scipy.optimize.minimize` method.
+        Points on the front (>= 2), end points included (ε-constraint scan).
+    method : {"SLSQP", "trust-constr", "nsga2"}
+        :func:`scipy.optimize.minimize` method of the scan, or pymoo's NSGA-II (needs
+        ``pip install ridelab[moo]``) for discrete or non-smooth designs.
     start : mapping of str to float, optional
         Start of the two single-objective optimizations (default the model's values).
     analysis, f, options, maxiter, tol
-        As :func:`ridelab.optimize` (``f`` in Hz).
+        As :func:`ridelab.optimize` (``f`` in Hz; ``analysis=None`` picks the route per road).
+    workers : int, optional
+        Run the scan's optimizations as independent tasks on this many local processes
+        (:func:`ridelab.sweep.runner.executor_for`); each interior point then starts from the
+        straight line between the two single-objective optima instead of the previous point.
+        None (default): one process, each point warm-started from the previous one.
+    journal : JournalFolder, optional
+        A :class:`ridelab.optimization.journal.JournalFolder`: each optimization's design
+        evaluations journaled (one file per point), a rerun replays them.
+    choices : mapping of str to sequence of float, optional
+        NSGA-II only: discrete parameters, path → the values it may take (its unit).
+    pop_size, n_gen, seed : int
+        NSGA-II only: population size, generations, random seed.
 
     Returns
     -------
@@ -287,10 +322,12 @@ def pareto(
     Raises
     ------
     ParameterError
-        Bad objectives (not two different metrics), ``n``, ``method``, bounds;
+        Bad objectives (not two different metrics), ``n``, ``method``, bounds, choices;
         as :func:`ridelab.optimize`.
     ConvergenceError
         A single-objective optimum (an end of the ε range) did not converge.
+    ImportError
+        ``method="nsga2"`` without pymoo (``pip install ridelab[moo]``).
 
     Notes
     -----
@@ -313,68 +350,137 @@ def pareto(
     True
     """
     check_model(model)
-    if f is not None:
-        f = V.frequency_grid("f", f)
-    m1, m2 = _check_objectives(model, objectives, f)
+    m1, m2 = _check_objectives(model, objectives)
+    V.choice("method", method, (*_METHODS, "nsga2"))
+    kw: dict[str, Any] = dict(speed=speed, cases=cases, weights=weights, analysis=analysis,
+                              f=f, options=options, maxiter=maxiter, tol=tol)  # fmt: skip
+    if method == "nsga2":
+        from ridelab.optimization.nsga import nsga2_front
+
+        return nsga2_front(model, road, m1, m2, parameters=parameters, bounds=bounds,
+                           choices=choices, pop_size=pop_size, n_gen=n_gen, seed=seed,
+                           **kw)  # fmt: skip
+    if choices is not None:
+        raise parameter_error("choices", dict(choices), "apply to method='nsga2' only (the "
+                              "ε-constraint scan needs continuous parameters)")  # fmt: skip
     n = V.integer("n", n, 2)
-    V.choice("method", method, _METHODS)
-    kw: dict[str, Any] = dict(speed=speed, parameters=parameters, bounds=bounds, method=method,
-                              analysis=analysis, f=f, options=options, maxiter=maxiter,
-                              tol=tol)  # fmt: skip
-    a = optimize(model, road, objective=m1, start=start, **kw)
-    b = optimize(model, road, objective=m2, start=start, **kw)
-    for opt, name in ((a, m1), (b, m2)):
-        if not opt.success:
-            raise ConvergenceError(f"pareto: the single-objective optimum of {name!r} did not "
-                                   f"converge ({opt.status}: {opt.message})")  # fmt: skip
-    metric_options = {"analysis": analysis, "f": f, "options": options}
-    hi_eps = _evaluate(model, road, speed, m2, a.parameters, metric_options)
-    lo_eps = b.objective
-    single = (a, b)
-    evals = a.n_evaluations + b.n_evaluations
-    opts, eps = _scan(model, road, m1, m2, a, b, hi_eps, lo_eps, n, kw)
-    evals += sum(o.n_evaluations for o in opts)
-    return _front(model, road, speed, (m1, m2), opts, single, eps, evals, method,
-                  metric_options)  # fmt: skip
+    if bounds is None:
+        raise parameter_error("bounds", bounds, "must give (lo, hi) for each parameter")
+    base = problem(model, road, objective=m1, parameters=parameters, bounds=bounds,
+                   method=method, start=start, **kw)  # fmt: skip
+    return _scan(base, m1, m2, n, workers, journal)
 
 
-def _scan(model, road, m1, m2, a, b, hi_eps, lo_eps, n, kw):
-    """The ε-constraint optimizations from ``argmin m1`` (``a``) to ``argmin m2`` (``b``)
-    (module docstring) and their bounds on ``m2``."""
-    if hi_eps <= lo_eps * (1.0 + END_SLACK):
-        opts = [a]
-        eps = np.array([hi_eps])
-    else:
-        first = optimize(model, road, objective=m2, start=a.parameters,
-                         constraints={m1: ("<=", a.objective * (1.0 + END_SLACK))},
-                         **kw)  # fmt: skip
-        opts = [first]
-        eps = np.linspace(hi_eps, lo_eps, n)
-        prev = first
-        for e in eps[1:-1]:
-            o = optimize(model, road, objective=m1, start=prev.parameters,
-                         constraints={m2: ("<=", float(e))}, **kw)  # fmt: skip
+def _task(args) -> tuple[str, int]:
+    """A pool task: solve one problem with its journal; the evaluations it computed."""
+    prob, folder, label = args
+    j = folder.open(label)
+    solve(prob, journal=j)
+    return label, j.computed
+
+
+class _Runner:
+    """Solves the scan's problems: in this process (warm starts possible) or, with
+    ``workers``, on a pool whose workers fill the journals that this process then replays."""
+
+    def __init__(self, workers, journal):
+        self.workers, self.folder, self.computed = workers, journal, 0
+        self._tmp = None
+        if workers is not None and journal is None:
+            import tempfile
+
+            from ridelab.optimization.journal import JournalFolder
+
+            self._tmp = tempfile.TemporaryDirectory(prefix="ridelab-pareto-")
+            self.folder = JournalFolder(self._tmp.name, "pareto")
+
+    def close(self) -> None:
+        if self._tmp is not None:
+            self._tmp.cleanup()
+
+    def one(self, prob: Problem, label: str) -> Optimum:
+        j = None if self.folder is None else self.folder.open(label)
+        opt = solve(prob, journal=j)
+        self.computed += opt.n_evaluations if j is None else j.computed
+        return opt
+
+    def many(self, probs: Sequence[Problem], labels: Sequence[str]) -> list[Optimum]:
+        if self.workers is None:
+            return [self.one(p, k) for p, k in zip(probs, labels, strict=True)]
+        from ridelab.sweep.runner import execute, executor_for
+
+        with executor_for(workers=self.workers) as ex:
+            done = execute(_task, [(p, self.folder, k) for p, k in zip(probs, labels,
+                                                                       strict=True)],
+                           executor=ex)  # fmt: skip
+        self.computed += sum(c for _, c in done)
+        return [self.one(p, k) for p, k in zip(probs, labels, strict=True)]  # replays
+
+
+def _scan(base: Problem, m1: str, m2: str, n: int, workers, journal) -> ParetoFront:
+    """The ε-constraint optimizations from ``argmin m1`` to ``argmin m2`` (module docstring)."""
+    run = _Runner(workers, journal)
+    try:
+        a, b = run.many([base, base.with_(objective=m2)], ["min-m1", "min-m2"])
+        for opt, name in ((a, m1), (b, m2)):
+            if not opt.success:
+                raise ConvergenceError(f"pareto: the single-objective optimum of {name!r} did "
+                                       f"not converge ({opt.status}: {opt.message})")  # fmt: skip
+        hi_eps = _evaluate(base, m2, a.parameters, run)
+        lo_eps = b.objective
+        if hi_eps <= lo_eps * (1.0 + END_SLACK):
+            opts, eps = [a], np.array([hi_eps])
+        else:
+            opts, eps = _points(base, m1, m2, a, b, hi_eps, lo_eps, n, run)
+        evals = a.n_evaluations + b.n_evaluations + 1 + sum(o.n_evaluations for o in opts)
+        return _front(base, (m1, m2), opts, (a, b), eps, evals, run.computed)
+    finally:
+        run.close()
+
+
+def _eps_problem(base: Problem, objective: str, bound_on: str, limit: float, start):
+    return base.with_(objective=objective, constraints={bound_on: ("<=", float(limit))},
+                      summed=(bound_on,), start=dict(start))  # fmt: skip
+
+
+def _points(base, m1, m2, a, b, hi_eps, lo_eps, n, run):
+    eps = np.linspace(hi_eps, lo_eps, n)
+    eps[-1] = lo_eps * (1.0 + END_SLACK)
+    first = _eps_problem(base, m2, m1, a.objective * (1.0 + END_SLACK), a.parameters)
+    last = _eps_problem(base, m1, m2, eps[-1], b.parameters)
+    labels = [f"point-{k:03d}" for k in range(n)]
+    if run.workers is None:  # warm-started chain
+        opts = [run.one(first, labels[0])]
+        prev = opts[0]
+        for k, e in enumerate(eps[1:-1], start=1):
+            o = run.one(_eps_problem(base, m1, m2, e, prev.parameters), labels[k])
             opts.append(o)
             if o.success:
                 prev = o
-        last = optimize(model, road, objective=m1, start=b.parameters,
-                        constraints={m2: ("<=", lo_eps * (1.0 + END_SLACK))}, **kw)  # fmt: skip
-        opts.append(last)
-        eps = eps.copy()
-        eps[-1] = lo_eps * (1.0 + END_SLACK)
-    return opts, eps
+        opts.append(run.one(last, labels[-1]))
+        return opts, eps
+    pa = np.array([a.parameters[p] for p in base.parameters])
+    pb = np.array([b.parameters[p] for p in base.parameters])
+    probs = [first]
+    for e in eps[1:-1]:
+        t = (hi_eps - e) / (hi_eps - lo_eps)
+        probs.append(_eps_problem(base, m1, m2, e, dict(zip(base.parameters,
+                                                            map(float, pa + t * (pb - pa)),
+                                                            strict=True))))  # fmt: skip
+    probs.append(last)
+    return run.many(probs, labels), eps
 
 
-def _evaluate(model, road, speed, metric: str, params: Mapping[str, float],
-              metric_options: Mapping[str, Any]) -> float:  # fmt: skip
-    """One metric of the design ``params`` (path → value), as :func:`ridelab.optimize`
-    evaluates it."""
-    ev = _Metrics(model, road, speed, [metric], list(params), metric_options["analysis"],
-                  metric_options["f"], metric_options["options"])  # fmt: skip
-    return float(ev(np.array([params[p] for p in params], float))[0][metric])
+def _evaluate(base: Problem, metric: str, params: Mapping[str, float], run) -> float:
+    """The (weighted) metric of the design ``params``, as :func:`solve` evaluates it."""
+    j = None if run.folder is None else run.folder.open("eps")
+    ev = base.with_(objective=metric, constraints={}).evaluator(j)
+    value = float(ev(np.array([params[p] for p in base.parameters], float))[0][metric])
+    run.computed += ev.computed
+    return value
 
 
-def _front(model, road, speed, names, opts, single, eps, evals, method, metric_options):
+def _front(base: Problem, names, opts, single, eps, evals, computed) -> ParetoFront:
     m1, m2 = names
     a = single[0]
     values = {m1: np.empty(len(opts)), m2: np.empty(len(opts))}
@@ -385,10 +491,11 @@ def _front(model, road, speed, names, opts, single, eps, evals, method, metric_o
             elif m in o.constraints:
                 values[m][i] = o.constraints[m]
             else:  # the single-point front (non-conflicting metrics): m2 at argmin m1
-                values[m][i] = _evaluate(model, road, speed, m, o.parameters, metric_options)
+                values[m][i] = float(eps[0])
     units = dict(a.units)
     for m in names:
-        units[m] = _unit(model, m)
+        units[m] = metric_unit(base.model, m)
+    case = base.cases[0]
     return ParetoFront(
         outputs=(m1, m2),
         units=frozen_map(units),
@@ -400,18 +507,13 @@ def _front(model, road, speed, names, opts, single, eps, evals, method, metric_o
         optima=tuple(opts),
         single=tuple(single),
         n_evaluations=int(evals),
-        method=method,
-        model=model,
-        road=road,
-        metric_options=frozen_map(metric_options),
-        model_name=model.name,
-        speed=float(speed),
+        method=base.method,
+        model=base.model,
+        road=case.road,
+        metric_options=frozen_map({"analysis": case.analysis, "f": case.f,
+                                   "options": base.options}),  # fmt: skip
+        model_name=base.model.name,
+        speed=float(case.speed),
+        route=a.route,
+        computed=int(computed),
     )
-
-
-def _unit(model: VehicleModel, metric: str) -> str:
-    if metric.startswith(WEIGHTED_PREFIX):
-        return "m/s^2"
-    if metric.startswith(RATIO_PREFIX):
-        return "-"
-    return model.output(metric).unit

@@ -150,7 +150,8 @@ class Verification(Result):
 
 
 def verify_optimum(opt, *, n: int = 16, duration: float = 60.0, dt: float = 1e-3, seed=0,
-                   confidence: float = 0.99, **monte_carlo_kw) -> Verification:  # fmt: skip
+                   confidence: float = 0.99, case: int = 0,
+                   **monte_carlo_kw) -> Verification:  # fmt: skip
     """Monte Carlo of an :class:`~ridelab.optimization.Optimum`'s model (module docstring).
 
     Parameters
@@ -165,6 +166,9 @@ def verify_optimum(opt, *, n: int = 16, duration: float = 60.0, dt: float = 1e-3
         Root seed of :func:`ridelab.monte_carlo`.
     confidence : float
         Level of the intervals, in (0, 1).
+    case : int
+        The case (road and speed) of a weighted-set optimization to verify; its metrics'
+        predictions are that case's values at the optimum (``Optimum.case_values``).
     **monte_carlo_kw
         Further keywords of :func:`ridelab.monte_carlo` (``discard``, ``dx``, ``integrator`` …).
 
@@ -179,21 +183,29 @@ def verify_optimum(opt, *, n: int = 16, duration: float = 60.0, dt: float = 1e-3
     """
     from ridelab.timedomain.ensemble import monte_carlo
 
-    if opt.road is None:
+    cases = tuple(getattr(opt, "cases", ()))
+    if cases:
+        k = V.integer("case", case, 0, len(cases) - 1)
+        road, speed = cases[k].road, cases[k].speed
+        metrics = list(opt.metrics)
+        predicted = {m: float(opt.case_values[k][m]) for m in metrics}
+    else:
+        road, speed = opt.road, opt.speed
+        metrics = list(opt.outputs)
+        predicted = {m: (opt.objective if m == opt.objective_name else float(opt.constraints[m]))
+                     for m in metrics}  # fmt: skip
+    if road is None:
         raise ParameterError("verify: this Optimum does not keep its road; run "
                              "rl.monte_carlo(opt.model, road, ...) yourself")  # fmt: skip
-    if not float(getattr(opt.road, "n_min", 1.0)) > 0.0:
-        raise ParameterError(f"verify: road n_min = {opt.road.n_min!r} m⁻¹: a realization needs "
+    if not float(getattr(road, "n_min", 1.0)) > 0.0:
+        raise ParameterError(f"verify: road n_min = {road.n_min!r} m⁻¹: a realization needs "
                              "a band-limited road (n_min > 0); optimize on e.g. "
                              "rl.road.iso8608('C', n_min=0.01) to verify")  # fmt: skip
     n = V.integer("n", n, 2)
-    metrics = list(opt.outputs)
     plain = sorted({m.split(":", 1)[1] if ":" in m else m for m in metrics})
-    mc = monte_carlo(opt.model, opt.road, speed=opt.speed, n=n, duration=duration, dt=dt,
+    mc = monte_carlo(opt.model, road, speed=speed, n=n, duration=duration, dt=dt,
                      seed=seed, outputs=plain, psd_outputs=[], confidence=confidence,
                      **monte_carlo_kw)  # fmt: skip
-    predicted = {m: (opt.objective if m == opt.objective_name else float(opt.constraints[m]))
-                 for m in metrics}  # fmt: skip
     value: dict[str, float] = {}
     interval: dict[str, tuple[float, float] | None] = {}
     for m in metrics:
@@ -205,7 +217,7 @@ def verify_optimum(opt, *, n: int = 16, duration: float = 60.0, dt: float = 1e-3
 
             o = m[len(RATIO_PREFIX) :]
             element = opt.model.output(o).element
-            load = float(static_equilibrium(opt.model, speed=opt.speed).tyre_loads[element])
+            load = float(static_equilibrium(opt.model, speed=speed).tyre_loads[element])
             value[m] = float(mc.rms[o]) / load
             lo, hi = mc.rms_ci[o]
             interval[m] = (float(lo) / load, float(hi) / load)
@@ -230,5 +242,5 @@ def verify_optimum(opt, *, n: int = 16, duration: float = 60.0, dt: float = 1e-3
         seed=seed,
         result=mc,
         model_name=opt.model_name,
-        speed=opt.speed,
+        speed=float(speed),
     )
