@@ -59,3 +59,30 @@ def test_unbounded_road_is_refused():
                     bounds={DAMPER: (300.0, 5000.0)})  # fmt: skip
     with pytest.raises(ParameterError, match="n_min"):
         o.verify(n=4, duration=10.0)
+
+
+def test_default_route_on_iso_road_is_pem_and_verified():
+    """``analysis=None`` on an ISO 8608 road takes PEM on the road's band, whose optimum the
+    Monte Carlo confirms; forcing the Lyapunov route (its first-order filter only approximates
+    the band-limited ISO PSD) gives an optimum the same ensemble contradicts."""
+    car = rl.preset("elantra-quarter-car")
+    road = rl.road.iso8608("C")
+    kw = dict(speed=SPEED, objective="body_acc", constraints={"sws": ("<=", 0.012)},
+              parameters=[DAMPER], bounds={DAMPER: (300.0, 5000.0)})  # fmt: skip
+    opt = rl.optimize(car, road, **kw)
+    assert opt.status == "converged" and opt.route == "pem"
+    assert opt.summary()["route"] == "pem" and opt.to_xarray().attrs["route"] == "pem"
+    v = opt.verify(n=12, duration=40.0, seed=2)
+    for m in ("body_acc", "sws"):
+        lo, hi = v.interval[m]
+        assert lo <= v.predicted[m] <= hi, (m, lo, v.predicted[m], hi)
+    lyap = rl.optimize(car, road, analysis="lyapunov", **kw)
+    assert lyap.route == "lyapunov"
+    # the biased optimum: a softer damper, whose working space in the ensemble exceeds the
+    # limit it was designed to meet (measured: c 4 % below PEM's)
+    assert lyap.parameters[DAMPER] < opt.parameters[DAMPER] * 0.99
+    vl = lyap.verify(n=12, duration=40.0, seed=2)
+    print("PEM", opt.parameters[DAMPER], dict(v.interval), dict(v.predicted))
+    print("Lyapunov", lyap.parameters[DAMPER], dict(vl.interval), dict(vl.predicted))
+    lo, hi = vl.interval["sws"]
+    assert not lo <= vl.predicted["sws"] <= hi, (lo, vl.predicted["sws"], hi)
