@@ -88,6 +88,7 @@ def _register_subcommands() -> None:
     kernel.register(app)
     control.register(app)
     frontier.register(app)
+    __import__("ridelab.cli.optimize", fromlist=["register"]).register(app)
 
 
 _register_subcommands()

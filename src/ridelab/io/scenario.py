@@ -61,6 +61,7 @@ from pydantic import (
 )
 
 from ridelab.errors import RidelabError, ScenarioError
+from ridelab.io.scenario_optimize import OptimizeSpec, optimize_problems
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
 
@@ -392,6 +393,7 @@ class Scenario(_Strict):
     simulate: SimulateSpec | None = None
     sweep: SweepSpec | None = None
     control: ControlSpec | None = None
+    optimize: OptimizeSpec | None = None  # `ridelab optimize` (ridelab.io.scenario_optimize)
 
     @field_validator("speeds")
     @classmethod
@@ -643,6 +645,7 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
         lambda: _check_control(model, cast("ControlSpec | None", sections["control"])),
+        lambda: optimize_problems(model, data),
     ]
     for check in checks:
         problems.extend(check())
