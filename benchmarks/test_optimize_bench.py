@@ -208,3 +208,59 @@ def test_optimize_four_suspension_parameters_vs_grid(benchmark):
         f"{n_grid / opt.n_evaluations:.0f}x fewer evaluations, {t_grid / t_opt:.0f}x less time"
     )
     benchmark.pedantic(run, rounds=3, iterations=1, warmup_rounds=0)
+
+
+def test_pareto_front_vs_brute_force_grid(benchmark):
+    """4. ``rl.pareto`` (ε-constraint scan, 9 points) of the quarter car's damping and spring
+    rate (RMS body acceleration against RMS working space) against the brute-force front of
+    the same problem: the non-dominated subset of a 40 × 20 grid (800 ``rl.random_response``
+    evaluations). Ratios of wall time and of metric evaluations; the grid front is no better
+    than the scan's anywhere (its comfort at the scan's working spaces, interpolated)."""
+    car = rl.preset("elantra-quarter-car").replace({"tyre.c": 0.0})
+    road = rl.spectral.filtered_iso8608(2.56e-4, n_cut=0.01)
+    damper, spring = "suspension_damper.c1", "suspension.k1"
+    bounds = {damper: (300.0, 5000.0), spring: (8000.0, 30000.0)}
+
+    def scan():
+        return rl.pareto(car, road, speed=SPEED, objectives=("body_acc", "sws"),
+                         parameters=[damper, spring], bounds=bounds, n=9)  # fmt: skip
+
+    def grid():
+        rows = []
+        for c in np.linspace(*bounds[damper], 40):
+            for k in np.linspace(*bounds[spring], 20):
+                r = rl.random_response(car.replace({damper: c, spring: k}), road, speed=SPEED,
+                                       f=[0.0, 1.0], outputs=["body_acc", "sws"],
+                                       method="lyapunov")  # fmt: skip
+                rows.append((r.rms["body_acc"], r.rms["sws"]))
+        F = np.array(rows)
+        nd = [i for i in range(len(F))
+              if not np.any(np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1))]  # fmt: skip
+        return F[nd]
+
+    t0 = time.perf_counter()
+    front = scan()
+    t_scan = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    gf = grid()
+    t_grid = time.perf_counter() - t0
+    acc, sws = np.asarray(front.values["body_acc"]), np.asarray(front.values["sws"])
+    # the grid's front at the scan's working spaces (inside the grid's range)
+    order = np.argsort(gf[:, 1])
+    inside = (sws >= gf[order, 1][0]) & (sws <= gf[order, 1][-1])
+    g_acc = np.interp(sws[inside], gf[order, 1], gf[order, 0])
+    gap = float(np.max(g_acc / acc[inside] - 1.0))
+    dominated = sum(bool(np.any((gf[:, 0] < a * (1 - 1e-9)) & (gf[:, 1] < s * (1 - 1e-9))))
+                    for a, s in zip(acc, sws, strict=True))  # fmt: skip
+    benchmark.extra_info.update(
+        scan_s=t_scan, grid_s=t_grid, time_ratio=t_grid / t_scan,
+        scan_evaluations=front.n_evaluations, grid_evaluations=800,
+        evaluation_ratio=800 / front.n_evaluations, grid_comfort_excess=gap,
+        scan_points_dominated_by_grid=dominated,
+    )  # fmt: skip
+    print(f"\npareto: scan {t_scan:.2f} s, {front.n_evaluations} evaluations; grid "
+          f"{t_grid:.2f} s, 800 evaluations: time ratio {t_grid / t_scan:.1f}x, evaluation "
+          f"ratio {800 / front.n_evaluations:.1f}x; grid front comfort excess {gap:.2e}, "
+          f"scan points dominated by the grid {dominated}")  # fmt: skip
+    assert front.success and dominated == 0 and gap >= -1e-9
+    benchmark.pedantic(scan, rounds=2, iterations=1, warmup_rounds=0)

@@ -100,7 +100,7 @@ def _as_list(value) -> list | None:
     return None
 
 
-def _raw_cases(road, speed, cases, weights) -> list[tuple[Any, Any, float]]:
+def _raw_cases(road, speed, cases, weights) -> list[tuple[Any, Any, float | None]]:
     if cases is not None:
         if road is not None or speed is not None or weights is not None:
             raise parameter_error("cases", "given", "replaces road, speed and weights: give "

@@ -13,6 +13,7 @@ Needs pymoo: ``pip install ridelab[moo]``.
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -33,7 +34,7 @@ TIE_RTOL = 1e-9
 
 def _pymoo():
     try:
-        import pymoo  # noqa: F401
+        importlib.import_module("pymoo")
     except ImportError:
         raise ImportError("rl.pareto(method='nsga2') needs pymoo: pip install 'ridelab[moo]' "
                           "(or pip install pymoo)") from None  # fmt: skip
@@ -142,10 +143,11 @@ def _inside(bounds, p, v, cont) -> float:
 
 def _run(ev: Evaluator, lo, hi, discrete: dict[str, np.ndarray], pop_size: int, n_gen: int,
          seed: int, m1: str, m2: str):  # fmt: skip
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.problem import Problem as MooProblem
-    from pymoo.core.repair import Repair
-    from pymoo.optimize import minimize
+    # pymoo by name: an optional dependency without type information
+    NSGA2: Any = importlib.import_module("pymoo.algorithms.moo.nsga2").NSGA2
+    MooProblem: Any = importlib.import_module("pymoo.core.problem").Problem
+    Repair: Any = importlib.import_module("pymoo.core.repair").Repair
+    minimize: Any = importlib.import_module("pymoo.optimize").minimize
 
     n_c = len(lo)
     levels = [v for v in discrete.values()]
