@@ -155,3 +155,19 @@ def test_route_per_road_and_bad_cases(car):
         rl.optimize(car, WHITE, cases=[(WHITE, 20.0, 1.0)], **kw)
     with pytest.raises(ParameterError, match="speed"):
         rl.optimize(car, WHITE, **kw)
+
+
+def test_nsga2_without_pymoo_names_the_extra(car, monkeypatch):
+    import importlib
+
+    real = importlib.import_module
+
+    def no_pymoo(name, *args):
+        if name.split(".")[0] == "pymoo":
+            raise ImportError(f"No module named {name!r}")
+        return real(name, *args)
+
+    monkeypatch.setattr(importlib, "import_module", no_pymoo)
+    with pytest.raises(ImportError, match=r"ridelab\[moo\]"):
+        rl.pareto(car, WHITE, speed=20.0, objectives=("body_acc", "sws"),
+                  parameters=[DAMPER], bounds={DAMPER: (300.0, 5000.0)}, method="nsga2")

@@ -115,6 +115,8 @@ def test_resume_recomputes_only_the_missing_evaluations(tmp_path):
         ("", ('objective = "body_acc"', 'objective = "body_jerk"'), "optimize.objective"),
         ("", ('sws = ["<=", 0.012]', 'sws = ["<", 0.012]'), "optimize.constraints.sws"),
         ("[optimize.wrong]\na = 1\n", ("", ""), "optimize.wrong"),
+        ("[[optimize.cases]]\nroad = { iso9999 = \"C\" }\nspeed = 20.0\n", ("", ""),
+         "optimize.cases.0.road.iso9999"),
     ],
 )
 def test_bad_table_is_one_line_naming_the_key(tmp_path, extra, replace, key):

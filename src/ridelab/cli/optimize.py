@@ -51,7 +51,9 @@ def fingerprint(sc) -> str:
 def _cases(sc) -> list[tuple[Any, float, float]]:
     spec = sc.optimize
     if spec.cases is not None:
-        return [(c.road_spec().build(), c.speed, c.weight) for c in spec.cases]
+        from ridelab.io.scenario import RoadSpec
+
+        return [(c.road_spec(RoadSpec).build(), c.speed, c.weight) for c in spec.cases]
     road = sc.road.build()
     return [(road, float(v), 1.0 / len(sc.speeds)) for v in sc.speeds]
 

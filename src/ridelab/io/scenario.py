@@ -645,7 +645,7 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_road(data, sections),
         lambda: _check_bump(sections),
         lambda: _check_control(model, cast("ControlSpec | None", sections["control"])),
-        lambda: optimize_problems(model, data),
+        lambda: optimize_problems(model, data, RoadSpec, key_path),
     ]
     for check in checks:
         problems.extend(check())

@@ -25,14 +25,11 @@ Checks that need the vehicle (metric names, parameter paths, bounds around the s
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ridelab.options import FrequencyGrid
-
-if TYPE_CHECKING:
-    from ridelab.io.scenario import RoadSpec
 
 __all__ = ["OptimizeSpec", "BoundSpec", "CaseSpec", "VerifySpec", "optimize_problems"]
 
@@ -57,12 +54,6 @@ class BoundSpec(_Strict):
         return self
 
 
-def _road_spec():
-    from ridelab.io.scenario import RoadSpec
-
-    return RoadSpec
-
-
 class CaseSpec(_Strict):
     """One road and speed of a weighted set."""
 
@@ -70,19 +61,10 @@ class CaseSpec(_Strict):
     speed: float = Field(gt=0, description="vehicle speed, m/s")
     weight: float = Field(1.0, gt=0, description="weight in the objective, -")
 
-    @model_validator(mode="after")
-    def _road(self):
-        try:
-            _road_spec().model_validate(self.road)
-        except ValidationError as exc:
-            first = exc.errors()[0]
-            where = ".".join(str(x) for x in ("road", *first["loc"]))
-            raise ValueError(f"{where}: {first['msg']}") from None
-        return self
-
-    def road_spec(self) -> RoadSpec:
-        """The validated road table."""
-        return _road_spec().model_validate(self.road)
+    def road_spec(self, road_spec: type[BaseModel]) -> Any:
+        """The road table validated by ``road_spec`` (:class:`ridelab.io.scenario.RoadSpec`,
+        passed in: that module imports this one)."""
+        return road_spec.model_validate(self.road)
 
 
 class VerifySpec(_Strict):
@@ -163,11 +145,13 @@ class OptimizeSpec(_Strict):
         return [m for m in head if m is not None] + list(self.constraints)
 
 
-def optimize_problems(model, data: Any) -> Iterator[str]:
-    """Problems of the ``[optimize]`` table that need the vehicle: metric names, parameter
-    paths, bounds around the vehicle's values, a road to run on; lines ``"  <key path>: ..."``."""
+def optimize_problems(model, data: Any, road_spec, key_path) -> Iterator[str]:
+    """Problems of the ``[optimize]`` table beyond its schema: the case roads (validated by
+    ``road_spec``, :class:`ridelab.io.scenario.RoadSpec`), metric names, parameter paths,
+    bounds around the vehicle's values, a road to run on; lines ``"  <key path>: ..."``
+    (``key_path`` writes the paths; both are passed in by :mod:`ridelab.io.scenario`, which
+    imports this module)."""
     from ridelab.errors import RidelabError
-    from ridelab.io.scenario import key_path
 
     raw = data.get("optimize") if isinstance(data, dict) else None
     if not isinstance(raw, dict):
@@ -178,6 +162,14 @@ def optimize_problems(model, data: Any) -> Iterator[str]:
         return  # reported by the schema
     if spec.cases is None and data.get("road") is None:
         yield "  optimize: needs a [road] table or [[optimize.cases]] (roads and speeds)"
+    for k, case in enumerate(spec.cases or []):
+        try:
+            case.road_spec(road_spec).build()
+        except ValidationError as exc:
+            for err in exc.errors():
+                yield f"  {key_path('optimize', 'cases', k, 'road', *err['loc'])}: {err['msg']}"
+        except (RidelabError, TypeError, ValueError) as exc:
+            yield f"  {key_path('optimize', 'cases', k, 'road')}: {exc}"
     if model is None:
         return
     from ridelab.optimization.optimum import _check_metric

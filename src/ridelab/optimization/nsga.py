@@ -80,7 +80,7 @@ def nsga2_front(model, road, m1: str, m2: str, *, parameters: Sequence[str], bou
     :class:`~ridelab.optimization.ParetoFront` with ``method="nsga2"``, every point's status
     ``"non-dominated"`` and ``epsilon`` its ``m2``."""
     _pymoo()
-    from ridelab.optimization.pareto import ParetoFront
+    from ridelab.optimization.front import ParetoFront
 
     discrete = _check_choices(model, choices)
     cont = list(parameters or [])
