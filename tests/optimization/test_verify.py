@@ -79,7 +79,7 @@ def test_default_route_on_iso_road_is_pem_and_verified():
     lyap = rl.optimize(car, road, analysis="lyapunov", **kw)
     assert lyap.route == "lyapunov"
     # the biased optimum: a softer damper, whose working space in the ensemble exceeds the
-    # limit it was designed to meet (measured: c 4 % below PEM's)
+    # limit it was designed to meet (measured: c = 790 against 814 N·s/m)
     assert lyap.parameters[DAMPER] < opt.parameters[DAMPER] * 0.99
     vl = lyap.verify(n=12, duration=40.0, seed=2)
     print("PEM", opt.parameters[DAMPER], dict(v.interval), dict(v.predicted))
