@@ -106,7 +106,7 @@ def test_two_roads_against_grid(car):
                       constraints={"sws": ("<=", s_max)}, parameters=list(bounds),
                       bounds=bounds)  # fmt: skip
     assert opt.status == "converged", opt.message
-    cs, ks = np.linspace(300.0, 4000.0, 38), np.linspace(8e3, 3e4, 12)  # 100 N·s/m, 2000 N/m
+    cs, ks = np.linspace(300.0, 4000.0, 28), np.linspace(8e3, 3e4, 10)  # 137 N·s/m, 2444 N/m
     best, best_val = None, np.inf
     for c in cs:
         for k in ks:

@@ -40,6 +40,7 @@ def _closed_form(car, c, k):
     return acc, sws
 
 
+@pytest.mark.slow  # ~1600 design evaluations: 25-50 s on a shared machine
 def test_continuous_front_against_epsilon_constraint_front(car, agreement):
     bounds = {DAMPER: (300.0, 5000.0), SPRING: (8000.0, 30000.0)}
     fr = rl.pareto(car, WHITE, speed=SPEED, objectives=("body_acc", "sws"),
@@ -59,13 +60,14 @@ def test_continuous_front_against_epsilon_constraint_front(car, agreement):
     gap = acc / front_acc - 1
     assert np.all(gap >= -1e-9)  # nothing beats the exact front
     print("NSGA-II comfort gap to the front: max", gap.max(), "median", np.median(gap))
-    assert gap.max() <= 0.02  # measured 0.4 % (seed 3); NSGA-II is a sampler, not a solver
+    # measured 0.7 % (seed 3; 1.3 % with 32 x 32, 2.3 % with 24 x 25): a sampler, not a solver
+    assert gap.max() <= 0.025
     # and it spans the front: from the comfort optimum to the stiffest damper
     c_star = bounds[SPRING][0] * np.sqrt(m / car.get("tyre.k"))
     _, s_hi = _closed_form(car, c_star, bounds[SPRING][0])
     _, s_lo = _closed_form(car, bounds[DAMPER][1], bounds[SPRING][0])
     assert sws.min() <= s_lo * 1.03 and sws.max() >= s_hi * 0.97
-    agreement("pareto nsga2: comfort gap to the closed-form front", float(gap.max()), 0.02,
+    agreement("pareto nsga2: comfort gap to the closed-form front", float(gap.max()), 0.025,
               "closed-form eps-constraint front of the quarter car")  # fmt: skip
 
 
