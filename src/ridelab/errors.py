@@ -23,7 +23,9 @@ __all__ = [
     "ConvergenceError",
     "ScenarioError",
     "ControlError",
+    "WorkerDiedError",
     "parameter_error",
+    "excerpt",
 ]
 
 
@@ -115,3 +117,35 @@ def parameter_error(path: str, value: Any, rule: str) -> ParameterError:
         What was expected, e.g. ``"must be > 0 (N/m)"``.
     """
     return ParameterError(f"{path} = {value!r}: {rule}")
+
+
+class WorkerDiedError(RidelabError, RuntimeError):
+    """A worker process of a local pool died abruptly (killed by a signal such as SIGKILL, or
+    by the out-of-memory killer) while it ran a task.
+
+    ``tasks`` holds the indices of the tasks that were running on the pool when it broke (the
+    one whose worker died among them); the results already finished are kept."""
+
+    tasks: tuple[int, ...] = ()
+
+
+def excerpt(value: Any, limit: int = 80) -> str:
+    """``repr(value)`` cut to at most ``limit`` characters, ending in "…" where cut (a long
+    string is cut before its ``repr`` is built), for messages that quote a value.
+
+    Parameters
+    ----------
+    value : Any
+        The value to quote.
+    limit : int
+        Most characters of the result.
+
+    Examples
+    --------
+    >>> excerpt("x" * 1000, limit=10)
+    "'xxxxxxxx…"
+    """
+    if isinstance(value, str | bytes) and len(value) > 2 * limit:
+        value = value[: 2 * limit]
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"

@@ -1,7 +1,10 @@
 """Clean interrupts of ``ridelab run --workers 2``, with a real process and real signals.
 
 The original failures: SIGTERM left both pool workers orphaned, still writing results; Ctrl-C
-kept computing every queued task, then exited 130 silently with no ``summary.json``.
+kept computing every queued task, then exited 130 silently with no ``summary.json``. Then
+(issue 24 item 1): ``kill -9`` of the parent left both workers alive under PID 1, still writing
+results after 121 s; a killed worker (kill -9, the OOM killer) gave a 335-line
+``BrokenProcessPool`` traceback.
 """
 
 from __future__ import annotations
@@ -133,3 +136,54 @@ def _rerun_completes(scenario: Path, out: Path, done: int) -> None:
     assert summary["complete"] is True and summary["done"] == N_TASKS
     assert all(p.stat().st_mtime_ns == t for p, t in stamps.items()), "done tasks recomputed"
     assert not list(out.rglob(".*.tmp-*")), "temporary files of the killed workers remain"
+
+
+def _wait_gone(pids: set[int], timeout: float) -> set[int]:
+    deadline = time.monotonic() + timeout
+    while (alive := {p for p in pids if _alive(p)}) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return alive
+
+
+def test_workers_die_within_seconds_of_a_killed_parent(tmp_path):
+    proc, _, out = _start(tmp_path)
+    workers = _wait_for_results(proc, out, 1)
+    assert len(workers) >= 2
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    left = _wait_gone(workers, timeout=3.0)
+    for pid in left:  # leave nothing running on a shared machine
+        os.kill(pid, signal.SIGKILL)
+    assert not left, f"workers {left} outlived their killed parent"
+    n = len(list(out.rglob("result.json")))
+    time.sleep(0.5)
+    assert len(list(out.rglob("result.json"))) == n, "results written after the kill"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL])
+def test_a_killed_worker_is_one_line_naming_its_task_and_the_run_resumes(tmp_path, sig):
+    proc, scenario, out = _start(tmp_path)
+    workers = _wait_for_results(proc, out, 2)
+    victim = min(workers)
+    os.kill(victim, sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 2, stderr
+    assert "Traceback" not in stderr + stdout
+    errors = [line for line in stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and len(stderr.splitlines()) <= 15, stderr
+    assert "a worker process died abruptly" in errors[0]
+    assert "while running random @ " in errors[0] and "one of" not in errors[0], errors[0]
+    summary = json.loads((out / "summary.json").read_text())
+    done = len(list(out.rglob("result.json")))
+    assert summary["complete"] is False and summary["done"] == done >= 2
+    assert "finished tasks are kept" in errors[0]
+    assert not _wait_gone(workers, timeout=5.0), "workers left after the pool broke"
+    stamps = {p: p.stat().st_mtime_ns for p in out.rglob("result.json")}
+    rerun = subprocess.run(
+        [*RIDELAB, "run", str(scenario), "-o", str(out), "--workers", "2"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert rerun.returncode == 0, rerun.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is True and summary["done"] == N_TASKS
+    assert all(p.stat().st_mtime_ns == t for p, t in stamps.items()), "done tasks recomputed"

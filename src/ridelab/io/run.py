@@ -392,7 +392,10 @@ def run_scenario(
     scheduler = scheduler or (sc.sweep.scheduler if sc.sweep else None)
     try:
         with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
-            execute(_run_task, args, executor=executor, on_done=on_done)
+            execute(
+                _run_task, args, executor=executor, on_done=on_done,
+                describe=lambda j: tasks[todo[j]].describe(),
+            )
     except BaseException as exc:  # an interrupt, or a task's error
         # results the workers wrote but this process had not yet received count as done
         results.update(_stored_results(folders, set(todo) - set(results), fp, warn))

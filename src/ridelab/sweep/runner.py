@@ -12,19 +12,37 @@ outlives the run, and none keeps writing results after it.
 
 from __future__ import annotations
 
+import ctypes
+import multiprocessing
+import os
+import re
 import signal
+import sys
 import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from typing import Any
 
-from ridelab.errors import ParameterError
+from ridelab.errors import ParameterError, WorkerDiedError, excerpt
 
-__all__ = ["executor_for", "execute", "sigterm_as_interrupt"]
+__all__ = [
+    "check_scheduler_address",
+    "executor_for",
+    "execute",
+    "sigterm_as_interrupt",
+]
 
 #: seconds a terminated worker gets to exit before it is killed
 _JOIN_TIMEOUT_S = 5.0
+#: seconds between two looks of a worker's watchdog at its parent
+_WATCH_INTERVAL_S = 0.2
+#: ``prctl`` option: the signal a process gets when its parent dies (Linux)
+_PR_SET_PDEATHSIG = 1
+#: worker side: where a worker reports ``(task index, pid)`` as it starts a task
+_started_queue: Any = None
 
 
 def _check_workers(workers) -> None:
@@ -37,11 +55,103 @@ def _check_workers(workers) -> None:
         raise ParameterError(f"workers = {workers!r}: must be a positive integer")
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int, started: Any = None) -> None:
     """Pool-worker start-up: Ctrl-C reaches the whole process group, but only the parent
-    decides what an interrupt means; SIGTERM keeps its default (terminate at once)."""
+    decides what an interrupt means; SIGTERM keeps its default (terminate at once). The
+    worker dies with its parent (:func:`_die_with_parent`), even after a ``kill -9``."""
+    global _started_queue
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _started_queue = started
+    _die_with_parent(parent)
+
+
+def _die_with_parent(parent: int) -> None:
+    """End this process when ``parent`` (the pid of the process that owns the pool) dies.
+
+    On Linux the kernel sends SIGKILL at once (``prctl(PR_SET_PDEATHSIG)``); everywhere a
+    daemon thread also looks every :data:`_WATCH_INTERVAL_S` s whether this process was
+    re-parented (its parent died: the parent pid changes) or ``parent`` is gone, and then
+    leaves with ``os._exit`` (no clean-up: the parent's results are what counts)."""
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no usable libc
+            pass
+    ppid = os.getppid()
+    if not _parent_alive(parent, ppid):  # died before the signal was armed
+        os._exit(1)
+    threading.Thread(
+        target=_watch_parent, args=(parent, ppid), daemon=True, name="ridelab-watchdog"
+    ).start()
+
+
+def _parent_alive(parent: int, ppid: int) -> bool:
+    if os.getppid() != ppid or os.getppid() == 1:
+        return False
+    if parent == ppid:
+        return True
+    try:  # a fork server in between: look at the owner itself
+        os.kill(parent, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # pragma: no cover - exists, not ours to signal
+        return True
+    return True
+
+
+def _watch_parent(parent: int, ppid: int) -> None:
+    while _parent_alive(parent, ppid):
+        time.sleep(_WATCH_INTERVAL_S)
+    os._exit(1)
+
+
+def _tracked(func: Callable[[Any], Any], index: int, task: Any) -> Any:
+    """``func(task)`` in a pool worker, first reporting that task ``index`` started here."""
+    if _started_queue is not None:
+        _started_queue.put((index, os.getpid()))
+    return func(task)
+
+
+class _Pool(ProcessPoolExecutor):
+    """A local process pool whose workers die with this process and report which task each
+    one started (so that a worker killed by a signal can be named by its task)."""
+
+    def __init__(self, workers: int):
+        context = multiprocessing.get_context()
+        self.started = context.SimpleQueue()
+        self.spawned: dict[int, Any] = {}
+        super().__init__(
+            max_workers=workers,
+            mp_context=context,
+            initializer=_worker_init,
+            initargs=(os.getpid(), self.started),
+        )
+
+    def _spawn_process(self):  # CPython's hook (3.9+): keep every worker, to read exit codes
+        super()._spawn_process()
+        self.spawned.update(getattr(self, "_processes", None) or {})
+
+    def killed_pids(self) -> set[int]:
+        """The workers that ended by a signal other than the SIGTERM of a pool clean-up."""
+        killed = set()
+        for pid, proc in list(self.spawned.items()):
+            proc.join(_JOIN_TIMEOUT_S)
+            if proc.exitcode not in (None, 0, -signal.SIGTERM):
+                killed.add(pid)
+        return killed
+
+    def started_tasks(self) -> dict[int, int]:
+        """``{task index: worker pid}`` of every task a worker reported starting so far."""
+        found: dict[int, int] = {}
+        try:
+            while not self.started.empty():
+                index, pid = self.started.get()
+                found[index] = pid
+        except (OSError, EOFError, ValueError):  # pragma: no cover - a half-written report
+            pass
+        return found
 
 
 def _terminate(pool: ProcessPoolExecutor) -> None:
@@ -76,7 +186,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 @contextmanager
 def _local_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
+    pool = _Pool(workers)
     try:
         yield pool
         pool.shutdown(wait=True)
@@ -85,8 +195,82 @@ def _local_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
         raise
 
 
+#: the transports of a Dask scheduler address (``distributed.comm``)
+_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: an in-process scheduler (``LocalCluster(processes=False)``): no network at all
+_INPROC = re.compile(r"inproc://[A-Za-z0-9_.:/\[\]-]{1,300}")
+_LABEL = r"[A-Za-z0-9](?:[A-Za-z0-9-]{0,61}[A-Za-z0-9])?"
+_HOST = re.compile(rf"\[[0-9A-Fa-f:.]+\]|{_LABEL}(?:\.{_LABEL})*")
+
+
+def check_scheduler_address(address: Any, *, name: str = "scheduler") -> str:
+    """Check the syntax of a Dask scheduler address and return it.
+
+    Parameters
+    ----------
+    address : str
+        ``SCHEME://HOST[:PORT]``: ``SCHEME`` one of tcp, tls, ws, wss, ucx; ``HOST`` a host
+        name, an IPv4 address or ``[IPv6]`` (at most 253 characters); ``PORT`` 1-65535
+        (Dask's default 8786 if left out). ``inproc://...`` (a cluster in this process,
+        ``LocalCluster(processes=False)``) is accepted too.
+    name : str
+        How the message names the setting (e.g. ``"sweep.scheduler"``).
+
+    Returns
+    -------
+    str
+        The address, unchanged.
+
+    Raises
+    ------
+    ParameterError
+        Naming the setting, an excerpt of the value and the rule.
+
+    Examples
+    --------
+    >>> check_scheduler_address("tcp://10.0.0.5:8786")
+    'tcp://10.0.0.5:8786'
+    """
+    rule = (
+        "must be a Dask scheduler address SCHEME://HOST[:PORT] (SCHEME tcp, tls, ws, wss or "
+        "ucx; PORT 1-65535), e.g. tcp://10.0.0.5:8786"
+    )
+    if not isinstance(address, str):
+        raise ParameterError(f"{name} = {excerpt(address)}: {rule}")
+    if _INPROC.fullmatch(address):
+        return address
+    scheme, sep, rest = address.partition("://")
+    host, port = rest, ""
+    if rest.count(":") == 1 or (rest.startswith("[") and "]:" in rest):
+        host, _, port = rest.rpartition(":")
+    ok = (
+        sep == "://"
+        and scheme in _SCHEMES
+        and len(host) <= 253
+        and _HOST.fullmatch(host) is not None
+        and (not port or (port.isdigit() and len(port) <= 5 and 1 <= int(port) <= 65535))
+        and not rest.endswith(":")
+    )
+    if not ok:
+        raise ParameterError(f"{name} = {excerpt(address)}: {rule}")
+    return address
+
+
 @contextmanager
-def _dask_executor(scheduler: str) -> Iterator[Executor]:
+def _dask_executor(scheduler: Any) -> Iterator[Executor]:
+    """An executor on a Dask cluster: ``scheduler`` is an address (a client is connected and
+    closed here), a ``dask.distributed.Client`` (used as it is, left open) or a cluster
+    object such as ``LocalCluster`` (a client is connected to it and closed here)."""
+    if hasattr(scheduler, "get_executor"):  # a Client: the caller's, left open
+        yield scheduler.get_executor()
+        return
+    if isinstance(scheduler, str):
+        check_scheduler_address(scheduler)
+    elif not hasattr(scheduler, "scheduler_address"):
+        raise ParameterError(
+            f"scheduler = {excerpt(scheduler)}: must be an address tcp://HOST:PORT, a "
+            "dask.distributed.Client or a Dask cluster object"
+        )
     try:
         from dask.distributed import Client
     except ImportError as exc:  # pragma: no cover - depends on the extra
@@ -101,16 +285,19 @@ def _dask_executor(scheduler: str) -> Iterator[Executor]:
 
 
 @contextmanager
-def executor_for(workers: int | None = None, scheduler: str | None = None):
+def executor_for(workers: int | None = None, scheduler: Any = None):
     """Context manager yielding the executor to use, or None for sequential execution.
 
     Parameters
     ----------
     workers : int, optional
-        Number of local worker processes (> 0); None or 1 runs in this process.
-    scheduler : str, optional
-        Address of a Dask scheduler, e.g. ``"tcp://10.0.0.5:8786"``; needs
-        ``pip install ridelab[dask]``.
+        Number of local worker processes (> 0); None or 1 runs in this process. The workers
+        die with this process, even after a ``kill -9`` of it.
+    scheduler : str, dask.distributed.Client or Dask cluster, optional
+        Address of a Dask scheduler, e.g. ``"tcp://10.0.0.5:8786"`` (checked by
+        :func:`check_scheduler_address`), a connected ``Client`` (used, not closed) or a
+        cluster object such as ``LocalCluster``; needs ``pip install ridelab[dask]``. Dask
+        exchanges pickles: connect only to a scheduler you trust (docs: "Sweeps").
 
     Notes
     -----
@@ -136,12 +323,18 @@ def _cancel(futures) -> None:
 
 def _collect(
     futures: dict[Future, int], results: list[Any], on_done: Callable[[int, Any], None] | None
-) -> None:
+) -> set[int]:
+    """Hand each result to ``on_done`` as it comes; re-raise the first task error after the
+    others; return the indices of the tasks lost to a broken pool (a worker died)."""
     error: BaseException | None = None
+    broken: set[int] = set()
     for fut in as_completed(futures):
         i = futures[fut]
         try:
             results[i] = fut.result()
+        except BrokenProcessPool:
+            broken.add(i)
+            continue
         except Exception as exc:  # noqa: BLE001 - re-raised below, after the others
             error = error or exc
             continue
@@ -149,6 +342,28 @@ def _collect(
             on_done(i, results[i])
     if error is not None:
         raise error
+    return broken
+
+
+def _worker_died(
+    executor: Executor, broken: set[int], n_done: int, describe: Callable[[int], str]
+) -> WorkerDiedError:
+    """One line for a pool broken by a dead worker, naming the task(s) it was running."""
+    started, killed = {}, set()
+    if isinstance(executor, _Pool):
+        started, killed = executor.started_tasks(), executor.killed_pids()
+    running = sorted(i for i in started if i in broken) or sorted(broken)
+    running = [i for i in running if started.get(i) in killed] or running
+    names = [describe(i) for i in running[:3]]
+    more = f" and {len(running) - 3} more" if len(running) > 3 else ""
+    which = names[0] if len(names) == 1 else "one of: " + "; ".join(names) + more
+    err = WorkerDiedError(
+        f"a worker process died abruptly (killed by a signal such as SIGKILL, or by the "
+        f"out-of-memory killer) while running {which}; {n_done} finished tasks are kept, "
+        "rerun to resume"
+    )
+    err.tasks = tuple(running)
+    return err
 
 
 def execute(
@@ -157,6 +372,7 @@ def execute(
     *,
     executor: Executor | None = None,
     on_done: Callable[[int, Any], None] | None = None,
+    describe: Callable[[int], str] | None = None,
 ) -> list[Any]:
     """Run ``func(task)`` for every task; results in task order.
 
@@ -165,6 +381,13 @@ def execute(
     cluster. The first exception raised by a task is re-raised after the tasks already
     finished have been handed to ``on_done``. A ``KeyboardInterrupt`` cancels every task not
     yet started and propagates at once.
+
+    Raises
+    ------
+    WorkerDiedError
+        When a worker process of a local pool died (SIGKILL, the out-of-memory killer): one
+        line naming the task it ran (``describe(index)``, default ``"task <index>"``), after
+        every task finished before has been handed to ``on_done``.
     """
     results: list[Any] = [None] * len(tasks)
     if executor is None:
@@ -174,13 +397,29 @@ def execute(
                 on_done(i, results[i])
         return results
     futures: dict[Future, int] = {}
+    n_done = 0
+
+    def done(i: int, result: Any) -> None:
+        nonlocal n_done
+        n_done += 1
+        if on_done:
+            on_done(i, result)
+
     try:
         for i, task in enumerate(tasks):
-            futures[executor.submit(func, task)] = i
-        _collect(futures, results, on_done)
+            if isinstance(executor, _Pool):
+                futures[executor.submit(_tracked, func, i, task)] = i
+            else:
+                futures[executor.submit(func, task)] = i
+        broken = _collect(futures, results, done)
+    except BrokenProcessPool:  # the pool broke while tasks were being submitted
+        broken = {i for f, i in futures.items() if not f.done() or f.exception() is not None}
+        broken |= set(range(len(futures), len(tasks)))
     except KeyboardInterrupt:
         _cancel(futures)
         raise
+    if broken:
+        raise _worker_died(executor, broken, n_done, describe or (lambda i: f"task {i}"))
     return results
 
 
