@@ -4,9 +4,12 @@ parsing, progress reporting and the help layout (:class:`RidelabGroup`)."""
 from __future__ import annotations
 
 import functools
+import math
+import os
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import BrokenExecutor
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
@@ -14,7 +17,14 @@ from typing import Any, NoReturn
 import typer
 from typer.core import TyperGroup
 
-from ridelab.errors import ParameterError, ParameterTypeError, RidelabError, ScenarioError
+from ridelab.errors import (
+    ParameterError,
+    ParameterTypeError,
+    RidelabError,
+    ScenarioError,
+    WorkerDiedError,
+    excerpt,
+)
 
 #: help format of every command: click's plain text (Typer's rich/markdown help imports rich,
 #: which triples the start-up of ``ridelab --help``)
@@ -33,11 +43,29 @@ __all__ = [
     "progress_reporter",
 ]
 
-#: what bad input, a bad path or a full disk raises; shown as one line, exit code 2
-#: (UnicodeDecodeError is a ValueError; ridelab's own errors may also be KeyError/RuntimeError)
-USER_ERRORS = (RidelabError, OSError, TypeError, ValueError)
+#: what bad input, a bad path, a full disk or a problem too large for the machine raises;
+#: shown as one line, exit code 2 (UnicodeDecodeError is a ValueError; ridelab's own errors
+#: may also be KeyError/RuntimeError; ArithmeticError: OverflowError, ZeroDivisionError,
+#: FloatingPointError; a dead pool worker: BrokenExecutor, a RuntimeError)
+USER_ERRORS = (
+    RidelabError,
+    OSError,
+    TypeError,
+    ValueError,
+    ArithmeticError,
+    MemoryError,
+    RecursionError,
+    BrokenExecutor,
+)
+#: exit code of an error that is a bug in ridelab (not in the input): one line too
+EXIT_INTERNAL = 1
 #: exit code of an interrupted command (128 + SIGINT)
 EXIT_INTERRUPTED = 130
+#: exit code when the reader of stdout went away (``ridelab ... | head``): 128 + SIGPIPE
+EXIT_BROKEN_PIPE = 141
+#: the most characters of one error line, and the most lines of one error
+MAX_LINE = 400
+MAX_LINES = 40
 
 _TRUE = ("true", "1", "yes", "on")
 _FALSE = ("false", "0", "no", "off")
@@ -45,7 +73,8 @@ _FALSE = ("false", "0", "no", "off")
 
 def fail(message: Exception | str) -> NoReturn:
     """Print an error (its message names the parameter, value and rule) and exit with code 2."""
-    typer.secho(f"error: {message}", fg=typer.colors.RED, err=True)
+    text = message if isinstance(message, str) else describe_error(message)
+    typer.secho(f"error: {_bounded(text)}", fg=typer.colors.RED, err=True)
     raise typer.Exit(code=2)
 
 
@@ -58,7 +87,9 @@ def _path_arguments(kwargs: dict) -> list[Path]:
 
 
 def describe_error(exc: BaseException, paths: Sequence[Path] = ()) -> str:
-    """One line for an error: ridelab's message, or for I/O and decoding errors the file.
+    """One line for an error: ridelab's message, or for I/O and decoding errors the file;
+    for memory, recursion and arithmetic errors and a dead worker what happened and what to
+    change. At most :data:`MAX_LINES` lines of :data:`MAX_LINE` characters.
 
     Parameters
     ----------
@@ -68,6 +99,58 @@ def describe_error(exc: BaseException, paths: Sequence[Path] = ()) -> str:
         The command's path arguments: they name the file of a ``UnicodeDecodeError`` (which
         knows no file) or of an ``OSError`` without a file name (a full disk).
     """
+    return _bounded(_describe(exc, paths))
+
+
+def _resource_message(exc: BaseException) -> str | None:
+    """The one line of the errors that are not about one value: memory, recursion, overflow,
+    division by zero, a dead worker; None for the others."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    if isinstance(exc, MemoryError):
+        return (
+            f"out of memory ({text}): the problem is too large for this machine; use fewer "
+            "points, records, frequencies or runs"
+        )
+    if isinstance(exc, RecursionError):
+        return "the input is nested too deeply (more levels than Python can follow)"
+    if isinstance(exc, OverflowError):
+        return (
+            f"numeric overflow ({text}): a value is too large to compute with; check the "
+            "magnitudes of the parameters and settings (e.g. 1e300)"
+        )
+    if isinstance(exc, ZeroDivisionError):
+        return (
+            f"division by zero ({text}): a parameter or setting makes a quantity zero or "
+            "infinite; check the magnitudes of the parameters and settings"
+        )
+    if isinstance(exc, ArithmeticError):
+        return f"arithmetic error ({text}): check the magnitudes of the parameters and settings"
+    if isinstance(exc, BrokenExecutor) and not isinstance(exc, WorkerDiedError):
+        return (
+            "a worker process died abruptly (killed by a signal such as SIGKILL, or by the "
+            "out-of-memory killer); finished results are kept, rerun to resume"
+        )
+    return None
+
+
+def _bounded(text: str) -> str:
+    """At most :data:`MAX_LINES` lines of at most :data:`MAX_LINE` characters: an error never
+    echoes a whole 50 MB value nor a million problems."""
+    lines = text.split("\n")
+    if len(lines) <= MAX_LINES + 1:  # bounded already, or short
+        return "\n".join(line if len(line) <= MAX_LINE else line[: MAX_LINE - 1] + "…"
+                         for line in lines)  # fmt: skip
+    kept = [line if len(line) <= MAX_LINE else line[: MAX_LINE - 1] + "…"
+            for line in lines[:MAX_LINES]]  # fmt: skip
+    if len(lines) > MAX_LINES:
+        kept.append(f"  … and {len(lines) - MAX_LINES:,} more")
+    return "\n".join(kept)
+
+
+def _describe(exc: BaseException, paths: Sequence[Path]) -> str:
+    resource = _resource_message(exc)
+    if resource is not None:
+        return resource
     if isinstance(exc, UnicodeDecodeError):
         files = [str(p) for p in paths if p.is_file()] or [str(p) for p in paths]
         where = " or ".join(repr(f) for f in files) or "an input file"
@@ -85,9 +168,12 @@ def describe_error(exc: BaseException, paths: Sequence[Path] = ()) -> str:
 
 
 def guarded(command: Callable) -> Callable:
-    """Decorator for every command: bad input, I/O and decoding errors become one
-    ``error: ...`` line with exit code 2 (never a traceback); an interrupt prints its message
-    (e.g. how many tasks are done) and exits with code 130."""
+    """Decorator for every command: bad input, I/O and decoding errors, memory exhaustion,
+    recursion, overflow, division by zero and a dead worker become one ``error: ...`` line
+    with exit code 2 (never a traceback); an interrupt prints its message (e.g. how many tasks
+    are done) and exits with code 130; a closed stdout (``| head``) ends quietly with 141;
+    any other exception is a bug: one ``internal error: ...`` line, exit code 1 (the
+    traceback with ``RIDELAB_DEBUG=1``)."""
 
     @functools.wraps(command)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -98,10 +184,36 @@ def guarded(command: Callable) -> Callable:
         except KeyboardInterrupt as exc:
             typer.secho(str(exc) or "interrupted", fg=typer.colors.YELLOW, err=True)
             raise typer.Exit(code=EXIT_INTERRUPTED) from None
+        except BrokenPipeError:
+            quiet_broken_pipe()
         except USER_ERRORS as exc:
             fail(describe_error(exc, _path_arguments(kwargs)))
+        except Exception as exc:  # noqa: BLE001 - a bug: still one line, unless debugging
+            if os.environ.get("RIDELAB_DEBUG"):
+                raise
+            text = _bounded(" ".join(str(exc).split()) or "no message")
+            typer.secho(
+                f"internal error: {type(exc).__name__}: {text} (a bug in ridelab: please "
+                "report it; RIDELAB_DEBUG=1 shows the traceback)",
+                fg=typer.colors.RED,
+                err=True,
+            )
+            raise typer.Exit(code=EXIT_INTERNAL) from None
 
     return wrapper
+
+
+def quiet_broken_pipe() -> NoReturn:
+    """The reader of stdout went away (``ridelab ... | head``): stop quietly, as ``cat``
+    does, with exit code 141 (128 + SIGPIPE) and no "Broken pipe" message; stdout is pointed
+    at ``/dev/null`` so that the interpreter's final flush does not complain either."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # pragma: no cover - no real stdout
+        pass
+    raise typer.Exit(code=EXIT_BROKEN_PIPE)
 
 
 def output_folder(path: Path) -> Path:
@@ -133,14 +245,17 @@ def _convert(path: str, text: str, current: Any, unit: str) -> float | bool:
         if word in _TRUE + _FALSE:
             return word in _TRUE
         raise ParameterTypeError(
-            f"--set {path}={text!r}: {path} is a switch: expected true/false (or 1/0)"
+            f"--set {path}={excerpt(text)}: {path} is a switch: expected true/false (or 1/0)"
         )
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
         raise ParameterTypeError(
-            f"--set {path}={text!r}: expected a number in {unit} (now {current!r})"
+            f"--set {path}={excerpt(text)}: expected a number in {unit} (now {current!r})"
         ) from None
+    if not math.isfinite(value):
+        raise ParameterError(f"--set {path}={excerpt(text)}: expected a finite number in {unit}")
+    return value
 
 
 def parse_overrides(model, items: list[str]) -> dict[str, float | bool]:
@@ -159,12 +274,48 @@ def parse_overrides(model, items: list[str]) -> dict[str, float | bool]:
         path, sep, text = item.partition("=")
         path, text = path.strip(), text.strip()
         if not sep or not path or not text:
-            raise ParameterError(f"--set {item!r}: expected PATH=VALUE, e.g. body.mass=700")
+            raise ParameterError(
+                f"--set {excerpt(item)}: expected PATH=VALUE, e.g. body.mass=700"
+            )
         if path in changes:
-            raise ParameterError(f"--set {path}: given twice ({item!r}); give each path once")
-        current = model.get(path)  # UnknownParameterError listing the known names
+            raise ParameterError(
+                f"--set {excerpt(path)}: given twice ({excerpt(item)}); give each path once"
+            )
+        try:
+            current = model.get(path)  # UnknownParameterError listing the known names
+        except (RidelabError, KeyError, ValueError, TypeError) as exc:
+            raise _naming(exc, path, item) from None
         changes[path] = _convert(path, text, current, units.get(path, "SI units"))
     return changes
+
+
+def _naming(exc: BaseException, path: str, item: str) -> BaseException:
+    """``exc`` with ``--set ITEM:`` in front where its message does not name ``path``."""
+    text = str(exc)
+    if text.startswith("--set") or (path in text and len(path) > 0):
+        return exc
+    kind = type(exc) if isinstance(exc, RidelabError) else ParameterError
+    return kind(f"--set {excerpt(item)}: {text}")
+
+
+def _replace(model, changes: dict[str, float | bool]):
+    """``model.replace(changes)``; an error names the ``--set`` item that caused it."""
+    try:
+        return model.replace(changes)
+    except (RidelabError, ValueError, TypeError, ArithmeticError) as exc:
+        culprit = _first_failing(model, changes)
+        if culprit is None:
+            raise
+        raise _naming(exc, culprit, f"{culprit}={changes[culprit]!r}") from None
+
+
+def _first_failing(model, changes: dict[str, float | bool]) -> str | None:
+    for path, value in changes.items():
+        try:
+            model.replace({path: value})
+        except (RidelabError, ValueError, TypeError, ArithmeticError):
+            return path
+    return None
 
 
 def model_from_cli(preset: str, overrides: list[str] | None = None):
@@ -173,7 +324,7 @@ def model_from_cli(preset: str, overrides: list[str] | None = None):
 
     model = rl.preset(preset)
     changes = parse_overrides(model, list(overrides or []))
-    return model.replace(changes) if changes else model
+    return _replace(model, changes) if changes else model
 
 
 # --- progress ------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ output on stdout; errors are one ``error: ...`` line on stderr with exit code 2
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import typer
@@ -273,7 +274,21 @@ def run_cmd(
 
 
 def main() -> None:  # pragma: no cover - console entry point
-    app()
+    """The console entry point: the app, then stdout flushed here, so that a reader that went
+    away (``ridelab ... | head``) ends the command quietly (exit 141), not with a message."""
+    from ridelab.cli._common import quiet_broken_pipe
+
+    try:
+        app()
+    except SystemExit:
+        try:
+            sys.stdout.flush()
+        except BrokenPipeError:
+            try:
+                quiet_broken_pipe()
+            except typer.Exit as done:
+                sys.exit(done.exit_code)
+        raise
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -43,7 +43,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
+import stat
 import tomllib
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -60,7 +62,7 @@ from pydantic import (
     model_validator,
 )
 
-from ridelab.errors import RidelabError, ScenarioError
+from ridelab.errors import RidelabError, ScenarioError, excerpt
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
 
@@ -78,6 +80,7 @@ __all__ = [
     "ANALYSES",
     "INPUT_TABLES",
     "load_scenario",
+    "nesting_depth",
     "parse_scenario",
     "scenario_schema",
 ]
@@ -97,7 +100,7 @@ def _param_value(value: Any) -> float | bool:
         return value
     if isinstance(value, int | float) and math.isfinite(value):
         return float(value)
-    raise ValueError(f"expected a finite number (SI units) or true/false, got {value!r}")
+    raise ValueError(f"expected a finite number (SI units) or true/false, got {excerpt(value)}")
 
 
 #: a parameter value: a finite number in SI units, or a switch
@@ -113,7 +116,9 @@ class _Strict(BaseModel):
 def _no_duplicates(values: list, where: str) -> list:
     """``values`` unchanged; a ValueError naming both key paths if a value appears twice."""
     for i, j in duplicate_positions(values):
-        raise ValueError(f"{values[j]!r} at {where}.{j} repeats {where}.{i}: give each value once")
+        raise ValueError(
+            f"{excerpt(values[j])} at {where}.{j} repeats {where}.{i}: give each value once"
+        )
     return values
 
 
@@ -315,7 +320,7 @@ class ControlBumpSpec(_Strict):
 def _finite_weights(weights: dict[str, float]) -> dict[str, float]:
     for name, w in weights.items():
         if w < 0:
-            raise ValueError(f"weight {name!r} = {w!r} must be >= 0 (1/unit^2)")
+            raise ValueError(f"weight {excerpt(name)} = {w!r} must be >= 0 (1/unit^2)")
     return weights
 
 
@@ -410,11 +415,17 @@ def scenario_schema() -> dict:
 
 # --- messages ------------------------------------------------------------------------------
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+#: the most characters of a key quoted in a message
+_KEY_CHARS = 80
+#: the most problems listed one by one; the others are counted
+MAX_PROBLEMS = 20
 
 
 def _key(part) -> str:
     """A key as TOML writes it: bare when it can be, else quoted (``"body.mass"``)."""
     text = str(part)
+    if len(text) > _KEY_CHARS:  # a key is quoted by an excerpt only
+        text = text[: _KEY_CHARS - 1] + "…"
     if _BARE_KEY.fullmatch(text):
         return text
     return _printable(json.dumps(text, ensure_ascii=False))  # its escapes are TOML's too
@@ -446,7 +457,7 @@ def _schema_problems(exc: ValidationError) -> list[str]:
     for err in exc.errors():
         value = err.get("input")
         own = err["type"] == "value_error"  # ridelab's own messages show the value already
-        shown = "" if own or isinstance(value, dict) else f" (got {value!r})"
+        shown = "" if own or isinstance(value, dict) else f" (got {excerpt(value)})"
         lines.append(f"  {key_path(*err['loc'])}: {_message(err)}{shown}")
     return lines
 
@@ -539,7 +550,7 @@ def _check_outputs(model, data: Any) -> Iterator[str]:
         for j, out in enumerate(outputs if isinstance(outputs, list) else []):
             if isinstance(out, str) and out not in known:
                 yield (
-                    f"  {key_path(name, 'outputs', j)}: output {out!r} is not defined for "
+                    f"  {key_path(name, 'outputs', j)}: output {excerpt(out)} is not defined for "
                     f"preset {model.name!r} (available: {', '.join(known)})"
                 )
 
@@ -596,8 +607,8 @@ def _check_control(model, control: ControlSpec | None) -> Iterator[str]:
     for name in control.weights:
         if name not in car.output_names:
             yield (
-                f"  {key_path('control', 'weights', name)}: output {name!r} is not defined for "
-                f"preset {model.name!r} with its actuators (available: "
+                f"  {key_path('control', 'weights', name)}: output {excerpt(name)} is not "
+                f"defined for preset {model.name!r} with its actuators (available: "
                 f"{', '.join(car.output_names)})"
             )
     for j, path in enumerate(control.variable_dampers or []):
@@ -670,33 +681,169 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     if sc is not None and not problems:
         problems = _lyapunov_problems(sc)
     if problems or sc is None:  # sc is None only with schema problems
-        lines = [f"  {_printable(p[2:])}" for p in problems]
-        raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *lines]))
+        lines = [f"  {_printable(p[2:])}" for p in problems[:MAX_PROBLEMS]]
+        if len(problems) > MAX_PROBLEMS:
+            lines.append(f"  … and {len(problems) - MAX_PROBLEMS:,} more")
+        where = _printable(excerpt(source)) if len(source) > 200 else source
+        raise ScenarioError("\n".join([f"{where}: {len(problems):,} problem(s)", *lines]))
     return sc
+
+
+# --- reading: size and nesting limits before parsing -------------------------------------
+#: the largest scenario file read (bytes): a scenario is a page of settings
+MAX_SCENARIO_BYTES = 1 << 20
+#: the deepest nesting of tables, keys and arrays in a scenario file
+MAX_NESTING = 24
+
+
+def _skip_string(text: str, i: int) -> int:
+    """The index just after the TOML string starting at ``text[i]`` (a quote)."""
+    quote = text[i]
+    if text.startswith(quote * 3, i):
+        end = text.find(quote * 3, i + 3)
+        if end < 0:
+            return len(text)
+        end += 3
+        while end < len(text) and text[end] == quote:  # up to two more quotes belong to it
+            end += 1
+        return end
+    j = i + 1
+    while j < len(text) and text[j] not in (quote, "\n"):
+        j += 2 if quote == '"' and text[j] == "\\" else 1
+    return j + 1
+
+
+def nesting_depth(text: str) -> int:
+    """An upper bound of how deeply a TOML text nests, found without parsing it: table
+    headers and dotted keys (``[a.b]``, ``a.b.c = 1``) count one level per part, arrays and
+    inline tables one per bracket. Strings and comments are skipped.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+
+    Returns
+    -------
+    int
+        The deepest level (``a = 1``: 1, ``[t]`` then ``a = [[1]]``: 4).
+    """
+    deepest, base, i, n = 0, 0, 0, len(text)
+    stack: list[str] = []  # the open brackets of the current value
+    key_parts = 1  # parts of the key being read
+    in_key, line_start = True, True
+    while i < n:
+        c = text[i]
+        if c in "\"'":
+            i = _skip_string(text, i)
+            line_start = False
+            continue
+        if c == "#":
+            end = text.find("\n", i)
+            i = n if end < 0 else end
+            continue
+        if c == "\n":
+            line_start = True
+            if not stack:
+                in_key, key_parts = True, 1
+            i += 1
+            continue
+        if c in " \t\r":
+            i += 1
+            continue
+        if line_start and not stack and c == "[":  # a table header: [a.b] or [[a.b]]
+            j, parts = i, 1 + text.startswith("[[", i)  # an array of tables: one more
+            while j < n and text[j] != "\n":
+                if text[j] in "\"'":
+                    j = _skip_string(text, j)
+                    continue
+                parts += text[j] == "."
+                if text[j] == "#":
+                    break
+                j += 1
+            base = parts
+            deepest = max(deepest, base)
+            i, line_start = j, False
+            continue
+        line_start = False
+        if in_key:
+            if c == ".":
+                key_parts += 1
+            elif c == "=":
+                in_key = False
+                deepest = max(deepest, base + key_parts + len(stack))
+            i += 1
+            continue
+        if c in "[{":
+            stack.append(c)
+            deepest = max(deepest, base + key_parts + len(stack))
+            if c == "{":
+                in_key, key_parts = True, 1
+        elif c in "]}" and stack:
+            stack.pop()
+        elif c == "," and stack and stack[-1] == "{":
+            in_key, key_parts = True, 1
+        i += 1
+    return deepest
+
+
+def _read_scenario_text(path: Path) -> str:
+    """The text of a scenario file: a regular file of at most :data:`MAX_SCENARIO_BYTES`,
+    UTF-8, nested at most :data:`MAX_NESTING` levels, all checked before it is parsed."""
+    name = _printable(excerpt(str(path)))
+    try:
+        with open(path, "rb") as fh:
+            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+                raise ScenarioError(
+                    f"scenario file {name} is not a regular file (a device, pipe or folder): "
+                    "give a TOML file"
+                )
+            raw = fh.read(MAX_SCENARIO_BYTES + 1)
+    except FileNotFoundError:
+        raise ScenarioError(f"scenario file {name} does not exist") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"scenario file {name} is a folder: give a TOML file") from None
+    except OSError as exc:
+        raise ScenarioError(f"scenario file {name} cannot be read: {exc.strerror}") from None
+    if len(raw) > MAX_SCENARIO_BYTES:
+        raise ScenarioError(
+            f"scenario file {name} is larger than {MAX_SCENARIO_BYTES:,} bytes: a scenario "
+            "is a page of settings (sweep values belong in [sweep] lists)"
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(
+            f"scenario file {name} is not UTF-8 text (byte {exc.start}: {exc.reason})"
+        ) from None
+    depth = nesting_depth(text)
+    if depth > MAX_NESTING:
+        raise ScenarioError(
+            f"scenario file {name} nests {depth} levels of tables, keys or arrays: at most "
+            f"{MAX_NESTING} are allowed"
+        )
+    return text
 
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file (UTF-8).
 
+    The file must be a regular file of at most :data:`MAX_SCENARIO_BYTES` bytes nesting at
+    most :data:`MAX_NESTING` levels (checked before it is parsed: ``/dev/zero`` or a key
+    nested 1,000 deep is refused at once).
+
     Raises
     ------
     ScenarioError
-        Naming the file when it cannot be read or decoded or is not valid TOML, and every
-        problem of its content otherwise.
+        Naming the file when it cannot be read or decoded, is too large or too deep or is
+        not valid TOML, and every problem of its content otherwise.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(f"scenario file {str(path)!r} does not exist") from None
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(
-            f"scenario file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason})"
-        ) from None
-    except OSError as exc:
-        raise ScenarioError(f"scenario file {str(path)!r} cannot be read: {exc.strerror}") from None
+    text = _read_scenario_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+        raise ScenarioError(f"{_printable(excerpt(str(path)))}: not valid TOML: {exc}") from None
+    except RecursionError:  # pragma: no cover - nesting_depth refuses it before
+        raise ScenarioError(f"{path}: nested too deeply to read") from None
     return parse_scenario(data, source=str(path))
