@@ -122,3 +122,122 @@ def test_an_interrupted_sequential_run_writes_a_partial_summary(tmp_path):
     assert set(partial["results"]["modes"]) == {"10.0", "15.0"}
     summary = run_scenario(sc, tmp_path)
     assert summary["complete"] and summary["done"] == 4
+
+
+# --- issue 24 items 9 and 10: resume checks each stored result against its task -----------
+SWEEP = """
+name = "{name}"
+speeds = [15.0, 20.0]
+[vehicle]
+preset = "elantra-quarter-car"
+[random]
+n = {n}
+outputs = ["body_acc", "sws"]
+[road]
+iso8608 = "C"
+[sweep]
+parameters = {{ "body.mass" = [250.0, 300.0] }}
+{workers}
+"""
+
+
+def _sweep(tmp_path, name="a", n=200, workers=""):
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP.format(name=name, n=n, workers=workers))
+    return path
+
+
+def _stamps(out):
+    return {p: p.stat().st_mtime_ns for p in out.rglob("result.json")}
+
+
+def _edit(path, change):
+    stored = json.loads(path.read_text())
+    change(stored)
+    path.write_text(json.dumps(stored))
+
+
+def _independent_rms(path, speed: float, mass: float) -> float:
+    """The RMS body acceleration straight from the library on the scenario's grid (not
+    from any stored file)."""
+    import tomllib
+
+    import ridelab as rl
+
+    grid = parse_scenario(tomllib.loads(path.read_text())).random.values()
+    model = rl.preset("elantra-quarter-car").replace({"body.mass": mass})
+    res = rl.random_response(model, rl.road.iso8608("C"), speed=speed, f=grid,
+                             outputs=["body_acc", "sws"])  # fmt: skip
+    return float(res.summary()["rms"]["body_acc"])
+
+
+@pytest.fixture(scope="module")
+def finished_sweep(tmp_path_factory):
+    """A finished sweep (4 random-response tasks), run once for the tests that damage it."""
+    folder = tmp_path_factory.mktemp("finished")
+    path, out = _sweep(folder), folder / "out"
+    assert runner.invoke(app, ["run", str(path), "-o", str(out)]).exit_code == 0
+    return path, out
+
+
+@pytest.mark.parametrize(
+    "damage",
+    [
+        lambda s: s.update(result={}),  # an empty result: complete with NaN holes before
+        lambda s: s["result"]["rms"].update(body_acc="abc"),  # blocked every rerun before
+        lambda s: s["result"]["rms"].update(body_acc=float("nan")),
+        lambda s: s["result"]["rms"].update(body_acc=1.0),  # plausible, but edited
+        lambda s: s.update(speed=20.0),  # another speed's result
+        lambda s: s.update(point={"body.mass": 300.0}),  # another point's result
+        lambda s: s.update(task="frf"),
+        lambda s: s.pop("schema"),  # written by an older version
+    ],
+    ids=["empty", "abc", "nan", "edited", "speed", "point", "task", "old-layout"],
+)
+def test_a_stored_result_that_is_not_its_tasks_is_recomputed_with_a_warning(
+    tmp_path, finished_sweep, damage
+):
+    import shutil
+
+    path, out = finished_sweep[0], tmp_path / "out"
+    shutil.copytree(finished_sweep[1], out)  # copy2: the times are kept
+    target = next(p for p in out.rglob("result.json") if "000_v15.0" in str(p)
+                  and "000_body.mass" in str(p))  # fmt: skip
+    before = _stamps(out)
+    _edit(target, damage)
+    res = runner.invoke(app, ["run", str(path), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert f"warning: {target}: not this task's result" in res.output
+    assert "moved to result.json.corrupt-1" in res.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is True
+    value = summary["results"]["random"]["15.0"]["body.mass=250.0"]["rms"]["body_acc"]
+    assert value == pytest.approx(_independent_rms(path, 15.0, 250.0), rel=1e-9)
+    after = _stamps(out)
+    assert [p for p in before if after[p] != before[p]] == [target]  # only that task ran
+
+
+def test_a_nested_result_file_is_moved_aside(tmp_path):
+    path, out = _write(tmp_path), tmp_path / "out"
+    assert runner.invoke(app, ["run", str(path), "-o", str(out)]).exit_code == 0
+    target = out / "modes" / "000_v15.0" / "result.json"
+    target.write_text('{"fingerprint": ' + "[" * 100_000 + "]" * 100_000 + "}")
+    res = runner.invoke(app, ["run", str(path), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "unreadable task result (nested too deeply)" in res.output
+
+
+def test_execution_only_settings_keep_the_finished_tasks(tmp_path):
+    out = tmp_path / "out"
+    assert runner.invoke(app, ["run", str(_sweep(tmp_path)), "-o", str(out)]).exit_code == 0
+    before = _stamps(out)
+    changed = _sweep(tmp_path, name="renamed", workers="workers = 2")
+    res = runner.invoke(app, ["run", str(changed), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert _stamps(out) == before, "a rename or a worker count recomputed finished tasks"
+    assert "warning" not in res.output
+    # a setting that changes the numbers recomputes all of them, and says so once
+    res = runner.invoke(app, ["run", str(_sweep(tmp_path, n=300)), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "warning: 4 finished task result(s) are for other settings" in res.output
+    assert all(t != before[p] for p, t in _stamps(out).items())

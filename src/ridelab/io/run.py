@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ridelab.errors import excerpt
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
 from ridelab.io.scenario import Scenario
@@ -29,8 +30,29 @@ from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_inte
 __all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
 
 
+#: scenario settings that say how a run executes, not what it computes: changing them keeps
+#: the finished tasks (``name`` at the top level; the rest in ``[sweep]``)
+EXECUTION_ONLY = {"": ("name", "output"), "sweep": ("workers", "scheduler")}
+#: layout version of ``result.json``: a file of another version is computed again
+RESULT_SCHEMA = 2
+
+
 def _fingerprint(sc: Scenario) -> str:
-    return hashlib.sha256(sc.model_dump_json().encode()).hexdigest()[:16]
+    """A hash of what the scenario computes: every setting but :data:`EXECUTION_ONLY`."""
+    data = sc.model_dump(mode="json")
+    for table, keys in EXECUTION_ONLY.items():
+        block = data if not table else data.get(table)
+        for key in keys if isinstance(block, dict) else ():
+            block.pop(key, None)
+    text = json.dumps(data, sort_keys=True, default=float)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _digest(result: Any) -> str:
+    """A hash of a task's result as stored (JSON): a result edited or emptied by hand no
+    longer matches it."""
+    text = json.dumps(result, sort_keys=True, allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 # --- the analyses: one function per scenario table -----------------------------------------
@@ -250,9 +272,18 @@ def _run_task(args) -> dict:
     task_dir = Path(task_dir)
     task_dir.mkdir(parents=True, exist_ok=True)
     result = TASKS[task.name](sc, model, task.speed, task_dir)
+    result = json.loads(json.dumps(result, default=float))  # exactly what is stored
     write_json_atomic(
         task_dir / "result.json",
-        {"fingerprint": fingerprint, "point": task.point, "result": result},
+        {
+            "schema": RESULT_SCHEMA,
+            "fingerprint": fingerprint,
+            "task": task.name,
+            "speed": task.speed,
+            "point": task.point,
+            "digest": _digest(result),
+            "result": result,
+        },
     )
     return result
 
@@ -266,9 +297,58 @@ def _check_shape(stored: Any) -> None:
             raise ValueError(f"key {key!r} missing or not a {kind.__name__}")
 
 
-def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) -> dict | None:
-    """The result stored for this scenario at ``path``; None when the task must run (no file,
-    another scenario's result, or a damaged file, which is moved aside with a warning)."""
+def _non_finite(value: Any, where: str = "result") -> str | None:
+    """The key path of the first NaN or infinite number in a stored result, else None
+    (iterative: a result nested thousands deep cannot exhaust the stack)."""
+    todo = [(where, value)]
+    while todo:
+        path, item = todo.pop()
+        if isinstance(item, dict):
+            todo.extend((f"{path}.{k}", v) for k, v in item.items())
+        elif isinstance(item, list):
+            todo.extend((f"{path}.{i}", v) for i, v in enumerate(item))
+        elif isinstance(item, float) and not np.isfinite(item):
+            return path
+    return None
+
+
+def _mismatch(stored: dict, task: Task) -> str | None:
+    """Why a stored result of this scenario is not the result of ``task`` (None: it is)."""
+    if stored.get("schema") != RESULT_SCHEMA:
+        return f"written by another version of ridelab (layout {stored.get('schema')!r})"
+    if stored.get("task") != task.name:
+        return f"the result of {excerpt(stored.get('task'))}, not of {task.name}"
+    speed = stored.get("speed")
+    if isinstance(speed, bool) or not isinstance(speed, int | float) or speed != task.speed:
+        return f"the result at speed {excerpt(speed)} m/s, not {task.speed!r} m/s"
+    point = stored["point"]
+    if (
+        not all(isinstance(v, int | float) for v in point.values())
+        or point_label(point) != point_label(task.point)
+    ):
+        return f"the result at {excerpt(point)}, not at {task.point}"
+    result = stored["result"]
+    if not result:
+        return "an empty result"
+    if stored.get("digest") != _digest(result):
+        return "its content does not match its digest (edited or damaged)"
+    where = _non_finite(result)
+    if where is not None:
+        return f"a non-finite number at {where}"
+    return None
+
+
+def _stored_result(
+    path: Path,
+    fingerprint: str,
+    warn: Callable[[str], None],
+    task: Task | None = None,
+    other: list[Path] | None = None,
+) -> dict | None:
+    """The result stored for this scenario and ``task`` at ``path``; None when the task must
+    run: no file, another scenario's result, or a file that is damaged or is not this
+    task's result (moved aside with a warning naming it). A result of other settings is
+    added to ``other``."""
     if path.parent.is_dir():
         remove_temporaries(path.parent)
     if not path.exists():
@@ -276,20 +356,41 @@ def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) ->
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))
         _check_shape(stored)
-    except (OSError, ValueError) as exc:  # JSONDecodeError, UnicodeDecodeError, wrong shape
+    except (OSError, ValueError, RecursionError) as exc:  # JSON, UTF-8, shape, nesting
+        reason = "nested too deeply" if isinstance(exc, RecursionError) else excerpt(str(exc))
         aside = move_aside(path)
-        warn(f"{path}: unreadable task result ({exc}); moved to {aside.name}, the task runs again")
+        warn(f"{path}: unreadable task result ({reason}); moved to {aside.name}, the task "
+             "runs again")  # fmt: skip
         return None
-    return stored["result"] if stored["fingerprint"] == fingerprint else None
+    if stored["fingerprint"] != fingerprint:
+        if other is not None:
+            other.append(path)
+        return None
+    why = _mismatch(stored, task) if task is not None else None
+    if why is not None:
+        aside = move_aside(path)
+        warn(f"{path}: not this task's result ({why}); moved to {aside.name}, the task runs "
+             "again")  # fmt: skip
+        return None
+    return stored["result"]
 
 
-def _stored_results(folders: list[Path], indices, fingerprint: str, warn) -> dict[int, dict]:
-    """The stored results of the tasks ``indices`` (see :func:`_stored_result`)."""
-    found = {}
+def _stored_results(
+    folders: list[Path], indices, fingerprint: str, warn, tasks: list[Task] | None = None
+) -> dict[int, dict]:
+    """The stored results of the tasks ``indices`` (see :func:`_stored_result`); one warning
+    counts the results of other settings, which are computed again."""
+    found, other = {}, []
     for i in indices:
-        stored = _stored_result(folders[i] / "result.json", fingerprint, warn)
+        task = tasks[i] if tasks is not None else None
+        stored = _stored_result(folders[i] / "result.json", fingerprint, warn, task, other)
         if stored is not None:
             found[i] = stored
+    if other:
+        warn(
+            f"{len(other)} finished task result(s) are for other settings (e.g. {other[0]}): "
+            "the scenario changed what it computes, so they are computed again and replaced"
+        )
     return found
 
 
@@ -377,7 +478,7 @@ def run_scenario(
     tasks = _tasks(sc, points)
     folders = [t.folder(out, len(sc.speeds), len(points)) for t in tasks]
     warn = warn or _warn
-    results = _stored_results(folders, range(len(tasks)), fp, warn)
+    results = _stored_results(folders, range(len(tasks)), fp, warn, tasks)
     todo = [i for i in range(len(tasks)) if i not in results]
     if progress and results:
         progress(f"{len(results)} tasks already done", len(results), len(tasks))
@@ -398,7 +499,7 @@ def run_scenario(
             )
     except BaseException as exc:  # an interrupt, or a task's error
         # results the workers wrote but this process had not yet received count as done
-        results.update(_stored_results(folders, set(todo) - set(results), fp, warn))
+        results.update(_stored_results(folders, set(todo) - set(results), fp, warn, tasks))
         write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
         if isinstance(exc, KeyboardInterrupt):
             raise _interrupted(len(results), len(tasks)) from None
