@@ -81,3 +81,83 @@ def test_written_files_follow_the_umask(tmp_path):
         assert stat.S_IMODE(p.stat().st_mode) == 0o640
     finally:
         os.umask(old)
+
+
+# --- issue 24 item 11: start-up clean-up removes ridelab's own temporaries only ------------
+def _temporary_of(pid_source: str, tmp_path):
+    """A temporary that a real writer process leaves: ``alive`` keeps writing (sleeps inside
+    atomic_path), ``dead`` is killed in the middle of its write."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, time; from pathlib import Path; from ridelab.io.files import atomic_path\n"
+        "with atomic_path(Path(sys.argv[1]) / 'result.json') as tmp:\n"
+        "    tmp.write_text('half'); print(tmp.name, flush=True); time.sleep(60)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)],
+                            stdout=subprocess.PIPE, text=True)  # fmt: skip
+    assert proc.stdout is not None
+    name = proc.stdout.readline().strip()
+    if pid_source == "dead":
+        proc.kill()
+        proc.wait()
+    return proc, tmp_path / name
+
+
+def test_cleanup_spares_users_files_and_a_live_runs_temporaries(tmp_path):
+    live, live_tmp = _temporary_of("alive", tmp_path)
+    try:
+        _, dead_tmp = _temporary_of("dead", tmp_path)
+        users = [tmp_path / ".notes.tmp-keep", tmp_path / ".x.tmp-abc123", tmp_path / "a.tmp-1"]
+        for p in users:
+            p.write_text("the user's")
+        assert live_tmp.exists() and dead_tmp.exists()
+        assert remove_temporaries(tmp_path) == 1
+        assert not dead_tmp.exists(), "a dead writer's temporary was kept"
+        assert live_tmp.exists(), "a live run's temporary was removed"
+        assert all(p.read_text() == "the user's" for p in users)
+    finally:
+        live.kill()
+        live.wait()
+
+
+def test_run_scenario_cleanup_spares_a_users_file_in_the_task_folder(tmp_path):
+    from ridelab.io.run import run_scenario
+    from ridelab.io.scenario import parse_scenario
+
+    sc = parse_scenario({"speeds": [20.0], "vehicle": {"preset": "elantra-quarter-car"},
+                         "modes": {}})  # fmt: skip
+    run_scenario(sc, tmp_path)
+    mine = tmp_path / "modes" / "000_v20.0" / ".draft.tmp-notes"
+    top = tmp_path / ".plot.tmp-1"
+    mine.write_text("keep")
+    top.write_text("keep")
+    run_scenario(sc, tmp_path)
+    assert mine.read_text() == "keep" and top.read_text() == "keep"
+
+
+def test_run_folders_and_files_follow_the_umask(tmp_path):
+    """Issue 24 item 12 (issue 19 fixed the files): every file and folder of a run is
+    ``0666``/``0777`` less the umask (0644/0755 under 022, 0640/0750 under 027)."""
+    import os
+    import stat
+
+    from ridelab.io.run import run_scenario
+    from ridelab.io.scenario import parse_scenario
+
+    sc = parse_scenario({"speeds": [20.0], "vehicle": {"preset": "elantra-quarter-car"},
+                         "modes": {}})  # fmt: skip
+    old = os.umask(0o022)
+    try:
+        for mask in (0o022, 0o027):
+            os.umask(mask)
+            out = tmp_path / f"u{mask:o}"
+            run_scenario(sc, out)
+            found = list(out.rglob("*"))
+            assert len(found) >= 4
+            for p in found:
+                want = (0o777 if p.is_dir() else 0o666) & ~mask
+                assert stat.S_IMODE(p.stat().st_mode) == want, (p, oct(p.stat().st_mode))
+    finally:
+        os.umask(old)

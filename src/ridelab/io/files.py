@@ -11,8 +11,12 @@ temporary file.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
+import secrets
+import socket
 import tempfile
 import threading
 from collections.abc import Iterator
@@ -26,10 +30,35 @@ __all__ = [
     "write_json_atomic",
     "move_aside",
     "remove_temporaries",
+    "is_stale_temporary",
 ]
 
-#: marks the temporary files of :func:`atomic_path` (``.<name>.tmp-XXXX<suffix>``)
+#: marks the temporary files of :func:`atomic_path`:
+#: ``.<name>.tmp-rl<host>-<pid>-<token>-XXXX<suffix>`` (host: a hash of the host name; pid
+#: and token: the writing process and a random word of it)
 _TMP = ".tmp-"
+_OWNED = re.compile(
+    r"\..+\.tmp-rl(?P<host>[0-9a-f]{8})-(?P<pid>[0-9]{1,10})-(?P<token>[0-9a-f]{12})-.+"
+)
+_token: tuple[int, str] = (0, "")
+
+
+def _own_token() -> str:
+    """The random token of this process (a fresh one after a fork)."""
+    global _token
+    pid = os.getpid()
+    if _token[0] != pid:
+        _token = (pid, secrets.token_hex(6))
+    return _token[1]
+
+
+def _owner_tag() -> str:
+    """``rl<host>-<pid>-<token>``: who writes a temporary file."""
+    return f"rl{_host()}-{os.getpid()}-{_own_token()}"
+
+
+def _host() -> str:
+    return hashlib.sha256(socket.gethostname().encode()).hexdigest()[:8]
 
 
 @contextmanager
@@ -59,7 +88,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     'done'
     """
     path = Path(path)
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}{_TMP}", suffix=path.suffix)
+    fd, name = tempfile.mkstemp(
+        dir=path.parent, prefix=f".{path.name}{_TMP}{_owner_tag()}-", suffix=path.suffix
+    )
     os.close(fd)
     tmp = Path(name)
     try:
@@ -128,10 +159,45 @@ def move_aside(path: str | Path) -> Path:
     return target
 
 
+def _alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists on this host (someone else's counts)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, not ours to signal
+        return True
+    return True
+
+
+def is_stale_temporary(path: str | Path) -> bool:
+    """Whether ``path`` is a temporary file of :func:`atomic_path` that no writer will
+    finish: written by this process (a write whose clean-up never ran) or by a process of
+    this host that has died. A user's file, an older ridelab's temporary (whose owner is
+    unknown) and a live process's temporary are not.
+
+    Parameters
+    ----------
+    path : str or Path
+        A file name (only the name is read).
+    """
+    match = _OWNED.fullmatch(Path(path).name)
+    if match is None or match["host"] != _host():
+        return False
+    pid = int(match["pid"])
+    if pid == os.getpid():
+        return match["token"] == _own_token()
+    return not _alive(pid)
+
+
 def remove_temporaries(folder: str | Path) -> int:
-    """Delete what :func:`atomic_path` left in ``folder`` when its process was killed in the
-    middle of a write (a kill skips the clean-up); returns how many files went."""
-    stale = [p for p in Path(folder).glob(f".*{_TMP}*") if p.is_file()]
+    """Delete the temporaries that :func:`atomic_path` left in ``folder`` when its process
+    was killed in the middle of a write (a kill skips the clean-up); returns how many went.
+
+    Only ridelab's own are touched (:func:`is_stale_temporary`): those of this process and
+    of dead processes of this host; a concurrent run's temporaries and a user's files stay.
+    """
+    stale = [p for p in Path(folder).glob(f".*{_TMP}*") if p.is_file() and is_stale_temporary(p)]
     for p in stale:
         p.unlink(missing_ok=True)
     return len(stale)
