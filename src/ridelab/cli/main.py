@@ -212,20 +212,36 @@ def demo_cmd(
     typer.echo(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
 
 
+#: the ``--allow-scheduler`` option of ``validate`` and ``run``
+ALLOW_SCHEDULER_HELP = (
+    "Use the Dask scheduler that the scenario's [sweep] scheduler names (or set "
+    "RIDELAB_ALLOW_SCHEDULER=1). Dask exchanges pickles: allow only a scheduler you trust."
+)
+
+
 @app.command("validate", epilog=SCHEMA_HINT)
 @guarded
 def validate_cmd(
     scenario: Path = typer.Argument(..., help="Scenario TOML file (format: `ridelab schema`)."),
+    out: Path = typer.Option(
+        None, "-o", "--out", help="The output folder `run` would use (its file name limit)."
+    ),
+    allow_scheduler: bool = typer.Option(False, "--allow-scheduler", help=ALLOW_SCHEDULER_HELP),
 ) -> None:
     """Check a scenario file as `ridelab run` would; list every problem with its key path.
 
-    Checks the schema (unknown keys, types, ranges, finite numbers, distinct speeds and sweep
-    values) and what needs the preset and the road: parameter paths and values, output
-    names, the road each method needs.
+    Makes every check `run` makes before and when its tasks start: the schema (unknown keys,
+    types, ranges, finite numbers, distinct speeds and sweep values), what needs the preset
+    and the road (parameter paths and values, output names, the road each method needs),
+    and at every speed and sweep point the model's assembly, the Monte Carlo settings and
+    cost guard, the bump's time step; the scheduler address and whether it is allowed; the
+    task folder names' length.
     """
+    from ridelab.io.run import check_run
     from ridelab.io.scenario import load_scenario
 
     sc = load_scenario(scenario)
+    check_run(sc, out, allow_scheduler=allow_scheduler or None)
     typer.echo(
         f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()})"
     )
@@ -252,6 +268,7 @@ def run_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
     workers: int = typer.Option(None, help="Local worker processes for the tasks."),
     scheduler: str = typer.Option(None, help="Dask scheduler address, tcp://HOST:PORT."),
+    allow_scheduler: bool = typer.Option(False, "--allow-scheduler", help=ALLOW_SCHEDULER_HELP),
 ) -> None:
     """Run a scenario: summary.json, CSV tables and PNG figures per task; resumable.
 
@@ -265,8 +282,9 @@ def run_cmd(
     sc = load_scenario(scenario)
     with progress_reporter("tasks", enabled=not as_json) as progress:
         summary = run_scenario(
-            sc, out, progress=progress, workers=workers, scheduler=scheduler, warn=_warn
-        )
+            sc, out, progress=progress, workers=workers, scheduler=scheduler,
+            allow_scheduler=allow_scheduler or None, warn=_warn,
+        )  # fmt: skip
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
     else:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -20,14 +21,15 @@ from typing import Any
 
 import numpy as np
 
-from ridelab.errors import excerpt
+from ridelab.errors import ScenarioError, excerpt
+from ridelab.io.checks import scheduler_problems, task_problems
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
 from ridelab.io.scenario import Scenario
 from ridelab.options import IterationOptions, LyapunovOptions
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
-__all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
+__all__ = ["run_scenario", "run_problems", "results_to_xarray", "TASKS", "Task"]
 
 
 #: scenario settings that say how a run executes, not what it computes: changing them keeps
@@ -288,6 +290,81 @@ def _run_task(args) -> dict:
     return result
 
 
+# --- the checks before the tasks (shared with ``ridelab validate``) ----------------------
+#: the longest file name most file systems take (bytes), where the system does not say
+_NAME_MAX = 255
+
+
+def _name_max(out: Path | None) -> int:
+    """The longest file name in ``out`` (or the nearest folder above it that exists)."""
+    folder = Path(out).absolute() if out is not None else Path.cwd()
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    try:
+        return int(os.statvfs(folder).f_namemax) or _NAME_MAX
+    except (OSError, AttributeError, ValueError):  # no statvfs (Windows)
+        return _NAME_MAX
+
+
+def _folder_problems(sc: Scenario, out: Path | None) -> list[str]:
+    """Task folder names longer than the file system allows (a sweep of long labels)."""
+    limit = _name_max(out)
+    points = _points(sc)
+    base = Path(out) if out is not None else Path("out")
+    for task in _tasks(sc, points):
+        folder = task.folder(base, len(sc.speeds), len(points))
+        for part in folder.relative_to(base).parts:
+            size = len(os.fsencode(part))
+            if size > limit:
+                return [
+                    f"  sweep.parameters: the task folder name {excerpt(part)} is {size} bytes, "
+                    f"more than the file system's limit of {limit}: sweep fewer or shorter "
+                    "parameter paths at once"
+                ]
+    return []
+
+
+def run_problems(
+    sc: Scenario,
+    out: str | Path | None = None,
+    *,
+    scheduler: Any = None,
+    allow_scheduler: bool | None = None,
+) -> list[str]:
+    """Every problem :func:`run_scenario` finds before or when its tasks start (one line
+    each): a scheduler named by the scenario but not allowed, a bad scheduler address, task
+    folder names the file system refuses, and each task's start at every speed and sweep
+    point (:func:`ridelab.io.checks.task_problems`). ``ridelab validate`` reports the same.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The validated scenario.
+    out : path, optional
+        The output folder (its file system's name limit); default the working folder's.
+    scheduler, allow_scheduler : optional
+        As for :func:`run_scenario`.
+    """
+    out = Path(out) if out is not None else None
+    return [
+        *scheduler_problems(sc, scheduler, allow_scheduler),
+        *_folder_problems(sc, out),
+        *task_problems(sc),
+    ]
+
+
+def check_run(sc: Scenario, out=None, *, scheduler=None, allow_scheduler=None) -> None:
+    """Raise :class:`~ridelab.errors.ScenarioError` listing :func:`run_problems`, if any."""
+    problems = run_problems(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
+    if problems:
+        from ridelab.io.scenario import MAX_PROBLEMS
+
+        lines = problems[:MAX_PROBLEMS]
+        if len(problems) > MAX_PROBLEMS:
+            lines.append(f"  … and {len(problems) - MAX_PROBLEMS:,} more")
+        raise ScenarioError("\n".join([f"{sc.name}: {len(problems):,} problem(s)", *lines]))
+
+
 # --- resume --------------------------------------------------------------------------------
 def _check_shape(stored: Any) -> None:
     if not isinstance(stored, dict):
@@ -431,7 +508,8 @@ def run_scenario(
     *,
     progress: Callable[[str, int, int], None] | None = None,
     workers: int | None = None,
-    scheduler: str | None = None,
+    scheduler: Any = None,
+    allow_scheduler: bool | None = None,
     warn: Callable[[str], None] | None = None,
 ) -> dict:
     """Run every analysis of a scenario at every speed (and sweep point) into ``out``.
@@ -449,8 +527,13 @@ def run_scenario(
     progress : callable, optional
         ``progress(task_label, done, total)`` after each task (the CLI draws a bar with it).
     workers, scheduler : optional
-        Local worker processes or a Dask scheduler address; default: the scenario's
-        ``[sweep]`` settings, else sequential.
+        Local worker processes, or a Dask scheduler: an address ``tcp://HOST:PORT``, a
+        ``dask.distributed.Client`` (used, left open) or a cluster object; default: the
+        scenario's ``[sweep]`` settings, else sequential.
+    allow_scheduler : bool, optional
+        Allow the scheduler that the scenario's ``[sweep] scheduler`` names (default: only
+        with the environment variable ``RIDELAB_ALLOW_SCHEDULER=1``): Dask's protocol
+        exchanges pickles, so a scenario file must not choose a network peer on its own.
     warn : callable, optional
         ``warn(message)`` for a damaged task result moved aside (default
         :func:`warnings.warn`, ``RuntimeWarning``).
@@ -463,6 +546,12 @@ def run_scenario(
 
     Raises
     ------
+    ScenarioError
+        Before anything is written, listing :func:`run_problems` (what ``ridelab validate``
+        reports too).
+    WorkerDiedError
+        A worker process was killed (SIGKILL, the out-of-memory killer): one line naming its
+        task, after the partial summary is written; the finished results are kept.
     KeyboardInterrupt
         On Ctrl-C or SIGTERM: queued tasks are cancelled, worker processes terminated, and a
         partial ``summary.json`` (``"complete": false``, ``done``, ``total``) is written
@@ -470,6 +559,7 @@ def run_scenario(
         task's exception likewise propagates after the partial summary is written.
     """
     out = Path(out)
+    check_run(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
     out.mkdir(parents=True, exist_ok=True)
     remove_temporaries(out)
     fp = _fingerprint(sc)
@@ -490,7 +580,8 @@ def run_scenario(
 
     args = [(data, fp, tasks[i], str(folders[i])) for i in todo]
     workers = workers if workers is not None else (sc.sweep.workers if sc.sweep else None)
-    scheduler = scheduler or (sc.sweep.scheduler if sc.sweep else None)
+    if scheduler is None and sc.sweep is not None:
+        scheduler = sc.sweep.scheduler  # allowed by check_run
     try:
         with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
             execute(

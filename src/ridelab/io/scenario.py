@@ -43,9 +43,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
-import stat
 import tomllib
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -63,6 +61,13 @@ from pydantic import (
 )
 
 from ridelab.errors import RidelabError, ScenarioError, excerpt
+from ridelab.io.limits import (
+    MAX_NESTING,
+    MAX_SCENARIO_BYTES,
+    nesting_depth,
+    printable,
+    read_scenario_text,
+)
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
 
@@ -79,6 +84,8 @@ __all__ = [
     "ControlSpec",
     "ANALYSES",
     "INPUT_TABLES",
+    "MAX_NESTING",
+    "MAX_SCENARIO_BYTES",
     "load_scenario",
     "nesting_depth",
     "parse_scenario",
@@ -280,7 +287,24 @@ class SweepSpec(_Strict):
         min_length=1, description="parameter path to its values (each once)"
     )
     workers: int | None = Field(None, ge=1, description="local worker processes")
-    scheduler: str | None = Field(None, description="Dask scheduler address tcp://HOST:PORT")
+    scheduler: str | None = Field(
+        None,
+        description="Dask scheduler address tcp://HOST:PORT; used only when the user allows "
+        "it (ridelab run --allow-scheduler or RIDELAB_ALLOW_SCHEDULER=1)",
+    )
+
+    @field_validator("scheduler")
+    @classmethod
+    def _address(cls, scheduler: str | None) -> str | None:
+        from ridelab.sweep.runner import check_scheduler_address
+
+        if scheduler is None:
+            return None
+        try:
+            return check_scheduler_address(scheduler, name="address")
+        except RidelabError as exc:  # "address = '...': rule" as "rule (got '...')"
+            rule = str(exc).split(": ", 1)[-1]
+            raise ValueError(f"{rule} (got {excerpt(scheduler)})") from None
 
     @field_validator("parameters")
     @classmethod
@@ -431,14 +455,7 @@ def _key(part) -> str:
     return _printable(json.dumps(text, ensure_ascii=False))  # its escapes are TOML's too
 
 
-def _printable(text: str) -> str:
-    """``text`` with every non-printable character escaped: one problem, one line."""
-    return "".join(c if c.isprintable() else _escape(c) for c in text)
-
-
-def _escape(char: str) -> str:
-    code = ord(char)
-    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
+_printable = printable
 
 
 def key_path(*parts) -> str:
@@ -689,142 +706,6 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     return sc
 
 
-# --- reading: size and nesting limits before parsing -------------------------------------
-#: the largest scenario file read (bytes): a scenario is a page of settings
-MAX_SCENARIO_BYTES = 1 << 20
-#: the deepest nesting of tables, keys and arrays in a scenario file
-MAX_NESTING = 24
-
-
-def _skip_string(text: str, i: int) -> int:
-    """The index just after the TOML string starting at ``text[i]`` (a quote)."""
-    quote = text[i]
-    if text.startswith(quote * 3, i):
-        end = text.find(quote * 3, i + 3)
-        if end < 0:
-            return len(text)
-        end += 3
-        while end < len(text) and text[end] == quote:  # up to two more quotes belong to it
-            end += 1
-        return end
-    j = i + 1
-    while j < len(text) and text[j] not in (quote, "\n"):
-        j += 2 if quote == '"' and text[j] == "\\" else 1
-    return j + 1
-
-
-def nesting_depth(text: str) -> int:
-    """An upper bound of how deeply a TOML text nests, found without parsing it: table
-    headers and dotted keys (``[a.b]``, ``a.b.c = 1``) count one level per part, arrays and
-    inline tables one per bracket. Strings and comments are skipped.
-
-    Parameters
-    ----------
-    text : str
-        The TOML text.
-
-    Returns
-    -------
-    int
-        The deepest level (``a = 1``: 1, ``[t]`` then ``a = [[1]]``: 4).
-    """
-    deepest, base, i, n = 0, 0, 0, len(text)
-    stack: list[str] = []  # the open brackets of the current value
-    key_parts = 1  # parts of the key being read
-    in_key, line_start = True, True
-    while i < n:
-        c = text[i]
-        if c in "\"'":
-            i = _skip_string(text, i)
-            line_start = False
-            continue
-        if c == "#":
-            end = text.find("\n", i)
-            i = n if end < 0 else end
-            continue
-        if c == "\n":
-            line_start = True
-            if not stack:
-                in_key, key_parts = True, 1
-            i += 1
-            continue
-        if c in " \t\r":
-            i += 1
-            continue
-        if line_start and not stack and c == "[":  # a table header: [a.b] or [[a.b]]
-            j, parts = i, 1 + text.startswith("[[", i)  # an array of tables: one more
-            while j < n and text[j] != "\n":
-                if text[j] in "\"'":
-                    j = _skip_string(text, j)
-                    continue
-                parts += text[j] == "."
-                if text[j] == "#":
-                    break
-                j += 1
-            base = parts
-            deepest = max(deepest, base)
-            i, line_start = j, False
-            continue
-        line_start = False
-        if in_key:
-            if c == ".":
-                key_parts += 1
-            elif c == "=":
-                in_key = False
-                deepest = max(deepest, base + key_parts + len(stack))
-            i += 1
-            continue
-        if c in "[{":
-            stack.append(c)
-            deepest = max(deepest, base + key_parts + len(stack))
-            if c == "{":
-                in_key, key_parts = True, 1
-        elif c in "]}" and stack:
-            stack.pop()
-        elif c == "," and stack and stack[-1] == "{":
-            in_key, key_parts = True, 1
-        i += 1
-    return deepest
-
-
-def _read_scenario_text(path: Path) -> str:
-    """The text of a scenario file: a regular file of at most :data:`MAX_SCENARIO_BYTES`,
-    UTF-8, nested at most :data:`MAX_NESTING` levels, all checked before it is parsed."""
-    name = _printable(excerpt(str(path)))
-    try:
-        with open(path, "rb") as fh:
-            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
-                raise ScenarioError(
-                    f"scenario file {name} is not a regular file (a device, pipe or folder): "
-                    "give a TOML file"
-                )
-            raw = fh.read(MAX_SCENARIO_BYTES + 1)
-    except FileNotFoundError:
-        raise ScenarioError(f"scenario file {name} does not exist") from None
-    except IsADirectoryError:
-        raise ScenarioError(f"scenario file {name} is a folder: give a TOML file") from None
-    except OSError as exc:
-        raise ScenarioError(f"scenario file {name} cannot be read: {exc.strerror}") from None
-    if len(raw) > MAX_SCENARIO_BYTES:
-        raise ScenarioError(
-            f"scenario file {name} is larger than {MAX_SCENARIO_BYTES:,} bytes: a scenario "
-            "is a page of settings (sweep values belong in [sweep] lists)"
-        )
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(
-            f"scenario file {name} is not UTF-8 text (byte {exc.start}: {exc.reason})"
-        ) from None
-    depth = nesting_depth(text)
-    if depth > MAX_NESTING:
-        raise ScenarioError(
-            f"scenario file {name} nests {depth} levels of tables, keys or arrays: at most "
-            f"{MAX_NESTING} are allowed"
-        )
-    return text
-
-
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file (UTF-8).
 
@@ -839,7 +720,7 @@ def load_scenario(path: str | Path) -> Scenario:
         not valid TOML, and every problem of its content otherwise.
     """
     path = Path(path)
-    text = _read_scenario_text(path)
+    text = read_scenario_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
