@@ -83,3 +83,49 @@ def test_duplicate_sweep_values_are_rejected_by_the_grid():
     with pytest.raises(ParameterError, match="'a.x': value 2 \\(1.0\\) repeats value 0"):
         parameter_grid({"a.x": [1.0, 2.0, 1.0]})
     assert len(parameter_grid({"a.x": [1.0, True]})) == 2  # a number and a switch differ
+
+
+# --- issue 24 item 5 and issue 21 item 5: scheduler addresses, Client and cluster objects --
+@pytest.mark.parametrize(
+    "address",
+    ["tcp://10.0.0.5:8786", "tls://sched.example.org:8786", "tcp://[::1]:8786", "tcp://host",
+     "ws://h-1.lan:1", "tcp://h:65535"],
+)  # fmt: skip
+def test_good_scheduler_addresses_pass(address):
+    from ridelab.sweep.runner import check_scheduler_address
+
+    assert check_scheduler_address(address) == address
+
+
+@pytest.mark.parametrize(
+    "address",
+    ["tcp://h:0", "tcp://h:65536", "tcp://h:", "http://h:8786", "h:8786", "tcp://a b:1",
+     "tcp://-h:1", "tcp://h:80:90", "tcp://" + "a" * 300, "", 8786, None, "file:///etc/passwd"],
+)  # fmt: skip
+def test_bad_scheduler_addresses_are_refused_with_a_short_message(address):
+    from ridelab.sweep.runner import check_scheduler_address
+
+    with pytest.raises(ParameterError, match="must be a Dask scheduler address") as err:
+        check_scheduler_address(address, name="sweep.scheduler")
+    assert str(err.value).startswith("sweep.scheduler = ") and len(str(err.value)) < 260
+
+
+def test_a_dask_client_or_cluster_object_is_a_scheduler(tmp_path):
+    """``scheduler=`` takes a Client (used, left open) or a cluster (a client is made and
+    closed); the results equal the sequential run's."""
+    distributed = pytest.importorskip("dask.distributed")
+    from ridelab.io.run import run_scenario
+    from ridelab.io.scenario import parse_scenario
+
+    sc = parse_scenario({"speeds": [15.0, 20.0], "vehicle": {"preset": "elantra-quarter-car"},
+                         "modes": {}})  # fmt: skip
+    reference = run_scenario(sc, tmp_path / "seq")["results"]
+    with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cl:
+        with executor_for(scheduler=cl) as ex:
+            assert execute(_square, [2, 3], executor=ex) == [4, 9]
+        with distributed.Client(cl) as client:
+            got = run_scenario(sc, tmp_path / "client", scheduler=client)["results"]
+            assert client.status == "running"  # the caller's client is left open
+    assert got == reference
+    with pytest.raises(ParameterError, match="must be an address"), executor_for(scheduler=3.5):
+        pass

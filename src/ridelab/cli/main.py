@@ -241,7 +241,7 @@ def validate_cmd(
     from ridelab.io.scenario import load_scenario
 
     sc = load_scenario(scenario)
-    check_run(sc, out, allow_scheduler=allow_scheduler or None)
+    check_run(sc, out, allow_scheduler=allow_scheduler or None, source=str(scenario))
     typer.echo(
         f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()})"
     )

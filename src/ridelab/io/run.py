@@ -353,8 +353,11 @@ def run_problems(
     ]
 
 
-def check_run(sc: Scenario, out=None, *, scheduler=None, allow_scheduler=None) -> None:
-    """Raise :class:`~ridelab.errors.ScenarioError` listing :func:`run_problems`, if any."""
+def check_run(
+    sc: Scenario, out=None, *, scheduler=None, allow_scheduler=None, source: str | None = None
+) -> None:
+    """Raise :class:`~ridelab.errors.ScenarioError` listing :func:`run_problems`, if any
+    (headed by ``source``, e.g. the file name; default the scenario's name)."""
     problems = run_problems(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
     if problems:
         from ridelab.io.scenario import MAX_PROBLEMS
@@ -362,7 +365,8 @@ def check_run(sc: Scenario, out=None, *, scheduler=None, allow_scheduler=None) -
         lines = problems[:MAX_PROBLEMS]
         if len(problems) > MAX_PROBLEMS:
             lines.append(f"  … and {len(problems) - MAX_PROBLEMS:,} more")
-        raise ScenarioError("\n".join([f"{sc.name}: {len(problems):,} problem(s)", *lines]))
+        where = source or f"scenario {excerpt(sc.name)}"
+        raise ScenarioError("\n".join([f"{where}: {len(problems):,} problem(s)", *lines]))
 
 
 # --- resume --------------------------------------------------------------------------------
