@@ -323,3 +323,78 @@ def test_fuzz_set_strings_through_the_command_line():
     check()
     print(f"\n--set command-line fuzz: {dict(counts)}")
     assert counts["clean errors"] > 0
+
+
+# --- issue 24: the shapes that found tracebacks (nesting, sizes, magnitudes, booleans) -----
+EXTREMES = ["1e300", "-1e300", "1e-300", "5e-324", "1e308", "-0.0", "true", "false",
+            "9223372036854775807", "0", "-1"]  # fmt: skip
+
+
+def test_fuzz_extreme_set_values_through_a_command_that_computes():
+    """``modes --set PATH=<extreme>``: a result or one ``error:`` line (exit 2), never a
+    traceback (frf --set rear_tyre.c=1e300 was an OverflowError, front_hnes.n=1e308 a
+    ZeroDivisionError)."""
+    counts: Counter = Counter()
+    runner = CliRunner()
+    hnes_paths = sorted(rl.preset("hnes-half-vehicle").parameters())
+
+    @settings(FAST, max_examples=80)
+    @given(st.one_of(st.tuples(st.just(QC), st.sampled_from(sorted(SAFE_SET[QC]))),
+                     st.tuples(st.just("hnes-half-vehicle"), st.sampled_from(hnes_paths))),
+           st.sampled_from(EXTREMES))  # fmt: skip
+    def check(preset_path, value):
+        preset, path = preset_path
+        res = runner.invoke(app, ["modes", preset, "--json", "--set", f"{path}={value}"])
+        assert isinstance(res.exception, SystemExit | None), (path, value, repr(res.exception))
+        assert "Traceback" not in res.output
+        counts["successes" if res.exit_code == 0 else "clean errors"] += 1
+        if res.exit_code:
+            errors = [ln for ln in res.output.splitlines() if ln.startswith("error:")]
+            assert res.exit_code == 2 and len(errors) == 1, res.output
+
+    check()
+    print(f"\nextreme --set fuzz: {dict(counts)}")
+    assert counts["clean errors"] > 0 and counts["successes"] > 0
+
+
+def _nested(kind: str, depth: int) -> str:
+    if kind == "array":
+        return "x = " + "[" * depth + "1" + "]" * depth
+    if kind == "inline":
+        return "x = " + "{a = " * depth + "1" + "}" * depth
+    return ".".join(["k"] * depth) + " = 1"
+
+
+def test_fuzz_scenario_shapes_end_in_a_scenario_or_a_short_error(tmp_path):
+    """Nesting of any depth, long keys, extreme magnitudes and booleans where numbers go,
+    appended to a valid scenario: ``validate`` exits 0 or 2 with at most a few KB, never a
+    traceback (a 1,000-deep TOML was a RecursionError, a 50 MB key 52.8 MB on stderr)."""
+    runner = CliRunner()
+    counts: Counter = Counter()
+    base = f'speeds = [20.0]\n[vehicle]\npreset = "{QC}"\n'
+    path = tmp_path / "shape.toml"
+
+    @settings(FAST, max_examples=60)
+    @given(st.one_of(
+        st.builds(_nested, st.sampled_from(["array", "inline", "dotted"]),
+                  st.integers(1, 3000)).map(lambda t: f"[extra]\n{t}\n"),
+        st.builds(lambda n, v: f'[vehicle.set]\n"{"k" * n}" = {v}\n',
+                  st.integers(1, 300_000), st.sampled_from(EXTREMES)),
+        st.builds(lambda p, v: f'[vehicle.set]\n"{p}" = {v}\n',
+                  st.sampled_from(PATHS), st.sampled_from(EXTREMES)),
+        st.builds(lambda v, n: f"[modes]\n[simulate]\nn = {v}\nduration = {n}\n",
+                  st.sampled_from(EXTREMES), st.sampled_from(EXTREMES)),
+        st.builds(lambda v, k: "speeds2 = 1\n" if k else f"[frf]\nn = {v}\nfmax = {v}\n",
+                  st.sampled_from(EXTREMES), st.booleans()),
+    ))  # fmt: skip
+    def check(extra):
+        path.write_text(base + extra)
+        res = runner.invoke(app, ["validate", str(path)])
+        assert isinstance(res.exception, SystemExit | None), repr(res.exception)
+        assert "Traceback" not in res.output and len(res.output) < 20_000
+        assert res.exit_code in (0, 2), res.output
+        counts["valid" if res.exit_code == 0 else "clean errors"] += 1
+
+    check()
+    print(f"\nscenario shape fuzz: {dict(counts)}")
+    assert counts["clean errors"] > 0
