@@ -44,8 +44,9 @@ def _fingerprint(sc: Scenario) -> str:
     data = sc.model_dump(mode="json")
     for table, keys in EXECUTION_ONLY.items():
         block = data if not table else data.get(table)
-        for key in keys if isinstance(block, dict) else ():
-            block.pop(key, None)
+        if isinstance(block, dict):
+            for key in keys:
+                block.pop(key, None)
     text = json.dumps(data, sort_keys=True, default=float)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -461,7 +462,8 @@ def _stored_results(
 ) -> dict[int, dict]:
     """The stored results of the tasks ``indices`` (see :func:`_stored_result`); one warning
     counts the results of other settings, which are computed again."""
-    found, other = {}, []
+    found: dict[int, dict] = {}
+    other: list[Path] = []
     for i in indices:
         task = tasks[i] if tasks is not None else None
         stored = _stored_result(folders[i] / "result.json", fingerprint, warn, task, other)

@@ -130,7 +130,7 @@ class _Pool(ProcessPoolExecutor):
         )
 
     def _spawn_process(self):  # CPython's hook (3.9+): keep every worker, to read exit codes
-        super()._spawn_process()
+        super()._spawn_process()  # type: ignore[misc]
         self.spawned.update(getattr(self, "_processes", None) or {})
 
     def killed_pids(self) -> set[int]:
