@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -20,17 +21,41 @@ from typing import Any
 
 import numpy as np
 
+from ridelab.errors import ScenarioError, excerpt
+from ridelab.io.checks import scheduler_problems, task_problems
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
 from ridelab.io.scenario import Scenario
 from ridelab.options import IterationOptions, LyapunovOptions
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
-__all__ = ["run_scenario", "results_to_xarray", "TASKS", "Task"]
+__all__ = ["run_scenario", "run_problems", "results_to_xarray", "TASKS", "Task"]
+
+
+#: scenario settings that say how a run executes, not what it computes: changing them keeps
+#: the finished tasks (``name`` at the top level; the rest in ``[sweep]``)
+EXECUTION_ONLY = {"": ("name", "output"), "sweep": ("workers", "scheduler")}
+#: layout version of ``result.json``: a file of another version is computed again
+RESULT_SCHEMA = 2
 
 
 def _fingerprint(sc: Scenario) -> str:
-    return hashlib.sha256(sc.model_dump_json().encode()).hexdigest()[:16]
+    """A hash of what the scenario computes: every setting but :data:`EXECUTION_ONLY`."""
+    data = sc.model_dump(mode="json")
+    for table, keys in EXECUTION_ONLY.items():
+        block = data if not table else data.get(table)
+        if isinstance(block, dict):
+            for key in keys:
+                block.pop(key, None)
+    text = json.dumps(data, sort_keys=True, default=float)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _digest(result: Any) -> str:
+    """A hash of a task's result as stored (JSON): a result edited or emptied by hand no
+    longer matches it."""
+    text = json.dumps(result, sort_keys=True, allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 # --- the analyses: one function per scenario table -----------------------------------------
@@ -250,11 +275,99 @@ def _run_task(args) -> dict:
     task_dir = Path(task_dir)
     task_dir.mkdir(parents=True, exist_ok=True)
     result = TASKS[task.name](sc, model, task.speed, task_dir)
+    result = json.loads(json.dumps(result, default=float))  # exactly what is stored
     write_json_atomic(
         task_dir / "result.json",
-        {"fingerprint": fingerprint, "point": task.point, "result": result},
+        {
+            "schema": RESULT_SCHEMA,
+            "fingerprint": fingerprint,
+            "task": task.name,
+            "speed": task.speed,
+            "point": task.point,
+            "digest": _digest(result),
+            "result": result,
+        },
     )
     return result
+
+
+# --- the checks before the tasks (shared with ``ridelab validate``) ----------------------
+#: the longest file name most file systems take (bytes), where the system does not say
+_NAME_MAX = 255
+
+
+def _name_max(out: Path | None) -> int:
+    """The longest file name in ``out`` (or the nearest folder above it that exists)."""
+    folder = Path(out).absolute() if out is not None else Path.cwd()
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    try:
+        return int(os.statvfs(folder).f_namemax) or _NAME_MAX
+    except (OSError, AttributeError, ValueError):  # no statvfs (Windows)
+        return _NAME_MAX
+
+
+def _folder_problems(sc: Scenario, out: Path | None) -> list[str]:
+    """Task folder names longer than the file system allows (a sweep of long labels)."""
+    limit = _name_max(out)
+    points = _points(sc)
+    base = Path(out) if out is not None else Path("out")
+    for task in _tasks(sc, points):
+        folder = task.folder(base, len(sc.speeds), len(points))
+        for part in folder.relative_to(base).parts:
+            size = len(os.fsencode(part))
+            if size > limit:
+                return [
+                    f"  sweep.parameters: the task folder name {excerpt(part)} is {size} bytes, "
+                    f"more than the file system's limit of {limit}: sweep fewer or shorter "
+                    "parameter paths at once"
+                ]
+    return []
+
+
+def run_problems(
+    sc: Scenario,
+    out: str | Path | None = None,
+    *,
+    scheduler: Any = None,
+    allow_scheduler: bool | None = None,
+) -> list[str]:
+    """Every problem :func:`run_scenario` finds before or when its tasks start (one line
+    each): a scheduler named by the scenario but not allowed, a bad scheduler address, task
+    folder names the file system refuses, and each task's start at every speed and sweep
+    point (:func:`ridelab.io.checks.task_problems`). ``ridelab validate`` reports the same.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The validated scenario.
+    out : path, optional
+        The output folder (its file system's name limit); default the working folder's.
+    scheduler, allow_scheduler : optional
+        As for :func:`run_scenario`.
+    """
+    out = Path(out) if out is not None else None
+    return [
+        *scheduler_problems(sc, scheduler, allow_scheduler),
+        *_folder_problems(sc, out),
+        *task_problems(sc),
+    ]
+
+
+def check_run(
+    sc: Scenario, out=None, *, scheduler=None, allow_scheduler=None, source: str | None = None
+) -> None:
+    """Raise :class:`~ridelab.errors.ScenarioError` listing :func:`run_problems`, if any
+    (headed by ``source``, e.g. the file name; default the scenario's name)."""
+    problems = run_problems(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
+    if problems:
+        from ridelab.io.scenario import MAX_PROBLEMS
+
+        lines = problems[:MAX_PROBLEMS]
+        if len(problems) > MAX_PROBLEMS:
+            lines.append(f"  … and {len(problems) - MAX_PROBLEMS:,} more")
+        where = source or f"scenario {excerpt(sc.name)}"
+        raise ScenarioError("\n".join([f"{where}: {len(problems):,} problem(s)", *lines]))
 
 
 # --- resume --------------------------------------------------------------------------------
@@ -266,9 +379,58 @@ def _check_shape(stored: Any) -> None:
             raise ValueError(f"key {key!r} missing or not a {kind.__name__}")
 
 
-def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) -> dict | None:
-    """The result stored for this scenario at ``path``; None when the task must run (no file,
-    another scenario's result, or a damaged file, which is moved aside with a warning)."""
+def _non_finite(value: Any, where: str = "result") -> str | None:
+    """The key path of the first NaN or infinite number in a stored result, else None
+    (iterative: a result nested thousands deep cannot exhaust the stack)."""
+    todo = [(where, value)]
+    while todo:
+        path, item = todo.pop()
+        if isinstance(item, dict):
+            todo.extend((f"{path}.{k}", v) for k, v in item.items())
+        elif isinstance(item, list):
+            todo.extend((f"{path}.{i}", v) for i, v in enumerate(item))
+        elif isinstance(item, float) and not np.isfinite(item):
+            return path
+    return None
+
+
+def _mismatch(stored: dict, task: Task) -> str | None:
+    """Why a stored result of this scenario is not the result of ``task`` (None: it is)."""
+    if stored.get("schema") != RESULT_SCHEMA:
+        return f"written by another version of ridelab (layout {stored.get('schema')!r})"
+    if stored.get("task") != task.name:
+        return f"the result of {excerpt(stored.get('task'))}, not of {task.name}"
+    speed = stored.get("speed")
+    if isinstance(speed, bool) or not isinstance(speed, int | float) or speed != task.speed:
+        return f"the result at speed {excerpt(speed)} m/s, not {task.speed!r} m/s"
+    point = stored["point"]
+    if (
+        not all(isinstance(v, int | float) for v in point.values())
+        or point_label(point) != point_label(task.point)
+    ):
+        return f"the result at {excerpt(point)}, not at {task.point}"
+    result = stored["result"]
+    if not result:
+        return "an empty result"
+    if stored.get("digest") != _digest(result):
+        return "its content does not match its digest (edited or damaged)"
+    where = _non_finite(result)
+    if where is not None:
+        return f"a non-finite number at {where}"
+    return None
+
+
+def _stored_result(
+    path: Path,
+    fingerprint: str,
+    warn: Callable[[str], None],
+    task: Task | None = None,
+    other: list[Path] | None = None,
+) -> dict | None:
+    """The result stored for this scenario and ``task`` at ``path``; None when the task must
+    run: no file, another scenario's result, or a file that is damaged or is not this
+    task's result (moved aside with a warning naming it). A result of other settings is
+    added to ``other``."""
     if path.parent.is_dir():
         remove_temporaries(path.parent)
     if not path.exists():
@@ -276,20 +438,42 @@ def _stored_result(path: Path, fingerprint: str, warn: Callable[[str], None]) ->
     try:
         stored = json.loads(path.read_text(encoding="utf-8"))
         _check_shape(stored)
-    except (OSError, ValueError) as exc:  # JSONDecodeError, UnicodeDecodeError, wrong shape
+    except (OSError, ValueError, RecursionError) as exc:  # JSON, UTF-8, shape, nesting
+        reason = "nested too deeply" if isinstance(exc, RecursionError) else excerpt(str(exc))
         aside = move_aside(path)
-        warn(f"{path}: unreadable task result ({exc}); moved to {aside.name}, the task runs again")
+        warn(f"{path}: unreadable task result ({reason}); moved to {aside.name}, the task "
+             "runs again")  # fmt: skip
         return None
-    return stored["result"] if stored["fingerprint"] == fingerprint else None
+    if stored["fingerprint"] != fingerprint:
+        if other is not None:
+            other.append(path)
+        return None
+    why = _mismatch(stored, task) if task is not None else None
+    if why is not None:
+        aside = move_aside(path)
+        warn(f"{path}: not this task's result ({why}); moved to {aside.name}, the task runs "
+             "again")  # fmt: skip
+        return None
+    return stored["result"]
 
 
-def _stored_results(folders: list[Path], indices, fingerprint: str, warn) -> dict[int, dict]:
-    """The stored results of the tasks ``indices`` (see :func:`_stored_result`)."""
-    found = {}
+def _stored_results(
+    folders: list[Path], indices, fingerprint: str, warn, tasks: list[Task] | None = None
+) -> dict[int, dict]:
+    """The stored results of the tasks ``indices`` (see :func:`_stored_result`); one warning
+    counts the results of other settings, which are computed again."""
+    found: dict[int, dict] = {}
+    other: list[Path] = []
     for i in indices:
-        stored = _stored_result(folders[i] / "result.json", fingerprint, warn)
+        task = tasks[i] if tasks is not None else None
+        stored = _stored_result(folders[i] / "result.json", fingerprint, warn, task, other)
         if stored is not None:
             found[i] = stored
+    if other:
+        warn(
+            f"{len(other)} finished task result(s) are for other settings (e.g. {other[0]}): "
+            "the scenario changed what it computes, so they are computed again and replaced"
+        )
     return found
 
 
@@ -330,7 +514,8 @@ def run_scenario(
     *,
     progress: Callable[[str, int, int], None] | None = None,
     workers: int | None = None,
-    scheduler: str | None = None,
+    scheduler: Any = None,
+    allow_scheduler: bool | None = None,
     warn: Callable[[str], None] | None = None,
 ) -> dict:
     """Run every analysis of a scenario at every speed (and sweep point) into ``out``.
@@ -348,8 +533,13 @@ def run_scenario(
     progress : callable, optional
         ``progress(task_label, done, total)`` after each task (the CLI draws a bar with it).
     workers, scheduler : optional
-        Local worker processes or a Dask scheduler address; default: the scenario's
-        ``[sweep]`` settings, else sequential.
+        Local worker processes, or a Dask scheduler: an address ``tcp://HOST:PORT``, a
+        ``dask.distributed.Client`` (used, left open) or a cluster object; default: the
+        scenario's ``[sweep]`` settings, else sequential.
+    allow_scheduler : bool, optional
+        Allow the scheduler that the scenario's ``[sweep] scheduler`` names (default: only
+        with the environment variable ``RIDELAB_ALLOW_SCHEDULER=1``): Dask's protocol
+        exchanges pickles, so a scenario file must not choose a network peer on its own.
     warn : callable, optional
         ``warn(message)`` for a damaged task result moved aside (default
         :func:`warnings.warn`, ``RuntimeWarning``).
@@ -362,6 +552,12 @@ def run_scenario(
 
     Raises
     ------
+    ScenarioError
+        Before anything is written, listing :func:`run_problems` (what ``ridelab validate``
+        reports too).
+    WorkerDiedError
+        A worker process was killed (SIGKILL, the out-of-memory killer): one line naming its
+        task, after the partial summary is written; the finished results are kept.
     KeyboardInterrupt
         On Ctrl-C or SIGTERM: queued tasks are cancelled, worker processes terminated, and a
         partial ``summary.json`` (``"complete": false``, ``done``, ``total``) is written
@@ -369,6 +565,7 @@ def run_scenario(
         task's exception likewise propagates after the partial summary is written.
     """
     out = Path(out)
+    check_run(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
     out.mkdir(parents=True, exist_ok=True)
     remove_temporaries(out)
     fp = _fingerprint(sc)
@@ -377,7 +574,7 @@ def run_scenario(
     tasks = _tasks(sc, points)
     folders = [t.folder(out, len(sc.speeds), len(points)) for t in tasks]
     warn = warn or _warn
-    results = _stored_results(folders, range(len(tasks)), fp, warn)
+    results = _stored_results(folders, range(len(tasks)), fp, warn, tasks)
     todo = [i for i in range(len(tasks)) if i not in results]
     if progress and results:
         progress(f"{len(results)} tasks already done", len(results), len(tasks))
@@ -389,13 +586,17 @@ def run_scenario(
 
     args = [(data, fp, tasks[i], str(folders[i])) for i in todo]
     workers = workers if workers is not None else (sc.sweep.workers if sc.sweep else None)
-    scheduler = scheduler or (sc.sweep.scheduler if sc.sweep else None)
+    if scheduler is None and sc.sweep is not None:
+        scheduler = sc.sweep.scheduler  # allowed by check_run
     try:
         with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
-            execute(_run_task, args, executor=executor, on_done=on_done)
+            execute(
+                _run_task, args, executor=executor, on_done=on_done,
+                describe=lambda j: tasks[todo[j]].describe(),
+            )
     except BaseException as exc:  # an interrupt, or a task's error
         # results the workers wrote but this process had not yet received count as done
-        results.update(_stored_results(folders, set(todo) - set(results), fp, warn))
+        results.update(_stored_results(folders, set(todo) - set(results), fp, warn, tasks))
         write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
         if isinstance(exc, KeyboardInterrupt):
             raise _interrupted(len(results), len(tasks)) from None

@@ -60,7 +60,14 @@ from pydantic import (
     model_validator,
 )
 
-from ridelab.errors import RidelabError, ScenarioError
+from ridelab.errors import RidelabError, ScenarioError, excerpt
+from ridelab.io.limits import (
+    MAX_NESTING,
+    MAX_SCENARIO_BYTES,
+    nesting_depth,
+    printable,
+    read_scenario_text,
+)
 from ridelab.io.scenario_optimize import OptimizeSpec, optimize_problems
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
@@ -78,7 +85,10 @@ __all__ = [
     "ControlSpec",
     "ANALYSES",
     "INPUT_TABLES",
+    "MAX_NESTING",
+    "MAX_SCENARIO_BYTES",
     "load_scenario",
+    "nesting_depth",
     "parse_scenario",
     "scenario_schema",
 ]
@@ -98,7 +108,7 @@ def _param_value(value: Any) -> float | bool:
         return value
     if isinstance(value, int | float) and math.isfinite(value):
         return float(value)
-    raise ValueError(f"expected a finite number (SI units) or true/false, got {value!r}")
+    raise ValueError(f"expected a finite number (SI units) or true/false, got {excerpt(value)}")
 
 
 #: a parameter value: a finite number in SI units, or a switch
@@ -114,7 +124,9 @@ class _Strict(BaseModel):
 def _no_duplicates(values: list, where: str) -> list:
     """``values`` unchanged; a ValueError naming both key paths if a value appears twice."""
     for i, j in duplicate_positions(values):
-        raise ValueError(f"{values[j]!r} at {where}.{j} repeats {where}.{i}: give each value once")
+        raise ValueError(
+            f"{excerpt(values[j])} at {where}.{j} repeats {where}.{i}: give each value once"
+        )
     return values
 
 
@@ -276,7 +288,24 @@ class SweepSpec(_Strict):
         min_length=1, description="parameter path to its values (each once)"
     )
     workers: int | None = Field(None, ge=1, description="local worker processes")
-    scheduler: str | None = Field(None, description="Dask scheduler address tcp://HOST:PORT")
+    scheduler: str | None = Field(
+        None,
+        description="Dask scheduler address tcp://HOST:PORT; used only when the user allows "
+        "it (ridelab run --allow-scheduler or RIDELAB_ALLOW_SCHEDULER=1)",
+    )
+
+    @field_validator("scheduler")
+    @classmethod
+    def _address(cls, scheduler: str | None) -> str | None:
+        from ridelab.sweep.runner import check_scheduler_address
+
+        if scheduler is None:
+            return None
+        try:
+            return check_scheduler_address(scheduler, name="address")
+        except RidelabError as exc:  # "address = '...': rule" as "rule (got '...')"
+            rule = str(exc).split(": ", 1)[-1]
+            raise ValueError(f"{rule} (got {excerpt(scheduler)})") from None
 
     @field_validator("parameters")
     @classmethod
@@ -316,7 +345,7 @@ class ControlBumpSpec(_Strict):
 def _finite_weights(weights: dict[str, float]) -> dict[str, float]:
     for name, w in weights.items():
         if w < 0:
-            raise ValueError(f"weight {name!r} = {w!r} must be >= 0 (1/unit^2)")
+            raise ValueError(f"weight {excerpt(name)} = {w!r} must be >= 0 (1/unit^2)")
     return weights
 
 
@@ -412,24 +441,23 @@ def scenario_schema() -> dict:
 
 # --- messages ------------------------------------------------------------------------------
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+#: the most characters of a key quoted in a message
+_KEY_CHARS = 80
+#: the most problems listed one by one; the others are counted
+MAX_PROBLEMS = 20
 
 
 def _key(part) -> str:
     """A key as TOML writes it: bare when it can be, else quoted (``"body.mass"``)."""
     text = str(part)
+    if len(text) > _KEY_CHARS:  # a key is quoted by an excerpt only
+        text = text[: _KEY_CHARS - 1] + "…"
     if _BARE_KEY.fullmatch(text):
         return text
     return _printable(json.dumps(text, ensure_ascii=False))  # its escapes are TOML's too
 
 
-def _printable(text: str) -> str:
-    """``text`` with every non-printable character escaped: one problem, one line."""
-    return "".join(c if c.isprintable() else _escape(c) for c in text)
-
-
-def _escape(char: str) -> str:
-    code = ord(char)
-    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
+_printable = printable
 
 
 def key_path(*parts) -> str:
@@ -448,7 +476,7 @@ def _schema_problems(exc: ValidationError) -> list[str]:
     for err in exc.errors():
         value = err.get("input")
         own = err["type"] == "value_error"  # ridelab's own messages show the value already
-        shown = "" if own or isinstance(value, dict) else f" (got {value!r})"
+        shown = "" if own or isinstance(value, dict) else f" (got {excerpt(value)})"
         lines.append(f"  {key_path(*err['loc'])}: {_message(err)}{shown}")
     return lines
 
@@ -541,7 +569,7 @@ def _check_outputs(model, data: Any) -> Iterator[str]:
         for j, out in enumerate(outputs if isinstance(outputs, list) else []):
             if isinstance(out, str) and out not in known:
                 yield (
-                    f"  {key_path(name, 'outputs', j)}: output {out!r} is not defined for "
+                    f"  {key_path(name, 'outputs', j)}: output {excerpt(out)} is not defined for "
                     f"preset {model.name!r} (available: {', '.join(known)})"
                 )
 
@@ -598,8 +626,8 @@ def _check_control(model, control: ControlSpec | None) -> Iterator[str]:
     for name in control.weights:
         if name not in car.output_names:
             yield (
-                f"  {key_path('control', 'weights', name)}: output {name!r} is not defined for "
-                f"preset {model.name!r} with its actuators (available: "
+                f"  {key_path('control', 'weights', name)}: output {excerpt(name)} is not "
+                f"defined for preset {model.name!r} with its actuators (available: "
                 f"{', '.join(car.output_names)})"
             )
     for j, path in enumerate(control.variable_dampers or []):
@@ -673,33 +701,33 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     if sc is not None and not problems:
         problems = _lyapunov_problems(sc)
     if problems or sc is None:  # sc is None only with schema problems
-        lines = [f"  {_printable(p[2:])}" for p in problems]
-        raise ScenarioError("\n".join([f"{source}: {len(problems)} problem(s)", *lines]))
+        lines = [f"  {_printable(p[2:])}" for p in problems[:MAX_PROBLEMS]]
+        if len(problems) > MAX_PROBLEMS:
+            lines.append(f"  … and {len(problems) - MAX_PROBLEMS:,} more")
+        where = _printable(excerpt(source)) if len(source) > 200 else source
+        raise ScenarioError("\n".join([f"{where}: {len(problems):,} problem(s)", *lines]))
     return sc
 
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file (UTF-8).
 
+    The file must be a regular file of at most :data:`MAX_SCENARIO_BYTES` bytes nesting at
+    most :data:`MAX_NESTING` levels (checked before it is parsed: ``/dev/zero`` or a key
+    nested 1,000 deep is refused at once).
+
     Raises
     ------
     ScenarioError
-        Naming the file when it cannot be read or decoded or is not valid TOML, and every
-        problem of its content otherwise.
+        Naming the file when it cannot be read or decoded, is too large or too deep or is
+        not valid TOML, and every problem of its content otherwise.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(f"scenario file {str(path)!r} does not exist") from None
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(
-            f"scenario file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason})"
-        ) from None
-    except OSError as exc:
-        raise ScenarioError(f"scenario file {str(path)!r} cannot be read: {exc.strerror}") from None
+    text = read_scenario_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+        raise ScenarioError(f"{_printable(excerpt(str(path)))}: not valid TOML: {exc}") from None
+    except RecursionError:  # pragma: no cover - nesting_depth refuses it before
+        raise ScenarioError(f"{path}: nested too deeply to read") from None
     return parse_scenario(data, source=str(path))
