@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 import ridelab as rl
 from ridelab.cli.main import app
-from ridelab.io.run import TASKS, run_scenario
+from ridelab.io.run import OWN_COMMAND, TASKS, run_scenario
 from ridelab.io.scenario import ANALYSES, INPUT_TABLES, Scenario, parse_scenario
 
 runner = CliRunner()
@@ -130,10 +130,12 @@ parameters = { "tyre.c" = [100.0, 200.0] }
 
 def test_every_table_the_schema_accepts_is_run(tmp_path):
     tables = _tables()
-    assert set(tables) == set(ANALYSES) | set(INPUT_TABLES), "a table is neither run nor input"
+    # [optimize] runs with its own command (tests/optimization/test_cli_optimize.py)
+    assert set(tables) == set(ANALYSES) | set(INPUT_TABLES) | set(OWN_COMMAND), \
+        "a table is neither run nor input"
     assert tuple(TASKS) == ANALYSES, "an analysis table has no task"
     data = tomllib.loads(EVERY_TABLE)
-    assert set(tables) <= set(data), "EVERY_TABLE must use every table"
+    assert set(tables) - set(OWN_COMMAND) <= set(data), "EVERY_TABLE must use every table"
     summary = run_scenario(parse_scenario(data), tmp_path)
     assert set(summary["results"]) == set(ANALYSES)
     for name in ANALYSES:

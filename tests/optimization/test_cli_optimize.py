@@ -153,3 +153,12 @@ def test_pareto_on_a_pool_with_journals(tmp_path):
     assert _run(sc, out).exit_code == 0
     assert _load(out)["evaluations"]["computed"] == 0
     assert np.allclose(_load(out)["values"]["sws"], got["values"]["sws"], rtol=0, atol=0)
+
+
+def test_ridelab_run_points_an_optimize_only_scenario_to_its_command(tmp_path):
+    path = _write(tmp_path)
+    res = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out")])
+    assert res.exit_code == 2 and "ridelab optimize FILE" in res.output
+    assert not (tmp_path / "out" / "summary.json").exists()
+    res = runner.invoke(app, ["validate", str(path)])
+    assert res.exit_code == 0 and "[optimize] for `ridelab optimize`" in res.output

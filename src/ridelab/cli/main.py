@@ -244,7 +244,8 @@ def validate_cmd(
     sc = load_scenario(scenario)
     check_run(sc, out, allow_scheduler=allow_scheduler or None, source=str(scenario))
     typer.echo(
-        f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()})"
+        f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()}"
+        + (", [optimize] for `ridelab optimize`" if sc.optimize is not None else "") + ")"
     )
 
 

@@ -25,7 +25,7 @@ from ridelab.errors import ScenarioError, excerpt
 from ridelab.io.checks import scheduler_problems, task_problems
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
-from ridelab.io.scenario import Scenario
+from ridelab.io.scenario import ANALYSES, Scenario
 from ridelab.options import IterationOptions, LyapunovOptions
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
 
@@ -325,6 +325,20 @@ def _folder_problems(sc: Scenario, out: Path | None) -> list[str]:
     return []
 
 
+#: tables that their own command runs, not ``ridelab run``
+OWN_COMMAND = {"optimize": "ridelab optimize"}
+
+
+def _own_command_problems(sc: Scenario) -> list[str]:
+    """A scenario whose only tables run with their own command gives ``ridelab run``
+    nothing to do: say which command runs them rather than writing an empty summary."""
+    own = [t for t in OWN_COMMAND if getattr(sc, t, None) is not None]
+    if own and not sc.analyses():
+        return [f"[{t}]: runs with `{OWN_COMMAND[t]} FILE`; `ridelab run` runs the analysis "
+                f"tables ({', '.join(ANALYSES)}), and this scenario has none" for t in own]
+    return []
+
+
 def run_problems(
     sc: Scenario,
     out: str | Path | None = None,
@@ -565,6 +579,9 @@ def run_scenario(
         task's exception likewise propagates after the partial summary is written.
     """
     out = Path(out)
+    own = _own_command_problems(sc)
+    if own:
+        raise ScenarioError(f"scenario {excerpt(sc.name)}: " + "; ".join(own))
     check_run(sc, out, scheduler=scheduler, allow_scheduler=allow_scheduler)
     out.mkdir(parents=True, exist_ok=True)
     remove_temporaries(out)
