@@ -29,7 +29,8 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "ridelab"
 ANALYSES = {"spectral", "timedomain", "nonlinear", "comfort"}
 DESIGN = {"crosscheck", "control", "optimization"}
 EDGES = {"io", "plot", "cli", "studies"}
-NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep", "intervals"}
+NEUTRAL = {"errors", "validation", "options", "progress", "threads", "sweep", "intervals",
+           "guards"}
 FORBIDDEN = {
     "model": ANALYSES | DESIGN | EDGES | {"road", "results"},
     "road": ANALYSES | DESIGN | EDGES | {"model", "kernels", "results"},

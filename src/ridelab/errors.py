@@ -23,6 +23,7 @@ __all__ = [
     "ConvergenceError",
     "ScenarioError",
     "ControlError",
+    "CostError",
     "parameter_error",
 ]
 
@@ -100,6 +101,13 @@ class ScenarioError(RidelabError, ValueError):
 class ControlError(RidelabError, ValueError):
     """A control design cannot be done (no actuator, an unstabilizable plant, a gain the
     model cannot realize)."""
+
+
+class CostError(ParameterError):
+    """A request is refused before it runs: its estimated memory or run time is above the
+    limit (:func:`ridelab.guards.check_cost`; the message has the estimate, the limit and how
+    to run it anyway). A :class:`ParameterError`: the argument that sets the size is what to
+    change."""
 
 
 def parameter_error(path: str, value: Any, rule: str) -> ParameterError:

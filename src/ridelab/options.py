@@ -46,8 +46,8 @@ from pydantic import (
 from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, RidelabError
 
-__all__ = ["Options", "FrequencyGrid", "IterationOptions", "LyapunovOptions", "PeriodicOptions",
-           "options_of", "moved_keywords"]  # fmt: skip
+__all__ = ["Options", "FMIN_BOUND", "FrequencyGrid", "IterationOptions", "LyapunovOptions",
+           "PeriodicOptions", "options_of", "moved_keywords"]  # fmt: skip
 
 
 class Options(BaseModel):
@@ -56,15 +56,38 @@ class Options(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class FrequencyGrid(Options):
-    """A frequency grid, Hz: ``n`` points from ``fmin`` to ``fmax``, geometric or linear."""
+#: lowest ``fmin`` of a :class:`FrequencyGrid`, Hz (a period of 11.6 days): below the lowest
+#: frequency any road excites (``n_min·v``: ISO 8608's 0.011 cycles/m at walking pace is
+#: 0.01 Hz; 1e-4 cycles/m at 0.01 m/s is 1e-6 Hz) and any vehicle mode, so a lower fmin only
+#: moves the points of a geometric grid out of the band — ``fmin = 1e-300`` with 300 points
+#: leaves ten per cent steps and overstated RMS values by 46–113 %
+FMIN_BOUND = 1e-6
 
-    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
+
+class FrequencyGrid(Options):
+    """A frequency grid, Hz: ``n`` points from ``fmin`` to ``fmax``, geometric or linear.
+
+    ``fmin`` is at least :data:`FMIN_BOUND` (1e-6 Hz); a random response integrates on at
+    least 16 points (``ridelab.spectral.response.MIN_GRID_POINTS``).
+    """
+
+    fmin: float = Field(0.05, ge=FMIN_BOUND,
+                        description="lowest frequency, Hz (>= 1e-6: below any road's or "
+                                    "vehicle's band)")  # fmt: skip
     fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
     n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
     spacing: Literal["geometric", "linear"] = Field(
         "geometric", description="geometric (log-spaced) or linear spacing"
     )
+
+    @field_validator("fmin", "fmax", "n", mode="before")
+    @classmethod
+    def _not_boolean(cls, value, info: ValidationInfo):
+        """Booleans are not numbers (``fmin = true`` was 1 Hz); the rest is pydantic's."""
+        if isinstance(value, bool | np.bool_):
+            what = "an int" if info.field_name == "n" else "a real number (Hz)"
+            raise ValueError(f"{info.field_name} = {value!r} (bool): expected {what}")
+        return value
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -259,6 +282,22 @@ class PeriodicOptions(Options):
     def n_periods(self) -> int:
         """Periods integrated in all: transient and recorded."""
         return self.transient_periods + self.record_periods
+
+    def record_bytes(self, n_quantities: int, n_x: int) -> float:
+        """Peak memory of one steady state's record, bytes: ``record_periods ×
+        recorded_per_period`` samples of ``n_quantities`` quantities (states and outputs) and
+        the tangents of ``n_x`` states (:func:`ridelab.guards.periodic_bytes`).
+
+        Parameters
+        ----------
+        n_quantities : int
+            States and outputs recorded, -.
+        n_x : int
+            States, -.
+        """
+        from ridelab.guards import periodic_bytes
+
+        return periodic_bytes(self.record_periods, self.recorded_per_period, n_quantities, n_x)
 
 
 _REAL_FIELDS = {"section_tol": "-", "lle_zero": "-", "divergence_limit": "state units"}

@@ -30,6 +30,7 @@ from typing import Annotated, Any
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._force import Force, forcing
 from ridelab.errors import ParameterError
 
 __all__ = ["register", "control_cmd", "run_control", "parse_weights", "actuated"]
@@ -568,6 +569,8 @@ def _summary(opts, design, random, notes, label, files) -> dict:
 # --- the command ---------------------------------------------------------------------------
 def _check_options(**v: Any) -> None:
     """The command's numbers, checked before any work; the message names the option."""
+    from ridelab.spectral.response import MIN_GRID_POINTS
+
     rules = [
         ("--n", v["n"] >= 2, "must be >= 2 (Monte Carlo realizations)"),
         ("--duration", v["duration"] > 0, "must be > 0 (s)"),
@@ -575,7 +578,8 @@ def _check_options(**v: Any) -> None:
         ("--bump", math.isfinite(v["bump"]), "must be a finite height (m)"),
         ("--bump-duration", v["bump_duration"] > 0, "must be > 0 (s)"),
         ("--c-min", 0 <= v["c_min"] < v["c_max"], f"must be >= 0 and < --c-max {v['c_max']} N s/m"),
-        ("--n-f", v["n_f"] >= 2, "must be >= 2 (frequencies)"),
+        ("--n-f", v["n_f"] >= MIN_GRID_POINTS,
+         f"must be >= {MIN_GRID_POINTS} (frequencies the RMS is integrated on)"),
         ("--fmax", v["fmax"] > 0.05, "must be > 0.05 Hz (the grid starts there)"),
         ("--speed", v["speed"] > 0, "must be > 0 (m/s): the road is driven over"),
     ]
@@ -631,6 +635,7 @@ def control_cmd(
     n_f: Annotated[int, Opt(help="PEM frequencies (log-spaced from 0.05 Hz).")] = 2000,
     set_: Annotated[list[str] | None, Opt("--set", help="Override PATH=VALUE.")] = None,
     as_json: Annotated[bool, Opt("--json", help="Print summary.json.")] = False,
+    force: Force = False,
 ) -> None:
     """Design an LQR active suspension and compare passive, semi-active and active.
 
@@ -645,17 +650,18 @@ def control_cmd(
     _check_options(n=n, duration=duration, dt=dt, bump=bump, bump_duration=bump_duration,
                    c_min=c_min, c_max=c_max, n_f=n_f, fmax=fmax, speed=speed)  # fmt: skip
     rd, road_label = _road(road)
-    summary = run_control(
-        model, out, speed=speed, weights=w, force_weights=force_weight, road=rd,
-        progress=not as_json, across=_names(actuator_across) or ["suspension"],
-        bandwidth_hz=bandwidth_hz, max_force=max_force, max_rate=max_rate,
-        semi_active=semi_active, c_min=c_min, c_max=c_max,
-        variable_dampers=_names(variable_damper) or None,
-        f=np.geomspace(0.05, fmax, n_f), road_label=road_label,
-        monte_carlo={"n": n, "duration": duration, "dt": dt, "seed": seed},
-        bump={"height": bump, "start": 0.5, "duration": bump_duration,
-              "time": 0.5 + bump_duration + 2.5},
-    )  # fmt: skip
+    with forcing(force):
+        summary = run_control(
+            model, out, speed=speed, weights=w, force_weights=force_weight, road=rd,
+            progress=not as_json, across=_names(actuator_across) or ["suspension"],
+            bandwidth_hz=bandwidth_hz, max_force=max_force, max_rate=max_rate,
+            semi_active=semi_active, c_min=c_min, c_max=c_max,
+            variable_dampers=_names(variable_damper) or None,
+            f=np.geomspace(0.05, fmax, n_f), road_label=road_label,
+            monte_carlo={"n": n, "duration": duration, "dt": dt, "seed": seed},
+            bump={"height": bump, "start": 0.5, "duration": bump_duration,
+                  "time": 0.5 + bump_duration + 2.5},
+        )  # fmt: skip
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
         return

@@ -11,6 +11,7 @@ from pathlib import Path
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._force import Force, forcing
 
 __all__ = ["register", "backbone_cmd", "qp_cmd", "write_fold_curves"]
 
@@ -54,6 +55,7 @@ def backbone_cmd(
     damped: bool = typer.Option(False, help="Keep the damping (extended periodic motion)."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+    force: Force = False,
 ) -> None:
     """Backbone of a mode: the undamped free periodic orbits continued in amplitude.
 
@@ -62,8 +64,9 @@ def backbone_cmd(
 
     model = model_from_cli(preset, set_)
     output_folder(out)
-    bb = rl.nonlinear.backbone(model, mode=mode, start=start, stop=stop, harmonics=harmonics,
-                               damped=damped)  # fmt: skip
+    with forcing(force):
+        bb = rl.nonlinear.backbone(model, mode=mode, start=start, stop=stop,
+                                   harmonics=harmonics, damped=damped)  # fmt: skip
     bb.to_xarray().to_netcdf(out / "backbone.nc")
     _figure(bb, out / "backbone.png")
     summary = bb.summary()
@@ -87,6 +90,7 @@ def qp_cmd(
     speed: float = typer.Option(0.0, help="Vehicle speed, m/s."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+    force: Force = False,
 ) -> None:
     """Quasi-periodic orbit by two-frequency harmonic balance (the second frequency solved).
 
@@ -95,8 +99,9 @@ def qp_cmd(
 
     model = model_from_cli(preset, set_)
     output_folder(out)
-    qp = rl.nonlinear.quasi_periodic(model, frequency, amplitude, harmonics=(h1, h2),
-                                     speed=speed)  # fmt: skip
+    with forcing(force):
+        qp = rl.nonlinear.quasi_periodic(model, frequency, amplitude, harmonics=(h1, h2),
+                                         speed=speed)  # fmt: skip
     qp.to_xarray().to_netcdf(out / "torus.nc")
     _figure(qp, out / "torus.png")
     summary = qp.summary()

@@ -10,6 +10,7 @@ from pathlib import Path
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder, progress_reporter
+from ridelab.cli._force import Force, forcing
 from ridelab.progress import Progress, ProgressEvent
 
 __all__ = ["register", "hbm_cmd", "run_hbm"]
@@ -57,6 +58,10 @@ def run_hbm(
 
     import ridelab as rl
 
+    if method == "harmonic-balance":  # one orbit's Newton solve, before anything is allocated
+        from ridelab.nonlinear.hb_options import HBOptions
+
+        HBOptions().check_cost(rl.assemble(model, speed=speed).n_x, harmonics, what="hbm")
     out.mkdir(parents=True, exist_ok=True)
     br = rl.continuation(model, parameter, start, stop, amplitude=amplitude,
                          frequency_hz=frequency_hz, harmonics=harmonics, method=method,
@@ -124,6 +129,7 @@ def hbm_cmd(
     ),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
+    force: Force = False,
 ) -> None:
     """Harmonic-balance continuation of a periodic orbit: stability and bifurcations.
 
@@ -131,7 +137,8 @@ def hbm_cmd(
     NetCDF and a PNG of the branch with the forward/backward time-domain sweep over it."""
     model = model_from_cli(preset, set_)
     output_folder(out)
-    with progress_reporter("of the parameter range", enabled=not as_json) as report:
+    with forcing(force), progress_reporter("of the parameter range",
+                                           enabled=not as_json) as report:
 
         def progress(event: ProgressEvent) -> None:
             if report is not None:

@@ -12,8 +12,11 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._force import Force, forcing
+from ridelab.guards import check_cost, periodic_bytes
+from ridelab.options import PeriodicOptions, options_of
 
-__all__ = ["register", "parse_initial", "write_periodic", "write_sweep"]
+__all__ = ["register", "parse_initial", "write_periodic", "write_sweep", "check_periodic_cost"]
 
 
 def parse_initial(spec: str | None) -> dict[str, float] | None:
@@ -96,6 +99,20 @@ Initial = Annotated[
 Set = Annotated[list[str] | None, typer.Option("--set", help="Parameter override PATH=VALUE.")]
 
 
+def check_periodic_cost(model, speed: float, opt: PeriodicOptions) -> None:
+    """Refuse (outside ``--force``) a periodic response whose record exceeds the memory limit:
+    the states and every output over ``record_periods × samples_per_period`` samples
+    (:func:`ridelab.guards.periodic_bytes`)."""
+    import ridelab as rl
+
+    system = rl.assemble(model, speed=speed)
+    n_q = len(system.model.outputs) + system.n_x
+    check_cost(f"periodic_response: {opt.record_periods} recorded periods of "
+               f"{opt.recorded_per_period} samples",
+               periodic_bytes(opt.record_periods, opt.recorded_per_period, n_q, system.n_x),
+               detail="fewer --record periods or --steps")  # fmt: skip
+
+
 def periodic_cmd(
     preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
     frequency: Annotated[float, typer.Option("--frequency", help="Forcing frequency, Hz.")],
@@ -110,6 +127,7 @@ def periodic_cmd(
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
     set_: Set = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    force: Force = False,
 ) -> None:
     """Harmonic steady state of a preset: regime, Poincaré section, LLE, harmonics.
 
@@ -119,8 +137,11 @@ def periodic_cmd(
     model = model_from_cli(preset, set_ or [])
     output_folder(out)
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
-    pr = rl.periodic_response(model, frequency, amplitude, initial_state=parse_initial(initial),
-                              speed=speed, options=opts)  # fmt: skip
+    with forcing(force):
+        check_periodic_cost(model, speed, options_of(PeriodicOptions, opts))
+        pr = rl.periodic_response(model, frequency, amplitude,
+                                  initial_state=parse_initial(initial), speed=speed,
+                                  options=opts)  # fmt: skip
     paths = write_periodic(pr, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))
@@ -152,6 +173,7 @@ def sweep_cmd(
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
     set_: Set = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    force: Force = False,
 ) -> None:
     """Sweep a harmonic steady state with the state carried: jumps, hysteresis, regimes.
 
@@ -168,9 +190,11 @@ def sweep_cmd(
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
     values = np.linspace(start, stop, n)
     # a bar on a terminal, plain progress lines on stderr otherwise; none with --json
-    sw = rl.sweep_response(model, parameter, values, amplitude=amplitude, frequency_hz=frequency,
-                           direction=direction, initial_state=parse_initial(initial),
-                           speed=speed, options=opts, progress=not as_json)  # fmt: skip
+    with forcing(force):
+        sw = rl.sweep_response(model, parameter, values, amplitude=amplitude,
+                               frequency_hz=frequency, direction=direction,
+                               initial_state=parse_initial(initial), speed=speed, options=opts,
+                               progress=not as_json)  # fmt: skip
     paths = write_sweep(sw, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))

@@ -9,6 +9,8 @@ from typing import Annotated
 import typer
 
 from ridelab.cli._common import HELP_MARKUP, RidelabGroup, guarded
+from ridelab.cli._force import Force, forcing
+from ridelab.guards import check_cost
 
 app = typer.Typer(
     help="Road profiles: synthesize an ISO 8608 road, or estimate the PSD and class of one.",
@@ -60,6 +62,11 @@ def _figure(profile, n, gd, target=None, title="", *, png: Path) -> Path:
     return png
 
 
+#: bytes per profile sample of a synthesis: distance and elevation, the complex spectrum and
+#: the FFT's work array, the CSV text and the Welch segments (about 12 float64)
+PROFILE_BYTES_PER_SAMPLE = 96.0
+
+
 @app.command()
 @guarded
 def generate(
@@ -73,6 +80,7 @@ def generate(
         Path, typer.Option("-o", "--out", help="Output folder (writes road.csv, road.png).")
     ] = Path("."),
     png: Annotated[Path | None, typer.Option(help="Figure (default: the CSV with .png).")] = None,
+    force: Force = False,
 ) -> None:
     """Synthesize an ISO 8608 profile: road.csv (distance_m, elevation_m) and road.png.
 
@@ -84,7 +92,14 @@ def generate(
 
     # bound and method: the option's text, checked by iso8608 and synthesize (a RoadError)
     road = road_mod.iso8608(road_class, bound=bound)  # type: ignore[arg-type]
-    prof = road_mod.synthesize(road, length, dx, seed=seed, method=method)  # type: ignore[arg-type]
+    with forcing(force):
+        if length > 0 and dx > 0:  # the synthesis names bad values; this is only the size
+            n_samples = length / dx
+            check_cost(f"road generate: {n_samples:.3g} samples ({length:g} m at dx = {dx:g} m)",
+                       PROFILE_BYTES_PER_SAMPLE * n_samples,
+                       detail="a shorter --length or a coarser --dx")  # fmt: skip
+        prof = road_mod.synthesize(road, length, dx, seed=seed,
+                                   method=method)  # type: ignore[arg-type]
     csv = _csv_in(out, "road")
     csv.parent.mkdir(parents=True, exist_ok=True)
     prof.to_csv(csv)

@@ -10,6 +10,7 @@ from typing import Annotated, Any
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli
+from ridelab.cli._force import Force, forcing
 from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
@@ -59,11 +60,17 @@ def run_simulation(
     import numpy as np
 
     import ridelab as rl
+    from ridelab.errors import ParameterTypeError, parameter_error
     from ridelab.integrators import by_name
     from ridelab.io.export import ensemble_tables, save_csv, save_figure
     from ridelab.model.assembly import wheel_offsets
     from ridelab.progress import reporter
 
+    if isinstance(n, bool) or not isinstance(n, int | np.integer):
+        raise ParameterTypeError(f"--n {n!r} ({type(n).__name__}): expected an int >= 1")
+    if n < 1:
+        raise parameter_error("--n", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
+                              "Carlo ensemble of that many realizations)")  # fmt: skip
     integrator = by_name(method)
 
     out.mkdir(parents=True, exist_ok=True)
@@ -114,7 +121,11 @@ def run_simulation(
     else:
         exc: Any
         if bump is not None:
+            from ridelab.road.deterministic import check_event_in_run
+
             exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)
+            check_event_in_run(exc, duration=duration, speed=speed,
+                               wheel_offsets=wheel_offsets(model))  # fmt: skip
             summary["excitation"] = (
                 f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
                 "(rear wheels delayed by wheelbase/speed)"
@@ -183,6 +194,7 @@ def simulate_cmd(
     ] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="Override PATH=VALUE.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    force: Force = False,
 ) -> None:
     """Simulate a preset on an ISO 8608 road or a bump, or run a Monte Carlo ensemble.
 
@@ -205,7 +217,8 @@ def simulate_cmd(
         n=n,
         outputs=_signals(signal),
     )
-    summary = run_simulation(model, out, progress=not as_json, **kw)
+    with forcing(force):
+        summary = run_simulation(model, out, progress=not as_json, **kw)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:

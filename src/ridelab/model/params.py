@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from numbers import Real
 from typing import Any
 
@@ -22,6 +23,29 @@ _RULES = {
     "at_most_one": (lambda x: x <= 1, "must be <= 1"),
     "at_least_one": (lambda x: x >= 1, "must be >= 1"),
 }
+
+
+#: physical ranges of the inertias, by unit: ``(refused, warned)`` — outside the first the value
+#: is an error (1e-300 kg gave modes at 3e151 Hz without a word), outside the second a
+#: :class:`RuntimeWarning` (a 1 g absorber mass to a 1000 t vehicle; 1e-4 to 1e7 kg·m²)
+INERTIA_RANGES = {
+    "kg": ((1e-9, 1e9), (1e-3, 1e6)),
+    "kg*m^2": ((1e-12, 1e12), (1e-4, 1e7)),
+}
+
+
+def _check_range(path: str, value: float, unit: str) -> None:
+    """Refuse an inertia outside its physical range, warn outside its usual one."""
+    if unit not in INERTIA_RANGES:
+        return
+    (lo, hi), (wlo, whi) = INERTIA_RANGES[unit]
+    if not lo <= value <= hi:
+        raise parameter_error(path, value, f"must lie in [{lo:g}, {hi:g}] {unit} (no vehicle "
+                              "or absorber body is outside it; check the units)")  # fmt: skip
+    if not wlo <= value <= whi:
+        warnings.warn(f"{path} = {value!r} {unit} is outside the usual range [{wlo:g}, "
+                      f"{whi:g}] {unit} of vehicle bodies: check the units", RuntimeWarning,
+                      stacklevel=4)  # fmt: skip
 
 
 def param(default: Any = dataclasses.MISSING, *, unit: str, rule: str = "any", doc: str = ""):
@@ -69,4 +93,6 @@ def validate_fields(obj: Any) -> None:
         check, text = _RULES[f.metadata["rule"]]
         if not check(float(value)):
             raise parameter_error(path, value, f"{text} ({f.metadata['unit']})")
+        if f.metadata["rule"] == "positive":
+            _check_range(path, float(value), f.metadata["unit"])
         object.__setattr__(obj, name, float(value))

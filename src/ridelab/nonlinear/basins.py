@@ -26,6 +26,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError
+from ridelab.guards import basins_bytes, check_cost
 from ridelab.nonlinear.classify import orbit_scale, section_distances
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.periodic import Problem, prepare, steady_state
@@ -146,6 +147,7 @@ def basins(
     options: PeriodicOptions | Mapping | None = None,
     match_tol: float = 1e-2,
     cloud_tol: float = 0.1,
+    force: bool = False,
 ) -> BasinsResult:
     """Label a 2-D grid of initial states by the attractor each reaches (module docstring).
 
@@ -181,6 +183,10 @@ def basins(
     cloud_tol : float
         Largest relative difference of the mean and standard deviation of two clouds of one
         non-periodic attractor, -.
+    force : bool
+        Run even when the estimated memory (the sections of every grid point,
+        :func:`ridelab.guards.basins_bytes`) exceeds the limit
+        (:func:`ridelab.guards.check_cost`).
 
     Returns
     -------
@@ -205,6 +211,10 @@ def basins(
                    speed=speed, initial_state=base_state, options=opt)  # fmt: skip
     system = prob.system
     names, axes = _grid(system, grid)
+    shape = (axes[0].size, axes[1].size)
+    check_cost(f"basins: a {shape[0]} × {shape[1]} grid of {opt.record_periods} recorded "
+               "periods", basins_bytes(shape[0] * shape[1], system.n_x, opt.record_periods),
+               force=force, detail="a coarser grid or fewer record_periods")  # fmt: skip
     i0, i1 = system.state_names.index(names[0]), system.state_names.index(names[1])
     A, B = np.meshgrid(axes[0], axes[1], indexing="ij")
     X0 = np.repeat(prob.x0[None, :], A.size, axis=0)

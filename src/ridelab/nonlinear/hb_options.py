@@ -22,17 +22,22 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from ridelab.guards import check_cost, harmonic_balance_cost
 from ridelab.nonlinear.problem import DEFAULT_TOL
 from ridelab.options import Options
 
-__all__ = ["HBOptions", "StepControl", "ContinuationOptions"]
+__all__ = ["HBOptions", "StepControl", "ContinuationOptions", "MAX_N_TIME"]
+
+#: most AFT time samples of one orbit (2^20: far beyond any H a ride model needs)
+MAX_N_TIME = 2**20
 
 class HBOptions(Options):
     """Numerical settings of one harmonic-balance orbit (:func:`ridelab.harmonic_balance`)."""
 
     n_time: int | None = Field(
-        None, ge=1, description="AFT time samples N (> 2H); None: the smallest power of two > 4H"
-    )
+        None, ge=1, le=MAX_N_TIME,
+        description="AFT time samples N (> 2H, <= 2^20); None: the smallest power of two > 4H",
+    )  # fmt: skip
     tol: float = Field(
         DEFAULT_TOL, gt=0,
         description="converged when ‖R‖ / ‖ω D C‖ <= tol (the unbalanced fraction of the "
@@ -44,6 +49,45 @@ class HBOptions(Options):
         description="RK4 steps per forcing period of the monodromy integration; None: "
                     "|λ|_max·h <= 0.02 with at least 200",
     )  # fmt: skip
+
+    def cost(self, n_x: int, harmonics: int) -> tuple[float, float]:
+        """``(bytes, seconds)`` estimated for one orbit of ``harmonics`` harmonics of a model
+        of ``n_x`` states: ``max_iter`` Newton iterations on the ``(2H + 1)·n_x`` Fourier
+        unknowns (:func:`ridelab.guards.harmonic_balance_cost`; an upper bound — measured
+        about 4× the 11-iteration solve of the bifurcation quarter car at H = 128 and 256).
+
+        Parameters
+        ----------
+        n_x : int
+            States of the model, -.
+        harmonics : int
+            Harmonics H, -.
+        """
+        n_time = self.n_time if self.n_time is not None else 1 << int(4 * harmonics).bit_length()
+        return harmonic_balance_cost(n_x, harmonics, n_time, self.max_iter)
+
+    def check_cost(self, n_x: int, harmonics: int, *, force: bool = False,
+                   what: str = "harmonic_balance") -> None:  # fmt: skip
+        """Refuse (unless ``force`` or inside :func:`ridelab.guards.allow_costly`) an orbit
+        whose :meth:`cost` exceeds the memory or run-time limit
+        (:func:`ridelab.guards.check_cost`), before anything is allocated.
+
+        Parameters
+        ----------
+        n_x : int
+            States of the model, -.
+        harmonics : int
+            Harmonics H, -.
+        force : bool
+            Run whatever the estimate.
+        what : str
+            The analysis, for the message.
+        """
+        nbytes, seconds = self.cost(n_x, harmonics)
+        check_cost(f"{what}: harmonics = {harmonics} ({(2 * harmonics + 1) * n_x} Fourier "
+                   "unknowns)", nbytes, seconds, force=force,
+                   detail="fewer harmonics (check the convergence with "
+                          "rl.harmonic_convergence)")  # fmt: skip
 
 
 class StepControl(Options):
@@ -122,8 +166,9 @@ class ContinuationOptions(Options):
     """Numerical settings of a branch besides its step (:func:`ridelab.continuation`)."""
 
     n_time: int | None = Field(
-        None, ge=1, description="AFT time samples N (> 2H); None: the smallest power of two > 4H"
-    )
+        None, ge=1, le=MAX_N_TIME,
+        description="AFT time samples N (> 2H, <= 2^20); None: the smallest power of two > 4H",
+    )  # fmt: skip
     hill: bool = Field(True, description="Hill's multipliers on every HB point (Floquet always)")
     floquet_steps: int | None = Field(
         None, ge=4,

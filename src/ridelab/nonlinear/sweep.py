@@ -20,6 +20,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, UnknownParameterError
+from ridelab.guards import check_cost, periodic_bytes, sweep_bytes
 from ridelab.model.params import parameter_fields
 from ridelab.model.system import assemble, check_model
 from ridelab.model.vehicle import VehicleModel
@@ -382,6 +383,16 @@ def _result(setting: Setting, sys0, exc0, rows: dict[str, _Rows], names,
     )  # fmt: skip
 
 
+def _check_sweep_cost(n: int, directions: int, opt: PeriodicOptions, n_x: int, n_q: int,
+                      force: bool) -> None:  # fmt: skip
+    """Refuse (unless ``force``) a sweep whose fields and records exceed the memory limit."""
+    rows = sweep_bytes(n, opt.record_periods, n_x, n_q, opt.n_harmonics, directions)
+    record = directions * periodic_bytes(opt.record_periods, opt.recorded_per_period, n_q, n_x)
+    check_cost(f"sweep_response: {n} values × {directions} direction(s), {opt.record_periods} "
+               f"recorded periods of {opt.recorded_per_period} samples", rows + record,
+               force=force, detail="fewer values, fewer record_periods or samples_per_period")
+
+
 @moved_keywords(PeriodicOptions)
 def sweep_response(
     model,
@@ -401,6 +412,7 @@ def sweep_response(
     hysteresis_tol: float = 0.02,
     workers: int | None = None,
     progress: Progress = None,
+    force: bool = False,
 ) -> SweepResult:
     """Sweep the periodic steady state over one parameter with the state carried from value to
     value, forward, backward or both; jumps and hysteresis detected.
@@ -449,6 +461,10 @@ def sweep_response(
     progress : None, bool or callable
         ``True`` a bar or plain lines, a callable one :class:`~ridelab.progress.ProgressEvent`
         per finished value (in the calling thread; :mod:`ridelab.progress`).
+    force : bool
+        Run even when the estimated memory (the fields of every value and the records of the
+        values in flight, :func:`ridelab.guards.sweep_bytes`) exceeds the limit
+        (:func:`ridelab.guards.check_cost`).
 
     Returns
     -------
@@ -488,10 +504,11 @@ def sweep_response(
     sys0, exc0, _ = setting.at(0)
     names = sys0.outputs(outputs)
     sys0.initial_state(initial_state)  # unknown state names fail before any work
+    run = ["forward", "backward"] if direction == "both" else [direction]
+    _check_sweep_cost(n, len(run), opt, sys0.n_x, len(names) + sys0.n_x, force)
     for i in range(n):  # RK4 stable at every value
         system_i, _, f_i = setting.at(i)
         check_steps(system_i, f_i, opt.steps_per_period)
-    run = ["forward", "backward"] if direction == "both" else [direction]
     with reporter(progress, "sweep_response", total=n * len(run), unit="values") as report:
         rows = _run(setting, run, initial_state, opt, names, workers, report)
     return _result(setting, sys0, exc0, rows, names, opt, jump_threshold=jump_threshold,

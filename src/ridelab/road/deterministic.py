@@ -7,6 +7,7 @@ by ``elevation(s)``; ``at_wheels(t, speed, wheel_offsets)`` reads it for every w
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,7 @@ __all__ = [
     "step",
     "pothole",
     "from_arrays",
+    "check_event_in_run",
 ]
 
 _DOMAINS = ("time", "distance")
@@ -371,3 +373,80 @@ def from_arrays(s, z, *, domain: str = "distance", outside: str = "raise") -> Ro
     if domain == "distance":
         return Profile(s, z, outside=outside, source="arrays")
     return SampledInput(s, z)
+
+
+def _event_window(excitation) -> tuple[str, float, float] | None:
+    """``(what, start, end)`` of a localized input (bump, pothole, step) in its own domain's
+    coordinate (s or m), or None for an input that is not localized."""
+    if isinstance(excitation, CosineBump):
+        return "bump", excitation.start, excitation.start + excitation.width
+    if isinstance(excitation, Pothole):
+        return "pothole", excitation.start, excitation.start + excitation.width
+    if isinstance(excitation, Step):
+        return "step", excitation.at, np.inf
+    return None
+
+
+def check_event_in_run(excitation, *, duration: float, speed: float = 0.0,
+                       wheel_offsets=(0.0,)) -> None:  # fmt: skip
+    """Refuse a localized input (bump, pothole, step) that no wheel meets during the run, and
+    warn when some wheels do not reach it: a simulation of it would return the static response
+    (all zeros) without a word.
+
+    The first wheel meets a time-domain event at ``t = start``, a distance-domain one at
+    ``t = start/v``; wheel ``j`` a delay ``x_j/v`` later (:func:`ridelab.road.wheel_delays`).
+
+    Parameters
+    ----------
+    excitation : RoadInput
+        The input (other inputs than bumps, potholes and steps pass unchecked).
+    duration : float
+        Simulated time, s.
+    speed : float
+        Vehicle speed, m/s (>= 0).
+    wheel_offsets : array_like
+        Distance of each wheel behind the first, m.
+
+    Raises
+    ------
+    RoadError
+        No wheel meets the event within ``[0, duration]`` s (it starts after the run ends or
+        is over before it starts).
+    """
+    window = _event_window(excitation)
+    if window is None:
+        return
+    what, start, end = window
+    name = "at" if what == "step" else "start"
+    offsets = np.asarray(wheel_offsets, dtype=float).ravel()
+    if excitation.domain == "distance":
+        if speed <= 0:
+            raise road_error(name, start, f"the {what} lies on the road at {start:g} m but the "
+                             "speed is 0: no wheel ever reaches it; give a speed > 0 or a "
+                             "time-domain input")  # fmt: skip
+        t0, t1 = start / speed, end / speed
+    else:
+        t0, t1 = start, end
+    delays = offsets / speed if speed > 0 else np.zeros_like(offsets)
+    first, last = t0 + float(delays.min(initial=0.0)), t0 + float(delays.max(initial=0.0))
+    unit = _unit(excitation.domain)
+    if first >= duration:
+        raise road_error(
+            name, start,
+            f"the {what} ({start:g} {unit}) reaches the first wheel at t = {first:.4g} s, after "
+            f"the run ends (duration = {duration:g} s): every output would be its static value; "
+            f"start it earlier or simulate longer than {first:.4g} s",
+        )  # fmt: skip
+    if t1 + float(delays.max(initial=0.0)) < 0:
+        raise road_error(
+            name, start,
+            f"the {what} ({start:g}–{end:g} {unit}) is over before the run starts (t = 0): "
+            "every output would be its static value; start it at or after 0",
+        )  # fmt: skip
+    if last >= duration:
+        warnings.warn(
+            f"the {what} at {start:g} {unit} reaches the last wheel at t = {last:.4g} s, after "
+            f"the run ends (duration = {duration:g} s): only the wheels ahead see it",
+            RuntimeWarning,
+            stacklevel=2,
+        )

@@ -15,6 +15,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import EquilibriumError, ParameterTypeError, parameter_error
+from ridelab.guards import check_cost, frequency_response_bytes
 from ridelab.model.assembly import LinearSystem
 from ridelab.model.elements.base import Linearization
 from ridelab.model.system import AssembledSystem, assemble
@@ -37,9 +38,13 @@ from ridelab.spectral.pem import (
 )
 from ridelab.threads import one_blas_thread
 
-__all__ = ["RandomResponse", "random_response", "METHODS", "spectral_outputs", "road_speed"]
+__all__ = ["RandomResponse", "random_response", "METHODS", "spectral_outputs", "road_speed",
+           "MIN_GRID_POINTS", "check_grid_cost", "warn_grid_resolution"]  # fmt: skip
 
 METHODS = ("pem", "lyapunov")
+#: fewest frequencies of a grid an RMS is integrated on (PEM): two points of a band-limited
+#: road's PSD are typically both outside its band, so every RMS came out exactly 0
+MIN_GRID_POINTS = 16
 
 
 def road_speed(speed) -> float:
@@ -341,6 +346,7 @@ def random_response(
     coherence=None,
     options: LyapunovOptions | Mapping[str, Any] | None = None,
     coefficients: dict[str, Linearization] | None = None,
+    force: bool = False,
 ) -> RandomResponse:
     """Stationary random response of a vehicle on a spectral road (linearized about its static
     equilibrium).
@@ -356,8 +362,11 @@ def random_response(
     speed : float
         Vehicle speed, m/s (> 0). Wheel ``j`` sees the track delayed by ``x_j / speed``.
     f : array_like
-        Frequency grid, Hz: 1-D, at least two points, strictly increasing, >= 0. RMS values
-        are the trapezoidal integral over this grid (``method="pem"``).
+        Frequency grid, Hz: 1-D, strictly increasing, >= 0; at least :data:`MIN_GRID_POINTS`
+        (16) points with ``method="pem"``, whose RMS values are the trapezoidal integral over
+        this grid (two points with ``"lyapunov"``, whose RMS does not depend on it). A
+        :class:`RuntimeWarning` says when the spacing near the lightest-damped mode exceeds its
+        half-power bandwidth (:func:`warn_grid_resolution`).
     outputs : sequence of str, optional
         Output names; default every output except absolute contact forces.
     method : {"pem", "lyapunov"}
@@ -380,6 +389,9 @@ def random_response(
         ``n_min``). Refused with ``method="pem"``, which approximates nothing.
     coefficients : dict of str to Linearization, optional
         Per-element coefficients overriding the tangent (equivalent linearization).
+    force : bool
+        Run even when the estimated memory of the grid's pseudo-excitations and responses
+        (:func:`check_grid_cost`) exceeds the limit (:func:`ridelab.guards.check_cost`).
 
     Returns
     -------
@@ -416,10 +428,10 @@ def random_response(
     1.63
     """
     speed = road_speed(speed)
-    f = V.frequency_grid("f", f)
-    if method not in METHODS:
+    if not isinstance(method, str) or method not in METHODS:
         hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
+    f = V.frequency_grid("f", f, min_points=MIN_GRID_POINTS if method == "pem" else 2)
     V.choice("solver", solver, SOLVERS)
     if options is not None and method != "lyapunov":
         raise parameter_error("options", options, "applies to method='lyapunov' only (the "
@@ -428,7 +440,10 @@ def random_response(
     check_road(road)
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
+    check_grid_cost("random_response", f, system, len(outputs), force=force)
     sys = system.linear(coefficients)
+    if method == "pem":
+        warn_grid_resolution(sys, f, stacklevel=4)  # past moved_keywords
     res = response_from_system(
         sys,
         road,
@@ -445,6 +460,72 @@ def random_response(
     if method == "pem":
         warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
     return res
+
+
+def check_grid_cost(what: str, f: np.ndarray, system: AssembledSystem, n_outputs: int, *,
+                    force: bool = False) -> None:
+    """Refuse (unless ``force``) a frequency grid whose pseudo-excitations and responses
+    exceed the memory limit (:func:`ridelab.guards.frequency_response_bytes`).
+
+    Parameters
+    ----------
+    what : str
+        The analysis, for the message.
+    f : ndarray
+        The frequency grid, Hz.
+    system : AssembledSystem
+        The assembled model (its states and road inputs set the size per frequency).
+    n_outputs : int
+        Outputs asked for.
+    force : bool
+        Run whatever the estimate.
+    """
+    n_in = int(np.asarray(system.offsets).size)
+    check_cost(f"{what}: {f.size} frequencies", frequency_response_bytes(
+        f.size, system.n_x, n_outputs, n_in), force=force,
+        detail="a coarser frequency grid")  # fmt: skip
+
+
+def warn_grid_resolution(sys: LinearSystem, f: np.ndarray, *, stacklevel: int = 3) -> None:
+    """Warn when the grid does not resolve the lightest-damped mode inside it: the spacing
+    ``Δf`` at its frequency ``f_d`` is larger than its half-power bandwidth ``2ζ·f_n`` (a
+    trapezoidal RMS then misses or overstates the resonance peak — e.g. by +46 % to +113 % on
+    the seed-000 half car with a 300-point geometric grid from 1e-300 Hz).
+
+    Parameters
+    ----------
+    sys : LinearSystem
+        The linear(ized) system.
+    f : ndarray
+        The frequency grid, Hz.
+    stacklevel : int
+        Passed to :func:`warnings.warn`.
+    """
+    A, _ = sys.state_space()
+    if A.size == 0 or f.size < 2:
+        return
+    lam = np.linalg.eigvals(A)
+    lam = lam[(lam.imag > 0) & (lam.real < 0)]
+    fd = lam.imag / (2 * np.pi)
+    inside = (fd >= f[0]) & (fd <= f[-1])
+    if not np.any(inside):
+        return
+    lam, fd = lam[inside], fd[inside]
+    zeta = -lam.real / np.abs(lam)
+    k = int(np.argmin(zeta))
+    band = 2.0 * zeta[k] * np.abs(lam[k]) / (2 * np.pi)
+    j = min(max(int(np.searchsorted(f, fd[k])), 1), f.size - 1)
+    df = float(f[j] - f[j - 1])
+    if df > band:
+        warnings.warn(
+            f"random response of model {sys.model.name!r}: the frequency grid does not resolve "
+            f"its lightest-damped mode ({fd[k]:.4g} Hz, damping ratio {zeta[k]:.3g}): the "
+            f"spacing there is {df:.3g} Hz, wider than the half-power bandwidth {band:.3g} Hz, "
+            "so the RMS values may be wrong by tens of per cent; give a finer grid there "
+            "(more points, or a higher fmin of a geometric grid)",
+            RuntimeWarning,
+            stacklevel=stacklevel,
+        )
 
 
 #: share of an output's variance left outside the frequency grid above which PEM warns

@@ -9,7 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridelab import validation as V
-from ridelab.errors import ParameterError, ParameterTypeError, RoadError, parameter_error
+from ridelab.errors import CostError, ParameterError, ParameterTypeError, RoadError, parameter_error
+from ridelab.guards import allowed_cost_note, forced, memory_limit, monte_carlo_bytes
 from ridelab.integrators.excitation import check_time_grid
 from ridelab.integrators.strategies import RK4, Integrator, as_integrator
 from ridelab.model.system import AssembledSystem, assemble
@@ -208,9 +209,15 @@ def make_plan(model, road, *, speed, n, duration, dt, seed, outputs, psd_outputs
 
 def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force, *, dx) -> None:
     """Refuse (unless ``force``) a request that would take hours or exhaust memory, with the
-    estimate in the message."""
+    estimate in the message: the memory counts every array that scales with ``n`` (seed
+    sequences, per-realization statistics and the result's samples,
+    :func:`ridelab.guards.monte_carlo_bytes`) besides the chunks in flight."""
+    if force or forced():
+        return
     work = float(n) * n_steps * system.n_x
     chunk_bytes = 8.0 * min(chunk, n) * (n_samples * (2 + 2) + n_out * n_keep)
+    total = monte_carlo_bytes(n, n_out, chunk_bytes)
+    limit = memory_limit()
     problems = []
     if n_samples > MAX_PROFILE_SAMPLES:
         problems.append(
@@ -229,8 +236,15 @@ def _check_cost(n, n_steps, n_samples, n_out, n_keep, chunk, system, force, *, d
             f"one chunk of {min(chunk, n)} realizations needs {chunk_bytes / 2**30:.3g} GiB: "
             "pass a smaller chunk"
         )
-    if problems and not force:
-        raise ParameterError(
+    if total > limit:
+        problems.append(
+            f"{n} realizations need about {total / 2**30:.3g} GiB in all (their seeds and "
+            f"statistics {(total - chunk_bytes) / 2**30:.3g} GiB, the chunks in flight "
+            f"{chunk_bytes / 2**30:.3g} GiB; limit {limit / 2**30:.3g} GiB: "
+            "RIDELAB_MEMORY_LIMIT): fewer realizations"
+        )
+    if problems:
+        raise CostError(
             "monte_carlo: refused, the request is too large — " + "; ".join(problems)
-            + "; pass force=True to run it anyway"
+            + "; " + allowed_cost_note()
         )
