@@ -59,8 +59,8 @@ WORKERS_PER_CPU = 2
 
 _FORCED: contextvars.ContextVar[bool] = contextvars.ContextVar("ridelab_forced", default=False)
 _SUFFIX = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
-_HOW = ("pass force=True (Python), --force (command line) or force = true (the scenario "
-        "section) to run it anyway")  # fmt: skip
+_HOW = ("pass force=True (Python, or run it inside ridelab.guards.allow_costly()), --force "
+        "(command line) or force = true (the scenario section) to run it anyway")  # fmt: skip
 
 
 def physical_memory() -> float:
@@ -213,17 +213,20 @@ def useful_workers(requested: int | None, tasks: int, *, cpus: int | None = None
 
 def basins_bytes(n_points: int, n_x: int, record_periods: int) -> float:
     """Peak memory of :func:`ridelab.basins`, bytes: the initial states and the sections
-    ``(n_points, record_periods, n_x)`` of the batch, their normalized copy, and the labels."""
-    return 8.0 * n_points * (2 * n_x + 2 * record_periods * n_x + 2)
+    ``(n_points, record_periods, n_x)`` of the batch with their normalized and selected copies
+    (four in all; measured with tracemalloc: 5.4 MB for 30 × 30 points of 64 periods of the
+    bifurcation quarter car, estimated 7.4 MB), and the labels."""
+    return 8.0 * n_points * (2 * n_x + 4 * record_periods * n_x + 2)
 
 
 def periodic_bytes(n_periods_recorded: int, samples_per_period: int, n_quantities: int,
                    n_x: int) -> float:  # fmt: skip
     """Peak memory of one periodic steady state, bytes: the recorded history of the states
     and the outputs (``record_periods × samples_per_period`` samples each), its quantity-major
-    copy, the tangent history and the spectra (about three copies in all)."""
+    copy, the tangent history and the spectra (four copies in all; measured with tracemalloc:
+    10.6 MB for 200 periods of 200 samples of the bifurcation quarter car, estimated 17 MB)."""
     samples = float(n_periods_recorded) * samples_per_period
-    return 8.0 * samples * (3 * n_quantities + 2 * n_x)
+    return 8.0 * samples * (4 * n_quantities + 2 * n_x)
 
 
 def sweep_bytes(n_values: int, record_periods: int, n_x: int, n_quantities: int,
@@ -235,24 +238,31 @@ def sweep_bytes(n_values: int, record_periods: int, n_x: int, n_quantities: int,
     return 2 * 8.0 * directions * n_values * per_value
 
 
-def frequency_response_bytes(n_f: int, n_x: int, n_outputs: int, n_inputs: int) -> float:
+def frequency_response_bytes(n_f: int, n_x: int, n_outputs: int, n_inputs: int,
+                             n_excitations: int | None = None) -> float:  # fmt: skip
     """Peak memory of a pseudo-excitation (PEM) response on ``n_f`` frequencies, bytes: the
-    complex pseudo-excitations ``(n_f, m, 2 n_inputs)`` (``m ≤ n_inputs``), the modal responses
-    and their work arrays ``(n_f·m, n_x)``, the pseudo-responses and PSDs of the outputs."""
-    m = max(n_inputs, 1)
+    complex pseudo-excitations ``(n_f, m, 2 n_inputs)`` (``m`` of them: 1 for one track, else
+    at most ``n_inputs``), the modal responses and their work arrays ``(n_f·m, n_x)``, the
+    pseudo-responses and PSDs of the outputs (measured with tracemalloc: 6.1 MB for 20 000
+    frequencies of a quarter car, estimated 12 MB)."""
+    m = max(n_inputs if n_excitations is None else n_excitations, 1)
     per_f = m * (2 * n_inputs + 3 * n_x + 2 * n_outputs) * 16 + 8 * n_outputs * 4
     return float(n_f) * per_f
 
 
 def harmonic_balance_cost(n_x: int, harmonics: int, n_time: int, max_iter: int,
                           points: int = 1) -> tuple[float, float]:  # fmt: skip
-    """``(bytes, seconds)`` of harmonic balance with ``H`` harmonics: the Jacobian of the
-    ``n = (2H + 1)·n_x`` Fourier unknowns (and its LU copy), the AFT samples ``N × n_x`` of the
-    state and its Jacobian ``N × n_x²``; ``max_iter`` Newton iterations of an LU
-    (``2n³/3`` operations) and a Jacobian assembly (``2 N n_x² (2H + 1)``) per orbit, over
-    ``points`` orbits of a branch."""
+    """``(bytes, seconds)`` of harmonic balance with ``H`` harmonics.
+
+    Memory: the Jacobian of the ``n = (2H + 1)·n_x`` Fourier unknowns with its LU and assembly
+    copies (six in all: measured with tracemalloc 10.9 MB at H = 64 on the bifurcation quarter
+    car, estimated 13 MB), the AFT samples ``N × n_x`` of the state and its Jacobian
+    ``N × n_x²``. Time: ``max_iter`` Newton iterations of an LU (``2n³/3`` operations) and a
+    Jacobian assembly (``4 N n_x n``) per orbit, over ``points`` orbits, at :data:`FLOP_RATE`
+    (an upper bound: 1.4 s estimated for 0.9 s measured at H = 64, 87 s for 20 s at H = 256).
+    """
     n = (2.0 * harmonics + 1.0) * n_x
-    nbytes = 8.0 * (3 * n * n + 4 * n_time * n_x * n_x + 4 * n_time * n_x)
+    nbytes = 8.0 * (6 * n * n + 4 * n_time * n_x * n_x + 4 * n_time * n_x)
     ops = max_iter * points * (2.0 / 3.0 * n**3 + 4.0 * n_time * n_x * n)
     return nbytes, ops / FLOP_RATE
 

@@ -87,6 +87,13 @@ class FrequencyGrid(Options):
         if isinstance(value, bool | np.bool_):
             what = "an int" if info.field_name == "n" else "a real number (Hz)"
             raise ValueError(f"{info.field_name} = {value!r} (bool): expected {what}")
+        if info.field_name == "fmin" and isinstance(value, int | float) and \
+                0 < value < FMIN_BOUND:  # fmt: skip
+            raise ValueError(
+                f"fmin = {value!r}: must be >= {FMIN_BOUND:g} Hz (below any road's and "
+                "vehicle's band: a geometric grid from there leaves too few points in the band "
+                "and overstates the RMS values)"
+            )
         return value
 
     @model_validator(mode="after")
@@ -268,6 +275,30 @@ class PeriodicOptions(Options):
             )
         return self
 
+    @model_validator(mode="after")
+    def _affordable(self):
+        """Refuse (outside :func:`ridelab.guards.allow_costly`) a record or an integration
+        that even the smallest model (one state, no output) cannot afford: its memory
+        (:meth:`record_bytes` and the forcing samples of a period) or its run time
+        (:data:`STEP_SECONDS_MIN` per RK4 step) above the limits of
+        :func:`ridelab.guards.check_cost`. A coarse guard for every analysis that takes these
+        options (the analyses check their own, finer estimates): it engages only above
+        :data:`COARSE_BYTES` or :data:`COARSE_SECONDS`, so that the defaults built at import
+        never depend on the environment."""
+        from ridelab.guards import check_cost
+
+        steps = float(self.n_periods) * self.steps_per_period
+        nbytes = self.record_bytes(1, 1) + 8.0 * 3 * (2 * self.steps_per_period + 1)
+        seconds = steps * STEP_SECONDS_MIN
+        if nbytes <= COARSE_BYTES and seconds <= COARSE_SECONDS:
+            return self
+        check_cost(f"PeriodicOptions: {self.record_periods} recorded periods of "
+                   f"{self.recorded_per_period} samples, {self.n_periods} periods of "
+                   f"{self.steps_per_period} steps", nbytes, seconds,
+                   detail="fewer periods or steps_per_period (a lower bound: one state, "
+                          "no output)")  # fmt: skip
+        return self
+
     @property
     def recorded_per_period(self) -> int:
         """Samples recorded per period: ``samples_per_period``, or every step when None."""
@@ -299,6 +330,12 @@ class PeriodicOptions(Options):
 
         return periodic_bytes(self.record_periods, self.recorded_per_period, n_quantities, n_x)
 
+
+#: the least time of one RK4 step of a periodic integration, s (a one-state model on a fast
+#: core; measured 2.7e-7 s for the two-DOF bifurcation quarter car)
+STEP_SECONDS_MIN = 5e-8
+#: sizes below which :class:`PeriodicOptions` leaves the cost to the analyses: 1 GiB, 60 s
+COARSE_BYTES, COARSE_SECONDS = 2.0**30, 60.0
 
 _REAL_FIELDS = {"section_tol": "-", "lle_zero": "-", "divergence_limit": "state units"}
 _INT_MINIMUM = {"transient_periods": 0, "record_periods": 2, "steps_per_period": 16,

@@ -213,7 +213,8 @@ def basins(
     names, axes = _grid(system, grid)
     shape = (axes[0].size, axes[1].size)
     check_cost(f"basins: a {shape[0]} × {shape[1]} grid of {opt.record_periods} recorded "
-               "periods", basins_bytes(shape[0] * shape[1], system.n_x, opt.record_periods),
+               "periods", basins_bytes(shape[0] * shape[1], system.n_x, opt.record_periods)
+               + opt.record_bytes(len(prob.outputs) + system.n_x, system.n_x),
                force=force, detail="a coarser grid or fewer record_periods")  # fmt: skip
     i0, i1 = system.state_names.index(names[0]), system.state_names.index(names[1])
     A, B = np.meshgrid(axes[0], axes[1], indexing="ij")

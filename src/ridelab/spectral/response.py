@@ -481,8 +481,9 @@ def check_grid_cost(what: str, f: np.ndarray, system: AssembledSystem, n_outputs
         Run whatever the estimate.
     """
     n_in = int(np.asarray(system.offsets).size)
+    m = 1 if len(set(np.asarray(system.tracks).tolist())) <= 1 else n_in  # rank of the inputs
     check_cost(f"{what}: {f.size} frequencies", frequency_response_bytes(
-        f.size, system.n_x, n_outputs, n_in), force=force,
+        f.size, system.n_x, n_outputs, n_in, m), force=force,
         detail="a coarser frequency grid")  # fmt: skip
 
 
