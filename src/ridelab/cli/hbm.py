@@ -60,8 +60,10 @@ def run_hbm(
 
     if method == "harmonic-balance":  # one orbit's Newton solve, before anything is allocated
         from ridelab.nonlinear.hb_options import HBOptions
+        from ridelab.options import options_of
 
-        HBOptions().check_cost(rl.assemble(model, speed=speed).n_x, harmonics, what="hbm")
+        options_of(HBOptions, None).check_cost(rl.assemble(model, speed=speed).n_x, harmonics,
+                                               what="hbm")  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
     br = rl.continuation(model, parameter, start, stop, amplitude=amplitude,
                          frequency_hz=frequency_hz, harmonics=harmonics, method=method,

@@ -27,6 +27,28 @@ def _plot(sim, names, path: Path) -> None:
     plt.close(fig)
 
 
+def _bump(model, height, start, width, *, duration, speed):
+    """The (1−cos) bump, refused when no wheel meets it during the run (it gave zeros)."""
+    import ridelab as rl
+    from ridelab.model.assembly import wheel_offsets
+    from ridelab.road.deterministic import check_event_in_run
+
+    exc = rl.road.bump(height, start=start, duration=width)
+    check_event_in_run(exc, duration=duration, speed=speed, wheel_offsets=wheel_offsets(model))
+    return exc
+
+
+def _check_count(n) -> None:
+    """``--n``: an int >= 1 (``--n 0`` and ``--n -5`` ran one simulation)."""
+    from ridelab.errors import ParameterTypeError, parameter_error
+
+    if isinstance(n, bool) or not isinstance(n, int):
+        raise ParameterTypeError(f"--n {n!r} ({type(n).__name__}): expected an int >= 1")
+    if n < 1:
+        raise parameter_error("--n", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
+                              "Carlo ensemble of that many realizations)")  # fmt: skip
+
+
 def run_simulation(
     model,
     out: Path,
@@ -60,17 +82,12 @@ def run_simulation(
     import numpy as np
 
     import ridelab as rl
-    from ridelab.errors import ParameterTypeError, parameter_error
     from ridelab.integrators import by_name
     from ridelab.io.export import ensemble_tables, save_csv, save_figure
     from ridelab.model.assembly import wheel_offsets
     from ridelab.progress import reporter
 
-    if isinstance(n, bool) or not isinstance(n, int | np.integer):
-        raise ParameterTypeError(f"--n {n!r} ({type(n).__name__}): expected an int >= 1")
-    if n < 1:
-        raise parameter_error("--n", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
-                              "Carlo ensemble of that many realizations)")  # fmt: skip
+    _check_count(n)
     integrator = by_name(method)
 
     out.mkdir(parents=True, exist_ok=True)
@@ -121,11 +138,7 @@ def run_simulation(
     else:
         exc: Any
         if bump is not None:
-            from ridelab.road.deterministic import check_event_in_run
-
-            exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)
-            check_event_in_run(exc, duration=duration, speed=speed,
-                               wheel_offsets=wheel_offsets(model))  # fmt: skip
+            exc = _bump(model, bump, bump_start, bump_duration, duration=duration, speed=speed)
             summary["excitation"] = (
                 f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
                 "(rear wheels delayed by wheelbase/speed)"

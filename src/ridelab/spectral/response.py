@@ -333,6 +333,21 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
     return res
 
 
+def _method_grid(method, f) -> np.ndarray:
+    """The checked method and frequency grid (Hz) of :func:`random_response`: at least
+    :data:`MIN_GRID_POINTS` frequencies for PEM, which integrates its RMS on the grid."""
+    if not isinstance(method, str) or method not in METHODS:
+        hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
+        raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
+    f = V.frequency_grid("f", f)
+    if method == "pem" and f.size < MIN_GRID_POINTS:
+        raise parameter_error("f", V.short(f.tolist()), (
+            f"{f.size} frequencies: PEM integrates the RMS on the grid, give at least "
+            f"{MIN_GRID_POINTS} frequencies (Hz) covering the road's band (two points of a "
+            "band-limited road are typically both outside it: every RMS would be 0)"))
+    return f
+
+
 @moved_keywords(LyapunovOptions)
 def random_response(
     model: VehicleModel,
@@ -362,11 +377,9 @@ def random_response(
     speed : float
         Vehicle speed, m/s (> 0). Wheel ``j`` sees the track delayed by ``x_j / speed``.
     f : array_like
-        Frequency grid, Hz: 1-D, strictly increasing, >= 0; at least :data:`MIN_GRID_POINTS`
-        (16) points with ``method="pem"``, whose RMS values are the trapezoidal integral over
-        this grid (two points with ``"lyapunov"``, whose RMS does not depend on it). A
-        :class:`RuntimeWarning` says when the spacing near the lightest-damped mode exceeds its
-        half-power bandwidth (:func:`warn_grid_resolution`).
+        Frequency grid, Hz: 1-D, strictly increasing, >= 0; at least 16 points for PEM, whose
+        RMS is the trapezoidal integral over it (:func:`warn_grid_resolution` warns when it does
+        not resolve the lightest-damped mode), two for ``"lyapunov"``.
     outputs : sequence of str, optional
         Output names; default every output except absolute contact forces.
     method : {"pem", "lyapunov"}
@@ -390,8 +403,7 @@ def random_response(
     coefficients : dict of str to Linearization, optional
         Per-element coefficients overriding the tangent (equivalent linearization).
     force : bool
-        Run even when the estimated memory of the grid's pseudo-excitations and responses
-        (:func:`check_grid_cost`) exceeds the limit (:func:`ridelab.guards.check_cost`).
+        Run even when the memory estimated by :func:`check_grid_cost` exceeds the limit.
 
     Returns
     -------
@@ -428,10 +440,7 @@ def random_response(
     1.63
     """
     speed = road_speed(speed)
-    if not isinstance(method, str) or method not in METHODS:
-        hint = "; for time-domain ensembles use rl.monte_carlo" if "monte" in str(method) else ""
-        raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}{hint}")
-    f = V.frequency_grid("f", f, min_points=MIN_GRID_POINTS if method == "pem" else 2)
+    f = _method_grid(method, f)
     V.choice("solver", solver, SOLVERS)
     if options is not None and method != "lyapunov":
         raise parameter_error("options", options, "applies to method='lyapunov' only (the "
