@@ -14,7 +14,6 @@ import typer
 from ridelab.cli._common import guarded, model_from_cli, output_folder
 from ridelab.cli._force import Force, forcing
 from ridelab.guards import check_cost, periodic_bytes
-from ridelab.options import PeriodicOptions, options_of
 
 __all__ = ["register", "parse_initial", "write_periodic", "write_sweep", "check_periodic_cost"]
 
@@ -99,7 +98,7 @@ Initial = Annotated[
 Set = Annotated[list[str] | None, typer.Option("--set", help="Parameter override PATH=VALUE.")]
 
 
-def check_periodic_cost(model, speed: float, opt: PeriodicOptions) -> None:
+def check_periodic_cost(model, speed: float, opt) -> None:
     """Refuse (outside ``--force``) a periodic response whose record exceeds the memory limit:
     the states and every output over ``record_periods × samples_per_period`` samples
     (:func:`ridelab.guards.periodic_bytes`)."""
@@ -138,6 +137,8 @@ def periodic_cmd(
     output_folder(out)
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
     with forcing(force):
+        from ridelab.options import PeriodicOptions, options_of
+
         check_periodic_cost(model, speed, options_of(PeriodicOptions, opts))
         pr = rl.periodic_response(model, frequency, amplitude,
                                   initial_state=parse_initial(initial), speed=speed,
