@@ -247,6 +247,7 @@ def test_monte_carlo_ten_million_short_runs_refused(monkeypatch):
     assert peak < 50 * 2**20  # refused before the 10⁷ seed sequences were spawned
 
 
+@pytest.mark.slow
 def test_monte_carlo_estimate_per_realization_against_the_measured_peak():
     car, road = rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
     kw = dict(speed=20.0, duration=0.2, dt=2e-3, seed=1, discard=0.0, segment=0.1)
@@ -261,6 +262,7 @@ def test_monte_carlo_estimate_per_realization_against_the_measured_peak():
 # --- --force on the command line ----------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_simulate_ensemble_refused_then_forced(tmp_path, monkeypatch):
     monkeypatch.setenv("RIDELAB_MEMORY_LIMIT", "1K")
     args = ["simulate", "elantra-quarter-car", "-o", str(tmp_path / "s"), "--n", "2",
