@@ -46,8 +46,8 @@ from pydantic import (
 from ridelab import validation as V
 from ridelab.errors import ParameterError, ParameterTypeError, RidelabError
 
-__all__ = ["Options", "FrequencyGrid", "IterationOptions", "LyapunovOptions", "PeriodicOptions",
-           "options_of", "moved_keywords"]  # fmt: skip
+__all__ = ["Options", "FMIN_BOUND", "FrequencyGrid", "IterationOptions", "LyapunovOptions",
+           "PeriodicOptions", "options_of", "moved_keywords"]  # fmt: skip
 
 
 class Options(BaseModel):
@@ -56,15 +56,45 @@ class Options(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class FrequencyGrid(Options):
-    """A frequency grid, Hz: ``n`` points from ``fmin`` to ``fmax``, geometric or linear."""
+#: lowest ``fmin`` of a :class:`FrequencyGrid`, Hz (a period of 11.6 days): below the lowest
+#: frequency any road excites (``n_min·v``: ISO 8608's 0.011 cycles/m at walking pace is
+#: 0.01 Hz; 1e-4 cycles/m at 0.01 m/s is 1e-6 Hz) and any vehicle mode, so a lower fmin only
+#: moves the points of a geometric grid out of the band — ``fmin = 1e-300`` with 300 points
+#: leaves ten per cent steps and overstated RMS values by 46–113 %
+FMIN_BOUND = 1e-6
 
-    fmin: float = Field(0.05, gt=0, description="lowest frequency, Hz")
+
+class FrequencyGrid(Options):
+    """A frequency grid, Hz: ``n`` points from ``fmin`` to ``fmax``, geometric or linear.
+
+    ``fmin`` is at least :data:`FMIN_BOUND` (1e-6 Hz); a random response integrates on at
+    least 16 points (``ridelab.spectral.response.MIN_GRID_POINTS``).
+    """
+
+    fmin: float = Field(0.05, ge=FMIN_BOUND,
+                        description="lowest frequency, Hz (>= 1e-6: below any road's or "
+                                    "vehicle's band)")  # fmt: skip
     fmax: float = Field(80.0, gt=0, description="highest frequency, Hz")
     n: int = Field(2000, ge=2, le=200_000, description="number of frequencies")
     spacing: Literal["geometric", "linear"] = Field(
         "geometric", description="geometric (log-spaced) or linear spacing"
     )
+
+    @field_validator("fmin", "fmax", "n", mode="before")
+    @classmethod
+    def _not_boolean(cls, value, info: ValidationInfo):
+        """Booleans are not numbers (``fmin = true`` was 1 Hz); the rest is pydantic's."""
+        if isinstance(value, bool | np.bool_):
+            what = "an int" if info.field_name == "n" else "a real number (Hz)"
+            raise ValueError(f"{info.field_name} = {value!r} (bool): expected {what}")
+        if info.field_name == "fmin" and isinstance(value, int | float) and \
+                0 < value < FMIN_BOUND:  # fmt: skip
+            raise ValueError(
+                f"fmin = {value!r}: must be >= {FMIN_BOUND:g} Hz (below any road's and "
+                "vehicle's band: a geometric grid from there leaves too few points in the band "
+                "and overstates the RMS values)"
+            )
+        return value
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -245,6 +275,30 @@ class PeriodicOptions(Options):
             )
         return self
 
+    @model_validator(mode="after")
+    def _affordable(self):
+        """Refuse (outside :func:`ridelab.guards.allow_costly`) a record or an integration
+        that even the smallest model (one state, no output) cannot afford: its memory
+        (:meth:`record_bytes` and the forcing samples of a period) or its run time
+        (:data:`STEP_SECONDS_MIN` per RK4 step) above the limits of
+        :func:`ridelab.guards.check_cost`. A coarse guard for every analysis that takes these
+        options (the analyses check their own, finer estimates): it engages only above
+        :data:`COARSE_BYTES` or :data:`COARSE_SECONDS`, so that the defaults built at import
+        never depend on the environment."""
+        from ridelab.guards import check_cost
+
+        steps = float(self.n_periods) * self.steps_per_period
+        nbytes = self.record_bytes(1, 1) + 8.0 * 3 * (2 * self.steps_per_period + 1)
+        seconds = steps * STEP_SECONDS_MIN
+        if nbytes <= COARSE_BYTES and seconds <= COARSE_SECONDS:
+            return self
+        check_cost(f"PeriodicOptions: {self.record_periods} recorded periods of "
+                   f"{self.recorded_per_period} samples, {self.n_periods} periods of "
+                   f"{self.steps_per_period} steps", nbytes, seconds,
+                   detail="fewer periods or steps_per_period (a lower bound: one state, "
+                          "no output)")  # fmt: skip
+        return self
+
     @property
     def recorded_per_period(self) -> int:
         """Samples recorded per period: ``samples_per_period``, or every step when None."""
@@ -260,6 +314,28 @@ class PeriodicOptions(Options):
         """Periods integrated in all: transient and recorded."""
         return self.transient_periods + self.record_periods
 
+    def record_bytes(self, n_quantities: int, n_x: int) -> float:
+        """Peak memory of one steady state's record, bytes: ``record_periods ×
+        recorded_per_period`` samples of ``n_quantities`` quantities (states and outputs) and
+        the tangents of ``n_x`` states (:func:`ridelab.guards.periodic_bytes`).
+
+        Parameters
+        ----------
+        n_quantities : int
+            States and outputs recorded, -.
+        n_x : int
+            States, -.
+        """
+        from ridelab.guards import periodic_bytes
+
+        return periodic_bytes(self.record_periods, self.recorded_per_period, n_quantities, n_x)
+
+
+#: the least time of one RK4 step of a periodic integration, s (a one-state model on a fast
+#: core; measured 2.7e-7 s for the two-DOF bifurcation quarter car)
+STEP_SECONDS_MIN = 5e-8
+#: sizes below which :class:`PeriodicOptions` leaves the cost to the analyses: 1 GiB, 60 s
+COARSE_BYTES, COARSE_SECONDS = 2.0**30, 60.0
 
 _REAL_FIELDS = {"section_tol": "-", "lle_zero": "-", "divergence_limit": "state units"}
 _INT_MINIMUM = {"transient_periods": 0, "record_periods": 2, "steps_per_period": 16,

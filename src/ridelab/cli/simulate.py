@@ -10,6 +10,7 @@ from typing import Annotated, Any
 import typer
 
 from ridelab.cli._common import guarded, model_from_cli
+from ridelab.cli._force import Force, forcing
 from ridelab.io.files import write_json_atomic
 
 __all__ = ["register", "simulate_cmd", "run_simulation"]
@@ -24,6 +25,28 @@ def _plot(sim, names, path: Path) -> None:
     fig = sim.plot(names)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _bump(model, height, start, width, *, duration, speed):
+    """The (1−cos) bump, refused when no wheel meets it during the run (it gave zeros)."""
+    import ridelab as rl
+    from ridelab.model.assembly import wheel_offsets
+    from ridelab.road.deterministic import check_event_in_run
+
+    exc = rl.road.bump(height, start=start, duration=width)
+    check_event_in_run(exc, duration=duration, speed=speed, wheel_offsets=wheel_offsets(model))
+    return exc
+
+
+def _check_count(n) -> None:
+    """``--n``: an int >= 1 (``--n 0`` and ``--n -5`` ran one simulation)."""
+    from ridelab.errors import ParameterTypeError, parameter_error
+
+    if isinstance(n, bool) or not isinstance(n, int):
+        raise ParameterTypeError(f"--n {n!r} ({type(n).__name__}): expected an int >= 1")
+    if n < 1:
+        raise parameter_error("--n", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
+                              "Carlo ensemble of that many realizations)")  # fmt: skip
 
 
 def run_simulation(
@@ -64,6 +87,7 @@ def run_simulation(
     from ridelab.model.assembly import wheel_offsets
     from ridelab.progress import reporter
 
+    _check_count(n)
     integrator = by_name(method)
 
     out.mkdir(parents=True, exist_ok=True)
@@ -114,7 +138,7 @@ def run_simulation(
     else:
         exc: Any
         if bump is not None:
-            exc = rl.road.bump(bump, start=bump_start, duration=bump_duration)
+            exc = _bump(model, bump, bump_start, bump_duration, duration=duration, speed=speed)
             summary["excitation"] = (
                 f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
                 "(rear wheels delayed by wheelbase/speed)"
@@ -183,6 +207,7 @@ def simulate_cmd(
     ] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="Override PATH=VALUE.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
+    force: Force = False,
 ) -> None:
     """Simulate a preset on an ISO 8608 road or a bump, or run a Monte Carlo ensemble.
 
@@ -205,7 +230,8 @@ def simulate_cmd(
         n=n,
         outputs=_signals(signal),
     )
-    summary = run_simulation(model, out, progress=not as_json, **kw)
+    with forcing(force):
+        summary = run_simulation(model, out, progress=not as_json, **kw)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:
