@@ -606,7 +606,7 @@ def run_scenario(
     if scheduler is None and sc.sweep is not None:
         scheduler = sc.sweep.scheduler  # allowed by check_run
     try:
-        with sigterm_as_interrupt(), executor_for(workers, scheduler) as executor:
+        with sigterm_as_interrupt(), executor_for(workers, scheduler, tasks=len(args)) as executor:
             execute(
                 _run_task, args, executor=executor, on_done=on_done,
                 describe=lambda j: tasks[todo[j]].describe(),

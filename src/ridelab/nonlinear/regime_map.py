@@ -156,7 +156,7 @@ def _run_rows(tasks: list[dict], store, workers, scheduler, report) -> list[dict
         done += 1
         report(done, label=f"row {j}")
 
-    with executor_for(workers, scheduler) as ex:
+    with executor_for(workers, scheduler, tasks=len(todo)) as ex:
         execute(_row, [tasks[j] for j in todo], executor=ex, on_done=on_done)
     return cast(list[dict], results)  # execute ran every task not loaded: each row is set
 

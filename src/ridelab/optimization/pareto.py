@@ -219,7 +219,7 @@ class _Runner:
             return [self.one(p, k) for p, k in zip(probs, labels, strict=True)]
         from ridelab.sweep.runner import execute, executor_for
 
-        with executor_for(workers=self.workers) as ex:
+        with executor_for(workers=self.workers, tasks=len(probs)) as ex:
             done = execute(_task, [(p, self.folder, k) for p, k in zip(probs, labels,
                                                                        strict=True)],
                            executor=ex)  # fmt: skip

@@ -39,6 +39,8 @@ from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import SOLVERS, modal_decomposition
 from ridelab.spectral.response import (
     PEMCovariance,
+    _method_grid,
+    check_grid_cost,
     check_road,
     check_stable,
     response_from_system,
@@ -46,6 +48,7 @@ from ridelab.spectral.response import (
     road_speed,
     spectral_outputs,
     warn_grid_coverage,
+    warn_grid_resolution,
 )
 from ridelab.threads import with_one_blas_thread
 
@@ -308,8 +311,10 @@ def equivalent_linearization(
     speed, f, opts = _arguments(road, speed, f, options, solver, check)
     system = assemble(model, speed=speed)
     outputs = spectral_outputs(system, outputs)
+    check_grid_cost("equivalent_linearization", f, system, len(outputs))
     problem = _Problem.of(system, speed)
     sys0 = system.linear()
+    warn_grid_resolution(sys0, f, stacklevel=5)
     excitations = road_pseudo_excitations(sys0, road, f, speed, coherence)
     covariance = PEMCovariance(excitations, f)
     with reporter(progress, "equivalent_linearization", total=opts.max_iter,
@@ -338,7 +343,7 @@ def equivalent_linearization(
 def _arguments(road, speed, f, options, solver, check):
     """The checked ``(speed, f, options)`` of :func:`equivalent_linearization`."""
     speed = road_speed(speed)
-    f = V.frequency_grid("f", f)
+    f = _method_grid("pem", f)  # the iteration's covariances are PEM integrals on f
     check_road(road)
     opts = options_of(IterationOptions, options)
     V.choice("solver", solver, SOLVERS)

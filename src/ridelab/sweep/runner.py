@@ -27,6 +27,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from ridelab.errors import ParameterError, WorkerDiedError, excerpt
+from ridelab.guards import useful_workers
 
 __all__ = [
     "check_scheduler_address",
@@ -285,7 +286,8 @@ def _dask_executor(scheduler: Any) -> Iterator[Executor]:
 
 
 @contextmanager
-def executor_for(workers: int | None = None, scheduler: Any = None):
+def executor_for(workers: int | None = None, scheduler: Any = None, *,
+                 tasks: int | None = None):
     """Context manager yielding the executor to use, or None for sequential execution.
 
     Parameters
@@ -298,6 +300,9 @@ def executor_for(workers: int | None = None, scheduler: Any = None):
         :func:`check_scheduler_address`), a connected ``Client`` (used, not closed) or a
         cluster object such as ``LocalCluster``; needs ``pip install ridelab[dask]``. Dask
         exchanges pickles: connect only to a scheduler you trust (docs: "Sweeps").
+    tasks : int, optional
+        The number of tasks to run: a local pool starts at most as many workers as are
+        useful (:func:`ridelab.guards.useful_workers`, a warning when it cuts ``workers``).
 
     Notes
     -----
@@ -310,6 +315,8 @@ def executor_for(workers: int | None = None, scheduler: Any = None):
         with _dask_executor(scheduler) as ex:
             yield ex
     elif workers and workers > 1:
+        if tasks is not None:
+            workers = useful_workers(int(workers), tasks)
         with _local_pool(int(workers)) as pool:
             yield pool
     else:
