@@ -284,7 +284,8 @@ def continuation(
     progress: Progress = None,
 ):
     """Follow a branch of periodic orbits of a harmonically forced model from ``start`` to
-    ``stop`` of a parameter, with Floquet and Hill stability on every point and the
+    ``stop`` of a parameter, with Floquet stability on every point, Hill's where it can
+    change (or on every point: ``options={"stability": "every-point"}``) and the
     bifurcations located (module docstring).
 
     Parameters
@@ -320,8 +321,10 @@ def continuation(
         the start point's.
     options : ContinuationOptions or dict, optional
         The other numerical settings (:class:`~ridelab.nonlinear.ContinuationOptions`): AFT
-        samples ``n_time`` (> 2H), Hill's multipliers on every HB point ``hill`` (Floquet
-        is always computed), the RK4 steps per forcing period ``floquet_steps`` and
+        samples ``n_time`` (> 2H), Hill's multipliers ``hill`` (Floquet's are always
+        computed, on every point) and where they are computed, ``stability``
+        (``"changes"``: where a test function changes across a step, the first point and
+        the folds; ``"every-point"``), the RK4 steps per forcing period ``floquet_steps`` and
         ``shooting_steps``, ``locate_folds``, ``handover`` (to shooting where HB stops, or
         ``"none"``), ``handover_points`` and ``cancel_pairs`` (a fraction of the range).
     initial_state : mapping or array, optional
@@ -377,7 +380,7 @@ def continuation(
                    stop=stop)  # fmt: skip
     pb = _problem(ctx, start)
     u0, iterations = _start_point(ctx, pb, initial_state, initial_guess)
-    eng = Engine(pb, abs(stop - start), step, opts.locate_folds)
+    eng = Engine(pb, abs(stop - start), step, opts.locate_folds, opts.stability)
     with reporter(progress, "continuation", total=abs(stop - start),
                   unit=family.unit) as report:  # fmt: skip
         fw = _follow(ctx, pb, eng, u0, iterations, report)
@@ -436,7 +439,8 @@ def switch_branch(branch, bifurcation, stop: float | None = None, *,
     p_pd = bifurcation.value
     pb = _problem(ctx2, p_pd)
     u_pd, phi = pb.doubling_direction(bifurcation, p_pd)
-    eng = Engine(pb, abs(ctx.stop - ctx.start), step, ctx.options.locate_folds)
+    eng = Engine(pb, abs(ctx.stop - ctx.start), step, ctx.options.locate_folds,
+                 ctx.options.stability)  # fmt: skip
     eng.set_scales(pb.state_of(u_pd, p_pd))
     tau = np.concatenate([phi / eng.su, [0.0]])
     tau /= np.linalg.norm(tau)
@@ -722,6 +726,7 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed |
         fl = fl[:, :n_x]
     st = eng.st
     n_newton = max(st.newton, 1)
+    work = getattr(pb, "work", {"t_floquet": 0.0, "t_hill": 0.0, "n_floquet": 0, "n_hill": 0})
     stats = {
         "points": len(pts),
         "kinks": len(kinks),
@@ -731,7 +736,13 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed |
         "time_total_s": st.t_total,
         "time_linear_solve_s": st.t_solve,
         "time_aft_s": st.t_aft,
-        "time_stability_s": st.t_stability,
+        "time_stability_s": work["t_floquet"] + work["t_hill"],
+        "time_floquet_s": work["t_floquet"],
+        "time_hill_s": work["t_hill"],
+        "time_point_analysis_s": st.t_stability,
+        "floquet_evaluations": work["n_floquet"],
+        "hill_evaluations": work["n_hill"],
+        "hill_points": int(sum(d.hill.size > 0 for d in D)),
         "time_location_s": st.t_locate,
         "solve_share_of_newton_step": st.t_solve / max(st.t_solve + st.t_aft, 1e-300),
         "aft_share_of_newton_step": st.t_aft / max(st.t_solve + st.t_aft, 1e-300),

@@ -44,6 +44,7 @@ import scipy.linalg as sla
 from ridelab.nonlinear.bifurcation import detect
 from ridelab.nonlinear.hb_options import StepControl
 from ridelab.nonlinear.problem import ContinuationProblem, newton
+from ridelab.nonlinear.stability import crossings, indicators
 
 __all__ = ["Engine", "Point", "Stats"]
 
@@ -73,6 +74,8 @@ class Stats:
     t_stability: float = 0.0
     t_locate: float = 0.0
     t_total: float = 0.0
+    #: points whose Hill multipliers were added after the fact (``stability="changes"``)
+    completed: int = 0
 
 
 class Engine:
@@ -89,11 +92,18 @@ class Engine:
         Step control.
     locate : {"extended", "bisection"}
         Fold location (:func:`ridelab.nonlinear.bifurcation.locate_fold`).
+    stability : {"every-point", "changes"}
+        Where a problem with a second, costly stability analysis (Hill's multipliers of
+        :class:`~ridelab.nonlinear.harmonic_balance.HBProblem`, added by its ``add_hill``)
+        runs it: on every point, or only where the stability can change (:meth:`may_change`:
+        at the first point and at both ends of a step across which a test function changes).
+        The multipliers every point carries (Floquet's) decide the bifurcations either way.
     """
 
     def __init__(self, problem: ContinuationProblem, sp: float, step: StepControl,
-                 locate: str) -> None:  # fmt: skip
+                 locate: str, stability: str = "every-point") -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
+        self.lazy = stability == "changes" and hasattr(problem, "add_hill")
         self.st = Stats()
         #: accepted corners: ``{"index", "p", "reason", "angle", "residual", "step"}`` each
         self.kinks: list[dict] = []
@@ -208,6 +218,31 @@ class Engine:
         self.st.t_stability += time.perf_counter() - t0
         return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
                      kink=tangent is not None)  # fmt: skip
+
+    @staticmethod
+    def may_change(a: Point, b: Point) -> bool:
+        """Whether the stability can change between consecutive points ``a`` and ``b``:
+        a monodromy integration failed at either (the test functions fall back on Hill's
+        multipliers there), a Floquet test function changes sign (a real multiplier through
+        +1 or −1, a complex pair through the unit circle:
+        :func:`~ridelab.nonlinear.stability.crossings`), the number of unstable multipliers
+        changes, or the tangent's parameter component or the augmented Jacobian's
+        determinant changes sign (a fold or a branch point)."""
+        fa, fb = a.data.floquet, b.data.floquet
+        if fa.size == 0 or fb.size == 0:
+            return True
+        if crossings(fa, fb) or indicators(fa)["unstable"] != indicators(fb)["unstable"]:
+            return True
+        return bool(np.sign(a.t[-1]) != np.sign(b.t[-1]) or a.det_sign != b.det_sign)
+
+    def complete(self, pt: Point) -> None:
+        """Add the costly stability analysis that a lazy point skipped (Hill's multipliers)."""
+        if pt.data.hill.size or not getattr(self.pb, "hill_on", False):
+            return
+        t0 = time.perf_counter()
+        pt.data = self.pb.add_hill(pt.data)  # type: ignore[attr-defined]
+        self.st.t_stability += time.perf_counter() - t0
+        self.st.completed += 1
 
     def closed(self, pts, ds) -> bool:
         """The newest point is back on an earlier one, going the same way (an isola or a
@@ -359,7 +394,11 @@ class Engine:
                     it = itf
                 done = True
             b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)),
+                                hill=not self.lazy,
                                 tangent=secant if not done else None)  # fmt: skip
+            if self.lazy and self.may_change(a, b):
+                self.complete(a)
+                self.complete(b)
             if b.kink:
                 self.kinks.append({"index": len(pts), "p": p, "reason": reason,
                                    "angle": angle, "residual": r, "step": ds})  # fmt: skip

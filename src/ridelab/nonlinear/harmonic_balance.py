@@ -33,6 +33,9 @@ to judge convergence in ``H``.
 
 from __future__ import annotations
 
+import time
+from dataclasses import replace
+
 import numpy as np
 
 from ridelab import validation as V
@@ -86,6 +89,8 @@ class HBProblem(PeriodicProblem):
         self.hill_on = hill
         self.floquet_on = floquet
         self._cache: dict[float, AFTSystem] = {}
+        #: work of the stability analyses: seconds and calls of Floquet and of Hill
+        self.work = {"t_floquet": 0.0, "t_hill": 0.0, "n_floquet": 0, "n_hill": 0}
         first = self.aft(p0)
         self.nx = first.n
         self.n = basis.m * first.n
@@ -174,13 +179,20 @@ class HBProblem(PeriodicProblem):
         Y = outputs_of(a.system, om, X, XD, F, a.R, a.RD)
         x0 = C[0] + C[1::2].sum(axis=0)
         mu_f, st, ret = np.zeros(0, complex), 0, np.nan
+        w = self.work
         if stability and self.floquet_on:
+            t0 = time.perf_counter()
             st, mu_f, xT = floquet(a.forcing, x0, self.k, self.floquet_steps)
+            w["t_floquet"] += time.perf_counter() - t0
+            w["n_floquet"] += 1
             if st == 0:
                 ret = _return_error(xT, x0, C)
         mu_h = np.zeros(0, complex)
         if stability and hill and self.hill_on:
+            t0 = time.perf_counter()
             mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
+            w["t_hill"] += time.perf_counter() - t0
+            w["n_hill"] += 1
         return PointData(
             u=np.array(u, float), p=float(p), x0=x0,
             coefficients=C, output_coefficients=self.basis.P @ Y, t=a.t.copy(), states=X,
@@ -188,6 +200,23 @@ class HBProblem(PeriodicProblem):
             converged=bool(converged), floquet=mu_f, floquet_status=int(st), hill=mu_h,
             return_error=ret, disagreement=compare(mu_h, mu_f),
         )  # fmt: skip
+
+
+    def add_hill(self, data: PointData) -> PointData:
+        """``data`` with Hill's multipliers and their disagreement with Floquet's added (a
+        point analysed without them: ``ContinuationOptions(stability="changes")``)."""
+        from ridelab.nonlinear.stability import compare
+        from ridelab.nonlinear.stability import hill as hill_multipliers
+
+        if not self.hill_on:
+            return data
+        a = self.aft(data.p)
+        _, J, _ = a.linearize(self._C(data.u))
+        t0 = time.perf_counter()
+        mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
+        self.work["t_hill"] += time.perf_counter() - t0
+        self.work["n_hill"] += 1
+        return replace(data, hill=mu_h, disagreement=compare(mu_h, data.floquet))
 
 
 def _return_error(xT, x0, C) -> float:

@@ -124,7 +124,21 @@ class ContinuationOptions(Options):
     n_time: int | None = Field(
         None, ge=1, description="AFT time samples N (> 2H); None: the smallest power of two > 4H"
     )
-    hill: bool = Field(True, description="Hill's multipliers on every HB point (Floquet always)")
+    hill: bool = Field(True, description="Hill's multipliers (Floquet always): where the "
+                                         "stability can change, or on every HB point")
+    stability: Literal["changes", "every-point"] = Field(
+        "changes",
+        description="where Hill's dense eigenproblem of the (2H+1)·n Hill matrix runs: "
+                    "'changes' (default) at the first point, at both ends of every step "
+                    "across which a test function (a multiplier through +1 or -1, a complex "
+                    "pair through the unit circle, the count of unstable multipliers, the "
+                    "tangent's parameter component, the augmented Jacobian's determinant) "
+                    "changes, where the monodromy integration failed and at the located "
+                    "folds; 'every-point' on every point. The Floquet multipliers of the "
+                    "monodromy matrix (n×n) are on every point in both: they are the test "
+                    "functions and the stable label, so both give the same points, "
+                    "bifurcations and labels",
+    )  # fmt: skip
     floquet_steps: int | None = Field(
         None, ge=4,
         description="RK4 steps per forcing period of the monodromy; None: |λ|_max·h <= 0.02, "
