@@ -170,6 +170,12 @@ class PeriodicOptions(Options):
     lle_zero : float
         Half-width of the zero band of ``λ·T`` (per period), - (> 0): quasi-periodic against
         chaotic.
+    lle_max_record_periods : int
+        Longest record, in periods, that the steady state may grow to while the Lyapunov
+        exponent's interval straddles an edge of the zero band (the record doubles, going on
+        from its last state, until the interval leaves the edge; still straddling at this
+        length: the regime is ``"undecided"``), - (>= 2; ``record_periods`` or less: never
+        lengthened).
     n_harmonics : int
         Harmonics of f/k reported per quantity, - (>= 1; fewer if the sampling cannot resolve
         them).
@@ -207,6 +213,10 @@ class PeriodicOptions(Options):
     lle_zero: float = Field(
         default=0.02, gt=0, description="half-width of the zero band of λ·T, -"
     )
+    lle_max_record_periods: int = Field(
+        default=800, ge=2,
+        description="longest record while the LLE interval straddles the zero band's edge, -",
+    )  # fmt: skip
     n_harmonics: int = Field(default=16, ge=1, description="harmonics reported per quantity, -")
     divergence_limit: float = Field(
         default=1e3, gt=0, description="largest accepted modulus of any state, state units"
@@ -215,7 +225,7 @@ class PeriodicOptions(Options):
     @field_validator(
         "transient_periods", "record_periods", "steps_per_period", "samples_per_period",
         "lyapunov", "lle_batches", "max_period", "section_tol", "lle_zero", "n_harmonics",
-        "divergence_limit", mode="before",
+        "divergence_limit", "lle_max_record_periods", mode="before",
     )  # fmt: skip
     @classmethod
     def _checked(cls, value, info: ValidationInfo):
@@ -263,7 +273,8 @@ class PeriodicOptions(Options):
 
 _REAL_FIELDS = {"section_tol": "-", "lle_zero": "-", "divergence_limit": "state units"}
 _INT_MINIMUM = {"transient_periods": 0, "record_periods": 2, "steps_per_period": 16,
-                "lle_batches": 2, "max_period": 1, "n_harmonics": 1}  # fmt: skip
+                "lle_batches": 2, "max_period": 1, "n_harmonics": 1,
+                "lle_max_record_periods": 2}  # fmt: skip
 
 O = TypeVar("O", bound=Options)
 P = ParamSpec("P")

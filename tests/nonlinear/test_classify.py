@@ -44,13 +44,18 @@ def test_quasi_periodic_chaotic_and_the_band_edge():
     P = X[::40]
     assert classify(P, X, T, 0.0, (-0.01, 0.01)).regime == "quasi-periodic"
     assert classify(P, X, T, 1.0, (0.9, 1.1)).regime == "chaotic"
-    # an interval straddling the band edge: the (discrete) spectrum decides
+    # an interval straddling the band edge: undecided (the spectrum's opinion in the note),
+    # or with straddle="spectrum" the (discrete) spectrum decides
     c = classify(P, X, T, 0.04, (-0.01, 0.09))
+    assert c.regime == "undecided" and c.band == "straddles"
+    assert "straddles" in c.notes[0] and "suggests quasi-periodic" in c.notes[0]
+    c = classify(P, X, T, 0.04, (-0.01, 0.09), straddle="spectrum")
     assert c.regime == "quasi-periodic" and "straddles" in c.notes[0]
     noise = np.random.default_rng(1).standard_normal((4000, 2))  # broadband
     assert line_fraction(noise) < 0.9 < line_fraction(X)
-    c = classify(noise[::40], noise, T, 0.04, (-0.01, 0.09))
+    c = classify(noise[::40], noise, T, 0.04, (-0.01, 0.09), straddle="spectrum")
     assert c.regime == "chaotic"
+    assert "suggests chaotic" in classify(noise[::40], noise, T, 0.04, (-0.01, 0.09)).notes[0]
     # without a Lyapunov exponent: the spectrum alone
     assert classify(P, X, T, None, None).regime == "quasi-periodic"
     assert classify(noise[::40], noise, T, None, None).regime == "chaotic"
@@ -63,7 +68,7 @@ def test_section_distances_shape_and_values():
 
 
 def test_regime_codes_round_trip():
-    for r in ("period-1", "period-12", "quasi-periodic", "chaotic", "diverged"):
+    for r in ("period-1", "period-12", "quasi-periodic", "chaotic", "diverged", "undecided"):
         assert regime_name(regime_code(r)) == r
 
 

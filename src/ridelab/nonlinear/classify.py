@@ -17,10 +17,13 @@ The rules (:func:`classify`), in order:
      ``section_tol`` (a slow transient near a bifurcation): **period-k** with the ``k`` of the
      smallest ``D_k``, and a note saying so;
    - ``|λ|·T`` inside the band with its interval — **quasi-periodic** (a torus: ``λ = 0``);
-   - the interval straddles an edge of the band: the spectrum decides — discrete lines (the
-     largest ``N_LINES`` lines of the normalized state spectrum hold at least
-     ``LINE_FRACTION`` of its power) mean **quasi-periodic**, a broadband spectrum
-     **chaotic**.
+   - the interval straddles an edge of the band (:func:`band_position` ``"straddles"``):
+     **undecided** (``straddle="undecided"``, what :func:`ridelab.periodic_response` uses
+     once it has lengthened the record as far as ``PeriodicOptions.lle_max_record_periods``
+     allows), with a note of what the spectrum suggests; or, with ``straddle="spectrum"``,
+     the spectrum decides — discrete lines (the largest ``N_LINES`` lines of the normalized
+     state spectrum hold at least ``LINE_FRACTION`` of its power) mean **quasi-periodic**,
+     a broadband spectrum **chaotic**.
 
    Without a Lyapunov exponent (``lyapunov=False``) the spectrum alone separates
    quasi-periodic from chaotic motion.
@@ -40,6 +43,7 @@ __all__ = [
     "orbit_scale",
     "section_distances",
     "line_fraction",
+    "band_position",
     "REGIME_CODES",
     "regime_code",
     "regime_name",
@@ -61,7 +65,8 @@ class Classification:
     Attributes
     ----------
     regime : str
-        ``"period-k"``, ``"quasi-periodic"``, ``"chaotic"`` or ``"diverged"``.
+        ``"period-k"``, ``"quasi-periodic"``, ``"chaotic"``, ``"diverged"`` or
+        ``"undecided"``.
     period : int
         ``k`` of a period-k orbit, 0 otherwise.
     section_spread : ndarray, shape (max_period,)
@@ -79,6 +84,30 @@ class Classification:
     section_spread: np.ndarray
     line_fraction: float
     notes: tuple[str, ...] = ()
+    #: where the exponent's interval lies against the zero band (:func:`band_position`;
+    #: ``""`` when the section or a missing exponent decided)
+    band: str = ""
+
+
+def band_position(lle_ci: tuple[float, float], period_s: float, lle_zero: float) -> str:
+    """Where an exponent's interval ``[λ_lo, λ_hi]`` (1/s) lies against the zero band
+    ``|λ·T| <= lle_zero``: ``"above"`` (``λ_lo·T > lle_zero``), ``"below"``
+    (``λ_hi·T < −lle_zero``), ``"inside"`` (the whole interval in the band) or
+    ``"straddles"`` (it contains an edge of the band: more record, or undecided).
+
+    Examples
+    --------
+    >>> band_position((0.05, 0.07), 1.0, 0.02), band_position((-0.01, 0.03), 1.0, 0.02)
+    ('above', 'straddles')
+    """
+    lo, hi = lle_ci[0] * period_s, lle_ci[1] * period_s
+    if lo > lle_zero:
+        return "above"
+    if hi < -lle_zero:
+        return "below"
+    if -lle_zero <= lo and hi <= lle_zero:
+        return "inside"
+    return "straddles"
 
 
 def orbit_scale(X: np.ndarray | None = None, *, ranges: np.ndarray | None = None) -> np.ndarray:
@@ -150,6 +179,7 @@ def classify(
     section_tol: float = 1e-4,
     lle_zero: float = 0.02,
     ranges: np.ndarray | None = None,
+    straddle: str = "undecided",
 ) -> Classification:
     """Classify a steady state (module docstring).
 
@@ -171,6 +201,9 @@ def classify(
         Half-width of the zero band of ``λT`` (per forcing period), -.
     ranges : ndarray, shape (n_x,), optional
         Each state's range over ``trajectory`` when already known.
+    straddle : {"undecided", "spectrum"}
+        The regime of an interval that straddles an edge of the zero band: ``"undecided"``,
+        or the spectrum's verdict (module docstring).
     """
     scale = orbit_scale(trajectory, ranges=ranges)
     D = section_distances(np.asarray(sections, float), scale, max_period, stop_below=section_tol)
@@ -185,27 +218,34 @@ def classify(
         regime = "quasi-periodic" if lines else "chaotic"
         notes.append("no Lyapunov exponent: classified by the spectrum alone")
         return Classification(regime, 0, D, lf, tuple(notes))
-    lo, hi = lle_ci[0] * period_s, lle_ci[1] * period_s
-    if lo > lle_zero:
-        return Classification("chaotic", 0, D, lf)
-    if hi < -lle_zero:
+    band = band_position(lle_ci, period_s, lle_zero)
+    if band == "above":
+        return Classification("chaotic", 0, D, lf, band=band)
+    if band == "below":
         k = int(np.nanargmin(D)) + 1
         notes.append(
             f"negative LLE ({lle:.4g} 1/s) but the section has not settled within "
             f"section_tol = {section_tol:g} (spread {D[k - 1]:.2g} at k = {k}): a periodic "
             "orbit still converging; more transient_periods would confirm it"
         )
-        return Classification(f"period-{k}", k, D, lf, tuple(notes))
-    if -lle_zero <= lo and hi <= lle_zero:
+        return Classification(f"period-{k}", k, D, lf, tuple(notes), band=band)
+    if band == "inside":
         regime = "quasi-periodic"
         if not lines:
             notes.append(
                 f"LLE within the zero band but a broadband spectrum (line fraction {lf:.2f})"
             )
-        return Classification(regime, 0, D, lf, tuple(notes))
-    regime = "quasi-periodic" if lines else "chaotic"
+        return Classification(regime, 0, D, lf, tuple(notes), band=band)
+    suggests = "quasi-periodic" if lines else "chaotic"
+    if straddle == "spectrum":
+        notes.append(
+            f"LLE interval [{lle_ci[0]:.3g}, {lle_ci[1]:.3g}] 1/s straddles the zero band "
+            f"±{lle_zero:g}/T: decided by the spectrum (line fraction {lf:.2f})"
+        )
+        return Classification(suggests, 0, D, lf, tuple(notes), band=band)
     notes.append(
         f"LLE interval [{lle_ci[0]:.3g}, {lle_ci[1]:.3g}] 1/s straddles the zero band "
-        f"±{lle_zero:g}/T: decided by the spectrum (line fraction {lf:.2f})"
+        f"±{lle_zero:g}/T: undecided (the spectrum suggests {suggests}, line fraction "
+        f"{lf:.2f}); a longer record (PeriodicOptions.lle_max_record_periods) may decide"
     )
-    return Classification(regime, 0, D, lf, tuple(notes))
+    return Classification("undecided", 0, D, lf, tuple(notes), band=band)

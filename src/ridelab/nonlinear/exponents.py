@@ -8,9 +8,12 @@ Confidence intervals
 --------------------
 Per-period log growths ``g_k`` are averaged after discarding the first tenth (the tangent
 vector's alignment); the interval is a Student-t batch-means interval over ``n_batches``
-contiguous blocks (95 % by default). For a periodic orbit the finite-time estimate converges
-like ``1/(total time)`` (the tangent turns within the slowest mode's plane), so the interval
-says nothing of that bias: allow ``~log(condition number)/record time``.
+contiguous blocks (95 % by default), widened where needed to the swing of the partial sums
+of ``g_k − mean`` over the record time: for a periodic orbit the finite-time estimate
+converges like ``1/(total time)`` (the tangent turns within the slowest mode's plane, the
+per-period growths oscillate and the batch means agree although the mean is off by the end
+effect), which the batch means alone do not see. For chaotic motion the swing is below the
+Student half-width (a random walk's range ~ σ√n), which then decides.
 """
 
 from __future__ import annotations
@@ -62,4 +65,9 @@ def lle_estimate(
     m = g.size // b
     blocks = g[g.size - b * m :].reshape(b, m).mean(axis=1) / period_s
     _, half = mean_interval(blocks, confidence)  # batch means: the Student interval
-    return lam, (lam - float(half), lam + float(half))
+    # the end effect of an oscillating growth (a complex pair of a periodic orbit turns the
+    # tangent vector: the batch means agree, the mean is off by the partial sums' swing)
+    bridge = np.cumsum(g - g.mean())
+    swing = float(np.ptp(np.concatenate([[0.0], bridge]))) / (g.size * period_s)
+    half = max(float(half), swing)
+    return lam, (lam - half, lam + half)

@@ -12,7 +12,7 @@ at ``t = kT`` however long the run.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -164,6 +164,9 @@ class SteadyState:
     mean: np.ndarray
     minimum: np.ndarray
     maximum: np.ndarray
+    #: periods recorded in all (more than ``record_periods`` where the record was lengthened
+    #: for the Lyapunov exponent; the arrays above hold the last ``record_periods``)
+    record_used: int = 0
 
     @property
     def ok(self) -> bool:
@@ -196,7 +199,11 @@ def _statistics(Zt: np.ndarray, k: int, n_rec: int, spp: int, n_h: int):
 
 
 def steady_state(prob: Problem) -> SteadyState:
-    """Integrate one steady state and analyse it (never raises on divergence: the status says)."""
+    """Integrate one steady state and analyse it (never raises on divergence: the status says).
+
+    When the largest Lyapunov exponent's interval straddles an edge of the zero band, the
+    record is lengthened (:func:`_lengthened`) up to ``lle_max_record_periods``; an
+    interval that still straddles it there makes the regime ``"undecided"``."""
     opt = prob.options
     k = prob.system.kernel
     R, RD, LOAD = prob.samples
@@ -214,24 +221,101 @@ def steady_state(prob: Problem) -> SteadyState:
             np.full(opt.max_period, np.nan), np.nan, (), np.full((nq, opt.n_harmonics + 1),
             np.nan), np.full((nq, opt.n_harmonics + 1), np.nan), nan, nan, nan, nan,
         )  # fmt: skip
-    if opt.lyapunov:
-        lle, ci = lle_estimate(g, T, n_batches=opt.lle_batches)
-    else:
-        lle, ci = np.nan, (np.nan, np.nan)
+    rec = _Record(P, X, Y, [g], xl)
+    c, lle, ci = _classified(prob, rec)
+    if opt.lyapunov and c.band == "straddles":
+        c, lle, ci = _lengthened(prob, rec, c, lle, ci)
+    # the last record_periods periods keep the shapes every caller expects (sweeps stack
+    # them); the exponent and the regime are those of the whole (lengthened) record
+    n_used, keep = rec.P.shape[0], opt.record_periods
+    P, X, Y, xl = rec.P[-keep:], rec.X[-keep * opt.recorded_per_period :], rec.Y[
+        :, -keep * opt.recorded_per_period :], rec.x_last  # fmt: skip
     no = Y.shape[0]
     Zt = np.empty((nq, X.shape[0]))
     Zt[:no] = Y
     Zt[no:] = X.T
     lo, hi = Zt.min(axis=1), Zt.max(axis=1)
-    c = classify(P, X, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
-                 max_period=opt.max_period, section_tol=opt.section_tol,
-                 lle_zero=opt.lle_zero, ranges=hi[no:] - lo[no:])  # fmt: skip
-    amp, ph, eq, mean = _statistics(Zt, c.period, opt.record_periods,
+    # a period found only in a lengthened record may exceed the window kept: lines of f then
+    k_stat = c.period if c.period <= opt.record_periods else 0
+    amp, ph, eq, mean = _statistics(Zt, k_stat, opt.record_periods,
                                     opt.recorded_per_period, opt.n_harmonics)  # fmt: skip
     return SteadyState(
-        st, kf, P, X, Y, g, xl, lle, ci, c.regime, c.period, c.section_spread, c.line_fraction,
-        c.notes, amp, ph, eq, mean, lo, hi,
+        st, kf, P, X, Y, rec.growth, xl, lle, ci, c.regime, c.period, c.section_spread,
+        c.line_fraction, c.notes, amp, ph, eq, mean, lo, hi, n_used,
     )  # fmt: skip
+
+
+@dataclass
+class _Record:
+    """The recorded part of a steady state, lengthened in segments: sections, samples,
+    outputs, the tangent vector's per-period log growths of each segment, the last state."""
+
+    P: np.ndarray
+    X: np.ndarray
+    Y: np.ndarray
+    segments: list
+    x_last: np.ndarray
+
+    @property
+    def growth(self) -> np.ndarray:
+        """Per-period log growths, the segments joined (each later segment without its
+        first tenth: a fresh tangent vector aligning with the unstable direction)."""
+        parts = [self.segments[0]] + [s[len(s) // 10 :] for s in self.segments[1:]]
+        return np.concatenate(parts)
+
+
+def _classified(prob: Problem, rec: _Record, confidence: float = 0.95):
+    """``(classification, lle, ci)`` of the record so far (the interval at ``confidence``)."""
+    opt = prob.options
+    T = prob.period_s
+    if opt.lyapunov:
+        lle, ci = lle_estimate(rec.growth, T, n_batches=opt.lle_batches,
+                               confidence=confidence)  # fmt: skip
+    else:
+        lle, ci = np.nan, (np.nan, np.nan)
+    Xr = rec.X
+    c = classify(rec.P, Xr, T, lle if opt.lyapunov else None, ci if opt.lyapunov else None,
+                 max_period=opt.max_period, section_tol=opt.section_tol,
+                 lle_zero=opt.lle_zero, ranges=Xr.max(axis=0) - Xr.min(axis=0))  # fmt: skip
+    return c, lle, ci
+
+
+def _lengthened(prob: Problem, rec: _Record, c, lle, ci):
+    """Double the record (going on from its last state, the forcing clock continuing) while
+    the exponent's interval straddles an edge of the zero band and the record is shorter
+    than ``lle_max_record_periods``: the classification of the longest record, with a note
+    of how long it became (``rec`` is extended in place). The record is looked at up to
+    ``L = 1 + ⌈log2(max/record)⌉`` times, so the lengthened records are judged by intervals
+    at the level ``1 − 0.05/L`` (Bonferroni: the chance of a confident wrong label over all
+    looks stays about that of one 95 % look)."""
+    opt = prob.options
+    k = prob.system.kernel
+    R, RD, LOAD = prob.samples
+    n0 = rec.P.shape[0]
+    looks = 1 + int(np.ceil(np.log2(max(opt.lle_max_record_periods / n0, 1.0))))
+    level = 1.0 - 0.05 / looks
+    while c.band == "straddles" and rec.P.shape[0] < opt.lle_max_record_periods:
+        extra = min(rec.P.shape[0], opt.lle_max_record_periods - rec.P.shape[0])
+        st, _, P2, X2, Y2, g2, xl2 = k.periodic(
+            rec.x_last, extra, opt.steps_per_period, prob.period_s, R, RD, LOAD,
+            record_from=0, out_every=opt.out_every, outputs=prob.outputs, lyapunov=True,
+            limit=opt.divergence_limit,
+        )  # fmt: skip
+        if st != 0:  # the continued record failed: keep what was decided (undecided)
+            break
+        rec.P = np.concatenate([rec.P, P2])
+        rec.X = np.concatenate([rec.X, X2])
+        rec.Y = np.concatenate([rec.Y, Y2], axis=1)
+        rec.segments.append(g2)
+        rec.x_last = xl2
+        c, lle, ci = _classified(prob, rec, level)
+    n = rec.P.shape[0]
+    if n > n0:
+        note = (f"record lengthened from {n0} to {n} periods: the LLE interval straddled an "
+                f"edge of the zero band ±{opt.lle_zero:g}/T (the interval now at "
+                f"{100 * level:.4g} %)")  # fmt: skip
+        c = replace(c, notes=(*c.notes, note))
+    return c, lle, ci
 
 
 @moved_keywords(PeriodicOptions)
@@ -287,7 +371,10 @@ def periodic_response(
     PeriodicResult
         ``.poincare`` (record_periods × n_states, the section at ``t = kT``: forcing phase
         ``phase``), ``.regime`` (``"period-1"``, ``"period-2"``, …, ``"quasi-periodic"``,
-        ``"chaotic"``), ``.period`` (k or 0), ``.lle`` and ``.lle_ci`` (1/s), per output and
+        ``"chaotic"``, ``"undecided"``: the LLE interval still straddles an edge of the zero
+        band at ``lle_max_record_periods``), ``.period`` (k or 0), ``.lle`` and ``.lle_ci``
+        (1/s, a Student-t batch-means interval; the record is lengthened while it straddles
+        an edge of the zero band, ``.options["record_periods_used"]``), per output and
         per state ``.harmonics`` (index 0 the mean, index i the amplitude at ``i·f/k``; ``f``
         for non-periodic motion), ``.equivalent_rms`` (seed 002 eq. 10, ``sqrt(Σ A_i²)`` over
         every line = √2·std), ``.mean``, ``.min``, ``.max``, ``.final_state``, the recorded
@@ -352,7 +439,8 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
     quantities = (*prob.outputs, *s.state_names)
     units = {**dict(om.units), **dict(zip(s.state_names, s.state_units, strict=True))}
     spp = opt.recorded_per_period
-    t = (opt.transient_periods + np.arange(ss.X.shape[0]) / spp) * T
+    skipped = max(ss.record_used - ss.sections.shape[0], 0)  # a lengthened record's start
+    t = (opt.transient_periods + skipped + np.arange(ss.X.shape[0]) / spp) * T
     base = prob.frequency_hz / max(ss.period, 1)
     return PeriodicResult(
         model_name=s.model.name,
@@ -386,6 +474,7 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
         options={
             "transient_periods": opt.transient_periods,
             "record_periods": opt.record_periods,
+            "record_periods_used": int(max(ss.record_used, ss.sections.shape[0])),
             "steps_per_period": opt.steps_per_period,
             "samples_per_period": spp,
             "max_period": opt.max_period,

@@ -1,6 +1,8 @@
 """The regimes of a forced steady state, shared by the analyses that classify them
 (:mod:`ridelab.nonlinear.classify`), the results that store them and the figures that colour
-them: the names ``"period-k"``, ``"quasi-periodic"``, ``"chaotic"``, ``"diverged"``, their
+them: the names ``"period-k"``, ``"quasi-periodic"``, ``"chaotic"``, ``"diverged"`` and
+``"undecided"`` (the Lyapunov exponent's interval still straddles an edge of the zero band
+after the longest record allowed: neither quasi-periodic nor chaotic can be claimed), their
 integer codes (maps, NetCDF) and their figure colours. Imports nothing of ridelab's.
 """
 
@@ -9,7 +11,7 @@ from __future__ import annotations
 __all__ = ["REGIME_CODES", "REGIME_COLORS", "regime_code", "regime_name"]
 
 #: integer codes of the regimes (maps, NetCDF): period-k is k, the others are negative
-REGIME_CODES = {"quasi-periodic": -1, "chaotic": -2, "diverged": -3}
+REGIME_CODES = {"quasi-periodic": -1, "chaotic": -2, "diverged": -3, "undecided": -4}
 
 
 def regime_code(regime: str) -> int:
@@ -33,4 +35,4 @@ def regime_name(code: int) -> str:
 REGIME_COLORS = {"period": ("#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#17becf", "#bcbd22",
                             "#e377c2", "#393b79", "#637939", "#8c6d31"),
                  "quasi-periodic": "#ff7f0e", "chaotic": "#d62728",
-                 "diverged": "#7f7f7f"}  # fmt: skip
+                 "diverged": "#7f7f7f", "undecided": "#000000"}  # fmt: skip

@@ -44,10 +44,13 @@ class PeriodicResult(Result):
         indexing ``outputs`` by a name returns its recorded history.
     units : mapping of str to str
         Unit of every output and state.
-    poincare : ndarray, shape (record_periods, n_x)
-        Stroboscopic (Poincaré) section: the state at ``t = kT`` of every recorded period.
+    poincare : ndarray, shape (n_rec, n_x)
+        Stroboscopic (Poincaré) section: the state at ``t = kT`` of every recorded period
+        (``n_rec`` is ``record_periods``, or more where the record was lengthened for the
+        Lyapunov exponent: ``options["record_periods_used"]``).
     regime : str
-        ``"period-k"``, ``"quasi-periodic"`` or ``"chaotic"``
+        ``"period-k"``, ``"quasi-periodic"``, ``"chaotic"`` or ``"undecided"`` (the LLE
+        interval straddles an edge of the zero band at the longest record allowed)
         (:mod:`ridelab.nonlinear.classify`).
     period : int
         k of a period-k orbit, 0 otherwise.
@@ -55,8 +58,9 @@ class PeriodicResult(Result):
         Largest Lyapunov exponent, 1/s (NaN when not computed).
     lle_ci : (float, float)
         Its 95 % confidence interval, 1/s.
-    growth : ndarray, shape (record_periods,)
-        Log growth of the tangent vector over each recorded period, -.
+    growth : ndarray, shape (n_rec,) or fewer
+        Log growth of the tangent vector over each recorded period, -, the segments of a
+        lengthened record joined (each later one without its first tenth).
     harmonic_frequencies_hz : ndarray, shape (n_h + 1,)
         ``i·f/k`` (``i·f`` for non-periodic motion), Hz.
     harmonics : mapping of str to ndarray, shape (n_h + 1,)
