@@ -255,8 +255,14 @@ class AFTSystem:
         return R, Ju, ok
 
     def relative(self, R, C) -> float:
-        """Relative residual ``‖R‖ / ‖ω D C‖`` (the unbalanced fraction of the state rates)."""
-        den = max(float(np.linalg.norm(self.omega * (self.basis.D @ C))), 1e-300)
+        """Relative residual ``‖R‖ / max(‖ω D C‖, ‖P f‖)``: the unbalanced fraction of the
+        state rates, scaled by the larger of the two terms that balance (``ω D C`` and
+        ``P f = ω D C − R``; they agree at a solution, so the measure is ``‖R‖ / ‖ω D C‖``
+        there, and a first guess without oscillation, ``D C = 0``, has the scaled residual 1
+        instead of ``‖R‖ / 0``)."""
+        dc = self.omega * (self.basis.D @ C)
+        den = max(float(np.linalg.norm(dc)), float(np.linalg.norm(dc - np.reshape(R, dc.shape))),
+                  1e-300)  # fmt: skip
         return float(np.linalg.norm(R)) / den
 
     def signals(self, C, names):

@@ -321,12 +321,10 @@ def continuation(
         the start point's.
     options : ContinuationOptions or dict, optional
         The other numerical settings (:class:`~ridelab.nonlinear.ContinuationOptions`): AFT
-        samples ``n_time`` (> 2H), Hill's multipliers ``hill`` (Floquet's are always
-        computed, on every point) and where they are computed, ``stability``
-        (``"changes"``: where a test function changes across a step, the first point and
-        the folds; ``"every-point"``), the RK4 steps per forcing period ``floquet_steps`` and
-        ``shooting_steps``, ``locate_folds``, ``handover`` (to shooting where HB stops, or
-        ``"none"``), ``handover_points`` and ``cancel_pairs`` (a fraction of the range).
+        samples ``n_time`` (> 2H), Hill's multipliers ``hill`` and where (``stability``),
+        RK4 steps per forcing period ``floquet_steps`` and ``shooting_steps``,
+        ``locate_folds``, ``handover`` (to shooting where HB stops, or ``"none"``),
+        ``handover_points`` and ``cancel_pairs`` (a fraction of the range).
     initial_state : mapping or array, optional
         Seed the start point from the steady state of a time-domain run from this state.
     initial_guess : PeriodicOrbit, optional

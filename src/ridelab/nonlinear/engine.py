@@ -235,6 +235,12 @@ class Engine:
             return True
         return bool(np.sign(a.t[-1]) != np.sign(b.t[-1]) or a.det_sign != b.det_sign)
 
+    def _lazy_ends(self, a: Point, b: Point) -> None:
+        """Both ends of the step completed where the stability can change (lazy only)."""
+        if self.lazy and self.may_change(a, b):
+            self.complete(a)
+            self.complete(b)
+
     def complete(self, pt: Point) -> None:
         """Add the costly stability analysis that a lazy point skipped (Hill's multipliers)."""
         if pt.data.hill.size or not getattr(self.pb, "hill_on", False):
@@ -394,11 +400,8 @@ class Engine:
                     it = itf
                 done = True
             b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)),
-                                hill=not self.lazy,
-                                tangent=secant if not done else None)  # fmt: skip
-            if self.lazy and self.may_change(a, b):
-                self.complete(a)
-                self.complete(b)
+                                hill=not self.lazy, tangent=None if done else secant)
+            self._lazy_ends(a, b)
             if b.kink:
                 self.kinks.append({"index": len(pts), "p": p, "reason": reason,
                                    "angle": angle, "residual": r, "step": ds})  # fmt: skip

@@ -244,12 +244,20 @@ class NewtonProblem(Protocol):
     def relative(self, R, u, p) -> float: ...
 
 
-def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
+def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30, history=None):
     """Damped Newton on ``R(u, p) = 0`` at fixed ``p``: ``(u, residual, iterations,
-    converged, R_u)``."""
+    converged, R_u)``.
+
+    The step is the full Newton step with the problem's exact Jacobian (HB: the AFT Galerkin
+    matrix of the elements' tangents), halved (up to 10 times) only while it does not lower
+    the scaled residual (:meth:`ContinuationProblem.relative`); near the root it is always
+    the full step, so the convergence is quadratic. ``history`` (a list, optional) receives
+    the scaled residual of every iterate, the first guess's included."""
     u = np.array(u0, float)
     R, Ju, ok = problem.linearize(u, p)
     r = problem.relative(R, u, p) if ok else np.inf
+    if history is not None:
+        history.append(float(r))
     for it in range(max_iter + 1):
         if r <= tol:
             return u, r, it, True, Ju
@@ -273,6 +281,8 @@ def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
         u = un
         R, Ju, ok = problem.linearize(u, p)
         r = problem.relative(R, u, p) if ok else np.inf
+        if history is not None:
+            history.append(float(r))
     return u, r, it, False, Ju
 
 
