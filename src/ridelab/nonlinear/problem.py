@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+import scipy.linalg as sla
 
 from ridelab import validation as V
 from ridelab.nonlinear.aft import Forcing, fourier_basis
@@ -248,11 +249,17 @@ def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30, histo
     """Damped Newton on ``R(u, p) = 0`` at fixed ``p``: ``(u, residual, iterations,
     converged, R_u)``.
 
-    The step is the full Newton step with the problem's exact Jacobian (HB: the AFT Galerkin
-    matrix of the elements' tangents), halved (up to 10 times) only while it does not lower
-    the scaled residual (:meth:`ContinuationProblem.relative`); near the root it is always
-    the full step, so the convergence is quadratic. ``history`` (a list, optional) receives
-    the scaled residual of every iterate, the first guess's included."""
+    The step is the Newton step ``Δu = −R_u⁻¹ R`` with the problem's exact Jacobian (HB: the
+    AFT Galerkin matrix of the elements' tangents). A damping ``λ`` (1, ½, …, ten halvings)
+    is accepted when the scaled residual (:meth:`ContinuationProblem.relative`) falls, or
+    when the natural monotonicity test holds (Deuflhard's NLEQ: the simplified correction
+    ``Δū = −R_u⁻¹ R(u + λΔu)``, from the same factorization, satisfies
+    ``‖Δū‖ <= (1 − λ/4)‖Δu‖``). The second test lets the full step through where the
+    residual first grows on the way to the root (a neighbouring orbit of a strongly
+    nonlinear branch: a residual-only test cut those steps to a quarter and Newton crawled
+    for 25 iterations instead of converging in 5). Near the root the full step is taken,
+    so the convergence is quadratic. ``history`` (a list, optional) receives the scaled
+    residual of every iterate, the first guess's included."""
     u = np.array(u0, float)
     R, Ju, ok = problem.linearize(u, p)
     r = problem.relative(R, u, p) if ok else np.inf
@@ -264,9 +271,13 @@ def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30, histo
         if it == max_iter or not np.isfinite(r):
             break
         try:
-            du = -np.linalg.solve(Ju, R)
-        except np.linalg.LinAlgError:
+            lu = sla.lu_factor(Ju, check_finite=True)
+            du = -sla.lu_solve(lu, R)
+        except (np.linalg.LinAlgError, ValueError):
             break
+        if not np.all(np.isfinite(du)):
+            break
+        ndu = float(np.linalg.norm(du))
         lam, accepted = 1.0, False
         for _ in range(10):
             un = u + lam * du
@@ -275,6 +286,11 @@ def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30, histo
             if np.isfinite(rn) and (rn < r or rn <= tol):
                 accepted = True
                 break
+            if np.isfinite(rn):
+                nbar = float(np.linalg.norm(sla.lu_solve(lu, Rn)))
+                if nbar <= (1.0 - 0.25 * lam) * ndu:
+                    accepted = True
+                    break
             lam *= 0.5
         if not accepted:
             break
