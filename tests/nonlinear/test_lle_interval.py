@@ -74,7 +74,10 @@ def test_near_the_band_edge_the_record_is_lengthened_and_never_wrongly_labelled(
         lengthened += n > 100
         if n > 100:
             assert any("lengthened" in s for s in pr.notes)
-            assert pr.poincare.shape[0] == 100 and pr.t[0] == pytest.approx((300 + n - 100) * T)
+            # the window kept: the last 100 periods of the n-period record, which began after
+            # the shorter ones (100 + 200 + … = n − 100 periods)
+            assert pr.poincare.shape[0] == 100
+            assert pr.t[0] == pytest.approx((300 + 2 * (n - 100)) * T)
         if pr.regime == "undecided":
             assert n == 800 and any("undecided" in s for s in pr.notes)
     assert lengthened >= 1

@@ -164,9 +164,11 @@ class SteadyState:
     mean: np.ndarray
     minimum: np.ndarray
     maximum: np.ndarray
-    #: periods recorded in all (more than ``record_periods`` where the record was lengthened
-    #: for the Lyapunov exponent; the arrays above hold the last ``record_periods``)
+    #: periods of the record the exponent and the regime come from (more than
+    #: ``record_periods`` where it was lengthened; the arrays above hold its last
+    #: ``record_periods``), and the periods integrated after the transient before it began
     record_used: int = 0
+    record_offset: int = 0
 
     @property
     def ok(self) -> bool:
@@ -221,7 +223,7 @@ def steady_state(prob: Problem) -> SteadyState:
             np.full(opt.max_period, np.nan), np.nan, (), np.full((nq, opt.n_harmonics + 1),
             np.nan), np.full((nq, opt.n_harmonics + 1), np.nan), nan, nan, nan, nan,
         )  # fmt: skip
-    rec = _Record(P, X, Y, [g], xl)
+    rec = _Record(P, X, Y, g, xl)
     c, lle, ci = _classified(prob, rec)
     if opt.lyapunov and c.band == "straddles":
         c, lle, ci = _lengthened(prob, rec, c, lle, ci)
@@ -241,31 +243,26 @@ def steady_state(prob: Problem) -> SteadyState:
                                     opt.recorded_per_period, opt.n_harmonics)  # fmt: skip
     return SteadyState(
         st, kf, P, X, Y, rec.growth, xl, lle, ci, c.regime, c.period, c.section_spread,
-        c.line_fraction, c.notes, amp, ph, eq, mean, lo, hi, n_used,
+        c.line_fraction, c.notes, amp, ph, eq, mean, lo, hi, n_used, rec.offset,
     )  # fmt: skip
 
 
 @dataclass
 class _Record:
-    """The recorded part of a steady state, lengthened in segments: sections, samples,
-    outputs, the tangent vector's per-period log growths of each segment, the last state."""
+    """The record a steady state is judged on: sections, samples, outputs, the tangent
+    vector's per-period log growths, the last state, and the periods integrated after the
+    transient before it began (a lengthened record starts where the shorter one ended)."""
 
     P: np.ndarray
     X: np.ndarray
     Y: np.ndarray
-    segments: list
+    growth: np.ndarray
     x_last: np.ndarray
-
-    @property
-    def growth(self) -> np.ndarray:
-        """Per-period log growths, the segments joined (each later segment without its
-        first tenth: a fresh tangent vector aligning with the unstable direction)."""
-        parts = [self.segments[0]] + [s[len(s) // 10 :] for s in self.segments[1:]]
-        return np.concatenate(parts)
+    offset: int = 0
 
 
 def _classified(prob: Problem, rec: _Record, confidence: float = 0.95):
-    """``(classification, lle, ci)`` of the record so far (the interval at ``confidence``)."""
+    """``(classification, lle, ci)`` of the record (the interval at ``confidence``)."""
     opt = prob.options
     T = prob.period_s
     if opt.lyapunov:
@@ -281,13 +278,14 @@ def _classified(prob: Problem, rec: _Record, confidence: float = 0.95):
 
 
 def _lengthened(prob: Problem, rec: _Record, c, lle, ci):
-    """Double the record (going on from its last state, the forcing clock continuing) while
-    the exponent's interval straddles an edge of the zero band and the record is shorter
-    than ``lle_max_record_periods``: the classification of the longest record, with a note
-    of how long it became (``rec`` is extended in place). The record is looked at up to
-    ``L = 1 + ⌈log2(max/record)⌉`` times, so the lengthened records are judged by intervals
-    at the level ``1 − 0.05/L`` (Bonferroni: the chance of a confident wrong label over all
-    looks stays about that of one 95 % look)."""
+    """While the exponent's interval straddles an edge of the zero band and the record is
+    shorter than ``lle_max_record_periods``: a record twice as long, integrated on from the
+    last state (the forcing clock continuing, one tangent vector over the whole record: a
+    restarted tangent vector would add its own end effects), replaces it. Returns the
+    classification of the longest record, with a note of its length (``rec`` is replaced in
+    place). The record is looked at up to ``L = 1 + ⌈log2(max/record)⌉`` times, so the
+    longer records are judged by intervals at the level ``1 − 0.05/L`` (Bonferroni: the
+    chance of a confident wrong label over all looks stays about that of one 95 % look)."""
     opt = prob.options
     k = prob.system.kernel
     R, RD, LOAD = prob.samples
@@ -295,19 +293,16 @@ def _lengthened(prob: Problem, rec: _Record, c, lle, ci):
     looks = 1 + int(np.ceil(np.log2(max(opt.lle_max_record_periods / n0, 1.0))))
     level = 1.0 - 0.05 / looks
     while c.band == "straddles" and rec.P.shape[0] < opt.lle_max_record_periods:
-        extra = min(rec.P.shape[0], opt.lle_max_record_periods - rec.P.shape[0])
+        n = min(2 * rec.P.shape[0], opt.lle_max_record_periods)
         st, _, P2, X2, Y2, g2, xl2 = k.periodic(
-            rec.x_last, extra, opt.steps_per_period, prob.period_s, R, RD, LOAD,
+            rec.x_last, n, opt.steps_per_period, prob.period_s, R, RD, LOAD,
             record_from=0, out_every=opt.out_every, outputs=prob.outputs, lyapunov=True,
             limit=opt.divergence_limit,
         )  # fmt: skip
-        if st != 0:  # the continued record failed: keep what was decided (undecided)
+        if st != 0:  # the longer record failed: keep what was decided (undecided)
             break
-        rec.P = np.concatenate([rec.P, P2])
-        rec.X = np.concatenate([rec.X, X2])
-        rec.Y = np.concatenate([rec.Y, Y2], axis=1)
-        rec.segments.append(g2)
-        rec.x_last = xl2
+        offset = rec.offset + rec.P.shape[0]
+        rec.P, rec.X, rec.Y, rec.growth, rec.x_last, rec.offset = P2, X2, Y2, g2, xl2, offset
         c, lle, ci = _classified(prob, rec, level)
     n = rec.P.shape[0]
     if n > n0:
@@ -439,7 +434,8 @@ def result_of(prob: Problem, ss: SteadyState) -> PeriodicResult:
     quantities = (*prob.outputs, *s.state_names)
     units = {**dict(om.units), **dict(zip(s.state_names, s.state_units, strict=True))}
     spp = opt.recorded_per_period
-    skipped = max(ss.record_used - ss.sections.shape[0], 0)  # a lengthened record's start
+    # the window kept starts after the shorter records and the head of the longest one
+    skipped = ss.record_offset + max(ss.record_used - ss.sections.shape[0], 0)
     t = (opt.transient_periods + skipped + np.arange(ss.X.shape[0]) / spp) * T
     base = prob.frequency_hz / max(ss.period, 1)
     return PeriodicResult(
