@@ -43,7 +43,24 @@ _EVENT_SIZE = {"plus": 1, "minus": 1, "ns": 2}
 
 
 def _test(kind):
-    return lambda pt: indicators(multipliers_of(pt.data))[kind]
+    """The test function that locates a crossing: ``Π(1 + μ)`` (``"minus"``) or the
+    bialternate product ``Π_{i<j}(μ_i μ_j − 1)`` (``"ns"``) itself, smooth in the
+    parameter; the root-scaled :func:`~ridelab.nonlinear.stability.indicators` (which
+    detect the crossings) behave like ``|s|^(1/K)`` at the root, which slows regula falsi
+    down to tens of corrected orbits per point. The scaled one where the product
+    overflows."""
+
+    def g(pt):
+        mu = multipliers_of(pt.data)
+        if kind == "minus":
+            v = np.prod(1.0 + mu)
+        else:
+            iu = np.triu_indices(mu.size, 1)
+            v = np.prod(mu[iu[0]] * mu[iu[1]] - 1.0)
+        v = float(np.real(v))
+        return v if np.isfinite(v) and v != 0.0 else indicators(mu)[kind]
+
+    return g
 
 
 def detect(eng, a, b, index: int, skip_bp: bool = False, depth: int = 0) -> list:
