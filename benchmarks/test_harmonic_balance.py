@@ -2,13 +2,18 @@
 ``benchmark.extra_info``; no timed asserts.
 
 - seed 002's quarter car (``bifurcation-quarter-car``), road amplitude 1 cm, 1–20 Hz: the
-  HB continuation with H = 16 and Floquet (and Hill) multipliers on every point, against a
+  HB continuation with H = 16, Floquet multipliers on every point and Hill's where the
+  stability can change (the default ``stability="changes"``), against a
   forward + backward 141-point time-domain sweep over the same range with the compiled
   kernel (300 transient + 100 recorded periods of 200 RK4 steps per value, the final state
   carried to the next value) — target: the continuation no slower than the sweep, while it
   also gives the unstable branches and the bifurcations;
 - the same on the 9-DOF half vehicle with HNES (``hnes-half-vehicle``, 16 states) at 20 m/s
   (wheelbase delay) with H = 8.
+
+Also: the lazy stability (``stability="changes"``) against Hill on every point
+(``"every-point"``) on the same branch, interleaved rounds, with each run's share of the time
+in the stability analyses.
 
 Reported: time ratio sweep / continuation (and with Floquet only, without Hill's
 eigenproblem of the (2H+1)·n Hill matrix, which dominates the half vehicle), points on the
@@ -92,3 +97,46 @@ def test_continuation_vs_time_domain_sweep(benchmark, case):
                                          + np.sum(sweep.backward.spread > 1e-3)),  # fmt: skip
     })
     assert br.termination == "reached stop"
+
+
+def test_lazy_stability_vs_every_point(benchmark):
+    """Seed 002's car at 1 cm, 1–20 Hz, H = 16: Hill's eigenproblem where the stability can
+    change (``stability="changes"``, the default) against every point (the former default),
+    interleaved rounds on the same branch. Reported: the time ratio (min and median), each
+    run's share of the branch time in the stability analyses (Floquet + Hill, target <= 25 %
+    for the lazy run), the Hill evaluations and the points; asserted: the same points and
+    bifurcations (no timed assert)."""
+    from _timing import interleaved
+
+    model = rl.preset("bifurcation-quarter-car")
+    out: dict = {}
+
+    def run(mode):
+        def go():
+            out[mode] = rl.continuation(model, "excitation.frequency_hz", F_LO, F_HI,
+                                        amplitude=A_ROAD, harmonics=16,
+                                        options={"stability": mode})  # fmt: skip
+        return go
+
+    rl.continuation(model, "excitation.frequency_hz", 4.0, 4.2, amplitude=A_ROAD,
+                    harmonics=16)  # compile  # fmt: skip
+    t = interleaved({"changes": run("changes"), "every-point": run("every-point")},
+                    rounds=2, warmup=0)  # fmt: skip
+    benchmark.pedantic(run("changes"), rounds=1, iterations=1)
+    lazy, full = out["changes"], out["every-point"]
+    share = {m: b.stats["time_stability_s"] / b.stats["time_total_s"] for m, b in out.items()}
+    benchmark.extra_info.update({
+        "every_point_over_lazy_min": t["every-point"][0] / t["changes"][0],
+        "every_point_over_lazy_median": t["every-point"][1] / t["changes"][1],
+        "lazy_time_s": t["changes"][0],
+        "every_point_time_s": t["every-point"][0],
+        "stability_share_lazy": share["changes"],
+        "stability_share_every_point": share["every-point"],
+        "hill_share_every_point": full.stats["time_hill_s"] / full.stats["time_total_s"],
+        "points": len(lazy),
+        "hill_points_lazy": lazy.stats["hill_points"],
+        "bifurcations": [(b.kind, round(b.value, 6)) for b in lazy.bifurcations],
+    })
+    assert len(lazy) == len(full)
+    assert [(b.kind, b.value) for b in lazy.bifurcations] == [
+        (b.kind, b.value) for b in full.bifurcations]  # fmt: skip
