@@ -37,13 +37,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import scipy.linalg as sla
 
 from ridelab.nonlinear.bifurcation import detect
 from ridelab.nonlinear.hb_options import StepControl
-from ridelab.nonlinear.problem import ContinuationProblem, newton
+from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
 from ridelab.nonlinear.stability import crossings, indicators
 
 __all__ = ["Engine", "Point", "Stats"]
@@ -228,7 +229,7 @@ class Engine:
         :func:`~ridelab.nonlinear.stability.crossings`), the number of unstable multipliers
         changes, or the tangent's parameter component or the augmented Jacobian's
         determinant changes sign (a fold or a branch point)."""
-        fa, fb = a.data.floquet, b.data.floquet
+        fa, fb = cast(PointData, a.data).floquet, cast(PointData, b.data).floquet
         if fa.size == 0 or fb.size == 0:
             return True
         if crossings(fa, fb) or indicators(fa)["unstable"] != indicators(fb)["unstable"]:
@@ -243,7 +244,7 @@ class Engine:
 
     def complete(self, pt: Point) -> None:
         """Add the costly stability analysis that a lazy point skipped (Hill's multipliers)."""
-        if pt.data.hill.size or not getattr(self.pb, "hill_on", False):
+        if cast(PointData, pt.data).hill.size or not getattr(self.pb, "hill_on", False):
             return
         t0 = time.perf_counter()
         pt.data = self.pb.add_hill(pt.data)  # type: ignore[attr-defined]
