@@ -3,7 +3,9 @@ Hill's dense eigenproblem only at the points next to a change of a test function
 same branch with ``stability="every-point"`` (the former behaviour) as the reference.
 
 Asserted: the same points, the same bifurcations (kind and location) and the same stable
-label on every point; fewer Hill evaluations than points; Hill's multipliers where they are
+label on every point; fewer Hill evaluations than points; the reference Floquet multipliers
+where the full analysis ran and the indicator's (a monodromy with 8x fewer RK4 steps) within
+their error elsewhere; Hill's multipliers where they are
 computed equal to the every-point run's and to the Floquet multipliers of the RK4 monodromy
 (an independent time-domain computation); both ends of every step with a bifurcation carry
 Hill's multipliers. No wall time is asserted (the ratio is in benchmarks/)."""
@@ -27,11 +29,27 @@ def _pair(run):
     return run("changes"), run("every-point")
 
 
-def _same_branch(lazy, full, *, disagreement):
+def _same_branch(lazy, full, *, disagreement, coarse_error=2e-4):  # measured 2.4e-5
     assert len(lazy) == len(full) and lazy.termination == full.termination
     np.testing.assert_array_equal(lazy.values, full.values)
     np.testing.assert_array_equal(lazy.stable, full.stable)
-    np.testing.assert_array_equal(lazy.floquet_multipliers, full.floquet_multipliers)
+    # the full points carry the reference multipliers; the others the indicator's (8x fewer
+    # RK4 steps), all of them well away from the unit circle
+    full_pts = ~np.isnan(lazy.hill_multipliers[:, 0])
+    n_coarse = lazy.stats["coarse_floquet_points"]
+    assert full.stats["coarse_floquet_points"] == 0 and 0 < n_coarse < len(lazy)
+    np.testing.assert_array_equal(lazy.floquet_multipliers[full_pts],
+                                  full.floquet_multipliers[full_pts])  # fmt: skip
+    # (a coalescing real pair is sensitive: its members move by the square root of the
+    # error; their symmetric functions, which the test functions are, do not)
+    np.testing.assert_allclose(lazy.floquet_multipliers, full.floquet_multipliers, rtol=0,
+                               atol=10 * coarse_error)  # fmt: skip
+    for f in (np.prod, np.sum):
+        np.testing.assert_allclose(f(lazy.floquet_multipliers, axis=1),
+                                   f(full.floquet_multipliers, axis=1), rtol=0,
+                                   atol=coarse_error)  # fmt: skip
+    mu = lazy.floquet_multipliers[~full_pts]
+    assert np.min(np.abs(np.abs(mu) - 1.0)) >= 2e-3  # the indicator's points: none near 1
     assert [b.kind for b in lazy.bifurcations] == [b.kind for b in full.bifurcations]
     for a, b in zip(lazy.bifurcations, full.bifurcations, strict=True):
         assert a.value == pytest.approx(b.value, abs=1e-12)
@@ -68,7 +86,10 @@ def test_neimark_sacker_points_of_seed002_are_found_with_hill_at_few_points(qc):
     n_hill = _same_branch(lazy, full, disagreement=1e-7)
     assert n_hill <= len(lazy) // 3
     assert lazy.stats["hill_evaluations"] < full.stats["hill_evaluations"]
-    assert lazy.stats["floquet_evaluations"] == full.stats["floquet_evaluations"]
+    # every full point of the lazy run was first an indicator's point: the difference of the
+    # Floquet evaluations is the number of full points found by the indicator
+    extra = lazy.stats["floquet_evaluations"] - full.stats["floquet_evaluations"]
+    assert extra == len(lazy) - lazy.stats["coarse_floquet_points"] - 1  # the first is full
 
 
 def test_folds_of_a_duffing_branch():

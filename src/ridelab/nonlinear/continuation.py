@@ -741,6 +741,7 @@ def _branch(ctx: _Context, pb, eng: Engine, pts, bifs, term, follow: _Followed |
         "floquet_evaluations": work["n_floquet"],
         "hill_evaluations": work["n_hill"],
         "hill_points": int(sum(d.hill.size > 0 for d in D)),
+        "coarse_floquet_points": int(sum(getattr(d, "coarse", False) for d in D)),
         "time_location_s": st.t_locate,
         "solve_share_of_newton_step": st.t_solve / max(st.t_solve + st.t_aft, 1e-300),
         "aft_share_of_newton_step": st.t_aft / max(st.t_solve + st.t_aft, 1e-300),

@@ -45,7 +45,7 @@ import scipy.linalg as sla
 from ridelab.nonlinear.bifurcation import detect
 from ridelab.nonlinear.hb_options import StepControl
 from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
-from ridelab.nonlinear.stability import crossings, indicators
+from ridelab.nonlinear.stability import crossings, indicators, near_unit
 
 __all__ = ["Engine", "Point", "Stats"]
 
@@ -94,17 +94,20 @@ class Engine:
     locate : {"extended", "bisection"}
         Fold location (:func:`ridelab.nonlinear.bifurcation.locate_fold`).
     stability : {"every-point", "changes"}
-        Where a problem with a second, costly stability analysis (Hill's multipliers of
-        :class:`~ridelab.nonlinear.harmonic_balance.HBProblem`, added by its ``add_hill``)
-        runs it: on every point, or only where the stability can change (:meth:`may_change`:
-        at the first point and at both ends of a step across which a test function changes).
-        The multipliers every point carries (Floquet's) decide the bifurcations either way.
+        Where a problem with a cheap and a full stability analysis
+        (:class:`~ridelab.nonlinear.harmonic_balance.HBProblem`: Floquet multipliers from a
+        coarse monodromy, or from the reference one and Hill's; its ``complete``) runs the
+        full one: on every point, or (``"changes"``) at the first point, where a multiplier
+        of the cheap one lies within
+        :data:`~ridelab.nonlinear.stability.NEAR_UNIT` of the unit circle, and at both ends
+        of a step across which a test function changes (:meth:`may_change`). The
+        bifurcations are detected and located on full points only, so both give the same.
     """
 
     def __init__(self, problem: ContinuationProblem, sp: float, step: StepControl,
                  locate: str, stability: str = "every-point") -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
-        self.lazy = stability == "changes" and hasattr(problem, "add_hill")
+        self.lazy = stability == "changes" and hasattr(problem, "complete")
         self.st = Stats()
         #: accepted corners: ``{"index", "p", "reason", "angle", "residual", "step"}`` each
         self.kinks: list[dict] = []
@@ -207,18 +210,23 @@ class Engine:
         t = x / np.linalg.norm(x)
         return t, sign, logdet
 
-    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True, tangent=None):
+    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True, tangent=None, lazy=False):
         """The analysed point at ``z`` (its tangent from the Jacobian oriented along
-        ``t_ref``, or ``tangent`` where given: the secant through a kink)."""
+        ``t_ref``, or ``tangent`` where given: the secant through a kink); ``lazy``: the
+        cheap stability analysis, completed where a multiplier is near the unit circle."""
         t, sign, logdet = self.tangent(Ru, Rp, t_ref)
         if tangent is not None:
             t = np.asarray(tangent, float)
         u, p = self.unscale(z)
         t0 = time.perf_counter()
-        data = self.pb.point(u, p, it, True, Ru, hill=hill)
+        kw = {"coarse": True} if lazy else {}
+        data = self.pb.point(u, p, it, True, Ru, hill=hill and not lazy, **kw)
         self.st.t_stability += time.perf_counter() - t0
-        return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
-                     kink=tangent is not None)  # fmt: skip
+        pt = Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
+                   kink=tangent is not None)  # fmt: skip
+        if lazy and near_unit(data.floquet):
+            self.complete(pt)
+        return pt
 
     @staticmethod
     def may_change(a: Point, b: Point) -> bool:
@@ -243,11 +251,13 @@ class Engine:
             self.complete(b)
 
     def complete(self, pt: Point) -> None:
-        """Add the costly stability analysis that a lazy point skipped (Hill's multipliers)."""
-        if cast(PointData, pt.data).hill.size or not getattr(self.pb, "hill_on", False):
+        """The full stability analysis of a point analysed cheaply (the reference Floquet
+        multipliers, Hill's where switched on)."""
+        d = cast(PointData, pt.data)
+        if not d.coarse and (d.hill.size or not getattr(self.pb, "hill_on", False)):
             return
         t0 = time.perf_counter()
-        pt.data = self.pb.add_hill(pt.data)  # type: ignore[attr-defined]
+        pt.data = self.pb.complete(d)  # type: ignore[attr-defined]
         self.st.t_stability += time.perf_counter() - t0
         self.st.completed += 1
 
@@ -401,7 +411,7 @@ class Engine:
                     it = itf
                 done = True
             b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)),
-                                hill=not self.lazy, tangent=None if done else secant)
+                                tangent=None if done else secant, lazy=self.lazy)
             self._lazy_ends(a, b)
             if b.kink:
                 self.kinks.append({"index": len(pts), "p": p, "reason": reason,

@@ -162,8 +162,11 @@ class HBProblem(PeriodicProblem):
         return u, phi
 
     def point(self, u, p, iterations, converged, R_u=None, *, hill=True,
-              stability=True) -> PointData:  # fmt: skip
-        from ridelab.nonlinear.stability import compare, floquet
+              stability=True, coarse=False) -> PointData:  # fmt: skip
+        """The analysed orbit: outputs, Floquet multipliers (``coarse``: by the indicator's
+        monodromy, :func:`~ridelab.nonlinear.stability.coarse_steps`) and Hill's (``hill``;
+        both unless ``stability`` is False)."""
+        from ridelab.nonlinear.stability import coarse_steps, compare, floquet
         from ridelab.nonlinear.stability import hill as hill_multipliers
 
         a = self.aft(p)
@@ -182,7 +185,9 @@ class HBProblem(PeriodicProblem):
         w = self.work
         if stability and self.floquet_on:
             t0 = time.perf_counter()
-            st, mu_f, xT = floquet(a.forcing, x0, self.k, self.floquet_steps)
+            steps = (coarse_steps(a.system, a.forcing.frequency_hz, self.floquet_steps)
+                     if coarse else self.floquet_steps)  # fmt: skip
+            st, mu_f, xT = floquet(a.forcing, x0, self.k, steps)
             w["t_floquet"] += time.perf_counter() - t0
             w["n_floquet"] += 1
             if st == 0:
@@ -199,24 +204,35 @@ class HBProblem(PeriodicProblem):
             output_values=Y, residual=res, iterations=int(iterations),
             converged=bool(converged), floquet=mu_f, floquet_status=int(st), hill=mu_h,
             return_error=ret, disagreement=compare(mu_h, mu_f),
+            coarse=bool(coarse and stability and self.floquet_on),
         )  # fmt: skip
 
-
-    def add_hill(self, data: PointData) -> PointData:
-        """``data`` with Hill's multipliers and their disagreement with Floquet's added (a
-        point analysed without them: ``ContinuationOptions(stability="changes")``)."""
-        from ridelab.nonlinear.stability import compare
+    def complete(self, data: PointData) -> PointData:
+        """The full stability analysis of a point that the lazy continuation analysed
+        cheaply (``ContinuationOptions(stability="changes")``): the Floquet multipliers of
+        the reference monodromy where ``data`` has the indicator's, and Hill's multipliers
+        with their disagreement where they are switched on."""
+        from ridelab.nonlinear.stability import compare, floquet
         from ridelab.nonlinear.stability import hill as hill_multipliers
 
-        if not self.hill_on:
-            return data
         a = self.aft(data.p)
-        _, J, _ = a.linearize(self._C(data.u))
-        t0 = time.perf_counter()
-        mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
-        self.work["t_hill"] += time.perf_counter() - t0
-        self.work["n_hill"] += 1
-        return replace(data, hill=mu_h, disagreement=compare(mu_h, data.floquet))
+        w = self.work
+        if data.coarse:
+            t0 = time.perf_counter()
+            st, mu_f, xT = floquet(a.forcing, data.x0, self.k, self.floquet_steps)
+            w["t_floquet"] += time.perf_counter() - t0
+            w["n_floquet"] += 1
+            ret = _return_error(xT, data.x0, data.coefficients) if st == 0 else np.nan
+            data = replace(data, floquet=mu_f, floquet_status=int(st), return_error=ret,
+                           coarse=False, disagreement=compare(data.hill, mu_f))  # fmt: skip
+        if self.hill_on and not data.hill.size:
+            _, J, _ = a.linearize(self._C(data.u))
+            t0 = time.perf_counter()
+            mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
+            w["t_hill"] += time.perf_counter() - t0
+            w["n_hill"] += 1
+            data = replace(data, hill=mu_h, disagreement=compare(mu_h, data.floquet))
+        return data
 
 
 def _return_error(xT, x0, C) -> float:

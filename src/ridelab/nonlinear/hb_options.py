@@ -128,16 +128,18 @@ class ContinuationOptions(Options):
                                          "stability can change, or on every HB point")
     stability: Literal["changes", "every-point"] = Field(
         "changes",
-        description="where Hill's dense eigenproblem of the (2H+1)·n Hill matrix runs: "
-                    "'changes' (default) at the first point, at both ends of every step "
-                    "across which a test function (a multiplier through +1 or -1, a complex "
-                    "pair through the unit circle, the count of unstable multipliers, the "
-                    "tangent's parameter component, the augmented Jacobian's determinant) "
-                    "changes, where the monodromy integration failed and at the located "
-                    "folds; 'every-point' on every point. The Floquet multipliers of the "
-                    "monodromy matrix (n×n) are on every point in both: they are the test "
-                    "functions and the stable label, so both give the same points, "
-                    "bifurcations and labels",
+        description="where the full stability analysis runs (the Floquet multipliers of "
+                    "the reference monodromy, |λ|h <= 0.02, and Hill's of the dense "
+                    "(2H+1)·n Hill matrix): 'changes' (default) at the first point, at both "
+                    "ends of every step across which a test function (a multiplier through "
+                    "+1 or -1, a complex pair through the unit circle, the count of "
+                    "unstable multipliers, the tangent's parameter component, the augmented "
+                    "Jacobian's determinant) changes, where a multiplier lies within 1e-3 "
+                    "of the unit circle or the monodromy failed, and at the located "
+                    "bifurcations; elsewhere the Floquet multipliers of a monodromy with 8x "
+                    "fewer RK4 steps (to ~1e-5, Branch.stats['coarse_floquet_points']) and "
+                    "no Hill. 'every-point': the full analysis on every point. Both give "
+                    "the same points, bifurcations and stable labels",
     )  # fmt: skip
     floquet_steps: int | None = Field(
         None, ge=4,

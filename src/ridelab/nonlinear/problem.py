@@ -78,6 +78,10 @@ class PointData:
     disagreement : float
         Largest distance between matched Hill and Floquet multipliers (NaN if either is
         missing).
+    coarse : bool
+        ``floquet`` (and ``return_error``) come from the indicator's coarse monodromy
+        (:func:`ridelab.nonlinear.stability.coarse_steps`, multipliers to ~1e-5): a point of
+        ``ContinuationOptions(stability="changes")`` far from any change of stability.
     """
 
     u: np.ndarray
@@ -96,6 +100,7 @@ class PointData:
     hill: np.ndarray
     return_error: float
     disagreement: float
+    coarse: bool = False
 
 
 class ContinuationProblem(ABC):

@@ -45,6 +45,8 @@ from ridelab.nonlinear.forcing import period_samples
 
 __all__ = [
     "default_steps",
+    "coarse_steps",
+    "near_unit",
     "monodromy",
     "floquet",
     "hill",
@@ -59,6 +61,14 @@ STEP_RATE = 0.02
 MIN_STEPS = 200
 #: a multiplier with |Im μ| <= this · |μ| is real
 REAL_TOL = 1e-7
+#: the indicator's monodromy (``ContinuationOptions(stability="changes")``): this many times
+#: fewer RK4 steps (|λ|_max·h <= 0.08, multipliers to ~3e-5), at least COARSE_MIN_STEPS
+COARSE_FACTOR = 4
+COARSE_MIN_STEPS = 50
+#: a multiplier whose modulus is within this of 1 (or an indicator's monodromy that failed)
+#: makes a lazy point a full one: far beyond the coarse integration's error, so its test
+#: functions and stable label are those of the reference integration
+NEAR_UNIT = 2e-3
 
 
 def default_steps(system, frequency_hz: float) -> int:
@@ -66,6 +76,19 @@ def default_steps(system, frequency_hz: float) -> int:
     the system linearized about its equilibrium), at least 200."""
     rate = system.highest_rate()
     return int(max(MIN_STEPS, np.ceil(rate / frequency_hz / STEP_RATE)))
+
+
+def coarse_steps(system, frequency_hz: float, steps: int | None = None) -> int:
+    """RK4 steps per forcing period of the indicator's monodromy: :data:`COARSE_FACTOR`
+    times fewer than ``steps`` (default :func:`default_steps`), at least
+    :data:`COARSE_MIN_STEPS`."""
+    full = default_steps(system, frequency_hz) if steps is None else int(steps)
+    return int(max(COARSE_MIN_STEPS, np.ceil(full / COARSE_FACTOR)))
+
+
+def near_unit(mu: np.ndarray) -> bool:
+    """Some multiplier within :data:`NEAR_UNIT` of the unit circle (or none computed)."""
+    return not mu.size or bool(np.min(np.abs(np.abs(mu) - 1.0)) < NEAR_UNIT)
 
 
 def monodromy(forcing, x0, subharmonic: int = 1, steps: int | None = None):
