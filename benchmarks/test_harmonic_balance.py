@@ -135,6 +135,7 @@ def test_lazy_stability_vs_every_point(benchmark):
         "hill_share_every_point": full.stats["time_hill_s"] / full.stats["time_total_s"],
         "points": len(lazy),
         "hill_points_lazy": lazy.stats["hill_points"],
+        "coarse_floquet_points_lazy": lazy.stats["coarse_floquet_points"],
         "bifurcations": [(b.kind, round(b.value, 6)) for b in lazy.bifurcations],
     })
     assert len(lazy) == len(full)
