@@ -37,13 +37,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import scipy.linalg as sla
 
 from ridelab.nonlinear.bifurcation import detect
 from ridelab.nonlinear.hb_options import StepControl
-from ridelab.nonlinear.problem import ContinuationProblem, newton
+from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
+from ridelab.nonlinear.stability import crossings, indicators, near_unit
 
 __all__ = ["Engine", "Point", "Stats"]
 
@@ -73,6 +75,8 @@ class Stats:
     t_stability: float = 0.0
     t_locate: float = 0.0
     t_total: float = 0.0
+    #: points whose Hill multipliers were added after the fact (``stability="changes"``)
+    completed: int = 0
 
 
 class Engine:
@@ -89,11 +93,21 @@ class Engine:
         Step control.
     locate : {"extended", "bisection"}
         Fold location (:func:`ridelab.nonlinear.bifurcation.locate_fold`).
+    stability : {"every-point", "changes"}
+        Where a problem with a cheap and a full stability analysis
+        (:class:`~ridelab.nonlinear.harmonic_balance.HBProblem`: Floquet multipliers from a
+        coarse monodromy, or from the reference one and Hill's; its ``complete``) runs the
+        full one: on every point, or (``"changes"``) at the first point, where a multiplier
+        of the cheap one lies within
+        :data:`~ridelab.nonlinear.stability.NEAR_UNIT` of the unit circle, and at both ends
+        of a step across which a test function changes (:meth:`may_change`). The
+        bifurcations are detected and located on full points only, so both give the same.
     """
 
     def __init__(self, problem: ContinuationProblem, sp: float, step: StepControl,
-                 locate: str) -> None:  # fmt: skip
+                 locate: str, stability: str = "every-point") -> None:  # fmt: skip
         self.pb, self.sp, self.step, self.locate = problem, sp, step, locate
+        self.lazy = stability == "changes" and hasattr(problem, "complete")
         self.st = Stats()
         #: accepted corners: ``{"index", "p", "reason", "angle", "residual", "step"}`` each
         self.kinks: list[dict] = []
@@ -196,18 +210,56 @@ class Engine:
         t = x / np.linalg.norm(x)
         return t, sign, logdet
 
-    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True, tangent=None):
+    def make_point(self, z, t_ref, it, Ru, Rp, s, hill=True, tangent=None, lazy=False):
         """The analysed point at ``z`` (its tangent from the Jacobian oriented along
-        ``t_ref``, or ``tangent`` where given: the secant through a kink)."""
+        ``t_ref``, or ``tangent`` where given: the secant through a kink); ``lazy``: the
+        cheap stability analysis, completed where a multiplier is near the unit circle."""
         t, sign, logdet = self.tangent(Ru, Rp, t_ref)
         if tangent is not None:
             t = np.asarray(tangent, float)
         u, p = self.unscale(z)
         t0 = time.perf_counter()
-        data = self.pb.point(u, p, it, True, Ru, hill=hill)
+        kw = {"coarse": True} if lazy else {}
+        data = self.pb.point(u, p, it, True, Ru, hill=hill and not lazy, **kw)
         self.st.t_stability += time.perf_counter() - t0
-        return Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
-                     kink=tangent is not None)  # fmt: skip
+        pt = Point(z=z, t=t, s=s, data=data, det_sign=sign, logdet=logdet,
+                   kink=tangent is not None)  # fmt: skip
+        if lazy and near_unit(data.floquet):
+            self.complete(pt)
+        return pt
+
+    @staticmethod
+    def may_change(a: Point, b: Point) -> bool:
+        """Whether the stability can change between consecutive points ``a`` and ``b``:
+        a monodromy integration failed at either (the test functions fall back on Hill's
+        multipliers there), a Floquet test function changes sign (a real multiplier through
+        +1 or −1, a complex pair through the unit circle:
+        :func:`~ridelab.nonlinear.stability.crossings`), the number of unstable multipliers
+        changes, or the tangent's parameter component or the augmented Jacobian's
+        determinant changes sign (a fold or a branch point)."""
+        fa, fb = cast(PointData, a.data).floquet, cast(PointData, b.data).floquet
+        if fa.size == 0 or fb.size == 0:
+            return True
+        if crossings(fa, fb) or indicators(fa)["unstable"] != indicators(fb)["unstable"]:
+            return True
+        return bool(np.sign(a.t[-1]) != np.sign(b.t[-1]) or a.det_sign != b.det_sign)
+
+    def _lazy_ends(self, a: Point, b: Point) -> None:
+        """Both ends of the step completed where the stability can change (lazy only)."""
+        if self.lazy and self.may_change(a, b):
+            self.complete(a)
+            self.complete(b)
+
+    def complete(self, pt: Point) -> None:
+        """The full stability analysis of a point analysed cheaply (the reference Floquet
+        multipliers, Hill's where switched on)."""
+        d = cast(PointData, pt.data)
+        if not d.coarse and (d.hill.size or not getattr(self.pb, "hill_on", False)):
+            return
+        t0 = time.perf_counter()
+        pt.data = self.pb.complete(d)  # type: ignore[attr-defined]
+        self.st.t_stability += time.perf_counter() - t0
+        self.st.completed += 1
 
     def closed(self, pts, ds) -> bool:
         """The newest point is back on an earlier one, going the same way (an isola or a
@@ -359,7 +411,8 @@ class Engine:
                     it = itf
                 done = True
             b = self.make_point(z, a.t, it, Ru, Rp, a.s + float(np.linalg.norm(z - a.z)),
-                                tangent=secant if not done else None)  # fmt: skip
+                                tangent=None if done else secant, lazy=self.lazy)
+            self._lazy_ends(a, b)
             if b.kink:
                 self.kinks.append({"index": len(pts), "p": p, "reason": reason,
                                    "angle": angle, "residual": r, "step": ds})  # fmt: skip

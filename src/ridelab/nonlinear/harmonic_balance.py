@@ -33,6 +33,9 @@ to judge convergence in ``H``.
 
 from __future__ import annotations
 
+import time
+from dataclasses import replace
+
 import numpy as np
 
 from ridelab import validation as V
@@ -86,6 +89,8 @@ class HBProblem(PeriodicProblem):
         self.hill_on = hill
         self.floquet_on = floquet
         self._cache: dict[float, AFTSystem] = {}
+        #: work of the stability analyses: seconds and calls of Floquet and of Hill
+        self.work = {"t_floquet": 0.0, "t_hill": 0.0, "n_floquet": 0, "n_hill": 0}
         first = self.aft(p0)
         self.nx = first.n
         self.n = basis.m * first.n
@@ -157,8 +162,11 @@ class HBProblem(PeriodicProblem):
         return u, phi
 
     def point(self, u, p, iterations, converged, R_u=None, *, hill=True,
-              stability=True) -> PointData:  # fmt: skip
-        from ridelab.nonlinear.stability import compare, floquet
+              stability=True, coarse=False) -> PointData:  # fmt: skip
+        """The analysed orbit: outputs, Floquet multipliers (``coarse``: by the indicator's
+        monodromy, :func:`~ridelab.nonlinear.stability.coarse_steps`) and Hill's (``hill``;
+        both unless ``stability`` is False)."""
+        from ridelab.nonlinear.stability import coarse_steps, compare, floquet
         from ridelab.nonlinear.stability import hill as hill_multipliers
 
         a = self.aft(p)
@@ -174,20 +182,57 @@ class HBProblem(PeriodicProblem):
         Y = outputs_of(a.system, om, X, XD, F, a.R, a.RD)
         x0 = C[0] + C[1::2].sum(axis=0)
         mu_f, st, ret = np.zeros(0, complex), 0, np.nan
+        w = self.work
         if stability and self.floquet_on:
-            st, mu_f, xT = floquet(a.forcing, x0, self.k, self.floquet_steps)
+            t0 = time.perf_counter()
+            steps = (coarse_steps(a.system, a.forcing.frequency_hz, self.floquet_steps)
+                     if coarse else self.floquet_steps)  # fmt: skip
+            st, mu_f, xT = floquet(a.forcing, x0, self.k, steps)
+            w["t_floquet"] += time.perf_counter() - t0
+            w["n_floquet"] += 1
             if st == 0:
                 ret = _return_error(xT, x0, C)
         mu_h = np.zeros(0, complex)
         if stability and hill and self.hill_on:
+            t0 = time.perf_counter()
             mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
+            w["t_hill"] += time.perf_counter() - t0
+            w["n_hill"] += 1
         return PointData(
             u=np.array(u, float), p=float(p), x0=x0,
             coefficients=C, output_coefficients=self.basis.P @ Y, t=a.t.copy(), states=X,
             output_values=Y, residual=res, iterations=int(iterations),
             converged=bool(converged), floquet=mu_f, floquet_status=int(st), hill=mu_h,
             return_error=ret, disagreement=compare(mu_h, mu_f),
+            coarse=bool(coarse and stability and self.floquet_on),
         )  # fmt: skip
+
+    def complete(self, data: PointData) -> PointData:
+        """The full stability analysis of a point that the lazy continuation analysed
+        cheaply (``ContinuationOptions(stability="changes")``): the Floquet multipliers of
+        the reference monodromy where ``data`` has the indicator's, and Hill's multipliers
+        with their disagreement where they are switched on."""
+        from ridelab.nonlinear.stability import compare, floquet
+        from ridelab.nonlinear.stability import hill as hill_multipliers
+
+        a = self.aft(data.p)
+        w = self.work
+        if data.coarse:
+            t0 = time.perf_counter()
+            st, mu_f, xT = floquet(a.forcing, data.x0, self.k, self.floquet_steps)
+            w["t_floquet"] += time.perf_counter() - t0
+            w["n_floquet"] += 1
+            ret = _return_error(xT, data.x0, data.coefficients) if st == 0 else np.nan
+            data = replace(data, floquet=mu_f, floquet_status=int(st), return_error=ret,
+                           coarse=False, disagreement=compare(data.hill, mu_f))  # fmt: skip
+        if self.hill_on and not data.hill.size:
+            _, J, _ = a.linearize(self._C(data.u))
+            t0 = time.perf_counter()
+            mu_h = hill_multipliers(J, a.omega, a.n, self.basis)
+            w["t_hill"] += time.perf_counter() - t0
+            w["n_hill"] += 1
+            data = replace(data, hill=mu_h, disagreement=compare(mu_h, data.floquet))
+        return data
 
 
 def _return_error(xT, x0, C) -> float:

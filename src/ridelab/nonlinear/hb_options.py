@@ -169,7 +169,23 @@ class ContinuationOptions(Options):
         None, ge=1, le=MAX_N_TIME,
         description="AFT time samples N (> 2H, <= 2^20); None: the smallest power of two > 4H",
     )  # fmt: skip
-    hill: bool = Field(True, description="Hill's multipliers on every HB point (Floquet always)")
+    hill: bool = Field(True, description="Hill's multipliers (Floquet always): where the "
+                                         "stability can change, or on every HB point")
+    stability: Literal["changes", "every-point"] = Field(
+        "changes",
+        description="where the full stability analysis runs (the Floquet multipliers of "
+                    "the reference monodromy, |λ|h <= 0.02, and Hill's of the dense "
+                    "(2H+1)·n Hill matrix): 'changes' (default) at the first point, at both "
+                    "ends of every step across which a test function (a multiplier through "
+                    "+1 or -1, a complex pair through the unit circle, the count of "
+                    "unstable multipliers, the tangent's parameter component, the augmented "
+                    "Jacobian's determinant) changes, where a multiplier lies within 1e-3 "
+                    "of the unit circle or the monodromy failed, and at the located "
+                    "bifurcations; elsewhere the Floquet multipliers of a monodromy with 8x "
+                    "fewer RK4 steps (to ~1e-5, Branch.stats['coarse_floquet_points']) and "
+                    "no Hill. 'every-point': the full analysis on every point. Both give "
+                    "the same points, bifurcations and stable labels",
+    )  # fmt: skip
     floquet_steps: int | None = Field(
         None, ge=4,
         description="RK4 steps per forcing period of the monodromy; None: |λ|_max·h <= 0.02, "

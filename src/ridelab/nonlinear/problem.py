@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+import scipy.linalg as sla
 
 from ridelab import validation as V
 from ridelab.nonlinear.aft import Forcing, fourier_basis
@@ -77,6 +78,10 @@ class PointData:
     disagreement : float
         Largest distance between matched Hill and Floquet multipliers (NaN if either is
         missing).
+    coarse : bool
+        ``floquet`` (and ``return_error``) come from the indicator's coarse monodromy
+        (:func:`ridelab.nonlinear.stability.coarse_steps`, multipliers to ~1e-5): a point of
+        ``ContinuationOptions(stability="changes")`` far from any change of stability.
     """
 
     u: np.ndarray
@@ -95,6 +100,7 @@ class PointData:
     hill: np.ndarray
     return_error: float
     disagreement: float
+    coarse: bool = False
 
 
 class ContinuationProblem(ABC):
@@ -244,21 +250,39 @@ class NewtonProblem(Protocol):
     def relative(self, R, u, p) -> float: ...
 
 
-def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
+def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30, history=None):
     """Damped Newton on ``R(u, p) = 0`` at fixed ``p``: ``(u, residual, iterations,
-    converged, R_u)``."""
+    converged, R_u)``.
+
+    The step is the Newton step ``Δu = −R_u⁻¹ R`` with the problem's exact Jacobian (HB: the
+    AFT Galerkin matrix of the elements' tangents). A damping ``λ`` (1, ½, …, ten halvings)
+    is accepted when the scaled residual (:meth:`ContinuationProblem.relative`) falls, or
+    when the natural monotonicity test holds (Deuflhard's NLEQ: the simplified correction
+    ``Δū = −R_u⁻¹ R(u + λΔu)``, from the same factorization, satisfies
+    ``‖Δū‖ <= (1 − λ/4)‖Δu‖``). The second test lets the full step through where the
+    residual first grows on the way to the root (a neighbouring orbit of a strongly
+    nonlinear branch: a residual-only test cut those steps to a quarter and Newton crawled
+    for 25 iterations instead of converging in 5). Near the root the full step is taken,
+    so the convergence is quadratic. ``history`` (a list, optional) receives the scaled
+    residual of every iterate, the first guess's included."""
     u = np.array(u0, float)
     R, Ju, ok = problem.linearize(u, p)
     r = problem.relative(R, u, p) if ok else np.inf
+    if history is not None:
+        history.append(float(r))
     for it in range(max_iter + 1):
         if r <= tol:
             return u, r, it, True, Ju
         if it == max_iter or not np.isfinite(r):
             break
         try:
-            du = -np.linalg.solve(Ju, R)
-        except np.linalg.LinAlgError:
+            lu = sla.lu_factor(Ju, check_finite=True)
+            du = -sla.lu_solve(lu, R)
+        except (np.linalg.LinAlgError, ValueError):
             break
+        if not np.all(np.isfinite(du)):
+            break
+        ndu = float(np.linalg.norm(du))
         lam, accepted = 1.0, False
         for _ in range(10):
             un = u + lam * du
@@ -267,12 +291,19 @@ def newton(problem: NewtonProblem, u0, p, *, tol=DEFAULT_TOL, max_iter=30):
             if np.isfinite(rn) and (rn < r or rn <= tol):
                 accepted = True
                 break
+            if np.isfinite(rn):
+                nbar = float(np.linalg.norm(sla.lu_solve(lu, Rn)))
+                if nbar <= (1.0 - 0.25 * lam) * ndu:
+                    accepted = True
+                    break
             lam *= 0.5
         if not accepted:
             break
         u = un
         R, Ju, ok = problem.linearize(u, p)
         r = problem.relative(R, u, p) if ok else np.inf
+        if history is not None:
+            history.append(float(r))
     return u, r, it, False, Ju
 
 
