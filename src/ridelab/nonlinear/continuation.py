@@ -46,7 +46,7 @@ from ridelab.nonlinear.bifurcation import cancel_pairs
 from ridelab.nonlinear.engine import Engine, Stats
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad, excitation_of
 from ridelab.nonlinear.harmonic_balance import HBProblem
-from ridelab.nonlinear.hb_options import ContinuationOptions, StepControl
+from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepControl
 from ridelab.nonlinear.problem import (
     TRANSIENT_PERIODS,
     PeriodicProblem,
@@ -250,6 +250,8 @@ def _start_point(ctx: _Context, pb: PeriodicProblem, initial_state, initial_gues
     """The solved start point ``(u, iterations)`` from the first guesses in turn."""
     if initial_guess is not None:
         check_orbit("initial_guess", initial_guess)
+    _check_cost(ctx.model, ctx.family.speed, ctx.method, ctx.options,
+                ctx.harmonics * ctx.subharmonic)
     starts = _start_guess(ctx, pb, ctx.start, initial_state, initial_guess)
     best, tried = solve_from(pb, starts, ctx.start, tol=ctx.step.tol, max_iter=30)
     if best is None or not best[3]:
@@ -259,6 +261,14 @@ def _start_point(ctx: _Context, pb: PeriodicProblem, initial_state, initial_gues
             "start elsewhere"
         )
     return best[0], best[2]
+
+
+def _check_cost(model, speed: float, method: str, opts, harmonics: int) -> None:
+    """Refuse a harmonic-balance branch whose orbits (``harmonics`` each) cost more than the
+    limits (:meth:`HBOptions.check_cost`), before any point is computed."""
+    if method == "harmonic-balance":
+        system = assemble(model, speed=speed, require_stable=False)
+        HBOptions(n_time=opts.n_time).check_cost(system.n_x, harmonics, what="continuation")
 
 
 @moved_keywords(ContinuationOptions)

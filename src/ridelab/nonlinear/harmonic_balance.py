@@ -327,6 +327,7 @@ def harmonic_balance(
     k = V.integer("subharmonic", subharmonic, minimum=1)
     tol, max_iter = opts.tol, opts.max_iter
     system = assemble(model, speed=speed, require_stable=False)
+    opts.check_cost(system.n_x, H * k)
     forcing = Forcing(system, exc, f)
     problem = HBProblem(lambda p: forcing, fourier_basis(H, N), f, k, system.outputs(outputs),
                         opts.floquet_steps)  # fmt: skip

@@ -48,7 +48,7 @@ from ridelab.model.system import AssembledSystem, assemble, check_model
 from ridelab.nonlinear.aft import AFTSystem, Forcing, check_harmonics, fourier_basis, outputs_of
 from ridelab.nonlinear.engine import Engine
 from ridelab.nonlinear.forcing import HarmonicRoad
-from ridelab.nonlinear.hb_options import ContinuationOptions, StepControl
+from ridelab.nonlinear.hb_options import ContinuationOptions, HBOptions, StepControl
 from ridelab.nonlinear.problem import ContinuationProblem, PointData, newton
 from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
@@ -402,6 +402,7 @@ def backbone(
     cons = conservative_model(model)  # also refuses what has no conservative part
     damped = V.boolean("damped", damped)
     system = assemble(model if damped else cons, speed=speed, require_stable=False)
+    HBOptions(n_time=opts.n_time).check_cost(system.n_x, H, what="backbone")
     w0, shape = linear_mode(system, mode)
     lead = _leading_dof(system, shape, dof)
     pb = BackboneProblem(system, fourier_basis(H, N), lead, w0, system.outputs(outputs))

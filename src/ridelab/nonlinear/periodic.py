@@ -18,6 +18,7 @@ import numpy as np
 
 from ridelab import validation as V
 from ridelab.errors import DivergenceError, IntegrationError, ParameterError
+from ridelab.guards import check_cost
 from ridelab.integrators import RK4
 from ridelab.kernels import STATUS
 from ridelab.model.system import AssembledSystem, assemble, check_model
@@ -419,6 +420,9 @@ def periodic_response(
     prob = prepare(model, frequency_hz, amplitude, excitation=excitation, phase=phase,
                    speed=speed, initial_state=initial_state, outputs=outputs,
                    options=opt)  # fmt: skip
+    check_cost(f"periodic_response at {prob.frequency_hz:g} Hz",
+               opt.record_bytes(len(prob.outputs) + prob.system.n_x, prob.system.n_x),
+               detail="fewer record_periods or a larger out_every")  # fmt: skip
     ss = steady_state(prob)
     if not ss.ok:
         raise prob.failure(ss.status, ss.failed_period, ss.x_last)
