@@ -19,6 +19,8 @@ from ridelab.nonlinear.quasi_periodic import (
     quasi_periodic_convergence,
 )
 from ridelab.nonlinear.regime_map import regime_map
+from ridelab.nonlinear.torus_continuation import continue_torus
+from ridelab.nonlinear.torus_stability import torus_stability
 from ridelab.nonlinear.shooting import shooting
 from ridelab.nonlinear.sweep import sweep_response
 
@@ -36,6 +38,7 @@ __all__ = [
     "harmonic_balance",
     "harmonic_convergence",
     "quasi_periodic", "quasi_periodic_convergence", "QuasiPeriodicOptions",
+    "continue_torus", "torus_stability",
     "shooting",
     "continuation",
     "switch_branch",

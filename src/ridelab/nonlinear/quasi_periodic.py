@@ -38,7 +38,8 @@ of the series on a finer grid), which :func:`quasi_periodic_convergence` follows
 
 from __future__ import annotations
 
-from typing import Literal
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -54,7 +55,25 @@ from ridelab.options import Options, options_of
 from ridelab.threads import with_one_blas_thread
 
 __all__ = ["quasi_periodic", "quasi_periodic_convergence", "QuasiPeriodicOptions",
-           "TorusProblem"]  # fmt: skip
+           "TorusProblem", "TorusContext"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class TorusContext:
+    """What a :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` keeps of its solve
+    to be analysed further (:func:`~ridelab.nonlinear.torus_stability`,
+    :func:`~ridelab.nonlinear.continue_torus`): the model, the excitation object and the
+    speed (m/s)."""
+
+    model: Any
+    excitation: Any
+    speed: float
+
+    def stability(self, orbit, **kwargs):
+        """:func:`ridelab.nonlinear.torus_stability.torus_stability` of ``orbit``."""
+        from ridelab.nonlinear.torus_stability import torus_stability
+
+        return torus_stability(orbit, **kwargs)
 
 
 class QuasiPeriodicOptions(Options):
@@ -347,6 +366,7 @@ def quasi_periodic(
         residual=r, defect=aft.defect(C, w2, opts.defect_refine), converged=bool(ok),
         iterations=int(it), phase_state=ps, spectral_estimate_hz=float(f_peak),
         model_name=model.name, speed=system.speed, excitation=exc.describe(),
+        context=TorusContext(model, exc, float(system.speed)),
     )  # fmt: skip
 
 

@@ -12,7 +12,7 @@ outputs are deviations from the static equilibrium except absolute contact force
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, ClassVar
 
@@ -142,6 +142,9 @@ class QuasiPeriodicOrbit(_Named, Result):
     speed : float
         Vehicle speed, m/s.
     excitation : str
+    context : object
+        What the solver keeps for further analyses (the model, the excitation, the speed:
+        :class:`ridelab.nonlinear.quasi_periodic.TorusContext`); None for a hand-made orbit.
     """
 
     frequencies_hz: tuple[float, float]
@@ -165,6 +168,7 @@ class QuasiPeriodicOrbit(_Named, Result):
     model_name: str = ""
     speed: float = 0.0
     excitation: str = ""
+    context: Any = field(default=None, repr=False, compare=False)
     analysis: ClassVar[str] = "quasi_periodic"
 
     def __post_init__(self) -> None:
@@ -260,6 +264,29 @@ class QuasiPeriodicOrbit(_Named, Result):
     def x0(self) -> np.ndarray:
         """The state at t = 0 (an ``initial_state`` for a time-domain run on the torus)."""
         return self.evaluate([0.0])[0]
+
+    def stability(self, **kwargs):
+        """The transverse Lyapunov exponents of the torus
+        (:func:`ridelab.nonlinear.torus_stability`; keywords passed on).
+
+        Returns
+        -------
+        TorusStability
+
+        Raises
+        ------
+        ParameterTypeError
+            The orbit carries no model (``context`` is None: not made by
+            :func:`ridelab.nonlinear.quasi_periodic`).
+        """
+        if self.context is None:
+            from ridelab.errors import ParameterTypeError
+
+            raise ParameterTypeError(
+                "QuasiPeriodicOrbit.stability: this orbit carries no model (context = None); "
+                "call rl.nonlinear.torus_stability(orbit, model=…)"
+            )
+        return self.context.stability(self, **kwargs)
 
     def _names(self, names) -> list[str]:
         if names is None:
