@@ -44,9 +44,9 @@ def test_branch_f2_equals_independent_solves(qc, up):
     for p in (up.values[5], up.values[20]):
         i = int(np.argmin(np.abs(up.values - p)))
         qp = rl.nonlinear.quasi_periodic(qc, float(p), A, harmonics=(4, 4))
-        assert abs(qp.second_frequency_hz - up.second_frequency_hz[i]) < 1e-9
+        assert abs(qp.second_frequency_hz - up.second_frequency_hz[i]) < 2e-11  # measured 1.3e-13 and 3.7e-12 Hz
         assert qp.equivalent_rms["body_acc"] == pytest.approx(up.equivalent_rms["body_acc"][i],
-                                                             rel=1e-8)  # fmt: skip
+                                                             rel=5e-11)  # fmt: skip (measured 1e-11)
 
 
 def test_branch_f2_is_the_off_harmonic_peak_of_a_long_simulation(qc, up):
@@ -76,13 +76,13 @@ def test_torus_ends_at_the_neimark_sacker_point_of_the_periodic_branch(up, perio
     end = up.folds[-1]
     assert end.kind == "neimark-sacker" and end.converged
     # the located end against the Floquet-located NS point of the H = 8 branch: measured
-    # 1e-8 Hz (the NS location's own bisection tolerance)
-    assert abs(end.value - ns.value) < 1e-5
+    # 9e-9 Hz
+    assert abs(end.value - ns.value) < 5e-8
     # f2 → θ·f/(2π) modulo f at the point (the generator with k = (0, 1) is f + θf/2π here)
     theta = abs(np.angle(ns.critical))
     f_ns = ns.value * theta / (2 * np.pi)
     f2_mod = end.second_frequency_hz % end.value
-    assert abs(f2_mod - f_ns) < 1e-5
+    assert abs(f2_mod - f_ns) < 2e-8  # measured 3.6e-9 Hz
     # the last branch point, a distance Δp before the point: f2 off by |df2/dp|·Δp at most
     # (the slope from the last two points, 3× for the curvature)
     dp = abs(up.values[-1] - end.value)
