@@ -38,15 +38,16 @@ def periodic(qc):
 
 
 def test_branch_f2_equals_independent_solves(qc, up):
-    # two interior points, each solved again from its own RK4 first guess: f2 agrees to
-    # 1e-10 Hz (measured ~1e-12: both are Newton-converged solutions of one system)
+    # two interior points, each solved again from its own RK4 first guess: f2 measured
+    # 1.3e-13 and 3.7e-12 Hz apart, the body_acc RMS 2.5e-12 and 9.6e-12 relative (both are
+    # Newton-converged solutions of one system)
     assert up.converged.all() and np.all(up.residual < 1e-9)
     for p in (up.values[5], up.values[20]):
         i = int(np.argmin(np.abs(up.values - p)))
         qp = rl.nonlinear.quasi_periodic(qc, float(p), A, harmonics=(4, 4))
-        assert abs(qp.second_frequency_hz - up.second_frequency_hz[i]) < 2e-11  # measured 1.3e-13 and 3.7e-12 Hz
+        assert abs(qp.second_frequency_hz - up.second_frequency_hz[i]) < 2e-11
         assert qp.equivalent_rms["body_acc"] == pytest.approx(up.equivalent_rms["body_acc"][i],
-                                                             rel=5e-11)  # fmt: skip (measured 1e-11)
+                                                             rel=5e-11)  # fmt: skip
 
 
 def test_branch_f2_is_the_off_harmonic_peak_of_a_long_simulation(qc, up):

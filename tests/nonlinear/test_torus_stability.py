@@ -16,7 +16,6 @@ from ridelab.errors import ParameterError, ParameterTypeError
 from ridelab.model.ports import at
 
 
-
 def _rayleigh(eps):
     """x'' − ε(ẋ − ẋ³/3) + x = F(t) from elements (as tests/nonlinear/test_quasi_periodic.py):
     a unit mass, a unit spring, a PolynomialDamper c1 = −ε, c3 = ε/3."""

@@ -19,10 +19,10 @@ from ridelab.nonlinear.quasi_periodic import (
     quasi_periodic_convergence,
 )
 from ridelab.nonlinear.regime_map import regime_map
-from ridelab.nonlinear.torus_continuation import continue_torus
-from ridelab.nonlinear.torus_stability import torus_stability
 from ridelab.nonlinear.shooting import shooting
 from ridelab.nonlinear.sweep import sweep_response
+from ridelab.nonlinear.torus_continuation import continue_torus
+from ridelab.nonlinear.torus_stability import torus_stability
 
 __all__ = [
     "periodic_response",

@@ -98,9 +98,9 @@ class TorusStability:
 class TorusFold:
     """A bifurcation located on a torus branch: ``kind`` ``"fold"`` (a fold of tori) or
     ``"branch-point"``, or ``"neimark-sacker"`` (where the torus shrinks onto the periodic
-    orbit: the branch ends there); ``value`` in the branch's parameter unit, ``index`` the point after
-    which it lies, ``second_frequency_hz`` (Hz) there, ``converged`` whether its location
-    converged."""
+    orbit: the branch ends there); ``value`` in the branch's parameter unit, ``index`` the
+    point after which it lies, ``second_frequency_hz`` (Hz) there, ``converged`` whether its
+    location converged."""
 
     kind: str
     value: float
