@@ -1,0 +1,45 @@
+"""A torus branch started at a Neimark–Sacker point (rl.nonlinear.continue_torus(bifurcation,
+…)) on seed 002's quarter car (A = 0.01 m): the torus born at the 3.8485 Hz point of the
+harmonic-balance branch, solved ``offset`` below it (where the periodic orbit is unstable) and
+continued down. Oracle: the critical Floquet multiplier of rl.continuation at the point."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ridelab as rl
+from ridelab.errors import ConvergenceError
+
+A = 0.01
+OFFSET = 0.005  # Hz
+
+
+@pytest.fixture(scope="module")
+def ns(qc):
+    br = rl.continuation(qc, "excitation.frequency_hz", 3.7, 4.0, amplitude=A, harmonics=8)
+    return next(b for b in br.bifurcations if b.kind == "neimark-sacker"
+                and abs(b.value - 3.848) < 0.01)  # fmt: skip
+
+
+def test_branch_from_the_point_starts_at_its_angle(ns):
+    tb = rl.nonlinear.continue_torus(ns, 3.75, offset=OFFSET)
+    assert tb.termination == "reached stop" and tb.values[-1] == 3.75
+    assert tb.values[0] == pytest.approx(ns.value - OFFSET, abs=1e-12)
+    assert tb.converged.all() and np.all(tb.residual < 1e-9)
+    # f2 → f·θ/(2π) modulo f at the point; OFFSET away it is off by O(|df2/dp|·OFFSET): with
+    # the slope between the first two points, measured 3.2e-3 Hz = 2.1 × slope·OFFSET (f2
+    # steepens towards the point, where the torus amplitude goes like sqrt(distance)); 4×
+    f_ns = ns.value * abs(np.angle(ns.critical)) / (2 * np.pi)
+    slope = abs(np.diff(tb.second_frequency_hz[:2]) / np.diff(tb.values[:2]))[0]
+    err = abs(tb.second_frequency_hz[0] % tb.values[0] - f_ns)
+    assert err <= 4 * slope * OFFSET
+    # the torus grows away from the point (self-excited fraction ~ sqrt(distance))
+    assert tb.self_excited_fraction[0] < 0.4 < tb.self_excited_fraction[-1]
+
+
+def test_the_stable_side_has_no_attracting_torus(ns):
+    # above 3.8485 Hz the periodic orbit is stable (a supercritical point): the first guess
+    # falls onto it, and the error says so
+    with pytest.raises(ConvergenceError, match=r"no torus was found at excitation.frequency_hz"):
+        rl.nonlinear.continue_torus(ns, 3.95, offset=OFFSET)
