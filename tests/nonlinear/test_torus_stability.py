@@ -108,11 +108,16 @@ def test_rayleigh_time_domain_moves_at_the_predicted_rate(rayleigh_tori, eps):
     assert bool(d[-1] < d[0]) == (eps > 0)
 
 
-def test_car_torus_attracts_and_a_simulation_converges_onto_it(qc):
+@pytest.fixture(scope="module")
+def car_qp(qc):
+    return rl.nonlinear.quasi_periodic(qc, 3.5, 0.01, harmonics=(4, 4))
+
+
+def test_car_torus_attracts_and_a_simulation_converges_onto_it(qc, car_qp):
     # seed 002 at 3.5 Hz: largest transverse exponent −0.58 1/s (interval [−0.68, −0.49] over
     # 400 periods), the pair −4.28 ± …; a start 5 % off in body.z falls to the series' floor
     # (<= 2.7e-3 of the scaled states, the truncation at H = (4, 4)) within 4 s, stays there
-    qp = rl.nonlinear.quasi_periodic(qc, 3.5, 0.01, harmonics=(4, 4))
+    qp = car_qp
     st = qp.stability(periods=200)
     assert st.stable is True and st.ci[0, 1] < 0
     assert np.all(st.exponents[1:] < st.largest)
@@ -126,6 +131,23 @@ def test_car_torus_attracts_and_a_simulation_converges_onto_it(qc):
     k = np.arange(0, sim.t.size, 400)
     d = _distance(qp, sim.t[k], sim.states[k], scale)
     assert d[0] > 0.03 and d[14:].max() < d[0] / 10  # measured 2.7e-3 (the floor) vs 0.035
+
+
+def test_stability_stored_on_the_branch_equals_the_single_torus(qc, car_qp):
+    # 3.5 → 3.52 Hz with the exponents at every point: the last one against torus_stability
+    # of an independent quasi_periodic solve at that frequency (the same torus to the Newton
+    # tolerance): measured 2.4e-9 1/s apart, and 1.8e-10 at the start point (the same orbit,
+    # rebuilt from the branch)
+    tb = rl.nonlinear.continue_torus(car_qp, 3.52, stability=True,
+                                     stability_options={"periods": 40})  # fmt: skip
+    assert tb.termination == "reached stop" and len(tb.stability) == len(tb)
+    first = rl.nonlinear.torus_stability(car_qp, periods=40)
+    np.testing.assert_allclose(tb.stability[0].exponents, first.exponents, rtol=0, atol=1e-9)
+    other = rl.nonlinear.quasi_periodic(qc, 3.52, 0.01, harmonics=(4, 4))
+    last = rl.nonlinear.torus_stability(other, periods=40)
+    np.testing.assert_allclose(tb.stability[-1].exponents, last.exponents, rtol=0, atol=1e-8)
+    assert np.all(tb.largest_exponent < 0)
+    assert tb.to_xarray()["largest_exponent"].values[-1] == tb.stability[-1].largest
 
 
 def test_bad_input_is_named(rayleigh_tori):
