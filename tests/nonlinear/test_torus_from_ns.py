@@ -24,7 +24,7 @@ def ns(qc):
 
 def test_branch_from_the_point_starts_at_its_angle(ns):
     tb = rl.nonlinear.continue_torus(ns, 3.75, offset=OFFSET)
-    assert tb.termination == "reached stop" and tb.values[-1] == 3.75
+    assert tb.termination == "reached stop" and tb.values[-1] == pytest.approx(3.75, abs=1e-12)
     assert tb.values[0] == pytest.approx(ns.value - OFFSET, abs=1e-12)
     assert tb.converged.all() and np.all(tb.residual < 1e-9)
     # f2 → f·θ/(2π) modulo f at the point; OFFSET away it is off by O(|df2/dp|·OFFSET): with

@@ -1,7 +1,8 @@
 """``ridelab backbone`` and ``ridelab qp``: a mode's backbone (nonlinear normal mode) and a
-quasi-periodic orbit (two-frequency harmonic balance), with NetCDF, CSV, PNG and
-``summary.json``; and the fold curves of ``ridelab hbm --track fold``
-(:func:`write_fold_curves`). Wire the commands with ``register(app)``."""
+quasi-periodic orbit (two-frequency harmonic balance, optionally continued over the forcing
+frequency: ``--continue START STOP``), with NetCDF, CSV, PNG and ``summary.json``; and the
+fold curves of ``ridelab hbm --track fold`` (:func:`write_fold_curves`). Wire the commands
+with ``register(app)``."""
 
 from __future__ import annotations
 
@@ -80,26 +81,47 @@ def backbone_cmd(
 def qp_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
     out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
-    frequency: float = typer.Option(..., help="Forcing frequency, Hz."),
+    frequency: float | None = typer.Option(
+        None, help="Forcing frequency, Hz (default START of --continue)."),
     amplitude: float = typer.Option(..., help="Road amplitude, m."),
     h1: int = typer.Option(4, help="Harmonics of the forcing frequency."),
     h2: int = typer.Option(4, help="Harmonics of the self-excited frequency."),
     speed: float = typer.Option(0.0, help="Vehicle speed, m/s."),
+    continue_: tuple[float, float] | None = typer.Option(
+        None, "--continue", help="START STOP: continue the torus over the forcing frequency "
+        "(Hz) from START, where it is solved, towards STOP."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
-) -> None:
-    """Quasi-periodic orbit by two-frequency harmonic balance (the second frequency solved).
+) -> None:  # fmt: skip
+    """Quasi-periodic orbit by two-frequency harmonic balance (the second frequency solved),
+    optionally continued over the forcing frequency.
 
-    Writes torus.nc, torus.png (time series and line spectrum) and summary.json."""
+    Writes torus.nc, torus.png (time series and line spectrum) and summary.json; with
+    --continue also torus_branch.nc and torus_branch.png (f2 and the amplitude along the
+    branch), the branch's summary under "branch"."""
     import ridelab as rl
 
+    if frequency is None and continue_ is None:
+        raise typer.BadParameter("give --frequency (Hz) or --continue START STOP",
+                                 param_hint="--frequency")  # fmt: skip
+    if continue_ is not None and frequency is not None and frequency != continue_[0]:
+        raise typer.BadParameter(
+            f"--frequency = {frequency!r} differs from START = {continue_[0]!r} of --continue "
+            "(the torus is solved at START)", param_hint="--frequency")  # fmt: skip
+    f = continue_[0] if continue_ is not None else frequency
     model = model_from_cli(preset, set_)
     output_folder(out)
-    qp = rl.nonlinear.quasi_periodic(model, frequency, amplitude, harmonics=(h1, h2),
+    qp = rl.nonlinear.quasi_periodic(model, f, amplitude, harmonics=(h1, h2),
                                      speed=speed)  # fmt: skip
     qp.to_xarray().to_netcdf(out / "torus.nc")
     _figure(qp, out / "torus.png")
     summary = qp.summary()
+    tb = None
+    if continue_ is not None:
+        tb = rl.nonlinear.continue_torus(qp, continue_[1])
+        tb.to_xarray().to_netcdf(out / "torus_branch.nc")
+        _figure(tb, out / "torus_branch.png")
+        summary["branch"] = tb.summary()
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=str))
@@ -107,6 +129,8 @@ def qp_cmd(
     f1, f2 = qp.frequencies_hz
     typer.echo(f"{preset}: torus at f1 = {f1:.6g} Hz, f2 = {f2:.8g} Hz, residual "
                f"{qp.residual:.3g}, defect {qp.defect:.3g}")  # fmt: skip
+    if tb is not None:
+        typer.echo(f"torus branch: {len(tb)} points, {tb.message}")
     typer.echo(f"wrote {out / 'summary.json'}")
 
 
