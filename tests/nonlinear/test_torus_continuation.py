@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
-from ridelab.errors import ParameterError, ParameterTypeError
+from ridelab.errors import ParameterError, ParameterTypeError, UnknownParameterError
 
 F1, A = 3.5, 0.01
 
@@ -129,3 +129,16 @@ def test_bad_input_is_named(qc, qp44, periodic):
         rl.nonlinear.continue_torus(qp44, 3.7, collapse=2.0)
     with pytest.raises(ParameterError, match=r"frequencies must be > 0 Hz"):
         rl.nonlinear.continue_torus(qp44, -1.0)
+
+
+def test_continuation_in_the_road_amplitude(qc):
+    # 0.01 → 0.013 m at 3.5 Hz, H = (3, 3): the end point against an independent solve there
+    # (f2 measured 5.7e-13 Hz apart); the forcing frequency stays 3.5 Hz
+    qp = rl.nonlinear.quasi_periodic(qc, F1, A, harmonics=(3, 3))
+    tb = rl.nonlinear.continue_torus(qp, 0.013, parameter="excitation.amplitude")
+    assert tb.termination == "reached stop" and tb.parameter_unit == "m"
+    assert np.all(tb.frequency_hz == F1)
+    end = rl.nonlinear.quasi_periodic(qc, F1, float(tb.values[-1]), harmonics=(3, 3))
+    assert abs(end.second_frequency_hz - tb.second_frequency_hz[-1]) < 5e-12
+    with pytest.raises(UnknownParameterError, match="excitation.nope"):
+        rl.nonlinear.continue_torus(qp, 0.013, parameter="excitation.nope")
