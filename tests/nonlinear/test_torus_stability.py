@@ -81,6 +81,20 @@ def test_rayleigh_exponent_equals_averaging(rayleigh_tori, eps):
     assert st.liouville_error < 5e-3
 
 
+def test_interval_narrows_with_the_record(rayleigh_tori):
+    # the batch-means interval narrows with the record: on a quasi-periodic (deterministic)
+    # record a block mean of the bounded per-period growth errs by O(1/length), so like
+    # 1/periods, not 1/sqrt(periods): measured 0.0079 → 0.0018 1/s (ratio 4.4) from 100 to
+    # 400 periods; each interval holds the averaging value
+    lam = -0.1 * A2 / 4
+    widths = []
+    for n in (100, 400):
+        st = rl.nonlinear.torus_stability(rayleigh_tori[0.1], periods=n)
+        assert st.ci[0, 0] < lam < st.ci[0, 1]
+        widths.append(st.ci[0, 1] - st.ci[0, 0])
+    assert 2.5 < widths[0] / widths[1] < 8.0
+
+
 @pytest.mark.parametrize("eps", [0.1, -0.1])
 def test_rayleigh_time_domain_moves_at_the_predicted_rate(rayleigh_tori, eps):
     # x'' = ε(ẋ − ẋ³/3) − x + F cos ωt by scipy's DOP853 (rtol 1e-11), sampled once a forcing
@@ -139,7 +153,9 @@ def test_stability_stored_on_the_branch_equals_the_single_torus(qc, car_qp):
     # tolerance): measured 2.4e-9 1/s apart, and 1.8e-10 at the start point (the same orbit,
     # rebuilt from the branch)
     tb = rl.nonlinear.continue_torus(car_qp, 3.52, stability=True,
-                                     stability_options={"periods": 40})  # fmt: skip
+                                     stability_options={"periods": 40},
+                                     step={"initial": 0.25, "maximum": 0.5})  # fmt: skip
+    assert 3 <= len(tb) <= 8
     assert tb.termination == "reached stop" and len(tb.stability) == len(tb)
     first = rl.nonlinear.torus_stability(car_qp, periods=40)
     np.testing.assert_allclose(tb.stability[0].exponents, first.exponents, rtol=0, atol=1e-9)

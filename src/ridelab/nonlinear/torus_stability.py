@@ -134,8 +134,8 @@ def torus_stability(orbit, *, periods: int = 200, steps_per_period: int | None =
         The torus (:func:`~ridelab.nonlinear.quasi_periodic`, or a point of a
         :class:`~ridelab.results.torus_branch.TorusBranch`).
     periods : int
-        Forcing periods of the record, - (>= 20): the interval narrows like
-        ``1/sqrt(periods)``.
+        Forcing periods of the record, - (>= 20): on a torus the per-period growths are a
+        bounded quasi-periodic sequence, so the interval narrows like ``1/periods``.
     steps_per_period : int, optional
         RK4 steps per forcing period, - (>= 16; default
         :func:`~ridelab.nonlinear.stability.default_steps`, ``|λ|_max·h <= 0.02``).
