@@ -1,7 +1,9 @@
 """A torus branch started at a Neimark–Sacker point (rl.nonlinear.continue_torus(bifurcation,
 …)) on seed 002's quarter car (A = 0.01 m): the torus born at the 3.8485 Hz point of the
-harmonic-balance branch, solved ``offset`` below it (where the periodic orbit is unstable) and
-continued down. Oracle: the critical Floquet multiplier of rl.continuation at the point."""
+harmonic-balance branch, by the branch switch at the point (Hill's neutral pair of the orbit)
+or solved ``offset`` below it from a time-domain first guess, and continued down. Oracles: the
+critical Floquet multiplier of rl.continuation at the point, and each start against the
+other."""
 
 from __future__ import annotations
 
@@ -20,6 +22,43 @@ def ns(qc):
     br = rl.continuation(qc, "excitation.frequency_hz", 3.7, 4.0, amplitude=A, harmonics=8)
     return next(b for b in br.bifurcations if b.kind == "neimark-sacker"
                 and abs(b.value - 3.848) < 0.01)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def switched(ns):
+    return rl.nonlinear.continue_torus(ns, 3.75)
+
+
+def test_branch_switch_starts_at_the_multiplier_angle(ns, switched):
+    tb = switched
+    assert tb.termination == "reached stop"
+    assert tb.values[0] == pytest.approx(ns.value, abs=1e-12)
+    assert tb.self_excited_fraction[0] == 0.0
+    assert tb.converged.all() and np.all(tb.residual < 1e-9)
+    # at the point f2 is Hill's neutral frequency: equal to f·θ/(2π) modulo f of the Floquet
+    # multiplier (monodromy, H = 8 branch) to 1.6e-8 Hz measured
+    f_ns = ns.value * abs(np.angle(ns.critical)) / (2 * np.pi)
+    assert abs(tb.second_frequency_hz[0] % tb.values[0] - f_ns) < 1e-7
+    # the torus grows from zero, like sqrt(p_NS − p): fraction²/distance over the first five
+    # points measured constant to 2.5 %
+    d = ns.value - tb.values[1:6]
+    r = tb.self_excited_fraction[1:6] ** 2 / d
+    assert np.all(d > 0) and r.max() / r.min() < 1.1
+
+
+def test_both_starts_reach_the_same_torus(ns, switched):
+    # the branch switch and the time-domain start OFFSET below the point, both continued to
+    # 3.75 Hz: f2 there measured 2.7e-15 Hz apart, the body_acc RMS 1.1e-15 relative (both
+    # Newton-converged at the same stop; asserted at the Newton tolerance's level)
+    tb = rl.nonlinear.continue_torus(ns, 3.75, offset=OFFSET)
+    assert abs(tb.second_frequency_hz[-1] - switched.second_frequency_hz[-1]) < 1e-11
+    assert tb.equivalent_rms["body_acc"][-1] == pytest.approx(
+        switched.equivalent_rms["body_acc"][-1], rel=1e-10)  # fmt: skip
+
+
+def test_switch_towards_the_stable_side_says_where_the_torus_is(ns):
+    tb = rl.nonlinear.continue_torus(ns, 3.95)
+    assert tb.values[-1] < ns.value and "exists below it" in tb.message
 
 
 def test_branch_from_the_point_starts_at_its_angle(ns):

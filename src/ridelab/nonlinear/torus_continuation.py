@@ -30,10 +30,17 @@ Starts
 ------
 From a :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` (its model, excitation,
 harmonics and grid), or from a Neimark–Sacker :class:`~ridelab.results.orbit.Bifurcation` of a
-harmonic-balance branch: the torus is solved by :func:`~ridelab.nonlinear.quasi_periodic` at
-``p_NS + offset`` on the side of ``stop`` (its first guess a time-domain run from the
-bifurcation's periodic state, so the torus born there must be attracting: a supercritical
-point), then continued.
+period-1 harmonic-balance branch, in two ways:
+
+- by default a branch switch at the point itself: the periodic orbit solves the torus
+  equations there for every ``ω₂``; linearized about it the lines ``|k₂| = 1`` decouple into
+  Hill's eigenproblem ``(ω₁D₁ − P J G) v = −ω₂ D₂ v``, whose real eigenvalue is the torus's
+  ``ω₂`` at birth and whose eigenvector its direction; the engine starts there with that
+  tangent (works for supercritical and subcritical points; the branch goes to the side where
+  the torus exists, and says so when that is not towards ``stop``);
+- with ``offset``: :func:`~ridelab.nonlinear.quasi_periodic` solved at ``p_NS ± offset``
+  towards ``stop`` from a time-domain first guess started at the bifurcation's state (the
+  torus must be attracting there: a supercritical point).
 
 Stability along the branch (``stability=True``):
 :func:`ridelab.nonlinear.torus_stability.torus_stability` at every point.
@@ -41,9 +48,13 @@ Stability along the branch (``stability=True``):
 
 from __future__ import annotations
 
+import dataclasses
+import warnings
 from collections import OrderedDict
+from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 
 from ridelab import validation as V
 from ridelab.errors import ConvergenceError, ParameterError, ParameterTypeError
@@ -210,6 +221,89 @@ def _ns_start(point, stop, offset, harmonics, options):
     return qp, fam, p_s
 
 
+def _ns_switch(point, harmonics, n_time, truncation):
+    """The branch switch at a Neimark–Sacker point: ``(u0, tangent, family, phase_state)``.
+
+    At the point the periodic orbit ``C₀`` (its lines ``(k₁, 0)``) solves the torus
+    equations for every ``ω₂``; linearized there, the lines with ``|k₂| = 1`` decouple and
+    ``(ω₁D₁ − P J G) v = −ω₂ D₂ v`` is Hill's eigenproblem of the orbit on that subspace (``J``
+    depends on ``θ₁`` only). Its real eigenvalue ``ω₂`` (the neutral pair; of the copies
+    ``ω₂ + k ω₁`` the one whose eigenvector is most in the ``(0, ±1)`` lines) and eigenvector
+    ``v`` are the torus born there: ``u0 = [C₀, ω₂]`` and the engine's first tangent along
+    ``v`` (turned in ``θ₂`` to satisfy the phase condition)."""
+    branch = getattr(point, "branch", None)
+    ctx = getattr(branch, "context", None)
+    if ctx is None:
+        raise ParameterError(
+            f"point = {point!r}: it knows no branch (it was not located by rl.continuation)"
+        )
+    if ctx.subharmonic != 1:
+        raise ParameterError(
+            f"point = {point!r}: the torus of a period-{ctx.subharmonic} orbit is not "
+            "supported (only period-1 branches)"
+        )
+    fam: Family = ctx.family
+    from ridelab.nonlinear.torus import check_torus_harmonics
+
+    H, N = check_torus_harmonics(harmonics, n_time)
+    basis = torus_basis(H, N, truncation)
+    Cp = np.asarray(point.coefficients, float)
+    nx = Cp.shape[1]
+    C0 = np.zeros((basis.m, nx))
+    C0[0] = Cp[0]
+    for h in range(1, min(H[0], (Cp.shape[0] - 1) // 2) + 1):
+        j = basis.index_of(h, 0)
+        C0[2 * j - 1], C0[2 * j] = Cp[2 * h - 1], Cp[2 * h]
+    aft = TorusAFT(fam.at(point.value), basis)
+    C0, Ju = _periodic_in(aft, C0)
+    rows = np.flatnonzero(np.abs(basis.k[:, 1]) == 1)
+    sub = np.concatenate([[2 * j - 1, 2 * j] for j in rows])
+    idx = (sub[:, None] * nx + np.arange(nx)).ravel()
+    A = Ju[np.ix_(idx, idx)]
+    Bm = np.kron(basis.D2, np.eye(nx))[np.ix_(idx, idx)]
+    lam, vec = np.linalg.eig(-np.linalg.solve(Bm, A))
+    j01 = basis.index_of(0, 1)
+    at01 = np.isin(sub, [2 * j01 - 1, 2 * j01]).repeat(nx)
+    pos = lam.real > 0
+    tiny = np.abs(lam.imag[pos]).min() if pos.any() else 0.0
+    cand = np.flatnonzero(pos & (np.abs(lam.imag) <= 10 * tiny + 1e-9 * aft.omega1))
+    if cand.size == 0:  # pragma: no cover - the point has a neutral pair by construction
+        raise ConvergenceError(f"continue_torus: no neutral pair at the point {point!r}")
+    share = [np.linalg.norm(vec[at01, i]) / np.linalg.norm(vec[:, i]) for i in cand]
+    i = int(cand[int(np.argmax(share))])
+    v = vec[:, i]
+    v = (v * np.exp(-1j * np.angle(v[np.argmax(np.abs(v))]))).real
+    dC = np.zeros((basis.m, nx))
+    dC.ravel()[idx] = v
+    ps = int(np.argmax(np.hypot(dC[2 * j01 - 1], dC[2 * j01])))
+    dC = basis.shift_theta2(dC, -np.angle(dC[2 * j01 - 1, ps] - 1j * dC[2 * j01, ps]))
+    u0 = np.append(C0.ravel(), float(lam[i].real))
+    return u0, np.append(dC.ravel(), 0.0), fam, ps, basis
+
+
+def _periodic_in(aft: TorusAFT, C0, tol: float = 1e-11, max_iter: int = 20):
+    """The periodic orbit solved in the torus basis (its ``(k₁, 0)`` lines, Newton on that
+    decoupled block): ``(C₀, Ju)`` with ``Ju`` the full Jacobian there (at ``ω₂ = 0``)."""
+    nx = C0.shape[1]
+    rows = np.flatnonzero(aft.basis.k[:, 1] == 0)
+    sub = np.unique(np.concatenate([[0], *[[2 * j - 1, 2 * j] for j in rows[1:]]]))
+    idx = (sub[:, None] * nx + np.arange(nx)).ravel()
+    C = C0.copy()
+    for _ in range(max_iter):
+        R, Ju, _, ok = aft.linearize(C, 0.0)
+        r = float(np.linalg.norm(R)) / aft.scale(C, 0.0)
+        if not ok or r <= tol:
+            break
+        C.ravel()[idx] -= np.linalg.solve(Ju[np.ix_(idx, idx)], R.ravel()[idx])
+    if not ok or r > tol:
+        raise ConvergenceError(
+            f"continue_torus: the periodic orbit at the Neimark–Sacker point did not solve in "
+            f"the torus basis H = {aft.basis.H} (relative residual {r:.3g}); try more "
+            "harmonics"
+        )
+    return C, Ju
+
+
 def _check_range(start, stop, family: Family):
     stop = V.real("stop", stop, family.unit)
     if start == stop:
@@ -238,8 +332,8 @@ def continue_torus(start, stop: float, *, parameter: str = "excitation.frequency
     start : QuasiPeriodicOrbit or Bifurcation
         A solved torus (:func:`~ridelab.nonlinear.quasi_periodic`; the branch starts at its
         parameter value), or a Neimark–Sacker point of a harmonic-balance branch
-        (:func:`~ridelab.continuation`; the branch starts ``offset`` from it towards
-        ``stop``, in the branch's parameter).
+        (:func:`~ridelab.continuation`, period 1; the branch starts at the point by a branch
+        switch, or ``offset`` from it towards ``stop``, in the branch's parameter).
     stop : float
         Where to stop, in the parameter's unit (Hz, m or N, m/s, or the model parameter's).
     parameter : str
@@ -249,10 +343,11 @@ def continue_torus(start, stop: float, *, parameter: str = "excitation.frequency
     model : VehicleModel, optional
         The model of a ``QuasiPeriodicOrbit`` start (default the one it was solved for).
     harmonics : pair of int, optional
-        ``(H₁, H₂)`` of a bifurcation start (default ``(4, 4)``).
+        ``(H₁, H₂)`` of a bifurcation start (default ``(4, 4)``; ``H₁`` at most the branch's
+        harmonics).
     offset : float, optional
-        Distance of a bifurcation start from the point, in the parameter's unit (default
-        1 % of ``|stop − p_NS|``).
+        Start a bifurcation start this far from the point (parameter unit, > 0) by a
+        time-domain first guess instead of the branch switch at the point (default).
     step : StepControl or dict, optional
         Step control of the engine (its ``tol`` the torus residual).
     collapse : float
@@ -296,10 +391,12 @@ def continue_torus(start, stop: float, *, parameter: str = "excitation.frequency
                 f"stop = {stop!r}: must differ from the Neimark–Sacker point's value "
                 f"{start.value!r} (the continuation range is empty)"
             )
-        off = (0.01 * abs(stop - start.value) if offset is None
-               else V.real("offset", offset, rule="positive"))  # fmt: skip
-        qp, fam, p0 = _ns_start(start, stop, off, (4, 4) if harmonics is None else harmonics,
-                                options)  # fmt: skip
+        hh = (4, 4) if harmonics is None else harmonics
+        if offset is None:
+            return _from_switch(start, stop, hh, options, step, collapse,
+                                stability_options if stability else None, progress)
+        off = V.real("offset", offset, rule="positive")
+        qp, fam, p0 = _ns_start(start, stop, off, hh, options)
     elif isinstance(start, QuasiPeriodicOrbit):
         qp = start
         _, fam, p0 = _orbit_start(start, parameter, model)
@@ -324,6 +421,57 @@ def continue_torus(start, stop: float, *, parameter: str = "excitation.frequency
                                   label=fam.parameter)  # fmt: skip
     return _branch(pb, fam, qp, pts, bifs, term, collapse, stop,
                    stability_options if stability else None)  # fmt: skip
+
+
+def _from_switch(point, stop, harmonics, options, step, collapse, stab_opts, progress):
+    """:func:`continue_torus` from a Neimark–Sacker point by the branch switch of
+    :func:`_ns_switch`."""
+    from ridelab.nonlinear.quasi_periodic import QuasiPeriodicOptions
+
+    if point.kind != "neimark-sacker":
+        _ns_start(point, stop, 0.0, harmonics, options)  # raises the kind error
+    opts = options_of(QuasiPeriodicOptions, options, name="options")
+    u0, tan, fam, ps, basis = _ns_switch(point, harmonics, opts.n_time, opts.truncation)
+    p0 = float(point.value)
+    stop = _check_range(p0, stop, fam)
+    step = options_of(StepControl, step, name="step")
+    pb = TorusContinuationProblem(fam.at, basis, ps, p0, omega2_scale=2 * np.pi * abs(stop - p0))
+    eng = Engine(pb, abs(stop - p0), step, "extended")
+    eng.set_scales(pb.state_of(u0, p0))
+    t = tan / eng.su
+    t = np.append(t[:-1], [0.0, 0.0])  # no ω₂ or parameter component: along the amplitude
+    t = t / np.linalg.norm(t)
+    lo, hi = min(p0, stop), max(p0, stop)
+    with reporter(progress, "continue_torus", total=hi - lo, unit=fam.unit) as report, \
+            warnings.catch_warnings():  # fmt: skip
+        # the start is on the periodic orbit, where the torus Jacobian is singular (ω₂ free)
+        warnings.simplefilter("ignore", sla.LinAlgWarning)
+        pts, bifs, term = eng.run(u0, p0, stop, lo=lo, hi=hi, positive=fam.kind == "frequency",
+                                  report=report, label=fam.parameter, skip_first_bp=True,
+                                  tangent=t)  # fmt: skip
+    qp = _Seed(harmonics=basis.H, n_time=basis.N, truncation=basis.truncation,
+               outputs=tuple(fam.at(p0).system.outputs(None)),
+               excitation=fam.at(p0).excitation.describe())  # fmt: skip
+    tb = _branch(pb, fam, qp, pts, bifs, term, collapse, stop, stab_opts)
+    if tb.termination == "left the range" and (tb.values[-1] - p0) * (stop - p0) < 0:
+        side = "below" if tb.values[-1] < p0 else "above"
+        tb = dataclasses.replace(tb, message=(
+            f"stopped at {fam.parameter} = {tb.values[-1]:.8g}: the torus born at the "
+            f"Neimark–Sacker point {p0:.10g} exists {side} it, not towards stop = {stop!r} "
+            "(continue towards the other side)"))  # fmt: skip
+    return tb
+
+
+@dataclass(frozen=True)
+class _Seed:
+    """What :func:`_branch` reads of the start torus when the branch starts at a point."""
+
+    harmonics: tuple[int, int]
+    n_time: tuple[int, int]
+    truncation: str
+    outputs: tuple[str, ...]
+    excitation: str
+    frequencies_hz: tuple[float, float] = (float("nan"), float("nan"))
 
 
 def _branch(pb: TorusContinuationProblem, fam: Family, qp, pts, bifs, term, collapse, stop,
@@ -375,12 +523,11 @@ def _cut(pb: TorusContinuationProblem, data, frac, bifs, term, collapse):
     its tangent's parameter component changes sign there: the engine locates that "fold",
     which is the Neimark–Sacker point, by the minimally extended system). The branch is cut
     after the last point before the sign change and that point is relabelled; else it is cut
-    at the first point whose self-excited fraction is below ``collapse``."""
-    import dataclasses
-
+    at the first point whose self-excited fraction falls below ``collapse`` after having
+    been above it (a branch started at the point begins at fraction 0)."""
     j = pb.basis.index_of(0, 1)
     a = np.array([d.coefficients[2 * j - 1, pb.phase_state] for d in data])
-    flip = np.flatnonzero((np.sign(a[:-1]) != np.sign(a[1:])) & np.array(
+    flip = np.flatnonzero((np.sign(a[:-1]) * np.sign(a[1:]) < 0) & np.array(
         [d.converged for d in data[1:]]))  # fmt: skip
     if flip.size:
         k = int(flip[0])
@@ -391,8 +538,9 @@ def _cut(pb: TorusContinuationProblem, data, frac, bifs, term, collapse):
             bifs.append(dataclasses.replace(ns[0], kind="neimark-sacker"))
             where = float(ns[0].value)
         return data[: k + 1], frac[: k + 1], bifs, "neimark-sacker", where
-    cut = np.flatnonzero(frac < collapse)
-    if cut.size and cut[0] > 0:
+    grown = np.maximum.accumulate(frac) >= collapse  # a start at the point grows first
+    cut = np.flatnonzero((frac < collapse) & np.concatenate([[False], grown[:-1]]))
+    if cut.size:
         k = int(cut[0])
         return data[:k], frac[:k], [b for b in bifs if b.index < k - 1], "collapsed", data[k].p
     return data, frac, bifs, term, None
