@@ -105,6 +105,15 @@ def test_result_protocol(up, tmp_path):
     assert s["termination"] == "neimark-sacker" and s["points"] == len(up)
     again = pickle.loads(pickle.dumps(up))
     np.testing.assert_array_equal(again.second_frequency_hz, up.second_frequency_hz)
+    with pytest.raises(ParameterTypeError, match="no context"):
+        again.orbit(0)
+    with pytest.raises(ParameterError, match="i = 999"):
+        up.orbit(999)
+    # a point rebuilt as a QuasiPeriodicOrbit: its f2 and equivalent RMS are the branch's
+    orb = up.orbit(3)
+    assert orb.second_frequency_hz == up.second_frequency_hz[3]
+    assert orb.equivalent_rms["body_acc"] == pytest.approx(up.equivalent_rms["body_acc"][3],
+                                                          rel=1e-12)  # fmt: skip
     fig = up.plot()
     assert "Hz" in fig.axes[0].get_ylabel()
     import matplotlib.pyplot as plt

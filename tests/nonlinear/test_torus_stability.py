@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from scipy.optimize import minimize_scalar
 
 import ridelab as rl
 from ridelab.errors import ParameterError, ParameterTypeError
@@ -53,17 +52,7 @@ def rayleigh_tori():
 
 def _distance(qp, t, X, scale):
     """Distance of states X (at times t) to the torus curve θ₁ = ω₁t, min over θ₂."""
-    f1 = qp.frequencies_hz[0]
-    th2 = np.linspace(0, 2 * np.pi, 720, endpoint=False)
-    out = []
-    for ti, xi in zip(t, X, strict=True):
-        Y = qp.on_torus(np.full_like(th2, 2 * np.pi * f1 * ti), th2)
-        j = int(np.argmin(np.linalg.norm((Y - xi) / scale, axis=1)))
-        r = minimize_scalar(lambda s, ti=ti, xi=xi: np.linalg.norm(
-            (qp.on_torus(2 * np.pi * f1 * ti, s)[0] - xi) / scale),
-            bracket=(th2[j] - 0.01, th2[j], th2[j] + 0.01))  # fmt: skip
-        out.append(r.fun)
-    return np.array(out)
+    return qp.distance(t, X, scale)
 
 
 @pytest.mark.parametrize("eps", [0.1, -0.1])

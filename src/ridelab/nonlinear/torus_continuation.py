@@ -68,7 +68,8 @@ from ridelab.options import options_of
 from ridelab.progress import Progress, reporter
 from ridelab.threads import with_one_blas_thread
 
-__all__ = ["continue_torus", "TorusContinuationProblem", "DEFAULT_COLLAPSE"]
+__all__ = ["continue_torus", "TorusContinuationProblem", "BranchContext", "orbit_at",
+           "DEFAULT_COLLAPSE"]
 
 #: self-excited fraction below which a torus has collapsed onto the periodic orbit
 DEFAULT_COLLAPSE = 1e-3
@@ -227,8 +228,9 @@ def _ns_switch(point, harmonics, n_time, truncation):
     At the point the periodic orbit ``C₀`` (its lines ``(k₁, 0)``) solves the torus
     equations for every ``ω₂``; linearized there, the lines with ``|k₂| = 1`` decouple and
     ``(ω₁D₁ − P J G) v = −ω₂ D₂ v`` is Hill's eigenproblem of the orbit on that subspace (``J``
-    depends on ``θ₁`` only). Its real eigenvalue ``ω₂`` (the neutral pair; of the copies
-    ``ω₂ + k ω₁`` the one whose eigenvector is most in the ``(0, ±1)`` lines) and eigenvector
+    depends on ``θ₁`` only). Its real eigenvalue ``ω₂`` (the neutral pair: ``e^{2πiω₂/ω₁}``
+    the critical multiplier; of the copies ``ω₂ + k ω₁`` the one whose eigenvector is most in
+    the ``(0, ±1)`` lines) and eigenvector
     ``v`` are the torus born there: ``u0 = [C₀, ω₂]`` and the engine's first tangent along
     ``v`` (turned in ``θ₂`` to satisfy the phase condition)."""
     branch = getattr(point, "branch", None)
@@ -264,12 +266,22 @@ def _ns_switch(point, harmonics, n_time, truncation):
     lam, vec = np.linalg.eig(-np.linalg.solve(Bm, A))
     j01 = basis.index_of(0, 1)
     at01 = np.isin(sub, [2 * j01 - 1, 2 * j01]).repeat(nx)
-    pos = lam.real > 0
-    tiny = np.abs(lam.imag[pos]).min() if pos.any() else 0.0
-    cand = np.flatnonzero(pos & (np.abs(lam.imag) <= 10 * tiny + 1e-9 * aft.omega1))
+    # copies of the critical pair: e^{2πi ω₂/ω₁} is the multiplier (or its conjugate)
+    crit = complex(point.critical)
+    rot = np.exp(2j * np.pi * lam.real / aft.omega1)
+    miss = np.minimum(np.abs(np.angle(rot / crit)), np.abs(np.angle(rot * crit)))
+    pos = (lam.real > 0) & (np.abs(lam.imag) < 0.05 * aft.omega1)
+    best = miss[pos].min() if pos.any() else np.inf
+    cand = np.flatnonzero(pos & (miss <= max(2 * best, 1e-3)))
     if cand.size == 0:  # pragma: no cover - the point has a neutral pair by construction
         raise ConvergenceError(f"continue_torus: no neutral pair at the point {point!r}")
-    share = [np.linalg.norm(vec[at01, i]) / np.linalg.norm(vec[:, i]) for i in cand]
+    # spurious eigenvalues of the truncated problem live at the edge |k₁| = H₁: skip those
+    kk = np.abs(basis.k[sub // 2 + sub % 2, 0]).repeat(nx)
+    edge = kk == H[0]
+    norm = np.linalg.norm(vec, axis=0)
+    fine = [i for i in cand if np.linalg.norm(vec[edge, i]) <= 0.1 * norm[i]]
+    cand = np.array(fine if fine else cand)
+    share = [np.linalg.norm(vec[at01, i]) / norm[i] for i in cand]
     i = int(cand[int(np.argmax(share))])
     v = vec[:, i]
     v = (v * np.exp(-1j * np.angle(v[np.argmax(np.abs(v))]))).real
@@ -346,8 +358,9 @@ def continue_torus(start, stop: float, *, parameter: str = "excitation.frequency
         ``(H₁, H₂)`` of a bifurcation start (default ``(4, 4)``; ``H₁`` at most the branch's
         harmonics).
     offset : float, optional
-        Start a bifurcation start this far from the point (parameter unit, > 0) by a
-        time-domain first guess instead of the branch switch at the point (default).
+        Start a bifurcation start this far from the point (the parameter's unit: Hz, m or
+        N, m/s; > 0) by a time-domain first guess instead of the branch switch at the point
+        (default).
     step : StepControl or dict, optional
         Step control of the engine (its ``tol`` the torus residual).
     collapse : float
@@ -510,6 +523,7 @@ def _branch(pb: TorusContinuationProblem, fam: Family, qp, pts, bifs, term, coll
         termination=term, message=_message(fam, data, term, where, stop),
         stability=None if stab is None else tuple(stab),
         model_name=fam.model.name, speed=float(system.speed), excitation=qp.excitation,
+        context=BranchContext(pb, fam, names),
     )  # fmt: skip
 
 
@@ -576,28 +590,49 @@ def _stability_at(pb, fam: Family, qp, d: PointData, opts):
     """:func:`torus_stability` of one branch point (its torus as a QuasiPeriodicOrbit)."""
     from ridelab.nonlinear.torus_stability import torus_stability
 
-    orbit = orbit_at(pb, fam, qp, d)
+    C, w2 = pb.split(d.u)
+    orbit = orbit_at(pb, fam, tuple(qp.outputs), C, w2, d.p, d.residual, d.converged,
+                     d.iterations)  # fmt: skip
     return torus_stability(orbit, **dict(opts or {}))
 
 
-def orbit_at(pb: TorusContinuationProblem, fam: Family, qp, d: PointData):
-    """The :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` of one branch point."""
+@dataclass(frozen=True)
+class BranchContext:
+    """What a :class:`~ridelab.results.torus_branch.TorusBranch` keeps to rebuild its tori
+    (:meth:`~ridelab.results.torus_branch.TorusBranch.orbit`)."""
+
+    problem: TorusContinuationProblem
+    family: Family
+    outputs: tuple[str, ...]
+
+    def orbit(self, branch, i: int):
+        """The :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` of point ``i``."""
+        return orbit_at(self.problem, self.family, self.outputs,
+                        np.asarray(branch.coefficients[i], float),
+                        2 * np.pi * float(branch.second_frequency_hz[i]),
+                        float(branch.values[i]), float(branch.residual[i]),
+                        bool(branch.converged[i]), 0)  # fmt: skip
+
+
+def orbit_at(pb: TorusContinuationProblem, fam: Family, names, C, w2, p, residual, converged,
+             iterations):  # fmt: skip
+    """The :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` of the torus ``(C,
+    ω₂)`` (state units, rad/s) at parameter ``p``."""
     from ridelab.nonlinear.quasi_periodic import TorusContext
     from ridelab.results.quasi_periodic import QuasiPeriodicOrbit
 
-    C, w2 = pb.split(d.u)
-    f = pb.at(d.p)
-    aft = pb.problem(d.p).aft
-    names = tuple(qp.outputs)
+    f = pb.at(p)
+    aft = pb.problem(p).aft
+    b = pb.basis
     om = f.system.output_map(names)
-    model = fam.model.replace({fam.parameter: d.p}) if fam.kind == "model" else fam.model
+    model = fam.model.replace({fam.parameter: p}) if fam.kind == "model" else fam.model
     return QuasiPeriodicOrbit(
-        frequencies_hz=(f.frequency_hz, w2 / (2 * np.pi)), harmonics=qp.harmonics,
-        truncation=qp.truncation, n_time=qp.n_time, wave_numbers=pb.basis.k,
+        frequencies_hz=(f.frequency_hz, w2 / (2 * np.pi)), harmonics=b.H,
+        truncation=b.truncation, n_time=b.N, wave_numbers=b.k,
         state_names=f.system.state_names, state_units=f.system.state_units, coefficients=C,
         outputs=om.names, units={o: om.units[o] for o in om.names},
-        output_coefficients=aft.basis.P @ aft.signals(C, names), residual=d.residual,
-        defect=aft.defect(C, w2), converged=d.converged, iterations=d.iterations,
+        output_coefficients=b.P @ aft.signals(C, names), residual=residual,
+        defect=aft.defect(C, w2), converged=converged, iterations=iterations,
         phase_state=pb.phase_state, model_name=fam.model.name, speed=f.system.speed,
         excitation=f.excitation.describe(),
         context=TorusContext(model, f.excitation, float(f.system.speed)),

@@ -265,6 +265,44 @@ class QuasiPeriodicOrbit(_Named, Result):
         """The state at t = 0 (an ``initial_state`` for a time-domain run on the torus)."""
         return self.evaluate([0.0])[0]
 
+    def distance(self, t, states, scale=None) -> np.ndarray:
+        """Distance of states to the torus: at each time ``t_i`` (s) the smallest scaled
+        distance ``min_θ₂ ‖(x_i − X(ω₁t_i, θ₂)) / scale‖`` over the torus curve of that
+        forcing phase (a 720-point grid in ``θ₂`` refined by
+        :func:`scipy.optimize.minimize_scalar`), -.
+
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Times, s (the forcing phase ``ω₁t`` of each state).
+        states : array_like, shape (n, n_x)
+            States in :attr:`state_names` order, state units.
+        scale : array_like, shape (n_x,), optional
+            Per-state scale (default 1 in each state's unit).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        from scipy.optimize import minimize_scalar
+
+        t = np.atleast_1d(np.asarray(t, float))
+        X = np.atleast_2d(np.asarray(states, float))
+        sc = np.ones(X.shape[1]) if scale is None else np.asarray(scale, float)
+        w1 = 2 * np.pi * self.frequencies_hz[0]
+        th = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
+        out = np.empty(t.size)
+        for i, (ti, xi) in enumerate(zip(t, X, strict=True)):
+            Y = self.on_torus(np.full_like(th, w1 * ti), th)
+            j = int(np.argmin(np.linalg.norm((Y - xi) / sc, axis=1)))
+
+            def f(s, ti=ti, xi=xi):
+                return float(np.linalg.norm((self.on_torus(w1 * ti, s)[0] - xi) / sc))
+
+            r = minimize_scalar(f, bracket=(th[j] - 0.01, th[j], th[j] + 0.01))
+            out[i] = min(float(r.fun), f(th[j]))
+        return out
+
     def stability(self, **kwargs):
         """The transverse Lyapunov exponents of the torus
         (:func:`ridelab.nonlinear.torus_stability`; keywords passed on).

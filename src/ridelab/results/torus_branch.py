@@ -12,7 +12,7 @@ forces.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, ClassVar
 
@@ -154,6 +154,9 @@ class TorusBranch(Result):
     model_name, excitation : str
     speed : float
         Vehicle speed, m/s.
+    context : object
+        What the continuation keeps to rebuild the tori (:meth:`orbit`); None when absent
+        (a pickled copy).
     """
 
     parameter: str
@@ -184,6 +187,7 @@ class TorusBranch(Result):
     speed: float = 0.0
     excitation: str = ""
     method: str = "harmonic-balance-2d"
+    context: Any = field(default=None, repr=False, compare=False)
     analysis: ClassVar[str] = "continue_torus"
 
     def __post_init__(self) -> None:
@@ -200,13 +204,34 @@ class TorusBranch(Result):
         object.__setattr__(self, "folds", tuple(self.folds))
 
     def __getstate__(self) -> dict:
-        return _getstate(self)
+        state = _getstate(self)
+        state["context"] = None  # compiled kernels do not pickle: a copy cannot rebuild tori
+        return state
 
     def __setstate__(self, state: dict) -> None:
         _setstate(self, state)
 
     def __len__(self) -> int:
         return int(self.values.size)
+
+    def orbit(self, i: int):
+        """The torus of point ``i`` as a :class:`~ridelab.results.QuasiPeriodicOrbit` (for
+        ``evaluate``, ``stability`` …).
+
+        Raises
+        ------
+        ParameterError
+            ``i`` out of range.
+        ParameterTypeError
+            The branch keeps no context (rebuilt from a file).
+        """
+        from ridelab.errors import ParameterError, ParameterTypeError
+
+        if not -len(self) <= int(i) < len(self):
+            raise ParameterError(f"i = {i!r}: the branch has {len(self)} points")
+        if self.context is None:
+            raise ParameterTypeError("TorusBranch.orbit: this branch keeps no context")
+        return self.context.orbit(self, int(i) % len(self))
 
     @property
     def largest_exponent(self) -> np.ndarray:
