@@ -24,8 +24,11 @@ from the static equilibrium or ``initial_state``); ``f₂`` is the largest off-h
 its Hann-windowed spectrum (:func:`ridelab.results.quasi_periodic.second_frequency`), refined
 with the torus coefficients by variable projection (the least-squares fit of the record onto
 the torus basis at ``θ = (ω₁t, ω₂t)``, minimized over ``ω₂`` within one FFT bin,
-:func:`scipy.optimize.minimize_scalar`). Torus stability is not computed: a torus the
-time-domain run reaches is attracting.
+:func:`scipy.optimize.minimize_scalar`). A torus the time-domain run reaches is attracting;
+its transverse Lyapunov exponents are :func:`ridelab.nonlinear.torus_stability`
+(``orbit.stability()``), and :func:`ridelab.nonlinear.continue_torus` follows it over a
+parameter (also unstable tori, from a Neimark–Sacker point or by Newton from
+``initial_guess``).
 
 The second base frequency is defined only up to the generators of the same torus: ``f₂`` and
 ``|k₁f₁ ± f₂|`` describe one motion. The solver takes the strongest off-harmonic line as
@@ -117,7 +120,8 @@ class TorusProblem:
     """The bordered torus equations in ``u = [C.ravel(), ω₂]`` at a fixed forcing, solved by
     :func:`~ridelab.nonlinear.problem.newton` (``p`` is the forcing frequency, not varied
     here): the residual, Jacobian and scaled residual Newton reads
-    (:class:`~ridelab.nonlinear.problem.NewtonProblem`); tori are not continued.
+    (:class:`~ridelab.nonlinear.problem.NewtonProblem`); continued over a parameter by
+    :class:`~ridelab.nonlinear.torus_continuation.TorusContinuationProblem`.
 
     Parameters
     ----------
