@@ -24,8 +24,11 @@ from the static equilibrium or ``initial_state``); ``f₂`` is the largest off-h
 its Hann-windowed spectrum (:func:`ridelab.results.quasi_periodic.second_frequency`), refined
 with the torus coefficients by variable projection (the least-squares fit of the record onto
 the torus basis at ``θ = (ω₁t, ω₂t)``, minimized over ``ω₂`` within one FFT bin,
-:func:`scipy.optimize.minimize_scalar`). Torus stability is not computed: a torus the
-time-domain run reaches is attracting.
+:func:`scipy.optimize.minimize_scalar`). A torus the time-domain run reaches is attracting;
+its transverse Lyapunov exponents are :func:`ridelab.nonlinear.torus_stability`
+(``orbit.stability()``), and :func:`ridelab.nonlinear.continue_torus` follows it over a
+parameter (also unstable tori, from a Neimark–Sacker point or by Newton from
+``initial_guess``).
 
 The second base frequency is defined only up to the generators of the same torus: ``f₂`` and
 ``|k₁f₁ ± f₂|`` describe one motion. The solver takes the strongest off-harmonic line as
@@ -38,7 +41,8 @@ of the series on a finer grid), which :func:`quasi_periodic_convergence` follows
 
 from __future__ import annotations
 
-from typing import Literal
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -54,7 +58,25 @@ from ridelab.options import Options, options_of
 from ridelab.threads import with_one_blas_thread
 
 __all__ = ["quasi_periodic", "quasi_periodic_convergence", "QuasiPeriodicOptions",
-           "TorusProblem"]  # fmt: skip
+           "TorusProblem", "TorusContext"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class TorusContext:
+    """What a :class:`~ridelab.results.quasi_periodic.QuasiPeriodicOrbit` keeps of its solve
+    to be analysed further (:func:`~ridelab.nonlinear.torus_stability`,
+    :func:`~ridelab.nonlinear.continue_torus`): the model, the excitation object and the
+    speed (m/s)."""
+
+    model: Any
+    excitation: Any
+    speed: float
+
+    def stability(self, orbit, **kwargs):
+        """:func:`ridelab.nonlinear.torus_stability.torus_stability` of ``orbit``."""
+        from ridelab.nonlinear.torus_stability import torus_stability
+
+        return torus_stability(orbit, **kwargs)
 
 
 class QuasiPeriodicOptions(Options):
@@ -98,7 +120,8 @@ class TorusProblem:
     """The bordered torus equations in ``u = [C.ravel(), ω₂]`` at a fixed forcing, solved by
     :func:`~ridelab.nonlinear.problem.newton` (``p`` is the forcing frequency, not varied
     here): the residual, Jacobian and scaled residual Newton reads
-    (:class:`~ridelab.nonlinear.problem.NewtonProblem`); tori are not continued.
+    (:class:`~ridelab.nonlinear.problem.NewtonProblem`); continued over a parameter by
+    :class:`~ridelab.nonlinear.torus_continuation.TorusContinuationProblem`.
 
     Parameters
     ----------
@@ -347,6 +370,7 @@ def quasi_periodic(
         residual=r, defect=aft.defect(C, w2, opts.defect_refine), converged=bool(ok),
         iterations=int(it), phase_state=ps, spectral_estimate_hz=float(f_peak),
         model_name=model.name, speed=system.speed, excitation=exc.describe(),
+        context=TorusContext(model, exc, float(system.speed)),
     )  # fmt: skip
 
 

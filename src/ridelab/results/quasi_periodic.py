@@ -12,7 +12,7 @@ outputs are deviations from the static equilibrium except absolute contact force
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, ClassVar
 
@@ -142,6 +142,9 @@ class QuasiPeriodicOrbit(_Named, Result):
     speed : float
         Vehicle speed, m/s.
     excitation : str
+    context : object
+        What the solver keeps for further analyses (the model, the excitation, the speed:
+        :class:`ridelab.nonlinear.quasi_periodic.TorusContext`); None for a hand-made orbit.
     """
 
     frequencies_hz: tuple[float, float]
@@ -165,6 +168,7 @@ class QuasiPeriodicOrbit(_Named, Result):
     model_name: str = ""
     speed: float = 0.0
     excitation: str = ""
+    context: Any = field(default=None, repr=False, compare=False)
     analysis: ClassVar[str] = "quasi_periodic"
 
     def __post_init__(self) -> None:
@@ -260,6 +264,67 @@ class QuasiPeriodicOrbit(_Named, Result):
     def x0(self) -> np.ndarray:
         """The state at t = 0 (an ``initial_state`` for a time-domain run on the torus)."""
         return self.evaluate([0.0])[0]
+
+    def distance(self, t, states, scale=None) -> np.ndarray:
+        """Distance of states to the torus: at each time ``t_i`` (s) the smallest scaled
+        distance ``min_θ₂ ‖(x_i − X(ω₁t_i, θ₂)) / scale‖`` over the torus curve of that
+        forcing phase (a 720-point grid in ``θ₂`` refined by
+        :func:`scipy.optimize.minimize_scalar`), -.
+
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Times, s (the forcing phase ``ω₁t`` of each state).
+        states : array_like, shape (n, n_x)
+            States in :attr:`state_names` order, state units.
+        scale : array_like, shape (n_x,), optional
+            Per-state scale (default 1 in each state's unit).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        from scipy.optimize import minimize_scalar
+
+        t = np.atleast_1d(np.asarray(t, float))
+        X = np.atleast_2d(np.asarray(states, float))
+        sc = np.ones(X.shape[1]) if scale is None else np.asarray(scale, float)
+        w1 = 2 * np.pi * self.frequencies_hz[0]
+        th = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
+        out = np.empty(t.size)
+        for i, (ti, xi) in enumerate(zip(t, X, strict=True)):
+            Y = self.on_torus(np.full_like(th, w1 * ti), th)
+            j = int(np.argmin(np.linalg.norm((Y - xi) / sc, axis=1)))
+
+            def f(s, ti=ti, xi=xi):
+                return float(np.linalg.norm((self.on_torus(w1 * ti, s)[0] - xi) / sc))
+
+            r = minimize_scalar(f, bracket=(th[j] - 0.01, th[j], th[j] + 0.01))
+            out[i] = min(float(r.fun), f(th[j]))
+        return out
+
+    def stability(self, **kwargs):
+        """The transverse Lyapunov exponents of the torus
+        (:func:`ridelab.nonlinear.torus_stability`; keywords passed on).
+
+        Returns
+        -------
+        TorusStability
+
+        Raises
+        ------
+        ParameterTypeError
+            The orbit carries no model (``context`` is None: not made by
+            :func:`ridelab.nonlinear.quasi_periodic`).
+        """
+        if self.context is None:
+            from ridelab.errors import ParameterTypeError
+
+            raise ParameterTypeError(
+                "QuasiPeriodicOrbit.stability: this orbit carries no model (context = None); "
+                "call rl.nonlinear.torus_stability(orbit, model=…)"
+            )
+        return self.context.stability(self, **kwargs)
 
     def _names(self, names) -> list[str]:
         if names is None:
