@@ -150,8 +150,10 @@ def test_replace_and_assemble(path, value):
 @pytest.mark.parametrize("mass", [1.6939487409144601e158, 2.2250738585072014e-308])
 def test_absurd_masses_are_a_clean_error(mass):
     """Found by the fuzz above: a mass that overflows the tangents or the first-order matrices
-    is an EquilibriumError, not NaN reaching the eigensolver."""
-    with pytest.raises(rl.errors.EquilibriumError, match="not finite"):
+    is an EquilibriumError, not NaN reaching the eigensolver; a mass outside 1e-9–1e9 kg is
+    refused where it is set, naming it."""
+    with pytest.raises((rl.errors.EquilibriumError, rl.errors.ParameterError),
+                       match="not finite|body.mass"):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             rl.modes(QC.replace({"body.mass": mass}))
