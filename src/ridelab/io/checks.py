@@ -85,7 +85,7 @@ def _simulate_problems(sc, model, speed: float, system) -> Iterator[str]:
                 dt=spec.dt, seed=spec.seed, outputs=spec.outputs, psd_outputs=None,
                 discard=spec.discard, dx=None, segment=None, confidence=spec.confidence,
                 chunk=None, coherence=None, integrator=None, profiles=None, fade=None,
-                divergence_limit=1e3, raise_on_failure=True, force=False,
+                divergence_limit=1e3, raise_on_failure=True, force=spec.force,
                 threads=numba_threads(),
             )  # fmt: skip
         except _TASK_ERRORS as exc:

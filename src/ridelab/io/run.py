@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from ridelab.errors import ScenarioError, excerpt
+from ridelab.guards import allow_costly
 from ridelab.io.checks import scheduler_problems, task_problems
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
@@ -274,7 +275,9 @@ def _run_task(args) -> dict:
         model = model.replace(task.point)
     task_dir = Path(task_dir)
     task_dir.mkdir(parents=True, exist_ok=True)
-    result = TASKS[task.name](sc, model, task.speed, task_dir)
+    # a table's `force = true` lifts the cost guards of its analyses (ridelab.guards)
+    with allow_costly(bool(getattr(getattr(sc, task.name, None), "force", False))):
+        result = TASKS[task.name](sc, model, task.speed, task_dir)
     result = json.loads(json.dumps(result, default=float))  # exactly what is stored
     write_json_atomic(
         task_dir / "result.json",

@@ -216,6 +216,11 @@ class RandomSpec(FrequencyGrid, LyapunovOptions):
         "pem", description="pem, or lyapunov (ISO 8608 roads with w = 2 only)"
     )
     outputs: Outputs = None
+    force: bool = Field(False, description="run even above the memory or time limit")
+
+    @model_validator(mode="after")
+    def _pem_grid(self):
+        return _integrated_grid(self) if self.method == "pem" else self
 
 
 class LinearizationSpec(FrequencyGrid, IterationOptions):
@@ -223,6 +228,24 @@ class LinearizationSpec(FrequencyGrid, IterationOptions):
     (``ridelab.options.FrequencyGrid``, ``ridelab.options.IterationOptions``)."""
 
     outputs: Outputs = None
+    force: bool = Field(False, description="run even above the memory or time limit")
+
+    @model_validator(mode="after")
+    def _pem_grid(self):
+        return _integrated_grid(self)
+
+
+#: the fewest frequencies of a grid the RMS is integrated on
+#: (``ridelab.spectral.response.MIN_GRID_POINTS``; two points of a band-limited road are
+#: typically both outside its band, and every RMS would be 0)
+MIN_INTEGRATED_POINTS = 16
+
+
+def _integrated_grid(spec):
+    if spec.n < MIN_INTEGRATED_POINTS:
+        raise ValueError(f"n = {spec.n}: the RMS is integrated on the grid, give at least "
+                         f"{MIN_INTEGRATED_POINTS} frequencies")  # fmt: skip
+    return spec
 
 
 #: the integrator names (``ridelab.integrators.METHODS``; ``by_name`` maps them to the objects)
@@ -269,6 +292,7 @@ class SimulateSpec(_Strict):
     )
     confidence: float = Field(0.99, gt=0, lt=1, description="level of the intervals, -")
     bump: BumpSpec | None = None
+    force: bool = Field(False, description="run even above the memory or time limit")
 
     @model_validator(mode="after")
     def _runs_something(self):
@@ -359,6 +383,7 @@ class ControlSpec(FrequencyGrid):
         min_length=1, description="output name to its weight in the cost, 1/unit^2 (>= 0)"
     )
     force_weight: float = Field(1e-7, gt=0, description="weight of each actuator force, 1/N^2")
+    force: bool = Field(False, description="run even above the memory or time limit")
     across: list[str] = Field(
         default_factory=lambda: ["suspension"], min_length=1,
         description="elements the actuators act across (each once)",
@@ -413,6 +438,17 @@ class Scenario(_Strict):
     speeds: list[Annotated[float, Field(gt=0)]] = Field(
         min_length=1, description="vehicle speeds, m/s (each once)"
     )
+
+    @field_validator("speeds", mode="before")
+    @classmethod
+    def _no_boolean_speeds(cls, speeds):
+        """Booleans are not numbers (``speeds = [true]`` was 1 m/s)."""
+        if isinstance(speeds, list):
+            for i, v in enumerate(speeds):
+                if isinstance(v, bool):
+                    raise ValueError(f"speeds.{i} = {v!r} (bool): expected a speed in m/s")
+        return speeds
+
     vehicle: VehicleSpec
     road: RoadSpec | None = None
     modes: ModesSpec | None = None
