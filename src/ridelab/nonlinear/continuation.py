@@ -268,7 +268,8 @@ def _check_cost(model, speed: float, method: str, opts, harmonics: int) -> None:
     limits (:meth:`HBOptions.check_cost`), before any point is computed."""
     if method == "harmonic-balance":
         system = assemble(model, speed=speed, require_stable=False)
-        HBOptions(n_time=opts.n_time).check_cost(system.n_x, harmonics, what="continuation")
+        options_of(HBOptions, {"n_time": opts.n_time}).check_cost(
+            system.n_x, harmonics, what="continuation")
 
 
 @moved_keywords(ContinuationOptions)

@@ -402,7 +402,7 @@ def backbone(
     cons = conservative_model(model)  # also refuses what has no conservative part
     damped = V.boolean("damped", damped)
     system = assemble(model if damped else cons, speed=speed, require_stable=False)
-    HBOptions(n_time=opts.n_time).check_cost(system.n_x, H, what="backbone")
+    options_of(HBOptions, {"n_time": opts.n_time}).check_cost(system.n_x, H, what="backbone")
     w0, shape = linear_mode(system, mode)
     lead = _leading_dof(system, shape, dof)
     pb = BackboneProblem(system, fourier_basis(H, N), lead, w0, system.outputs(outputs))
