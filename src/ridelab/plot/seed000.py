@@ -18,7 +18,8 @@ def _plt():
     return plt
 
 
-def figure_psds(responses: dict, *, label: str, title: str, f_max: float = 20.0):
+def figure_psds(responses: dict, *, label: str, title: str, f_max: float = 20.0,
+                paper: dict | None = None):
     """PSDs of body acceleration, SWS and DTL, front and rear (3 × 2 panels); returns the figure.
 
     Parameters
@@ -31,7 +32,13 @@ def figure_psds(responses: dict, *, label: str, title: str, f_max: float = 20.0)
         Figure title.
     f_max : float
         Upper end of the frequency axis, Hz.
+    paper : dict, optional
+        The paper's printed peak frequencies of the body-acceleration PSDs, Hz: legend label →
+        ``{"front": (body, wheel hop), "rear": (...)}``, drawn as dashed black vertical lines
+        (one line style per label) on the body-acceleration panels.
     """
+    from ridelab.plot.studies import paper_levels
+
     plt = _plt()
     fig, axes = plt.subplots(3, 2, figsize=(11, 9.5), sharex=True)
     for r, (name, front, rear, scale, unit) in enumerate(_PANELS):
@@ -39,14 +46,21 @@ def figure_psds(responses: dict, *, label: str, title: str, f_max: float = 20.0)
             ax = axes[r, c]
             for key, res in responses.items():
                 keep = res.f <= f_max
-                ax.plot(res.f[keep], scale * res.psd[out][keep], lw=1.1, label=label.format(key))
+                ax.plot(res.f[keep], scale * res.psd[out][keep], lw=1.1,
+                        label="ridelab, " + label.format(key))
+            if r == 0:
+                for (name_p, sides), ls in zip((paper or {}).items(),
+                                               ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1))),
+                                               strict=False):  # fmt: skip
+                    for line in paper_levels(ax, sides[side], label=name_p, axis="x"):
+                        line.set_linestyle(ls)
             ax.set_title(f"{side} {name}", fontsize=10)
-            ax.set_ylabel(f"PSD [{unit}]")
+            ax.set_ylabel(f"{name} PSD [{unit}]", fontsize=8)
             ax.grid(True, alpha=0.3)
             if r == 2:
                 ax.set_xlabel("frequency f [Hz]")
-            if r == 0 and c == 0:
-                ax.legend(fontsize=8)
+            if r == 0:
+                ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     return fig

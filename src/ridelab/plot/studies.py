@@ -10,7 +10,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["figure_bars", "figure_histories", "figure_curves", "figure_psd_pairs"]
+__all__ = ["figure_bars", "figure_histories", "figure_curves", "figure_psd_pairs",
+           "paper_points", "paper_levels", "paper_band", "paper_values", "PAPER_COLOR"]
+
+#: the colour of everything drawn from the paper (ridelab's curves keep the default cycle)
+PAPER_COLOR = "k"
 
 
 def _plt():
@@ -180,3 +184,86 @@ def figure_psd_pairs(
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+# ------------------------------------------------------------------- the paper on the figures
+def _label(label: str) -> str:
+    return label if label.startswith("paper") else f"paper: {label}"
+
+
+def paper_points(ax, x, y, *, label: str):
+    """The paper's printed values as open black diamonds at ``(x, y)`` (data units);
+    returns the Line2D (gid ``"paper:y"``: its y data are the paper's values).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    x, y : array_like
+        Positions and the paper's values (same length).
+    label : str
+        Legend entry (prefixed ``"paper: "`` unless it starts with ``"paper"``).
+    """
+    (line,) = ax.plot(np.atleast_1d(x), np.atleast_1d(y), ls="none", marker="D", ms=6,
+                      mfc="none", mec=PAPER_COLOR, mew=1.4, label=_label(label), zorder=5)
+    line.set_gid("paper:y")
+    return line
+
+
+def paper_levels(ax, levels, *, label: str, axis: str = "y"):
+    """The paper's printed values as dashed black lines: horizontal at each of ``levels``
+    (``axis="y"``) or vertical (``axis="x"``, e.g. printed frequencies); one legend entry;
+    returns the lines (gid ``"paper:y"`` or ``"paper:x"``)."""
+    if axis not in ("x", "y"):
+        from ridelab.errors import parameter_error
+
+        raise parameter_error("axis", axis, "must be 'x' or 'y'")
+    draw = ax.axhline if axis == "y" else ax.axvline
+    lines = []
+    for i, v in enumerate(np.atleast_1d(np.asarray(levels, float))):
+        line = draw(float(v), color=PAPER_COLOR, ls="--", lw=1.0, alpha=0.8,
+                    label=_label(label) if i == 0 else f"_{_label(label)}")
+        line.set_gid(f"paper:{axis}")
+        lines.append(line)
+    return lines
+
+
+def paper_band(ax, lo: float, hi: float, *, label: str, axis: str = "x"):
+    """A range the paper prints (a band, an interval between two edges) as a grey shaded
+    span over ``lo``–``hi`` on the x (``axis="x"``) or y axis; returns the patch (gid
+    ``"paper:band-x"``/``"paper:band-y"``)."""
+    if axis not in ("x", "y"):
+        from ridelab.errors import parameter_error
+
+        raise parameter_error("axis", axis, "must be 'x' or 'y'")
+    span = ax.axvspan if axis == "x" else ax.axhspan
+    patch = span(float(lo), float(hi), color="0.5", alpha=0.18, label=_label(label), zorder=0)
+    patch.set_gid(f"paper:band-{axis}")
+    return patch
+
+
+def paper_values(fig) -> dict[str, np.ndarray]:
+    """What a figure draws from the paper: legend label → the values (the y data of
+    :func:`paper_points`, the levels of :func:`paper_levels`, ``(lo, hi)`` of each
+    :func:`paper_band`), read back from the artists; for tests and reviewers."""
+    out: dict[str, list[float]] = {}
+    for ax in fig.axes:
+        for art in (*ax.lines, *ax.patches):
+            gid = art.get_gid() or ""
+            if not gid.startswith("paper:"):
+                continue
+            label = art.get_label().lstrip("_")
+            kind = gid.split(":", 1)[1]
+            if kind == "y":
+                vals = np.unique(np.asarray(art.get_ydata(), float))
+            elif kind == "x":
+                vals = np.unique(np.asarray(art.get_xdata(), float))
+            elif hasattr(art, "get_width"):  # a Rectangle (matplotlib >= 3.9)
+                lo = art.get_x() if kind == "band-x" else art.get_y()
+                size = art.get_width() if kind == "band-x" else art.get_height()
+                vals = np.array([lo, lo + size])
+            else:  # a Polygon
+                xy = np.asarray(art.get_xy(), float)
+                col = 0 if kind == "band-x" else 1
+                vals = np.array([xy[:, col].min(), xy[:, col].max()])
+            out.setdefault(label, []).extend(vals.tolist())
+    return {k: np.asarray(v) for k, v in out.items()}

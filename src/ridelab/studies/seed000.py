@@ -598,6 +598,14 @@ def claims_of(study: Seed000Study):
     return out
 
 
+def paper_peaks(table: str, row) -> dict[str, dict[str, tuple[float, float]]]:
+    """The paper's printed PSD peak frequencies (Hz) of Table 1 or 3, row ``row``, as
+    ``{legend label: {"front": (body, wheel hop), "rear": (...)}}`` for the figures."""
+    fb, rb, fw, rw = PAPER[table][row]
+    name = f"paper Table {table[-1]}" + (f", α = {row:g}" if table == "table3" else "")
+    return {f"{name}: peak frequencies": {"front": (fb, fw), "rear": (rb, rw)}}
+
+
 def build_report(study: Seed000Study):
     """The seed-000 report (:class:`~ridelab.studies.report.Report`)."""
     from ridelab.plot.seed000 import figure_convergence, figure_psds
@@ -638,15 +646,19 @@ def build_report(study: Seed000Study):
     ])  # fmt: skip
     rep.heading("Figures")
     rep.figure("figure2", figure_psds(study.linear, label="v = {:g} m/s",
-               title=f"linear half car ({study.preset}), PSDs by speed"),
+               title=f"linear half car ({study.preset}), PSDs by speed",
+               paper=paper_peaks("table1", "PEM")),
                "Figure 2 of the paper recomputed: PSDs of body acceleration, suspension working "
                "space and dynamic tyre load, front and rear, of the linear car at each speed "
-               "(PEM)")  # fmt: skip
+               "(PEM); dashed black: the peak frequencies of the paper's Table 1 (20 m/s)")
     nl = {a: el.response for a, el in study.nonlinear.items()}
     rep.figure("figure3", figure_psds(nl, label="α = {:g}",
-               title=f"Bouc-Wen half car ({study.preset}), 20 m/s"),
+               title=f"Bouc-Wen half car ({study.preset}), 20 m/s",
+               paper={k: v for a in nl if a in PAPER["table3"]
+                      for k, v in paper_peaks("table3", a).items()}),
                "Figure 3 of the paper recomputed: the same PSDs at 20 m/s for each nonlinear "
-               "level α (equivalent linearization)")  # fmt: skip
+               "level α (equivalent linearization); black lines: the peak frequencies of the "
+               "paper's Table 3, one line style per α")
     rep.figure("convergence", figure_convergence(study.histories),
                "Relative coefficient change per iteration of the equivalent linearization "
                "(eq 26) for each α")  # fmt: skip
