@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ridelab.studies import report as report_module
 from ridelab.studies import seed003
 from ridelab.studies import verdicts as V
 
@@ -18,23 +17,10 @@ def study():
 
 
 @pytest.fixture(scope="module")
-def built(study):
-    """The report and the matplotlib Figures it draws (captured before they are rendered)."""
-    from ridelab.plot.studies import paper_values
+def built(study, report_figures):
     from ridelab.studies.seed003_report import build_report
 
-    figs, original = {}, report_module._png_bytes
-
-    def capture(fig):
-        figs[len(figs)] = paper_values(fig)
-        return original(fig)
-
-    report_module._png_bytes = capture
-    try:
-        rep = build_report(study)
-    finally:
-        report_module._png_bytes = original
-    return rep, dict(zip(rep.figures, figs.values(), strict=True))
+    return report_figures(build_report, study)
 
 
 def test_every_wheel_starts_on_zero(study):

@@ -80,6 +80,7 @@ def figure_histories(
     title: str,
     xlabel: str = "time t [s]",
     ncols: int = 1,
+    times: Mapping[str, np.ndarray] | None = None,
 ):
     """Time histories, one panel per key of ``panels`` (each a mapping label → values on
     ``t``); returns the Figure.
@@ -98,15 +99,18 @@ def figure_histories(
         x-axis label.
     ncols : int
         Columns of panels.
+    times : mapping of str to ndarray, optional
+        Panel title → its own time axis (a zoom window); the panels then do not share x.
     """
     plt = _plt()
     n = len(panels)
     nrows = int(np.ceil(n / ncols))
     fig, axes = plt.subplots(nrows, ncols, figsize=(5.5 * ncols + 1, 2.3 * nrows + 0.8),
-                             squeeze=False, sharex=True)  # fmt: skip
+                             squeeze=False, sharex=not times)  # fmt: skip
     for ax, (name, curves) in zip(axes.flat, panels.items(), strict=False):
+        tp = (times or {}).get(name, t)
         for label, y in curves.items():
-            ax.plot(t[: len(y)], y, lw=0.9, label=label)
+            ax.plot(tp[: len(y)], y, lw=0.9, label=label)
         ax.set_title(name, fontsize=9)
         ax.set_ylabel(ylabels.get(name, ""), fontsize=8)
         ax.grid(True, alpha=0.3)
@@ -162,9 +166,11 @@ def figure_psd_pairs(
     title: str,
     f_max: float = 30.0,
     ncols: int = 2,
+    band: tuple[float, float, str] | None = None,
 ):
-    """One-sided PSDs on log axes, one panel per key (each a mapping label → (f in Hz, PSD));
-    returns the Figure."""
+    """One-sided PSDs on log axes, one panel per key (each a mapping label → (f in Hz, PSD))
+    up to ``f_max`` (Hz); ``band = (lo, hi, label)`` shades a frequency range the paper
+    prints (:func:`paper_band`); returns the Figure."""
     plt = _plt()
     n = len(panels)
     nrows = int(np.ceil(n / ncols))
@@ -174,6 +180,8 @@ def figure_psd_pairs(
         for label, (f, g) in curves.items():
             keep = (f > 0) & (f <= f_max)
             ax.loglog(f[keep], g[keep], lw=1.0, label=label)
+        if band is not None:
+            paper_band(ax, band[0], band[1], label=band[2])
         ax.set_title(name, fontsize=9)
         ax.set_ylabel(ylabels.get(name, ""), fontsize=8)
         ax.set_xlabel("frequency f [Hz]", fontsize=8)

@@ -403,6 +403,20 @@ def claims_of(study: Seed001Study) -> list:
     return out
 
 
+#: the outputs in words (figure labels)
+WORDS = {"body_disp_cg": "bounce displacement", "pitch": "pitch angle",
+         "body_acc_cg": "bounce acceleration", "pitch_acc": "pitch acceleration"}
+
+
+def road_band(settings: dict) -> tuple[float, float, str]:
+    """The temporal band (Hz) of the paper's road, 0.011–2.83 cycles/m at the study's speed,
+    with its legend label (the paper's printed band edges)."""
+    road = two_slope(settings["road_class"])
+    v = settings["speed"]
+    return (road.n_min * v, road.n_max * v,
+            f"paper: road band {road.n_min:g}–{road.n_max:g} cycles/m at {v:g} m/s")
+
+
 def build_report(study: Seed001Study):
     """The seed-001 report."""
     from ridelab.plot.studies import figure_bars, figure_histories, figure_psd_pairs
@@ -431,15 +445,16 @@ def build_report(study: Seed001Study):
     rep.table(Table("variants", "Mean, standard deviation and RMS of each variant, Monte "
                     "Carlo beside equivalent linearization (PEM for the linear car)",
                     _el_rows(study, list(VARIANTS)), columns=_EL_COLUMNS))  # fmt: skip
-    groups = [f"{k} {o}" for k in VARIANTS for o in ("body_acc_cg", "pitch_acc")]
+    groups = [f"{k}, {WORDS[o]}" for k in VARIANTS for o in ("body_acc_cg", "pitch_acc")]
     rep.figure("el_vs_mc", figure_bars(groups, {
-        "Monte Carlo": [study.mc[k].stats(o)["rms"] for k in VARIANTS
-                        for o in ("body_acc_cg", "pitch_acc")],
-        "equivalent linearization": [study.el[k].rms[o] for k in VARIANTS
-                                     for o in ("body_acc_cg", "pitch_acc")]},
-        spreads={"Monte Carlo": [study.mc[k].stats(o)["rms_ci"] for k in VARIANTS
+        "ridelab Monte Carlo": [study.mc[k].stats(o)["rms"] for k in VARIANTS
+                                for o in ("body_acc_cg", "pitch_acc")],
+        "ridelab equivalent linearization": [study.el[k].rms[o] for k in VARIANTS
+                                             for o in ("body_acc_cg", "pitch_acc")]},
+        spreads={"ridelab Monte Carlo": [study.mc[k].stats(o)["rms_ci"] for k in VARIANTS
                                  for o in ("body_acc_cg", "pitch_acc")]},
-        ylabel="RMS (m/s², rad/s²)", title="bounce and pitch acceleration by two methods"),
+        ylabel="RMS acceleration [m/s², rad/s²]",
+        title="bounce and pitch acceleration by two methods"),
         "RMS bounce (m/s²) and pitch (rad/s²) acceleration of every variant: Monte Carlo "
         "with its 99 % interval against equivalent linearization")  # fmt: skip
     rep.heading("Equivalent linearization on a truncated grid", level=3)
@@ -458,21 +473,25 @@ def build_report(study: Seed001Study):
     rep.table(Table("truncation", "The damper variant with the full and the truncated grid",
                     rows + trows, columns=_EL_COLUMNS))  # fmt: skip
     e = study.mc["linear"]
-    panels = {
-        k: {"linear": e.first["body_acc_cg"], k: study.mc[k].first["body_acc_cg"]}
-        for k in ("nl-spring", "nl-damper", "nl-mass")
-    }
+    t0 = float(e.t[0]) + 5.0
+    win = (e.t >= t0) & (e.t <= t0 + 2.0)
+    panels, times = {}, {}
+    for k in ("nl-spring", "nl-damper", "nl-mass"):
+        lin, nl = e.first["body_acc_cg"], study.mc[k].first["body_acc_cg"]
+        panels[f"{k}: a 2 s window"] = {"ridelab linear": lin[win], f"ridelab {k}": nl[win]}
+        times[f"{k}: a 2 s window"] = e.t[win]
+        panels[f"{k} minus linear, whole record"] = {f"ridelab {k} − linear": nl - lin}
+        times[f"{k} minus linear, whole record"] = e.t
     rep.figure(
         "variants_history",
-        figure_histories(
-            e.t,
-            panels,
-            ylabels={k: "bounce acc. [m/s²]" for k in panels},
-            title="first realization, bounce acceleration at the centre of gravity",
-        ),
+        figure_histories(e.t, panels, times=times, ncols=2,
+                         ylabels={k: "bounce acceleration [m/s²]" for k in panels},
+                         title="first realization, bounce acceleration at the centre of gravity"),
         "The response of each nonlinear variant against the linear car on the first "
-        "realization (the paper's figures of the spring, damper and mass models)",
-    )
+        "realization (the paper's figures of the spring, damper and mass models): a 2 s "
+        "window of both (left) and the difference over the whole record (right); the paper "
+        "prints no numbers to draw beside them",
+    )  # fmt: skip
     rep.heading("Passive against PID-active")
     red = active_reductions(study)
     a = study.mc["active"]
@@ -505,25 +524,31 @@ def build_report(study: Seed001Study):
                         "active_peak": "largest |value| on the first realization, active car",
                     }))  # fmt: skip
     panels = {
-        "bounce": {"passive": study.mc["linear"].first["body_disp_cg"],
-                   "active": a.first["body_disp_cg"]},
-        "pitch": {"passive": study.mc["linear"].first["pitch"], "active": a.first["pitch"]},
+        "bounce": {"ridelab passive": study.mc["linear"].first["body_disp_cg"],
+                   "ridelab active": a.first["body_disp_cg"]},
+        "pitch": {"ridelab passive": study.mc["linear"].first["pitch"],
+                  "ridelab active": a.first["pitch"]},
         "actuator forces": {"front": a.first["actuator_force_front"],
                             "rear": a.first["actuator_force_rear"]},
     }  # fmt: skip
     rep.figure("active_time", figure_histories(a.t, panels, ylabels={
-        "bounce": "m", "pitch": "rad", "actuator forces": "N"},
+        "bounce": "bounce displacement [m]", "pitch": "pitch angle [rad]",
+        "actuator forces": "actuator force [N]"},
         title="first realization, passive against active"),
         "Time domain: bounce and pitch of the passive and the active car, and the actuator "
         "forces, on the first realization")  # fmt: skip
     rep.figure("active_psd", figure_psd_pairs({
-        o: {"passive": (study.mc["linear"].f, study.mc["linear"].psd[o]),
-            "active": (a.f, a.psd[o])} for o in PSD_OUTPUTS},
-        ylabels={"body_disp_cg": "m²/Hz", "pitch": "rad²/Hz", "body_acc_cg": "(m/s²)²/Hz",
-                 "pitch_acc": "(rad/s²)²/Hz"},
-        title="frequency domain: Welch PSDs, mean over the realizations"),
+        f"{WORDS[o]}": {"ridelab passive": (study.mc["linear"].f, study.mc["linear"].psd[o]),
+                        "ridelab active": (a.f, a.psd[o])} for o in PSD_OUTPUTS},
+        ylabels={"bounce displacement": "PSD [m²/Hz]", "pitch angle": "PSD [rad²/Hz]",
+                 "bounce acceleration": "PSD [(m/s²)²/Hz]",
+                 "pitch acceleration": "PSD [(rad/s²)²/Hz]"},
+        title="frequency domain: Welch PSDs, mean over the realizations",
+        f_max=float(frequency_grid(s)[-1]), band=road_band(s)),
         "Frequency domain: PSDs of bounce, pitch and their accelerations, passive against "
-        "active (Welch, Hann window, averaged over the realizations)")  # fmt: skip
+        "active (Welch, Hann window, averaged over the realizations), over the road's whole "
+        f"band and beyond (to {frequency_grid(s)[-1]:.0f} Hz); shaded: the road band the "
+        "paper prints (0.011–2.83 cycles/m)")  # fmt: skip
     rep.claims(claims_of(study))
     rep.checks(list(study.checks))
     rep.computed([
