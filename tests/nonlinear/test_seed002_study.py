@@ -5,13 +5,24 @@ from __future__ import annotations
 import json
 import re
 
+import numpy as np
 import pandas as pd
 from typer.testing import CliRunner
 
 from ridelab.cli.main import app
 
 
-def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
+def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path, monkeypatch):
+    from ridelab.plot.studies import paper_values
+    from ridelab.studies.report import Report
+
+    drawn, figure = {}, Report.figure
+
+    def capture(self, name, fig, caption):  # what each Figure draws from the paper
+        drawn[name] = paper_values(fig)
+        return figure(self, name, fig, caption)
+
+    monkeypatch.setattr(Report, "figure", capture)
     res = CliRunner().invoke(app, ["reproduce", "seed-002", "--quick", "-o", str(tmp_path)])
     assert res.exit_code == 0, res.output
     for name in ("summary.json", "claims.csv", "natural_frequencies.csv", "report.html",
@@ -66,6 +77,41 @@ def test_reproduce_seed002_quick_writes_report_and_claims(tmp_path):
     assert "cusp of the fold curve at A = " in c11["computed"]
     cusp = s["fold_curve"]["special_points"][0]["excitation.amplitude"]
     assert 0.1 < cusp < 0.3
+    _check_paper_on_figures(drawn)
+    # C16 from the folds and the two directions: bracketed NS point; a fold pair narrower
+    # than the grid step holds no sweep value (partly), else the directions differ (confirmed)
+    n16 = s["claims"][ids.index("C16")]["numbers"]
+    assert set(n16) == {"ns_in_bracket", "grid_in_folds", "fb_in_folds"}  # no jump detector
+    if n16["ns_in_bracket"] and n16["grid_in_folds"] == 0:
+        assert byid.loc["C16", "verdict"] == "partly"
+    assert "steep" not in byid.loc["C16", "computed"]
+
+
+def _check_paper_on_figures(drawn):
+    """Each figure with a counterpart in the paper draws the paper's printed values."""
+    from ridelab.plot.studies import period_colors
+    from ridelab.studies import seed002 as S
+    from ridelab.studies.seed002_claims import PAPER
+
+    qp = sorted([PAPER["qp_below_forward_hz"], PAPER["qp_below_backward_hz"]])
+    for name in ("fig3_bifurcation", "fig6_frequency_response", "hbm_branch"):
+        vals = drawn[name][S.QP_LABEL]
+        assert len(vals) >= 2 and np.allclose(np.unique(vals), qp), name
+    for name in ("fig3_bifurcation", "fig6_frequency_response", "regime_map"):
+        assert np.allclose(np.unique(drawn[name][S.CHAOS_LABEL]), PAPER["chaos_band_hz"]), name
+    for name in ("fig6_frequency_response", "fig7_amplitudes", "fig8_tyre_damping",
+                 "fig9_tyre_damping_A0_1"):  # fmt: skip
+        assert np.allclose(np.unique(drawn[name][S.F1_LABEL]),
+                           PAPER["natural_frequencies_hz"][0]), name
+    assert np.allclose(drawn["regime_map"]["paper: critical amplitude ≈ 0.2 m"], 0.2)
+    states = sorted([PAPER["initial_state_qp"][1], PAPER["initial_state_p1"][1]])  # ẋ2
+    assert np.allclose(sorted(drawn["basins_4hz"][S.STATES_LABEL]), states)
+    assert np.allclose(sorted(drawn["fig4_5_initial_states"][S.STATES_LABEL]), states)
+    # every period up to the map's maximum has its own colour (4 and 14 do not share one)
+    colors = period_colors(20)
+    periods = [colors[f"period-{k}"] for k in range(1, 21)]
+    assert len(set(periods)) == 20 and colors["period-4"] != colors["period-14"]
+    assert not set(periods) & {colors["quasi-periodic"], colors["chaotic"], colors["diverged"]}
 
 
 def test_critical_amplitude_verdict_follows_the_number():

@@ -14,6 +14,7 @@ import re
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.slow
@@ -57,16 +58,55 @@ def _run(browser: str, *args: str) -> subprocess.CompletedProcess:
     )  # fmt: skip
 
 
+#: the figures with a counterpart in the paper (each must draw the paper's values)
+PAPER_FIGURES = {
+    "seed-000": ("figure2", "figure3"),
+    "seed-001": ("active_psd",),
+    "seed-002": ("fig3_bifurcation", "fig4_5_initial_states", "fig6_frequency_response",
+                 "fig7_amplitudes", "fig8_tyre_damping", "fig9_tyre_damping_A0_1",
+                 "regime_map", "basins_4hz"),
+    "seed-003": ("figure3", "figure5_1_1256", "figure5_20", "figure7_9_1_1256", "figure7_9_20"),
+    "seed-004": ("deviations",),
+}  # fmt: skip
+DRAWN: dict[str, dict[str, dict]] = {}
+
+
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     from typer.testing import CliRunner
 
     from ridelab.cli.main import app
+    from ridelab.plot.studies import paper_values
+    from ridelab.studies.report import Report
+
+    figure = Report.figure
+
+    def capture(self, name, fig, caption):  # what each Figure draws from the paper
+        DRAWN.setdefault(self.study, {})[name] = paper_values(fig)
+        return figure(self, name, fig, caption)
 
     out = tmp_path_factory.mktemp("reproduce-all")
-    r = CliRunner().invoke(app, ["reproduce", "all", "--quick", "-o", str(out)])
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Report, "figure", capture)
+        r = CliRunner().invoke(app, ["reproduce", "all", "--quick", "-o", str(out)])
     assert r.exit_code == 0, r.output
     return out
+
+
+def test_every_paper_figure_draws_the_papers_values_and_is_in_its_report(written):
+    import html as html_lib
+
+    for study, names in PAPER_FIGURES.items():
+        page = html_lib.unescape((written / study / "report.html").read_text(encoding="utf-8"))
+        summary = json.loads((written / study / "summary.json").read_text())
+        figures = summary["figures"]
+        assert page.count("<img ") >= len(figures), study  # every figure embedded
+        for name, caption in figures.items():
+            assert caption in page, (study, name)
+        for name in names:
+            drawn = DRAWN[study][name]
+            assert drawn and all(k.startswith("paper") for k in drawn), (study, name, drawn)
+            assert all(np.all(np.isfinite(v)) and v.size for v in drawn.values()), (study, name)
 
 
 def test_reproduce_all_writes_every_study(written):

@@ -11,7 +11,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 __all__ = ["figure_bars", "figure_histories", "figure_curves", "figure_psd_pairs",
-           "paper_points", "paper_levels", "paper_band", "paper_values", "PAPER_COLOR"]
+           "paper_points", "paper_levels", "paper_band", "paper_values", "PAPER_COLOR",
+           "period_colors", "figure_regime_map", "relabel"]
 
 #: the colour of everything drawn from the paper (ridelab's curves keep the default cycle)
 PAPER_COLOR = "k"
@@ -40,7 +41,8 @@ def figure_bars(
     groups : sequence of str
         Group labels (x axis).
     series : mapping of str to sequence of float
-        One value per group for each series (NaN: no bar).
+        One value per group for each series (NaN: no bar); a series whose name starts with
+        ``"paper"`` is the paper's (grey, read back by :func:`paper_values`).
     spreads : mapping of str to sequence of (float, float), optional
         Min–max whiskers of a series.
     ylabel, title : str
@@ -55,7 +57,12 @@ def figure_bars(
     for i, (name, values) in enumerate(series.items()):
         vals = np.asarray(values, float)
         pos = x - 0.4 + width * (i + 0.5)
-        ax.bar(pos, np.nan_to_num(vals), width, label=name)
+        bars = ax.bar(pos, np.nan_to_num(vals), width, label=name,
+                      **({"color": "0.35"} if name.startswith("paper") else {}))
+        if name.startswith("paper"):  # the paper's values, readable by paper_values
+            for rect in bars:
+                rect.set_gid("paper:bar")
+                rect.set_label(f"_{name}")
         if spreads and name in spreads:
             lo, hi = np.asarray(spreads[name], float).T
             ax.errorbar(pos, vals, yerr=[vals - lo, hi - vals], fmt="none", ecolor="k",
@@ -265,6 +272,8 @@ def paper_values(fig) -> dict[str, np.ndarray]:
                 vals = np.unique(np.asarray(art.get_ydata(), float))
             elif kind == "x":
                 vals = np.unique(np.asarray(art.get_xdata(), float))
+            elif kind == "bar":
+                vals = np.array([art.get_height()])
             elif hasattr(art, "get_width"):  # a Rectangle (matplotlib >= 3.9)
                 lo = art.get_x() if kind == "band-x" else art.get_y()
                 size = art.get_width() if kind == "band-x" else art.get_height()
@@ -275,3 +284,88 @@ def paper_values(fig) -> dict[str, np.ndarray]:
                 vals = np.array([xy[:, col].min(), xy[:, col].max()])
             out.setdefault(label, []).extend(vals.tolist())
     return {k: np.asarray(v) for k, v in out.items()}
+
+
+# ----------------------------------------------------------------------------- regime maps
+def period_colors(max_period: int) -> dict[str, str]:
+    """A distinct colour for every regime up to ``period-<max_period>``: the library's colours
+    for the non-periodic regimes and periods 1–10, then tab20b's 20 and evenly spaced hues, so
+    that no two periods share a colour (period 4 and period 14 do in the library's cycle)."""
+    from matplotlib import colormaps
+    from matplotlib.colors import to_hex
+
+    from ridelab.results.regimes import REGIME_COLORS
+
+    base = [to_hex(c) for c in REGIME_COLORS["period"]]
+    extra = [to_hex(colormaps["tab20b"](i)) for i in range(20)]
+    others = {k: to_hex(v) for k, v in REGIME_COLORS.items() if k != "period"}
+    pool = [c for c in dict.fromkeys(base + extra) if c not in others.values()]
+    n_more = max(int(max_period) - len(pool), 0)
+    pool += [to_hex(colormaps["hsv"]((i + 0.5) / n_more)) for i in range(n_more)]
+    return {**others, **{f"period-{k}": pool[k - 1] for k in range(1, int(max_period) + 1)}}
+
+
+def figure_regime_map(res, *, xlabel: str, ylabel: str, title: str):
+    """Regimes over a RegimeMap's grid, one panel per direction, every period its own colour
+    (:func:`period_colors`); returns the Figure.
+
+    Parameters
+    ----------
+    res : RegimeMap
+        ``rl.regime_map`` result (``x``, ``y``, ``regime_code`` per direction).
+    xlabel, ylabel : str
+        Axis labels in words, with units.
+    title : str
+        Figure title.
+    """
+    from matplotlib.colors import ListedColormap
+
+    from ridelab.results.regimes import regime_name
+
+    plt = _plt()
+    codes = np.unique(res.regime_code)
+    names = [regime_name(c) for c in codes]
+    top = max([int(c) for c in codes if c > 0], default=1)
+    colors = period_colors(top)
+    lut = {c: i for i, c in enumerate(codes)}
+    nd = len(res.directions)
+    fig, axes = plt.subplots(1, nd, figsize=(5.5 * nd, 4.3), squeeze=False)
+
+    def edges(v):
+        v = np.asarray(v, float)
+        if v.size == 1:
+            return np.array([v[0] - 0.5, v[0] + 0.5])
+        mid = 0.5 * (v[1:] + v[:-1])
+        return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+    for d, (ax, name) in enumerate(zip(axes[0], res.directions, strict=True)):
+        img = np.vectorize(lut.get)(res.regime_code[d])
+        ax.pcolormesh(edges(res.x), edges(res.y), img,
+                      cmap=ListedColormap([colors[n] for n in names]), vmin=-0.5,
+                      vmax=len(codes) - 0.5)  # fmt: skip
+        for n in names:
+            ax.plot([], [], "s", color=colors[n], label=f"ridelab {n}")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{name} sweep", fontsize=9)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def relabel(fig, words: Mapping[str, str]):
+    """Replace parameter paths in a figure's axis labels and titles by words (each key of
+    ``words`` by its value, e.g. ``"excitation.frequency_hz"`` → ``"excitation frequency
+    f"``); returns the Figure."""
+    def sub(text: str) -> str:
+        for k in sorted(words, key=len, reverse=True):
+            text = text.replace(k, words[k])
+        return text
+
+    for ax in fig.axes:
+        ax.set_xlabel(sub(ax.get_xlabel()))
+        ax.set_ylabel(sub(ax.get_ylabel()))
+        ax.set_title(sub(ax.get_title()))
+    if getattr(fig, "_suptitle", None) is not None:
+        fig._suptitle.set_text(sub(fig._suptitle.get_text()))
+    return fig

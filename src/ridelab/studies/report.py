@@ -72,6 +72,16 @@ ClaimStatus = Literal["confirmed", "partly", "not reproduced", "not checkable"]
 DASH = "–"
 
 
+def _pct(rel: float | None) -> str:
+    """A relative difference in per cent: one decimal, or two significant digits below
+    0.05 % (not "+0.0 %" for a difference of 3e-6)."""
+    if rel is None:
+        return DASH
+    if rel != 0 and abs(100 * rel) < 0.05:
+        return f"{100 * rel:+.2g} %"
+    return f"{100 * rel:+.1f} %"
+
+
 def _missing(x: Any) -> bool:
     return x is None or (isinstance(x, float) and not math.isfinite(x))
 
@@ -170,6 +180,9 @@ class Row:
         Range of ridelab's value over realizations (min, max), same unit.
     note : str
         Why the values differ, or what the row means.
+    digits : int
+        Significant digits of the ridelab, paper and spread cells (default 4; more where the
+        paper prints more, so that 4.0132 is not shown as 4.013 beside 4.013).
     """
 
     quantity: str
@@ -179,6 +192,7 @@ class Row:
     case: str = ""
     spread: tuple[float, float] | None = None
     note: str = ""
+    digits: int = 4
 
     @property
     def difference(self) -> float | None:
@@ -440,11 +454,11 @@ class Table:
                     "case": r.case,
                     "quantity": r.quantity,
                     "unit": r.unit,
-                    "ridelab": fmt(r.ridelab),
-                    "spread": DASH if r.spread is None else fmt(tuple(r.spread)),
-                    "paper": fmt(r.paper),
+                    "ridelab": fmt(r.ridelab, r.digits),
+                    "spread": DASH if r.spread is None else fmt(tuple(r.spread), r.digits),
+                    "paper": fmt(r.paper, r.digits),
                     "difference": fmt(r.difference),
-                    "rel. difference": DASH if rel is None else f"{100 * rel:+.1f} %",
+                    "rel. difference": _pct(rel),
                     "note": r.note,
                 }
                 body.append(

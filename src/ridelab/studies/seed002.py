@@ -230,51 +230,102 @@ def run_seed002(*, quick: bool = False,
 
 
 # --- files ---------------------------------------------------------------------------------
+#: parameter paths in the library's figure labels, in words
+WORDS = {"excitation.frequency_hz": "excitation frequency f", "frequency_hz": "frequency",
+         "excitation.amplitude": "road amplitude A", "body.z_dot": "body velocity ẋ2",
+         "wheel.z_dot": "wheel velocity ẋ1", "body.z": "body displacement x2",
+         "wheel.z": "wheel displacement x1", "equivalent_rms": "equivalent rms",
+         "f [Hz]": "frequency f [Hz]", "t [s]": "time t [s]"}  # fmt: skip
+QP_LABEL = "paper: QP edges 4.95 Hz (forward) / 3.51 Hz (backward)"
+CHAOS_LABEL = "paper: chaos in 10–14 Hz"
+F1_LABEL = "paper: natural frequency f1 = 4.0132 Hz"
+STATES_LABEL = "paper: printed initial state (x2, ẋ2)"
+
+
 def _curves(ax, cases, study, quantity, measure="equivalent_rms"):
     for k, (name, label) in enumerate(cases):
         sw = study.sweeps[name]
         for b in sw.branches:
             ls = "-" if b.direction == "forward" else "--"
             ax.plot(b.values, getattr(b, measure)[quantity], ls, color=f"C{k}", lw=1,
-                    label=f"{label} {b.direction[0].upper()}")  # fmt: skip
-    ax.set_xlabel("excitation frequency [Hz]")
-    ax.set_ylabel(f"{measure} {quantity} [m]")
+                    label=f"ridelab {label} {b.direction}")  # fmt: skip
+    ax.set_xlabel("excitation frequency f [Hz]")
+    what = "equivalent rms (eq. 10)" if measure == "equivalent_rms" else measure
+    ax.set_ylabel(f"{what} of {WORDS.get(quantity, quantity)} [m]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+
+
+def _paper_on_frequency_axes(fig, *, qp=False, chaos=False, f1=False):
+    """The paper's printed frequencies on every axis of ``fig`` whose x is the excitation
+    frequency (shared axes carry no label: all but the histories, spectra and phase planes):
+    the QP edges, the chaos band and the first natural frequency."""
+    from ridelab.plot.studies import paper_band, paper_levels
+
+    for ax in fig.axes:
+        xl = ax.get_xlabel()
+        if any(w in xl for w in ("time", "harmonic", "displacement", "velocity")):
+            continue  # an orbit's history or spectrum, a phase plane: not a frequency axis
+        if qp:
+            paper_levels(ax, [PAPER["qp_below_forward_hz"], PAPER["qp_below_backward_hz"]],
+                         label=QP_LABEL, axis="x")
+        if chaos:
+            paper_band(ax, *PAPER["chaos_band_hz"], label=CHAOS_LABEL)
+        if f1:
+            paper_levels(ax, [PAPER["natural_frequencies_hz"][0]], label=F1_LABEL, axis="x")
+        ax.legend(fontsize=6, ncol=2, loc="best")
+    return fig
+
+
+def _paper_state(ax, key):
+    from ridelab.plot.studies import paper_points
+
+    x = dict(zip(PAPER_ORDER, PAPER["initial_state_p1" if "P1" in key else "initial_state_qp"],
+                 strict=True))
+    paper_points(ax, [x["body.z"]], [x["body.z_dot"]], label=STATES_LABEL)
+    ax.legend(fontsize=6)
 
 
 def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
-    """``(name, figure, caption)`` of every figure of the report."""
+    """``(name, figure, caption)`` of every figure of the report; black: the paper's printed
+    values (edges, bands, frequencies, states), coloured: ridelab."""
     from ridelab.plot._axes import panels
     from ridelab.plot.periodic import draw_portrait, draw_spectrum
+    from ridelab.plot.studies import figure_regime_map, paper_band, paper_levels, relabel
 
     figs: list[tuple[str, object, str]] = []
     base = study.sweeps["A=0.2"]
-    figs.append(("fig3_bifurcation", base.plot(["body.z", "wheel.z"], kind="bifurcation"),
-                 "Fig. 3: forward and backward bifurcation diagrams (x2 = body.z, x1 = wheel.z "
-                 "at t = kT), A = 0.2 m, cH = 100 N·s/m"))  # fmt: skip
+    fig = relabel(base.plot(["body.z", "wheel.z"], kind="bifurcation"), WORDS)
+    figs.append(("fig3_bifurcation", _paper_on_frequency_axes(fig, qp=True, chaos=True),
+                 "Fig. 3: forward and backward bifurcation diagrams (x2 = body displacement, x1 "
+                 "= wheel displacement at t = kT), A = 0.2 m, cH = 100 N·s/m; black: the QP "
+                 "edges and the chaos band the paper prints"))  # fmt: skip
     fig, ax = panels(4, ncol=2, width=5.5, height=3.4)
     for i, key in enumerate(("paper QP state", "paper P1 state")):
         r = study.initial_states.get(key)
         if r is None:
             continue
-        draw_portrait(ax[2 * i], r, "body.z")
+        draw_portrait(ax[2 * i], r, "body.z", label=f"ridelab from the {key}")
         ax[2 * i].set_title(f"{key} → {r.regime}", fontsize=9)
+        _paper_state(ax[2 * i], key)
         draw_spectrum(ax[2 * i + 1], r, "body.z", f_max=30.0)
-    figs.append(("fig4_5_initial_states", fig, "Figs. 4–5: the paper's two initial states at "
-                 "4 Hz, order (x2, ẋ2, x1, ẋ1): phase portraits with the Poincaré points (red) "
-                 "and spectra"))  # fmt: skip
-    figs.append(("fig6_frequency_response", base.plot(["body.z", "wheel.z"], kind="amplitude"),
+    figs.append(("fig4_5_initial_states", relabel(fig, WORDS), "Figs. 4–5: the paper's two "
+                 "initial states at 4 Hz, order (x2, ẋ2, x1, ẋ1): phase portraits with the "
+                 "Poincaré points (red) and the printed state (black diamond), and spectra"))
+    fig = relabel(base.plot(["body.z", "wheel.z"], kind="amplitude"), WORDS)
+    figs.append(("fig6_frequency_response",
+                 _paper_on_frequency_axes(fig, qp=True, chaos=True, f1=True),
                  "Fig. 6: equivalent rms (eq. 10) and mean of x2 and x1, forward and backward, "
-                 "jumps marked (arrows)"))  # fmt: skip
+                 "jumps marked (arrows); black: the paper's QP edges, chaos band and first "
+                 "natural frequency"))  # fmt: skip
     if study.branch is not None:
-        figs.append(("hbm_branch", study.branch.plot(["body.z"], overlay=base),
+        fig = relabel(study.branch.plot(["body.z"], overlay=base), WORDS)
+        figs.append(("hbm_branch", _paper_on_frequency_axes(fig, qp=True, f1=True),
                      f"Harmonic-balance branch (H = {study.branch.n_harmonics}) of the period-1 "
                      "orbit, A = 0.2 m: stable solid, unstable dashed, bifurcations marked, with "
-                     "the forward and backward time-domain sweeps (triangles) over "
-                     "it"))  # fmt: skip
+                     "the forward and backward time-domain sweeps (triangles) over it; black: "
+                     "the paper's QP edges and f1"))  # fmt: skip
     for key, cases, cap in (
-        ("fig7_amplitudes", [("A=0.1", "A 0.1"), ("A=0.2", "A 0.2"), ("A=0.3", "A 0.3")],
+        ("fig7_amplitudes", [("A=0.1", "A 0.1 m"), ("A=0.2", "A 0.2 m"), ("A=0.3", "A 0.3 m")],
          "Fig. 7: frequency response for A = 0.1 / 0.2 / 0.3 m"),
         ("fig8_tyre_damping", [("cH=0", "cH 0"), ("A=0.2", "cH 100"), ("cH=200", "cH 200"),
                                ("cH=400", "cH 400")],
@@ -288,23 +339,37 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
         fig, ax = panels(2, ncol=2, width=5.5, height=3.6)
         _curves(ax[0], cases, study, "body.z")
         _curves(ax[1], cases, study, "body.z", "mean")
-        figs.append((key, fig, cap))
-    rfig = study.regime_map.plot()
+        figs.append((key, _paper_on_frequency_axes(fig, f1=True),
+                     cap + "; black: the paper's first natural frequency"))
+    rm = study.regime_map
+    rfig = figure_regime_map(rm, xlabel="excitation frequency f [Hz]",
+                             ylabel="road amplitude A [m]",
+                             title=f"{rm.model_name}: regimes over frequency × amplitude")
     caption = ("Regime map over frequency × amplitude, each row swept forward and backward "
-               "with the state carried")
+               "with the state carried, every period its own colour; black: the critical "
+               "amplitude ≈ 0.2 m and the chaos band 10–14 Hz the paper prints")
+    for ax in rfig.axes:
+        paper_levels(ax, [PAPER["critical_amplitude_m"]],
+                     label="paper: critical amplitude ≈ 0.2 m")
+        paper_band(ax, *PAPER["chaos_band_hz"], label=CHAOS_LABEL)
     if study.fold_curve is not None:
         curve = study.fold_curve
-        for ax in rfig.axes[:2]:
+        amp, freq = _cusp(study)
+        for ax in rfig.axes:
             ax.plot(curve.values["excitation.frequency_hz"], curve.values["excitation.amplitude"],
-                    color="k", lw=1.2, label="fold curve (HB)")
-            amp, freq = _cusp(study)
+                    color="w", lw=1.6, label="ridelab fold curve (HB)")
             if amp is not None:
-                ax.plot([freq], [amp], "k*", ms=9, label=f"cusp {amp:.3g} m")
-            ax.legend(loc="upper right", fontsize=7)
-        caption += "; the black line is the fold curve of the main resonance and its cusp"
+                ax.plot([freq], [amp], "w*", mec="k", ms=11, label=f"ridelab cusp {amp:.3g} m")
+        caption += "; white: ridelab's fold curve of the main resonance and its cusp"
+    for ax in rfig.axes:
+        ax.legend(loc="upper right", fontsize=6, ncol=2)
     figs.append(("regime_map", rfig, caption))
-    figs.append(("basins_4hz", study.basins.plot(), "Basins of attraction at 4 Hz, A = 0.2 m, "
-                 "over (x2, ẋ2) with x1, ẋ1 at the static equilibrium"))
+    bfig = relabel(study.basins.plot(), WORDS)
+    for key in ("paper QP state", "paper P1 state"):
+        _paper_state(bfig.axes[0], key)
+    figs.append(("basins_4hz", bfig, "Basins of attraction at 4 Hz, A = 0.2 m, over (x2, ẋ2) "
+                 "with x1, ẋ1 at the static equilibrium; black diamonds: the paper's two printed "
+                 "initial states"))
     return figs
 
 
@@ -371,11 +436,11 @@ def build_report(study: Seed002Study) -> Report:
     rep.paragraph("Everything is computed from the paper's printed equations (1)–(8) and Table 1; "
                   "nothing is tuned to its numbers. Each claim of the paper is checked below.")
     rep.bullets(study.notes)
+    pairs = zip(study.modes.frequencies_hz, PAPER["natural_frequencies_hz"], strict=True)
     rep.table(Table("natural_frequencies", "Natural frequencies of the linear part (eq. 9)", [
-        Row(f"mode {i + 1}", "Hz", float(f), p, note="undamped eigenvalues of (M, K) about the "
-            "origin") for i, (f, p) in enumerate(zip(study.modes.frequencies_hz,
-                                                        PAPER["natural_frequencies_hz"],
-                                                        strict=True))]))  # fmt: skip
+        Row(f"mode {i + 1}", "Hz", float(f), p, digits=7, note="undamped eigenvalues of (M, "
+            "K) about the origin; the paper prints 4 decimals")
+        for i, (f, p) in enumerate(pairs)]))  # fmt: skip
     rep.claims(_report_claims(study))
     rep.checks(_report_checks(study))
     rep.table(Table("initial_states", "The paper's initial states at 4 Hz, A = 0.2 m",

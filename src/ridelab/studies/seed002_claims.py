@@ -190,12 +190,22 @@ RULES: dict[str, V.Rule] = {
     "C15": V.predicate("the contact force never negative (no frequency with tension)",
                        "a tyre can only push", lambda n: n["tension_values"] == 0,
                        example={"tension_values": 10}),
-    "C16": V.predicate("the Neimark–Sacker point inside the sweeps' QP-edge bracket and every "
-                       "fold inside a sweep jump's interval", "the sweeps bracket a "
-                       "bifurcation between two grid values",
-                       lambda n: bool(n["ns_in_bracket"]) and bool(n["folds_in_jumps"]),
-                       example={"ns_in_bracket": True, "folds_in_jumps": True}),
+    "C16": V.tiers("the Neimark–Sacker point inside the sweeps' QP-edge bracket and the two "
+                   "directions apart (> 1e-3) at a grid value inside the fold pair: confirmed; "
+                   "the NS point bracketed but no grid value inside the fold pair: partly",
+                   "the sweeps bracket a bifurcation between two grid values; two coexisting "
+                   "orbits differ far beyond the steady state's 1e-4",
+                   ((lambda n: bool(n["ns_in_bracket"]) and n["grid_in_folds"] > 0
+                     and n["fb_in_folds"] > 1e-3, V.CONFIRMED),
+                    (lambda n: bool(n["ns_in_bracket"]) and n["grid_in_folds"] == 0, V.PARTLY)),
+                   example={"ns_in_bracket": True, "grid_in_folds": 0, "fb_in_folds": 0.0}),
 }
+
+
+def _hz(f: float | None) -> str:
+    """A grid frequency at the grid's precision (no float artefacts: 3.4, not
+    3.4000000000000004); "none" for None."""
+    return "none" if f is None else f"{f:.4g}"
 
 
 def _claim(cid, claim, paper, computed, numbers, reason):
@@ -216,25 +226,28 @@ def _branch_claim(st) -> dict:
     ns = [b.value for b in br.bifurcations if b.kind == "neimark-sacker" and b.value < 6.0]
     folds = [b.value for b in br.bifurcations if b.kind == "fold" and b.value < 6.0]
     edges = [e for e in (_qp_edge(base.forward), _qp_edge(base.backward)) if e is not None]
-    jumps = [(min(j.value_before, j.value_after), max(j.value_before, j.value_after))
-             for j in base.jumps if j.quantity == "body.z" and j.value_before < 6.0]
     # the sweeps bracket a bifurcation between two grid values: the NS point must lie between
-    # the last non-periodic value and the next one, each fold inside a jump's interval
+    # the last non-periodic value and the next one; inside the fold pair two period-1 orbits
+    # coexist, so there the forward and backward sweeps differ (the grid may hold no value)
     tol = 1e-9
     ns_ok = bool(ns and edges) and all(e - tol <= max(ns) <= e + step + tol for e in edges)
-    fold_ok = bool(folds and jumps) and all(
-        any(lo - tol <= x <= hi + tol for lo, hi in jumps) for x in folds)
     width = max(folds) - min(folds) if len(folds) >= 2 else 0.0
+    band = (min(folds), max(folds)) if len(folds) >= 2 else (0.0, -1.0)
+    grid = np.asarray(_forward(base).values)
+    n_in = int(np.sum((grid >= band[0]) & (grid <= band[1])))
+    fb_in = fb_difference(base, band=band) if n_in else 0.0
     return _claim(
         "C16", "(cross-check, not in the paper) the harmonic-balance branch locates the sweeps' "
         "quasi-periodic edge and jump", "—",
         f"Neimark–Sacker at {', '.join(f'{x:.4f}' for x in ns) or 'none'} Hz (last non-periodic "
         f"sweep value {', '.join(f'{e:g}' for e in edges) or 'none'} Hz, F/B); folds at "
         f"{', '.join(f'{x:.4f}' for x in folds) or 'none'} Hz, an overlap {width:.4f} Hz wide "
-        f"(sweep steep steps {sorted(set(jumps)) or 'none'}, step {step:.3g} Hz)",
-        {"ns_in_bracket": ns_ok, "folds_in_jumps": fold_ok},
+        f"holding {n_in} sweep value(s) (step {step:.3g} Hz); forward − backward there: "
+        f"{fb_in:.3g} (relative)",
+        {"ns_in_bracket": ns_ok, "grid_in_folds": n_in, "fb_in_folds": fb_in},
         "the period-1 orbit loses stability by a Neimark–Sacker bifurcation where the sweeps turn "
-        "quasi-periodic; its folds lie where the sweeps change steeply",
+        "quasi-periodic; inside its fold pair the two sweep directions must differ (where the "
+        "pair is narrower than the grid step, the sweeps cannot see it)",
     )
 
 
@@ -288,14 +301,15 @@ def _linear_claims(st) -> list[dict]:
     base = st.sweeps["A=0.2"]
     ef, eb = _qp_edge(base.forward), _qp_edge(base.backward)
     hyst = [h for h in base.hysteresis if h[1] >= 3.0 and h[0] <= 5.5]
+    ht = ", ".join(f"{_hz(lo)}–{_hz(hi)} Hz" for lo, hi in hyst) or "none"
     out.append(_claim(
         "C2", "A = 0.2 m: quasi-periodic below 4.95 Hz (forward) / 3.51 Hz (backward); "
         "coexisting solutions in 3.51–4.95 Hz", "QP edge 4.95 F / 3.51 B",
-        f"QP edge {ef} Hz F / {eb} Hz B; hysteresis in 3–5.5 Hz: {hyst or 'none'}",
+        f"QP edge {_hz(ef)} Hz F / {_hz(eb)} Hz B; hysteresis in 3–5.5 Hz: {ht}",
         {"n_hysteresis": len(hyst), "qp_edge_forward_hz": ef, "qp_edge_backward_hz": eb},
         "the quasi-periodic motion is the sprung mode made self-exciting by the negative linear "
         "damping −cs1, beating with the road; the sweeps' QP edges read "
-        f"{ef} / {eb} Hz forward / backward",
+        f"{_hz(ef)} / {_hz(eb)} Hz forward / backward",
     ))
     p1, qp = st.initial_states["paper P1 state"], st.initial_states["paper QP state"]
     scale = np.maximum(np.abs(p1.poincare[-1]), 1e-12)
