@@ -224,7 +224,7 @@ def paper_points(ax, x, y, *, label: str):
     return line
 
 
-def paper_levels(ax, levels, *, label: str, axis: str = "y"):
+def paper_levels(ax, levels, *, label: str, axis: str = "y", ls="--"):
     """The paper's printed values as dashed black lines: horizontal at each of ``levels``
     (``axis="y"``) or vertical (``axis="x"``, e.g. printed frequencies); one legend entry;
     returns the lines (gid ``"paper:y"`` or ``"paper:x"``)."""
@@ -235,23 +235,26 @@ def paper_levels(ax, levels, *, label: str, axis: str = "y"):
     draw = ax.axhline if axis == "y" else ax.axvline
     lines = []
     for i, v in enumerate(np.atleast_1d(np.asarray(levels, float))):
-        line = draw(float(v), color=PAPER_COLOR, ls="--", lw=1.0, alpha=0.8,
+        line = draw(float(v), color=PAPER_COLOR, ls=ls, lw=1.0, alpha=0.8,
                     label=_label(label) if i == 0 else f"_{_label(label)}")
         line.set_gid(f"paper:{axis}")
         lines.append(line)
     return lines
 
 
-def paper_band(ax, lo: float, hi: float, *, label: str, axis: str = "x"):
+def paper_band(ax, lo: float, hi: float, *, label: str, axis: str = "x", over: bool = False):
     """A range the paper prints (a band, an interval between two edges) as a grey shaded
-    span over ``lo``–``hi`` on the x (``axis="x"``) or y axis; returns the patch (gid
-    ``"paper:band-x"``/``"paper:band-y"``)."""
+    span over ``lo``–``hi`` on the x (``axis="x"``) or y axis, or (``over=True``, on top of
+    an image) a black hatched outline; returns the patch (gid ``"paper:band-x"``/
+    ``"paper:band-y"``)."""
     if axis not in ("x", "y"):
         from ridelab.errors import parameter_error
 
         raise parameter_error("axis", axis, "must be 'x' or 'y'")
     span = ax.axvspan if axis == "x" else ax.axhspan
-    patch = span(float(lo), float(hi), color="0.5", alpha=0.18, label=_label(label), zorder=0)
+    style = ({"fill": False, "hatch": "//", "edgecolor": PAPER_COLOR, "lw": 1.0, "zorder": 4}
+             if over else {"color": "0.5", "alpha": 0.18, "zorder": 0})
+    patch = span(float(lo), float(hi), label=_label(label), **style)
     patch.set_gid(f"paper:band-{axis}")
     return patch
 
@@ -298,7 +301,7 @@ def period_colors(max_period: int) -> dict[str, str]:
 
     base = [to_hex(c) for c in REGIME_COLORS["period"]]
     extra = [to_hex(colormaps["tab20b"](i)) for i in range(20)]
-    others = {k: to_hex(v) for k, v in REGIME_COLORS.items() if k != "period"}
+    others = {k: to_hex(str(v)) for k, v in REGIME_COLORS.items() if k != "period"}
     pool = [c for c in dict.fromkeys(base + extra) if c not in others.values()]
     n_more = max(int(max_period) - len(pool), 0)
     pool += [to_hex(colormaps["hsv"]((i + 0.5) / n_more)) for i in range(n_more)]

@@ -234,8 +234,7 @@ def run_seed002(*, quick: bool = False,
 WORDS = {"excitation.frequency_hz": "excitation frequency f", "frequency_hz": "frequency",
          "excitation.amplitude": "road amplitude A", "body.z_dot": "body velocity ẋ2",
          "wheel.z_dot": "wheel velocity ẋ1", "body.z": "body displacement x2",
-         "wheel.z": "wheel displacement x1", "equivalent_rms": "equivalent rms",
-         "f [Hz]": "frequency f [Hz]", "t [s]": "time t [s]"}  # fmt: skip
+         "wheel.z": "wheel displacement x1", "equivalent_rms": "equivalent rms"}  # fmt: skip
 QP_LABEL = "paper: QP edges 4.95 Hz (forward) / 3.51 Hz (backward)"
 CHAOS_LABEL = "paper: chaos in 10–14 Hz"
 F1_LABEL = "paper: natural frequency f1 = 4.0132 Hz"
@@ -271,7 +270,12 @@ def _paper_on_frequency_axes(fig, *, qp=False, chaos=False, f1=False):
         if chaos:
             paper_band(ax, *PAPER["chaos_band_hz"], label=CHAOS_LABEL)
         if f1:
-            paper_levels(ax, [PAPER["natural_frequencies_hz"][0]], label=F1_LABEL, axis="x")
+            paper_levels(ax, [PAPER["natural_frequencies_hz"][0]], label=F1_LABEL, axis="x",
+                         ls=":")
+        for line in ax.lines:  # the library's labels, said to be ridelab's
+            lab = {"F": "forward", "B": "backward"}.get(line.get_label(), line.get_label())
+            if not lab.startswith(("_", "paper", "ridelab")):
+                line.set_label(f"ridelab {lab}")
         ax.legend(fontsize=6, ncol=2, loc="best")
     return fig
 
@@ -308,6 +312,7 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
         ax[2 * i].set_title(f"{key} → {r.regime}", fontsize=9)
         _paper_state(ax[2 * i], key)
         draw_spectrum(ax[2 * i + 1], r, "body.z", f_max=30.0)
+        ax[2 * i + 1].set_xlabel("frequency f [Hz]")
     figs.append(("fig4_5_initial_states", relabel(fig, WORDS), "Figs. 4–5: the paper's two "
                  "initial states at 4 Hz, order (x2, ẋ2, x1, ẋ1): phase portraits with the "
                  "Poincaré points (red) and the printed state (black diamond), and spectra"))
@@ -351,7 +356,7 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
     for ax in rfig.axes:
         paper_levels(ax, [PAPER["critical_amplitude_m"]],
                      label="paper: critical amplitude ≈ 0.2 m")
-        paper_band(ax, *PAPER["chaos_band_hz"], label=CHAOS_LABEL)
+        paper_band(ax, *PAPER["chaos_band_hz"], label=CHAOS_LABEL, over=True)
     if study.fold_curve is not None:
         curve = study.fold_curve
         amp, freq = _cusp(study)

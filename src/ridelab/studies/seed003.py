@@ -186,7 +186,8 @@ def measures(sim, model, speed: float, *, t_index: float, t_settled: float | Non
     return out
 
 
-#: the fade-in of the random profiles, s of travel (the paper starts its profiles at zero)
+#: the fade-in of the random profiles, s of travel (after the wheelbase: a start at rest in the
+#: static equilibrium needs zero elevation and slope under every wheel)
 FADE_TIME = 1.0
 
 

@@ -261,6 +261,17 @@ def build_report(study: Seed003Study):
     rep.table(Table("figure10", "Fig 10 (bump, 1.1256 m/s, 20 s): peaks of F_dyn/F_stat and "
                     "(a/g)²", rows))  # fmt: skip
     rep.heading("Random road (Figs 7–9)")
+    rh = study.random[("HNES", 1.1256)]
+    rep.paragraph(
+        "Every profile is zero over its first wheelbase (2.814 m) and fades in over the next "
+        "second of travel, so both wheels start on zero elevation and slope with the vehicle at "
+        "rest in its static equilibrium (a fade over speed × 1 s alone, 1.13 m at 1.1256 m/s, "
+        "would leave the front wheel, which starts a wheelbase into the profile, on a step of "
+        "millimetres and put a start transient into the peaks). The peak chassis acceleration "
+        f"over the whole record is {_mean_rows(rh, 'chassis acceleration peak')[0]:.3g} m/s² "
+        "and over the settled record (both wheels past the fade, 2 s more) "
+        f"{_mean_rows(rh, 'chassis acceleration peak settled')[0]:.3g} m/s² (see the checks)."
+    )
     rows = []
     for v in SPEEDS:
         for veh in ("HNES", "passive (no HNES)", "MR"):
