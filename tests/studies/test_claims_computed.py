@@ -14,13 +14,13 @@ import math
 
 import pytest
 
-from ridelab.studies import seed000, seed001, seed002_claims, seed003_report
+from ridelab.studies import seed000, seed001, seed002_claims, seed003
 from ridelab.studies import verdicts as V
 from ridelab.studies.report import Claim
 from ridelab.studies.seed004 import report as seed004_report
 
 STUDIES = {"seed-000": seed000.RULES, "seed-001": seed001.RULES,
-           "seed-002": seed002_claims.RULES, "seed-003": seed003_report.RULES,
+           "seed-002": seed002_claims.RULES, "seed-003": seed003.RULES,
            "seed-004": seed004_report.RULES}  # fmt: skip
 ALL_RULES = [(study, key, rule) for study, rules in STUDIES.items()
              for key, rule in rules.items()]  # fmt: skip
@@ -45,7 +45,7 @@ def test_every_rule_changes_with_its_numbers(study, key, rule):
 def test_the_claims_count_of_the_issue_are_all_rules():
     # the ~13 typed claims of issue 19 (seed 000: 1, 001: 2, 003: 6, 004: 4) are rules now
     assert len(seed000.RULES) == 5 and len(seed001.RULES) == 4
-    assert len(seed003_report.RULES) == 9 and len(seed004_report.RULES) == 8
+    assert len(seed003.RULES) == 9 and len(seed004_report.RULES) == 8
     assert len(seed002_claims.RULES) == 16
 
 
@@ -63,7 +63,7 @@ def test_relative_interval_predicate_rules_against_hand_values():
 
 
 def test_claim_status_follows_its_rule_and_a_typed_contradiction_raises():
-    rule = seed003_report.RULES["bump_pitch"]
+    rule = seed003.RULES["bump_pitch"]
     c = Claim("pitch", None, "r", rule=rule, numbers={"computed": 0.0221, "paper": 0.022})
     assert c.status == V.CONFIRMED and c.computed and "rule: " in c.record()["reason"]
     moved = Claim("pitch", None, "r", rule=rule, numbers={"computed": 0.0240, "paper": 0.022})

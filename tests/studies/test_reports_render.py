@@ -65,7 +65,8 @@ PAPER_FIGURES = {
     "seed-002": ("fig3_bifurcation", "fig4_5_initial_states", "fig6_frequency_response",
                  "fig7_amplitudes", "fig8_tyre_damping", "fig9_tyre_damping_A0_1",
                  "regime_map", "basins_4hz"),
-    "seed-003": ("figure3", "figure5_1_1256", "figure5_20", "figure7_9_1_1256", "figure7_9_20"),
+    "seed-003": ("figure3", "figure5_1_1256", "figure5_20", "figure7_9_1_1256", "figure7_9_20",
+                 "hnes_effect"),
     "seed-004": ("deviations",),
 }  # fmt: skip
 DRAWN: dict[str, dict[str, dict]] = {}

@@ -18,7 +18,7 @@ def study():
 
 @pytest.fixture(scope="module")
 def built(study, report_figures):
-    from ridelab.studies.seed003_report import build_report
+    from ridelab.studies.seed003.report import build_report
 
     return report_figures(build_report, study)
 
@@ -63,7 +63,7 @@ def test_pem_check_within_three_percent(study):
 
 
 def test_figure3_has_its_claim_row_computed(study):
-    from ridelab.studies.seed003_report import RULES, claims_of
+    from ridelab.studies.seed003.report import RULES, claims_of
 
     claims = claims_of(study)
     fig3 = [c for c in claims if c.claim.startswith("Fig 3")]
@@ -91,3 +91,6 @@ def test_figures_draw_the_papers_values(built):
                        [-t3["A4"], t3["A4"]])
     assert np.allclose(figs["figure7_9_20"]["paper: chassis maximum at 20 m/s (text)"],
                        [P["random max chassis 20 m/s"]])
+    bars = figs["hnes_effect"]["paper Table 3, HNES"]
+    assert np.allclose(sorted(bars[bars != 0]), sorted([P["table3"]["HNES bump"]["U3"],
+                                                        P["table3"]["HNES bump"]["U4"]]))

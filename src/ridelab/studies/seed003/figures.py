@@ -7,7 +7,7 @@ import numpy as np
 
 from ridelab.model import assemble
 from ridelab.model.presets import preset
-from ridelab.studies.seed003 import M2_DEFAULT, PAPER, Seed003Study
+from ridelab.studies.seed003.study import M2_DEFAULT, PAPER, Seed003Study
 
 __all__ = ["figure_bump", "figure_random", "figure_sdof"]
 

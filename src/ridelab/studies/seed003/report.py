@@ -1,14 +1,14 @@
 """The seed-003 report: the claims with their verdict rules, the tables and the figures
-(split from :mod:`ridelab.studies.seed003`, which runs the study)."""
+(the study runs in :mod:`ridelab.studies.seed003.study`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from ridelab.studies import verdicts as V
-from ridelab.studies.seed003 import KAPPA, M2_DEFAULT, PAPER, SPEEDS, G, Seed003Study
+from ridelab.studies.seed003.study import KAPPA, M2_DEFAULT, PAPER, SPEEDS, G, Seed003Study
 
-__all__ = ["RULES", "build_report", "claims_of"]
+__all__ = ["RULES", "build_report", "claims_of", "write_seed003"]
 
 # ----------------------------------------------------------------------------------- report
 _EXPLAIN_T3 = {
@@ -187,7 +187,7 @@ def build_report(study: Seed003Study):
     """The seed-003 report."""
     from ridelab.plot.studies import figure_bars
     from ridelab.studies.report import Report, Row, Table
-    from ridelab.studies.seed003_figures import figure_bump, figure_random, figure_sdof
+    from ridelab.studies.seed003.figures import figure_bump, figure_random, figure_sdof
 
     s = study.settings
     rep = Report("seed-003", "Seed 003 — half vehicle with driver seat and hysteretic "
@@ -372,14 +372,20 @@ def build_report(study: Seed003Study):
             rows,
         )
     )
-    groups = ["pitch bump", "chassis bump", "A4 rms random"]
-    vals = {veh: [study.bump[(veh, 1.1256)]["pitch max"], study.bump[(veh, 1.1256)]["chassis max"],
-                  _mean_rows(study.random[(veh, 1.1256)], "chassis acceleration rms")[0]]
+    groups = ["pitch U3, bump [rad]", "chassis U4, bump [m]", "RMS A4, random [m/s²]"]
+    vals = {f"ridelab {veh}": [study.bump[(veh, 1.1256)]["pitch max"],
+                               study.bump[(veh, 1.1256)]["chassis max"],
+                               _mean_rows(study.random[(veh, 1.1256)],
+                                          "chassis acceleration rms")[0]]
             for veh in ("HNES", "passive (no HNES)", "MR")}  # fmt: skip
-    rep.figure("hnes_effect", figure_bars(groups, vals, ylabel="rad, m, m/s²",
-               title="HNES, no HNES and MR vehicles at 1.1256 m/s"),
+    t3 = PAPER["table3"]
+    vals["paper Table 3, HNES"] = [t3["HNES bump"]["U3"], t3["HNES bump"]["U4"], np.nan]
+    rep.figure("hnes_effect", figure_bars(groups, vals, ylabel="pitch [rad], chassis [m], "
+               "acceleration [m/s²]", title="HNES, no HNES and MR vehicles at 1.1256 m/s"),
                "What the energy sinks add: the HNES vehicle against the same vehicle without "
-               "them (indistinguishable) and against the MR stand-in")  # fmt: skip
+               "them (indistinguishable) and against the MR stand-in; grey: the paper's Table 3 "
+               "bump peaks of the HNES vehicle (it prints no RMS; its MR column is another "
+               "paper's model)")  # fmt: skip
     rep.claims(claims_of(study))
     rep.checks(list(study.checks))
     rep.computed([
@@ -411,3 +417,6 @@ def build_report(study: Seed003Study):
     return rep
 
 
+def write_seed003(study: Seed003Study, outdir) -> dict:
+    """Write ``report.html``, ``summary.json``, the tables (CSV) and figures (PNG)."""
+    return build_report(study).write(outdir, extra=study.summary())
