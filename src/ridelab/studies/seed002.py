@@ -299,6 +299,9 @@ def _figures(study: Seed002Study) -> list[tuple[str, object, str]]:
     figs: list[tuple[str, object, str]] = []
     base = study.sweeps["A=0.2"]
     fig = relabel(base.plot(["body.z", "wheel.z"], kind="bifurcation"), WORDS)
+    for line in (ln for a in fig.axes for ln in a.lines if ln.get_marker() == ","):
+        line.set_marker(".")  # pixels vanish on a coarse grid: small dots
+        line.set_markersize(2.5)
     figs.append(("fig3_bifurcation", _paper_on_frequency_axes(fig, qp=True, chaos=True),
                  "Fig. 3: forward and backward bifurcation diagrams (x2 = body displacement, x1 "
                  "= wheel displacement at t = kT), A = 0.2 m, cH = 100 N·s/m; black: the QP "
