@@ -45,7 +45,7 @@ def test_every_rule_changes_with_its_numbers(study, key, rule):
 def test_the_claims_count_of_the_issue_are_all_rules():
     # the ~13 typed claims of issue 19 (seed 000: 1, 001: 2, 003: 6, 004: 4) are rules now
     assert len(seed000.RULES) == 5 and len(seed001.RULES) == 4
-    assert len(seed003.RULES) == 8 and len(seed004_report.RULES) == 8
+    assert len(seed003.RULES) == 9 and len(seed004_report.RULES) == 8
     assert len(seed002_claims.RULES) == 16
 
 
