@@ -30,7 +30,11 @@ import scipy.linalg as sla
 from ridelab.nonlinear.stability import REAL_TOL, crossings, indicators
 
 __all__ = ["detect", "locate_by", "locate_fold", "extended_fold", "multipliers_of",
-           "cancel_pairs"]
+           "cancel_pairs", "branch_point_start", "symmetry_breaking", "SYMMETRY_TOL"]
+
+#: even harmonics (and a mean off the equilibrium) above this fraction of an orbit's odd
+#: harmonics break the half-period symmetry ``x(t + T/2) = −x(t)`` (:func:`symmetry_breaking`)
+SYMMETRY_TOL = 1e-6
 
 
 def multipliers_of(data) -> np.ndarray:
@@ -273,3 +277,94 @@ def cancel_pairs(bifurcations, within: float, kind: str = "neimark-sacker"):
             j += 1
     kept = [b for i, b in enumerate(bifs) if i not in drop]
     return kept, [b for i, b in enumerate(bifs) if i in drop]
+
+
+def branch_point_start(eng, pb, branch, bif):
+    """The branch point ``bif`` of ``branch`` on problem ``pb`` of the same family, and the
+    new branch's direction: ``(u, tau, info)``, ``tau`` a unit vector in ``eng``'s scales
+    (set here from the orbit).
+
+    At a simple branch point the augmented Jacobian ``[R_u s_u, R_p s_p]`` (n × (n + 1))
+    has a two-dimensional null space, spanned by its last two right singular vectors; the
+    old branch's tangent (the secant of its points either side) lies in it, and the new
+    branch leaves along the null vector orthogonal to it. ``info``: the singular values
+    ``σ_n/σ_1`` (the null space, ~0) and ``σ_(n-1)/σ_1`` (the rest of the spectrum), and
+    ``|Nᵀt|``, how much of the old tangent the null space holds (~1)."""
+    hb = hasattr(pb, "from_coefficients")
+    p = float(bif.value)
+    u = pb.from_coefficients(bif.coefficients) if hb else np.array(bif.state, float)
+    eng.set_scales(pb.state_of(u, p))
+    s = np.asarray(branch.arclength)
+    i = int(np.clip(np.searchsorted(s, bif.arclength) - 1, 0, s.size - 2))
+
+    def z_of(j):
+        uj = pb.from_coefficients(branch.coefficients[j]) if hb else np.array(branch.x0[j])
+        return eng.scale(uj, float(branch.values[j]))
+
+    t_old = z_of(i + 1) - z_of(i)
+    t_old /= np.linalg.norm(t_old)
+    J = jac_scaled(eng, eng.scale(u, p))
+    if J is None:
+        from ridelab.errors import ConvergenceError
+
+        raise ConvergenceError(f"switch_branch: the right-hand side fails at the branch "
+                               f"point {p:.8g}")  # fmt: skip
+    _, sv, Vt = np.linalg.svd(J)
+    N = Vt[-2:]
+    c = N @ t_old
+    tau = N.T @ np.array([-c[1], c[0]])
+    tau /= np.linalg.norm(tau)
+    info = {"null_singular_value": float(sv[-1] / sv[0]),
+            "next_singular_value": float(sv[-2] / sv[0]) if sv.size > 1 else 0.0,
+            "old_tangent_in_null_space": float(np.linalg.norm(c))}  # fmt: skip
+    return u, tau, info
+
+
+def _rows(C):
+    """The harmonic of each coefficient row (mean, then ``a_j, b_j``)."""
+    return np.concatenate([[0], np.repeat(np.arange(1, (C.shape[0] - 1) // 2 + 1), 2)])
+
+
+def _mirror(C, x_eq):
+    """Coefficients (rows: mean, then ``a_j, b_j``) of ``2x_eq − x(t + T/2)``: the odd
+    harmonics kept, the even ones negated, the mean reflected about ``x_eq``."""
+    j = _rows(C)
+    M = C * np.where(j % 2 == 1, 1.0, -1.0)[:, None]
+    M[0] += 2.0 * np.asarray(x_eq, float)
+    return M
+
+
+def symmetry_breaking(branch, pb, x_eq, tol: float = SYMMETRY_TOL):
+    """The warning (a str, or None) for a branch of a symmetric model whose orbits break
+    the half-period symmetry ``x(t + T/2) − x_eq = −(x(t) − x_eq)``.
+
+    An orbit breaks it where its even harmonics (and its mean's offset from the equilibrium
+    ``x_eq``) exceed ``tol`` of its odd ones, state by state in the per-state amplitude; the
+    model is symmetric along the branch where the mirrored orbit ``2x_eq − x(t + T/2)`` of
+    such an orbit balances the harmonic-balance residual of ``pb`` as well as the orbit does
+    (so an asymmetric model or forcing gives no warning). Period-1 harmonic-balance
+    branches only (None otherwise)."""
+    if branch.subharmonic != 1 or branch.method != "harmonic-balance":
+        return None
+    asym = []
+    for C in branch.coefficients:
+        M = _mirror(C, x_eq)
+        odd = _rows(C) % 2 == 1
+        amp = np.maximum(np.sqrt(np.sum(C[odd] ** 2, axis=0)), 1e-300)
+        asym.append(float(np.max(np.sqrt(np.sum((C - M) ** 2, axis=0)) / (2.0 * amp))))
+    asym_a = np.array(asym)
+    broken = np.flatnonzero(asym_a > tol)
+    if broken.size == 0:
+        return None
+    i = int(broken[np.argmax(asym_a[broken])])
+    p = float(branch.values[i])
+    um = pb.from_coefficients(_mirror(branch.coefficients[i], x_eq))
+    R, ok = pb.residual(um, p)
+    r = pb.relative(R, um, p) if ok else np.inf
+    if not (np.isfinite(r) and r <= max(1e3 * float(branch.residual[i]), 1e-8)):
+        return None
+    v = np.asarray(branch.values)[broken]
+    return (f"symmetric model (the mirrored orbit 2x_eq − x(t + T/2) balances too, residual "
+            f"{r:.2g}) but {broken.size} of {asym_a.size} orbits break the symmetry "
+            f"x(t + T/2) = −x(t) (even harmonics up to {asym_a.max():.3g} of the odd ones) "
+            f"at {branch.parameter} {v.min():.8g} … {v.max():.8g}")  # fmt: skip

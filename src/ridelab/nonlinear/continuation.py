@@ -23,12 +23,14 @@ bifurcations and listed in ``Branch.cancelled``, with a line in ``Branch.warning
 :func:`switch_branch` starts the period-2 branch at a period doubling: the orbit is written over
 two forcing periods (``2H`` harmonics of ``f/2k``), where the period doubling is a pitchfork
 whose new direction is the null vector of the Jacobian restricted to the odd harmonics (HB) or
-the multiplier −1 eigenvector (shooting).
+the multiplier −1 eigenvector (shooting). At a branch point the new direction is the
+augmented Jacobian's null vector orthogonal to the old tangent.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 
 import numpy as np
 
@@ -74,8 +76,6 @@ PARAMETER_ALIASES = {
     "amplitude": "amplitude",
     "speed": "speed",
 }
-
-
 
 
 class Family:
@@ -399,32 +399,42 @@ def continuation(
 def switch_branch(branch, bifurcation, stop: float | None = None, *,
                   step: StepControl | dict | None = None, amplitude: float | None = None,
                   progress: Progress = None):  # fmt: skip
-    """Start the period-2 branch at a period doubling of ``branch`` and follow it to ``stop``
-    (default the old branch's stop, or its start if that lies on the side where the new
-    branch grows).
+    """Start the new branch at a period doubling or a branch point of ``branch`` and follow
+    it to ``stop`` (default the old branch's stop, or its start if that lies on the side
+    where the new branch grows).
+
+    At a period doubling the new branch is the period-2 one (module docstring). At a branch
+    point (a symmetry-breaking pitchfork or a transcritical point) it has the old one's
+    period; it leaves along the null vector of the augmented Jacobian orthogonal to the old
+    tangent (:func:`ridelab.nonlinear.bifurcation.branch_point_start`). Where the model is
+    symmetric and the new orbits break the half-period symmetry, ``Branch.warnings`` says so
+    (:func:`ridelab.nonlinear.bifurcation.symmetry_breaking`).
 
     Parameters
     ----------
     branch : Branch
         A branch from :func:`continuation`.
     bifurcation : Bifurcation
-        One of ``branch.bifurcations`` with kind ``"period-doubling"``.
+        One of ``branch.bifurcations`` with kind ``"period-doubling"`` or ``"branch-point"``.
     stop : float, optional
         Where to stop, in the parameter's unit (Hz for the frequency, m for the amplitude).
     step : StepControl or dict, optional
         Step control (default the old branch's).
     amplitude : float, optional
         Size of the first step onto the new branch in the scaled coordinates, - (default the
-        initial step).
+        initial step); a negative one leaves the other way (the mirror half of a pitchfork).
     progress : None, bool or callable
         :mod:`ridelab.progress`, as :func:`continuation` (``done``: the parameter distance
-        from the period doubling).
+        from the bifurcation).
 
     Returns
     -------
     Branch
-        With ``subharmonic`` doubled (and 2H harmonics of ``f/2k`` for HB).
+        With ``subharmonic`` doubled (and 2H harmonics of ``f/2k`` for HB) at a period
+        doubling; at a branch point ``stats["branch_point_<key>"]``: the singular values and
+        the old tangent's share of the null space the direction came from.
     """
+    from ridelab.nonlinear.bifurcation import branch_point_start, symmetry_breaking
     from ridelab.results.orbit import Bifurcation, Branch
 
     if not isinstance(branch, Branch) or branch.context is None:
@@ -432,45 +442,52 @@ def switch_branch(branch, bifurcation, stop: float | None = None, *,
             f"branch = {V.short(branch)!r} ({type(branch).__name__}): expected a Branch from "
             "rl.continuation"
         )
-    if not isinstance(bifurcation, Bifurcation) or bifurcation.kind != "period-doubling":
+    kinds = ("period-doubling", "branch-point")
+    if not isinstance(bifurcation, Bifurcation) or bifurcation.kind not in kinds:
         raise ParameterError(
-            f"bifurcation = {bifurcation!r}: expected a period-doubling Bifurcation of the "
-            "branch (branch switching is implemented at period doublings)"
+            f"bifurcation = {bifurcation!r}: expected a period-doubling or branch-point "
+            "Bifurcation of the branch (where branch switching is implemented)"
         )
     ctx: _Context = branch.context
     step = ctx.step if step is None else options_of(StepControl, step, name="step")
-    hb = ctx.method == "harmonic-balance"
-    ctx2 = _Context(**{**ctx.__dict__, "subharmonic": 2 * ctx.subharmonic,
-                       "harmonics": 2 * ctx.harmonics if hb else ctx.harmonics,
-                       "n_time": 2 * ctx.n_time if hb else ctx.n_time,
+    hb, p_bp, pd = ctx.method == "harmonic-balance", bifurcation.value, bifurcation.kind == kinds[0]
+    ctx2 = _Context(**{**ctx.__dict__, "subharmonic": (1 + pd) * ctx.subharmonic,
+                       "harmonics": (1 + pd) * ctx.harmonics if hb else ctx.harmonics,
+                       "n_time": (1 + pd) * ctx.n_time if hb else ctx.n_time,
                        "step": step})  # fmt: skip
-    p_pd = bifurcation.value
-    pb = _problem(ctx2, p_pd)
-    u_pd, phi = pb.doubling_direction(bifurcation, p_pd)
+    pb = _problem(ctx2, p_bp)
     eng = Engine(pb, abs(ctx.stop - ctx.start), step, ctx.options.locate_folds,
                  ctx.options.stability)  # fmt: skip
-    eng.set_scales(pb.state_of(u_pd, p_pd))
-    tau = np.concatenate([phi / eng.su, [0.0]])
-    tau /= np.linalg.norm(tau)
-    eps = step.initial if amplitude is None else float(amplitude)
-    z_pd = eng.scale(u_pd, p_pd)
+    if pd:
+        u_pd, phi = pb.doubling_direction(bifurcation, p_bp)
+        eng.set_scales(pb.state_of(u_pd, p_bp))
+        tau = np.concatenate([phi / eng.su, [0.0]])
+        tau /= np.linalg.norm(tau)
+    else:
+        u_pd, tau, info = branch_point_start(eng, pb, branch, bifurcation)
+    eps, z_pd = step.initial if amplitude is None else float(amplitude), eng.scale(u_pd, p_bp)
     z, it, ok, Ru, Rp, r = eng.correct(z_pd + eps * tau, tau)
     if not ok:
         raise ConvergenceError(
-            f"switch_branch: no period-{ctx2.subharmonic} orbit found next to the period "
-            f"doubling at {bifurcation.value:.8g} (residual {r:.3g}); try a smaller amplitude"
+            f"switch_branch: no new orbit found next to the {bifurcation.kind} at "
+            f"{bifurcation.value:.8g} (residual {r:.3g}); try a smaller amplitude"
         )
     u1, p1 = eng.unscale(z)
     if stop is None:
-        side = p1 - p_pd
-        stop = ctx.stop if (ctx.stop - p_pd) * side > 0 else ctx.start
+        side = p1 - p_bp
+        stop = ctx.stop if (ctx.stop - p_bp) * side > 0 else ctx.start
     with reporter(progress, "switch_branch", total=abs(stop - p1),
                   unit=ctx.family.unit) as report:  # fmt: skip
         pts, bifs, term = eng.run(u1, p1, stop, t_ref=z - z_pd, first_iterations=it,
-                                  lo=min(p_pd, stop), hi=max(p_pd, stop),
+                                  lo=min(p_bp, stop), hi=max(p_bp, stop),
                                   positive=ctx.family.kind == "frequency", report=report,
                                   label=ctx.family.parameter, skip_first_bp=True)  # fmt: skip
-    return _branch(ctx2, pb, eng, pts, bifs, term)
+    new = _branch(ctx2, pb, eng, pts, bifs, term)
+    w = symmetry_breaking(new, pb, ctx.family.at(p_bp).system.x_static) if hb else None
+    object.__setattr__(new, "warnings", (*new.warnings, *([w] if w else [])))
+    bp = {} if pd else {f"branch_point_{k}": v for k, v in info.items()}
+    object.__setattr__(new, "stats", MappingProxyType({**new.stats, **bp}))
+    return new
 
 
 # --- kinks: the hand-over to shooting -----------------------------------------------------

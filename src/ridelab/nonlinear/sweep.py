@@ -29,6 +29,7 @@ from ridelab.nonlinear.periodic import Problem, check_steps, steady_state
 from ridelab.options import PeriodicOptions, moved_keywords, options_of
 from ridelab.progress import Progress, Reporter, reporter
 from ridelab.results.periodic import Jump, SweepBranch, SweepResult
+from ridelab.results.quasi_periodic import second_frequency
 
 __all__ = ["sweep_response", "Setting", "settings_of", "run_branch", "find_jumps",
            "find_hysteresis", "EXCITATION_PARAMETERS"]  # fmt: skip
@@ -165,6 +166,7 @@ class _Rows:
         self.restarted = np.zeros(n, bool)
         self.notes = [""] * n
         self.line_fraction = np.full(n, np.nan)
+        self.second_frequency: list[float | None] = [None] * n
         self.failures: list[str] = []
 
 
@@ -198,6 +200,7 @@ def run_branch(setting: Setting, order: Sequence[int], initial_state, opt: Perio
             rows.final[i] = ss.x_last
             rows.notes[i] = "; ".join(ss.notes)
             rows.line_fraction[i] = ss.line_fraction
+            rows.second_frequency[i] = _second_frequency(ss, f, opt)
             x, restart = ss.x_last, False
         else:
             err = prob.failure(ss.status, ss.failed_period, ss.x_last)
@@ -209,6 +212,17 @@ def run_branch(setting: Setting, order: Sequence[int], initial_state, opt: Perio
         if tick is not None:
             tick(i)
     return rows
+
+
+def _second_frequency(ss, f: float, opt: PeriodicOptions) -> float | None:
+    """The second base frequency of a quasi-periodic steady state, Hz, named from its record
+    as :attr:`ridelab.results.PeriodicResult.second_frequency_hz` names it; None for every
+    other regime (or a record with no line off the harmonics)."""
+    if ss.regime != "quasi-periodic" or ss.X.shape[0] < 8:
+        return None
+    t = np.arange(ss.X.shape[0]) / (f * opt.recorded_per_period)
+    f2 = second_frequency(t, ss.X, f)[0]
+    return float(f2) if np.isfinite(f2) else None
 
 
 #: a mean that varies by less than this fraction of the quantity's largest equivalent RMS is
@@ -309,7 +323,7 @@ def _branch(direction, setting, order, rows: _Rows, names, state_names, jump_thr
         max=per["max"], final_state=rows.final, restarted=rows.restarted,
         failures=tuple(rows.failures), notes=tuple(rows.notes),
         line_fraction=rows.line_fraction, jumps=tuple(jumps), state_names=state_names,
-        quantities=quantities,
+        quantities=quantities, second_frequency_hz=tuple(rows.second_frequency),
     )  # fmt: skip
 
 
@@ -472,7 +486,8 @@ def sweep_response(
         ``.forward`` / ``.backward`` (:class:`~ridelab.results.periodic.SweepBranch` or
         None): ``.values``, ``.regime``, ``.period``, ``.poincare``, ``.lle``, ``.lle_ci``,
         ``.harmonics[q]``, ``.equivalent_rms[q]``, ``.mean[q]``, ``.min[q]``, ``.max[q]``,
-        ``.final_state``, ``.restarted``, ``.failures``, ``.jumps``; ``.jumps``,
+        ``.final_state``, ``.restarted``, ``.failures``, ``.jumps``,
+        ``.second_frequency_hz`` (Hz at each quasi-periodic value, None elsewhere); ``.jumps``,
         ``.hysteresis``, ``.to_xarray()``, ``.plot(kind="bifurcation"|"amplitude")``.
 
     Raises

@@ -94,6 +94,13 @@ class SweepBranch:
     state_names : tuple of str
     quantities : tuple of str
         The outputs then the states.
+    second_frequency_hz : tuple of (float or None), length n_v
+        The self-excited (second) base frequency of each quasi-periodic value, Hz, named as
+        :attr:`ridelab.results.PeriodicResult.second_frequency_hz` names it (the largest
+        off-harmonic Hann-windowed peak of the recorded states, parabola-refined:
+        :func:`ridelab.results.quasi_periodic.second_frequency`); None at every value whose
+        regime is not ``"quasi-periodic"`` (never NaN). :attr:`second_frequency_mask` says
+        where it is set.
     """
 
     direction: str
@@ -118,11 +125,20 @@ class SweepBranch:
     jumps: tuple[Jump, ...]
     state_names: tuple[str, ...]
     quantities: tuple[str, ...]
+    second_frequency_hz: tuple[float | None, ...] = ()
 
     __getstate__ = _getstate
     __setstate__ = _setstate
 
     def __post_init__(self) -> None:
+        f2 = tuple(self.second_frequency_hz) or (None,) * len(self.regime)
+        if len(f2) != len(self.regime):
+            raise ParameterError(
+                f"second_frequency_hz has {len(f2)} entries: expected one per value "
+                f"({len(self.regime)})"
+            )
+        f2 = tuple(None if v is None or not np.isfinite(v) else float(v) for v in f2)
+        object.__setattr__(self, "second_frequency_hz", f2)
         for name in ("values", "poincare", "lle", "lle_ci", "harmonic_frequencies_hz",
                      "final_state", "line_fraction"):  # fmt: skip
             object.__setattr__(self, name, frozen_array(getattr(self, name)))
@@ -132,6 +148,15 @@ class SweepBranch:
             object.__setattr__(self, name, frozen_map(dict(getattr(self, name))))
         for name in ("regime", "failures", "notes", "jumps", "state_names", "quantities"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
+
+    @property
+    def second_frequency_mask(self) -> np.ndarray:
+        """Where :attr:`second_frequency_hz` is set (the quasi-periodic values), bool (n_v,)."""
+        return np.array([v is not None for v in self.second_frequency_hz], bool)
+
+    def second_frequency_array(self, fill: float = 0.0) -> np.ndarray:
+        """:attr:`second_frequency_hz` as floats, Hz (n_v,), ``fill`` where it is None."""
+        return np.array([fill if v is None else v for v in self.second_frequency_hz], float)
 
     @property
     def diverged(self) -> np.ndarray:
@@ -221,8 +246,10 @@ class SweepResult(Result):
     def to_xarray(self):
         """One Dataset over (``direction``, ``value``, ``record``, ``state``, ``harmonic``):
         ``poincare``, ``regime``, ``period``, ``lle``, ``lle_lo``, ``lle_hi``,
-        ``final_state``, ``restarted`` and per quantity ``equivalent_rms.<q>``, ``mean.<q>``,
-        ``min.<q>``, ``max.<q>``, ``harmonics.<q>``; NaN only where a value diverged."""
+        ``final_state``, ``restarted``, ``second_frequency`` (Hz; 0 where the value is not
+        quasi-periodic, which ``second_frequency_valid`` marks False) and per quantity
+        ``equivalent_rms.<q>``, ``mean.<q>``, ``min.<q>``, ``max.<q>``, ``harmonics.<q>``;
+        NaN only where a value diverged."""
         import xarray as xr
 
         br = self.branches
@@ -242,6 +269,9 @@ class SweepResult(Result):
                             per_state),
             "restarted": (dims2, stack(lambda b: b.restarted), none),
             "line_fraction": (dims2, stack(lambda b: b.line_fraction), {"units": "-"}),
+            "second_frequency": (dims2, stack(lambda b: b.second_frequency_array()),
+                                 {"units": "Hz", "valid_where": "second_frequency_valid"}),
+            "second_frequency_valid": (dims2, stack(lambda b: b.second_frequency_mask), none),
             "harmonic_frequency": (("direction", "value", "harmonic"),
                                    stack(lambda b: b.harmonic_frequencies_hz),
                                    {"units": "Hz"}),  # fmt: skip
@@ -290,7 +320,9 @@ class SweepResult(Result):
         return pd.DataFrame(rows)
 
     def summary(self) -> dict:
-        """Regime counts, jumps, hysteresis intervals and failures per branch."""
+        """Regime counts, jumps, hysteresis intervals and failures per branch, with the
+        second frequency of each quasi-periodic value (``second_frequency_hz``: a list of
+        ``[value, f₂ (Hz)]``, the parameter in its unit)."""
         out = {
             "analysis": self.analysis,
             "model": self.model_name,
@@ -314,6 +346,9 @@ class SweepResult(Result):
                 "diverged_values": b.values[b.diverged].tolist(),
                 "restarted_values": b.values[b.restarted].tolist(),
                 "failures": list(b.failures),
+                "second_frequency_hz": [[float(v), f2] for v, f2 in
+                                        zip(b.values, b.second_frequency_hz, strict=True)
+                                        if f2 is not None],
             }
         return out
 
