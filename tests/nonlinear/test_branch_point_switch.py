@@ -62,7 +62,7 @@ def _even(C):
     return float(np.max(ev))
 
 
-def test_branch_point_is_where_shooting_finds_it(ueda, force, symmetric, bp):
+def test_branch_point_is_where_shooting_finds_it(ueda, force, symmetric, bp, broken):
     # the old branch is symmetric: even harmonics at round-off on every orbit
     assert max(_even(C) for C in symmetric.coefficients) < 1e-10  # measured 4.5e-13
     assert abs(bp.critical - 1) < 1e-4  # multiplier +1 (measured 6.4e-6, RK4 monodromy)
@@ -72,6 +72,14 @@ def test_branch_point_is_where_shooting_finds_it(ueda, force, symmetric, bp):
     (sbp,) = [b for b in sh.bifurcations if b.kind == "branch-point"]
     assert abs(W * (sbp.value - bp.value)) < 3e-9  # measured 5.2e-10 rad/s
     assert W * bp.value == pytest.approx(1.4932522, abs=1e-6)
+    # switched on the shooting branch (the null vector of [Φ − I, x_p]): the same broken
+    # orbits, the mean of shooting's RK4 orbit against HB's at 1.4 rad/s (one half or its
+    # mirror: |mean|), measured 1.1e-10
+    two = rl.nonlinear.switch_branch(sh, sbp, stop=1.4 / W)
+    assert two.termination == "reached stop" and two.values[-1] == broken.values[-1]
+    assert two.stats["branch_point_old_tangent_in_null_space"] > 0.999
+    m_sh, m_hb = two.coefficients[-1][0, 0], broken.coefficients[-1][0, 0]
+    assert abs(abs(m_sh) - abs(m_hb)) < 1e-9 and abs(m_hb) > 0.03
 
 
 def test_switched_branch_breaks_the_symmetry_and_warns(symmetric, bp, broken):
