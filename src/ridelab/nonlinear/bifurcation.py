@@ -18,6 +18,10 @@ Neimark–Sacker
 the last three are located by regula falsi (Illinois) on the test function along the
 arclength, every evaluation a corrected orbit. The test functions of the multipliers are
 :func:`ridelab.nonlinear.stability.indicators` and :func:`~ridelab.nonlinear.stability.crossings`.
+
+Branch switching at a branch point starts from :func:`branch_point_start` (the augmented
+Jacobian's null vector orthogonal to the old tangent); :func:`symmetry_breaking` writes the
+warning of a symmetric model's symmetry-broken orbits.
 """
 
 from __future__ import annotations
