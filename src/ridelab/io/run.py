@@ -621,23 +621,30 @@ def run_scenario(
         if isinstance(exc, KeyboardInterrupt):
             raise _interrupted(len(results), len(tasks)) from None
         raise
-    return _write_complete(sc, out, fp, tasks, results)
+    return _write_complete(sc, out, fp, tasks, results, folders)
 
 
-def _write_complete(sc: Scenario, out: Path, fp: str, tasks: list[Task], results: dict) -> dict:
-    """``summary.json`` of a complete run, and ``sweep.nc`` for a sweep."""
+def _write_complete(
+    sc: Scenario, out: Path, fp: str, tasks: list[Task], results: dict, folders: list[Path]
+) -> dict:
+    """``summary.json`` of a complete run, ``sweep.nc`` for a sweep, and ``report.html``
+    (:func:`ridelab.io.run_report.write_run_report`); all atomic, so a resumed run that
+    completes replaces them."""
+    from ridelab.io.run_report import write_run_report
+
     summary = _summary(sc, fp, tasks, results)
     write_json_atomic(out / "summary.json", summary)
     if sc.sweep:
         ds = results_to_xarray(sc, [(tasks[i], results[i]) for i in range(len(tasks))])
         with atomic_path(out / "sweep.nc") as tmp:
             ds.to_netcdf(tmp, engine="scipy")
+    write_run_report(sc, out, fp, tasks, results, folders)
     return summary
 
 
 # --- sweeps as one labelled Dataset --------------------------------------------------------
 #: the scalar metrics a sweep collects, with their unit (None: the output's own unit)
-_METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "-"}
+_METRIC_UNITS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "1"}
 
 
 def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
@@ -662,10 +669,13 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
 
 def results_to_xarray(sc: Scenario, items):
     """Scalar results of the random-response and Monte Carlo tasks as one
-    ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter; variables
-    ``<analysis>.<metric>.<output>`` (e.g. ``random.rms.sws_front`` in m), and
-    ``control.rms.<case>.<output>`` for ``[control]`` (cases ``passive``, ``semi-active``,
-    ``active``).
+    ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter (with its
+    unit from the model's parameter metadata); variables ``<analysis>.<metric>.<output>``
+    (e.g. ``random.rms.sws_front`` in m), and ``control.rms.<case>.<output>`` for
+    ``[control]`` (cases ``passive``, ``semi-active``, ``active``). Units follow CF (``"1"``
+    for dimensionless); the global attributes name the model, preset, overrides, road,
+    scenario, ridelab version and creation time
+    (:func:`ridelab.io.run_report.sweep_attributes`).
 
     Parameters
     ----------
@@ -692,5 +702,6 @@ def results_to_xarray(sc: Scenario, items):
         {k: (tuple(coords), v, {"units": units[k]}) for k, v in data.items()},
         coords=coords,
     )
-    ds["speed"].attrs["units"] = "m/s"
-    return ds
+    from ridelab.io.run_report import annotate_sweep
+
+    return annotate_sweep(ds, sc)

@@ -1,0 +1,155 @@
+"""A run's report: ``report.html`` holds every task's headline number (checked against
+``summary.json``), its figures are embedded PNGs, ``sweep.nc`` carries units on every swept
+coordinate (checked against the CLI's independent parameter table) and the run's attributes,
+and the demo's index links files that exist."""
+
+from __future__ import annotations
+
+import base64
+import datetime as dt
+import json
+import re
+from html.parser import HTMLParser
+
+import pytest
+
+from ridelab.io.run import run_scenario
+from ridelab.io.scenario import parse_scenario
+
+SCENARIO = {
+    "name": "report test",
+    "speeds": [15.0, 25.0],
+    "vehicle": {"preset": "seed000-calibrated-half-car", "set": {"front_suspension.alpha": 1.0}},
+    "road": {"iso8608": "C"},
+    "modes": {},
+    "random": {"n": 16, "outputs": ["body_acc_front", "sws_front"]},
+    "sweep": {"parameters": {"front_suspension.c": [1000.0, 2000.0]}},
+}
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.hrefs: list[str] = []
+        self.images: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "a" and a.get("href"):
+            self.hrefs.append(a["href"])
+        if tag == "img":
+            self.images.append(a["src"])
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    sc = parse_scenario(SCENARIO)
+    summary = run_scenario(sc, out)
+    return sc, out, summary
+
+
+def _parse(path):
+    p = _Links()
+    p.feed(path.read_text(encoding="utf-8"))
+    return p
+
+
+def test_report_has_every_headline_number_of_the_summary(run):
+    sc, out, _ = run
+    text = (out / "report.html").read_text(encoding="utf-8")
+    stored = json.loads((out / "summary.json").read_text())["results"]["random"]
+    cells = re.findall(r"<td class='num'>([^<]+)</td>", text)
+    n = 0
+    for by_point in stored.values():
+        for result in by_point.values():
+            for metric in ("rms", "weighted_rms_m_s2", "dtl_ratio"):
+                for value in result.get(metric, {}).values():
+                    assert f"{value:.4g}" in cells, (metric, value)
+                    n += 1
+    assert n >= 2 * 2 * 2  # 2 speeds x 2 points x 2 outputs' RMS at least
+    for words in ("seed000-calibrated-half-car", "front_suspension.alpha = 1.0", "iso8608 = C",
+                  "15, 25 m/s", "ridelab version"):  # fmt: skip
+        assert words in text, words
+
+
+def test_report_figures_are_embedded_pngs_and_links_exist(run):
+    _, out, _ = run
+    page = _parse(out / "report.html")
+    assert page.images, "no figure"
+    for src in page.images:
+        head, _, data = src.partition(",")
+        assert head == "data:image/png;base64"
+        assert base64.b64decode(data)[:8] == b"\x89PNG\r\n\x1a\n"
+    # one panel per (analysis, metric, unit): RMS in m/s^2, RMS in m, the weighted RMS
+    assert len(page.images) >= 2
+    for href in page.hrefs:
+        assert (out / href).exists(), href
+    assert any(h.endswith("random.png") for h in page.hrefs)
+
+
+def test_sweep_nc_coordinates_have_units_and_the_run_attributes(run):
+    import xarray as xr
+
+    import ridelab as rl
+    from ridelab.cli._common import parameter_table
+
+    sc, out, summary = run
+    with xr.open_dataset(out / "sweep.nc", engine="scipy") as ds:
+        ds.load()
+    table = {r["path"]: r["unit"] for r in parameter_table(rl.preset(sc.vehicle.preset))}
+    assert ds["front_suspension.c"].attrs["units"] == table["front_suspension.c"] == "N*s/m"
+    assert ds["speed"].attrs["units"] == "m/s"
+    for name in ds.data_vars:
+        assert ds[name].attrs["units"] not in ("", "-"), name
+    assert ds.attrs["Conventions"].startswith("CF-")
+    assert ds.attrs["preset"] == "seed000-calibrated-half-car"
+    assert json.loads(ds.attrs["overrides"]) == {"front_suspension.alpha": 1.0}
+    assert ds.attrs["scenario"] == "report test"
+    assert ds.attrs["road"] == "iso8608 = C, w = 2.0, bound = mean"
+    assert ds.attrs["ridelab_version"] == rl.__version__
+    assert ds.attrs["model"] == sc.vehicle.build().name
+    created = dt.datetime.fromisoformat(ds.attrs["created"])
+    assert abs((dt.datetime.now(dt.UTC) - created).total_seconds()) < 600
+    # the numbers are the summary's
+    value = summary["results"]["random"]["25.0"]["front_suspension.c=2000.0"]["rms"]["sws_front"]
+    got = float(ds["random.rms.sws_front"].sel(speed=25.0, **{"front_suspension.c": 2000.0}))
+    assert got == value
+
+
+def test_a_resumed_run_rewrites_the_report(run, tmp_path):
+    sc, out, _ = run
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    (copy / "report.html").write_text("stale")
+    first = next((copy / "random").rglob("result.json"))
+    first.unlink()  # one task to do again
+    run_scenario(sc, copy)
+    text = (copy / "report.html").read_text()
+    assert "stale" not in text
+    assert "8 of 8 tasks done" in text  # modes + random, 2 speeds x 2 points
+
+
+def test_demo_index_links_every_file_with_a_description(tmp_path):
+    from ridelab.cli.demo import describe_file, write_demo_index
+
+    (tmp_path / "presets" / "p").mkdir(parents=True)
+    for name in ("summary.json", "presets/p/frf.csv", "presets/p/modes.json"):
+        (tmp_path / name).write_text("{}")
+    page = _parse(write_demo_index(tmp_path))
+    assert sorted(page.hrefs) == ["presets/p/frf.csv", "presets/p/modes.json", "summary.json"]
+    assert all((tmp_path / h).is_file() for h in page.hrefs)
+    assert describe_file("presets/p/modes.json").startswith("preset p: undamped natural")
+
+
+@pytest.mark.slow
+def test_the_demo_writes_an_index_of_existing_files(tmp_path):
+    from ridelab.cli.demo import run_demo
+
+    run_demo(tmp_path, echo=lambda _: None, presets=["elantra-quarter-car"])
+    page = _parse(tmp_path / "index.html")
+    written = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*") if p.is_file()}
+    assert set(page.hrefs) == written - {"index.html"}
+    assert "seed-000/report.html" in page.hrefs
