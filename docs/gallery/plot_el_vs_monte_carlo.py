@@ -9,19 +9,39 @@ Monte Carlo ensemble of the nonlinear model in the time domain (8 seeded road re
 60 s, compiled RK4) checks it, with 99 % confidence intervals.
 """
 
+import warnings
+
 import matplotlib.pyplot as plt
 import numpy as np
 
 import ridelab as rl
+from ridelab.spectral.linearization import NON_GAUSSIAN_WARNING
 
 car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
 road = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.0)  # m³; band in cycles/m
 outputs = ["body_acc_front", "body_acc_rear", "pitch_acc", "sws_front", "sws_rear", "dtl_front"]
 
-el = rl.equivalent_linearization(
-    car, road, speed=20.0, f=np.linspace(0.0, 60.0, 3000), outputs=outputs
-)
+# %%
+# ``equivalent_linearization`` measures how far each nonlinear element's law is from linear in
+# its Gaussian inputs — the share of the variance of its force and internal-state rate that the
+# best linear fit leaves unexplained (``el.nonlinearity``) — and warns above
+# ``NON_GAUSSIAN_WARNING`` (10 %) that the Gaussian closure *may* be inaccurate. For the
+# Bouc–Wen springs it is about 22 %: the hysteretic state rate
+# :math:`\dot z = A\dot x - \beta|\dot x||z|^{n-1}z - \gamma\dot x|z|^n` is genuinely not
+# linear. The index describes the element's law, not the error of the outputs' RMS; whether the
+# closure is accurate for this car is what the Monte Carlo below decides, so the warning is
+# recorded here and answered by the comparison rather than printed.
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always", RuntimeWarning)
+    el = rl.equivalent_linearization(
+        car, road, speed=20.0, f=np.linspace(0.0, 60.0, 3000), outputs=outputs
+    )
 print(f"equivalent linearization: converged={el.converged} after {el.iterations} iterations")
+print(
+    "non-linearity index (1 - R^2 of the linear fit to each law): "
+    + ", ".join(f"{k} {v:.0%}" for k, v in el.nonlinearity.items())
+    + f"; {len(caught)} warning(s) above {NON_GAUSSIAN_WARNING:.0%}, checked by the Monte Carlo"
+)
 
 mc = rl.monte_carlo(car, road, speed=20.0, n=8, duration=60.0, dt=1e-3, seed=2026, outputs=outputs)
 
@@ -34,6 +54,17 @@ for name in outputs:
         f"{name:15s} {mc.units[name]:6s} {el.rms[name]:10.4g} {mc.rms[name]:10.4g} "
         f"[{lo:9.4g}, {hi:9.4g}] {el.rms[name] / mc.rms[name] - 1:+8.2%}"
     )
+inside = sum(mc.rms_ci[k][0] <= el.rms[k] <= mc.rms_ci[k][1] for k in outputs)
+worst = max(abs(el.rms[k] / mc.rms[k] - 1) for k in outputs)
+print(f"EL inside the Monte Carlo's 99 % interval for {inside} of {len(outputs)} outputs; "
+      f"largest |EL/MC - 1| = {worst:.2%}: the Gaussian closure holds for this car")
+assert inside == len(outputs) and worst < 0.01, "the text below no longer describes the result"
+
+# %%
+# The equivalent-linear RMS lies within half a percent of the nonlinear Monte Carlo and inside
+# its 99 % confidence intervals: despite the 22 % index of the Bouc–Wen laws, the Gaussian
+# closure is accurate here (the springs' linear part, :math:`\alpha = 0.7`, carries most of the
+# force, and the response of the car is close to Gaussian).
 
 # %%
 # Body-acceleration PSD above the front axle: the equivalent linear system against the ensemble

@@ -60,6 +60,30 @@ def load_records(directory: Path) -> tuple[list[dict], dict[str, dict], list[Pat
     return list(agreements.values()), outcomes, files
 
 
+def run_note(directory: Path) -> list[str]:
+    """Where the records come from: a recorded run (``run.json``, written by
+    ``docs/record_validation.py`` after ``make docs`` ran the tests, read by ``make docs-fast``)
+    or this build's own test run."""
+    path = directory / "run.json"
+    if not path.is_file():
+        return ["The validation tests ran for this build.", ""]
+    try:
+        run = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        logger.warning("unreadable validation run record %s", path)
+        return []
+    commit = str(run.get("commit", "unknown"))
+    return [
+        ".. note::",
+        "",
+        f"   This matrix comes from the validation run recorded on {run.get('recorded_utc', '?')}",
+        f"   at commit ``{commit}`` (ridelab {run.get('ridelab_version', '?')}); this build did",
+        "   not run the validation tests (``make docs-fast``). ``make docs`` runs them and",
+        "   records the run anew.",
+        "",
+    ]
+
+
 def _fmt(x: float) -> str:
     if x == 0:
         return "0"
@@ -120,6 +144,7 @@ def matrix_lines(app, docname: str) -> list[str]:
         f"(ridelab {getattr(rl, '__version__', '?')}), read from {len(files)} record "
         "file(s) the test run wrote.",
         "",
+        *run_note(directory),
     ]
     by_file: dict[str, list[dict]] = {}
     for rec in records:
