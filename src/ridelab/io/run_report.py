@@ -62,6 +62,18 @@ def parameter_units(model, paths: Iterable[str]) -> dict[str, str]:
     return units
 
 
+def parameter_label(model, path: str, unit: str) -> str:
+    """An axis label in words: the parameter's description, its path and unit
+    (``"damping coefficient, front_suspension.c (N*s/m)"``)."""
+    from ridelab.model.params import parameter_fields
+
+    parts = {p.name: p for p in (*model.bodies, *model.elements)}
+    owner, _, name = path.partition(".")
+    field = parameter_fields(parts[owner]).get(name) if owner in parts else None
+    doc = str(field.metadata.get("doc", "")).strip() if field is not None else ""
+    return f"{doc}, {path} ({unit})" if doc else f"{path} ({unit})"
+
+
 def _version() -> str:
     import ridelab
 
@@ -139,7 +151,7 @@ def _x_axis(sc, units: dict[str, str]) -> tuple[str, str]:
     """(the swept quantity on the x axis, its label in words with unit)."""
     if sc.sweep:
         path = next(iter(sc.sweep.parameters))
-        return path, f"{path} ({units.get(path, '1')})"
+        return path, parameter_label(sc.vehicle.build(), path, units.get(path, "1"))
     return "speed", "vehicle speed (m/s)"
 
 
@@ -171,8 +183,9 @@ def _panels(sc, tasks, results, units) -> list[tuple[str, str]]:
             xs, ys = zip(*pts, strict=True)
             label = f"{out_name} at {line}" if line else out_name
             ax.plot(xs, ys, marker="o", label=label)
-        words = METRIC_WORDS.get(metric.split(" ")[0], metric)
-        title = f"{ANALYSIS_WORDS.get(analysis, analysis)}: {metric} of the outputs in {unit}"
+        head, _, case = metric.partition(" ")  # control: "rms (passive)"
+        words = " ".join([METRIC_WORDS.get(head, head), case]).strip()
+        title = f"{ANALYSIS_WORDS.get(analysis, analysis)}: {words} of the outputs in {unit}"
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(f"{words} ({unit})")
