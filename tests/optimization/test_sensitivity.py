@@ -350,3 +350,45 @@ def test_lyapunov_full_car_two_tracks(agreement):
     err = _check(s, car, pars, outs, method="lyapunov", options=HC_OPTIONS, rtol=1e-7)
     agreement("sensitivity/lyapunov: full car vs FD", err, 1e-7,
               "finite differences of rl.random_response")  # fmt: skip
+
+
+def test_control_gains_against_finite_differences(agreement):
+    """Issue 22: the gradient with respect to a control gain. A PID actuator between the body
+    and the inertial frame (kd: an active skyhook; kp: a spring to the sky) on a quarter car;
+    its gains enter the tangent (ks = kp, cs = kd, the integral state through ki) like any
+    element parameter."""
+    from ridelab.model import (
+        LinearSpringDamper,
+        PIDActuator,
+        PointMass,
+        Port,
+        RoadInput,
+        Tyre,
+        VehicleModel,
+        at,
+        road,
+    )
+    from ridelab.model.builders import quarter_car_outputs
+
+    car = VehicleModel(
+        name="skyhook-qc",
+        bodies=(PointMass(name="body", mass=250.0), PointMass(name="wheel", mass=35.0)),
+        elements=(
+            LinearSpringDamper(name="suspension", top=at("body"), bottom=at("wheel"),
+                               k=16000.0, c=500.0),
+            PIDActuator(name="actuator", top=at("body"), bottom=Port(()), kp=800.0, ki=50.0,
+                        kd=2500.0),
+            Tyre(name="tyre", top=at("wheel"), bottom=road("road"), k=160000.0, c=50.0),
+        ),
+        road_inputs=(RoadInput("road"),),
+        outputs=quarter_car_outputs(),
+    )  # fmt: skip
+    outs = ["body_acc", "sws", "body_disp"]  # dtl: white road velocity through the tyre c
+    params = ["actuator.kd", "actuator.kp", "actuator.ki"]
+    s = rl.sensitivity(car, ROAD, speed=SPEED, outputs=outs, parameters=params)
+    # achieved 2.5e-10 (kd) and 3.4e-9 (kp): the difference's own error
+    err = _check(s, car, params, outs, method="lyapunov", rtol=1e-8)
+    agreement("sensitivity/lyapunov: PID gains vs FD", err, 1e-8,
+              "finite differences of rl.random_response")  # fmt: skip
+    # more skyhook damping lowers the body acceleration
+    assert s.gradient["body_acc"]["actuator.kd"] < 0
