@@ -44,7 +44,8 @@ from ridelab.timedomain.plan import (
     make_plan,
     transient_time,
 )
-from ridelab.timedomain.statistics import ensemble_result
+from ridelab.timedomain.distributed import run_distributed
+from ridelab.timedomain.statistics import merge_chunks
 
 __all__ = ["monte_carlo", "transient_time", "welch", "DEFAULT_CHUNK", "MAX_CHUNK_BYTES",
            "MAX_PROFILE_SAMPLES", "MAX_STATE_STEPS", "WELCH_BLOCK_BYTES"]  # fmt: skip
@@ -74,6 +75,7 @@ def monte_carlo(
     raise_on_failure: bool = True,
     progress: Progress = None,
     force: bool = False,
+    scheduler=None,
     **retired,
 ) -> MonteCarloResult:
     """Ensemble statistics over ``n`` seeded realizations of a spectral road.
@@ -142,6 +144,16 @@ def monte_carlo(
         Run a request estimated to take hours or exhaust memory (profiles of more than
         2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
         with the estimate.
+    scheduler : str, dask.distributed.Client or Dask cluster, optional
+        Spread the ensemble's chunks over a Dask cluster: a scheduler address
+        (``"tcp://10.0.0.5:8786"``), a connected ``Client`` (used, left open) or a cluster
+        object (``LocalCluster(...)``); ``pip install ridelab[dask]``. Each chunk of
+        ``chunk`` realizations is one task; the results come back to this process and are
+        summed in chunk order, so the statistics are bitwise those of a local run
+        (:mod:`ridelab.timedomain.distributed`). The model, the road (or ``profiles``) and
+        the seeds travel pickled: connect only to your own scheduler (docs: "Running on a
+        cluster"). Every worker needs ridelab installed and compiles (or loads from its
+        kernel cache) the kernels on its first chunk.
 
     Returns
     -------
@@ -168,6 +180,16 @@ def monte_carlo(
         raise_on_failure=raise_on_failure, force=force, threads=threads,
     )  # fmt: skip
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
+        if scheduler is not None:
+            args = dict(
+                model=model, road=road, speed=speed, n=plan.n, duration=duration, dt=dt,
+                seed=None, outputs=outputs, psd_outputs=psd_outputs, discard=discard, dx=dx,
+                segment=segment, confidence=confidence, chunk=chunk, coherence=coherence,
+                integrator=integrator, profiles=profiles, fade=fade,
+                divergence_limit=divergence_limit, raise_on_failure=raise_on_failure,
+            )  # fmt: skip
+            results = run_distributed(plan, args, scheduler, report)
+            return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
         return _run(plan, threads, report)
 
 
@@ -187,21 +209,5 @@ def _run(plan, threads: int, report) -> MonteCarloResult:
             return run_chunk(plan, range(c0, min(n, c0 + plan.chunk)), workers=workers,
                              buffers=buffers)  # fmt: skip
 
-    stats_all = np.zeros((n, len(plan.outputs), 3))
-    ok = np.ones(n, dtype=bool)
-    psd_sum = psd_sq = None
-    f = np.zeros(0)
     with ordered_map(chunk, range(0, n, plan.chunk), threads if pooled else 1) as results:
-        for res in results:
-            f = res.f
-            for k, i in enumerate(res.idx):
-                if res.status[k] != 0:
-                    if plan.raise_on_failure:
-                        err = res.errors[k]
-                        raise type(err)(f"realization {i}: {err}") from None
-                    ok[i] = False
-            stats_all[res.idx.start : res.idx.stop] = res.stats
-            psd_sum = res.psd_sum if psd_sum is None else psd_sum + res.psd_sum
-            psd_sq = res.psd_sq if psd_sq is None else psd_sq + res.psd_sq
-            report(res.idx.stop, label=f"{res.idx.stop} of {n} realizations")
-    return ensemble_result(plan, stats_all, ok, psd_sum, psd_sq, f)
+        return merge_chunks(plan, results, report)

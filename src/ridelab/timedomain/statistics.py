@@ -9,7 +9,38 @@ from ridelab.errors import DivergenceError
 from ridelab.intervals import mean_interval, rms_interval, student_quantile
 from ridelab.results.timedomain import MonteCarloResult
 
-__all__ = ["student_quantile", "mean_interval", "rms_interval", "ensemble_result"]
+__all__ = ["student_quantile", "mean_interval", "rms_interval", "ensemble_result",
+           "merge_chunks"]  # fmt: skip
+
+
+def merge_chunks(plan, results, report=None) -> MonteCarloResult:
+    """The :class:`MonteCarloResult` of ``plan``'s chunk results (an iterable of
+    :class:`~ridelab.timedomain.chunks.ChunkResult`, in chunk order): the per-realization
+    statistics put in place and the Welch sums added chunk after chunk, so that a run gives
+    the same bits however its chunks were computed (threads, processes, Dask workers).
+
+    A diverged realization raises (``plan.raise_on_failure``, the first in realization order)
+    or is excluded; ``report(done, label=)`` is called after each chunk when given.
+    """
+    n = plan.n
+    stats_all = np.zeros((n, len(plan.outputs), 3))
+    ok = np.ones(n, dtype=bool)
+    psd_sum = psd_sq = None
+    f = np.zeros(0)
+    for res in results:
+        f = res.f
+        for k, i in enumerate(res.idx):
+            if res.status[k] != 0:
+                if plan.raise_on_failure:
+                    err = res.errors[k]
+                    raise type(err)(f"realization {i}: {err}") from None
+                ok[i] = False
+        stats_all[res.idx.start : res.idx.stop] = res.stats
+        psd_sum = res.psd_sum if psd_sum is None else psd_sum + res.psd_sum
+        psd_sq = res.psd_sq if psd_sq is None else psd_sq + res.psd_sq
+        if report is not None:
+            report(res.idx.stop, label=f"{res.idx.stop} of {n} realizations")
+    return ensemble_result(plan, stats_all, ok, psd_sum, psd_sq, f)
 
 
 def ensemble_result(plan, stats_all, ok, psd_sum, psd_sq, f) -> MonteCarloResult:
