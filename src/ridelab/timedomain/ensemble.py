@@ -21,8 +21,6 @@ import threading
 from collections.abc import Callable, Sequence
 from contextlib import nullcontext
 
-import numpy as np
-
 from ridelab.integrators.strategies import Integrator, reject_retired
 from ridelab.model.vehicle import VehicleModel
 from ridelab.progress import Progress, reporter
@@ -36,6 +34,7 @@ from ridelab.timedomain.chunks import (
     threadsafe_numba,
     welch,
 )
+from ridelab.timedomain.distributed import run_distributed
 from ridelab.timedomain.plan import (
     DEFAULT_CHUNK,
     MAX_CHUNK_BYTES,
@@ -44,7 +43,6 @@ from ridelab.timedomain.plan import (
     make_plan,
     transient_time,
 )
-from ridelab.timedomain.distributed import run_distributed
 from ridelab.timedomain.statistics import merge_chunks
 
 __all__ = ["monte_carlo", "transient_time", "welch", "DEFAULT_CHUNK", "MAX_CHUNK_BYTES",
