@@ -83,3 +83,16 @@ def test_a_bad_scheduler_is_refused_naming_it(car_road):
     car, road = car_road
     with pytest.raises(rl.errors.ParameterError, match="scheduler"):
         rl.monte_carlo(car, road, scheduler="http://nowhere", **ARGS)
+
+
+def test_a_diverged_realization_raises_as_locally(cluster, car_road):
+    """The first diverged realization (in realization order) raises the same error, its
+    message built from the worker's pickled exception."""
+    car, road = car_road
+    args = dict(ARGS, psd_outputs=[], divergence_limit=0.3)
+    with pytest.raises(rl.errors.DivergenceError) as local:
+        rl.monte_carlo(car, road, **args)
+    with pytest.raises(rl.errors.DivergenceError) as remote:
+        rl.monte_carlo(car, road, scheduler=cluster, **args)
+    assert str(remote.value) == str(local.value)
+    assert str(local.value).startswith("realization 0:")
