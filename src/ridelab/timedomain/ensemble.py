@@ -4,7 +4,15 @@ any integrator strategy — the compiled parallel RK4 ensemble by default.
 The run is split along its seams: :mod:`ridelab.timedomain.plan` checks the arguments and
 derives the sizes, :mod:`ridelab.timedomain.chunks` takes chunks of realizations from their
 roads to their statistics, :mod:`ridelab.timedomain.statistics` turns those into the
-:class:`~ridelab.results.MonteCarloResult`.
+:class:`~ridelab.results.MonteCarloResult`; with ``scheduler=`` the chunks run on a Dask
+cluster (:mod:`ridelab.timedomain.distributed`).
+
+Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
+ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)`` over
+the realizations' mean squares ``MS_i``; PSDs the mean of the realizations' Welch estimates
+with the same interval per frequency; ``weighted_rms`` ISO 2631-1 Wk applied causally to each
+kept record; ``mean``/``std`` over every kept sample (``rms² = mean² + std²``). How the
+chunks run: :mod:`ridelab.timedomain.chunks`.
 
 >>> import ridelab as rl
 >>> car, road = rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
@@ -47,6 +55,11 @@ from ridelab.timedomain.statistics import merge_chunks
 
 __all__ = ["monte_carlo", "transient_time", "welch", "DEFAULT_CHUNK", "MAX_CHUNK_BYTES",
            "MAX_PROFILE_SAMPLES", "MAX_STATE_STEPS", "WELCH_BLOCK_BYTES"]  # fmt: skip
+
+
+_PLAN_ARGS = ("model", "road", "speed", "n", "duration", "dt", "seed", "outputs", "psd_outputs",
+              "discard", "dx", "segment", "confidence", "chunk", "coherence", "integrator",
+              "profiles", "fade", "divergence_limit", "raise_on_failure")  # fmt: skip
 
 
 def monte_carlo(
@@ -143,15 +156,10 @@ def monte_carlo(
         2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
         with the estimate.
     scheduler : str, dask.distributed.Client or Dask cluster, optional
-        Spread the ensemble's chunks over a Dask cluster: a scheduler address
-        (``"tcp://10.0.0.5:8786"``), a connected ``Client`` (used, left open) or a cluster
-        object (``LocalCluster(...)``); ``pip install ridelab[dask]``. Each chunk of
-        ``chunk`` realizations is one task; the results come back to this process and are
-        summed in chunk order, so the statistics are bitwise those of a local run
-        (:mod:`ridelab.timedomain.distributed`). The model, the road (or ``profiles``) and
-        the seeds travel pickled: connect only to your own scheduler (docs: "Running on a
-        cluster"). Every worker needs ridelab installed and compiles (or loads from its
-        kernel cache) the kernels on its first chunk.
+        Run the chunks as tasks on a Dask cluster (an address ``"tcp://HOST:8786"``, a
+        ``Client``, used and left open, or a cluster object; ``pip install ridelab[dask]``),
+        bitwise the local result (:mod:`ridelab.timedomain.distributed`). Tasks travel
+        pickled: connect only to your own scheduler (docs: "Running on a cluster").
 
     Returns
     -------
@@ -160,35 +168,19 @@ def monte_carlo(
 
     Notes
     -----
-    Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
-    ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)``
-    over the realizations' mean squares ``MS_i``; PSDs the mean of the realizations' Welch
-    estimates with the same interval per frequency; ``weighted_rms`` ISO 2631-1 Wk applied
-    causally to each kept record; ``mean``/``std`` over every kept sample (``rms² = mean² +
-    std²``). How the chunks run: :mod:`ridelab.timedomain.chunks`. The keywords ``method=``,
-    ``rtol=``, ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
+    The statistics: :mod:`ridelab.timedomain.ensemble`. The keywords ``method=``, ``rtol=``,
+    ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
     threads = numba_threads()
-    plan = make_plan(
-        model, road, speed=speed, n=n, duration=duration, dt=dt, seed=seed, outputs=outputs,
-        psd_outputs=psd_outputs, discard=discard, dx=dx, segment=segment,
-        confidence=confidence, chunk=chunk, coherence=coherence, integrator=integrator,
-        profiles=profiles, fade=fade, divergence_limit=divergence_limit,
-        raise_on_failure=raise_on_failure, force=force, threads=threads,
-    )  # fmt: skip
+    given = locals()
+    args = {k: given[k] for k in _PLAN_ARGS}  # the arguments of make_plan
+    plan = make_plan(**args, force=force, threads=threads)
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
-        if scheduler is not None:
-            args = dict(
-                model=model, road=road, speed=speed, n=plan.n, duration=duration, dt=dt,
-                seed=None, outputs=outputs, psd_outputs=psd_outputs, discard=discard, dx=dx,
-                segment=segment, confidence=confidence, chunk=chunk, coherence=coherence,
-                integrator=integrator, profiles=profiles, fade=fade,
-                divergence_limit=divergence_limit, raise_on_failure=raise_on_failure,
-            )  # fmt: skip
-            results = run_distributed(plan, args, scheduler, report)
-            return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
-        return _run(plan, threads, report)
+        if scheduler is None:
+            return _run(plan, threads, report)
+        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report)
+        return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
 
 
 def _run(plan, threads: int, report) -> MonteCarloResult:
