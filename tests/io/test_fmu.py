@@ -175,3 +175,28 @@ def test_fmpy_simulate_fmu_with_input_signals(half_fmu):
     assert res.size == n + 1
     for o in disp:  # achieved ~2e-15
         assert _rel_err(res[o], sim, o) < 1e-13, o
+
+
+def test_a_step_off_the_rk4_grid_fails_the_step(half_fmu, capfd):
+    """A communication step that is not a whole number of the FMU's RK4 steps: doStep
+    fails (fmi2Discard: fmpy raises), the FMU's log naming the parameter and the rule."""
+    fmpy = pytest.importorskip("fmpy")
+    from fmpy.fmi2 import FMU2Slave
+
+    _, path = half_fmu
+    md = fmpy.read_model_description(str(path))
+    fmu = FMU2Slave(
+        guid=md.guid, unzipDirectory=fmpy.extract(str(path)),
+        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="car",
+    )  # fmt: skip
+    fmu.instantiate(loggingOn=True)
+    try:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=2 * H)  # fine
+        with pytest.raises(Exception, match="fmi2DoStep failed"):
+            fmu.doStep(currentCommunicationPoint=2 * H, communicationStepSize=1.5 * H)
+    finally:
+        fmu.freeInstance()
+    assert "step_size = " in capfd.readouterr().out

@@ -12,19 +12,33 @@ hold), exact for a road that is linear between communication points when ``road_
 the slope to the next point; the step integrates the assembled model with the compiled RK4 of
 :func:`ridelab.simulate` (the same kernel) in ``h / dt`` steps of ``dt``.
 
-The outputs are the model's named outputs (``model.outputs()``: ``body_acc``,
-``suspension_travel``, ``tyre_force``…, SI units) at the end of each step. The state starts at
-rest in the static equilibrium on a flat road.
+The outputs are the model's named outputs (``model.output_names``: ``body_acc``,
+``sws``, ``dtl``, ``tyre_force``…, SI units): right after a step, at its end under the
+ramp; once the master sets the next inputs, of the same state under them (direct
+feedthrough: the tyre forces follow the road under the wheel), the road rate on the
+communication point then taken as the mean of the slopes before and after it, as ridelab
+reads a profile on a sample. The state starts at rest in the static equilibrium on a flat
+road; a step that is not a whole number of ``dt``, or that diverges, fails (fmi2Discard)
+with the reason in the FMU's log.
 
-The FMU runs Python: pythonfmu's binary starts the importing process's Python (or the one
-its ``PYTHONHOME`` names) and imports the slave script, which imports ridelab — so **the
-importing tool's Python needs ridelab (and numpy, scipy, numba) installed**; the model
+Agreement with :func:`ridelab.simulate` on the same piecewise-linear road (tests/io/
+test_fmu.py, a 2 m bump at 20 m/s, ``dt`` = communication step ≈ 1e-4 s, a master that sets
+the inputs, reads the outputs and steps): to rounding (3e-15 of the peaks) for a model whose
+tyres have no damping; ~4e-7 with tyre damping, where the RK4 stage on each step's end node
+reads the road rate (here the step's own slope, in ridelab's reader the mean of both
+adjacent ones: a difference of order ``dt²·r̈`` that a causal co-simulation cannot remove).
+
+The FMU runs Python: pythonfmu's binary runs the slave script in a Python interpreter of the
+importing machine (the importing process's own when it is Python, as with fmpy; otherwise the
+Python that pythonfmu finds there), and the script imports ridelab — so **the importer's
+Python needs ridelab (and numpy, scipy, numba) installed**; the model
 travels pickled in the FMU's resources (unpickled on import: load only FMUs you trust). The
 first instance compiles (or loads from the kernel cache) the model's kernels.
 
 >>> import ridelab as rl
+>>> import ridelab.io
 >>> car = rl.preset("elantra-quarter-car")
->>> path = rl.io.export_fmu(car, "quarter_car.fmu", speed=20.0)  # doctest: +SKIP
+>>> path = ridelab.io.export_fmu(car, "quarter_car.fmu", speed=20.0)  # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -34,6 +48,7 @@ import json
 import pickle
 import re
 import shutil
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -163,6 +178,7 @@ import pickle
 from pathlib import Path
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
+from pythonfmu.enums import Fmi2Status
 
 
 class {cls}(Fmi2Slave):
@@ -206,8 +222,8 @@ class {cls}(Fmi2Slave):
     def do_step(self, current_time, step_size):
         try:
             self.core.step(step_size)
-        except Exception as err:  # the master gets fmi2Error, the message in the log
-            self.log(str(err))
+        except Exception as err:  # a failed step (fmi2Discard), the message in the log
+            self.log(str(err), status=Fmi2Status.error)
             return False
         return True
 '''
@@ -233,7 +249,7 @@ def export_fmu(model, path, *, speed: float, outputs: Sequence[str] | None = Non
     speed : float
         Vehicle speed, m/s (>= 0): the model is assembled at it.
     outputs : sequence of str, optional
-        The FMU's outputs, names of ``model.outputs()`` (default all), in SI units.
+        The FMU's outputs, names of ``model.output_names`` (default all), in SI units.
     road_inputs : {"wheels"}
         How the road enters: ``"wheels"``, inputs ``road_<wheel>`` (m) and
         ``road_rate_<wheel>`` (m/s) per road input of the model, each wheel's own signal
@@ -259,9 +275,11 @@ def export_fmu(model, path, *, speed: float, outputs: Sequence[str] | None = Non
     -----
     The FMU runs ridelab in the importing tool's Python: install ridelab there. With
     ``road_rate`` the slope of the road to the next communication point, a road sampled at the
-    communication points is integrated exactly as :func:`ridelab.simulate` integrates the
-    same piecewise-linear road with RK4 at ``dt`` (same kernel), up to the road rate on the
-    sample points themselves (one-sided here, the next segment's there).
+    communication points is integrated as :func:`ridelab.simulate` integrates the same
+    piecewise-linear road with RK4 at ``dt`` (same kernel), up to the road rate on each
+    step's end node (this step's slope here, the mean of both adjacent slopes there):
+    agreement to rounding without tyre damping, ~4e-7 of the peaks with it at ``dt`` = 1e-4 s
+    (:mod:`ridelab.io.fmu`).
     """
     if road_inputs not in ROAD_INPUTS:
         raise parameter_error("road_inputs", road_inputs, f"must be one of {list(ROAD_INPUTS)}")
@@ -286,9 +304,14 @@ def export_fmu(model, path, *, speed: float, outputs: Sequence[str] | None = Non
                                         model=_MODEL))  # fmt: skip
         (Path(tmp) / _CONFIG).write_text(json.dumps(cfg))
         (Path(tmp) / _MODEL).write_bytes(pickle.dumps(model))
-        built = FmuBuilder.build_FMU(
-            script, dest=tmp, project_files=[Path(tmp) / _CONFIG, Path(tmp) / _MODEL],
-            needsExecutionTool="true", canHandleVariableCommunicationStepSize="true",
-        )  # fmt: skip
+        try:
+            built = FmuBuilder.build_FMU(
+                script, dest=tmp, project_files=[Path(tmp) / _CONFIG, Path(tmp) / _MODEL],
+                needsExecutionTool="true", canHandleVariableCommunicationStepSize="true",
+            )  # fmt: skip
+        finally:  # the builder imports the script from its folder: forget both
+            while str(src) in sys.path:
+                sys.path.remove(str(src))
+            sys.modules.pop(cls, None)
         shutil.move(str(built), path)
     return path
