@@ -17,8 +17,10 @@ ARGS = dict(speed=20.0, n=6, duration=3.0, dt=1e-3, seed=2026, chunk=2, fade=2.0
 
 @pytest.fixture(scope="module")
 def cluster():
+    # the workers' kernels on two numba threads each: a chunk's numbers do not depend on them
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as c:  # fmt: skip
+                                  dashboard_address=None,
+                                  env={"NUMBA_NUM_THREADS": "2"}) as c:  # fmt: skip
         yield c
 
 
@@ -47,9 +49,11 @@ def test_two_workers_equal_the_local_run_bitwise(cluster, car_road):
         # the chunks ran in the worker processes, not here
         ran = client.run(lambda: list(__import__("ridelab.timedomain.distributed",
                                                  fromlist=["_PLANS"])._PLANS))  # fmt: skip
+        threads = client.run(lambda: __import__("numba").get_num_threads())
     from ridelab.timedomain.distributed import _PLANS
 
     assert len(ran) == 2 and any(ran.values()) and not _PLANS
+    assert set(threads.values()) == {2}
     _assert_bitwise(remote, local)
     assert remote.psd["body_acc"].size > 1 and np.all(np.isfinite(remote.psd["body_acc"]))
     # the local run is not a trivially repeated number: the realizations differ
