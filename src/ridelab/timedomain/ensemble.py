@@ -4,7 +4,15 @@ any integrator strategy — the compiled parallel RK4 ensemble by default.
 The run is split along its seams: :mod:`ridelab.timedomain.plan` checks the arguments and
 derives the sizes, :mod:`ridelab.timedomain.chunks` takes chunks of realizations from their
 roads to their statistics, :mod:`ridelab.timedomain.statistics` turns those into the
-:class:`~ridelab.results.MonteCarloResult`.
+:class:`~ridelab.results.MonteCarloResult`; with ``scheduler=`` the chunks run on a Dask
+cluster (:mod:`ridelab.timedomain.distributed`).
+
+Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
+ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)`` over
+the realizations' mean squares ``MS_i``; PSDs the mean of the realizations' Welch estimates
+with the same interval per frequency; ``weighted_rms`` ISO 2631-1 Wk applied causally to each
+kept record; ``mean``/``std`` over every kept sample (``rms² = mean² + std²``). How the
+chunks run: :mod:`ridelab.timedomain.chunks`.
 
 >>> import ridelab as rl
 >>> car, road = rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
@@ -21,8 +29,6 @@ import threading
 from collections.abc import Callable, Sequence
 from contextlib import nullcontext
 
-import numpy as np
-
 from ridelab.integrators.strategies import Integrator, reject_retired
 from ridelab.model.vehicle import VehicleModel
 from ridelab.progress import Progress, reporter
@@ -36,6 +42,7 @@ from ridelab.timedomain.chunks import (
     threadsafe_numba,
     welch,
 )
+from ridelab.timedomain.distributed import run_distributed
 from ridelab.timedomain.plan import (
     DEFAULT_CHUNK,
     MAX_CHUNK_BYTES,
@@ -44,10 +51,15 @@ from ridelab.timedomain.plan import (
     make_plan,
     transient_time,
 )
-from ridelab.timedomain.statistics import ensemble_result
+from ridelab.timedomain.statistics import merge_chunks
 
 __all__ = ["monte_carlo", "transient_time", "welch", "DEFAULT_CHUNK", "MAX_CHUNK_BYTES",
            "MAX_PROFILE_SAMPLES", "MAX_STATE_STEPS", "WELCH_BLOCK_BYTES"]  # fmt: skip
+
+
+_PLAN_ARGS = ("model", "road", "speed", "n", "duration", "dt", "seed", "outputs", "psd_outputs",
+              "discard", "dx", "segment", "confidence", "chunk", "coherence", "integrator",
+              "profiles", "fade", "divergence_limit", "raise_on_failure")  # fmt: skip
 
 
 def monte_carlo(
@@ -74,6 +86,7 @@ def monte_carlo(
     raise_on_failure: bool = True,
     progress: Progress = None,
     force: bool = False,
+    scheduler=None,
     **retired,
 ) -> MonteCarloResult:
     """Ensemble statistics over ``n`` seeded realizations of a spectral road.
@@ -142,6 +155,11 @@ def monte_carlo(
         Run a request estimated to take hours or exhaust memory (profiles of more than
         2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
         with the estimate.
+    scheduler : str, dask.distributed.Client or Dask cluster, optional
+        Run the chunks as tasks on a Dask cluster (an address ``"tcp://HOST:8786"``, a
+        ``Client``, used and left open, or a cluster object; ``pip install ridelab[dask]``),
+        bitwise the local result (:mod:`ridelab.timedomain.distributed`). Tasks travel
+        pickled: connect only to your own scheduler (docs: "Running on a cluster").
 
     Returns
     -------
@@ -150,25 +168,19 @@ def monte_carlo(
 
     Notes
     -----
-    Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
-    ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)``
-    over the realizations' mean squares ``MS_i``; PSDs the mean of the realizations' Welch
-    estimates with the same interval per frequency; ``weighted_rms`` ISO 2631-1 Wk applied
-    causally to each kept record; ``mean``/``std`` over every kept sample (``rms² = mean² +
-    std²``). How the chunks run: :mod:`ridelab.timedomain.chunks`. The keywords ``method=``,
-    ``rtol=``, ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
+    The statistics: :mod:`ridelab.timedomain.ensemble`. The keywords ``method=``, ``rtol=``,
+    ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
     threads = numba_threads()
-    plan = make_plan(
-        model, road, speed=speed, n=n, duration=duration, dt=dt, seed=seed, outputs=outputs,
-        psd_outputs=psd_outputs, discard=discard, dx=dx, segment=segment,
-        confidence=confidence, chunk=chunk, coherence=coherence, integrator=integrator,
-        profiles=profiles, fade=fade, divergence_limit=divergence_limit,
-        raise_on_failure=raise_on_failure, force=force, threads=threads,
-    )  # fmt: skip
+    given = locals()
+    args = {k: given[k] for k in _PLAN_ARGS}  # the arguments of make_plan
+    plan = make_plan(**args, force=force, threads=threads)
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
-        return _run(plan, threads, report)
+        if scheduler is None:
+            return _run(plan, threads, report)
+        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report)
+        return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
 
 
 def _run(plan, threads: int, report) -> MonteCarloResult:
@@ -187,21 +199,5 @@ def _run(plan, threads: int, report) -> MonteCarloResult:
             return run_chunk(plan, range(c0, min(n, c0 + plan.chunk)), workers=workers,
                              buffers=buffers)  # fmt: skip
 
-    stats_all = np.zeros((n, len(plan.outputs), 3))
-    ok = np.ones(n, dtype=bool)
-    psd_sum = psd_sq = None
-    f = np.zeros(0)
     with ordered_map(chunk, range(0, n, plan.chunk), threads if pooled else 1) as results:
-        for res in results:
-            f = res.f
-            for k, i in enumerate(res.idx):
-                if res.status[k] != 0:
-                    if plan.raise_on_failure:
-                        err = res.errors[k]
-                        raise type(err)(f"realization {i}: {err}") from None
-                    ok[i] = False
-            stats_all[res.idx.start : res.idx.stop] = res.stats
-            psd_sum = res.psd_sum if psd_sum is None else psd_sum + res.psd_sum
-            psd_sq = res.psd_sq if psd_sq is None else psd_sq + res.psd_sq
-            report(res.idx.stop, label=f"{res.idx.stop} of {n} realizations")
-    return ensemble_result(plan, stats_all, ok, psd_sum, psd_sq, f)
+        return merge_chunks(plan, results, report)
