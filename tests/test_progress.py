@@ -75,3 +75,25 @@ def test_equivalent_linearization_reports_each_iteration():
     assert [e.done for e in events] == [h["iteration"] for h in entries]
     assert len(events) == el.iterations and events[-1].total == 200
     assert all(e.task == "equivalent_linearization" and "ε = " in e.label for e in events)
+
+
+def test_basins_report_blocks_and_blocks_change_nothing(monkeypatch):
+    import importlib
+
+    import numpy as np
+
+    import ridelab as rl
+
+    bmod = importlib.import_module("ridelab.nonlinear.basins")  # the name is the function
+
+    qc = rl.preset("bifurcation-quarter-car")
+    kw = dict(grid={"body.z": np.linspace(-1, 1, 6), "body.z_dot": np.linspace(-8, 8, 5)},
+              options={"transient_periods": 30, "record_periods": 8})
+    whole = rl.basins(qc, 4.0, 0.2, **kw)  # 30 states: one block
+    monkeypatch.setattr(bmod, "_BLOCK", 7)
+    events = []
+    blocks = rl.basins(qc, 4.0, 0.2, progress=events.append, **kw)
+    assert [e.done for e in events] == [7, 14, 21, 28, 30] and events[-1].total == 30
+    np.testing.assert_array_equal(blocks.labels, whole.labels)
+    for a, b in zip(blocks.attractors, whole.attractors, strict=True):
+        np.testing.assert_array_equal(a.points, b.points)

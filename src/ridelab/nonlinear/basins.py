@@ -31,6 +31,7 @@ from ridelab.nonlinear.classify import orbit_scale, section_distances
 from ridelab.nonlinear.forcing import HarmonicForce, HarmonicRoad
 from ridelab.nonlinear.periodic import Problem, prepare, steady_state
 from ridelab.options import PeriodicOptions, moved_keywords, options_of
+from ridelab.progress import Progress, reporter
 from ridelab.results.periodic import Attractor, BasinsResult
 
 __all__ = ["basins", "DEFAULT_OPTIONS"]
@@ -133,6 +134,29 @@ def _classified(prob: Problem, P: np.ndarray, labels: np.ndarray,
     return found
 
 
+#: grid points per batched kernel call: the blocks report progress and stay parallel inside
+_BLOCK = 256
+
+
+def _integrate(prob, X0: np.ndarray, opt: PeriodicOptions, progress: Progress):
+    """Integrate every initial state (rows of ``X0``) in blocks of :data:`_BLOCK`; each
+    state's trajectory is independent of the others, so the blocks give the single batch's
+    result. Returns the statuses and the section points."""
+    R, RD, LOAD = prob.samples
+    kernel = prob.system.kernel
+    statuses, sections = [], []
+    with reporter(progress, "basins", total=len(X0), unit="initial states") as report:
+        for start in range(0, len(X0), _BLOCK):
+            st, P = kernel.periodic_batch(
+                X0[start:start + _BLOCK], opt.n_periods, opt.steps_per_period, prob.period_s,
+                R, RD, LOAD, record_from=opt.transient_periods, limit=opt.divergence_limit,
+            )  # fmt: skip
+            statuses.append(st)
+            sections.append(P)
+            report(min(start + _BLOCK, len(X0)), label=f"{len(statuses)} blocks")
+    return np.concatenate(statuses), np.concatenate(sections)
+
+
 @moved_keywords(PeriodicOptions)
 def basins(
     model,
@@ -148,6 +172,7 @@ def basins(
     match_tol: float = 1e-2,
     cloud_tol: float = 0.1,
     force: bool = False,
+    progress: Progress = None,
 ) -> BasinsResult:
     """Label a 2-D grid of initial states by the attractor each reaches (module docstring).
 
@@ -187,6 +212,9 @@ def basins(
         Run even when the estimated memory (the sections of every grid point,
         :func:`ridelab.guards.basins_bytes`) exceeds the limit
         (:func:`ridelab.guards.check_cost`).
+    progress : None, bool or callable
+        One event per block of grid points integrated (``done`` counts initial states;
+        :mod:`ridelab.progress`).
 
     Returns
     -------
@@ -220,11 +248,7 @@ def basins(
     A, B = np.meshgrid(axes[0], axes[1], indexing="ij")
     X0 = np.repeat(prob.x0[None, :], A.size, axis=0)
     X0[:, i0], X0[:, i1] = A.ravel(), B.ravel()
-    R, RD, LOAD = prob.samples
-    status, P = system.kernel.periodic_batch(
-        X0, opt.n_periods, opt.steps_per_period, prob.period_s, R, RD, LOAD,
-        record_from=opt.transient_periods, limit=opt.divergence_limit,
-    )  # fmt: skip
+    status, P = _integrate(prob, X0, opt, progress)
     labels, attractors = _labels(prob, P, status == 0, match_tol=match_tol, cloud_tol=cloud_tol)
     found = _classified(prob, P, labels, attractors)
     s = system
