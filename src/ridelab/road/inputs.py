@@ -15,7 +15,7 @@ from ridelab.road.base import wheel_delays
 from ridelab.road.spectral import SpectralRoad
 from ridelab.road.synthesis import _coherence_values
 
-__all__ = ["temporal_psd", "input_spectral_matrix", "wheel_delays"]
+__all__ = ["temporal_psd", "input_spectral_matrix", "input_pseudo_excitations", "wheel_delays"]
 
 
 def temporal_psd(road: SpectralRoad, f, speed: float) -> np.ndarray:
@@ -96,6 +96,17 @@ def input_spectral_matrix(
     >>> S.shape
     (2, 2, 2)
     """
+    v, f, tau, tr = _checked(road, f, speed, wheel_offsets, tracks)
+    g = road.temporal_psd(f, v)
+    same = tr[:, None] == tr[None, :]
+    rho = np.sqrt(_coherence_values(coherence, f / v))
+    c = np.where(same[None, :, :], 1.0, rho[:, None, None])
+    phase = np.exp(-2j * np.pi * f[:, None, None] * (tau[None, :, None] - tau[None, None, :]))
+    return g[:, None, None] * c * phase
+
+
+def _checked(road, f, speed, wheel_offsets, tracks):
+    """Validated speed (m/s), frequencies (Hz), wheel delays (s) and tracks (0/1)."""
     if not isinstance(road, SpectralRoad):
         raise ParameterTypeError(
             f"road = {road!r} ({type(road).__name__}): expected a spectral road "
@@ -119,9 +130,73 @@ def input_spectral_matrix(
                 np.asarray(tracks).tolist(),
                 f"must give track 0 or 1 for each of the {nw} wheels",
             )
-    g = road.temporal_psd(f, v)
-    same = tr[:, None] == tr[None, :]
-    rho = np.sqrt(_coherence_values(coherence, f / v))
-    c = np.where(same[None, :, :], 1.0, rho[:, None, None])
-    phase = np.exp(-2j * np.pi * f[:, None, None] * (tau[None, :, None] - tau[None, None, :]))
-    return g[:, None, None] * c * phase
+    return v, f, tau, tr
+
+
+def input_pseudo_excitations(
+    road: SpectralRoad,
+    f,
+    speed: float,
+    wheel_offsets,
+    tracks=None,
+    coherence=None,
+    *,
+    rtol: float = 1e-12,
+) -> np.ndarray:
+    """Eigen-factors of :func:`input_spectral_matrix` without an eigenproblem per frequency.
+
+    The input spectral matrix is ``S(f) = G(f)·D(f)·C(f)·D(f)^H`` with ``D = diag(e^{−iωτ_j})``
+    unitary and the coherence matrix ``C = E·K·Eᵀ``, ``E`` the wheels' track incidence
+    (n_wheels × 2) and ``K = [[1, ρ], [ρ, 1]]``, ``ρ = sqrt(γ²)``. With ``N = EᵀE`` (the
+    number of wheels on each track) the non-zero eigenpairs of ``C`` are those of the 2 × 2
+    matrix ``M = N^{1/2} K N^{1/2} = W Λ Wᵀ``, with eigenvectors ``E N^{−1/2} W``. So
+    ``P = √G · D · E N^{−1/2} W Λ^{1/2}`` is the eigen-factorization of ``S`` — the one
+    2 × 2 eigenproblem is solved once for a constant coherence (or independent tracks) and
+    batched over the frequencies for a coherence function of ``n``.
+
+    Parameters
+    ----------
+    road, f, speed, wheel_offsets, tracks, coherence
+        As :func:`input_spectral_matrix` (m³, Hz, m/s, m, 0/1, magnitude-squared coherence).
+    rtol : float
+        Eigenvalues below ``rtol·max λ`` (over the grid) do not count towards the rank.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, shape (n_f, n_wheels, m), m/√Hz: ``P P^H = S`` at every frequency, columns
+        in ascending order of their eigenvalue, ``m`` the largest numerical rank over the grid
+        (1 for one track, at most 2).
+
+    Examples
+    --------
+    >>> import numpy as np, ridelab as rl
+    >>> from ridelab.road.inputs import input_pseudo_excitations, input_spectral_matrix
+    >>> args = (rl.road.iso8608("C"), [1.0, 2.0], 20.0, [0.0, 0.0, 2.8, 2.8], [0, 1, 0, 1])
+    >>> P = input_pseudo_excitations(*args, coherence=0.3)
+    >>> S = input_spectral_matrix(*args, coherence=0.3)
+    >>> P.shape, bool(np.allclose(P @ np.conj(np.swapaxes(P, 1, 2)), S, rtol=0, atol=1e-12))
+    ((2, 4, 2), True)
+    """
+    v, f, tau, tr = _checked(road, f, speed, wheel_offsets, tracks)
+    g = np.sqrt(np.clip(road.temporal_psd(f, v), 0.0, None))
+    phase = np.exp(-2j * np.pi * f[:, None] * tau[None, :])  # D, (n_f, n_wheels)
+    counts = np.array([np.sum(tr == 0), np.sum(tr == 1)], float)
+    if counts.min() == 0:  # one track: rank one, S = G φ φ^H
+        return (g[:, None] * phase)[:, :, None]
+    if callable(coherence):
+        rho = np.sqrt(_coherence_values(coherence, f / v))
+    else:  # independent tracks or a constant: one 2 × 2 eigenproblem for the grid
+        rho = np.sqrt(_coherence_values(coherence, np.zeros(1)))
+    M = np.empty((rho.size, 2, 2))
+    M[:, 0, 0], M[:, 1, 1] = counts
+    M[:, 0, 1] = M[:, 1, 0] = rho * np.sqrt(counts[0] * counts[1])
+    lam_m, W = np.linalg.eigh(M)  # ascending, (n_ρ, 2), (n_ρ, 2, 2)
+    lam_m = np.clip(lam_m, 0.0, None)
+    vec = W[:, tr, :] / np.sqrt(counts[tr])[None, :, None]  # eigenvectors of C, (n_ρ, n_w, 2)
+    lam = g[:, None] ** 2 * lam_m  # eigenvalues of S, (n_f, 2)
+    top = lam.max(initial=0.0)
+    keep = lam > rtol * top if top > 0 else np.zeros_like(lam, dtype=bool)
+    m = max(1, int(keep.sum(axis=1).max(initial=0)))
+    scale = g[:, None] * np.sqrt(lam_m[:, -m:])  # (n_f, m)
+    return phase[:, :, None] * vec[:, :, -m:] * scale[:, None, :]

@@ -27,13 +27,12 @@ from ridelab.results.random import (
     trapezoid_weights,
     variance_from_pseudo,
 )
-from ridelab.road.inputs import input_spectral_matrix
+from ridelab.road.inputs import input_pseudo_excitations
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import (
     SOLVERS,
     modal_basis,
     modal_decomposition,
-    pseudo_excitations,
     resolvent_rows,
 )
 from ridelab.threads import one_blas_thread
@@ -97,7 +96,8 @@ class PEMSolution:
 
 def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
     """Pseudo-excitations of the wheel inputs ``u = [r; ṙ]``, shape (n_f, m, 2 n_road): the
-    eigen-factors of the input spectral matrix (rank one, ``√G·e^{−iωτ_j}``, for one track)."""
+    eigen-factors of the input spectral matrix (rank one, ``√G·e^{−iωτ_j}``, for one track;
+    :func:`~ridelab.road.inputs.input_pseudo_excitations` for two)."""
     offsets, tracks = _wheels(sys)
     w = 2 * np.pi * f
     if np.all(tracks == tracks[0]):
@@ -106,8 +106,10 @@ def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coh
         tau = offsets / speed
         P = (np.sqrt(g)[:, None] * np.exp(-1j * w[:, None] * tau[None, :]))[:, None, :]
     else:
-        S = input_spectral_matrix(road, f, speed, offsets, tracks=tracks, coherence=coherence)
-        P = np.swapaxes(pseudo_excitations(S), 1, 2)  # (n_f, m, n_r)
+        # two tracks: the coherence structure factored in closed form, no eigenproblem per
+        # frequency (input_pseudo_excitations)
+        P = input_pseudo_excitations(road, f, speed, offsets, tracks=tracks, coherence=coherence)
+        P = np.swapaxes(P, 1, 2)  # (n_f, m, n_r)
     return np.concatenate([P, 1j * w[:, None, None] * P], axis=2)
 
 
