@@ -13,7 +13,8 @@ profile's samples by the documented rule of :meth:`ridelab.road.Profile.elevatio
 - ``granada-full-car-seat`` (no 9-DOF half vehicle is a preset; this is the largest linear
   one, 8 DOFs): bounce, pitch, roll, driver, four wheels, lift-off tyres.
 
-The state is ``[q, q̇, internal states]`` in absolute coordinates (gravity included), as the
+Each right-hand side reads the road of node ``i`` from the arrays ``R``, ``RD`` (no row
+views). The state is ``[q, q̇, internal states]`` in absolute coordinates (gravity included), as the
 library's; the initial state (static equilibrium) is the one thing taken from the assembled
 system, with the Bouc–Wen static deflection and force it implies.
 """
@@ -32,13 +33,13 @@ _NODE_TOL = 1e-9
 
 
 @njit(cache=True, error_model="numpy")
-def quarter_rhs(x, r, rd, p, out):
+def quarter_rhs(x, R, RD, i, p, out):
     """Quarter car: p = (k_s, c_s, k_t, c_t, m_b, m_w)."""
     ks, cs, kt, ct, mb, mw = p[0], p[1], p[2], p[3], p[4], p[5]
     zb, zw, vb, vw = x[0], x[1], x[2], x[3]
     fs = ks * (zb - zw)
     fd = cs * (vb - vw)
-    ft = kt * (zw - r[0]) + ct * (vw - rd[0])
+    ft = kt * (zw - R[i, 0]) + ct * (vw - RD[i, 0])
     out[0] = vb
     out[1] = vw
     out[2] = (-mb * GRAVITY - fs - fd) / mb
@@ -61,7 +62,7 @@ def _lift_off_tyre(k, c, d, v):
 
 
 @njit(cache=True, error_model="numpy")
-def half_rhs(x, r, rd, p, out):
+def half_rhs(x, R, RD, i, p, out):
     """Bouc–Wen half car. p = (a, b, m, J, m_f, m_r, k_tf, k_tr, then per axle
     k, c, α, A, β, γ, δ_s, f_s)."""
     a, b, m, J, mf, mr, ktf, ktr = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
@@ -71,8 +72,8 @@ def half_rhs(x, r, rd, p, out):
                         z - a * th - zf, vz - a * vth - vf, uf)  # fmt: skip
     fr, dur = _bouc_wen(p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23],
                         z + b * th - zr, vz + b * vth - vr, ur)  # fmt: skip
-    ftf = _lift_off_tyre(ktf, 0.0, zf - r[0], vf - rd[0])
-    ftr = _lift_off_tyre(ktr, 0.0, zr - r[1], vr - rd[1])
+    ftf = _lift_off_tyre(ktf, 0.0, zf - R[i, 0], vf - RD[i, 0])
+    ftr = _lift_off_tyre(ktr, 0.0, zr - R[i, 1], vr - RD[i, 1])
     out[0], out[1], out[2], out[3] = vz, vth, vf, vr
     out[4] = (-m * GRAVITY - ff - fr) / m
     out[5] = (a * ff - b * fr) / J
@@ -83,7 +84,7 @@ def half_rhs(x, r, rd, p, out):
 
 
 @njit(cache=True, error_model="numpy")
-def full_rhs(x, r, rd, p, out):
+def full_rhs(x, R, RD, i, p, out):
     """Full car with a driver seat. A body point at (x, y) (x forward, y left) moves
     z − x·θ + y·φ. p = (m, J_θ, J_φ, a, b, t_f/2, t_r/2, x_s, y_s, m_d, m_wf, m_wr,
     k_f, c_f, k_r, c_r, k_t, c_t, k_seat, c_seat)."""
@@ -100,10 +101,10 @@ def full_rhs(x, r, rd, p, out):
     f_rr = kr * (z + b * th - yr * ph - x[7]) + cr * (vz + b * vth - yr * vph - x[15])
     # seat: driver minus the body's seat point
     fs = kss * (zd - (z - xs * th + ys * ph)) + css * (vd - (vz - xs * vth + ys * vph))
-    t_fl = _lift_off_tyre(kt, ct, x[4] - r[0], x[12] - rd[0])
-    t_fr = _lift_off_tyre(kt, ct, x[5] - r[1], x[13] - rd[1])
-    t_rl = _lift_off_tyre(kt, ct, x[6] - r[2], x[14] - rd[2])
-    t_rr = _lift_off_tyre(kt, ct, x[7] - r[3], x[15] - rd[3])
+    t_fl = _lift_off_tyre(kt, ct, x[4] - R[i, 0], x[12] - RD[i, 0])
+    t_fr = _lift_off_tyre(kt, ct, x[5] - R[i, 1], x[13] - RD[i, 1])
+    t_rl = _lift_off_tyre(kt, ct, x[6] - R[i, 2], x[14] - RD[i, 2])
+    t_rr = _lift_off_tyre(kt, ct, x[7] - R[i, 3], x[15] - RD[i, 3])
     for i in range(8):
         out[i] = x[8 + i]
     out[8] = (-m * GRAVITY - f_fl - f_fr - f_rl - f_rr + fs) / m
@@ -132,16 +133,16 @@ def _rk4_for(rhs):
         half = 0.5 * dt
         for k in range(n_steps):
             i = 2 * k
-            rhs(x, R[i], RD[i], p, k1)
+            rhs(x, R, RD, i, p, k1)
             for j in range(nx):
                 xt[j] = x[j] + half * k1[j]
-            rhs(xt, R[i + 1], RD[i + 1], p, k2)
+            rhs(xt, R, RD, i + 1, p, k2)
             for j in range(nx):
                 xt[j] = x[j] + half * k2[j]
-            rhs(xt, R[i + 1], RD[i + 1], p, k3)
+            rhs(xt, R, RD, i + 1, p, k3)
             for j in range(nx):
                 xt[j] = x[j] + dt * k3[j]
-            rhs(xt, R[i + 2], RD[i + 2], p, k4)
+            rhs(xt, R, RD, i + 2, p, k4)
             for j in range(nx):
                 x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
                 X[k + 1, j] = x[j]
@@ -153,17 +154,6 @@ def _rk4_for(rhs):
 quarter_rk4 = _rk4_for(quarter_rhs)
 half_rk4 = _rk4_for(half_rhs)
 full_rk4 = _rk4_for(full_rhs)
-
-
-def rhs_numpy(rhs, p):
-    """``f(t, x, r, rd)`` of a compiled right-hand side for scipy (one evaluation a call)."""
-
-    def f(x, r, rd):
-        out = np.empty_like(x)
-        rhs(x, r, rd, p, out)
-        return out
-
-    return f
 
 
 # ------------------------------------------------------------------ parameters and road

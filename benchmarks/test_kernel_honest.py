@@ -4,8 +4,9 @@ plain numba RK4, no ridelab.kernels code), and against ``scipy.integrate.solve_i
 
 Every case first checks that the hand RK4 and the generated kernel give the same states on the
 same road samples (``tests/timedomain/test_hand_rk4.py`` checks ``rl.simulate`` too), so the
-ratios compare equal work. Timings come from interleaved rounds; each ratio is the min and
-median over the rounds of the per-round ratio (both sides timed in the same round).
+ratios compare equal work. Timings come from interleaved rounds; each ratio is given as the
+ratio of the fastest rounds and as the median of the per-round ratios (both sides timed in
+the same round).
 
 - generated kernel (states stored, no outputs — the hand RK4's work) / hand RK4 — target ≤ 1.1×;
 - generated kernel storing every output as ``rl.simulate`` does / hand RK4 (reported);
@@ -77,8 +78,9 @@ def _generated(system, R, RD, x0, rows, n_steps=N_STEPS):
 
 
 def _ratio(t, num, den="hand"):
-    r = t[num] / t[den]
-    return float(r.min()), float(np.median(r))
+    """(ratio of the fastest rounds, median of the per-round ratios): the first resists a
+    neighbour's load on a shared machine, the second a drift of the machine."""
+    return float(t[num].min() / t[den].min()), float(np.median(t[num] / t[den]))
 
 
 @pytest.mark.parametrize("name", list(CASES))
@@ -105,7 +107,7 @@ def test_kernel_and_call_vs_hand_rk4(benchmark, name):
     assert np.max(np.abs(np.asarray(call().states) - X) / scale) <= 1e-9
     benchmark.pedantic(gen, rounds=5, iterations=1, warmup_rounds=1)
     t = paired({"hand": hand, "generated": gen, "generated_outputs": gen_out, "call": call,
-                "hand_road": hand_road}, rounds=25)  # fmt: skip
+                "hand_road": hand_road}, rounds=40)  # fmt: skip
     rows = {
         "generated kernel / hand RK4 (target <= 1.1)": _ratio(t, "generated"),
         "kernel storing all outputs / hand RK4": _ratio(t, "generated_outputs"),
@@ -117,7 +119,7 @@ def test_kernel_and_call_vs_hand_rk4(benchmark, name):
     print(f"\n{name} ({system.n_x} states, {N_STEPS} steps): hand RK4 "
           f"{1e3 * t['hand'].min():.2f} ms (median {1e3 * np.median(t['hand']):.2f})")  # fmt: skip
     for label, (lo, med) in rows.items():
-        print(f"  {label}: {lo:.2f}x min, {med:.2f}x median")
+        print(f"  {label}: {lo:.2f}x (fastest rounds), {med:.2f}x (median of paired rounds)")
 
 
 def _ivp(case, start, x0, rtol, n_steps):
@@ -133,7 +135,7 @@ def _ivp(case, start, x0, rtol, n_steps):
         u = (start + SPEED * t - case.wheel_x - x_first) / dx
         i = u.astype(int)
         dz = Z[wheels, i + 1] - Z[wheels, i]
-        rhs(x, Z[wheels, i] + (u - i) * dz, SPEED * dz / dx, p, out)
+        rhs(x, (Z[wheels, i] + (u - i) * dz)[None], (SPEED * dz / dx)[None], 0, p, out)
         return out.copy()
 
     t_eval = DT * np.arange(n_steps + 1)

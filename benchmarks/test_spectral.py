@@ -219,3 +219,43 @@ def test_equivalent_linearization_vs_monte_carlo(benchmark):
         f"±{100 * achieved:.2f} %, {t_mc:.1f} s -> EL is {t_mc / t_el:.0f}x faster"
     )
     benchmark(el_run)
+
+
+def _one_track(model):
+    """The same model with every wheel on the left track (one track: a rank-one input)."""
+    import dataclasses
+
+    inputs = tuple(dataclasses.replace(r, track=0) for r in model.road_inputs)
+    return dataclasses.replace(model, road_inputs=inputs)
+
+
+def test_two_track_full_car_vs_one_track(benchmark):
+    """``random_response`` of the two-track full car (coherence 0.5: two pseudo-excitations
+    per frequency, the input spectral matrix factored in closed form) against the same car
+    with every wheel on one track — target ≤ 1.5×."""
+    car = rl.preset("granada-full-car")
+    one = _one_track(car)
+    road = rl.road.iso8608("C")
+
+    def two_tracks():
+        return rl.random_response(car, road, speed=SPEED, f=F, coherence=0.5)
+
+    def one_track():
+        return rl.random_response(one, road, speed=SPEED, f=F)
+
+    benchmark.pedantic(two_tracks, rounds=10, iterations=1, warmup_rounds=2)
+    times = {"two": [], "one": []}
+    for r in range(43):
+        for name, fn in (("two", two_tracks), ("one", one_track)):
+            t0 = time.perf_counter()
+            fn()
+            if r >= 3:
+                times[name].append(time.perf_counter() - t0)
+    ratio = np.asarray(times["two"]) / np.asarray(times["one"])
+    benchmark.extra_info.update({
+        "t_two_track_min_s": min(times["two"]), "t_one_track_min_s": min(times["one"]),
+        "two_over_one_min": float(ratio.min()), "two_over_one_median": float(np.median(ratio)),
+    })  # fmt: skip
+    print(f"\nrandom_response, {F.size} frequencies: two-track full car "
+          f"{1e3 * min(times['two']):.2f} ms, one track {1e3 * min(times['one']):.2f} ms: "
+          f"{ratio.min():.2f}x min, {np.median(ratio):.2f}x median (target <= 1.5x)")  # fmt: skip
