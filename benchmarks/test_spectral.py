@@ -256,6 +256,9 @@ def test_two_track_full_car_vs_one_track(benchmark):
         "t_two_track_min_s": min(times["two"]), "t_one_track_min_s": min(times["one"]),
         "two_over_one_min": float(ratio.min()), "two_over_one_median": float(np.median(ratio)),
     })  # fmt: skip
+    fastest = min(times["two"]) / min(times["one"])
+    benchmark.extra_info["two_over_one_fastest_rounds"] = fastest
     print(f"\nrandom_response, {F.size} frequencies: two-track full car "
           f"{1e3 * min(times['two']):.2f} ms, one track {1e3 * min(times['one']):.2f} ms: "
-          f"{ratio.min():.2f}x min, {np.median(ratio):.2f}x median (target <= 1.5x)")  # fmt: skip
+          f"{fastest:.2f}x (fastest rounds), {np.median(ratio):.2f}x (median of paired rounds; "
+          "target <= 1.5x)")  # fmt: skip
