@@ -15,6 +15,8 @@ The primitives are written once, as real code, in :mod:`~ridelab.kernels.primiti
 
 from __future__ import annotations
 
+import logging
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,7 +34,36 @@ from ridelab.kernels.records import (
 )
 
 __all__ = ["Kernel", "CompiledOutputs", "ProfileRoad", "STATUS", "N_PAR", "Structure",
-           "cache_dir"]  # fmt: skip
+           "cache_dir", "LOGGER"]  # fmt: skip
+
+#: the logger of compilation notices (INFO; the CLI shows them, the library stays quiet)
+LOGGER = logging.getLogger("ridelab")
+
+# the primitives of the periodic analyses (the others are the time-domain ones), and about
+# how long a new structure's primitives of each family take to compile, s (measured on a
+# 2-core machine; the notice only gives the order of magnitude)
+_PERIODIC = frozenset({"periodic", "periodic_batch", "monodromy", "evaluate", "jacobian"})
+_COMPILE_S = {"periodic": 15, "time-domain": 4}
+_ANNOUNCED: set[str] = set()
+
+
+def _announce_compilation(dispatcher, name: str) -> None:
+    """Log (INFO, once per process and family of primitives) that ``dispatcher`` is about to
+    be compiled: nothing compiled in this process and no compiled code in the cache."""
+    if dispatcher.overloads:
+        return
+    cache = getattr(dispatcher, "_cache", None)
+    index = getattr(getattr(cache, "_cache_file", None), "_index_path", None)
+    if index is None or os.path.exists(index):
+        return  # loaded from the cache (or not cached at all: nothing to say)
+    family = "periodic" if name in _PERIODIC else "time-domain"
+    if family in _ANNOUNCED:
+        return
+    _ANNOUNCED.add(family)
+    LOGGER.info(
+        "ridelab: compiling the %s kernels for a new model structure (about %d s, once; "
+        "cached in %s)", family, _COMPILE_S[family], os.path.dirname(index),
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -127,6 +158,13 @@ class Kernel:
         self.no_load.flags.writeable = False
         self._outputs: dict[tuple[str, ...], tuple[CompiledOutputs, OutputRows]] = {}
 
+    def _primitive(self, name: str):
+        """The compiled primitive ``name`` of the module (a compilation notice first when it
+        is compiled now, see :data:`LOGGER`)."""
+        dispatcher = getattr(self.module, name)
+        _announce_compilation(dispatcher, name)
+        return dispatcher
+
     @property
     def key(self) -> str:
         """The structure key (name of the cached module)."""
@@ -200,7 +238,7 @@ class Kernel:
         """
         rows = self.output_rows(outputs)
         saved = self._saved(n_steps // save_every + 1, rows.y0.size)
-        status, k = self.module.rk4(
+        status, k = self._primitive("rk4")(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
             R, RD, self.pv, self.no_load if load is None else load, self.limits(limit), rows, saved,
         )  # fmt: skip
@@ -211,7 +249,7 @@ class Kernel:
         :class:`ProfileRoad`); returns as :meth:`rk4`."""
         rows = self.output_rows(outputs)
         saved = self._saved(n_steps // save_every + 1, rows.y0.size)
-        status, k = self.module.rk4_profile(
+        status, k = self._primitive("rk4_profile")(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(save_every),
             road.Z, self._grid(road), self.pv, self.no_load, self.limits(limit), rows, saved,
         )  # fmt: skip
@@ -252,7 +290,7 @@ class Kernel:
         sos = np.zeros((0, 6)) if weighting is None else np.ascontiguousarray(weighting, float)
         ens = EnsembleOut(keep, np.asarray(weighted, dtype=np.int64), sos, Y, stats, status,
                           failed)  # fmt: skip
-        self.module.ensemble(
+        self._primitive("ensemble")(
             np.ascontiguousarray(x0, dtype=float), float(dt), int(n_steps), int(keep_from),
             np.ascontiguousarray(Z, float), self._grid(road), self.pv, self.no_load,
             self.limits(limit), rows, ens,
@@ -265,7 +303,7 @@ class Kernel:
         rows = self.output_rows(outputs)
         Y = np.empty((rows.y0.size, X.shape[0]))
         F = np.empty((X.shape[0], self.system.n_elements))
-        self.module.signals(
+        self._primitive("signals")(
             np.ascontiguousarray(X), R, RD, int(node_step), self.pv, self.no_load, rows, Y, F
         )
         return Y, F
@@ -275,7 +313,7 @@ class Kernel:
         ``(status, failed_node, X, stats)`` with ``stats = [accepted, rejected, rhs calls]``."""
         X = np.empty(((n_nodes - 1) // out_every + 1, self.system.n_x))
         stats = np.zeros(3, dtype=np.int64)
-        status, i = self.module.dopri5(
+        status, i = self._primitive("dopri5")(
             np.ascontiguousarray(x0, dtype=float),
             float(h_node),
             int(n_nodes),
@@ -296,7 +334,7 @@ class Kernel:
     def newmark(self, x0, dt, n_steps, R, RD, *, save_every=1, tol, max_iter=50, limit):
         """Newmark average acceleration with Newton iterations; ``(status, failed_step, X)``."""
         X = np.empty((n_steps // save_every + 1, self.system.n_x))
-        status, k = self.module.newmark(
+        status, k = self._primitive("newmark")(
             np.ascontiguousarray(x0, dtype=float),
             float(dt),
             int(n_steps),
@@ -345,7 +383,7 @@ class Kernel:
             np.zeros(n_rec),
             np.empty(nx),
         )
-        status, k = self.module.periodic(
+        status, k = self._primitive("periodic")(
             np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
             float(period) / steps, Forcing(R, RD, LOAD), self.pv, self.limits(limit), rows,
             int(record_from), int(out_every), bool(lyapunov), float(eps), rec,
@@ -360,7 +398,7 @@ class Kernel:
         m = X0.shape[0]
         P = np.empty((m, n_periods - record_from, self.system.n_x))
         status = np.zeros(m, dtype=np.int64)
-        self.module.periodic_batch(
+        self._primitive("periodic_batch")(
             X0, int(n_periods), int(steps), float(period) / steps, Forcing(R, RD, LOAD),
             self.pv, self.limits(limit), int(record_from), P, status,
         )  # fmt: skip
@@ -371,7 +409,7 @@ class Kernel:
         nx = self.system.n_x
         xT = np.empty(nx)
         PHI = np.full((nx, nx), np.nan)
-        status = self.module.monodromy(
+        status = self._primitive("monodromy")(
             np.ascontiguousarray(x0, dtype=float), int(steps), float(period) / steps,
             Forcing(R, RD, LOAD), self.pv, self.limits(limit), float(eps), xT, PHI,
         )  # fmt: skip
@@ -385,7 +423,7 @@ class Kernel:
             LOAD = np.zeros((m, self.system.n_dof))
         XD = np.empty_like(X)
         F = np.empty((m, self.system.n_elements))
-        ok = self.module.evaluate(
+        ok = self._primitive("evaluate")(
             X, np.ascontiguousarray(R, float), np.ascontiguousarray(RD, float),
             np.ascontiguousarray(LOAD, float), self.pv, XD, F,
         )  # fmt: skip
@@ -398,7 +436,7 @@ class Kernel:
         if LOAD is None:
             LOAD = np.zeros((m, self.system.n_dof))
         J = np.empty((m, nx, nx))
-        self.module.jacobian(
+        self._primitive("jacobian")(
             X, np.ascontiguousarray(R, float), np.ascontiguousarray(RD, float),
             np.ascontiguousarray(LOAD, float), self.pv, float(eps), J,
         )  # fmt: skip

@@ -46,9 +46,9 @@ from types import ModuleType
 
 from ridelab.errors import RidelabError
 from ridelab.kernels.codegen import Structure, generate_source
-from ridelab.kernels.trust import attach, secret_key
+from ridelab.kernels.trust import attach, seal, secret_key, unseal
 
-__all__ = ["cache_dir", "compiled_dir", "load_module", "ENV_VAR"]
+__all__ = ["cache_dir", "compiled_dir", "load_module", "read_sealed", "write_sealed", "ENV_VAR"]
 
 #: environment variable naming the cache folder (checked like the default one)
 ENV_VAR = "RIDELAB_CACHE_DIR"
@@ -267,3 +267,63 @@ def load_module(structure: Structure) -> ModuleType:
         mod = _execute(f"ridelab_kernel_{key}", path, source, compiled, secret)
         _MODULES[key] = mod
         return mod
+
+
+def _sealed_path(root: Path, folder: str, name: str) -> Path:
+    if not name.isidentifier() or not folder.isidentifier():  # no path separators, no dots
+        raise ValueError(f"sealed cache entry {folder}/{name}: names must be identifiers")
+    return root / folder / f"{name}.sealed"
+
+
+def read_sealed(folder: str, name: str) -> bytes | None:
+    """The payload of a small sealed entry of the kernel cache, or ``None``.
+
+    Entries (``<cache>/<folder>/<name>.sealed``) carry an HMAC-SHA256 under the user's
+    secret key (:func:`~ridelab.kernels.trust.seal`), checked on the bytes read; an entry
+    that is missing, unreadable or does not match is ``None`` (a mismatching one is deleted).
+    The payload is data for the caller to parse (never unpickled here).
+
+    Parameters
+    ----------
+    folder, name : str
+        The entry's folder and name in the cache (identifiers).
+
+    Returns
+    -------
+    bytes or None
+    """
+    root = cache_dir()
+    path = _sealed_path(root, folder, name)
+    try:
+        blob = path.read_bytes()
+    except OSError:
+        return None
+    payload = unseal(secret_key(root), f"{folder}/{name}", blob)
+    if payload is None:
+        path.unlink(missing_ok=True)
+    return payload
+
+
+def write_sealed(folder: str, name: str, payload: bytes) -> None:
+    """Store ``payload`` as the sealed entry ``<cache>/<folder>/<name>.sealed``, atomically
+    (see :func:`read_sealed`); a cache that cannot be written is skipped silently.
+
+    Parameters
+    ----------
+    folder, name : str
+        The entry's folder and name in the cache (identifiers).
+    payload : bytes
+        The data (the caller's own format, e.g. JSON).
+    """
+    root = cache_dir()
+    path = _sealed_path(root, folder, name)
+    blob = seal(secret_key(root), f"{folder}/{name}", payload)
+    tmp = path.with_name(f".{path.stem}-{secrets.token_hex(8)}.tmp")
+    try:
+        path.parent.mkdir(mode=0o700, exist_ok=True)
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(blob)
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)

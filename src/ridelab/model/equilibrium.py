@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
+import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
-from ridelab.errors import EquilibriumError, parameter_error
+from ridelab.errors import EquilibriumError, RidelabError, parameter_error
 from ridelab.model.geometry import geometry
 from ridelab.model.vehicle import VehicleModel
 
@@ -71,7 +74,10 @@ def static_equilibrium(
     returned with ``stable`` False.
 
     Models are immutable values, so the solution is memoized per (model, speed); each call
-    returns its own copies of the arrays and dictionaries.
+    returns its own copies of the arrays and dictionaries. The solution is also kept in the
+    kernel cache (a sealed entry per hash of the model's content and the speed), so a new
+    process skips the solve (and importing scipy.optimize); a cached solution is used only
+    when its residual with this process's laws is below 1e-9 of the load scale.
 
     Parameters
     ----------
@@ -114,8 +120,6 @@ def _memoized_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
 
 
 def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
-    from scipy.optimize import root
-
     geo = geometry(model)
     G, W = geo.G, geo.gravity_force
     els = model.elements
@@ -147,14 +151,14 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
                 f"model {model.name!r}: the static stiffness matrix is singular "
                 "(a DOF is not supported by any spring)"
             ) from exc
-        sol = root(residual, q0, jac=jac, method="hybr", tol=1e-12)
-        worst = np.max(np.abs(residual(sol.x)))
-        if not sol.success or not worst <= 1e-6 * scale:  # a NaN residual is no equilibrium
-            raise EquilibriumError(
-                f"model {model.name!r}: static equilibrium not found ({sol.message}); "
-                f"residual {worst:.3g} N"
-            )
-        q = sol.x
+        key = _content_key(model, speed)
+        cached = _read_cached(key, n)
+        if cached is not None and np.max(np.abs(residual(cached))) <= 1e-9 * scale:
+            q = cached  # the solution a previous process found, still an equilibrium
+        else:
+            q = _root(model, residual, jac, q0, scale)
+            if key is not None:
+                _write_cached(key, q)
     d = G @ q
     forces = {e.name: e.static_force(di, speed=speed) for e, di in zip(els, d, strict=True)}
     tyre_loads = {e.name: -forces[e.name] for e in els if e.contact}
@@ -178,6 +182,90 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
         speed=speed,
         stiffness_eigenvalue=lam_min,
     )
+
+
+def _root(model: VehicleModel, residual, jac, q0: np.ndarray, scale: float) -> np.ndarray:
+    """``residual(q) = 0`` from ``q0`` (scipy.optimize.root, imported only here: a cached
+    equilibrium spares a new process the import)."""
+    from scipy.optimize import root
+
+    sol = root(residual, q0, jac=jac, method="hybr", tol=1e-12)
+    worst = np.max(np.abs(residual(sol.x)))
+    if not sol.success or not worst <= 1e-6 * scale:  # a NaN residual is no equilibrium
+        raise EquilibriumError(
+            f"model {model.name!r}: static equilibrium not found ({sol.message}); "
+            f"residual {worst:.3g} N"
+        )
+    return np.asarray(sol.x, float)
+
+
+def _canonical(value, out: list[str]) -> bool:
+    """Append a canonical text of ``value`` (dataclasses of numbers, strings, arrays,
+    sequences, mappings) to ``out``; False for anything else (a callable law: no key)."""
+    if value is None or isinstance(value, (bool, int, str)):
+        out.append(f"{type(value).__name__}:{value!r}")
+    elif isinstance(value, float):
+        out.append(f"f:{value.hex()}")
+    elif isinstance(value, np.generic):
+        return _canonical(value.item(), out)
+    elif isinstance(value, np.ndarray):
+        if value.dtype.kind not in "biuf":
+            return False
+        out.append(
+            f"a:{value.dtype.str}:{value.shape}:{np.ascontiguousarray(value).tobytes().hex()}"
+        )
+    elif isinstance(value, (tuple, list)):
+        out.append(f"[{len(value)}")
+        return all(_canonical(v, out) for v in value)
+    elif isinstance(value, Mapping):
+        out.append(f"{{{len(value)}")
+        return all(_canonical(k, out) and _canonical(value[k], out) for k in sorted(value, key=str))
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        cls = type(value)
+        out.append(f"<{cls.__module__}.{cls.__qualname__}")
+        return all(
+            _canonical(f.name, out) and _canonical(getattr(value, f.name), out)
+            for f in dataclasses.fields(value)
+        )
+    else:
+        return False
+    return True
+
+
+def _content_key(model: VehicleModel, speed: float) -> str | None:
+    """A hash of everything the model is made of and the speed, or ``None`` when the model
+    holds something without a canonical text (the equilibrium is then not cached on disk)."""
+    import ridelab
+
+    out = [f"ridelab {ridelab.__version__}", f"speed:{float(speed).hex()}"]
+    if not _canonical(model, out):
+        return None
+    return hashlib.sha256("\n".join(out).encode()).hexdigest()[:32]
+
+
+def _read_cached(key: str | None, n: int) -> np.ndarray | None:
+    """The equilibrium stored under ``key`` in the kernel cache (sealed), or ``None``."""
+    if key is None:
+        return None
+    from ridelab.kernels.cache import read_sealed
+
+    try:
+        payload = read_sealed("equilibria", f"q_{key}")
+        q = None if payload is None else np.array(json.loads(payload)["q"], dtype=float)
+    except (OSError, ValueError, KeyError, TypeError, RidelabError):
+        return None
+    if q is None or q.shape != (n,) or not np.all(np.isfinite(q)):
+        return None
+    return q
+
+
+def _write_cached(key: str, q: np.ndarray) -> None:
+    from ridelab.kernels.cache import write_sealed
+
+    try:
+        write_sealed("equilibria", f"q_{key}", json.dumps({"q": q.tolist()}).encode())
+    except (OSError, RidelabError):
+        pass  # no usable cache: the next process solves again
 
 
 def _smallest_eigenvalue(Ks: np.ndarray) -> float:
