@@ -168,3 +168,26 @@ def test_a_model_change_is_a_different_cache_entry():
     assert eqm._content_key(changed, 0.0) != k
     # one digit of the tyre stiffness: another entry, and another equilibrium
     assert eqm._content_key(model.replace({"tyre.k": model.get("tyre.k") + 1.0}), 0.0) != k
+
+
+@pytest.mark.parametrize(
+    "kw", [{}, {"cs": 0.0, "ct": 0.0, "gravity": 0.0}, {"lift_off": True, "ct": 100.0}]
+)
+def test_the_shared_structure_quarter_car_is_the_one_built_from_elements(kw):
+    """tests/timedomain's linear quarter car reuses the Elantra preset's structure (one
+    compiled kernel less): its right-hand side equals that of the same car built from a
+    linear spring-damper and a tyre, on random states and road inputs."""
+    from timedomain.conftest import _elements_quarter_car, linear_quarter_car
+
+    full = {"cs": 1000.0, "ct": 0.0, "lift_off": False, "gravity": 9.81, "ks": 16000.0,
+            "kt": 160000.0, "ms": 250.0, "mu": 35.0, **kw}  # fmt: skip
+    a = rl.assemble(linear_quarter_car(**kw), speed=20.0)
+    b = rl.assemble(_elements_quarter_car(**full), speed=20.0)
+    assert a.state_names == b.state_names
+    np.testing.assert_allclose(a.equilibrium.q, b.equilibrium.q, rtol=1e-12, atol=0)
+    rng = np.random.default_rng(7)
+    X = b.x_static + rng.normal(scale=0.05, size=(40, b.n_x))
+    R, RD = rng.normal(scale=0.05, size=(40, 1)), rng.normal(size=(40, 1))
+    da = np.array([a.rhs(0.0, x, r, rd) for x, r, rd in zip(X, R, RD, strict=True)])
+    db = np.array([b.rhs(0.0, x, r, rd) for x, r, rd in zip(X, R, RD, strict=True)])
+    assert np.max(np.abs(da - db)) <= 1e-12 * np.max(np.abs(db))  # measured 0
