@@ -191,3 +191,16 @@ def test_the_shared_structure_quarter_car_is_the_one_built_from_elements(kw):
     da = np.array([a.rhs(0.0, x, r, rd) for x, r, rd in zip(X, R, RD, strict=True)])
     db = np.array([b.rhs(0.0, x, r, rd) for x, r, rd in zip(X, R, RD, strict=True)])
     assert np.max(np.abs(da - db)) <= 1e-12 * np.max(np.abs(db))  # measured 0
+
+
+def test_a_linear_analysis_does_not_load_numba(tmp_path):
+    """The equilibrium cache lives in the kernel layer: a linear analysis in a new process
+    neither loads numba for it nor writes an entry."""
+    code = ("import json, sys, ridelab as rl; m = rl.modes(rl.preset('elantra-quarter-car')); "
+            "print(json.dumps(sorted(sys.modules)))")  # fmt: skip
+    env = {**os.environ, "RIDELAB_CACHE_DIR": str(tmp_path), "PYTHONPATH": SRC}
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=120, check=True)  # fmt: skip
+    loaded = set(json.loads(proc.stdout))
+    assert "numba" not in loaded and "ridelab.kernels" not in loaded
+    assert not (tmp_path / "equilibria").exists()

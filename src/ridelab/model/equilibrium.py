@@ -11,6 +11,7 @@ import dataclasses
 import functools
 import hashlib
 import json
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -76,8 +77,9 @@ def static_equilibrium(
     Models are immutable values, so the solution is memoized per (model, speed); each call
     returns its own copies of the arrays and dictionaries. The solution is also kept in the
     kernel cache (a sealed entry per hash of the model's content and the speed), so a new
-    process skips the solve (and importing scipy.optimize); a cached solution is used only
-    when its residual with this process's laws is below 1e-9 of the load scale.
+    process skips the solve (and importing scipy.optimize) when the kernel layer is loaded
+    (a time-domain or periodic analysis); a cached solution is used only when its residual
+    with this process's laws is below 1e-9 of the load scale.
 
     Parameters
     ----------
@@ -151,7 +153,10 @@ def _solve_equilibrium(model: VehicleModel, speed: float) -> Equilibrium:
                 f"model {model.name!r}: the static stiffness matrix is singular "
                 "(a DOF is not supported by any spring)"
             ) from exc
-        key = _content_key(model, speed)
+        # the disk cache lives in the kernel layer (numba): consulted when that layer is
+        # loaded anyway (a time-domain or periodic analysis); a linear analysis solves here
+        # rather than import numba for it, which would cost what it saves
+        key = _content_key(model, speed) if "ridelab.kernels.cache" in sys.modules else None
         cached = _read_cached(key, n)
         if cached is not None and np.max(np.abs(residual(cached))) <= 1e-9 * scale:
             q = cached  # the solution a previous process found, still an equilibrium
