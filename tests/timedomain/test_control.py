@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -40,6 +42,17 @@ def _car(*damping, name="qc"):
     )
 
 
+def _passive(c):
+    """:func:`_car` with a passive viscous damper ``c`` (N·s/m), on the Elantra preset's
+    structure (its polynomial spring and damper with only the linear terms) so that it shares
+    that compiled kernel instead of compiling one of its own."""
+    car = rl.preset("elantra-quarter-car").replace(
+        {"body.mass": 250.0, "wheel.mass": 35.0, "suspension.k1": 16000.0,
+         "suspension_damper.c1": c, "tyre.k": 160000.0, "tyre.c": 50.0, "tyre.lift_off": True}
+    )  # fmt: skip
+    return dataclasses.replace(car, name="qc", gravity=_car().gravity)
+
+
 @pytest.fixture(scope="module")
 def profile():
     return rl.road.synthesize(rl.road.iso8608("C"), length=200.0, dx=0.05, seed=3)
@@ -54,7 +67,7 @@ def _rms(sim, name, skip=2000):
 
 def test_semi_active_with_equal_bounds_is_the_passive_damper(profile):
     b, w = at("body"), at("wheel")
-    passive = _car(LinearSpringDamper(name="damper", top=b, bottom=w, c=1500.0))
+    passive = _passive(1500.0)
     semi = _car(
         SemiActiveDamper(name="damper", top=b, bottom=w, c_min=1500.0, c_max=1500.0, c_sky=4000.0)
     )
@@ -65,9 +78,7 @@ def test_semi_active_with_equal_bounds_is_the_passive_damper(profile):
 
 def test_skyhook_lowers_body_acceleration_groundhook_lowers_tyre_load(profile):
     b, w = at("body"), at("wheel")
-    passive = rl.simulate(
-        _car(LinearSpringDamper(name="damper", top=b, bottom=w, c=1500.0)), profile, **KW
-    )
+    passive = rl.simulate(_passive(1500.0), profile, **KW)
     sky = rl.simulate(
         _car(
             SemiActiveDamper(
