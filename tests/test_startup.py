@@ -204,3 +204,17 @@ def test_a_linear_analysis_does_not_load_numba(tmp_path):
     loaded = set(json.loads(proc.stdout))
     assert "numba" not in loaded and "ridelab.kernels" not in loaded
     assert not (tmp_path / "equilibria").exists()
+
+
+def test_the_equilibrium_entries_are_capped(private_cache, monkeypatch):
+    """A parameter study writes one entry per model: beyond the cap the oldest go."""
+    monkeypatch.setattr(eqm, "_KEEP", 3)
+    car = rl.preset("elantra-quarter-car")
+    folder = private_cache / "equilibria"
+    names = []
+    for i in range(5):
+        model = car.replace({"body.mass": 200.0 + i})
+        rl.model.static_equilibrium(model)
+        names.append(f"q_{eqm._content_key(model, 0.0)}.sealed")
+        os.utime(folder / names[-1], ns=(i * 10**9, i * 10**9))  # a distinct age each
+    assert sorted(p.name for p in folder.iterdir()) == sorted(names[-3:])

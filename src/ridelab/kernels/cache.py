@@ -304,7 +304,7 @@ def read_sealed(folder: str, name: str) -> bytes | None:
     return payload
 
 
-def write_sealed(folder: str, name: str, payload: bytes) -> None:
+def write_sealed(folder: str, name: str, payload: bytes, *, keep: int | None = None) -> None:
     """Store ``payload`` as the sealed entry ``<cache>/<folder>/<name>.sealed``, atomically
     (see :func:`read_sealed`); a cache that cannot be written is skipped silently.
 
@@ -314,6 +314,9 @@ def write_sealed(folder: str, name: str, payload: bytes) -> None:
         The entry's folder and name in the cache (identifiers).
     payload : bytes
         The data (the caller's own format, e.g. JSON).
+    keep : int, optional
+        Keep at most this many entries in ``folder``: the least recently written ones beyond
+        it are deleted (a parameter study writes one entry per model).
     """
     root = cache_dir()
     path = _sealed_path(root, folder, name)
@@ -325,5 +328,21 @@ def write_sealed(folder: str, name: str, payload: bytes) -> None:
         with os.fdopen(fd, "wb") as fh:
             fh.write(blob)
         os.replace(tmp, path)
+        if keep is not None:
+            _prune(path.parent, keep)
     except OSError:
         tmp.unlink(missing_ok=True)
+
+
+def _prune(folder: Path, keep: int) -> None:
+    """Delete the oldest ``*.sealed`` entries of ``folder`` beyond the newest ``keep``."""
+    entries = []
+    for entry in os.scandir(folder):
+        if entry.name.endswith(".sealed"):
+            try:
+                entries.append((entry.stat().st_mtime_ns, entry.path))
+            except FileNotFoundError:
+                continue
+    if len(entries) > keep:
+        for _, old in sorted(entries)[: len(entries) - keep]:
+            Path(old).unlink(missing_ok=True)

@@ -248,6 +248,10 @@ def _content_key(model: VehicleModel, speed: float) -> str | None:
     return hashlib.sha256("\n".join(out).encode()).hexdigest()[:32]
 
 
+#: equilibria kept on disk (about 200 bytes each; the oldest go first)
+_KEEP = 2000
+
+
 def _read_cached(key: str | None, n: int) -> np.ndarray | None:
     """The equilibrium stored under ``key`` in the kernel cache (sealed), or ``None``."""
     if key is None:
@@ -268,7 +272,8 @@ def _write_cached(key: str, q: np.ndarray) -> None:
     from ridelab.kernels.cache import write_sealed
 
     try:
-        write_sealed("equilibria", f"q_{key}", json.dumps({"q": q.tolist()}).encode())
+        payload = json.dumps({"q": q.tolist()}).encode()
+        write_sealed("equilibria", f"q_{key}", payload, keep=_KEEP)
     except (OSError, RidelabError):
         pass  # no usable cache: the next process solves again
 
