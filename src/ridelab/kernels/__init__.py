@@ -167,8 +167,9 @@ class Kernel:
 
     @property
     def key(self) -> str:
-        """The structure key (name of the cached module)."""
-        return self.structure.key()
+        """The structure key (name of the cached module; read from it, as hashing the
+        structure again costs a new process milliseconds)."""
+        return self.module.__name__.removeprefix("ridelab_kernel_")
 
     @property
     def source(self) -> str:
