@@ -60,6 +60,8 @@ _SUBPACKAGES = {
     "nonlinear",
     "sweep",
     "optimization",
+    "io",
+    "guards",
 }
 
 __all__ = sorted([*_LAZY, *_SUBPACKAGES, "__version__"])
