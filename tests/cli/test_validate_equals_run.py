@@ -49,8 +49,10 @@ CASES = [
     ("zero-division", {"vehicle": {"preset": "hnes-half-vehicle",
                                    "set": {"front_hnes.n": 1e308}}, "modes": {}},
      "cannot be assembled (ZeroDivisionError"),
-    ("huge-mass", {"vehicle": {"preset": "elantra-quarter-car", "set": {"body.mass": 1e300}},
-                   "random": {}}, "are not finite"),
+    # (a 1e300 kg mass is refused where it is set: body masses lie in 1e-9–1e9 kg)
+    ("huge-spring", {"vehicle": {"preset": "elantra-quarter-car",
+                                 "set": {"suspension.k1": 1e300}},
+                     "random": {}}, "static equilibrium not found"),
     ("huge-tyre-damping-random", {"vehicle": {**HALF, "set": {"rear_tyre.c": 1e300}},
                                   "random": {}}, "not asymptotically stable"),
     ("huge-tyre-damping-frf", {"vehicle": {**HALF, "set": {"rear_tyre.c": 1e300}}, "frf": {}},
