@@ -31,16 +31,20 @@ from ridelab.errors import (
 HELP_MARKUP = None
 
 __all__ = [
+    "DEPRECATED_OPTIONS",
     "RidelabGroup",
     "USER_ERRORS",
     "describe_error",
     "fail",
     "guarded",
+    "info",
+    "is_quiet",
     "model_from_cli",
     "output_folder",
     "parameter_table",
     "parse_overrides",
     "progress_reporter",
+    "set_quiet",
 ]
 
 #: what bad input, a bad path, a full disk or a problem too large for the machine raises;
@@ -357,8 +361,9 @@ class PlainProgress:
 @contextmanager
 def progress_reporter(what: str, *, enabled: bool = True) -> Iterator[Callable | None]:
     """``progress(label, done, total)`` for long work: a rich bar on a terminal, plain lines
-    (:class:`PlainProgress`) otherwise, None when ``enabled`` is false (``--json``)."""
-    if not enabled:
+    (:class:`PlainProgress`) otherwise, None when ``enabled`` is false (``--json``) or the
+    command runs with ``--quiet``."""
+    if not enabled or is_quiet():
         yield None
         return
     if not sys.stderr.isatty():
@@ -373,6 +378,96 @@ def progress_reporter(what: str, *, enabled: bool = True) -> Iterator[Callable |
             bar.update(task, completed=done, total=total, description=label)
 
         yield progress
+
+
+# --- --quiet -------------------------------------------------------------------------------
+_STATE = {"quiet": False}
+
+
+def set_quiet(quiet: bool) -> None:
+    """Switch ``--quiet`` on or off for this process (progress and info lines)."""
+    _STATE["quiet"] = bool(quiet)
+
+
+def is_quiet() -> bool:
+    """Whether ``--quiet`` was given (``ridelab --quiet CMD`` or ``ridelab CMD --quiet``)."""
+    return _STATE["quiet"]
+
+
+def info(message: str) -> None:
+    """An information line on stdout (``wrote ...``), left out with ``--quiet``."""
+    if not is_quiet():
+        typer.echo(message)
+
+
+def _quiet_callback(value: bool) -> None:
+    if value:
+        set_quiet(True)
+
+
+def _quiet_option():
+    """The ``--quiet/-q`` parameter as Typer builds it (Typer carries its own click)."""
+
+    def carrier(
+        quiet: bool = typer.Option(
+            False, "--quiet", "-q", is_eager=True, callback=_quiet_callback,
+            help="Print no progress and no information lines (errors still).",
+        ),
+    ) -> None:  # pragma: no cover - only its parameter is used
+        """The carrier of ``--quiet``."""
+
+    holder = typer.Typer()
+    holder.command()(carrier)
+    param = typer.main.get_command(holder).params[0]
+    param.expose_value = False
+    return param
+
+
+# --- deprecated option spellings -----------------------------------------------------------
+#: the old spellings of options, per command (``"road generate"`` for a subcommand): each is
+#: still accepted, hidden from the help, and prints one deprecation line on stderr
+DEPRECATED_OPTIONS: dict[str, dict[str, str]] = {
+    "frf": {"--n": "--n-f", "--fmax": "--f-max", "--fmin": "--f-min"},
+    "simulate": {"--n": "--n-runs", "--method": "--integrator"},
+    "sweep": {"--n": "--n-values"},
+    "control": {"--n": "--n-runs", "--fmax": "--f-max"},
+}
+
+
+def _rewrite(args: list[str], mapping: dict[str, str], command: str) -> list[str]:
+    out: list[str] = []
+    for k, arg in enumerate(args):
+        if arg == "--":
+            out.extend(args[k:])
+            break
+        name, eq, value = arg.partition("=")
+        if name in mapping:
+            new = mapping[name]
+            if not is_quiet():
+                typer.secho(f"warning: `ridelab {command} {name}` is deprecated: use {new}",
+                            fg=typer.colors.YELLOW, err=True)
+            arg = new + eq + value
+        out.append(arg)
+    return out
+
+
+def _accept_old_spellings(cmd, key: str) -> None:
+    mapping = DEPRECATED_OPTIONS.get(key)
+    if not mapping or getattr(cmd, "_ridelab_aliases", False):
+        return
+    original = cmd.parse_args
+
+    def parse_args(ctx, args):
+        return original(ctx, _rewrite(list(args), mapping, key))
+
+    cmd.parse_args = parse_args
+    cmd._ridelab_aliases = True
+
+
+def _add_quiet(cmd) -> None:
+    if hasattr(cmd, "list_commands") or any("--quiet" in p.opts for p in cmd.params):
+        return
+    cmd.params.append(_quiet_option())
 
 
 # --- help layout ---------------------------------------------------------------------------
@@ -396,6 +491,9 @@ class RidelabGroup(TyperGroup):
     def get_command(self, ctx, cmd_name: str):
         cmd = super().get_command(ctx, cmd_name)
         if cmd is not None:
+            key = cmd_name if ctx.parent is None else f"{ctx.info_name} {cmd_name}"
+            _accept_old_spellings(cmd, key)
+            _add_quiet(cmd)
             _hide_flag_types(cmd.get_params(ctx))
             if not cmd.short_help and cmd.help:  # the whole summary line, not cut at 45 chars
                 cmd.short_help = cmd.help.strip().split("\n\n")[0]

@@ -1,5 +1,6 @@
-"""``ridelab simulate``: time histories of a preset on a random road or a bump, or a Monte
-Carlo ensemble; CSV, PNG and ``summary.json``. Wire it with ``register(app)``."""
+"""``ridelab simulate``: time histories of a preset on a random road, a measured road (a CSV
+or OpenCRG file: ``--profile``) or a bump, or a Monte Carlo ensemble; CSV, PNG and
+``summary.json``. Wire it with ``register(app)``."""
 
 from __future__ import annotations
 
@@ -9,11 +10,47 @@ from typing import Annotated, Any
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli
+from ridelab.cli._common import guarded, info, is_quiet, model_from_cli
 from ridelab.cli._force import Force, forcing
 from ridelab.io.files import write_json_atomic
 
-__all__ = ["register", "simulate_cmd", "run_simulation"]
+__all__ = ["register", "simulate_cmd", "run_simulation", "parse_lanes", "profile_road"]
+
+#: the speed of every command whose result depends on it, m/s (``--speed``)
+DEFAULT_SPEED = 20.0
+
+
+def parse_lanes(text: str | None) -> float | tuple[float, float] | None:
+    """``--lanes V`` or ``--lanes VL,VR`` (m, positive to the left) as read_profile takes it."""
+    from ridelab.errors import ParameterError
+
+    if text is None:
+        return None
+    parts = [p.strip() for p in str(text).split(",")]
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise ParameterError(
+            f"--lanes {text!r}: expected one lateral offset V or two VL,VR in m (e.g. "
+            "0.75,-0.75)"
+        ) from None
+    if len(values) == 1:
+        return values[0]
+    if len(values) == 2:
+        return (values[0], values[1])
+    raise ParameterError(f"--lanes {text!r}: expected one or two offsets (m), got {len(values)}")
+
+
+def profile_road(path: Path, lanes=None):
+    """The measured road of ``--profile`` (:func:`ridelab.road.read_profile`); an error names
+    the option and the file."""
+    import ridelab as rl
+    from ridelab.errors import RidelabError, RoadError
+
+    try:
+        return rl.road.read_profile(path, lanes=lanes)
+    except RidelabError as exc:
+        raise RoadError(f"--profile {str(path)!r}: {exc}") from exc
 
 
 def _plot(sim, names, path: Path) -> None:
@@ -39,13 +76,13 @@ def _bump(model, height, start, width, *, duration, speed):
 
 
 def _check_count(n) -> None:
-    """``--n``: an int >= 1 (``--n 0`` and ``--n -5`` ran one simulation)."""
+    """``--n-runs``: an int >= 1 (``--n-runs 0`` and ``-5`` ran one simulation)."""
     from ridelab.errors import ParameterTypeError, parameter_error
 
     if isinstance(n, bool) or not isinstance(n, int):
-        raise ParameterTypeError(f"--n {n!r} ({type(n).__name__}): expected an int >= 1")
+        raise ParameterTypeError(f"--n-runs {n!r} ({type(n).__name__}): expected an int >= 1")
     if n < 1:
-        raise parameter_error("--n", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
+        raise parameter_error("--n-runs", n, "must be an int >= 1 (1: one simulation, > 1: a Monte "
                               "Carlo ensemble of that many realizations)")  # fmt: skip
 
 
@@ -53,8 +90,8 @@ def run_simulation(
     model,
     out: Path,
     *,
-    road_class: str = "C",
-    speed: float = 20.0,
+    road_class: str | None = None,
+    speed: float = DEFAULT_SPEED,
     duration: float = 20.0,
     dt: float = 1e-3,
     method: str = "rk4",
@@ -66,12 +103,17 @@ def run_simulation(
     n: int = 1,
     outputs: list[str] | None = None,
     progress=None,
+    profile: Path | None = None,
+    lanes: float | tuple[float, float] | None = None,
 ) -> dict:
     """Run one simulation (or an ensemble when ``n > 1``) and write its files into ``out``.
 
     ``method`` names the integrator (:func:`ridelab.integrators.by_name`: ``"rk4"``,
     ``"dopri5"``, ``"newmark"``, ``"scipy-<method>"``), with its default settings; the ensemble
-    integrates the realizations with it too. ``progress`` is the one protocol of
+    integrates the realizations with it too. ``profile`` (with ``lanes`` for ``.crg``) is a
+    measured road (:func:`ridelab.road.read_profile`), run once: it excludes ``road_class``
+    and ``bump``, and ``n > 1`` is refused (a measured road has no realizations to draw).
+    ``progress`` is the one protocol of
     :mod:`ridelab.progress` (None/False, True: a bar or plain lines, a callable of
     :class:`~ridelab.progress.ProgressEvent`).
 
@@ -89,6 +131,8 @@ def run_simulation(
 
     _check_count(n)
     integrator = by_name(method)
+    _exclusive(profile, lanes, road_class, bump, n)
+    road_class = road_class or "C"
 
     out.mkdir(parents=True, exist_ok=True)
     summary: dict = {
@@ -103,8 +147,8 @@ def run_simulation(
             from ridelab.errors import ParameterError
 
             raise ParameterError(
-                f"--n {n} with --bump {bump!r}: an ensemble needs a random road; drop --bump "
-                "or use --n 1"
+                f"--n-runs {n} with --bump {bump!r}: an ensemble needs a random road; drop "
+                "--bump or use --n-runs 1"
             )
         road = rl.road.iso8608(road_class)
         mc = rl.monte_carlo(
@@ -137,7 +181,11 @@ def run_simulation(
         save_figure(fig, out / "ensemble_psd.png")
     else:
         exc: Any
-        if bump is not None:
+        if profile is not None:
+            exc = profile_road(profile, lanes)
+            summary["excitation"] = f"measured road {str(profile)!r}" + (
+                "" if lanes is None else f" at lanes {lanes} m")
+        elif bump is not None:
             exc = _bump(model, bump, bump_start, bump_duration, duration=duration, speed=speed)
             summary["excitation"] = (
                 f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
@@ -169,6 +217,27 @@ def run_simulation(
     return summary
 
 
+def _exclusive(profile, lanes, road_class, bump, n) -> None:
+    """``--profile`` is a road of its own: not with ``--road`` or ``--bump``, run once."""
+    from ridelab.errors import ParameterError
+
+    if profile is None:
+        if lanes is not None:
+            raise ParameterError(f"--lanes {lanes}: applies to --profile FILE.crg only")
+        return
+    for name, value in (("--road", road_class), ("--bump", bump)):
+        if value is not None:
+            raise ParameterError(
+                f"--profile {str(profile)!r} with {name} {value!r}: give one road, a measured "
+                f"profile (--profile) or a spectral/deterministic one ({name})"
+            )
+    if n > 1:
+        raise ParameterError(
+            f"--profile {str(profile)!r} with --n-runs {n}: a measured road is one road, run "
+            "once; drop --n-runs (a Monte Carlo ensemble needs --road CLASS)"
+        )
+
+
 def _signals(values: list[str] | None) -> list[str] | None:
     """``--signal a --signal b,c`` -> ``["a", "b", "c"]``; None for the default (all)."""
     names = [n.strip() for v in values or [] for n in v.split(",") if n.strip()]
@@ -178,13 +247,32 @@ def _signals(values: list[str] | None) -> list[str] | None:
 @guarded
 def simulate_cmd(
     preset: Annotated[str, typer.Argument(help="Preset name (see `ridelab presets`).")],
-    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")],
-    road: Annotated[str, typer.Option("--road", help="ISO 8608 road class A-H.")] = "C",
-    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 20.0,
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path(
+        "out/simulate"
+    ),
+    road: Annotated[
+        str | None, typer.Option("--road", help="ISO 8608 road class A-H (default C).")
+    ] = None,
+    profile: Annotated[
+        Path | None,
+        typer.Option(
+            "--profile",
+            help="Measured road instead of --road: a CSV (distance,elevation: one track; "
+            "distance,left,right: two; as `ridelab road generate` writes) or an OpenCRG .crg "
+            "file; run once.",
+        ),
+    ] = None,
+    lanes: Annotated[
+        str | None,
+        typer.Option("--lanes", help="Lateral offsets of the tracks in a .crg, m: V or VL,VR."),
+    ] = None,
+    speed: Annotated[
+        float, typer.Option(help="Vehicle speed, m/s (20 in every command).")
+    ] = DEFAULT_SPEED,
     duration: Annotated[float, typer.Option(help="Simulated time, s.")] = 20.0,
     dt: Annotated[float, typer.Option(help="Step / output interval, s.")] = 1e-3,
-    method: Annotated[
-        str, typer.Option(help="rk4, dopri5, newmark or scipy-RK45/Radau/...")
+    integrator: Annotated[
+        str, typer.Option("--integrator", help="rk4, dopri5, newmark or scipy-RK45/Radau/...")
     ] = "rk4",
     seed: Annotated[int, typer.Option(help="Road seed (numpy SeedSequence).")] = 1,
     bump: Annotated[
@@ -192,7 +280,9 @@ def simulate_cmd(
     ] = None,
     bump_start: Annotated[float, typer.Option(help="Bump start, s.")] = 0.5,
     bump_duration: Annotated[float, typer.Option(help="Bump duration, s.")] = 0.25,
-    n: Annotated[int, typer.Option("--n", help="Realizations (> 1: Monte Carlo).")] = 1,
+    n: Annotated[
+        int, typer.Option("--n-runs", help="Road realizations (> 1: Monte Carlo).")
+    ] = 1,
     discard: Annotated[
         float | None, typer.Option(help="Start transient left out of the metrics, s.")
     ] = None,
@@ -209,11 +299,11 @@ def simulate_cmd(
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     force: Force = False,
 ) -> None:
-    """Simulate a preset on an ISO 8608 road or a bump, or run a Monte Carlo ensemble.
+    """Simulate a preset on an ISO 8608 road, a measured road or a bump, or a Monte Carlo.
 
     Writes timeseries.csv, time_histories.png and summary.json (RMS, ranges, ISO 2631 a_w,
-    dynamic load ratio); with --n > 1 the ensemble's RMS with confidence intervals and its
-    PSDs.
+    dynamic load ratio); with --n-runs > 1 the ensemble's RMS with confidence intervals and
+    its PSDs. --profile FILE drives the measured road in FILE once (CSV or .crg with --lanes).
     """
     model = model_from_cli(preset, set_ or [])
     kw: dict[str, Any] = dict(
@@ -221,7 +311,7 @@ def simulate_cmd(
         speed=speed,
         duration=duration,
         dt=dt,
-        method=method,
+        method=integrator,
         seed=seed,
         bump=bump,
         bump_start=bump_start,
@@ -229,13 +319,15 @@ def simulate_cmd(
         discard=discard,
         n=n,
         outputs=_signals(signal),
+        profile=profile,
+        lanes=parse_lanes(lanes),
     )
     with forcing(force):
-        summary = run_simulation(model, out, progress=not as_json, **kw)
+        summary = run_simulation(model, out, progress=not (as_json or is_quiet()), **kw)
     if as_json:
         typer.echo(json.dumps(summary, indent=2, default=float))
     else:
-        typer.echo(f"wrote {out / 'summary.json'}")
+        info(f"wrote {out / 'summary.json'}")
 
 
 def register(app: typer.Typer) -> None:
