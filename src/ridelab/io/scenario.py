@@ -69,6 +69,7 @@ from ridelab.io.limits import (
     read_scenario_text,
 )
 from ridelab.io.scenario_optimize import OptimizeSpec, optimize_problems
+from ridelab.io.scenario_road import RoadSpec, profile_problems
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
 
@@ -148,41 +149,6 @@ class VehicleSpec(_Strict):
 
         model = rl.preset(self.preset, **self.options)
         return model.replace(self.set) if self.set else model
-
-
-class RoadSpec(_Strict):
-    """A spectral road: one of ``iso8608`` (class letter), ``gd_n0`` (m³, with ``w``) or
-    ``two_slope`` (class letter)."""
-
-    iso8608: str | None = Field(None, description="ISO 8608 class A-H")
-    gd_n0: float | None = Field(None, gt=0, description="Gd(n0 = 0.1 cycles/m), m^3")
-    w: float = Field(2.0, gt=0, description="waviness of the ISO 8608 PSD, -")
-    two_slope: str | None = Field(None, description="class A-H of the two-slope PSD")
-    bound: Literal["mean", "lower", "upper"] = "mean"
-
-    @model_validator(mode="after")
-    def _one_kind(self):
-        given = [k for k in ("iso8608", "gd_n0", "two_slope") if getattr(self, k) is not None]
-        if len(given) != 1:
-            raise ValueError(
-                f"give exactly one of iso8608, gd_n0, two_slope (got {given or 'none'})"
-            )
-        return self
-
-    @property
-    def has_rational_filter(self) -> bool:
-        """Whether ``method = "lyapunov"`` can use this road (ISO 8608 with w = 2)."""
-        return self.two_slope is None and self.w == 2.0
-
-    def build(self):
-        """The :class:`~ridelab.road.SpectralRoad`."""
-        from ridelab import road
-
-        if self.iso8608 is not None:
-            return road.iso8608(self.iso8608, w=self.w, bound=self.bound)
-        if self.gd_n0 is not None:
-            return road.iso8608(gd_n0=self.gd_n0, w=self.w)
-        return road.two_slope(self.two_slope, bound=self.bound)
 
 
 class ModesSpec(_Strict):
@@ -612,7 +578,9 @@ def _check_outputs(model, data: Any) -> Iterator[str]:
 
 def _check_road(data: Any, sections: dict) -> Iterator[str]:
     road = sections["road"]
-    if road is not None:
+    if road is not None and road.is_profile:
+        yield from profile_problems(data, road, sections)
+    elif road is not None:
         try:
             road.build()
         except _BUILD_ERRORS as exc:
@@ -626,7 +594,7 @@ def _check_road(data: Any, sections: dict) -> Iterator[str]:
     if needs and not has_road:
         yield f"  road: analyses {needs} need a [road] table (a spectral road)"
     method = _raw_table(data, "random").get("method")
-    if method == "lyapunov" and road is not None:
+    if method == "lyapunov" and road is not None and not road.is_profile:
         if not road.has_rational_filter:
             kind = f"two_slope = {road.two_slope!r}" if road.two_slope else f"w = {road.w:g}"
             yield (
@@ -745,6 +713,16 @@ def parse_scenario(data: dict, *, source: str = "scenario") -> Scenario:
     return sc
 
 
+def _profile_beside(data: dict, path: Path) -> dict:
+    """``[road] profile``: a relative path is relative to the scenario file."""
+    road = data.get("road")
+    if isinstance(road, dict) and isinstance(road.get("profile"), str) and road["profile"]:
+        profile = Path(road["profile"]).expanduser()
+        if not profile.is_absolute():
+            road["profile"] = str(path.parent / profile)
+    return data
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file (UTF-8).
 
@@ -761,7 +739,7 @@ def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
     text = read_scenario_text(path)
     try:
-        data = tomllib.loads(text)
+        data = _profile_beside(tomllib.loads(text), path)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{_printable(excerpt(str(path)))}: not valid TOML: {exc}") from None
     except RecursionError:  # pragma: no cover - nesting_depth refuses it before
