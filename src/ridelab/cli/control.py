@@ -572,7 +572,7 @@ def _check_options(**v: Any) -> None:
     from ridelab.spectral.response import MIN_GRID_POINTS
 
     rules = [
-        ("--n", v["n"] >= 2, "must be >= 2 (Monte Carlo realizations)"),
+        ("--n-runs", v["n"] >= 2, "must be >= 2 (Monte Carlo realizations)"),
         ("--duration", v["duration"] > 0, "must be > 0 (s)"),
         ("--dt", 0 < v["dt"] < v["duration"], f"must be > 0 and < --duration {v['duration']} s"),
         ("--bump", math.isfinite(v["bump"]), "must be a finite height (m)"),
@@ -580,12 +580,12 @@ def _check_options(**v: Any) -> None:
         ("--c-min", 0 <= v["c_min"] < v["c_max"], f"must be >= 0 and < --c-max {v['c_max']} N s/m"),
         ("--n-f", v["n_f"] >= MIN_GRID_POINTS,
          f"must be >= {MIN_GRID_POINTS} (frequencies the RMS is integrated on)"),
-        ("--fmax", v["fmax"] > 0.05, "must be > 0.05 Hz (the grid starts there)"),
+        ("--f-max", v["fmax"] > 0.05, "must be > 0.05 Hz (the grid starts there)"),
         ("--speed", v["speed"] > 0, "must be > 0 (m/s): the road is driven over"),
     ]
     for option, ok, rule in rules:
         if not ok:  # a NaN fails every comparison
-            key = option[2:].replace("-", "_")
+            key = {"n-runs": "n", "f-max": "fmax"}.get(option[2:], option[2:]).replace("-", "_")
             raise ParameterError(f"{option} {v[key]!r}: {rule}")
 
 
@@ -613,7 +613,7 @@ def control_cmd(
     ] = None,  # fmt: skip
     max_force: Annotated[float | None, Opt(help="Actuator force limit, N.")] = None,
     max_rate: Annotated[float | None, Opt(help="Actuator force-rate limit, N/s.")] = None,
-    speed: Annotated[float, Opt(help="Vehicle speed, m/s.")] = 20.0,
+    speed: Annotated[float, Opt(help="Vehicle speed, m/s (20 in every command).")] = 20.0,
     road: Annotated[str, Opt(help="ISO 8608 class A-H, or Gd(n0) in m^3.")] = "C",
     semi_active: Annotated[bool, Opt(help="Run the clipped-optimal semi-active car.")] = True,
     c_min: Annotated[float, Opt(help="Variable damper, least damping, N s/m.")] = 100.0,
@@ -625,13 +625,13 @@ def control_cmd(
             "default <across>_damper.c1 or <across>.c."
         ),
     ] = None,  # fmt: skip
-    n: Annotated[int, Opt("--n", help="Monte Carlo realizations (semi-active).")] = 16,
+    n: Annotated[int, Opt("--n-runs", help="Monte Carlo realizations (semi-active).")] = 16,
     duration: Annotated[float, Opt(help="Monte Carlo record length, s.")] = 16.0,
     dt: Annotated[float, Opt(help="Time step, s.")] = 1e-3,
     seed: Annotated[int, Opt(help="Road seed (numpy SeedSequence).")] = 1,
     bump: Annotated[float, Opt(help="(1-cos) bump height, m.")] = 0.05,
     bump_duration: Annotated[float, Opt(help="Bump duration, s.")] = 0.25,
-    fmax: Annotated[float, Opt(help="Highest PEM frequency, Hz.")] = 80.0,
+    fmax: Annotated[float, Opt("--f-max", help="Highest PEM frequency, Hz.")] = 80.0,
     n_f: Annotated[int, Opt(help="PEM frequencies (log-spaced from 0.05 Hz).")] = 2000,
     set_: Annotated[list[str] | None, Opt("--set", help="Override PATH=VALUE.")] = None,
     as_json: Annotated[bool, Opt("--json", help="Print summary.json.")] = False,

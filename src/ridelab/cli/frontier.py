@@ -48,7 +48,7 @@ def write_fold_curves(branch, out: Path, *, amplitude: float,
 
 def backbone_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
+    out: Path = typer.Option(Path("out/backbone"), "-o", "--out", help="Output folder."),
     mode: int = typer.Option(0, help="Linear mode (0: the lowest)."),
     start: float = typer.Option(None, "--from", help="Smallest amplitude, m (or rad)."),
     stop: float = typer.Option(..., "--to", help="Largest amplitude of the leading DOF, m."),
@@ -83,13 +83,13 @@ def backbone_cmd(
 
 def qp_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
+    out: Path = typer.Option(Path("out/qp"), "-o", "--out", help="Output folder."),
     frequency: float | None = typer.Option(
         None, help="Forcing frequency, Hz (default START of --continue)."),
     amplitude: float = typer.Option(..., help="Road amplitude, m."),
     h1: int = typer.Option(4, help="Harmonics of the forcing frequency."),
     h2: int = typer.Option(4, help="Harmonics of the self-excited frequency."),
-    speed: float = typer.Option(0.0, help="Vehicle speed, m/s."),
+    speed: float = typer.Option(20.0, help="Vehicle speed, m/s (20 in every command)."),
     continue_: tuple[float, float] | None = typer.Option(
         None, "--continue", help="START STOP: continue the torus over the forcing frequency "
         "(Hz) from START, where it is solved, towards STOP."),

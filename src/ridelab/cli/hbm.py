@@ -113,7 +113,7 @@ def run_hbm(
 
 def hbm_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
+    out: Path = typer.Option(Path("out/hbm"), "-o", "--out", help="Output folder."),
     start: float = typer.Option(1.0, "--from", help="Start of the parameter range."),
     stop: float = typer.Option(20.0, "--to", help="End of the parameter range."),
     parameter: str = typer.Option(
@@ -123,7 +123,7 @@ def hbm_cmd(
     frequency: float = typer.Option(None, help="Forcing frequency, Hz (non-frequency runs)."),
     harmonics: int = typer.Option(16, help="Harmonics H of the orbit frequency."),
     method: str = typer.Option("harmonic-balance", help="'harmonic-balance' or 'shooting'."),
-    speed: float = typer.Option(0.0, help="Vehicle speed, m/s (wheel delays)."),
+    speed: float = typer.Option(20.0, help="Vehicle speed, m/s (wheel delays; 20 everywhere)."),
     sweep: int = typer.Option(141, help="Points of the time-domain sweep overlay (0: none)."),
     track: str = typer.Option(None, help="'fold': continue each fold in the road amplitude."),
     amplitude_range: tuple[float, float] | None = typer.Option(

@@ -20,9 +20,12 @@ from ridelab.cli._common import (
     RidelabGroup,
     fail,
     guarded,
+    info,
+    is_quiet,
     model_from_cli,
     parameter_table,
     progress_reporter,
+    set_quiet,
 )
 
 SCHEMA_HINT = "The file format: `ridelab schema` (JSON schema), examples/*.toml, README."
@@ -54,7 +57,7 @@ class _MainGroup(RidelabGroup):
 app = typer.Typer(
     help="ridelab — ride dynamics of road vehicles with nonlinear suspensions.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     cls=_MainGroup,
     rich_markup_mode=HELP_MARKUP,
 )
@@ -73,8 +76,18 @@ def _main(
     version: bool = typer.Option(
         False, "--version", callback=_show_version, is_eager=True, help="Print the version."
     ),
+    quiet: bool = typer.Option(
+        False, "--quiet", "-q", help="No progress and no information lines (errors still)."
+    ),
 ) -> None:
-    """ridelab — ride dynamics of road vehicles with nonlinear suspensions."""
+    """ridelab — ride dynamics of road vehicles with nonlinear suspensions.
+
+    Shared options: -o/--out (default out/COMMAND), --json, --quiet, --speed (20 m/s),
+    --n-f (frequencies), --n-runs (realizations), --f-min/--f-max, --integrator,
+    --workers/--scheduler; the older spellings (--n, --fmax, --method) still work, with a
+    deprecation line. Shell completion: --install-completion / --show-completion.
+    """
+    set_quiet(quiet)
 
 
 def _register_subcommands() -> None:
@@ -154,7 +167,9 @@ def presets_cmd(
 def modes_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
     about: str = typer.Option("equilibrium", help="'equilibrium' (gravity) or 'origin'."),
-    speed: float = typer.Option(0.0, help="Vehicle speed, m/s (speed-dependent tyres)."),
+    speed: float = typer.Option(
+        20.0, help="Vehicle speed, m/s (20 in every command); speed-dependent tyres."
+    ),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
     as_json: bool = typer.Option(False, "--json", help="Print machine-readable JSON."),
 ) -> None:
@@ -183,25 +198,31 @@ def modes_cmd(
 @guarded
 def frf_cmd(
     preset: str = typer.Argument(..., help="Preset name."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
-    fmin: float = typer.Option(0.1, help="Lowest frequency, Hz."),
-    fmax: float = typer.Option(50.0, help="Highest frequency, Hz."),
-    n: int = typer.Option(1000, min=2, help="Number of frequencies."),
-    speed: float = typer.Option(0.0, help="Vehicle speed, m/s."),
+    out: Path = typer.Option(Path("out/frf"), "-o", "--out", help="Output folder."),
+    fmin: float = typer.Option(0.1, "--f-min", help="Lowest frequency, Hz."),
+    fmax: float = typer.Option(50.0, "--f-max", help="Highest frequency, Hz."),
+    n: int = typer.Option(1000, "--n-f", min=2, help="Number of frequencies."),
+    speed: float = typer.Option(20.0, help="Vehicle speed, m/s (20 in every command)."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),
+    as_json: bool = typer.Option(False, "--json", help="Print the files written as JSON."),
 ) -> None:
     """FRFs of the standard outputs: CSV (magnitude and phase) and a PNG of |H|."""
     model = model_from_cli(preset, set_)
     from ridelab.io.export import write_frf
 
     path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
-    typer.echo(f"wrote {path}")
+    if as_json:
+        typer.echo(json.dumps({"model": model.name, "csv": str(path), "f_min_hz": fmin,
+                               "f_max_hz": fmax, "n_f": n, "speed_m_s": speed}, indent=2))
+    else:
+        info(f"wrote {path}")
 
 
 @app.command("demo")
 @guarded
 def demo_cmd(
     out: Path = typer.Option(Path("out/demo"), "-o", "--out", help="Output folder."),
+    as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
 ) -> None:
     """The built-in study: seed 000 reproduced, modes and FRFs of every preset.
 
@@ -209,8 +230,12 @@ def demo_cmd(
     """
     from ridelab.cli.demo import run_demo
 
-    summary = run_demo(out, echo=typer.echo)
-    typer.echo(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
+    quiet = as_json or is_quiet()
+    summary = run_demo(out, echo=(lambda line: None) if quiet else typer.echo)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2, default=float))
+    else:
+        info(f"wrote {out / 'summary.json'} ({len(summary['presets'])} presets)")
 
 
 #: the ``--allow-scheduler`` option of ``validate`` and ``run``
@@ -228,6 +253,7 @@ def validate_cmd(
         None, "-o", "--out", help="The output folder `run` would use (its file name limit)."
     ),
     allow_scheduler: bool = typer.Option(False, "--allow-scheduler", help=ALLOW_SCHEDULER_HELP),
+    as_json: bool = typer.Option(False, "--json", help="Print the verdict as JSON."),
 ) -> None:
     """Check a scenario file as `ridelab run` would; list every problem with its key path.
 
@@ -243,7 +269,13 @@ def validate_cmd(
 
     sc = load_scenario(scenario)
     check_run(sc, out, allow_scheduler=allow_scheduler or None, source=str(scenario))
-    typer.echo(
+    if as_json:
+        typer.echo(json.dumps({"scenario": str(scenario), "valid": True,
+                               "preset": sc.vehicle.preset, "speeds_m_s": sc.speeds,
+                               "analyses": sc.analyses(),
+                               "optimize": sc.optimize is not None}, indent=2))  # fmt: skip
+        return
+    info(
         f"{scenario}: valid ({sc.vehicle.preset}, speeds {sc.speeds} m/s, analyses {sc.analyses()}"
         + (", [optimize] for `ridelab optimize`" if sc.optimize is not None else "") + ")"
     )
@@ -251,7 +283,10 @@ def validate_cmd(
 
 @app.command("schema")
 @guarded
-def schema_cmd() -> None:
+def schema_cmd(
+    as_json: bool = typer.Option(True, "--json", hidden=False,
+                                 help="Print JSON (the only form; accepted for uniformity)."),
+) -> None:
     """Print the JSON schema of scenario files (`ridelab validate`, `ridelab run`)."""
     from ridelab.io.scenario import scenario_schema
 
@@ -266,7 +301,7 @@ def _warn(message: str) -> None:
 @guarded
 def run_cmd(
     scenario: Path = typer.Argument(..., help="Scenario TOML file (format: `ridelab schema`)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
+    out: Path = typer.Option(Path("out/run"), "-o", "--out", help="Output folder."),
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
     workers: int = typer.Option(None, help="Local worker processes for the tasks."),
     scheduler: str = typer.Option(None, help="Dask scheduler address, tcp://HOST:PORT."),
@@ -290,7 +325,7 @@ def run_cmd(
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
     else:
-        typer.echo(f"wrote {out / 'summary.json'} ({summary['total']} tasks)")
+        info(f"wrote {out / 'summary.json'} ({summary['total']} tasks)")
 
 
 def main() -> None:  # pragma: no cover - console entry point

@@ -120,7 +120,9 @@ def periodic_cmd(
         "out/periodic"
     ),
     initial: Initial = None,
-    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s (wheel delays).")] = 0.0,
+    speed: Annotated[
+        float, typer.Option(help="Vehicle speed, m/s (wheel delays; 20 everywhere).")
+    ] = 20.0,
     transient: Annotated[int, typer.Option(help="Transient periods.")] = 300,
     record: Annotated[int, typer.Option(help="Recorded periods.")] = 100,
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
@@ -162,13 +164,13 @@ def sweep_cmd(
                                                 "or a model path (tyre.c).")],  # fmt: skip
     start: Annotated[float, typer.Option("--from", help="First value.")],
     stop: Annotated[float, typer.Option("--to", help="Last value.")],
-    n: Annotated[int, typer.Option("--n", help="Number of values.")] = 141,
+    n: Annotated[int, typer.Option("--n-values", help="Number of values.")] = 141,
     amplitude: Annotated[float | None, typer.Option(help="Road amplitude, m.")] = None,
     frequency: Annotated[float | None, typer.Option(help="Forcing frequency, Hz.")] = None,
     direction: Annotated[str, typer.Option(help="forward, backward or both.")] = "forward",
     out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path("out/sweep"),
     initial: Initial = None,
-    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 0.0,
+    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s (20 in every command).")] = 20.0,
     transient: Annotated[int, typer.Option(help="Transient periods per value.")] = 300,
     record: Annotated[int, typer.Option(help="Recorded periods per value.")] = 100,
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,

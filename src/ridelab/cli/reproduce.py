@@ -192,7 +192,9 @@ def register(app: typer.Typer) -> None:
         road: Annotated[
             str, typer.Option(help="ISO 8608 class A-H, or Gd(n0) in m^3 (e.g. 5.07e-4).")
         ] = "C",
-        speed: Annotated[float, typer.Option(help="Speed, m/s.")] = 20.0,
+        speed: Annotated[
+            float, typer.Option(help="Vehicle speed, m/s (20 in every command).")
+        ] = 20.0,
         f_max: Annotated[float, typer.Option(help="Highest frequency, Hz.")] = 80.0,
         n_f: Annotated[
             int, typer.Option(min=2, help="Frequency points (0.05 Hz to f_max).")

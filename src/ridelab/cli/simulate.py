@@ -14,7 +14,8 @@ from ridelab.cli._common import guarded, info, is_quiet, model_from_cli
 from ridelab.cli._force import Force, forcing
 from ridelab.io.files import write_json_atomic
 
-__all__ = ["register", "simulate_cmd", "run_simulation", "parse_lanes", "profile_road"]
+__all__ = ["register", "simulate_cmd", "run_simulation", "parse_lanes", "profile_road",
+           "profile_task"]
 
 #: the speed of every command whose result depends on it, m/s (``--speed``)
 DEFAULT_SPEED = 20.0
@@ -215,6 +216,27 @@ def run_simulation(
         _plot(sim, names, out / "time_histories.png")
     write_json_atomic(out / "summary.json", summary)
     return summary
+
+
+def profile_task(spec, road_spec, model, speed: float, out: Path) -> dict:
+    """The ``[simulate]`` task of a scenario whose ``[road]`` is a ``profile``: the measured
+    road driven once (``rl.simulate`` with ``spec``'s duration, dt, outputs and discard);
+    writes ``profile.csv`` and ``profile.png`` into ``out`` and returns the task's dict.
+    For :func:`ridelab.io.run.run_scenario`, in place of the Monte Carlo of a spectral road."""
+    import ridelab as rl
+    from ridelab.io.export import save_csv, save_figure
+
+    sim = rl.simulate(model, road_spec.build(), speed=speed, duration=spec.duration,
+                      dt=spec.dt, outputs=spec.outputs)  # fmt: skip
+    discard = spec.discard if spec.discard is not None else min(2.0, 0.25 * spec.duration)
+    names = [k for k in sim.outputs if not k.startswith("tyre_force")] or list(sim.outputs)
+    return {
+        "excitation": f"measured road {road_spec.profile!r}",
+        "discard_s": discard,
+        "metrics": sim.metrics(discard=discard),
+        "csv": save_csv(sim.to_dataframe(), out / "profile.csv"),
+        "figure": save_figure(sim.plot(names), out / "profile.png"),
+    }
 
 
 def _exclusive(profile, lanes, road_class, bump, n) -> None:
