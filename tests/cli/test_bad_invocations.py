@@ -46,8 +46,8 @@ CASES = [
     (["modes", QC, "--set", "body.mass=1", "--set", "body.mass=2"], "given twice"),
     (["modes", QC, "--about", "sideways"], "sideways"),
     (["modes", QC, "--speed", "nan"], "speed"),
-    (["frf", QC, "-o", "{tmp}/f", "--fmin", "0"], "fmin"),
-    (["frf", QC, "-o", "{tmp}/f", "--n", "1"], "--n"),
+    (["frf", QC, "-o", "{tmp}/f", "--f-min", "0"], "fmin"),
+    (["frf", QC, "-o", "{tmp}/f", "--n-f", "1"], "--n-f"),
     (["frf", QC, "-o", "{blocked}"], "{blocked_parent}"),
     (["frf", QC, "-o", "{tmp}/f", "--set", "tyre.k=stiff"], "tyre.k='stiff'"),
     # spectrum
@@ -59,9 +59,9 @@ CASES = [
     # simulate
     (["simulate", QC, "-o", "{tmp}/m", "--dt", "0"], "dt"),
     (["simulate", QC, "-o", "{tmp}/m", "--duration", "-1"], "duration"),
-    (["simulate", QC, "-o", "{tmp}/m", "--duration", "1", "--method", "rk5"], "rk5"),
+    (["simulate", QC, "-o", "{tmp}/m", "--duration", "1", "--integrator", "rk5"], "rk5"),
     (["simulate", QC, "-o", "{tmp}/m", "--duration", "1", "--signal", "nope"], "nope"),
-    (["simulate", QC, "-o", "{tmp}/m", "--bump", "0.1", "--n", "3"], "--bump"),
+    (["simulate", QC, "-o", "{tmp}/m", "--bump", "0.1", "--n-runs", "3"], "--bump"),
     (["simulate", QC, "-o", "{tmp}/m", "--road", "Z"], "'Z'"),
     (["simulate", QC, "-o", "{blocked}"], "{blocked_parent}"),
     (["simulate", QC, "-o", "{tmp}/m", "--set", "tyre.c=soft"], "tyre.c='soft'"),

@@ -37,7 +37,7 @@ def test_modes_with_override_and_errors():
 
 
 def test_frf_writes_csv_and_png(tmp_path):
-    res = runner.invoke(app, ["frf", "elantra-quarter-car", "-o", str(tmp_path), "--n", "50"])
+    res = runner.invoke(app, ["frf", "elantra-quarter-car", "-o", str(tmp_path), "--n-f", "50"])
     assert res.exit_code == 0, res.output
     import pandas as pd
 

@@ -32,8 +32,8 @@ N_F, FMAX = 400, 60.0
 MC = {"n": 4, "duration": 4.0, "dt": 1e-3, "seed": 3}
 ARGS = [
     "control", QC, "--weights", "body_acc=1,sws=1e4,dtl=1e-5", "--force-weight", "1e-7",
-    "--speed", "20", "--road", "C", "--n", "4", "--duration", "4", "--seed", "3",
-    "--n-f", str(N_F), "--fmax", str(FMAX),
+    "--speed", "20", "--road", "C", "--n-runs", "4", "--duration", "4", "--seed", "3",
+    "--n-f", str(N_F), "--f-max", str(FMAX),
 ]  # fmt: skip
 
 
@@ -143,7 +143,7 @@ def test_bump_histories_equal_simulate_called_directly(run, design):
         (["control", QC, "--weights", "body_acc=1", "--force-weight", "0"], "force_weights"),
         (["control", QC, "--weights", "body_acc=1", "--actuator-across", "spring"], "spring"),
         (["control", QC, "--weights", "body_acc=1", "--c-min", "5000"], "--c-min 5000.0"),
-        (["control", QC, "--weights", "body_acc=1", "--n", "1"], "--n 1: must be >= 2"),
+        (["control", QC, "--weights", "body_acc=1", "--n-runs", "1"], "--n-runs 1: must be >= 2"),
         (["control", QC, "--weights", "body_acc=1", "--dt", "0"], "--dt 0.0"),
         (["control", QC, "--weights", "body_acc=1", "--speed", "nan"], "--speed nan"),
         (["control", QC, "--weights", "body_acc=1", "--road", "Q"], "'Q'"),
@@ -241,7 +241,7 @@ def test_half_car_with_two_actuators(tmp_path):
     weights = {"body_acc_front": 1.0, "body_acc_rear": 1.0, "sws_front": 1e4, "sws_rear": 1e4}
     text = ",".join(f"{k}={v}" for k, v in weights.items())
     args = ["control", "seed000-calibrated-half-car", "--weights", text, "--actuator-across",
-            "front_suspension,rear_suspension", "--n", "2", "--duration", "4", "--n-f", "300",
+            "front_suspension,rear_suspension", "--n-runs", "2", "--duration", "4", "--n-f", "300",
             "--json", "-o", str(tmp_path)]  # fmt: skip
     res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output

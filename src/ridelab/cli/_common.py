@@ -436,6 +436,8 @@ DEPRECATED_OPTIONS: dict[str, dict[str, str]] = {
 
 def _rewrite(args: list[str], mapping: dict[str, str], command: str) -> list[str]:
     out: list[str] = []
+    head = args[: args.index("--")] if "--" in args else args
+    quiet = is_quiet() or "--quiet" in head or "-q" in head
     for k, arg in enumerate(args):
         if arg == "--":
             out.extend(args[k:])
@@ -443,7 +445,7 @@ def _rewrite(args: list[str], mapping: dict[str, str], command: str) -> list[str
         name, eq, value = arg.partition("=")
         if name in mapping:
             new = mapping[name]
-            if not is_quiet():
+            if not quiet:
                 typer.secho(f"warning: `ridelab {command} {name}` is deprecated: use {new}",
                             fg=typer.colors.YELLOW, err=True)
             arg = new + eq + value

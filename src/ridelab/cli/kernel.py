@@ -55,7 +55,7 @@ def kernel_report(system) -> dict:
 def kernel_cmd(
     preset: str = typer.Argument(..., help="Preset name (see `ridelab presets`)."),
     speed: float = typer.Option(
-        0.0, help="Vehicle speed, m/s (as rl.assemble; values only, not the structure)."
+        20.0, help="Vehicle speed, m/s (20 everywhere; as rl.assemble: values, not structure)."
     ),
     show: bool = typer.Option(False, "--show", help="Print the generated source."),
     set_: list[str] = typer.Option([], "--set", help="Parameter override PATH=VALUE."),

@@ -44,6 +44,8 @@ class _MainGroup(RidelabGroup):
         "run",
         "periodic",
         "sweep",
+        "regime-map",
+        "basins",
         "hbm",
         "backbone",
         "qp",
@@ -103,6 +105,7 @@ def _register_subcommands() -> None:
     control.register(app)
     frontier.register(app)
     __import__("ridelab.cli.optimize", fromlist=["register"]).register(app)
+    __import__("ridelab.cli.maps", fromlist=["register"]).register(app)
 
 
 _register_subcommands()

@@ -187,7 +187,7 @@ def sweep_cmd(
     import ridelab as rl
 
     if n < 1:
-        raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
+        raise rl.errors.ParameterError(f"--n-values {n}: must be >= 1")
     model = model_from_cli(preset, set_ or [])
     output_folder(out)
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import HELP_MARKUP, RidelabGroup, guarded
+from ridelab.cli._common import HELP_MARKUP, RidelabGroup, guarded, info
 from ridelab.cli._force import Force, forcing
 from ridelab.guards import check_cost
 
@@ -78,8 +78,9 @@ def generate(
     method: Annotated[str, typer.Option(help="Synthesis: ifft or harmonic.")] = "ifft",
     out: Annotated[
         Path, typer.Option("-o", "--out", help="Output folder (writes road.csv, road.png).")
-    ] = Path("."),
+    ] = Path("out/road"),
     png: Annotated[Path | None, typer.Option(help="Figure (default: the CSV with .png).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     force: Force = False,
 ) -> None:
     """Synthesize an ISO 8608 profile: road.csv (distance_m, elevation_m) and road.png.
@@ -106,7 +107,12 @@ def generate(
     n, gd = road_mod.welch_psd(prof)
     png = png or csv.with_suffix(".png")
     _figure(prof, n, gd, road, title=f"ISO 8608 class {road.road_class}, seed {seed}", png=png)
-    typer.echo(
+    if as_json:
+        typer.echo(json.dumps({"csv": str(csv), "figure": str(png), "samples": int(prof.x.size),
+                               "length_m": prof.length, "rms_m": float(np.std(prof.z)),
+                               "target_rms_m": road.rms(), "seed": seed}, indent=2))
+        return
+    info(
         f"wrote {csv} ({prof.x.size} samples, {prof.length:g} m, rms {1e3 * np.std(prof.z):.3f}"
         f" mm; target rms {1e3 * road.rms():.3f} mm) and {png}"
     )

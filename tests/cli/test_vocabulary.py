@@ -1,0 +1,96 @@
+"""One vocabulary across the commands (issue 21, item 3): every command's ``--help`` is
+walked and its options checked against the shared names; the old spellings still run, hidden,
+with one deprecation line."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+from ridelab.cli.main import app
+
+runner = CliRunner()
+QC = "elantra-quarter-car"
+
+#: commands that print and write no files: no -o (validate's -o is only the folder `run`
+#: would use; road psd writes beside its profile unless -o is given)
+NO_OUTPUT = {("presets",), ("modes",), ("schema",), ("kernel",), ("validate",), ("road", "psd")}
+#: the old spellings, each now a hidden alias
+RETIRED = ("--n", "--fmax", "--fmin")
+
+
+def _commands(group=None, prefix=()):
+    group = group or typer.main.get_command(app)
+    ctx = typer.Context(group)
+    for name in group.list_commands(ctx):
+        cmd = group.get_command(ctx, name)
+        if hasattr(cmd, "list_commands"):
+            yield from _commands(cmd, (*prefix, name))
+        else:
+            yield (*prefix, name), cmd
+
+
+COMMANDS = dict(_commands())
+
+
+def _help_options(path) -> dict[str, str]:
+    """Option name -> its help line, as ``ridelab PATH --help`` prints them."""
+    res = runner.invoke(app, [*path, "--help"], terminal_width=200)
+    assert res.exit_code == 0, res.output
+    options = {}
+    for line in res.output.splitlines():
+        m = re.match(r"\s+((?:-[\w-]+(?:, )?)+)(.*)", line)
+        if m:
+            for name in m.group(1).split(", "):
+                options[name.strip()] = m.group(2)
+    return options
+
+
+@pytest.mark.parametrize("path", list(COMMANDS), ids=" ".join)
+def test_shared_option_names(path):
+    options = _help_options(path)
+    where = " ".join(path)
+    for old in RETIRED:
+        assert old not in options, f"{where}: {old} is retired (--n-f, --n-runs, --f-max)"
+    method = options.get("--method", "")
+    assert not re.search(r"rk4|integrator|dopri", method), f"{where}: --method is --integrator"
+    assert "--json" in options, f"{where}: no --json"
+    assert "--quiet" in options and "-q" in options, f"{where}: no --quiet"
+    if path not in NO_OUTPUT:
+        assert "-o" in options, f"{where}: no -o"
+        assert "[default:" in options["-o"] and "required" not in options["-o"], where
+        out = next(p for p in COMMANDS[path].params if "-o" in p.opts)
+        assert out.default is not None, where
+    speed = next((p for p in COMMANDS[path].params if "--speed" in p.opts), None)
+    if speed is not None:
+        assert speed.default == 20.0, f"{where}: --speed defaults to {speed.default}, not 20"
+
+
+def test_every_leaf_command_is_walked():
+    names = {" ".join(p) for p in COMMANDS}
+    assert {"frf", "simulate", "validate", "demo", "run", "control", "road generate",
+            "regime-map", "basins"} <= names  # fmt: skip
+
+
+def test_shell_completion_and_global_quiet():
+    options = _help_options(())
+    assert {"--install-completion", "--show-completion", "--quiet"} <= set(options)
+
+
+def test_old_spellings_still_work_with_one_deprecation_line(tmp_path):
+    new = runner.invoke(app, ["frf", QC, "--n-f", "20", "--f-max", "10", "-o", str(tmp_path / "a"),
+                              "--json"])  # fmt: skip
+    old = runner.invoke(app, ["frf", QC, "--n", "20", "--fmax=10", "-o", str(tmp_path / "b"),
+                              "--json"])  # fmt: skip
+    assert new.exit_code == 0 and old.exit_code == 0, old.output
+    assert "deprecated" not in new.stderr
+    lines = [x for x in old.stderr.splitlines() if "deprecated" in x]
+    assert len(lines) == 2 and "--n-f" in lines[0] and "--f-max" in lines[1]
+    a = (tmp_path / "a" / "frf.csv").read_text()
+    assert a == (tmp_path / "b" / "frf.csv").read_text() and len(a.splitlines()) == 21
+    # --quiet suppresses the deprecation and the "wrote" lines
+    res = runner.invoke(app, ["frf", QC, "--n", "20", "-o", str(tmp_path / "c"), "--quiet"])
+    assert res.exit_code == 0 and res.stdout == "" and res.stderr == ""
