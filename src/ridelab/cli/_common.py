@@ -37,6 +37,7 @@ __all__ = [
     "describe_error",
     "fail",
     "guarded",
+    "hint_tangent",
     "info",
     "is_quiet",
     "model_from_cli",
@@ -45,6 +46,7 @@ __all__ = [
     "parse_overrides",
     "progress_reporter",
     "set_quiet",
+    "tangent_ignored",
 ]
 
 #: what bad input, a bad path, a full disk or a problem too large for the machine raises;
@@ -329,6 +331,79 @@ def model_from_cli(preset: str, overrides: list[str] | None = None):
     model = rl.preset(preset)
     changes = parse_overrides(model, list(overrides or []))
     return _replace(model, changes) if changes else model
+
+
+def _tangent_arrays(model, speed: float) -> dict:
+    """Every matrix of the linear tangent of ``model`` (M, C, K, input and output maps)."""
+    import numpy as np
+
+    from ridelab.model.system import linearize
+
+    lin = linearize(model, speed=speed)
+    arrays = {}
+    for name in dir(lin):
+        if name.startswith("_"):
+            continue
+        try:
+            value = getattr(lin, name)
+        except (AttributeError, RidelabError, ValueError, TypeError):
+            continue
+        if isinstance(value, np.ndarray):
+            arrays[name] = value
+    return arrays
+
+
+def tangent_ignored(preset: str, overrides: list[str] | None, *, speed: float) -> list[str]:
+    """The ``--set`` paths that change no matrix of the linear tangent about equilibrium
+    (a Bouc–Wen spring's ``alpha``: its tangent is the same at every ``alpha``), each found
+    by linearizing the preset with and without that one change.
+
+    Parameters
+    ----------
+    preset : str
+        The preset name.
+    overrides : list of str
+        The ``--set PATH=VALUE`` items.
+    speed : float
+        Vehicle speed, m/s.
+
+    Returns
+    -------
+    list of str
+        The paths whose change the linearized system does not see.
+    """
+    import numpy as np
+
+    import ridelab as rl
+
+    if not overrides:
+        return []
+    base_model = rl.preset(preset)
+    changes = parse_overrides(base_model, list(overrides))
+    base = _tangent_arrays(base_model, speed)
+    ignored = []
+    for path, value in changes.items():
+        if base_model.get(path) == value:
+            continue  # not a change
+        other = _tangent_arrays(_replace(base_model, {path: value}), speed)
+        if other.keys() == base.keys() and all(
+            other[k].shape == base[k].shape and np.array_equal(other[k], base[k]) for k in base
+        ):
+            ignored.append(path)
+    return ignored
+
+
+def hint_tangent(preset: str, overrides: list[str] | None, *, speed: float,
+                 remedy: str) -> None:
+    """One ``hint:`` line on stderr when ``--set`` changes a parameter that the linear
+    tangent ignores (:func:`tangent_ignored`), naming the paths and ``remedy``."""
+    ignored = tangent_ignored(preset, overrides, speed=speed)
+    if ignored and not is_quiet():
+        typer.secho(
+            f"hint: --set {', '.join(ignored)} changes nothing in the linear tangent about "
+            f"equilibrium (the numbers are those without it); {remedy}",
+            fg=typer.colors.YELLOW, err=True,
+        )
 
 
 # --- progress ------------------------------------------------------------------------------

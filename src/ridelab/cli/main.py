@@ -20,6 +20,7 @@ from ridelab.cli._common import (
     RidelabGroup,
     fail,
     guarded,
+    hint_tangent,
     info,
     is_quiet,
     model_from_cli,
@@ -181,6 +182,8 @@ def modes_cmd(
 
     model = model_from_cli(preset, set_)
     m = rl.modes(model, speed=speed, about=about)
+    hint_tangent(preset, set_, speed=speed, remedy="`ridelab spectrum --equivalent` or "
+                 "`ridelab periodic` see the nonlinear element")  # fmt: skip
     if as_json:
         typer.echo(json.dumps(m.summary(), indent=2))
         return
@@ -214,6 +217,9 @@ def frf_cmd(
     from ridelab.io.export import write_frf
 
     path = write_frf(model, out, fmin=fmin, fmax=fmax, n=n, speed=speed)
+    hint_tangent(preset, set_, speed=speed, remedy="`ridelab spectrum --equivalent` (the "
+                 "equivalent linearization) or `ridelab sweep`/`hbm` see the nonlinear "
+                 "element")  # fmt: skip
     if as_json:
         typer.echo(json.dumps({"model": model.name, "csv": str(path), "f_min_hz": fmin,
                                "f_max_hz": fmax, "n_f": n, "speed_m_s": speed}, indent=2))

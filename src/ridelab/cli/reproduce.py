@@ -17,6 +17,7 @@ from ridelab.cli._common import (
     RidelabGroup,
     describe_error,
     guarded,
+    hint_tangent,
     model_from_cli,
     output_folder,
 )
@@ -226,6 +227,9 @@ def register(app: typer.Typer) -> None:
             extra.update(converged=el.converged, iterations=el.iterations)
         else:
             res = rl.random_response(model, rd, speed=speed, f=f)
+            hint_tangent(preset, set_, speed=speed, remedy="--equivalent runs the equivalent "
+                         "linearization, which does see it (or a scenario's "
+                         "[equivalent_linearization] table)")  # fmt: skip
         paths = write_spectrum(res, out, extra=extra)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
