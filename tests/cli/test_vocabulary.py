@@ -94,3 +94,23 @@ def test_old_spellings_still_work_with_one_deprecation_line(tmp_path):
     # --quiet suppresses the deprecation and the "wrote" lines
     res = runner.invoke(app, ["frf", QC, "--n", "20", "-o", str(tmp_path / "c"), "--quiet"])
     assert res.exit_code == 0 and res.stdout == "" and res.stderr == ""
+
+
+def test_reproduce_stages_are_counted_with_the_time_elapsed():
+    from ridelab.cli._common import StageProgress
+
+    lines: list[str] = []
+    step = StageProgress(3, echo=lines.append)
+    for msg in ("linear PEM at 15 m/s", "linear PEM at 20 m/s", "checks"):
+        step(msg)
+    assert [x.split(" (")[0] for x in lines] == [f"progress: stage {k} of 3" for k in (1, 2, 3)]
+    assert all(re.search(r"\(\d+ s elapsed\): ", x) for x in lines) and lines[2].endswith("checks")
+    lines.clear()
+    from ridelab.cli._common import set_quiet
+
+    set_quiet(True)
+    try:
+        step("silent")
+    finally:
+        set_quiet(False)
+    assert lines == [] and step.done == 4

@@ -33,6 +33,7 @@ HELP_MARKUP = None
 __all__ = [
     "DEPRECATED_OPTIONS",
     "RidelabGroup",
+    "StageProgress",
     "USER_ERRORS",
     "describe_error",
     "fail",
@@ -431,6 +432,28 @@ class PlainProgress:
             f"progress: {done}/{total} {self.what} ({100 * fraction:.0f} %), "
             f"{now - self.start:.0f} s elapsed; {label}"
         )
+
+
+class StageProgress:
+    """Counted stage lines on stderr for work told in stages (``reproduce``):
+    ``progress: stage k of n (12 s elapsed): <message>``; ``n`` may be unknown (None).
+    Silent with ``--quiet``."""
+
+    def __init__(self, total: int | None = None, *, prefix: str = "", echo=None):
+        self.total = total
+        self.prefix = prefix
+        self.done = 0
+        self.start = time.monotonic()
+        self.echo = echo or (lambda line: typer.echo(line, err=True))
+
+    def __call__(self, message: str) -> None:
+        self.done += 1
+        if is_quiet():
+            return
+        of = f" of {self.total}" if self.total else ""
+        elapsed = time.monotonic() - self.start
+        self.echo(f"progress: {self.prefix}stage {self.done}{of} ({elapsed:.0f} s elapsed): "
+                  f"{message}")  # fmt: skip
 
 
 @contextmanager

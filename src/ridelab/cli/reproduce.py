@@ -6,6 +6,7 @@ The lead wires :func:`register` into the ``ridelab`` command.
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -15,6 +16,7 @@ from ridelab.cli._common import (
     HELP_MARKUP,
     USER_ERRORS,
     RidelabGroup,
+    StageProgress,
     describe_error,
     guarded,
     hint_tangent,
@@ -150,7 +152,10 @@ def register(app: typer.Typer) -> None:
 
         _check_seed000_preset(preset)
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        from ridelab.studies.seed000 import ALPHAS, SPEEDS
+
+        # one stage per speed (PEM), per alpha (EL) and the second-method checks
+        step = None if json_out else StageProgress(len(SPEEDS) + len(ALPHAS) + 1)
         study = run_seed000(preset, n_f=n_f, callback=step, quick=quick)
         paths = write_seed000(study, out)
         if json_out:
@@ -179,8 +184,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Every seed study into OUT/seed-00N/ and an index page OUT/index.html."""
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
-        paths = reproduce_all(out, quick=quick, progress=step)
+        paths = reproduce_all(out, quick=quick, progress=not json_out)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
         else:
@@ -284,7 +288,7 @@ def _study_command(entry):
 
         matplotlib.use("Agg", force=False)
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        step = None if json_out else StageProgress()
         res = run_study(entry, out, quick=quick, progress=step)
         paths = res["paths"]
         if json_out:
@@ -308,6 +312,9 @@ def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str,
     """Run every available study (:func:`ridelab.studies.index.available_studies`) into
     ``out/<study>/`` and write ``out/index.html`` and ``out/summary.json``.
 
+    ``progress``: None, True (counted lines on stderr: study k of n, its stages, the time
+    elapsed) or a callable of one message.
+
     A study that fails is reported on the index page with its error (the others still run);
     the command then exits with an error after writing the index.
     """
@@ -319,9 +326,16 @@ def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str,
     out = Path(out)
     done: dict[str, dict] = {}
     failed = []
-    for entry in available_studies():
+    entries = available_studies()
+    start = time.monotonic()
+    for k, entry in enumerate(entries, 1):
         say = None
-        if progress is not None:
+        if progress is True:  # counted lines: study k of n, its stages, the time elapsed
+            say = StageProgress(prefix=f"study {k} of {len(entries)} ({entry.name}), ")
+            say.start = start
+            say.done = -1
+            say("starting")
+        elif progress:
             progress(f"{entry.name}: starting")
 
             def say(msg, _name=entry.name):
