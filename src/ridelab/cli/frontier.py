@@ -97,8 +97,9 @@ def qp_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print summary.json on stdout."),
     force: Force = False,
 ) -> None:  # fmt: skip
-    """Quasi-periodic orbit by two-frequency harmonic balance (the second frequency solved),
-    optionally continued over the forcing frequency.
+    """Quasi-periodic orbit by two-frequency harmonic balance, optionally continued.
+
+    The second frequency is solved; --continue continues it over the forcing frequency.
 
     Writes torus.nc, torus.png (time series and line spectrum) and summary.json; with
     --continue also torus_branch.nc and torus_branch.png (f2 and the amplitude along the

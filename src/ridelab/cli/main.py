@@ -76,6 +76,7 @@ def _show_version(value: bool) -> None:
 
 @app.callback()
 def _main(
+    ctx: typer.Context,
     version: bool = typer.Option(
         False, "--version", callback=_show_version, is_eager=True, help="Print the version."
     ),
@@ -91,6 +92,7 @@ def _main(
     deprecation line. Shell completion: --install-completion / --show-completion.
     """
     set_quiet(quiet)
+    ctx.call_on_close(lambda: set_quiet(False))  # one command's --quiet ends with it
 
 
 def _register_subcommands() -> None:
