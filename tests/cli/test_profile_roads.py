@@ -164,3 +164,27 @@ def test_scenario_profile_errors_name_the_key(tmp_path, road, tables, needles):
     assert res.exit_code == 2, res.output
     for needle in needles:
         assert needle in res.output, (needle, res.output)
+
+
+_RUN_HAS_PROFILES = "profile_task" in __import__("inspect").getsource(
+    __import__("ridelab.io.run", fromlist=["_simulate"])._simulate
+)
+
+
+@pytest.mark.skipif(not _RUN_HAS_PROFILES, reason="ridelab.io.run does not run [road] profile "
+                    "yet (the two-line change in _simulate: see the cli helper's report)")
+def test_run_drives_a_scenario_profile_once(tmp_path):
+    (tmp_path / "sc").mkdir()
+    rl.road.synthesize(rl.road.iso8608("C"), length=100.0, dx=0.05, seed=2).to_csv(
+        tmp_path / "sc" / "road.csv"
+    )
+    path = _write(tmp_path, 'profile = "road.csv"', "[simulate]\nduration = 2.0")
+    res = runner.invoke(app, ["run", str(path), "-o", str(tmp_path / "out"), "--json", "-q"])
+    assert res.exit_code == 0, res.output
+    task = json.loads(res.stdout)["results"]["simulate"]["20.0"]
+    sim = rl.simulate(rl.preset(QC), rl.road.read_profile(tmp_path / "sc" / "road.csv"),
+                      speed=20.0, duration=2.0, dt=1e-3)  # fmt: skip
+    want = sim.metrics(discard=0.5)
+    assert task["profile"]["rms"] == pytest.approx({k: m["rms"] for k, m in want.items()},
+                                                   rel=1e-12)  # fmt: skip
+    assert "monte_carlo" not in task

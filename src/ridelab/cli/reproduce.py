@@ -20,6 +20,7 @@ from ridelab.cli._common import (
     describe_error,
     guarded,
     hint_tangent,
+    is_quiet,
     model_from_cli,
     output_folder,
 )
@@ -308,6 +309,22 @@ def _study_command(entry):
     return command
 
 
+def _study_progress(progress, name: str, k: int, n: int, start: float):
+    """The progress of study ``k`` of ``n``: counted stage lines (``progress`` True), a
+    callable's messages prefixed by the study's name, or None."""
+    if progress is True:  # counted lines: study k of n, its stages, the time elapsed
+        say = StageProgress(prefix=f"study {k} of {n} ({name}), ")
+        say.start = start
+        if not is_quiet():
+            typer.echo(f"progress: study {k} of {n} ({name}) starting, "
+                       f"{time.monotonic() - start:.0f} s elapsed", err=True)  # fmt: skip
+        return say
+    if progress:
+        progress(f"{name}: starting")
+        return lambda msg: progress(f"{name}: {msg}")
+    return None
+
+
 def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str, Path]:
     """Run every available study (:func:`ridelab.studies.index.available_studies`) into
     ``out/<study>/`` and write ``out/index.html`` and ``out/summary.json``.
@@ -329,18 +346,7 @@ def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str,
     entries = available_studies()
     start = time.monotonic()
     for k, entry in enumerate(entries, 1):
-        say = None
-        if progress is True:  # counted lines: study k of n, its stages, the time elapsed
-            say = StageProgress(prefix=f"study {k} of {len(entries)} ({entry.name}), ")
-            say.start = start
-            say.done = -1
-            say("starting")
-        elif progress:
-            progress(f"{entry.name}: starting")
-
-            def say(msg, _name=entry.name):
-                progress(f"{_name}: {msg}")
-
+        say = _study_progress(progress, entry.name, k, len(entries), start)
         try:
             done[entry.name] = run_study(entry, out / entry.name, quick=quick, progress=say)
         except USER_ERRORS as exc:  # one study's failure does not hide the others

@@ -230,10 +230,16 @@ def profile_task(spec, road_spec, model, speed: float, out: Path) -> dict:
                       dt=spec.dt, outputs=spec.outputs)  # fmt: skip
     discard = spec.discard if spec.discard is not None else min(2.0, 0.25 * spec.duration)
     names = [k for k in sim.outputs if not k.startswith("tyre_force")] or list(sim.outputs)
+    metrics = sim.metrics(discard=discard)
     return {
         "excitation": f"measured road {road_spec.profile!r}",
         "discard_s": discard,
-        "metrics": sim.metrics(discard=discard),
+        # the scalar blocks of a Monte Carlo summary (one run: no intervals), for the tables
+        "units": {k: m["unit"] for k, m in metrics.items()},
+        "rms": {k: m["rms"] for k, m in metrics.items()},
+        "weighted_rms_m_s2": {k: m["weighted_rms_wk"] for k, m in metrics.items()
+                              if "weighted_rms_wk" in m},  # fmt: skip
+        "metrics": metrics,
         "csv": save_csv(sim.to_dataframe(), out / "profile.csv"),
         "figure": save_figure(sim.plot(names), out / "profile.png"),
     }
