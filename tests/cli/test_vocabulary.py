@@ -114,3 +114,13 @@ def test_reproduce_stages_are_counted_with_the_time_elapsed():
     finally:
         set_quiet(False)
     assert lines == [] and step.done == 4
+
+
+def test_old_spellings_in_an_app_of_ones_own():
+    """``register(app)`` on a plain Typer app keeps the aliases (the command's own class)."""
+    from ridelab.cli.simulate import register
+
+    own = typer.Typer()
+    register(own)
+    res = runner.invoke(own, [QC, "--n", "0", "--method", "rk4", "-q"])  # one command: no name
+    assert res.exit_code == 2 and "--n-runs = 0: must be an int >= 1" in res.output

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import typer
-from typer.core import TyperGroup
+from typer.core import TyperCommand, TyperGroup
 
 from ridelab.errors import (
     ParameterError,
@@ -32,6 +32,7 @@ HELP_MARKUP = None
 
 __all__ = [
     "DEPRECATED_OPTIONS",
+    "RidelabCommand",
     "RidelabGroup",
     "StageProgress",
     "USER_ERRORS",
@@ -553,7 +554,7 @@ def _rewrite(args: list[str], mapping: dict[str, str], command: str) -> list[str
 
 def _accept_old_spellings(cmd, key: str) -> None:
     mapping = DEPRECATED_OPTIONS.get(key)
-    if not mapping or getattr(cmd, "_ridelab_aliases", False):
+    if not mapping or getattr(cmd, "_ridelab_aliases", False) or isinstance(cmd, RidelabCommand):
         return
     original = cmd.parse_args
 
@@ -568,6 +569,22 @@ def _add_quiet(cmd) -> None:
     if hasattr(cmd, "list_commands") or any("--quiet" in p.opts for p in cmd.params):
         return
     cmd.params.append(_quiet_option())
+
+
+class RidelabCommand(TyperCommand):
+    """A command that takes ``--quiet`` and its old option spellings
+    (:data:`DEPRECATED_OPTIONS`) in any Typer app (``app.command(NAME, cls=RidelabCommand)``),
+    not only under :class:`RidelabGroup`."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        _add_quiet(self)
+
+    def parse_args(self, ctx, args):
+        """Old spellings rewritten to the new names (one deprecation line each), then parsed."""
+        key = " ".join(ctx.command_path.split()[1:]) or str(self.name)
+        mapping = DEPRECATED_OPTIONS.get(key) or DEPRECATED_OPTIONS.get(str(self.name), {})
+        return super().parse_args(ctx, _rewrite(list(args), mapping, key) if mapping else args)
 
 
 # --- help layout ---------------------------------------------------------------------------

@@ -29,7 +29,7 @@ from typing import Annotated, Any
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._common import RidelabCommand, guarded, model_from_cli, output_folder
 from ridelab.cli._force import Force, forcing
 from ridelab.errors import ParameterError
 
@@ -680,4 +680,4 @@ def control_cmd(
 
 def register(app: typer.Typer) -> None:
     """Add the ``control`` command to a Typer app."""
-    app.command("control")(control_cmd)
+    app.command("control", cls=RidelabCommand)(control_cmd)

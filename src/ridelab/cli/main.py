@@ -17,6 +17,7 @@ import typer
 
 from ridelab.cli._common import (
     HELP_MARKUP,
+    RidelabCommand,
     RidelabGroup,
     fail,
     guarded,
@@ -202,7 +203,7 @@ def modes_cmd(
     typer.echo(m.to_dataframe().to_string(float_format=lambda x: f"{x: .4f}"))
 
 
-@app.command("frf")
+@app.command("frf", cls=RidelabCommand)
 @guarded
 def frf_cmd(
     preset: str = typer.Argument(..., help="Preset name."),

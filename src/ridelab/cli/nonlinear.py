@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._common import RidelabCommand, guarded, model_from_cli, output_folder
 from ridelab.cli._force import Force, forcing
 from ridelab.guards import check_cost, periodic_bytes
 
@@ -262,5 +262,5 @@ def register(app: typer.Typer) -> None:
     from ridelab.cli.reproduce import _reproduce_group
 
     app.command("periodic")(guarded(periodic_cmd))
-    app.command("sweep")(guarded(sweep_cmd))
+    app.command("sweep", cls=RidelabCommand)(guarded(sweep_cmd))
     _reproduce_group(app).command("seed-002")(guarded(seed002_cmd))

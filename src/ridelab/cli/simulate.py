@@ -10,7 +10,7 @@ from typing import Annotated, Any
 
 import typer
 
-from ridelab.cli._common import guarded, info, is_quiet, model_from_cli
+from ridelab.cli._common import RidelabCommand, guarded, info, is_quiet, model_from_cli
 from ridelab.cli._force import Force, forcing
 from ridelab.io.files import write_json_atomic
 
@@ -360,4 +360,4 @@ def simulate_cmd(
 
 def register(app: typer.Typer) -> None:
     """Add the ``simulate`` command to a Typer app."""
-    app.command("simulate")(simulate_cmd)
+    app.command("simulate", cls=RidelabCommand)(simulate_cmd)

@@ -16,7 +16,8 @@ needs) — everything :func:`ridelab.io.run.run_scenario` would otherwise find o
     "front_suspension.alpha" = 0.7       # parameter paths, SI units
 
     [road]
-    gd_n0 = 5.07e-4                      # or: iso8608 = "C"; two_slope = "B"
+    gd_n0 = 5.07e-4                      # or: iso8608 = "C"; two_slope = "B"; a measured
+                                         # road: profile = "road.csv" (lanes for .crg)
 
     [modes]
     about = "equilibrium"
