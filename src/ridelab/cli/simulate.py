@@ -51,7 +51,8 @@ def profile_road(path: Path, lanes=None):
     try:
         return rl.road.read_profile(path, lanes=lanes)
     except RidelabError as exc:
-        raise RoadError(f"--profile {str(path)!r}: {exc}") from exc
+        given = "" if lanes is None else f" --lanes {lanes}"
+        raise RoadError(f"--profile {str(path)!r}{given}: {exc}") from exc
 
 
 def _plot(sim, names, path: Path) -> None:
@@ -122,12 +123,10 @@ def run_simulation(
     ``summary.json``; for ensembles ``ensemble_rms.csv``, ``ensemble_psd.csv`` and
     ``ensemble_psd.png``. Returns the summary dict.
     """
-    import numpy as np
 
     import ridelab as rl
     from ridelab.integrators import by_name
     from ridelab.io.export import ensemble_tables, save_csv, save_figure
-    from ridelab.model.assembly import wheel_offsets
     from ridelab.progress import reporter
 
     _check_count(n)
@@ -181,25 +180,9 @@ def run_simulation(
         fig = mc.plot()
         save_figure(fig, out / "ensemble_psd.png")
     else:
-        exc: Any
-        if profile is not None:
-            exc = profile_road(profile, lanes)
-            summary["excitation"] = f"measured road {str(profile)!r}" + (
-                "" if lanes is None else f" at lanes {lanes} m")
-        elif bump is not None:
-            exc = _bump(model, bump, bump_start, bump_duration, duration=duration, speed=speed)
-            summary["excitation"] = (
-                f"(1-cos) bump {bump:g} m, {bump_start:g}-{bump_start + bump_duration:g} s "
-                "(rear wheels delayed by wheelbase/speed)"
-            )
-        else:
-            road = rl.road.iso8608(road_class)
-            length = float(np.max(wheel_offsets(model))) + speed * duration + 1.0
-            length = max(length, 1.0 / road.n_min + 1.0)
-            dx = min(0.05, 1.0 / (2 * road.n_max))
-            exc = rl.road.synthesize(road, length=length, dx=dx, seed=seed)
-            summary["excitation"] = f"ISO 8608 class {road_class} profile, seed {seed}"
-            summary["seed"] = seed
+        exc, described = _excitation(model, profile, lanes, bump, (bump_start, bump_duration),
+                                     road_class, seed, speed=speed, duration=duration)  # fmt: skip
+        summary.update(described)
         with reporter(progress, "simulate", total=1, unit="simulations") as report:
             report(0, label=model.name)
             sim = rl.simulate(model, exc, speed=speed, duration=duration, dt=dt,
@@ -243,6 +226,31 @@ def profile_task(spec, road_spec, model, speed: float, out: Path) -> dict:
         "csv": save_csv(sim.to_dataframe(), out / "profile.csv"),
         "figure": save_figure(sim.plot(names), out / "profile.png"),
     }
+
+
+def _excitation(model, profile, lanes, bump, bump_times, road_class, seed, *, speed,
+                duration) -> tuple[Any, dict]:
+    """The input of one run (a measured road, a bump or a synthesized ISO 8608 profile) and
+    its summary entries."""
+    import numpy as np
+
+    import ridelab as rl
+    from ridelab.model.assembly import wheel_offsets
+
+    if profile is not None:
+        at = "" if lanes is None else f" at lanes {lanes} m"
+        return profile_road(profile, lanes), {"excitation": f"measured road {str(profile)!r}{at}"}
+    if bump is not None:
+        start, width = bump_times
+        exc = _bump(model, bump, start, width, duration=duration, speed=speed)
+        return exc, {"excitation": f"(1-cos) bump {bump:g} m, {start:g}-{start + width:g} s "
+                     "(rear wheels delayed by wheelbase/speed)"}  # fmt: skip
+    road = rl.road.iso8608(road_class)
+    length = float(np.max(wheel_offsets(model))) + speed * duration + 1.0
+    length = max(length, 1.0 / road.n_min + 1.0)
+    dx = min(0.05, 1.0 / (2 * road.n_max))
+    exc = rl.road.synthesize(road, length=length, dx=dx, seed=seed)
+    return exc, {"excitation": f"ISO 8608 class {road_class} profile, seed {seed}", "seed": seed}
 
 
 def _exclusive(profile, lanes, road_class, bump, n) -> None:
