@@ -124,3 +124,30 @@ def test_old_spellings_in_an_app_of_ones_own():
     register(own)
     res = runner.invoke(own, [QC, "--n", "0", "--method", "rk4", "-q"])  # one command: no name
     assert res.exit_code == 2 and "--n-runs = 0: must be an int >= 1" in res.output
+
+
+def test_the_ridelab_logger_shows_on_stderr_unless_quiet(tmp_path):
+    import logging
+
+    from ridelab.cli._common import configure_logging
+
+    configure_logging()
+    log = logging.getLogger("ridelab")
+    res = runner.invoke(app, ["presets"])  # the callback configures it too: still one handler
+    assert res.exit_code == 0
+    assert sum(type(h).__name__ == "_CliLogHandler" for h in log.handlers) == 1
+    lines: list[str] = []
+    import ridelab.cli._common as common
+
+    original = common.typer.echo
+    common.typer.echo = lambda msg, err=False: lines.append(msg)  # type: ignore[assignment]
+    try:
+        log.info("compiling the time-domain kernels (about 4 s, once)")
+        common.set_quiet(True)
+        log.info("left out")
+        log.warning("kept")
+    finally:
+        common.set_quiet(False)
+        common.typer.echo = original
+    assert lines == ["info: compiling the time-domain kernels (about 4 s, once)",
+                     "warning: kept"]  # fmt: skip

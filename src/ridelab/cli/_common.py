@@ -4,6 +4,7 @@ parsing, progress reporting and the help layout (:class:`RidelabGroup`)."""
 from __future__ import annotations
 
 import functools
+import logging
 import math
 import os
 import sys
@@ -36,6 +37,7 @@ __all__ = [
     "RidelabGroup",
     "StageProgress",
     "USER_ERRORS",
+    "configure_logging",
     "describe_error",
     "fail",
     "guarded",
@@ -520,6 +522,29 @@ def _quiet_option():
     param = typer.main.get_command(holder).params[0]
     param.expose_value = False
     return param
+
+
+class _CliLogHandler(logging.Handler):
+    """The ``ridelab`` logger's records on the current stderr, one ``info: ...`` line each,
+    none with ``--quiet``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if is_quiet() and record.levelno < logging.WARNING:
+            return
+        try:
+            typer.echo(f"{record.levelname.lower()}: {record.getMessage()}", err=True)
+        except Exception:  # noqa: BLE001 - logging must never break a command
+            self.handleError(record)
+
+
+def configure_logging() -> None:
+    """Show the ``ridelab`` logger's notices (INFO and up, e.g. "compiling the kernels, about
+    15 s") on stderr, as every command does; ``--quiet`` leaves out all but warnings. Added
+    once per process."""
+    logger = logging.getLogger("ridelab")
+    if not any(isinstance(h, _CliLogHandler) for h in logger.handlers):
+        logger.addHandler(_CliLogHandler())
+    logger.setLevel(logging.INFO)
 
 
 # --- deprecated option spellings -----------------------------------------------------------

@@ -19,6 +19,7 @@ from ridelab.cli._common import (
     HELP_MARKUP,
     RidelabCommand,
     RidelabGroup,
+    configure_logging,
     fail,
     guarded,
     hint_tangent,
@@ -93,6 +94,7 @@ def _main(
     deprecation line. Shell completion: --install-completion / --show-completion.
     """
     set_quiet(quiet)
+    configure_logging()  # the 'ridelab' logger's notices on stderr (none with --quiet)
     ctx.call_on_close(lambda: set_quiet(False))  # one command's --quiet ends with it
 
 
