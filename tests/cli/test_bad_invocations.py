@@ -69,7 +69,7 @@ CASES = [
     (["road", "generate", "--class", "Q", "-o", "{tmp}"], "road_class = 'Q'"),
     (["road", "generate", "--length", "-1", "-o", "{tmp}"], "length = -1.0"),
     (["road", "generate", "--dx", "0", "-o", "{tmp}"], "dx"),
-    (["road", "generate", "--method", "fractal", "-o", "{tmp}"], "fractal"),
+    (["road", "generate", "--synthesis", "fractal", "-o", "{tmp}"], "fractal"),
     (["road", "psd", "{tmp}/missing.csv"], "missing.csv"),
     (["road", "psd", "{binary}"], "{binary}"),
     (["road", "psd", "{text}"], "{text}"),

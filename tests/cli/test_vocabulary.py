@@ -55,8 +55,8 @@ def test_shared_option_names(path):
     where = " ".join(path)
     for old in RETIRED:
         assert old not in options, f"{where}: {old} is retired (--n-f, --n-runs, --f-max)"
-    method = options.get("--method", "")
-    assert not re.search(r"rk4|integrator|dopri", method), f"{where}: --method is --integrator"
+    # one meaning per name: --integrator, --solver (HB or shooting), --synthesis (roads)
+    assert "--method" not in options, f"{where}: --method is ambiguous"
     assert "--json" in options, f"{where}: no --json"
     assert "--quiet" in options and "-q" in options, f"{where}: no --quiet"
     if path not in NO_OUTPUT:
@@ -94,6 +94,11 @@ def test_old_spellings_still_work_with_one_deprecation_line(tmp_path):
     # --quiet suppresses the deprecation and the "wrote" lines
     res = runner.invoke(app, ["frf", QC, "--n", "20", "-o", str(tmp_path / "c"), "--quiet"])
     assert res.exit_code == 0 and res.stdout == "" and res.stderr == ""
+    # a subcommand's old spelling too (road generate --method is --synthesis)
+    res = runner.invoke(app, ["road", "generate", "--length", "100", "--method", "harmonic",
+                              "-o", str(tmp_path / "r"), "--json"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert "`ridelab road generate --method` is deprecated: use --synthesis" in res.stderr
 
 
 def test_reproduce_stages_are_counted_with_the_time_elapsed():

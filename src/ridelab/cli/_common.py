@@ -555,6 +555,8 @@ DEPRECATED_OPTIONS: dict[str, dict[str, str]] = {
     "simulate": {"--n": "--n-runs", "--method": "--integrator"},
     "sweep": {"--n": "--n-values"},
     "control": {"--n": "--n-runs", "--fmax": "--f-max"},
+    "hbm": {"--method": "--solver"},
+    "road generate": {"--method": "--synthesis"},
 }
 
 

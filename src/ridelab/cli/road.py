@@ -75,7 +75,9 @@ def generate(
     dx: Annotated[float, typer.Option(help="Sample spacing, m.")] = 0.05,
     seed: Annotated[int, typer.Option(help="Random seed (numpy SeedSequence).")] = 1,
     bound: Annotated[str, typer.Option(help="Class value: mean, lower or upper.")] = "mean",
-    method: Annotated[str, typer.Option(help="Synthesis: ifft or harmonic.")] = "ifft",
+    method: Annotated[
+        str, typer.Option("--synthesis", help="Synthesis: ifft or harmonic.")
+    ] = "ifft",
     out: Annotated[
         Path, typer.Option("-o", "--out", help="Output folder (writes road.csv, road.png).")
     ] = Path("out/road"),
