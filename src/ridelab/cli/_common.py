@@ -4,6 +4,7 @@ parsing, progress reporting and the help layout (:class:`RidelabGroup`)."""
 from __future__ import annotations
 
 import functools
+import logging
 import math
 import os
 import sys
@@ -15,7 +16,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import typer
-from typer.core import TyperGroup
+from typer.core import TyperCommand, TyperGroup
 
 from ridelab.errors import (
     ParameterError,
@@ -31,16 +32,25 @@ from ridelab.errors import (
 HELP_MARKUP = None
 
 __all__ = [
+    "DEPRECATED_OPTIONS",
+    "RidelabCommand",
     "RidelabGroup",
+    "StageProgress",
     "USER_ERRORS",
+    "configure_logging",
     "describe_error",
     "fail",
     "guarded",
+    "hint_tangent",
+    "info",
+    "is_quiet",
     "model_from_cli",
     "output_folder",
     "parameter_table",
     "parse_overrides",
     "progress_reporter",
+    "set_quiet",
+    "tangent_ignored",
 ]
 
 #: what bad input, a bad path, a full disk or a problem too large for the machine raises;
@@ -327,6 +337,79 @@ def model_from_cli(preset: str, overrides: list[str] | None = None):
     return _replace(model, changes) if changes else model
 
 
+def _tangent_arrays(model, speed: float) -> dict:
+    """Every matrix of the linear tangent of ``model`` (M, C, K, input and output maps)."""
+    import numpy as np
+
+    from ridelab.model.system import linearize
+
+    lin = linearize(model, speed=speed)
+    arrays = {}
+    for name in dir(lin):
+        if name.startswith("_"):
+            continue
+        try:
+            value = getattr(lin, name)
+        except (AttributeError, RidelabError, ValueError, TypeError):
+            continue
+        if isinstance(value, np.ndarray):
+            arrays[name] = value
+    return arrays
+
+
+def tangent_ignored(preset: str, overrides: list[str] | None, *, speed: float) -> list[str]:
+    """The ``--set`` paths that change no matrix of the linear tangent about equilibrium
+    (a Bouc–Wen spring's ``alpha``: its tangent is the same at every ``alpha``), each found
+    by linearizing the preset with and without that one change.
+
+    Parameters
+    ----------
+    preset : str
+        The preset name.
+    overrides : list of str
+        The ``--set PATH=VALUE`` items.
+    speed : float
+        Vehicle speed, m/s.
+
+    Returns
+    -------
+    list of str
+        The paths whose change the linearized system does not see.
+    """
+    import numpy as np
+
+    import ridelab as rl
+
+    if not overrides:
+        return []
+    base_model = rl.preset(preset)
+    changes = parse_overrides(base_model, list(overrides))
+    base = _tangent_arrays(base_model, speed)
+    ignored = []
+    for path, value in changes.items():
+        if base_model.get(path) == value:
+            continue  # not a change
+        other = _tangent_arrays(_replace(base_model, {path: value}), speed)
+        if other.keys() == base.keys() and all(
+            other[k].shape == base[k].shape and np.array_equal(other[k], base[k]) for k in base
+        ):
+            ignored.append(path)
+    return ignored
+
+
+def hint_tangent(preset: str, overrides: list[str] | None, *, speed: float,
+                 remedy: str) -> None:
+    """One ``hint:`` line on stderr when ``--set`` changes a parameter that the linear
+    tangent ignores (:func:`tangent_ignored`), naming the paths and ``remedy``."""
+    ignored = tangent_ignored(preset, overrides, speed=speed)
+    if ignored and not is_quiet():
+        typer.secho(
+            f"hint: --set {', '.join(ignored)} changes nothing in the linear tangent about "
+            f"equilibrium (the numbers are those without it); {remedy}",
+            fg=typer.colors.YELLOW, err=True,
+        )
+
+
 # --- progress ------------------------------------------------------------------------------
 class PlainProgress:
     """Progress as plain lines on stderr (logs, CI, pipes): one line each time another
@@ -354,11 +437,34 @@ class PlainProgress:
         )
 
 
+class StageProgress:
+    """Counted stage lines on stderr for work told in stages (``reproduce``):
+    ``progress: stage k of n (12 s elapsed): <message>``; ``n`` may be unknown (None).
+    Silent with ``--quiet``."""
+
+    def __init__(self, total: int | None = None, *, prefix: str = "", echo=None):
+        self.total = total
+        self.prefix = prefix
+        self.done = 0
+        self.start = time.monotonic()
+        self.echo = echo or (lambda line: typer.echo(line, err=True))
+
+    def __call__(self, message: str) -> None:
+        self.done += 1
+        if is_quiet():
+            return
+        of = f" of {self.total}" if self.total else ""
+        elapsed = time.monotonic() - self.start
+        self.echo(f"progress: {self.prefix}stage {self.done}{of} ({elapsed:.0f} s elapsed): "
+                  f"{message}")  # fmt: skip
+
+
 @contextmanager
 def progress_reporter(what: str, *, enabled: bool = True) -> Iterator[Callable | None]:
     """``progress(label, done, total)`` for long work: a rich bar on a terminal, plain lines
-    (:class:`PlainProgress`) otherwise, None when ``enabled`` is false (``--json``)."""
-    if not enabled:
+    (:class:`PlainProgress`) otherwise, None when ``enabled`` is false (``--json``) or the
+    command runs with ``--quiet``."""
+    if not enabled or is_quiet():
         yield None
         return
     if not sys.stderr.isatty():
@@ -373,6 +479,139 @@ def progress_reporter(what: str, *, enabled: bool = True) -> Iterator[Callable |
             bar.update(task, completed=done, total=total, description=label)
 
         yield progress
+
+
+# --- --quiet -------------------------------------------------------------------------------
+_STATE = {"quiet": False}
+
+
+def set_quiet(quiet: bool) -> None:
+    """Switch ``--quiet`` on or off for this process (progress and info lines)."""
+    _STATE["quiet"] = bool(quiet)
+
+
+def is_quiet() -> bool:
+    """Whether ``--quiet`` was given (``ridelab --quiet CMD`` or ``ridelab CMD --quiet``)."""
+    return _STATE["quiet"]
+
+
+def info(message: str) -> None:
+    """An information line on stdout (``wrote ...``), left out with ``--quiet``."""
+    if not is_quiet():
+        typer.echo(message)
+
+
+def _quiet_callback(value: bool) -> None:
+    if value:
+        set_quiet(True)
+
+
+def _quiet_option():
+    """The ``--quiet/-q`` parameter as Typer builds it (Typer carries its own click)."""
+
+    def carrier(
+        quiet: bool = typer.Option(
+            False, "--quiet", "-q", is_eager=True, callback=_quiet_callback,
+            help="Print no progress and no information lines (errors still).",
+        ),
+    ) -> None:  # pragma: no cover - only its parameter is used
+        """The carrier of ``--quiet``."""
+
+    holder = typer.Typer()
+    holder.command()(carrier)
+    param = typer.main.get_command(holder).params[0]
+    param.expose_value = False
+    return param
+
+
+class _CliLogHandler(logging.Handler):
+    """The ``ridelab`` logger's records on the current stderr, one ``info: ...`` line each,
+    none with ``--quiet``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if is_quiet() and record.levelno < logging.WARNING:
+            return
+        try:
+            typer.echo(f"{record.levelname.lower()}: {record.getMessage()}", err=True)
+        except Exception:  # noqa: BLE001 - logging must never break a command
+            self.handleError(record)
+
+
+def configure_logging() -> None:
+    """Show the ``ridelab`` logger's notices (INFO and up, e.g. "compiling the kernels, about
+    15 s") on stderr, as every command does; ``--quiet`` leaves out all but warnings. Added
+    once per process."""
+    logger = logging.getLogger("ridelab")
+    if not any(isinstance(h, _CliLogHandler) for h in logger.handlers):
+        logger.addHandler(_CliLogHandler())
+    logger.setLevel(logging.INFO)
+
+
+# --- deprecated option spellings -----------------------------------------------------------
+#: the old spellings of options, per command (``"road generate"`` for a subcommand): each is
+#: still accepted, hidden from the help, and prints one deprecation line on stderr
+DEPRECATED_OPTIONS: dict[str, dict[str, str]] = {
+    "frf": {"--n": "--n-f", "--fmax": "--f-max", "--fmin": "--f-min"},
+    "simulate": {"--n": "--n-runs", "--method": "--integrator"},
+    "sweep": {"--n": "--n-values"},
+    "control": {"--n": "--n-runs", "--fmax": "--f-max"},
+    "hbm": {"--method": "--solver"},
+    "road generate": {"--method": "--synthesis"},
+}
+
+
+def _rewrite(args: list[str], mapping: dict[str, str], command: str) -> list[str]:
+    out: list[str] = []
+    head = args[: args.index("--")] if "--" in args else args
+    quiet = is_quiet() or "--quiet" in head or "-q" in head
+    for k, arg in enumerate(args):
+        if arg == "--":
+            out.extend(args[k:])
+            break
+        name, eq, value = arg.partition("=")
+        if name in mapping:
+            new = mapping[name]
+            if not quiet:
+                typer.secho(f"warning: `ridelab {command} {name}` is deprecated: use {new}",
+                            fg=typer.colors.YELLOW, err=True)
+            arg = new + eq + value
+        out.append(arg)
+    return out
+
+
+def _accept_old_spellings(cmd, key: str) -> None:
+    mapping = DEPRECATED_OPTIONS.get(key)
+    if not mapping or getattr(cmd, "_ridelab_aliases", False) or isinstance(cmd, RidelabCommand):
+        return
+    original = cmd.parse_args
+
+    def parse_args(ctx, args):
+        return original(ctx, _rewrite(list(args), mapping, key))
+
+    cmd.parse_args = parse_args
+    cmd._ridelab_aliases = True
+
+
+def _add_quiet(cmd) -> None:
+    if hasattr(cmd, "list_commands") or any("--quiet" in p.opts for p in cmd.params):
+        return
+    cmd.params.append(_quiet_option())
+
+
+class RidelabCommand(TyperCommand):
+    """A command that takes ``--quiet`` and its old option spellings
+    (:data:`DEPRECATED_OPTIONS`) in any Typer app (``app.command(NAME, cls=RidelabCommand)``),
+    not only under :class:`RidelabGroup`."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        _add_quiet(self)
+
+    def parse_args(self, ctx, args):
+        """Old spellings rewritten to the new names (one deprecation line each), then parsed."""
+        key = " ".join(ctx.command_path.split()[1:]) or str(self.name)
+        mapping = DEPRECATED_OPTIONS.get(key) or DEPRECATED_OPTIONS.get(str(self.name), {})
+        return super().parse_args(ctx, _rewrite(list(args), mapping, key) if mapping else args)
 
 
 # --- help layout ---------------------------------------------------------------------------
@@ -396,6 +635,9 @@ class RidelabGroup(TyperGroup):
     def get_command(self, ctx, cmd_name: str):
         cmd = super().get_command(ctx, cmd_name)
         if cmd is not None:
+            key = cmd_name if ctx.parent is None else f"{ctx.info_name} {cmd_name}"
+            _accept_old_spellings(cmd, key)
+            _add_quiet(cmd)
             _hide_flag_types(cmd.get_params(ctx))
             if not cmd.short_help and cmd.help:  # the whole summary line, not cut at 45 chars
                 cmd.short_help = cmd.help.strip().split("\n\n")[0]

@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from ridelab.cli._common import guarded, model_from_cli, output_folder
+from ridelab.cli._common import RidelabCommand, guarded, model_from_cli, output_folder
 from ridelab.cli._force import Force, forcing
 from ridelab.guards import check_cost, periodic_bytes
 
@@ -120,7 +120,9 @@ def periodic_cmd(
         "out/periodic"
     ),
     initial: Initial = None,
-    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s (wheel delays).")] = 0.0,
+    speed: Annotated[
+        float, typer.Option(help="Vehicle speed, m/s (wheel delays; 20 everywhere).")
+    ] = 20.0,
     transient: Annotated[int, typer.Option(help="Transient periods.")] = 300,
     record: Annotated[int, typer.Option(help="Recorded periods.")] = 100,
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
@@ -162,13 +164,13 @@ def sweep_cmd(
                                                 "or a model path (tyre.c).")],  # fmt: skip
     start: Annotated[float, typer.Option("--from", help="First value.")],
     stop: Annotated[float, typer.Option("--to", help="Last value.")],
-    n: Annotated[int, typer.Option("--n", help="Number of values.")] = 141,
+    n: Annotated[int, typer.Option("--n-values", help="Number of values.")] = 141,
     amplitude: Annotated[float | None, typer.Option(help="Road amplitude, m.")] = None,
     frequency: Annotated[float | None, typer.Option(help="Forcing frequency, Hz.")] = None,
     direction: Annotated[str, typer.Option(help="forward, backward or both.")] = "forward",
     out: Annotated[Path, typer.Option("-o", "--out", help="Output folder.")] = Path("out/sweep"),
     initial: Initial = None,
-    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s.")] = 0.0,
+    speed: Annotated[float, typer.Option(help="Vehicle speed, m/s (20 in every command).")] = 20.0,
     transient: Annotated[int, typer.Option(help="Transient periods per value.")] = 300,
     record: Annotated[int, typer.Option(help="Recorded periods per value.")] = 100,
     steps: Annotated[int, typer.Option(help="RK4 steps per period.")] = 200,
@@ -185,7 +187,7 @@ def sweep_cmd(
     import ridelab as rl
 
     if n < 1:
-        raise rl.errors.ParameterError(f"--n {n}: must be >= 1")
+        raise rl.errors.ParameterError(f"--n-values {n}: must be >= 1")
     model = model_from_cli(preset, set_ or [])
     output_folder(out)
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
@@ -260,5 +262,5 @@ def register(app: typer.Typer) -> None:
     from ridelab.cli.reproduce import _reproduce_group
 
     app.command("periodic")(guarded(periodic_cmd))
-    app.command("sweep")(guarded(sweep_cmd))
+    app.command("sweep", cls=RidelabCommand)(guarded(sweep_cmd))
     _reproduce_group(app).command("seed-002")(guarded(seed002_cmd))

@@ -6,6 +6,7 @@ The lead wires :func:`register` into the ``ridelab`` command.
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -15,8 +16,11 @@ from ridelab.cli._common import (
     HELP_MARKUP,
     USER_ERRORS,
     RidelabGroup,
+    StageProgress,
     describe_error,
     guarded,
+    hint_tangent,
+    is_quiet,
     model_from_cli,
     output_folder,
 )
@@ -149,7 +153,10 @@ def register(app: typer.Typer) -> None:
 
         _check_seed000_preset(preset)
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        from ridelab.studies.seed000 import ALPHAS, SPEEDS
+
+        # one stage per speed (PEM), per alpha (EL) and the second-method checks
+        step = None if json_out else StageProgress(len(SPEEDS) + len(ALPHAS) + 1)
         study = run_seed000(preset, n_f=n_f, callback=step, quick=quick)
         paths = write_seed000(study, out)
         if json_out:
@@ -178,8 +185,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Every seed study into OUT/seed-00N/ and an index page OUT/index.html."""
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
-        paths = reproduce_all(out, quick=quick, progress=step)
+        paths = reproduce_all(out, quick=quick, progress=not json_out)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
         else:
@@ -192,7 +198,9 @@ def register(app: typer.Typer) -> None:
         road: Annotated[
             str, typer.Option(help="ISO 8608 class A-H, or Gd(n0) in m^3 (e.g. 5.07e-4).")
         ] = "C",
-        speed: Annotated[float, typer.Option(help="Speed, m/s.")] = 20.0,
+        speed: Annotated[
+            float, typer.Option(help="Vehicle speed, m/s (20 in every command).")
+        ] = 20.0,
         f_max: Annotated[float, typer.Option(help="Highest frequency, Hz.")] = 80.0,
         n_f: Annotated[
             int, typer.Option(min=2, help="Frequency points (0.05 Hz to f_max).")
@@ -224,6 +232,9 @@ def register(app: typer.Typer) -> None:
             extra.update(converged=el.converged, iterations=el.iterations)
         else:
             res = rl.random_response(model, rd, speed=speed, f=f)
+            hint_tangent(preset, set_, speed=speed, remedy="--equivalent runs the equivalent "
+                         "linearization, which does see it (or a scenario's "
+                         "[equivalent_linearization] table)")  # fmt: skip
         paths = write_spectrum(res, out, extra=extra)
         if json_out:
             typer.echo(paths["summary"].read_text(encoding="utf-8"))
@@ -278,7 +289,7 @@ def _study_command(entry):
 
         matplotlib.use("Agg", force=False)
         output_folder(out)
-        step = None if json_out else (lambda msg: typer.echo(f"progress: {msg}", err=True))
+        step = None if json_out else StageProgress()
         res = run_study(entry, out, quick=quick, progress=step)
         paths = res["paths"]
         if json_out:
@@ -298,9 +309,28 @@ def _study_command(entry):
     return command
 
 
+def _study_progress(progress, name: str, k: int, n: int, start: float):
+    """The progress of study ``k`` of ``n``: counted stage lines (``progress`` True), a
+    callable's messages prefixed by the study's name, or None."""
+    if progress is True:  # counted lines: study k of n, its stages, the time elapsed
+        say = StageProgress(prefix=f"study {k} of {n} ({name}), ")
+        say.start = start
+        if not is_quiet():
+            typer.echo(f"progress: study {k} of {n} ({name}) starting, "
+                       f"{time.monotonic() - start:.0f} s elapsed", err=True)  # fmt: skip
+        return say
+    if progress:
+        progress(f"{name}: starting")
+        return lambda msg: progress(f"{name}: {msg}")
+    return None
+
+
 def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str, Path]:
     """Run every available study (:func:`ridelab.studies.index.available_studies`) into
     ``out/<study>/`` and write ``out/index.html`` and ``out/summary.json``.
+
+    ``progress``: None, True (counted lines on stderr: study k of n, its stages, the time
+    elapsed) or a callable of one message.
 
     A study that fails is reported on the index page with its error (the others still run);
     the command then exits with an error after writing the index.
@@ -313,14 +343,10 @@ def reproduce_all(out: Path, *, quick: bool = False, progress=None) -> dict[str,
     out = Path(out)
     done: dict[str, dict] = {}
     failed = []
-    for entry in available_studies():
-        say = None
-        if progress is not None:
-            progress(f"{entry.name}: starting")
-
-            def say(msg, _name=entry.name):
-                progress(f"{_name}: {msg}")
-
+    entries = available_studies()
+    start = time.monotonic()
+    for k, entry in enumerate(entries, 1):
+        say = _study_progress(progress, entry.name, k, len(entries), start)
         try:
             done[entry.name] = run_study(entry, out / entry.name, quick=quick, progress=say)
         except USER_ERRORS as exc:  # one study's failure does not hide the others
