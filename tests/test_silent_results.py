@@ -148,7 +148,7 @@ def test_simulate_command_bump_after_the_run(tmp_path):
 def test_simulate_n_below_one_is_an_error(tmp_path, n):
     res = runner.invoke(app, ["simulate", "elantra-quarter-car", "-o", str(tmp_path),
                               "--n", n, "--duration", "1"])  # fmt: skip
-    assert res.exit_code == 2 and f"--n = {n}: must be an int >= 1" in res.output
+    assert res.exit_code == 2 and f"--n-runs = {n}: must be an int >= 1" in res.output
     assert not (tmp_path / "summary.json").exists()
 
 

@@ -75,7 +75,7 @@ def _where(speed: float, point: dict) -> str:
 
 def _simulate_problems(sc, model, speed: float, system) -> Iterator[str]:
     spec = sc.simulate
-    if spec.n > 0:
+    if spec.n > 0 and not (sc.road is not None and sc.road.is_profile):  # a profile: once
         from ridelab.timedomain.chunks import numba_threads
         from ridelab.timedomain.plan import make_plan
 

@@ -165,7 +165,11 @@ def _bump(sc, model, speed, out: Path) -> dict:
 def _simulate(sc, model, speed, out: Path) -> dict:
     spec = sc.simulate
     result: dict = {"duration_s": spec.duration, "dt_s": spec.dt}
-    if spec.n > 0:
+    if spec.n > 0 and sc.road is not None and sc.road.is_profile:  # a measured road, once
+        from ridelab.cli.simulate import profile_task
+
+        result["profile"] = profile_task(spec, sc.road, model, speed, out)
+    elif spec.n > 0:
         result["monte_carlo"] = _monte_carlo(sc, model, speed, out)
     if spec.bump is not None:
         result["bump"] = _bump(sc, model, speed, out)
@@ -658,7 +662,7 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
     if name in ("random", "equivalent_linearization"):
         block = result
     elif name == "simulate":
-        block = result.get("monte_carlo", {})
+        block = result.get("monte_carlo") or result.get("profile", {})
     else:
         return
     units = block.get("units", {})
