@@ -354,3 +354,31 @@ def test_the_kernel_module_is_not_imported_and_leaves_no_bytecode(system, copied
     assert msgs == [] and not (copied / "__pycache__").exists()
     assert kernel.module.__file__ == str(copied / f"k_{_key(system)}.py")
     assert sys.modules[kernel.module.__name__] is kernel.module
+
+
+def test_no_ridelab_module_uses_numbas_unchecked_cache():
+    """Issue 24: every numba function of the package either has no disk cache or the
+    verified one; numba's own cache=True would unpickle files nobody checked."""
+    import importlib
+    import pkgutil
+
+    from numba.core.caching import FunctionCache
+    from numba.core.registry import CPUDispatcher
+
+    import ridelab
+    from ridelab.kernels.trust import VerifiedCache
+
+    unchecked, verified = [], []
+    for info in pkgutil.walk_packages(ridelab.__path__, "ridelab."):
+        if info.name.startswith(("ridelab.studies", "ridelab.cli")):
+            continue  # no numba there; importing the studies is slow
+        mod = importlib.import_module(info.name)
+        for name, obj in vars(mod).items():
+            if isinstance(obj, CPUDispatcher) and obj.__module__ == info.name:
+                cache = getattr(obj, "_cache", None)
+                if isinstance(cache, VerifiedCache):
+                    verified.append(f"{info.name}.{name}")
+                elif isinstance(cache, FunctionCache):
+                    unchecked.append(f"{info.name}.{name}")
+    assert not unchecked, unchecked
+    assert "ridelab.kernels.spectra.mean_power" in verified

@@ -238,6 +238,25 @@ def _execute(name: str, path: Path, source: str, compiled: Path, key: bytes) -> 
     return mod
 
 
+def verified(module: ModuleType) -> ModuleType:
+    """Give the numba functions of one of ridelab's own modules (compiled with
+    ``cache=False``) the verified cache of :func:`cache_dir`, as the generated kernels have:
+    numba's own ``cache=True`` would read unchecked pickles from the package folder.
+
+    Parameters
+    ----------
+    module : module
+        The module, right after its functions are defined (before any is called).
+
+    Returns
+    -------
+    module
+    """
+    root = cache_dir()
+    attach(module, compiled_dir(root), secret_key(root))
+    return module
+
+
 def load_module(structure: Structure) -> ModuleType:
     """The generated module of a structure: from this process's memo, else executed from its
     source (the cache file made to match it) with numba's verified cache.

@@ -45,7 +45,9 @@ from ridelab.kernels.records import (
 if TYPE_CHECKING:  # written by the generated head of each module (codegen.generate_source)
     from ridelab.kernels._generated import N_DOF, N_EL, N_ROAD, N_SIG, N_X, rhs, unpack
 
-_JIT: dict[str, Any] = dict(cache=True, error_model="numpy", nogil=True)
+# no numba disk cache when this file is imported directly (tests, docs): numba's cache=True
+# would unpickle unchecked files; the generated modules set their own _JIT with the verified one
+_JIT: dict[str, Any] = dict(cache=False, error_model="numpy", nogil=True)
 
 # ---- BODY: from here on copied into every generated kernel module -------------------------
 #: a distance within NODE_TOL·dx of a profile sample counts as on it (Profile.elevation_and_slope)

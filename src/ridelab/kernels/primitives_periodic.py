@@ -36,7 +36,9 @@ if TYPE_CHECKING:  # the generated head and the body of ridelab.kernels.primitiv
         outputs_at,
     )
 
-_JIT: dict[str, Any] = dict(cache=True, error_model="numpy", nogil=True)
+# no numba disk cache when this file is imported directly (tests, docs): numba's cache=True
+# would unpickle unchecked files; the generated modules set their own _JIT with the verified one
+_JIT: dict[str, Any] = dict(cache=False, error_model="numpy", nogil=True)
 
 # ---- BODY: from here on copied into every generated kernel module -------------------------
 

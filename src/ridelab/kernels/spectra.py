@@ -8,12 +8,14 @@ stays scipy's (multi-threaded pocketfft).
 
 from __future__ import annotations
 
+import sys
+
 from numba import njit, prange
 
 __all__ = ["detrended_segments", "mean_power"]
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, error_model="numpy")
 def detrended_segments(Y, nperseg, step, window, out):  # pragma: no cover - compiled
     """Segments of each record with their own mean removed, times the window.
 
@@ -39,7 +41,7 @@ def detrended_segments(Y, nperseg, step, window, out):  # pragma: no cover - com
                 out[r, s, j] = (Y[r, o + j] - mean) * window[j]
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, error_model="numpy")
 def mean_power(spec, scale, out):  # pragma: no cover - compiled
     """``out[r, k] = scale · mean_s |spec[r, s, k]|²`` (the mean periodogram of the segments).
 
@@ -60,3 +62,9 @@ def mean_power(spec, scale, out):  # pragma: no cover - compiled
                 out[r, k] += z.real * z.real + z.imag * z.imag
         for k in range(n_f):
             out[r, k] *= c
+
+
+# compiled code kept in the private, checked kernel cache, not numba's unchecked cache=True
+from ridelab.kernels.cache import verified  # noqa: E402 - after the functions it protects
+
+verified(sys.modules[__name__])

@@ -12,7 +12,10 @@ from numba import njit
 __all__ = ["add_harmonics"]
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+# no disk cache: numba's cache=True would load unchecked pickles from the package folder, and
+# the road layer cannot use the kernels' checked cache; this one small loop compiles in a
+# fraction of a second, once per process
+@njit(nogil=True, error_model="numpy")
 def add_harmonics(row, bins, half, theta, nyquist):  # pragma: no cover - compiled
     """``row[bins[j]] += half[j]·(sin θ_j − i cos θ_j)``: the inverse-FFT coefficients of
     ``Σ a_j sin(2π k_j m / N + θ_j)`` with ``half = a·N/2``; the Nyquist bin (the last one,
