@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
+import click
 import typer
 from typer.core import TyperCommand, TyperGroup
 
@@ -190,6 +191,8 @@ def guarded(command: Callable) -> Callable:
         try:
             return command(*args, **kwargs)
         except (typer.Exit, typer.Abort):
+            raise
+        except (click.UsageError, typer.BadParameter):  # raised in a command: the usage line
             raise
         except KeyboardInterrupt as exc:
             typer.secho(str(exc) or "interrupted", fg=typer.colors.YELLOW, err=True)

@@ -107,6 +107,7 @@ def run_simulation(
     progress=None,
     profile: Path | None = None,
     lanes: float | tuple[float, float] | None = None,
+    scheduler: str | None = None,
 ) -> dict:
     """Run one simulation (or an ensemble when ``n > 1``) and write its files into ``out``.
 
@@ -115,7 +116,8 @@ def run_simulation(
     integrates the realizations with it too. ``profile`` (with ``lanes`` for ``.crg``) is a
     measured road (:func:`ridelab.road.read_profile`), run once: it excludes ``road_class``
     and ``bump``, and ``n > 1`` is refused (a measured road has no realizations to draw).
-    ``progress`` is the one protocol of
+    ``scheduler`` (a Dask address) spreads an ensemble's chunks over its workers, with the
+    local run's results (:func:`ridelab.monte_carlo`). ``progress`` is the one protocol of
     :mod:`ridelab.progress` (None/False, True: a bar or plain lines, a callable of
     :class:`~ridelab.progress.ProgressEvent`).
 
@@ -163,6 +165,7 @@ def run_simulation(
             discard=discard,
             integrator=integrator,
             progress=progress,
+            scheduler=scheduler,
         )
         summary.update(
             {
@@ -332,6 +335,11 @@ def simulate_cmd(
         ),
     ] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="Override PATH=VALUE.")] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(help="Dask scheduler address tcp://HOST:PORT for a Monte Carlo "
+                     "(--n-runs > 1): its chunks run on the workers, results as run here."),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     force: Force = False,
 ) -> None:
@@ -341,6 +349,13 @@ def simulate_cmd(
     dynamic load ratio); with --n-runs > 1 the ensemble's RMS with confidence intervals and
     its PSDs. --profile FILE drives the measured road in FILE once (CSV or .crg with --lanes).
     """
+    if scheduler is not None:
+        from ridelab.sweep.runner import check_scheduler_address
+
+        check_scheduler_address(scheduler, name="--scheduler")
+        if n <= 1:
+            raise typer.BadParameter("applies to a Monte Carlo ensemble (--n-runs > 1)",
+                                     param_hint="--scheduler")  # fmt: skip
     model = model_from_cli(preset, set_ or [])
     kw: dict[str, Any] = dict(
         road_class=road,
@@ -357,6 +372,7 @@ def simulate_cmd(
         outputs=_signals(signal),
         profile=profile,
         lanes=parse_lanes(lanes),
+        scheduler=scheduler,
     )
     with forcing(force):
         summary = run_simulation(model, out, progress=not (as_json or is_quiet()), **kw)
