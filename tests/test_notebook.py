@@ -5,10 +5,6 @@ from __future__ import annotations
 
 import pytest
 
-nbformat = pytest.importorskip("nbformat")
-nbclient = pytest.importorskip("nbclient")
-pytest.importorskip("ipykernel")
-
 CELLS = [
     "%matplotlib inline\nimport numpy as np\nimport ridelab as rl\n"
     "car = rl.preset('elantra-quarter-car')",
@@ -26,6 +22,10 @@ def _images(cell) -> int:
 
 @pytest.mark.slow
 def test_a_notebook_shows_each_figure_once(tmp_path):
+    # imported here: an imported ipykernel must not change this process for other tests
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    pytest.importorskip("ipykernel")
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(src) for src in CELLS]
     nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import sys
 
 import pytest
 
@@ -97,3 +98,15 @@ def test_basins_report_blocks_and_blocks_change_nothing(monkeypatch):
     np.testing.assert_array_equal(blocks.labels, whole.labels)
     for a, b in zip(blocks.attractors, whole.attractors, strict=True):
         np.testing.assert_array_equal(a.points, b.points)
+
+
+def test_an_imported_ipykernel_is_not_a_notebook(capsys, monkeypatch):
+    """Found by the full suite: importing ipykernel (a test, a script) made every
+    progress=True a rich bar; only a running Jupyter kernel is a notebook."""
+    import types
+
+    monkeypatch.setitem(sys.modules, "ipykernel", types.ModuleType("ipykernel"))
+    with reporter(True, "demo", total=2, unit="steps") as report:
+        report(1)
+        report(2)
+    assert "progress: demo: 2/2 steps (100 %)" in capsys.readouterr().err

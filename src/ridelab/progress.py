@@ -116,7 +116,10 @@ def _interactive() -> bool:
             return True
     except (AttributeError, ValueError):  # a closed or replaced stream
         return False
-    return "ipykernel" in sys.modules
+    # a running Jupyter kernel, not merely an imported ipykernel (a test suite, a script)
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return type(shell).__name__ == "ZMQInteractiveShell"
 
 
 class Reporter:

@@ -204,10 +204,15 @@ FIRST_KEY = re.compile(r'"(?:[^"\\]|\\.)*"|[A-Za-z0-9_-]+|\(top level\)')
 
 
 def _names_its_key_paths(message: str, data) -> bool:
-    """Every problem line is ``  <key path>: <message>`` with a path into the scenario."""
+    """Every problem line is ``  <key path>: <message>`` with a path into the scenario; past
+    the first 20 one summary line ``  … and N more`` counts the rest (issue 24, item 13)."""
     head, *lines = message.splitlines()
     count = re.fullmatch(r"fuzz: (\d+) problem\(s\)", head)
-    if not count or int(count.group(1)) != len(lines):
+    more = re.fullmatch(r"  … and ([\d,]+) more", lines[-1]) if lines else None
+    if more is not None:
+        lines = lines[:-1]
+    hidden = int(more.group(1).replace(",", "")) if more else 0
+    if not count or int(count.group(1)) != len(lines) + hidden:
         return False
     roots = set(Scenario.model_fields) | {"(top level)"}
     if isinstance(data, dict):

@@ -79,8 +79,11 @@ def test_low_frequency_quasi_periodic_motion_of_the_self_excited_sprung_mode(qc)
     its natural frequency, beating with the road: a torus (LLE ≈ 0, discrete spectrum) whose
     strongest line off the forcing harmonics lies near 4.01 Hz."""
     f_body = rl.modes(qc, about="origin").frequencies_hz[0]
-    pr = rl.periodic_response(qc, 2.5, 0.2, options=PeriodicOptions(record_periods=200),
-                              outputs=["body_disp"])
+    # the LLE's interval at the default cap (800 periods, ±0.058 1/s) straddles the zero
+    # band's edge (0.02/T = 0.05 1/s) and the point is "undecided"; a torus's interval narrows
+    # like 1/periods, and at 1600 periods it lies inside the band
+    pr = rl.periodic_response(qc, 2.5, 0.2, outputs=["body_disp"], options=PeriodicOptions(
+        record_periods=200, lle_max_record_periods=3200))  # fmt: skip
     assert pr.regime == "quasi-periodic"
     assert abs(pr.lle) * pr.period_s < 0.02
     assert pr.line_fraction > 0.95
