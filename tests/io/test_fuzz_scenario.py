@@ -275,9 +275,14 @@ set_items = st.one_of(
 
 
 def _names_the_item(message: str, items: list[str]) -> bool:
+    """The message quotes the item or its path, whole or as an excerpt (a long or escaped
+    value is cut to 80 characters, issue 24 item 13)."""
+    from ridelab.errors import excerpt
+
     for item in items:
         path = item.partition("=")[0].strip()
-        if any(t and t in message for t in (path, repr(path), repr(item), item.strip())):
+        quoted = (path, repr(path), repr(item), item.strip(), excerpt(item), excerpt(path))
+        if any(t and t in message for t in quoted):
             return True
     return False
 
