@@ -42,9 +42,10 @@ def test_interval_contains_the_prediction(opt):
     assert s["n"] == 16 and s["rms_ci"]["sws"] == pytest.approx(list(v.interval["sws"]))
     assert v.result.n == 16
     df = v.to_dataframe()
-    assert df["predicted [metric unit]"].to_numpy() == pytest.approx(
+    assert df["predicted"].to_numpy() == pytest.approx(
         [v.predicted["body_acc"], v.predicted["sws"]]
     )
+    assert list(df["unit"]) == [v.units["body_acc"], v.units["sws"]]
     import matplotlib.pyplot as plt
 
     fig = v.plot()

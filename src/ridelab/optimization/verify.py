@@ -97,10 +97,11 @@ class Verification(Result):
                 "lo": ("metric", lo),
                 "hi": ("metric", hi),
             },
-            coords={"metric": names},
+            coords={"metric": names,
+                    "unit": ("metric", [self.units[m] for m in names])},
         )
-        for v in ds.data_vars:
-            ds[v].attrs["units"] = "metric unit"
+        for v in ds.data_vars:  # metrics of different units: no single CF unit
+            ds[v].attrs["units_description"] = "each metric's own (coordinate unit)"
         ds.attrs.update(model=self.model_name, speed_m_s=self.speed, n=self.n,
                         confidence=self.confidence)  # fmt: skip
         return ds
