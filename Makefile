@@ -24,7 +24,7 @@ demo: $(STAMP)
 	$(BIN)/ridelab demo -o out/demo
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow" -q tests src/ridelab --doctest-modules
+	$(BIN)/python -m pytest -m "not slow" -q tests src/ridelab --doctest-modules --durations=30
 
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q tests src/ridelab --doctest-modules
