@@ -154,16 +154,62 @@ class FourierBasis:
                     i1[p, q], s1[p, q], i2[p, q], s2[p, q] = abs(a - b), 1.0, a + b, -1.0
         return W, i1, i2, s1[:, :, None], s2[:, :, None]
 
+    @functools.cache  # noqa: B019 - bases are cached and never collected
+    def _gather(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """Flat indices, in the layout of the Galerkin matrix of ``n`` states, into the
+        signed table ``[K, −K, 2K, 0]`` (:meth:`galerkin`) of the product rules' two terms:
+        entry ``(p·n+i, q·n+j)`` is ``s₁ K[i₁, i·n+j] + s₂ K[i₂, i·n+j]`` with the signs
+        ``s₁ ∈ {1, 2}`` and ``s₂ ∈ {−1, 0, 1}`` of :attr:`_product_rule` chosen by the table's
+        part (``s₂ = 0``: the zero at the table's end)."""
+        m, nn = self.m, n * n
+        _, i1, i2, s1, s2 = self._product_rule
+        size = (2 * self.H + 1) * 2 * nn  # one part of the table: K of shape (2(2H+1), n²)
+        ij = (np.arange(n)[:, None] * n + np.arange(n)[None, :])[None, :, None, :]
+        part1 = np.where(s1[:, :, 0] == 2.0, 2, 0)
+        part2 = np.where(s2[:, :, 0] < 0.0, 1, 0)
+        f1 = (part1 * size + i1 * nn)[:, None, :, None] + ij
+        f2 = (part2 * size + i2 * nn)[:, None, :, None] + ij
+        f2 = np.where((s2[:, :, 0] == 0.0)[:, None, :, None], 3 * size, f2)
+        out = (f1.reshape(m * n, m * n), f2.reshape(m * n, m * n))
+        for a in out:
+            a.flags.writeable = False
+        return out
+
     def galerkin(self, J: np.ndarray) -> np.ndarray:
         """The Galerkin matrix ``Σ_j P_{·j} J_j Γ_{j·}`` of sampled tangents ``J`` (shape
         (N, n, n)), shape (m·n, m·n) acting on ``C.ravel()``: one product for the tangents'
-        Fourier sums up to harmonic 2H, then the product rules (:attr:`_product_rule`)."""
+        Fourier sums ``K`` up to harmonic 2H, then the product rules (:attr:`_product_rule`)
+        as two gathers from the signed table ``[K, −K, 2K, 0]`` straight into the matrix's
+        layout (:meth:`_gather`; the same numbers as ``s₁ K[i₁] + s₂ K[i₂]``, without the
+        broadcast products and the block transpose)."""
         n = J.shape[1]
-        m = self.m
-        W, i1, i2, s1, s2 = self._product_rule
-        Kx = W @ J.reshape(self.N, n * n)
-        B = s1 * Kx[i1] + s2 * Kx[i2]
-        return B.reshape(m, m, n, n).transpose(0, 2, 1, 3).reshape(m * n, m * n)
+        W = self._product_rule[0]
+        Kx = (W @ J.reshape(self.N, n * n)).ravel()
+        table = np.concatenate([Kx, -Kx, 2.0 * Kx, [0.0]])
+        f1, f2 = self._gather(n)
+        out = table.take(f1)
+        out += table.take(f2)
+        return out
+
+    @functools.cache  # noqa: B019 - bases are cached and never collected
+    def _d_entries(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The non-zero entries of ``D ⊗ I_n``: ``(flat index, value)``."""
+        d = self.kron_d(n).ravel()
+        idx = np.flatnonzero(d)
+        return idx, d[idx]
+
+    def rate_jacobian(self, J: np.ndarray, omega: float) -> np.ndarray:
+        """``ω D ⊗ I − Σ_j P_{·j} J_j Γ_{j·}``: the HB Jacobian ``∂R/∂C`` of sampled tangents
+        ``J`` (N, n, n) at the orbit frequency ``omega`` (rad/s), shape (m·n, m·n); the
+        Galerkin matrix (:meth:`galerkin`) negated in place and the derivative's ``2H·n``
+        non-zeros added."""
+        n = J.shape[1]
+        out = self.galerkin(J)
+        np.negative(out, out=out)
+        idx, val = self._d_entries(n)
+        flat = out.reshape(-1)
+        flat[idx] += omega * val
+        return out
 
     def amplitudes(self, C: np.ndarray) -> np.ndarray:
         """Harmonic amplitudes of coefficient rows ``C`` (..., m, k): index 0 the mean, then
@@ -251,8 +297,7 @@ class AFTSystem:
         ok, X, XD, _ = self.samples(C)
         R = self.omega * (self.basis.D @ C) - self.basis.P @ XD
         J = self.kernel.jacobian(X, self.R, self.RD, self.LOAD, eps=eps)
-        Ju = self.omega * self.basis.kron_d(self.n) - self.basis.galerkin(J)
-        return R, Ju, ok
+        return R, self.basis.rate_jacobian(J, self.omega), ok
 
     def relative(self, R, C) -> float:
         """Relative residual ``‖R‖ / max(‖ω D C‖, ‖P f‖)``: the unbalanced fraction of the
