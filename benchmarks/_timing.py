@@ -13,9 +13,11 @@ from collections.abc import Callable
 import numpy as np
 
 
-def interleaved(fns: dict[str, Callable[[], object]], rounds: int, warmup: int = 2):
-    """``{name: (min, median)}`` seconds of each function, the functions called in turn in
-    every round (after ``warmup`` untimed rounds)."""
+def interleaved_rounds(fns: dict[str, Callable[[], object]], rounds: int,
+                       warmup: int = 2) -> dict[str, list[float]]:  # fmt: skip
+    """``{name: [seconds of each timed round]}``, the functions called in turn in every round
+    (after ``warmup`` untimed rounds): the per-round times, for a quantity fitted round by
+    round (a scaling exponent) and its range over the rounds."""
     times: dict[str, list[float]] = {name: [] for name in fns}
     for r in range(warmup + rounds):
         for name, fn in fns.items():
@@ -23,4 +25,11 @@ def interleaved(fns: dict[str, Callable[[], object]], rounds: int, warmup: int =
             fn()
             if r >= warmup:
                 times[name].append(time.perf_counter() - t0)
+    return times
+
+
+def interleaved(fns: dict[str, Callable[[], object]], rounds: int, warmup: int = 2):
+    """``{name: (min, median)}`` seconds of each function, the functions called in turn in
+    every round (after ``warmup`` untimed rounds)."""
+    times = interleaved_rounds(fns, rounds, warmup)
     return {name: (float(np.min(t)), float(np.median(t))) for name, t in times.items()}
