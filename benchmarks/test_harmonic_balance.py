@@ -60,9 +60,9 @@ ROUNDS = {"seed002-quarter-car": 2, "hnes-half-vehicle": 1}
 def test_continuation_vs_time_domain_sweep(benchmark, case):
     """The continuation against the two-way sweep it replaces, the contenders in turn in
     every round: the kernel sweep of ``tests/nonlinear/kernel_sweep.py`` (one thread, states
-    and sections only) and ``rl.sweep_response(direction="both", workers=2)`` (the library's
-    sweep, both directions on two threads, with its Lyapunov exponents), each 141 values,
-    300 + 100 periods of 200 steps."""
+    and sections only) and, for seed 002's car, ``rl.sweep_response(direction="both",
+    workers=2)`` (the library's sweep, both directions on two threads, statistics, sections
+    and regimes, no Lyapunov exponents), each 141 values, 300 + 100 periods of 200 steps."""
     from _timing import interleaved
 
     name, speed, H = CASES[case]
@@ -90,10 +90,12 @@ def test_continuation_vs_time_domain_sweep(benchmark, case):
         "kernel sweep": keep("sweep", lambda: _mod.kernel_sweep(
             system, HarmonicRoad(A_ROAD), values, transient=300, recorded=100, steps=200)),
     }  # fmt: skip
-    if case == "seed002-quarter-car":  # the sweep of the issue's row (the 16-state car: ~15 s)
+    if case == "seed002-quarter-car":  # the sweep of the issue's row
+        # without Lyapunov exponents: with them, the records near the Neimark-Sacker points
+        # are lengthened up to 800 periods and the sweep takes ~10x longer (75 s measured)
         fns["sweep_response"] = lambda: rl.sweep_response(
             model, "excitation.frequency_hz", values, amplitude=A_ROAD, speed=speed,
-            direction="both", workers=2, options=opts)  # fmt: skip
+            direction="both", workers=2, options={**opts, "lyapunov": False})  # fmt: skip
     t = interleaved(fns, rounds=ROUNDS[case], warmup=0)
     benchmark.pedantic(lambda: None, rounds=1, iterations=1)
     br, sweep = out["br"], out["sweep"]
@@ -101,7 +103,8 @@ def test_continuation_vs_time_domain_sweep(benchmark, case):
     t_floquet_only = t["floquet only"][0]
     t_lib = t.get("sweep_response", (np.nan,))[0]
     ratio_lib = t_lib / t_cont
-    lib = (f", {ratio_lib:.2f}x than rl.sweep_response on 2 workers ({t_lib:.2f} s)"
+    lib = (f", {ratio_lib:.2f}x than rl.sweep_response on 2 workers without LLE "
+           f"({t_lib:.2f} s)"
            if np.isfinite(t_lib) else "")  # fmt: skip
     print(f"\ncontinuation vs the two-way sweep ({name}, H = {H}, {len(br)} points, "
           f"{N_SWEEP} values each way): measured {t_sweep / t_cont:.2f}x faster than the "
@@ -370,17 +373,26 @@ def test_hb_time_per_newton_step_vs_harmonics(benchmark):
     step = aft + solve
     ref = (expo(Hs * np.log(Hs)), expo(Hs * np.log(Hs), 2))  # H log H over the same H
 
+    def fast(per_round, lo=0):
+        """The exponent of the fastest time of each H over the rounds."""
+        return expo(per_round.min(axis=0), lo)
+
     def verdict(per_round):
-        k = (rng(per_round)[1], rng(per_round, 2)[1])
-        return "holds" if k[0] <= ref[0] and k[1] <= ref[1] else "does not hold"
+        ok = fast(per_round) <= ref[0] and fast(per_round, 2) <= ref[1]
+        return "holds" if ok else "does not hold"
 
     def span(per_round):
         (a, b), (c, d) = rng(per_round), rng(per_round, 2)
-        return f"{a:.2f}–{b:.2f} (16 -> 64: {c:.2f}–{d:.2f})"
+        return (f"{fast(per_round):.2f} (16 -> 64: {fast(per_round, 2):.2f}; per round "
+                f"{a:.2f}–{b:.2f} / {c:.2f}–{d:.2f})")  # fmt: skip
 
     best = {name: v.min(axis=0) for name, v in sec.items()}
     info = {"seconds_fastest": {f"{H}|{k}": float(v[j]) for k, v in best.items()
                                 for j, H in enumerate(HS)},
+            "exponent_step_fastest": [fast(step), fast(step, 2)],
+            "exponent_aft_fastest": [fast(aft), fast(aft, 2)],
+            "exponent_residual_aft_fastest": [fast(res_aft), fast(res_aft, 2)],
+            "exponent_solve_fastest": [fast(solve), fast(solve, 2)],
             "exponent_step": [rng(step), rng(step, 2)],
             "exponent_aft": [rng(aft), rng(aft, 2)],
             "exponent_residual_aft": [rng(res_aft), rng(res_aft, 2)],
@@ -390,7 +402,7 @@ def test_hb_time_per_newton_step_vs_harmonics(benchmark):
     benchmark.extra_info.update(info)
     st, sv = step.min(axis=0), solve.min(axis=0)
     print(f"\nHB time per Newton step vs H (seed-002 car, H = 4 -> 64, {1e3 * st[0]:.2f} -> "
-          f"{1e3 * st[-1]:.1f} ms): measured exponent {span(step)} over {ROUNDS_H} rounds "
+          f"{1e3 * st[-1]:.1f} ms): measured exponent {span(step)}, {ROUNDS_H} rounds "
           f"(target <= H log H, whose exponent over these H is {ref[0]:.2f} / {ref[1]:.2f}: "
           f"{verdict(step)} for the whole step — the dense solve of the (m n)^2 system is "
           f"O(H^3) whatever the AFT does, {sv[0] / st[0]:.0%} of a step at H = 4, "

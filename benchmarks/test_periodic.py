@@ -247,4 +247,8 @@ def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
         "max_rel_diff_eq_rms_vs_hand": rel_eq,
         "max_abs_diff_lle_vs_hand_1_s": d_lle,
     })
+    print(f"\nsweep_response (282 values, seed-002 car): measured {t_ours / t_hand:.2f}x the "
+          f"hand-specialized kernel sweep (target <= 1.3x); solve_ivp extrapolated "
+          f"{t_ivp_sweep / t_ours:.0f}x slower (target >= 150x); one worker over two "
+          f"{t_ours / t_two:.2f}x (target >= 1.7x; best of 3 interleaved runs each)")
     assert rel_eq < 1e-6  # the hand sweep computes the same thing

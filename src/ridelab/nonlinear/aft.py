@@ -15,6 +15,15 @@ compiled right-hand side). ``N`` defaults to the smallest power of two greater t
 which is alias-free for cubic laws (a cubic of ``H`` harmonics reaches ``3H``; aliases of
 harmonics up to ``3H`` land above ``H`` when ``N > 4H``). ``N ≤ 2H`` cannot represent the
 unknowns and is refused.
+
+Cost per Newton step (n states, m = 2H + 1 coefficients per state, N ≈ 8H samples): the
+residual's AFT is two dense products of O(N·m·n) = O(H²·n) and one batched kernel call of
+O(N); an FFT would make the products O(H log H · n), but at the H of practice (4 … 64) numpy's
+FFT is 1.3–11× slower than the dense products (measured by
+``benchmarks/test_harmonic_balance.py``), so the products stay. The Jacobian has (m·n)²
+entries, so its assembly (:meth:`FourierBasis.galerkin`) is O(H²·n²) at best, and the dense
+LU solve of that (m·n)² system is O(H³·n³) whatever the AFT does: above H ≈ 16 a Newton step
+grows faster than H log H.
 """
 
 from __future__ import annotations
