@@ -196,7 +196,10 @@ def x_static():
 
 
 def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
-    opts = {"transient_periods": TRANSIENT, "record_periods": RECORD, "steps_per_period": STEPS}
+    # records never lengthened (lle_max_record_periods = record_periods): the hand sweep's
+    # work, and the same statistics (a lengthened record's rms is over more periods)
+    opts = {"transient_periods": TRANSIENT, "record_periods": RECORD, "steps_per_period": STEPS,
+            "lle_max_record_periods": RECORD}  # fmt: skip
     kw = dict(amplitude=A, direction="both", options=opts, outputs=["body_acc"])
     rl.sweep_response(QC, "excitation.frequency_hz", F[:2], **{**kw, "workers": 1})  # compile
     hand_sweep(F[:2], x_static)  # compile
