@@ -196,7 +196,10 @@ def x_static():
 
 
 def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
-    opts = {"transient_periods": TRANSIENT, "record_periods": RECORD, "steps_per_period": STEPS}
+    # records never lengthened (lle_max_record_periods = record_periods): the hand sweep's
+    # work, and the same statistics (a lengthened record's rms is over more periods)
+    opts = {"transient_periods": TRANSIENT, "record_periods": RECORD, "steps_per_period": STEPS,
+            "lle_max_record_periods": RECORD}  # fmt: skip
     kw = dict(amplitude=A, direction="both", options=opts, outputs=["body_acc"])
     rl.sweep_response(QC, "excitation.frequency_hz", F[:2], **{**kw, "workers": 1})  # compile
     hand_sweep(F[:2], x_static)  # compile
@@ -247,4 +250,8 @@ def test_sweep_vs_hand_kernel_vs_solve_ivp(benchmark, x_static):
         "max_rel_diff_eq_rms_vs_hand": rel_eq,
         "max_abs_diff_lle_vs_hand_1_s": d_lle,
     })
+    print(f"\nsweep_response (282 values, seed-002 car): measured {t_ours / t_hand:.2f}x the "
+          f"hand-specialized kernel sweep (target <= 1.3x); solve_ivp extrapolated "
+          f"{t_ivp_sweep / t_ours:.0f}x slower (target >= 150x); one worker over two "
+          f"{t_ours / t_two:.2f}x (target >= 1.7x; best of 3 interleaved runs each)")
     assert rel_eq < 1e-6  # the hand sweep computes the same thing
