@@ -108,6 +108,7 @@ def run_simulation(
     profile: Path | None = None,
     lanes: float | tuple[float, float] | None = None,
     scheduler: str | None = None,
+    workers: int | None = None,
 ) -> dict:
     """Run one simulation (or an ensemble when ``n > 1``) and write its files into ``out``.
 
@@ -117,7 +118,8 @@ def run_simulation(
     measured road (:func:`ridelab.road.read_profile`), run once: it excludes ``road_class``
     and ``bump``, and ``n > 1`` is refused (a measured road has no realizations to draw).
     ``scheduler`` (a Dask address) spreads an ensemble's chunks over its workers, with the
-    local run's results (:func:`ridelab.monte_carlo`). ``progress`` is the one protocol of
+    local run's results (:func:`ridelab.monte_carlo`); ``workers`` runs them on a local pool
+    of that many processes instead (same results). ``progress`` is the one protocol of
     :mod:`ridelab.progress` (None/False, True: a bar or plain lines, a callable of
     :class:`~ridelab.progress.ProgressEvent`).
 
@@ -166,6 +168,7 @@ def run_simulation(
             integrator=integrator,
             progress=progress,
             scheduler=scheduler,
+            workers=workers,
         )
         summary.update(
             {
@@ -340,6 +343,12 @@ def simulate_cmd(
         typer.Option(help="Dask scheduler address tcp://HOST:PORT for a Monte Carlo "
                      "(--n-runs > 1): its chunks run on the workers, results as run here."),
     ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(min=1, help="Local worker processes for a Monte Carlo (--n-runs > 1; "
+                     "one per 4 realizations at most), each on cores/N numba threads; "
+                     "results as run in one process."),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print summary.json.")] = False,
     force: Force = False,
 ) -> None:
@@ -353,9 +362,14 @@ def simulate_cmd(
         from ridelab.sweep.runner import check_scheduler_address
 
         check_scheduler_address(scheduler, name="--scheduler")
-        if n <= 1:
+    for hint, value in (("--scheduler", scheduler), ("--workers", workers)):
+        if value is not None and n <= 1:
             raise typer.BadParameter("applies to a Monte Carlo ensemble (--n-runs > 1)",
-                                     param_hint="--scheduler")  # fmt: skip
+                                     param_hint=hint)  # fmt: skip
+    if scheduler is not None and workers is not None:
+        raise typer.BadParameter(f"with --scheduler {scheduler}: give one, a local pool "
+                                 "(--workers) or a Dask cluster (--scheduler)",
+                                 param_hint="--workers")  # fmt: skip
     model = model_from_cli(preset, set_ or [])
     kw: dict[str, Any] = dict(
         road_class=road,
@@ -373,6 +387,7 @@ def simulate_cmd(
         profile=profile,
         lanes=parse_lanes(lanes),
         scheduler=scheduler,
+        workers=workers,
     )
     with forcing(force):
         summary = run_simulation(model, out, progress=not (as_json or is_quiet()), **kw)

@@ -1,4 +1,5 @@
-"""One :func:`ridelab.monte_carlo` ensemble spread over a Dask cluster (``scheduler=``).
+"""One :func:`ridelab.monte_carlo` ensemble spread over a Dask cluster (``scheduler=``) or a
+local process pool (``workers=``).
 
 The ensemble's chunks (:mod:`ridelab.timedomain.chunks`) become tasks of
 :func:`ridelab.sweep.execute`: each task carries the run's arguments (the model, the road, the
@@ -12,19 +13,32 @@ depend on the threads that computed it.
 What moves over the network: the pickled tasks (model, road or given profiles, seeds) and
 the chunk results (a few numbers per realization and output, one PSD sum per chunk). Dask's
 protocol trusts its peers: connect only to your own scheduler (docs: "Running on a cluster").
+
+A local pool (``workers=N``, :func:`ridelab.sweep.executor_for`) takes the same path: the
+same tasks, each worker process running its chunks on ``cpus // N`` numba threads (at least
+one), so the pool does not oversubscribe the machine. Its workers are forked while no
+compiled parallel kernel has run in this process; once one has run on GNU OpenMP (numba's
+``omp`` layer, which aborts a forked child), they start from a fork server instead (a fresh
+interpreter that loads the kernels from the disk cache: about a second more per worker).
 """
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import threading
 import uuid
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, replace
-from typing import Any
+from numbers import Integral
+from typing import Any, cast
 
+from ridelab.errors import parameter_error
 from ridelab.timedomain.chunks import ChunkResult, numba_threads, run_chunk, threadsafe_numba
 
-__all__ = ["ChunkTask", "chunk_tasks", "remote_chunk", "run_distributed"]
+__all__ = ["ChunkTask", "check_workers", "chunk_tasks", "pool_threads", "remote_chunk",
+           "run_distributed"]  # fmt: skip
 
 #: the plans a worker process rebuilt, by run token (the newest few runs)
 _PLANS: dict[str, Any] = {}
@@ -49,25 +63,73 @@ class _Window:
 @dataclass(frozen=True)
 class ChunkTask:
     """One chunk of a distributed ensemble: the run's token and :func:`make_plan` keywords,
-    the chunk's first realization ``c0`` and its realizations' child seeds."""
+    the chunk's first realization ``c0``, its realizations' child seeds and the numba
+    threads to run it on (None: the worker's setting)."""
 
     token: str
     args: dict
     c0: int
     seeds: tuple
+    threads: int | None = None
 
 
-def chunk_tasks(plan, args: dict) -> list[ChunkTask]:
+def chunk_tasks(plan, args: dict, threads: int | None = None) -> list[ChunkTask]:
     """The tasks of ``plan``'s chunks, in chunk order; ``args`` are the keywords of
     :func:`ridelab.timedomain.plan.make_plan` the plan was made from (the transient to
-    discard is pinned to the client's, so a worker's LAPACK cannot round it differently)."""
+    discard is pinned to the client's, so a worker's LAPACK cannot round it differently);
+    ``threads`` the numba threads of each chunk (None: the worker's own count)."""
     token = uuid.uuid4().hex
     args = dict(args, discard=plan.keep_from * plan.dt, force=True, threads=1)
     tasks = []
     for c0 in range(0, plan.n, plan.chunk):
         c1 = min(plan.n, c0 + plan.chunk)
-        tasks.append(ChunkTask(token, args, c0, tuple(plan.children[c0:c1])))
+        tasks.append(ChunkTask(token, args, c0, tuple(plan.children[c0:c1]), threads))
     return tasks
+
+
+def check_workers(workers: Any) -> int | None:
+    """``workers`` checked: None, or an integer >= 1 (bool refused), as an ``int``.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``workers``, its value and the rule.
+    """
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, Integral) or workers < 1:
+        raise parameter_error("workers", workers, "must be None or an integer >= 1 (the "
+                              "number of local worker processes)")  # fmt: skip
+    return int(workers)
+
+
+def pool_threads(workers: int, *, cpus: int | None = None) -> int:
+    """The numba threads of each of ``workers`` local processes: ``cpus // workers`` (the CPUs
+    this process may run on by default), at least 1, at most numba's ``NUMBA_NUM_THREADS``."""
+    import numba
+
+    if cpus is None:
+        try:
+            cpus = len(os.sched_getaffinity(0))
+        except AttributeError:  # pragma: no cover - not Linux
+            cpus = os.cpu_count() or 1
+    return max(1, min(int(cpus) // max(1, int(workers)), int(numba.config.NUMBA_NUM_THREADS)))
+
+
+@contextmanager
+def _numba_threads(threads: int | None) -> Iterator[None]:
+    """The compiled kernels called inside on ``threads`` numba threads (None: unchanged)."""
+    if threads is None:
+        yield
+        return
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(int(threads), int(numba.config.NUMBA_NUM_THREADS))))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 def _worker_plan(task: ChunkTask):
@@ -90,19 +152,74 @@ def remote_chunk(task: ChunkTask) -> ChunkResult:
     plan = replace(base, children=_Window(task.c0, task.seeds))
     idx = range(task.c0, task.c0 + len(task.seeds))
     buffers = threading.local()
-    if threadsafe_numba():
-        return run_chunk(plan, idx, workers=numba_threads(), buffers=buffers)
-    with _KERNEL_LOCK:
+    lock = nullcontext() if threadsafe_numba() else _KERNEL_LOCK
+    with _numba_threads(task.threads), lock:
         return run_chunk(plan, idx, workers=numba_threads(), buffers=buffers)
 
 
-def run_distributed(plan, args: dict, scheduler, report) -> Sequence[ChunkResult]:
+def _start_method() -> str | None:
+    """How a local pool's workers must start: None (this platform's default) where that is
+    safe, else ``"forkserver"`` (``"spawn"`` without it): once numba's parallel kernels have run
+    here on a threading layer other than tbb (GNU OpenMP aborts a forked child at once)."""
+    import numba
+
+    if multiprocessing.get_start_method() != "fork":
+        return None
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel kernel has run in this process: forking is safe
+        return None
+    if layer == "tbb":
+        return None
+    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+
+
+@contextmanager
+def _local_pool(workers: int, tasks: int) -> Iterator[Any]:
+    """:func:`ridelab.sweep.executor_for`'s local pool of ``workers`` processes (its workers
+    die with this process; an interrupt terminates them), started by :func:`_start_method`."""
+    from ridelab.sweep import executor_for, runner
+
+    method = _start_method()
+    if method is None:
+        with executor_for(workers, None, tasks=tasks) as ex:
+            yield ex
+        return
+
+    class _FreshPool(runner._Pool):  # the sweep runner's pool, on another start method
+        def __init__(self, n: int):
+            context = multiprocessing.get_context(method)
+            self.started = context.SimpleQueue()
+            self.spawned: dict[int, Any] = {}
+            runner.ProcessPoolExecutor.__init__(
+                self, max_workers=n, mp_context=cast(Any, context),
+                initializer=runner._worker_init, initargs=(os.getpid(), self.started),
+            )  # fmt: skip
+
+    pool = _FreshPool(workers)
+    try:
+        yield pool
+        pool.shutdown(wait=True)
+    except BaseException:  # an interrupt included, also one during the shutdown
+        runner._terminate(pool)
+        raise
+
+
+def run_distributed(plan, args: dict, scheduler, report, *,
+                    workers: int | None = None) -> Sequence[ChunkResult]:  # fmt: skip
     """The chunk results of ``plan`` computed on the Dask cluster ``scheduler`` (an address,
-    a ``Client`` or a cluster object), in chunk order; ``report(done, label=)`` after each
-    chunk that comes back."""
+    a ``Client`` or a cluster object) or, with ``workers``, on a local pool of that many
+    processes (each on :func:`pool_threads` numba threads), in chunk order;
+    ``report(done, label=)`` after each chunk that comes back."""
     from ridelab.sweep import execute, executor_for
 
-    tasks = chunk_tasks(plan, args)
+    threads = None
+    if workers is not None:
+        from ridelab.guards import useful_workers
+
+        workers = useful_workers(workers, -(-plan.n // plan.chunk))  # warns where it cuts
+        threads = pool_threads(workers)
+    tasks = chunk_tasks(plan, args, threads)
     done = 0
 
     def on_done(i: int, res: ChunkResult) -> None:
@@ -110,7 +227,11 @@ def run_distributed(plan, args: dict, scheduler, report) -> Sequence[ChunkResult
         done += len(res.idx)
         report(done, label=f"{done} of {plan.n} realizations")
 
-    with executor_for(None, scheduler, tasks=len(tasks)) as ex:
+    if workers is not None and workers > 1:
+        pool = _local_pool(workers, len(tasks))
+    else:
+        pool = executor_for(None, scheduler, tasks=len(tasks))
+    with pool as ex:
         return execute(remote_chunk, tasks, executor=ex, on_done=on_done,
                        describe=lambda i: f"realizations {tasks[i].c0}.."
                                           f"{tasks[i].c0 + len(tasks[i].seeds) - 1}")  # fmt: skip

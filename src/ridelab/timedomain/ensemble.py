@@ -5,7 +5,7 @@ The run is split along its seams: :mod:`ridelab.timedomain.plan` checks the argu
 derives the sizes, :mod:`ridelab.timedomain.chunks` takes chunks of realizations from their
 roads to their statistics, :mod:`ridelab.timedomain.statistics` turns those into the
 :class:`~ridelab.results.MonteCarloResult`; with ``scheduler=`` the chunks run on a Dask
-cluster (:mod:`ridelab.timedomain.distributed`).
+cluster, with ``workers=`` on a local process pool (:mod:`ridelab.timedomain.distributed`).
 
 Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
 ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)`` over
@@ -29,6 +29,7 @@ import threading
 from collections.abc import Callable, Sequence
 from contextlib import nullcontext
 
+from ridelab.errors import ParameterError, excerpt
 from ridelab.integrators.strategies import Integrator, reject_retired
 from ridelab.model.vehicle import VehicleModel
 from ridelab.progress import Progress, reporter
@@ -42,7 +43,7 @@ from ridelab.timedomain.chunks import (
     threadsafe_numba,
     welch,
 )
-from ridelab.timedomain.distributed import run_distributed
+from ridelab.timedomain.distributed import check_workers, run_distributed
 from ridelab.timedomain.plan import (
     DEFAULT_CHUNK,
     MAX_CHUNK_BYTES,
@@ -87,6 +88,7 @@ def monte_carlo(
     progress: Progress = None,
     force: bool = False,
     scheduler=None,
+    workers: int | None = None,
     **retired,
 ) -> MonteCarloResult:
     """Ensemble statistics over ``n`` seeded realizations of a spectral road.
@@ -160,6 +162,11 @@ def monte_carlo(
         ``Client``, used and left open, or a cluster object; ``pip install ridelab[dask]``),
         bitwise the local result (:mod:`ridelab.timedomain.distributed`). Tasks travel
         pickled: connect only to your own scheduler (docs: "Running on a cluster").
+    workers : int, optional
+        Run the chunks on a local pool of this many processes (>= 1; at most one per chunk,
+        :func:`ridelab.guards.useful_workers`), each on ``cpus // workers`` numba threads
+        (at least 1), bitwise the result of a run in this process. None or 1: the chunks
+        run on numba threads in this process. Not with ``scheduler``.
 
     Returns
     -------
@@ -172,14 +179,20 @@ def monte_carlo(
     ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
+    workers = check_workers(workers)
+    if workers is not None and scheduler is not None:
+        raise ParameterError(f"workers = {workers!r} and scheduler = {excerpt(scheduler)}: "
+                             "give one of them (a local process pool or a Dask cluster), "
+                             "not both")  # fmt: skip
     threads = numba_threads()
     given = locals()
     args = {k: given[k] for k in _PLAN_ARGS}  # the arguments of make_plan
     plan = make_plan(**args, force=force, threads=threads)
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
-        if scheduler is None:
+        if scheduler is None and (workers or 1) <= 1:
             return _run(plan, threads, report)
-        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report)
+        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report,
+                                  workers=workers)  # fmt: skip
         return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
 
 

@@ -1,0 +1,85 @@
+"""One Monte Carlo ensemble on a local pool of worker processes (``workers=``) gives bitwise
+the statistics of the run in this process: every realization is seeded by its own child seed
+and the chunks are summed in chunk order (ridelab.timedomain.distributed)."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+import pytest
+
+import ridelab as rl
+from ridelab.errors import ParameterError
+from ridelab.timedomain import distributed
+
+ARGS = dict(speed=20.0, n=4, duration=3.0, dt=1e-3, seed=2027, chunk=2, fade=2.0,
+            psd_outputs=["body_acc", "sws"])  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def car_road():
+    return rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
+
+
+def _assert_bitwise(a, b) -> None:
+    assert (a.n, a.failed, a.outputs) == (b.n, b.failed, b.outputs)
+    for name in ("rms", "mean", "std", "weighted_rms", "rms_ci"):
+        assert getattr(a, name) == getattr(b, name), name
+    for name in ("rms_samples", "mean_samples", "psd", "psd_ci"):
+        da, db = getattr(a, name), getattr(b, name)
+        assert da.keys() == db.keys(), name
+        for k in da:
+            np.testing.assert_array_equal(da[k], db[k], err_msg=f"{name}[{k}]")
+    np.testing.assert_array_equal(a.f, b.f)
+
+
+def test_two_worker_processes_equal_the_local_run_bitwise(car_road):
+    car, road = car_road
+    local = rl.monte_carlo(car, road, **ARGS)
+    events = []
+    pooled = rl.monte_carlo(car, road, workers=2, progress=events.append, **ARGS)
+    _assert_bitwise(pooled, local)
+    # the chunks ran in the worker processes: no plan was rebuilt here
+    assert not distributed._PLANS
+    # progress per chunk that came back, counted in realizations
+    done = [e.done for e in events if e.done]
+    assert done == [2, 4] and events[-1].total == 4
+    for k in ARGS["psd_outputs"]:
+        assert pooled.psd[k].size > 1 and np.all(np.isfinite(pooled.psd[k]))
+    # the local run is not a trivially repeated number: the realizations differ
+    assert np.ptp(local.rms_samples["body_acc"]) > 0.01 * local.rms["body_acc"]
+
+
+@pytest.mark.parametrize("bad", [0, -2, 1.5, 2.0, True, "2"])
+def test_bad_worker_counts_are_refused(car_road, bad):
+    car, road = car_road
+    with pytest.raises(ParameterError, match=r"workers = .*integer >= 1"):
+        rl.monte_carlo(car, road, workers=bad, **ARGS)
+
+
+def test_workers_and_scheduler_together_are_refused(car_road):
+    car, road = car_road
+    with pytest.raises(ParameterError, match=r"workers = 2 and scheduler = 'tcp://h:1'"):
+        rl.monte_carlo(car, road, workers=2, scheduler="tcp://h:1", **ARGS)
+
+
+def test_each_worker_gets_its_share_of_the_cores():
+    cap = numba.config.NUMBA_NUM_THREADS
+    assert distributed.pool_threads(3, cpus=16) == min(5, cap)
+    assert distributed.pool_threads(4, cpus=2) == 1
+    assert distributed.pool_threads(1, cpus=1) == 1
+    # the tasks carry it, and a chunk runs on it
+    seen = []
+    with distributed._numba_threads(1):
+        seen.append(numba.get_num_threads())
+    assert seen == [1]
+
+
+def test_forking_is_avoided_once_gnu_openmp_runs_here(car_road):
+    car, road = car_road
+    rl.monte_carlo(car, road, **dict(ARGS, n=2, psd_outputs=[]))  # a parallel kernel ran
+    method = distributed._start_method()
+    if numba.threading_layer() == "omp":
+        assert method in ("forkserver", "spawn")
+    elif numba.threading_layer() == "tbb":
+        assert method is None
