@@ -20,6 +20,15 @@ QC = "elantra-quarter-car"
 NO_OUTPUT = {("presets",), ("modes",), ("schema",), ("kernel",), ("validate",), ("road", "psd")}
 #: the old spellings, each now a hidden alias
 RETIRED = ("--n", "--fmax", "--fmin")
+#: the commands whose work is spread over processes, with the options that spread it (the
+#: library call behind each accepts them: run_scenario, regime_map, monte_carlo,
+#: pareto_front — the last a local pool only)
+PARALLEL = {
+    ("run",): {"--workers", "--scheduler"},
+    ("regime-map",): {"--workers", "--scheduler"},
+    ("simulate",): {"--workers", "--scheduler"},
+    ("optimize",): {"--workers"},
+}
 
 
 def _commands(group=None, prefix=()):
@@ -67,6 +76,23 @@ def test_shared_option_names(path):
     speed = next((p for p in COMMANDS[path].params if "--speed" in p.opts), None)
     if speed is not None:
         assert speed.default == 20.0, f"{where}: --speed defaults to {speed.default}, not 20"
+
+
+def test_parallel_commands_take_workers_and_scheduler():
+    found = {}
+    for path in COMMANDS:
+        options = _help_options(path)
+        spread = {k for k in ("--workers", "--scheduler") if k in options}
+        if spread:
+            found[path] = spread
+        if "--workers" in options:  # one meaning: local processes, a count
+            assert "processes" in options["--workers"], path
+            assert options["--workers"].strip().startswith("<int"), path
+            param = next(p for p in COMMANDS[path].params if "--workers" in p.opts)
+            assert param.default is None, path  # default: this process
+        if "--scheduler" in options:
+            assert "tcp://HOST:PORT" in options["--scheduler"], path
+    assert found == PARALLEL
 
 
 def test_every_leaf_command_is_walked():
