@@ -127,6 +127,8 @@ class Result(ABC):
 
     #: the ``analysis`` value of :meth:`summary`
     analysis: ClassVar[str]
+    #: summary keys the notebook view leaves out (shown by the class's own table)
+    _html_skip: ClassVar[tuple[str, ...]] = ()
     outputs: tuple[str, ...]
     units: Mapping[str, str]
 
@@ -230,11 +232,17 @@ class Result(ABC):
         """Header and rows of the notebook table: by default one row per output with the
         per-output summary values; results without outputs give their own."""
         s = self.summary()
+        outputs = set(self.outputs)
         cols = [k for k in _PER_OUTPUT if isinstance(s.get(k), Mapping) and s[k]]
+        # any other per-output mapping of numbers (an optimum's objective, a verification's
+        # predicted and Monte Carlo values) after the shared ones
+        cols += [k for k, v in s.items() if k not in cols and k not in _HTML_NOISE
+                 and (_per_output(v, outputs) or _intervals(k, v, outputs))]  # fmt: skip
         rows = []
         for o in self.outputs:
             cells = [o, self.units.get(o, "")]
-            cells += [_rounded(s[k].get(o)) for k in cols]
+            cells += [_interval(s[k].get(o)) if _intervals(k, s[k], outputs)
+                      else _rounded(s[k].get(o)) for k in cols]  # fmt: skip
             rows.append(cells)
         return ["output", "unit", *cols], rows
 
@@ -253,11 +261,87 @@ class Result(ABC):
             for k, v in s.items()
             if isinstance(v, str | int | float | bool) and k not in ("model", "speed_m_s")
         )
+        extra += "".join(
+            f"<div>{html.escape(k)}: "
+            + html.escape(", ".join(f"{a} = {_rounded(x)}" for a, x in v.items()))
+            + "</div>"
+            for k, v in s.items()
+            if k not in _HTML_NOISE and k not in self._html_skip and _flat(v)
+            and not _per_output(v, set(self.outputs))
+        )  # fmt: skip
         heading = "".join(f"<th>{html.escape(h)}</th>" for h in head)
+        tables = "".join(
+            _table(h, r, caption=k) for k, h, r in _records(s, self._html_skip)
+        )
         return (
             f"<div><strong>{html.escape(title)}</strong>{extra}"
-            f"<table><tr>{heading}</tr>{body}</table></div>"
+            f"<table><tr>{heading}</tr>{body}</table>{tables}</div>"
         )
+
+
+#: summary entries that are settings or timings, not results: left out of the notebook view
+_HTML_NOISE = frozenset({"units", "options", "stats", "info", "fixed"})
+#: rows of a summary list shown in a notebook
+_HTML_MAX_ROWS = 20
+
+
+def _number(v) -> bool:
+    return v is None or isinstance(v, int | float | bool | np.integer | np.floating)
+
+
+def _flat(v) -> bool:
+    """A non-empty mapping of names to numbers."""
+    return isinstance(v, Mapping) and bool(v) and all(_number(x) for x in v.values())
+
+
+def _per_output(v, outputs: set) -> bool:
+    """A mapping of (some) output names to numbers: a column of the output table."""
+    return _flat(v) and bool(set(v) & outputs)
+
+
+def _intervals(key: str, v, outputs: set) -> bool:
+    """A mapping of output names to confidence intervals ``[lo, hi]`` (``rms_ci``)."""
+    return (key.endswith("_ci") and isinstance(v, Mapping) and bool(set(v) & outputs)
+            and all(isinstance(x, list | tuple) and len(x) == 2 and all(map(_number, x))
+                    for x in v.values()))  # fmt: skip
+
+
+def _interval(x) -> str:
+    return "–" if x is None else f"{_rounded(x[0])} – {_rounded(x[1])}"
+
+
+def _records(s: Mapping, skip: tuple[str, ...]) -> list[tuple[str, list[str], list[list[str]]]]:
+    """The summary's lists of records (bifurcations, special points, designs, jumps…) and
+    its mappings of names to equal-length series (a front's values), each as
+    ``(name, header, rows)``: the columns are the fields that hold a number or a short
+    string in every record."""
+    out = []
+    for key, v in s.items():
+        if key in _HTML_NOISE or key in skip or not v or key.endswith("_ci"):
+            continue
+        if isinstance(v, list) and all(isinstance(r, Mapping) for r in v):
+            cols = [c for c in dict.fromkeys(c for r in v for c in r)
+                    if all(_number(r.get(c)) or (isinstance(r.get(c), str)
+                                                and len(r[c]) <= 80) for r in v)]  # fmt: skip
+            if cols:
+                rows = [[_rounded(r.get(c)) for c in cols] for r in v[:_HTML_MAX_ROWS]]
+                out.append((key, [str(c) for c in cols], rows))
+        elif (isinstance(v, Mapping) and all(isinstance(x, list) for x in v.values())
+              and len({len(x) for x in v.values()}) == 1
+              and all(_number(y) for x in v.values() for y in x)):  # fmt: skip
+            cols = [str(c) for c in v]
+            rows = [[_rounded(y) for y in ys] for ys in zip(*v.values(), strict=True)]
+            out.append((key, cols, rows[:_HTML_MAX_ROWS]))
+    return out
+
+
+def _table(head: list[str], rows: list[list[str]], *, caption: str) -> str:
+    heading = "".join(f"<th>{html.escape(h)}</th>" for h in head)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>" for r in rows
+    )
+    return (f"<table><caption>{html.escape(caption)}</caption><tr>{heading}</tr>{body}"
+            "</table>")  # fmt: skip
 
 
 def _rounded(value) -> str:

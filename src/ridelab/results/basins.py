@@ -112,6 +112,8 @@ class BasinsResult(Result):
                 f"{len(self.attractors)} attractors",
                 f"diverged {_rounded(self.diverged_fraction)}"]
 
+    _html_skip = ("attractors", "grid")  # the table below, the grid's ranges
+
     def _html_table(self) -> tuple[list[str], list[list[str]]]:
         rows = [[str(t.label), t.regime, str(t.period), _rounded(t.fraction), _rounded(t.lle)]
                 for t in self.attractors]

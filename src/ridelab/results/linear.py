@@ -119,6 +119,8 @@ class ModesResult(Result):
         return [repr(self.model_name), f"{self.speed:g} m/s", f"about {self.about}",
                 f"natural frequencies [{f}{more}] Hz"]
 
+    _html_skip = ("shapes",)  # the table is per mode; the shapes are in to_dataframe()
+
     def _html_table(self) -> tuple[list[str], list[list[str]]]:
         rows = [[str(k + 1), _rounded(fn), _rounded(fd), _rounded(z)]
                 for k, (fn, fd, z) in enumerate(zip(self.natural_frequencies_hz,

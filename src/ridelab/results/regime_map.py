@@ -13,7 +13,7 @@ import numpy as np
 
 from ridelab.errors import ParameterError, ParameterTypeError, UnknownOutputError
 from ridelab.results._shared import _check_quantities, _getstate, _setstate
-from ridelab.results.base import Result, frozen_array, frozen_map
+from ridelab.results.base import Result, _rounded, frozen_array, frozen_map
 from ridelab.results.regimes import regime_name
 
 __all__ = ["RegimeMapResult", "canonical", "parameter_label", "curve_axes", "check_curves"]
@@ -202,6 +202,21 @@ class RegimeMapResult(Result):
                 np.count_nonzero(self.regime_code[0] != self.regime_code[1])
             )
         return out
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        """Per direction and regime: the cells in it, their fraction of the grid and their
+        largest LLE (1/s)."""
+        rows = []
+        cells = self.x.size * self.y.size
+        for d, name in enumerate(self.directions):
+            codes, counts = np.unique(self.regime_code[d], return_counts=True)
+            for c, n in zip(codes, counts, strict=True):
+                lle = self.lle[d][self.regime_code[d] == c]
+                top = float(np.max(lle[np.isfinite(lle)])) if np.isfinite(lle).any() else None
+                rows.append([name, regime_name(c), str(int(n)), _rounded(n / cells),
+                             _rounded(top)])  # fmt: skip
+        head = ["direction", "regime", "cells", "fraction [1]", "largest LLE [1/s]"]
+        return head, rows
 
     def plot(self, outputs=None, ax=None, curves=None):
         """The regime of each cell (colours per regime; one panel per direction), or the

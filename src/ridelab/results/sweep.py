@@ -18,7 +18,7 @@ import numpy as np
 
 from ridelab.errors import ParameterError, UnknownOutputError
 from ridelab.results._shared import _check_quantities, _getstate, _setstate
-from ridelab.results.base import Result, frozen_array, frozen_map
+from ridelab.results.base import Result, _rounded, frozen_array, frozen_map
 
 __all__ = ["SweepResult", "SweepBranch", "Jump"]
 
@@ -351,6 +351,26 @@ class SweepResult(Result):
                                         if f2 is not None],
             }
         return out
+
+    def _html_table(self) -> tuple[list[str], list[list[str]]]:
+        """Per branch and output: the regimes met, the largest equivalent RMS and the value
+        where it is reached, the jumps of that output."""
+        rows = []
+        for b in self.branches:
+            regimes, counts = np.unique(np.array(b.regime, dtype=str), return_counts=True)
+            met = ", ".join(f"{r} ×{c}" for r, c in zip(regimes, counts, strict=True))
+            for o in self.outputs:
+                rms = np.asarray(b.equivalent_rms[o], dtype=float)
+                ok = np.isfinite(rms)
+                i = int(np.argmax(np.where(ok, rms, -np.inf))) if ok.any() else None
+                jumps = sum(j.direction == b.direction and j.quantity == o for j in self.jumps)
+                rows.append([b.direction, o, self.units.get(o, ""), met,
+                             _rounded(rms[i]) if i is not None else "–",
+                             _rounded(float(b.values[i])) if i is not None else "–",
+                             str(jumps)])  # fmt: skip
+        head = ["branch", "output", "unit", "regimes", "largest equivalent RMS",
+                f"at {self.parameter} [{self.parameter_unit}]", "jumps"]  # fmt: skip
+        return head, rows
 
     def plot(self, outputs=None, ax=None, *, kind: str | None = None):
         """``kind="bifurcation"``: the Poincaré points of each named state over the values

@@ -103,17 +103,22 @@ def check_workers(workers: Any) -> int | None:
     return int(workers)
 
 
+def _numba_max() -> int:
+    """numba's ``NUMBA_NUM_THREADS``: the most threads ``numba.set_num_threads`` accepts."""
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+
+
 def pool_threads(workers: int, *, cpus: int | None = None) -> int:
     """The numba threads of each of ``workers`` local processes: ``cpus // workers`` (the CPUs
     this process may run on by default), at least 1, at most numba's ``NUMBA_NUM_THREADS``."""
-    import numba
-
     if cpus is None:
         try:
             cpus = len(os.sched_getaffinity(0))
         except AttributeError:  # pragma: no cover - not Linux
             cpus = os.cpu_count() or 1
-    return max(1, min(int(cpus) // max(1, int(workers)), int(numba.config.NUMBA_NUM_THREADS)))
+    return max(1, min(int(cpus) // max(1, int(workers)), _numba_max()))
 
 
 @contextmanager
@@ -125,7 +130,7 @@ def _numba_threads(threads: int | None) -> Iterator[None]:
     import numba
 
     before = numba.get_num_threads()
-    numba.set_num_threads(max(1, min(int(threads), int(numba.config.NUMBA_NUM_THREADS))))
+    numba.set_num_threads(max(1, min(int(threads), _numba_max())))
     try:
         yield
     finally:
