@@ -57,6 +57,24 @@ def test_bad_worker_counts_are_refused(car_road, bad):
         rl.monte_carlo(car, road, workers=bad, **ARGS)
 
 
+def bump_road(seed):
+    """A profile source of the child seed, defined at module level: it travels pickled."""
+    rng = np.random.default_rng(seed)
+    x = np.arange(0.0, 80.0, 0.01)
+    return rl.road.Profile(x, 0.01 * rng.standard_normal() * np.sin(0.5 * x))
+
+
+def test_given_profiles_travel_to_the_workers_with_their_seeds(car_road):
+    car, _ = car_road
+    args = dict(speed=20.0, n=4, duration=3.0, dt=1e-3, seed=5, chunk=2, psd_outputs=[])
+    local = rl.monte_carlo(car, None, profiles=bump_road, **args)
+    _assert_bitwise(rl.monte_carlo(car, None, profiles=bump_road, workers=2, **args), local)
+    assert np.ptp(local.rms_samples["body_acc"]) > 0.01 * local.rms["body_acc"]
+    # a lambda cannot travel to a process (Dask's cloudpickle takes it; a pool does not)
+    with pytest.raises(ParameterError, match=r"workers = 2: .*picklable.*module level"):
+        rl.monte_carlo(car, None, profiles=lambda s: bump_road(s), workers=2, **args)
+
+
 def test_workers_and_scheduler_together_are_refused(car_road):
     car, road = car_road
     with pytest.raises(ParameterError, match=r"workers = 2 and scheduler = 'tcp://h:1'"):

@@ -34,7 +34,7 @@ from dataclasses import dataclass, replace
 from numbers import Integral
 from typing import Any, cast
 
-from ridelab.errors import parameter_error
+from ridelab.errors import ParameterError, parameter_error
 from ridelab.timedomain.chunks import ChunkResult, numba_threads, run_chunk, threadsafe_numba
 
 __all__ = ["ChunkTask", "check_workers", "chunk_tasks", "pool_threads", "remote_chunk",
@@ -210,6 +210,21 @@ def _local_pool(workers: int, tasks: int) -> Iterator[Any]:
         raise
 
 
+def _check_picklable(task: ChunkTask, workers: int) -> None:
+    """A task reaches a pool's worker processes pickled (the standard pickle, unlike Dask's
+    cloudpickle): a lambda or a function defined inside another cannot travel."""
+    import pickle
+
+    try:
+        pickle.dumps(task)
+    except (pickle.PicklingError, AttributeError, TypeError) as exc:
+        raise ParameterError(
+            f"workers = {workers}: the run's arguments must be picklable to reach the worker "
+            f"processes ({exc}); define a profiles= callable at module level, not as a "
+            "lambda or inside a function, or run without workers"
+        ) from None
+
+
 def run_distributed(plan, args: dict, scheduler, report, *,
                     workers: int | None = None) -> Sequence[ChunkResult]:  # fmt: skip
     """The chunk results of ``plan`` computed on the Dask cluster ``scheduler`` (an address,
@@ -233,6 +248,7 @@ def run_distributed(plan, args: dict, scheduler, report, *,
         report(done, label=f"{done} of {plan.n} realizations")
 
     if workers is not None and workers > 1:
+        _check_picklable(tasks[0], workers)
         pool = _local_pool(workers, len(tasks))
     else:
         pool = executor_for(None, scheduler, tasks=len(tasks))
