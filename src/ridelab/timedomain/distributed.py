@@ -34,7 +34,7 @@ from dataclasses import dataclass, replace
 from numbers import Integral
 from typing import Any, cast
 
-from ridelab.errors import ParameterError, parameter_error
+from ridelab.errors import ParameterError, excerpt, parameter_error
 from ridelab.timedomain.chunks import ChunkResult, numba_threads, run_chunk, threadsafe_numba
 
 __all__ = ["ChunkTask", "check_workers", "chunk_tasks", "pool_threads", "remote_chunk",
@@ -87,19 +87,24 @@ def chunk_tasks(plan, args: dict, threads: int | None = None) -> list[ChunkTask]
     return tasks
 
 
-def check_workers(workers: Any) -> int | None:
-    """``workers`` checked: None, or an integer >= 1 (bool refused), as an ``int``.
+def check_workers(workers: Any, scheduler: Any = None) -> int | None:
+    """``workers`` checked: None, or an integer >= 1 (bool refused), as an ``int``; not
+    given together with a ``scheduler``.
 
     Raises
     ------
     ParameterError
-        Naming ``workers``, its value and the rule.
+        Naming ``workers`` (and ``scheduler``), the value and the rule.
     """
     if workers is None:
         return None
     if isinstance(workers, bool) or not isinstance(workers, Integral) or workers < 1:
         raise parameter_error("workers", workers, "must be None or an integer >= 1 (the "
                               "number of local worker processes)")  # fmt: skip
+    if scheduler is not None:
+        raise ParameterError(f"workers = {workers!r} and scheduler = {excerpt(scheduler)}: "
+                             "give one of them (a local process pool or a Dask cluster), "
+                             "not both")  # fmt: skip
     return int(workers)
 
 

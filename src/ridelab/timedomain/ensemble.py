@@ -29,7 +29,6 @@ import threading
 from collections.abc import Callable, Sequence
 from contextlib import nullcontext
 
-from ridelab.errors import ParameterError, excerpt
 from ridelab.integrators.strategies import Integrator, reject_retired
 from ridelab.model.vehicle import VehicleModel
 from ridelab.progress import Progress, reporter
@@ -158,15 +157,12 @@ def monte_carlo(
         2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
         with the estimate.
     scheduler : str, dask.distributed.Client or Dask cluster, optional
-        Run the chunks as tasks on a Dask cluster (an address ``"tcp://HOST:8786"``, a
-        ``Client``, used and left open, or a cluster object; ``pip install ridelab[dask]``),
-        bitwise the local result (:mod:`ridelab.timedomain.distributed`). Tasks travel
-        pickled: connect only to your own scheduler (docs: "Running on a cluster").
+        Run the chunks on a Dask cluster (an address ``"tcp://HOST:8786"``, a ``Client``, left
+        open, or a cluster; ``pip install ridelab[dask]``), bitwise the local result. Tasks
+        travel pickled: connect only to your own scheduler (docs: "Running on a cluster").
     workers : int, optional
-        Run the chunks on a local pool of this many processes (>= 1; at most one per chunk,
-        :func:`ridelab.guards.useful_workers`), each on ``cpus // workers`` numba threads
-        (at least 1), bitwise the result of a run in this process. None or 1: the chunks
-        run on numba threads in this process. Not with ``scheduler``.
+        Run the chunks on a local pool of this many processes (at most one per chunk), each on
+        ``cpus // workers`` numba threads, bitwise the local result. Not with ``scheduler``.
 
     Returns
     -------
@@ -179,21 +175,23 @@ def monte_carlo(
     ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
-    workers = check_workers(workers)
-    if workers is not None and scheduler is not None:
-        raise ParameterError(f"workers = {workers!r} and scheduler = {excerpt(scheduler)}: "
-                             "give one of them (a local process pool or a Dask cluster), "
-                             "not both")  # fmt: skip
+    workers = check_workers(workers, scheduler)
     threads = numba_threads()
     given = locals()
     args = {k: given[k] for k in _PLAN_ARGS}  # the arguments of make_plan
     plan = make_plan(**args, force=force, threads=threads)
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
-        if scheduler is None and (workers or 1) <= 1:
-            return _run(plan, threads, report)
-        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report,
-                                  workers=workers)  # fmt: skip
-        return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
+        return _execute(plan, args, threads, report, scheduler, workers)
+
+
+def _execute(plan, args: dict, threads: int, report, scheduler, workers) -> MonteCarloResult:
+    """The result of ``plan``: its chunks here, on a Dask cluster or on a local pool
+    (:mod:`ridelab.timedomain.distributed`)."""
+    if scheduler is None and (workers or 1) <= 1:
+        return _run(plan, threads, report)
+    results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report,
+                              workers=workers)  # fmt: skip
+    return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
 
 
 def _run(plan, threads: int, report) -> MonteCarloResult:
