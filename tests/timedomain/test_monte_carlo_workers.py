@@ -86,11 +86,29 @@ def test_each_worker_gets_its_share_of_the_cores():
     assert distributed.pool_threads(3, cpus=16) == min(5, cap)
     assert distributed.pool_threads(4, cpus=2) == 1
     assert distributed.pool_threads(1, cpus=1) == 1
-    # the tasks carry it, and a chunk runs on it
+
+
+
+def test_a_chunk_runs_on_the_threads_its_task_carries(car_road, monkeypatch):
+    from ridelab.timedomain.plan import make_plan
+
+    car, road = car_road
+    args = dict(ARGS, model=car, road=road, outputs=None, discard=None, dx=None, segment=None,
+                confidence=0.99, coherence=None, integrator=None, profiles=None,
+                divergence_limit=1e3, raise_on_failure=True)  # fmt: skip
+    plan = make_plan(**args, force=False, threads=1)
+    tasks = distributed.chunk_tasks(plan, dict(args, seed=None), threads=1)
+    assert [len(t.seeds) for t in tasks] == [2, 2] and {t.threads for t in tasks} == {1}
     seen = []
-    with distributed._numba_threads(1):
-        seen.append(numba.get_num_threads())
-    assert seen == [1]
+
+    def fake_chunk(plan, idx, *, workers, buffers):
+        seen.append((idx, workers, numba.get_num_threads()))
+
+    monkeypatch.setattr(distributed, "run_chunk", fake_chunk)
+    before = numba.get_num_threads()
+    distributed.remote_chunk(tasks[1])
+    assert seen == [(range(2, 4), 1, 1)]
+    assert numba.get_num_threads() == before  # restored after the chunk
 
 
 def test_forking_is_avoided_once_gnu_openmp_runs_here(car_road):

@@ -19,7 +19,9 @@ same tasks, each worker process running its chunks on ``cpus // N`` numba thread
 one), so the pool does not oversubscribe the machine. Its workers are forked while no
 compiled parallel kernel has run in this process; once one has run on GNU OpenMP (numba's
 ``omp`` layer, which aborts a forked child), they start from a fork server instead (a fresh
-interpreter that loads the kernels from the disk cache: about a second more per worker).
+interpreter that loads the kernels from the disk cache: about a second more per worker), so
+a script that runs a pool guards its entry point (``if __name__ == "__main__":``), as for any
+pool whose workers start fresh.
 """
 
 from __future__ import annotations
@@ -173,7 +175,8 @@ def _start_method() -> str | None:
     here on a threading layer other than tbb (GNU OpenMP aborts a forked child at once)."""
     import numba
 
-    if multiprocessing.get_start_method() != "fork":
+    default = multiprocessing.get_start_method(allow_none=True)  # None: not fixed yet
+    if (default or multiprocessing.get_all_start_methods()[0]) != "fork":
         return None
     try:
         layer = numba.threading_layer()
