@@ -82,7 +82,8 @@ CASES = {
     "curve": ("BifurcationCurve",
               "rl.nonlinear.continue_bifurcation(next(b for b in r_branch.bifurcations "
               "if b.kind == 'fold'), 'excitation.amplitude', 0.18, 0.01)",
-              "[len(r.values[r.parameters[0]])] + [v for p in r.special_points for v in p.values.values()]"),
+              "[len(r.values[r.parameters[0]])]"
+              " + [v for p in r.special_points for v in p.values.values()]"),
     "backbone": ("Backbone", "rl.nonlinear.backbone(NL, mode=0, stop=0.05, harmonics=8)",
                  "[r.linear_frequency_hz, len(r.amplitude), r.n_harmonics]"),
     "qp": ("QuasiPeriodicOrbit", "rl.nonlinear.quasi_periodic(NL, 3.5, 0.01, harmonics=(4, 4))",
