@@ -5,7 +5,7 @@ The run is split along its seams: :mod:`ridelab.timedomain.plan` checks the argu
 derives the sizes, :mod:`ridelab.timedomain.chunks` takes chunks of realizations from their
 roads to their statistics, :mod:`ridelab.timedomain.statistics` turns those into the
 :class:`~ridelab.results.MonteCarloResult`; with ``scheduler=`` the chunks run on a Dask
-cluster (:mod:`ridelab.timedomain.distributed`).
+cluster, with ``workers=`` on a local process pool (:mod:`ridelab.timedomain.distributed`).
 
 Statistics of the kept record ``t >= discard`` (:mod:`ridelab.timedomain.statistics`):
 ensemble RMS ``sqrt(mean MS_i)`` with the Student interval ``sqrt(mean MS ± t_q·s/√n)`` over
@@ -42,7 +42,7 @@ from ridelab.timedomain.chunks import (
     threadsafe_numba,
     welch,
 )
-from ridelab.timedomain.distributed import run_distributed
+from ridelab.timedomain.distributed import check_workers, run_distributed
 from ridelab.timedomain.plan import (
     DEFAULT_CHUNK,
     MAX_CHUNK_BYTES,
@@ -87,6 +87,7 @@ def monte_carlo(
     progress: Progress = None,
     force: bool = False,
     scheduler=None,
+    workers: int | None = None,
     **retired,
 ) -> MonteCarloResult:
     """Ensemble statistics over ``n`` seeded realizations of a spectral road.
@@ -156,10 +157,12 @@ def monte_carlo(
         2e7 samples, more than 5e10 state-steps, chunks over 4 GiB) instead of refusing it
         with the estimate.
     scheduler : str, dask.distributed.Client or Dask cluster, optional
-        Run the chunks as tasks on a Dask cluster (an address ``"tcp://HOST:8786"``, a
-        ``Client``, used and left open, or a cluster object; ``pip install ridelab[dask]``),
-        bitwise the local result (:mod:`ridelab.timedomain.distributed`). Tasks travel
-        pickled: connect only to your own scheduler (docs: "Running on a cluster").
+        Run the chunks on a Dask cluster (an address ``"tcp://HOST:8786"``, a ``Client``, left
+        open, or a cluster; ``pip install ridelab[dask]``), bitwise the local result. Tasks
+        travel pickled: connect only to your own scheduler (docs: "Running on a cluster").
+    workers : int, optional
+        Run the chunks on a local pool of this many processes (at most one per chunk), each on
+        ``cpus // workers`` numba threads, bitwise the local result. Not with ``scheduler``.
 
     Returns
     -------
@@ -172,15 +175,23 @@ def monte_carlo(
     ``atol=``, ``max_steps=`` were removed (they raise, naming the integrator).
     """
     reject_retired("monte_carlo", retired)
+    workers = check_workers(workers, scheduler)
     threads = numba_threads()
     given = locals()
     args = {k: given[k] for k in _PLAN_ARGS}  # the arguments of make_plan
     plan = make_plan(**args, force=force, threads=threads)
     with reporter(progress, "monte_carlo", total=plan.n, unit="realizations") as report:
-        if scheduler is None:
-            return _run(plan, threads, report)
-        results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report)
-        return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
+        return _execute(plan, args, threads, report, scheduler, workers)
+
+
+def _execute(plan, args: dict, threads: int, report, scheduler, workers) -> MonteCarloResult:
+    """The result of ``plan``: its chunks here, on a Dask cluster or on a local pool
+    (:mod:`ridelab.timedomain.distributed`)."""
+    if scheduler is None and (workers or 1) <= 1:
+        return _run(plan, threads, report)
+    results = run_distributed(plan, dict(args, n=plan.n, seed=None), scheduler, report,
+                              workers=workers)  # fmt: skip
+    return merge_chunks(plan, results)  # the client's plan: its seed, its sizes
 
 
 def _run(plan, threads: int, report) -> MonteCarloResult:
