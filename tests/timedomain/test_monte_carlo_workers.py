@@ -10,6 +10,7 @@ import pytest
 
 import ridelab as rl
 from ridelab.errors import ParameterError
+from ridelab.sweep.runner import pool_start_method
 from ridelab.timedomain import distributed
 
 ARGS = dict(speed=20.0, n=4, duration=3.0, dt=1e-3, seed=2027, chunk=2, fade=2.0,
@@ -114,7 +115,7 @@ def test_a_chunk_runs_on_the_threads_its_task_carries(car_road, monkeypatch):
 def test_forking_is_avoided_once_gnu_openmp_runs_here(car_road):
     car, road = car_road
     rl.monte_carlo(car, road, **dict(ARGS, n=2, psd_outputs=[]))  # a parallel kernel ran
-    method = distributed._start_method()
+    method = pool_start_method()
     if numba.threading_layer() == "omp":
         assert method in ("forkserver", "spawn")
     elif numba.threading_layer() == "tbb":

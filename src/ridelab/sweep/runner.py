@@ -115,12 +115,35 @@ def _tracked(func: Callable[[Any], Any], index: int, task: Any) -> Any:
     return func(task)
 
 
+def pool_start_method() -> str | None:
+    """How a local pool's workers must start: None (this platform's default) where that is
+    safe, else ``"forkserver"`` (``"spawn"`` without it): once numba's parallel kernels have run
+    in this process on a threading layer other than tbb, a forked child that runs one aborts
+    ("fork() called from a process already using GNU OpenMP"). Workers started fresh need the
+    tasks' functions importable (module level) and a script's ``if __name__ == "__main__":``
+    guard, as any such pool does."""
+    default = multiprocessing.get_start_method(allow_none=True)  # None: not fixed yet
+    if (default or multiprocessing.get_all_start_methods()[0]) != "fork":
+        return None
+    numba = sys.modules.get("numba")
+    if numba is None:  # numba not even imported: no parallel kernel has run
+        return None
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel kernel has run in this process: forking is safe
+        return None
+    if layer == "tbb":
+        return None
+    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+
+
 class _Pool(ProcessPoolExecutor):
     """A local process pool whose workers die with this process and report which task each
-    one started (so that a worker killed by a signal can be named by its task)."""
+    one started (so that a worker killed by a signal can be named by its task); its workers
+    start as :func:`pool_start_method` says."""
 
     def __init__(self, workers: int):
-        context = multiprocessing.get_context()
+        context = multiprocessing.get_context(pool_start_method())
         self.started = context.SimpleQueue()
         self.spawned: dict[int, Any] = {}
         super().__init__(

@@ -26,7 +26,6 @@ pool whose workers start fresh.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import threading
 import uuid
@@ -34,7 +33,7 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, replace
 from numbers import Integral
-from typing import Any, cast
+from typing import Any
 
 from ridelab.errors import ParameterError, excerpt, parameter_error
 from ridelab.timedomain.chunks import ChunkResult, numba_threads, run_chunk, threadsafe_numba
@@ -169,53 +168,15 @@ def remote_chunk(task: ChunkTask) -> ChunkResult:
         return run_chunk(plan, idx, workers=numba_threads(), buffers=buffers)
 
 
-def _start_method() -> str | None:
-    """How a local pool's workers must start: None (this platform's default) where that is
-    safe, else ``"forkserver"`` (``"spawn"`` without it): once numba's parallel kernels have run
-    here on a threading layer other than tbb (GNU OpenMP aborts a forked child at once)."""
-    import numba
-
-    default = multiprocessing.get_start_method(allow_none=True)  # None: not fixed yet
-    if (default or multiprocessing.get_all_start_methods()[0]) != "fork":
-        return None
-    try:
-        layer = numba.threading_layer()
-    except ValueError:  # no parallel kernel has run in this process: forking is safe
-        return None
-    if layer == "tbb":
-        return None
-    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-
-
 @contextmanager
 def _local_pool(workers: int, tasks: int) -> Iterator[Any]:
     """:func:`ridelab.sweep.executor_for`'s local pool of ``workers`` processes (its workers
-    die with this process; an interrupt terminates them), started by :func:`_start_method`."""
-    from ridelab.sweep import executor_for, runner
+    die with this process; an interrupt terminates them; they start from a fork server once
+    numba's OpenMP layer has run here: :func:`ridelab.sweep.runner.pool_start_method`)."""
+    from ridelab.sweep import executor_for
 
-    method = _start_method()
-    if method is None:
-        with executor_for(workers, None, tasks=tasks) as ex:
-            yield ex
-        return
-
-    class _FreshPool(runner._Pool):  # the sweep runner's pool, on another start method
-        def __init__(self, n: int):
-            context = multiprocessing.get_context(method)
-            self.started = context.SimpleQueue()
-            self.spawned: dict[int, Any] = {}
-            runner.ProcessPoolExecutor.__init__(
-                self, max_workers=n, mp_context=cast(Any, context),
-                initializer=runner._worker_init, initargs=(os.getpid(), self.started),
-            )  # fmt: skip
-
-    pool = _FreshPool(workers)
-    try:
-        yield pool
-        pool.shutdown(wait=True)
-    except BaseException:  # an interrupt included, also one during the shutdown
-        runner._terminate(pool)
-        raise
+    with executor_for(workers, None, tasks=tasks) as ex:
+        yield ex
 
 
 def _check_picklable(task: ChunkTask, workers: int) -> None:
