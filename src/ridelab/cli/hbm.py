@@ -16,19 +16,6 @@ from ridelab.progress import Progress, ProgressEvent
 __all__ = ["register", "hbm_cmd", "run_hbm"]
 
 
-def _sweep_overlay(model, parameter, values, *, amplitude, speed):
-    """The forward and backward time-domain sweep of ``rl.sweep_response`` (issue #8), or
-    ``(None, reason)`` where this build has none."""
-    import ridelab as rl
-
-    try:
-        sweep = rl.sweep_response
-    except AttributeError:
-        return None, "rl.sweep_response is not available in this build (no overlay drawn)"
-    return sweep(model, parameter, values, amplitude=amplitude, speed=speed,
-                 direction="both"), "forward and backward sweep_response"  # fmt: skip
-
-
 def run_hbm(
     model,
     out: Path,
@@ -54,9 +41,9 @@ def run_hbm(
     towards the far end of ``amplitude_range`` (m): ``fold_curve_<k>.nc``/``.png``, their
     cusps in the summary (:func:`ridelab.cli.frontier.write_fold_curves`)."""
     import numpy as np
-    import pandas as pd
 
     import ridelab as rl
+    from ridelab.io.run_periodic import sweep_overlay, write_branch
 
     if method == "harmonic-balance":  # one orbit's Newton solve, before anything is allocated
         from ridelab.nonlinear.hb_options import HBOptions
@@ -68,30 +55,12 @@ def run_hbm(
     br = rl.continuation(model, parameter, start, stop, amplitude=amplitude,
                          frequency_hz=frequency_hz, harmonics=harmonics, method=method,
                          speed=speed, progress=progress)  # fmt: skip
-    br.to_dataframe().to_csv(out / "branch.csv")
-    br.to_xarray().to_netcdf(out / "branch.nc")
-    rows = [{"kind": b.kind, f"value [{br.parameter_unit}]": b.value,
-             "critical_real": b.critical.real, "critical_imag": b.critical.imag,
-             "located_by": b.located_by, "converged": b.converged}
-            for b in br.bifurcations]  # fmt: skip
-    pd.DataFrame(rows).to_csv(out / "bifurcations.csv", index=False)
     overlay, note = None, "no sweep requested"
     if sweep_points > 0:
         values = np.linspace(min(start, stop), max(start, stop), sweep_points)
-        overlay, note = _sweep_overlay(model, parameter, values, amplitude=amplitude,
-                                       speed=speed)  # fmt: skip
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    names = [br.state_names[0]] + ([outputs[0]] if outputs else [])
-    fig = br.plot(names, overlay=overlay)
-    fig.savefig(out / "branch.png", dpi=110)
-    plt.close(fig)
-    summary = br.summary()
-    summary["overlay"] = note
-    summary["files"] = ["branch.csv", "branch.nc", "branch.png", "bifurcations.csv"]
+        overlay, note = sweep_overlay(model, parameter, values, amplitude=amplitude,
+                                      speed=speed, frequency_hz=frequency_hz)  # fmt: skip
+    summary = write_branch(br, out, overlay=overlay, note=note, outputs=outputs)
     if track is not None:
         from ridelab.cli.frontier import write_fold_curves
         from ridelab.errors import parameter_error

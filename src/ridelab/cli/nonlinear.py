@@ -4,18 +4,31 @@ of it with the state carried (NetCDF, CSV, PNG, ``summary.json``). Wire them wit
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ridelab.cli._common import RidelabCommand, guarded, model_from_cli, output_folder
 from ridelab.cli._force import Force, forcing
-from ridelab.guards import check_cost, periodic_bytes
+
+if TYPE_CHECKING:
+    from ridelab.io.run_periodic import check_periodic_cost, write_periodic, write_sweep
 
 __all__ = ["register", "parse_initial", "write_periodic", "write_sweep", "check_periodic_cost"]
+
+#: the writers and the cost guard live in :mod:`ridelab.io.run_periodic` (shared with the
+#: scenario tables); imported on first use, so that ``ridelab --help`` imports no numpy
+_MOVED = ("write_periodic", "write_sweep", "check_periodic_cost")
+
+
+def __getattr__(name: str):
+    if name in _MOVED:
+        from ridelab.io import run_periodic
+
+        return getattr(run_periodic, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def parse_initial(spec: str | None) -> dict[str, float] | None:
@@ -34,82 +47,12 @@ def parse_initial(spec: str | None) -> dict[str, float] | None:
     return out
 
 
-def _save(fig, path: Path) -> None:
-    import matplotlib.pyplot as plt
-
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def write_periodic(pr, out: Path) -> dict[str, Path]:
-    """``summary.json``, ``poincare.csv``, ``timeseries.csv``, ``harmonics.csv`` and
-    ``periodic.png`` of a :class:`~ridelab.results.periodic.PeriodicResult`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import pandas as pd
-
-    from ridelab.studies.report import jsonable
-
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {k: out / v for k, v in (("summary", "summary.json"), ("poincare", "poincare.csv"),
-                                     ("timeseries", "timeseries.csv"),
-                                     ("harmonics", "harmonics.csv"),
-                                     ("figure", "periodic.png"))}  # fmt: skip
-    paths["summary"].write_text(json.dumps(jsonable(pr.summary()), indent=2), encoding="utf-8")
-    cols = [f"{n} [{u}]" for n, u in zip(pr.state_names, pr.state_units, strict=True)]
-    pd.DataFrame(pr.poincare, columns=cols).rename_axis("period").to_csv(paths["poincare"])
-    pr.to_dataframe().to_csv(paths["timeseries"], index=False)
-    h = {"f [Hz]": pr.harmonic_frequencies_hz}
-    h.update({f"{q} [{pr.units[q]}]": pr.harmonics[q] for q in pr.quantities})
-    pd.DataFrame(h).to_csv(paths["harmonics"], index=False)
-    _save(pr.plot(pr.state_names[: max(1, len(pr.state_names) // 2)][:2]), paths["figure"])
-    return paths
-
-
-def write_sweep(sw, out: Path) -> dict[str, Path]:
-    """``sweep.nc`` (the labelled Dataset), ``sweep.csv``, ``bifurcation.png``,
-    ``amplitude.png`` and ``summary.json`` of a :class:`~ridelab.results.periodic.SweepResult`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ridelab.studies.report import jsonable
-
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {k: out / v for k, v in (("netcdf", "sweep.nc"), ("csv", "sweep.csv"),
-                                     ("bifurcation", "bifurcation.png"),
-                                     ("amplitude", "amplitude.png"),
-                                     ("summary", "summary.json"))}  # fmt: skip
-    sw.to_xarray().to_netcdf(paths["netcdf"], engine="scipy")
-    sw.to_dataframe().to_csv(paths["csv"], index=False)
-    n_dof = len(sw.state_names) // 2 if len(sw.state_names) >= 2 else 1
-    dofs = list(sw.state_names[: min(n_dof, 2)])
-    _save(sw.plot(dofs, kind="bifurcation"), paths["bifurcation"])
-    _save(sw.plot(dofs, kind="amplitude"), paths["amplitude"])
-    paths["summary"].write_text(json.dumps(jsonable(sw.summary()), indent=2), encoding="utf-8")
-    return paths
-
-
 Initial = Annotated[
     str | None,
     typer.Option("--initial", help="Initial state STATE=VALUE,... (e.g. body.z=-0.47,body.z_dot="
                  "-2.29); the other states at the static equilibrium."),
 ]  # fmt: skip
 Set = Annotated[list[str] | None, typer.Option("--set", help="Parameter override PATH=VALUE.")]
-
-
-def check_periodic_cost(model, speed: float, opt) -> None:
-    """Refuse (outside ``--force``) a periodic response whose record exceeds the memory limit:
-    the states and every output over ``record_periods × samples_per_period`` samples
-    (:func:`ridelab.guards.periodic_bytes`)."""
-    import ridelab as rl
-
-    system = rl.assemble(model, speed=speed)
-    n_q = len(system.model.outputs) + system.n_x
-    check_cost(f"periodic_response: {opt.record_periods} recorded periods of "
-               f"{opt.recorded_per_period} samples",
-               periodic_bytes(opt.record_periods, opt.recorded_per_period, n_q, system.n_x),
-               detail="fewer --record periods or --steps")  # fmt: skip
 
 
 def periodic_cmd(
@@ -139,6 +82,7 @@ def periodic_cmd(
     output_folder(out)
     opts = {"transient_periods": transient, "record_periods": record, "steps_per_period": steps}
     with forcing(force):
+        from ridelab.io.run_periodic import check_periodic_cost, write_periodic
         from ridelab.options import PeriodicOptions, options_of
 
         check_periodic_cost(model, speed, options_of(PeriodicOptions, opts))
@@ -198,6 +142,8 @@ def sweep_cmd(
                                frequency_hz=frequency, direction=direction,
                                initial_state=parse_initial(initial), speed=speed, options=opts,
                                progress=not as_json)  # fmt: skip
+    from ridelab.io.run_periodic import write_sweep
+
     paths = write_sweep(sw, out)
     if as_json:
         typer.echo(paths["summary"].read_text(encoding="utf-8"))

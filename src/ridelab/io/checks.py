@@ -6,8 +6,9 @@ and sweep point: the model assembles there (static equilibrium, finite matrices:
 parameter fails here), the linearization is stable where a stationary response is asked
 for and the FRFs are finite, the Monte Carlo ensemble passes its argument checks and cost guard
 (``n >= 2``, a step the fastest mode allows, the size refused without ``force``), the bump run
-has a valid time grid and a stable step; and the run's execution settings: a Dask scheduler
-named by a scenario file is used only when the user allows it.
+has a valid time grid and a stable step, the periodic tables' forcing, RK4 steps and cost
+guards (:func:`ridelab.io.run_periodic.start_problems`); and the run's execution settings:
+a Dask scheduler named by a scenario file is used only when the user allows it.
 """
 
 from __future__ import annotations
@@ -169,7 +170,18 @@ def task_problems(sc) -> list[str]:
                     f"  {_where(speed, point)}: {p}"
                     for p in _simulate_problems(sc, model, speed, system)
                 )
+            problems.extend(_periodic_problems(sc, model, speed, point, system))
     return problems
+
+
+def _periodic_problems(sc, model, speed: float, point: dict, system) -> Iterator[str]:
+    """The periodic tables' start (:func:`ridelab.io.run_periodic.start_problems`)."""
+    if not any(getattr(sc, t, None) is not None for t in ("periodic", "frequency_sweep", "hbm")):
+        return
+    from ridelab.io.run_periodic import start_problems
+
+    for p in start_problems(sc, model, speed, system):
+        yield f"  {_where(speed, point)}: {p}"
 
 
 def _message(exc: BaseException) -> str:

@@ -26,6 +26,7 @@ from ridelab.guards import allow_costly
 from ridelab.io.checks import scheduler_problems, task_problems
 from ridelab.io.export import ensemble_tables, save_csv, save_figure
 from ridelab.io.files import atomic_path, move_aside, remove_temporaries, write_json_atomic
+from ridelab.io.run_periodic import PERIODIC_TASKS
 from ridelab.io.scenario import ANALYSES, Scenario
 from ridelab.options import IterationOptions, LyapunovOptions
 from ridelab.sweep import execute, executor_for, parameter_grid, sigterm_as_interrupt
@@ -215,6 +216,7 @@ TASKS: dict[str, Callable[[Scenario, Any, float, Path], dict]] = {
     "equivalent_linearization": _equivalent_linearization,
     "simulate": _simulate,
     "control": _control,
+    **PERIODIC_TASKS,  # periodic, frequency_sweep, hbm (ridelab.io.run_periodic)
 }
 
 
@@ -569,7 +571,10 @@ def run_scenario(
     -------
     dict
         The summary written to ``out/summary.json`` (``"complete": true``); sweeps also write
-        ``sweep.nc`` (:func:`results_to_xarray`).
+        ``sweep.nc`` (:func:`results_to_xarray`). ``report.html``
+        (:mod:`ridelab.io.run_report`) is written as the run goes: after finished tasks (at
+        most every few seconds), marked partial until the run completes, and on an
+        interrupt or an error.
 
     Raises
     ------
@@ -602,9 +607,12 @@ def run_scenario(
     todo = [i for i in range(len(tasks)) if i not in results]
     if progress and results:
         progress(f"{len(results)} tasks already done", len(results), len(tasks))
+    report = _report_writer(sc, out, fp, tasks, folders)
+    _try_report(report.refresh, results, warn)  # a readable page from the start
 
     def on_done(j: int, result: dict) -> None:
         results[todo[j]] = result
+        _try_report(report.refresh, results, warn)
         if progress:
             progress(tasks[todo[j]].describe(), len(results), len(tasks))
 
@@ -622,10 +630,27 @@ def run_scenario(
         # results the workers wrote but this process had not yet received count as done
         results.update(_stored_results(folders, set(todo) - set(results), fp, warn, tasks))
         write_json_atomic(out / "summary.json", _summary(sc, fp, tasks, results))
+        state = "interrupted" if isinstance(exc, KeyboardInterrupt) else "stopped by an error"
+        _try_report(lambda r: report.write(r, state), results, warn)
         if isinstance(exc, KeyboardInterrupt):
             raise _interrupted(len(results), len(tasks)) from None
         raise
     return _write_complete(sc, out, fp, tasks, results, folders)
+
+
+def _report_writer(sc: Scenario, out: Path, fp: str, tasks: list[Task], folders: list[Path]):
+    from ridelab.io.run_report import ReportWriter
+
+    return ReportWriter(sc, out, fp, tasks, folders)
+
+
+def _try_report(write: Callable[[dict], Any], results: dict, warn) -> None:
+    """Write a partial report; a failure (a figure that cannot be drawn) is a warning, not
+    the end of the run or the hiding of its interrupt."""
+    try:
+        write(dict(results))
+    except Exception as exc:  # noqa: BLE001 - the report must not stop the run
+        warn(f"report.html not refreshed: {type(exc).__name__}: {excerpt(str(exc))}")
 
 
 def _write_complete(
@@ -642,7 +667,7 @@ def _write_complete(
         ds = results_to_xarray(sc, [(tasks[i], results[i]) for i in range(len(tasks))])
         with atomic_path(out / "sweep.nc") as tmp:
             ds.to_netcdf(tmp, engine="scipy")
-    write_run_report(sc, out, fp, tasks, results, folders)
+    write_run_report(sc, out, fp, tasks, results, folders, state="complete")
     return summary
 
 
@@ -658,6 +683,11 @@ def _scalars(name: str, result: dict) -> Iterator[tuple[str, float, str]]:
         for case, values in result.get("rms", {}).items():
             for out_name, value in values.items():
                 yield f"control.rms.{case}.{out_name}", value, units.get(out_name, "")
+        return
+    if isinstance(result.get("headline"), list):  # the periodic tables (io.run_periodic)
+        for row in result["headline"]:
+            key = ".".join(p for p in (name, row["metric"], row["quantity"]) if p)
+            yield key, row["value"], row["unit"]
         return
     if name in ("random", "equivalent_linearization"):
         block = result
@@ -675,8 +705,11 @@ def results_to_xarray(sc: Scenario, items):
     """Scalar results of the random-response and Monte Carlo tasks as one
     ``xarray.Dataset`` with dimensions ``speed`` (m/s) and one per swept parameter (with its
     unit from the model's parameter metadata); variables ``<analysis>.<metric>.<output>``
-    (e.g. ``random.rms.sws_front`` in m), and ``control.rms.<case>.<output>`` for
-    ``[control]`` (cases ``passive``, ``semi-active``, ``active``). Units follow CF (``"1"``
+    (e.g. ``random.rms.sws_front`` in m), ``control.rms.<case>.<output>`` for
+    ``[control]`` (cases ``passive``, ``semi-active``, ``active``), and the periodic tables'
+    headline scalars (:mod:`ridelab.io.run_periodic`): ``periodic.amplitude.<output>``,
+    ``periodic.lle`` (1/s), ``frequency_sweep.peak_equivalent_rms.<output>``,
+    ``frequency_sweep.jumps.<output>``, ``hbm.folds``, ... Units follow CF (``"1"``
     for dimensionless); the global attributes name the model, preset, overrides, road,
     scenario, ridelab version and creation time
     (:func:`ridelab.io.run_report.sweep_attributes`).

@@ -5,8 +5,11 @@
 figure per headline metric (the RMS of each output of each analysis against the swept
 parameter, one line per speed; against the speed when nothing is swept), embedded as PNG; the
 table of every task's headline numbers (4 significant digits); and links to each task's files.
-It is written atomically (:mod:`ridelab.io.files`) when a run completes, so a resumed run
-replaces it.
+It is written atomically (:mod:`ridelab.io.files`) as the run goes (:class:`ReportWriter`:
+after a finished task at most every :data:`REFRESH_S` seconds, and when the run completes,
+is interrupted or stops on an error), marked partial ("k of n tasks done, run in progress"
+or "interrupted") until the run completes; a partial report has the table and the files but
+no figures (milliseconds to write), the complete one draws them. A resumed run replaces it.
 """
 
 from __future__ import annotations
@@ -16,28 +19,60 @@ import datetime as dt
 import html
 import io
 import json
-from collections.abc import Iterable, Iterator
+import time
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
 from ridelab.io.files import write_text_atomic
 
-__all__ = ["write_run_report", "parameter_units", "sweep_attributes", "headline_numbers"]
+__all__ = [
+    "write_run_report",
+    "ReportWriter",
+    "RUN_STATES",
+    "REFRESH_S",
+    "parameter_units",
+    "sweep_attributes",
+    "headline_numbers",
+]
+
+#: the states of a run a report says: complete, or partial and why
+RUN_STATES = ("complete", "in progress", "interrupted", "stopped by an error")
+#: the shortest time between two refreshes of a running run's report, s
+REFRESH_S = 2.0
 
 #: the scalar metrics a report plots and tabulates, with their unit (None: the output's own)
 HEADLINE_METRICS = {"rms": None, "weighted_rms_m_s2": "m/s^2", "dtl_ratio": "1"}
+#: the headline metrics drawn for the periodic tables (the others are in the table and in
+#: ``sweep.nc``): one figure per metric and unit is drawn, and each costs a fraction of a second
+PLOTTED = {"periodic": ("amplitude",), "frequency_sweep": ("peak_equivalent_rms",),
+           "hbm": ("peak_equivalent_rms",)}  # fmt: skip
 #: words for the analyses in figure titles
 ANALYSIS_WORDS = {
     "random": "random response (PEM)",
     "equivalent_linearization": "equivalent linearization",
     "simulate": "Monte Carlo simulation",
     "control": "control",
+    "periodic": "periodic steady state",
+    "frequency_sweep": "frequency sweep (state carried)",
+    "hbm": "harmonic-balance continuation",
 }
 #: words for the metrics in axis labels
 METRIC_WORDS = {
     "rms": "RMS",
     "weighted_rms_m_s2": "ISO 2631 weighted RMS acceleration",
     "dtl_ratio": "RMS dynamic tyre load / static load",
+    "equivalent_rms": "equivalent RMS",
+    "amplitude": "half peak-to-peak amplitude",
+    "lle": "largest Lyapunov exponent",
+    "period": "period (forcing periods, 0: not periodic)",
+    "peak_equivalent_rms": "peak equivalent RMS",
+    "peak_at": "parameter at the peak",
+    "jumps": "jumps",
+    "hysteresis_intervals": "hysteresis intervals",
+    "folds": "folds",
+    "bifurcations": "bifurcations",
+    "stable_fraction": "stable fraction of the points",
 }
 
 
@@ -112,7 +147,14 @@ def sweep_attributes(sc, created: str | None = None) -> dict[str, str]:
 
 def headline_numbers(name: str, result: dict) -> Iterator[tuple[str, str, str, float, str]]:
     """``(analysis, metric, output, value, unit)`` of a task's headline numbers (the RMS and
-    its relatives of each output; the RMS of each controlled case for ``[control]``)."""
+    its relatives of each output; the RMS of each controlled case for ``[control]``; the
+    ``"headline"`` rows of the periodic tables, :mod:`ridelab.io.run_periodic`, with output
+    ``"-"`` for a scalar of the whole run)."""
+    if isinstance(result.get("headline"), list):
+        for row in result["headline"]:
+            yield (name, row["metric"], row["quantity"] or "-", row["value"],
+                   cf_unit(row["unit"]))  # fmt: skip
+        return
     if name == "control":
         units = result.get("units", {})
         for case, values in result.get("rms", {}).items():
@@ -173,6 +215,8 @@ def _panels(sc, tasks, results, units) -> list[tuple[str, str]]:
         line = f"{task.speed:g} m/s" if xkey != "speed" else ""
         line = ", ".join([s for s in [line, *(f"{k} = {v:g}" for k, v in rest.items())] if s])
         for analysis, metric, out_name, value, unit in headline_numbers(task.name, results[i]):
+            if metric not in PLOTTED.get(analysis, (metric,)):
+                continue  # in the table and sweep.nc only
             key = (analysis, metric, unit)  # one unit per axis
             series.setdefault(key, {}).setdefault((out_name, line), []).append((x, value))
     figures = []
@@ -271,12 +315,24 @@ def _files(tasks, results, folders, out: Path) -> list[str]:
         links = [
             f"<a href='{_e(f)}'>{_e(Path(f).name)}</a>" for f in _task_files(folders[i], out)
         ]
-        state = "" if i in results else " (not done)"
-        lines.append(f"<li>{_e(task.describe())}{state}: {', '.join(links) or 'no files'}</li>")
+        state, cls = ("", "done") if i in results else (" (not done)", "todo")
+        lines.append(f"<li class='{cls}'>{_e(task.describe())}{state}: "
+                     f"{', '.join(links) or 'no files'}</li>")
     return [*lines, "</ul>"]
 
 
-def write_run_report(sc, out: str | Path, fp: str, tasks, results: dict, folders) -> Path:
+def _state_line(state: str, done: int, total: int) -> str:
+    if state == "complete":
+        return f"<p class='state complete'>Run complete: {done} of {total} tasks done.</p>"
+    more = {"in progress": "run in progress (this page is refreshed as tasks finish)",
+            "interrupted": "run interrupted (rerun the same command to resume)",
+            "stopped by an error": "run stopped by an error (fix it and rerun to resume)"}
+    return (f"<p class='state partial'><b>Partial report:</b> {done} of {total} tasks done, "
+            f"{more[state]}.</p>")  # fmt: skip
+
+
+def write_run_report(sc, out: str | Path, fp: str, tasks, results: dict, folders, *,
+                     state: str = "complete") -> Path:  # fmt: skip
     """Write ``out/report.html`` for a run (atomically).
 
     Parameters
@@ -293,28 +349,42 @@ def write_run_report(sc, out: str | Path, fp: str, tasks, results: dict, folders
         Task index to its stored result.
     folders : list of Path
         Each task's folder.
+    state : str
+        One of :data:`RUN_STATES`: ``"complete"``, or a partial report's reason (``"in
+        progress"``, ``"interrupted"``, ``"stopped by an error"``). A partial report has the
+        table and the files but no figures (cheap to write after every task).
 
     Returns
     -------
     Path
         ``out/report.html``.
     """
+    if state not in RUN_STATES:
+        from ridelab.errors import parameter_error
+
+        raise parameter_error("state", state, f"must be one of {RUN_STATES}")
     out = Path(out)
     created = _now()
     model = sc.vehicle.build()
     units = parameter_units(model, sc.sweep.parameters if sc.sweep else ())
     body = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'>",
-        f"<title>ridelab run: {_e(sc.name)}</title><style>{_STYLE}</style></head><body>",
+        f"<meta name='ridelab-run-state' content='{_e(state)}'>",
+        f"<title>ridelab run: {_e(sc.name)}{'' if state == 'complete' else ' (partial)'}"
+        f"</title><style>{_STYLE}</style></head><body>",
         f"<h1>ridelab run: {_e(sc.name)}</h1>",
-        f"<p>{len(results)} of {len(tasks)} tasks done. Files: "
+        _state_line(state, len(results), len(tasks)),
+        "<p>Files: "
         "<a href='summary.json'>summary.json</a>"
         + (", <a href='sweep.nc'>sweep.nc</a>" if sc.sweep else "") + ".</p>",
         *_header(sc, created, fp),
         "<h2>Headline metrics</h2>",
     ]
-    figures = _panels(sc, tasks, results, units)
-    if not figures:
+    figures = _panels(sc, tasks, results, units) if state == "complete" else []
+    if state != "complete":
+        body.append("<p>The figures are drawn when the run completes; the table below has "
+                    "the headline numbers of every finished task.</p>")  # fmt: skip
+    elif not figures:
         body.append("<p>No analysis of this scenario has scalar headline metrics (RMS).</p>")
     for title, png in figures:
         body.append(f"<figure><img alt='{_e(title)}' src='data:image/png;base64,{png}'>"
@@ -323,6 +393,53 @@ def write_run_report(sc, out: str | Path, fp: str, tasks, results: dict, folders
     body += ["<h2>Files of each task</h2>", *_files(tasks, results, folders, out)]
     body.append("</body></html>")
     return write_text_atomic(out / "report.html", "\n".join(body) + "\n")
+
+
+class ReportWriter:
+    """Writes a run's ``report.html`` as its tasks finish: :meth:`refresh` after each task
+    (at most every ``interval`` seconds: each write draws every figure again), :meth:`write`
+    at the end, on an interrupt or an error.
+
+    Parameters
+    ----------
+    sc, out, fp, tasks, folders
+        As for :func:`write_run_report`.
+    interval : float
+        The shortest time between two refreshes, s (default :data:`REFRESH_S`).
+    clock : callable
+        Monotonic time in s (default :func:`time.monotonic`).
+    """
+
+    def __init__(self, sc, out: Path, fp: str, tasks, folders, *, interval: float = REFRESH_S,
+                 clock: Callable[[], float] = time.monotonic) -> None:  # fmt: skip
+        self._args = (sc, Path(out), fp, tasks)
+        self._folders = folders
+        self._interval = float(interval)
+        self._clock = clock
+        self._last: float | None = None
+        self._shown = 0
+        self.writes = 0
+
+    def write(self, results: dict, state: str) -> Path:
+        """Write the report now, for the tasks in ``results``, in ``state``
+        (:data:`RUN_STATES`)."""
+        sc, out, fp, tasks = self._args
+        path = write_run_report(sc, out, fp, tasks, results, self._folders, state=state)
+        self._last = self._clock()
+        self._shown = len(results)
+        self.writes += 1
+        return path
+
+    def refresh(self, results: dict) -> bool:
+        """Write a partial report ("in progress") unless one was written less than
+        ``interval`` seconds ago (the first finished task is always shown at once); whether
+        it wrote."""
+        first = self._shown == 0 and len(results) > 0
+        recent = self._last is not None and self._clock() - self._last < self._interval
+        if recent and not first:
+            return False
+        self.write(results, "in progress")
+        return True
 
 
 def annotate_sweep(ds, sc, created: str | None = None):

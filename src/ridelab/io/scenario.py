@@ -38,6 +38,23 @@ needs) — everything :func:`ridelab.io.run.run_scenario` would otherwise find o
     [control]                            # LQR: passive vs semi-active vs active on the [road]
     weights = { body_acc = 1.0, sws_front = 1e4 }   # output weights, 1/unit^2
     across = ["front_suspension", "rear_suspension"]
+    [periodic]                           # harmonic steady state (ridelab periodic)
+    frequency = 4.0                      # Hz: road A·sin(2πft) under every wheel
+    amplitude = 0.02                     # m
+    [frequency_sweep]                    # the steady state swept, state carried (ridelab sweep)
+    start = 1.0                          # Hz
+    stop = 12.0
+    n_values = 41
+    amplitude = 0.02                     # m
+    direction = "both"                   # jumps and hysteresis
+    [hbm]                                # harmonic balance + continuation (ridelab hbm)
+    start = 1.0                          # Hz
+    stop = 12.0
+    amplitude = 0.02                     # m
+    harmonics = 8
+    sweep_points = 0                     # no time-domain overlay (the CLI's default: 141)
+
+The periodic tables: :mod:`ridelab.io.scenario_periodic`.
 """
 
 from __future__ import annotations
@@ -70,6 +87,13 @@ from ridelab.io.limits import (
     read_scenario_text,
 )
 from ridelab.io.scenario_optimize import OptimizeSpec, optimize_problems
+from ridelab.io.scenario_periodic import (
+    PERIODIC_TABLES,
+    FrequencySweepSpec,
+    HbmSpec,
+    PeriodicSpec,
+    periodic_problems,
+)
 from ridelab.io.scenario_road import RoadSpec, profile_problems
 from ridelab.options import FrequencyGrid, IterationOptions, LyapunovOptions
 from ridelab.sweep.grid import duplicate_positions
@@ -85,6 +109,9 @@ __all__ = [
     "BumpSpec",
     "SweepSpec",
     "ControlSpec",
+    "PeriodicSpec",
+    "FrequencySweepSpec",
+    "HbmSpec",
     "ANALYSES",
     "INPUT_TABLES",
     "MAX_NESTING",
@@ -97,7 +124,8 @@ __all__ = [
 
 #: tables that are analyses: each is run by :func:`ridelab.io.run.run_scenario` as one task
 #: per speed and sweep point
-ANALYSES = ("modes", "frf", "random", "equivalent_linearization", "simulate", "control")
+ANALYSES = ("modes", "frf", "random", "equivalent_linearization", "simulate", "control",
+            *PERIODIC_TABLES)
 #: tables that describe what the analyses run on
 INPUT_TABLES = ("vehicle", "road", "sweep")
 
@@ -425,6 +453,9 @@ class Scenario(_Strict):
     simulate: SimulateSpec | None = None
     sweep: SweepSpec | None = None
     control: ControlSpec | None = None
+    periodic: PeriodicSpec | None = None  # the periodic tables: ridelab.io.scenario_periodic
+    frequency_sweep: FrequencySweepSpec | None = None
+    hbm: HbmSpec | None = None
     optimize: OptimizeSpec | None = None  # `ridelab optimize` (ridelab.io.scenario_optimize)
 
     @field_validator("speeds")
@@ -679,6 +710,7 @@ def _semantic_problems(data: Any) -> list[str]:
         lambda: _check_bump(sections),
         lambda: _check_control(model, cast("ControlSpec | None", sections["control"])),
         lambda: optimize_problems(model, data, RoadSpec, key_path),
+        lambda: periodic_problems(model, data, key_path),
     ]
     for check in checks:
         problems.extend(check())
