@@ -13,6 +13,7 @@ from html.parser import HTMLParser
 
 import pytest
 
+import ridelab as rl
 from ridelab.io.run import run_scenario
 from ridelab.io.scenario import parse_scenario
 
@@ -153,3 +154,79 @@ def test_the_demo_writes_an_index_of_existing_files(tmp_path):
     written = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*") if p.is_file()}
     assert set(page.hrefs) == written - {"index.html"}
     assert "seed-000/report.html" in page.hrefs
+
+
+# --- issue 21: the report is written as the run goes ---------------------------------------
+PARTIAL = {
+    "name": "partial",
+    "speeds": [10.0, 20.0, 30.0],
+    "vehicle": {"preset": "elantra-quarter-car"},
+    "road": {"iso8608": "C"},
+    "random": {"n": 16, "outputs": ["sws"]},
+}
+
+
+def _state(text: str) -> str:
+    return re.search(r"<meta name='ridelab-run-state' content='([^']+)'>", text).group(1)
+
+
+def _done_tasks(text: str) -> list[str]:
+    return re.findall(r"<li class='done'>([^:<]+):", text)
+
+
+def _table_tasks(text: str) -> list[str]:
+    return re.findall(r"<tr><td><a href='([^']+)/'>", text)
+
+
+def test_an_interrupted_run_leaves_a_partial_report_of_the_finished_task(tmp_path):
+    sc = parse_scenario(PARTIAL)
+    seen = {}
+
+    def stop_after_one(label, done, total):
+        if done == 1:
+            seen["during"] = (tmp_path / "report.html").read_text(encoding="utf-8")
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt, match="interrupted: 1 of 3 tasks done"):
+        run_scenario(sc, tmp_path, progress=stop_after_one)
+    during = seen["during"]  # written when the first task finished, before the interrupt
+    assert _state(during) == "in progress" and "1 of 3 tasks done, run in progress" in during
+    assert _done_tasks(during) == ["random @ 10 m/s"]
+    text = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert _state(text) == "interrupted" and "(partial)</title>" in text
+    assert "Partial report:</b> 1 of 3 tasks done, run interrupted" in text
+    assert _done_tasks(text) == ["random @ 10 m/s"]
+    assert _table_tasks(text) == ["random/000_v10.0"]  # the finished task's numbers only
+    stored = json.loads((tmp_path / "random" / "000_v10.0" / "result.json").read_text())
+    assert f"<td class='num'>{stored['result']['rms']['sws']:.4g}</td>" in text
+    assert "<img" not in text  # a partial report draws no figure
+    summary = run_scenario(sc, tmp_path)
+    text = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert summary["complete"] and _state(text) == "complete"
+    assert "Run complete: 3 of 3 tasks done." in text and "Partial" not in text
+    assert _done_tasks(text) == [f"random @ {v:g} m/s" for v in (10, 20, 30)]
+    assert "<img" in text
+
+
+def test_the_report_is_refreshed_at_most_every_interval(tmp_path):
+    from ridelab.io import run as run_module
+    from ridelab.io.run_report import ReportWriter
+
+    sc = parse_scenario(PARTIAL)
+    fp, points = run_module._fingerprint(sc), [{}]
+    tasks = run_module._tasks(sc, points)
+    folders = [t.folder(tmp_path, 3, 1) for t in tasks]
+    now = [0.0]
+    rw = ReportWriter(sc, tmp_path, fp, tasks, folders, interval=5.0, clock=lambda: now[0])
+    assert rw.refresh({}) and rw.writes == 1  # the page exists from the start
+    assert rw.refresh({0: {}})  # the first finished task is shown at once
+    now[0] = 4.9
+    assert not rw.refresh({0: {}, 1: {}}) and rw.writes == 2  # within the interval: skipped
+    now[0] = 10.0
+    assert rw.refresh({0: {}, 1: {}}) and rw.writes == 3
+    text = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert "2 of 3 tasks done, run in progress" in text
+    rw.write({0: {}, 1: {}, 2: {}}, "complete")
+    assert rw.writes == 4
+    with pytest.raises(rl.errors.ParameterError, match="state"):
+        rw.write({}, "half done")
