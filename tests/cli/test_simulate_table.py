@@ -123,6 +123,26 @@ duration = 2.0
 dt = 2e-3
 [control.bump]
 time = 1.0
+[periodic]
+frequency = 2.0
+amplitude = 0.01
+transient_periods = 10
+record_periods = 10
+outputs = ["sws"]
+[frequency_sweep]
+start = 1.0
+stop = 2.0
+n_values = 2
+amplitude = 0.01
+transient_periods = 10
+record_periods = 10
+outputs = ["sws"]
+[hbm]
+start = 1.0
+stop = 1.5
+harmonics = 2
+sweep_points = 0
+outputs = ["sws"]
 [sweep]
 parameters = { "tyre.c" = [100.0, 200.0] }
 """
