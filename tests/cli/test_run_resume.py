@@ -73,9 +73,10 @@ def test_a_full_disk_during_the_write_leaves_no_partial_result(tmp_path, monkeyp
     out = tmp_path / "out"
     real_fsync, calls = files._fsync, []
 
-    def fsync_then_disk_full(path):
+    def fsync_then_disk_full(path):  # the second task's result.json meets a full disk
         calls.append(path)
-        if path.name.startswith(".result.json") and len(calls) > 2:
+        results = [p for p in calls if p.name.startswith(".result.json")]
+        if path.name.startswith(".result.json") and len(results) > 1:
             raise OSError(errno.ENOSPC, "No space left on device")
         real_fsync(path)
 

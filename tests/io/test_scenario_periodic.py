@@ -224,3 +224,13 @@ def test_an_interrupted_periodic_run_resumes_without_recomputing(tmp_path, monke
     pr = rl.periodic_response(rl.preset(PRESET), 4.0, 0.05, speed=15.0,
                               outputs=["body_acc", "sws"], options=OPTS)  # fmt: skip
     assert stored["result"]["equivalent_rms"]["sws"] == pr.equivalent_rms["sws"]
+
+
+def test_the_example_is_valid():
+    from pathlib import Path
+
+    from ridelab.io.scenario import load_scenario
+
+    sc = load_scenario(Path(__file__).parents[2] / "examples" / "periodic.toml")
+    check_run(sc)
+    assert sc.analyses() == ["periodic", "frequency_sweep", "hbm"]

@@ -324,8 +324,9 @@ def run_cmd(
     """Run a scenario: summary.json, CSV tables and PNG figures per task; resumable.
 
     One task per analysis, speed and sweep point, each written when it finishes (sweep.nc for
-    sweeps). Rerun the same command after an interruption (Ctrl-C, SIGTERM: exit code 130,
-    partial summary.json) and it resumes where it stopped.
+    sweeps); report.html is refreshed as tasks finish, marked partial until the run
+    completes. Rerun the same command after an interruption (Ctrl-C, SIGTERM: exit code 130,
+    partial summary.json and report.html) and it resumes where it stopped.
     """
     from ridelab.io.run import run_scenario
     from ridelab.io.scenario import load_scenario
