@@ -230,3 +230,24 @@ def test_the_report_is_refreshed_at_most_every_interval(tmp_path):
     assert rw.writes == 4
     with pytest.raises(rl.errors.ParameterError, match="state"):
         rw.write({}, "half done")
+
+
+def test_a_run_stopped_by_an_error_leaves_a_partial_report(tmp_path, monkeypatch):
+    from ridelab.io import run as run_module
+
+    data = {k: v for k, v in PARTIAL.items() if k != "random"}
+    sc = parse_scenario({**data, "modes": {}})
+    real = run_module.TASKS["modes"]
+
+    def fails_at_20(sc, model, speed, out):
+        if speed == 20.0:
+            raise RuntimeError("a task's own failure")
+        return real(sc, model, speed, out)
+
+    monkeypatch.setitem(run_module.TASKS, "modes", fails_at_20)
+    with pytest.raises(RuntimeError, match="a task's own failure"):
+        run_scenario(sc, tmp_path)
+    text = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert _state(text) == "stopped by an error"
+    assert "1 of 3 tasks done, run stopped by an error" in text
+    assert _done_tasks(text) == ["modes @ 10 m/s"]

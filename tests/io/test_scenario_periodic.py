@@ -152,9 +152,12 @@ def test_the_report_shows_the_periodic_tables(run):
         ({"hbm": {**HBM, "harmonics": 0}}, "hbm.harmonics"),
         ({"hbm": {**HBM, "stop": 2.0}}, "hbm: start = stop = 2.0"),
         ({"hbm": {**HBM, "solver": "newton"}}, "hbm.solver"),
+        ({"hbm": {**HBM, "outputs": ["sws", "sws"]}}, "'sws' at outputs.1 repeats outputs.0"),
+        ({"frequency_sweep": {**FSWEEP, "parameter": "excitation.nope", "frequency": 3.0}},
+         "frequency_sweep.parameter: 'excitation.nope' is not a forcing parameter"),
     ],
     ids=["freq", "unknown", "output", "state", "record", "direction", "path", "amplitude",
-         "range", "harmonics", "empty-range", "solver"],
+         "range", "harmonics", "empty-range", "solver", "duplicate", "forcing"],
 )
 def test_bad_input_is_refused_with_its_key_path(tables, where):
     with pytest.raises(ScenarioError) as exc:
@@ -174,6 +177,10 @@ def test_the_start_checks_name_the_rule_and_force_lifts_the_cost_guard():
     huge = {**FSWEEP, "n_values": 100_000, "record_periods": 5000}
     with pytest.raises(ScenarioError, match=r"frequency_sweep: .*sweep_response: 100000 values"):
         check_run(parse_scenario(_scenario(frequency_sweep=huge)))
+    # `ridelab hbm --harmonics 1000` is refused (tests/test_cost_guards.py): so is the table
+    with pytest.raises(ScenarioError, match=r"hbm: hbm: harmonics = 1000 .*refused"):
+        check_run(parse_scenario(_scenario(hbm={**HBM, "harmonics": 1000})))
+    check_run(parse_scenario(_scenario(hbm={**HBM, "harmonics": 1000, "force": True})))
 
 
 def test_validate_and_schema_know_the_tables(tmp_path):

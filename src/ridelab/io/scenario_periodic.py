@@ -69,6 +69,15 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+def _distinct(spec):
+    outputs = spec.outputs or []
+    for j, name in enumerate(outputs):
+        if name in outputs[:j]:
+            raise ValueError(f"{excerpt(name)} at outputs.{j} repeats outputs."
+                             f"{outputs.index(name)}: give each output once")  # fmt: skip
+    return spec
+
+
 class _Integration(_Strict):
     """The numerical settings of a periodic steady state (the CLI's ``--transient``,
     ``--record``, ``--steps``; :class:`ridelab.options.PeriodicOptions`)."""
@@ -91,12 +100,7 @@ class _Integration(_Strict):
 
     @model_validator(mode="after")
     def _distinct_outputs(self):
-        outputs = self.outputs or []
-        for j, name in enumerate(outputs):
-            if name in outputs[:j]:
-                raise ValueError(f"{excerpt(name)} at outputs.{j} repeats outputs."
-                                 f"{outputs.index(name)}: give each output once")  # fmt: skip
-        return self
+        return _distinct(self)
 
 
 class PeriodicSpec(_Integration):
@@ -132,7 +136,7 @@ class FrequencySweepSpec(_Integration):
 
     parameter: str = Field(
         FREQUENCY, min_length=1, description="excitation.frequency_hz (Hz), "
-        "excitation.amplitude (m) or a model parameter path (SI units)",
+        "excitation.amplitude (m), excitation.phase (rad) or a model parameter path (SI)",
     )  # fmt: skip
     start: float = Field(description="first value, the parameter's unit (CLI --from)")
     stop: float = Field(description="last value, the parameter's unit (CLI --to)")
@@ -183,7 +187,7 @@ class HbmSpec(_Strict):
             raise ValueError(f"start = {self.start}, stop = {self.stop}: speeds must be >= 0")
         if self.parameter != AMPLITUDE and self.amplitude is None:
             raise ValueError(f"parameter = {self.parameter!r} needs amplitude = <m>")
-        return _range(self, "continuation")
+        return _range(_distinct(self), "continuation")
 
 
 #: the periodic analysis tables, in run order
@@ -218,7 +222,8 @@ def _names(model, table: str, raw: dict, key_path: Callable[..., str]) -> Iterat
 
 def _parameter(model, table: str, raw: dict, key_path: Callable[..., str]) -> Iterator[str]:
     path = raw.get("parameter")
-    own = (FREQUENCY, AMPLITUDE, "speed") if table == "hbm" else (FREQUENCY, AMPLITUDE)
+    own = (FREQUENCY, AMPLITUDE, "speed") if table == "hbm" else (
+        FREQUENCY, AMPLITUDE, "excitation.phase")  # fmt: skip
     if not isinstance(path, str) or not path or path in own:
         return
     if path.startswith("excitation."):
