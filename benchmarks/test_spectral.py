@@ -7,7 +7,7 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
    Python loop of ``numpy.linalg.solve`` per frequency (what a user would otherwise write).
 2. ``rl.random_response`` (PEM, modal) against a bare modal PEM of the same linear system
    written in the benchmark (eigendecomposition, resolvent, outputs, trapezoidal variances) —
-   target ≤ 1.5×;
+   target ≤ 1.2×, ratios of interleaved rounds;
 3. 20 equivalent-linearization iterations of the half car on 2000 frequencies — target
    ≤ 25 ms;
 4. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
@@ -26,7 +26,6 @@ import time
 import numpy as np
 
 import ridelab as rl
-from _timing import interleaved
 from ridelab.spectral.pem import solve_resolvent
 from ridelab.spectral.response import pem_solve
 
@@ -115,6 +114,39 @@ def _bare_modal_pem(A, B, Cy, Dy, tau):
     return np.trapezoid(np.abs(Y) ** 2, F, axis=0)
 
 
+def paired_ratios(fns: dict, rounds: int, warmup: int = 3):
+    """Interleaved rounds of the two functions ``fns`` (called in turn in every round, after
+    ``warmup`` untimed rounds): ``(t_a, t_b, ratios)`` with the seconds of each and the ratio
+    ``t_a / t_b`` of every round (both halves of a ratio see the same state of the machine).
+
+    The clock is the CPU time of the calling thread (``time.thread_time``): both functions
+    run BLAS on one thread, in this thread, so all their work is counted, and the time the
+    thread spends descheduled on a loaded machine is not (wall-clock rounds on a shared
+    2-core machine were 3–5× slower than the fastest in half the rounds)."""
+    (a, fa), (b, fb) = fns.items()
+    ta, tb = [], []
+    clock = time.thread_time
+    for r in range(warmup + rounds):
+        t0 = clock()
+        fa()
+        t1 = clock()
+        fb()
+        t2 = clock()
+        if r >= warmup:
+            ta.append(t1 - t0)
+            tb.append(t2 - t1)
+    ta_, tb_ = np.asarray(ta), np.asarray(tb)
+    return ta_, tb_, ta_ / tb_
+
+
+def _ratio_info(prefix, ta, tb, ratio):
+    return {
+        f"{prefix}_a_min_s": float(ta.min()), f"{prefix}_b_min_s": float(tb.min()),
+        f"{prefix}_ratio_min": float(ratio.min()),
+        f"{prefix}_ratio_median": float(np.median(ratio)),
+    }  # fmt: skip
+
+
 def test_random_response_vs_bare_modal_pem(benchmark):
     from ridelab.threads import one_blas_thread
 
@@ -135,15 +167,12 @@ def test_random_response_vs_bare_modal_pem(benchmark):
 
     np.testing.assert_allclose(call().variance, bare(), rtol=1e-10)
     benchmark.pedantic(call, rounds=30, iterations=1, warmup_rounds=3)
-    t = interleaved({"call": call, "bare": bare}, rounds=50)
-    t_call, t_bare = t["call"], t["bare"]
-    benchmark.extra_info.update(
-        t_random_response_s=t_call[0], t_bare_modal_s=t_bare[0],
-        call_over_bare_min=t_call[0] / t_bare[0], call_over_bare_median=t_call[1] / t_bare[1],
-    )  # fmt: skip
+    ta, tb, ratio = paired_ratios({"call": call, "bare": bare}, rounds=80)
+    benchmark.extra_info.update(_ratio_info("call_over_bare", ta, tb, ratio))
     print(
-        f"\nrl.random_response {1e3 * t_call[0]:.2f} ms, bare modal PEM {1e3 * t_bare[0]:.2f} ms:"
-        f" {t_call[0] / t_bare[0]:.2f}x min, {t_call[1] / t_bare[1]:.2f}x median (target <= 1.5x)"
+        f"\nrl.random_response {1e3 * ta.min():.2f} ms, bare modal PEM {1e3 * tb.min():.2f} ms "
+        f"(fastest rounds); paired ratios of 80 interleaved rounds: {ratio.min():.2f}x min – "
+        f"{np.median(ratio):.2f}x median (target <= 1.2x)"
     )
 
 
@@ -244,21 +273,10 @@ def test_two_track_full_car_vs_one_track(benchmark):
         return rl.random_response(one, road, speed=SPEED, f=F)
 
     benchmark.pedantic(two_tracks, rounds=10, iterations=1, warmup_rounds=2)
-    times = {"two": [], "one": []}
-    for r in range(43):
-        for name, fn in (("two", two_tracks), ("one", one_track)):
-            t0 = time.perf_counter()
-            fn()
-            if r >= 3:
-                times[name].append(time.perf_counter() - t0)
-    ratio = np.asarray(times["two"]) / np.asarray(times["one"])
-    benchmark.extra_info.update({
-        "t_two_track_min_s": min(times["two"]), "t_one_track_min_s": min(times["one"]),
-        "two_over_one_min": float(ratio.min()), "two_over_one_median": float(np.median(ratio)),
-    })  # fmt: skip
-    fastest = min(times["two"]) / min(times["one"])
-    benchmark.extra_info["two_over_one_fastest_rounds"] = fastest
-    print(f"\nrandom_response, {F.size} frequencies: two-track full car "
-          f"{1e3 * min(times['two']):.2f} ms, one track {1e3 * min(times['one']):.2f} ms: "
-          f"{fastest:.2f}x (fastest rounds), {np.median(ratio):.2f}x (median of paired rounds; "
-          "target <= 1.5x)")  # fmt: skip
+    ta, tb, ratio = paired_ratios({"two": two_tracks, "one": one_track}, rounds=60)
+    benchmark.extra_info.update(_ratio_info("two_over_one", ta, tb, ratio))
+    print(
+        f"\nrandom_response, {F.size} frequencies: two-track full car {1e3 * ta.min():.2f} ms, "
+        f"one track {1e3 * tb.min():.2f} ms (fastest rounds); paired ratios of 60 interleaved "
+        f"rounds: {ratio.min():.2f}x min – {np.median(ratio):.2f}x median (target <= 1.5x)"
+    )

@@ -15,7 +15,14 @@ from ridelab.road.base import wheel_delays
 from ridelab.road.spectral import SpectralRoad
 from ridelab.road.synthesis import _coherence_values
 
-__all__ = ["temporal_psd", "input_spectral_matrix", "input_pseudo_excitations", "wheel_delays"]
+__all__ = [
+    "temporal_psd",
+    "input_spectral_matrix",
+    "input_pseudo_excitations",
+    "input_excitation_factors",
+    "excitation_factors",
+    "wheel_delays",
+]
 
 
 def temporal_psd(road: SpectralRoad, f, speed: float) -> np.ndarray:
@@ -179,11 +186,22 @@ def input_pseudo_excitations(
     ((2, 4, 2), True)
     """
     v, f, tau, tr = _checked(road, f, speed, wheel_offsets, tracks)
-    g = np.sqrt(np.clip(road.temporal_psd(f, v), 0.0, None))
+    g, vec, lam_m, m = _track_factors(road, f, v, tr, coherence, rtol)
     phase = np.exp(-2j * np.pi * f[:, None] * tau[None, :])  # D, (n_f, n_wheels)
-    counts = np.array([np.sum(tr == 0), np.sum(tr == 1)], float)
-    if counts.min() == 0:  # one track: rank one, S = G φ φ^H
+    if vec is None:  # one track: rank one, S = G φ φ^H
         return (g[:, None] * phase)[:, :, None]
+    scale = g[:, None] * np.sqrt(lam_m[:, -m:])  # (n_f, m)
+    return phase[:, :, None] * vec[:, :, -m:] * scale[:, None, :]
+
+
+def _track_factors(road, f, v, tr, coherence, rtol):
+    """``(√G, vec, λ_C, m)`` of :func:`input_pseudo_excitations`: ``vec`` and ``λ_C`` are the
+    eigenpairs of the coherence matrix, shapes (n_ρ, n_w, 2) and (n_ρ, 2) (None for one
+    track), ``m`` the rank kept."""
+    g = np.sqrt(np.clip(road.temporal_psd(f, v), 0.0, None))
+    counts = np.bincount(tr, minlength=2).astype(float)
+    if counts.min() == 0:
+        return g, None, None, 1
     if callable(coherence):
         rho = np.sqrt(_coherence_values(coherence, f / v))
     else:  # independent tracks or a constant: one 2 × 2 eigenproblem for the grid
@@ -194,9 +212,78 @@ def input_pseudo_excitations(
     lam_m, W = np.linalg.eigh(M)  # ascending, (n_ρ, 2), (n_ρ, 2, 2)
     lam_m = np.clip(lam_m, 0.0, None)
     vec = W[:, tr, :] / np.sqrt(counts[tr])[None, :, None]  # eigenvectors of C, (n_ρ, n_w, 2)
-    lam = g[:, None] ** 2 * lam_m  # eigenvalues of S, (n_f, 2)
+    # eigenvalues of S, (n_f, 2); for a constant coherence the row of the largest √G alone
+    # decides (products of non-negative numbers: the same maximum and the same count)
+    lam = (g[:, None] if rho.size > 1 else g.max(initial=0.0, keepdims=True)[:, None]) ** 2 * lam_m
     top = lam.max(initial=0.0)
     keep = lam > rtol * top if top > 0 else np.zeros_like(lam, dtype=bool)
     m = max(1, int(keep.sum(axis=1).max(initial=0)))
-    scale = g[:, None] * np.sqrt(lam_m[:, -m:])  # (n_f, m)
-    return phase[:, :, None] * vec[:, :, -m:] * scale[:, None, :]
+    return g, vec, lam_m, m
+
+
+def input_excitation_factors(
+    road: SpectralRoad,
+    f,
+    speed: float,
+    wheel_offsets,
+    tracks=None,
+    coherence=None,
+    *,
+    rtol: float = 1e-12,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """:func:`input_pseudo_excitations` as a product of a few per-frequency columns and a
+    constant mixing matrix: what a PEM solve needs per frequency.
+
+    Wheels at the same distance see the same phase ``e^{−iωτ_d}``, and for one track or a
+    constant coherence the eigenvectors of the coherence matrix do not depend on frequency,
+    so ``P[f, j, k] = E[f, d_j] · X[k, d_j, j]`` with ``E[f, d] = √G(f) · e^{−i2πf τ_d}`` for
+    each distinct delay ``τ_d``: the frequency-dependent work is on the ``n_d`` distinct
+    delays only, and is shared by the ``m`` pseudo-excitations.
+
+    Parameters
+    ----------
+    road, f, speed, wheel_offsets, tracks, coherence, rtol
+        As :func:`input_pseudo_excitations` (m³, Hz, m/s, m, 0/1, magnitude-squared
+        coherence, dimensionless).
+
+    Returns
+    -------
+    tuple of ndarray or None
+        ``(E, X, d)``: ``E`` complex, shape (n_f, n_d), m/√Hz; ``X`` real, shape
+        (m, n_d, n_wheels), dimensionless (``X[k, d, j]`` is zero unless wheel ``j`` has delay
+        ``d``); ``d`` the delay index of each wheel, shape (n_wheels,). None for a coherence
+        function of ``n`` (its eigenvectors change with frequency): use
+        :func:`input_pseudo_excitations`.
+
+    Examples
+    --------
+    >>> import numpy as np, ridelab as rl
+    >>> args = (rl.road.iso8608("C"), [1.0, 2.0], 20.0, [0.0, 0.0, 2.8, 2.8], [0, 1, 0, 1])
+    >>> E, X, d = input_excitation_factors(*args, coherence=0.3)
+    >>> E.shape, X.shape, d.tolist()
+    ((2, 2), (2, 2, 4), [0, 0, 1, 1])
+    >>> P = input_pseudo_excitations(*args, coherence=0.3)
+    >>> bool(np.allclose(np.einsum("fd,kdj->fjk", E, X), P, rtol=1e-14, atol=0))
+    True
+    """
+    if callable(coherence):
+        return None
+    v, f, tau, tr = _checked(road, f, speed, wheel_offsets, tracks)
+    return excitation_factors(road, f, v, tau, tr, coherence, rtol)
+
+
+def excitation_factors(road, f, v, tau, tr, coherence, rtol=1e-12):
+    """:func:`input_excitation_factors` of checked arguments — frequencies ``f`` (Hz, 1-D,
+    >= 0), speed ``v`` (m/s, > 0), wheel delays ``tau`` (s) and tracks ``tr`` (0/1), a
+    constant or None ``coherence`` — for callers that hold them already (the PEM solve)."""
+    delays, d = np.unique(tau, return_inverse=True)
+    g, vec, lam_m, m = _track_factors(road, f, v, tr, coherence, rtol)
+    E = np.exp((-2j * np.pi) * np.multiply.outer(f, delays))
+    E *= g[:, None]
+    X = np.zeros((m, delays.size, tau.size))
+    cols = np.arange(tau.size)
+    if vec is None:
+        X[0, d, cols] = 1.0
+    else:
+        X[:, d, cols] = (vec[0, :, -m:] * np.sqrt(lam_m[0, -m:])).T
+    return E, X, d

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+from scipy.linalg import blas
 
 from ridelab import validation as V
 from ridelab.errors import EquilibriumError, ParameterTypeError, parameter_error
@@ -25,9 +26,8 @@ from ridelab.results.random import (
     RandomResponse,
     covariance_from_pseudo,
     trapezoid_weights,
-    variance_from_pseudo,
 )
-from ridelab.road.inputs import input_pseudo_excitations
+from ridelab.road.inputs import excitation_factors, input_pseudo_excitations
 from ridelab.road.spectral import SpectralRoad
 from ridelab.spectral.pem import (
     SOLVERS,
@@ -113,10 +113,22 @@ def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coh
     return np.concatenate([P, 1j * w[:, None, None] * P], axis=2)
 
 
-def _modal_rows(A, B, rows, w, basis):
-    """Modal pseudo-responses ``η = (iω − λ)⁻¹ V⁻¹ B u`` of input rows ``u`` (x = V η)."""
-    lam, _, Vinv = basis
-    return (rows @ (Vinv @ B).T) / (1j * w[:, None] - lam[None, :])
+def divide_modal(beta: np.ndarray, w: np.ndarray, lam: np.ndarray) -> None:
+    """``β[k, f] ← β[k, f] / (iω_f − λ)`` in place: the modal resolvent of every
+    pseudo-excitation ``k`` (``beta`` shape (m, n_f, n), ``w`` rad/s, ``lam`` the
+    eigenvalues, 1/s) — a division for one pseudo-excitation, one reciprocal shared by
+    several.
+
+    ``iω − λ`` is formed here, right before the division, on purpose: numpy's complex
+    division and reciprocal loops are not vectorised, and run directly after a BLAS product
+    (as ``β`` comes) they were measured 7× slower (50 → 360 µs on 2000 × 8 values) until any
+    vectorised numpy operation — this subtraction — has run in between.
+    """
+    z = np.subtract.outer(1j * w, lam)  # iω − λ, (n_f, n)
+    if beta.shape[0] == 1:
+        np.divide(beta[0], z, out=beta[0])
+    else:
+        np.multiply(beta, np.reciprocal(z, out=z)[None], out=beta)
 
 
 def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", modal=None):
@@ -127,13 +139,17 @@ def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", moda
     A, B = sys.state_space()
     nf, m, nu = U.shape
     rows = U.reshape(nf * m, nu)
-    w = np.repeat(2 * np.pi * np.asarray(f, float), m)
+    f = np.asarray(f, float)
     Y = np.empty((nf, m, Cy.shape[0]), complex)  # owned: results keep it without a copy
     Yr = Y.reshape(nf * m, -1)
     with one_blas_thread():
         basis = modal_basis(A, solver, modal)
         if basis is not None:
-            eta, V = _modal_rows(A, B, rows, w, basis), basis[1]
+            lam, V, Vinv = basis
+            # modal responses η = (iω − λ)⁻¹ V⁻¹ B u (x = V η), one reciprocal per frequency
+            eta = (rows @ (Vinv @ B).T).reshape(nf, m, -1).swapaxes(0, 1)  # (m, n_f, n)
+            divide_modal(eta, 2 * np.pi * f, lam)
+            eta = eta.swapaxes(0, 1).reshape(nf * m, -1)
             np.matmul(eta, (Cy @ V).T, out=Yr)
 
             def states() -> np.ndarray:
@@ -141,6 +157,7 @@ def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", moda
 
             used = "modal"
         else:
+            w = np.repeat(2 * np.pi * f, m)
             X, used = resolvent_rows(A, rows @ B.T, w, solver=solver, modal=modal)
             np.matmul(X, Cy.T, out=Yr)
 
@@ -149,6 +166,72 @@ def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", moda
 
         Yr += rows @ Dy.T
     return PEMSolution(Y=Y, solver=used, states=states)
+
+
+def road_excitation_factors(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
+    """The road's pseudo-excitations as :func:`~ridelab.road.inputs.input_excitation_factors`
+    ``(E, X)`` — per-frequency columns of the distinct wheel delays and a constant mixing
+    matrix — or None (a coherence function of ``n``)."""
+    if callable(coherence):
+        return None
+    offsets, tracks = _wheels(sys)
+    E, X, _ = excitation_factors(road, f, speed, offsets / speed, tracks, coherence)
+    return E, X
+
+
+def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | None:
+    """:func:`pem_rows` on the modal path (``basis``: :func:`modal_basis`) for pseudo-
+    excitations in factored form ``factors = (E, X)`` (:func:`road_excitation_factors`):
+    ``r_k(f) = Σ_d E[f, d] X[k, d]``, ``u_k = [r_k; iω r_k]``. None when ``E`` is not finite.
+
+    Per frequency, the ``c = 2 n_d`` columns ``Ei = [E, iωE]`` are shared by the ``m``
+    pseudo-excitations: the modal inputs are ``β_k = Ei · G_k`` (``G_k = X_k``-weighted
+    ``V⁻¹B``, formed once), the modal responses ``η_k = β_k / (iω − λ)`` (in place, one
+    reciprocal per frequency and mode for all ``k``), and the outputs ``η_k (C V)ᵀ`` plus the
+    feedthrough ``Ei · (D X)`` accumulated by BLAS into the same array. The wheel-input rows
+    ``U`` of :func:`pem_rows`, and the temporaries of a separate feedthrough product, are
+    never formed; every elementwise pass runs on contiguous arrays.
+    """
+    E, X = factors
+    if not np.all(np.isfinite(E[:, 0])):  # every column is √G times a phase
+        return None
+    A, B = sys.state_space()
+    lam, V, Vinv = basis
+    nf, nd = E.shape
+    m, _, nw = X.shape
+    n, ny, c = lam.size, Cy.shape[0], 2 * nd
+    w = 2 * np.pi * np.asarray(f, float)
+    with one_blas_thread():
+        Ei = np.empty((nf, c), complex)  # the columns of r and of ṙ = iω r
+        Ei[:, :nd] = E
+        np.multiply(E, (1j * w)[:, None], out=Ei[:, nd:])
+        # G[k, (part, d), i] = Σ_j X[k, d, j] (V⁻¹B)[i, part·n_w + j]
+        G = np.einsum("kdj,ipj->kpdi", X, (Vinv @ B).reshape(n, 2, nw)).reshape(m, c, n)
+        eta = np.empty((m, nf, n), complex)  # pseudo-excitation first: contiguous passes
+        for k in range(m):
+            np.matmul(Ei, G[k], out=eta[k])
+        divide_modal(eta, w, lam)
+        M = (Cy @ V).T
+        Y = np.empty((nf, m, ny), complex)  # owned: results keep it without a copy
+        for k in range(m):
+            np.matmul(eta[k], M, out=Y[:, k, :])
+        if Dy.any():  # Y[f, k] += Ei[f] · (D X_k): accumulated in place (BLAS β = 1)
+            Dk = np.einsum("kdj,ypj->pdky", X, Dy.reshape(ny, 2, nw)).reshape(c, m * ny)
+            Yf = Y.reshape(nf, m * ny)
+            blas.zgemm(1.0, Dk.T, Ei.T, beta=1.0, c=Yf.T, overwrite_c=1)
+
+    def states() -> np.ndarray:
+        return np.ascontiguousarray(np.swapaxes(eta @ V.T, 0, 1))
+
+    return PEMSolution(Y=Y, solver="modal", states=states)
+
+
+def variance_of(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """``∫ Σ_k |ỹ_k|² df`` (trapezoidal on ``f``, Hz) of pseudo-responses ``Y`` (n_f, m, n):
+    one product of the weights with the squared real and imaginary parts."""
+    nf, m, n = Y.shape
+    v = Y.view(float).reshape(nf, 2 * m * n)
+    return (trapezoid_weights(f) @ np.square(v)).reshape(m, n, 2).sum(axis=(0, 2))
 
 
 class PEMCovariance:
@@ -216,6 +299,20 @@ def pem_solve(
     return pem_rows(sys, U, f, Cy, Dy, solver=solver, modal=modal)
 
 
+def output_matrices(sys: LinearSystem, outputs) -> tuple[np.ndarray, np.ndarray]:
+    """``sys.output_matrices(outputs)``, kept with the linear system (read-only arrays): an
+    assembled system's linear system is cached, and its output matrices are asked for by
+    every random response of the model at that speed."""
+    key = tuple(outputs)
+    cache = sys.__dict__.setdefault("_spectral_output_matrices", {})
+    if key not in cache:
+        Cy, Dy = sys.output_matrices(list(key))
+        Cy.flags.writeable = False
+        Dy.flags.writeable = False
+        cache[key] = (Cy, Dy)
+    return cache[key]
+
+
 def _wheels(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     """Wheel offsets (m) and tracks of the system's road inputs."""
     return np.asarray(sys.assembled.offsets), np.asarray(sys.assembled.tracks)
@@ -225,13 +322,13 @@ def _state_names(sys: LinearSystem) -> tuple[str, ...]:
     return sys.x_names
 
 
-def _static_loads(sys: LinearSystem, outputs) -> dict[str, float]:
+def _static_loads(sys: LinearSystem, outputs, named) -> dict[str, float]:
     loads: dict[str, float] = {}
     eq = sys.equilibrium
     if eq is None:
         return loads
     for o in outputs:
-        out = sys.model.output(o)
+        out = named[o]
         if out.kind == "dynamic_tyre_load" and out.element in eq.tyre_loads:
             loads[o] = float(eq.tyre_loads[out.element])
     return loads
@@ -251,34 +348,49 @@ def response_from_system(
     pade_sections: int | None = None,
     n_cut: float | None = None,
     excitations: np.ndarray | None = None,
+    modal=None,
 ) -> RandomResponse:
     """Random response of an assembled linear system (shared by PEM, Lyapunov and EL).
 
     ``excitations`` are precomputed :func:`road_pseudo_excitations` (an equivalent
-    linearization forms them once for all its iterations).
+    linearization forms them once for all its iterations); ``modal`` a precomputed
+    :func:`~ridelab.spectral.pem.modal_decomposition` of the system matrix.
     """
     with one_blas_thread():  # small dense matrices: one BLAS thread is fastest (and safe)
         return _response_from_system(
             sys, road, speed=speed, f=f, outputs=outputs, method=method, solver=solver,
             coherence=coherence, pade_order=pade_order, pade_sections=pade_sections,
-            n_cut=n_cut, excitations=excitations,
+            n_cut=n_cut, excitations=excitations, modal=modal,
         )  # fmt: skip
 
 
+def _pem(sys, road, f, speed, Cy, Dy, solver, coherence, excitations, modal) -> PEMSolution:
+    """PEM pseudo-responses: from the factored road excitations on the modal path
+    (:func:`pem_factored`), else from the input rows (:func:`pem_rows`)."""
+    if excitations is None:
+        basis = modal_basis(sys.state_space()[0], solver, modal)
+        factors = None if basis is None else road_excitation_factors(sys, road, f, speed,
+                                                                     coherence)  # fmt: skip
+        sol = None if factors is None else pem_factored(sys, factors, f, Cy, Dy, basis)
+        if sol is not None:
+            return sol
+        excitations = road_pseudo_excitations(sys, road, f, speed, coherence)
+    return pem_rows(sys, excitations, f, Cy, Dy, solver=solver, modal=modal)
+
+
 def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coherence,
-                          pade_order, pade_sections, n_cut, excitations):  # fmt: skip
+                          pade_order, pade_sections, n_cut, excitations, modal):  # fmt: skip
     model = sys.model
     A, _ = sys.state_space()
-    modal = modal_decomposition(A) if A.size else None
+    if modal is None and A.size:
+        modal = modal_decomposition(A)
     check_stable(modal[0] if modal else np.zeros(0), model.name)
-    Cy, Dy = sys.output_matrices(list(outputs))
+    Cy, Dy = output_matrices(sys, outputs)
     info: dict = {"road": repr(road)}
     if method == "pem":
-        if excitations is None:
-            excitations = road_pseudo_excitations(sys, road, f, speed, coherence)
-        sol = pem_rows(sys, excitations, f, Cy, Dy, solver=solver, modal=modal)
+        sol = _pem(sys, road, f, speed, Cy, Dy, solver, coherence, excitations, modal)
         pseudo = sol.Y
-        variance = variance_from_pseudo(pseudo, f)
+        variance = variance_of(pseudo, f)
         # the output and state covariances are integrated on first use
         out_cov, state_cov, state_pseudo = None, None, sol.states
         used = sol.solver
@@ -314,10 +426,11 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         )
     else:  # pragma: no cover - validated by the caller
         raise parameter_error("method", method, f"must be one of {', '.join(METHODS)}")
+    named = {o.name: o for o in model.outputs}
     res = RandomResponse(
         f=f,
         outputs=tuple(outputs),
-        units={o: model.output(o).unit for o in outputs},
+        units={o: named[o].unit for o in outputs},
         pseudo=pseudo,
         variance=variance,
         output_covariance=out_cov,
@@ -327,8 +440,8 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
         method=method,
         solver=used,
         speed=speed,
-        static_loads=_static_loads(sys, outputs),
-        kinds={o: model.output(o).kind for o in outputs},
+        static_loads=_static_loads(sys, outputs, named),
+        kinds={o: named[o].kind for o in outputs},
         model_name=model.name,
         info=info,
     )
@@ -453,8 +566,11 @@ def random_response(
     outputs = spectral_outputs(system, outputs)
     check_grid_cost("random_response", f, system, len(outputs), force=force)
     sys = system.linear(coefficients)
+    A, _ = sys.state_space()
+    modal = modal_decomposition(A) if A.size else None  # for the grid check and the solve
     if method == "pem":
-        warn_grid_resolution(sys, f, stacklevel=4)  # past moved_keywords
+        lam = modal[0] if modal is not None else None
+        warn_grid_resolution(sys, f, stacklevel=4, eigenvalues=lam)  # past moved_keywords
     res = response_from_system(
         sys,
         road,
@@ -467,6 +583,7 @@ def random_response(
         pade_order=opts.pade_order,
         pade_sections=opts.pade_sections,
         n_cut=opts.n_cut,
+        modal=modal,
     )
     if method == "pem":
         warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
@@ -498,7 +615,8 @@ def check_grid_cost(what: str, f: np.ndarray, system: AssembledSystem, n_outputs
         detail="a coarser frequency grid")  # fmt: skip
 
 
-def warn_grid_resolution(sys: LinearSystem, f: np.ndarray, *, stacklevel: int = 3) -> None:
+def warn_grid_resolution(sys: LinearSystem, f: np.ndarray, *, stacklevel: int = 3,
+                         eigenvalues: np.ndarray | None = None) -> None:  # fmt: skip
     """Warn when the grid does not resolve the lightest-damped mode inside it: the spacing
     ``Δf`` at its frequency ``f_d`` is larger than its half-power bandwidth ``2ζ·f_n`` (a
     trapezoidal RMS then misses or overstates the resonance peak — e.g. by +46 % to +113 % on
@@ -512,11 +630,13 @@ def warn_grid_resolution(sys: LinearSystem, f: np.ndarray, *, stacklevel: int = 
         The frequency grid, Hz.
     stacklevel : int
         Passed to :func:`warnings.warn`.
+    eigenvalues : ndarray, optional
+        The eigenvalues of the system matrix (1/s) when already known.
     """
     A, _ = sys.state_space()
     if A.size == 0 or f.size < 2:
         return
-    lam = np.linalg.eigvals(A)
+    lam = np.linalg.eigvals(A) if eigenvalues is None else np.asarray(eigenvalues)
     lam = lam[(lam.imag > 0) & (lam.real < 0)]
     fd = lam.imag / (2 * np.pi)
     inside = (fd >= f[0]) & (fd <= f[-1])
@@ -573,6 +693,19 @@ def _head(f: np.ndarray, g: np.ndarray, lo: float) -> float:
     return float(g[0] * f[0] / a * (1.0 - (lo / f[0]) ** a))
 
 
+def _edge_psds(pseudo: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """The auto-PSDs (rows: outputs) where :func:`_tail` and :func:`_head` read them — the
+    grid's first and last points and an octave inside each — and zero elsewhere: what
+    :attr:`RandomResponse.psd` holds there, without forming it at every frequency."""
+    n = f.size
+    idx = np.unique([0, min(int(np.searchsorted(f, 2.0 * f[0])), n - 1),
+                     int(np.searchsorted(f, 0.5 * f[-1])), n - 1])  # fmt: skip
+    y = pseudo[idx]
+    psd = np.zeros((pseudo.shape[2], n))
+    psd[:, idx] = (y.real**2 + y.imag**2).sum(axis=1).T
+    return psd
+
+
 def warn_grid_coverage(res, road: SpectralRoad, speed: float, *, stacklevel: int = 3) -> None:
     """Warn when the frequency grid misses a part of the response band: the road's temporal
     band ``[n_min·v, n_max·v]`` Hz reaching beyond the grid while an output's PSD, continued
@@ -591,11 +724,13 @@ def warn_grid_coverage(res, road: SpectralRoad, speed: float, *, stacklevel: int
             stacklevel=stacklevel,
         )
         return
-    psd = res.psd
+    if hi <= f[-1] and (lo >= f[0] or f[0] <= 0):
+        return  # the band ends inside the grid at both edges: no tail (_tail, _head are 0)
+    psd = _edge_psds(res.pseudo, f)
     missing = []
-    for o in res.outputs:
-        var = res.variance[res.outputs.index(o)]
-        tail = _tail(f, psd[o], hi) + _head(f, psd[o], lo)
+    for i, o in enumerate(res.outputs):
+        var = res.variance[i]
+        tail = _tail(f, psd[i], hi) + _head(f, psd[i], lo)
         if var > 0 and tail > COVERAGE_WARNING * var:
             missing.append(f"{o} (~{100 * tail / var:.0f} %)")
     if missing:
