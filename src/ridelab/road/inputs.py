@@ -230,13 +230,13 @@ def input_excitation_factors(
     coherence=None,
     *,
     rtol: float = 1e-12,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """:func:`input_pseudo_excitations` as a product of a few per-frequency columns and a
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """:func:`input_pseudo_excitations` as a product of a few per-frequency rows and a
     constant mixing matrix: what a PEM solve needs per frequency.
 
     Wheels at the same distance see the same phase ``e^{−iωτ_d}``, and for one track or a
     constant coherence the eigenvectors of the coherence matrix do not depend on frequency,
-    so ``P[f, j, k] = E[f, d_j] · X[k, d_j, j]`` with ``E[f, d] = √G(f) · e^{−i2πf τ_d}`` for
+    so ``P[f, j, k] = √G(f) · Φ[d_j, f] · X[k, d_j, j]`` with ``Φ[d, f] = e^{−i2πf τ_d}`` for
     each distinct delay ``τ_d``: the frequency-dependent work is on the ``n_d`` distinct
     delays only, and is shared by the ``m`` pseudo-excitations.
 
@@ -249,21 +249,21 @@ def input_excitation_factors(
     Returns
     -------
     tuple of ndarray or None
-        ``(E, X, d)``: ``E`` complex, shape (n_f, n_d), m/√Hz; ``X`` real, shape
-        (m, n_d, n_wheels), dimensionless (``X[k, d, j]`` is zero unless wheel ``j`` has delay
-        ``d``); ``d`` the delay index of each wheel, shape (n_wheels,). None for a coherence
-        function of ``n`` (its eigenvectors change with frequency): use
-        :func:`input_pseudo_excitations`.
+        ``(g, Φ, X, d)``: ``g = √G`` real, shape (n_f,), m/√Hz; ``Φ`` complex, shape
+        (n_d, n_f), dimensionless; ``X`` real, shape (m, n_d, n_wheels), dimensionless
+        (``X[k, d, j]`` is zero unless wheel ``j`` has delay ``d``); ``d`` the delay index of
+        each wheel, shape (n_wheels,). None for a coherence function of ``n`` (its
+        eigenvectors change with frequency): use :func:`input_pseudo_excitations`.
 
     Examples
     --------
     >>> import numpy as np, ridelab as rl
     >>> args = (rl.road.iso8608("C"), [1.0, 2.0], 20.0, [0.0, 0.0, 2.8, 2.8], [0, 1, 0, 1])
-    >>> E, X, d = input_excitation_factors(*args, coherence=0.3)
-    >>> E.shape, X.shape, d.tolist()
-    ((2, 2), (2, 2, 4), [0, 0, 1, 1])
+    >>> g, phase, X, d = input_excitation_factors(*args, coherence=0.3)
+    >>> g.shape, phase.shape, X.shape, d.tolist()
+    ((2,), (2, 2), (2, 2, 4), [0, 0, 1, 1])
     >>> P = input_pseudo_excitations(*args, coherence=0.3)
-    >>> bool(np.allclose(np.einsum("fd,kdj->fjk", E, X), P, rtol=1e-14, atol=0))
+    >>> bool(np.allclose(np.einsum("f,df,kdj->fjk", g, phase, X), P, rtol=1e-14, atol=0))
     True
     """
     if callable(coherence):
@@ -276,14 +276,19 @@ def excitation_factors(road, f, v, tau, tr, coherence, rtol=1e-12):
     """:func:`input_excitation_factors` of checked arguments — frequencies ``f`` (Hz, 1-D,
     >= 0), speed ``v`` (m/s, > 0), wheel delays ``tau`` (s) and tracks ``tr`` (0/1), a
     constant or None ``coherence`` — for callers that hold them already (the PEM solve)."""
-    delays, d = np.unique(tau, return_inverse=True)
+    delays = sorted(set(tau.tolist()))  # a few wheels: cheaper than np.unique
+    d = np.array([delays.index(t) for t in tau.tolist()], dtype=np.intp)
     g, vec, lam_m, m = _track_factors(road, f, v, tr, coherence, rtol)
-    E = np.exp((-2j * np.pi) * np.multiply.outer(f, delays))
-    E *= g[:, None]
-    X = np.zeros((m, delays.size, tau.size))
+    phase = np.empty((len(delays), f.size), complex)  # (n_d, n_f)
+    for i, t in enumerate(delays):
+        if t == 0.0:  # the leading wheels (offsets are from the first wheel): no delay
+            phase[i] = 1.0
+        else:
+            np.exp(f * (-2j * np.pi * t), out=phase[i])
+    X = np.zeros((m, len(delays), tau.size))
     cols = np.arange(tau.size)
     if vec is None:
         X[0, d, cols] = 1.0
     else:
         X[:, d, cols] = (vec[0, :, -m:] * np.sqrt(lam_m[0, -m:])).T
-    return E, X, d
+    return g, phase, X, d

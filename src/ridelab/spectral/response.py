@@ -6,6 +6,7 @@ result.
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -170,21 +171,22 @@ def pem_rows(sys: LinearSystem, U: np.ndarray, f, Cy, Dy, *, solver="auto", moda
 
 def road_excitation_factors(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
     """The road's pseudo-excitations as :func:`~ridelab.road.inputs.input_excitation_factors`
-    ``(E, X)`` — per-frequency columns of the distinct wheel delays and a constant mixing
-    matrix — or None (a coherence function of ``n``)."""
+    ``(g, Φ, X)`` — the root PSD, the phases of the distinct wheel delays and a constant
+    mixing matrix — or None (a coherence function of ``n``)."""
     if callable(coherence):
         return None
     offsets, tracks = _wheels(sys)
-    E, X, _ = excitation_factors(road, f, speed, offsets / speed, tracks, coherence)
-    return E, X
+    g, phase, X, _ = excitation_factors(road, f, speed, offsets / speed, tracks, coherence)
+    return g, phase, X
 
 
 def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | None:
     """:func:`pem_rows` on the modal path (``basis``: :func:`modal_basis`) for pseudo-
-    excitations in factored form ``factors = (E, X)`` (:func:`road_excitation_factors`):
-    ``r_k(f) = Σ_d E[f, d] X[k, d]``, ``u_k = [r_k; iω r_k]``. None when ``E`` is not finite.
+    excitations in factored form ``factors = (g, Φ, X)`` (:func:`road_excitation_factors`):
+    ``r_k(f) = g(f) Σ_d Φ[d, f] X[k, d]``, ``u_k = [r_k; iω r_k]``. None when ``g`` is not
+    finite.
 
-    Per frequency, the ``c = 2 n_d`` columns ``Ei = [E, iωE]`` are shared by the ``m``
+    Per frequency, the ``c = 2 n_d`` columns ``Ei = [gΦ, iωgΦ]`` are shared by the ``m``
     pseudo-excitations: the modal inputs are ``β_k = Ei · G_k`` (``G_k = X_k``-weighted
     ``V⁻¹B``, formed once), the modal responses ``η_k = β_k / (iω − λ)`` (in place, one
     reciprocal per frequency and mode for all ``k``), and the outputs ``η_k (C V)ᵀ`` plus the
@@ -192,19 +194,21 @@ def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | 
     ``U`` of :func:`pem_rows`, and the temporaries of a separate feedthrough product, are
     never formed; every elementwise pass runs on contiguous arrays.
     """
-    E, X = factors
-    if not np.all(np.isfinite(E[:, 0])):  # every column is √G times a phase
+    g, phase, X = factors
+    if not np.all(np.isfinite(g)):
         return None
     A, B = sys.state_space()
     lam, V, Vinv = basis
-    nf, nd = E.shape
+    nd, nf = phase.shape
     m, _, nw = X.shape
     n, ny, c = lam.size, Cy.shape[0], 2 * nd
     w = 2 * np.pi * np.asarray(f, float)
     with one_blas_thread():
-        Ei = np.empty((nf, c), complex)  # the columns of r and of ṙ = iω r
-        Ei[:, :nd] = E
-        np.multiply(E, (1j * w)[:, None], out=Ei[:, nd:])
+        scale = np.empty((2, 1, nf), complex)  # √G for r, iω√G for ṙ = iω r
+        scale[0, 0] = g
+        np.multiply(g, 1j * w, out=scale[1, 0])
+        EiT = (phase[None] * scale).reshape(c, nf)  # Ei transposed: rows contiguous in f
+        Ei = EiT.T
         # G[k, (part, d), i] = Σ_j X[k, d, j] (V⁻¹B)[i, part·n_w + j]
         G = np.einsum("kdj,ipj->kpdi", X, (Vinv @ B).reshape(n, 2, nw)).reshape(m, c, n)
         eta = np.empty((m, nf, n), complex)  # pseudo-excitation first: contiguous passes
@@ -218,7 +222,7 @@ def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | 
         if Dy.any():  # Y[f, k] += Ei[f] · (D X_k): accumulated in place (BLAS β = 1)
             Dk = np.einsum("kdj,ypj->pdky", X, Dy.reshape(ny, 2, nw)).reshape(c, m * ny)
             Yf = Y.reshape(nf, m * ny)
-            blas.zgemm(1.0, Dk.T, Ei.T, beta=1.0, c=Yf.T, overwrite_c=1)
+            blas.zgemm(1.0, Dk.T, EiT.T, beta=1.0, c=Yf.T, trans_b=1, overwrite_c=1)
 
     def states() -> np.ndarray:
         return np.ascontiguousarray(np.swapaxes(eta @ V.T, 0, 1))
@@ -231,7 +235,12 @@ def variance_of(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
     one product of the weights with the squared real and imaginary parts."""
     nf, m, n = Y.shape
     v = Y.view(float).reshape(nf, 2 * m * n)
-    return (trapezoid_weights(f) @ np.square(v)).reshape(m, n, 2).sum(axis=(0, 2))
+    tw = trapezoid_weights(f)
+    if v.nbytes <= 1 << 19:  # the squares fit in cache: a vectorised square and one gemv
+        s = tw @ np.square(v)
+    else:  # one pass without the squared copy (measured 18 % less for the 1.3-MB two-track Y)
+        s = np.einsum("f,fc,fc->c", tw, v, v)
+    return s.reshape(m, n, 2).sum(axis=(0, 2))
 
 
 class PEMCovariance:
@@ -566,25 +575,26 @@ def random_response(
     outputs = spectral_outputs(system, outputs)
     check_grid_cost("random_response", f, system, len(outputs), force=force)
     sys = system.linear(coefficients)
-    A, _ = sys.state_space()
-    modal = modal_decomposition(A) if A.size else None  # for the grid check and the solve
-    if method == "pem":
-        lam = modal[0] if modal is not None else None
-        warn_grid_resolution(sys, f, stacklevel=4, eigenvalues=lam)  # past moved_keywords
-    res = response_from_system(
-        sys,
-        road,
-        speed=speed,
-        f=f,
-        outputs=outputs,
-        method=method,
-        solver=solver,
-        coherence=coherence,
-        pade_order=opts.pade_order,
-        pade_sections=opts.pade_sections,
-        n_cut=opts.n_cut,
-        modal=modal,
-    )
+    with one_blas_thread():  # the eigenproblem too: small dense matrices
+        A, _ = sys.state_space()
+        modal = modal_decomposition(A) if A.size else None  # for the grid check and the solve
+        if method == "pem":
+            lam = modal[0] if modal is not None else None
+            warn_grid_resolution(sys, f, stacklevel=4, eigenvalues=lam)  # past moved_keywords
+        res = response_from_system(
+            sys,
+            road,
+            speed=speed,
+            f=f,
+            outputs=outputs,
+            method=method,
+            solver=solver,
+            coherence=coherence,
+            pade_order=opts.pade_order,
+            pade_sections=opts.pade_sections,
+            n_cut=opts.n_cut,
+            modal=modal,
+        )
     if method == "pem":
         warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
     return res
@@ -637,21 +647,24 @@ def warn_grid_resolution(sys: LinearSystem, f: np.ndarray, *, stacklevel: int = 
     if A.size == 0 or f.size < 2:
         return
     lam = np.linalg.eigvals(A) if eigenvalues is None else np.asarray(eigenvalues)
-    lam = lam[(lam.imag > 0) & (lam.real < 0)]
-    fd = lam.imag / (2 * np.pi)
-    inside = (fd >= f[0]) & (fd <= f[-1])
-    if not np.any(inside):
+    # the lightest-damped oscillatory mode inside the grid (a few eigenvalues: plain floats)
+    lo, hi, best = float(f[0]), float(f[-1]), None
+    for z in lam.tolist():
+        fz = z.imag / (2 * math.pi)
+        if z.imag > 0 and z.real < 0 and lo <= fz <= hi:
+            zeta_z = -z.real / abs(z)
+            if best is None or zeta_z < best[0]:  # the first of equals, as argmin
+                best = (zeta_z, fz, abs(z))
+    if best is None:
         return
-    lam, fd = lam[inside], fd[inside]
-    zeta = -lam.real / np.abs(lam)
-    k = int(np.argmin(zeta))
-    band = 2.0 * zeta[k] * np.abs(lam[k]) / (2 * np.pi)
-    j = min(max(int(np.searchsorted(f, fd[k])), 1), f.size - 1)
+    zeta, fd, mag = best
+    band = 2.0 * zeta * mag / (2 * math.pi)
+    j = min(max(int(np.searchsorted(f, fd)), 1), f.size - 1)
     df = float(f[j] - f[j - 1])
     if df > band:
         warnings.warn(
             f"random response of model {sys.model.name!r}: the frequency grid does not resolve "
-            f"its lightest-damped mode ({fd[k]:.4g} Hz, damping ratio {zeta[k]:.3g}): the "
+            f"its lightest-damped mode ({fd:.4g} Hz, damping ratio {zeta:.3g}): the "
             f"spacing there is {df:.3g} Hz, wider than the half-power bandwidth {band:.3g} Hz, "
             "so the RMS values may be wrong by tens of per cent; give a finer grid there "
             "(more points, or a higher fmin of a geometric grid)",
