@@ -7,7 +7,7 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
    Python loop of ``numpy.linalg.solve`` per frequency (what a user would otherwise write).
 2. ``rl.random_response`` (PEM, modal) against a bare modal PEM of the same linear system
    written in the benchmark (eigendecomposition, resolvent, outputs, trapezoidal variances) —
-   target ≤ 1.2×, ratios of interleaved rounds;
+   target ≤ 1.2×;
 3. 20 equivalent-linearization iterations of the half car on 2000 frequencies — target
    ≤ 25 ms;
 4. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
@@ -16,6 +16,12 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
    that the 99 % confidence interval of every output RMS is within about ±0.5 % (the level to
    which EL and a large Monte Carlo agree, tests/validation/test_random_monte_carlo.py); the
    number is estimated from a pilot ensemble, then that ensemble is timed.
+5. ``rl.random_response`` of the two-track full car (coherence 0.5: two pseudo-excitations
+   per frequency) against the same car with every wheel on one track — target ≤ 1.5×.
+
+Items 2 and 5 print the min and the median of the ratios of paired rounds (the two functions
+called in turn, :func:`paired_ratios`), timed on the calling thread's CPU clock so that a
+loaded, shared machine does not land in one side of a ratio.
 """
 
 from __future__ import annotations

@@ -575,13 +575,24 @@ def random_response(
     outputs = spectral_outputs(system, outputs)
     check_grid_cost("random_response", f, system, len(outputs), force=force)
     sys = system.linear(coefficients)
-    with one_blas_thread():  # the eigenproblem too: small dense matrices
+    res = _linear_response(sys, road, speed=speed, f=f, outputs=outputs, method=method,
+                           solver=solver, coherence=coherence, opts=opts)  # fmt: skip
+    if method == "pem":
+        warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
+    return res
+
+
+def _linear_response(sys, road, *, speed, f, outputs, method, solver, coherence, opts):
+    """:func:`random_response` of its linear system: one eigendecomposition for the grid
+    check and the solve, all under one BLAS thread (small dense matrices)."""
+    with one_blas_thread():
         A, _ = sys.state_space()
-        modal = modal_decomposition(A) if A.size else None  # for the grid check and the solve
+        modal = modal_decomposition(A) if A.size else None
         if method == "pem":
             lam = modal[0] if modal is not None else None
-            warn_grid_resolution(sys, f, stacklevel=4, eigenvalues=lam)  # past moved_keywords
-        res = response_from_system(
+            # past this function, random_response and moved_keywords
+            warn_grid_resolution(sys, f, stacklevel=5, eigenvalues=lam)
+        return response_from_system(
             sys,
             road,
             speed=speed,
@@ -595,9 +606,6 @@ def random_response(
             n_cut=opts.n_cut,
             modal=modal,
         )
-    if method == "pem":
-        warn_grid_coverage(res, road, speed, stacklevel=4)  # past moved_keywords
-    return res
 
 
 def check_grid_cost(what: str, f: np.ndarray, system: AssembledSystem, n_outputs: int, *,
