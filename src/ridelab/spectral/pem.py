@@ -88,8 +88,9 @@ def modal_decomposition(A: np.ndarray):
         Vinv = np.linalg.inv(V)
     except np.linalg.LinAlgError:
         return lam, V, None, np.inf
-    # the 1-norm condition number (within a factor n of the 2-norm one, without an SVD)
-    cond = float(np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1))
+    # the 1-norm condition number (within a factor n of the 2-norm one, without an SVD): the
+    # largest column sums, as numpy.linalg.norm(·, 1) forms them
+    cond = float(np.abs(V).sum(axis=0).max() * np.abs(Vinv).sum(axis=0).max())
     if not np.isfinite(cond):
         return lam, V, None, np.inf
     return lam, V, Vinv, cond

@@ -230,12 +230,24 @@ def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | 
     return PEMSolution(Y=Y, solver="modal", states=states)
 
 
+def _trapezoid_weights(f: np.ndarray) -> np.ndarray:
+    """:func:`~ridelab.results.random.trapezoid_weights` (the same sums, in fewer passes)."""
+    if f.size < 2:
+        return trapezoid_weights(f)
+    h = np.diff(f)
+    h *= 0.5
+    w = np.empty(f.size)
+    w[0], w[-1] = h[0], h[-1]
+    np.add(h[1:], h[:-1], out=w[1:-1])
+    return w
+
+
 def variance_of(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
     """``∫ Σ_k |ỹ_k|² df`` (trapezoidal on ``f``, Hz) of pseudo-responses ``Y`` (n_f, m, n):
     one product of the weights with the squared real and imaginary parts."""
     nf, m, n = Y.shape
     v = Y.view(float).reshape(nf, 2 * m * n)
-    tw = trapezoid_weights(f)
+    tw = _trapezoid_weights(f)
     if v.nbytes <= 1 << 19:  # the squares fit in cache: a vectorised square and one gemv
         s = tw @ np.square(v)
     else:  # one pass without the squared copy (measured 18 % less for the 1.3-MB two-track Y)
