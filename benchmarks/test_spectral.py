@@ -30,6 +30,7 @@ import math
 import time
 
 import numpy as np
+import pytest
 
 import ridelab as rl
 from ridelab.spectral.pem import solve_resolvent
@@ -106,13 +107,13 @@ def test_pem_modal_vs_batched_vs_loop(benchmark):
     benchmark(run, "modal")
 
 
-def _bare_modal_pem(A, B, Cy, Dy, tau):
+def _bare_modal_pem(A, B, Cy, Dy, tau, road=ROAD):
     """PEM as a user would write it for one track: eigenvectors, the modal resolvent, outputs,
     trapezoidal variances."""
     lam, V = np.linalg.eig(A)
     Vi = np.linalg.inv(V)
     w = 2 * np.pi * F
-    g = ROAD.temporal_psd(F, SPEED)
+    g = road.temporal_psd(F, SPEED)
     P = np.sqrt(g)[:, None] * np.exp(-1j * w[:, None] * tau[None, :])
     U = np.concatenate([P, 1j * w[:, None] * P], axis=1)
     eta = (U @ (Vi @ B).T) / (1j * w[:, None] - lam[None, :])
@@ -153,9 +154,17 @@ def _ratio_info(prefix, ta, tb, ratio):
     }  # fmt: skip
 
 
-def test_random_response_vs_bare_modal_pem(benchmark):
+#: the same road with a band (0.2–59 Hz at 20 m/s) covering 98 % of the grid: random_response
+#: then computes nearly every frequency (with ROAD, 0.2–40 Hz, it skips the third of the grid
+#: where the road's PSD, hence every response, is exactly 0; the bare PEM computes it)
+ROAD_WIDE = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.95)
+
+
+@pytest.mark.parametrize("band", ["road band inside the grid", "road band covering the grid"])
+def test_random_response_vs_bare_modal_pem(benchmark, band):
     from ridelab.threads import one_blas_thread
 
+    road = ROAD if band.endswith("inside the grid") else ROAD_WIDE
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
     system = rl.assemble(car, speed=SPEED)
     lin = system.linear()
@@ -165,18 +174,19 @@ def test_random_response_vs_bare_modal_pem(benchmark):
     tau = system.offsets / SPEED
 
     def call():
-        return rl.random_response(car, ROAD, speed=SPEED, f=F)
+        return rl.random_response(car, road, speed=SPEED, f=F)
 
     def bare():
         with one_blas_thread():
-            return _bare_modal_pem(A, B, Cy, Dy, tau)
+            return _bare_modal_pem(A, B, Cy, Dy, tau, road)
 
     np.testing.assert_allclose(call().variance, bare(), rtol=1e-10)
     benchmark.pedantic(call, rounds=30, iterations=1, warmup_rounds=3)
     ta, tb, ratio = paired_ratios({"call": call, "bare": bare}, rounds=80)
     benchmark.extra_info.update(_ratio_info("call_over_bare", ta, tb, ratio))
     print(
-        f"\nrl.random_response {1e3 * ta.min():.2f} ms, bare modal PEM {1e3 * tb.min():.2f} ms "
+        f"\n{band}: rl.random_response {1e3 * ta.min():.2f} ms, bare modal PEM "
+        f"{1e3 * tb.min():.2f} ms "
         f"(fastest rounds); paired ratios of 80 interleaved rounds: {ratio.min():.2f}x min – "
         f"{np.median(ratio):.2f}x median (target <= 1.2x)"
     )

@@ -146,3 +146,30 @@ def test_output_matrices_are_kept_read_only_with_the_linear_system():
     assert output_matrices(lin, list(names))[0] is C  # the same arrays on the next call
     with pytest.raises(ValueError):
         C[0, 0] = 1.0
+
+
+def test_frequencies_outside_the_road_band_are_exact_zeros_not_computed():
+    """A band-limited road (2–20 Hz at 20 m/s on a 0–40 Hz grid): the factored path computes
+    only the rows inside the band; the others are exactly zero, as the batched solve of all
+    rows gives them, and the PSDs and variances equal that solve's."""
+    road = rl.road.iso8608(gd_n0=2.56e-4, n_min=0.1, n_max=1.0)
+    car = rl.preset("granada-full-car")
+    lin = rl.assemble(car, speed=20.0).linear()
+    A, _ = lin.state_space()
+    outs = [o.name for o in car.outputs if o.kind != "contact_force"]
+    C, D = output_matrices(lin, outs)
+    basis = modal_basis(A, "modal", modal_decomposition(A))
+    sol = pem_factored(lin, road_excitation_factors(lin, road, F, 20.0, 0.5), F, C, D, basis)
+    lo, hi = sol.rows
+    inside = (F >= 2.0) & (F <= 20.0)
+    assert (lo, hi) == (np.flatnonzero(inside)[0], np.flatnonzero(inside)[-1] + 1)
+    assert not np.any(sol.Y[:lo]) and not np.any(sol.Y[hi:])
+    ref = pem_rows(lin, road_pseudo_excitations(lin, road, F, 20.0, 0.5), F, C, D,
+                   solver="solve")  # fmt: skip
+    assert not np.any(ref.Y[:lo]) and not np.any(ref.Y[hi:])
+    G = np.einsum("fmi,fmj->fij", sol.Y, np.conj(sol.Y))
+    Gr = np.einsum("fmi,fmj->fij", ref.Y, np.conj(ref.Y))
+    assert np.max(np.abs(G - Gr)) <= 5e-14 * np.abs(Gr).max()  # measured 9.7e-15
+    v, vr = variance_of(sol.Y, F, sol.rows), variance_from_pseudo(ref.Y, F)
+    np.testing.assert_allclose(v, vr, rtol=1e-13, atol=0)  # measured 1.7e-14
+    assert np.all(v > 0)

@@ -93,6 +93,8 @@ class PEMSolution:
     Y: np.ndarray  # (n_f, m, n_y)
     solver: str
     states: Callable[[], np.ndarray] = field(repr=False)
+    #: ``(lo, hi)``: the rows of ``Y`` outside ``lo:hi`` are exactly zero (None: not known)
+    rows: tuple[int, int] | None = None
 
 
 def road_pseudo_excitations(sys: LinearSystem, road: SpectralRoad, f, speed, coherence=None):
@@ -192,42 +194,59 @@ def pem_factored(sys: LinearSystem, factors, f, Cy, Dy, basis) -> PEMSolution | 
     reciprocal per frequency and mode for all ``k``), and the outputs ``η_k (C V)ᵀ`` plus the
     feedthrough ``Ei · (D X)`` accumulated by BLAS into the same array. The wheel-input rows
     ``U`` of :func:`pem_rows`, and the temporaries of a separate feedthrough product, are
-    never formed; every elementwise pass runs on contiguous arrays.
+    never formed; every elementwise pass runs on contiguous arrays. Outside the road's band
+    (``g = 0``: every road here is band-limited) the responses are exactly zero and are not
+    computed: only the rows from the first to the last frequency with ``g > 0`` are.
     """
     g, phase, X = factors
     if not np.all(np.isfinite(g)):
         return None
-    A, B = sys.state_space()
-    lam, V, Vinv = basis
-    nd, nf = phase.shape
-    m, _, nw = X.shape
-    n, ny, c = lam.size, Cy.shape[0], 2 * nd
-    w = 2 * np.pi * np.asarray(f, float)
-    with one_blas_thread():
-        scale = np.empty((2, 1, nf), complex)  # √G for r, iω√G for ṙ = iω r
-        scale[0, 0] = g
-        np.multiply(g, 1j * w, out=scale[1, 0])
-        EiT = (phase[None] * scale).reshape(c, nf)  # Ei transposed: rows contiguous in f
-        Ei = EiT.T
-        # G[k, (part, d), i] = Σ_j X[k, d, j] (V⁻¹B)[i, part·n_w + j]
-        G = np.einsum("kdj,ipj->kpdi", X, (Vinv @ B).reshape(n, 2, nw)).reshape(m, c, n)
-        eta = np.empty((m, nf, n), complex)  # pseudo-excitation first: contiguous passes
-        for k in range(m):
-            np.matmul(Ei, G[k], out=eta[k])
-        divide_modal(eta, w, lam)
-        M = (Cy @ V).T
-        Y = np.empty((nf, m, ny), complex)  # owned: results keep it without a copy
-        for k in range(m):
-            np.matmul(eta[k], M, out=Y[:, k, :])
-        if Dy.any():  # Y[f, k] += Ei[f] · (D X_k): accumulated in place (BLAS β = 1)
-            Dk = np.einsum("kdj,ypj->pdky", X, Dy.reshape(ny, 2, nw)).reshape(c, m * ny)
-            Yf = Y.reshape(nf, m * ny)
-            blas.zgemm(1.0, Dk.T, EiT.T, beta=1.0, c=Yf.T, trans_b=1, overwrite_c=1)
+    _, B = sys.state_space()
+    lam, V, _ = basis
+    nf = phase.shape[1]
+    m, n, ny = X.shape[0], lam.size, Cy.shape[0]
+    # a band-limited road's √G is exactly 0 outside its band: those rows are exactly 0
+    inside = np.flatnonzero(g)
+    lo, hi = (int(inside[0]), int(inside[-1]) + 1) if inside.size else (0, 0)
+    new = np.empty if (lo, hi) == (0, nf) else np.zeros
+    eta = new((m, nf, n), complex)  # pseudo-excitation first: contiguous passes
+    Y = new((nf, m, ny), complex)  # owned: results keep it without a copy
+    if hi > lo:
+        w = 2 * np.pi * np.asarray(f, float)[lo:hi]
+        with one_blas_thread():
+            _pem_band(g[lo:hi], phase[:, lo:hi], w, X, B, Cy, Dy, basis, eta[:, lo:hi],
+                      Y[lo:hi])  # fmt: skip
 
     def states() -> np.ndarray:
         return np.ascontiguousarray(np.swapaxes(eta @ V.T, 0, 1))
 
-    return PEMSolution(Y=Y, solver="modal", states=states)
+    return PEMSolution(Y=Y, solver="modal", states=states, rows=(lo, hi))
+
+
+def _pem_band(g, phase, w, X, B, Cy, Dy, basis, eta, Y) -> None:
+    """The work of :func:`pem_factored` on a band of frequencies ``w`` (rad/s): fills the
+    modal responses ``eta`` (m, n_f, n) and the outputs ``Y`` (n_f, m, n_y) in place."""
+    lam, V, Vinv = basis
+    nd, nf = phase.shape
+    m, _, nw = X.shape
+    n, ny, c = lam.size, Cy.shape[0], 2 * nd
+    scale = np.empty((2, 1, nf), complex)  # √G for r, iω√G for ṙ = iω r
+    scale[0, 0] = g
+    np.multiply(g, 1j * w, out=scale[1, 0])
+    EiT = (phase[None] * scale).reshape(c, nf)  # Ei transposed: rows contiguous in f
+    Ei = EiT.T
+    # G[k, (part, d), i] = Σ_j X[k, d, j] (V⁻¹B)[i, part·n_w + j]
+    G = np.einsum("kdj,ipj->kpdi", X, (Vinv @ B).reshape(n, 2, nw)).reshape(m, c, n)
+    for k in range(m):
+        np.matmul(Ei, G[k], out=eta[k])
+    divide_modal(eta, w, lam)
+    M = (Cy @ V).T
+    for k in range(m):
+        np.matmul(eta[k], M, out=Y[:, k, :])
+    if Dy.any():  # Y[f, k] += Ei[f] · (D X_k): accumulated in place (BLAS β = 1)
+        Dk = np.einsum("kdj,ypj->pdky", X, Dy.reshape(ny, 2, nw)).reshape(c, m * ny)
+        Yf = Y.reshape(nf, m * ny)
+        blas.zgemm(1.0, Dk.T, EiT.T, beta=1.0, c=Yf.T, trans_b=1, overwrite_c=1)
 
 
 def _trapezoid_weights(f: np.ndarray) -> np.ndarray:
@@ -242,12 +261,15 @@ def _trapezoid_weights(f: np.ndarray) -> np.ndarray:
     return w
 
 
-def variance_of(Y: np.ndarray, f: np.ndarray) -> np.ndarray:
+def variance_of(Y: np.ndarray, f: np.ndarray, rows: tuple[int, int] | None = None) -> np.ndarray:
     """``∫ Σ_k |ỹ_k|² df`` (trapezoidal on ``f``, Hz) of pseudo-responses ``Y`` (n_f, m, n):
-    one product of the weights with the squared real and imaginary parts."""
+    one product of the weights with the squared real and imaginary parts; ``rows = (lo, hi)``
+    when the rows outside ``lo:hi`` are exactly zero (they add nothing)."""
+    tw = _trapezoid_weights(f)
+    if rows is not None:
+        Y, tw = Y[rows[0] : rows[1]], tw[rows[0] : rows[1]]
     nf, m, n = Y.shape
     v = Y.view(float).reshape(nf, 2 * m * n)
-    tw = _trapezoid_weights(f)
     if v.nbytes <= 1 << 19:  # the squares fit in cache: a vectorised square and one gemv
         s = tw @ np.square(v)
     else:  # one pass without the squared copy (measured 18 % less for the 1.3-MB two-track Y)
@@ -411,7 +433,7 @@ def _response_from_system(sys, road, *, speed, f, outputs, method, solver, coher
     if method == "pem":
         sol = _pem(sys, road, f, speed, Cy, Dy, solver, coherence, excitations, modal)
         pseudo = sol.Y
-        variance = variance_of(pseudo, f)
+        variance = variance_of(pseudo, f, sol.rows)
         # the output and state covariances are integrated on first use
         out_cov, state_cov, state_pseudo = None, None, sol.states
         used = sol.solver
