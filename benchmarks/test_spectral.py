@@ -7,7 +7,7 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
    Python loop of ``numpy.linalg.solve`` per frequency (what a user would otherwise write).
 2. ``rl.random_response`` (PEM, modal) against a bare modal PEM of the same linear system
    written in the benchmark (eigendecomposition, resolvent, outputs, trapezoidal variances) —
-   target ≤ 1.5×;
+   target ≤ 1.2×;
 3. 20 equivalent-linearization iterations of the half car on 2000 frequencies — target
    ≤ 25 ms;
 4. The full equivalent linearization (α = 0.7, 600 frequencies — within 0.1 % of a
@@ -16,6 +16,12 @@ Ratios are printed and stored in ``benchmark.extra_info``; no timed asserts.
    that the 99 % confidence interval of every output RMS is within about ±0.5 % (the level to
    which EL and a large Monte Carlo agree, tests/validation/test_random_monte_carlo.py); the
    number is estimated from a pilot ensemble, then that ensemble is timed.
+5. ``rl.random_response`` of the two-track full car (coherence 0.5: two pseudo-excitations
+   per frequency) against the same car with every wheel on one track — target ≤ 1.5×.
+
+Items 2 and 5 print the min and the median of the ratios of paired rounds (the two functions
+called in turn, :func:`paired_ratios`), timed on the calling thread's CPU clock so that a
+loaded, shared machine does not land in one side of a ratio.
 """
 
 from __future__ import annotations
@@ -24,9 +30,9 @@ import math
 import time
 
 import numpy as np
+import pytest
 
 import ridelab as rl
-from _timing import interleaved
 from ridelab.spectral.pem import solve_resolvent
 from ridelab.spectral.response import pem_solve
 
@@ -101,13 +107,13 @@ def test_pem_modal_vs_batched_vs_loop(benchmark):
     benchmark(run, "modal")
 
 
-def _bare_modal_pem(A, B, Cy, Dy, tau):
+def _bare_modal_pem(A, B, Cy, Dy, tau, road=ROAD):
     """PEM as a user would write it for one track: eigenvectors, the modal resolvent, outputs,
     trapezoidal variances."""
     lam, V = np.linalg.eig(A)
     Vi = np.linalg.inv(V)
     w = 2 * np.pi * F
-    g = ROAD.temporal_psd(F, SPEED)
+    g = road.temporal_psd(F, SPEED)
     P = np.sqrt(g)[:, None] * np.exp(-1j * w[:, None] * tau[None, :])
     U = np.concatenate([P, 1j * w[:, None] * P], axis=1)
     eta = (U @ (Vi @ B).T) / (1j * w[:, None] - lam[None, :])
@@ -115,9 +121,50 @@ def _bare_modal_pem(A, B, Cy, Dy, tau):
     return np.trapezoid(np.abs(Y) ** 2, F, axis=0)
 
 
-def test_random_response_vs_bare_modal_pem(benchmark):
+def paired_ratios(fns: dict, rounds: int, warmup: int = 3):
+    """Interleaved rounds of the two functions ``fns`` (called in turn in every round, after
+    ``warmup`` untimed rounds): ``(t_a, t_b, ratios)`` with the seconds of each and the ratio
+    ``t_a / t_b`` of every round (both halves of a ratio see the same state of the machine).
+
+    The clock is the CPU time of the calling thread (``time.thread_time``): both functions
+    run BLAS on one thread, in this thread, so all their work is counted, and the time the
+    thread spends descheduled on a loaded machine is not (wall-clock rounds on a shared
+    2-core machine were 3–5× slower than the fastest in half the rounds)."""
+    (a, fa), (b, fb) = fns.items()
+    ta, tb = [], []
+    clock = time.thread_time
+    for r in range(warmup + rounds):
+        t0 = clock()
+        fa()
+        t1 = clock()
+        fb()
+        t2 = clock()
+        if r >= warmup:
+            ta.append(t1 - t0)
+            tb.append(t2 - t1)
+    ta_, tb_ = np.asarray(ta), np.asarray(tb)
+    return ta_, tb_, ta_ / tb_
+
+
+def _ratio_info(prefix, ta, tb, ratio):
+    return {
+        f"{prefix}_a_min_s": float(ta.min()), f"{prefix}_b_min_s": float(tb.min()),
+        f"{prefix}_ratio_min": float(ratio.min()),
+        f"{prefix}_ratio_median": float(np.median(ratio)),
+    }  # fmt: skip
+
+
+#: the same road with a band (0.2–59 Hz at 20 m/s) covering 98 % of the grid: random_response
+#: then computes nearly every frequency (with ROAD, 0.2–40 Hz, it skips the third of the grid
+#: where the road's PSD, hence every response, is exactly 0; the bare PEM computes it)
+ROAD_WIDE = rl.road.iso8608(gd_n0=5.07e-4, n_min=0.01, n_max=2.95)
+
+
+@pytest.mark.parametrize("band", ["road band inside the grid", "road band covering the grid"])
+def test_random_response_vs_bare_modal_pem(benchmark, band):
     from ridelab.threads import one_blas_thread
 
+    road = ROAD if band.endswith("inside the grid") else ROAD_WIDE
     car = rl.preset("seed000-calibrated-half-car", alpha=0.7)
     system = rl.assemble(car, speed=SPEED)
     lin = system.linear()
@@ -127,23 +174,21 @@ def test_random_response_vs_bare_modal_pem(benchmark):
     tau = system.offsets / SPEED
 
     def call():
-        return rl.random_response(car, ROAD, speed=SPEED, f=F)
+        return rl.random_response(car, road, speed=SPEED, f=F)
 
     def bare():
         with one_blas_thread():
-            return _bare_modal_pem(A, B, Cy, Dy, tau)
+            return _bare_modal_pem(A, B, Cy, Dy, tau, road)
 
     np.testing.assert_allclose(call().variance, bare(), rtol=1e-10)
     benchmark.pedantic(call, rounds=30, iterations=1, warmup_rounds=3)
-    t = interleaved({"call": call, "bare": bare}, rounds=50)
-    t_call, t_bare = t["call"], t["bare"]
-    benchmark.extra_info.update(
-        t_random_response_s=t_call[0], t_bare_modal_s=t_bare[0],
-        call_over_bare_min=t_call[0] / t_bare[0], call_over_bare_median=t_call[1] / t_bare[1],
-    )  # fmt: skip
+    ta, tb, ratio = paired_ratios({"call": call, "bare": bare}, rounds=80)
+    benchmark.extra_info.update(_ratio_info("call_over_bare", ta, tb, ratio))
     print(
-        f"\nrl.random_response {1e3 * t_call[0]:.2f} ms, bare modal PEM {1e3 * t_bare[0]:.2f} ms:"
-        f" {t_call[0] / t_bare[0]:.2f}x min, {t_call[1] / t_bare[1]:.2f}x median (target <= 1.5x)"
+        f"\n{band}: rl.random_response {1e3 * ta.min():.2f} ms, bare modal PEM "
+        f"{1e3 * tb.min():.2f} ms "
+        f"(fastest rounds); paired ratios of 80 interleaved rounds: {ratio.min():.2f}x min – "
+        f"{np.median(ratio):.2f}x median (target <= 1.2x)"
     )
 
 
@@ -244,21 +289,10 @@ def test_two_track_full_car_vs_one_track(benchmark):
         return rl.random_response(one, road, speed=SPEED, f=F)
 
     benchmark.pedantic(two_tracks, rounds=10, iterations=1, warmup_rounds=2)
-    times = {"two": [], "one": []}
-    for r in range(43):
-        for name, fn in (("two", two_tracks), ("one", one_track)):
-            t0 = time.perf_counter()
-            fn()
-            if r >= 3:
-                times[name].append(time.perf_counter() - t0)
-    ratio = np.asarray(times["two"]) / np.asarray(times["one"])
-    benchmark.extra_info.update({
-        "t_two_track_min_s": min(times["two"]), "t_one_track_min_s": min(times["one"]),
-        "two_over_one_min": float(ratio.min()), "two_over_one_median": float(np.median(ratio)),
-    })  # fmt: skip
-    fastest = min(times["two"]) / min(times["one"])
-    benchmark.extra_info["two_over_one_fastest_rounds"] = fastest
-    print(f"\nrandom_response, {F.size} frequencies: two-track full car "
-          f"{1e3 * min(times['two']):.2f} ms, one track {1e3 * min(times['one']):.2f} ms: "
-          f"{fastest:.2f}x (fastest rounds), {np.median(ratio):.2f}x (median of paired rounds; "
-          "target <= 1.5x)")  # fmt: skip
+    ta, tb, ratio = paired_ratios({"two": two_tracks, "one": one_track}, rounds=60)
+    benchmark.extra_info.update(_ratio_info("two_over_one", ta, tb, ratio))
+    print(
+        f"\nrandom_response, {F.size} frequencies: two-track full car {1e3 * ta.min():.2f} ms, "
+        f"one track {1e3 * tb.min():.2f} ms (fastest rounds); paired ratios of 60 interleaved "
+        f"rounds: {ratio.min():.2f}x min – {np.median(ratio):.2f}x median (target <= 1.5x)"
+    )
