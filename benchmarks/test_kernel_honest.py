@@ -52,7 +52,7 @@ def paired(fns: dict, rounds: int, warmup: int = 3) -> dict[str, np.ndarray]:
 def _no_outputs(rows):
     """An OutputRows with no rows (the kernel then stores the states only, as the hand RK4)."""
     return rows._replace(Sp=rows.Sp[:1].copy(), Si=rows.Si[:0].copy(), Sv=rows.Sv[:0].copy(),
-                         y0=rows.y0[:0].copy())  # fmt: skip
+                         y0=rows.y0[:0].copy(), full=False)  # fmt: skip
 
 
 def _setup(name, n_steps=N_STEPS):

@@ -40,7 +40,8 @@ def test_the_head_defines_what_the_bodies_take_from_it():
     stub = ast.parse((KERNELS / "_generated.pyi").read_text(encoding="utf-8"))
     declared = {n.target.id for n in stub.body if isinstance(n, ast.AnnAssign)}
     declared |= {n.name for n in stub.body if isinstance(n, ast.FunctionDef)}
-    assert declared == {"N_DOF", "N_ROAD", "N_EL", "N_X", "N_SIG", "unpack", "rhs"}
+    assert declared == {"N_DOF", "N_ROAD", "N_EL", "N_X", "N_SIG", "N_OUT", "unpack", "rhs",
+                        "outputs_all"}
     namespace = vars(_kernel().module)
     assert declared <= namespace.keys()
     for code in records.STATUS:

@@ -15,8 +15,11 @@ The primitives are written once, as real code, in :mod:`~ridelab.kernels.primiti
 
 from __future__ import annotations
 
+import gc
 import logging
 import os
+import sys
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +37,7 @@ from ridelab.kernels.records import (
 )
 
 __all__ = ["Kernel", "CompiledOutputs", "ProfileRoad", "STATUS", "N_PAR", "Structure",
-           "cache_dir", "LOGGER"]  # fmt: skip
+           "cache_dir", "LOGGER", "Recycler", "RECYCLER"]  # fmt: skip
 
 #: the logger of compilation notices (INFO; the CLI shows them, the library stays quiet)
 LOGGER = logging.getLogger("ridelab")
@@ -138,6 +141,76 @@ def _csr(S: np.ndarray):
     )
 
 
+def _refcounts(arrays: tuple) -> list[int]:
+    return [sys.getrefcount(arrays[i]) for i in range(len(arrays))]
+
+
+class Recycler:
+    """The output buffers of the last fixed-step run, handed out again once nothing but the
+    recycler holds them.
+
+    A run of ``rl.simulate`` writes its states, outputs, forces and road into fresh arrays;
+    a fresh array of megabytes costs the kernel's first write of every page a page fault
+    (measured: 8 MB of fresh pages cost 4 ms, more than a 20 s full-car RK4 run). A caller
+    that drops each result before the next call (an optimization's objective, a sweep keeping
+    metrics) gets the same memory back, already mapped. An array is reused only when no
+    object at all refers to it besides the recycler (its reference count: every view,
+    result, memoryview or xarray object built on it holds a reference to it), and only in
+    the shapes asked for; everything is overwritten by the run. At most ``limit`` bytes are
+    kept (one set of buffers, shared by every kernel of the process).
+
+    Parameters
+    ----------
+    limit : int
+        Largest total size of the kept buffers, bytes.
+    """
+
+    def __init__(self, limit: int = 64 * 2**20) -> None:
+        self.limit = int(limit)
+        self._lock = threading.Lock()
+        self._spare: tuple[np.ndarray, ...] = ()
+        self._free = _refcounts((np.empty(0),))[0]  # the count of an array only it holds
+        self.reused = 0  # how many sets were handed out again (for tests and benchmarks)
+
+    def take(self, shapes: list[tuple[int, ...]]) -> tuple[np.ndarray, ...]:
+        """Writable float arrays of ``shapes``: the kept set when it has these shapes and
+        nothing else holds it, else fresh ones (kept in its place when small enough).
+
+        A result of :func:`ridelab.simulate` is freed by the cyclic garbage collector (its
+        ``outputs`` refer back to it), so when the kept set has the shapes asked for but is
+        still held, the youngest generation is collected once (``gc.collect(0)``: tens of
+        microseconds) before giving up on it."""
+        shapes = [tuple(s) for s in shapes]
+        for attempt in range(2):
+            with self._lock:
+                spare = self._spare
+                fits = len(spare) == len(shapes) and all(
+                    a.shape == s for a, s in zip(spare, shapes, strict=True)
+                )
+                if fits and max(_refcounts(spare), default=0) <= self._free:
+                    for a in spare:
+                        a.flags.writeable = True  # a result froze it in place
+                    self.reused += 1
+                    return spare
+                if not fits or attempt:
+                    fresh = tuple(np.empty(s) for s in shapes)
+                    if sum(a.nbytes for a in fresh) <= self.limit:
+                        self._spare = fresh
+                    return fresh
+            del spare
+            gc.collect(0)  # outside the lock: a finalizer may run anything
+        raise AssertionError("unreachable")
+
+    def clear(self) -> None:
+        """Drop the kept buffers."""
+        with self._lock:
+            self._spare = ()
+
+
+#: the process's recycler of fixed-step output buffers (:class:`Recycler`)
+RECYCLER = Recycler()
+
+
 class Kernel:
     """Compiled primitives of one :class:`~ridelab.model.system.AssembledSystem`.
 
@@ -194,23 +267,22 @@ class Kernel:
             s = self.system
             qs = np.asarray(s.equilibrium.q, float)
             fs = np.asarray(s.static_force, float)
-            self._outputs[om.names] = (co, OutputRows(qs, fs, Sp, Si, Sv, co.y0))
+            full = om.names == s.outputs(None)
+            self._outputs[om.names] = (co, OutputRows(qs, fs, Sp, Si, Sv, co.y0, full))
         return self._outputs[om.names]
 
     def _saved(self, n_save, n_out) -> Saved:
+        """Buffers of a fixed-step run (:data:`RECYCLER`'s when free)."""
         nx, ne, nr = self.system.n_x, self.system.n_elements, self.system.n_road
-        return Saved(
-            np.empty((n_save, nx)),
-            np.empty((n_out, n_save)),
-            np.empty((n_save, ne)),
-            np.empty((n_save, nr)),
-            np.empty(nx),
-        )
+        X, Y, F, RO = RECYCLER.take([(n_save, nx), (n_out, n_save), (n_save, ne), (n_save, nr)])
+        return Saved(X, Y, F, RO, np.empty(nx))
 
     def limits(self, limit: float) -> np.ndarray:
         """The divergence limit of each state: ``limit`` times the state's scale
-        (:attr:`AssembledSystem.state_scale <ridelab.model.AssembledSystem.state_scale>`)."""
-        return float(limit) * self.system.state_scale
+        (:attr:`AssembledSystem.state_scale <ridelab.model.AssembledSystem.state_scale>`),
+        at most the largest finite float (an infinite limit checks finiteness only; the
+        primitives' one-comparison test needs finite limits)."""
+        return np.minimum(float(limit) * self.system.state_scale, np.finfo(float).max)
 
     @staticmethod
     def _grid(road: ProfileRoad) -> RoadGrid:

@@ -28,3 +28,20 @@ def rhs(
 ) -> bool:
     """ẋ at x[xo:xo+N_X] into xd[o:o+N_X], element forces into f; False when a body mass
     became non-positive."""
+
+#: number of outputs of the model's complete output map
+N_OUT: int
+
+def outputs_all(
+    x: np.ndarray,
+    xd: np.ndarray,
+    o: int,
+    f: np.ndarray,
+    r: np.ndarray,
+    rd: np.ndarray,
+    pv: np.ndarray,
+    Y: np.ndarray,
+    row: int,
+) -> None:
+    """Every output of the model's complete output map at the state x with derivative
+    xd[o:], forces f and road r, ṙ into Y[:, row] (straight-line code)."""

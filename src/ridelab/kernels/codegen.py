@@ -58,6 +58,11 @@ class Structure:
         coefficients on the DOFs and road inputs (``(index, "+" | "-" | "g")``).
     variable_mass : tuple of int
         DOFs with a displacement-dependent inertia.
+    out : tuple
+        Per output of the model's complete output map (in the model's order), the sparsity
+        pattern of its row of ``S`` on the signal vector and whether its constant ``y0`` is
+        non-zero: ``(pattern, has_y0)``. The generated ``outputs_all`` evaluates exactly these
+        terms as straight-line code.
     """
 
     n_dof: int
@@ -70,6 +75,7 @@ class Structure:
     gsv: tuple
     hsv: tuple
     variable_mass: tuple[int, ...]
+    out: tuple = ()
 
     @property
     def n_el(self) -> int:
@@ -83,6 +89,14 @@ class Structure:
     def n_x(self) -> int:
         return 2 * self.n_dof + sum(self.n_states)
 
+    @property
+    def n_out(self) -> int:
+        return len(self.out)
+
+    @property
+    def n_sig(self) -> int:
+        return 3 * self.n_dof + self.n_el + 2 * self.n_road
+
     def general_coefficients(self) -> list[tuple[str, int, int]]:
         """The coefficients read from arrays (neither 0 nor ±1): (matrix, row, column)."""
         out: list[tuple[str, int, int]] = []
@@ -93,21 +107,29 @@ class Structure:
                 out.extend((name, e, j) for j, kind in row if kind == "g")
         return out
 
+    def output_coefficients(self) -> list[tuple[int, int]]:
+        """The entries of the output map read from the parameter vector (neither 0 nor ±1):
+        (output row, signal index)."""
+        return [(i, j) for i, (row, _) in enumerate(self.out) for j, kind in row if kind == "g"]
+
     def key(self) -> str:
-        """Hash of the structure, the element laws' source and the library versions."""
+        """Hash of the structure, the element laws' source, the generator's and primitives'
+        source and the library versions."""
         import numba
 
         import ridelab
 
         laws = "".join(_KIND_BY_CODE[c].source for c in sorted(set(self.codes)))
-        text = repr(self) + laws + "".join(_primitive_files()) + _GENERATOR_VERSION
+        text = repr(self) + laws + "".join(_primitive_files() + _key_files())
+        text += _GENERATOR_VERSION
         text += ridelab.__version__ + numba.__version__
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 #: bump when the generated code changes shape (part of the cache key)
-_GENERATOR_VERSION = "5"  # 2: nogil (threads run kernels side by side); 3: primitives.py;
-# 4: velocity sensors of their own; 5: numba's cache replaced by the verified one (trust.py)
+_GENERATOR_VERSION = "6"  # 2: nogil (threads run kernels side by side); 3: primitives.py;
+# 4: velocity sensors of their own; 5: numba's cache replaced by the verified one (trust.py);
+# 6: the complete output map as straight-line code (outputs_all), its pattern in the key
 
 
 def structure_of(system) -> Structure:
@@ -123,19 +145,28 @@ def structure_of(system) -> Structure:
         gsv=tuple(_pattern(r) for r in system.GSv),
         hsv=tuple(_pattern(r) for r in system.HSv),
         variable_mass=tuple(int(j) for j in np.flatnonzero(np.any(system.mass_poly != 0, 1))),
+        out=_output_patterns(system.output_map()),
     )
+
+
+def _output_patterns(om) -> tuple:
+    """``(pattern, has_y0)`` of each row of an output map (:attr:`Structure.out`)."""
+    return tuple((_pattern(row), bool(c != 0.0)) for row, c in zip(om.S, om.y0, strict=True))
 
 
 def parameter_vector(system, structure: Structure) -> np.ndarray:
     """The values the generated code reads at entry, in the order of
     :func:`generate_source`'s ``unpack``: parameter rows (padded to ``N_PAR``), general port
-    coefficients, masses, mass polynomials, gravity forces, ``q_s``, sensor equilibria."""
+    coefficients, masses, mass polynomials, gravity forces, ``q_s``, sensor equilibria, static
+    element forces ``f_s``, then the complete output map's general entries and constants."""
     P = np.zeros((structure.n_el, N_PAR))
     for e, row in enumerate(system.params):
         P[e, : row.size] = row
     mats = {"G": system.G, "H": system.H, "GS": system.GS, "HS": system.HS,
             "GSv": system.GSv, "HSv": system.HSv}  # fmt: skip
     gv = [mats[m][e, j] for m, e, j in structure.general_coefficients()]
+    om = system.output_map()
+    sv = [om.S[i, j] for i, j in structure.output_coefficients()]
     return np.concatenate(
         [
             P.ravel(),
@@ -145,6 +176,9 @@ def parameter_vector(system, structure: Structure) -> np.ndarray:
             system.gravity_force,
             system.equilibrium.q,
             system.sensor_static,
+            system.static_force,
+            np.asarray(sv, float),
+            om.y0,
         ]
     ).astype(float)
 
@@ -180,6 +214,7 @@ def generate_source(structure: Structure) -> str:
     _emit_head(structure, lines.append)
     _emit_unpack(names, _used_parameters(structure), lines.append)
     _emit_rhs(structure, names, lines.append)
+    _emit_outputs(structure, names, lines.append)
     lines.append(primitives_body())
     return "\n".join(lines) + "\n"
 
@@ -207,6 +242,7 @@ def _emit_head(s: Structure, emit) -> None:
         emit(f'law_{c} = njit(inline="always", **_JIT)(_law_{c})')
     emit("")
     emit(f"N_DOF, N_ROAD, N_EL, N_X = {s.n_dof}, {s.n_road}, {s.n_el}, {s.n_x}")
+    emit(f"N_OUT = {s.n_out}  # outputs of the complete output map (outputs_all)")
     emit("N_SIG = 3 * N_DOF + N_EL + 2 * N_ROAD  # signal vector [q - q_s, q̇, q̈, f - f_s, r, ṙ]")
     emit("")
 
@@ -223,6 +259,9 @@ def _parameter_names(s: Structure) -> list[str]:
     names += [f"w{j}" for j in range(n)]
     names += [f"qs{j}" for j in range(n)]
     names += [f"ys{e}" for e in range(s.n_el)]
+    names += [f"fs{e}" for e in range(s.n_el)]
+    names += [f"s{i}_{j}" for i, j in s.output_coefficients()]
+    names += [f"y0_{i}" for i in range(s.n_out)]
     return names
 
 
@@ -269,6 +308,52 @@ def _emit_rhs(s: Structure, names: list[str], emit) -> None:
     for j in range(n):
         emit(f"    xd[o + {n + j}] = a{j}")
     emit(f"    return {' and '.join(ok_terms) if ok_terms else 'True'}")
+    emit("")
+
+
+def _signal(s: Structure, j: int) -> tuple[str, str]:
+    """Name and defining expression of entry ``j`` of the signal vector
+    ``[q − q_s, q̇, q̈, f − f_s, r, ṙ]`` in ``outputs_all``."""
+    n, ne, nr = s.n_dof, s.n_el, s.n_road
+    if j < n:
+        return f"dq{j}", f"x[{j}] - qs{j}"
+    if j < 2 * n:
+        return f"qd{j - n}", f"x[{j}]"
+    if j < 3 * n:
+        return f"qdd{j - 2 * n}", f"xd[o + {j - n}]"
+    if j < 3 * n + ne:
+        e = j - 3 * n
+        return f"df{e}", f"f[{e}] - fs{e}"
+    if j < 3 * n + ne + nr:
+        return f"r{j - 3 * n - ne}", f"r[{j - 3 * n - ne}]"
+    return f"rd{j - 3 * n - ne - nr}", f"rd[{j - 3 * n - ne - nr}]"
+
+
+def _emit_outputs(s: Structure, names: list[str], emit) -> None:
+    """``outputs_all``: every output of the complete output map, its non-zero terms written
+    out in the order of the compressed rows (ascending signal index, after ``y0``), so each
+    output is bitwise the sum of the sparse loop of ``outputs_at``."""
+    at = {nm: i for i, nm in enumerate(names)}
+    emit('@njit(inline="always", **_JIT)')
+    emit("def outputs_all(x, xd, o, f, r, rd, pv, Y, row):")
+    emit('    """Every output of the model (``N_OUT``, in the model\'s order) at the state x with')
+    emit('    derivative xd[o:], forces f and road r, ṙ into Y[:, row]; the coefficients and')
+    emit("    equilibria read from the parameter vector pv here (measured: unpacked with the")
+    emit('    right-hand side\'s scalars, they slowed the whole loop by register pressure)."""')
+    for nm in names:
+        if nm in _used_by_outputs(s):
+            emit(f"    {nm} = pv[{at[nm]}]")
+    for j in sorted({j for row, _ in s.out for j, _ in row}):
+        name, expr = _signal(s, j)
+        emit(f"    {name} = {expr}")
+    for i, (row, has_y0) in enumerate(s.out):
+        terms = []
+        for j, kind in row:
+            sig = _signal(s, j)[0]
+            sign = "-" if kind == "-" else "+"
+            terms.append(f"{sign} s{i}_{j} * {sig}" if kind == "g" else f"{sign} {sig}")
+        expr = " ".join([f"y0_{i}", *terms]) if has_y0 else _sum(terms)
+        emit(f"    Y[{i}, row] = {expr}")
     emit("")
 
 
@@ -332,6 +417,9 @@ def _emit_accelerations(s: Structure, emit) -> list[str]:
 
 #: the files whose bodies (below _BODY_MARKER) follow the generated head, in this order
 _BODY_FILES = ("primitives.py", "primitives_periodic.py")
+#: the files the key hashes whole besides them: the generator itself (so a change of the
+#: generated text changes the key) and the argument records (the compiled signatures)
+_KEY_FILES = ("codegen.py", "records.py")
 _BODY_MARKER = "# ---- BODY: from here on copied into every generated kernel module"
 
 _STATUS_NAMES = ("OK", "NONFINITE", "EXPLODED", "BAD_MASS", "MAX_STEPS", "UNDERFLOW",
@@ -342,6 +430,12 @@ _STATUS_NAMES = ("OK", "NONFINITE", "EXPLODED", "BAD_MASS", "MAX_STEPS", "UNDERF
 def _primitive_files() -> tuple[str, ...]:
     here = Path(__file__).parent
     return tuple((here / name).read_text(encoding="utf-8") for name in _BODY_FILES)
+
+
+@functools.cache
+def _key_files() -> tuple[str, ...]:
+    here = Path(__file__).parent
+    return tuple((here / name).read_text(encoding="utf-8") for name in _KEY_FILES)
 
 
 def primitives_body() -> str:
@@ -369,3 +463,20 @@ def _used_parameters(s: Structure) -> set[str]:
         if j in s.variable_mass:
             used |= {f"m{j}_1", f"m{j}_2", f"qs{j}"}
     return used
+
+
+@functools.cache
+def _used_by_outputs(s: Structure) -> frozenset[str]:
+    """The parameters ``outputs_all`` reads."""
+    used: set[str] = set()
+    for i, (row, has_y0) in enumerate(s.out):
+        for j, kind in row:
+            if kind == "g":
+                used.add(f"s{i}_{j}")
+            if j < s.n_dof:
+                used.add(f"qs{j}")
+            elif 3 * s.n_dof <= j < 3 * s.n_dof + s.n_el:
+                used.add(f"fs{j - 3 * s.n_dof}")
+        if has_y0:
+            used.add(f"y0_{i}")
+    return frozenset(used)

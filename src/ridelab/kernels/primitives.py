@@ -43,7 +43,16 @@ from ridelab.kernels.records import (
 )
 
 if TYPE_CHECKING:  # written by the generated head of each module (codegen.generate_source)
-    from ridelab.kernels._generated import N_DOF, N_EL, N_ROAD, N_SIG, N_X, rhs, unpack
+    from ridelab.kernels._generated import (
+        N_DOF,
+        N_EL,
+        N_ROAD,
+        N_SIG,
+        N_X,
+        outputs_all,
+        rhs,
+        unpack,
+    )
 
 # no numba disk cache when this file is imported directly (tests, docs): numba's cache=True
 # would unpickle unchecked files; the generated modules set their own _JIT with the verified one
@@ -83,6 +92,16 @@ def check(x, limit):
         if abs(xi) > limit[i]:
             return EXPLODED
     return OK
+
+
+@njit(inline="always", **_JIT)
+def outputs_into(x, xd, o, f, r, rd, pv, out, sig, Y, row):
+    """As :func:`outputs_at`, by the generated straight-line ``outputs_all`` when ``out`` is
+    the model's complete output map (``out.full``; the same sums, bitwise)."""
+    if out.full:
+        outputs_all(x, xd, o, f, r, rd, pv, Y, row)
+    else:
+        outputs_at(x, xd, o, f, r, rd, out, sig, Y, row)
 
 
 @njit(inline="always", **_JIT)
@@ -174,7 +193,7 @@ def profile_nodes(Z, grid, h, k, r3, rd3):
 
 
 @njit(inline="always", **_JIT)
-def save_step(x, kk, f, r, rd, row, out, sig, saved):
+def save_step(x, kk, f, r, rd, row, pv, out, sig, saved):
     """Row `row` of saved.X, .F and .RO (skipped when they have no rows) and of the outputs
     saved.Y (one row per output) at the state x, its derivative kk[0:N_X], forces f and road
     r, rd."""
@@ -187,7 +206,7 @@ def save_step(x, kk, f, r, rd, row, out, sig, saved):
     if saved.RO.shape[0]:
         for j in range(N_ROAD):
             saved.RO[row, j] = r[j]
-    outputs_at(x, kk, 0, f, r, rd, out, sig, saved.Y, row)
+    outputs_into(x, kk, 0, f, r, rd, pv, out, sig, saved.Y, row)
 
 
 @njit(**_JIT)
@@ -216,7 +235,7 @@ def rk4(x0, dt, n_steps, save_every, R, RD, pv, load, limit, out, saved):
             ok &= rhs(xt, 0, R[node], RD[node], load, pars, kk, s * nx, f)
             if s == 0:
                 if save:
-                    save_step(x, kk, f, R[i0], RD[i0], k // save_every, out, sig, saved)
+                    save_step(x, kk, f, R[i0], RD[i0], k // save_every, pv, out, sig, saved)
                 if last:
                     break
         if last:
@@ -257,7 +276,8 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, grid, pv, load, limit, out, save
             ok &= rhs(xt, 0, r3[node], rd3[node], load, pars, kk, s * nx, f)
             if s == 0:
                 if save:
-                    save_step(x, kk, f, r3[0], rd3[0], k // save_every, out, sig, saved)
+                    save_step(x, kk, f, r3[0], rd3[0], k // save_every, pv, out, sig,
+                              saved)  # fmt: skip
                 if last:
                     break
         if last:
@@ -272,12 +292,12 @@ def rk4_profile(x0, dt, n_steps, save_every, Z, grid, pv, load, limit, out, save
 
 
 @njit(inline="always", **_JIT)
-def save_stats(x, kk, f, r, rd, row, out, sig, YV, Ym, ens, ZI, ACC):
+def save_stats(x, kk, f, r, rd, row, pv, out, sig, YV, Ym, ens, ZI, ACC):
     """Outputs of a kept step into YV[:, 0] (all of them) and Ym[:, row] (the outputs
     ens.keep), and the running sums ACC[o] = (Σy, Σy², Σy_w²) with y_w the output filtered by
     the ISO weighting ens.W_sos (second-order sections, transposed direct form II as
     scipy.signal.sosfilt, states ZI[i]) for the outputs ens.w_out."""
-    outputs_at(x, kk, 0, f, r, rd, out, sig, YV, 0)
+    outputs_into(x, kk, 0, f, r, rd, pv, out, sig, YV, 0)
     for o in range(YV.shape[0]):
         y = YV[o, 0]
         ACC[o, 0] += y
@@ -338,8 +358,8 @@ def ensemble(x0, dt, n_steps, keep_from, Z, grid, pv, load, limit, out, ens):
                 ok &= rhs(xt, 0, r3[node], rd3[node], load, pars, kk, s * nx, f)
                 if s == 0:
                     if save:
-                        save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, out, sig, YV, Ym,
-                                   ens, ZI, ACC)  # fmt: skip
+                        save_stats(x, kk, f, r3[0], rd3[0], k - keep_from, pv, out, sig,
+                                   YV, Ym, ens, ZI, ACC)  # fmt: skip
                     if last:
                         break
             if last:
@@ -372,7 +392,7 @@ def signals(X, R, RD, node_step, pv, load, out, Y, F):
         rhs(x, 0, R[k], RD[k], load, pars, xd, 0, f)
         for e in range(N_EL):
             F[i, e] = f[e]
-        outputs_at(x, xd, 0, f, R[k], RD[k], out, sig, Y, i)
+        outputs_into(x, xd, 0, f, R[k], RD[k], pv, out, sig, Y, i)
 
 
 @njit(inline="always", **_JIT)

@@ -50,6 +50,10 @@ class OutputRows(NamedTuple):
         Value of each stored entry.
     y0 : ndarray, shape (n_out,)
         Constant part of each output.
+    full : bool
+        The rows are the model's complete output map in its own order: the primitives then
+        evaluate the generated straight-line ``outputs_all`` (the same sums, bitwise) instead
+        of the compressed rows.
     """
 
     qs: np.ndarray
@@ -58,6 +62,7 @@ class OutputRows(NamedTuple):
     Si: np.ndarray
     Sv: np.ndarray
     y0: np.ndarray
+    full: bool = False
 
 
 class RoadGrid(NamedTuple):
