@@ -279,10 +279,8 @@ class Kernel:
 
     def limits(self, limit: float) -> np.ndarray:
         """The divergence limit of each state: ``limit`` times the state's scale
-        (:attr:`AssembledSystem.state_scale <ridelab.model.AssembledSystem.state_scale>`),
-        at most the largest finite float (an infinite limit checks finiteness only; the
-        primitives' one-comparison test needs finite limits)."""
-        return np.minimum(float(limit) * self.system.state_scale, np.finfo(float).max)
+        (:attr:`AssembledSystem.state_scale <ridelab.model.AssembledSystem.state_scale>`)."""
+        return float(limit) * self.system.state_scale
 
     @staticmethod
     def _grid(road: ProfileRoad) -> RoadGrid:
