@@ -11,13 +11,18 @@ the same round).
 - generated kernel (states stored, no outputs — the hand RK4's work) / hand RK4 — target ≤ 1.1×;
 - generated kernel storing every output as ``rl.simulate`` does / hand RK4 (reported);
 - whole ``rl.simulate`` call (all outputs, road read from the profile) / hand RK4 on
-  pre-sampled road — target ≤ 1.25×; and / hand RK4 plus its road sampling (reported);
+  pre-sampled road — target ≤ 1.25×; and / hand RK4 plus its road sampling (reported). Each
+  round drops the call's result, so the call writes into the recycled buffers of the previous
+  one (:class:`ridelab.kernels.Recycler`); the same call with every result still held (fresh
+  buffers: their first writes fault the pages in) is reported beside it, against the hand RK4
+  writing into a preallocated and into a fresh array;
 - ``solve_ivp`` RK45 on the same hand right-hand side, at the loosest of rtol 1e-3 … 1e-7 that is
   at least as accurate as RK4 at dt = 1 ms (both against RK4 at dt/8), / hand RK4.
 """
 
 from __future__ import annotations
 
+import collections
 import time
 
 import numpy as np
@@ -38,14 +43,19 @@ EXCITATION = {"quarter car": SINGLE, "half car": SINGLE, "full car 8-DOF": PAIR}
 
 
 def paired(fns: dict, rounds: int, warmup: int = 3) -> dict[str, np.ndarray]:
-    """Seconds of each function per round, the functions called in turn in every round."""
+    """Seconds of each function per round, the functions called in turn in every round.
+
+    The time is the calling thread's CPU time (user and system, page faults included:
+    ``time.thread_time``), not the wall clock: every function timed here runs on the calling
+    thread, and on a shared, loaded machine a round preempted by a neighbour would otherwise
+    count the neighbour's work."""
     times: dict[str, list[float]] = {name: [] for name in fns}
     for r in range(warmup + rounds):
         for name, fn in fns.items():
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             fn()
             if r >= warmup:
-                times[name].append(time.perf_counter() - t0)
+                times[name].append(time.thread_time() - t0)
     return {name: np.asarray(t) for name, t in times.items()}
 
 
@@ -102,17 +112,29 @@ def test_kernel_and_call_vs_hand_rk4(benchmark, name):
         return rl.simulate(case.model, EXCITATION[name], speed=SPEED, duration=N_STEPS * DT,
                            dt=DT, start=start)  # fmt: skip
 
+    held: collections.deque = collections.deque(maxlen=2)
+
+    def call_held():  # every result still held at the next call: fresh output buffers
+        held.append(call())
+
+    def hand_fresh():  # the hand RK4 writing a fresh array, as a call returning it must
+        return case.rk4(x0, DT, N_STEPS, R, RD, case.p, np.empty_like(X))
+
     scale = np.abs(hand()).max(axis=0) + 1e-300
     assert np.max(np.abs(gen() - X) / scale) <= 1e-9  # equal work: the same states
     assert np.max(np.abs(np.asarray(call().states) - X) / scale) <= 1e-9
     benchmark.pedantic(gen, rounds=5, iterations=1, warmup_rounds=1)
     t = paired({"hand": hand, "generated": gen, "generated_outputs": gen_out, "call": call,
-                "hand_road": hand_road}, rounds=40)  # fmt: skip
+                "hand_road": hand_road, "call_held": call_held, "hand_fresh": hand_fresh},
+               rounds=40)  # fmt: skip
     rows = {
         "generated kernel / hand RK4 (target <= 1.1)": _ratio(t, "generated"),
         "kernel storing all outputs / hand RK4": _ratio(t, "generated_outputs"),
         "rl.simulate / hand RK4 (target <= 1.25)": _ratio(t, "call"),
         "rl.simulate / hand RK4 with its road sampling": _ratio(t, "call", "hand_road"),
+        "rl.simulate, results held (fresh buffers) / hand RK4": _ratio(t, "call_held"),
+        "rl.simulate, results held / hand RK4 into a fresh array": _ratio(t, "call_held",
+                                                                          "hand_fresh"),
     }
     benchmark.extra_info.update({k: v for k, v in rows.items()})
     benchmark.extra_info.update({f"t_{k}_min_s": float(v.min()) for k, v in t.items()})

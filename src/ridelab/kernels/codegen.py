@@ -11,8 +11,12 @@ structure, the source of the element laws and the ridelab and numba versions.
 The generated right-hand side is plain readable Python (``ridelab kernel PRESET --show``
 prints it): each element's deflection and rate as sums of the state variables, its law
 (:mod:`ridelab.model.elements.registry`) called on scalars, the generalized forces and the
-accelerations written out per DOF. The primitives of :mod:`ridelab.kernels.primitives`
-(their bodies follow it in the module) call it.
+accelerations written out per DOF; and ``outputs_all``, every output of the model's complete
+output map as a sum of its non-zero terms (the output map's sparsity pattern is part of the
+structure, its values are read from the parameter vector). The primitives of
+:mod:`ridelab.kernels.primitives` (their bodies follow it in the module) call them. The key
+also hashes this file and :mod:`ridelab.kernels.records`, so a change of the generator gives
+new modules instead of stale compiled code.
 """
 
 from __future__ import annotations

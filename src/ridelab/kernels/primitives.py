@@ -22,7 +22,15 @@ written out (:mod:`ridelab.kernels.primitives_periodic` says why).
 
 Outputs are computed during integration from the stage that evaluates the right-hand side at
 the saved state: the signal vector ``s = [q − q_s, q̇, q̈, f − f_s, r, ṙ]`` and ``y = S s + y0``
-(:class:`~ridelab.kernels.records.OutputRows`).
+(:class:`~ridelab.kernels.records.OutputRows`). The model's complete output map (the default
+of ``simulate`` and ``monte_carlo``) is evaluated by the head's generated straight-line
+``outputs_all`` (only the non-zero terms, the coefficients read from ``pv``), any other
+selection by the compressed rows (:func:`outputs_at`); both give the same sums bitwise.
+Measured on the 8-DOF full car (23 outputs, 20 000 steps): storing every output cost 0.65× a
+hand RK4's time through the compressed rows and 0.1× through ``outputs_all``. Kept out of it,
+also measured: ``outputs_all`` not inlined (2× slower loop), its coefficients unpacked with
+the right-hand side's scalars (register pressure: +0.15×), a one-comparison vectorizable
+divergence test instead of :func:`check` (+0.15×).
 """
 
 from __future__ import annotations
