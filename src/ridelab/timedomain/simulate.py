@@ -122,7 +122,8 @@ def simulate(
     names = system.outputs(outputs)
     if start is None:
         start = default_start(excitation, system)
-    t = dt * np.arange(n_out + 1)
+    t = np.arange(n_out + 1, dtype=float)
+    t *= dt  # as dt * arange (exact integers), without a second array of n_out + 1
     traj = integrator.run(system, excitation, t, initial_state, outputs=names,
                           limit=float(divergence_limit), start=float(start))  # fmt: skip
     return _result(system, traj, t, names, integrator.name, dt)
