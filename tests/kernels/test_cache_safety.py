@@ -332,7 +332,8 @@ def test_files_follow_the_umask_the_key_and_folders_are_private(system, tmp_path
     assert modes.pop(".") == 0o700 and modes.pop("compiled") == 0o700  # private by design
     assert modes.pop(trust.KEY_NAME) == 0o600  # the secret, whatever the umask
     assert modes.pop(f"k_{key}.py") == 0o664
-    assert len(modes) == 2 and set(modes.values()) == {0o664}, modes  # .nbi and .nbc
+    assert len(modes) == 4 and set(modes.values()) == {0o664}, modes  # .nbi, .nbc of
+    # evaluate and of the right-hand side it calls (rhs_once)
 
 
 def test_a_key_file_that_is_not_private_is_replaced(system, primed, copied):
@@ -340,7 +341,7 @@ def test_a_key_file_that_is_not_private_is_replaced(system, primed, copied):
     keyfile.chmod(0o644)
     XD, msgs, kernel = _run(system)
     assert len(msgs) == 1 and f"{keyfile} was not a private key file" in msgs[0], msgs
-    assert "(2 file(s)) discarded" in msgs[0]
+    assert "(4 file(s)) discarded" in msgs[0]
     assert stat.S_IMODE(keyfile.stat().st_mode) == 0o600
     assert keyfile.read_bytes() != (primed[0] / trust.KEY_NAME).read_bytes()
     np.testing.assert_array_equal(XD, primed[1])

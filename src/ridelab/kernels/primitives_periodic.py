@@ -14,6 +14,13 @@ Lyapunov vector, the monodromy's matrix stages) instead of the stage template of
 :mod:`ridelab.kernels.primitives`: measured on the 2-DOF quarter car, the template made
 ``periodic`` 25 %, the Lyapunov run 15 % and ``monodromy`` 30 % slower (LLVM compiles these
 small, tightly nested loops differently), while it costs nothing in the road-driven primitives.
+
+The right-hand side is compiled once per module (:func:`rhs_once`) and called, not inlined, by
+every primitive here, and the Lyapunov tangent step is a function of its own: measured on the
+seed-002 quarter car from an empty cache, the first ``shooting`` compiled in 4.7 s instead of
+11.4 s (HB 3.9 s, unchanged: it compiles two of these primitives only), while a warm
+``shooting``, HB and Lyapunov run cost the same (±2 %) and a kernel sweep 5 % more; results are
+bitwise the same (``evaluate``, ``jacobian``, ``monodromy`` of two presets, shooting and HB).
 """
 
 from __future__ import annotations
@@ -43,6 +50,16 @@ _JIT: dict[str, Any] = dict(cache=False, error_model="numpy", nogil=True)
 # ---- BODY: from here on copied into every generated kernel module -------------------------
 
 
+@njit(**_JIT)
+def rhs_once(x, r, rd, load, pars, xd, o, f):
+    """:func:`rhs`, compiled once per module and called (not inlined by numba) from the
+    periodic primitives."""
+    return rhs(x, 0, r, rd, load, pars, xd, o, f)
+
+
+_AT0 = np.int64(0)
+
+
 @njit(inline="always", **_JIT)
 def rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f):
     """One RK4 step of length h from x (in place) over the nodes 2j, 2j+1, 2j+2 of the period
@@ -50,17 +67,17 @@ def rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f):
     out: a loop over the stages with tuple-indexed weights runs about twice as slow.)"""
     nx = N_X
     n0 = 2 * j
-    ok = rhs(x, 0, R[n0], RD[n0], LOAD[n0], pars, kk, 0, f)
+    ok = rhs_once(x, R[n0], RD[n0], LOAD[n0], pars, kk, _AT0, f)
     a = 0.5 * h
     for i in range(nx):
         xt[i] = x[i] + a * kk[i]
-    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, nx, f)
+    ok &= rhs_once(xt, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, 1 * nx, f)
     for i in range(nx):
         xt[i] = x[i] + a * kk[nx + i]
-    ok &= rhs(xt, 0, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, 2 * nx, f)
+    ok &= rhs_once(xt, R[n0 + 1], RD[n0 + 1], LOAD[n0 + 1], pars, kk, 2 * nx, f)
     for i in range(nx):
         xt[i] = x[i] + h * kk[2 * nx + i]
-    ok &= rhs(xt, 0, R[n0 + 2], RD[n0 + 2], LOAD[n0 + 2], pars, kk, 3 * nx, f)
+    ok &= rhs_once(xt, R[n0 + 2], RD[n0 + 2], LOAD[n0 + 2], pars, kk, 3 * nx, f)
     h6 = h / 6.0
     for i in range(nx):
         x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
@@ -72,13 +89,47 @@ def tangent_stage(xt, vt, node, s, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
     """RK4 stage s of the state and of the tangent vector at (xt, vt): the right-hand side
     into kk[s·nx:], its directional finite difference along vt (step eps) into kv[s·nx:]."""
     nx = N_X
-    ok = rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+    ok = rhs_once(xt, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
     for i in range(nx):
         xp[i] = xt[i] + eps * vt[i]
-    rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
+    rhs_once(xp, R[node], RD[node], LOAD[node], pars, fp, s * nx, fq)
     for i in range(nx):
         kv[s * nx + i] = (fp[s * nx + i] - kk[s * nx + i]) / eps
     return ok
+
+
+@njit(**_JIT)
+def tangent_step(x, v, h, j, R, RD, LOAD, pars, xt, vt, kk, kv, xp, fp, f, fq, eps):
+    """One RK4 step of length h of the state x and of the tangent vector v (both in place)
+    over the nodes 2j, 2j+1, 2j+2, the tangent stages by :func:`tangent_stage`; v is
+    renormalized. Returns (ok, the norm of v before renormalizing). Compiled once and called
+    (not inlined by numba): inlined, its four stages made ``periodic`` compile twice as long."""
+    nx = N_X
+    n0 = 2 * j
+    a = 0.5 * h
+    ok = tangent_stage(x, v, n0, 0, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[i]
+        vt[i] = v[i] + a * kv[i]
+    ok &= tangent_stage(xt, vt, n0 + 1, 1, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+    for i in range(nx):
+        xt[i] = x[i] + a * kk[nx + i]
+        vt[i] = v[i] + a * kv[nx + i]
+    ok &= tangent_stage(xt, vt, n0 + 1, 2, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+    for i in range(nx):
+        xt[i] = x[i] + h * kk[2 * nx + i]
+        vt[i] = v[i] + h * kv[2 * nx + i]
+    ok &= tangent_stage(xt, vt, n0 + 2, 3, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
+    h6 = h / 6.0
+    norm = 0.0
+    for i in range(nx):
+        x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
+        v[i] += h6 * (kv[i] + 2.0 * kv[nx + i] + 2.0 * kv[2 * nx + i] + kv[3 * nx + i])
+        norm += v[i] * v[i]
+    norm = np.sqrt(norm)
+    for i in range(nx):
+        v[i] /= norm
+    return ok, norm
 
 
 @njit(**_JIT)
@@ -122,43 +173,15 @@ def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_
         for j in range(steps):
             if rec and j % out_every == 0:
                 node = 2 * j
-                rhs(x, 0, R[node], RD[node], LOAD[node], pars, kk, 0, f)
+                rhs_once(x, R[node], RD[node], LOAD[node], pars, kk, _AT0, f)
                 for i in range(nx):
                     X_out[row, i] = x[i]
                 outputs_at(x, kk, 0, f, R[node], RD[node], out, sig, Y_out, row)
                 row += 1
             if lyapunov and rec:
-                n0 = 2 * j
-                a = 0.5 * h
-                ok = tangent_stage(x, v, n0, 0, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps)
-                for i in range(nx):
-                    xt[i] = x[i] + a * kk[i]
-                    vt[i] = v[i] + a * kv[i]
-                ok &= tangent_stage(
-                    xt, vt, n0 + 1, 1, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
-                )
-                for i in range(nx):
-                    xt[i] = x[i] + a * kk[nx + i]
-                    vt[i] = v[i] + a * kv[nx + i]
-                ok &= tangent_stage(
-                    xt, vt, n0 + 1, 2, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
-                )
-                for i in range(nx):
-                    xt[i] = x[i] + h * kk[2 * nx + i]
-                    vt[i] = v[i] + h * kv[2 * nx + i]
-                ok &= tangent_stage(
-                    xt, vt, n0 + 2, 3, R, RD, LOAD, pars, kk, kv, xp, fp, f, fq, eps
-                )
-                h6 = h / 6.0
-                norm = 0.0
-                for i in range(nx):
-                    x[i] += h6 * (kk[i] + 2.0 * kk[nx + i] + 2.0 * kk[2 * nx + i] + kk[3 * nx + i])
-                    v[i] += h6 * (kv[i] + 2.0 * kv[nx + i] + 2.0 * kv[2 * nx + i] + kv[3 * nx + i])
-                    norm += v[i] * v[i]
-                norm = np.sqrt(norm)
+                ok, norm = tangent_step(x, v, h, j, R, RD, LOAD, pars, xt, vt, kk, kv, xp, fp, f,
+                                        fq, eps)  # fmt: skip
                 growth += np.log(norm)
-                for i in range(nx):
-                    v[i] /= norm
             else:
                 ok = rk4_step(x, h, j, R, RD, LOAD, pars, xt, kk, f)
             st = BAD_MASS if not ok else check(x, limit)
@@ -210,7 +233,10 @@ def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
     xt = np.empty(nx)
     kk = np.empty(4 * nx)
     f = np.empty(N_EL)
-    V = np.eye(nx)
+    V = np.empty((nx, nx))  # the identity, by loops (np.eye compiles four helpers more)
+    for i in range(nx):
+        for c in range(nx):
+            V[i, c] = 1.0 if i == c else 0.0
     vt = np.empty(nx)
     kv = np.empty((4, nx, nx))
     xp = np.empty(nx)
@@ -224,16 +250,16 @@ def monodromy(x0, steps, h, forcing, pv, limit, eps, xT, PHI):
             for i in range(nx):
                 xt[i] = x[i] + (a * kk[(s - 1) * nx + i] if s > 0 else 0.0)
             node = 2 * j + _RK4_NODE[s]
-            ok &= rhs(xt, 0, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
+            ok &= rhs_once(xt, R[node], RD[node], LOAD[node], pars, kk, s * nx, f)
             for c in range(nx):
                 for i in range(nx):
                     vt[i] = V[i, c] + (a * kv[s - 1, i, c] if s > 0 else 0.0)
                 for i in range(nx):
                     xp[i] = xt[i] + eps * vt[i]
-                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fp, 0, fq)
+                rhs_once(xp, R[node], RD[node], LOAD[node], pars, fp, _AT0, fq)
                 for i in range(nx):
                     xp[i] = xt[i] - eps * vt[i]
-                rhs(xp, 0, R[node], RD[node], LOAD[node], pars, fm, 0, fq)
+                rhs_once(xp, R[node], RD[node], LOAD[node], pars, fm, _AT0, fq)
                 for i in range(nx):
                     kv[s, i, c] = (fp[i] - fm[i]) / (2.0 * eps)
         h6 = h / 6.0
@@ -258,7 +284,7 @@ def evaluate(X, R, RD, LOAD, pv, XD, F):
     pars = unpack(pv)
     ok = True
     for i in range(X.shape[0]):
-        ok &= rhs(X[i], 0, R[i], RD[i], LOAD[i], pars, XD[i], 0, F[i])
+        ok &= rhs_once(X[i], R[i], RD[i], LOAD[i], pars, XD[i], _AT0, F[i])
     return ok
 
 
@@ -277,8 +303,8 @@ def jacobian(X, R, RD, LOAD, pv, eps, J):
                 xp[k] = X[i, k]
             hc = eps * max(1.0, abs(X[i, c]))
             xp[c] = X[i, c] + hc
-            rhs(xp, 0, R[i], RD[i], LOAD[i], pars, fp, 0, f)
+            rhs_once(xp, R[i], RD[i], LOAD[i], pars, fp, _AT0, f)
             xp[c] = X[i, c] - hc
-            rhs(xp, 0, R[i], RD[i], LOAD[i], pars, fm, 0, f)
+            rhs_once(xp, R[i], RD[i], LOAD[i], pars, fm, _AT0, f)
             for k in range(nx):
                 J[i, k, c] = (fp[k] - fm[k]) / (2.0 * hc)
