@@ -542,7 +542,7 @@ class _CliLogHandler(logging.Handler):
 
 def configure_logging() -> None:
     """Show the ``ridelab`` logger's notices (INFO and up, e.g. "compiling the kernels, about
-    15 s") on stderr, as every command does; ``--quiet`` leaves out all but warnings. Added
+    5 s") on stderr, as every command does; ``--quiet`` leaves out all but warnings. Added
     once per process."""
     logger = logging.getLogger("ridelab")
     if not any(isinstance(h, _CliLogHandler) for h in logger.handlers):

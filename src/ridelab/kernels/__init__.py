@@ -44,9 +44,10 @@ LOGGER = logging.getLogger("ridelab")
 
 # the primitives of the periodic analyses (the others are the time-domain ones), and about
 # how long a new structure's primitives of each family take to compile, s (measured on a
-# 2-core machine; the notice only gives the order of magnitude)
+# 2-core machine, seed-002 quarter car: HB 3.7 s, shooting 4.7 s idle, up to twice that under
+# load; the notice only gives the order of magnitude)
 _PERIODIC = frozenset({"periodic", "periodic_batch", "monodromy", "evaluate", "jacobian"})
-_COMPILE_S = {"periodic": 15, "time-domain": 4}
+_COMPILE_S = {"periodic": 5, "time-domain": 4}
 _ANNOUNCED: set[str] = set()
 
 
