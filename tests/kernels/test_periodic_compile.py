@@ -11,7 +11,7 @@ import pytest
 
 import ridelab as rl
 from ridelab.kernels import codegen
-from ridelab.kernels.records import Forcing
+from ridelab.kernels.records import Forcing, PeriodicOut
 from ridelab.nonlinear.forcing import HarmonicRoad, period_samples
 
 #: seed 002, Table 1 (the preset): m2, m1, ks1, ks3, cs1, cs3, kH1, kH3, cH, g
@@ -124,7 +124,16 @@ def test_the_right_hand_side_is_compiled_once_for_all_periodic_primitives(case):
     ns["monodromy"](s.x_static, STEPS, 1.0 / F_HZ / STEPS, Forcing(R, RD, L), pv,
                     k.limits(1e3), 1e-6, np.empty(4), np.empty((4, 4)))  # fmt: skip
     assert len(ns["rhs_once"].signatures) == 1
-    assert not ns["tangent_step"].signatures  # only periodic compiles the tangent step
+    assert not ns["tangent_step"].signatures  # only periodic_lyapunov compiles the tangent step
+    x0 = s.x_static.copy()
+    rows = k.output_rows(None)
+    rec = PeriodicOut(np.empty((1, 4)), np.empty((STEPS, 4)), np.empty((rows.y0.size, STEPS)),
+                      np.zeros(1), np.empty(4))  # fmt: skip
+    args = (x0, 1, STEPS, 1.0 / F_HZ / STEPS, Forcing(R, RD, L), pv, k.limits(1e3), rows, 0, 1)
+    assert ns["periodic"](*args, rec)[0] == 0
+    assert not ns["tangent_step"].signatures  # pruned: the Lyapunov flag is a constant there
+    assert ns["periodic_lyapunov"](*args, 1e-8, rec)[0] == 0
+    assert len(ns["tangent_step"].signatures) == 1
 
 
 def test_a_changed_primitive_source_changes_the_kernel_key(case, monkeypatch):

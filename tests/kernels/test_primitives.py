@@ -47,7 +47,8 @@ def test_the_head_defines_what_the_bodies_take_from_it():
     for code in records.STATUS:
         assert code in namespace.values()
     for prim in ("rk4", "rk4_profile", "ensemble", "signals", "dopri5", "newmark", "periodic",
-                 "periodic_batch", "monodromy", "evaluate", "jacobian"):  # fmt: skip
+                 "periodic_lyapunov", "periodic_batch", "monodromy", "evaluate",
+                 "jacobian"):  # fmt: skip
         assert prim in namespace
 
 

@@ -46,7 +46,8 @@ LOGGER = logging.getLogger("ridelab")
 # how long a new structure's primitives of each family take to compile, s (measured on a
 # 2-core machine, seed-002 quarter car: HB 3.7 s, shooting 4.7 s idle, up to twice that under
 # load; the notice only gives the order of magnitude)
-_PERIODIC = frozenset({"periodic", "periodic_batch", "monodromy", "evaluate", "jacobian"})
+_PERIODIC = frozenset({"periodic", "periodic_lyapunov", "periodic_batch", "monodromy", "evaluate",
+                       "jacobian"})
 _COMPILE_S = {"periodic": 5, "time-domain": 4}
 _ANNOUNCED: set[str] = set()
 
@@ -455,11 +456,13 @@ class Kernel:
             np.zeros(n_rec),
             np.empty(nx),
         )
-        status, k = self._primitive("periodic")(
-            np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
-            float(period) / steps, Forcing(R, RD, LOAD), self.pv, self.limits(limit), rows,
-            int(record_from), int(out_every), bool(lyapunov), float(eps), rec,
-        )  # fmt: skip
+        args = (np.ascontiguousarray(x0, dtype=float), int(n_periods), int(steps),
+                float(period) / steps, Forcing(R, RD, LOAD), self.pv, self.limits(limit), rows,
+                int(record_from), int(out_every))  # fmt: skip
+        if lyapunov:
+            status, k = self._primitive("periodic_lyapunov")(*args, float(eps), rec)
+        else:
+            status, k = self._primitive("periodic")(*args, rec)
         return int(status), int(k), *rec
 
     def periodic_batch(self, X0, n_periods, steps, period, R, RD, LOAD, *, record_from,

@@ -21,6 +21,9 @@ seed-002 quarter car from an empty cache, the first ``shooting`` compiled in 4.7
 11.4 s (HB 3.9 s, unchanged: it compiles two of these primitives only), while a warm
 ``shooting``, HB and Lyapunov run cost the same (±2 %) and a kernel sweep 5 % more; results are
 bitwise the same (``evaluate``, ``jacobian``, ``monodromy`` of two presets, shooting and HB).
+``periodic`` and ``periodic_lyapunov`` inline one body (:func:`periodic_run`) with the
+Lyapunov flag a constant, so numba prunes the tangent step from ``periodic`` and a shooting or
+a sweep without exponents does not compile it (``periodic`` 1.8–2.2 s instead of 3.1 s).
 """
 
 from __future__ import annotations
@@ -133,8 +136,23 @@ def tangent_step(x, v, h, j, R, RD, LOAD, pars, xt, vt, kk, kv, xp, fp, f, fq, e
 
 
 @njit(**_JIT)
-def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_every,
-             lyapunov, eps, rec):  # fmt: skip
+def periodic(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_every, rec):
+    """:func:`periodic_run` without the Lyapunov growth (lle_out stays as given)."""
+    return periodic_run(x0, n_periods, steps, h, forcing, pv, limit, out, record_from,
+                        out_every, False, 0.0, rec)  # fmt: skip
+
+
+@njit(**_JIT)
+def periodic_lyapunov(x0, n_periods, steps, h, forcing, pv, limit, out, record_from,
+                      out_every, eps, rec):  # fmt: skip
+    """:func:`periodic_run` with the Lyapunov growth of the recorded periods."""
+    return periodic_run(x0, n_periods, steps, h, forcing, pv, limit, out, record_from,
+                        out_every, True, eps, rec)  # fmt: skip
+
+
+@njit(inline="always", **_JIT)
+def periodic_run(x0, n_periods, steps, h, forcing, pv, limit, out, record_from, out_every,
+                 lyapunov, eps, rec):  # fmt: skip
     """RK4 over n_periods periods (steps per period, step h = T/steps) of a periodic forcing.
 
     For the recorded periods k = record_from … n_periods − 1: P_out[k − record_from] is the
