@@ -66,6 +66,10 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(tmp_path: Path) -> tuple[subprocess.Popen, Path, Path]:
     scenario, out = tmp_path / "many.toml", tmp_path / "out"
     scenario.write_text(SCENARIO)
@@ -75,6 +79,9 @@ def _start(tmp_path: Path) -> tuple[subprocess.Popen, Path, Path]:
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,  # its own process group, like a shell job
+        # Ctrl-C reaches a foreground job even where this test runs with SIGINT ignored (a
+        # background job of a non-interactive shell inherits SIG_IGN, and Python keeps it)
+        preexec_fn=_default_sigint,
     )
     return proc, scenario, out
 
