@@ -44,8 +44,8 @@ LOGGER = logging.getLogger("ridelab")
 
 # the primitives of the periodic analyses (the others are the time-domain ones), and about
 # how long a new structure's primitives of each family take to compile, s (measured on a
-# 2-core machine, seed-002 quarter car: HB 3.7 s, shooting 4.7 s idle, up to twice that under
-# load; the notice only gives the order of magnitude)
+# 2-core machine, seed-002 quarter car: HB 2.7–2.9 s, shooting 4.1–4.3 s idle, up to twice
+# that under load; the notice only gives the order of magnitude)
 _PERIODIC = frozenset({"periodic", "periodic_lyapunov", "periodic_batch", "monodromy", "evaluate",
                        "jacobian"})
 _COMPILE_S = {"periodic": 5, "time-domain": 4}

@@ -17,9 +17,11 @@ small, tightly nested loops differently), while it costs nothing in the road-dri
 
 The right-hand side is compiled once per module (:func:`rhs_once`) and called, not inlined, by
 every primitive here, and the Lyapunov tangent step is a function of its own: measured on the
-seed-002 quarter car from an empty cache, the first ``shooting`` compiled in 4.7 s instead of
-11.4 s (HB 3.9 s, unchanged: it compiles two of these primitives only), while a warm
-``shooting``, HB and Lyapunov run cost the same (±2 %) and a kernel sweep 5 % more; results are
+seed-002 quarter car from an empty cache, the first ``shooting`` takes 4.1–4.3 s instead of
+10.1–11.5 s, HB 2.7–2.9 s instead of 4.0–4.1 s, a first sweep with exponents 5.8 s instead of
+11.4 s; warm, ``periodic``, ``periodic_batch``, ``monodromy`` and ``jacobian`` cost the same
+(±3 %), the Lyapunov run 6–10 % more (the tangent step called, not inlined; inlining the
+right-hand side back into its stages recovered nothing and compiled 2.5 s longer). Results are
 bitwise the same (``evaluate``, ``jacobian``, ``monodromy`` of two presets, shooting and HB).
 ``periodic`` and ``periodic_lyapunov`` inline one body (:func:`periodic_run`) with the
 Lyapunov flag a constant, so numba prunes the tangent step from ``periodic`` and a shooting or
