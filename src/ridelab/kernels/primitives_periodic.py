@@ -62,6 +62,8 @@ def rhs_once(x, r, rd, load, pars, xd, o, f):
     return rhs(x, 0, r, rd, load, pars, xd, o, f)
 
 
+# the output offset 0 as an int64 value: numba types a literal argument (0, nx) as its own
+# specialization, which would compile rhs_once a second time (hence also ``1 * nx`` below)
 _AT0 = np.int64(0)
 
 
