@@ -13,18 +13,20 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import re
 import secrets
 import socket
 import tempfile
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 __all__ = [
+    "jsonable",
     "atomic_path",
     "write_text_atomic",
     "write_json_atomic",
@@ -141,6 +143,22 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return path
+
+
+def jsonable(x: Any) -> Any:
+    """``x`` with numpy scalars/arrays as Python values, paths as text and NaN/inf as None
+    (JSON-safe)."""
+    if isinstance(x, Mapping):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [jsonable(v) for v in x]
+    if hasattr(x, "tolist") and not isinstance(x, str):  # numpy arrays and scalars
+        return jsonable(x.tolist())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, Path):
+        return str(x)
+    return x
 
 
 def write_json_atomic(path: str | Path, data: Any) -> Path:

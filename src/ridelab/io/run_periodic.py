@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -23,12 +23,11 @@ import numpy as np
 
 from ridelab.guards import check_cost, periodic_bytes
 from ridelab.io.export import save_csv, save_figure
-from ridelab.io.files import atomic_path, write_text_atomic
+from ridelab.io.files import atomic_path, jsonable, write_text_atomic
 
 __all__ = [
     "PERIODIC_TASKS",
     "check_periodic_cost",
-    "jsonable",
     "start_problems",
     "sweep_overlay",
     "write_branch",
@@ -43,24 +42,18 @@ def _task_errors() -> tuple[type[BaseException], ...]:
     return (RidelabError, TypeError, ValueError, ArithmeticError)
 
 
-def jsonable(x: Any) -> Any:
-    """``x`` with numpy scalars/arrays as Python values, paths as text and NaN/inf as None
-    (JSON-safe; :func:`ridelab.studies.report.jsonable`, which ``io`` may not import)."""
-    if isinstance(x, Mapping):
-        return {str(k): jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [jsonable(v) for v in x]
-    if hasattr(x, "tolist") and not isinstance(x, str):  # numpy arrays and scalars
-        return jsonable(x.tolist())
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, Path):
-        return str(x)
-    return x
-
-
 def _write_json(data: Any, path: Path) -> None:
     write_text_atomic(path, json.dumps(jsonable(data), indent=2))
+
+
+def _folder(out: Path, **files: str) -> dict[str, Path]:
+    """Create ``out`` and select matplotlib's headless backend (unless one is chosen); the
+    paths in ``out`` of ``files`` (key = file name)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    out.mkdir(parents=True, exist_ok=True)
+    return {k: out / name for k, name in files.items()}
 
 
 # --- the files of each command -------------------------------------------------------------
@@ -80,16 +73,11 @@ def write_periodic(pr, out: Path) -> dict[str, Path]:
     dict
         ``{"summary", "poincare", "timeseries", "harmonics", "figure"}`` to each path.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import pandas as pd
 
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {k: out / v for k, v in (("summary", "summary.json"), ("poincare", "poincare.csv"),
-                                     ("timeseries", "timeseries.csv"),
-                                     ("harmonics", "harmonics.csv"),
-                                     ("figure", "periodic.png"))}  # fmt: skip
+    paths = _folder(out, summary="summary.json", poincare="poincare.csv",
+                    timeseries="timeseries.csv", harmonics="harmonics.csv",
+                    figure="periodic.png")  # fmt: skip
     _write_json(pr.summary(), paths["summary"])
     cols = [f"{n} [{u}]" for n, u in zip(pr.state_names, pr.state_units, strict=True)]
     save_csv(pd.DataFrame(pr.poincare, columns=cols).rename_axis("period"), paths["poincare"])
@@ -118,14 +106,8 @@ def write_sweep(sw, out: Path) -> dict[str, Path]:
     dict
         ``{"netcdf", "csv", "bifurcation", "amplitude", "summary"}`` to each path.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {k: out / v for k, v in (("netcdf", "sweep.nc"), ("csv", "sweep.csv"),
-                                     ("bifurcation", "bifurcation.png"),
-                                     ("amplitude", "amplitude.png"),
-                                     ("summary", "summary.json"))}  # fmt: skip
+    paths = _folder(out, netcdf="sweep.nc", csv="sweep.csv", bifurcation="bifurcation.png",
+                    amplitude="amplitude.png", summary="summary.json")  # fmt: skip
     with atomic_path(paths["netcdf"]) as tmp:
         sw.to_xarray().to_netcdf(tmp, engine="scipy")
     save_csv(sw.to_dataframe(), paths["csv"], index=False)
@@ -183,12 +165,9 @@ def write_branch(br, out: Path, *, overlay=None, note: str = "no sweep requested
     outputs : list of str, optional
         The first one is plotted below the first state.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import pandas as pd
 
-    out.mkdir(parents=True, exist_ok=True)
+    _folder(out)
     save_csv(br.to_dataframe(), out / "branch.csv")
     with atomic_path(out / "branch.nc") as tmp:
         br.to_xarray().to_netcdf(tmp)

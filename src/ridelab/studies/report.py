@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final, Literal, cast
 
+from ridelab.io.files import jsonable
 from ridelab.studies.verdicts import (
     CONFIRMED,
     NOT_CHECKABLE,
@@ -126,21 +127,6 @@ def fmt(x: Any, digits: int = 4) -> str:
     if isinstance(x, tuple | list) and len(x) == 2:
         return f"{fmt(x[0], digits)} … {fmt(x[1], digits)}"
     return str(x)
-
-
-def jsonable(x: Any) -> Any:
-    """``x`` with numpy scalars/arrays as Python values and NaN/inf as None (JSON-safe)."""
-    if isinstance(x, Mapping):
-        return {str(k): jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [jsonable(v) for v in x]
-    if hasattr(x, "tolist") and not isinstance(x, str):  # numpy arrays and scalars
-        return jsonable(x.tolist())
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, Path):
-        return str(x)
-    return x
 
 
 @contextmanager
