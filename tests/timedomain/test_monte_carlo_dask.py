@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _ensembles import assert_ensembles_bitwise
 
 distributed = pytest.importorskip("distributed")
 
@@ -29,18 +30,6 @@ def car_road():
     return rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
 
 
-def _assert_bitwise(a, b) -> None:
-    assert (a.n, a.failed, a.outputs) == (b.n, b.failed, b.outputs)
-    for name in ("rms", "mean", "std", "weighted_rms", "rms_ci"):
-        assert getattr(a, name) == getattr(b, name), name
-    for name in ("rms_samples", "mean_samples", "psd", "psd_ci"):
-        da, db = getattr(a, name), getattr(b, name)
-        assert da.keys() == db.keys(), name
-        for k in da:
-            np.testing.assert_array_equal(da[k], db[k], err_msg=f"{name}[{k}]")
-    np.testing.assert_array_equal(a.f, b.f)
-
-
 def test_two_workers_equal_the_local_run_bitwise(cluster, car_road):
     car, road = car_road
     local = rl.monte_carlo(car, road, **ARGS)
@@ -54,7 +43,7 @@ def test_two_workers_equal_the_local_run_bitwise(cluster, car_road):
 
     assert len(ran) == 2 and any(ran.values()) and not _PLANS
     assert set(threads.values()) == {2}
-    _assert_bitwise(remote, local)
+    assert_ensembles_bitwise(remote, local)
     assert remote.psd["body_acc"].size > 1 and np.all(np.isfinite(remote.psd["body_acc"]))
     # the local run is not a trivially repeated number: the realizations differ
     assert np.ptp(local.rms_samples["body_acc"]) > 0.01 * local.rms["body_acc"]
@@ -64,8 +53,8 @@ def test_the_cluster_object_and_the_address_are_accepted(cluster, car_road):
     car, road = car_road
     args = dict(ARGS, psd_outputs=[], n=4, seed=7)
     local = rl.monte_carlo(car, road, **args)
-    _assert_bitwise(rl.monte_carlo(car, road, scheduler=cluster, **args), local)
-    _assert_bitwise(rl.monte_carlo(car, road, scheduler=cluster.scheduler_address, **args),
+    assert_ensembles_bitwise(rl.monte_carlo(car, road, scheduler=cluster, **args), local)
+    assert_ensembles_bitwise(rl.monte_carlo(car, road, scheduler=cluster.scheduler_address, **args),
                     local)  # fmt: skip
 
 
@@ -80,7 +69,7 @@ def test_given_profiles_travel_with_their_seeds(cluster, car_road):
     args = dict(speed=20.0, n=4, duration=3.0, dt=1e-3, seed=5, chunk=1, psd_outputs=[],
                 profiles=bump_road, fade=2.0)  # fmt: skip
     local = rl.monte_carlo(car, None, **args)
-    _assert_bitwise(rl.monte_carlo(car, None, scheduler=cluster, **args), local)
+    assert_ensembles_bitwise(rl.monte_carlo(car, None, scheduler=cluster, **args), local)
 
 
 def test_a_bad_scheduler_is_refused_naming_it(car_road):

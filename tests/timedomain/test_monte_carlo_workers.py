@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import ridelab as rl
+from _ensembles import assert_ensembles_bitwise
 from ridelab.errors import ParameterError
 from ridelab.sweep.runner import pool_start_method
 from ridelab.timedomain import distributed
@@ -22,24 +23,12 @@ def car_road():
     return rl.preset("elantra-quarter-car"), rl.road.iso8608("C")
 
 
-def _assert_bitwise(a, b) -> None:
-    assert (a.n, a.failed, a.outputs) == (b.n, b.failed, b.outputs)
-    for name in ("rms", "mean", "std", "weighted_rms", "rms_ci"):
-        assert getattr(a, name) == getattr(b, name), name
-    for name in ("rms_samples", "mean_samples", "psd", "psd_ci"):
-        da, db = getattr(a, name), getattr(b, name)
-        assert da.keys() == db.keys(), name
-        for k in da:
-            np.testing.assert_array_equal(da[k], db[k], err_msg=f"{name}[{k}]")
-    np.testing.assert_array_equal(a.f, b.f)
-
-
 def test_two_worker_processes_equal_the_local_run_bitwise(car_road):
     car, road = car_road
     local = rl.monte_carlo(car, road, **ARGS)
     events = []
     pooled = rl.monte_carlo(car, road, workers=2, progress=events.append, **ARGS)
-    _assert_bitwise(pooled, local)
+    assert_ensembles_bitwise(pooled, local)
     # the chunks ran in the worker processes: no plan was rebuilt here
     assert not distributed._PLANS
     # progress per chunk that came back, counted in realizations
@@ -69,7 +58,8 @@ def test_given_profiles_travel_to_the_workers_with_their_seeds(car_road):
     car, _ = car_road
     args = dict(speed=20.0, n=4, duration=3.0, dt=1e-3, seed=5, chunk=2, psd_outputs=[])
     local = rl.monte_carlo(car, None, profiles=bump_road, **args)
-    _assert_bitwise(rl.monte_carlo(car, None, profiles=bump_road, workers=2, **args), local)
+    pooled = rl.monte_carlo(car, None, profiles=bump_road, workers=2, **args)
+    assert_ensembles_bitwise(pooled, local)
     assert np.ptp(local.rms_samples["body_acc"]) > 0.01 * local.rms["body_acc"]
     # a lambda cannot travel to a process (Dask's cloudpickle takes it; a pool does not)
     with pytest.raises(ParameterError, match=r"workers = 2: .*picklable.*module level"):
