@@ -96,6 +96,9 @@ def test_a_chunk_runs_on_the_threads_its_task_carries(car_road, monkeypatch):
         seen.append((idx, workers, numba.get_num_threads()))
 
     monkeypatch.setattr(distributed, "run_chunk", fake_chunk)
+    # the plan this process rebuilds stays out of the module's cache (other tests assert that
+    # this process built none)
+    monkeypatch.setattr(distributed, "_PLANS", {})
     before = numba.get_num_threads()
     distributed.remote_chunk(tasks[1])
     assert seen == [(range(2, 4), 1, 1)]
